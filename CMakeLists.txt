@@ -1,0 +1,25 @@
+cmake_minimum_required(VERSION 3.25)
+project(wormtune VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Bit-identical results need strict IEEE arithmetic: no -ffast-math, no -march=native
+# (the latter also breaks Eigen's layout against the packaged Ceres). -ffp-contract=off
+# stops the compiler from fusing a*b+c differently on different machines.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp 0.7 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(LAPACK REQUIRED)
+find_package(CLI11 REQUIRED)
+
+enable_testing()
+add_subdirectory(lib)
+add_subdirectory(optim)
+add_subdirectory(cli)
+add_subdirectory(tests)
