@@ -1,0 +1,1 @@
+# the wormtune command-line tool

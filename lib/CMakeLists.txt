@@ -1,0 +1,13 @@
+# wormtune_core: the simulation core (no files, no CLI, no optimisers).
+file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wormtune/*.cc)
+add_library(wormtune_core ${core_sources})
+target_include_directories(wormtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wormtune_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE LAPACK::LAPACK)
+
+# wormtune_io: result files (JSON summary, CSV series, atomic writes).
+file(GLOB io_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cc)
+if(io_sources)
+  add_library(wormtune_io ${io_sources})
+  target_include_directories(wormtune_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(wormtune_io PUBLIC wormtune_core nlohmann_json::nlohmann_json)
+endif()

@@ -1,0 +1,140 @@
+// The run configuration: every parameter a run depends on, in SI units with the unit
+// in the name. Plain structs with their defaults (the paper's values); config_yaml.h maps
+// them to and from YAML and validates them. A Config is read once and never mutated by a
+// run.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace wormtune {
+
+struct BodyConfig {
+  int segments = 12;                   // n >= 3 rhombus segments, n+1 nodes
+  double node_mass_kg = 0.1;           // m, every node
+  double link_length_m = 0.040;        // l0: rhombus link length = rest length
+  double spring_K_N = 13.0;            // K of S(l) = K tan(pi/2 (l - l0)/l0)
+  double torsion_k_Nm_per_rad = 1.0;   // k between adjacent rhombi
+  double damping_Ns_per_m = 0.0;       // c: viscous damper on dl/dt of each segment
+  double initial_length_m = 0.040;     // every segment's length at t = 0 (at rest)
+  double start_m = 0.0;                // tail node position at t = 0
+};
+
+// Coulomb friction, per wall. Backward/forward refer to the direction the contact point
+// slides; isotropic friction has equal coefficients.
+struct FrictionConfig {
+  double mu_static = 0.12;
+  double mu_kinetic = 0.10;
+  double mu_kinetic_backward = -1.0;   // < 0: same as mu_kinetic (isotropic)
+};
+
+struct Narrowing {                     // raised-cosine change of radius on [start, start+length]
+  double start_m = 0.7;
+  double length_m = 0.316;
+  double min_radius_m = 0.027;         // extreme radius; larger than radius_m makes a widening
+};
+
+struct PipeConfig {
+  std::string preset = "straight";     // "straight" or "paper_narrowing" (1.6 m, 38 -> 27 mm)
+  double length_m = 1.6;               // the run stops when the head node leaves the pipe
+  double radius_m = 0.038;             // base radius
+  std::vector<Narrowing> narrowings;   // applied on top of the base radius
+  std::vector<std::array<double, 2>> table;  // [x_m, r_m] piecewise linear; replaces the above
+};
+
+// How contacts are resolved (MODEL.md section 2).
+struct ContactConfig {
+  // "paper": a new contact slides in its direction of motion if its contact point moves
+  // faster than new_contact_slide_speed_mps, else sticks. "complementarity": a new contact
+  // takes its state from the Coulomb solution with mu_kinetic.
+  std::string new_contact_rule = "paper";
+  double new_contact_slide_speed_mps = 0.004;  // the paper's 1e-4 l0 per 1 ms step
+};
+
+struct SineConfig {                    // controller A, eq. 6
+  double amplitude_N = 70.0;
+  double offset_N = 7.5;
+  double clip_N = 50.0;
+  double frequency_Hz = 0.95;
+  double waves = 2.0;                  // waves per body; negative reverses the wave
+  double ramp_s = 2.0;                 // amplitude (and offset) rise linearly over this time
+  bool ramp_offset = true;             // whether the offset ramps with the amplitude
+};
+
+struct ShcConfig {                     // the SHC network, eqs. 7-9
+  double alpha_per_s = 200.0;          // growth rate
+  double gamma = 3.0;                  // inhibition of the near neighbours
+  double zeta = 0.025;                 // weak inhibition just short of the next wave
+  double eps = 1e-12;                  // baseline noise magnitude
+  double threshold = 0.9;              // a node is active above this
+};
+
+struct AnchorConfig {                  // anchor mode, eqs. 10-13
+  double G_max_N = 20.0;               // onset decrement, 0 at the tail rising to this at the head
+  double P_s_N_per_m_s = 5e6;          // slip gain
+  double P_N_per_s = 10.0;             // normal-force gain
+  double eps_slip_m = 1e-6;            // slip below this counts as none
+  double N_set_N = 15.0;               // normal-force set point
+  bool onset_after_decrement = true;   // eq. 13's "F at onset" is taken after the decrement
+  bool limit_jumps = false;            // whether the per-step change limits cap the G jumps
+};
+
+struct ForceLimitConfig {              // bounds on the SHC controllers' forces
+  double max_N = 50.0;
+  double min_N = -80.0;
+  double max_rise_N = 10.0;            // largest increase per control step
+  double max_drop_N = 5.0;             // largest decrease per control step
+};
+
+struct ProgressConfig {                // progress mode, eq. 14
+  double R_N = 100.0;                  // nominal force range
+  double c1 = 0.6;                     // first-neighbour weight
+  double c2 = 0.4;                     // second-neighbour weight
+  std::string fbar = "dwell";          // "dwell": 1/(mean dwell of one node); "cycle": 1/cycle
+  double fbar_scale = 1.0;             // multiplies fbar
+  bool jacobian_ratio = false;         // use the J ratios of eq. 14 instead of 1
+};
+
+struct FeedbackConfig {                // controller C, eq. 16: eta = eps + kappa N^p
+  double kappa = 3e-6;
+  double p = 1.5;
+};
+
+struct ControllerConfig {
+  std::string type = "sine";           // "sine" (A), "shc" (B), "shc_feedback" (C)
+  SineConfig sine;
+  ShcConfig shc;
+  AnchorConfig anchor;
+  ForceLimitConfig limits;
+  ProgressConfig progress;
+  FeedbackConfig feedback;
+};
+
+struct SimConfig {
+  double duration_s = 14.0;
+  double dt_max_s = 1e-3;              // largest body step; must divide control_dt_s
+  double dt_min_s = 1e-7;              // below this an unconverged step fails the run
+  double control_dt_s = 1e-3;          // controller period (forces held in between)
+  double event_dt_s = 1.25e-4;         // contact events are localised to this step
+  bool stop_at_pipe_end = true;        // stop when the head node leaves the pipe
+};
+
+struct OutputConfig {
+  std::string dir = "results/run";
+  double every_s = 0.01;               // time-series interval
+};
+
+struct Config {
+  std::uint64_t seed = 1;
+  BodyConfig body;
+  FrictionConfig friction;
+  PipeConfig pipe;
+  ContactConfig contact;
+  ControllerConfig controller;
+  SimConfig sim;
+  OutputConfig output;
+};
+
+}  // namespace wormtune

@@ -1,0 +1,33 @@
+// The pipe's radius profile r(x) and its slope. Immutable once built.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "wormtune/config.h"
+
+namespace wormtune {
+
+class Pipe {
+ public:
+  explicit Pipe(const PipeConfig& config);
+
+  double radius(double x) const;             // r(x), m
+  double slope(double x) const;              // dr/dx
+  double length() const { return length_; }
+  double min_radius() const;                 // smallest radius anywhere in [0, length]
+  // [start, end] of every narrowing or widening (empty for a table or a straight pipe).
+  const std::vector<std::array<double, 2>>& features() const { return features_; }
+
+ private:
+  double base_radius_;
+  double length_;
+  std::vector<Narrowing> narrowings_;
+  std::vector<std::array<double, 2>> table_;  // piecewise-linear profile if not empty
+  std::vector<std::array<double, 2>> features_;
+};
+
+// The paper's 1.6 m test pipe: 38 mm, a raised-cosine narrowing to 27 mm on [0.7, 1.016].
+PipeConfig paper_narrowing_pipe();
+
+}  // namespace wormtune

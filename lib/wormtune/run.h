@@ -1,0 +1,83 @@
+// What a simulation run produces: status, energy ledger, solver statistics, and the
+// traces the metrics and the output files are made from.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "wormtune/contact_state.h"
+
+namespace wormtune {
+
+enum class RunStatus {
+  ok,                 // ran to the end (duration, or head left the pipe)
+  solver_failure,     // a step did not converge even at dt_min
+  length_limit,       // a segment was forced to length 0 or 2 l0
+  non_finite,         // a NaN or infinity appeared in the state
+};
+
+const char* to_string(RunStatus s);
+
+// Energy terms accumulated over the run, each exactly computable from the discrete
+// scheme, so that actuator work = stored change + all losses closes to round-off.
+struct EnergyLedger {
+  double actuator_work_J = 0;        // sum -F dh
+  double spring_change_J = 0;        // change of sum U(l)
+  double torsion_change_J = 0;       // change of sum k theta^2 / 2
+  double kinetic_change_J = 0;       // change of sum m v^2 / 2
+  double slip_loss_J = 0;            // work against friction, eq. 4 (>= 0)
+  double impact_loss_J = 0;          // inelastic impacts of new contacts (>= 0)
+  double damper_loss_J = 0;          // viscous damper (>= 0)
+  double numerical_dissipation_J = 0;  // what the scheme itself dissipates (>= 0)
+
+  double stored_change_J() const { return spring_change_J + torsion_change_J + kinetic_change_J; }
+  double residual_J() const {
+    return actuator_work_J - stored_change_J() - slip_loss_J - impact_loss_J - damper_loss_J -
+           numerical_dissipation_J;
+  }
+};
+
+struct SolverStats {
+  long steps = 0;                    // accepted body steps
+  long halvings = 0;                 // steps rejected and retried at half the size
+  long event_refinements = 0;        // of those, rejected to localise a contact event
+  long newton_iterations = 0;        // over accepted steps
+  int newton_max = 0;                // most Newton iterations in one accepted step
+  int active_set_max = 0;            // most active-set passes in one accepted step
+  double worst_complementarity = 0;  // max over steps of the complementarity residual
+  double min_dt_s = 0;               // smallest accepted step
+};
+
+// One row per control tick: what the metrics need.
+struct TickTrace {
+  int segments = 0;
+  std::vector<double> t;             // tick time
+  std::vector<double> com;           // centre of mass
+  std::vector<double> slip_loss;     // cumulative slip loss
+  std::vector<double> actuator_work; // cumulative actuator work
+  std::vector<double> mean_normal;   // [tick * n + i] per-wall N averaged over the period
+  std::vector<double> force;         // [tick * n + i] actuator force held over the period
+  std::vector<double> impulse_max;   // largest normal impulse of one step in the period
+};
+
+// Time-series sample at the output interval (forces are control-period means).
+struct Sample {
+  double t = 0, com = 0;
+  double kinetic_J = 0, spring_J = 0, torsion_J = 0, actuator_work_J = 0, slip_loss_J = 0;
+  std::vector<double> x, length, normal, tangential, force;
+  std::vector<ContactState> state;
+};
+
+struct Run {
+  RunStatus status = RunStatus::ok;
+  std::string reason;                // human-readable cause when status != ok
+  double t_end = 0;
+  EnergyLedger ledger;
+  SolverStats stats;
+  TickTrace ticks;
+  std::vector<Sample> series;
+  std::vector<std::vector<double>> controller_trace;  // per tick, e.g. SHC activations
+  double wall_time_s = 0;
+};
+
+}  // namespace wormtune

@@ -1,0 +1,25 @@
+// One run: the body under a controller in the pipe, from rest, until sim.duration_s or
+// until the head leaves the pipe. Pure: (config, seed) -> Run, safe to call from many
+// threads at once.
+#pragma once
+
+#include <functional>
+
+#include "wormtune/config.h"
+#include "wormtune/controller.h"
+#include "wormtune/model.h"
+#include "wormtune/run.h"
+
+namespace wormtune {
+
+struct SimulateOptions {
+  // Called about every simulated second with the current time; for progress output.
+  std::function<void(double t)> progress;
+  bool record_series = true;     // keep the time series at output.every_s
+};
+
+Run simulate(const Model& model, const Config& config, Controller& controller,
+             const SimulateOptions& options = {});
+Run simulate(const Config& config, const SimulateOptions& options = {});
+
+}  // namespace wormtune

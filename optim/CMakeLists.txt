@@ -1,0 +1,1 @@
+# optim: objective functions and solver adapters (NLopt, Ceres, Ipopt, SUNDIALS).
