@@ -117,7 +117,7 @@ struct SimConfig {
   double dt_max_s = 1e-3;              // largest body step; must divide control_dt_s
   double dt_min_s = 1e-7;              // below this an unconverged step fails the run
   double control_dt_s = 1e-3;          // controller period (forces held in between)
-  double event_dt_s = 1.25e-4;         // contact events are localised to this step
+  double event_dt_s = 1e-3;            // contact events are localised to this step (= dt_max: off)
   bool stop_at_pipe_end = true;        // stop when the head node leaves the pipe
 };
 

@@ -14,6 +14,7 @@ class Pipe {
 
   double radius(double x) const;             // r(x), m
   double slope(double x) const;              // dr/dx
+  double curvature(double x) const;          // d2r/dx2 (zero on a table's pieces)
   double length() const { return length_; }
   double min_radius() const;                 // smallest radius anywhere in [0, length]
   // [start, end] of every narrowing or widening (empty for a table or a straight pipe).

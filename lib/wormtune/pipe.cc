@@ -1,0 +1,90 @@
+#include "wormtune/pipe.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace wormtune {
+
+namespace {
+constexpr double two_pi = 2.0 * std::numbers::pi;
+}
+
+PipeConfig paper_narrowing_pipe() {
+  PipeConfig p;
+  p.preset = "paper_narrowing";
+  p.length_m = 1.6;
+  p.radius_m = 0.038;
+  p.narrowings = {Narrowing{0.7, 0.316, 0.027}};
+  return p;
+}
+
+Pipe::Pipe(const PipeConfig& config)
+    : base_radius_(config.radius_m),
+      length_(config.length_m),
+      narrowings_(config.narrowings),
+      table_(config.table) {
+  if (table_.empty()) {
+    for (const Narrowing& nw : narrowings_) features_.push_back({nw.start_m, nw.start_m + nw.length_m});
+  }
+}
+
+// Raised cosine: r = r0 - (r0 - rmin)(1 - cos(2 pi (x - a)/L))/2 on [a, a + L] (MODEL.md 3).
+double Pipe::radius(double x) const {
+  if (!table_.empty()) {
+    if (x <= table_.front()[0]) return table_.front()[1];
+    if (x >= table_.back()[0]) return table_.back()[1];
+    auto hi = std::upper_bound(table_.begin(), table_.end(), x,
+                               [](double v, const std::array<double, 2>& row) { return v < row[0]; });
+    auto lo = hi - 1;
+    double w = (x - (*lo)[0]) / ((*hi)[0] - (*lo)[0]);
+    return (*lo)[1] + w * ((*hi)[1] - (*lo)[1]);
+  }
+  double r = base_radius_;
+  for (const Narrowing& nw : narrowings_) {
+    double u = (x - nw.start_m) / nw.length_m;
+    if (u > 0.0 && u < 1.0) r -= (base_radius_ - nw.min_radius_m) * 0.5 * (1.0 - std::cos(two_pi * u));
+  }
+  return r;
+}
+
+double Pipe::slope(double x) const {
+  if (!table_.empty()) {
+    if (x <= table_.front()[0] || x >= table_.back()[0]) return 0.0;
+    auto hi = std::upper_bound(table_.begin(), table_.end(), x,
+                               [](double v, const std::array<double, 2>& row) { return v < row[0]; });
+    auto lo = hi - 1;
+    return ((*hi)[1] - (*lo)[1]) / ((*hi)[0] - (*lo)[0]);
+  }
+  double s = 0.0;
+  for (const Narrowing& nw : narrowings_) {
+    double u = (x - nw.start_m) / nw.length_m;
+    if (u > 0.0 && u < 1.0)
+      s -= (base_radius_ - nw.min_radius_m) * 0.5 * two_pi / nw.length_m * std::sin(two_pi * u);
+  }
+  return s;
+}
+
+double Pipe::curvature(double x) const {
+  if (!table_.empty()) return 0.0;
+  double c = 0.0;
+  for (const Narrowing& nw : narrowings_) {
+    double u = (x - nw.start_m) / nw.length_m;
+    double w = two_pi / nw.length_m;
+    if (u > 0.0 && u < 1.0) c -= (base_radius_ - nw.min_radius_m) * 0.5 * w * w * std::cos(two_pi * u);
+  }
+  return c;
+}
+
+double Pipe::min_radius() const {
+  if (!table_.empty()) {
+    double r = table_.front()[1];
+    for (const auto& row : table_) r = std::min(r, row[1]);
+    return r;
+  }
+  double r = base_radius_;
+  for (const Narrowing& nw : narrowings_) r = std::min(r, nw.min_radius_m);
+  return r;
+}
+
+}  // namespace wormtune

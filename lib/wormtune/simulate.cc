@@ -1,0 +1,195 @@
+#include "wormtune/simulate.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "wormtune/segment.h"
+#include "wormtune/stepper.h"
+
+namespace wormtune {
+
+namespace {
+
+// Step sizes are dt_max / 2^level. Time inside a control period is counted in integer
+// units of the finest step, so that every step lands exactly on the control ticks.
+struct StepClock {
+  StepClock(const SimConfig& sim) {
+    per_period = static_cast<long>(std::llround(sim.control_dt_s / sim.dt_max_s));
+    while (sim.dt_max_s / std::ldexp(1.0, finest + 1) >= sim.dt_min_s) ++finest;
+    event_level = 0;
+    while (event_level < finest && sim.dt_max_s / std::ldexp(1.0, event_level) > sim.event_dt_s * (1 + 1e-9))
+      ++event_level;
+  }
+  long units_per_period() const { return per_period << finest; }
+  long units(int level) const { return 1L << (finest - level); }
+  long per_period;      // dt_max steps per control period
+  int finest = 0;       // deepest level (dt >= dt_min)
+  int event_level = 0;  // level at which contact events are accepted
+};
+
+double com(const std::vector<double>& x) {
+  double s = 0.0;
+  for (double xi : x) s += xi;
+  return s / static_cast<double>(x.size());
+}
+
+void add(EnergyLedger& l, const StepEnergy& e) {
+  l.actuator_work_J += e.actuator_work;
+  l.spring_change_J += e.spring;
+  l.torsion_change_J += e.torsion;
+  l.kinetic_change_J += e.kinetic;
+  l.slip_loss_J += e.slip;
+  l.impact_loss_J += e.impact;
+  l.damper_loss_J += e.damper;
+  l.numerical_dissipation_J += e.numerical;
+}
+
+Sample sample(const Model& model, const BodyState& s, double t, const EnergyLedger& ledger,
+              const std::vector<double>& mean_N, const std::vector<double>& mean_T,
+              const std::vector<double>& force) {
+  const SegmentLaw law{model.l0, model.K};
+  Sample out;
+  out.t = t;
+  out.com = com(s.x);
+  out.x = s.x;
+  out.normal = mean_N;
+  out.tangential = mean_T;
+  out.force = force;
+  out.state = s.mode;
+  for (int k = 0; k < model.n; ++k) {
+    double l = s.x[k + 1] - s.x[k];
+    out.length.push_back(l);
+    out.spring_J += law.spring_energy(l);
+    if (k + 1 < model.n) {
+      double th = law.angle(s.x[k + 2] - s.x[k + 1]) - law.angle(l);
+      out.torsion_J += 0.5 * model.k_torsion * th * th;
+    }
+  }
+  for (double v : s.v) out.kinetic_J += 0.5 * model.m * v * v;
+  out.actuator_work_J = ledger.actuator_work_J;
+  out.slip_loss_J = ledger.slip_loss_J;
+  return out;
+}
+
+std::string describe_failure(const StepResult& r, double t, double dt) {
+  std::string what = r.outcome == StepResult::Outcome::length_limit
+                         ? "a segment was driven to length 0 or 2 l0"
+                         : "the contact step did not converge";
+  return what + " at t = " + std::to_string(t) + " s even with dt = " + std::to_string(dt) + " s";
+}
+
+}  // namespace
+
+Run simulate(const Model& model, const Config& config, Controller& controller,
+             const SimulateOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const int n = model.n;
+  const SimConfig& sim = model.sim;
+  const StepClock clock(sim);
+  const double unit = sim.dt_max_s / std::ldexp(1.0, clock.finest);
+  const long ticks_total = static_cast<long>(std::ceil(sim.duration_s / sim.control_dt_s - 1e-9));
+  const long sample_every = std::max(1L, std::lround(config.output.every_s / sim.control_dt_s));
+
+  Run run;
+  run.ticks.segments = n;
+  Stepper stepper(model);
+  BodyState s = initial_state(model);
+  std::vector<double> force(n, 0.0), mean_N(n, 0.0), mean_T(n, 0.0), shift(n, 0.0), xbar_tick(n);
+  std::vector<double> lengths(n);
+  for (int k = 0; k < n; ++k) xbar_tick[k] = 0.5 * (s.x[k] + s.x[k + 1]);
+  long total_newton = 0;
+  int level = 0;
+  double impulse_max = 0.0;
+  double next_progress = 1.0;
+
+  for (long tick = 0;; ++tick) {
+    const double t = tick * sim.control_dt_s;
+    // Control tick: the controller sees the state and the last period's contact forces.
+    for (int k = 0; k < n; ++k) {
+      double xb = 0.5 * (s.x[k] + s.x[k + 1]);
+      shift[k] = xb - xbar_tick[k];
+      xbar_tick[k] = xb;
+      lengths[k] = s.x[k + 1] - s.x[k];
+    }
+    if (tick > 0) {
+      run.ticks.t.push_back(t);
+      run.ticks.com.push_back(com(s.x));
+      run.ticks.slip_loss.push_back(run.ledger.slip_loss_J);
+      run.ticks.actuator_work.push_back(run.ledger.actuator_work_J);
+      run.ticks.mean_normal.insert(run.ticks.mean_normal.end(), mean_N.begin(), mean_N.end());
+      run.ticks.force.insert(run.ticks.force.end(), force.begin(), force.end());
+      run.ticks.impulse_max.push_back(impulse_max);
+      auto trace = controller.trace();
+      if (!trace.empty()) run.controller_trace.emplace_back(trace.begin(), trace.end());
+    }
+    if (options.record_series && tick % sample_every == 0)
+      run.series.push_back(sample(model, s, t, run.ledger, mean_N, mean_T, force));
+    run.t_end = t;
+    const bool out_of_pipe = sim.stop_at_pipe_end && s.x[n] > model.pipe.length();
+    if (tick >= ticks_total || out_of_pipe) break;
+    if (options.progress && t >= next_progress) {
+      options.progress(t);
+      next_progress += 1.0;
+    }
+
+    ControlInput in{t, sim.control_dt_s, s.x, s.v, lengths, mean_N, shift, s.mode};
+    controller.tick(in, force);
+    std::fill(mean_N.begin(), mean_N.end(), 0.0);
+    std::fill(mean_T.begin(), mean_T.end(), 0.0);
+    impulse_max = 0.0;
+
+    // Body steps to the next tick, halving on failure and to localise contact events.
+    for (long pos = 0; pos < clock.units_per_period();) {
+      const double dt = sim.dt_max_s / std::ldexp(1.0, level);
+      StepResult r = stepper.step(s, force, dt, level >= clock.event_level);
+      if (r.outcome != StepResult::Outcome::accepted) {
+        if (level == clock.finest) {
+          run.status = r.outcome == StepResult::Outcome::length_limit ? RunStatus::length_limit
+                                                                      : RunStatus::solver_failure;
+          run.reason = describe_failure(r, t + pos * unit, dt);
+          run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+          return run;
+        }
+        ++level;
+        ++run.stats.halvings;
+        if (r.outcome == StepResult::Outcome::event_rejected) ++run.stats.event_refinements;
+        continue;
+      }
+      add(run.ledger, r.energy);
+      for (int k = 0; k < n; ++k) {
+        mean_N[k] += s.N[k] * dt / sim.control_dt_s;
+        mean_T[k] += s.T[k] * dt / sim.control_dt_s;
+      }
+      impulse_max = std::max(impulse_max, r.max_impulse);
+      ++run.stats.steps;
+      total_newton += r.newton_iterations;
+      run.stats.newton_max = std::max(run.stats.newton_max, r.newton_iterations);
+      run.stats.active_set_max = std::max(run.stats.active_set_max, r.active_set_passes);
+      run.stats.worst_complementarity = std::max(run.stats.worst_complementarity, r.complementarity);
+      run.stats.min_dt_s = run.stats.steps == 1 ? dt : std::min(run.stats.min_dt_s, dt);
+      pos += clock.units(level);
+      // Grow back one level at a time, when the position is aligned to the larger step.
+      if (level > 0 && pos % clock.units(level - 1) == 0) --level;
+    }
+    for (double xj : s.x) {
+      if (!std::isfinite(xj)) {
+        run.status = RunStatus::non_finite;
+        run.reason = "non-finite node position at t = " + std::to_string(t) + " s";
+        return run;
+      }
+    }
+  }
+  run.stats.newton_iterations = total_newton;
+  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return run;
+}
+
+Run simulate(const Config& config, const SimulateOptions& options) {
+  Model model(config);
+  auto controller = make_controller(config);
+  return simulate(model, config, *controller, options);
+}
+
+}  // namespace wormtune

@@ -1,0 +1,485 @@
+#include "wormtune/stepper.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace wormtune {
+
+namespace {
+
+// Unknown layout along the body: x_k at 3k, N_k at 3k+1, T_k at 3k+2 (segment k joins
+// nodes k and k+1).
+constexpr int ix(int node) { return 3 * node; }
+constexpr int iN(int seg) { return 3 * seg + 1; }
+constexpr int iT(int seg) { return 3 * seg + 2; }
+constexpr int band = 6;
+
+// A vanishing tangential compliance (m/N) of sticking contacts, anchored where the stick
+// began: it makes the forces of adjacent sticking segments (statically indeterminate)
+// unique, the least-squares choice, while the contact point moves by at most
+// compliance * |T| (1 nm at 10 N), without accumulating. Much smaller values amplify the
+// round-off of the gap (1e-17 m) into the indeterminate forces by 1/compliance.
+constexpr double stick_compliance = 1e-10;
+// The same role for the multipliers of the velocity projection.
+constexpr double projection_compliance = 1e-12;
+constexpr int max_newton = 30;
+constexpr int max_active_set_passes = 24;
+
+}  // namespace
+
+BodyState initial_state(const Model& model) {
+  BodyState s;
+  int n = model.n;
+  s.x.resize(n + 1);
+  for (int j = 0; j <= n; ++j) s.x[j] = model.body.start_m + j * model.body.initial_length_m;
+  s.v.assign(n + 1, 0.0);
+  s.mode.assign(n, ContactState::free);
+  s.anchor.assign(n, 0.0);
+  s.N.assign(n, 0.0);
+  s.T.assign(n, 0.0);
+  return s;
+}
+
+Stepper::Stepper(const Model& model)
+    : model_(model),
+      law_{model.l0, model.K},
+      n_(model.n),
+      jac_(3 * model.n + 1, band, band),
+      proj_(3 * model.n + 1, band, band),
+      u_(n_ + 1), v1_(n_ + 1), N_(n_), T_(n_), mode_(n_), anchor_(n_), fresh_(n_), tries_(n_), mask_(n_),
+      residual_(3 * n_ + 1), delta_(3 * n_ + 1),
+      l0s_(n_), l1s_(n_), xb0s_(n_), phi0_(n_), phi1_(n_), theta_mid_(n_ + 1), hsec_(n_), rsec_(n_), cone_(n_) {}
+
+// Contact modes start as they ended the last step (a new impact now counts as a stick);
+// forces are warm-started from the last step and positions from the velocities.
+void Stepper::begin(const BodyState& s, double dt) {
+  for (int k = 0; k < n_; ++k) {
+    mode_[k] = s.mode[k] == ContactState::impact ? ContactState::stick : s.mode[k];
+    anchor_[k] = s.anchor[k];
+    fresh_[k] = 0;
+    tries_[k] = 0;
+    bool contact = on_wall(mode_[k]);
+    N_[k] = contact ? s.N[k] : 0.0;
+    T_[k] = contact ? s.T[k] : 0.0;
+    l0s_[k] = s.x[k + 1] - s.x[k];
+    xb0s_[k] = 0.5 * (s.x[k] + s.x[k + 1]);
+    phi0_[k] = law_.angle(l0s_[k]);
+    cone_[k] = std::sqrt(1.0 + std::pow(model_.pipe.slope(xb0s_[k]), 2));
+  }
+  for (int j = 0; j <= n_; ++j) u_[j] = dt * s.v[j];
+}
+
+StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt, bool accept_events) {
+  StepResult r;
+  const double m = model_.m;
+  begin(s, dt);
+
+  // Active set: solve for fixed modes, then correct the modes that the solution violates.
+  bool consistent = false;
+  for (int pass = 1; pass <= max_active_set_passes && !consistent; ++pass) {
+    r.active_set_passes = pass;
+    if (!newton(s, force, dt, r)) return r;
+    consistent = update_modes(dt);
+  }
+  if (!consistent) {
+    r.outcome = StepResult::Outcome::not_converged;
+    return r;
+  }
+  r.complementarity = complementarity();
+  if (r.complementarity > complementarity_tolerance) {
+    r.outcome = StepResult::Outcome::not_converged;
+    return r;
+  }
+  for (int k = 0; k < n_; ++k) {
+    ContactState before = s.mode[k] == ContactState::impact ? ContactState::stick : s.mode[k];
+    r.event = r.event || mode_[k] != before;
+  }
+  if (r.event && !accept_events) {
+    r.outcome = StepResult::Outcome::event_rejected;
+    return r;
+  }
+
+  // Energy ledger of the step, from the converged end state.
+  StepEnergy& e = r.energy;
+  for (int k = 0; k < n_; ++k) {
+    double l0 = l0s_[k], l1 = length1(k);
+    double xb0 = xb0s_[k], xb1 = xbar1(k);
+    e.actuator_work -= force[k] * (law_.height(l1) - law_.height(l0));
+    e.spring += law_.spring_energy(l1) - law_.spring_energy(l0);
+    e.damper += model_.c_damper * (l1 - l0) * (l1 - l0) / dt;
+    e.slip -= 2.0 * T_[k] * (xb1 - xb0);
+    if (N_[k] != 0.0) {
+      double g0 = 2.0 * model_.pipe.radius(xb0) - law_.height(l0);
+      double g1 = 2.0 * model_.pipe.radius(xb1) - law_.height(l1);
+      (fresh_[k] ? e.impact : e.numerical) -= N_[k] * (g1 - g0);
+      r.max_impulse = std::max(r.max_impulse, N_[k] * dt);
+    }
+  }
+  for (int k = 0; k + 1 < n_; ++k) {
+    double th0 = phi0_[k + 1] - phi0_[k];
+    double th1 = law_.angle(length1(k + 1)) - law_.angle(length1(k));
+    e.torsion += 0.5 * model_.k_torsion * (th1 * th1 - th0 * th0);
+  }
+  double kinetic0 = 0.0, kinetic1 = 0.0;
+  for (int j = 0; j <= n_; ++j) {
+    v1_[j] = 2.0 * u_[j] / dt - s.v[j];
+    kinetic0 += 0.5 * m * s.v[j] * s.v[j];
+  }
+  // Inelastic end of step: first the contacts that persist (what the scheme removes there is
+  // numerical), then with the new ones added (an impact). The two projections are nested
+  // in the kinetic-energy metric, so their losses add up exactly.
+  bool any_fresh = false;
+  for (int k = 0; k < n_; ++k) {
+    mask_[k] = on_wall(mode_[k]) && !fresh_[k];
+    any_fresh = any_fresh || fresh_[k];
+  }
+  e.numerical += project_velocities(mask_);
+  if (any_fresh) {
+    for (int k = 0; k < n_; ++k) mask_[k] = on_wall(mode_[k]);
+    e.impact += project_velocities(mask_);
+  }
+  for (int j = 0; j <= n_; ++j) kinetic1 += 0.5 * m * v1_[j] * v1_[j];
+  e.kinetic = kinetic1 - kinetic0;
+
+  // Commit.
+  for (int k = 0; k < n_; ++k) {
+    s.mode[k] = (fresh_[k] && sticking(mode_[k])) ? ContactState::impact : mode_[k];
+    s.anchor[k] = anchor_[k];
+    s.N[k] = N_[k];
+    s.T[k] = T_[k];
+  }
+  for (int j = 0; j <= n_; ++j) s.x[j] += u_[j];
+  s.v = v1_;
+  r.outcome = StepResult::Outcome::accepted;
+  return r;
+}
+
+// Newton's method on the smooth system of the current modes; keeps every length inside
+// (0, 2 l0), where the spring law is defined.
+bool Stepper::newton(const BodyState& s0, std::span<const double> force, double dt, StepResult& r) {
+  const double tol_x = 1e-12 * model_.l0;
+  // Forces are resolved no better than a few ulps of length times the stiffest coupling:
+  // the inertia 2m/dt^2, or 1/compliance for the indeterminate forces of adjacent sticks.
+  const double length_resolution = 16.0 * std::numeric_limits<double>::epsilon() * model_.l0;
+  const double tol_f =
+      1e-9 * model_.K + length_resolution * (2.0 * model_.m / (dt * dt) + 1.0 / stick_compliance);
+  for (int it = 1; it <= max_newton; ++it) {
+    ++r.newton_iterations;
+    assemble(s0, force, dt, true);
+    for (std::size_t i = 0; i < residual_.size(); ++i) delta_[i] = -residual_[i];
+    if (!jac_.solve(delta_)) {
+      r.outcome = StepResult::Outcome::not_converged;
+      return false;
+    }
+    double alpha = 1.0;
+    auto admissible = [&](double a) {
+      for (int k = 0; k < n_; ++k) {
+        double l = length1(k) + a * (delta_[ix(k + 1)] - delta_[ix(k)]);
+        if (!law_.admissible(l)) return false;
+      }
+      return true;
+    };
+    while (!admissible(alpha)) {
+      alpha *= 0.5;
+      if (alpha < 1e-6) {
+        r.outcome = StepResult::Outcome::length_limit;
+        return false;
+      }
+    }
+    double dx = 0.0, df = 0.0;
+    for (int j = 0; j <= n_; ++j) {
+      u_[j] += alpha * delta_[ix(j)];
+      dx = std::max(dx, std::abs(delta_[ix(j)]));
+    }
+    for (int k = 0; k < n_; ++k) {
+      N_[k] += alpha * delta_[iN(k)];
+      T_[k] += alpha * delta_[iT(k)];
+      df = std::max({df, std::abs(delta_[iN(k)]), std::abs(delta_[iT(k)])});
+    }
+    if (!std::isfinite(dx) || !std::isfinite(df)) {
+      r.outcome = StepResult::Outcome::not_converged;
+      return false;
+    }
+    if (alpha == 1.0 && dx <= tol_x && df <= tol_f) return true;
+  }
+  r.outcome = StepResult::Outcome::not_converged;
+  return false;
+}
+
+// Residual (and Jacobian) of the step equations at the current iterate.
+//   node j:     m (2 (x1 - x0)/dt - 2 v0)/dt - f_j = 0
+//   segment k:  normal row   g_k(x1) = 0 on the wall,  N_k = 0 free
+//               tangent row  xbar1 - anchor + c T = 0 sticking,
+//                            T + mu cone sigma N = 0 sliding,  T = 0 free
+// where f is the sum of the secant forces. Constraint rows are scaled by w = 2m/dt^2 to
+// balance the matrix for pivoting.
+void Stepper::assemble(const BodyState& s0, std::span<const double> force, double dt, bool jacobian) {
+  const double m = model_.m, kt = model_.k_torsion, c = model_.c_damper, l0 = model_.l0;
+  const double w = 2.0 * m / (dt * dt);
+  const Pipe& pipe = model_.pipe;
+  std::fill(residual_.begin(), residual_.end(), 0.0);
+  if (jacobian) jac_.clear();
+
+  for (int j = 0; j <= n_; ++j) {
+    residual_[ix(j)] = m * (2.0 * u_[j] / dt - 2.0 * s0.v[j]) / dt;
+    if (jacobian) jac_.add(ix(j), ix(j), w);
+  }
+  // Joint angles at the midpoint of the step: theta_mid_[k] is the joint between segments
+  // k-1 and k (theta_mid_[0] = theta_mid_[n] = 0, no joint at the ends).
+  for (int k = 0; k < n_; ++k) {
+    l1s_[k] = length1(k);
+    phi1_[k] = law_.angle(l1s_[k]);
+  }
+  theta_mid_[0] = theta_mid_[n_] = 0.0;
+  for (int k = 1; k < n_; ++k)
+    theta_mid_[k] = 0.5 * ((phi0_[k] - phi0_[k - 1]) + (phi1_[k] - phi1_[k - 1]));
+
+  for (int k = 0; k < n_; ++k) {
+    const double la = l0s_[k], lb = l1s_[k];
+    Secant S = secant(la, lb, l0, [&](double l) { return law_.spring_energy(l); },
+                      [&](double l) { return law_.spring(l); }, [&](double l) { return law_.dspring(l); });
+    Secant H = secant(la, lb, l0, [&](double l) { return law_.height(l); },
+                      [&](double l) { return law_.dheight(l); }, [&](double l) { return law_.d2height(l); });
+    Secant P = secant(la, lb, l0, [&](double l) { return law_.angle(l); },
+                      [&](double l) { return law_.dangle(l); }, [&](double l) { return law_.d2angle(l); });
+    const double xb0 = xb0s_[k], xb1 = xbar1(k);
+    Secant R = secant(xb0, xb1, l0, [&](double x) { return pipe.radius(x); },
+                      [&](double x) { return pipe.slope(x); }, [&](double x) { return pipe.curvature(x); });
+    hsec_[k] = H.value;
+    rsec_[k] = R.value;
+
+    // Generalised force lengthening segment k: spring, actuator, damper, wall, torsion.
+    const double dtheta = theta_mid_[k] - theta_mid_[k + 1];  // dE_torsion/dphi_k / kt
+    const double Q = -S.value - (force[k] + N_[k]) * H.value - c * (lb - la) / dt - kt * dtheta * P.value;
+    const double A = N_[k] * R.value + T_[k];  // axial wall force on each of the two nodes
+    residual_[ix(k)] += Q - A;
+    residual_[ix(k + 1)] += -Q - A;
+
+    // Constraint rows.
+    const bool contact = on_wall(mode_[k]);
+    const double h1 = law_.height(lb);
+    const double gslope = pipe.slope(xb1);
+    residual_[iN(k)] = contact ? w * (2.0 * pipe.radius(xb1) - h1) : N_[k];
+    double mu = 0.0, sigma = 0.0;
+    if (!contact) {
+      residual_[iT(k)] = T_[k];
+    } else if (sticking(mode_[k])) {
+      residual_[iT(k)] = w * ((xb0 - anchor_[k]) + 0.5 * (u_[k] + u_[k + 1]) + stick_compliance * T_[k]);
+    } else {
+      sigma = mode_[k] == ContactState::slide_forward ? 1.0 : -1.0;
+      mu = sigma > 0 ? model_.mu_k_forward : model_.mu_k_backward;
+      residual_[iT(k)] = T_[k] + mu * cone_[k] * sigma * N_[k];
+    }
+    if (!jacobian) continue;
+
+    // d(residual)/d(l1) of this segment's own terms, through l1 = x_{k+1} - x_k.
+    const int a = (k >= 1) ? 1 : 0, b = (k + 1 < n_) ? 1 : 0;
+    const double dphi1 = law_.dangle(lb);
+    const double dQ_dl = -S.d_db - (force[k] + N_[k]) * H.d_db - c / dt -
+                         kt * (0.5 * (a + b) * dphi1 * P.value + dtheta * P.d_db);
+    auto add_length_derivative = [&](int seg, double dQ) {  // Q_k's dependence on l1_seg
+      jac_.add(ix(k), ix(seg + 1), dQ);
+      jac_.add(ix(k), ix(seg), -dQ);
+      jac_.add(ix(k + 1), ix(seg + 1), -dQ);
+      jac_.add(ix(k + 1), ix(seg), dQ);
+    };
+    add_length_derivative(k, dQ_dl);
+    // Torsion couples the neighbours' lengths through the joint angles.
+    if (a) add_length_derivative(k - 1, kt * 0.5 * law_.dangle(l1s_[k - 1]) * P.value);
+    if (b) add_length_derivative(k + 1, kt * 0.5 * law_.dangle(l1s_[k + 1]) * P.value);
+    // Wall force terms: dQ/dN = -H, dA/dN = R, dA/dT = 1, dA/dxbar1 = N dR.
+    for (int node : {k, k + 1}) {
+      double side = node == k ? 1.0 : -1.0;
+      jac_.add(ix(node), iN(k), side * (-H.value) - R.value);
+      jac_.add(ix(node), iT(k), -1.0);
+      jac_.add(ix(node), ix(k), -0.5 * N_[k] * R.d_db);
+      jac_.add(ix(node), ix(k + 1), -0.5 * N_[k] * R.d_db);
+    }
+    if (contact) {
+      const double dg_dl = -law_.dheight(lb);
+      jac_.add(iN(k), ix(k), w * (gslope - dg_dl));
+      jac_.add(iN(k), ix(k + 1), w * (gslope + dg_dl));
+    } else {
+      jac_.add(iN(k), iN(k), 1.0);
+    }
+    if (!contact) {
+      jac_.add(iT(k), iT(k), 1.0);
+    } else if (sticking(mode_[k])) {
+      jac_.add(iT(k), ix(k), 0.5 * w);
+      jac_.add(iT(k), ix(k + 1), 0.5 * w);
+      jac_.add(iT(k), iT(k), w * stick_compliance);
+    } else {
+      jac_.add(iT(k), iT(k), 1.0);
+      jac_.add(iT(k), iN(k), mu * cone_[k] * sigma);
+    }
+  }
+}
+
+double Stepper::jacobian_mismatch(const BodyState& s, std::span<const double> force, double dt,
+                                  std::span<const double> u, std::span<const double> N,
+                                  std::span<const double> T) {
+  begin(s, dt);
+  auto load = [&] {
+    std::copy(u.begin(), u.end(), u_.begin());
+    std::copy(N.begin(), N.end(), N_.begin());
+    std::copy(T.begin(), T.end(), T_.begin());
+  };
+  auto variable = [&](int idx) -> double& {
+    return idx % 3 == 0 ? u_[idx / 3] : (idx % 3 == 1 ? N_[idx / 3] : T_[idx / 3]);
+  };
+  load();
+  assemble(s, force, dt, true);
+  const int size = 3 * n_ + 1;
+  double worst = 0.0;
+  std::vector<double> plus(size), minus(size);
+  for (int col = 0; col < size; ++col) {
+    const double h = col % 3 == 0 ? 1e-9 * model_.l0 : 1e-6;
+    load();
+    variable(col) += h;
+    assemble(s, force, dt, false);
+    plus = residual_;
+    load();
+    variable(col) -= h;
+    assemble(s, force, dt, false);
+    minus = residual_;
+    load();
+    assemble(s, force, dt, true);
+    for (int row = 0; row < size; ++row) {
+      double fd = (plus[row] - minus[row]) / (2 * h);
+      double an = jac_.at(row, col);
+      double scale = std::max({std::abs(fd), std::abs(an), 1e-6 * 2.0 * model_.m / (dt * dt)});
+      worst = std::max(worst, std::abs(fd - an) / scale);
+    }
+  }
+  return worst;
+}
+
+// Checks the solution against the contact laws and changes the one mode that violates them
+// worst, in the paper's order of priority: penetrations first, then negative normal forces,
+// then sticks beyond their friction cone, then slips that reversed. One change per pass:
+// changing every violation at once makes neighbouring contacts cycle. Returns true if
+// nothing needed to change.
+bool Stepper::update_modes(double dt) {
+  int best = -1, best_rank = 4;
+  double best_severity = 0.0;
+  ContactState best_next = ContactState::free;
+  auto propose = [&](int k, int rank, double severity, ContactState next) {
+    if (rank < best_rank || (rank == best_rank && severity > best_severity)) {
+      best = k, best_rank = rank, best_severity = severity, best_next = next;
+    }
+  };
+  for (int k = 0; k < n_; ++k) {
+    const double shift = 0.5 * (u_[k] + u_[k + 1]);
+    if (!on_wall(mode_[k])) {
+      double g = 2.0 * model_.pipe.radius(xb0s_[k] + shift) - law_.height(length1(k));
+      if (g >= 0.0 || tries_[k] >= 3) continue;  // a contact that no mode could hold fails the step
+      // A new contact: the paper's rule decides stick or slide by the contact point's
+      // speed; the complementarity rule lets the solution decide (stick first, mu_k test).
+      bool slides = model_.paper_new_contact_rule && std::abs(shift) > model_.new_contact_slide_speed * dt;
+      propose(k, 0, -g,
+              !slides ? ContactState::stick
+                      : (shift > 0 ? ContactState::slide_forward : ContactState::slide_backward));
+    } else if (N_[k] < 0.0) {
+      // A new contact that pulls on the wall in one mode may push in another: a stick that
+      // needs N < 0 tries sliding against its T, then the other way, before it lets go.
+      ContactState next = ContactState::free;
+      if (fresh_[k] && tries_[k] < 3) {
+        if (sticking(mode_[k]))
+          next = T_[k] > 0 ? ContactState::slide_backward : ContactState::slide_forward;
+        else if (tries_[k] < 2)
+          next = mode_[k] == ContactState::slide_forward ? ContactState::slide_backward : ContactState::slide_forward;
+      }
+      propose(k, 1, -N_[k], next);
+    } else if (sticking(mode_[k])) {
+      double mu = (fresh_[k] && !model_.paper_new_contact_rule)
+                      ? (T_[k] > 0 ? model_.mu_k_backward : model_.mu_k_forward)
+                      : model_.mu_s;
+      double excess = std::abs(T_[k]) - mu * cone_[k] * N_[k];
+      if (excess > 0.0)
+        propose(k, 2, excess, T_[k] > 0 ? ContactState::slide_backward : ContactState::slide_forward);
+    } else {
+      double sigma = mode_[k] == ContactState::slide_forward ? 1.0 : -1.0;
+      if (sigma * shift < 0.0) propose(k, 3, std::abs(shift), ContactState::stick);  // it stopped
+    }
+  }
+  if (best < 0) return true;
+  const bool was_free = !on_wall(mode_[best]);
+  mode_[best] = best_next;
+  if (was_free) fresh_[best] = 1;
+  if (fresh_[best]) ++tries_[best];
+  if (!on_wall(best_next)) {
+    fresh_[best] = 0;
+    N_[best] = T_[best] = 0.0;
+  }
+  if (sticking(best_next)) anchor_[best] = xb0s_[best];
+  return false;
+}
+
+// Projects v1_ onto {J v = 0} for the masked contacts (normal, and tangential where they
+// stick) in the kinetic-energy metric. Returns the kinetic energy removed.
+double Stepper::project_velocities(std::span<const char> constrained) {
+  const double m = model_.m;
+  proj_.clear();
+  std::vector<double>& rhs = delta_;
+  std::fill(rhs.begin(), rhs.end(), 0.0);
+  double before = 0.0;
+  for (int j = 0; j <= n_; ++j) {
+    proj_.add(ix(j), ix(j), m);
+    rhs[ix(j)] = m * v1_[j];
+    before += 0.5 * m * v1_[j] * v1_[j];
+  }
+  bool any = false;
+  for (int k = 0; k < n_; ++k) {
+    if (!constrained[k]) {
+      proj_.add(iN(k), iN(k), 1.0);
+      proj_.add(iT(k), iT(k), 1.0);
+      continue;
+    }
+    any = true;
+    const double l = length1(k);
+    const double xb = xbar1(k);
+    const double gs = model_.pipe.slope(xb), gl = -law_.dheight(l);
+    const double jn[2] = {gs - gl, gs + gl};
+    for (int side = 0; side < 2; ++side) {
+      proj_.add(ix(k + side), iN(k), jn[side]);
+      proj_.add(iN(k), ix(k + side), jn[side]);
+    }
+    proj_.add(iN(k), iN(k), -projection_compliance);
+    if (sticking(mode_[k])) {
+      for (int side = 0; side < 2; ++side) {
+        proj_.add(ix(k + side), iT(k), 0.5);
+        proj_.add(iT(k), ix(k + side), 0.5);
+      }
+      proj_.add(iT(k), iT(k), -projection_compliance);
+    } else {
+      proj_.add(iT(k), iT(k), 1.0);
+    }
+  }
+  if (!any || !proj_.solve(rhs)) return 0.0;
+  double after = 0.0;
+  for (int j = 0; j <= n_; ++j) {
+    v1_[j] = rhs[ix(j)];
+    after += 0.5 * m * v1_[j] * v1_[j];
+  }
+  return before - after;
+}
+
+// Worst violation of the contact laws at the end of the step (dimensionless: gaps in l0,
+// forces in K).
+double Stepper::complementarity() const {
+  double worst = 0.0;
+  for (int k = 0; k < n_; ++k) {
+    double g = (2.0 * model_.pipe.radius(xbar1(k)) - law_.height(length1(k))) / model_.l0;
+    if (!on_wall(mode_[k])) {
+      worst = std::max(worst, -g);
+      continue;
+    }
+    worst = std::max({worst, std::abs(g), -N_[k] / model_.K});
+    if (sticking(mode_[k]) && !fresh_[k])
+      worst = std::max(worst, (std::abs(T_[k]) - model_.mu_s * cone_[k] * N_[k]) / model_.K);
+  }
+  return worst;
+}
+
+}  // namespace wormtune

@@ -1,0 +1,104 @@
+// One body step with exact Coulomb contact.
+//
+// Scheme: the energy-consistent implicit midpoint ("discrete gradient") step
+//   q1 = q0 + dt (v0 + v1)/2,   M (v1 - v0)/dt = f_d(q0, q1) + contact forces,
+// where each smooth force is the secant of its potential over the step, so that
+// force x displacement is exactly the potential's change: the smooth part of the scheme
+// neither adds nor removes energy (backward Euler would dissipate a large share of the
+// actuator work). Contact is enforced on positions at the end of the step: every wall
+// contact has gap g(q1) = 0 with N >= 0; a sticking contact point is held exactly at its
+// anchor (zero creep); a sliding one carries T = -mu_k N sign(slip). After the step the
+// velocities of the constrained directions are projected to zero in the kinetic-energy
+// metric: that makes impacts inelastic and removes the midpoint rule's reflected velocity.
+// The projection loss is the only energy the scheme removes on its own; it is booked as
+// impact loss where a contact is new and as numerical dissipation elsewhere.
+//
+// The contact modes are found by an active-set iteration around a Newton solve of the
+// smooth system for fixed modes. Unknowns are ordered [x0, N1, T1, x1, N2, T2, x2, ...], so
+// the Newton matrix is banded (6 below, 6 above) and a solve costs O(n).
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "wormtune/banded.h"
+#include "wormtune/contact_state.h"
+#include "wormtune/model.h"
+#include "wormtune/segment.h"
+
+namespace wormtune {
+
+// Everything a step mutates.
+struct BodyState {
+  std::vector<double> x, v;          // node positions and velocities, n+1
+  std::vector<ContactState> mode;    // contact state of each segment, n
+  std::vector<double> anchor;        // where each sticking contact point is held, n
+  std::vector<double> N, T;          // per-wall normal and tangential force of the last step, n
+};
+
+BodyState initial_state(const Model& model);
+
+// The energy each term of the ledger gained over one step.
+struct StepEnergy {
+  double actuator_work = 0, spring = 0, torsion = 0, kinetic = 0;
+  double slip = 0, impact = 0, damper = 0, numerical = 0;
+};
+
+struct StepResult {
+  enum class Outcome { accepted, not_converged, length_limit, event_rejected };
+  Outcome outcome = Outcome::not_converged;
+  bool event = false;                // the contact modes changed in this step
+  int newton_iterations = 0;
+  int active_set_passes = 0;
+  double complementarity = 0;        // worst complementarity residual at the end of the step
+  double max_impulse = 0;            // largest per-wall normal impulse N dt
+  StepEnergy energy;
+};
+
+// Preallocated scratch for one stepper; one per thread.
+class Stepper {
+ public:
+  explicit Stepper(const Model& model);
+
+  // Advances `s` by dt under the held actuator forces if the step converges; on failure
+  // `s` is unchanged. With accept_events false, a step in which the contact modes change is
+  // not taken either (event_rejected), so that the caller can localise the event.
+  StepResult step(BodyState& s, std::span<const double> force, double dt, bool accept_events = true);
+
+  static constexpr double complementarity_tolerance = 1e-9;
+
+  // Largest relative difference between the Newton Jacobian and central finite differences
+  // of the residual, at the displacements u (and forces N, T) for the modes of `s`. For tests.
+  double jacobian_mismatch(const BodyState& s, std::span<const double> force, double dt,
+                           std::span<const double> u, std::span<const double> N, std::span<const double> T);
+
+ private:
+  void begin(const BodyState& s, double dt);
+  bool newton(const BodyState& s0, std::span<const double> force, double dt, StepResult& r);
+  void assemble(const BodyState& s0, std::span<const double> force, double dt, bool jacobian);
+  bool update_modes(double dt);
+  double project_velocities(std::span<const char> constrained);
+  double complementarity() const;
+
+  const Model& model_;
+  SegmentLaw law_;
+  int n_;
+  BandedMatrix jac_, proj_;
+  double length1(int k) const { return l0s_[k] + (u_[k + 1] - u_[k]); }
+  double xbar1(int k) const { return xb0s_[k] + 0.5 * (u_[k] + u_[k + 1]); }
+
+  // Trial end-of-step values; the unknowns are the displacements u = x1 - x0, which keeps
+  // full relative precision however small the step.
+  std::vector<double> u_, v1_, N_, T_;
+  std::vector<ContactState> mode_;
+  std::vector<double> anchor_;
+  std::vector<char> fresh_;          // contact is new this step (was free at its start)
+  std::vector<int> tries_;           // modes tried for a new contact in this step
+  std::vector<char> mask_;           // contacts a velocity projection constrains
+  std::vector<double> residual_, delta_;
+  // Per-segment quantities of the current iterate.
+  std::vector<double> l0s_, l1s_, xb0s_, phi0_, phi1_, theta_mid_, hsec_, rsec_, cone_;
+};
+
+}  // namespace wormtune
