@@ -22,6 +22,7 @@ const char* to_string(RunStatus s);
 // scheme, so that actuator work = stored change + all losses closes to round-off.
 struct EnergyLedger {
   double actuator_work_J = 0;        // sum -F dh
+  double external_work_J = 0;        // work of external node forces (loads), if any
   double spring_change_J = 0;        // change of sum U(l)
   double torsion_change_J = 0;       // change of sum k theta^2 / 2
   double kinetic_change_J = 0;       // change of sum m v^2 / 2
@@ -32,7 +33,7 @@ struct EnergyLedger {
 
   double stored_change_J() const { return spring_change_J + torsion_change_J + kinetic_change_J; }
   double residual_J() const {
-    return actuator_work_J - stored_change_J() - slip_loss_J - impact_loss_J - damper_loss_J -
+    return actuator_work_J + external_work_J - stored_change_J() - slip_loss_J - impact_loss_J - damper_loss_J -
            numerical_dissipation_J;
   }
 };

@@ -37,6 +37,7 @@ double com(const std::vector<double>& x) {
 
 void add(EnergyLedger& l, const StepEnergy& e) {
   l.actuator_work_J += e.actuator_work;
+  l.external_work_J += e.external_work;
   l.spring_change_J += e.spring;
   l.torsion_change_J += e.torsion;
   l.kinetic_change_J += e.kinetic;

@@ -70,10 +70,12 @@ void Stepper::begin(const BodyState& s, double dt) {
   for (int j = 0; j <= n_; ++j) u_[j] = dt * s.v[j];
 }
 
-StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt, bool accept_events) {
+StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt, bool accept_events,
+                         std::span<const double> external) {
   StepResult r;
   const double m = model_.m;
   begin(s, dt);
+  external_ = external;
 
   // Active set: solve for fixed modes, then correct the modes that the solution violates.
   bool consistent = false;
@@ -123,6 +125,7 @@ StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt,
   }
   double kinetic0 = 0.0, kinetic1 = 0.0;
   for (int j = 0; j <= n_; ++j) {
+    if (!external_.empty()) e.external_work += external_[j] * u_[j];
     v1_[j] = 2.0 * u_[j] / dt - s.v[j];
     kinetic0 += 0.5 * m * s.v[j] * s.v[j];
   }
@@ -222,7 +225,7 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
   if (jacobian) jac_.clear();
 
   for (int j = 0; j <= n_; ++j) {
-    residual_[ix(j)] = m * (2.0 * u_[j] / dt - 2.0 * s0.v[j]) / dt;
+    residual_[ix(j)] = m * (2.0 * u_[j] / dt - 2.0 * s0.v[j]) / dt - (external_.empty() ? 0.0 : external_[j]);
     if (jacobian) jac_.add(ix(j), ix(j), w);
   }
   // Joint angles at the midpoint of the step: theta_mid_[k] is the joint between segments
@@ -320,6 +323,7 @@ double Stepper::jacobian_mismatch(const BodyState& s, std::span<const double> fo
                                   std::span<const double> u, std::span<const double> N,
                                   std::span<const double> T) {
   begin(s, dt);
+  external_ = {};
   auto load = [&] {
     std::copy(u.begin(), u.end(), u_.begin());
     std::copy(N.begin(), N.end(), N_.begin());

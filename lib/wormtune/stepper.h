@@ -41,7 +41,7 @@ BodyState initial_state(const Model& model);
 
 // The energy each term of the ledger gained over one step.
 struct StepEnergy {
-  double actuator_work = 0, spring = 0, torsion = 0, kinetic = 0;
+  double actuator_work = 0, external_work = 0, spring = 0, torsion = 0, kinetic = 0;
   double slip = 0, impact = 0, damper = 0, numerical = 0;
 };
 
@@ -61,10 +61,12 @@ class Stepper {
  public:
   explicit Stepper(const Model& model);
 
-  // Advances `s` by dt under the held actuator forces if the step converges; on failure
-  // `s` is unchanged. With accept_events false, a step in which the contact modes change is
-  // not taken either (event_rejected), so that the caller can localise the event.
-  StepResult step(BodyState& s, std::span<const double> force, double dt, bool accept_events = true);
+  // Advances `s` by dt under the held actuator forces (n) and optional external axial forces
+  // on the nodes (n+1, e.g. a payload; empty for none) if the step converges; on failure `s`
+  // is unchanged. With accept_events false, a step in which the contact modes change is not
+  // taken either (event_rejected), so that the caller can localise the event.
+  StepResult step(BodyState& s, std::span<const double> force, double dt, bool accept_events = true,
+                  std::span<const double> external = {});
 
   static constexpr double complementarity_tolerance = 1e-9;
 
@@ -77,6 +79,7 @@ class Stepper {
   void begin(const BodyState& s, double dt);
   bool newton(const BodyState& s0, std::span<const double> force, double dt, StepResult& r);
   void assemble(const BodyState& s0, std::span<const double> force, double dt, bool jacobian);
+  std::span<const double> external_;  // the current step's external node forces, or empty
   bool update_modes(double dt);
   double project_velocities(std::span<const char> constrained);
   double complementarity() const;
