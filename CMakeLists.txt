@@ -15,7 +15,6 @@ add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(LAPACK REQUIRED)
 find_package(CLI11 REQUIRED)
 
 enable_testing()

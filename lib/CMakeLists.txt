@@ -2,7 +2,7 @@
 file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wormtune/*.cc)
 add_library(wormtune_core ${core_sources})
 target_include_directories(wormtune_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(wormtune_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE LAPACK::LAPACK)
+target_link_libraries(wormtune_core PUBLIC Eigen3::Eigen yaml-cpp)
 
 # wormtune_io: result files (JSON summary, CSV series, atomic writes).
 file(GLOB io_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cc)

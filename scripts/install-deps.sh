@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
-  libeigen3-dev liblapack-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libnlopt-cxx-dev coinor-libipopt-dev libceres-dev libsundials-dev
   libgtest-dev libbenchmark-dev libpcg-cpp-dev
   python3 python3-matplotlib python3-numpy

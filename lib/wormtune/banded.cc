@@ -1,9 +1,8 @@
 #include "wormtune/banded.h"
 
 #include <algorithm>
-
-extern "C" void dgbsv_(const int* n, const int* kl, const int* ku, const int* nrhs, double* ab,
-                       const int* ldab, int* ipiv, double* b, const int* ldb, int* info);
+#include <cmath>
+#include <utility>
 
 namespace wormtune {
 
@@ -13,11 +12,47 @@ BandedMatrix::BandedMatrix(int size, int lower, int upper)
 
 void BandedMatrix::clear() { std::fill(ab_.begin(), ab_.end(), 0.0); }
 
+// Column c of the band is contiguous: entry (i, c) at col(c)[i].
 bool BandedMatrix::solve(std::span<double> b) {
-  const int nrhs = 1;
-  int info = 0;
-  dgbsv_(&n_, &kl_, &ku_, &nrhs, ab_.data(), &ldab_, pivots_.data(), b.data(), &n_, &info);
-  return info == 0;
+  const int upper = kl_ + ku_;  // U's bandwidth after row interchanges
+  auto col = [&](int c) { return ab_.data() + static_cast<std::ptrdiff_t>(c) * ldab_ + kl_ + ku_ - c; };
+  // Factor: A = P L U, column by column.
+  for (int j = 0; j < n_; ++j) {
+    double* cj = col(j);
+    const int last = std::min(n_ - 1, j + kl_);
+    int p = j;
+    for (int i = j + 1; i <= last; ++i)
+      if (std::abs(cj[i]) > std::abs(cj[p])) p = i;
+    pivots_[j] = p;
+    const double pivot = cj[p];
+    if (pivot == 0.0) return false;
+    const int right = std::min(n_ - 1, j + upper);
+    if (p != j)
+      for (int c = j; c <= right; ++c) std::swap(col(c)[j], col(c)[p]);
+    const double inv = 1.0 / pivot;
+    for (int i = j + 1; i <= last; ++i) cj[i] *= inv;
+    for (int c = j + 1; c <= right; ++c) {
+      double* cc = col(c);
+      const double u = cc[j];
+      if (u == 0.0) continue;
+      for (int i = j + 1; i <= last; ++i) cc[i] -= cj[i] * u;
+    }
+  }
+  // Forward: apply the interchanges and L.
+  for (int j = 0; j < n_; ++j) {
+    if (pivots_[j] != j) std::swap(b[j], b[pivots_[j]]);
+    const double* cj = col(j);
+    const int last = std::min(n_ - 1, j + kl_);
+    for (int i = j + 1; i <= last; ++i) b[i] -= cj[i] * b[j];
+  }
+  // Back: U.
+  for (int j = n_ - 1; j >= 0; --j) {
+    const double* cj = col(j);
+    b[j] /= cj[j];
+    const int first = std::max(0, j - upper);
+    for (int i = first; i < j; ++i) b[i] -= cj[i] * b[j];
+  }
+  return true;
 }
 
 }  // namespace wormtune

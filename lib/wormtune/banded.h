@@ -1,5 +1,10 @@
-// A square banded matrix and its LU solve with partial pivoting (LAPACK dgbsv): the
-// step's Newton and projection systems are banded, so a solve costs O(size).
+// A square banded matrix and its LU solve with partial pivoting: the step's Newton and
+// projection systems are banded, so a solve costs O(size).
+//
+// Written out rather than calling LAPACK's dgbsv: for bands this narrow the BLAS calls
+// inside dgbsv cost more than the arithmetic, and which BLAS the machine provides (ATLAS,
+// OpenBLAS, reference) would change the rounding, so results would not be bit-identical
+// across machines. This is the same algorithm (dgbtf2/dgbtrs) in plain loops.
 #pragma once
 
 #include <span>
@@ -23,6 +28,7 @@ class BandedMatrix {
   int size() const { return n_; }
 
  private:
+  // Column-major band storage with kl extra rows above for the fill-in of pivoting.
   int index(int row, int col) const { return col * ldab_ + kl_ + ku_ + row - col; }
   int n_, kl_, ku_, ldab_;
   std::vector<double> ab_;
