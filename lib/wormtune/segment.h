@@ -48,11 +48,12 @@ struct Secant {
   double d_db;
 };
 
+// Fa = F(a) is passed in: a is the start of the step, the same for every Newton iterate.
 template <class Antiderivative, class Function, class Derivative>
-Secant secant(double a, double b, double scale, Antiderivative F, Function f, Derivative df) {
+Secant secant(double a, double Fa, double b, double scale, Antiderivative F, Function f, Derivative df) {
   double d = b - a;
   if (std::abs(d) > 1e-6 * scale) {
-    double value = (F(b) - F(a)) / d;
+    double value = (F(b) - Fa) / d;
     return {value, (f(b) - value) / d};
   }
   // Nodes t in [0,1] and weights of 3-point Gauss-Legendre.

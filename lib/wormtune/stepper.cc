@@ -49,7 +49,8 @@ Stepper::Stepper(const Model& model)
       proj_(3 * model.n + 1, band, band),
       u_(n_ + 1), v1_(n_ + 1), N_(n_), T_(n_), mode_(n_), anchor_(n_), fresh_(n_), tries_(n_), mask_(n_),
       residual_(3 * n_ + 1), delta_(3 * n_ + 1),
-      l0s_(n_), l1s_(n_), xb0s_(n_), phi0_(n_), phi1_(n_), theta_mid_(n_ + 1), hsec_(n_), rsec_(n_), cone_(n_) {}
+      l0s_(n_), xb0s_(n_), U0_(n_), h0_(n_), r0_(n_), phi0_(n_), cone_(n_),
+      l1s_(n_), phi1_(n_), theta_mid_(n_ + 1) {}
 
 // Contact modes start as they ended the last step (a new impact now counts as a stick);
 // forces are warm-started from the last step and positions from the velocities.
@@ -65,6 +66,9 @@ void Stepper::begin(const BodyState& s, double dt) {
     l0s_[k] = s.x[k + 1] - s.x[k];
     xb0s_[k] = 0.5 * (s.x[k] + s.x[k + 1]);
     phi0_[k] = law_.angle(l0s_[k]);
+    U0_[k] = law_.spring_energy(l0s_[k]);
+    h0_[k] = law_.height(l0s_[k]);
+    r0_[k] = model_.pipe.radius(xb0s_[k]);
     cone_[k] = std::sqrt(1.0 + std::pow(model_.pipe.slope(xb0s_[k]), 2));
   }
   for (int j = 0; j <= n_; ++j) u_[j] = dt * s.v[j];
@@ -240,17 +244,15 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
 
   for (int k = 0; k < n_; ++k) {
     const double la = l0s_[k], lb = l1s_[k];
-    Secant S = secant(la, lb, l0, [&](double l) { return law_.spring_energy(l); },
+    Secant S = secant(la, U0_[k], lb, l0, [&](double l) { return law_.spring_energy(l); },
                       [&](double l) { return law_.spring(l); }, [&](double l) { return law_.dspring(l); });
-    Secant H = secant(la, lb, l0, [&](double l) { return law_.height(l); },
+    Secant H = secant(la, h0_[k], lb, l0, [&](double l) { return law_.height(l); },
                       [&](double l) { return law_.dheight(l); }, [&](double l) { return law_.d2height(l); });
-    Secant P = secant(la, lb, l0, [&](double l) { return law_.angle(l); },
+    Secant P = secant(la, phi0_[k], lb, l0, [&](double l) { return law_.angle(l); },
                       [&](double l) { return law_.dangle(l); }, [&](double l) { return law_.d2angle(l); });
     const double xb0 = xb0s_[k], xb1 = xbar1(k);
-    Secant R = secant(xb0, xb1, l0, [&](double x) { return pipe.radius(x); },
+    Secant R = secant(xb0, r0_[k], xb1, l0, [&](double x) { return pipe.radius(x); },
                       [&](double x) { return pipe.slope(x); }, [&](double x) { return pipe.curvature(x); });
-    hsec_[k] = H.value;
-    rsec_[k] = R.value;
 
     // Generalised force lengthening segment k: spring, actuator, damper, wall, torsion.
     const double dtheta = theta_mid_[k] - theta_mid_[k + 1];  // dE_torsion/dphi_k / kt

@@ -100,8 +100,11 @@ class Stepper {
   std::vector<int> tries_;           // modes tried for a new contact in this step
   std::vector<char> mask_;           // contacts a velocity projection constrains
   std::vector<double> residual_, delta_;
-  // Per-segment quantities of the current iterate.
-  std::vector<double> l0s_, l1s_, xb0s_, phi0_, phi1_, theta_mid_, hsec_, rsec_, cone_;
+  // Per segment at the start of the step: length, contact point, spring energy, height,
+  // pipe radius there, link angle, friction-cone factor sqrt(1 + r'^2).
+  std::vector<double> l0s_, xb0s_, U0_, h0_, r0_, phi0_, cone_;
+  // Of the current iterate: length, link angle, joint angles at mid-step (n+1).
+  std::vector<double> l1s_, phi1_, theta_mid_;
 };
 
 }  // namespace wormtune
