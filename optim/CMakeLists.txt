@@ -1,1 +1,8 @@
 # optim: objective functions and solver adapters (NLopt, Ceres, Ipopt, SUNDIALS).
+# SUNDIALS 6.4 (Debian); SUNDIALS::cvode and ::nvecserial alias the shared libraries.
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial)
+
+file(GLOB optim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(wormtune_optim ${optim_sources})
+target_include_directories(wormtune_optim PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(wormtune_optim PUBLIC wormtune_core PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial)

@@ -1,0 +1,102 @@
+// wormtune bench: how fast the core runs, on the paper's setup and as the body grows.
+#include <algorithm>
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "wormtune/pipe.h"
+#include "wormtune/simulate.h"
+
+namespace wormtune::cli {
+namespace {
+
+struct BenchArgs {
+  int repeats = 3;
+  double scaling_duration_s = 3.0;
+  std::vector<int> sizes = {12, 24, 48, 96, 150};
+};
+
+struct Timing {
+  double wall_s;  // median over the repeats
+  long steps;
+  double sim_s;
+  std::string status;
+};
+
+Timing time_run(const Config& config, int repeats) {
+  std::vector<double> walls;
+  Run run;
+  for (int r = 0; r < repeats; ++r) {
+    SimulateOptions options;
+    options.record_series = false;
+    const auto start = std::chrono::steady_clock::now();
+    run = simulate(config, options);
+    walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(walls.begin(), walls.end());
+  return {walls[walls.size() / 2], run.stats.steps, run.t_end, to_string(run.status)};
+}
+
+// The paper's narrowing pipe stretched with the body, so that a longer worm meets the
+// same obstacle at the same relative place.
+Config scaled_setup(int segments, double duration_s) {
+  Config c;
+  c.body.segments = segments;
+  const double scale = segments / 12.0;
+  c.pipe = paper_narrowing_pipe();
+  c.pipe.length_m *= scale;
+  for (Narrowing& nw : c.pipe.narrowings) {
+    nw.start_m *= scale;
+    nw.length_m *= scale;
+  }
+  c.sim.duration_s = duration_s;
+  return c;
+}
+
+int run_bench(const BenchArgs& args) {
+  std::cout << std::fixed;
+  Config paper = scaled_setup(12, 14.0);
+  Timing t = time_run(paper, args.repeats);
+  std::cout << "paper setup: 12 segments, sine (A), narrowing pipe, " << std::setprecision(2) << t.sim_s
+            << " s simulated (" << t.status << ")\n"
+            << "  wall time " << std::setprecision(1) << t.wall_s * 1e3 << " ms = " << t.wall_s / t.sim_s * 1e3
+            << " ms per simulated second (" << std::setprecision(0) << t.sim_s / t.wall_s
+            << "x real time), " << std::setprecision(2) << t.wall_s / t.steps * 1e6 << " us per step, "
+            << t.steps << " steps\n\n";
+
+  std::cout << "scaling: sine (A), pipe scaled with the body, " << std::setprecision(1)
+            << args.scaling_duration_s << " s simulated, median of " << args.repeats << "\n"
+            << "  segments   steps   wall ms   us/step   us/step/segment  status\n";
+  for (int n : args.sizes) {
+    Timing s = time_run(scaled_setup(n, args.scaling_duration_s), args.repeats);
+    double per_step = s.wall_s / s.steps * 1e6;
+    std::cout << "  " << std::setw(8) << n << std::setw(8) << s.steps << std::setw(10) << std::setprecision(1)
+              << s.wall_s * 1e3 << std::setw(10) << std::setprecision(2) << per_step << std::setw(18)
+              << std::setprecision(3) << per_step / n << "  " << s.status << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_bench_command(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* sub = app.add_subcommand("bench", "measure the simulation speed (paper setup, and scaling with n)");
+  sub->add_option("--repeats", args->repeats, "runs per case; the median wall time is reported")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--duration", args->scaling_duration_s, "simulated seconds per scaling case")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--sizes", args->sizes, "segment counts of the scaling table")->check(CLI::Range(3, 10000));
+  sub->footer(
+      "Times whole runs (no time series kept, nothing written). The paper case is the 14 s\n"
+      "trial of the 12-segment worm under the clipped sine in the 1.6 m narrowing pipe; the\n"
+      "scaling cases stretch that pipe with the body. Cost per step should grow linearly\n"
+      "with the number of segments: the last column should stay flat.");
+  return {sub, [args] { return run_bench(*args); }};
+}
+
+}  // namespace wormtune::cli

@@ -1,0 +1,113 @@
+// wormtune simulate CONFIG: one run, its metrics and its result files.
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "io/results.h"
+#include "wormtune/config_yaml.h"
+#include "wormtune/metrics.h"
+#include "wormtune/model.h"
+#include "wormtune/simulate.h"
+
+namespace wormtune::cli {
+namespace {
+
+struct SimulateArgs {
+  std::string config;
+  std::vector<std::string> overrides;
+  std::string out;
+  bool quiet = false;
+};
+
+constexpr const char* kFooter =
+    R"(Runs the body under the config's controller in its pipe, from rest, until
+sim.duration_s or until the head leaves the pipe; prints progress, then a short summary.
+
+Files written to the output directory (each one complete or absent):
+  summary.json          the metrics (speeds, energies, cost of transport, forces, solver
+                        statistics) and the run's status; written last, also on failure
+  series.csv            the time series at output.every_s: time, COM, energies, and per
+                        node position, per segment length, contact state and forces
+  config.resolved.yaml  every parameter with its value: 'wormtune simulate' on it redoes
+                        the run bit for bit
+  controller_trace.csv  the controller's internal signals per tick (SHC controllers)
+
+Exit codes:
+  0  the run finished
+  1  another error, e.g. a result file could not be written
+  2  bad arguments or an invalid config (the message names the file and the key)
+  3  the simulation failed (solver failure, length limit, non-finite state);
+     summary.json says why
+
+Every config key, its unit and default: see the configuration reference in README.md.)";
+
+// "123.4" with `digits` decimals after scaling, or "n/a" for a metric without a value.
+std::string fixed(std::optional<double> v, int digits, double scale = 1) {
+  if (!v) return "n/a";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << *v * scale;
+  return s.str();
+}
+
+void print_summary(std::ostream& out, const Summary& s, const std::string& dir) {
+  out << "status     " << s.status << "\n"
+      << "speed      " << fixed(s.speed_mps, 1, 1e3) << " mm/s (straight "
+      << fixed(s.speed_straight_mps, 1, 1e3) << ", narrowing "
+      << fixed(s.speed_narrowing_mps, 1, 1e3) << ")\n"
+      << "slip loss  " << fixed(s.slip_loss_J, 3) << " J over " << fixed(s.distance_m, 3)
+      << " m\n"
+      << "COT        " << fixed(s.cot_steady_J_per_kg_m, 3) << " J/(kg m) steady, "
+      << fixed(s.cot_max_J_per_kg_m, 3) << " max over 1 s\n"
+      << "steps      " << s.steps << " in " << fixed(s.sim_time_s, 3) << " s simulated, "
+      << fixed(s.wall_time_s, 2) << " s wall time\n"
+      << "results    " << dir << "\n";
+}
+
+int run_simulate(const SimulateArgs& args) {
+  Config config = load_config(args.config, args.overrides);
+  if (!args.out.empty()) config.output.dir = args.out;
+
+  SimulateOptions options;
+  if (!args.quiet) {
+    options.progress = [duration = config.sim.duration_s](double t) {
+      std::cerr << std::fixed << std::setprecision(1) << "t = " << t << " s / " << duration
+                << " s\n";
+    };
+  }
+  const Run run = simulate(config, options);
+  const Summary summary = summarize(Model(config), config, run);
+  write_results(config.output.dir, config, run, summary);
+  print_summary(std::cout, summary, config.output.dir);
+
+  if (run.status != RunStatus::ok) {
+    std::cerr << "simulation failed (" << summary.status << "): " << run.reason << "\n";
+    return kExitRunFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_simulate_command(CLI::App& app) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* sub = app.add_subcommand("simulate", "run one simulation and write its results");
+  sub->add_option("CONFIG", args->config, "the run's YAML config file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--set", args->overrides,
+                  "override a config key, its value read as YAML (sim.duration_s=5); repeatable")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  sub->add_option("--out", args->out, "output directory; overrides output.dir, even a --set one")
+      ->type_name("DIR");
+  sub->add_flag("--quiet", args->quiet, "no progress lines on stderr (the summary still prints)");
+  sub->footer(kFooter);
+  return {sub, [args] { return run_simulate(*args); }};
+}
+
+}  // namespace wormtune::cli

@@ -1,0 +1,29 @@
+// The subcommands of the wormtune tool. Each lives in its own cmd_<name>.cc: it registers
+// its options on the top-level app and returns what to run when the user chooses it.
+// A new command: write cmd_<name>.cc with add_<name>_command, declare it below and add it
+// to the list in main.cc.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace wormtune::cli {
+
+// Exit codes of every subcommand.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitError = 1,      // anything unexpected, e.g. a result file that cannot be written
+  kExitUsage = 2,      // bad arguments or an invalid config
+  kExitRunFailed = 3,  // the simulation stopped with a status other than ok
+};
+
+struct Command {
+  const CLI::App* app;      // the subcommand, to tell whether it was chosen
+  std::function<int()> run;  // does the work after parsing; returns an ExitCode
+};
+
+Command add_simulate_command(CLI::App& app);
+Command add_bench_command(CLI::App& app);
+
+}  // namespace wormtune::cli

@@ -1,0 +1,53 @@
+// wormtune: the command-line tool. It parses arguments and hands over to the chosen
+// subcommand (cmd_<name>.cc); errors become exit codes here, in one place.
+#include <exception>
+#include <iostream>
+#include <vector>
+
+#include "commands.h"
+#include "wormtune/config_yaml.h"
+
+namespace {
+
+using namespace wormtune::cli;
+
+int run_command(const Command& command) {
+  try {
+    return command.run();
+  } catch (const wormtune::ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitError;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "wormtune simulates soft, earthworm-like robots crawling through pipes (after\n"
+      "Daltorio et al. 2013): a chain of rhombus segments driven by a clipped-sine or a\n"
+      "stable-heteroclinic-channel controller, in Coulomb contact with the pipe wall. It\n"
+      "reports the paper's metrics: speed, slip loss, cost of transport, contact forces.",
+      "wormtune"};
+  app.set_version_flag("--version", WORMTUNE_VERSION);
+  app.require_subcommand(1);
+  app.footer(
+      "Run 'wormtune COMMAND --help' for a command's options, exit codes and files; the\n"
+      "config keys are in README.md. Example:\n"
+      "  wormtune simulate my.yaml --set controller.type=shc --out results/shc");
+
+  const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Help and --version exit 0; every other parse error is a usage error.
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  for (const Command& command : commands) {
+    if (command.app->parsed()) return run_command(command);
+  }
+  return kExitUsage;  // unreachable: parsing requires one subcommand
+}

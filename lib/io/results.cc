@@ -1,0 +1,227 @@
+#include "io/results.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <charconv>
+#include <optional>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include "wormtune/config_yaml.h"
+
+namespace wormtune {
+namespace fs = std::filesystem;
+
+namespace {
+
+// A name in the target's own directory (rename is atomic only within a file system),
+// hidden, and unique across the processes and threads that may write there at once.
+fs::path temp_path(const fs::path& path) {
+  static std::atomic<unsigned> counter{0};
+  const std::string name = path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
+                           std::to_string(counter++);
+  return path.parent_path() / ('.' + name);
+}
+
+// Creates `file` (which must not exist), writes `contents` and syncs it to disk.
+void write_synced(const fs::path& file, const std::string& contents) {
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    throw std::system_error(errno, std::generic_category(), "cannot create " + file.string());
+  }
+  int error = 0;
+  for (std::string_view rest = contents; !rest.empty() && error == 0;) {
+    const ssize_t written = ::write(fd, rest.data(), rest.size());
+    if (written >= 0) {
+      rest.remove_prefix(static_cast<std::size_t>(written));
+    } else if (errno != EINTR) {
+      error = errno;
+    }
+  }
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) {
+    throw std::system_error(error, std::generic_category(), "cannot write " + file.string());
+  }
+}
+
+// Builds CSV text field by field.
+class Csv {
+ public:
+  Csv& operator<<(std::string_view text) {
+    separate();
+    out_ += text;
+    return *this;
+  }
+  // Shortest form that parses back to the same double.
+  Csv& operator<<(double v) {
+    char buf[32];
+    const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+    return *this << std::string_view(buf, static_cast<std::size_t>(end - buf));
+  }
+  Csv& operator<<(int v) { return *this << std::string_view(std::to_string(v)); }
+  // Columns prefix{first}suffix .. prefix{last}suffix.
+  Csv& columns(std::string_view prefix, int first, int last, std::string_view suffix) {
+    for (int i = first; i <= last; ++i) {
+      *this << std::string(prefix) + std::to_string(i) + std::string(suffix);
+    }
+    return *this;
+  }
+  template <class T>
+  Csv& values(const std::vector<T>& v) {
+    for (const T& x : v) *this << x;
+    return *this;
+  }
+  void end_row() {
+    out_ += '\n';
+    row_start_ = true;
+  }
+  const std::string& str() const { return out_; }
+
+ private:
+  void separate() {
+    if (!row_start_) out_ += ',';
+    row_start_ = false;
+  }
+  std::string out_;
+  bool row_start_ = true;
+};
+
+std::vector<int> state_codes(const std::vector<ContactState>& states) {
+  std::vector<int> codes;
+  codes.reserve(states.size());
+  for (ContactState s : states) codes.push_back(static_cast<int>(s));
+  return codes;
+}
+
+void check_sample(const Sample& s, std::size_t n) {
+  if (s.x.size() != n + 1 || s.length.size() != n || s.state.size() != n ||
+      s.normal.size() != n || s.tangential.size() != n || s.force.size() != n) {
+    throw std::invalid_argument("series_csv: a sample does not have " + std::to_string(n) +
+                                " segments");
+  }
+}
+
+template <class T>
+nlohmann::json nullable(const std::optional<T>& v) {
+  if (v) return *v;
+  return nullptr;
+}
+
+}  // namespace
+
+void write_atomic(const fs::path& path, const std::string& contents) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  const fs::path temp = temp_path(path);
+  try {
+    write_synced(temp, contents);
+    fs::rename(temp, path);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temp, ignored);
+    throw;
+  }
+}
+
+nlohmann::json to_json(const Summary& s) {
+  return {
+      {"controller", s.controller},
+      {"segments", s.segments},
+      {"sim_time_s", s.sim_time_s},
+      {"distance_m", nullable(s.distance_m)},
+      {"speed_mps", nullable(s.speed_mps)},
+      {"speed_straight_mps", nullable(s.speed_straight_mps)},
+      {"speed_narrowing_mps", nullable(s.speed_narrowing_mps)},
+      {"slip_loss_J", nullable(s.slip_loss_J)},
+      {"impact_loss_J", nullable(s.impact_loss_J)},
+      {"numerical_dissipation_J", nullable(s.numerical_dissipation_J)},
+      {"actuator_work_J", nullable(s.actuator_work_J)},
+      {"stored_energy_change_J", nullable(s.stored_energy_change_J)},
+      {"energy_residual_J", nullable(s.energy_residual_J)},
+      {"damper_loss_J", nullable(s.damper_loss_J)},
+      {"cot_steady_J_per_kg_m", nullable(s.cot_steady_J_per_kg_m)},
+      {"cot_max_J_per_kg_m", nullable(s.cot_max_J_per_kg_m)},
+      {"cot_worst_case_estimate", nullable(s.cot_worst_case_estimate)},
+      {"cot_nonanchoring_estimate", nullable(s.cot_nonanchoring_estimate)},
+      {"mean_normal_force_N", nullable(s.mean_normal_force_N)},
+      {"max_normal_force_N", nullable(s.max_normal_force_N)},
+      {"max_impact_impulse_Ns", nullable(s.max_impact_impulse_Ns)},
+      {"passed_narrowing", nullable(s.passed_narrowing)},
+      {"status", s.status},
+      {"reason", s.reason},
+      {"steps", s.steps},
+      {"wall_time_s", s.wall_time_s},
+      {"halvings", s.halvings},
+      {"event_refinements", s.event_refinements},
+      {"newton_iterations_mean", nullable(s.newton_iterations_mean)},
+      {"newton_iterations_max", s.newton_iterations_max},
+      {"active_set_max", s.active_set_max},
+      {"worst_complementarity", nullable(s.worst_complementarity)},
+      {"min_dt_s", nullable(s.min_dt_s)},
+  };
+}
+
+std::string series_csv(const Run& run) {
+  const int n = run.ticks.segments;
+  Csv csv;
+  csv << "t_s" << "com_m" << "kinetic_J" << "spring_J" << "torsion_J" << "actuator_work_J"
+      << "slip_loss_J";
+  csv.columns("x", 0, n, "_m").columns("l", 1, n, "_m").columns("state", 1, n, "");
+  csv.columns("N", 1, n, "_N").columns("T", 1, n, "_N").columns("F", 1, n, "_N");
+  csv.end_row();
+  for (const Sample& s : run.series) {
+    check_sample(s, static_cast<std::size_t>(n));
+    csv << s.t << s.com << s.kinetic_J << s.spring_J << s.torsion_J << s.actuator_work_J
+        << s.slip_loss_J;
+    csv.values(s.x).values(s.length).values(state_codes(s.state));
+    csv.values(s.normal).values(s.tangential).values(s.force);
+    csv.end_row();
+  }
+  return csv.str();
+}
+
+std::string controller_trace_csv(const Run& run) {
+  const auto& trace = run.controller_trace;
+  const std::size_t width = trace.empty() ? 0 : trace.front().size();
+  if (!trace.empty() && trace.size() != run.ticks.t.size()) {
+    throw std::invalid_argument("controller_trace_csv: not one trace row per control tick");
+  }
+  Csv csv;
+  csv << "t_s";
+  csv.columns("value", 1, static_cast<int>(width), "");
+  csv.end_row();
+  for (std::size_t k = 0; k < trace.size(); ++k) {
+    if (trace[k].size() != width) {
+      throw std::invalid_argument("controller_trace_csv: trace rows differ in length");
+    }
+    csv << run.ticks.t[k];
+    csv.values(trace[k]);
+    csv.end_row();
+  }
+  return csv.str();
+}
+
+void write_results(const fs::path& dir, const Config& config, const Run& run,
+                   const Summary& summary) {
+  // summary.json goes last: where it exists, the other files are complete and of this run.
+  fs::remove(dir / "summary.json");
+  Config resolved = config;
+  resolved.output.dir = dir.string();
+  write_atomic(dir / "config.resolved.yaml", to_yaml(resolved));
+  write_atomic(dir / "series.csv", series_csv(run));
+  if (run.controller_trace.empty()) {
+    fs::remove(dir / "controller_trace.csv");  // a stale one from an earlier run
+  } else {
+    write_atomic(dir / "controller_trace.csv", controller_trace_csv(run));
+  }
+  // Invalid UTF-8 in a failure reason must not cost the summary.
+  const auto json = to_json(summary).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  write_atomic(dir / "summary.json", json + "\n");
+}
+
+}  // namespace wormtune

@@ -1,0 +1,39 @@
+// The result files of a run: summary.json (the metrics), series.csv (the time series),
+// config.resolved.yaml (the config that reruns it) and controller_trace.csv. Each file is
+// written atomically: after a crash it is either complete or absent.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "wormtune/config.h"
+#include "wormtune/metrics.h"
+#include "wormtune/run.h"
+
+namespace wormtune {
+
+// Writes `contents` to a temporary file beside `path`, syncs it to disk and renames it
+// over `path`; creates the missing directories. Throws std::system_error on failure.
+void write_atomic(const std::filesystem::path& path, const std::string& contents);
+
+// Every Summary field under its own name; std::nullopt becomes null.
+nlohmann::json to_json(const Summary& summary);
+
+// Run::series as CSV with a header row: t_s, com_m, kinetic_J, spring_J, torsion_J,
+// actuator_work_J, slip_loss_J, then x0_m..x{n}_m (nodes), l1_m..l{n}_m,
+// state1..state{n} (ContactState as 0-4), N1_N..N{n}_N, T1_N..T{n}_N, F1_N..F{n}_N
+// (segments, per-wall forces). Numbers are written shortest-exact: they parse back to
+// the same doubles.
+std::string series_csv(const Run& run);
+// Run::controller_trace as CSV: t_s, then value1..value{k}, one row per control tick.
+std::string controller_trace_csv(const Run& run);
+
+// Writes summary.json, series.csv, config.resolved.yaml and, if the controller traced
+// anything, controller_trace.csv into `dir`. The resolved config names `dir` as its
+// output.dir, so `wormtune simulate dir/config.resolved.yaml` redoes the same run there.
+void write_results(const std::filesystem::path& dir, const Config& config, const Run& run,
+                   const Summary& summary);
+
+}  // namespace wormtune

@@ -1,0 +1,803 @@
+#include "wormtune/config_yaml.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <concepts>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "wormtune/pipe.h"
+
+namespace wormtune {
+namespace {
+
+using Table = std::vector<std::array<double, 2>>;
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+// ---- Rules ------------------------------------------------------------------------------
+
+// The allowed values of a number: an interval, optionally without 0. NaN and the
+// infinities are never allowed.
+struct Range {
+  double lo = -inf;
+  double hi = inf;
+  bool lo_open = false;
+  bool hi_open = false;
+  bool nonzero = false;
+};
+
+constexpr Range any_finite{};
+constexpr Range positive{.lo = 0, .lo_open = true};
+constexpr Range non_negative{.lo = 0};
+constexpr Range unit_open{.lo = 0, .hi = 1, .lo_open = true, .hi_open = true};
+constexpr Range nonzero{.nonzero = true};
+constexpr Range segment_count{.lo = 3, .hi = 10000};
+
+// The allowed values of a string; none listed means any non-empty string.
+struct Choices {
+  std::span<const std::string_view> allowed;
+};
+
+constexpr std::array<std::string_view, 2> pipe_presets{"straight", "paper_narrowing"};
+constexpr std::array<std::string_view, 2> contact_rules{"paper", "complementarity"};
+constexpr std::array<std::string_view, 3> controller_types{"sine", "shc", "shc_feedback"};
+constexpr std::array<std::string_view, 2> fbar_kinds{"dwell", "cycle"};
+constexpr Choices any_text{};
+
+// ---- The field list ---------------------------------------------------------------------
+
+// The one map between Config and YAML: every field with its dotted key and its rule,
+// each exactly once. Loading, writing, the unknown-key check and validation all walk it.
+// Fields without a rule (bool, seed) accept every value of their type; the two lists
+// carry their rules in Checker.
+template <class C, class V>
+requires std::same_as<std::remove_const_t<C>, Config>
+void visit_fields(C& c, V& v) {
+  v("seed", c.seed);
+
+  auto& body = c.body;
+  v("body.segments", body.segments, segment_count);
+  v("body.node_mass_kg", body.node_mass_kg, positive);
+  v("body.link_length_m", body.link_length_m, positive);
+  v("body.spring_K_N", body.spring_K_N, positive);
+  v("body.torsion_k_Nm_per_rad", body.torsion_k_Nm_per_rad, non_negative);
+  v("body.damping_Ns_per_m", body.damping_Ns_per_m, non_negative);
+  v("body.initial_length_m", body.initial_length_m, positive);
+  v("body.start_m", body.start_m, any_finite);
+
+  auto& friction = c.friction;
+  v("friction.mu_static", friction.mu_static, non_negative);
+  v("friction.mu_kinetic", friction.mu_kinetic, non_negative);
+  v("friction.mu_kinetic_backward", friction.mu_kinetic_backward, any_finite);
+
+  auto& pipe = c.pipe;
+  v("pipe.preset", pipe.preset, Choices{pipe_presets});
+  v("pipe.length_m", pipe.length_m, positive);
+  v("pipe.radius_m", pipe.radius_m, positive);
+  v("pipe.narrowings", pipe.narrowings);
+  v("pipe.table", pipe.table);
+
+  auto& contact = c.contact;
+  v("contact.new_contact_rule", contact.new_contact_rule, Choices{contact_rules});
+  v("contact.new_contact_slide_speed_mps", contact.new_contact_slide_speed_mps, non_negative);
+
+  auto& ctrl = c.controller;
+  v("controller.type", ctrl.type, Choices{controller_types});
+  v("controller.sine.amplitude_N", ctrl.sine.amplitude_N, non_negative);
+  v("controller.sine.offset_N", ctrl.sine.offset_N, any_finite);
+  v("controller.sine.clip_N", ctrl.sine.clip_N, positive);
+  v("controller.sine.frequency_Hz", ctrl.sine.frequency_Hz, positive);
+  v("controller.sine.waves", ctrl.sine.waves, nonzero);
+  v("controller.sine.ramp_s", ctrl.sine.ramp_s, non_negative);
+  v("controller.sine.ramp_offset", ctrl.sine.ramp_offset);
+  v("controller.shc.alpha_per_s", ctrl.shc.alpha_per_s, positive);
+  v("controller.shc.gamma", ctrl.shc.gamma, positive);
+  v("controller.shc.zeta", ctrl.shc.zeta, non_negative);
+  v("controller.shc.eps", ctrl.shc.eps, non_negative);
+  v("controller.shc.threshold", ctrl.shc.threshold, unit_open);
+  v("controller.anchor.G_max_N", ctrl.anchor.G_max_N, non_negative);
+  v("controller.anchor.P_s_N_per_m_s", ctrl.anchor.P_s_N_per_m_s, non_negative);
+  v("controller.anchor.P_N_per_s", ctrl.anchor.P_N_per_s, non_negative);
+  v("controller.anchor.eps_slip_m", ctrl.anchor.eps_slip_m, non_negative);
+  v("controller.anchor.N_set_N", ctrl.anchor.N_set_N, non_negative);
+  v("controller.anchor.onset_after_decrement", ctrl.anchor.onset_after_decrement);
+  v("controller.anchor.limit_jumps", ctrl.anchor.limit_jumps);
+  v("controller.limits.max_N", ctrl.limits.max_N, any_finite);
+  v("controller.limits.min_N", ctrl.limits.min_N, any_finite);
+  v("controller.limits.max_rise_N", ctrl.limits.max_rise_N, positive);
+  v("controller.limits.max_drop_N", ctrl.limits.max_drop_N, positive);
+  v("controller.progress.R_N", ctrl.progress.R_N, positive);
+  v("controller.progress.c1", ctrl.progress.c1, any_finite);
+  v("controller.progress.c2", ctrl.progress.c2, any_finite);
+  v("controller.progress.fbar", ctrl.progress.fbar, Choices{fbar_kinds});
+  v("controller.progress.fbar_scale", ctrl.progress.fbar_scale, positive);
+  v("controller.progress.jacobian_ratio", ctrl.progress.jacobian_ratio);
+  v("controller.feedback.kappa", ctrl.feedback.kappa, non_negative);
+  v("controller.feedback.p", ctrl.feedback.p, positive);
+
+  auto& sim = c.sim;
+  v("sim.duration_s", sim.duration_s, positive);
+  v("sim.dt_max_s", sim.dt_max_s, positive);
+  v("sim.dt_min_s", sim.dt_min_s, positive);
+  v("sim.control_dt_s", sim.control_dt_s, positive);
+  v("sim.event_dt_s", sim.event_dt_s, positive);
+  v("sim.stop_at_pipe_end", sim.stop_at_pipe_end);
+
+  v("output.dir", c.output.dir, any_text);
+  v("output.every_s", c.output.every_s, positive);
+}
+
+// One entry of pipe.narrowings; its keys are relative to the entry and all required.
+template <class N, class V>
+requires std::same_as<std::remove_const_t<N>, Narrowing>
+void visit_fields(N& n, V& v) {
+  v("start_m", n.start_m, any_finite);
+  v("length_m", n.length_m, positive);
+  v("min_radius_m", n.min_radius_m, positive);
+}
+
+// ---- Formatting and errors --------------------------------------------------------------
+
+// Shortest text that reads back to the same double. A '.' is added to exponent forms
+// ("1e-07" -> "1.0e-07") because YAML 1.1 readers (PyYAML) take "1e-07" for a string.
+std::string format_number(double x) {
+  if (std::isnan(x)) return ".nan";
+  if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";
+  std::array<char, 32> buf{};
+  const auto end = std::to_chars(buf.data(), buf.data() + buf.size(), x).ptr;
+  std::string s(buf.data(), end);
+  const auto e = s.find('e');
+  if (e != std::string::npos && s.find('.') == std::string::npos) s.insert(e, ".0");
+  return s;
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& item : items) s += (s.empty() ? "" : ", ") + item;
+  return s;
+}
+
+[[noreturn]] void fail(const std::string& where, const std::string& key, const std::string& what) {
+  throw ConfigError(where + ": " + key + ": " + what);
+}
+
+// Where a YAML value came from, for error messages.
+struct Source {
+  std::string name;  // the file, or the file and the --set text
+  bool has_lines;    // whether node marks are lines of `name` (not of a --set value)
+
+  std::string at(const YAML::Node& node) const {
+    const YAML::Mark mark = node.Mark();
+    return has_lines && !mark.is_null() ? name + ":" + std::to_string(mark.line + 1) : name;
+  }
+};
+
+// Describes what a node holds, for "expected X, got Y".
+std::string describe_node(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(node.size()) + (node.size() == 1 ? " item" : " items");
+    case YAML::NodeType::Scalar:
+      return "'" + node.Scalar() + "'";
+    default:
+      return "nothing (null)";
+  }
+}
+
+// "> 0", "in (0, 1)", ...; empty when any finite number is allowed.
+std::string describe(const Range& r) {
+  std::string s;
+  if (r.hi < inf) {
+    s = std::string("in ") + (r.lo_open ? "(" : "[") + format_number(r.lo) + ", " +
+        format_number(r.hi) + (r.hi_open ? ")" : "]");
+  } else if (r.lo > -inf) {
+    s = (r.lo_open ? "> " : ">= ") + format_number(r.lo);
+  }
+  if (r.nonzero) s += s.empty() ? "!= 0" : " and != 0";
+  return s;
+}
+
+bool allows(const Range& r, double x) {
+  return std::isfinite(x) && (r.lo_open ? x > r.lo : x >= r.lo) &&
+         (r.hi_open ? x < r.hi : x <= r.hi) && !(r.nonzero && x == 0);
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t substitute = diagonal + (a[i - 1] == b[j - 1] ? 0 : 1);
+      diagonal = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, substitute});
+    }
+  }
+  return row[b.size()];
+}
+
+// ---- Known keys -------------------------------------------------------------------------
+
+// The dotted keys of a struct's fields (collected from visit_fields) and the sections
+// (key prefixes such as "controller.sine") between them.
+class KeySet {
+ public:
+  template <class S>
+  static KeySet of() {
+    S defaults{};
+    KeySet keys;
+    visit_fields(defaults, keys);
+    return keys;
+  }
+
+  template <class T, class... Rule>
+  void operator()(std::string_view key, const T&, const Rule&...) {
+    leaves_.emplace_back(key);
+  }
+
+  const std::vector<std::string>& leaves() const { return leaves_; }
+  bool is_leaf(const std::string& key) const {
+    return std::find(leaves_.begin(), leaves_.end(), key) != leaves_.end();
+  }
+  bool is_section(const std::string& key) const { return !children(key + ".").empty(); }
+
+  // The distinct names directly under `section` (which is "" or ends with '.').
+  std::vector<std::string> children(const std::string& section) const {
+    std::vector<std::string> names;
+    for (const auto& leaf : leaves_) {
+      if (!leaf.starts_with(section)) continue;
+      std::string name =
+          leaf.substr(section.size(), leaf.find('.', section.size()) - section.size());
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    }
+    return names;
+  }
+
+  // The known key or section nearest to `key` within edit distance 2, or "".
+  std::string closest(const std::string& key) const {
+    std::string best;
+    std::size_t best_distance = 3;
+    for (const auto& leaf : leaves_) {
+      for (auto dot = leaf.find('.');; dot = leaf.find('.', dot + 1)) {
+        const std::string candidate = leaf.substr(0, dot);  // each section, then the leaf
+        const std::size_t d = edit_distance(key, candidate);
+        if (d < best_distance) {
+          best = candidate;
+          best_distance = d;
+        }
+        if (dot == std::string::npos) break;
+      }
+    }
+    return best;
+  }
+
+  // "unknown key (did you mean ...?); allowed here: ..." for `key` (relative to the set).
+  std::string unknown(const std::string& key, const std::string& prefix) const {
+    const std::string near = closest(key);
+    const auto dot = key.rfind('.');
+    const std::string section = dot == std::string::npos ? "" : key.substr(0, dot + 1);
+    return "unknown key" + (near.empty() ? "" : " (did you mean '" + prefix + near + "'?)") +
+           "; allowed here: " + join(children(section));
+  }
+
+ private:
+  std::vector<std::string> leaves_;
+};
+
+const KeySet& config_keys() {
+  static const KeySet keys = KeySet::of<Config>();
+  return keys;
+}
+
+const KeySet& narrowing_keys() {
+  static const KeySet keys = KeySet::of<Narrowing>();
+  return keys;
+}
+
+// Rejects, at any depth of `map`, keys that `keys` does not know, duplicates, and
+// sections that are not maps. `prefix` is prepended to keys in messages.
+void check_keys(const YAML::Node& map, const KeySet& keys, const std::string& prefix,
+                const Source& source, const std::string& section = "") {
+  std::set<std::string> seen;
+  for (const auto& entry : map) {
+    const YAML::Node& name = entry.first;
+    const YAML::Node& value = entry.second;
+    if (!name.IsScalar()) fail(source.at(name), prefix + section, "a key must be a plain name");
+    const std::string key = section + name.Scalar();
+    const std::string shown = prefix + key;
+    if (name.Scalar().find('.') != std::string::npos) {
+      fail(source.at(name), shown, "a key may not contain '.'; write nested maps instead");
+    }
+    if (!seen.insert(name.Scalar()).second) fail(source.at(name), shown, "duplicate key");
+    if (keys.is_leaf(key)) continue;
+    if (!keys.is_section(key)) fail(source.at(name), shown, keys.unknown(key, prefix));
+    if (value.IsMap()) {
+      check_keys(value, keys, prefix, source, key + ".");
+    } else if (!value.IsNull()) {
+      fail(source.at(value), shown,
+           "expected a map of the keys " + join(keys.children(key + ".")) + ", got " +
+               describe_node(value));
+    }
+  }
+}
+
+// ---- Loading ----------------------------------------------------------------------------
+
+// The location each key was set at, so validation can point at the line.
+class Locations {
+ public:
+  explicit Locations(std::string origin) : origin_(std::move(origin)) {}
+  void set(const std::string& key, std::string where) { where_[key] = std::move(where); }
+  std::string operator()(const std::string& key) const {
+    const auto it = where_.find(key);
+    return it == where_.end() ? origin_ : it->second;
+  }
+
+ private:
+  std::string origin_;
+  std::map<std::string, std::string> where_;
+};
+
+using Where = std::function<std::string(const std::string& key)>;
+
+// A --set value, which replaces whatever the file has at its key.
+struct Override {
+  YAML::Node value;
+  Source source;
+};
+using Overrides = std::map<std::string, Override>;
+
+YAML::Node parse_yaml(const std::string& text, const Source& source, const std::string& key) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    const std::string where =
+        source.has_lines ? source.name + ":" + std::to_string(e.mark.line + 1) : source.name;
+    throw ConfigError(where + ": " + key + (key.empty() ? "" : ": ") + "invalid YAML: " + e.msg);
+  }
+}
+
+Overrides parse_overrides(std::span<const std::string> texts, const std::string& origin) {
+  Overrides overrides;
+  for (const auto& text : texts) {
+    const Source source{origin + ", --set " + text, false};
+    const auto eq = text.find('=');
+    if (eq == std::string::npos) {
+      throw ConfigError(source.name + ": expected dotted.key=value, found no '='");
+    }
+    const std::string key = text.substr(0, eq);
+    const KeySet& keys = config_keys();
+    if (keys.is_section(key)) fail(source.name, key, "is a section; --set its keys one by one");
+    if (!keys.is_leaf(key)) fail(source.name, key, keys.unknown(key, ""));
+    overrides.insert_or_assign(key, Override{parse_yaml(text.substr(eq + 1), source, key), source});
+  }
+  return overrides;
+}
+
+// Quoted scalars and explicit !!str are strings even when they look like numbers.
+bool is_string_scalar(const YAML::Node& node) {
+  return node.Tag() == "!" || node.Tag() == "tag:yaml.org,2002:str";
+}
+
+// Reads the values a YAML map holds into the fields visit_fields hands it; absent keys
+// keep their current values, or are an error if `required` (for narrowing entries).
+class Loader {
+ public:
+  Loader(const YAML::Node& map, const Source& source, std::string prefix, Locations& locations,
+         const Overrides* overrides, bool required)
+      : map_(map),
+        source_(source),
+        prefix_(std::move(prefix)),
+        locations_(locations),
+        overrides_(overrides),
+        required_(required) {}
+
+  template <class T, class... Rule>
+  void operator()(std::string_view key, T& field, const Rule&...) {
+    const std::string full = prefix_ + std::string(key);
+    if (overrides_ != nullptr) {
+      if (const auto it = overrides_->find(full); it != overrides_->end()) {
+        locations_.set(full, it->second.source.name);
+        read(it->second.value, field, full, it->second.source);
+        return;
+      }
+    }
+    const auto found = lookup(std::string(key));
+    if (!found) {
+      if (required_) {
+        fail(source_.at(map_), full,
+             "missing; every entry needs " + join(narrowing_keys().leaves()));
+      }
+      return;
+    }
+    const auto& [name, value] = *found;
+    locations_.set(full, source_.at(name));
+    read(value, field, full, source_);
+  }
+
+ private:
+  // The key node and the value at a dotted key, if present. check_keys has made sure every
+  // section on the way is a map or null.
+  std::optional<std::pair<YAML::Node, YAML::Node>> lookup(const std::string& key) const {
+    YAML::Node map = map_;
+    std::size_t begin = 0;
+    while (true) {
+      const auto dot = key.find('.', begin);
+      const std::string part = key.substr(begin, dot - begin);
+      if (!map.IsMap()) return std::nullopt;
+      const auto entry = std::find_if(map.begin(), map.end(),
+                                      [&](const auto& kv) { return kv.first.Scalar() == part; });
+      if (entry == map.end()) return std::nullopt;
+      if (dot == std::string::npos) return std::pair{entry->first, entry->second};
+      map.reset(entry->second);  // reset, not =: assigning a Node would overwrite the tree
+      begin = dot + 1;
+    }
+  }
+
+  [[noreturn]] static void wrong_type(const YAML::Node& node, const std::string& key,
+                                      const Source& source, const std::string& expected) {
+    fail(source.at(node), key, "expected " + expected + ", got " + describe_node(node));
+  }
+
+  static void require_scalar(const YAML::Node& node, const std::string& key, const Source& source,
+                             const std::string& expected, bool numeric) {
+    if (!node.IsScalar()) wrong_type(node, key, source, expected);
+    if (numeric && is_string_scalar(node)) {
+      fail(source.at(node), key,
+           "expected " + expected + ", got the string \"" + node.Scalar() + "\"");
+    }
+  }
+
+  static void read(const YAML::Node& node, double& x, const std::string& key,
+                   const Source& source) {
+    require_scalar(node, key, source, "a number", true);
+    try {
+      x = node.as<double>();
+    } catch (const YAML::BadConversion&) {  // yaml-cpp's message has no key and no line
+      wrong_type(node, key, source, "a number");
+    }
+  }
+
+  // Integers are parsed as decimal: yaml-cpp's own conversion would read "010" as octal.
+  template <std::integral T>
+  static void read_integer(const YAML::Node& node, T& x, const std::string& key,
+                           const Source& source) {
+    const std::string expected = std::is_signed_v<T> ? "an integer" : "a non-negative integer";
+    require_scalar(node, key, source, expected, true);
+    std::string_view text = node.Scalar();
+    if (text.starts_with('+')) text.remove_prefix(1);
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), x);
+    if (error == std::errc::result_out_of_range) {
+      fail(source.at(node), key, expected + " out of range: " + node.Scalar());
+    }
+    if (error != std::errc() || end != text.data() + text.size()) {
+      wrong_type(node, key, source, expected);
+    }
+  }
+
+  static void read(const YAML::Node& node, int& x, const std::string& key, const Source& source) {
+    read_integer(node, x, key, source);
+  }
+
+  static void read(const YAML::Node& node, std::uint64_t& x, const std::string& key,
+                   const Source& source) {
+    read_integer(node, x, key, source);
+  }
+
+  // Only YAML 1.2's true/false: yaml-cpp would also take yes/no/on/off/y/n.
+  static void read(const YAML::Node& node, bool& x, const std::string& key, const Source& source) {
+    require_scalar(node, key, source, "true or false", true);
+    const std::string& s = node.Scalar();
+    if (s == "true" || s == "True" || s == "TRUE") {
+      x = true;
+    } else if (s == "false" || s == "False" || s == "FALSE") {
+      x = false;
+    } else {
+      wrong_type(node, key, source, "true or false");
+    }
+  }
+
+  static void read(const YAML::Node& node, std::string& x, const std::string& key,
+                   const Source& source) {
+    require_scalar(node, key, source, "a string", false);
+    x = node.Scalar();
+  }
+
+  void read(const YAML::Node& node, std::vector<Narrowing>& list, const std::string& key,
+            const Source& source) {
+    const std::string expected = "a list of {" + join(narrowing_keys().leaves()) + "} maps";
+    if (!node.IsSequence()) wrong_type(node, key, source, expected);
+    list.assign(node.size(), Narrowing{});
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string entry_key = key + "[" + std::to_string(i) + "]";
+      if (!node[i].IsMap())
+        wrong_type(node[i], entry_key, source, "a map of " + join(narrowing_keys().leaves()));
+      check_keys(node[i], narrowing_keys(), entry_key + ".", source);
+      Loader entry(node[i], source, entry_key + ".", locations_, nullptr, true);
+      visit_fields(list[i], entry);
+    }
+  }
+
+  void read(const YAML::Node& node, Table& table, const std::string& key, const Source& source) {
+    if (!node.IsSequence()) wrong_type(node, key, source, "a list of [x_m, r_m] pairs");
+    table.assign(node.size(), {});
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string row_key = key + "[" + std::to_string(i) + "]";
+      const YAML::Node row = node[i];
+      if (!row.IsSequence() || row.size() != 2)
+        wrong_type(row, row_key, source, "an [x_m, r_m] pair");
+      locations_.set(row_key, source.at(row));
+      read(row[0], table[i][0], row_key + "[0]", source);
+      read(row[1], table[i][1], row_key + "[1]", source);
+    }
+  }
+
+  YAML::Node map_;
+  const Source& source_;
+  std::string prefix_;
+  Locations& locations_;
+  const Overrides* overrides_;
+  bool required_;
+};
+
+// ---- Writing ----------------------------------------------------------------------------
+
+// Emits each field under its key, opening and closing the nested maps the dotted keys name.
+class Writer {
+ public:
+  explicit Writer(YAML::Emitter& out) : out_(out) {}
+
+  template <class T, class... Rule>
+  void operator()(std::string_view key, const T& x, const Rule&...) {
+    std::vector<std::string> sections;
+    std::size_t begin = 0;
+    for (auto dot = key.find('.'); dot != std::string_view::npos; dot = key.find('.', begin)) {
+      sections.emplace_back(key.substr(begin, dot - begin));
+      begin = dot + 1;
+    }
+    enter(sections);
+    out_ << YAML::Key << std::string(key.substr(begin)) << YAML::Value;
+    emit(x);
+  }
+
+  void close() { enter({}); }
+
+ private:
+  // Closes the open sections that `sections` does not share, then opens the rest of it.
+  void enter(const std::vector<std::string>& sections) {
+    std::size_t common = 0;
+    while (common < open_.size() && common < sections.size() && open_[common] == sections[common]) {
+      ++common;
+    }
+    for (; open_.size() > common; open_.pop_back()) out_ << YAML::EndMap;
+    for (; open_.size() < sections.size(); open_.push_back(sections[open_.size()])) {
+      out_ << YAML::Key << sections[open_.size()] << YAML::Value << YAML::BeginMap;
+    }
+  }
+
+  void emit(double x) { out_ << format_number(x); }
+  void emit(int x) { out_ << x; }
+  void emit(std::uint64_t x) { out_ << x; }
+  void emit(bool x) { out_ << x; }
+  void emit(const std::string& x) { out_ << x; }
+
+  void emit(const std::vector<Narrowing>& list) {
+    out_ << YAML::Flow << YAML::BeginSeq;
+    for (const auto& n : list) {
+      out_ << YAML::Flow << YAML::BeginMap;
+      Writer entry(out_);
+      visit_fields(n, entry);
+      out_ << YAML::EndMap;
+    }
+    out_ << YAML::EndSeq;
+  }
+
+  void emit(const Table& table) {
+    out_ << YAML::Flow << YAML::BeginSeq;
+    for (const auto& [x, r] : table) {
+      out_ << YAML::Flow << YAML::BeginSeq << format_number(x) << format_number(r) << YAML::EndSeq;
+    }
+    out_ << YAML::EndSeq;
+  }
+
+  YAML::Emitter& out_;
+  std::vector<std::string> open_;
+};
+
+// ---- Validation -------------------------------------------------------------------------
+
+// Checks each field against the rule visit_fields gives it.
+class Checker {
+ public:
+  Checker(const Where& where, std::string prefix) : where_(where), prefix_(std::move(prefix)) {}
+
+  void operator()(std::string_view key, double x, const Range& r) const {
+    if (!allows(r, x)) {
+      const std::string d = describe(r);
+      fail_at(key,
+              "must be a finite number" + (d.empty() ? "" : " " + d) + ", got " + format_number(x));
+    }
+  }
+
+  void operator()(std::string_view key, int x, const Range& r) const {
+    if (!allows(r, x))
+      fail_at(key, "must be an integer " + describe(r) + ", got " + std::to_string(x));
+  }
+
+  void operator()(std::string_view key, const std::string& s, const Choices& c) const {
+    if (c.allowed.empty()) {
+      if (s.empty()) fail_at(key, "must not be empty");
+    } else if (std::find(c.allowed.begin(), c.allowed.end(), s) == c.allowed.end()) {
+      std::vector<std::string> names(c.allowed.begin(), c.allowed.end());
+      fail_at(key, "must be one of " + join(names) + ", got '" + s + "'");
+    }
+  }
+
+  void operator()(std::string_view key, const std::vector<Narrowing>& list) const {
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Checker entry(where_, full(key) + "[" + std::to_string(i) + "].");
+      visit_fields(list[i], entry);
+    }
+  }
+
+  // Empty means no table; otherwise >= 2 rows, x strictly increasing, r > 0.
+  void operator()(std::string_view key, const Table& table) const {
+    if (table.size() == 1) fail_at(key, "must have at least 2 [x_m, r_m] rows (or none), got 1");
+    for (std::size_t i = 0; i < table.size(); ++i) {
+      const std::string row = std::string(key) + "[" + std::to_string(i) + "]";
+      const auto [x, r] = table[i];
+      if (!std::isfinite(x)) fail_at(row, "x_m must be a finite number, got " + format_number(x));
+      if (!allows(positive, r))
+        fail_at(row, "r_m must be a finite number > 0, got " + format_number(r));
+      if (i > 0 && !(x > table[i - 1][0])) {
+        fail_at(row, "x_m must be greater than the previous row's (" +
+                         format_number(table[i - 1][0]) + "): x must increase strictly, got " +
+                         format_number(x));
+      }
+    }
+  }
+
+  template <class T>
+  void operator()(std::string_view, const T&) const {}  // bool, seed: any value of the type
+
+ private:
+  std::string full(std::string_view key) const { return prefix_ + std::string(key); }
+  [[noreturn]] void fail_at(std::string_view key, const std::string& what) const {
+    fail(where_(full(key)), full(key), what);
+  }
+
+  const Where& where_;
+  std::string prefix_;
+};
+
+// Rules between fields, checked once every field is within its own range.
+void check_relations(const Config& c, const Where& where) {
+  const auto complain = [&](const std::string& key, const std::string& what) {
+    fail(where(key), key, what);
+  };
+  const BodyConfig& b = c.body;
+  if (!(b.initial_length_m < 2 * b.link_length_m)) {
+    complain("body.initial_length_m",
+             "must be < 2 * body.link_length_m = " + format_number(2 * b.link_length_m) +
+                 " (a rhombus cannot stretch further), got " + format_number(b.initial_length_m));
+  }
+  const FrictionConfig& f = c.friction;
+  if (f.mu_kinetic > f.mu_static) {
+    complain("friction.mu_kinetic",
+             "must be <= friction.mu_static = " + format_number(f.mu_static) +
+                 " (mu_k > mu_s is not allowed), got " + format_number(f.mu_kinetic));
+  }
+  if (f.mu_kinetic_backward > f.mu_static) {
+    complain("friction.mu_kinetic_backward",
+             "must be < 0 (same as mu_kinetic) or in [0, friction.mu_static = " +
+                 format_number(f.mu_static) + "] (mu_k > mu_s is not allowed), got " +
+                 format_number(f.mu_kinetic_backward));
+  }
+  const SimConfig& s = c.sim;
+  const std::string order =
+      " (0 < sim.dt_min_s <= sim.event_dt_s <= sim.dt_max_s <= sim.control_dt_s)";
+  if (s.event_dt_s < s.dt_min_s) {
+    complain("sim.event_dt_s", "must be >= sim.dt_min_s = " + format_number(s.dt_min_s) + order +
+                                   ", got " + format_number(s.event_dt_s));
+  }
+  if (s.dt_max_s < s.event_dt_s) {
+    complain("sim.dt_max_s", "must be >= sim.event_dt_s = " + format_number(s.event_dt_s) + order +
+                                 ", got " + format_number(s.dt_max_s));
+  }
+  if (s.control_dt_s < s.dt_max_s) {
+    complain("sim.control_dt_s", "must be >= sim.dt_max_s = " + format_number(s.dt_max_s) + order +
+                                     ", got " + format_number(s.control_dt_s));
+  }
+  const double steps = s.control_dt_s / s.dt_max_s;
+  if (std::abs(steps - std::round(steps)) > 1e-9 * steps) {
+    complain("sim.control_dt_s",
+             "must be an integer multiple of sim.dt_max_s = " + format_number(s.dt_max_s) +
+                 ", got " + format_number(s.control_dt_s) + " (" + format_number(steps) +
+                 " steps)");
+  }
+  const ForceLimitConfig& l = c.controller.limits;
+  if (!(l.min_N < l.max_N)) {
+    complain("controller.limits.min_N",
+             "must be < controller.limits.max_N = " + format_number(l.max_N) + ", got " +
+                 format_number(l.min_N));
+  }
+}
+
+void validate_at(const Config& config, const Where& where) {
+  const Checker check(where, "");
+  visit_fields(config, check);
+  check_relations(config, where);
+}
+
+}  // namespace
+
+Config load_config(const std::filesystem::path& file, std::span<const std::string> overrides) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(file, error)) {
+    throw ConfigError(
+        file.string() + ": cannot read config file: " +
+        (std::filesystem::exists(file, error) ? "not a regular file" : "no such file"));
+  }
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw ConfigError(file.string() + ": cannot read config file");
+  return parse_config(text.str(), file.string(), overrides);
+}
+
+Config parse_config(const std::string& yaml, const std::string& origin,
+                    std::span<const std::string> overrides) {
+  const Source file{origin, true};
+  const YAML::Node root = parse_yaml(yaml, file, "");
+  if (!root.IsMap() && !root.IsNull()) {
+    throw ConfigError(file.at(root) + ": the config must be a map of the keys " +
+                      join(config_keys().children("")) + ", got " + describe_node(root));
+  }
+  if (root.IsMap()) check_keys(root, config_keys(), "", file);
+  const Overrides parsed_overrides = parse_overrides(overrides, origin);
+
+  Locations locations(origin);
+  Loader loader(root, file, "", locations, &parsed_overrides, false);
+  Config config;
+  visit_fields(config, loader);
+  // A preset supplies the pipe's defaults: load again on top of them so explicit keys win.
+  if (config.pipe.preset == "paper_narrowing") {
+    config = Config{};
+    config.pipe = paper_narrowing_pipe();
+    visit_fields(config, loader);
+  }
+  validate_at(config, std::cref(locations));
+  return config;
+}
+
+std::string to_yaml(const Config& config) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  Writer writer(out);
+  visit_fields(config, writer);
+  writer.close();
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+void validate(const Config& config, const std::string& origin) {
+  validate_at(config, [&origin](const std::string&) { return origin; });
+}
+
+}  // namespace wormtune

@@ -1,0 +1,212 @@
+// Result files: atomic writes, the CSV series, the summary JSON, the files of a run.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "io/results.h"
+#include "wormtune/config_yaml.h"
+
+namespace wormtune {
+namespace {
+namespace fs = std::filesystem;
+
+// A fresh, empty directory for one test.
+fs::path scratch_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::path(::testing::TempDir()) / "wormtune_test_results" /
+                       info->test_suite_name() / info->name();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  while (std::getline(in, part, sep)) parts.push_back(part);
+  return parts;
+}
+
+double parse_double(const std::string& s) {
+  double v = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  EXPECT_EQ(r.ec, std::errc{}) << s;
+  EXPECT_EQ(r.ptr, s.data() + s.size()) << s;
+  return v;
+}
+
+TEST(WriteAtomic, CreatesDirectoriesAndReplacesWhole) {
+  const fs::path dir = scratch_dir();
+  const fs::path file = dir / "a" / "b" / "out.txt";
+  write_atomic(file, "a longer first version\n");
+  write_atomic(file, "second\n");
+  EXPECT_EQ(read_file(file), "second\n");
+  EXPECT_EQ(entries(file.parent_path()), std::vector<std::string>{"out.txt"});  // no temp file
+}
+
+TEST(WriteAtomic, FailureLeavesNoTemporaryFile) {
+  const fs::path dir = scratch_dir();
+  fs::create_directory(dir / "taken");  // a directory cannot be renamed over
+  EXPECT_THROW(write_atomic(dir / "taken", "x"), std::system_error);
+  EXPECT_EQ(entries(dir), std::vector<std::string>{"taken"});
+}
+
+// Values whose shortest decimal forms are long or extreme.
+const std::vector<double> kAwkward = {0.1, 1.0 / 3, std::numbers::pi, -2.5e17, 1e-300,
+                                      5e-324, -0.0, 123456789.123456789};
+
+wormtune::Run two_segment_run() {
+  wormtune::Run run;
+  run.ticks.segments = 2;
+  Sample s;
+  s.t = kAwkward[0];
+  s.com = kAwkward[1];
+  s.kinetic_J = kAwkward[2];
+  s.spring_J = kAwkward[3];
+  s.torsion_J = kAwkward[4];
+  s.actuator_work_J = kAwkward[5];
+  s.slip_loss_J = kAwkward[6];
+  s.x = {0.0, 0.04, 0.08 + 1e-17};
+  s.length = {0.04, kAwkward[7]};
+  s.state = {ContactState::stick, ContactState::slide_forward};
+  s.normal = {70.25, 0};
+  s.tangential = {-6.1, 0};
+  s.force = {-80, 50};
+  run.series = {s, s};
+  run.series[1].t = 0.2;
+  return run;
+}
+
+TEST(SeriesCsv, HeaderNamesEveryColumn) {
+  const auto lines = split(series_csv(two_segment_run()), '\n');
+  ASSERT_EQ(lines.size(), 3u);
+  const std::vector<std::string> header = {
+      "t_s",  "com_m",  "kinetic_J", "spring_J", "torsion_J", "actuator_work_J", "slip_loss_J",
+      "x0_m", "x1_m",   "x2_m",      "l1_m",     "l2_m",      "state1",          "state2",
+      "N1_N", "N2_N",   "T1_N",      "T2_N",     "F1_N",      "F2_N"};
+  EXPECT_EQ(split(lines[0], ','), header);
+}
+
+TEST(SeriesCsv, RowsParseBackToTheSameDoubles) {
+  const wormtune::Run run = two_segment_run();
+  const auto row = split(split(series_csv(run), '\n')[1], ',');
+  ASSERT_EQ(row.size(), 20u);
+  std::vector<double> values;
+  for (const auto& field : row) values.push_back(parse_double(field));
+  const Sample& s = run.series[0];
+  const std::vector<double> expected = {
+      s.t, s.com, s.kinetic_J, s.spring_J, s.torsion_J, s.actuator_work_J, s.slip_loss_J,
+      s.x[0], s.x[1], s.x[2], s.length[0], s.length[1], 1, 4,
+      s.normal[0], s.normal[1], s.tangential[0], s.tangential[1], s.force[0], s.force[1]};
+  ASSERT_EQ(values.size(), expected.size());
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    EXPECT_EQ(values[k], expected[k]) << "column " << k;
+    EXPECT_EQ(std::signbit(values[k]), std::signbit(expected[k])) << "column " << k;
+  }
+}
+
+TEST(SeriesCsv, RejectsASampleOfAnotherBody) {
+  wormtune::Run run = two_segment_run();
+  run.series[1].force.push_back(0);
+  EXPECT_THROW(series_csv(run), std::invalid_argument);
+}
+
+TEST(ControllerTraceCsv, TimeThenOneColumnPerValue) {
+  wormtune::Run run;
+  run.ticks.t = {0.0, 0.001};
+  run.controller_trace = {{1.0, 0.5, 0.25}, {0.9, 0.1, 1e-12}};
+  EXPECT_EQ(controller_trace_csv(run),
+            "t_s,value1,value2,value3\n0,1,0.5,0.25\n0.001,0.9,0.1,1e-12\n");
+}
+
+// Every key summary.json must have, in the order of the list in metrics.h.
+const std::vector<std::string> kSummaryKeys = {
+    "controller", "segments", "sim_time_s", "distance_m", "speed_mps", "speed_straight_mps",
+    "speed_narrowing_mps", "slip_loss_J", "impact_loss_J", "numerical_dissipation_J",
+    "actuator_work_J", "stored_energy_change_J", "energy_residual_J", "damper_loss_J",
+    "cot_steady_J_per_kg_m", "cot_max_J_per_kg_m", "cot_worst_case_estimate",
+    "cot_nonanchoring_estimate", "mean_normal_force_N", "max_normal_force_N",
+    "max_impact_impulse_Ns", "passed_narrowing", "status", "reason", "steps", "wall_time_s",
+    "halvings", "event_refinements", "newton_iterations_mean", "newton_iterations_max",
+    "active_set_max", "worst_complementarity", "min_dt_s"};
+
+TEST(SummaryJson, HasEveryKeyAndNullsForMissingValues) {
+  Summary s;
+  s.controller = "shc_feedback";
+  s.segments = 12;
+  s.speed_mps = 0.16;
+  s.passed_narrowing = true;
+  s.status = "solver_failure";
+  s.reason = "no convergence at t = 3.2 s";
+  s.steps = 42;
+  const nlohmann::json j = to_json(s);
+  for (const auto& key : kSummaryKeys) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j.size(), kSummaryKeys.size());
+  EXPECT_EQ(j["controller"], "shc_feedback");
+  EXPECT_EQ(j["segments"], 12);
+  EXPECT_EQ(j["speed_mps"], 0.16);
+  EXPECT_TRUE(j["speed_narrowing_mps"].is_null());
+  EXPECT_TRUE(j["cot_max_J_per_kg_m"].is_null());
+  EXPECT_EQ(j["passed_narrowing"], true);
+  EXPECT_EQ(j["status"], "solver_failure");
+  EXPECT_EQ(j["reason"], "no convergence at t = 3.2 s");
+  EXPECT_EQ(j["steps"], 42);
+}
+
+TEST(WriteResults, WritesEveryFileAndARerunnableConfig) {
+  const fs::path dir = scratch_dir() / "run";
+  Config config;
+  config.seed = 99;
+  config.output.dir = "somewhere/else";
+  wormtune::Run run = two_segment_run();
+  run.ticks.t = {0.0};
+  run.controller_trace = {{0.95}};
+  Summary summary;
+  summary.status = "ok";
+  write_results(dir, config, run, summary);
+
+  EXPECT_EQ(entries(dir), (std::vector<std::string>{"config.resolved.yaml", "controller_trace.csv",
+                                                     "series.csv", "summary.json"}));
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "summary.json")), to_json(summary));
+  EXPECT_EQ(read_file(dir / "series.csv"), series_csv(run));
+
+  // Rerunning the resolved config writes to the same place and changes nothing else.
+  const Config reread = load_config(dir / "config.resolved.yaml");
+  EXPECT_EQ(reread.output.dir, dir.string());
+  EXPECT_EQ(reread.seed, 99u);
+  Config expected = config;
+  expected.output.dir = dir.string();
+  EXPECT_EQ(to_yaml(reread), to_yaml(expected));
+
+  // A run without a controller trace leaves no stale one behind.
+  run.controller_trace.clear();
+  write_results(dir, config, run, summary);
+  EXPECT_FALSE(fs::exists(dir / "controller_trace.csv"));
+}
+
+}  // namespace
+}  // namespace wormtune
