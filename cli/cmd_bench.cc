@@ -41,12 +41,13 @@ Timing time_run(const Config& config, int repeats) {
   return {walls[walls.size() / 2], run.stats.steps, run.t_end, to_string(run.status)};
 }
 
-// The paper's narrowing pipe stretched with the body, so that a longer worm meets the
-// same obstacle at the same relative place.
+// The paper's setup grown with the body: the same six segments per wave, and the narrowing
+// pipe stretched so that a longer worm meets the obstacle at the same relative place.
 Config scaled_setup(int segments, double duration_s) {
   Config c;
   c.body.segments = segments;
   const double scale = segments / 12.0;
+  c.controller.sine.waves *= scale;
   c.pipe = paper_narrowing_pipe();
   c.pipe.length_m *= scale;
   for (Narrowing& nw : c.pipe.narrowings) {
@@ -93,9 +94,10 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--sizes", args->sizes, "segment counts of the scaling table")->check(CLI::Range(3, 10000));
   sub->footer(
       "Times whole runs (no time series kept, nothing written). The paper case is the 14 s\n"
-      "trial of the 12-segment worm under the clipped sine in the 1.6 m narrowing pipe; the\n"
-      "scaling cases stretch that pipe with the body. Cost per step should grow linearly\n"
-      "with the number of segments: the last column should stay flat.");
+      "trial of the 12-segment worm under the clipped sine in the 1.6 m narrowing pipe (it\n"
+      "ends when the head leaves the pipe); the scaling cases keep six segments per wave and\n"
+      "stretch that pipe with the body. Cost per step should grow linearly with the number\n"
+      "of segments: the last column should stay flat.");
   return {sub, [args] { return run_bench(*args); }};
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "wormtune/segment.h"
@@ -78,7 +79,9 @@ std::string describe_failure(const StepResult& r, double t, double dt) {
   std::string what = r.outcome == StepResult::Outcome::length_limit
                          ? "a segment was driven to length 0 or 2 l0"
                          : "the contact step did not converge";
-  return what + " at t = " + std::to_string(t) + " s even with dt = " + std::to_string(dt) + " s";
+  char where[96];
+  std::snprintf(where, sizeof where, " at t = %.6f s, even with the smallest step dt = %.3g s", t, dt);
+  return what + where;
 }
 
 }  // namespace

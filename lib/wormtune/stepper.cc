@@ -24,7 +24,8 @@ constexpr double stick_compliance = 1e-10;
 // The same role for the multipliers of the velocity projection.
 constexpr double projection_compliance = 1e-12;
 constexpr int max_newton = 30;
-constexpr int max_active_set_passes = 24;
+// A block of contacts that reverses its slip changes one mode per pass, two passes each.
+constexpr int max_active_set_passes = 96;
 
 }  // namespace
 
