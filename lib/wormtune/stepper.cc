@@ -154,8 +154,9 @@ StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt,
   for (int k = 0; k < n_; ++k) {
     s.mode[k] = (fresh_[k] && sticking(mode_[k])) ? ContactState::impact : mode_[k];
     s.anchor[k] = anchor_[k];
-    s.N[k] = N_[k];
-    s.T[k] = T_[k];
+    const bool contact = on_wall(mode_[k]);  // a free segment's forces are exactly zero,
+    s.N[k] = contact ? N_[k] : 0.0;          // not Newton's round-off
+    s.T[k] = contact ? T_[k] : 0.0;
   }
   for (int j = 0; j <= n_; ++j) s.x[j] += u_[j];
   s.v = v1_;
