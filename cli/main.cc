@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
       "config keys are in README.md. Example:\n"
       "  wormtune simulate my.yaml --set controller.type=shc --out results/shc");
 
-  const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app)};
+  const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),
+                                         add_shc_analyze_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
