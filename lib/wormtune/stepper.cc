@@ -48,7 +48,7 @@ Stepper::Stepper(const Model& model)
       n_(model.n),
       jac_(3 * model.n + 1, band, band),
       proj_(3 * model.n + 1, band, band),
-      u_(n_ + 1), v1_(n_ + 1), N_(n_), T_(n_), mode_(n_), anchor_(n_), fresh_(n_), tries_(n_), mask_(n_),
+      u_(n_ + 1), v1_(n_ + 1), N_(n_), T_(n_), mode_(n_), anchor_(n_), fresh_(n_), tries_(n_), mask_(n_), active_(3 * n_ + 1, 1),
       residual_(3 * n_ + 1), delta_(3 * n_ + 1),
       l0s_(n_), xb0s_(n_), U0_(n_), h0_(n_), r0_(n_), phi0_(n_), cone_(n_),
       l1s_(n_), phi1_(n_), theta_mid_(n_ + 1) {}
@@ -164,9 +164,17 @@ StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt,
   return r;
 }
 
+// The unknowns of the Newton system: every displacement, and N and T of the contacts.
+void Stepper::select_newton_unknowns() {
+  for (int j = 0; j <= n_; ++j) active_[ix(j)] = 1;
+  for (int k = 0; k < n_; ++k) active_[iN(k)] = active_[iT(k)] = on_wall(mode_[k]);
+  jac_.set_active(active_);
+}
+
 // Newton's method on the smooth system of the current modes; keeps every length inside
 // (0, 2 l0), where the spring law is defined.
 bool Stepper::newton(const BodyState& s0, std::span<const double> force, double dt, StepResult& r) {
+  select_newton_unknowns();
   const double tol_x = 1e-12 * model_.l0;
   // Forces are resolved no better than a few ulps of length times the stiffest coupling:
   // the inertia 2m/dt^2, or 1/compliance for the indeterminate forces of adjacent sticks.
@@ -263,20 +271,18 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
     residual_[ix(k)] += Q - A;
     residual_[ix(k + 1)] += -Q - A;
 
-    // Constraint rows.
+    // Constraint rows; a free segment's N and T are not unknowns (select_newton_unknowns).
     const bool contact = on_wall(mode_[k]);
-    const double h1 = law_.height(lb);
-    const double gslope = pipe.slope(xb1);
-    residual_[iN(k)] = contact ? w * (2.0 * pipe.radius(xb1) - h1) : N_[k];
     double mu = 0.0, sigma = 0.0;
-    if (!contact) {
-      residual_[iT(k)] = T_[k];
-    } else if (sticking(mode_[k])) {
-      residual_[iT(k)] = w * ((xb0 - anchor_[k]) + 0.5 * (u_[k] + u_[k + 1]) + stick_compliance * T_[k]);
-    } else {
-      sigma = mode_[k] == ContactState::slide_forward ? 1.0 : -1.0;
-      mu = sigma > 0 ? model_.mu_k_forward : model_.mu_k_backward;
-      residual_[iT(k)] = T_[k] + mu * cone_[k] * sigma * N_[k];
+    if (contact) {
+      residual_[iN(k)] = w * (2.0 * pipe.radius(xb1) - law_.height(lb));
+      if (sticking(mode_[k])) {
+        residual_[iT(k)] = w * ((xb0 - anchor_[k]) + 0.5 * (u_[k] + u_[k + 1]) + stick_compliance * T_[k]);
+      } else {
+        sigma = mode_[k] == ContactState::slide_forward ? 1.0 : -1.0;
+        mu = sigma > 0 ? model_.mu_k_forward : model_.mu_k_backward;
+        residual_[iT(k)] = T_[k] + mu * cone_[k] * sigma * N_[k];
+      }
     }
     if (!jacobian) continue;
 
@@ -295,6 +301,7 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
     // Torsion couples the neighbours' lengths through the joint angles.
     if (a) add_length_derivative(k - 1, kt * 0.5 * law_.dangle(l1s_[k - 1]) * P.value);
     if (b) add_length_derivative(k + 1, kt * 0.5 * law_.dangle(l1s_[k + 1]) * P.value);
+    if (!contact) continue;
     // Wall force terms: dQ/dN = -H, dA/dN = R, dA/dT = 1, dA/dxbar1 = N dR.
     for (int node : {k, k + 1}) {
       double side = node == k ? 1.0 : -1.0;
@@ -303,16 +310,10 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
       jac_.add(ix(node), ix(k), -0.5 * N_[k] * R.d_db);
       jac_.add(ix(node), ix(k + 1), -0.5 * N_[k] * R.d_db);
     }
-    if (contact) {
-      const double dg_dl = -law_.dheight(lb);
-      jac_.add(iN(k), ix(k), w * (gslope - dg_dl));
-      jac_.add(iN(k), ix(k + 1), w * (gslope + dg_dl));
-    } else {
-      jac_.add(iN(k), iN(k), 1.0);
-    }
-    if (!contact) {
-      jac_.add(iT(k), iT(k), 1.0);
-    } else if (sticking(mode_[k])) {
+    const double gslope = pipe.slope(xb1), dg_dl = -law_.dheight(lb);
+    jac_.add(iN(k), ix(k), w * (gslope - dg_dl));
+    jac_.add(iN(k), ix(k + 1), w * (gslope + dg_dl));
+    if (sticking(mode_[k])) {
       jac_.add(iT(k), ix(k), 0.5 * w);
       jac_.add(iT(k), ix(k + 1), 0.5 * w);
       jac_.add(iT(k), iT(k), w * stick_compliance);
@@ -337,11 +338,13 @@ double Stepper::jacobian_mismatch(const BodyState& s, std::span<const double> fo
     return idx % 3 == 0 ? u_[idx / 3] : (idx % 3 == 1 ? N_[idx / 3] : T_[idx / 3]);
   };
   load();
+  select_newton_unknowns();
   assemble(s, force, dt, true);
   const int size = 3 * n_ + 1;
   double worst = 0.0;
   std::vector<double> plus(size), minus(size);
   for (int col = 0; col < size; ++col) {
+    if (!active_[col]) continue;
     const double h = col % 3 == 0 ? 1e-9 * model_.l0 : 1e-6;
     load();
     variable(col) += h;
@@ -354,6 +357,7 @@ double Stepper::jacobian_mismatch(const BodyState& s, std::span<const double> fo
     load();
     assemble(s, force, dt, true);
     for (int row = 0; row < size; ++row) {
+      if (!active_[row]) continue;
       double fd = (plus[row] - minus[row]) / (2 * h);
       double an = jac_.at(row, col);
       double scale = std::max({std::abs(fd), std::abs(an), 1e-6 * 2.0 * model_.m / (dt * dt)});
@@ -428,6 +432,11 @@ bool Stepper::update_modes(double dt) {
 // stick) in the kinetic-energy metric. Returns the kinetic energy removed.
 double Stepper::project_velocities(std::span<const char> constrained) {
   const double m = model_.m;
+  for (int k = 0; k < n_; ++k) {
+    active_[iN(k)] = constrained[k];
+    active_[iT(k)] = constrained[k] && sticking(mode_[k]);
+  }
+  proj_.set_active(active_);
   proj_.clear();
   std::vector<double>& rhs = delta_;
   std::fill(rhs.begin(), rhs.end(), 0.0);
@@ -439,11 +448,7 @@ double Stepper::project_velocities(std::span<const char> constrained) {
   }
   bool any = false;
   for (int k = 0; k < n_; ++k) {
-    if (!constrained[k]) {
-      proj_.add(iN(k), iN(k), 1.0);
-      proj_.add(iT(k), iT(k), 1.0);
-      continue;
-    }
+    if (!constrained[k]) continue;
     any = true;
     const double l = length1(k);
     const double xb = xbar1(k);
@@ -460,8 +465,6 @@ double Stepper::project_velocities(std::span<const char> constrained) {
         proj_.add(iT(k), ix(k + side), 0.5);
       }
       proj_.add(iT(k), iT(k), -projection_compliance);
-    } else {
-      proj_.add(iT(k), iT(k), 1.0);
     }
   }
   if (!any || !proj_.solve(rhs)) return 0.0;

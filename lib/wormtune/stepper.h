@@ -77,6 +77,7 @@ class Stepper {
 
  private:
   void begin(const BodyState& s, double dt);
+  void select_newton_unknowns();
   bool newton(const BodyState& s0, std::span<const double> force, double dt, StepResult& r);
   void assemble(const BodyState& s0, std::span<const double> force, double dt, bool jacobian);
   std::span<const double> external_;  // the current step's external node forces, or empty
@@ -99,6 +100,7 @@ class Stepper {
   std::vector<char> fresh_;          // contact is new this step (was free at its start)
   std::vector<int> tries_;           // modes tried for a new contact in this step
   std::vector<char> mask_;           // contacts a velocity projection constrains
+  std::vector<char> active_;         // unknowns of the system being solved, 3n+1
   std::vector<double> residual_, delta_;
   // Per segment at the start of the step: length, contact point, spring energy, height,
   // pipe radius there, link angle, friction-cone factor sqrt(1 + r'^2).
