@@ -50,7 +50,7 @@ Stepper::Stepper(const Model& model)
       proj_(3 * model.n + 1, band, band),
       u_(n_ + 1), v1_(n_ + 1), N_(n_), T_(n_), mode_(n_), anchor_(n_), fresh_(n_), tries_(n_), mask_(n_), active_(3 * n_ + 1, 1),
       residual_(3 * n_ + 1), delta_(3 * n_ + 1),
-      l0s_(n_), xb0s_(n_), U0_(n_), h0_(n_), r0_(n_), phi0_(n_), cone_(n_),
+      l0s_(n_), xb0s_(n_), vb0s_(n_), U0_(n_), h0_(n_), r0_(n_), phi0_(n_), cone_(n_),
       l1s_(n_), phi1_(n_), theta_mid_(n_ + 1) {}
 
 // Contact modes start as they ended the last step (a new impact now counts as a stick);
@@ -66,6 +66,7 @@ void Stepper::begin(const BodyState& s, double dt) {
     T_[k] = contact ? s.T[k] : 0.0;
     l0s_[k] = s.x[k + 1] - s.x[k];
     xb0s_[k] = 0.5 * (s.x[k] + s.x[k + 1]);
+    vb0s_[k] = 0.5 * (s.v[k] + s.v[k + 1]);
     phi0_[k] = law_.angle(l0s_[k]);
     U0_[k] = law_.spring_energy(l0s_[k]);
     h0_[k] = law_.height(l0s_[k]);
@@ -98,6 +99,7 @@ StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt,
     r.outcome = StepResult::Outcome::not_converged;
     return r;
   }
+  arrest_stopped_slips(dt);
   for (int k = 0; k < n_; ++k) {
     ContactState before = s.mode[k] == ContactState::impact ? ContactState::stick : s.mode[k];
     r.event = r.event || mode_[k] != before;
@@ -134,16 +136,18 @@ StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt,
     v1_[j] = 2.0 * u_[j] / dt - s.v[j];
     kinetic0 += 0.5 * m * s.v[j] * s.v[j];
   }
-  // Inelastic end of step: first the contacts that persist (what the scheme removes there is
-  // numerical), then with the new ones added (an impact). The two projections are nested
-  // in the kinetic-energy metric, so their losses add up exactly.
-  bool any_fresh = false;
+  // Inelastic end of step: first the contacts that kept their mode (what the scheme removes
+  // there is numerical, and vanishes as dt shrinks), then with the new contacts and the
+  // changed modes added (an impact, e.g. a sliding neighbour arrested by a landing). The
+  // two projections are nested in the kinetic-energy metric, so their losses add up exactly.
+  bool any_change = false;
   for (int k = 0; k < n_; ++k) {
-    mask_[k] = on_wall(mode_[k]) && !fresh_[k];
-    any_fresh = any_fresh || fresh_[k];
+    const ContactState before = s.mode[k] == ContactState::impact ? ContactState::stick : s.mode[k];
+    mask_[k] = on_wall(mode_[k]) && !fresh_[k] && mode_[k] == before;
+    any_change = any_change || (on_wall(mode_[k]) && !mask_[k]);
   }
   e.numerical += project_velocities(mask_);
-  if (any_fresh) {
+  if (any_change) {
     for (int k = 0; k < n_; ++k) mask_[k] = on_wall(mode_[k]);
     e.impact += project_velocities(mask_);
   }
@@ -411,7 +415,7 @@ bool Stepper::update_modes(double dt) {
       if (excess > 0.0)
         propose(k, 2, excess, T_[k] > 0 ? ContactState::slide_backward : ContactState::slide_forward);
     } else {
-      double sigma = mode_[k] == ContactState::slide_forward ? 1.0 : -1.0;
+      const double sigma = mode_[k] == ContactState::slide_forward ? 1.0 : -1.0;
       if (sigma * shift < 0.0) propose(k, 3, std::abs(shift), ContactState::stick);  // it stopped
     }
   }
@@ -426,6 +430,24 @@ bool Stepper::update_modes(double dt) {
   }
   if (sticking(best_next)) anchor_[best] = xb0s_[best];
   return false;
+}
+
+// A slip that moved forward over the step but whose end-of-step velocity (midpoint rule:
+// 2 shift/dt - v0) points backward, and would not without its friction impulse 2 T dt
+// on its two nodes, was stopped by friction within the step: it sticks from the end of the
+// step on, where the velocity projection arrests it, instead of leaving the step sliding
+// backward (Coulomb friction cannot reverse a slip).
+void Stepper::arrest_stopped_slips(double dt) {
+  for (int k = 0; k < n_; ++k) {
+    if (!on_wall(mode_[k]) || sticking(mode_[k])) continue;
+    const double sigma = mode_[k] == ContactState::slide_forward ? 1.0 : -1.0;
+    const double v_end = 2.0 * 0.5 * (u_[k] + u_[k + 1]) / dt - vb0s_[k];
+    const double v_unrubbed = v_end - T_[k] * dt / model_.m;
+    if (sigma * v_end < 0.0 && sigma * v_unrubbed >= 0.0) {
+      mode_[k] = ContactState::stick;
+      anchor_[k] = xbar1(k);
+    }
+  }
 }
 
 // Projects v1_ onto {J v = 0} for the masked contacts (normal, and tangential where they

@@ -82,6 +82,7 @@ class Stepper {
   void assemble(const BodyState& s0, std::span<const double> force, double dt, bool jacobian);
   std::span<const double> external_;  // the current step's external node forces, or empty
   bool update_modes(double dt);
+  void arrest_stopped_slips(double dt);
   double project_velocities(std::span<const char> constrained);
   double complementarity() const;
 
@@ -102,9 +103,9 @@ class Stepper {
   std::vector<char> mask_;           // contacts a velocity projection constrains
   std::vector<char> active_;         // unknowns of the system being solved, 3n+1
   std::vector<double> residual_, delta_;
-  // Per segment at the start of the step: length, contact point, spring energy, height,
-  // pipe radius there, link angle, friction-cone factor sqrt(1 + r'^2).
-  std::vector<double> l0s_, xb0s_, U0_, h0_, r0_, phi0_, cone_;
+  // Per segment at the start of the step: length, contact point and its velocity, spring
+  // energy, height, pipe radius there, link angle, friction-cone factor sqrt(1 + r'^2).
+  std::vector<double> l0s_, xb0s_, vb0s_, U0_, h0_, r0_, phi0_, cone_;
   // Of the current iterate: length, link angle, joint angles at mid-step (n+1).
   std::vector<double> l1s_, phi1_, theta_mid_;
 };

@@ -1,0 +1,384 @@
+// Energy tests (MODEL.md sections 1 and 5): the ledger W = L + dE + D closes on full trials;
+// the discrete-gradient step conserves the energy of a free body exactly; slip loss and
+// distance converge with the step; the scheme's own dissipation D vanishes with the step;
+// and the contact laws hold at every step of a narrowing-pipe run, checked independently.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+#include "wormtune/config.h"
+#include "wormtune/model.h"
+#include "wormtune/pipe.h"
+#include "wormtune/simulate.h"
+#include "wormtune/sine_controller.h"
+#include "wormtune/stepper.h"
+
+namespace wormtune {
+namespace {
+
+// Closed-form body energies (MODEL.md 1), written out independently of the library.
+constexpr double l0 = 0.040, K = 13.0;
+double height(double l) { return 2.0 * std::sqrt(l0 * l0 - 0.25 * l * l); }
+double spring_energy(double l) {
+  return -(2.0 * K * l0 / std::numbers::pi) * std::log(std::cos(0.5 * std::numbers::pi * (l - l0) / l0));
+}
+double body_energy(const Model& model, const BodyState& s) {
+  double e = 0.0;
+  for (int k = 0; k < model.n; ++k) e += spring_energy(s.x[k + 1] - s.x[k]);
+  for (int k = 0; k + 1 < model.n; ++k) {
+    double theta = std::acos((s.x[k + 2] - s.x[k + 1]) / (2 * l0)) - std::acos((s.x[k + 1] - s.x[k]) / (2 * l0));
+    e += 0.5 * model.k_torsion * theta * theta;
+  }
+  for (double v : s.v) e += 0.5 * model.m * v * v;
+  return e;
+}
+
+// The ledger sums ~1e4 step terms of ~1e-3 J each exactly as computed; its residual is
+// round-off, ~1e-13 of the actuator work. 1e-8 (the brief's bound) leaves a wide margin
+// while any missing or double-booked term (>= 1e-6 of W in practice) fails it.
+constexpr double kLedgerRel = 1e-8;
+
+Config trial(bool narrowing, double duration, double dt) {
+  Config c;
+  if (narrowing) c.pipe = paper_narrowing_pipe();
+  c.sim.duration_s = duration;
+  c.sim.dt_max_s = dt;
+  c.sim.control_dt_s = 1e-3;
+  c.sim.event_dt_s = dt;
+  c.output.every_s = 0.1;
+  return c;
+}
+
+// Full trials (14 s or until the head leaves the 1.6 m pipe), run once for the suite.
+class FullTrial : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    straight_ = new wormtune::Run(simulate(trial(false, 14.0, 1e-3)));
+    narrowing_ = new wormtune::Run(simulate(trial(true, 14.0, 1e-3)));
+  }
+  static void TearDownTestSuite() {
+    delete straight_;
+    delete narrowing_;
+  }
+  static void expect_ledger_closes(const wormtune::Run& r, const char* name) {
+    ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
+    const EnergyLedger& L = r.ledger;
+    std::printf("[ measured ] %s: t_end %.3f s, W %.4f J, slip %.4f, impact %.4f, numerical %.3e, stored %.4f, "
+                "residual %.3e J (%.2e of W)\n",
+                name, r.t_end, L.actuator_work_J, L.slip_loss_J, L.impact_loss_J, L.numerical_dissipation_J,
+                L.stored_change_J(), L.residual_J(), L.residual_J() / L.actuator_work_J);
+    EXPECT_GT(r.t_end, 5.0);  // a real trial, not an early stop
+    EXPECT_GT(L.actuator_work_J, 1.0);
+    EXPECT_LT(std::abs(L.residual_J()), kLedgerRel * L.actuator_work_J);
+    // Every loss is a loss. Round-off of a zero term may come out at -1e-15 J.
+    EXPECT_GT(L.slip_loss_J, 0.0);
+    EXPECT_GE(L.impact_loss_J, -1e-12);
+    EXPECT_GE(L.damper_loss_J, 0.0);
+    EXPECT_GE(L.numerical_dissipation_J, -1e-12);
+    // The scheme's own dissipation is a small share of the slip loss the study measures.
+    EXPECT_LT(L.numerical_dissipation_J, 1e-2 * L.slip_loss_J);
+  }
+  static wormtune::Run* straight_;
+  static wormtune::Run* narrowing_;
+};
+wormtune::Run* FullTrial::straight_ = nullptr;
+wormtune::Run* FullTrial::narrowing_ = nullptr;
+
+TEST_F(FullTrial, LedgerClosesInTheStraightPipe) { expect_ledger_closes(*straight_, "straight"); }
+
+TEST_F(FullTrial, LedgerClosesInTheNarrowingPipe) { expect_ledger_closes(*narrowing_, "narrowing"); }
+
+TEST_F(FullTrial, ComplementarityHoldsOverTheNarrowingTrial) {
+  const wormtune::Run& r = *narrowing_;
+  ASSERT_EQ(r.status, RunStatus::ok) << r.reason;
+  std::printf("[ measured ] narrowing: worst complementarity %.3e (tolerance %.0e), %ld steps, %ld halvings\n",
+              r.stats.worst_complementarity, Stepper::complementarity_tolerance, r.stats.steps, r.stats.halvings);
+  EXPECT_LT(r.stats.worst_complementarity, Stepper::complementarity_tolerance);
+  // The head did pass the narrowing: the contact laws were tested on the sloped walls.
+  EXPECT_GT(r.ticks.com.back(), 1.016);
+}
+
+// ---------------------------------------------------------------------------------------
+// The discrete gradient conserves energy.
+
+TEST(PhysicsEnergy, FreeBodyConservesEnergyExactly) {
+  // Off the wall, unforced, undamped: the implicit-midpoint discrete-gradient step must
+  // conserve spring + torsion + kinetic energy up to round-off (backward Euler would lose
+  // a large fraction in 5 s). Unequal initial lengths excite the springs and the torsion.
+  // Energy recomputed from the state with the closed-form laws; 1e-10 relative: Newton
+  // stops at 1e-12 l0 per step, which bounds the energy error per step to ~1e-13.
+  Config c;
+  const Model model(c);
+  Stepper stepper(model);
+  BodyState s = initial_state(model);
+  for (int j = 1; j <= model.n; ++j) s.x[j] = s.x[j - 1] + (j % 2 ? 0.035 : 0.045);
+  const std::vector<double> force(model.n, 0.0);
+  const double E0 = body_energy(model, s);
+  double com0 = 0.0;
+  for (double x : s.x) com0 += x / (model.n + 1);
+  double worst = 0.0, numerical = 0.0, ledger = 0.0;
+  for (int step = 0; step < 5000; ++step) {
+    StepResult r = stepper.step(s, force, 1e-3);
+    ASSERT_EQ(r.outcome, StepResult::Outcome::accepted) << "step " << step;
+    for (int k = 0; k < model.n; ++k) ASSERT_EQ(s.mode[k], ContactState::free) << "touched the wall";
+    worst = std::max(worst, std::abs(body_energy(model, s) - E0));
+    numerical += r.energy.numerical;
+    ledger += r.energy.spring + r.energy.torsion + r.energy.kinetic;
+  }
+  double com = 0.0;
+  for (double x : s.x) com += x / (model.n + 1);
+  std::printf("[ measured ] free body: E0 %.6f J, worst |E - E0| %.3e J over 5 s\n", E0, worst);
+  EXPECT_GT(E0, 0.01);
+  EXPECT_LT(worst, 1e-10 * E0);
+  EXPECT_LT(std::abs(ledger), 1e-10 * E0);
+  EXPECT_EQ(numerical, 0.0);  // no contact, no projection
+  EXPECT_NEAR(com, com0, 1e-12);
+}
+
+// ---------------------------------------------------------------------------------------
+// Convergence with the step.
+
+// What the smooth part of the scheme may dissipate: round-off against the actuator work.
+constexpr double kNegligibleRel = 1e-8;
+
+struct StepPair {
+  wormtune::Run coarse, fine;
+};
+
+StepPair run_pair(bool narrowing) {
+  Config coarse = trial(narrowing, 5.0, 1e-3), fine = trial(narrowing, 5.0, 2.5e-4);
+  if (narrowing) coarse.body.start_m = fine.body.start_m = 0.3;  // the head enters the narrowing at once
+  return {simulate(coarse), simulate(fine)};
+}
+
+void expect_converged(const StepPair& p, const char* name) {
+  ASSERT_EQ(p.coarse.status, RunStatus::ok) << p.coarse.reason;
+  ASSERT_EQ(p.fine.status, RunStatus::ok) << p.fine.reason;
+  const double dc = p.coarse.ticks.com.back() - p.coarse.ticks.com.front();
+  const double df = p.fine.ticks.com.back() - p.fine.ticks.com.front();
+  const EnergyLedger &a = p.coarse.ledger, &b = p.fine.ledger;
+  std::printf("[ measured ] %s, 5 s, dt 1 ms vs 0.25 ms: COM %.5f vs %.5f m, slip %.5f vs %.5f J, "
+              "numerical %.3e vs %.3e J, impact %.4f vs %.4f J\n",
+              name, dc, df, a.slip_loss_J, b.slip_loss_J, a.numerical_dissipation_J, b.numerical_dissipation_J,
+              a.impact_loss_J, b.impact_loss_J);
+  // 5%: the brief's bound for the quantities the study reports (measured <= 1.2%).
+  EXPECT_NEAR(dc, df, 0.05 * df);
+  EXPECT_NEAR(a.slip_loss_J, b.slip_loss_J, 0.05 * b.slip_loss_J);
+  EXPECT_LT(std::abs(a.residual_J()), kLedgerRel * a.actuator_work_J);
+  EXPECT_LT(std::abs(b.residual_J()), kLedgerRel * b.actuator_work_J);
+  // The smooth part of the scheme conserves energy (discrete gradients): what it removes
+  // away from contact events is round-off. The losses at contact events (booked as impact)
+  // converge, and so does the total dissipation.
+  EXPECT_LT(std::abs(a.numerical_dissipation_J), kNegligibleRel * a.actuator_work_J);
+  EXPECT_LT(std::abs(b.numerical_dissipation_J), kNegligibleRel * b.actuator_work_J);
+  EXPECT_NEAR(a.impact_loss_J, b.impact_loss_J, 0.15 * b.impact_loss_J);
+  const double total_a = a.slip_loss_J + a.impact_loss_J + a.numerical_dissipation_J;
+  const double total_b = b.slip_loss_J + b.impact_loss_J + b.numerical_dissipation_J;
+  EXPECT_NEAR(total_a, total_b, 0.05 * total_b);
+}
+
+TEST(PhysicsEnergy, StraightPipeConvergesWithTheStep) { expect_converged(run_pair(false), "straight"); }
+
+TEST(PhysicsEnergy, NarrowingPipeConvergesWithTheStep) { expect_converged(run_pair(true), "narrowing"); }
+
+// The event losses (velocity jumps at mode changes, booked as impact) split by cause, from
+// the stepper driven at a fixed step under the paper's sine (as simulate() with event_dt =
+// dt_max). `smooth` sums the steps in which no segment reached the wall: there the jumps
+// are slips stopped or started by friction within a step, a localisation error that must
+// fall with the step (each stop leaves ~ m (a dt)^2). `with_new_contacts` sums the steps
+// with a new contact: real inelastic impacts, which do not vanish.
+struct Dissipation {
+  double smooth = 0.0, with_new_contacts = 0.0;
+};
+
+Dissipation split_dissipation(double dt) {
+  Config c;
+  const Model model(c);
+  Stepper stepper(model);
+  SineController controller(c.controller.sine, model.n);
+  BodyState s = initial_state(model);
+  std::vector<double> force(model.n);
+  std::vector<ContactState> before(model.n);
+  Dissipation d;
+  const int per_tick = static_cast<int>(std::lround(1e-3 / dt));
+  for (int tick = 0; tick < 5000; ++tick) {
+    ControlInput in;
+    in.t = tick * 1e-3;
+    controller.tick(in, force);
+    for (int q = 0; q < per_tick; ++q) {
+      before = s.mode;
+      StepResult r = stepper.step(s, force, dt);
+      EXPECT_EQ(r.outcome, StepResult::Outcome::accepted) << "t = " << in.t;
+      if (r.outcome != StepResult::Outcome::accepted) return d;
+      bool fresh = false;
+      for (int k = 0; k < model.n; ++k) fresh = fresh || (!on_wall(before[k]) && on_wall(s.mode[k]));
+      (fresh ? d.with_new_contacts : d.smooth) += r.energy.impact;
+    }
+  }
+  return d;
+}
+
+TEST(PhysicsEnergy, EventLossesAwayFromImpactsVanishWithTheStep) {
+  const Dissipation coarse = split_dissipation(1e-3), fine = split_dissipation(2.5e-4);
+  std::printf("[ measured ] event losses over 5 s, 1 ms vs 0.25 ms: steps without new contacts "
+              "%.3e vs %.3e J, steps with new contacts %.3e vs %.3e J\n",
+              coarse.smooth, fine.smooth, coarse.with_new_contacts, fine.with_new_contacts);
+  EXPECT_GT(coarse.smooth, 0.0);
+  // First order would be 4x for a 4x smaller step; 2x allows for the events' spread.
+  EXPECT_LT(fine.smooth, coarse.smooth / 2.0);
+  // Real impacts stay: within 25% of each other.
+  EXPECT_NEAR(fine.with_new_contacts, coarse.with_new_contacts, 0.25 * coarse.with_new_contacts);
+}
+
+TEST(PhysicsEnergy, ArrestOfASlidingNeighbourByANewContactIsBookedAsImpact) {
+  // Minimal state: segment 1 slides backward on the wall at 4 cm/s; segment 0, off the wall
+  // and shortening, lands in the middle of the step while its contact point moves forward
+  // (the paper's rule makes it slide). Both lengths are then held, so the two contact points
+  // move together: the impact arrests segment 1, which sticks. All the kinetic energy the
+  // step's projection removes is due to the impact; the scheme's own share (numerical) is
+  // O(dt^2) and must be negligible. Measured at dt = 1 ms: numerical 1.60e-4 J
+  // (= 2 m v^2/2 of segment 1's nodes at 4 cm/s), impact 3.37e-4 J: the arrest of the
+  // persisting contact is booked as numerical dissipation, so D does not vanish with dt.
+  const double r = 0.038, lc = 2.0 * std::sqrt(l0 * l0 - r * r), dt = 1e-3;
+  const double v_slide = -0.04, ldot = -0.2;
+  Config c;
+  c.body.segments = 3;
+  const Model model(c);
+  Stepper stepper(model);
+  BodyState s = initial_state(model);
+  const double l_start = lc - ldot * 0.5 * dt;  // reaches lc half-way through the step
+  s.x = {0.0, l_start, l_start + lc, l_start + lc + l0};
+  s.v = {v_slide - ldot, v_slide, v_slide, v_slide};
+  s.mode = {ContactState::free, ContactState::slide_backward, ContactState::free};
+  s.N = {0.0, 15.0, 0.0};
+  const std::vector<double> force = {0.0, -41.47, 0.0};
+  StepResult res = stepper.step(s, force, dt);
+  ASSERT_EQ(res.outcome, StepResult::Outcome::accepted);
+  ASSERT_TRUE(on_wall(s.mode[0]));  // the impact happened
+  const double removed = res.energy.numerical + res.energy.impact;
+  std::printf("[ measured ] landing next to a slide: modes %d%d%d, numerical %.3e J, impact %.3e J\n",
+              static_cast<int>(s.mode[0]), static_cast<int>(s.mode[1]), static_cast<int>(s.mode[2]),
+              res.energy.numerical, res.energy.impact);
+  EXPECT_GT(removed, 1e-4);
+  EXPECT_LT(res.energy.numerical, 1e-3 * removed);
+
+  BodyState control = initial_state(model);
+  control.x = {0.0, 0.036, 0.036 + lc, 0.036 + lc + l0};  // segment 0 well off the wall
+  std::fill(control.v.begin(), control.v.end(), v_slide);
+  control.mode = {ContactState::free, ContactState::slide_backward, ContactState::free};
+  control.N = {0.0, 15.0, 0.0};
+  Stepper stepper2(model);
+  const std::vector<double> press = {0.0, -60.0, 0.0};  // keeps segment 1 on the wall here
+  StepResult res2 = stepper2.step(control, press, dt);
+  ASSERT_EQ(res2.outcome, StepResult::Outcome::accepted);
+  EXPECT_EQ(control.mode[1], ContactState::slide_backward);
+  EXPECT_LT(std::abs(res2.energy.numerical), 1e-12);
+}
+
+// ---------------------------------------------------------------------------------------
+// The contact laws at every step, checked independently of the solver's own residual.
+
+// One step of dt, halving on failure as simulate() does; returns whether one step did it.
+bool advance(Stepper& stepper, BodyState& s, std::span<const double> force, double dt, int depth = 0) {
+  if (stepper.step(s, force, dt).outcome == StepResult::Outcome::accepted) return true;
+  EXPECT_LT(depth, 12) << "step failed even at dt = " << dt;
+  if (depth >= 12) return false;
+  advance(stepper, s, force, 0.5 * dt, depth + 1);
+  advance(stepper, s, force, 0.5 * dt, depth + 1);
+  return false;
+}
+
+TEST(PhysicsContactLaws, EveryStepOfANarrowingRunSatisfiesSignoriniAndCoulomb) {
+  Config c = trial(true, 6.0, 1e-3);
+  c.body.start_m = 0.3;  // through the converging and most of the diverging part in 6 s
+  const Model model(c);
+  Stepper stepper(model);
+  SineController controller(c.controller.sine, model.n);
+  BodyState s = initial_state(model);
+  std::vector<double> force(model.n);
+  const Pipe& pipe = model.pipe;
+  // Gaps in l0 (the solver closes them to ~1e-12 l0); forces relative to K as the solver's
+  // complementarity_tolerance; the stick compliance lets a contact point give by 1e-10 m/N.
+  const double gap_tol = Stepper::complementarity_tolerance * l0;
+  const double force_tol = Stepper::complementarity_tolerance * K;
+  long checked[5] = {0, 0, 0, 0, 0}, halved = 0;
+  double max_slope = 0.0;
+  for (int tick = 0; tick < 6000; ++tick) {
+    ControlInput in;
+    in.t = tick * 1e-3;
+    controller.tick(in, force);
+    const BodyState s0 = s;
+    const bool single = advance(stepper, s, force, 1e-3);
+    if (HasFatalFailure()) return;
+    halved += !single;
+    for (int k = 0; k < model.n; ++k) {
+      const double l = s.x[k + 1] - s.x[k];
+      const double xbar = 0.5 * (s.x[k] + s.x[k + 1]), xbar0 = 0.5 * (s0.x[k] + s0.x[k + 1]);
+      const double gap = 2.0 * pipe.radius(xbar) - height(l);
+      const double cone = std::sqrt(1.0 + std::pow(pipe.slope(xbar0), 2));
+      const ContactState m = s.mode[k];
+      ++checked[static_cast<int>(m)];
+      SCOPED_TRACE(::testing::Message() << "t = " << in.t << ", segment " << k << ", mode " << static_cast<int>(m));
+      if (!on_wall(m)) {
+        ASSERT_GE(gap, -gap_tol);
+        continue;
+      }
+      max_slope = std::max(max_slope, std::abs(pipe.slope(xbar)));
+      ASSERT_NEAR(gap, 0.0, gap_tol);
+      ASSERT_GE(s.N[k], -force_tol);
+      if (m == ContactState::stick) {  // an established stick: inside the static cone, held
+        ASSERT_LE(std::abs(s.T[k]), model.mu_s * cone * s.N[k] + force_tol);
+        ASSERT_NEAR(xbar, s.anchor[k], 1e-10 * std::abs(s.T[k]) + 1e-12);
+      } else if (m == ContactState::impact) {  // a new stick: held where it began
+        ASSERT_NEAR(xbar, s.anchor[k], 1e-10 * std::abs(s.T[k]) + 1e-12);
+      } else if (single) {  // sliding: kinetic friction against the slip, and the slip has that sign
+        // (after halved steps xbar0 is not the last step's start, which the cone factor uses)
+        const double sigma = m == ContactState::slide_forward ? 1.0 : -1.0;
+        ASSERT_NEAR(s.T[k], -sigma * model.mu_k_forward * cone * s.N[k], 1e-12 * s.N[k] + 1e-15);
+        ASSERT_GE(sigma * (xbar - xbar0), 0.0);
+      }
+    }
+  }
+  std::printf("[ measured ] narrowing run: segment-steps free %ld, stick %ld, impact %ld, slide back %ld, "
+              "slide fwd %ld; steepest wall in contact |r'| = %.3f; %ld ticks halved\n",
+              checked[0], checked[1], checked[2], checked[3], checked[4], max_slope, halved);
+  for (long count : checked) EXPECT_GT(count, 0);  // every mode was exercised (impact lasts one step)
+  EXPECT_GT(checked[1] + checked[3] + checked[4], 10000);
+  EXPECT_GT(max_slope, 0.08);                        // on the sloped walls too
+}
+
+TEST(PhysicsContactLaws, FreeSegmentsCarryExactlyNoContactForce) {
+  // MODEL.md 2: a free segment has N = T = 0, and consumers test contact as N != 0 (the
+  // metrics' mean nonzero normal force). Before commit 0606e03 the Newton solve left
+  // round-off values (|N|, |T| up to ~3e-24 N, either sign) on about half of the free
+  // segment-steps, and the paper trial's "mean nonzero normal force" came out 5.5 N instead
+  // of 20.9 N (55407 ticks counted instead of 14480). Exact zero, so a regression shows.
+  Config c;
+  const Model model(c);
+  Stepper stepper(model);
+  SineController controller(c.controller.sine, model.n);
+  BodyState s = initial_state(model);
+  std::vector<double> force(model.n);
+  long free_steps = 0, nonzero = 0;
+  for (int tick = 0; tick < 3000; ++tick) {
+    ControlInput in;
+    in.t = tick * 1e-3;
+    controller.tick(in, force);
+    ASSERT_EQ(stepper.step(s, force, 1e-3).outcome, StepResult::Outcome::accepted);
+    for (int k = 0; k < model.n; ++k) {
+      if (on_wall(s.mode[k])) continue;
+      ++free_steps;
+      nonzero += (s.N[k] != 0.0 || s.T[k] != 0.0);
+    }
+  }
+  std::printf("[ measured ] %ld of %ld free segment-steps carry a nonzero N or T\n", nonzero, free_steps);
+  EXPECT_GT(free_steps, 1000);
+  EXPECT_EQ(nonzero, 0);
+}
+
+}  // namespace
+}  // namespace wormtune
