@@ -103,6 +103,23 @@ TEST(PhysicsInvariants, FrictionlessWormUnderTheSineDoesNotMoveItsCentreOfMass) 
   EXPECT_LT(worst_p, 1e-12);
 }
 
+TEST(PhysicsInvariants, APipeTooWideToTouchIsNotAnErrorTheWormJustCannotMove) {
+  // r = 50 mm > l0: even a fully compressed segment (height 2 l0 = 80 mm) cannot reach the
+  // wall, so nothing pushes on the body and its centre of mass stays put (MODEL.md 3).
+  Config c;
+  c.pipe.radius_m = 0.05;
+  c.sim.duration_s = 3.0;
+  const wormtune::Run run = simulate(c);
+  ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
+  double worst_com = 0.0, worst_N = 0.0;
+  for (double x : run.ticks.com) worst_com = std::max(worst_com, std::abs(x - run.ticks.com.front()));
+  for (double N : run.ticks.mean_normal) worst_N = std::max(worst_N, N);
+  std::printf("[ measured ] pipe too wide: COM moved %.3e m, largest N %.3e N\n", worst_com, worst_N);
+  EXPECT_LT(worst_com, kNoMotion_m);
+  EXPECT_EQ(worst_N, 0.0);
+  EXPECT_EQ(run.ledger.slip_loss_J, 0.0);
+}
+
 TEST(PhysicsInvariants, WithZeroActuationNothingMovesAtAll) {
   // At the rest length S = 0, torsion 0, the body is off the wall (h(l0) = 69 mm < 76 mm):
   // every force is exactly zero, so every displacement is exactly zero.
