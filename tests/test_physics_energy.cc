@@ -175,7 +175,9 @@ void expect_converged(const StepPair& p, const char* name) {
   // converge, and so does the total dissipation.
   EXPECT_LT(std::abs(a.numerical_dissipation_J), kNegligibleRel * a.actuator_work_J);
   EXPECT_LT(std::abs(b.numerical_dissipation_J), kNegligibleRel * b.actuator_work_J);
-  EXPECT_NEAR(a.impact_loss_J, b.impact_loss_J, 0.15 * b.impact_loss_J);
+  // Impact losses scatter with the trajectory (narrowing, 5 s, dt from 1 ms to 62.5 us:
+  // 0.275 to 0.326 J, no trend), so 25%; they are a few per cent of the total.
+  EXPECT_NEAR(a.impact_loss_J, b.impact_loss_J, 0.25 * b.impact_loss_J);
   const double total_a = a.slip_loss_J + a.impact_loss_J + a.numerical_dissipation_J;
   const double total_b = b.slip_loss_J + b.impact_loss_J + b.numerical_dissipation_J;
   EXPECT_NEAR(total_a, total_b, 0.05 * total_b);

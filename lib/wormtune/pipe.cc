@@ -29,51 +29,28 @@ Pipe::Pipe(const PipeConfig& config)
   }
 }
 
-// Raised cosine: r = r0 - (r0 - rmin)(1 - cos(2 pi (x - a)/L))/2 on [a, a + L] (MODEL.md 3).
-double Pipe::radius(double x) const {
+// Raised cosine: r = r0 - (r0 - rmin)(1 - cos(2 pi (x - a)/L))/2 on [a, a + L] (MODEL.md 3);
+// a table is linear between its rows and constant beyond its ends.
+Jet Pipe::jet(double x) const {
   if (!table_.empty()) {
-    if (x <= table_.front()[0]) return table_.front()[1];
-    if (x >= table_.back()[0]) return table_.back()[1];
+    if (x <= table_.front()[0]) return {table_.front()[1], 0.0, 0.0};
+    if (x >= table_.back()[0]) return {table_.back()[1], 0.0, 0.0};
     auto hi = std::upper_bound(table_.begin(), table_.end(), x,
                                [](double v, const std::array<double, 2>& row) { return v < row[0]; });
     auto lo = hi - 1;
-    double w = (x - (*lo)[0]) / ((*hi)[0] - (*lo)[0]);
-    return (*lo)[1] + w * ((*hi)[1] - (*lo)[1]);
+    const double slope = ((*hi)[1] - (*lo)[1]) / ((*hi)[0] - (*lo)[0]);
+    return {(*lo)[1] + slope * (x - (*lo)[0]), slope, 0.0};
   }
-  double r = base_radius_;
+  Jet r{base_radius_, 0.0, 0.0};
   for (const Narrowing& nw : narrowings_) {
-    double u = (x - nw.start_m) / nw.length_m;
-    if (u > 0.0 && u < 1.0) r -= (base_radius_ - nw.min_radius_m) * 0.5 * (1.0 - std::cos(two_pi * u));
+    const double u = (x - nw.start_m) / nw.length_m;
+    if (u <= 0.0 || u >= 1.0) continue;
+    const double depth = 0.5 * (base_radius_ - nw.min_radius_m), w = two_pi / nw.length_m;
+    r.value -= depth * (1.0 - std::cos(two_pi * u));
+    r.d1 -= depth * w * std::sin(two_pi * u);
+    r.d2 -= depth * w * w * std::cos(two_pi * u);
   }
   return r;
-}
-
-double Pipe::slope(double x) const {
-  if (!table_.empty()) {
-    if (x <= table_.front()[0] || x >= table_.back()[0]) return 0.0;
-    auto hi = std::upper_bound(table_.begin(), table_.end(), x,
-                               [](double v, const std::array<double, 2>& row) { return v < row[0]; });
-    auto lo = hi - 1;
-    return ((*hi)[1] - (*lo)[1]) / ((*hi)[0] - (*lo)[0]);
-  }
-  double s = 0.0;
-  for (const Narrowing& nw : narrowings_) {
-    double u = (x - nw.start_m) / nw.length_m;
-    if (u > 0.0 && u < 1.0)
-      s -= (base_radius_ - nw.min_radius_m) * 0.5 * two_pi / nw.length_m * std::sin(two_pi * u);
-  }
-  return s;
-}
-
-double Pipe::curvature(double x) const {
-  if (!table_.empty()) return 0.0;
-  double c = 0.0;
-  for (const Narrowing& nw : narrowings_) {
-    double u = (x - nw.start_m) / nw.length_m;
-    double w = two_pi / nw.length_m;
-    if (u > 0.0 && u < 1.0) c -= (base_radius_ - nw.min_radius_m) * 0.5 * w * w * std::cos(two_pi * u);
-  }
-  return c;
 }
 
 double Pipe::min_radius() const {

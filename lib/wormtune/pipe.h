@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "wormtune/config.h"
+#include "wormtune/segment.h"
 
 namespace wormtune {
 
@@ -12,9 +13,9 @@ class Pipe {
  public:
   explicit Pipe(const PipeConfig& config);
 
-  double radius(double x) const;             // r(x), m
-  double slope(double x) const;              // dr/dx
-  double curvature(double x) const;          // d2r/dx2 (zero on a table's pieces)
+  Jet jet(double x) const;                   // r(x) in m, dr/dx, d2r/dx2 (zero on a table's pieces)
+  double radius(double x) const { return jet(x).value; }
+  double slope(double x) const { return jet(x).d1; }
   double length() const { return length_; }
   double min_radius() const;                 // smallest radius anywhere in [0, length]
   // [start, end] of every narrowing or widening (empty for a table or a straight pipe).

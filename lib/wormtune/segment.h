@@ -8,6 +8,11 @@
 
 namespace wormtune {
 
+// A function's value and first two derivatives at one point.
+struct Jet {
+  double value, d1, d2;
+};
+
 struct SegmentLaw {
   double l0;  // link length
   double K;   // spring scale
@@ -15,12 +20,7 @@ struct SegmentLaw {
   // Height h(l) = 2 sqrt(l0^2 - l^2/4) and its derivatives.
   double height(double l) const { return 2.0 * std::sqrt(l0 * l0 - 0.25 * l * l); }
   double dheight(double l) const { return -l / height(l); }
-  double d2height(double l) const {
-    double h = height(l);
-    return -1.0 / h - l * l / (h * h * h);
-  }
-  // Axial spring S(l) = K tan(pi/2 (l - l0)/l0), its derivative, its potential U.
-  double spring(double l) const { return K * std::tan(arg(l)); }
+  // Axial spring S(l) = K tan(pi/2 (l - l0)/l0): its derivative and its potential U.
   double dspring(double l) const {
     double c = std::cos(arg(l));
     return K * half_pi / l0 / (c * c);
@@ -29,11 +29,21 @@ struct SegmentLaw {
   // Link angle phi(l) = acos(l / 2 l0); dphi/dl = -1/h.
   double angle(double l) const { return std::acos(l / (2.0 * l0)); }
   double dangle(double l) const { return -1.0 / height(l); }
-  double d2angle(double l) const {
-    double h = height(l);
-    return -l / (h * h * h);
-  }
   bool admissible(double l) const { return l > 0.0 && l < 2.0 * l0; }
+
+  // Each law with its first two derivatives from one evaluation, for the secants below.
+  Jet spring_jet(double l) const {  // {U, S, S'}
+    const double c = std::cos(arg(l)), sn = std::sin(arg(l));
+    return {-(2.0 * K * l0 / std::numbers::pi) * std::log(c), K * sn / c, K * half_pi / l0 / (c * c)};
+  }
+  Jet height_jet(double l) const {  // {h, h', h''}
+    const double h = height(l);
+    return {h, -l / h, -1.0 / h - l * l / (h * h * h)};
+  }
+  Jet angle_jet(double l) const {  // {phi, phi', phi''}
+    const double h = height(l);
+    return {std::acos(l / (2.0 * l0)), -1.0 / h, -l / (h * h * h)};
+  }
 
  private:
   static constexpr double half_pi = 0.5 * std::numbers::pi;
@@ -43,27 +53,29 @@ struct SegmentLaw {
 // Secant of a function f = F' over [a, b]: value = (F(b) - F(a))/(b - a), and its
 // derivative with respect to b. For b close to a the difference quotient loses digits,
 // so there it is integrated by 3-point Gauss-Legendre (exact to far below round-off).
+// `jet(x)` returns {F, f, f'} at x; Fa = F(a) is passed in: a is the start of the step, the
+// same for every Newton iterate.
 struct Secant {
   double value;
   double d_db;
 };
 
-// Fa = F(a) is passed in: a is the start of the step, the same for every Newton iterate.
-template <class Antiderivative, class Function, class Derivative>
-Secant secant(double a, double Fa, double b, double scale, Antiderivative F, Function f, Derivative df) {
-  double d = b - a;
+template <class JetOf>
+Secant secant(double a, double Fa, double b, double scale, JetOf jet) {
+  const double d = b - a;
   if (std::abs(d) > 1e-6 * scale) {
-    double value = (F(b) - Fa) / d;
-    return {value, (f(b) - value) / d};
+    const Jet at_b = jet(b);
+    const double value = (at_b.value - Fa) / d;
+    return {value, (at_b.d1 - value) / d};
   }
   // Nodes t in [0,1] and weights of 3-point Gauss-Legendre.
   constexpr double t[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417};
   constexpr double w[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
   double value = 0.0, d_db = 0.0;
   for (int q = 0; q < 3; ++q) {
-    double s = a + t[q] * d;
-    value += w[q] * f(s);
-    d_db += w[q] * t[q] * df(s);
+    const Jet at = jet(a + t[q] * d);
+    value += w[q] * at.d1;
+    d_db += w[q] * t[q] * at.d2;
   }
   return {value, d_db};
 }

@@ -258,15 +258,11 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
 
   for (int k = 0; k < n_; ++k) {
     const double la = l0s_[k], lb = l1s_[k];
-    Secant S = secant(la, U0_[k], lb, l0, [&](double l) { return law_.spring_energy(l); },
-                      [&](double l) { return law_.spring(l); }, [&](double l) { return law_.dspring(l); });
-    Secant H = secant(la, h0_[k], lb, l0, [&](double l) { return law_.height(l); },
-                      [&](double l) { return law_.dheight(l); }, [&](double l) { return law_.d2height(l); });
-    Secant P = secant(la, phi0_[k], lb, l0, [&](double l) { return law_.angle(l); },
-                      [&](double l) { return law_.dangle(l); }, [&](double l) { return law_.d2angle(l); });
+    Secant S = secant(la, U0_[k], lb, l0, [&](double l) { return law_.spring_jet(l); });
+    Secant H = secant(la, h0_[k], lb, l0, [&](double l) { return law_.height_jet(l); });
+    Secant P = secant(la, phi0_[k], lb, l0, [&](double l) { return law_.angle_jet(l); });
     const double xb0 = xb0s_[k], xb1 = xbar1(k);
-    Secant R = secant(xb0, r0_[k], xb1, l0, [&](double x) { return pipe.radius(x); },
-                      [&](double x) { return pipe.slope(x); }, [&](double x) { return pipe.curvature(x); });
+    Secant R = secant(xb0, r0_[k], xb1, l0, [&](double x) { return pipe.jet(x); });
 
     // Generalised force lengthening segment k: spring, actuator, damper, wall, torsion.
     const double dtheta = theta_mid_[k] - theta_mid_[k + 1];  // dE_torsion/dphi_k / kt
