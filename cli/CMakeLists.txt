@@ -53,3 +53,43 @@ add_cli_test(shc_analyze_help ARGS shc-analyze --help EXIT 0
 add_cli_test(shc_analyze_bad_set CONFIG_YAML "seed: 7"
              ARGS shc-analyze @CONFIG@ --set controller.shc.gamma=strong EXIT 2
              STDERR "controller\\.shc\\.gamma")
+
+# reproduce: bad plans, a tiny plan of two sine controllers (4 runs of 3 s), a failed run;
+# then the plot script on the tiny plan's output, if Debian's Python has matplotlib.
+add_cli_test(reproduce_help ARGS reproduce --help EXIT 0
+             STDOUT "--jobs" "--seeds" "--no-plots" "comparison\\.json" "plots/"
+                    "paper_reproduce\\.yaml" "Exit codes")
+add_cli_test(reproduce_unknown_key CONFIG_YAML "seeds: [1]\nrunz: [{name: a}]"
+             ARGS reproduce @CONFIG@ --out @WORK_DIR@/out EXIT 2 STDERR "config\\.yaml:2: runz")
+add_cli_test(reproduce_tiny
+             CONFIG_YAML "base:\n  body: {start_m: 0.25}\n  sim: {duration_s: 3}\n\
+  output: {every_s: 0.02}\nruns:\n  - {name: A, paper: A}\n\
+  - {name: wide, paper: C, controller: {sine: {amplitude_N: 80.9, offset_N: 0.9}}}"
+             ARGS reproduce @CONFIG@ --out @WORK_DIR@/out --jobs 2 --no-plots EXIT 0
+             STDOUT "speed, straight pipe \\| mm/s \\| 100 \\| 160" "wide / A" "4 runs"
+             STDERR "\\[4/4\\] " "mm/s, slip")
+set_tests_properties(cli_reproduce_tiny PROPERTIES FIXTURES_SETUP reproduce_tiny)
+add_cli_test(reproduce_failed_run
+             CONFIG_YAML "base: {sim: {duration_s: 0.5}}\nruns:\n  - {name: violent, pipes: [straight],\
+ controller: {sine: {amplitude_N: 1000, clip_N: 1000, ramp_s: 0}}}"
+             ARGS reproduce @CONFIG@ --out @WORK_DIR@/out --no-plots EXIT 3
+             STDERR "FAILED, length_limit" "1 of 1 runs failed")
+if(EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 -c "import matplotlib"
+                  RESULT_VARIABLE matplotlib_missing OUTPUT_QUIET ERROR_QUIET)
+  if(matplotlib_missing EQUAL 0)
+    set(tiny_out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/reproduce_tiny/out)
+    add_test(NAME plot_reproduce
+             COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_reproduce.py ${tiny_out})
+    set_tests_properties(plot_reproduce PROPERTIES FIXTURES_REQUIRED reproduce_tiny
+                                                   FIXTURES_SETUP reproduce_plots)
+    # md5sum fails on a missing file.
+    add_test(NAME plot_reproduce_pngs
+             COMMAND ${CMAKE_COMMAND} -E md5sum
+                     ${tiny_out}/plots/fig11_force_progress_slip.png
+                     ${tiny_out}/plots/fig10_energy_cot.png
+                     ${tiny_out}/plots/fig12_kymograph_A.png
+                     ${tiny_out}/plots/fig12_kymograph_wide.png)
+    set_tests_properties(plot_reproduce_pngs PROPERTIES FIXTURES_REQUIRED reproduce_plots)
+  endif()
+endif()

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
       "  wormtune simulate my.yaml --set controller.type=shc --out results/shc");
 
   const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),
-                                         add_shc_analyze_command(app)};
+                                         add_shc_analyze_command(app), add_reproduce_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "wormtune/shc_controller.h"
 #include "wormtune/sine_controller.h"
 
 namespace wormtune {
@@ -9,6 +10,8 @@ namespace wormtune {
 std::unique_ptr<Controller> make_controller(const Config& config) {
   const ControllerConfig& c = config.controller;
   if (c.type == "sine") return std::make_unique<SineController>(c.sine, config.body.segments);
+  if (c.type == "shc") return std::make_unique<ShcController>(config, NoiseFeedback::none);
+  if (c.type == "shc_feedback") return std::make_unique<ShcController>(config, NoiseFeedback::normal_force);
   throw std::invalid_argument("controller.type '" + c.type + "' is not implemented yet");
 }
 

@@ -1,0 +1,181 @@
+// wormtune reproduce [PLAN]: the paper's controller comparison (its Table 3) with plots.
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "commands.h"
+#include "optim/reproduce.h"
+
+extern char** environ;
+
+namespace wormtune::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct ReproduceArgs {
+  std::string plan;
+  std::string out = "results/reproduce";
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int seeds = 0;  // 0: the plan's own
+  bool no_plots = false;
+  bool quiet = false;
+};
+
+constexpr const char* kPython = "/usr/bin/python3";  // Debian's, which has matplotlib
+constexpr const char* kPlotScript = "scripts/plot_reproduce.py";
+
+constexpr const char* kFooter =
+    R"(Without PLAN, runs the built-in default plan (the same as configs/paper_reproduce.yaml):
+  A          clipped sine, eq. 6: A = 70 N, b = 7.5 N, clip 50 N, 0.95 Hz, 2 waves
+  A_C_range  the same waveform over C's force range -80..50 N (A = 80.9 N, b = 0.9 N)
+  B          SHC network without feedback (controller.type shc)
+  C          SHC network with contact-force feedback (controller.type shc_feedback)
+each in the paper's 1.6 m pipe with its 38 -> 27 mm narrowing and in the straight 38 mm
+pipe, 12 segments; B and C are noise-driven and run once per seed (1-5). A PLAN file has
+the keys base (a config), seeds and runs; see configs/paper_reproduce.yaml.
+
+The runs go in parallel (--jobs); each is a pure function of its config, so the results
+are the same at any thread count. A run whose directory already holds a summary.json
+written for the same resolved config is not rerun ("skip"): an interrupted reproduction
+resumes where it stopped. Only the config is compared, not the program: after a change to
+the simulator, use a new --out or delete the old one.
+
+Files in the output directory (each one complete or absent):
+  <run>/           one directory per run, as 'wormtune simulate' writes it: summary.json,
+                   series.csv, config.resolved.yaml, controller_trace.csv (SHC)
+  comparison.json  ours beside the paper's Table 3 for every controller (mean, sd, n and
+                   the values over seeds), the C/A ratios, and an index of the runs
+  comparison.md    the same as tables, how each value is measured, and the explanation of
+                   the differences
+  plots/           Figs. 7/8, 10, 11 and 12 of the paper from our runs, drawn by
+                   /usr/bin/python3 scripts/plot_reproduce.py DIR (run from the repository
+                   root; without Python or matplotlib a warning, and no plots)
+
+Exit codes:
+  0  every run finished
+  1  another error, e.g. a result file could not be written
+  2  bad arguments, or an invalid plan or config (the message names the file and the key)
+  3  some run failed (solver failure, length limit, non-finite state, or an error such as
+     a controller type not implemented yet); every run's summary.json is still written,
+     and so are the comparison files)";
+
+std::string number(const json& summary, const char* key, double scale, int digits) {
+  const json& v = summary.value(key, json());
+  if (!v.is_number()) return "n/a";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v.get<double>() * scale;
+  return s.str();
+}
+
+// "[3/22] C seed 2 narrowing: 118 mm/s, slip 5.1 J, 0.3 s"
+std::string progress_line(const PlannedRun& run, const RunOutcome& outcome, std::size_t done,
+                          std::size_t total) {
+  const json& s = outcome.summary;
+  const std::string result =
+      outcome.ok()
+          ? number(s, "speed_mps", 1e3, 0) + " mm/s, slip " + number(s, "slip_loss_J", 1, 1) + " J"
+          : "FAILED, " + s.value("status", "") + ": " + s.value("reason", "");
+  std::ostringstream line;
+  line << "[" << done << "/" << total << "] " << run.title << ": ";
+  if (outcome.skipped) {
+    line << "skip, done before (" << result << ")";
+  } else {
+    line << result << ", " << number(s, "wall_time_s", 1, 1) << " s";
+  }
+  return line.str();
+}
+
+// Runs the plot script. Plots are a convenience: without Python or matplotlib the results
+// stand, so this only warns.
+void plot(const std::string& out) {
+  if (!fs::exists(kPython)) {
+    std::cerr << "warning: no plots: " << kPython
+              << " not found (Debian: apt-get install python3-matplotlib)\n";
+    return;
+  }
+  if (!fs::exists(kPlotScript)) {
+    std::cerr << "warning: no plots: " << kPlotScript
+              << " not found; run wormtune from the repository root, or the script by hand\n";
+    return;
+  }
+  std::cout.flush();  // the script writes to the same stdout
+  std::vector<std::string> args = {kPython, kPlotScript, out};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  int status = 0;
+  if (posix_spawn(&pid, kPython, nullptr, nullptr, argv.data(), environ) != 0 ||
+      waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::cerr << "warning: the plot script failed; the results in " << out
+              << " are complete, only plots are missing\n";
+  }
+}
+
+int run_reproduce(const ReproduceArgs& args) {
+  Plan plan = args.plan.empty() ? default_plan() : load_plan(args.plan);
+  if (args.seeds > 0) {
+    plan.seeds.clear();
+    for (int s = 1; s <= args.seeds; ++s) plan.seeds.push_back(static_cast<std::uint64_t>(s));
+  }
+  ReproduceOptions options{.out = args.out, .jobs = args.jobs, .progress = {}};
+  if (!args.quiet) {
+    options.progress = [](const PlannedRun& run, const RunOutcome& outcome, std::size_t done,
+                          std::size_t total) {
+      std::cerr << progress_line(run, outcome, done, total) << "\n";
+    };
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const Reproduction r = reproduce(plan, options);
+  const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
+
+  std::cout << comparison_tables(r.comparison) << "\n"
+            << r.runs.size() << " runs in " << std::fixed << std::setprecision(1) << wall.count()
+            << " s on " << args.jobs << " threads; results in " << args.out
+            << " (comparison.md, comparison.json, one directory per run)\n";
+  if (!args.no_plots) plot(args.out);
+
+  const auto failed = std::count_if(r.outcomes.begin(), r.outcomes.end(),
+                                    [](const RunOutcome& o) { return !o.ok(); });
+  if (failed > 0) {
+    std::cerr << failed << " of " << r.runs.size()
+              << " runs failed; their summary.json says why (see comparison.md)\n";
+    return kExitRunFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_reproduce_command(CLI::App& app) {
+  auto args = std::make_shared<ReproduceArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "reproduce", "the paper's controller comparison (Table 3) with plots: the main job");
+  sub->add_option("PLAN", args->plan, "a plan YAML file; without it, the built-in default plan")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--out", args->out, "output directory")->type_name("DIR")->capture_default_str();
+  sub->add_option("--jobs", args->jobs, "runs at once (default: the number of cores)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--seeds", args->seeds,
+                  "run the stochastic controllers with seeds 1..N instead of the plan's")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("--no-plots", args->no_plots, "do not run the plot script");
+  sub->add_flag("--quiet", args->quiet, "no progress lines on stderr (the tables still print)");
+  sub->footer(kFooter);
+  return {sub, [args] { return run_reproduce(*args); }};
+}
+
+}  // namespace wormtune::cli

@@ -1,0 +1,69 @@
+# The paper's controller comparison (Daltorio et al. 2013, Table 3): `wormtune reproduce`
+# runs this plan when given no file (it is built in, and a test checks that this file is
+# the same plan). SI units; each key's unit is in its name.
+#
+#   base:  the config every run starts from (the keys of configs/*.yaml), except pipe:
+#          each entry names its pipes. Keys left out keep their defaults (the paper's).
+#   seeds: the noise-driven controllers (the SHC ones, B and C) run once per seed.
+#   runs:  the controllers to compare. name: letters, digits, '_', '-' (columns and
+#          directories); label: for tables and plots; paper: the Table 3 column it is
+#          compared with (A or C); controller: keys overriding base.controller;
+#          pipes: paper_narrowing (1.6 m, 38 -> 27 mm) and/or straight (1.6 m, 38 mm).
+
+base:
+  seed: 1
+  body:
+    segments: 12
+    node_mass_kg: 0.1
+    link_length_m: 0.04
+    spring_K_N: 13.0
+    torsion_k_Nm_per_rad: 1.0
+  friction:
+    mu_static: 0.12
+    mu_kinetic: 0.10
+  contact:
+    new_contact_rule: paper
+  sim:
+    duration_s: 14.0           # the paper's trial; a run also stops when the head leaves the pipe
+    dt_max_s: 0.001
+    control_dt_s: 0.001
+  output:
+    every_s: 0.01              # time series for the plots
+
+seeds: [1, 2, 3, 4, 5]
+
+runs:
+  # A, eq. 6: F_i = min(clip_N, A sin(2 pi (f t + waves i / n)) + b).
+  - name: A
+    label: "clipped sine, eq. 6 (-62.5..50 N)"
+    paper: A
+    controller:
+      type: sine
+      sine: {amplitude_N: 70.0, offset_N: 7.5, clip_N: 50.0, frequency_Hz: 0.95, waves: 2.0}
+    pipes: [paper_narrowing, straight]
+
+  # The paper says A was fit to C's forces (range -80..50 N), yet eq. 6 spans -62.5..50 N
+  # (MODEL.md section 6, AMBIGUOUS). This is eq. 6's waveform mapped onto -80..50 N: clip
+  # at 50 N, b - A = -80 N, and (clip - b) / A = 42.5 / 70 as in eq. 6, so the same share
+  # of each cycle is clipped. The paper's "clip at 70% of A, mean at 10% of A" cannot both
+  # hold with this range (here clip/A = 0.62, b/A = 0.01).
+  - name: A_C_range
+    label: "clipped sine over C's force range (-80..50 N)"
+    paper: A
+    controller:
+      type: sine
+      sine: {amplitude_N: 80.9, offset_N: 0.9, clip_N: 50.0, frequency_Hz: 0.95, waves: 2.0}
+    pipes: [paper_narrowing, straight]
+
+  # B: the SHC network (eqs. 7-9) with anchor and progress modes, fixed noise.
+  - name: B
+    label: "SHC, no feedback"
+    controller: {type: shc}
+    pipes: [paper_narrowing, straight]
+
+  # C: B plus contact-force feedback on the noise (eq. 16).
+  - name: C
+    label: "SHC with contact-force feedback"
+    paper: C
+    controller: {type: shc_feedback}
+    pipes: [paper_narrowing, straight]

@@ -1,0 +1,769 @@
+#include "optim/reproduce.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <exception>
+#include <fstream>
+#include <iomanip>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <thread>
+
+#include "io/results.h"
+#include "wormtune/config_yaml.h"
+#include "wormtune/metrics.h"
+#include "wormtune/model.h"
+#include "wormtune/pipe.h"
+#include "wormtune/simulate.h"
+
+namespace wormtune {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr std::array<std::string_view, 2> kPipes{"paper_narrowing", "straight"};
+
+// ---- Plan files -------------------------------------------------------------------------
+
+[[noreturn]] void fail(const std::string& where, const std::string& key, const std::string& what) {
+  throw ConfigError(where + ": " + key + ": " + what);
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& item : items) s += (s.empty() ? "" : ", ") + item;
+  return s;
+}
+
+// Reads a plan's YAML, naming the origin and the line of each node in its errors.
+class PlanReader {
+ public:
+  PlanReader(const std::string& text, std::string origin)
+      : text_(text), origin_(std::move(origin)) {}
+
+  Plan read() const;
+
+ private:
+  YAML::Node load() const;
+
+  std::string at(const YAML::Node& node) const {
+    const YAML::Mark mark = node.Mark();
+    return mark.is_null() ? origin_ : origin_ + ":" + std::to_string(mark.line + 1);
+  }
+
+  // Rejects keys of `map` not in `allowed`, and duplicates.
+  void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed,
+                  const std::string& prefix) const {
+    std::set<std::string> seen;
+    for (const auto& entry : map) {
+      const std::string name = entry.first.IsScalar() ? entry.first.Scalar() : "?";
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+        fail(at(entry.first), prefix + name, "unknown key; allowed here: " + join(allowed));
+      }
+      if (!seen.insert(name).second) fail(at(entry.first), prefix + name, "duplicate key");
+    }
+  }
+
+  std::string read_string(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar() || node.Scalar().empty()) {
+      fail(at(node), key, "expected a non-empty string");
+    }
+    return node.Scalar();
+  }
+
+  std::uint64_t read_seed(const YAML::Node& node, const std::string& key) const {
+    std::uint64_t seed = 0;
+    const std::string text = node.IsScalar() && node.Tag() != "!" ? node.Scalar() : "";
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
+    if (text.empty() || error != std::errc() || end != text.data() + text.size()) {
+      fail(at(node), key, "expected a non-negative integer, got '" + YAML::Dump(node) + "'");
+    }
+    return seed;
+  }
+
+  std::vector<std::uint64_t> read_seeds(const YAML::Node& node) const {
+    if (!node.IsSequence() || node.size() == 0) {
+      fail(at(node), "seeds", "expected a non-empty list of integers");
+    }
+    std::vector<std::uint64_t> seeds;
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string key = "seeds[" + std::to_string(i) + "]";
+      const std::uint64_t seed = read_seed(node[i], key);
+      if (std::find(seeds.begin(), seeds.end(), seed) != seeds.end()) {
+        fail(at(node[i]), key, "duplicate seed");
+      }
+      seeds.push_back(seed);
+    }
+    return seeds;
+  }
+
+  std::vector<std::string> read_pipes(const YAML::Node& node, const std::string& key) const {
+    const std::string expected = "a non-empty list of pipe presets (paper_narrowing, straight)";
+    if (!node.IsSequence() || node.size() == 0) fail(at(node), key, "expected " + expected);
+    std::vector<std::string> pipes;
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string item = key + "[" + std::to_string(i) + "]";
+      const std::string pipe = read_string(node[i], item);
+      if (std::find(kPipes.begin(), kPipes.end(), pipe) == kPipes.end()) {
+        fail(at(node[i]), item, "expected one of " + expected);
+      }
+      if (std::find(pipes.begin(), pipes.end(), pipe) != pipes.end()) {
+        fail(at(node[i]), item, "duplicate pipe");
+      }
+      pipes.push_back(pipe);
+    }
+    return pipes;
+  }
+
+  // The base: section as a config document of its own, at the same lines and columns as in
+  // the plan, so that parse_config's messages point into the plan file. It reaches from the
+  // base's value to the next top-level key.
+  std::string base_text(const YAML::Node& root, const YAML::Node& base) const {
+    const YAML::Mark begin = base.Mark();
+    std::size_t end = text_.size();
+    for (const auto& entry : root) {
+      const auto pos = static_cast<std::size_t>(entry.first.Mark().pos);
+      if (pos > static_cast<std::size_t>(begin.pos)) end = std::min(end, pos);
+    }
+    return std::string(static_cast<std::size_t>(begin.line), '\n') +
+           std::string(static_cast<std::size_t>(begin.column), ' ') +
+           text_.substr(static_cast<std::size_t>(begin.pos),
+                        end - static_cast<std::size_t>(begin.pos));
+  }
+
+  // An entry's controller map as "controller.dotted.key=value" overrides for parse_config.
+  static void flatten(const YAML::Node& map, const std::string& prefix,
+                      std::vector<std::string>& out) {
+    for (const auto& entry : map) {
+      const std::string key = prefix + entry.first.Scalar();
+      if (entry.second.IsMap()) {
+        flatten(entry.second, key + ".", out);
+        continue;
+      }
+      YAML::Emitter value;
+      value << YAML::Flow;
+      // A quoted value stays a string: parse_config rejects "70" where a number is due.
+      if (entry.second.IsScalar() && entry.second.Tag() == "!") {
+        value << YAML::DoubleQuoted << entry.second.Scalar();
+      } else {
+        value << entry.second;
+      }
+      out.push_back(key + "=" + value.c_str());
+    }
+  }
+
+  PlanEntry read_entry(const YAML::Node& node, const std::string& key, const std::string& base,
+                       const Config& base_config) const {
+    if (!node.IsMap()) {
+      fail(at(node), key, "expected a map with name, label, paper, controller, pipes");
+    }
+    check_keys(node, {"name", "label", "paper", "controller", "pipes"}, key + ".");
+    PlanEntry entry;
+    if (!node["name"]) fail(at(node), key + ".name", "missing; every entry needs a name");
+    entry.name = read_string(node["name"], key + ".name");
+    const bool plain = std::all_of(entry.name.begin(), entry.name.end(), [](unsigned char c) {
+      return std::isalnum(c) || c == '_' || c == '-';
+    });
+    if (!plain) {
+      fail(at(node["name"]), key + ".name",
+           "only letters, digits, '_' and '-': it names directories");
+    }
+    if (node["label"]) entry.label = read_string(node["label"], key + ".label");
+    if (node["paper"]) {
+      entry.paper = read_string(node["paper"], key + ".paper");
+      if (entry.paper != "A" && entry.paper != "C") {
+        fail(at(node["paper"]), key + ".paper", "expected A or C (the paper's Table 3 columns)");
+      }
+    }
+    entry.controller = base_config.controller;
+    if (const YAML::Node c = node["controller"]; c && !c.IsNull()) {
+      if (!c.IsMap()) fail(at(c), key + ".controller", "expected a map of controller keys");
+      std::vector<std::string> overrides;
+      flatten(c, "controller.", overrides);
+      entry.controller =
+          parse_config(base, at(c) + ": " + key + ".controller", overrides).controller;
+    }
+    entry.pipes = node["pipes"] ? read_pipes(node["pipes"], key + ".pipes")
+                                : std::vector<std::string>(kPipes.begin(), kPipes.end());
+    return entry;
+  }
+
+  const std::string& text_;
+  std::string origin_;
+};
+
+YAML::Node PlanReader::load() const {
+  try {
+    return YAML::Load(text_);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(origin_ + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
+  }
+}
+
+Plan PlanReader::read() const {
+  const YAML::Node root = load();  // const: lookups of absent keys must not insert them
+  if (!root.IsMap()) {
+    throw ConfigError(origin_ + ": the plan must be a map of the keys base, seeds, runs");
+  }
+  // base_text cuts the base out line by line: that needs one top-level key per line.
+  if (root.Style() == YAML::EmitterStyle::Flow) {
+    throw ConfigError(origin_ + ": write the plan in block style, one top-level key per line");
+  }
+  check_keys(root, {"base", "seeds", "runs"}, "");
+
+  Plan plan;
+  std::string base;
+  if (const YAML::Node b = root["base"]; b && !b.IsNull()) {
+    if (!b.IsMap()) fail(at(b), "base", "expected a map of config keys");
+    for (const auto& entry : b) {
+      if (entry.first.Scalar() == "pipe") {
+        fail(at(entry.first), "base.pipe", "the pipes are chosen per entry (runs[].pipes)");
+      }
+    }
+    base = base_text(root, b);
+  }
+  plan.base = parse_config(base, origin_);
+  plan.seeds = root["seeds"] ? read_seeds(root["seeds"]) : std::vector<std::uint64_t>{1};
+
+  const YAML::Node runs = root["runs"];
+  if (!runs || !runs.IsSequence() || runs.size() == 0) {
+    fail(runs ? at(runs) : origin_, "runs", "expected a non-empty list of entries");
+  }
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string key = "runs[" + std::to_string(i) + "]";
+    PlanEntry entry = read_entry(runs[i], key, base, plan.base);
+    for (const PlanEntry& other : plan.entries) {
+      if (other.name == entry.name) {
+        fail(at(runs[i]), key + ".name", "duplicate name '" + entry.name + "'");
+      }
+    }
+    plan.entries.push_back(std::move(entry));
+  }
+  return plan;
+}
+
+std::optional<std::string> read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// ---- Running ----------------------------------------------------------------------------
+
+PipeConfig pipe_preset(const std::string& preset) {
+  return preset == "paper_narrowing" ? paper_narrowing_pipe() : PipeConfig{};
+}
+
+std::string dump(const json& j) {
+  // Invalid UTF-8 in a failure reason must not cost the file.
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+// The summary of an earlier run of exactly this config, if its directory holds one.
+// write_results writes summary.json last, so with it the other files are complete.
+std::optional<json> earlier_summary(const Config& config) {
+  const fs::path dir = config.output.dir;
+  const auto resolved = read_text(dir / "config.resolved.yaml");
+  if (!resolved || *resolved != to_yaml(config)) return std::nullopt;
+  const auto text = read_text(dir / "summary.json");
+  if (!text) return std::nullopt;
+  json summary = json::parse(*text, nullptr, false);
+  if (summary.is_discarded()) return std::nullopt;
+  return summary;
+}
+
+// A run that threw leaves only its summary.json, without a config to resume from.
+json record_error(const Config& config, const std::string& reason) {
+  const fs::path dir = config.output.dir;
+  for (const char* stale : {"config.resolved.yaml", "series.csv", "controller_trace.csv"}) {
+    fs::remove(dir / stale);
+  }
+  Summary summary;
+  summary.controller = config.controller.type;
+  summary.segments = config.body.segments;
+  summary.status = "error";
+  summary.reason = reason;
+  const json j = to_json(summary);
+  write_atomic(dir / "summary.json", dump(j));
+  return j;
+}
+
+RunOutcome execute(const PlannedRun& planned) {
+  const Config& config = planned.config;
+  if (auto earlier = earlier_summary(config)) return {std::move(*earlier), true};
+  Run run;
+  Summary summary;
+  try {
+    run = simulate(config, SimulateOptions{.progress = {}, .record_series = true});
+    summary = summarize(Model(config), config, run);
+  } catch (const std::exception& e) {
+    return {record_error(config, e.what()), false};
+  }
+  write_results(config.output.dir, config, run, summary);
+  return {to_json(summary), false};
+}
+
+// Calls work(i) for every i in [0, count), on up to `jobs` threads (this one included).
+template <class Work>
+void parallel_for(std::size_t count, int jobs, const Work& work) {
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (std::size_t i = next++; i < count; i = next++) work(i);
+  };
+  std::vector<std::jthread> helpers;
+  const auto threads = std::min<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), count);
+  for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(worker);
+  worker();
+}  // the jthreads join here
+
+// ---- The comparison ---------------------------------------------------------------------
+
+struct PaperValue {
+  double value;
+  const char* text;  // as the paper states it, e.g. "> 30"
+};
+
+// A quantity of the paper's Table 3 and how ours is measured.
+struct Quantity {
+  const char* key;
+  const char* label;
+  const char* unit;
+  const char* pipe;    // the runs it is read from
+  const char* metric;  // their summary.json key
+  double scale;        // from the metric's unit to `unit`
+  int digits;          // decimals in the tables
+  const char* source;  // how the metric is computed (metrics.h)
+  std::optional<PaperValue> paper_A, paper_C;
+};
+
+const std::array<Quantity, 6> kQuantities{{
+    {"speed_straight", "speed, straight pipe", "mm/s", "straight", "speed_mps", 1e3, 0,
+     "least-squares slope of the COM over time after the ramp, straight-pipe runs",
+     PaperValue{100, "100"}, PaperValue{160, "160"}},
+    {"speed_narrowing", "speed, COM in the narrowing", "mm/s", "paper_narrowing",
+     "speed_narrowing_mps", 1e3, 0,
+     "slope of the COM over the ticks with the COM inside the narrowing, narrowing-pipe runs",
+     PaperValue{90, "90"}, PaperValue{110, "110"}},
+    {"slip_loss", "slip loss over the 1.6 m trial", "J", "paper_narrowing", "slip_loss_J", 1, 1,
+     "work against friction (eq. 4) over the whole run, which ends when the head leaves the "
+     "pipe or at sim.duration_s, narrowing-pipe runs",
+     PaperValue{15, "15"}, PaperValue{9, "9"}},
+    {"cot_steady", "steady COT, straight pipe", "J/(kg m)", "straight", "cot_steady_J_per_kg_m", 1,
+     2, "slip loss over COM progress over M = (n+1) m after the ramp (eq. 17), straight-pipe runs",
+     PaperValue{0.4, "0.4"}, PaperValue{0.1, "0.1"}},
+    {"cot_max", "max COT over 1 s, narrowing pipe", "J/(kg m)", "paper_narrowing",
+     "cot_max_J_per_kg_m", 1, 1,
+     "largest eq. 17 over the 1 s windows starting at each tick after the ramp, narrowing-pipe "
+     "runs",
+     PaperValue{30, "> 30"}, PaperValue{10, "10"}},
+    {"distance", "COM travel over the trial (context)", "m", "paper_narrowing", "distance_m", 1, 2,
+     "COM at the end minus COM at the start, narrowing-pipe runs", std::nullopt, std::nullopt},
+}};
+
+// The paper's ratios of C to A (MODEL.md section 6).
+struct Ratio {
+  const char* quantity;
+  double paper;
+};
+constexpr std::array<Ratio, 3> kRatios{
+    {{"slip_loss", 0.60}, {"cot_steady", 0.25}, {"cot_max", 0.30}}};
+
+json paper_json(const std::optional<PaperValue>& v) {
+  if (!v) return nullptr;
+  return {{"value", v->value}, {"text", v->text}};
+}
+
+// Mean, sample sd and the values; `runs` counts the runs they could have come from.
+json stats(const std::vector<double>& values, std::size_t runs) {
+  json s = {
+      {"n", values.size()}, {"runs", runs}, {"mean", nullptr}, {"sd", nullptr}, {"values", values}};
+  if (values.empty()) return s;
+  double mean = 0;
+  for (double v : values) mean += v / static_cast<double>(values.size());
+  s["mean"] = mean;
+  if (values.size() > 1) {
+    double ss = 0;
+    for (double v : values) ss += (v - mean) * (v - mean);
+    s["sd"] = std::sqrt(ss / static_cast<double>(values.size() - 1));
+  }
+  return s;
+}
+
+json quantity_json(const Quantity& q, const Plan& plan, const std::vector<PlannedRun>& runs,
+                   const std::vector<RunOutcome>& outcomes) {
+  json ours = json::object();
+  for (std::size_t e = 0; e < plan.entries.size(); ++e) {
+    std::vector<double> values;
+    std::size_t count = 0;
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      if (runs[r].entry != e || runs[r].pipe != q.pipe) continue;
+      ++count;
+      const json& value = outcomes[r].summary.value(q.metric, json());
+      if (outcomes[r].ok() && value.is_number()) values.push_back(value.get<double>() * q.scale);
+    }
+    ours[plan.entries[e].name] = stats(values, count);
+  }
+  return {{"key", q.key},
+          {"label", q.label},
+          {"unit", q.unit},
+          {"pipe", q.pipe},
+          {"metric", q.metric},
+          {"scale", q.scale},
+          {"digits", q.digits},
+          {"source", q.source},
+          {"paper", {{"A", paper_json(q.paper_A)}, {"C", paper_json(q.paper_C)}}},
+          {"ours", ours}};
+}
+
+// Ours: the ratio of means of every paper-C entry to every paper-A entry.
+json ratio_json(const Ratio& ratio, const Plan& plan, const json& quantities) {
+  const auto q = std::find_if(quantities.begin(), quantities.end(),
+                              [&](const json& j) { return j["key"] == ratio.quantity; });
+  json ours = json::array();
+  for (const PlanEntry& c : plan.entries) {
+    if (c.paper != "C") continue;
+    for (const PlanEntry& a : plan.entries) {
+      if (a.paper != "A") continue;
+      const json& num = (*q)["ours"][c.name]["mean"];
+      const json& den = (*q)["ours"][a.name]["mean"];
+      json value = nullptr;
+      if (num.is_number() && den.is_number() && den.get<double>() != 0) {
+        value = num.get<double>() / den.get<double>();
+      }
+      ours.push_back({{"numerator", c.name}, {"denominator", a.name}, {"value", value}});
+    }
+  }
+  return {{"quantity", ratio.quantity},
+          {"label", (*q)["label"]},
+          {"paper", ratio.paper},
+          {"ours", ours}};
+}
+
+json entries_json(const Plan& plan) {
+  json entries = json::array();
+  for (const PlanEntry& e : plan.entries) {
+    const bool shc = e.controller.type != "sine";
+    entries.push_back({{"name", e.name},
+                       {"label", e.label},
+                       {"paper", e.paper.empty() ? json() : json(e.paper)},
+                       {"type", e.controller.type},
+                       {"stochastic", is_stochastic(e.controller)},
+                       {"activation_threshold", shc ? json(e.controller.shc.threshold) : json()}});
+  }
+  return entries;
+}
+
+json runs_json(const Plan& plan, const std::vector<PlannedRun>& runs,
+               const std::vector<RunOutcome>& outcomes) {
+  json index = json::array();
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const json& s = outcomes[r].summary;
+    const BodyConfig& body = runs[r].config.body;
+    index.push_back({{"name", runs[r].name},
+                     {"entry", plan.entries[runs[r].entry].name},
+                     {"pipe", runs[r].pipe},
+                     {"seed", runs[r].seed ? json(*runs[r].seed) : json()},
+                     {"status", s.value("status", "")},
+                     {"reason", s.value("reason", "")},
+                     {"narrowings_m", Pipe(runs[r].config.pipe).features()},
+                     {"total_mass_kg", (body.segments + 1) * body.node_mass_kg}});
+  }
+  return index;
+}
+
+// ---- Markdown ---------------------------------------------------------------------------
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+// "118", "118 ± 3 (n=5)", "118 (n=1 of 5)", "n/a"; "-" where the entry has no such run.
+std::string cell(const json& s, int digits) {
+  const auto n = s["n"].get<std::size_t>(), runs = s["runs"].get<std::size_t>();
+  if (runs == 0) return "-";
+  if (n == 0) return "n/a";
+  std::string text = fixed(s["mean"].get<double>(), digits);
+  if (s["sd"].is_number()) text += " ± " + fixed(s["sd"].get<double>(), digits);
+  if (runs > 1) {
+    text += " (n=" + std::to_string(n) + (n < runs ? " of " + std::to_string(runs) : "") + ")";
+  }
+  return text;
+}
+
+std::string row(const std::vector<std::string>& cells) {
+  std::string s = "|";
+  for (const auto& c : cells) s += " " + c + " |";
+  return s + "\n";
+}
+
+std::string quantities_table(const json& comparison) {
+  std::vector<std::string> header = {"quantity", "unit", "paper A", "paper C"};
+  for (const json& e : comparison["entries"]) header.push_back(e["name"].get<std::string>());
+  std::string md = row(header) + row(std::vector<std::string>(header.size(), "---"));
+  for (const json& q : comparison["quantities"]) {
+    std::vector<std::string> cells = {q["label"].get<std::string>(), q["unit"].get<std::string>()};
+    for (const char* column : {"A", "C"}) {
+      const json& p = q["paper"][column];
+      cells.push_back(p.is_null() ? "" : p["text"].get<std::string>());
+    }
+    for (const json& e : comparison["entries"]) {
+      cells.push_back(cell(q["ours"][e["name"].get<std::string>()], q["digits"].get<int>()));
+    }
+    md += row(cells);
+  }
+  return md;
+}
+
+std::string ratios_table(const json& comparison) {
+  const json& ratios = comparison["ratios"];
+  if (ratios.empty() || ratios.front()["ours"].empty()) return "";
+  std::vector<std::string> header = {"ratio", "paper C / A"};
+  for (const json& pair : ratios.front()["ours"]) {
+    header.push_back(pair["numerator"].get<std::string>() + " / " +
+                     pair["denominator"].get<std::string>());
+  }
+  std::string md = row(header) + row(std::vector<std::string>(header.size(), "---"));
+  for (const json& r : ratios) {
+    std::vector<std::string> cells = {r["label"].get<std::string>(),
+                                      fixed(r["paper"].get<double>(), 2)};
+    for (const json& pair : r["ours"]) {
+      cells.push_back(pair["value"].is_null() ? "n/a" : fixed(pair["value"].get<double>(), 2));
+    }
+    md += row(cells);
+  }
+  return md;
+}
+
+std::string entries_list(const json& comparison) {
+  std::string md;
+  for (const json& e : comparison["entries"]) {
+    const std::string label = e["label"].get<std::string>();
+    md += "- **" + e["name"].get<std::string>() + "**: " + label + (label.empty() ? "" : " ") +
+          "(controller.type " + e["type"].get<std::string>() +
+          (e["stochastic"].get<bool>() ? ", one run per seed" : "") +
+          (e["paper"].is_null() ? ""
+                                : "; compared with the paper's " + e["paper"].get<std::string>()) +
+          ")\n";
+  }
+  return md;
+}
+
+std::string sources_list(const json& comparison) {
+  std::string md;
+  for (const json& q : comparison["quantities"]) {
+    md += "- " + q["label"].get<std::string>() + ": `" + q["metric"].get<std::string>() + "`, " +
+          q["source"].get<std::string>() + ".\n";
+  }
+  return md + "- Ratios: mean of the C entry over mean of the A entry.\n";
+}
+
+std::string failures_list(const json& comparison) {
+  std::string md;
+  for (const json& r : comparison["runs"]) {
+    if (r["status"] == "ok") continue;
+    md += "- " + r["name"].get<std::string>() + ": " + r["status"].get<std::string>() + " (" +
+          r["reason"].get<std::string>() + ")\n";
+  }
+  return md;
+}
+
+// The hand-written part of comparison.md: the lead edits this prose; the tables above it
+// are generated.
+constexpr const char* kDifferencesExplained = R"(## Differences explained
+
+<!-- Hand-written: this text is kDifferencesExplained in optim/reproduce.cc; the tables
+     above are generated. Replace each TODO(lead) with what the runs show. -->
+
+MODEL.md section 6: a reproduction from this reconstruction will not hit the paper's
+numbers exactly; it must show the same ordering and similar ratios, and say where and why
+it differs.
+
+**Ordering.** TODO(lead): does C beat A, as in the paper (faster in the straight pipe and
+in the narrowing, 60% of A's slip loss, 25% of its steady and 30% of its peak COT)? Where
+does B fall?
+
+**A's force range.** The paper says A was fit to C's output forces, so that A and C share
+the force range -80..50 N, yet eq. 6's constants (A = 70 N, b = 7.5 N, clip 50 N) span
+-62.5..50 N (MODEL.md section 6, AMBIGUOUS). Both are run: `A` with eq. 6's constants,
+`A_C_range` with eq. 6's waveform stretched onto -80..50 N (A = 80.9 N, b = 0.9 N,
+clip 50 N). With that range the paper's other two fit results, a clip at 70% of the
+amplitude and a mean at 10% of it, cannot both hold. TODO(lead): which of the two is
+nearer the paper's A, and how much the C/A ratios depend on the choice.
+
+**Contact solver and time step.** The paper resolves contacts by Newton iterations,
+state guessing and step halving on a backward-difference step whose numerical damping
+enters its energies (Appendix 9.2-9.3); ours solves the Coulomb complementarity exactly at
+every step (each summary.json reports `numerical_dissipation_J`). TODO(lead): how much
+this moves the slip loss and the peak forces and COT.
+
+**Metric windows.** Speeds are least-squares COM slopes after the 2 s start-up ramp, COT
+windows are 1 s long and start at every control tick; the paper read slopes off Fig. 11.
+TODO(lead): how sensitive the max COT is to the window placement.
+
+**Pipe shape.** The narrowing's profile is not given; ours is a raised cosine from 38 to
+27 mm over 0.7..1.016 m (MODEL.md section 3, AMBIGUOUS). TODO(lead): effect on the
+narrowing speed and the peak COT.
+
+**Seeds.** B and C are noise-driven; their columns give mean ± sd over the seeds.
+TODO(lead): is the spread small against the differences between the controllers?
+)";
+
+}  // namespace
+
+// ---- Plans ------------------------------------------------------------------------------
+
+Plan default_plan() {
+  Plan plan;  // base: config.h's defaults, the paper's body, friction, contact rule and times
+  plan.seeds = {1, 2, 3, 4, 5};
+  const std::vector<std::string> pipes(kPipes.begin(), kPipes.end());
+
+  ControllerConfig a;  // the defaults are eq. 6: A = 70 N, b = 7.5 N, clip 50 N, 0.95 Hz, 2 waves
+  // Eq. 6's waveform mapped affinely onto C's range -80..50 N: the clip stays at 50 N and
+  // b - A = -80 N with (clip - b)/A = 42.5/70 as in eq. 6, so the same share of each cycle is
+  // clipped. The paper's other fit results (clip at 70% of A, b at 10% of A) cannot both
+  // hold with this range: clip/A = 0.62, b/A = 0.01 here.
+  ControllerConfig a_range = a;
+  a_range.sine.amplitude_N = 80.9;
+  a_range.sine.offset_N = 0.9;
+  ControllerConfig b;
+  b.type = "shc";
+  ControllerConfig c;
+  c.type = "shc_feedback";
+
+  plan.entries = {
+      {"A", "clipped sine, eq. 6 (-62.5..50 N)", "A", a, pipes},
+      {"A_C_range", "clipped sine over C's force range (-80..50 N)", "A", a_range, pipes},
+      {"B", "SHC, no feedback", "", b, pipes},
+      {"C", "SHC with contact-force feedback", "C", c, pipes},
+  };
+  return plan;
+}
+
+Plan load_plan(const std::filesystem::path& file) {
+  const auto text = read_text(file);
+  if (!text) throw ConfigError(file.string() + ": cannot read plan file");
+  return parse_plan(*text, file.string());
+}
+
+Plan parse_plan(const std::string& yaml, const std::string& origin) {
+  return PlanReader(yaml, origin).read();
+}
+
+bool is_stochastic(const ControllerConfig& controller) { return controller.type != "sine"; }
+
+std::vector<PlannedRun> expand(const Plan& plan, const std::filesystem::path& out) {
+  std::vector<PlannedRun> runs;
+  std::set<std::string> names;
+  for (std::size_t e = 0; e < plan.entries.size(); ++e) {
+    const PlanEntry& entry = plan.entries[e];
+    std::vector<std::optional<std::uint64_t>> seeds = {std::nullopt};
+    if (is_stochastic(entry.controller)) {
+      if (plan.seeds.empty())
+        throw ConfigError("plan: no seeds for the noise-driven " + entry.name);
+      seeds.assign(plan.seeds.begin(), plan.seeds.end());
+    }
+    for (const auto& seed : seeds) {
+      for (const std::string& pipe : entry.pipes) {
+        const std::string where = pipe == "paper_narrowing" ? "narrowing" : pipe;
+        const std::string seed_text = seed ? std::to_string(*seed) : "";
+        PlannedRun run{.name = entry.name + (seed ? "_seed" + seed_text : "") + "_" + where,
+                       .title = entry.name + (seed ? " seed " + seed_text : "") + " " + where,
+                       .entry = e,
+                       .pipe = pipe,
+                       .seed = seed,
+                       .config = plan.base};
+        run.config.controller = entry.controller;
+        run.config.pipe = pipe_preset(pipe);
+        if (seed) run.config.seed = *seed;
+        run.config.output.dir = (out / run.name).string();
+        validate(run.config, "plan entry " + entry.name);
+        if (!names.insert(run.name).second) throw ConfigError("plan: two runs named " + run.name);
+        runs.push_back(std::move(run));
+      }
+    }
+  }
+  return runs;
+}
+
+// ---- Reproduction -----------------------------------------------------------------------
+
+bool RunOutcome::ok() const { return summary.value("status", "") == "ok"; }
+
+bool Reproduction::all_ok() const {
+  return std::all_of(outcomes.begin(), outcomes.end(), [](const RunOutcome& o) { return o.ok(); });
+}
+
+Reproduction reproduce(const Plan& plan, const ReproduceOptions& options) {
+  Reproduction r;
+  r.runs = expand(plan, options.out);
+  r.outcomes.resize(r.runs.size());
+  std::vector<std::exception_ptr> errors(r.runs.size());
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  parallel_for(r.runs.size(), options.jobs, [&](std::size_t i) {
+    try {
+      r.outcomes[i] = execute(r.runs[i]);
+      const std::lock_guard lock(progress_mutex);
+      ++done;
+      if (options.progress) options.progress(r.runs[i], r.outcomes[i], done, r.runs.size());
+    } catch (...) {
+      errors[i] = std::current_exception();  // rethrown below, once every thread is done
+    }
+  });
+  for (const auto& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+  r.comparison = compare(plan, r.runs, r.outcomes);
+  write_atomic(options.out / "comparison.json", dump(r.comparison));
+  write_atomic(options.out / "comparison.md", comparison_markdown(r.comparison));
+  return r;
+}
+
+nlohmann::json compare(const Plan& plan, const std::vector<PlannedRun>& runs,
+                       const std::vector<RunOutcome>& outcomes) {
+  json quantities = json::array();
+  for (const Quantity& q : kQuantities) {
+    quantities.push_back(quantity_json(q, plan, runs, outcomes));
+  }
+  json ratios = json::array();
+  for (const Ratio& ratio : kRatios) ratios.push_back(ratio_json(ratio, plan, quantities));
+  return {{"paper", "Daltorio et al. 2013, Table 3 and Section 6 (MODEL.md section 6)"},
+          {"seeds", plan.seeds},
+          {"entries", entries_json(plan)},
+          {"runs", runs_json(plan, runs, outcomes)},
+          {"quantities", quantities},
+          {"ratios", ratios}};
+}
+
+std::string comparison_tables(const nlohmann::json& comparison) {
+  const std::string ratios = ratios_table(comparison);
+  return quantities_table(comparison) + (ratios.empty() ? "" : "\n" + ratios);
+}
+
+std::string comparison_markdown(const nlohmann::json& comparison) {
+  const std::string failures = failures_list(comparison);
+  return "# Reproduction of Daltorio et al. 2013, Table 3\n\n"
+         "Generated by `wormtune reproduce` from " +
+         std::to_string(comparison["runs"].size()) +
+         " runs, each in its own directory beside this file. Values are the mean ± sample sd "
+         "over the seeds for the noise-driven controllers; n counts the runs that finished "
+         "(status ok) and have the metric.\n\n" +
+         comparison_tables(comparison) + "\n## Controllers\n\n" + entries_list(comparison) +
+         "\n## How each value is measured\n\n" + sources_list(comparison) +
+         (failures.empty() ? "" : "\n## Failed runs\n\n" + failures) + "\n" + kDifferencesExplained;
+}
+
+}  // namespace wormtune

@@ -1,0 +1,278 @@
+#!/usr/bin/python3
+"""Plots of a `wormtune reproduce` output directory, after the paper's figures.
+
+Usage: /usr/bin/python3 scripts/plot_reproduce.py DIR
+
+Reads only what wormtune wrote: DIR/comparison.json (the index of runs and controllers)
+and each run's summary.json, series.csv and controller_trace.csv. Writes DIR/plots/:
+  fig11_force_progress_slip.png  segment 6's actuator force, COM progress and slip loss
+  fig12_kymograph_<name>.png     node positions over time, segments coloured by contact
+  fig7_8_shc_<name>.png          SHC activations (SHC controllers only)
+  fig10_energy_cot.png           energies, actuator work and 1 s cost of transport
+Each controller is shown by its first run in the narrowing pipe (the first seed of a
+stochastic one).
+"""
+import csv
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import PolyCollection
+    from matplotlib.patches import Patch
+except ImportError:
+    sys.exit("plot_reproduce.py: matplotlib is missing (Debian: apt-get install "
+             "python3-matplotlib); no plots written")
+
+COT_WINDOW_S = 1.0         # the paper's Fig. 10: one wave period
+MIN_PROGRESS_M = 1e-3      # as metrics.cc: below this a COT is noise
+SEGMENT = 6                # the paper's Fig. 11 shows segment 6
+# Contact states (ContactState, series.csv state columns) and their colours in Fig. 12.
+STATES = {1: ("stick", "0.55"), 2: ("impact", "red"),
+          3: ("slide backward", "royalblue"), 4: ("slide forward", "hotpink")}
+# Free segments: light (short) to dark (long) green, the palest end left out.
+FREE_CMAP = matplotlib.colors.LinearSegmentedColormap.from_list(
+    "free", plt.get_cmap("YlGn")(np.linspace(0.05, 0.6, 256)))
+
+
+def read_csv(path):
+    """The columns of a CSV with a header row, by name, as float arrays."""
+    with open(path, newline="") as f:
+        header = next(csv.reader(f))
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+class RunData:
+    """One run's files and its entry in comparison.json."""
+
+    def __init__(self, out, run, entry):
+        self.run, self.entry = run, entry
+        d = out / run["name"]
+        self.summary = json.loads((d / "summary.json").read_text())
+        self.series = read_csv(d / "series.csv")
+        trace = d / "controller_trace.csv"
+        self.trace = read_csv(trace) if trace.exists() else None
+        self.n = sum(1 for k in self.series if k.startswith("state"))
+
+    @property
+    def label(self):
+        seed = self.run["seed"]
+        name = ": ".join(filter(None, (self.entry["name"], self.entry["label"])))
+        status = self.run["status"]
+        return (name + ("" if seed is None else f" (seed {seed})")
+                + ("" if status == "ok" else f" [run failed: {status}]"))
+
+    def columns(self, prefix, suffix, first, last):
+        names = (f"{prefix}{i}{suffix}" for i in range(first, last + 1))
+        return np.column_stack([self.series[name] for name in names])
+
+    def shade_narrowing_time(self, ax):
+        """Shades the times when the COM is inside a narrowing."""
+        t, com = self.series["t_s"], self.series["com_m"]
+        for a, b in self.run["narrowings_m"]:
+            inside = (com >= a) & (com <= b)
+            if inside.any():
+                ax.axvspan(t[inside][0], t[inside][-1], color="0.9", zorder=0)
+
+
+def shade_narrowing_x(ax, run, vertical=True, label=True):
+    for a, b in run["narrowings_m"]:
+        span = ax.axvspan if vertical else ax.axhspan
+        span(a, b, color="0.9", zorder=0, label="narrowing" if label else None)
+
+
+def fig11(runs, plots):
+    """Fig. 11: segment 6's force per controller, COM against time, slip against COM."""
+    k = len(runs)
+    fig = plt.figure(figsize=(10, 2 * k + 7), constrained_layout=True)
+    grid = fig.add_gridspec(k + 2, 1, height_ratios=[1] * k + [2.5, 2.5])
+    seg = min(SEGMENT, runs[0].n)
+    force_axes = []
+    for i, r in enumerate(runs):
+        ax = fig.add_subplot(grid[i], sharex=force_axes[0] if force_axes else None)
+        r.shade_narrowing_time(ax)
+        ax.plot(r.series["t_s"], r.series[f"F{seg}_N"], color=f"C{i}", lw=1)
+        ax.set_ylabel("F (N)")
+        ax.set_title(f"{r.label}: actuator force of segment {seg} (grey: COM in the narrowing)",
+                     fontsize=9, loc="left")
+        force_axes.append(ax)
+    force_axes[-1].set_xlabel("time (s)")
+    com_ax, slip_ax = fig.add_subplot(grid[k]), fig.add_subplot(grid[k + 1])
+    shade_narrowing_x(com_ax, runs[0].run, vertical=False)
+    shade_narrowing_x(slip_ax, runs[0].run)
+    for i, r in enumerate(runs):
+        com_ax.plot(r.series["t_s"], r.series["com_m"], color=f"C{i}", label=r.label)
+        slip_ax.plot(r.series["com_m"], r.series["slip_loss_J"], color=f"C{i}", label=r.label)
+    com_ax.set(xlabel="time (s)", ylabel="COM position (m)",
+               title="COM progress (slope = speed)")
+    slip_ax.set(xlabel="COM position (m)", ylabel="cumulative slip loss (J)",
+                title="slip loss against progress (slope / M = cost of transport)")
+    for ax in (com_ax, slip_ax):
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.suptitle("Controllers in the paper's narrowing pipe (after Fig. 11)")
+    fig.savefig(plots / "fig11_force_progress_slip.png", dpi=120)
+    plt.close(fig)
+
+
+def fig12(r, plots):
+    """Fig. 12: node positions over time, segments coloured by their contact state."""
+    t, n = r.series["t_s"], r.n
+    x = r.columns("x", "_m", 0, n)
+    state = r.columns("state", "", 1, n).astype(int)
+    length = r.columns("l", "_m", 1, n)
+    t1 = np.append(t[1:], t[-1] + (t[-1] - t[-2] if len(t) > 1 else 0.01))
+    # One rectangle per segment and sample: [x_{i-1}, x_i] x [t_k, t_{k+1}].
+    left, right = x[:, :-1], x[:, 1:]
+    lo, hi = np.repeat(t[:, None], n, 1), np.repeat(t1[:, None], n, 1)
+    corners = ((left, lo), (right, lo), (right, hi), (left, hi))
+    quads = np.stack([np.stack(c, -1) for c in corners], 2)
+    shade = matplotlib.colors.Normalize(length.min() * 1e3, length.max() * 1e3)
+    colours = FREE_CMAP(shade(length * 1e3))
+    for code, (_, colour) in STATES.items():
+        colours[state == code] = matplotlib.colors.to_rgba(colour)
+    fig, ax = plt.subplots(figsize=(9, 10), constrained_layout=True)
+    ax.add_collection(PolyCollection(quads.reshape(-1, 4, 2), facecolors=colours.reshape(-1, 4),
+                                     edgecolors="none"))
+    ax.plot(x, t, color="black", lw=0.4)
+    ax.plot(r.series["com_m"], t, color="darkorange", lw=2, label="COM")
+    for a, b in r.run["narrowings_m"]:
+        for edge in (a, b):
+            ax.axvline(edge, color="black", ls="--", lw=1)
+    ax.set(xlim=(x.min() - 0.02, x.max() + 0.02), ylim=(t[0], t1[-1]),
+           xlabel="position along the pipe (m)", ylabel="time (s)")
+    handles = [Patch(color=c, label=name) for name, c in STATES.values()]
+    handles += [Patch(color=FREE_CMAP(0.5), label="free (shade: segment length)"),
+                plt.Line2D([], [], color="darkorange", lw=2, label="COM"),
+                plt.Line2D([], [], color="black", ls="--", label="narrowing ends")]
+    ax.legend(handles=handles, loc="upper left", fontsize=8, framealpha=0.9)
+    bar = fig.colorbar(matplotlib.cm.ScalarMappable(norm=shade, cmap=FREE_CMAP), ax=ax,
+                       fraction=0.04, aspect=40)
+    bar.set_label("free segment length (mm)")
+    ax.set_title(f"{r.label}, {r.run['pipe']} pipe\nnode positions (black lines) and "
+                 "segments coloured by contact state (after Fig. 12)", fontsize=10)
+    fig.savefig(plots / f"fig12_kymograph_{r.entry['name']}.png", dpi=120)
+    plt.close(fig)
+
+
+def fig7_8(r, plots):
+    """Figs. 7/8: each SHC node's activation over time, active above the threshold."""
+    t = r.trace["t_s"]
+    values = [k for k in r.trace if k != "t_s"][: r.n]  # the first n trace columns: a_1..a_n
+    threshold = r.entry["activation_threshold"]
+    fig, axes = plt.subplots(r.n, 1, figsize=(12, 0.7 * r.n + 1.5), sharex=True,
+                             constrained_layout=True)
+    for i, ax in enumerate(axes[::-1]):  # segment 1 (tail) at the bottom
+        a = r.trace[values[i]]
+        r.shade_narrowing_time(ax)
+        ax.fill_between(t, 0, 1, where=a > threshold, color="C1", alpha=0.3, lw=0)
+        ax.plot(t, a, color="C0", lw=0.8)
+        ax.axhline(threshold, color="C3", ls="--", lw=0.7)
+        ax.set_ylim(-0.05, 1.05)
+        ax.set_yticks([])
+        ax.set_ylabel(f"a{i + 1}", rotation=0, ha="right", va="center")
+    axes[-1].set_xlabel("time (s)")
+    axes[0].legend(handles=[plt.Line2D([], [], color="C0", label="activation a_i (0 to 1)"),
+                            plt.Line2D([], [], color="C3", ls="--",
+                                       label=f"threshold {threshold}"),
+                            Patch(color="C1", alpha=0.3, label="active"),
+                            Patch(color="0.9", label="COM in the narrowing")],
+                   loc="lower left", bbox_to_anchor=(0, 1.02), ncol=4, fontsize=8)
+    fig.suptitle(f"{r.label}, {r.run['pipe']} pipe: SHC node activations, segment 1 (tail) "
+                 "at the bottom (after Figs. 7, 8)", fontsize=10)
+    fig.savefig(plots / f"fig7_8_shc_{r.entry['name']}.png", dpi=120)
+    plt.close(fig)
+
+
+def window_cot(r):
+    """Eq. 17 over the trailing 1 s window at each sample: (1/M) dL / dCOM."""
+    t, com, slip = r.series["t_s"], r.series["com_m"], r.series["slip_loss_J"]
+    # The last sample at or before t - 1 s (sample times are rounded sums of ticks).
+    start = np.maximum(np.searchsorted(t, t - COT_WINDOW_S + 1e-9, side="right") - 1, 0)
+    full = t - t[start] >= COT_WINDOW_S - 1e-9
+    progress = com - com[start]
+    ok = full & (progress >= MIN_PROGRESS_M)
+    cot = np.full_like(t, np.nan)
+    cot[ok] = (slip - slip[start])[ok] / (r.run["total_mass_kg"] * progress[ok])
+    return t, cot
+
+
+def fig10(runs, plots):
+    """Fig. 10: energies, actuator work against losses, and the 1 s COT, per controller."""
+    fig, axes = plt.subplots(len(runs), 3, figsize=(16, 3.2 * len(runs)), squeeze=False,
+                             sharex=True, sharey="col", constrained_layout=True)
+    for r, (e_ax, w_ax, c_ax) in zip(runs, axes):
+        s, t = r.series, r.series["t_s"]
+        for key in ("spring", "torsion", "kinetic"):
+            e_ax.plot(t, s[f"{key}_J"], lw=0.8, label=key)
+        stored = s["spring_J"] + s["torsion_J"] + s["kinetic_J"]
+        w_ax.plot(t, s["actuator_work_J"], label="actuator work W")
+        w_ax.plot(t, s["slip_loss_J"], label="slip loss L")
+        w_ax.plot(t, s["slip_loss_J"] + stored - stored[0], ls="--",
+                  label="L + stored energy change")
+        tc, cot = window_cot(r)
+        c_ax.plot(tc, cot, color="C0", label="eq. 17 over the last 1 s")
+        estimates = (("cot_worst_case_estimate", "eq. 18 estimate (whole run)", "C3"),
+                     ("cot_nonanchoring_estimate", "eq. 19 estimate (whole run)", "C2"))
+        for key, name, colour in estimates:
+            if r.summary.get(key) is not None:
+                c_ax.axhline(r.summary[key], color=colour, ls="--", lw=1, label=name)
+        for ax in (e_ax, w_ax, c_ax):
+            r.shade_narrowing_time(ax)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7, loc="upper left")
+        e_ax.set(ylabel="energy (J)", title=f"{r.label}: stored energy")
+        w_ax.set(ylabel="energy (J)", title="work and losses (cumulative)")
+        c_ax.set(ylabel="COT (J/(kg m))",
+                 title="frictional cost of transport (grey: COM in the narrowing)")
+        c_ax.set_yscale("log")
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    fig.suptitle("Energies and cost of transport in the paper's narrowing pipe (after Fig. 10)")
+    fig.savefig(plots / "fig10_energy_cot.png", dpi=110)
+    plt.close(fig)
+
+
+def shown_runs(out, comparison):
+    """Per controller, its first run in the narrowing pipe (else its first run) with data."""
+    shown = []
+    for entry in comparison["entries"]:
+        own = [r for r in comparison["runs"] if r["entry"] == entry["name"]]
+        own.sort(key=lambda r: r["pipe"] != "paper_narrowing")  # stable: plan order within
+        ready = [r for r in own if (out / r["name"] / "series.csv").exists()]
+        if ready:
+            shown.append(RunData(out, ready[0], entry))
+        else:
+            print(f"plot_reproduce.py: {entry['name']}: no run with a time series",
+                  file=sys.stderr)
+    return shown
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    out = Path(sys.argv[1])
+    comparison = json.loads((out / "comparison.json").read_text())
+    plots = out / "plots"
+    plots.mkdir(exist_ok=True)
+    runs = shown_runs(out, comparison)
+    if not runs:
+        sys.exit("plot_reproduce.py: no run to plot")
+    fig11(runs, plots)
+    fig10(runs, plots)
+    for r in runs:
+        fig12(r, plots)
+        if r.trace is not None and r.entry["activation_threshold"] is not None:
+            fig7_8(r, plots)
+    print(f"plots in {plots}: " + ", ".join(sorted(p.name for p in plots.glob("*.png"))))
+
+
+if __name__ == "__main__":
+    main()

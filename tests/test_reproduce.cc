@@ -1,0 +1,345 @@
+// The paper reproduction (optim/reproduce.h): plan files, expansion into runs, parallel
+// and resumable execution, and the comparison with the paper's Table 3.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "optim/reproduce.h"
+#include "wormtune/config_yaml.h"
+#include "wormtune/controller.h"
+
+namespace wormtune {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+const fs::path kSourceDir = fs::path(__FILE__).parent_path().parent_path();
+
+// A fresh, empty directory for one test.
+fs::path scratch_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::path(::testing::TempDir()) / "wormtune_test_reproduce" /
+                       info->test_suite_name() / info->name();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_plan(yaml, "plan.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// Two sine controllers for 4.5 s, started near enough to the narrowing for the COM to
+// enter it: every Table 3 quantity gets a value, in well under a second per run.
+const std::string kTinyPlan = R"(base:
+  body: {start_m: 0.25}
+  sim: {duration_s: 4.5}
+  output: {every_s: 0.02}
+runs:
+  - name: A
+    label: eq. 6
+    paper: A
+  - name: wide
+    paper: C
+    controller:
+      sine: {amplitude_N: 80.9, offset_N: 0.9}
+)";
+
+Reproduction run_plan(const Plan& plan, const fs::path& out, int jobs) {
+  return reproduce(plan, {.out = out, .jobs = jobs, .progress = {}});
+}
+
+json without_wall_time(json summary) {
+  summary.erase("wall_time_s");
+  return summary;
+}
+
+TEST(Plan, ShippedFileIsTheDefaultPlan) {
+  const Plan shipped = load_plan(kSourceDir / "configs" / "paper_reproduce.yaml");
+  const Plan built_in = default_plan();
+  EXPECT_EQ(shipped.seeds, built_in.seeds);
+  ASSERT_EQ(shipped.entries.size(), built_in.entries.size());
+  for (std::size_t e = 0; e < shipped.entries.size(); ++e) {
+    EXPECT_EQ(shipped.entries[e].name, built_in.entries[e].name);
+    EXPECT_EQ(shipped.entries[e].label, built_in.entries[e].label);
+    EXPECT_EQ(shipped.entries[e].paper, built_in.entries[e].paper);
+  }
+  // The runs' resolved configs cover the base, the controllers, the pipes and the seeds.
+  const auto a = expand(shipped, "out"), b = expand(built_in, "out");
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t r = 0; r < a.size(); ++r) {
+    EXPECT_EQ(a[r].name, b[r].name);
+    EXPECT_EQ(to_yaml(a[r].config), to_yaml(b[r].config)) << a[r].name;
+  }
+}
+
+TEST(Plan, DefaultPlanRunsEveryControllerInBothPipesAndSHCOverSeeds) {
+  const auto runs = expand(default_plan(), "out");
+  EXPECT_EQ(runs.size(), 2u + 2u + 2u * 5u + 2u * 5u);
+  std::set<std::string> names;
+  for (const PlannedRun& r : runs) names.insert(r.name);
+  for (const char* name : {"A_narrowing", "A_straight", "A_C_range_narrowing", "B_seed1_straight",
+                           "C_seed2_narrowing", "C_seed5_straight"}) {
+    EXPECT_TRUE(names.count(name)) << name;
+  }
+  for (const PlannedRun& r : runs) {
+    EXPECT_EQ(r.config.body.segments, 12);
+    EXPECT_EQ(r.config.pipe.preset, r.pipe);
+    EXPECT_EQ(r.config.pipe.narrowings.size(), r.pipe == "paper_narrowing" ? 1u : 0u);
+    EXPECT_EQ(r.config.output.dir, (fs::path("out") / r.name).string());
+    EXPECT_EQ(r.seed.has_value(), r.config.controller.type != "sine") << r.name;
+    if (r.seed) {
+      EXPECT_EQ(r.config.seed, *r.seed);
+    }
+  }
+  // A with C's range spans -80..50 N with eq. 6's share of the cycle clipped.
+  const SineConfig& s = default_plan().entries[1].controller.sine;
+  EXPECT_NEAR(s.offset_N - s.amplitude_N, -80.0, 1e-9);
+  EXPECT_EQ(s.clip_N, 50.0);
+  EXPECT_NEAR((s.clip_N - s.offset_N) / s.amplitude_N, 42.5 / 70.0, 1e-3);
+}
+
+TEST(Plan, ControllerOverridesApplyOnTopOfTheBase) {
+  const Plan plan = parse_plan(R"(base:
+  controller: {sine: {frequency_Hz: 0.5, clip_N: 40}}
+seeds: [7, 3]
+runs:
+  - name: a
+    controller: {sine: {clip_N: 45}}
+    pipes: [straight]
+  - name: b
+    controller: {type: shc}
+)",
+                               "plan.yaml");
+  EXPECT_EQ(plan.seeds, (std::vector<std::uint64_t>{7, 3}));
+  EXPECT_EQ(plan.entries[0].controller.sine.frequency_Hz, 0.5);
+  EXPECT_EQ(plan.entries[0].controller.sine.clip_N, 45.0);
+  EXPECT_EQ(plan.entries[0].pipes, std::vector<std::string>{"straight"});
+  EXPECT_EQ(plan.entries[1].controller.type, "shc");
+  EXPECT_EQ(plan.entries[1].controller.sine.clip_N, 40.0);
+  EXPECT_EQ(plan.entries[1].pipes, (std::vector<std::string>{"paper_narrowing", "straight"}));
+  EXPECT_EQ(expand(plan, "o").back().name, "b_seed3_straight");
+}
+
+TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
+  struct Case {
+    std::string yaml, where, key, what;
+  };
+  const std::vector<Case> cases = {
+      {"bases: {}\nruns: [{name: a}]\n", "plan.yaml:1", "bases", "unknown key"},
+      {"runs:\n  - name: a\n    contoller: {}\n", "plan.yaml:3", "runs[0].contoller",
+       "allowed here"},
+      // Inside base, parse_config's own checks, at the plan's lines.
+      {"seeds: [1]\nbase:\n  seed: 2\n  body:\n    segmnts: 3\nruns: [{name: a}]\n", "plan.yaml:5",
+       "body.segmnts", "unknown key"},
+      {"base:\n  sim: {duration_s: soon}\nruns: [{name: a}]\n", "plan.yaml:2", "sim.duration_s",
+       "expected a number"},
+      {"base:\n  pipe: {preset: straight}\nruns: [{name: a}]\n", "plan.yaml:2", "base.pipe",
+       "per entry"},
+      {"runs:\n  - name: a\n    controller: {sine: {amplitud_N: 3}}\n", "runs[0].controller",
+       "controller.sine.amplitud_N", "unknown key"},
+      {"runs:\n  - name: a\n    controller: {sine: {amplitude_N: \"70\"}}\n", "plan.yaml:3",
+       "controller.sine.amplitude_N", "string"},
+      {"runs:\n  - name: a\n    controller: {type: shcc}\n", "plan.yaml:3", "controller.type",
+       "one of"},
+      {"seeds: [1, x]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds[1]", "non-negative integer"},
+      {"seeds: [1, 1]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds[1]", "duplicate"},
+      {"runs: [{name: a, pipes: [bent]}]\n", "plan.yaml:1", "runs[0].pipes[0]", "paper_narrowing"},
+      {"runs: [{name: a b}]\n", "plan.yaml:1", "runs[0].name", "letters"},
+      {"runs: [{name: a}, {name: a}]\n", "plan.yaml:1", "runs[1].name", "duplicate"},
+      {"runs: [{name: a, paper: B}]\n", "plan.yaml:1", "runs[0].paper", "A or C"},
+      {"runs: [{label: x}]\n", "plan.yaml:1", "runs[0].name", "missing"},
+      {"seeds: [1]\n", "plan.yaml", "runs", "non-empty list"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_THAT(error_of(c.yaml),
+                AllOf(HasSubstr(c.where), HasSubstr(c.key + ": "), HasSubstr(c.what)))
+        << c.yaml;
+  }
+  EXPECT_THAT(error_of("{runs: [{name: a}]}"), HasSubstr("block style"));
+  EXPECT_THAT(error_of("runs: [\n"), AllOf(HasSubstr("plan.yaml:"), HasSubstr("invalid YAML")));
+  EXPECT_THAT(error_of("- 1\n"), HasSubstr("must be a map"));
+}
+
+TEST(Plan, LoadNamesTheMissingFile) {
+  EXPECT_THROW(
+      {
+        try {
+          load_plan("absent_plan.yaml");
+        } catch (const ConfigError& e) {
+          EXPECT_THAT(e.what(), HasSubstr("absent_plan.yaml"));
+          throw;
+        }
+      },
+      ConfigError);
+}
+
+TEST(Reproduce, ResultsDoNotDependOnTheThreadCount) {
+  const fs::path dir = scratch_dir();
+  const Plan plan = parse_plan(kTinyPlan, "tiny");
+  const Reproduction one = run_plan(plan, dir / "jobs1", 1);
+  const Reproduction two = run_plan(plan, dir / "jobs2", 2);
+  ASSERT_EQ(one.runs.size(), 4u);
+  ASSERT_TRUE(one.all_ok() && two.all_ok());
+  for (std::size_t r = 0; r < one.runs.size(); ++r) {
+    const std::string& name = one.runs[r].name;
+    EXPECT_FALSE(one.outcomes[r].skipped || two.outcomes[r].skipped);
+    EXPECT_EQ(without_wall_time(one.outcomes[r].summary),
+              without_wall_time(two.outcomes[r].summary));
+    EXPECT_EQ(read_file(dir / "jobs1" / name / "series.csv"),
+              read_file(dir / "jobs2" / name / "series.csv"))
+        << name;
+  }
+  EXPECT_EQ(read_file(dir / "jobs1" / "comparison.json"),
+            read_file(dir / "jobs2" / "comparison.json"));
+  EXPECT_EQ(read_file(dir / "jobs1" / "comparison.md"), read_file(dir / "jobs2" / "comparison.md"));
+}
+
+TEST(Reproduce, ResumeSkipsRunsFinishedWithTheSameConfig) {
+  const fs::path dir = scratch_dir();
+  Plan plan = parse_plan(kTinyPlan, "tiny");
+  const Reproduction first = run_plan(plan, dir, 2);
+  const fs::path summary = dir / "A_straight" / "summary.json";
+  const auto written = fs::last_write_time(summary);
+
+  plan.entries[1].controller.sine.frequency_Hz = 1.1;  // only the second entry changes
+  const Reproduction again = run_plan(plan, dir, 2);
+  for (std::size_t r = 0; r < again.runs.size(); ++r) {
+    const bool changed = again.runs[r].entry == 1;
+    EXPECT_EQ(again.outcomes[r].skipped, !changed) << again.runs[r].name;
+    if (!changed) {
+      EXPECT_EQ(again.outcomes[r].summary, first.outcomes[r].summary);
+    }
+  }
+  EXPECT_EQ(fs::last_write_time(summary), written);
+}
+
+TEST(Reproduce, ComparisonHasEveryTable3Quantity) {
+  const fs::path dir = scratch_dir();
+  const Reproduction r = run_plan(parse_plan(kTinyPlan, "tiny"), dir, 2);
+  const json c = json::parse(read_file(dir / "comparison.json"));
+  EXPECT_EQ(c, r.comparison);
+
+  std::map<std::string, json> by_key;
+  for (const json& q : c["quantities"]) by_key[q["key"]] = q;
+  for (const char* key :
+       {"speed_straight", "speed_narrowing", "slip_loss", "cot_steady", "cot_max"}) {
+    ASSERT_TRUE(by_key.count(key)) << key;
+    const json& q = by_key[key];
+    EXPECT_TRUE(q["paper"]["A"]["value"].is_number() && q["paper"]["C"]["value"].is_number())
+        << key;
+    for (const char* entry : {"A", "wide"}) {
+      const json& ours = q["ours"][entry];
+      EXPECT_EQ(ours["n"], 1) << key << " " << entry;
+      EXPECT_TRUE(ours["mean"].is_number()) << key << " " << entry;
+      EXPECT_TRUE(ours["sd"].is_null()) << key << " " << entry;  // one run: no spread
+    }
+  }
+  EXPECT_EQ(by_key["speed_straight"]["paper"]["C"]["value"], 160.0);
+  EXPECT_EQ(by_key["cot_max"]["paper"]["A"]["text"], "> 30");
+  // Ours in the table's units: mm/s from the summaries' m/s.
+  const json& speed = by_key["speed_straight"]["ours"]["A"]["mean"];
+  const auto straight = std::find_if(r.runs.begin(), r.runs.end(),
+                                     [](const PlannedRun& p) { return p.name == "A_straight"; });
+  EXPECT_DOUBLE_EQ(speed.get<double>(),
+                   r.outcomes[straight - r.runs.begin()].summary["speed_mps"].get<double>() * 1e3);
+
+  // The C/A ratios of slip loss, steady and max COT, each against the paper's.
+  ASSERT_EQ(c["ratios"].size(), 3u);
+  EXPECT_EQ(c["ratios"][0]["quantity"], "slip_loss");
+  EXPECT_EQ(c["ratios"][0]["paper"], 0.6);
+  const json& slip = by_key["slip_loss"]["ours"];
+  EXPECT_DOUBLE_EQ(c["ratios"][0]["ours"][0]["value"].get<double>(),
+                   slip["wide"]["mean"].get<double>() / slip["A"]["mean"].get<double>());
+
+  const std::string md = read_file(dir / "comparison.md");
+  for (const char* text :
+       {"| speed, straight pipe | mm/s | 100 | 160 |", "| ratio | paper C / A | wide / A |",
+        "## How each value is measured", "## Differences explained", "TODO(lead)"}) {
+    EXPECT_THAT(md, HasSubstr(text));
+  }
+}
+
+TEST(Reproduce, FailedRunsKeepTheirSummaryAndLeaveTheComparison) {
+  const fs::path dir = scratch_dir();
+  // 1 kN drives the segments to their length limits: the simulation stops (no exception).
+  // An SHC network needs n / 2 waves >= 4 whole nodes per wave: 7 segments make it throw
+  // (as does a controller type not implemented yet).
+  const Plan plan = parse_plan(R"(base:
+  body: {segments: 7}
+  sim: {duration_s: 1.0}
+seeds: [1]
+runs:
+  - {name: ok, pipes: [straight]}
+  - {name: violent, controller: {sine: {amplitude_N: 1000, clip_N: 1000, ramp_s: 0}}, pipes: [straight]}
+  - {name: throws, controller: {type: shc}, pipes: [straight]}
+)",
+                               "plan.yaml");
+  const Reproduction r = run_plan(plan, dir, 2);
+  EXPECT_FALSE(r.all_ok());
+  EXPECT_TRUE(r.outcomes[0].ok());
+  EXPECT_EQ(r.outcomes[1].summary["status"], "length_limit");
+  EXPECT_EQ(r.outcomes[2].summary["status"], "error");
+  EXPECT_NE(r.outcomes[2].summary["reason"], "");
+  for (const PlannedRun& run : r.runs) {
+    EXPECT_TRUE(fs::exists(dir / run.name / "summary.json")) << run.name;
+  }
+  // A run that threw has no config to resume from: it is retried next time.
+  EXPECT_FALSE(fs::exists(dir / "throws_seed1_straight" / "config.resolved.yaml"));
+  EXPECT_FALSE(run_plan(plan, dir, 1).outcomes[2].skipped);
+
+  const json& speed = r.comparison["quantities"][0]["ours"];
+  EXPECT_EQ(speed["ok"]["n"], 1);
+  EXPECT_EQ(speed["violent"]["n"], 0);
+  EXPECT_EQ(speed["violent"]["runs"], 1);
+  EXPECT_THAT(read_file(dir / "comparison.md"),
+              AllOf(HasSubstr("## Failed runs"), HasSubstr("violent_straight: length_limit")));
+}
+
+// The whole default reproduction: every run finishes and every controller gets every
+// Table 3 quantity, the noise-driven ones with a spread over the seeds.
+TEST(Reproduce, DefaultPlanGivesEveryQuantityForEveryController) {
+  const fs::path dir = scratch_dir();
+  const Reproduction r = run_plan(default_plan(), dir, 2);
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    EXPECT_TRUE(r.outcomes[i].ok()) << r.runs[i].name << ": " << r.outcomes[i].summary["reason"];
+  }
+  for (const json& q : r.comparison["quantities"]) {
+    for (const auto& [entry, ours] : q["ours"].items()) {
+      EXPECT_EQ(ours["n"], ours["runs"]) << q["key"] << " " << entry;
+      EXPECT_EQ(ours["sd"].is_number(), entry == "B" || entry == "C") << q["key"] << " " << entry;
+    }
+  }
+  for (const json& ratio : r.comparison["ratios"]) {
+    ASSERT_EQ(ratio["ours"].size(), 2u);  // C / A and C / A_C_range
+    for (const json& pair : ratio["ours"]) {
+      EXPECT_TRUE(pair["value"].is_number()) << ratio["quantity"];
+    }
+  }
+}
+
+}  // namespace
+}  // namespace wormtune
