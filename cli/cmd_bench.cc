@@ -1,6 +1,8 @@
 // wormtune bench: how fast the core runs, on the paper's setup and as the body grows.
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <thread>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -8,6 +10,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "optim/reproduce.h"
 #include "wormtune/pipe.h"
 #include "wormtune/simulate.h"
 
@@ -58,6 +61,28 @@ Config scaled_setup(int segments, double duration_s) {
   return c;
 }
 
+// The whole default reproduction (wormtune reproduce without plots), written to a scratch
+// directory that is removed afterwards.
+void time_reproduction() {
+  const Plan plan = default_plan();
+  const int cores = std::max(1u, std::thread::hardware_concurrency());
+  std::cout << "\nreproduction: the default plan (" << expand(plan, "x").size() << " runs), no plots\n";
+  for (int jobs : {1, cores}) {
+    const std::filesystem::path out =
+        std::filesystem::temp_directory_path() / ("wormtune-bench-" + std::to_string(jobs));
+    std::filesystem::remove_all(out);
+    ReproduceOptions options;
+    options.out = out;
+    options.jobs = jobs;
+    const auto start = std::chrono::steady_clock::now();
+    reproduce(plan, options);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::filesystem::remove_all(out);
+    std::cout << "  " << jobs << " job" << (jobs > 1 ? "s" : " ") << "  " << std::setprecision(2) << wall << " s\n";
+    if (cores == 1) break;
+  }
+}
+
 int run_bench(const BenchArgs& args) {
   std::cout << std::fixed;
   Config paper = scaled_setup(12, 14.0);
@@ -79,6 +104,7 @@ int run_bench(const BenchArgs& args) {
               << s.wall_s * 1e3 << std::setw(10) << std::setprecision(2) << per_step << std::setw(18)
               << std::setprecision(3) << per_step / n << "  " << s.status << "\n";
   }
+  time_reproduction();
   return kExitOk;
 }
 
@@ -97,7 +123,8 @@ Command add_bench_command(CLI::App& app) {
       "trial of the 12-segment worm under the clipped sine in the 1.6 m narrowing pipe (it\n"
       "ends when the head leaves the pipe); the scaling cases keep six segments per wave and\n"
       "stretch that pipe with the body. Cost per step should grow linearly with the number\n"
-      "of segments: the last column should stay flat.");
+      "of segments: the last column should stay flat. Last, the whole default reproduction\n"
+      "(wormtune reproduce, without plots) on 1 and on all cores.");
   return {sub, [args] { return run_bench(*args); }};
 }
 
