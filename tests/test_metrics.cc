@@ -207,7 +207,7 @@ TEST(Metrics, NarrowingSpeedsAndCost) {
   expect_rel(s.cot_steady_J_per_kg_m, kA1 / (kMass * kV1));
   expect_rel(s.cot_max_J_per_kg_m, kA2 / (kMass * kV2));  // a window wholly inside
   ASSERT_TRUE(s.passed_narrowing);
-  EXPECT_TRUE(*s.passed_narrowing);  // COM 1.64 m > 1.016 m + half the 0.48 m body
+  EXPECT_TRUE(*s.passed_narrowing);  // COM 1.64 m > 1.016 m, the narrowing's end
 }
 
 TEST(Metrics, RunEndingInTheNarrowingDidNotPassIt) {

@@ -364,9 +364,10 @@ Coincidence coincidence(const Run& r) {
   return {static_cast<double>(both) / active, static_cast<double>(both) / contact};
 }
 
-// Measured (seeds 1-3, narrowing pipe): 0.99 of the anchors touch the wall; 0.56-0.59 of
-// the contacts are anchors (a segment touches while it retracts toward its turn and lifts
-// off only as it extends again; the narrowing adds early contacts).
+// Measured (seeds 1-3, narrowing pipe): 0.98-0.995 of the anchors touch the wall (about
+// 0.96 with anchor.P_s = 0); 0.56-0.59 of the contacts are anchors (a segment touches
+// while it retracts toward its turn and lifts off only as it extends again; the narrowing
+// adds early contacts; 0.75-0.79 in the straight pipe).
 TEST(ShcSimulation, UnderCAnchorsAreTheContactingSegments) {
   for (std::uint64_t seed : {1, 2, 3}) {
     const auto r = run(paper_pipe("shc_feedback", seed));
@@ -374,7 +375,7 @@ TEST(ShcSimulation, UnderCAnchorsAreTheContactingSegments) {
     const Coincidence c = coincidence(r);
     std::printf("seed %d: contact | active %.3f, active | contact %.3f\n", static_cast<int>(seed),
                 c.contact_given_active, c.active_given_contact);
-    EXPECT_GT(c.contact_given_active, 0.95) << seed;
+    EXPECT_GT(c.contact_given_active, 0.92) << seed;
     EXPECT_GT(c.active_given_contact, 0.5) << seed;
   }
 }

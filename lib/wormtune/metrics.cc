@@ -196,7 +196,9 @@ void summarize_speed_and_cot(const Model& model, const Config& config, const Run
   if (!features.empty()) {
     double last_end = features.front()[1];
     for (const auto& f : features) last_end = std::max(last_end, f[1]);
-    s.passed_narrowing = tr.com.back() > last_end + model.n * model.l0 / 2;
+    // The COM has come out of the last narrowing (its narrowing speed is complete). Not the
+    // tail: in the paper's 1.6 m pipe the head leaves the pipe before the tail is through.
+    s.passed_narrowing = tr.com.back() > last_end;
   }
 }
 

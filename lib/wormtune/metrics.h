@@ -46,7 +46,7 @@ struct Summary {
   std::optional<double> mean_normal_force_N;       // mean of the nonzero ones
   std::optional<double> max_normal_force_N;
   std::optional<double> max_impact_impulse_Ns;     // largest normal impulse of one step
-  // Whether the whole body got past the last narrowing; null for a pipe without one.
+  // Whether the COM got past the last narrowing; null for a pipe without one.
   std::optional<bool> passed_narrowing;
 
   std::string status;                              // to_string(Run::status)
