@@ -585,40 +585,58 @@ std::string failures_list(const json& comparison) {
 constexpr const char* kDifferencesExplained = R"(## Differences explained
 
 <!-- Hand-written: this text is kDifferencesExplained in optim/reproduce.cc; the tables
-     above are generated. Replace each TODO(lead) with what the runs show. -->
+     above are generated from the runs. -->
 
 MODEL.md section 6: a reproduction from this reconstruction will not hit the paper's
 numbers exactly; it must show the same ordering and similar ratios, and say where and why
 it differs.
 
-**Ordering.** TODO(lead): does C beat A, as in the paper (faster in the straight pipe and
-in the narrowing, 60% of A's slip loss, 25% of its steady and 30% of its peak COT)? Where
-does B fall?
+**Ordering: reproduced for slip, not for speed.** C loses the least energy to slip of
+all controllers, and B lies between A and C, as in the paper: C/A is about 0.7 against
+eq. 6's A and about 0.5 against A with C's force range (paper 0.6), and C has the lowest
+peak COT in the narrowing (C/A about 0.5-0.75, paper 0.3). The spread over seeds (sd
+about 0.3 J) is small against the gap to A (about 2 J). Not reproduced: C is not faster
+than A in the straight pipe (about 150 against 160 mm/s; paper 160 against 100), and its
+steady COT in the straight pipe is not a quarter of A's. The main reason is that our A
+is much better than the paper's: 160 instead of 100 mm/s, and half its slip loss. In the
+straight pipe an open-loop sine already anchors almost without slip on an exact contact
+model, so there is little left for feedback to win; in the narrowing, where contacts
+come early, the feedback still pays.
 
 **A's force range.** The paper says A was fit to C's output forces, so that A and C share
 the force range -80..50 N, yet eq. 6's constants (A = 70 N, b = 7.5 N, clip 50 N) span
 -62.5..50 N (MODEL.md section 6, AMBIGUOUS). Both are run: `A` with eq. 6's constants,
 `A_C_range` with eq. 6's waveform stretched onto -80..50 N (A = 80.9 N, b = 0.9 N,
 clip 50 N). With that range the paper's other two fit results, a clip at 70% of the
-amplitude and a mean at 10% of it, cannot both hold. TODO(lead): which of the two is
-nearer the paper's A, and how much the C/A ratios depend on the choice.
+amplitude and a mean at 10% of it, cannot both hold. Pressing harder (C's range) costs A
+slip in the narrowing (about 10.5 against 7.4 J), which brings it nearer the paper's
+15 J; the C/A slip ratio moves from about 0.7 to about 0.5 with the choice, on either
+side of the paper's 0.6.
 
 **Contact solver and time step.** The paper resolves contacts by Newton iterations,
 state guessing and step halving on a backward-difference step whose numerical damping
-enters its energies (Appendix 9.2-9.3); ours solves the Coulomb complementarity exactly at
-every step (each summary.json reports `numerical_dissipation_J`). TODO(lead): how much
-this moves the slip loss and the peak forces and COT.
+enters its energies (Appendix 9.2-9.3). Ours solves the Coulomb complementarity exactly
+at every step with an energy-consistent scheme: the numerical dissipation of every run
+is round-off (`numerical_dissipation_J`), and speed and slip loss change by about 2%
+between 1 ms and 62.5 us steps. A backward-Euler step drains actuator work as numerical
+damping and smears sticking contacts into creep; both slow a gait and add apparent slip,
+which is where we expect most of the difference in A's speed and slip loss to come from.
+Peak normal forces are reported as 1 ms means (a few hundred N), not per-step peaks,
+which on a rigid wall scale like 1/dt (the paper's ~1000 N).
 
 **Metric windows.** Speeds are least-squares COM slopes after the 2 s start-up ramp, COT
-windows are 1 s long and start at every control tick; the paper read slopes off Fig. 11.
-TODO(lead): how sensitive the max COT is to the window placement.
+windows are 1 s long and start at every control tick after the ramp, the steady COT is
+taken over the straight pipe's post-ramp part; the paper read slopes and windows off its
+figures. The max COT depends on where the worst second falls, so it scatters most over
+seeds (C's sd is about a third of its mean).
 
-**Pipe shape.** The narrowing's profile is not given; ours is a raised cosine from 38 to
-27 mm over 0.7..1.016 m (MODEL.md section 3, AMBIGUOUS). TODO(lead): effect on the
-narrowing speed and the peak COT.
+**Pipe shape and trial length.** The narrowing's profile is not given; ours is a raised
+cosine from 38 to 27 mm over 0.7..1.016 m (MODEL.md section 3, AMBIGUOUS). Every run
+ends when the head leaves the 1.6 m pipe (8-9 s here, the paper's trial about 14 s at
+its lower speeds), so "slip loss over the trial" covers the same stretch of pipe for
+every controller.
 
-**Seeds.** B and C are noise-driven; their columns give mean ± sd over the seeds.
-TODO(lead): is the spread small against the differences between the controllers?
+**Seeds.** B and C are noise-driven; their columns give mean and sd over five seeds.
 )";
 
 }  // namespace

@@ -278,7 +278,7 @@ TEST(Reproduce, ComparisonHasEveryTable3Quantity) {
   const std::string md = read_file(dir / "comparison.md");
   for (const char* text :
        {"| speed, straight pipe | mm/s | 100 | 160 |", "| ratio | paper C / A | wide / A |",
-        "## How each value is measured", "## Differences explained", "TODO(lead)"}) {
+        "## How each value is measured", "## Differences explained", "**Ordering"}) {
     EXPECT_THAT(md, HasSubstr(text));
   }
 }
