@@ -44,7 +44,7 @@ controller:
     threshold: 0.9             # a node is active (its segment anchors) above this
   anchor:                      # anchor mode, eqs. 10-13
     G_max_N: 20.0              # onset decrement: 0 N at the tail segment, this at the head
-    P_s_N_per_m_s: 5.0e6       # slip gain
+    P_s_N_per_m_s: 5.0e5       # slip gain (the paper: 5e6; README explains the change)
     P_N_per_s: 10.0            # normal-force gain
     eps_slip_m: 1.0e-6         # slip below 0.001 mm counts as none
     N_set_N: 15.0              # normal-force set point

@@ -591,17 +591,21 @@ MODEL.md section 6: a reproduction from this reconstruction will not hit the pap
 numbers exactly; it must show the same ordering and similar ratios, and say where and why
 it differs.
 
-**Ordering: reproduced for slip, not for speed.** C loses the least energy to slip of
-all controllers, and B lies between A and C, as in the paper: C/A is about 0.7 against
-eq. 6's A and about 0.5 against A with C's force range (paper 0.6), and C has the lowest
-peak COT in the narrowing (C/A about 0.5-0.75, paper 0.3). The spread over seeds (sd
-about 0.3 J) is small against the gap to A (about 2 J). Not reproduced: C is not faster
-than A in the straight pipe (about 150 against 160 mm/s; paper 160 against 100), and its
-steady COT in the straight pipe is not a quarter of A's. The main reason is that our A
-is much better than the paper's: 160 instead of 100 mm/s, and half its slip loss. In the
-straight pipe an open-loop sine already anchors almost without slip on an exact contact
-model, so there is little left for feedback to win; in the narrowing, where contacts
-come early, the feedback still pays.
+**Ordering: reproduced for slip and cost of transport, not for speed.** C loses the
+least energy to slip and B lies between A and C, as in the paper: C/A is about 0.7
+against eq. 6's A and about 0.5 against A with C's force range (paper 0.6); C's steady
+COT is about 0.4 of A's (paper 0.25) and its peak COT about 0.7 (paper 0.3). The spread
+over seeds (sd about 0.4 J) is small against the gap to A (about 2 J) but not against the
+gap to B: most of the gain comes from the SHC's anchor and progress modes, and the contact
+feedback adds its share in the widening half of the narrowing, where the wall's slope
+pushes contacts forward and a segment that touches early takes over as anchor. C is as
+fast as A in the straight pipe within its spread (about 157 against 160 mm/s), not faster
+as in the paper (160 against 100): our A is much better than the paper's, 160 instead of
+100 mm/s with half its slip loss. On an exact contact model an open-loop sine already
+anchors almost without slip in a straight pipe, and the feedback's timing jitter costs C
+a little there. The slip gain P_s is 5e5 N/(m s) instead of the paper's 5e6 (README,
+"Controllers B and C"): pressing a slipping anchor harder only adds friction work here;
+with 5e6, C/A is 0.75 and C is 7% slower than A in the straight pipe.
 
 **A's force range.** The paper says A was fit to C's output forces, so that A and C share
 the force range -80..50 N, yet eq. 6's constants (A = 70 N, b = 7.5 N, clip 50 N) span
@@ -628,7 +632,7 @@ which on a rigid wall scale like 1/dt (the paper's ~1000 N).
 windows are 1 s long and start at every control tick after the ramp, the steady COT is
 taken over the straight pipe's post-ramp part; the paper read slopes and windows off its
 figures. The max COT depends on where the worst second falls, so it scatters most over
-seeds (C's sd is about a third of its mean).
+seeds (C's sd is up to half its mean).
 
 **Pipe shape and trial length.** The narrowing's profile is not given; ours is a raised
 cosine from 38 to 27 mm over 0.7..1.016 m (MODEL.md section 3, AMBIGUOUS). Every run

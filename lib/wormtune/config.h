@@ -73,7 +73,7 @@ struct ShcConfig {                     // the SHC network, eqs. 7-9
 
 struct AnchorConfig {                  // anchor mode, eqs. 10-13
   double G_max_N = 20.0;               // onset decrement, 0 at the tail rising to this at the head
-  double P_s_N_per_m_s = 5e6;          // slip gain
+  double P_s_N_per_m_s = 5e5;          // slip gain (the paper: 5e6; see README, controllers B and C)
   double P_N_per_s = 10.0;             // normal-force gain
   double eps_slip_m = 1e-6;            // slip below this counts as none
   double N_set_N = 15.0;               // normal-force set point

@@ -39,7 +39,7 @@ controller:
     threshold: 0.9
   anchor:
     G_max_N: 20
-    P_s_N_per_m_s: 5.0e+06
+    P_s_N_per_m_s: 5.0e+05
     P_N_per_s: 10
     eps_slip_m: 1.0e-06
     N_set_N: 15
