@@ -7,7 +7,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# Bit-identical results need strict IEEE arithmetic: no -ffast-math, no -march=native
+# Bit-identical results need strict IEEE arithmetic: no fast-math, no native-CPU tuning
 # (the latter also breaks Eigen's layout against the packaged Ceres). -ffp-contract=off
 # stops the compiler from fusing a*b+c differently on different machines.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "scratch_files.h"
 #include "optim/reproduce.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/controller.h"
@@ -26,22 +27,8 @@ using ::testing::HasSubstr;
 
 const fs::path kSourceDir = fs::path(__FILE__).parent_path().parent_path();
 
-// A fresh, empty directory for one test.
-fs::path scratch_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(::testing::TempDir()) / "wormtune_test_reproduce" /
-                       info->test_suite_name() / info->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path scratch_dir() { return testing_support::scratch_dir("wormtune_test_reproduce"); }
+using testing_support::read_file;
 
 std::string error_of(const std::string& yaml) {
   try {

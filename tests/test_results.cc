@@ -12,6 +12,7 @@
 #include <system_error>
 #include <vector>
 
+#include "scratch_files.h"
 #include "io/results.h"
 #include "wormtune/config_yaml.h"
 
@@ -19,22 +20,8 @@ namespace wormtune {
 namespace {
 namespace fs = std::filesystem;
 
-// A fresh, empty directory for one test.
-fs::path scratch_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::path(::testing::TempDir()) / "wormtune_test_results" /
-                       info->test_suite_name() / info->name();
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path scratch_dir() { return testing_support::scratch_dir("wormtune_test_results"); }
+using testing_support::read_file;
 
 std::vector<std::string> entries(const fs::path& dir) {
   std::vector<std::string> names;

@@ -12,19 +12,7 @@
 #include "wormtune/pipe.h"
 #include "wormtune/simulate.h"
 
-// Counts every global allocation, to check that a control tick allocates nothing.
-namespace {
-long g_allocations = 0;
-}  // namespace
-
-// Neither is inlined, or GCC pairs the inlined malloc()/free() with the other and warns.
-[[gnu::noinline]] void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "allocation_counter.h"  // replaces operator new: one file per test binary
 
 namespace wormtune {
 namespace {
