@@ -271,11 +271,13 @@ std::string dump(const json& j) {
 }
 
 // The summary of an earlier run of exactly this config, if its directory holds one.
-// write_results writes summary.json last, so with it the other files are complete.
+// write_results writes summary.json last, so with it the other files are complete; the
+// time series must be there too (the published reference results leave it out), since
+// the plots read it.
 std::optional<json> earlier_summary(const Config& config) {
   const fs::path dir = config.output.dir;
   const auto resolved = read_text(dir / "config.resolved.yaml");
-  if (!resolved || *resolved != to_yaml(config)) return std::nullopt;
+  if (!resolved || *resolved != to_yaml(config) || !fs::exists(dir / "series.csv")) return std::nullopt;
   const auto text = read_text(dir / "summary.json");
   if (!text) return std::nullopt;
   json summary = json::parse(*text, nullptr, false);
