@@ -12,7 +12,7 @@ std::unique_ptr<Controller> make_controller(const Config& config) {
   if (c.type == "sine") return std::make_unique<SineController>(c.sine, config.body.segments);
   if (c.type == "shc") return std::make_unique<ShcController>(config, NoiseFeedback::none);
   if (c.type == "shc_feedback") return std::make_unique<ShcController>(config, NoiseFeedback::normal_force);
-  throw std::invalid_argument("controller.type '" + c.type + "' is not implemented yet");
+  throw std::invalid_argument("controller.type '" + c.type + "' is not one of sine, shc, shc_feedback");
 }
 
 }  // namespace wormtune
