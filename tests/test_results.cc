@@ -132,7 +132,7 @@ TEST(ControllerTraceCsv, TimeThenOneColumnPerValue) {
 
 // Every key summary.json must have, in the order of the list in metrics.h.
 const std::vector<std::string> kSummaryKeys = {
-    "controller", "segments", "sim_time_s", "distance_m", "speed_mps", "speed_straight_mps",
+    "wormtune_version", "controller", "segments", "sim_time_s", "distance_m", "speed_mps", "speed_straight_mps",
     "speed_narrowing_mps", "slip_loss_J", "impact_loss_J", "numerical_dissipation_J",
     "actuator_work_J", "stored_energy_change_J", "energy_residual_J", "damper_loss_J",
     "cot_steady_J_per_kg_m", "cot_max_J_per_kg_m", "cot_worst_case_estimate",

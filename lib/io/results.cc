@@ -130,6 +130,7 @@ void write_atomic(const fs::path& path, const std::string& contents) {
 
 nlohmann::json to_json(const Summary& s) {
   return {
+      {"wormtune_version", WORMTUNE_VERSION},  // which code made the result
       {"controller", s.controller},
       {"segments", s.segments},
       {"sim_time_s", s.sim_time_s},
