@@ -10,6 +10,7 @@
 #include <numbers>
 #include <vector>
 
+#include "closed_form_segment.h"
 #include "wormtune/config.h"
 #include "wormtune/model.h"
 #include "wormtune/stepper.h"
@@ -17,16 +18,7 @@
 namespace wormtune {
 namespace {
 
-// ---- Closed-form segment geometry (MODEL.md 1), written out independently. ----
-constexpr double l0 = 0.040, K = 13.0;
-double height(double l) { return 2.0 * std::sqrt(l0 * l0 - 0.25 * l * l); }
-double spring(double l) { return K * std::tan(0.5 * std::numbers::pi * (l - l0) / l0); }
-double contact_length(double r) { return 2.0 * std::sqrt(l0 * l0 - r * r); }
-// P = -S(l) + (N + F) l/h = 0 on the wall (h = 2r, equal lengths so torsion vanishes).
-double static_normal(double r, double F) {
-  double l = contact_length(r);
-  return spring(l) * height(l) / l - F;
-}
+using namespace closed_form;
 
 // Tolerances, relative unless named _m (metres).
 // Quantities the solver computes in a handful of flops from converged Newton iterates

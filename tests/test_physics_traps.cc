@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "closed_form_segment.h"
 #include "wormtune/config.h"
 #include "wormtune/model.h"
 #include "wormtune/pipe.h"
@@ -18,14 +19,7 @@
 namespace wormtune {
 namespace {
 
-constexpr double l0 = 0.040, K = 13.0;
-double height(double l) { return 2.0 * std::sqrt(l0 * l0 - 0.25 * l * l); }
-double spring(double l) { return K * std::tan(0.5 * std::numbers::pi * (l - l0) / l0); }
-double contact_length(double r) { return 2.0 * std::sqrt(l0 * l0 - r * r); }
-double static_normal(double r, double F) {  // P = -S + (N + F) l/h = 0 with h = 2r
-  double l = contact_length(r);
-  return spring(l) * height(l) / l - F;
-}
+using namespace closed_form;
 double xbar(const BodyState& s, int k) { return 0.5 * (s.x[k] + s.x[k + 1]); }
 
 // The stick compliance (1e-10 m/N) lets a held contact point give by c |T| (~1e-10 m here);
