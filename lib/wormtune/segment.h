@@ -44,6 +44,18 @@ struct SegmentLaw {
     const double h = height(l);
     return {std::acos(l / (2.0 * l0)), -1.0 / h, -l / (h * h * h)};
   }
+  // All three at once: the step evaluates them at every Newton iterate, and they share
+  // their costly parts (one sincos, one log, one sqrt, one acos).
+  struct Jets {
+    Jet spring, height, angle;
+  };
+  Jets jets(double l) const {
+    const double a = arg(l), c = std::cos(a), sn = std::sin(a);
+    const double h = height(l), h3 = h * h * h;
+    return {{-(2.0 * K * l0 / std::numbers::pi) * std::log(c), K * sn / c, K * half_pi / l0 / (c * c)},
+            {h, -l / h, -1.0 / h - l * l / h3},
+            {std::acos(l / (2.0 * l0)), -1.0 / h, -l / h3}};
+  }
 
  private:
   static constexpr double half_pi = 0.5 * std::numbers::pi;
@@ -53,18 +65,17 @@ struct SegmentLaw {
 // Secant of a function f = F' over [a, b]: value = (F(b) - F(a))/(b - a), and its
 // derivative with respect to b. For b close to a the difference quotient loses digits,
 // so there it is integrated by 3-point Gauss-Legendre (exact to far below round-off).
-// `jet(x)` returns {F, f, f'} at x; Fa = F(a) is passed in: a is the start of the step, the
-// same for every Newton iterate.
+// `jet(x)` returns {F, f, f'} at x; Fa = F(a) and at_b = jet(b) are passed in: a is the
+// start of the step, the same for every Newton iterate, and the caller has jet(b) already.
 struct Secant {
   double value;
   double d_db;
 };
 
 template <class JetOf>
-Secant secant(double a, double Fa, double b, double scale, JetOf jet) {
+Secant secant(double a, double Fa, double b, const Jet& at_b, double scale, JetOf jet) {
   const double d = b - a;
   if (std::abs(d) > 1e-6 * scale) {
-    const Jet at_b = jet(b);
     const double value = (at_b.value - Fa) / d;
     return {value, (at_b.d1 - value) / d};
   }

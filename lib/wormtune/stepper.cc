@@ -51,7 +51,7 @@ Stepper::Stepper(const Model& model)
       u_(n_ + 1), v1_(n_ + 1), N_(n_), T_(n_), mode_(n_), anchor_(n_), fresh_(n_), tries_(n_), mask_(n_), active_(3 * n_ + 1, 1),
       residual_(3 * n_ + 1), delta_(3 * n_ + 1),
       l0s_(n_), xb0s_(n_), vb0s_(n_), U0_(n_), h0_(n_), r0_(n_), phi0_(n_), cone_(n_),
-      l1s_(n_), phi1_(n_), theta_mid_(n_ + 1) {}
+      l1s_(n_), jets1_(n_), wall1_(n_), theta_mid_(n_ + 1) {}
 
 // Contact modes start as they ended the last step (a new impact now counts as a stick);
 // forces are warm-started from the last step and positions from the velocities.
@@ -246,23 +246,26 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
     residual_[ix(j)] = m * (2.0 * u_[j] / dt - 2.0 * s0.v[j]) / dt - (external_.empty() ? 0.0 : external_[j]);
     if (jacobian) jac_.add(ix(j), ix(j), w);
   }
-  // Joint angles at the midpoint of the step: theta_mid_[k] is the joint between segments
-  // k-1 and k (theta_mid_[0] = theta_mid_[n] = 0, no joint at the ends).
+  // Each segment's laws and the wall under it at the iterate, evaluated once.
   for (int k = 0; k < n_; ++k) {
     l1s_[k] = length1(k);
-    phi1_[k] = law_.angle(l1s_[k]);
+    jets1_[k] = law_.jets(l1s_[k]);
+    wall1_[k] = pipe.jet(xbar1(k));
   }
+  // Joint angles at the midpoint of the step: theta_mid_[k] is the joint between segments
+  // k-1 and k (theta_mid_[0] = theta_mid_[n] = 0, no joint at the ends).
   theta_mid_[0] = theta_mid_[n_] = 0.0;
   for (int k = 1; k < n_; ++k)
-    theta_mid_[k] = 0.5 * ((phi0_[k] - phi0_[k - 1]) + (phi1_[k] - phi1_[k - 1]));
+    theta_mid_[k] = 0.5 * ((phi0_[k] - phi0_[k - 1]) + (jets1_[k].angle.value - jets1_[k - 1].angle.value));
 
   for (int k = 0; k < n_; ++k) {
     const double la = l0s_[k], lb = l1s_[k];
-    Secant S = secant(la, U0_[k], lb, l0, [&](double l) { return law_.spring_jet(l); });
-    Secant H = secant(la, h0_[k], lb, l0, [&](double l) { return law_.height_jet(l); });
-    Secant P = secant(la, phi0_[k], lb, l0, [&](double l) { return law_.angle_jet(l); });
+    const SegmentLaw::Jets& at = jets1_[k];
+    Secant S = secant(la, U0_[k], lb, at.spring, l0, [&](double l) { return law_.spring_jet(l); });
+    Secant H = secant(la, h0_[k], lb, at.height, l0, [&](double l) { return law_.height_jet(l); });
+    Secant P = secant(la, phi0_[k], lb, at.angle, l0, [&](double l) { return law_.angle_jet(l); });
     const double xb0 = xb0s_[k], xb1 = xbar1(k);
-    Secant R = secant(xb0, r0_[k], xb1, l0, [&](double x) { return pipe.jet(x); });
+    Secant R = secant(xb0, r0_[k], xb1, wall1_[k], l0, [&](double x) { return pipe.jet(x); });
 
     // Generalised force lengthening segment k: spring, actuator, damper, wall, torsion.
     const double dtheta = theta_mid_[k] - theta_mid_[k + 1];  // dE_torsion/dphi_k / kt
@@ -275,7 +278,7 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
     const bool contact = on_wall(mode_[k]);
     double mu = 0.0, sigma = 0.0;
     if (contact) {
-      residual_[iN(k)] = w * (2.0 * pipe.radius(xb1) - law_.height(lb));
+      residual_[iN(k)] = w * (2.0 * wall1_[k].value - at.height.value);
       if (sticking(mode_[k])) {
         residual_[iT(k)] = w * ((xb0 - anchor_[k]) + 0.5 * (u_[k] + u_[k + 1]) + stick_compliance * T_[k]);
       } else {
@@ -288,7 +291,7 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
 
     // d(residual)/d(l1) of this segment's own terms, through l1 = x_{k+1} - x_k.
     const int a = (k >= 1) ? 1 : 0, b = (k + 1 < n_) ? 1 : 0;
-    const double dphi1 = law_.dangle(lb);
+    const double dphi1 = at.angle.d1;
     const double dQ_dl = -S.d_db - (force[k] + N_[k]) * H.d_db - c / dt -
                          kt * (0.5 * (a + b) * dphi1 * P.value + dtheta * P.d_db);
     auto add_length_derivative = [&](int seg, double dQ) {  // Q_k's dependence on l1_seg
@@ -299,8 +302,8 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
     };
     add_length_derivative(k, dQ_dl);
     // Torsion couples the neighbours' lengths through the joint angles.
-    if (a) add_length_derivative(k - 1, kt * 0.5 * law_.dangle(l1s_[k - 1]) * P.value);
-    if (b) add_length_derivative(k + 1, kt * 0.5 * law_.dangle(l1s_[k + 1]) * P.value);
+    if (a) add_length_derivative(k - 1, kt * 0.5 * jets1_[k - 1].angle.d1 * P.value);
+    if (b) add_length_derivative(k + 1, kt * 0.5 * jets1_[k + 1].angle.d1 * P.value);
     if (!contact) continue;
     // Wall force terms: dQ/dN = -H, dA/dN = R, dA/dT = 1, dA/dxbar1 = N dR.
     for (int node : {k, k + 1}) {
@@ -310,7 +313,7 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
       jac_.add(ix(node), ix(k), -0.5 * N_[k] * R.d_db);
       jac_.add(ix(node), ix(k + 1), -0.5 * N_[k] * R.d_db);
     }
-    const double gslope = pipe.slope(xb1), dg_dl = -law_.dheight(lb);
+    const double gslope = wall1_[k].d1, dg_dl = -at.height.d1;
     jac_.add(iN(k), ix(k), w * (gslope - dg_dl));
     jac_.add(iN(k), ix(k + 1), w * (gslope + dg_dl));
     if (sticking(mode_[k])) {

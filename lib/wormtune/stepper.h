@@ -106,8 +106,12 @@ class Stepper {
   // Per segment at the start of the step: length, contact point and its velocity, spring
   // energy, height, pipe radius there, link angle, friction-cone factor sqrt(1 + r'^2).
   std::vector<double> l0s_, xb0s_, vb0s_, U0_, h0_, r0_, phi0_, cone_;
-  // Of the current iterate: length, link angle, joint angles at mid-step (n+1).
-  std::vector<double> l1s_, phi1_, theta_mid_;
+  // Of the current iterate: length, the segment laws there, the wall under the contact
+  // point, and the joint angles at mid-step (n+1).
+  std::vector<double> l1s_;
+  std::vector<SegmentLaw::Jets> jets1_;
+  std::vector<Jet> wall1_;
+  std::vector<double> theta_mid_;
 };
 
 }  // namespace wormtune
