@@ -9,8 +9,10 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # Bit-identical results need strict IEEE arithmetic: no fast-math, no native-CPU tuning
 # (the latter also breaks Eigen's layout against the packaged Ceres). -ffp-contract=off
-# stops the compiler from fusing a*b+c differently on different machines.
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+# stops the compiler from fusing a*b+c differently on different machines. -fno-math-errno
+# changes no result (nothing reads errno); it lets sqrt compile to the (exactly rounded)
+# instruction instead of a library call.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp 0.7 REQUIRED)
