@@ -6,69 +6,92 @@
 
 namespace wormtune {
 
-BandedMatrix::BandedMatrix(int size, int lower, int upper)
-    : n_(size), kl_(lower), ku_(upper), ldab_(2 * lower + upper + 1), m_(size), slot_(size),
-      ab_(static_cast<std::size_t>(ldab_) * size, 0.0), pivots_(size), packed_(size) {
+template <int KL, int KU>
+BandedMatrix<KL, KU>::BandedMatrix(int size)
+    : n_(size), m_(size), slot_(size), ab_(static_cast<std::size_t>(ldab) * size, 0.0), pivots_(size), inverse_pivots_(size), packed_(size) {
   for (int i = 0; i < n_; ++i) slot_[i] = i;
 }
 
-void BandedMatrix::set_active(std::span<const char> active) {
+template <int KL, int KU>
+void BandedMatrix<KL, KU>::set_active(std::span<const char> active) {
   m_ = 0;
   for (int i = 0; i < n_; ++i) slot_[i] = active[i] ? m_++ : -1;
 }
 
-void BandedMatrix::clear() { std::fill(ab_.begin(), ab_.begin() + static_cast<std::ptrdiff_t>(ldab_) * m_, 0.0); }
+template <int KL, int KU>
+void BandedMatrix<KL, KU>::clear() {
+  std::fill(ab_.begin(), ab_.begin() + static_cast<std::ptrdiff_t>(ldab) * m_, 0.0);
+}
 
-bool BandedMatrix::solve(std::span<double> b) {
+template <int KL, int KU>
+void BandedMatrix<KL, KU>::solve(std::span<double> b) {
   for (int i = 0; i < n_; ++i)
     if (slot_[i] >= 0) packed_[slot_[i]] = b[i];
-  if (!factor_and_solve(std::span<double>(packed_.data(), m_))) return false;
+  substitute(std::span<double>(packed_.data(), m_));
   for (int i = 0; i < n_; ++i) b[i] = slot_[i] >= 0 ? packed_[slot_[i]] : 0.0;
+}
+
+// A = P L U, column by column; column c of the band is contiguous: entry (i, c) at
+// col(c)[i]. As in dgbtf2, `reach` is the last column that row interchanges have filled
+// in so far: without interchanges U keeps A's upper bandwidth and the update touches half
+// the columns. The pivot stays on the diagonal unless an entry below it is more than a hundred
+// times larger (threshold partial pivoting): the step's matrices rarely need interchanges.
+// The elimination runs over all KL rows below the pivot even in the last columns: the
+// storage holds them, and they are zero there (clear()), so they stay zero.
+template <int KL, int KU>
+bool BandedMatrix<KL, KU>::factor() {
+  constexpr double threshold = 0.01;
+  const int n = m_;
+  auto col = [&](int c) { return ab_.data() + static_cast<std::ptrdiff_t>(c) * ldab + KL + KU - c; };
+  int reach = 0;
+  upper_ = KU;
+  for (int j = 0; j < n; ++j) {
+    double* cj = col(j);
+    const int last = std::min(n - 1, j + KL);
+    int p = j;
+    double biggest = 0.0;
+    for (int i = j + 1; i <= last; ++i)
+      if (std::abs(cj[i]) > biggest) biggest = std::abs(cj[i]), p = i;
+    if (std::abs(cj[j]) >= threshold * biggest) p = j;
+    pivots_[j] = p;
+    if (cj[p] == 0.0) return false;
+    reach = std::max(reach, std::min(n - 1, p + KU));
+    upper_ = std::max(upper_, reach - j);
+    if (p != j)
+      for (int c = j; c <= reach; ++c) std::swap(col(c)[j], col(c)[p]);
+    const double inv = inverse_pivots_[j] = 1.0 / cj[j];
+    double l[KL];
+    for (int i = 0; i < KL; ++i) l[i] = cj[j + 1 + i] *= inv;
+    for (int c = j + 1; c <= reach; ++c) {
+      double* cc = col(c) + j + 1;
+      const double u = cc[-1];
+      for (int i = 0; i < KL; ++i) cc[i] -= l[i] * u;
+    }
+  }
   return true;
 }
 
-// Column c of the band is contiguous: entry (i, c) at col(c)[i].
-bool BandedMatrix::factor_and_solve(std::span<double> b) {
-  const int n = m_;  // the active system
-  const int upper = kl_ + ku_;  // U's bandwidth after row interchanges
-  auto col = [&](int c) { return ab_.data() + static_cast<std::ptrdiff_t>(c) * ldab_ + kl_ + ku_ - c; };
-  // Factor: A = P L U, column by column.
-  for (int j = 0; j < n; ++j) {
-    double* cj = col(j);
-    const int last = std::min(n - 1, j + kl_);
-    int p = j;
-    for (int i = j + 1; i <= last; ++i)
-      if (std::abs(cj[i]) > std::abs(cj[p])) p = i;
-    pivots_[j] = p;
-    const double pivot = cj[p];
-    if (pivot == 0.0) return false;
-    const int right = std::min(n - 1, j + upper);
-    if (p != j)
-      for (int c = j; c <= right; ++c) std::swap(col(c)[j], col(c)[p]);
-    const double inv = 1.0 / pivot;
-    for (int i = j + 1; i <= last; ++i) cj[i] *= inv;
-    for (int c = j + 1; c <= right; ++c) {
-      double* cc = col(c);
-      const double u = cc[j];
-      if (u == 0.0) continue;
-      for (int i = j + 1; i <= last; ++i) cc[i] -= cj[i] * u;
-    }
-  }
-  // Forward: apply the interchanges and L.
+template <int KL, int KU>
+void BandedMatrix<KL, KU>::substitute(std::span<double> b) const {
+  const int n = m_;
+  auto col = [&](int c) { return ab_.data() + static_cast<std::ptrdiff_t>(c) * ldab + KL + KU - c; };
+  // Forward: the interchanges and L.
   for (int j = 0; j < n; ++j) {
     if (pivots_[j] != j) std::swap(b[j], b[pivots_[j]]);
     const double* cj = col(j);
-    const int last = std::min(n - 1, j + kl_);
+    const int last = std::min(n - 1, j + KL);
     for (int i = j + 1; i <= last; ++i) b[i] -= cj[i] * b[j];
   }
-  // Back: U.
+  // Back: U, whose bandwidth interchanges may have grown up to KL + KU.
   for (int j = n - 1; j >= 0; --j) {
     const double* cj = col(j);
-    b[j] /= cj[j];
-    const int first = std::max(0, j - upper);
+    b[j] *= inverse_pivots_[j];
+    const int first = std::max(0, j - upper_);
     for (int i = first; i < j; ++i) b[i] -= cj[i] * b[j];
   }
-  return true;
 }
+
+// The stepper's band (stepper.cc: 6 below and above).
+template class BandedMatrix<6, 6>;
 
 }  // namespace wormtune

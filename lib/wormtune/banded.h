@@ -1,10 +1,11 @@
-// A square banded matrix and its LU solve with partial pivoting: the step's Newton and
-// projection systems are banded, so a solve costs O(size).
+// A square banded matrix and its LU factorisation with partial pivoting: the step's Newton
+// and projection systems are banded, so a solve costs O(size).
 //
 // Written out rather than calling LAPACK's dgbsv: for bands this narrow the BLAS calls
 // inside dgbsv cost more than the arithmetic, and which BLAS the machine provides (ATLAS,
 // OpenBLAS, reference) would change the rounding, so results would not be bit-identical
-// across machines. This is the same algorithm (dgbtf2/dgbtrs) in plain loops.
+// across machines. This is dgbtf2/dgbtrs in plain loops, with the band widths fixed at
+// compile time so that the inner loops have a fixed length.
 #pragma once
 
 #include <span>
@@ -12,13 +13,15 @@
 
 namespace wormtune {
 
+// KL sub- and KU superdiagonals.
 //
 // Unknowns can be switched off (set_active): their rows and columns are dropped, adds to
 // them are ignored, and they solve to zero. Dropping keeps the order, so the band stays
 // within its limits; the step uses it to leave out the forces of free segments.
+template <int KL, int KU>
 class BandedMatrix {
  public:
-  BandedMatrix(int size, int lower, int upper);
+  explicit BandedMatrix(int size);
 
   void set_active(std::span<const char> active);  // one flag per unknown
   void clear();                                   // all entries to zero
@@ -26,25 +29,30 @@ class BandedMatrix {
     const int r = slot_[row], c = slot_[col];
     if (r >= 0 && c >= 0) ab_[index(r, c)] += value;
   }
-  // Entry (row, col) before solve(); zero outside the band or for an inactive unknown.
+  // Entry (row, col) before factor(); zero outside the band or for an inactive unknown.
   double at(int row, int col) const {
     const int r = slot_[row], c = slot_[col];
-    return (r < 0 || c < 0 || r - c > kl_ || c - r > ku_) ? 0.0 : ab_[index(r, c)];
+    return (r < 0 || c < 0 || r - c > KL || c - r > KU) ? 0.0 : ab_[index(r, c)];
   }
-  // Solves A x = b in place (b becomes x, zero for inactive unknowns); A is overwritten by
-  // its factors. Returns false if A is singular.
-  bool solve(std::span<double> b);
+  // Overwrites A with its LU factors; false if A is singular. The factors serve any number
+  // of solves, until the next clear().
+  bool factor();
+  // Solves A x = b in place with the factors (b becomes x, zero for inactive unknowns).
+  void solve(std::span<double> b);
   int size() const { return n_; }
 
  private:
-  // Column-major band storage with kl extra rows above for the fill-in of pivoting.
-  int index(int row, int col) const { return col * ldab_ + kl_ + ku_ + row - col; }
-  bool factor_and_solve(std::span<double> b);
-  int n_, kl_, ku_, ldab_;
+  // Column-major band storage with KL extra rows above for the fill-in of pivoting.
+  static constexpr int ldab = 2 * KL + KU + 1;
+  static int index(int row, int col) { return col * ldab + KL + KU + row - col; }
+  void substitute(std::span<double> b) const;
+  int n_;
   int m_;                      // active unknowns
+  int upper_ = KU;             // U's upper bandwidth after the interchanges of factor()
   std::vector<int> slot_;      // unknown -> its index among the active ones, or -1
   std::vector<double> ab_;
   std::vector<int> pivots_;
+  std::vector<double> inverse_pivots_;  // 1 / U's diagonal
   std::vector<double> packed_;
 };
 

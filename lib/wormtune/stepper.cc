@@ -8,12 +8,13 @@ namespace wormtune {
 
 namespace {
 
-// Unknown layout along the body: x_k at 3k, N_k at 3k+1, T_k at 3k+2 (segment k joins
-// nodes k and k+1).
-constexpr int ix(int node) { return 3 * node; }
-constexpr int iN(int seg) { return 3 * seg + 1; }
-constexpr int iT(int seg) { return 3 * seg + 2; }
-constexpr int band = 6;
+// Unknown layout along the body: [x0, x1, N0, T0, x2, N1, T1, x3, ...] (segment k joins
+// nodes k and k+1). A segment's forces come after both its nodes, so that by the time
+// elimination reaches them, their pivots are the contact's own (well-scaled) Schur
+// complement and the LU needs no row interchanges.
+constexpr int ix(int node) { return node == 0 ? 0 : 3 * node - 2; }
+constexpr int iN(int seg) { return 3 * seg + 2; }
+constexpr int iT(int seg) { return 3 * seg + 3; }
 
 // A vanishing tangential compliance (m/N) of sticking contacts, anchored where the stick
 // began: it makes the forces of adjacent sticking segments (statically indeterminate)
@@ -46,16 +47,27 @@ Stepper::Stepper(const Model& model)
     : model_(model),
       law_{model.l0, model.K},
       n_(model.n),
-      jac_(3 * model.n + 1, band, band),
-      proj_(3 * model.n + 1, band, band),
+      jac_(3 * model.n + 1),
+      proj_(3 * model.n + 1),
       u_(n_ + 1), v1_(n_ + 1), N_(n_), T_(n_), mode_(n_), anchor_(n_), fresh_(n_), tries_(n_), mask_(n_), active_(3 * n_ + 1, 1),
       residual_(3 * n_ + 1), delta_(3 * n_ + 1),
-      l0s_(n_), xb0s_(n_), vb0s_(n_), U0_(n_), h0_(n_), r0_(n_), phi0_(n_), cone_(n_),
+      start_(n_), end_(n_), x1_(n_ + 1), end_x_(n_ + 1, std::numeric_limits<double>::quiet_NaN()), vb0s_(n_),
       l1s_(n_), jets1_(n_), wall1_(n_), theta_mid_(n_ + 1) {}
 
+// The start-of-step quantities of a segment of length l with its contact point at xbar.
+Stepper::SegmentAt Stepper::segment_at(double l, double xbar) const {
+  const SegmentLaw::Jets law = law_.jets(l);
+  const Jet wall = model_.pipe.jet(xbar);
+  return {l, xbar, law.spring.value, law.height.value, law.angle.value, wall.value, wall.d1,
+          std::sqrt(1.0 + wall.d1 * wall.d1)};
+}
+
 // Contact modes start as they ended the last step (a new impact now counts as a stick);
-// forces are warm-started from the last step and positions from the velocities.
+// forces are warm-started from the last step and positions from the velocities. The
+// segments' start values are the last step's end values when the state is the one that
+// step left (they were computed for its ledger), else they are evaluated here.
 void Stepper::begin(const BodyState& s, double dt) {
+  const bool continues = std::equal(s.x.begin(), s.x.end(), end_x_.begin());
   for (int k = 0; k < n_; ++k) {
     mode_[k] = s.mode[k] == ContactState::impact ? ContactState::stick : s.mode[k];
     anchor_[k] = s.anchor[k];
@@ -64,14 +76,8 @@ void Stepper::begin(const BodyState& s, double dt) {
     bool contact = on_wall(mode_[k]);
     N_[k] = contact ? s.N[k] : 0.0;
     T_[k] = contact ? s.T[k] : 0.0;
-    l0s_[k] = s.x[k + 1] - s.x[k];
-    xb0s_[k] = 0.5 * (s.x[k] + s.x[k + 1]);
+    start_[k] = continues ? end_[k] : segment_at(s.x[k + 1] - s.x[k], 0.5 * (s.x[k] + s.x[k + 1]));
     vb0s_[k] = 0.5 * (s.v[k] + s.v[k + 1]);
-    phi0_[k] = law_.angle(l0s_[k]);
-    U0_[k] = law_.spring_energy(l0s_[k]);
-    h0_[k] = law_.height(l0s_[k]);
-    r0_[k] = model_.pipe.radius(xb0s_[k]);
-    cone_[k] = std::sqrt(1.0 + std::pow(model_.pipe.slope(xb0s_[k]), 2));
   }
   for (int j = 0; j <= n_; ++j) u_[j] = dt * s.v[j];
 }
@@ -109,25 +115,29 @@ StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt,
     return r;
   }
 
-  // Energy ledger of the step, from the converged end state.
+  // Every segment at the positions the step commits: one evaluation serves the ledger's end
+  // terms, the velocity projection and the next step's start values (so that the stored
+  // energies telescope exactly from step to step).
+  for (int j = 0; j <= n_; ++j) x1_[j] = s.x[j] + u_[j];
+  for (int k = 0; k < n_; ++k) end_[k] = segment_at(x1_[k + 1] - x1_[k], 0.5 * (x1_[k] + x1_[k + 1]));
+
+  // Energy ledger of the step.
   StepEnergy& e = r.energy;
   for (int k = 0; k < n_; ++k) {
-    double l0 = l0s_[k], l1 = length1(k);
-    double xb0 = xb0s_[k], xb1 = xbar1(k);
-    e.actuator_work -= force[k] * (law_.height(l1) - law_.height(l0));
-    e.spring += law_.spring_energy(l1) - law_.spring_energy(l0);
-    e.damper += model_.c_damper * (l1 - l0) * (l1 - l0) / dt;
-    e.slip -= 2.0 * T_[k] * (xb1 - xb0);
+    const SegmentAt &a = start_[k], &b = end_[k];
+    const double dl = length1(k) - a.l;
+    e.actuator_work -= force[k] * (b.h - a.h);
+    e.spring += b.U - a.U;
+    e.damper += model_.c_damper * dl * dl / dt;
+    e.slip -= 2.0 * T_[k] * (xbar1(k) - a.xbar);
     if (N_[k] != 0.0) {
-      double g0 = 2.0 * model_.pipe.radius(xb0) - law_.height(l0);
-      double g1 = 2.0 * model_.pipe.radius(xb1) - law_.height(l1);
+      const double g0 = 2.0 * a.r - a.h, g1 = 2.0 * b.r - b.h;
       (fresh_[k] ? e.impact : e.numerical) -= N_[k] * (g1 - g0);
       r.max_impulse = std::max(r.max_impulse, N_[k] * dt);
     }
   }
   for (int k = 0; k + 1 < n_; ++k) {
-    double th0 = phi0_[k + 1] - phi0_[k];
-    double th1 = law_.angle(length1(k + 1)) - law_.angle(length1(k));
+    const double th0 = start_[k + 1].phi - start_[k].phi, th1 = end_[k + 1].phi - end_[k].phi;
     e.torsion += 0.5 * model_.k_torsion * (th1 * th1 - th0 * th0);
   }
   double kinetic0 = 0.0, kinetic1 = 0.0;
@@ -162,7 +172,8 @@ StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt,
     s.N[k] = contact ? N_[k] : 0.0;          // not Newton's round-off
     s.T[k] = contact ? T_[k] : 0.0;
   }
-  for (int j = 0; j <= n_; ++j) s.x[j] += u_[j];
+  s.x = x1_;
+  end_x_ = x1_;
   s.v = v1_;
   r.outcome = StepResult::Outcome::accepted;
   return r;
@@ -188,11 +199,12 @@ bool Stepper::newton(const BodyState& s0, std::span<const double> force, double 
   for (int it = 1; it <= max_newton; ++it) {
     ++r.newton_iterations;
     assemble(s0, force, dt, true);
-    for (std::size_t i = 0; i < residual_.size(); ++i) delta_[i] = -residual_[i];
-    if (!jac_.solve(delta_)) {
+    if (!jac_.factor()) {
       r.outcome = StepResult::Outcome::not_converged;
       return false;
     }
+    for (std::size_t i = 0; i < residual_.size(); ++i) delta_[i] = -residual_[i];
+    jac_.solve(delta_);
     double alpha = 1.0;
     auto admissible = [&](double a) {
       for (int k = 0; k < n_; ++k) {
@@ -256,16 +268,16 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
   // k-1 and k (theta_mid_[0] = theta_mid_[n] = 0, no joint at the ends).
   theta_mid_[0] = theta_mid_[n_] = 0.0;
   for (int k = 1; k < n_; ++k)
-    theta_mid_[k] = 0.5 * ((phi0_[k] - phi0_[k - 1]) + (jets1_[k].angle.value - jets1_[k - 1].angle.value));
+    theta_mid_[k] = 0.5 * ((start_[k].phi - start_[k - 1].phi) + (jets1_[k].angle.value - jets1_[k - 1].angle.value));
 
   for (int k = 0; k < n_; ++k) {
-    const double la = l0s_[k], lb = l1s_[k];
+    const double la = start_[k].l, lb = l1s_[k];
     const SegmentLaw::Jets& at = jets1_[k];
-    Secant S = secant(la, U0_[k], lb, at.spring, l0, [&](double l) { return law_.spring_jet(l); });
-    Secant H = secant(la, h0_[k], lb, at.height, l0, [&](double l) { return law_.height_jet(l); });
-    Secant P = secant(la, phi0_[k], lb, at.angle, l0, [&](double l) { return law_.angle_jet(l); });
-    const double xb0 = xb0s_[k], xb1 = xbar1(k);
-    Secant R = secant(xb0, r0_[k], xb1, wall1_[k], l0, [&](double x) { return pipe.jet(x); });
+    Secant S = secant(la, start_[k].U, lb, at.spring, l0, [&](double l) { return law_.spring_jet(l); });
+    Secant H = secant(la, start_[k].h, lb, at.height, l0, [&](double l) { return law_.height_jet(l); });
+    Secant P = secant(la, start_[k].phi, lb, at.angle, l0, [&](double l) { return law_.angle_jet(l); });
+    const double xb0 = start_[k].xbar, xb1 = xbar1(k);
+    Secant R = secant(xb0, start_[k].r, xb1, wall1_[k], l0, [&](double x) { return pipe.jet(x); });
 
     // Generalised force lengthening segment k: spring, actuator, damper, wall, torsion.
     const double dtheta = theta_mid_[k] - theta_mid_[k + 1];  // dE_torsion/dphi_k / kt
@@ -284,7 +296,7 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
       } else {
         sigma = mode_[k] == ContactState::slide_forward ? 1.0 : -1.0;
         mu = sigma > 0 ? model_.mu_k_forward : model_.mu_k_backward;
-        residual_[iT(k)] = T_[k] + mu * cone_[k] * sigma * N_[k];
+        residual_[iT(k)] = T_[k] + mu * start_[k].cone * sigma * N_[k];
       }
     }
     if (!jacobian) continue;
@@ -322,7 +334,7 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
       jac_.add(iT(k), iT(k), w * stick_compliance);
     } else {
       jac_.add(iT(k), iT(k), 1.0);
-      jac_.add(iT(k), iN(k), mu * cone_[k] * sigma);
+      jac_.add(iT(k), iN(k), mu * start_[k].cone * sigma);
     }
   }
 }
@@ -337,9 +349,13 @@ double Stepper::jacobian_mismatch(const BodyState& s, std::span<const double> fo
     std::copy(N.begin(), N.end(), N_.begin());
     std::copy(T.begin(), T.end(), T_.begin());
   };
+  // Unknown idx's variable and whether it is a displacement (the inverse of ix, iN, iT).
   auto variable = [&](int idx) -> double& {
-    return idx % 3 == 0 ? u_[idx / 3] : (idx % 3 == 1 ? N_[idx / 3] : T_[idx / 3]);
+    if (idx <= 1) return u_[idx];
+    const int seg = (idx - 2) / 3, kind = (idx - 2) % 3;
+    return kind == 0 ? N_[seg] : (kind == 1 ? T_[seg] : u_[seg + 2]);
   };
+  auto is_displacement = [](int idx) { return idx <= 1 || (idx - 2) % 3 == 2; };
   load();
   select_newton_unknowns();
   assemble(s, force, dt, true);
@@ -348,7 +364,7 @@ double Stepper::jacobian_mismatch(const BodyState& s, std::span<const double> fo
   std::vector<double> plus(size), minus(size);
   for (int col = 0; col < size; ++col) {
     if (!active_[col]) continue;
-    const double h = col % 3 == 0 ? 1e-9 * model_.l0 : 1e-6;
+    const double h = is_displacement(col) ? 1e-9 * model_.l0 : 1e-6;
     load();
     variable(col) += h;
     assemble(s, force, dt, false);
@@ -387,7 +403,7 @@ bool Stepper::update_modes(double dt) {
   for (int k = 0; k < n_; ++k) {
     const double shift = 0.5 * (u_[k] + u_[k + 1]);
     if (!on_wall(mode_[k])) {
-      double g = 2.0 * model_.pipe.radius(xb0s_[k] + shift) - law_.height(length1(k));
+      double g = 2.0 * model_.pipe.radius(start_[k].xbar + shift) - law_.height(length1(k));
       if (g >= 0.0 || tries_[k] >= 3) continue;  // a contact that no mode could hold fails the step
       // A new contact: the paper's rule decides stick or slide by the contact point's
       // speed; the complementarity rule lets the solution decide (stick first, mu_k test).
@@ -410,7 +426,7 @@ bool Stepper::update_modes(double dt) {
       double mu = (fresh_[k] && !model_.paper_new_contact_rule)
                       ? (T_[k] > 0 ? model_.mu_k_backward : model_.mu_k_forward)
                       : model_.mu_s;
-      double excess = std::abs(T_[k]) - mu * cone_[k] * N_[k];
+      double excess = std::abs(T_[k]) - mu * start_[k].cone * N_[k];
       if (excess > 0.0)
         propose(k, 2, excess, T_[k] > 0 ? ContactState::slide_backward : ContactState::slide_forward);
     } else {
@@ -427,7 +443,7 @@ bool Stepper::update_modes(double dt) {
     fresh_[best] = 0;
     N_[best] = T_[best] = 0.0;
   }
-  if (sticking(best_next)) anchor_[best] = xb0s_[best];
+  if (sticking(best_next)) anchor_[best] = start_[best].xbar;
   return false;
 }
 
@@ -471,9 +487,7 @@ double Stepper::project_velocities(std::span<const char> constrained) {
   for (int k = 0; k < n_; ++k) {
     if (!constrained[k]) continue;
     any = true;
-    const double l = length1(k);
-    const double xb = xbar1(k);
-    const double gs = model_.pipe.slope(xb), gl = -law_.dheight(l);
+    const double gs = end_[k].slope, gl = end_[k].l / end_[k].h;  // d(gap)/dx, -d(gap)/dl
     const double jn[2] = {gs - gl, gs + gl};
     for (int side = 0; side < 2; ++side) {
       proj_.add(ix(k + side), iN(k), jn[side]);
@@ -488,7 +502,8 @@ double Stepper::project_velocities(std::span<const char> constrained) {
       proj_.add(iT(k), iT(k), -projection_compliance);
     }
   }
-  if (!any || !proj_.solve(rhs)) return 0.0;
+  if (!any || !proj_.factor()) return 0.0;
+  proj_.solve(rhs);
   double after = 0.0;
   for (int j = 0; j <= n_; ++j) {
     v1_[j] = rhs[ix(j)];
@@ -509,7 +524,7 @@ double Stepper::complementarity() const {
     }
     worst = std::max({worst, std::abs(g), -N_[k] / model_.K});
     if (sticking(mode_[k]) && !fresh_[k])
-      worst = std::max(worst, (std::abs(T_[k]) - model_.mu_s * cone_[k] * N_[k]) / model_.K);
+      worst = std::max(worst, (std::abs(T_[k]) - model_.mu_s * start_[k].cone * N_[k]) / model_.K);
   }
   return worst;
 }

@@ -14,7 +14,7 @@
 // impact loss where a contact is new and as numerical dissipation elsewhere.
 //
 // The contact modes are found by an active-set iteration around a Newton solve of the
-// smooth system for fixed modes. Unknowns are ordered [x0, N1, T1, x1, N2, T2, x2, ...], so
+// smooth system for fixed modes. Unknowns are ordered along the body (x0, x1, N0, T0, x2, ...), so
 // the Newton matrix is banded (6 below, 6 above) and a solve costs O(n).
 #pragma once
 
@@ -89,9 +89,9 @@ class Stepper {
   const Model& model_;
   SegmentLaw law_;
   int n_;
-  BandedMatrix jac_, proj_;
-  double length1(int k) const { return l0s_[k] + (u_[k + 1] - u_[k]); }
-  double xbar1(int k) const { return xb0s_[k] + 0.5 * (u_[k] + u_[k + 1]); }
+  BandedMatrix<6, 6> jac_, proj_;  // the band of the unknown ordering (stepper.cc)
+  double length1(int k) const { return start_[k].l + (u_[k + 1] - u_[k]); }
+  double xbar1(int k) const { return start_[k].xbar + 0.5 * (u_[k] + u_[k + 1]); }
 
   // Trial end-of-step values; the unknowns are the displacements u = x1 - x0, which keeps
   // full relative precision however small the step.
@@ -103,9 +103,16 @@ class Stepper {
   std::vector<char> mask_;           // contacts a velocity projection constrains
   std::vector<char> active_;         // unknowns of the system being solved, 3n+1
   std::vector<double> residual_, delta_;
-  // Per segment at the start of the step: length, contact point and its velocity, spring
-  // energy, height, pipe radius there, link angle, friction-cone factor sqrt(1 + r'^2).
-  std::vector<double> l0s_, xb0s_, vb0s_, U0_, h0_, r0_, phi0_, cone_;
+  // A segment at one state: length, contact point, spring energy, height, link angle, pipe
+  // radius and slope there, friction-cone factor sqrt(1 + r'^2).
+  struct SegmentAt {
+    double l, xbar, U, h, phi, r, slope, cone;
+  };
+  SegmentAt segment_at(double l, double xbar) const;
+  std::vector<SegmentAt> start_, end_;  // at the start of the step, at the committed end
+  std::vector<double> x1_;              // the committed end positions
+  std::vector<double> end_x_;           // the positions end_ belongs to (the last commit)
+  std::vector<double> vb0s_;            // contact point velocities at the start
   // Of the current iterate: length, the segment laws there, the wall under the contact
   // point, and the joint angles at mid-step (n+1).
   std::vector<double> l1s_;
