@@ -49,7 +49,14 @@ set_tests_properties(cli_shc_analyze_paper_json PROPERTIES
                      FIXTURES_REQUIRED shc_analyze_json
                      PASS_REGULAR_EXPRESSION "\"predicted\": {[^}]*\"dwell_above_threshold_s\": 0\\.[0-9]+")
 add_cli_test(shc_analyze_help ARGS shc-analyze --help EXIT 0
-             STDOUT "Stone-Holmes" "saddle" "AMBIGUOUS" "controller\\.sine\\.waves" "Exit codes")
+             STDOUT "Stone-Holmes" "saddle" "AMBIGUOUS" "controller\\.shc\\.waves" "Exit codes")
+# The wave count is controller.shc.waves, whatever the sine controller's.
+add_cli_test(shc_analyze_shc_waves
+             CONFIG_YAML "body: {segments: 12}\ncontroller: {sine: {waves: 1}, shc: {waves: 3}}"
+             ARGS shc-analyze @CONFIG@ --sim-time 4 EXIT 0 STDOUT "12 nodes, 3 waves")
+add_cli_test(shc_analyze_partial_wave
+             CONFIG_YAML "body: {segments: 12}\ncontroller: {shc: {waves: 5}}"
+             ARGS shc-analyze @CONFIG@ EXIT 2 STDERR "body\\.segments" "controller\\.shc\\.waves")
 add_cli_test(shc_analyze_bad_set CONFIG_YAML "seed: 7"
              ARGS shc-analyze @CONFIG@ --set controller.shc.gamma=strong EXIT 2
              STDERR "controller\\.shc\\.gamma")

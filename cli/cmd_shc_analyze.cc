@@ -32,8 +32,7 @@ the body, and checks the analysis against a simulation of the network.
 
 The network, from the config (controller.type is ignored):
   nodes      n = body.segments
-  waves      controller.sine.waves if it is a whole number >= 1, else 2 (the SHC keys
-             have no wave count of their own); n / waves must be a whole number >= 4
+  waves      controller.shc.waves; n / waves must be a whole number >= 4
   alpha, gamma, zeta, eps (noise on every node), threshold: controller.shc
   dt         sim.control_dt_s, the Euler-Maruyama step of the simulated run
   seed       seed
@@ -76,31 +75,15 @@ Exit codes:
   1  another error, e.g. the JSON file could not be written or CVODE failed
   2  bad arguments or an invalid config (the message names the file and the key))";
 
-// The wave count: controller.sine.waves if it is a whole number >= 1, else 2.
-struct Waves {
-  int count;
-  bool from_sine;
-};
-
-Waves waves_of(const Config& config) {
-  const double w = config.controller.sine.waves;
-  if (w >= 1.0 && std::abs(w - std::round(w)) <= 1e-9 * w && w <= 1e6) {
-    return {static_cast<int>(std::lround(w)), true};
-  }
-  return {2, false};
-}
-
-ShcParams shc_params(const Config& config, const std::string& origin, double sim_time_s,
-                     Waves& waves) {
-  waves = waves_of(config);
+ShcParams shc_params(const Config& config, const std::string& origin, double sim_time_s) {
   ShcParams p;
   p.n = config.body.segments;
-  p.waves = waves.count;
+  p.waves = config.controller.shc.waves;
   if (p.n % p.waves != 0 || p.n / p.waves < 4) {
     throw ConfigError(origin + ": body.segments: " + std::to_string(p.n) + " nodes with " +
-                      std::to_string(p.waves) + " waves" +
-                      (waves.from_sine ? " (controller.sine.waves)" : "") +
-                      " need a whole wavelength n / waves of at least 4 nodes");
+                      std::to_string(p.waves) +
+                      " waves (controller.shc.waves) need a whole wavelength n / waves of at "
+                      "least 4 nodes");
   }
   const ShcConfig& shc = config.controller.shc;
   if (!(shc.eps > 0.0)) {
@@ -150,8 +133,7 @@ std::string general(double v) {
   return s.str();
 }
 
-nlohmann::json to_json(const std::string& config_file, const ShcParams& p, const Waves& waves,
-                       const ShcAnalysis& a) {
+nlohmann::json to_json(const std::string& config_file, const ShcParams& p, const ShcAnalysis& a) {
   nlohmann::json eigenvalues = nlohmann::json::array();
   for (double e : a.eigenvalues) eigenvalues.push_back(number(e));
   return {
@@ -159,7 +141,6 @@ nlohmann::json to_json(const std::string& config_file, const ShcParams& p, const
       {"network",
        {{"nodes", p.n},
         {"waves", p.waves},
-        {"waves_from", waves.from_sine ? "controller.sine.waves" : "default"},
         {"alpha_per_s", p.alpha},
         {"gamma", p.gamma},
         {"zeta", p.zeta},
@@ -198,10 +179,9 @@ nlohmann::json to_json(const std::string& config_file, const ShcParams& p, const
 }
 
 void print_report(std::ostream& out, const std::string& config_file, const ShcParams& p,
-                  const Waves& waves, const ShcAnalysis& a) {
+                  const ShcAnalysis& a) {
   out << "SHC network of " << config_file << "\n"
-      << "  " << p.n << " nodes, " << p.waves << " waves"
-      << (waves.from_sine ? " (controller.sine.waves)" : " (default)") << ", seed " << p.seed
+      << "  " << p.n << " nodes, " << p.waves << " waves, seed " << p.seed
       << "\n  alpha " << general(p.alpha) << " 1/s, gamma " << general(p.gamma) << ", zeta "
       << general(p.zeta) << ", eps " << general(p.eta) << ", threshold " << general(p.threshold)
       << "\n"
@@ -246,12 +226,11 @@ void print_report(std::ostream& out, const std::string& config_file, const ShcPa
 
 int run_shc_analyze(const ShcAnalyzeArgs& args) {
   const Config config = load_config(args.config, args.overrides);
-  Waves waves{};
-  const ShcParams params = shc_params(config, args.config, args.sim_time_s, waves);
+  const ShcParams params = shc_params(config, args.config, args.sim_time_s);
   const ShcAnalysis analysis = analyze_shc(params);
-  print_report(std::cout, args.config, params, waves, analysis);
+  print_report(std::cout, args.config, params, analysis);
   if (!args.out.empty()) {
-    write_atomic(args.out, to_json(args.config, params, waves, analysis).dump(2) + "\n");
+    write_atomic(args.out, to_json(args.config, params, analysis).dump(2) + "\n");
     std::cout << "results  " << args.out << "\n";
   }
   return kExitOk;

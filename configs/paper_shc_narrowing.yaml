@@ -42,6 +42,7 @@ controller:
     zeta: 0.025
     eps: 1.0e-12               # baseline noise
     threshold: 0.9             # a node is active (its segment anchors) above this
+    waves: 2                   # waves along the body: 6 segments each (eq. 8)
   anchor:                      # anchor mode, eqs. 10-13
     G_max_N: 20.0              # onset decrement: 0 N at the tail segment, this at the head
     P_s_N_per_m_s: 5.0e5       # slip gain (the paper: 5e6; README explains the change)

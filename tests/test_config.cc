@@ -42,7 +42,7 @@ bool same(const Config& a, const Config& b) {
         std::tie(ctrl.type, ctrl.sine.amplitude_N, ctrl.sine.offset_N, ctrl.sine.clip_N,
                  ctrl.sine.frequency_Hz, ctrl.sine.waves, ctrl.sine.ramp_s, ctrl.sine.ramp_offset),
         std::tie(ctrl.shc.alpha_per_s, ctrl.shc.gamma, ctrl.shc.zeta, ctrl.shc.eps,
-                 ctrl.shc.threshold),
+                 ctrl.shc.threshold, ctrl.shc.waves),
         std::tie(ctrl.anchor.G_max_N, ctrl.anchor.P_s_N_per_m_s, ctrl.anchor.P_N_per_s,
                  ctrl.anchor.eps_slip_m, ctrl.anchor.N_set_N, ctrl.anchor.onset_after_decrement,
                  ctrl.anchor.limit_jumps),
@@ -63,7 +63,7 @@ bool same(const Config& a, const Config& b) {
 Config everything_changed() {
   Config c;
   c.seed = 18446744073709551615u;
-  c.body = {7, 0.1 + 0.2, 0.05, 1.0 / 3.0, 0.0, 0.25, 0.07, -0.125};
+  c.body = {15, 0.1 + 0.2, 0.05, 1.0 / 3.0, 0.0, 0.25, 0.07, -0.125};
   c.friction = {0.3, 0.2, 0.1};
   c.pipe.preset = "paper_narrowing";
   c.pipe.length_m = 2.0 / 3.0;
@@ -74,7 +74,7 @@ Config everything_changed() {
   auto& ctrl = c.controller;
   ctrl.type = "shc_feedback";
   ctrl.sine = {60.0, -2.5, 45.0, 1.1, -1.5, 0.0, false};
-  ctrl.shc = {150.0, 2.5, 0.0, 0.0, 0.5};
+  ctrl.shc = {150.0, 2.5, 0.0, 0.0, 0.5, 3};  // 3 waves of 5 segments
   ctrl.anchor = {15.0, 4e6, 12.0, 2e-6, 10.0, false, true};
   ctrl.limits = {40.0, -60.0, 8.0, 4.0};
   ctrl.progress = {90.0, 0.5, 0.3, "cycle", 1.5, true};
@@ -321,6 +321,8 @@ TEST(Config, ContactControllerAndOutputRanges) {
       {"controller: {shc: {eps: -1e-12}}", "controller.shc.eps", ">= 0"},
       {"controller: {shc: {threshold: 0}}", "controller.shc.threshold", "in (0, 1)"},
       {"controller: {shc: {threshold: 1}}", "controller.shc.threshold", "in (0, 1)"},
+      {"controller: {shc: {waves: 0}}", "controller.shc.waves", "must be an integer >= 1, got 0"},
+      {"controller: {shc: {waves: 1.5}}", "controller.shc.waves", "expected an integer"},
       {"controller: {limits: {min_N: 60, max_N: 50}}", "controller.limits.min_N",
        "must be < controller.limits.max_N"},
       {"controller: {limits: {max_rise_N: 0}}", "controller.limits.max_rise_N", "> 0"},

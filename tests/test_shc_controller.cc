@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
 #include "wormtune/pipe.h"
 #include "wormtune/simulate.h"
@@ -314,6 +315,32 @@ TEST(ShcSimulation, BAndCMoveForwardInTheStraightPipe) {
       std::printf("%s seed %d: %.1f mm/s\n", type, static_cast<int>(seed), *s.speed_mps * 1e3);
       EXPECT_GT(*s.speed_mps, 0.12) << type << " " << seed;
     }
+  }
+}
+
+// controller.shc.waves sets the network's wave count: here 3 waves of 4 segments, the
+// shortest wave eq. 8 allows. Such short waves make no reliable gait (measured over 4 s,
+// seeds 1-3: -33 to 50 mm/s; 18 segments in 3 waves of 6 crawl at 155-167 mm/s), so only
+// the network is checked: it starts with each wave's head-most node active and the
+// activity reaches every segment.
+TEST(ShcSimulation, ThreeWavesOfFourSegments) {
+  for (const char* type : {"shc", "shc_feedback"}) {
+    Config config = controller_config(type);
+    config.controller.shc.waves = 3;
+    config.sim.duration_s = 2.0;
+    EXPECT_NO_THROW(validate(config, "three waves"));
+    const ShcController controller(config, NoiseFeedback::none);
+    EXPECT_EQ(controller.network().waves(), 3);
+    for (int k = 0; k < n; ++k) {
+      EXPECT_EQ(controller.network().active(k), k == 3 || k == 7 || k == 11) << k;
+    }
+    const auto r = run(config);
+    ASSERT_EQ(r.status, RunStatus::ok) << type << ": " << r.reason;
+    std::vector<bool> anchored(n, false);
+    for (const auto& row : r.controller_trace) {
+      for (int k = 0; k < n; ++k) anchored[k] = anchored[k] || row[n + k] == 1.0;
+    }
+    for (int k = 0; k < n; ++k) EXPECT_TRUE(anchored[k]) << type << " segment " << k;
   }
 }
 

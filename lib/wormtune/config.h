@@ -69,6 +69,7 @@ struct ShcConfig {                     // the SHC network, eqs. 7-9
   double zeta = 0.025;                 // weak inhibition just short of the next wave
   double eps = 1e-12;                  // baseline noise magnitude
   double threshold = 0.9;              // a node is active above this
+  int waves = 2;                       // waves along the body; >= 4 segments per wave
 };
 
 struct AnchorConfig {                  // anchor mode, eqs. 10-13

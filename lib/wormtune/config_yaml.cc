@@ -45,6 +45,7 @@ constexpr Range non_negative{.lo = 0};
 constexpr Range unit_open{.lo = 0, .hi = 1, .lo_open = true, .hi_open = true};
 constexpr Range nonzero{.nonzero = true};
 constexpr Range segment_count{.lo = 3, .hi = 10000};
+constexpr Range wave_count{.lo = 1};
 
 // The allowed values of a string; none listed means any non-empty string.
 struct Choices {
@@ -108,6 +109,7 @@ void visit_fields(C& c, V& v) {
   v("controller.shc.zeta", ctrl.shc.zeta, non_negative);
   v("controller.shc.eps", ctrl.shc.eps, non_negative);
   v("controller.shc.threshold", ctrl.shc.threshold, unit_open);
+  v("controller.shc.waves", ctrl.shc.waves, wave_count);
   v("controller.anchor.G_max_N", ctrl.anchor.G_max_N, non_negative);
   v("controller.anchor.P_s_N_per_m_s", ctrl.anchor.P_s_N_per_m_s, non_negative);
   v("controller.anchor.P_N_per_s", ctrl.anchor.P_N_per_s, non_negative);

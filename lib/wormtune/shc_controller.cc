@@ -125,8 +125,8 @@ ShcController::ShcController(const Config& config, NoiseFeedback feedback)
       gains_(config.controller.feedback),
       eps_(config.controller.shc.eps),
       n_(config.body.segments),
-      network_(n_, waves, config.controller.shc, config.seed),
-      rate_(config.controller.progress, n_, waves),
+      network_(n_, config.controller.shc.waves, config.controller.shc, config.seed),
+      rate_(config.controller.progress, n_, config.controller.shc.waves),
       law_(config.controller, n_, config.body.link_length_m, config.body.spring_K_N),
       eta_(static_cast<std::size_t>(n_), eps_),
       trace_(static_cast<std::size_t>(3 * n_), 0.0) {}

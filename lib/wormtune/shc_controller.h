@@ -84,9 +84,7 @@ enum class NoiseFeedback {
 
 class ShcController : public Controller {
  public:
-  // The SHC network carries this many waves (eq. 8 for 12 segments).
-  static constexpr int waves = 2;
-
+  // The network has one node per segment and carries controller.shc.waves waves.
   ShcController(const Config& config, NoiseFeedback feedback);
   void tick(const ControlInput& in, std::span<double> force_N) override;
   // Per tick, 3n values: the activations a_1..a_n (after the tick's SHC step), the modes
