@@ -34,6 +34,10 @@ add_cli_test(set_unknown_key CONFIG_YAML "seed: 7"
 add_cli_test(set_bad_value CONFIG_YAML "seed: 7"
              ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out --set sim.duration_s=soon EXIT 2
              STDERR "sim\\.duration_s")
+# B and C need whole SHC waves of at least 4 segments: a config error, before any run.
+add_cli_test(simulate_shc_partial_wave CONFIG_YAML "body: {segments: 7}\ncontroller: {type: shc}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:1: body\\.segments" "controller\\.shc\\.waves = 2")
 
 # shc-analyze: the SHC network of the paper config; the JSON it writes is checked by a
 # second test that needs the first (a fixture).
@@ -68,6 +72,10 @@ add_cli_test(reproduce_help ARGS reproduce --help EXIT 0
                     "paper_reproduce\\.yaml" "Exit codes")
 add_cli_test(reproduce_unknown_key CONFIG_YAML "seeds: [1]\nrunz: [{name: a}]"
              ARGS reproduce @CONFIG@ --out @WORK_DIR@/out EXIT 2 STDERR "config\\.yaml:2: runz")
+add_cli_test(reproduce_shc_partial_wave
+             CONFIG_YAML "base:\n  body: {segments: 7}\nruns:\n  - {name: B, controller: {type: shc}}"
+             ARGS reproduce @CONFIG@ --out @WORK_DIR@/out --no-plots EXIT 2
+             STDERR "body\\.segments" "controller\\.shc\\.waves")
 add_cli_test(reproduce_tiny
              CONFIG_YAML "base:\n  body: {start_m: 0.25}\n  sim: {duration_s: 3}\n\
   output: {every_s: 0.02}\nruns:\n  - {name: A, paper: A}\n\

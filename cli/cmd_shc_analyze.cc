@@ -79,6 +79,7 @@ ShcParams shc_params(const Config& config, const std::string& origin, double sim
   ShcParams p;
   p.n = config.body.segments;
   p.waves = config.controller.shc.waves;
+  // The config's validation checks this only when B or C will run; the analysis always needs it.
   if (p.n % p.waves != 0 || p.n / p.waves < 4) {
     throw ConfigError(origin + ": body.segments: " + std::to_string(p.n) + " nodes with " +
                       std::to_string(p.waves) +

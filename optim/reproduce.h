@@ -92,9 +92,9 @@ struct Reproduction {
 
 // Runs the plan (each run is a pure function of its config, so the results do not depend
 // on options.jobs), writes out/<run>/ with write_results for each run, then
-// out/comparison.json and out/comparison.md. A run that throws (e.g. a controller type
-// not implemented) gets a summary.json with status "error" and the reason. Throws on an
-// output file that cannot be written.
+// out/comparison.json and out/comparison.md. A run that throws (e.g. out of memory) gets
+// a summary.json with status "error" and the reason. Throws on an output file that cannot
+// be written.
 Reproduction reproduce(const Plan& plan, const ReproduceOptions& options);
 
 // The comparison with the paper's Table 3, from the runs' summaries. For each quantity

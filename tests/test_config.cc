@@ -335,6 +335,35 @@ TEST(Config, ContactControllerAndOutputRanges) {
   });
 }
 
+// Eq. 8's network needs whole waves of at least 4 segments, but only B and C have one.
+TEST(Config, ShcControllersNeedWholeWavesOfFourSegments) {
+  expect_errors({
+      {"body: {segments: 7}\ncontroller: {type: shc}", "body.segments",
+       "must be a whole multiple of controller.shc.waves = 2 with at least 4 segments (SHC "
+       "nodes) per wave (controller.type shc), got 7"},
+      {"body: {segments: 6}\ncontroller: {type: shc_feedback}", "body.segments",
+       "at least 4 segments"},
+      {"body: {segments: 12}\ncontroller: {type: shc, shc: {waves: 5}}", "body.segments",
+       "controller.shc.waves = 5"},
+      {"body: {segments: 12}\ncontroller: {type: shc, shc: {waves: 4}}", "body.segments",
+       "at least 4 segments"},
+  });
+  EXPECT_THAT(error_of("controller: {type: shc}\nbody:\n  segments: 7\n"),
+              HasSubstr("test.yaml:3: body.segments"));
+  EXPECT_THAT(error_of("body: {segments: 7}", {"controller.type=shc"}),
+              HasSubstr("body.segments"));
+  EXPECT_EQ(parse("body: {segments: 7}").body.segments, 7);  // sine: any n >= 3
+  EXPECT_EQ(parse("body: {segments: 7}\ncontroller: {shc: {waves: 2}}").body.segments, 7);
+  const Config three = parse("body: {segments: 12}\ncontroller: {type: shc, shc: {waves: 3}}");
+  EXPECT_EQ(three.controller.shc.waves, 3);
+  EXPECT_EQ(parse("body: {segments: 4}\ncontroller: {type: shc, shc: {waves: 1}}").body.segments,
+            4);
+  Config built;  // as reproduce's plan expansion checks its configs
+  built.body.segments = 7;
+  built.controller.type = "shc";
+  EXPECT_THROW(validate(built, "built"), ConfigError);
+}
+
 TEST(Config, TimeStepRules) {
   expect_errors({
       {"sim: {duration_s: 0}", "sim.duration_s", "> 0"},

@@ -12,6 +12,9 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include "scratch_files.h"
 #include "optim/reproduce.h"
 #include "wormtune/config_yaml.h"
@@ -152,6 +155,9 @@ TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
        "controller.sine.amplitude_N", "string"},
       {"runs:\n  - name: a\n    controller: {type: shcc}\n", "plan.yaml:3", "controller.type",
        "one of"},
+      // An SHC entry on a body without whole waves of 4 segments, before anything runs.
+      {"base:\n  body: {segments: 7}\nruns:\n  - name: b\n    controller: {type: shc}\n",
+       "plan.yaml:5", "body.segments", "controller.shc.waves"},
       {"seeds: [1, x]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds[1]", "non-negative integer"},
       {"seeds: [1, 1]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds[1]", "duplicate"},
       {"runs: [{name: a, pipes: [bent]}]\n", "plan.yaml:1", "runs[0].pipes[0]", "paper_narrowing"},
@@ -273,30 +279,20 @@ TEST(Reproduce, ComparisonHasEveryTable3Quantity) {
 TEST(Reproduce, FailedRunsKeepTheirSummaryAndLeaveTheComparison) {
   const fs::path dir = scratch_dir();
   // 1 kN drives the segments to their length limits: the simulation stops (no exception).
-  // An SHC network needs n / 2 waves >= 4 whole nodes per wave: 7 segments make it throw
-  // (as does a controller type not implemented yet).
   const Plan plan = parse_plan(R"(base:
-  body: {segments: 7}
   sim: {duration_s: 1.0}
-seeds: [1]
 runs:
   - {name: ok, pipes: [straight]}
   - {name: violent, controller: {sine: {amplitude_N: 1000, clip_N: 1000, ramp_s: 0}}, pipes: [straight]}
-  - {name: throws, controller: {type: shc}, pipes: [straight]}
 )",
                                "plan.yaml");
   const Reproduction r = run_plan(plan, dir, 2);
   EXPECT_FALSE(r.all_ok());
   EXPECT_TRUE(r.outcomes[0].ok());
   EXPECT_EQ(r.outcomes[1].summary["status"], "length_limit");
-  EXPECT_EQ(r.outcomes[2].summary["status"], "error");
-  EXPECT_NE(r.outcomes[2].summary["reason"], "");
   for (const PlannedRun& run : r.runs) {
     EXPECT_TRUE(fs::exists(dir / run.name / "summary.json")) << run.name;
   }
-  // A run that threw has no config to resume from: it is retried next time.
-  EXPECT_FALSE(fs::exists(dir / "throws_seed1_straight" / "config.resolved.yaml"));
-  EXPECT_FALSE(run_plan(plan, dir, 1).outcomes[2].skipped);
 
   const json& speed = r.comparison["quantities"][0]["ours"];
   EXPECT_EQ(speed["ok"]["n"], 1);
@@ -304,6 +300,57 @@ runs:
   EXPECT_EQ(speed["violent"]["runs"], 1);
   EXPECT_THAT(read_file(dir / "comparison.md"),
               AllOf(HasSubstr("## Failed runs"), HasSubstr("violent_straight: length_limit")));
+}
+
+// Caps this process's address space at its current size plus `headroom` bytes while in
+// scope, so that a larger allocation fails as it would on a machine without the memory.
+class AddressSpaceLimit {
+ public:
+  explicit AddressSpaceLimit(std::size_t headroom) {
+    EXPECT_EQ(getrlimit(RLIMIT_AS, &saved_), 0);
+    std::size_t pages = 0;
+    std::ifstream("/proc/self/statm") >> pages;  // the first field: the size in pages
+    EXPECT_GT(pages, 0u);
+    rlimit limit = saved_;
+    limit.rlim_cur = std::min<rlim_t>(pages * sysconf(_SC_PAGESIZE) + headroom, saved_.rlim_max);
+    EXPECT_EQ(setrlimit(RLIMIT_AS, &limit), 0);
+  }
+  ~AddressSpaceLimit() { setrlimit(RLIMIT_AS, &saved_); }
+  AddressSpaceLimit(const AddressSpaceLimit&) = delete;
+  AddressSpaceLimit& operator=(const AddressSpaceLimit&) = delete;
+
+ private:
+  rlimit saved_{};
+};
+
+// A run that throws gets a summary.json with status "error". A valid config throws only
+// when the run cannot get its resources: the SHC network of the largest body allowed,
+// 10000 segments, has a dense 10000 x 10000 connection matrix (800 MB), here with 256 MB
+// of address space to spare.
+TEST(Reproduce, RunsThatThrowAreRecordedAsErrorsAndRetried) {
+  const fs::path dir = scratch_dir();
+  const Plan plan = parse_plan(R"(base:
+  body: {segments: 10000}
+  sim: {duration_s: 0.001}
+runs:
+  - {name: huge, controller: {type: shc}, pipes: [straight]}
+)",
+                               "plan.yaml");
+  const AddressSpaceLimit limit(std::size_t{256} << 20);
+  const Reproduction r = run_plan(plan, dir, 1);
+  EXPECT_FALSE(r.all_ok());
+  EXPECT_EQ(r.outcomes[0].summary["status"], "error");
+  EXPECT_THAT(r.outcomes[0].summary["reason"].get<std::string>(), HasSubstr("bad_alloc"));
+  const fs::path run_dir = dir / "huge_seed1_straight";
+  EXPECT_TRUE(fs::exists(run_dir / "summary.json"));
+  // A run that threw has no config to resume from: it is retried next time.
+  EXPECT_FALSE(fs::exists(run_dir / "config.resolved.yaml"));
+  EXPECT_FALSE(run_plan(plan, dir, 1).outcomes[0].skipped);
+
+  const json& speed = r.comparison["quantities"][0]["ours"];
+  EXPECT_EQ(speed["huge"]["n"], 0);
+  EXPECT_EQ(speed["huge"]["runs"], 1);
+  EXPECT_THAT(read_file(dir / "comparison.md"), HasSubstr("huge_seed1_straight: error"));
 }
 
 // The whole default reproduction: every run finishes and every controller gets every

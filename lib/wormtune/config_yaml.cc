@@ -739,6 +739,17 @@ void check_relations(const Config& c, const Where& where) {
              "must be < controller.limits.max_N = " + format_number(l.max_N) + ", got " +
                  format_number(l.min_N));
   }
+  // Eq. 8 needs whole waves of at least 4 nodes: self, predecessor, successor and an
+  // inhibited node. Checked here so that B and C fail on the config, not mid-batch.
+  const ControllerConfig& ctrl = c.controller;
+  const int waves = ctrl.shc.waves;
+  if ((ctrl.type == "shc" || ctrl.type == "shc_feedback") &&
+      (b.segments % waves != 0 || b.segments / waves < 4)) {
+    complain("body.segments",
+             "must be a whole multiple of controller.shc.waves = " + std::to_string(waves) +
+                 " with at least 4 segments (SHC nodes) per wave (controller.type " + ctrl.type +
+                 "), got " + std::to_string(b.segments));
+  }
 }
 
 void validate_at(const Config& config, const Where& where) {
