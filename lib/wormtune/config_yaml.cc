@@ -45,6 +45,7 @@ constexpr Range non_negative{.lo = 0};
 constexpr Range unit_open{.lo = 0, .hi = 1, .lo_open = true, .hi_open = true};
 constexpr Range nonzero{.nonzero = true};
 constexpr Range segment_count{.lo = 3, .hi = 10000};
+constexpr Range wave_count{.lo = 1};
 
 // The allowed values of a string; none listed means any non-empty string.
 struct Choices {
@@ -108,6 +109,7 @@ void visit_fields(C& c, V& v) {
   v("controller.shc.zeta", ctrl.shc.zeta, non_negative);
   v("controller.shc.eps", ctrl.shc.eps, non_negative);
   v("controller.shc.threshold", ctrl.shc.threshold, unit_open);
+  v("controller.shc.waves", ctrl.shc.waves, wave_count);
   v("controller.anchor.G_max_N", ctrl.anchor.G_max_N, non_negative);
   v("controller.anchor.P_s_N_per_m_s", ctrl.anchor.P_s_N_per_m_s, non_negative);
   v("controller.anchor.P_N_per_s", ctrl.anchor.P_N_per_s, non_negative);
@@ -736,6 +738,17 @@ void check_relations(const Config& c, const Where& where) {
     complain("controller.limits.min_N",
              "must be < controller.limits.max_N = " + format_number(l.max_N) + ", got " +
                  format_number(l.min_N));
+  }
+  // Eq. 8 needs whole waves of at least 4 nodes: self, predecessor, successor and an
+  // inhibited node. Checked here so that B and C fail on the config, not mid-batch.
+  const ControllerConfig& ctrl = c.controller;
+  const int waves = ctrl.shc.waves;
+  if ((ctrl.type == "shc" || ctrl.type == "shc_feedback") &&
+      (b.segments % waves != 0 || b.segments / waves < 4)) {
+    complain("body.segments",
+             "must be a whole multiple of controller.shc.waves = " + std::to_string(waves) +
+                 " with at least 4 segments (SHC nodes) per wave (controller.type " + ctrl.type +
+                 "), got " + std::to_string(b.segments));
   }
 }
 
