@@ -597,7 +597,7 @@ it differs.
 least energy to slip and B lies between A and C, as in the paper: C/A is about 0.7
 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6); C's steady
 COT is about 0.4 of A's (paper 0.25) and its peak COT about 0.7 (paper 0.3). The spread
-over seeds (sd about 0.4 J) is small against the gap to A (about 2 J) but not against the
+over seeds (sd about 0.5 J) is small against the gap to A (about 2 J) but not against the
 gap to B: most of the gain comes from the SHC's anchor and progress modes, and the contact
 feedback adds its share in the widening half of the narrowing, where the wall's slope
 pushes contacts forward and a segment that touches early takes over as anchor. C is as
@@ -615,7 +615,7 @@ the force range -80..50 N, yet eq. 6's constants (A = 70 N, b = 7.5 N, clip 50 N
 `A_C_range` with eq. 6's waveform stretched onto -80..50 N (A = 80.9 N, b = 0.9 N,
 clip 50 N). With that range the paper's other two fit results, a clip at 70% of the
 amplitude and a mean at 10% of it, cannot both hold. Pressing harder (C's range) costs A
-slip in the narrowing (about 10.5 against 7.4 J), which brings it nearer the paper's
+slip in the narrowing (about 10.7 against 7.6 J), which brings it nearer the paper's
 15 J; the C/A slip ratio moves from about 0.7 to about 0.5 with the choice, on either
 side of the paper's 0.6.
 
@@ -634,7 +634,10 @@ which on a rigid wall scale like 1/dt (the paper's ~1000 N).
 windows are 1 s long and start at every control tick after the ramp, the steady COT is
 taken over the straight pipe's post-ramp part; the paper read slopes and windows off its
 figures. The max COT depends on where the worst second falls, so it scatters most over
-seeds (C's sd is up to half its mean).
+seeds. Single runs are sensitive too: a contact that sticks or slips by a hair changes the
+rest of the trial, so a change of round-off alone (another summation order in the solver)
+moves A's slip loss by a few percent (7.4-7.7 J seen) and its speed by about 1%; compare
+controllers on differences larger than that, or over seeds.
 
 **Pipe shape and trial length.** The narrowing's profile is not given; ours is a raised
 cosine from 38 to 27 mm over 0.7..1.016 m (MODEL.md section 3, AMBIGUOUS). Every run

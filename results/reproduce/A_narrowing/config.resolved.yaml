@@ -37,6 +37,7 @@ controller:
     zeta: 0.025
     eps: 1.0e-12
     threshold: 0.9
+    waves: 2
   anchor:
     G_max_N: 20
     P_s_N_per_m_s: 5.0e+05
