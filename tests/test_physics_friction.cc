@@ -150,6 +150,27 @@ TEST(PhysicsStatics, PressedWormAtContactLengthHoldsTheStaticNormalForce) {
   }
 }
 
+TEST(PhysicsStatics, ContactsOfAPressedBodyAreFoundInPassesThatLevelOffWithItsLength) {
+  // Every segment at the contact length, free, pressed: all of them meet the wall in the
+  // first step. Distant contacts change mode in the same active-set pass, so the passes
+  // level off as the body grows (one change per pass would need more than n of them).
+  const double lc = contact_length(kR);
+  std::vector<int> passes;
+  for (int n : {6, 24, 96}) {
+    const Model model(body_config(n, lc));
+    Stepper stepper(model);
+    BodyState s = initial_state(model);
+    const StepResult r = stepper.step(s, std::vector<double>(n, kF), 1e-3);
+    ASSERT_EQ(r.outcome, StepResult::Outcome::accepted) << n << " segments";
+    for (int k = 0; k < n; ++k) EXPECT_TRUE(on_wall(s.mode[k])) << n << " segments, segment " << k;
+    passes.push_back(r.active_set_passes);
+  }
+  std::printf("[ measured ] passes to find every contact: %d, %d, %d for 6, 24, 96 segments\n", passes[0], passes[1],
+              passes[2]);
+  EXPECT_LE(passes[2], passes[1] + 2);
+  EXPECT_LE(passes[2], 96 / 6);
+}
+
 TEST(PhysicsStatics, FrictionlessWormReachesTheWallAndSettlesAtStaticNormalForce) {
   // Released from rest 1 mm longer than the contact length (free, off the wall), pressed by
   // F. Without friction the momentum stays zero; once all three segments are on the wall

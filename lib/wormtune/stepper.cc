@@ -52,7 +52,9 @@ Stepper::Stepper(const Model& model)
       u_(n_ + 1), v1_(n_ + 1), N_(n_), T_(n_), mode_(n_), anchor_(n_), fresh_(n_), tries_(n_), mask_(n_), active_(3 * n_ + 1, 1),
       residual_(3 * n_ + 1), delta_(3 * n_ + 1),
       start_(n_), end_(n_), x1_(n_ + 1), end_x_(n_ + 1, std::numeric_limits<double>::quiet_NaN()), vb0s_(n_),
-      l1s_(n_), jets1_(n_), wall1_(n_), theta_mid_(n_ + 1) {}
+      l1s_(n_), jets1_(n_), wall1_(n_), theta_mid_(n_ + 1) {
+  proposals_.reserve(n_);  // no allocation in a step
+}
 
 // The start-of-step quantities of a segment of length l with its contact point at xbar.
 Stepper::SegmentAt Stepper::segment_at(double l, double xbar) const {
@@ -386,20 +388,20 @@ double Stepper::jacobian_mismatch(const BodyState& s, std::span<const double> fo
   return worst;
 }
 
-// Checks the solution against the contact laws and changes the one mode that violates them
+// Checks the solution against the contact laws and changes the modes that violate them
 // worst, in the paper's order of priority: penetrations first, then negative normal forces,
-// then sticks beyond their friction cone, then slips that reversed. One change per pass:
-// changing every violation at once makes neighbouring contacts cycle. Returns true if
+// then sticks beyond their friction cone, then slips that reversed. Changing every
+// violation at once makes neighbouring contacts cycle, so a pass changes, among the
+// violations of the most urgent kind, the worst one and every other that is at least
+// `apart` segments from one already changed (distant contacts barely interact; with one
+// change per pass, the passes per step grew with the body's length). Returns true if
 // nothing needed to change.
 bool Stepper::update_modes(double dt) {
-  int best = -1, best_rank = 4;
-  double best_severity = 0.0;
-  ContactState best_next = ContactState::free;
+  constexpr int apart = 3;
   auto propose = [&](int k, int rank, double severity, ContactState next) {
-    if (rank < best_rank || (rank == best_rank && severity > best_severity)) {
-      best = k, best_rank = rank, best_severity = severity, best_next = next;
-    }
+    proposals_.push_back({k, rank, severity, next});
   };
+  proposals_.clear();
   for (int k = 0; k < n_; ++k) {
     const double shift = 0.5 * (u_[k] + u_[k + 1]);
     if (!on_wall(mode_[k])) {
@@ -434,17 +436,33 @@ bool Stepper::update_modes(double dt) {
       if (sigma * shift < 0.0) propose(k, 3, std::abs(shift), ContactState::stick);  // it stopped
     }
   }
-  if (best < 0) return true;
-  const bool was_free = !on_wall(mode_[best]);
-  mode_[best] = best_next;
-  if (was_free) fresh_[best] = 1;
-  if (fresh_[best]) ++tries_[best];
-  if (!on_wall(best_next)) {
-    fresh_[best] = 0;
-    N_[best] = T_[best] = 0.0;
+  if (proposals_.empty()) return true;
+  std::sort(proposals_.begin(), proposals_.end(), [](const Proposal& a, const Proposal& b) {
+    if (a.rank != b.rank) return a.rank < b.rank;
+    return a.severity != b.severity ? a.severity > b.severity : a.segment < b.segment;
+  });
+  int changed = 0;
+  for (const Proposal& p : proposals_) {
+    const bool near_a_change = std::any_of(proposals_.begin(), proposals_.begin() + changed, [&](const Proposal& q) {
+      return std::abs(q.segment - p.segment) < apart;
+    });
+    if (near_a_change) continue;
+    change_mode(p.segment, p.next);
+    proposals_[changed++] = p;  // the changed ones collect at the front
   }
-  if (sticking(best_next)) anchor_[best] = start_[best].xbar;
   return false;
+}
+
+void Stepper::change_mode(int k, ContactState next) {
+  const bool was_free = !on_wall(mode_[k]);
+  mode_[k] = next;
+  if (was_free) fresh_[k] = 1;
+  if (fresh_[k]) ++tries_[k];
+  if (!on_wall(next)) {
+    fresh_[k] = 0;
+    N_[k] = T_[k] = 0.0;
+  }
+  if (sticking(next)) anchor_[k] = start_[k].xbar;
 }
 
 // A slip that moved forward over the step but whose end-of-step velocity (midpoint rule:

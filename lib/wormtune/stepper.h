@@ -82,6 +82,7 @@ class Stepper {
   void assemble(const BodyState& s0, std::span<const double> force, double dt, bool jacobian);
   std::span<const double> external_;  // the current step's external node forces, or empty
   bool update_modes(double dt);
+  void change_mode(int k, ContactState next);
   void arrest_stopped_slips(double dt);
   double project_velocities(std::span<const char> constrained);
   double complementarity() const;
@@ -100,6 +101,12 @@ class Stepper {
   std::vector<double> anchor_;
   std::vector<char> fresh_;          // contact is new this step (was free at its start)
   std::vector<int> tries_;           // modes tried for a new contact in this step
+  struct Proposal {                  // a mode change update_modes considers
+    int segment, rank;
+    double severity;
+    ContactState next;
+  };
+  std::vector<Proposal> proposals_;
   std::vector<char> mask_;           // contacts a velocity projection constrains
   std::vector<char> active_;         // unknowns of the system being solved, 3n+1
   std::vector<double> residual_, delta_;
