@@ -593,15 +593,16 @@ MODEL.md section 6: a reproduction from this reconstruction will not hit the pap
 numbers exactly; it must show the same ordering and similar ratios, and say where and why
 it differs.
 
-**Ordering: reproduced for slip and cost of transport, not for speed.** C loses the
-least energy to slip and B lies between A and C, as in the paper: C/A is about 0.7
-against eq. 6's A and about 0.5 against A with C's force range (paper 0.6); C's steady
-COT is about 0.4 of A's (paper 0.25) and its peak COT about 0.7 (paper 0.3). The spread
-over seeds (sd about 0.5 J) is small against the gap to A (about 2 J) but not against the
-gap to B: most of the gain comes from the SHC's anchor and progress modes, and the contact
-feedback adds its share in the widening half of the narrowing, where the wall's slope
-pushes contacts forward and a segment that touches early takes over as anchor. C is as
-fast as A in the straight pipe within its spread (about 157 against 160 mm/s), not faster
+**Ordering: reproduced against A for slip and cost of transport, not for speed; B and C
+are not separated.** Both SHC controllers lose far less energy to slip than A: C/A is
+about 0.7 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6); C's
+steady COT is about 0.4-0.5 of A's (paper 0.25) and its peak COT about 0.7 (paper 0.3).
+B and C differ by less than their spread over seeds (sd 0.3-0.5 J, against a gap to A of
+about 2 J), where the paper's B lay between A and C: the gain comes from the SHC's anchor
+and progress modes, and the contact feedback adds no saving that five seeds resolve.
+Against A, C saves most in the widening half of the narrowing, where the wall's slope
+pushes contacts forward and the feedback lets a segment that touches early take over as
+anchor. C is as fast as A in the straight pipe within its spread (about 157 against 160 mm/s), not faster
 as in the paper (160 against 100): our A is much better than the paper's, 160 instead of
 100 mm/s with half its slip loss. On an exact contact model an open-loop sine already
 anchors almost without slip in a straight pipe, and the feedback's timing jitter costs C
@@ -615,7 +616,7 @@ the force range -80..50 N, yet eq. 6's constants (A = 70 N, b = 7.5 N, clip 50 N
 `A_C_range` with eq. 6's waveform stretched onto -80..50 N (A = 80.9 N, b = 0.9 N,
 clip 50 N). With that range the paper's other two fit results, a clip at 70% of the
 amplitude and a mean at 10% of it, cannot both hold. Pressing harder (C's range) costs A
-slip in the narrowing (about 10.7 against 7.6 J), which brings it nearer the paper's
+slip in the narrowing (about 10.5 against 7.5 J), which brings it nearer the paper's
 15 J; the C/A slip ratio moves from about 0.7 to about 0.5 with the choice, on either
 side of the paper's 0.6.
 
