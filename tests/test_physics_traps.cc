@@ -263,3 +263,30 @@ TEST(PhysicsTraps, FrictionlessWormPressedInAConstantPipeStaysPut) {
 
 }  // namespace
 }  // namespace wormtune
+
+namespace wormtune {
+namespace {
+
+TEST(PredictorTrap, AGuessPastFullExtensionDoesNotFailTheStep) {
+  // A nearly flat segment whose end node moves outward fast: the constant-velocity guess
+  // puts it past 2 l0, where its laws are undefined. The step must still converge at the
+  // full dt (the guess is shortened); the spring turns the node back below 2 l0, and with
+  // nothing touching the wall the step conserves energy.
+  Config c;
+  c.body.segments = 3;
+  c.body.initial_length_m = 0.0799;  // l0 = 0.04: 2 l0 - l = 0.1 mm
+  const Model model(c);
+  Stepper stepper(model);
+  BodyState s = initial_state(model);
+  s.v.back() = 1.0;  // 1 mm in a 1 ms step
+  ASSERT_GT(s.x[3] - s.x[2] + 1e-3 * s.v.back(), 2.0 * model.l0);
+  const StepResult r = stepper.step(s, std::vector<double>(3, 0.0), 1e-3);
+  ASSERT_EQ(r.outcome, StepResult::Outcome::accepted);
+  EXPECT_LT(s.x[3] - s.x[2], 2.0 * model.l0);
+  const StepEnergy& e = r.energy;
+  EXPECT_NEAR(e.kinetic + e.spring + e.torsion, 0.0, 1e-12 * 0.5 * model.m);
+  EXPECT_EQ(e.slip + e.impact, 0.0);
+}
+
+}  // namespace
+}  // namespace wormtune

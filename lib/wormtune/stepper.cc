@@ -82,6 +82,18 @@ void Stepper::begin(const BodyState& s, double dt) {
     vb0s_[k] = 0.5 * (s.v[k] + s.v[k + 1]);
   }
   for (int j = 0; j <= n_; ++j) u_[j] = dt * s.v[j];
+  // Constant velocity can stretch a nearly flat segment past 2 l0, where its laws are
+  // undefined (and the step would fail for nothing): shorten the guess until every length
+  // is admissible, as Newton's own line search does; the start state itself is.
+  auto admissible = [&](double scale) {
+    for (int k = 0; k < n_; ++k)
+      if (!law_.admissible(start_[k].l + scale * (u_[k + 1] - u_[k]))) return false;
+    return true;
+  };
+  double scale = 1.0;
+  while (!admissible(scale) && scale > 0x1p-30) scale *= 0.5;
+  if (scale < 1.0)
+    for (double& uj : u_) uj *= scale;
 }
 
 StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt, bool accept_events,
