@@ -596,7 +596,7 @@ it differs.
 **Ordering: reproduced against A for slip and cost of transport, not for speed; B and C
 are not separated.** Both SHC controllers lose far less energy to slip than A: C/A is
 about 0.7 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6); C's
-steady COT is about 0.4-0.5 of A's (paper 0.25) and its peak COT about 0.7 (paper 0.3).
+steady COT is about 0.4-0.5 of A's (paper 0.25) and its peak COT 0.55-0.7 (paper 0.3).
 B and C differ by less than their spread over seeds (sd 0.3-0.5 J, against a gap to A of
 about 2 J), where the paper's B lay between A and C: the gain comes from the SHC's anchor
 and progress modes, and the contact feedback adds no saving that five seeds resolve.
@@ -616,7 +616,7 @@ the force range -80..50 N, yet eq. 6's constants (A = 70 N, b = 7.5 N, clip 50 N
 `A_C_range` with eq. 6's waveform stretched onto -80..50 N (A = 80.9 N, b = 0.9 N,
 clip 50 N). With that range the paper's other two fit results, a clip at 70% of the
 amplitude and a mean at 10% of it, cannot both hold. Pressing harder (C's range) costs A
-slip in the narrowing (about 10.5 against 7.5 J), which brings it nearer the paper's
+slip in the narrowing (10-11 against about 7.5 J), which brings it nearer the paper's
 15 J; the C/A slip ratio moves from about 0.7 to about 0.5 with the choice, on either
 side of the paper's 0.6.
 
@@ -637,7 +637,7 @@ taken over the straight pipe's post-ramp part; the paper read slopes and windows
 figures. The max COT depends on where the worst second falls, so it scatters most over
 seeds. Single runs are sensitive too: a contact that sticks or slips by a hair changes the
 rest of the trial, so a change of round-off alone (another summation order in the solver)
-moves A's slip loss by a few percent (7.4-7.7 J seen) and its speed by about 1%; compare
+moves A's slip loss by a few percent (7.4-7.8 J seen) and its speed by about 1.5%; compare
 controllers on differences larger than that, or over seeds.
 
 **Pipe shape and trial length.** The narrowing's profile is not given; ours is a raised
