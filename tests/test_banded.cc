@@ -116,7 +116,9 @@ TEST(BandedMatrix, SwitchedOffUnknownsDropOutAndSolveToZero) {
   const Eigen::VectorXd expected = reduced.partialPivLu().solve(rb);
   for (int r = 0; r < m; ++r) EXPECT_NEAR(x(kept[r]), expected(r), 1e-13 * expected.norm());
   for (int i = 0; i < n; ++i) {
-    if (!active[i]) EXPECT_EQ(x(i), 0.0) << "unknown " << i;
+    if (!active[i]) {
+      EXPECT_EQ(x(i), 0.0) << "unknown " << i;
+    }
   }
 }
 

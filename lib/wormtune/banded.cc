@@ -8,7 +8,13 @@ namespace wormtune {
 
 template <int KL, int KU>
 BandedMatrix<KL, KU>::BandedMatrix(int size)
-    : n_(size), m_(size), slot_(size), ab_(static_cast<std::size_t>(ldab) * size, 0.0), pivots_(size), inverse_pivots_(size), packed_(size) {
+    : n_(size),
+      m_(size),
+      slot_(size),
+      ab_(static_cast<std::size_t>(ldab) * size, 0.0),
+      pivots_(size),
+      inverse_pivots_(size),
+      packed_(size + 2 * pad, 0.0) {
   for (int i = 0; i < n_; ++i) slot_[i] = i;
 }
 
@@ -25,10 +31,11 @@ void BandedMatrix<KL, KU>::clear() {
 
 template <int KL, int KU>
 void BandedMatrix<KL, KU>::solve(std::span<double> b) {
+  double* x = packed_.data() + pad;
   for (int i = 0; i < n_; ++i)
-    if (slot_[i] >= 0) packed_[slot_[i]] = b[i];
-  substitute(std::span<double>(packed_.data(), m_));
-  for (int i = 0; i < n_; ++i) b[i] = slot_[i] >= 0 ? packed_[slot_[i]] : 0.0;
+    if (slot_[i] >= 0) x[slot_[i]] = b[i];
+  substitute(x);
+  for (int i = 0; i < n_; ++i) b[i] = slot_[i] >= 0 ? x[slot_[i]] : 0.0;
 }
 
 // A = P L U, column by column; column c of the band is contiguous: entry (i, c) at
@@ -45,6 +52,7 @@ bool BandedMatrix<KL, KU>::factor() {
   auto col = [&](int c) { return ab_.data() + static_cast<std::ptrdiff_t>(c) * ldab + KL + KU - c; };
   int reach = 0;
   upper_ = KU;
+  interchanged_ = false;
   for (int j = 0; j < n; ++j) {
     double* cj = col(j);
     const int last = std::min(n - 1, j + KL);
@@ -57,8 +65,10 @@ bool BandedMatrix<KL, KU>::factor() {
     if (cj[p] == 0.0) return false;
     reach = std::max(reach, std::min(n - 1, p + KU));
     upper_ = std::max(upper_, reach - j);
-    if (p != j)
+    if (p != j) {
+      interchanged_ = true;
       for (int c = j; c <= reach; ++c) std::swap(col(c)[j], col(c)[p]);
+    }
     const double inv = inverse_pivots_[j] = 1.0 / cj[j];
     double l[KL];
     for (int i = 0; i < KL; ++i) l[i] = cj[j + 1 + i] *= inv;
@@ -71,23 +81,27 @@ bool BandedMatrix<KL, KU>::factor() {
   return true;
 }
 
+// b has `pad` entries of room on either side, so that both sweeps run over whole band
+// widths (fixed-length loops, which the compiler unrolls): the factors' storage beyond the
+// matrix is zero, so the room only ever gets zeros added.
 template <int KL, int KU>
-void BandedMatrix<KL, KU>::substitute(std::span<double> b) const {
+void BandedMatrix<KL, KU>::substitute(double* b) const {
   const int n = m_;
   auto col = [&](int c) { return ab_.data() + static_cast<std::ptrdiff_t>(c) * ldab + KL + KU - c; };
   // Forward: the interchanges and L.
   for (int j = 0; j < n; ++j) {
     if (pivots_[j] != j) std::swap(b[j], b[pivots_[j]]);
     const double* cj = col(j);
-    const int last = std::min(n - 1, j + KL);
-    for (int i = j + 1; i <= last; ++i) b[i] -= cj[i] * b[j];
+    for (int i = j + 1; i <= j + KL; ++i) b[i] -= cj[i] * b[j];
   }
   // Back: U, whose bandwidth interchanges may have grown up to KL + KU.
   for (int j = n - 1; j >= 0; --j) {
     const double* cj = col(j);
     b[j] *= inverse_pivots_[j];
-    const int first = std::max(0, j - upper_);
-    for (int i = first; i < j; ++i) b[i] -= cj[i] * b[j];
+    if (interchanged_)
+      for (int i = j - upper_; i < j; ++i) b[i] -= cj[i] * b[j];
+    else
+      for (int i = j - KU; i < j; ++i) b[i] -= cj[i] * b[j];
   }
 }
 

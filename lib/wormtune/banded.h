@@ -45,10 +45,12 @@ class BandedMatrix {
   // Column-major band storage with KL extra rows above for the fill-in of pivoting.
   static constexpr int ldab = 2 * KL + KU + 1;
   static int index(int row, int col) { return col * ldab + KL + KU + row - col; }
-  void substitute(std::span<double> b) const;
+  static constexpr int pad = KL + KU;  // room on either side of a right-hand side
+  void substitute(double* b) const;
   int n_;
   int m_;                      // active unknowns
   int upper_ = KU;             // U's upper bandwidth after the interchanges of factor()
+  bool interchanged_ = false;  // whether factor() interchanged any rows
   std::vector<int> slot_;      // unknown -> its index among the active ones, or -1
   std::vector<double> ab_;
   std::vector<int> pivots_;
