@@ -228,7 +228,8 @@ def fig10(runs, plots):
             r.shade_narrowing_time(ax)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7, loc="upper left")
-        e_ax.set(ylabel="energy (J)", title=f"{r.label}: stored energy")
+        e_ax.set(ylabel="energy (J)")
+        e_ax.set_title(f"{r.label}: stored energy", fontsize=9)  # the labels are long
         w_ax.set(ylabel="energy (J)", title="work and losses (cumulative)")
         c_ax.set(ylabel="COT (J/(kg m))",
                  title="frictional cost of transport (grey: COM in the narrowing)")
