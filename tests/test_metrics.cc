@@ -91,7 +91,7 @@ class StraightRun : public ::testing::Test {
     run.ledger.impact_loss_J = 1;
     run.ledger.numerical_dissipation_J = 0.5;
     run.stats = {.steps = 20000, .halvings = 7, .event_refinements = 3, .newton_iterations = 50000,
-                 .newton_max = 9, .active_set_max = 4, .worst_complementarity = 1e-11,
+                 .newton_max = 9, .active_set_passes = 26000, .active_set_max = 4, .worst_complementarity = 1e-11,
                  .min_dt_s = 1e-5};
     run.wall_time_s = 1.5;
     s = summarize_config(straight_config(), run);
@@ -149,6 +149,7 @@ TEST_F(StraightRun, LedgerAndSolver) {
   EXPECT_EQ(s.event_refinements, 3);
   expect_rel(s.newton_iterations_mean, 2.5);
   EXPECT_EQ(s.newton_iterations_max, 9);
+  expect_rel(s.active_set_passes_mean, 1.3);
   EXPECT_EQ(s.active_set_max, 4);
   expect_rel(s.worst_complementarity, 1e-11);
   expect_rel(s.min_dt_s, 1e-5);

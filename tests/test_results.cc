@@ -139,7 +139,7 @@ const std::vector<std::string> kSummaryKeys = {
     "cot_nonanchoring_estimate", "mean_normal_force_N", "max_normal_force_N",
     "max_impact_impulse_Ns", "passed_narrowing", "status", "reason", "steps", "wall_time_s",
     "halvings", "event_refinements", "newton_iterations_mean", "newton_iterations_max",
-    "active_set_max", "worst_complementarity", "min_dt_s"};
+    "active_set_passes_mean", "active_set_max", "worst_complementarity", "min_dt_s"};
 
 TEST(SummaryJson, HasEveryKeyAndNullsForMissingValues) {
   Summary s;

@@ -161,6 +161,7 @@ nlohmann::json to_json(const Summary& s) {
       {"event_refinements", s.event_refinements},
       {"newton_iterations_mean", nullable(s.newton_iterations_mean)},
       {"newton_iterations_max", s.newton_iterations_max},
+      {"active_set_passes_mean", nullable(s.active_set_passes_mean)},
       {"active_set_max", s.active_set_max},
       {"worst_complementarity", nullable(s.worst_complementarity)},
       {"min_dt_s", nullable(s.min_dt_s)},

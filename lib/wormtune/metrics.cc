@@ -241,6 +241,8 @@ void summarize_solver(const SolverStats& st, Summary& s) {
   if (st.steps > 0) {
     s.newton_iterations_mean =
         static_cast<double>(st.newton_iterations) / static_cast<double>(st.steps);
+    s.active_set_passes_mean =
+        static_cast<double>(st.active_set_passes) / static_cast<double>(st.steps);
     s.min_dt_s = finite(st.min_dt_s);
   }
 }

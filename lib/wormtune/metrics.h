@@ -59,6 +59,7 @@ struct Summary {
   long event_refinements = 0;
   std::optional<double> newton_iterations_mean;    // per accepted step
   int newton_iterations_max = 0;
+  std::optional<double> active_set_passes_mean;   // per accepted step
   int active_set_max = 0;
   std::optional<double> worst_complementarity;
   std::optional<double> min_dt_s;                  // null without an accepted step

@@ -44,6 +44,7 @@ struct SolverStats {
   long event_refinements = 0;        // of those, rejected to localise a contact event
   long newton_iterations = 0;        // over accepted steps
   int newton_max = 0;                // most Newton iterations in one accepted step
+  long active_set_passes = 0;        // over accepted steps (1 when no mode changed)
   int active_set_max = 0;            // most active-set passes in one accepted step
   double worst_complementarity = 0;  // max over steps of the complementarity residual
   double min_dt_s = 0;               // smallest accepted step

@@ -170,6 +170,7 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
       ++run.stats.steps;
       total_newton += r.newton_iterations;
       run.stats.newton_max = std::max(run.stats.newton_max, r.newton_iterations);
+      run.stats.active_set_passes += r.active_set_passes;
       run.stats.active_set_max = std::max(run.stats.active_set_max, r.active_set_passes);
       run.stats.worst_complementarity = std::max(run.stats.worst_complementarity, r.complementarity);
       run.stats.min_dt_s = run.stats.steps == 1 ? dt : std::min(run.stats.min_dt_s, dt);
