@@ -63,7 +63,7 @@ bool same(const Config& a, const Config& b) {
 Config everything_changed() {
   Config c;
   c.seed = 18446744073709551615u;
-  c.body = {15, 0.1 + 0.2, 0.05, 1.0 / 3.0, 0.0, 0.25, 0.07, -0.125};
+  c.body = {15, 0.1 + 0.2, 0.05, 1.0 / 3.0, 0.0, 0.25, 0.09, -0.125};  // clear of the wall
   c.friction = {0.3, 0.2, 0.1};
   c.pipe.preset = "paper_narrowing";
   c.pipe.length_m = 2.0 / 3.0;
@@ -277,6 +277,20 @@ TEST(Config, BodyAndFrictionRanges) {
       {"friction: {mu_static: 0.12, mu_kinetic_backward: 0.2}", "friction.mu_kinetic_backward",
        "mu_k > mu_s is not allowed"},
   });
+}
+
+TEST(Config, TheBodyStartsClearOfTheWall) {
+  expect_errors({
+      // 12 segments from 0.5 m reach into the 27 mm throat of the paper's narrowing.
+      {"pipe: {preset: paper_narrowing}\nbody: {start_m: 0.5}", "body.start_m", "inside the pipe wall"},
+      {"pipe: {radius_m: 0.03}", "body.start_m", "exceeds the pipe's diameter"},
+  });
+  // Touching is fine: a body at the contact length of a 38 mm pipe (h = 2 r).
+  const double contact_length = 2.0 * std::sqrt(0.04 * 0.04 - 0.038 * 0.038);
+  EXPECT_NO_THROW(parse("body: {initial_length_m: " + std::to_string(contact_length) + "}"));
+  // A wider body start past the narrowing, or a longer (flatter) one, is clear.
+  EXPECT_NO_THROW(parse("pipe: {preset: paper_narrowing}\nbody: {start_m: 1.05}"));
+  EXPECT_NO_THROW(parse("pipe: {radius_m: 0.03}\nbody: {initial_length_m: 0.06}"));
 }
 
 TEST(Config, BackwardFrictionMayBeNegativeOrUpToStatic) {

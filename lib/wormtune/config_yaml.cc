@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "wormtune/pipe.h"
+#include "wormtune/segment.h"
 
 namespace wormtune {
 namespace {
@@ -738,6 +739,20 @@ void check_relations(const Config& c, const Where& where) {
     complain("controller.limits.min_N",
              "must be < controller.limits.max_N = " + format_number(l.max_N) + ", got " +
                  format_number(l.min_N));
+  }
+  // The body must start clear of the wall (touching is fine): a segment that starts inside
+  // a narrowing would be shot out of it by the first step's impact.
+  const Pipe pipe(c.pipe);
+  const SegmentLaw law{b.link_length_m, b.spring_K_N};
+  const double height = law.height(b.initial_length_m);
+  for (int k = 0; k < b.segments; ++k) {
+    const double xbar = b.start_m + (k + 0.5) * b.initial_length_m, diameter = 2.0 * pipe.radius(xbar);
+    if (height > diameter * (1.0 + 1e-9)) {
+      complain("body.start_m",
+               "puts segment " + std::to_string(k) + " inside the pipe wall: at x = " + format_number(xbar) +
+                   " m its height " + format_number(height) + " m exceeds the pipe's diameter " +
+                   format_number(diameter) + " m (move the body, or lengthen body.initial_length_m)");
+    }
   }
   // Eq. 8 needs whole waves of at least 4 nodes: self, predecessor, successor and an
   // inhibited node. Checked here so that B and C fail on the config, not mid-batch.
