@@ -14,8 +14,8 @@
 // impact loss where a contact is new and as numerical dissipation elsewhere.
 //
 // The contact modes are found by an active-set iteration around a Newton solve of the
-// smooth system for fixed modes. Unknowns are ordered along the body (x0, x1, N0, T0, x2, ...), so
-// the Newton matrix is banded (6 below, 6 above) and a solve costs O(n).
+// smooth system for fixed modes. Unknowns are ordered along the body (x0, x1, N0, T0, x2,
+// ...), so the Newton matrix is banded (6 below, 6 above) and a solve costs O(n).
 #pragma once
 
 #include <span>
@@ -116,7 +116,9 @@ class Stepper {
     double l, xbar, U, h, phi, r, slope, cone;
   };
   SegmentAt segment_at(double l, double xbar) const;
-  std::vector<SegmentAt> start_, end_;  // at the start of the step, at the committed end
+  // At the start of the step, and at the committed end (a memo: the next step starts from
+  // it when it is given the state this one left, which gives the same values).
+  std::vector<SegmentAt> start_, end_;
   std::vector<double> x1_;              // the committed end positions
   std::vector<double> end_x_;           // the positions end_ belongs to (the last commit)
   std::vector<double> vb0s_;            // contact point velocities at the start
