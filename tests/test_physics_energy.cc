@@ -197,24 +197,35 @@ struct Dissipation {
   double smooth = 0.0, with_new_contacts = 0.0;
 };
 
-Dissipation split_dissipation(double dt) {
+// The default worm in the straight pipe under the paper's sine, stepped by hand so that a
+// test can look at every step (the controller acts every 1 ms).
+struct SineDrive {
   Config c;
-  const Model model(c);
-  Stepper stepper(model);
-  SineController controller(c.controller.sine, model.n);
+  Model model{c};
+  Stepper stepper{model};
+  SineController controller{c.controller.sine, model.n};
   BodyState s = initial_state(model);
-  std::vector<double> force(model.n);
+  std::vector<double> force = std::vector<double>(model.n);
+  void tick(int t) {
+    ControlInput in;
+    in.t = t * 1e-3;
+    controller.tick(in, force);
+  }
+};
+
+Dissipation split_dissipation(double dt) {
+  SineDrive w;
+  const Model& model = w.model;
+  BodyState& s = w.s;
   std::vector<ContactState> before(model.n);
   Dissipation d;
   const int per_tick = static_cast<int>(std::lround(1e-3 / dt));
   for (int tick = 0; tick < 5000; ++tick) {
-    ControlInput in;
-    in.t = tick * 1e-3;
-    controller.tick(in, force);
+    w.tick(tick);
     for (int q = 0; q < per_tick; ++q) {
       before = s.mode;
-      StepResult r = stepper.step(s, force, dt);
-      EXPECT_EQ(r.outcome, StepResult::Outcome::accepted) << "t = " << in.t;
+      StepResult r = w.stepper.step(s, w.force, dt);
+      EXPECT_EQ(r.outcome, StepResult::Outcome::accepted) << "t = " << tick * 1e-3;
       if (r.outcome != StepResult::Outcome::accepted) return d;
       bool fresh = false;
       for (int k = 0; k < model.n; ++k) fresh = fresh || (!on_wall(before[k]) && on_wall(s.mode[k]));
@@ -359,19 +370,13 @@ TEST(PhysicsContactLaws, FreeSegmentsCarryExactlyNoContactForce) {
   // round-off values (|N|, |T| up to ~3e-24 N, either sign) on about half of the free
   // segment-steps, and the paper trial's "mean nonzero normal force" came out 5.5 N instead
   // of 20.9 N (55407 ticks counted instead of 14480). Exact zero, so a regression shows.
-  Config c;
-  const Model model(c);
-  Stepper stepper(model);
-  SineController controller(c.controller.sine, model.n);
-  BodyState s = initial_state(model);
-  std::vector<double> force(model.n);
+  SineDrive w;
+  const BodyState& s = w.s;
   long free_steps = 0, nonzero = 0;
   for (int tick = 0; tick < 3000; ++tick) {
-    ControlInput in;
-    in.t = tick * 1e-3;
-    controller.tick(in, force);
-    ASSERT_EQ(stepper.step(s, force, 1e-3).outcome, StepResult::Outcome::accepted);
-    for (int k = 0; k < model.n; ++k) {
+    w.tick(tick);
+    ASSERT_EQ(w.stepper.step(w.s, w.force, 1e-3).outcome, StepResult::Outcome::accepted);
+    for (int k = 0; k < w.model.n; ++k) {
       if (on_wall(s.mode[k])) continue;
       ++free_steps;
       nonzero += (s.N[k] != 0.0 || s.T[k] != 0.0);

@@ -101,21 +101,28 @@ INSTANTIATE_TEST_SUITE_P(PhysicsTraps, AdjacentSticks, ::testing::Values(2, 3));
 // ---------------------------------------------------------------------------------------
 // (b) A new contact is not sticking by default.
 
+// Three segments moving at v0 in the 38 mm pipe; the middle one is 0.1 um longer than the
+// contact length, so pressed by -41.47 N it lands in the first steps.
+BodyState landing_middle(const Model& model, double v0) {
+  const double lc = contact_length(0.038);
+  BodyState s = initial_state(model);
+  s.x = {0.1, 0.1 + l0, 0.1 + l0 + lc + 1e-7, 0.1 + 2 * l0 + lc + 1e-7};
+  std::fill(s.v.begin(), s.v.end(), v0);
+  return s;
+}
+
 // Three segments, the middle one 0.1 um longer than the contact length (just off the wall)
 // and pressed by F, the outer ones at rest length without force. By symmetry the middle
 // contact point moves with the body, at v0, when it reaches the wall; the approach is short,
 // so the landing is gentle (its normal impulse, and with it the friction impulse that could
 // stop a slow contact within the landing step, is small).
 ContactState landing_mode(const std::string& rule, double v0, int* landing_step) {
-  const double r = 0.038, lc = contact_length(r);
   Config c;
   c.body.segments = 3;
   c.contact.new_contact_rule = rule;
   const Model model(c);
   Stepper stepper(model);
-  BodyState s = initial_state(model);
-  s.x = {0.1, 0.1 + l0, 0.1 + l0 + lc + 1e-7, 0.1 + 2 * l0 + lc + 1e-7};
-  std::fill(s.v.begin(), s.v.end(), v0);
+  BodyState s = landing_middle(model, v0);
   const std::vector<double> force = {0.0, -41.47, 0.0};
   for (int step = 0; step < 200; ++step) {
     StepResult res = stepper.step(s, force, 1e-3);
@@ -157,14 +164,12 @@ TEST(PhysicsTraps, KineticFrictionAtALandingDoesNotReverseTheSlip) {
   // -0.039 m/s (-0.0375 at dt = 0.25 ms: not a step-size effect) and then slides backward
   // for tens of ms, driven by the friction of its own landing. In the paper's sine runs this
   // happens at 6 (straight) and 13 (narrowing) landings in 6 s, worst -4 to -5 cm/s.
-  const double lc = contact_length(0.038), v0 = 0.05, dt = 1e-3;
+  const double v0 = 0.05, dt = 1e-3;
   Config c;
   c.body.segments = 3;
   const Model model(c);
   Stepper stepper(model);
-  BodyState s = initial_state(model);
-  s.x = {0.1, 0.1 + l0, 0.1 + l0 + lc + 1e-7, 0.1 + 2 * l0 + lc + 1e-7};
-  std::fill(s.v.begin(), s.v.end(), v0);
+  BodyState s = landing_middle(model, v0);
   const std::vector<double> force = {0.0, -41.47, 0.0};
   int step = 0;
   for (; step < 100 && !on_wall(s.mode[1]); ++step)
@@ -193,6 +198,23 @@ TEST(PhysicsTraps, ComplementarityRuleNewContactGetsItsStateFromKineticFriction)
 // ---------------------------------------------------------------------------------------
 // (c) Sloped walls push axially.
 
+// One segment in the paper's narrowing pipe, without friction.
+Config one_frictionless_segment() {
+  Config c;
+  c.body.segments = 1;
+  c.pipe = paper_narrowing_pipe();
+  c.friction.mu_static = c.friction.mu_kinetic = 0.0;
+  return c;
+}
+
+// That segment at rest with its midpoint at xc, at the length that just touches the wall.
+BodyState touching_at(const Model& model, double xc) {
+  BodyState s = initial_state(model);
+  const double lc = contact_length(model.pipe.radius(xc));
+  s.x = {xc - 0.5 * lc, xc + 0.5 * lc};
+  return s;
+}
+
 TEST(PhysicsTraps, FrictionlessSegmentOnASlopedWallIsPushedTowardTheWiderSide) {
   // One segment pressed on the wall inside the paper's narrowing, no friction. Per wall the
   // normal force has an axial part N r' on the body (the wall's inward normal is (r', -1)),
@@ -208,15 +230,10 @@ TEST(PhysicsTraps, FrictionlessSegmentOnASlopedWallIsPushedTowardTheWiderSide) {
   double accel[2];
   const double xs[2] = {0.779, 0.937};
   for (int side = 0; side < 2; ++side) {
-    Config c;
-    c.body.segments = 1;
-    c.pipe = paper_narrowing_pipe();
-    c.friction.mu_static = c.friction.mu_kinetic = 0.0;
-    const Model model(c);
+    const Model model(one_frictionless_segment());
     Stepper stepper(model);
-    BodyState s = initial_state(model);
     const double xc = xs[side], r = model.pipe.radius(xc), rp = model.pipe.slope(xc), lc = contact_length(r);
-    s.x = {xc - 0.5 * lc, xc + 0.5 * lc};  // at rest, touching the wall
+    BodyState s = touching_at(model, xc);
     const double F = -10.0, h = 2.0 * r;
     const std::vector<double> force = {F};
     const double N_pred = (spring(lc) * h / lc - F) / (1.0 + rp * rp * h * h / (lc * lc));
@@ -246,26 +263,15 @@ TEST(PhysicsTraps, FrictionlessSegmentOnASlopedWallIsPushedTowardTheWiderSide) {
 
 TEST(PhysicsTraps, FrictionlessWormPressedInAConstantPipeStaysPut) {
   // The control for (c): the same pressed segment where r' = 0 gets no axial push at all.
-  Config c;
-  c.body.segments = 1;
-  c.pipe = paper_narrowing_pipe();
-  c.friction.mu_static = c.friction.mu_kinetic = 0.0;
-  const Model model(c);
+  const Model model(one_frictionless_segment());
   Stepper stepper(model);
-  BodyState s = initial_state(model);
-  const double xc = 0.4, lc = contact_length(model.pipe.radius(xc));
-  s.x = {xc - 0.5 * lc, xc + 0.5 * lc};
+  const double xc = 0.4;
+  BodyState s = touching_at(model, xc);
   const std::vector<double> force = {-41.47};  // N = 15 N at r = 38 mm
   for (int step = 0; step < 100; ++step) ASSERT_EQ(stepper.step(s, force, 1e-3).outcome, StepResult::Outcome::accepted);
   EXPECT_TRUE(on_wall(s.mode[0]));
   EXPECT_NEAR(0.5 * (s.x[0] + s.x[1]), xc, 1e-15);
 }
-
-}  // namespace
-}  // namespace wormtune
-
-namespace wormtune {
-namespace {
 
 TEST(PredictorTrap, AGuessPastFullExtensionDoesNotFailTheStep) {
   // A nearly flat segment whose end node moves outward fast: the constant-velocity guess

@@ -70,29 +70,24 @@ double mismatch(const Model& model, Probe& p, double dt) {
   return stepper.jacobian_mismatch(p.state, p.force, dt, p.u, p.N, p.T);
 }
 
-TEST(StepperJacobian, MatchesFiniteDifferencesOnTheSecantBranch) {
+// Converging, mid-narrowing and diverging walls, at two steps, with displacements of size
+// u_scale (1e-4 m takes the secants' difference quotient, 1e-9 m their quadrature).
+void expect_jacobian_matches(double u_scale) {
   const Model model(narrowing_body());
-  for (double x_start : {0.62, 0.75, 0.86}) {  // converging, mid-narrowing, diverging walls
+  for (double x_start : {0.62, 0.75, 0.86}) {
     for (double dt : {1e-3, 2.5e-4}) {
-      Probe p = make_probe(model, 1e-4, x_start);
+      Probe p = make_probe(model, u_scale, x_start);
       const double m = mismatch(model, p, dt);
-      std::printf("[ measured ] Jacobian mismatch, u ~ 1e-4 m, start %.2f m, dt %.2g s: %.3e\n", x_start, dt, m);
+      std::printf("[ measured ] Jacobian mismatch, u ~ %.0e m, start %.2f m, dt %.2g s: %.3e\n", u_scale, x_start,
+                  dt, m);
       EXPECT_LT(m, kJacobianRel) << "start " << x_start << ", dt " << dt;
     }
   }
 }
 
-TEST(StepperJacobian, MatchesFiniteDifferencesOnTheQuadratureBranch) {
-  const Model model(narrowing_body());
-  for (double x_start : {0.62, 0.75, 0.86}) {
-    for (double dt : {1e-3, 2.5e-4}) {
-      Probe p = make_probe(model, 1e-9, x_start);
-      const double m = mismatch(model, p, dt);
-      std::printf("[ measured ] Jacobian mismatch, u ~ 1e-9 m, start %.2f m, dt %.2g s: %.3e\n", x_start, dt, m);
-      EXPECT_LT(m, kJacobianRel) << "start " << x_start << ", dt " << dt;
-    }
-  }
-}
+TEST(StepperJacobian, MatchesFiniteDifferencesOnTheSecantBranch) { expect_jacobian_matches(1e-4); }
+
+TEST(StepperJacobian, MatchesFiniteDifferencesOnTheQuadratureBranch) { expect_jacobian_matches(1e-9); }
 
 TEST(StepperJacobian, ProbesCoverEveryModeOnSlopedWalls) {
   // Guards the two tests above against a probe that silently stopped testing anything.
