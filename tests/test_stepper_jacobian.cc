@@ -1,7 +1,7 @@
 // The Newton Jacobian of the step against central finite differences of the residual
 // (Stepper::jacobian_mismatch), on states with every contact mode at once in the narrowing
 // pipe (sloped walls: the r' and r'' terms are exercised), on both branches of the secants:
-// difference quotients for displacements ~1e-4 m and Gauss quadrature for ~1e-9 m.
+// difference quotients for displacements ~1e-4 m and expansions about the end for ~1e-9 m.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -71,7 +71,7 @@ double mismatch(const Model& model, Probe& p, double dt) {
 }
 
 // Converging, mid-narrowing and diverging walls, at two steps, with displacements of size
-// u_scale (1e-4 m takes the secants' difference quotient, 1e-9 m their quadrature).
+// u_scale (1e-4 m takes the secants' difference quotient, 1e-9 m their expansion).
 void expect_jacobian_matches(double u_scale) {
   const Model model(narrowing_body());
   for (double x_start : {0.62, 0.75, 0.86}) {
@@ -87,7 +87,7 @@ void expect_jacobian_matches(double u_scale) {
 
 TEST(StepperJacobian, MatchesFiniteDifferencesOnTheSecantBranch) { expect_jacobian_matches(1e-4); }
 
-TEST(StepperJacobian, MatchesFiniteDifferencesOnTheQuadratureBranch) { expect_jacobian_matches(1e-9); }
+TEST(StepperJacobian, MatchesFiniteDifferencesOnTheExpansionBranch) { expect_jacobian_matches(1e-9); }
 
 TEST(StepperJacobian, ProbesCoverEveryModeOnSlopedWalls) {
   // Guards the two tests above against a probe that silently stopped testing anything.

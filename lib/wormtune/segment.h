@@ -19,33 +19,18 @@ struct SegmentLaw {
 
   // Height h(l) = 2 sqrt(l0^2 - l^2/4) and its derivatives.
   double height(double l) const { return 2.0 * std::sqrt(l0 * l0 - 0.25 * l * l); }
-  double dheight(double l) const { return -l / height(l); }
   // Axial spring S(l) = K tan(pi/2 (l - l0)/l0): its derivative and its potential U.
   double dspring(double l) const {
     double c = std::cos(arg(l));
     return K * half_pi / l0 / (c * c);
   }
   double spring_energy(double l) const { return -(2.0 * K * l0 / std::numbers::pi) * std::log(std::cos(arg(l))); }
-  // Link angle phi(l) = acos(l / 2 l0); dphi/dl = -1/h.
+  // Link angle phi(l) = acos(l / 2 l0).
   double angle(double l) const { return std::acos(l / (2.0 * l0)); }
-  double dangle(double l) const { return -1.0 / height(l); }
   bool admissible(double l) const { return l > 0.0 && l < 2.0 * l0; }
 
-  // Each law with its first two derivatives from one evaluation, for the secants below.
-  Jet spring_jet(double l) const {  // {U, S, S'}
-    const double c = std::cos(arg(l)), sn = std::sin(arg(l));
-    return {-(2.0 * K * l0 / std::numbers::pi) * std::log(c), K * sn / c, K * half_pi / l0 / (c * c)};
-  }
-  Jet height_jet(double l) const {  // {h, h', h''}
-    const double h = height(l);
-    return {h, -l / h, -1.0 / h - l * l / (h * h * h)};
-  }
-  Jet angle_jet(double l) const {  // {phi, phi', phi''}
-    const double h = height(l);
-    return {std::acos(l / (2.0 * l0)), -1.0 / h, -l / (h * h * h)};
-  }
-  // All three at once: the step evaluates them at every Newton iterate, and they share
-  // their costly parts (one sincos, one log, one sqrt, one acos).
+  // Each law with its first two derivatives, all three at once: the step evaluates them at
+  // every Newton iterate, and they share their costly parts (one sincos, log, sqrt, acos).
   struct Jets {
     Jet spring, height, angle;
   };
@@ -63,32 +48,23 @@ struct SegmentLaw {
 };
 
 // Secant of a function f = F' over [a, b]: value = (F(b) - F(a))/(b - a), and its
-// derivative with respect to b. For b close to a the difference quotient loses digits,
-// so there it is integrated by 3-point Gauss-Legendre (exact to far below round-off).
-// `jet(x)` returns {F, f, f'} at x; Fa = F(a) and at_b = jet(b) are passed in: a is the
-// start of the step, the same for every Newton iterate, and the caller has jet(b) already.
+// derivative with respect to b. For b close to a the difference quotient loses digits
+// (relative error ~ eps F / (f d)), so there the secant is its expansion about b,
+// f(b) - f'(b) d/2, whose error f'' d^2/6 is some 1e-13 relative at the switch and smaller
+// below it. `at_b` = {F, f, f'} at b and Fa = F(a) are passed in: a is the start of the
+// step, the same for every Newton iterate, and the caller has the jet at b already.
 struct Secant {
   double value;
   double d_db;
 };
 
-template <class JetOf>
-Secant secant(double a, double Fa, double b, const Jet& at_b, double scale, JetOf jet) {
+inline Secant secant(double a, double Fa, double b, const Jet& at_b, double scale) {
   const double d = b - a;
   if (std::abs(d) > 1e-6 * scale) {
     const double value = (at_b.value - Fa) / d;
     return {value, (at_b.d1 - value) / d};
   }
-  // Nodes t in [0,1] and weights of 3-point Gauss-Legendre.
-  constexpr double t[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417};
-  constexpr double w[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
-  double value = 0.0, d_db = 0.0;
-  for (int q = 0; q < 3; ++q) {
-    const Jet at = jet(a + t[q] * d);
-    value += w[q] * at.d1;
-    d_db += w[q] * t[q] * at.d2;
-  }
-  return {value, d_db};
+  return {at_b.d1 - 0.5 * at_b.d2 * d, 0.5 * at_b.d2};
 }
 
 }  // namespace wormtune

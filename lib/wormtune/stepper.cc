@@ -287,11 +287,11 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
   for (int k = 0; k < n_; ++k) {
     const double la = start_[k].l, lb = l1s_[k];
     const SegmentLaw::Jets& at = jets1_[k];
-    Secant S = secant(la, start_[k].U, lb, at.spring, l0, [&](double l) { return law_.spring_jet(l); });
-    Secant H = secant(la, start_[k].h, lb, at.height, l0, [&](double l) { return law_.height_jet(l); });
-    Secant P = secant(la, start_[k].phi, lb, at.angle, l0, [&](double l) { return law_.angle_jet(l); });
+    Secant S = secant(la, start_[k].U, lb, at.spring, l0);
+    Secant H = secant(la, start_[k].h, lb, at.height, l0);
+    Secant P = secant(la, start_[k].phi, lb, at.angle, l0);
     const double xb0 = start_[k].xbar, xb1 = xbar1(k);
-    Secant R = secant(xb0, start_[k].r, xb1, wall1_[k], l0, [&](double x) { return pipe.jet(x); });
+    Secant R = secant(xb0, start_[k].r, xb1, wall1_[k], l0);
 
     // Generalised force lengthening segment k: spring, actuator, damper, wall, torsion.
     const double dtheta = theta_mid_[k] - theta_mid_[k + 1];  // dE_torsion/dphi_k / kt
