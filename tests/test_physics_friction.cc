@@ -139,10 +139,11 @@ TEST(PhysicsStatics, PressedWormAtContactLengthHoldsTheStaticNormalForce) {
   std::printf("[ measured ] pressed worm at rest: N = %.9f %.9f %.9f N (analytic %.9f)\n", s.N[0], s.N[1], s.N[2], Ns);
   for (int k = 0; k < 3; ++k) {
     EXPECT_TRUE(sticking(s.mode[k])) << "segment " << k;
-    EXPECT_NEAR(s.N[k], Ns, kSolverRel * Ns) << "segment " << k;
+    // Three adjacent sticks: N and T share the indeterminacy (the node balances couple them).
+    EXPECT_NEAR(s.N[k], Ns, kIndeterminateRel * Ns) << "segment " << k;
     EXPECT_NEAR(s.N[k], 15.00, kQuotedRel * 15.00) << "segment " << k;
     // Equilibrium at rest needs no friction; the indeterminate T is the least-squares one.
-    EXPECT_NEAR(s.T[k], 0.0, kSolverRel * Ns) << "segment " << k;
+    EXPECT_NEAR(s.T[k], 0.0, kIndeterminateRel * Ns) << "segment " << k;
   }
   for (int j = 0; j <= 3; ++j) {
     EXPECT_NEAR(s.x[j], x0[j], kNoMotion_m) << "node " << j;

@@ -210,6 +210,7 @@ bool Stepper::newton(const BodyState& s0, std::span<const double> force, double 
   const double length_resolution = 16.0 * std::numeric_limits<double>::epsilon() * model_.l0;
   const double tol_f =
       1e-9 * model_.K + length_resolution * (2.0 * model_.m / (dt * dt) + 1.0 / stick_compliance);
+  double dx_last = 0.0;  // the previous full correction's size, 0 if none
   for (int it = 1; it <= max_newton; ++it) {
     ++r.newton_iterations;
     assemble(s0, force, dt, true);
@@ -249,6 +250,13 @@ bool Stepper::newton(const BodyState& s0, std::span<const double> force, double 
       return false;
     }
     if (alpha == 1.0 && dx <= tol_x && df <= tol_f) return true;
+    // With the forces' correction far inside their tolerance and the positions converging
+    // quadratically, the next position correction would be about dx (dx / dx_last)^2; when
+    // that is far inside tol_x too, one more iteration (a quarter of a step's cost) would
+    // change the iterate by less than its tolerance: it is converged.
+    const double next_dx = dx_last > 0.0 ? dx * (dx / dx_last) * (dx / dx_last) : tol_x;
+    if (alpha == 1.0 && df <= tol_f / 16 && next_dx <= tol_x / 16) return true;
+    dx_last = alpha == 1.0 ? dx : 0.0;
   }
   r.outcome = StepResult::Outcome::not_converged;
   return false;
