@@ -60,6 +60,14 @@ struct TickTrace {
   std::vector<double> mean_normal;   // [tick * n + i] per-wall N averaged over the period
   std::vector<double> force;         // [tick * n + i] actuator force held over the period
   std::vector<double> impulse_max;   // largest normal impulse of one step in the period
+
+  // Room for `ticks` ticks: growing these as the run goes copied them into fresh pages over
+  // and over, about a tenth of a paper trial's time.
+  void reserve(long ticks) {
+    for (auto* v : {&t, &com, &slip_loss, &actuator_work, &impulse_max}) v->reserve(ticks);
+    mean_normal.reserve(ticks * segments);
+    force.reserve(ticks * segments);
+  }
 };
 
 // Time-series sample at the output interval (forces are control-period means).

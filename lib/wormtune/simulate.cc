@@ -98,6 +98,7 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
 
   Run run;
   run.ticks.segments = n;
+  run.ticks.reserve(ticks_total);
   Stepper stepper(model);
   BodyState s = initial_state(model);
   std::vector<double> force(n, 0.0), mean_N(n, 0.0), mean_T(n, 0.0), shift(n, 0.0), xbar_tick(n);
