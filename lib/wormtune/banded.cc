@@ -75,6 +75,7 @@ bool BandedMatrix<KL, KU>::factor() {
     for (int c = j + 1; c <= reach; ++c) {
       double* cc = col(c) + j + 1;
       const double u = cc[-1];
+      if (u == 0.0) continue;  // half of them: the band is sparse inside
       for (int i = 0; i < KL; ++i) cc[i] -= l[i] * u;
     }
   }
