@@ -596,7 +596,7 @@ it differs.
 **Ordering: reproduced against A for slip and cost of transport, not for speed; B and C
 are not separated.** Both SHC controllers lose far less energy to slip than A: C/A is
 about 0.7 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6); C's
-steady COT is about 0.4-0.5 of A's (paper 0.25) and its peak COT 0.55-0.7 (paper 0.3).
+steady COT is about 0.4-0.5 of A's (paper 0.25) and its peak COT 0.6-0.8 (paper 0.3).
 B and C differ by less than their spread over seeds (sd 0.3-0.5 J, against a gap to A of
 about 2 J), where the paper's B lay between A and C: the gain comes from the SHC's anchor
 and progress modes, and the contact feedback adds no saving that five seeds resolve.
@@ -624,7 +624,7 @@ side of the paper's 0.6.
 state guessing and step halving on a backward-difference step whose numerical damping
 enters its energies (Appendix 9.2-9.3). Ours solves the Coulomb complementarity exactly
 at every step with an energy-consistent scheme: the numerical dissipation of every run
-is round-off (`numerical_dissipation_J`), and speed and slip loss change by about 2%
+is round-off (`numerical_dissipation_J`), and speed and slip loss change by at most 3%
 between 1 ms and 62.5 us steps. A backward-Euler step drains actuator work as numerical
 damping and smears sticking contacts into creep; both slow a gait and add apparent slip,
 which is where we expect most of the difference in A's speed and slip loss to come from.
