@@ -108,3 +108,8 @@ if(EXISTS /usr/bin/python3)
     set_tests_properties(plot_reproduce_pngs PROPERTIES FIXTURES_REQUIRED reproduce_plots)
   endif()
 endif()
+# bench: the table columns that stay meaningful when the machine's speed drifts (the
+# paper case always runs its whole trial, about a tenth of a second).
+add_cli_test(bench_small ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction EXIT 0
+             STDOUT "paper setup: 12 segments" "Newton iterations and [0-9.]+ active-set passes per step"
+             "newton/step +passes/step" " 6 +50 ")

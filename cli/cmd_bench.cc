@@ -21,6 +21,7 @@ struct BenchArgs {
   int repeats = 3;
   double scaling_duration_s = 3.0;
   std::vector<int> sizes = {12, 24, 48, 96, 150};
+  bool skip_reproduction = false;
 };
 
 struct Timing {
@@ -28,6 +29,9 @@ struct Timing {
   long steps;
   double sim_s;
   std::string status;
+  // Per step, and the same on every run and machine: what the time is made of, for
+  // comparisons on a machine whose speed drifts.
+  double newton_per_step, passes_per_step;
 };
 
 Timing time_run(const Config& config, int repeats) {
@@ -41,7 +45,9 @@ Timing time_run(const Config& config, int repeats) {
     walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   std::sort(walls.begin(), walls.end());
-  return {walls[walls.size() / 2], run.stats.steps, run.t_end, to_string(run.status)};
+  const double steps = static_cast<double>(std::max(1L, run.stats.steps));
+  return {walls[walls.size() / 2], run.stats.steps, run.t_end, to_string(run.status),
+          run.stats.newton_iterations / steps, run.stats.active_set_passes / steps};
 }
 
 // The paper's setup grown with the body: the same six segments per wave, and the narrowing
@@ -92,19 +98,21 @@ int run_bench(const BenchArgs& args) {
             << "  wall time " << std::setprecision(1) << t.wall_s * 1e3 << " ms = " << t.wall_s / t.sim_s * 1e3
             << " ms per simulated second (" << std::setprecision(0) << t.sim_s / t.wall_s
             << "x real time), " << std::setprecision(2) << t.wall_s / t.steps * 1e6 << " us per step, "
-            << t.steps << " steps\n\n";
+            << t.steps << " steps, " << t.newton_per_step << " Newton iterations and " << t.passes_per_step
+            << " active-set passes per step\n\n";
 
   std::cout << "scaling: sine (A), pipe scaled with the body, " << std::setprecision(1)
             << args.scaling_duration_s << " s simulated, median of " << args.repeats << "\n"
-            << "  segments   steps   wall ms   us/step   us/step/segment  status\n";
+            << "  segments   steps   wall ms   us/step   us/step/segment   newton/step  passes/step  status\n";
   for (int n : args.sizes) {
     Timing s = time_run(scaled_setup(n, args.scaling_duration_s), args.repeats);
     double per_step = s.wall_s / s.steps * 1e6;
     std::cout << "  " << std::setw(8) << n << std::setw(8) << s.steps << std::setw(10) << std::setprecision(1)
               << s.wall_s * 1e3 << std::setw(10) << std::setprecision(2) << per_step << std::setw(18)
-              << std::setprecision(3) << per_step / n << "  " << s.status << "\n";
+              << std::setprecision(3) << per_step / n << std::setw(14) << std::setprecision(2) << s.newton_per_step
+              << std::setw(13) << s.passes_per_step << "  " << s.status << "\n";
   }
-  time_reproduction();
+  if (!args.skip_reproduction) time_reproduction();
   return kExitOk;
 }
 
@@ -118,13 +126,16 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--duration", args->scaling_duration_s, "simulated seconds per scaling case")
       ->check(CLI::PositiveNumber);
   sub->add_option("--sizes", args->sizes, "segment counts of the scaling table")->check(CLI::Range(3, 10000));
+  sub->add_flag("--skip-reproduction", args->skip_reproduction, "leave out the timing of the whole reproduction");
   sub->footer(
       "Times whole runs (no time series kept, nothing written). The paper case is the 14 s\n"
       "trial of the 12-segment worm under the clipped sine in the 1.6 m narrowing pipe (it\n"
       "ends when the head leaves the pipe); the scaling cases keep six segments per wave and\n"
       "stretch that pipe with the body. Cost per step should grow linearly with the number\n"
-      "of segments: the last column should stay flat. Last, the whole default reproduction\n"
-      "(wormtune reproduce, without plots) on 1 and on all cores.");
+      "of segments: us/step/segment should stay flat. Newton iterations and active-set\n"
+      "passes per step are the same on every run: where the speed of the machine drifts,\n"
+      "compare them. Last, the whole default reproduction (wormtune reproduce, without\n"
+      "plots) on 1 and on all cores.");
   return {sub, [args] { return run_bench(*args); }};
 }
 
