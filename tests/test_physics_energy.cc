@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "wormtune/config.h"
+#include "wormtune/config_yaml.h"
 #include "wormtune/model.h"
 #include "wormtune/pipe.h"
 #include "wormtune/simulate.h"
@@ -151,7 +152,11 @@ struct StepPair {
 
 StepPair run_pair(bool narrowing) {
   Config coarse = trial(narrowing, 5.0, 1e-3), fine = trial(narrowing, 5.0, 2.5e-4);
-  if (narrowing) coarse.body.start_m = fine.body.start_m = 0.3;  // the head enters the narrowing at once
+  // The head enters the narrowing at once; the body starts clear of the wall (config
+  // validation's rule, which a Config built in code bypasses: from 0.3 m the head segment
+  // started 0.2 mm inside the wall and was shot out).
+  if (narrowing) coarse.body.start_m = fine.body.start_m = 0.25;
+  validate(coarse, "run_pair");  // throws (and fails the test) on an invalid setup
   return {simulate(coarse), simulate(fine)};
 }
 
@@ -307,7 +312,8 @@ bool advance(Stepper& stepper, BodyState& s, std::span<const double> force, doub
 
 TEST(PhysicsContactLaws, EveryStepOfANarrowingRunSatisfiesSignoriniAndCoulomb) {
   Config c = trial(true, 6.0, 1e-3);
-  c.body.start_m = 0.3;  // through the converging and most of the diverging part in 6 s
+  c.body.start_m = 0.25;  // through the converging and most of the diverging part in 6 s
+  ASSERT_NO_THROW(validate(c, "this test"));
   const Model model(c);
   Stepper stepper(model);
   SineController controller(c.controller.sine, model.n);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "wormtune/config.h"
+#include "wormtune/config_yaml.h"
 #include "wormtune/model.h"
 #include "wormtune/pipe.h"
 #include "wormtune/simulate.h"
@@ -333,7 +334,8 @@ TEST(PhysicsInvariants, SineWithReversedWaveIsTheExactMirrorWhenThePhasesLineUp)
 TEST(PhysicsInvariants, TwoRunsOfTheSameConfigAreBitIdentical) {
   Config c = short_trial(6.0);
   c.pipe = paper_narrowing_pipe();
-  c.body.start_m = 0.3;  // reach the narrowing within the trial
+  c.body.start_m = 0.25;  // reach the narrowing within the trial (clear of its wall at t = 0)
+  ASSERT_NO_THROW(validate(c, "this test"));
   const wormtune::Run r1 = simulate(c), r2 = simulate(c);
   ASSERT_EQ(r1.status, RunStatus::ok) << r1.reason;
   ASSERT_EQ(r1.ticks.com.size(), r2.ticks.com.size());
