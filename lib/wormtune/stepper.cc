@@ -210,7 +210,7 @@ bool Stepper::newton(const BodyState& s0, std::span<const double> force, double 
   const double length_resolution = 16.0 * std::numeric_limits<double>::epsilon() * model_.l0;
   const double tol_f =
       1e-9 * model_.K + length_resolution * (2.0 * model_.m / (dt * dt) + 1.0 / stick_compliance);
-  double dx_last = 0.0;  // the previous full correction's size, 0 if none
+  double dx_last = 0.0, df_last = 0.0;  // the previous full correction's sizes, 0 if none
   for (int it = 1; it <= max_newton; ++it) {
     ++r.newton_iterations;
     assemble(s0, force, dt, true);
@@ -250,13 +250,18 @@ bool Stepper::newton(const BodyState& s0, std::span<const double> force, double 
       return false;
     }
     if (alpha == 1.0 && dx <= tol_x && df <= tol_f) return true;
-    // With the forces' correction far inside their tolerance and the positions converging
-    // quadratically, the next position correction would be about dx (dx / dx_last)^2; when
-    // that is far inside tol_x too, one more iteration (a quarter of a step's cost) would
-    // change the iterate by less than its tolerance: it is converged.
-    const double next_dx = dx_last > 0.0 ? dx * (dx / dx_last) * (dx / dx_last) : tol_x;
-    if (alpha == 1.0 && df <= tol_f / 16 && next_dx <= tol_x / 16) return true;
+    // Converging quadratically, each next correction is about the last one times the
+    // square of its ratio to the one before; the forces also shrink with the positions
+    // (they are set by them through the stiff couplings), so the slower of the two ratios
+    // is taken for them. When both predicted corrections are far inside their tolerances,
+    // one more iteration (a quarter of a step's cost) would change the iterate by less.
+    if (alpha == 1.0 && dx_last > 0.0) {
+      const double cx = (dx / dx_last) * (dx / dx_last);
+      const double cf = df_last > 0.0 ? std::max(cx, (df / df_last) * (df / df_last)) : cx;
+      if (dx * cx <= tol_x / 16 && df * cf <= tol_f / 16) return true;
+    }
     dx_last = alpha == 1.0 ? dx : 0.0;
+    df_last = alpha == 1.0 ? df : 0.0;
   }
   r.outcome = StepResult::Outcome::not_converged;
   return false;
