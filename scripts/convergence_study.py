@@ -3,9 +3,13 @@
 
 Runs `wormtune simulate` on a config at several body steps (and damper values) and prints
 Markdown tables: speed, slip loss, numerical dissipation as a share of the actuator work,
-and the change against the finest step. Standard library only.
+and the change against the finest step. Each row is a mean over runs whose start differs
+by 0.1 um (body.start_m = k 1e-7 m): without a damper the gait's stick/slip choices are
+sensitive to round-off, so single runs scatter by a few per cent and compare poorly.
+Standard library only.
 
 usage: scripts/convergence_study.py [--wormtune build/cli/wormtune] [--config CONFIG]
+                                    [--duration S] [--ensemble N]
 """
 import argparse
 import json
@@ -23,36 +27,58 @@ def run(wormtune, config, overrides):
         return json.loads((Path(out) / "summary.json").read_text())
 
 
-def pct(a, b):
-    return f"{100.0 * (a - b) / b:+.1f}%"
+def ensemble(wormtune, config, overrides, n):
+    """n runs whose start differs by 0.1 um: the c = 0 gait is sensitive to round-off
+    (single runs scatter by a few per cent), so each figure is a mean over such runs."""
+    return [run(wormtune, config, {**overrides, "body.start_m": k * 1e-7}) for k in range(n)]
 
 
-def step_table(wormtune, config, duration):
+def mean_sd(runs, key, scale=1.0):
+    values = [r[key] * scale for r in runs]
+    mean = sum(values) / len(values)
+    sd = (sum((v - mean) ** 2 for v in values) / max(1, len(values) - 1)) ** 0.5
+    return mean, sd
+
+
+def vs(runs, ref, key):
+    """Mean difference against the reference rows in per cent, +- its standard error."""
+    (m, sd), (mr, sdr) = mean_sd(runs, key), mean_sd(ref, key)
+    se = (sd ** 2 / len(runs) + sdr ** 2 / len(ref)) ** 0.5
+    return f"{100.0 * (m - mr) / mr:+.1f}% +- {100.0 * se / mr:.1f}%"
+
+
+def fmt(runs, key, scale, digits):
+    m, sd = mean_sd(runs, key, scale)
+    return f"{m:.{digits}f} +- {sd:.{digits}f}"
+
+
+def step_table(wormtune, config, duration, n):
     steps = [1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5]
-    rows = [run(wormtune, config, {"sim.dt_max_s": dt, "sim.event_dt_s": dt, "sim.duration_s": duration})
+    rows = [ensemble(wormtune, config, {"sim.dt_max_s": dt, "sim.event_dt_s": dt, "sim.duration_s": duration}, n)
             for dt in steps]
     ref = rows[-1]
-    print(f"\nStep convergence ({config}, {duration} s, damper c = 0):\n")
-    print("| dt_max | speed mm/s | slip loss J | numerical / actuator work | speed vs finest | slip vs finest | steps | wall s |")
+    print(f"\nStep convergence ({config}, {duration} s, damper c = 0; mean +- sd over {n} starts 0.1 um apart):\n")
+    print("| dt_max | speed mm/s | slip loss J | numerical / actuator work (worst) | speed vs finest | slip vs finest | steps | wall s |")
     print("|---|---|---|---|---|---|---|---|")
-    for dt, s in zip(steps, rows):
-        share = s["numerical_dissipation_J"] / s["actuator_work_J"]
-        print(f"| {dt * 1e3:g} ms | {s['speed_mps'] * 1e3:.1f} | {s['slip_loss_J']:.3f} | {100 * share:.3f}% "
-              f"| {pct(s['speed_mps'], ref['speed_mps'])} | {pct(s['slip_loss_J'], ref['slip_loss_J'])} "
-              f"| {s['steps']} | {s['wall_time_s']:.2f} |")
+    for dt, runs in zip(steps, rows):
+        share = max(abs(r["numerical_dissipation_J"]) / r["actuator_work_J"] for r in runs)
+        print(f"| {dt * 1e3:g} ms | {fmt(runs, 'speed_mps', 1e3, 1)} | {fmt(runs, 'slip_loss_J', 1.0, 3)} "
+              f"| {100 * share:.3f}% | {vs(runs, ref, 'speed_mps')} | {vs(runs, ref, 'slip_loss_J')} "
+              f"| {runs[0]['steps']} | {mean_sd(runs, 'wall_time_s')[0]:.2f} |")
 
 
-def damping_table(wormtune, config, duration):
-    print(f"\nDamper study ({config}, {duration} s, dt_max 1 ms vs 0.25 ms):\n")
-    print("| c N s/m | speed mm/s | slip loss J | damper loss J | slip at 0.25 ms | damper / actuator work |")
+def damping_table(wormtune, config, duration, n):
+    print(f"\nDamper study ({config}, {duration} s, dt_max 1 ms vs 0.25 ms; mean +- sd over {n} starts 0.1 um apart):\n")
+    print("| c N s/m | speed mm/s | slip loss J | damper loss J | slip at 0.25 ms (vs 1 ms) | damper / actuator work |")
     print("|---|---|---|---|---|---|")
     for c in [0.0, 0.1, 0.3, 1.0, 3.0]:
         base = {"body.damping_Ns_per_m": c, "sim.duration_s": duration}
-        s = run(wormtune, config, base)
-        fine = run(wormtune, config, {**base, "sim.dt_max_s": 2.5e-4, "sim.event_dt_s": 2.5e-4})
-        print(f"| {c:g} | {s['speed_mps'] * 1e3:.1f} | {s['slip_loss_J']:.3f} | {s['damper_loss_J']:.3f} "
-              f"| {fine['slip_loss_J']:.3f} ({pct(fine['slip_loss_J'], s['slip_loss_J'])}) "
-              f"| {100 * s['damper_loss_J'] / s['actuator_work_J']:.1f}% |")
+        coarse = ensemble(wormtune, config, base, n)
+        fine = ensemble(wormtune, config, {**base, "sim.dt_max_s": 2.5e-4, "sim.event_dt_s": 2.5e-4}, n)
+        share = mean_sd(coarse, "damper_loss_J")[0] / mean_sd(coarse, "actuator_work_J")[0]
+        print(f"| {c:g} | {fmt(coarse, 'speed_mps', 1e3, 1)} | {fmt(coarse, 'slip_loss_J', 1.0, 3)} "
+              f"| {mean_sd(coarse, 'damper_loss_J')[0]:.3f} | {fmt(fine, 'slip_loss_J', 1.0, 3)} "
+              f"({vs(fine, coarse, 'slip_loss_J')}) | {100 * share:.1f}% |")
 
 
 def main():
@@ -60,9 +86,10 @@ def main():
     p.add_argument("--wormtune", default="build/cli/wormtune")
     p.add_argument("--config", default="configs/paper_sine_narrowing.yaml")
     p.add_argument("--duration", type=float, default=8.0)
+    p.add_argument("--ensemble", type=int, default=8, help="runs per row, starts 0.1 um apart (default 8)")
     args = p.parse_args()
-    step_table(args.wormtune, args.config, args.duration)
-    damping_table(args.wormtune, args.config, args.duration)
+    step_table(args.wormtune, args.config, args.duration, args.ensemble)
+    damping_table(args.wormtune, args.config, args.duration, args.ensemble)
 
 
 if __name__ == "__main__":
