@@ -594,12 +594,16 @@ numbers exactly; it must show the same ordering and similar ratios, and say wher
 it differs.
 
 **Ordering: reproduced against A for slip and cost of transport, not for speed; B and C
-are not separated.** Both SHC controllers lose far less energy to slip than A: C/A is
-about 0.7 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6); C's
-steady COT is about 0.4-0.5 of A's (paper 0.25) and its peak COT 0.6-0.8 (paper 0.3).
-B and C differ by less than their spread over seeds (sd 0.3-0.5 J, against a gap to A of
-about 2 J), where the paper's B lay between A and C: the gain comes from the SHC's anchor
-and progress modes, and the contact feedback adds no saving that five seeds resolve.
+are barely separated.** Both SHC controllers lose far less energy to slip than A: C/A is
+0.6-0.7 against eq. 6's A (one run, whose slip loss carries a round-off spread of about
++-0.2 J: README, "Convergence with the step") and about 0.5 against A with C's force range
+(paper 0.6); C's steady COT is about 0.4-0.5 of A's (paper 0.25) and its peak COT 0.4-0.8
+(paper 0.3; a ratio of two maxima, the noisiest figure here).
+B and C differ in slip loss by about their spread over seeds (sd 0.3-0.4 J over five seeds;
+regenerations of these results that changed only round-off put C 0.1-0.5 J below B),
+against a gap to A of 2-3 J. The paper's B lay between A and C; ours does only within that
+resolution: the gain comes from the SHC's anchor and progress modes, and what the contact
+feedback adds is at the edge of what five seeds resolve.
 Against A, C saves most in the widening half of the narrowing, where the wall's slope
 pushes contacts forward and the feedback lets a segment that touches early take over as
 anchor. C is as fast as A in the straight pipe within its spread (about 157 against 160 mm/s), not faster
@@ -616,8 +620,8 @@ the force range -80..50 N, yet eq. 6's constants (A = 70 N, b = 7.5 N, clip 50 N
 `A_C_range` with eq. 6's waveform stretched onto -80..50 N (A = 80.9 N, b = 0.9 N,
 clip 50 N). With that range the paper's other two fit results, a clip at 70% of the
 amplitude and a mean at 10% of it, cannot both hold. Pressing harder (C's range) costs A
-slip in the narrowing (10-11 against about 7.5 J), which brings it nearer the paper's
-15 J; the C/A slip ratio moves from about 0.7 to about 0.5 with the choice, on either
+slip in the narrowing (about 10 against 7.5-8 J), which brings it nearer the paper's
+15 J; the C/A slip ratio moves from 0.6-0.7 to about 0.5 with the choice, on either
 side of the paper's 0.6.
 
 **Contact solver and time step.** The paper resolves contacts by Newton iterations,
