@@ -39,9 +39,13 @@ double body_energy(const Model& model, const BodyState& s) {
 }
 
 // The ledger sums ~1e4 step terms of ~1e-3 J each exactly as computed; its residual is
-// round-off, ~1e-13 of the actuator work. 1e-8 (the brief's bound) leaves a wide margin
-// while any missing or double-booked term (>= 1e-6 of W in practice) fails it.
+// round-off plus the work of Newton's last momentum residuals, ~1e-12 of the actuator
+// work. 1e-8 (the brief's bound) leaves a wide margin while any missing or double-booked
+// term (>= 1e-6 of W in practice) fails it.
 constexpr double kLedgerRel = 1e-8;
+// Newton's stop (1e-12 l0, or its prediction that the next correction is far inside that):
+// steps accepted 1000x less converged leave 5e-10..1e-9 of W here (measured, tol_x loosened).
+constexpr double kNewtonLedgerRel = 1e-10;
 
 Config trial(bool narrowing, double duration, double dt) {
   Config c;
@@ -75,6 +79,7 @@ class FullTrial : public ::testing::Test {
     EXPECT_GT(r.t_end, 5.0);  // a real trial, not an early stop
     EXPECT_GT(L.actuator_work_J, 1.0);
     EXPECT_LT(std::abs(L.residual_J()), kLedgerRel * L.actuator_work_J);
+    EXPECT_LT(std::abs(L.residual_J()), kNewtonLedgerRel * L.actuator_work_J);
     // Every loss is a loss. Round-off of a zero term may come out at -1e-15 J.
     EXPECT_GT(L.slip_loss_J, 0.0);
     EXPECT_GE(L.impact_loss_J, -1e-12);
