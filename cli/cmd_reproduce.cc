@@ -43,8 +43,11 @@ constexpr const char* kFooter =
   B          SHC network without feedback (controller.type shc)
   C          SHC network with contact-force feedback (controller.type shc_feedback)
 each in the paper's 1.6 m pipe with its 38 -> 27 mm narrowing and in the straight 38 mm
-pipe, 12 segments; B and C are noise-driven and run once per seed (1-5). A PLAN file has
-the keys base (a config), seeds and runs; see configs/paper_reproduce.yaml.
+pipe, 12 segments, each once per seed (1-20). B and C are noise-driven; every controller's
+k-th run (k = 0..19) starts k x 0.1 um further along the pipe, which gives A and A_C_range
+a spread too: the undamped body amplifies round-off, so each start is another
+realisation of the same gait. A PLAN file has the keys base (a config), seeds,
+start_offset_m and runs; see configs/paper_reproduce.yaml.
 
 The runs go in parallel (--jobs); each is a pure function of its config, so the results
 are the same at any thread count. A run whose directory already holds a summary.json
@@ -169,7 +172,8 @@ Command add_reproduce_command(CLI::App& app) {
   sub->add_option("--jobs", args->jobs, "runs at once (default: the number of cores)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--seeds", args->seeds,
-                  "run the stochastic controllers with seeds 1..N instead of the plan's")
+                  "run each controller once per seed 1..N instead of the plan's seeds (the "
+                  "deterministic ones only with a start offset)")
       ->type_name("N")
       ->check(CLI::PositiveNumber);
   sub->add_flag("--no-plots", args->no_plots, "do not run the plot script");

@@ -5,6 +5,10 @@
 #   base:  the config every run starts from (the keys of configs/*.yaml), except pipe:
 #          each entry names its pipes. Keys left out keep their defaults (the paper's).
 #   seeds: the noise-driven controllers (the SHC ones, B and C) run once per seed.
+#   start_offset_m: the k-th seed's runs (k = 0, 1, ...) start k * start_offset_m further
+#          along the pipe, and every controller runs once per seed, the sine too. The
+#          undamped body amplifies round-off, so each start is another realisation of the
+#          same gait, and the spread over them says how far one run can be trusted.
 #   runs:  the controllers to compare. name: letters, digits, '_', '-' (columns and
 #          directories); label: for tables and plots; paper: the Table 3 column it is
 #          compared with (A or C); controller: keys overriding base.controller;
@@ -30,7 +34,8 @@ base:
   output:
     every_s: 0.01              # time series for the plots
 
-seeds: [1, 2, 3, 4, 5]
+seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]
+start_offset_m: 1.0e-7
 
 runs:
   # A, eq. 6: F_i = min(clip_N, A sin(2 pi (f t + waves i / n)) + b).

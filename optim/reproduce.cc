@@ -31,6 +31,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr std::array<std::string_view, 2> kPipes{"paper_narrowing", "straight"};
+constexpr double kMaxStartOffset = 1e-3;  // m; Plan::start_offset_m
 
 // ---- Plan files -------------------------------------------------------------------------
 
@@ -88,6 +89,19 @@ class PlanReader {
       fail(at(node), key, "expected a non-negative integer, got '" + YAML::Dump(node) + "'");
     }
     return seed;
+  }
+
+  double read_start_offset(const YAML::Node& node) const {
+    double offset = 0.0;
+    const std::string text = node.IsScalar() && node.Tag() != "!" ? node.Scalar() : "";
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), offset);
+    if (text.empty() || error != std::errc() || end != text.data() + text.size() ||
+        !(offset >= 0.0 && offset <= kMaxStartOffset)) {
+      fail(at(node), "start_offset_m",
+           "expected a number of metres in [0, 0.001] (a perturbation of the start; the start "
+           "itself is base.body.start_m), got '" + YAML::Dump(node) + "'");
+    }
+    return offset;
   }
 
   std::vector<std::uint64_t> read_seeds(const YAML::Node& node) const {
@@ -212,13 +226,14 @@ YAML::Node PlanReader::load() const {
 Plan PlanReader::read() const {
   const YAML::Node root = load();  // const: lookups of absent keys must not insert them
   if (!root.IsMap()) {
-    throw ConfigError(origin_ + ": the plan must be a map of the keys base, seeds, runs");
+    throw ConfigError(origin_ +
+                      ": the plan must be a map of the keys base, seeds, start_offset_m, runs");
   }
   // base_text cuts the base out line by line: that needs one top-level key per line.
   if (root.Style() == YAML::EmitterStyle::Flow) {
     throw ConfigError(origin_ + ": write the plan in block style, one top-level key per line");
   }
-  check_keys(root, {"base", "seeds", "runs"}, "");
+  check_keys(root, {"base", "seeds", "start_offset_m", "runs"}, "");
 
   Plan plan;
   std::string base;
@@ -233,6 +248,7 @@ Plan PlanReader::read() const {
   }
   plan.base = parse_config(base, origin_);
   plan.seeds = root["seeds"] ? read_seeds(root["seeds"]) : std::vector<std::uint64_t>{1};
+  if (root["start_offset_m"]) plan.start_offset_m = read_start_offset(root["start_offset_m"]);
 
   const YAML::Node runs = root["runs"];
   if (!runs || !runs.IsSequence() || runs.size() == 0) {
@@ -461,6 +477,7 @@ json entries_json(const Plan& plan) {
                        {"paper", e.paper.empty() ? json() : json(e.paper)},
                        {"type", e.controller.type},
                        {"stochastic", is_stochastic(e.controller)},
+                       {"per_seed", runs_per_seed(plan, e)},
                        {"activation_threshold", shc ? json(e.controller.shc.threshold) : json()}});
   }
   return entries;
@@ -476,6 +493,7 @@ json runs_json(const Plan& plan, const std::vector<PlannedRun>& runs,
                      {"entry", plan.entries[runs[r].entry].name},
                      {"pipe", runs[r].pipe},
                      {"seed", runs[r].seed ? json(*runs[r].seed) : json()},
+                     {"start_m", body.start_m},
                      {"status", s.value("status", "")},
                      {"reason", s.value("reason", "")},
                      {"narrowings_m", Pipe(runs[r].config.pipe).features()},
@@ -555,7 +573,9 @@ std::string entries_list(const json& comparison) {
     const std::string label = e["label"].get<std::string>();
     md += "- **" + e["name"].get<std::string>() + "**: " + label + (label.empty() ? "" : " ") +
           "(controller.type " + e["type"].get<std::string>() +
-          (e["stochastic"].get<bool>() ? ", one run per seed" : "") +
+          (e["stochastic"].get<bool>() ? ", one run per seed"
+           : e["per_seed"].get<bool>() ? ", one run per seed's start offset"
+                                        : "") +
           (e["paper"].is_null() ? ""
                                 : "; compared with the paper's " + e["paper"].get<std::string>()) +
           ")\n";
@@ -570,6 +590,17 @@ std::string sources_list(const json& comparison) {
           q["source"].get<std::string>() + ".\n";
   }
   return md + "- Ratios: mean of the C entry over mean of the A entry.\n";
+}
+
+// How the seeds' runs differ in their start, for the introduction; "" without offsets.
+std::string start_offsets(const json& comparison) {
+  const double offset = comparison["start_offset_m"].get<double>();
+  if (offset == 0.0) return " for the noise-driven controllers";
+  std::ostringstream um;
+  um << offset * 1e6;
+  return " (the k-th seed's runs, k = 0, 1, ..., start k × " + um.str() +
+         " µm further along the pipe, so that the deterministic controllers get a spread too: "
+         "the round-off sensitivity of the undamped body)";
 }
 
 std::string failures_list(const json& comparison) {
@@ -594,25 +625,24 @@ numbers exactly; it must show the same ordering and similar ratios, and say wher
 it differs.
 
 **Ordering: reproduced against A for slip and cost of transport, not for speed; B and C
-are barely separated.** Both SHC controllers lose far less energy to slip than A: C/A is
-0.6-0.7 against eq. 6's A (one run, whose slip loss carries a round-off spread of about
-+-0.2 J: README, "Convergence with the step") and about 0.5 against A with C's force range
-(paper 0.6); C's steady COT is about 0.4-0.5 of A's (paper 0.25) and its peak COT 0.4-0.8
-(paper 0.3; a ratio of two maxima, the noisiest figure here).
-B and C differ in slip loss by about their spread over seeds (sd 0.3-0.4 J over five seeds;
-regenerations of these results that changed only round-off put C 0.1-0.5 J below B),
-against a gap to A of 2-3 J. The paper's B lay between A and C; ours does only within that
-resolution: the gain comes from the SHC's anchor and progress modes, and what the contact
-feedback adds is at the edge of what five seeds resolve.
-Against A, C saves most in the widening half of the narrowing, where the wall's slope
-pushes contacts forward and the feedback lets a segment that touches early take over as
-anchor. C is as fast as A in the straight pipe within its spread (about 157 against 160 mm/s), not faster
-as in the paper (160 against 100): our A is much better than the paper's, 160 instead of
-100 mm/s with half its slip loss. On an exact contact model an open-loop sine already
-anchors almost without slip in a straight pipe, and the feedback's timing jitter costs C
-a little there. The slip gain P_s is 5e5 N/(m s) instead of the paper's 5e6 (README,
-"Controllers B and C"): pressing a slipping anchor harder only adds friction work here;
-with 5e6, C/A is 0.75 and C is 7% slower than A in the straight pipe.
+are not separated.** Both SHC controllers lose far less energy to slip than A: C/A is
+about 0.7 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6);
+C's steady COT is about 0.4 of A's (paper 0.25) and its peak COT about 0.7 (paper 0.3; a
+ratio of two maxima, the noisiest figure here). Over 20 seeds B and C lose the same
+energy to slip (5.2 +- 0.3 and 5.3 +- 0.5 J, means known to about 0.1 J), against a gap
+to A of 2.4 J: the paper's B lay between A and C, ours does not. The gain over A comes
+from the SHC's anchor and progress modes, most of it while the head enters and crosses
+the converging half of the narrowing. The feedback does what it is meant to as the head
+enters the narrowing (COM 0.46-0.7 m: 0.8 J of slip against B's 1.2 J), gives it back in
+the straight pipe and as the tail leaves (1.0 against 0.6 J), and slows the worm in the
+narrowing (117 +- 11 against B's 143 +- 9 and A's 125 mm/s). These are hand-set gains:
+the slip gain P_s is 5e5 N/(m s) instead of the paper's 5e6 (README, "Controllers B and
+C"), since pressing a slipping anchor harder only adds friction work here (with 5e6, C/A
+was 0.75 and C 7% slower than A in the straight pipe); tuning them is the optimisers' job.
+C is as fast as A in the straight pipe within its spread (about 156 against 160 mm/s),
+not faster as in the paper (160 against 100): our A is much better than the paper's, 160
+instead of 100 mm/s with half its slip loss. On an exact contact model an open-loop sine
+already anchors almost without slip in a straight pipe.
 
 **A's force range.** The paper says A was fit to C's output forces, so that A and C share
 the force range -80..50 N, yet eq. 6's constants (A = 70 N, b = 7.5 N, clip 50 N) span
@@ -620,16 +650,16 @@ the force range -80..50 N, yet eq. 6's constants (A = 70 N, b = 7.5 N, clip 50 N
 `A_C_range` with eq. 6's waveform stretched onto -80..50 N (A = 80.9 N, b = 0.9 N,
 clip 50 N). With that range the paper's other two fit results, a clip at 70% of the
 amplitude and a mean at 10% of it, cannot both hold. Pressing harder (C's range) costs A
-slip in the narrowing (about 10 against 7.5-8 J), which brings it nearer the paper's
-15 J; the C/A slip ratio moves from 0.6-0.7 to about 0.5 with the choice, on either
+slip in the narrowing (about 10.3 against 7.7 J), which brings it nearer the paper's
+15 J; the C/A slip ratio moves from about 0.7 to about 0.5 with the choice, on either
 side of the paper's 0.6.
 
 **Contact solver and time step.** The paper resolves contacts by Newton iterations,
 state guessing and step halving on a backward-difference step whose numerical damping
 enters its energies (Appendix 9.2-9.3). Ours solves the Coulomb complementarity exactly
 at every step with an energy-consistent scheme: the numerical dissipation of every run
-is round-off (`numerical_dissipation_J`), and speed and slip loss change by at most 3%
-between 1 ms and 62.5 us steps. A backward-Euler step drains actuator work as numerical
+is round-off (`numerical_dissipation_J`), and mean speed and slip loss change by under 2%
+between 1 ms and 62.5 us steps (README, "Convergence with the step"). A backward-Euler step drains actuator work as numerical
 damping and smears sticking contacts into creep; both slow a gait and add apparent slip,
 which is where we expect most of the difference in A's speed and slip loss to come from.
 Peak normal forces are reported as 1 ms means (a few hundred N), not per-step peaks,
@@ -639,10 +669,7 @@ which on a rigid wall scale like 1/dt (the paper's ~1000 N).
 windows are 1 s long and start at every control tick after the ramp, the steady COT is
 taken over the straight pipe's post-ramp part; the paper read slopes and windows off its
 figures. The max COT depends on where the worst second falls, so it scatters most over
-seeds. Single runs are sensitive too: a contact that sticks or slips by a hair changes the
-rest of the trial, so a change of round-off alone (another summation order in the solver)
-moves A's slip loss by a few percent (7.4-7.8 J seen) and its speed by about 1.5%; compare
-controllers on differences larger than that, or over seeds.
+seeds.
 
 **Pipe shape and trial length.** The narrowing's profile is not given; ours is a raised
 cosine from 38 to 27 mm over 0.7..1.016 m (MODEL.md section 3, AMBIGUOUS). Every run
@@ -650,7 +677,17 @@ ends when the head leaves the 1.6 m pipe (8-9 s here, the paper's trial about 14
 its lower speeds), so "slip loss over the trial" covers the same stretch of pipe for
 every controller.
 
-**Seeds.** B and C are noise-driven; their columns give mean and sd over five seeds.
+**Seeds and start offsets.** Every controller runs once per seed (20 seeds), and the k-th
+seed's runs start k x 0.1 um further along the pipe. B and C draw their noise from the
+seed; the offsets give the deterministic A a spread too. A contact that sticks or slips by
+a hair changes the rest of a trial, so the undamped body turns round-off into a spread:
+in the narrowing pipe A's slip loss scatters by about 0.2 J and its speed by about 1%
+over the offsets, while in the straight pipe an offset is a mere translation and A's runs
+agree to round-off. C scatters more than B (sd 0.5 against 0.3 J) because its feedback
+passes the body's sensitivity on to the SHC's timing: with the same seed, an offset of
+0.1-1.9 um alone moves C's slip loss by 0.65 J (median over 19 seeds; up to 2 J), B's by
+0.1 J. Compare controllers on differences larger than their
+standard errors, sd / sqrt(n).
 )";
 
 }  // namespace
@@ -659,7 +696,10 @@ every controller.
 
 Plan default_plan() {
   Plan plan;  // base: config.h's defaults, the paper's body, friction, contact rule and times
-  plan.seeds = {1, 2, 3, 4, 5};
+  // Over 20 seeds the mean slip loss of B and of C is known to about 0.1 J: five seeds left
+  // C's 0.5 J spread undecided against B.
+  plan.seeds = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20};
+  plan.start_offset_m = 1e-7;
   const std::vector<std::string> pipes(kPipes.begin(), kPipes.end());
 
   ControllerConfig a;  // the defaults are eq. 6: A = 70 N, b = 7.5 N, clip 50 N, 0.95 Hz, 2 waves
@@ -696,18 +736,22 @@ Plan parse_plan(const std::string& yaml, const std::string& origin) {
 
 bool is_stochastic(const ControllerConfig& controller) { return controller.type != "sine"; }
 
+bool runs_per_seed(const Plan& plan, const PlanEntry& entry) {
+  return is_stochastic(entry.controller) || plan.start_offset_m > 0.0;
+}
+
 std::vector<PlannedRun> expand(const Plan& plan, const std::filesystem::path& out) {
   std::vector<PlannedRun> runs;
   std::set<std::string> names;
   for (std::size_t e = 0; e < plan.entries.size(); ++e) {
     const PlanEntry& entry = plan.entries[e];
     std::vector<std::optional<std::uint64_t>> seeds = {std::nullopt};
-    if (is_stochastic(entry.controller)) {
-      if (plan.seeds.empty())
-        throw ConfigError("plan: no seeds for the noise-driven " + entry.name);
+    if (runs_per_seed(plan, entry)) {
+      if (plan.seeds.empty()) throw ConfigError("plan: no seeds for " + entry.name);
       seeds.assign(plan.seeds.begin(), plan.seeds.end());
     }
-    for (const auto& seed : seeds) {
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      const auto& seed = seeds[k];
       for (const std::string& pipe : entry.pipes) {
         const std::string where = pipe == "paper_narrowing" ? "narrowing" : pipe;
         const std::string seed_text = seed ? std::to_string(*seed) : "";
@@ -720,6 +764,7 @@ std::vector<PlannedRun> expand(const Plan& plan, const std::filesystem::path& ou
         run.config.controller = entry.controller;
         run.config.pipe = pipe_preset(pipe);
         if (seed) run.config.seed = *seed;
+        run.config.body.start_m += static_cast<double>(k) * plan.start_offset_m;
         run.config.output.dir = (out / run.name).string();
         validate(run.config, "plan entry " + entry.name);
         if (!names.insert(run.name).second) throw ConfigError("plan: two runs named " + run.name);
@@ -774,6 +819,7 @@ nlohmann::json compare(const Plan& plan, const std::vector<PlannedRun>& runs,
   for (const Ratio& ratio : kRatios) ratios.push_back(ratio_json(ratio, plan, quantities));
   return {{"paper", "Daltorio et al. 2013, Table 3 and Section 6 (MODEL.md section 6)"},
           {"seeds", plan.seeds},
+          {"start_offset_m", plan.start_offset_m},
           {"entries", entries_json(plan)},
           {"runs", runs_json(plan, runs, outcomes)},
           {"quantities", quantities},
@@ -791,8 +837,8 @@ std::string comparison_markdown(const nlohmann::json& comparison) {
          "Generated by `wormtune reproduce` from " +
          std::to_string(comparison["runs"].size()) +
          " runs, each in its own directory beside this file. Values are the mean ± sample sd "
-         "over the seeds for the noise-driven controllers; n counts the runs that finished "
-         "(status ok) and have the metric.\n\n" +
+         "over the seeds" + start_offsets(comparison) +
+         "; n counts the runs that finished (status ok) and have the metric.\n\n" +
          comparison_tables(comparison) + "\n## Controllers\n\n" + entries_list(comparison) +
          "\n## How each value is measured\n\n" + sources_list(comparison) +
          (failures.empty() ? "" : "\n## Failed runs\n\n" + failures) + "\n" + kDifferencesExplained;

@@ -29,18 +29,24 @@ struct PlanEntry {
 struct Plan {
   Config base;                       // every run's config but its controller, pipe and seed
   std::vector<std::uint64_t> seeds;  // a stochastic controller runs once per seed
+  // The k-th seed's runs (k = 0, 1, ...) start k * start_offset_m further along the pipe,
+  // and with an offset the deterministic controllers run once per seed too. The undamped
+  // body amplifies round-off, so a start a hair away is another realisation of the same
+  // gait; the spread over them shows how far one run's figures can be trusted. 0: none.
+  double start_offset_m = 0.0;
   std::vector<PlanEntry> entries;
 };
 
-// The paper's comparison: A (eq. 6), A with C's force range, B and C over seeds 1-5, each
-// in the paper's narrowing pipe and in the straight pipe. configs/paper_reproduce.yaml is
-// the same plan as a file.
+// The paper's comparison: A (eq. 6), A with C's force range, B and C over seeds 1-20
+// (start offsets of 0.1 um), each in the paper's narrowing pipe and in the straight pipe.
+// configs/paper_reproduce.yaml is the same plan as a file.
 Plan default_plan();
 
 // A plan file: a map with the keys
 //   base:  a config (the keys of configs/*.yaml) except pipe; its controller section, if
 //          any, is the starting point of every entry's controller
 //   seeds: a list of distinct non-negative integers (default: [1])
+//   start_offset_m: Plan::start_offset_m, in [0, 0.001] (default: 0)
 //   runs:  a list of entries, each a map with name (required), label (default: none),
 //          paper (A or C; default: none), controller (a map of controller keys that
 //          override the base's) and pipes (default: [paper_narrowing, straight])
@@ -52,6 +58,8 @@ Plan parse_plan(const std::string& yaml, const std::string& origin);
 
 // Whether runs of this controller depend on the seed: the SHC networks are noise-driven.
 bool is_stochastic(const ControllerConfig& controller);
+// Whether an entry of this plan runs once per seed: a stochastic one, or any with an offset.
+bool runs_per_seed(const Plan& plan, const PlanEntry& entry);
 
 // One simulation of an expanded plan.
 struct PlannedRun {
@@ -59,11 +67,11 @@ struct PlannedRun {
   std::string title;                  // for progress lines: "C seed 2 narrowing"
   std::size_t entry = 0;              // index into Plan::entries
   std::string pipe;                   // the pipe preset
-  std::optional<std::uint64_t> seed;  // set for a stochastic controller
+  std::optional<std::uint64_t> seed;  // set for an entry that runs once per seed
   Config config;                      // resolved; output.dir is out/name
 };
 
-// Every entry in each of its pipes, once per seed if stochastic, in plan order.
+// Every entry in each of its pipes, once per seed if runs_per_seed, in plan order.
 std::vector<PlannedRun> expand(const Plan& plan, const std::filesystem::path& out);
 
 // What a run left: the content of its summary.json.

@@ -9,8 +9,8 @@ and each run's summary.json, series.csv and controller_trace.csv. Writes DIR/plo
   fig12_kymograph_<name>.png     node positions over time, segments coloured by contact
   fig7_8_shc_<name>.png          SHC activations (SHC controllers only)
   fig10_energy_cot.png           energies, actuator work and 1 s cost of transport
-Each controller is shown by its first run in the narrowing pipe (the first seed of a
-stochastic one).
+Each controller is shown by its first run in the narrowing pipe (its first seed, which
+for a deterministic controller is the run without a start offset).
 """
 import csv
 import json
@@ -63,7 +63,8 @@ class RunData:
 
     @property
     def label(self):
-        seed = self.run["seed"]
+        # A deterministic controller's seed only numbers its start offset.
+        seed = self.run["seed"] if self.entry["stochastic"] else None
         name = ": ".join(filter(None, (self.entry["name"], self.entry["label"])))
         status = self.run["status"]
         return (name + ("" if seed is None else f" (seed {seed})")

@@ -71,6 +71,7 @@ TEST(Plan, ShippedFileIsTheDefaultPlan) {
   const Plan shipped = load_plan(kSourceDir / "configs" / "paper_reproduce.yaml");
   const Plan built_in = default_plan();
   EXPECT_EQ(shipped.seeds, built_in.seeds);
+  EXPECT_EQ(shipped.start_offset_m, built_in.start_offset_m);
   ASSERT_EQ(shipped.entries.size(), built_in.entries.size());
   for (std::size_t e = 0; e < shipped.entries.size(); ++e) {
     EXPECT_EQ(shipped.entries[e].name, built_in.entries[e].name);
@@ -86,13 +87,13 @@ TEST(Plan, ShippedFileIsTheDefaultPlan) {
   }
 }
 
-TEST(Plan, DefaultPlanRunsEveryControllerInBothPipesAndSHCOverSeeds) {
+TEST(Plan, DefaultPlanRunsEveryControllerInBothPipesOverSeeds) {
   const auto runs = expand(default_plan(), "out");
-  EXPECT_EQ(runs.size(), 2u + 2u + 2u * 5u + 2u * 5u);
+  EXPECT_EQ(runs.size(), 4u * 2u * 20u);
   std::set<std::string> names;
   for (const PlannedRun& r : runs) names.insert(r.name);
-  for (const char* name : {"A_narrowing", "A_straight", "A_C_range_narrowing", "B_seed1_straight",
-                           "C_seed2_narrowing", "C_seed5_straight"}) {
+  for (const char* name : {"A_seed1_narrowing", "A_seed5_straight", "A_C_range_seed3_narrowing",
+                           "B_seed1_straight", "C_seed2_narrowing", "C_seed5_straight"}) {
     EXPECT_TRUE(names.count(name)) << name;
   }
   for (const PlannedRun& r : runs) {
@@ -100,10 +101,10 @@ TEST(Plan, DefaultPlanRunsEveryControllerInBothPipesAndSHCOverSeeds) {
     EXPECT_EQ(r.config.pipe.preset, r.pipe);
     EXPECT_EQ(r.config.pipe.narrowings.size(), r.pipe == "paper_narrowing" ? 1u : 0u);
     EXPECT_EQ(r.config.output.dir, (fs::path("out") / r.name).string());
-    EXPECT_EQ(r.seed.has_value(), r.config.controller.type != "sine") << r.name;
-    if (r.seed) {
-      EXPECT_EQ(r.config.seed, *r.seed);
-    }
+    ASSERT_TRUE(r.seed.has_value()) << r.name;
+    EXPECT_EQ(r.config.seed, *r.seed);
+    // Seeds 1..20 are the k = 0..19th: the k-th starts k * 0.1 um along.
+    EXPECT_EQ(r.config.body.start_m, static_cast<double>(*r.seed - 1) * 1e-7) << r.name;
   }
   // A with C's range spans -80..50 N with eq. 6's share of the cycle clipped.
   const SineConfig& s = default_plan().entries[1].controller.sine;
@@ -134,6 +135,29 @@ runs:
   EXPECT_EQ(expand(plan, "o").back().name, "b_seed3_straight");
 }
 
+// With a start offset every entry runs once per seed, the k-th seed's runs k offsets along;
+// without one, a deterministic entry runs once, at the base's start.
+TEST(Plan, StartOffsetsGiveEveryEntryOneRunPerSeed) {
+  const std::string runs =
+      "runs:\n  - {name: a, pipes: [straight]}\n"
+      "  - {name: b, controller: {type: shc}, pipes: [straight]}\n";
+  const std::string base = "base:\n  body: {start_m: 0.25}\nseeds: [7, 3]\n";
+  const auto with = expand(parse_plan(base + "start_offset_m: 2.0e-7\n" + runs, "plan.yaml"), "o");
+  ASSERT_EQ(with.size(), 4u);
+  const std::vector<std::pair<std::string, double>> expected = {
+      {"a_seed7_straight", 0.25}, {"a_seed3_straight", 0.25 + 2e-7},
+      {"b_seed7_straight", 0.25}, {"b_seed3_straight", 0.25 + 2e-7}};
+  for (std::size_t r = 0; r < with.size(); ++r) {
+    EXPECT_EQ(with[r].name, expected[r].first);
+    EXPECT_EQ(with[r].config.body.start_m, expected[r].second) << with[r].name;
+  }
+  const auto without = expand(parse_plan(base + runs, "plan.yaml"), "o");
+  ASSERT_EQ(without.size(), 3u);
+  EXPECT_EQ(without[0].name, "a_straight");
+  EXPECT_FALSE(without[0].seed.has_value());
+  for (const PlannedRun& r : without) EXPECT_EQ(r.config.body.start_m, 0.25) << r.name;
+}
+
 TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
   struct Case {
     std::string yaml, where, key, what;
@@ -160,6 +184,10 @@ TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
        "plan.yaml:5", "body.segments", "controller.shc.waves"},
       {"seeds: [1, x]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds[1]", "non-negative integer"},
       {"seeds: [1, 1]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds[1]", "duplicate"},
+      {"start_offset_m: -1e-7\nruns: [{name: a}]\n", "plan.yaml:1", "start_offset_m", "[0, 0.001]"},
+      {"start_offset_m: 0.01\nruns: [{name: a}]\n", "plan.yaml:1", "start_offset_m", "[0, 0.001]"},
+      {"start_offset_m: .nan\nruns: [{name: a}]\n", "plan.yaml:1", "start_offset_m", "[0, 0.001]"},
+      {"start_offset_m: \"1e-7\"\nruns: [{name: a}]\n", "plan.yaml:1", "start_offset_m", "got"},
       {"runs: [{name: a, pipes: [bent]}]\n", "plan.yaml:1", "runs[0].pipes[0]", "paper_narrowing"},
       {"runs: [{name: a b}]\n", "plan.yaml:1", "runs[0].name", "letters"},
       {"runs: [{name: a}, {name: a}]\n", "plan.yaml:1", "runs[1].name", "duplicate"},
@@ -364,7 +392,7 @@ TEST(Reproduce, DefaultPlanGivesEveryQuantityForEveryController) {
   for (const json& q : r.comparison["quantities"]) {
     for (const auto& [entry, ours] : q["ours"].items()) {
       EXPECT_EQ(ours["n"], ours["runs"]) << q["key"] << " " << entry;
-      EXPECT_EQ(ours["sd"].is_number(), entry == "B" || entry == "C") << q["key"] << " " << entry;
+      EXPECT_TRUE(ours["sd"].is_number()) << q["key"] << " " << entry;  // every entry: 20 runs
     }
   }
   for (const json& ratio : r.comparison["ratios"]) {

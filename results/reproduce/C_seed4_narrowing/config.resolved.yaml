@@ -7,7 +7,7 @@ body:
   torsion_k_Nm_per_rad: 1
   damping_Ns_per_m: 0
   initial_length_m: 0.04
-  start_m: 0
+  start_m: 3.0e-07
 friction:
   mu_static: 0.12
   mu_kinetic: 0.1
