@@ -42,11 +42,17 @@ class BandedMatrix {
   int size() const { return n_; }
 
  private:
-  // Column-major band storage with KL extra rows above for the fill-in of pivoting.
+  // Column-major band storage with KL extra rows above for the fill-in of pivoting, and KL
+  // zero columns before the first and KU after the last active one, so that the row-wise
+  // sweeps of substitute() read whole band widths.
   static constexpr int ldab = 2 * KL + KU + 1;
-  static int index(int row, int col) { return col * ldab + KL + KU + row - col; }
+  static int index(int row, int col) { return (col + KL) * ldab + KL + KU + row - col; }
   static constexpr int pad = KL + KU;  // room on either side of a right-hand side
+  // Column c of the band is contiguous: entry (i, c) at column(c)[i].
+  double* column(int c) { return ab_.data() + index(0, c); }
+  const double* column(int c) const { return ab_.data() + index(0, c); }
   void substitute(double* b) const;
+  void substitute_interchanged(double* b) const;
   int n_;
   int m_;                      // active unknowns
   int upper_ = KU;             // U's upper bandwidth after the interchanges of factor()
