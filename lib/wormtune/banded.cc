@@ -26,7 +26,8 @@ void BandedMatrix<KL, KU>::set_active(std::span<const char> active) {
 
 template <int KL, int KU>
 void BandedMatrix<KL, KU>::clear() {
-  std::fill(ab_.begin(), ab_.begin() + static_cast<std::ptrdiff_t>(ldab) * (m_ + KL + KU), 0.0);
+  // Columns 0 to m + KU - 1; the KL before the first are never written.
+  std::fill(ab_.begin() + ldab * KL, ab_.begin() + static_cast<std::ptrdiff_t>(ldab) * (m_ + KL + KU), 0.0);
 }
 
 template <int KL, int KU>

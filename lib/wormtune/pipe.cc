@@ -22,10 +22,13 @@ PipeConfig paper_narrowing_pipe() {
 Pipe::Pipe(const PipeConfig& config)
     : base_radius_(config.radius_m),
       length_(config.length_m),
-      narrowings_(config.narrowings),
       table_(config.table) {
+  for (const Narrowing& nw : config.narrowings) {
+    const double depth = 0.5 * (base_radius_ - nw.min_radius_m), w = two_pi / nw.length_m;
+    narrowings_.push_back({nw, depth, depth * w, depth * w * w});
+  }
   if (table_.empty()) {
-    for (const Narrowing& nw : narrowings_) features_.push_back({nw.start_m, nw.start_m + nw.length_m});
+    for (const Shape& sh : narrowings_) features_.push_back({sh.nw.start_m, sh.nw.start_m + sh.nw.length_m});
   }
 }
 
@@ -42,13 +45,13 @@ Jet Pipe::jet(double x) const {
     return {(*lo)[1] + slope * (x - (*lo)[0]), slope, 0.0};
   }
   Jet r{base_radius_, 0.0, 0.0};
-  for (const Narrowing& nw : narrowings_) {
-    const double u = (x - nw.start_m) / nw.length_m;
+  for (const Shape& sh : narrowings_) {
+    const double u = (x - sh.nw.start_m) / sh.nw.length_m;
     if (u <= 0.0 || u >= 1.0) continue;
-    const double depth = 0.5 * (base_radius_ - nw.min_radius_m), w = two_pi / nw.length_m;
-    r.value -= depth * (1.0 - std::cos(two_pi * u));
-    r.d1 -= depth * w * std::sin(two_pi * u);
-    r.d2 -= depth * w * w * std::cos(two_pi * u);
+    const double c = std::cos(two_pi * u);
+    r.value -= sh.depth * (1.0 - c);
+    r.d1 -= sh.depth_w * std::sin(two_pi * u);
+    r.d2 -= sh.depth_w2 * c;
   }
   return r;
 }
@@ -60,7 +63,7 @@ double Pipe::min_radius() const {
     return r;
   }
   double r = base_radius_;
-  for (const Narrowing& nw : narrowings_) r = std::min(r, nw.min_radius_m);
+  for (const Shape& sh : narrowings_) r = std::min(r, sh.nw.min_radius_m);
   return r;
 }
 

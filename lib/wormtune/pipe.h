@@ -24,7 +24,13 @@ class Pipe {
  private:
   double base_radius_;
   double length_;
-  std::vector<Narrowing> narrowings_;
+  // A narrowing with its jet's constant factors: the depth (r0 - rmin)/2, and the depth
+  // times the wavenumber w = 2 pi/L and times w^2 (the same bits as in each evaluation).
+  struct Shape {
+    Narrowing nw;
+    double depth, depth_w, depth_w2;
+  };
+  std::vector<Shape> narrowings_;
   std::vector<std::array<double, 2>> table_;  // piecewise-linear profile if not empty
   std::vector<std::array<double, 2>> features_;
 };

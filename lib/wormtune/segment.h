@@ -14,6 +14,8 @@ struct Jet {
 };
 
 struct SegmentLaw {
+  SegmentLaw(double l0, double K)
+      : l0(l0), K(K), energy_scale_(2.0 * K * l0 / std::numbers::pi), stiffness_(K * half_pi / l0) {}
   double l0;  // link length
   double K;   // spring scale
 
@@ -22,9 +24,9 @@ struct SegmentLaw {
   // Axial spring S(l) = K tan(pi/2 (l - l0)/l0): its derivative and its potential U.
   double dspring(double l) const {
     double c = std::cos(arg(l));
-    return K * half_pi / l0 / (c * c);
+    return stiffness_ / (c * c);
   }
-  double spring_energy(double l) const { return -(2.0 * K * l0 / std::numbers::pi) * std::log(std::cos(arg(l))); }
+  double spring_energy(double l) const { return -energy_scale_ * std::log(std::cos(arg(l))); }
   // Link angle phi(l) = acos(l / 2 l0).
   double angle(double l) const { return std::acos(l / (2.0 * l0)); }
   bool admissible(double l) const { return l > 0.0 && l < 2.0 * l0; }
@@ -37,7 +39,7 @@ struct SegmentLaw {
   Jets jets(double l) const {
     const double a = arg(l), c = std::cos(a), sn = std::sin(a);
     const double h = height(l), h3 = h * h * h;
-    return {{-(2.0 * K * l0 / std::numbers::pi) * std::log(c), K * sn / c, K * half_pi / l0 / (c * c)},
+    return {{-energy_scale_ * std::log(c), K * sn / c, stiffness_ / (c * c)},
             {h, -l / h, -1.0 / h - l * l / h3},
             {std::acos(l / (2.0 * l0)), -1.0 / h, -l / h3}};
   }
@@ -45,6 +47,9 @@ struct SegmentLaw {
  private:
   static constexpr double half_pi = 0.5 * std::numbers::pi;
   double arg(double l) const { return half_pi * (l - l0) / l0; }
+  // The laws' constant factors, divided out once (the same bits as in each evaluation).
+  double energy_scale_;  // 2 K l0 / pi
+  double stiffness_;     // K (pi/2) / l0
 };
 
 // Secant of a function f = F' over [a, b]: value = (F(b) - F(a))/(b - a), and its

@@ -52,7 +52,7 @@ Stepper::Stepper(const Model& model)
       u_(n_ + 1), v1_(n_ + 1), N_(n_), T_(n_), mode_(n_), anchor_(n_), fresh_(n_), tries_(n_), mask_(n_), active_(3 * n_ + 1, 1),
       residual_(3 * n_ + 1), delta_(3 * n_ + 1),
       start_(n_), end_(n_), x1_(n_ + 1), end_x_(n_ + 1, std::numeric_limits<double>::quiet_NaN()), vb0s_(n_),
-      l1s_(n_), jets1_(n_), wall1_(n_), theta_mid_(n_ + 1) {
+      l1s_(n_), jets1_(n_), wall1_(n_), theta_mid_(n_ + 1), free_gap1_(n_) {
   proposals_.reserve(n_);  // no allocation in a step
 }
 
@@ -430,7 +430,7 @@ bool Stepper::update_modes(double dt) {
   for (int k = 0; k < n_; ++k) {
     const double shift = 0.5 * (u_[k] + u_[k + 1]);
     if (!on_wall(mode_[k])) {
-      double g = 2.0 * model_.pipe.radius(start_[k].xbar + shift) - law_.height(length1(k));
+      const double g = free_gap1_[k] = gap1(k);
       if (g >= 0.0 || tries_[k] >= 3) continue;  // a contact that no mode could hold fails the step
       // A new contact: the paper's rule decides stick or slide by the contact point's
       // speed; the complementarity rule lets the solution decide (stick first, mu_k test).
@@ -511,6 +511,7 @@ void Stepper::arrest_stopped_slips(double dt) {
 // Projects v1_ onto {J v = 0} for the masked contacts (normal, and tangential where they
 // stick) in the kinetic-energy metric. Returns the kinetic energy removed.
 double Stepper::project_velocities(std::span<const char> constrained) {
+  if (std::none_of(constrained.begin(), constrained.end(), [](char c) { return c; })) return 0.0;
   const double m = model_.m;
   for (int k = 0; k < n_; ++k) {
     active_[iN(k)] = constrained[k];
@@ -526,10 +527,8 @@ double Stepper::project_velocities(std::span<const char> constrained) {
     rhs[ix(j)] = m * v1_[j];
     before += 0.5 * m * v1_[j] * v1_[j];
   }
-  bool any = false;
   for (int k = 0; k < n_; ++k) {
     if (!constrained[k]) continue;
-    any = true;
     const double gs = end_[k].slope, gl = end_[k].l / end_[k].h;  // d(gap)/dx, -d(gap)/dl
     const double jn[2] = {gs - gl, gs + gl};
     for (int side = 0; side < 2; ++side) {
@@ -545,7 +544,7 @@ double Stepper::project_velocities(std::span<const char> constrained) {
       proj_.add(iT(k), iT(k), -projection_compliance);
     }
   }
-  if (!any || !proj_.factor()) return 0.0;
+  if (!proj_.factor()) return 0.0;
   proj_.solve(rhs);
   double after = 0.0;
   for (int j = 0; j <= n_; ++j) {
@@ -556,11 +555,12 @@ double Stepper::project_velocities(std::span<const char> constrained) {
 }
 
 // Worst violation of the contact laws at the end of the step (dimensionless: gaps in l0,
-// forces in K).
+// forces in K). The free segments' gaps are those of update_modes' last pass, which saw
+// the same iterate and modes.
 double Stepper::complementarity() const {
   double worst = 0.0;
   for (int k = 0; k < n_; ++k) {
-    double g = (2.0 * model_.pipe.radius(xbar1(k)) - law_.height(length1(k))) / model_.l0;
+    const double g = (on_wall(mode_[k]) ? gap1(k) : free_gap1_[k]) / model_.l0;
     if (!on_wall(mode_[k])) {
       worst = std::max(worst, -g);
       continue;

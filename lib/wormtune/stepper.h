@@ -93,6 +93,7 @@ class Stepper {
   BandedMatrix<6, 6> jac_, proj_;  // the band of the unknown ordering (stepper.cc)
   double length1(int k) const { return start_[k].l + (u_[k + 1] - u_[k]); }
   double xbar1(int k) const { return start_[k].xbar + 0.5 * (u_[k] + u_[k + 1]); }
+  double gap1(int k) const { return 2.0 * model_.pipe.radius(xbar1(k)) - law_.height(length1(k)); }
 
   // Trial end-of-step values; the unknowns are the displacements u = x1 - x0, which keeps
   // full relative precision however small the step.
@@ -128,6 +129,7 @@ class Stepper {
   std::vector<SegmentLaw::Jets> jets1_;
   std::vector<Jet> wall1_;
   std::vector<double> theta_mid_;
+  std::vector<double> free_gap1_;  // the free segments' gaps, from update_modes' last pass
 };
 
 }  // namespace wormtune
