@@ -11,17 +11,21 @@ BandedMatrix<KL, KU>::BandedMatrix(int size)
     : n_(size),
       m_(size),
       slot_(size),
+      unknown_(size),
       ab_(static_cast<std::size_t>(ldab) * (size + KL + KU), 0.0),
       pivots_(size),
       inverse_pivots_(size),
       packed_(size + 2 * pad, 0.0) {
-  for (int i = 0; i < n_; ++i) slot_[i] = i;
+  for (int i = 0; i < n_; ++i) slot_[i] = unknown_[i] = i;
 }
 
 template <int KL, int KU>
 void BandedMatrix<KL, KU>::set_active(std::span<const char> active) {
   m_ = 0;
-  for (int i = 0; i < n_; ++i) slot_[i] = active[i] ? m_++ : -1;
+  for (int i = 0; i < n_; ++i) {
+    slot_[i] = active[i] ? m_ : -1;
+    if (active[i]) unknown_[m_++] = i;
+  }
 }
 
 template <int KL, int KU>
@@ -33,10 +37,10 @@ void BandedMatrix<KL, KU>::clear() {
 template <int KL, int KU>
 void BandedMatrix<KL, KU>::solve(std::span<double> b) {
   double* x = packed_.data() + pad;
-  for (int i = 0; i < n_; ++i)
-    if (slot_[i] >= 0) x[slot_[i]] = b[i];
+  for (int r = 0; r < m_; ++r) x[r] = b[unknown_[r]];
   substitute(x);
-  for (int i = 0; i < n_; ++i) b[i] = slot_[i] >= 0 ? x[slot_[i]] : 0.0;
+  std::fill(b.begin(), b.begin() + n_, 0.0);
+  for (int r = 0; r < m_; ++r) b[unknown_[r]] = x[r];
 }
 
 // A = P L U, column by column. As in dgbtf2, `reach` is the last column that row

@@ -58,6 +58,7 @@ class BandedMatrix {
   int upper_ = KU;             // U's upper bandwidth after the interchanges of factor()
   bool interchanged_ = false;  // whether factor() interchanged any rows
   std::vector<int> slot_;      // unknown -> its index among the active ones, or -1
+  std::vector<int> unknown_;   // the inverse: index among the active ones -> unknown
   std::vector<double> ab_;
   std::vector<int> pivots_;
   std::vector<double> inverse_pivots_;  // 1 / U's diagonal
