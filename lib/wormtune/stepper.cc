@@ -285,11 +285,12 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
     residual_[ix(j)] = m * (2.0 * u_[j] / dt - 2.0 * s0.v[j]) / dt - (external_.empty() ? 0.0 : external_[j]);
     if (jacobian) jac_.add(ix(j), ix(j), w);
   }
-  // Each segment's laws and the wall under it at the iterate, evaluated once.
+  // Each segment's laws and the wall under each contact at the iterate, evaluated once
+  // (no wall force acts on a free segment: its N and T are exactly zero).
   for (int k = 0; k < n_; ++k) {
     l1s_[k] = length1(k);
     jets1_[k] = law_.jets(l1s_[k]);
-    wall1_[k] = pipe.jet(xbar1(k));
+    if (on_wall(mode_[k])) wall1_[k] = pipe.jet(xbar1(k));
   }
   // Joint angles at the midpoint of the step: theta_mid_[k] is the joint between segments
   // k-1 and k (theta_mid_[0] = theta_mid_[n] = 0, no joint at the ends).
@@ -303,18 +304,18 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
     Secant S = secant(la, start_[k].U, lb, at.spring, l0);
     Secant H = secant(la, start_[k].h, lb, at.height, l0);
     Secant P = secant(la, start_[k].phi, lb, at.angle, l0);
+    const bool contact = on_wall(mode_[k]);
     const double xb0 = start_[k].xbar, xb1 = xbar1(k);
-    Secant R = secant(xb0, start_[k].r, xb1, wall1_[k], l0);
+    const Secant R = contact ? secant(xb0, start_[k].r, xb1, wall1_[k], l0) : Secant{};
 
     // Generalised force lengthening segment k: spring, actuator, damper, wall, torsion.
     const double dtheta = theta_mid_[k] - theta_mid_[k + 1];  // dE_torsion/dphi_k / kt
     const double Q = -S.value - (force[k] + N_[k]) * H.value - c * (lb - la) / dt - kt * dtheta * P.value;
-    const double A = N_[k] * R.value + T_[k];  // axial wall force on each of the two nodes
+    const double A = contact ? N_[k] * R.value + T_[k] : 0.0;  // axial wall force on each of the two nodes
     residual_[ix(k)] += Q - A;
     residual_[ix(k + 1)] += -Q - A;
 
     // Constraint rows; a free segment's N and T are not unknowns (select_newton_unknowns).
-    const bool contact = on_wall(mode_[k]);
     double mu = 0.0, sigma = 0.0;
     if (contact) {
       residual_[iN(k)] = w * (2.0 * wall1_[k].value - at.height.value);
