@@ -417,11 +417,11 @@ double Stepper::jacobian_mismatch(const BodyState& s, std::span<const double> fo
 // Checks the solution against the contact laws and changes the modes that violate them
 // worst, in the paper's order of priority: penetrations first, then negative normal forces,
 // then sticks beyond their friction cone, then slips that reversed. Changing every
-// violation at once makes neighbouring contacts cycle, so a pass changes, among the
-// violations of the most urgent kind, the worst one and every other that is at least
-// `apart` segments from one already changed (distant contacts barely interact; with one
-// change per pass, the passes per step grew with the body's length). Returns true if
-// nothing needed to change.
+// violation at once makes neighbouring contacts cycle, so a pass goes through the
+// violations in that order, worst first within a kind, and changes each one that is at
+// least `apart` segments from those already changed (distant contacts barely interact;
+// with one change per pass, the passes per step grew with the body's length). Returns true
+// if nothing needed to change.
 bool Stepper::update_modes(double dt) {
   constexpr int apart = 3;
   auto propose = [&](int k, int rank, double severity, ContactState next) {
