@@ -468,6 +468,35 @@ json ratio_json(const Ratio& ratio, const Plan& plan, const json& quantities) {
           {"ours", ours}};
 }
 
+// Ours: every paper-C entry's mean minus every other entry's, with the standard error of
+// that difference, sqrt(sd_c^2/n_c + sd_o^2/n_o) (null unless both have a spread): how
+// far apart the controllers are against what their seeds resolve.
+json difference_json(const Plan& plan, const json& quantity) {
+  json ours = json::array();
+  for (const PlanEntry& c : plan.entries) {
+    if (c.paper != "C") continue;
+    const json& sc = quantity["ours"][c.name];
+    for (const PlanEntry& o : plan.entries) {
+      if (o.name == c.name) continue;
+      const json& so = quantity["ours"][o.name];
+      json value = nullptr, se = nullptr;
+      if (sc["mean"].is_number() && so["mean"].is_number()) {
+        value = sc["mean"].get<double>() - so["mean"].get<double>();
+      }
+      if (sc["sd"].is_number() && so["sd"].is_number()) {
+        const double vc = sc["sd"].get<double>(), vo = so["sd"].get<double>();
+        se = std::sqrt(vc * vc / sc["n"].get<double>() + vo * vo / so["n"].get<double>());
+      }
+      ours.push_back({{"minuend", c.name}, {"subtrahend", o.name}, {"value", value}, {"se", se}});
+    }
+  }
+  return {{"quantity", quantity["key"]},
+          {"label", quantity["label"]},
+          {"unit", quantity["unit"]},
+          {"digits", quantity["digits"]},
+          {"ours", ours}};
+}
+
 json entries_json(const Plan& plan) {
   json entries = json::array();
   for (const PlanEntry& e : plan.entries) {
@@ -567,6 +596,30 @@ std::string ratios_table(const json& comparison) {
   return md;
 }
 
+std::string signed_fixed(double v, int digits) { return (v > 0 ? "+" : "") + fixed(v, digits); }
+
+std::string differences_table(const json& comparison) {
+  const json& differences = comparison["differences"];
+  if (differences.empty() || differences.front()["ours"].empty()) return "";
+  std::vector<std::string> header = {"difference", "unit"};
+  for (const json& pair : differences.front()["ours"]) {
+    header.push_back(pair["minuend"].get<std::string>() + " - " +
+                     pair["subtrahend"].get<std::string>());
+  }
+  std::string md = row(header) + row(std::vector<std::string>(header.size(), "---"));
+  for (const json& d : differences) {
+    std::vector<std::string> cells = {d["label"].get<std::string>(), d["unit"].get<std::string>()};
+    const int digits = d["digits"].get<int>() + 1;  // a difference needs a digit more
+    for (const json& pair : d["ours"]) {
+      std::string text = pair["value"].is_null() ? "n/a" : signed_fixed(pair["value"].get<double>(), digits);
+      if (pair["se"].is_number()) text += " ± " + fixed(pair["se"].get<double>(), digits);
+      cells.push_back(text);
+    }
+    md += row(cells);
+  }
+  return md;
+}
+
 std::string entries_list(const json& comparison) {
   std::string md;
   for (const json& e : comparison["entries"]) {
@@ -589,7 +642,11 @@ std::string sources_list(const json& comparison) {
     md += "- " + q["label"].get<std::string>() + ": `" + q["metric"].get<std::string>() + "`, " +
           q["source"].get<std::string>() + ".\n";
   }
-  return md + "- Ratios: mean of the C entry over mean of the A entry.\n";
+  return md +
+         "- Ratios: mean of the C entry over mean of the A entry.\n"
+         "- Differences: mean of the C entry minus mean of the other, ± the standard error of "
+         "that difference, sqrt(sd^2/n + sd'^2/n'); a difference within about two of them is "
+         "not resolved by the seeds.\n";
 }
 
 // How the seeds' runs differ in their start, for the introduction; "" without offsets.
@@ -626,23 +683,24 @@ it differs.
 
 **Ordering: reproduced against A for slip and cost of transport, not for speed; B and C
 are not separated.** Both SHC controllers lose far less energy to slip than A: C/A is
-about 0.7 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6);
-C's steady COT is about 0.4 of A's (paper 0.25) and its peak COT about 0.7 (paper 0.3; a
+about 0.7 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6); C's
+steady COT is about 0.4 of A's (paper 0.25) and its peak COT about 0.7 (paper 0.3; a
 ratio of two maxima, the noisiest figure here). Over 20 seeds B and C lose the same
-energy to slip (5.2 +- 0.3 and 5.3 +- 0.5 J, means known to about 0.1 J), against a gap
-to A of 2.4 J: the paper's B lay between A and C, ours does not. The gain over A comes
-from the SHC's anchor and progress modes, most of it while the head enters and crosses
-the converging half of the narrowing. The feedback does what it is meant to as the head
-enters the narrowing (COM 0.46-0.7 m: 0.8 J of slip against B's 1.2 J), gives it back in
-the straight pipe and as the tail leaves (1.0 against 0.6 J), and slows the worm in the
+energy to slip (C - B = +0.08 +- 0.13 J in the table of differences), against a gap to A
+of 2.4 J: the paper's B lay between A and C, ours does not; in steady COT B is even a
+little better (C - B = +0.09 +- 0.02 J/(kg m)). The gain over A comes from the SHC's
+anchor and progress modes, most of it while the head enters and crosses the converging
+half of the narrowing. The feedback does what it is meant to as the head enters the
+narrowing (COM 0.46-0.7 m: 0.8 J of slip against B's 1.2 J), gives it back in the
+straight pipe and as the tail leaves (1.0 against 0.6 J), and slows the worm in the
 narrowing (117 +- 11 against B's 143 +- 9 and A's 125 mm/s). These are hand-set gains:
 the slip gain P_s is 5e5 N/(m s) instead of the paper's 5e6 (README, "Controllers B and
 C"), since pressing a slipping anchor harder only adds friction work here (with 5e6, C/A
-was 0.75 and C 7% slower than A in the straight pipe); tuning them is the optimisers' job.
-C is as fast as A in the straight pipe within its spread (about 156 against 160 mm/s),
-not faster as in the paper (160 against 100): our A is much better than the paper's, 160
-instead of 100 mm/s with half its slip loss. On an exact contact model an open-loop sine
-already anchors almost without slip in a straight pipe.
+was 0.75 and C 7% slower than A in the straight pipe); tuning them is the optimisers'
+job. C is slightly slower than A in the straight pipe (156 against 160 mm/s, C - A = -3.6
++- 1.0), not faster as in the paper (160 against 100): our A is much better than the
+paper's, 160 instead of 100 mm/s with half its slip loss. On an exact contact model an
+open-loop sine already anchors almost without slip in a straight pipe.
 
 **A's force range.** The paper says A was fit to C's output forces, so that A and C share
 the force range -80..50 N, yet eq. 6's constants (A = 70 N, b = 7.5 N, clip 50 N) span
@@ -817,18 +875,24 @@ nlohmann::json compare(const Plan& plan, const std::vector<PlannedRun>& runs,
   }
   json ratios = json::array();
   for (const Ratio& ratio : kRatios) ratios.push_back(ratio_json(ratio, plan, quantities));
+  json differences = json::array();
+  for (const json& q : quantities) differences.push_back(difference_json(plan, q));
   return {{"paper", "Daltorio et al. 2013, Table 3 and Section 6 (MODEL.md section 6)"},
           {"seeds", plan.seeds},
           {"start_offset_m", plan.start_offset_m},
           {"entries", entries_json(plan)},
           {"runs", runs_json(plan, runs, outcomes)},
           {"quantities", quantities},
-          {"ratios", ratios}};
+          {"ratios", ratios},
+          {"differences", differences}};
 }
 
 std::string comparison_tables(const nlohmann::json& comparison) {
-  const std::string ratios = ratios_table(comparison);
-  return quantities_table(comparison) + (ratios.empty() ? "" : "\n" + ratios);
+  std::string md = quantities_table(comparison);
+  for (const std::string& table : {ratios_table(comparison), differences_table(comparison)}) {
+    if (!table.empty()) md += "\n" + table;
+  }
+  return md;
 }
 
 std::string comparison_markdown(const nlohmann::json& comparison) {

@@ -107,8 +107,9 @@ Reproduction reproduce(const Plan& plan, const ReproduceOptions& options);
 
 // The comparison with the paper's Table 3, from the runs' summaries. For each quantity
 // and entry: mean, sample sd, n and the values over the entry's ok runs; the paper's
-// values; the ratios of the paper's C to A entries. Also an index of the runs and
-// entries (the plot script reads it).
+// values; the ratios of the paper's C to A entries; the differences of the paper's C
+// entries to every other entry, with their standard errors. Also an index of the runs
+// and entries (the plot script reads it).
 nlohmann::json compare(const Plan& plan, const std::vector<PlannedRun>& runs,
                        const std::vector<RunOutcome>& outcomes);
 // The comparison's tables as Markdown (comparison.md has them, and the CLI prints them).

@@ -304,6 +304,37 @@ TEST(Reproduce, ComparisonHasEveryTable3Quantity) {
   }
 }
 
+// The C entry against each other one: the difference of the means and its standard error,
+// sqrt(sd^2/n + sd'^2/n'), from the summaries of the runs of each entry.
+TEST(Reproduce, DifferencesCarryTheirStandardErrors) {
+  const Plan plan = parse_plan(R"(seeds: [1, 2, 3]
+start_offset_m: 1.0e-7
+runs:
+  - {name: a, paper: A, pipes: [straight]}
+  - {name: c, paper: C, pipes: [straight]}
+)",
+                               "plan.yaml");
+  const auto runs = expand(plan, "o");
+  ASSERT_EQ(runs.size(), 6u);
+  const std::vector<double> speeds = {0.150, 0.152, 0.157, 0.160, 0.161, 0.165};  // a, a, a, c, c, c
+  std::vector<RunOutcome> outcomes;
+  for (double v : speeds) outcomes.push_back({{{"status", "ok"}, {"speed_mps", v}}, false});
+  const json c = compare(plan, runs, outcomes);
+  const json& d = c["differences"][0];
+  EXPECT_EQ(d["quantity"], "speed_straight");
+  ASSERT_EQ(d["ours"].size(), 1u);
+  EXPECT_EQ(d["ours"][0]["minuend"], "c");
+  EXPECT_EQ(d["ours"][0]["subtrahend"], "a");
+  // Means 153 and 162 mm/s, sds sqrt(13) and sqrt(7) mm/s.
+  EXPECT_NEAR(d["ours"][0]["value"].get<double>(), 9.0, 1e-9);
+  EXPECT_NEAR(d["ours"][0]["se"].get<double>(), std::sqrt(13.0 / 3 + 7.0 / 3), 1e-9);
+  EXPECT_THAT(comparison_tables(c), AllOf(HasSubstr("| difference | unit | c - a |"),
+                                          HasSubstr("| speed, straight pipe | mm/s | +9.0 ± 2.6 |")));
+  // Without a spread there is no standard error.
+  const json& slip = c["differences"][2]["ours"][0];
+  EXPECT_TRUE(slip["value"].is_null() && slip["se"].is_null());
+}
+
 TEST(Reproduce, FailedRunsKeepTheirSummaryAndLeaveTheComparison) {
   const fs::path dir = scratch_dir();
   // 1 kN drives the segments to their length limits: the simulation stops (no exception).
