@@ -59,7 +59,8 @@ Files in the output directory (each one complete or absent):
   <run>/           one directory per run, as 'wormtune simulate' writes it: summary.json,
                    series.csv, config.resolved.yaml, controller_trace.csv (SHC)
   comparison.json  ours beside the paper's Table 3 for every controller (mean, sd, n and
-                   the values over seeds), the C/A ratios, and an index of the runs
+                   the values over seeds), the C/A ratios, C's differences to the
+                   others with their standard errors, and an index of the runs
   comparison.md    the same as tables, how each value is measured, and the explanation of
                    the differences
   plots/           Figs. 7/8, 10, 11 and 12 of the paper from our runs, drawn by
