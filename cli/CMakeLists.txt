@@ -104,7 +104,8 @@ if(EXISTS /usr/bin/python3)
                      ${tiny_out}/plots/fig11_force_progress_slip.png
                      ${tiny_out}/plots/fig10_energy_cot.png
                      ${tiny_out}/plots/fig12_kymograph_A.png
-                     ${tiny_out}/plots/fig12_kymograph_wide.png)
+                     ${tiny_out}/plots/fig12_kymograph_wide.png
+                     ${tiny_out}/plots/table3_spread.png)
     set_tests_properties(plot_reproduce_pngs PROPERTIES FIXTURES_REQUIRED reproduce_plots)
   endif()
 endif()

@@ -63,7 +63,8 @@ Files in the output directory (each one complete or absent):
                    others with their standard errors, and an index of the runs
   comparison.md    the same as tables, how each value is measured, and the explanation of
                    the differences
-  plots/           Figs. 7/8, 10, 11 and 12 of the paper from our runs, drawn by
+  plots/           Figs. 7/8, 10, 11 and 12 of the paper from our runs, and Table 3
+                   over the seeds (table3_spread.png), drawn by
                    /usr/bin/python3 scripts/plot_reproduce.py DIR (run from the repository
                    root; without Python or matplotlib a warning, and no plots)
 

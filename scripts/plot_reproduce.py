@@ -9,6 +9,7 @@ and each run's summary.json, series.csv and controller_trace.csv. Writes DIR/plo
   fig12_kymograph_<name>.png     node positions over time, segments coloured by contact
   fig7_8_shc_<name>.png          SHC activations (SHC controllers only)
   fig10_energy_cot.png           energies, actuator work and 1 s cost of transport
+  table3_spread.png              Table 3's quantities over the seeds, beside the paper's
 Each controller is shown by its first run in the narrowing pipe (its first seed, which
 for a deterministic controller is the run without a start offset).
 """
@@ -242,6 +243,38 @@ def fig10(runs, plots):
     plt.close(fig)
 
 
+def table3_spread(comparison, plots):
+    """Table 3's quantities, one panel each: every run's value per controller, its mean with
+    two standard errors, and the paper's A and C as dashed lines."""
+    quantities = [q for q in comparison["quantities"] if q["paper"]["A"] is not None]
+    names = [e["name"] for e in comparison["entries"]]
+    fig, axes = plt.subplots(1, len(quantities), figsize=(3.2 * len(quantities), 4.2),
+                             squeeze=False, constrained_layout=True)
+    for ax, q in zip(axes[0], quantities):
+        for i, name in enumerate(names):
+            ours = q["ours"][name]
+            values = np.asarray(ours["values"], dtype=float)
+            if values.size == 0:
+                continue
+            # Spread the points sideways by their rank, so that equal values stay visible.
+            offsets = np.linspace(-0.25, 0.25, values.size)[np.argsort(np.argsort(values))]
+            ax.plot(i + offsets, values, "o", ms=3, alpha=0.5, color=f"C{i}")
+            if ours["sd"] is not None:
+                se = ours["sd"] / np.sqrt(ours["n"])
+                ax.errorbar(i, ours["mean"], yerr=2 * se, fmt="_", ms=18, color="k", capsize=4)
+        for column, colour in (("A", "C0"), ("C", "C3")):
+            paper = q["paper"][column]
+            ax.axhline(paper["value"], color=colour, ls="--", lw=1,
+                       label=f"paper {column}: {paper['text']}")
+        ax.set_xticks(range(len(names)), names, rotation=30, fontsize=8)
+        ax.set_title(f"{q['label']} ({q['unit']})", fontsize=9)
+        ax.grid(alpha=0.3, axis="y")
+        ax.legend(fontsize=7)
+    fig.suptitle("Table 3 over the seeds: each run (dots), mean +- 2 standard errors (black)")
+    fig.savefig(plots / "table3_spread.png", dpi=110)
+    plt.close(fig)
+
+
 def shown_runs(out, comparison):
     """Per controller, its first run in the narrowing pipe (else its first run) with data."""
     shown = []
@@ -269,6 +302,7 @@ def main():
         sys.exit("plot_reproduce.py: no run to plot")
     fig11(runs, plots)
     fig10(runs, plots)
+    table3_spread(comparison, plots)
     for r in runs:
         fig12(r, plots)
         if r.trace is not None and r.entry["activation_threshold"] is not None:
