@@ -114,3 +114,11 @@ endif()
 add_cli_test(bench_small ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction EXIT 0
              STDOUT "paper setup: 12 segments" "Newton iterations and [0-9.]+ active-set passes per step"
              "newton/step +passes/step" " 6 +50 ")
+# --set reaches every case: a 4 ms period takes a quarter of the paper trial's 1 ms steps
+# (9.5 s until the head leaves the pipe), and the scaling case 0.05 s / 4 ms = 13 steps.
+add_cli_test(bench_set ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction
+             --set sim.control_dt_s=0.004 --set sim.dt_max_s=0.004 --set sim.event_dt_s=0.004 EXIT 0
+             STDOUT "every case with --set sim\\.control_dt_s=0\\.004" " 2[2-4][0-9][0-9] steps"
+             " 6 +13 ")
+add_cli_test(bench_set_unknown_key ARGS bench --skip-reproduction --set sim.dt_maxx=1 EXIT 2
+             STDERR "sim\\.dt_maxx" "did you mean 'sim\\.dt_max_s'")

@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "optim/reproduce.h"
+#include "wormtune/config_yaml.h"
 #include "wormtune/pipe.h"
 #include "wormtune/simulate.h"
 
@@ -22,6 +23,7 @@ struct BenchArgs {
   double scaling_duration_s = 3.0;
   std::vector<int> sizes = {12, 24, 48, 96, 150};
   bool skip_reproduction = false;
+  std::vector<std::string> overrides;  // config keys set in every case
 };
 
 struct Timing {
@@ -51,8 +53,9 @@ Timing time_run(const Config& config, int repeats) {
 }
 
 // The paper's setup grown with the body: the same six segments per wave, and the narrowing
-// pipe stretched so that a longer worm meets the obstacle at the same relative place.
-Config scaled_setup(int segments, double duration_s) {
+// pipe stretched so that a longer worm meets the obstacle at the same relative place; then
+// the --set overrides, validated as any config's.
+Config scaled_setup(int segments, double duration_s, const std::vector<std::string>& overrides) {
   Config c;
   c.body.segments = segments;
   const double scale = segments / 12.0;
@@ -64,7 +67,7 @@ Config scaled_setup(int segments, double duration_s) {
     nw.length_m *= scale;
   }
   c.sim.duration_s = duration_s;
-  return c;
+  return overrides.empty() ? c : parse_config(to_yaml(c), "bench --set", overrides);
 }
 
 // The whole default reproduction (wormtune reproduce without plots), written to a scratch
@@ -91,7 +94,9 @@ void time_reproduction() {
 
 int run_bench(const BenchArgs& args) {
   std::cout << std::fixed;
-  Config paper = scaled_setup(12, 14.0);
+  const Config paper = scaled_setup(12, 14.0, args.overrides);  // a bad --set stops here
+  for (const std::string& o : args.overrides) std::cout << "every case with --set " << o << "\n";
+  if (!args.overrides.empty()) std::cout << "\n";
   Timing t = time_run(paper, args.repeats);
   std::cout << "paper setup: 12 segments, sine (A), narrowing pipe, " << std::setprecision(2) << t.sim_s
             << " s simulated (" << t.status << ")\n"
@@ -105,7 +110,7 @@ int run_bench(const BenchArgs& args) {
             << args.scaling_duration_s << " s simulated, median of " << args.repeats << "\n"
             << "  segments   steps   wall ms   us/step   us/step/segment   newton/step  passes/step  status\n";
   for (int n : args.sizes) {
-    Timing s = time_run(scaled_setup(n, args.scaling_duration_s), args.repeats);
+    Timing s = time_run(scaled_setup(n, args.scaling_duration_s, args.overrides), args.repeats);
     double per_step = s.wall_s / s.steps * 1e6;
     std::cout << "  " << std::setw(8) << n << std::setw(8) << s.steps << std::setw(10) << std::setprecision(1)
               << s.wall_s * 1e3 << std::setw(10) << std::setprecision(2) << per_step << std::setw(18)
@@ -127,6 +132,11 @@ Command add_bench_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--sizes", args->sizes, "segment counts of the scaling table")->check(CLI::Range(3, 10000));
   sub->add_flag("--skip-reproduction", args->skip_reproduction, "leave out the timing of the whole reproduction");
+  sub->add_option("--set", args->overrides,
+                  "override a config key in the paper and scaling cases, as in 'wormtune simulate' "
+                  "(e.g. sim.control_dt_s=0.004); repeatable")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
   sub->footer(
       "Times whole runs (no time series kept, nothing written). The paper case is the 14 s\n"
       "trial of the 12-segment worm under the clipped sine in the 1.6 m narrowing pipe (it\n"
@@ -135,7 +145,11 @@ Command add_bench_command(CLI::App& app) {
       "of segments: us/step/segment should stay flat. Newton iterations and active-set\n"
       "passes per step are the same on every run: where the speed of the machine drifts,\n"
       "compare them. Last, the whole default reproduction (wormtune reproduce, without\n"
-      "plots) on 1 and on all cores.");
+      "plots) on 1 and on all cores (its own plan: --set does not apply to it).\n\n"
+      "A faster setting for an optimiser is a longer control period with a step to match:\n"
+      "  wormtune bench --set sim.control_dt_s=0.004 --set sim.dt_max_s=0.004 \\\n"
+      "                 --set sim.event_dt_s=0.004\n"
+      "(README, \"Measured figures\", has its accuracy).");
   return {sub, [args] { return run_bench(*args); }};
 }
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Step-size convergence and damping study for the README.
+"""Step-size convergence, control-period and damping study for the README.
 
-Runs `wormtune simulate` on a config at several body steps (and damper values) and prints
+Runs `wormtune simulate` on a config at several body steps (control periods, damper
+values) and prints
 Markdown tables: speed, slip loss, numerical dissipation as a share of the actuator work,
 and the change against the finest step. Each row is a mean over runs whose start differs
 by 0.1 um (body.start_m = k 1e-7 m): without a damper the gait's stick/slip choices are
@@ -67,6 +68,26 @@ def step_table(wormtune, config, duration, n):
               f"| {runs[0]['steps']} | {mean_sd(runs, 'wall_time_s')[0]:.2f} |")
 
 
+def period_table(wormtune, config, duration, n):
+    """The control period with the step to match, against the default 1 ms: the faster
+    settings an optimiser might use (the controller then also samples its forces less often;
+    for the SHC ones that changes the network's own integration, so this is for the sine)."""
+    periods = [1e-3, 2e-3, 4e-3, 8e-3, 1.6e-2]
+    rows = [ensemble(wormtune, config, {"sim.control_dt_s": p, "sim.dt_max_s": p, "sim.event_dt_s": p,
+                                        "sim.duration_s": duration}, n)
+            for p in periods]
+    ref = rows[0]
+    print(f"\nControl period = step ({config}, {duration} s, damper c = 0; mean +- sd over {n} starts 0.1 um apart):\n")
+    print("| period | speed mm/s | slip loss J | COM speed in the narrowing mm/s | speed vs 1 ms | slip vs 1 ms "
+          "| narrowing speed vs 1 ms | numerical / actuator work (worst) |")
+    print("|---|---|---|---|---|---|---|---|")
+    for period, runs in zip(periods, rows):
+        share = max(abs(r["numerical_dissipation_J"]) / r["actuator_work_J"] for r in runs)
+        print(f"| {period * 1e3:g} ms | {fmt(runs, 'speed_mps', 1e3, 1)} | {fmt(runs, 'slip_loss_J', 1.0, 3)} "
+              f"| {fmt(runs, 'speed_narrowing_mps', 1e3, 1)} | {vs(runs, ref, 'speed_mps')} "
+              f"| {vs(runs, ref, 'slip_loss_J')} | {vs(runs, ref, 'speed_narrowing_mps')} | {100 * share:.4f}% |")
+
+
 def damping_table(wormtune, config, duration, n):
     print(f"\nDamper study ({config}, {duration} s, dt_max 1 ms vs 0.25 ms; mean +- sd over {n} starts 0.1 um apart):\n")
     print("| c N s/m | speed mm/s | slip loss J | damper loss J | slip at 0.25 ms (vs 1 ms) | damper / actuator work |")
@@ -89,6 +110,7 @@ def main():
     p.add_argument("--ensemble", type=int, default=8, help="runs per row, starts 0.1 um apart (default 8)")
     args = p.parse_args()
     step_table(args.wormtune, args.config, args.duration, args.ensemble)
+    period_table(args.wormtune, args.config, args.duration, args.ensemble)
     damping_table(args.wormtune, args.config, args.duration, args.ensemble)
 
 
