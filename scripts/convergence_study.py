@@ -35,6 +35,10 @@ def ensemble(wormtune, config, overrides, n):
 
 
 def mean_sd(runs, key, scale=1.0):
+    """Mean and sd of a metric over runs; None where a run has it null (e.g. the COM never
+    reached the narrowing)."""
+    if any(r[key] is None for r in runs):
+        return None
     values = [r[key] * scale for r in runs]
     mean = sum(values) / len(values)
     sd = (sum((v - mean) ** 2 for v in values) / max(1, len(values) - 1)) ** 0.5
@@ -43,14 +47,23 @@ def mean_sd(runs, key, scale=1.0):
 
 def vs(runs, ref, key):
     """Mean difference against the reference rows in per cent, +- its standard error."""
+    if mean_sd(runs, key) is None or mean_sd(ref, key) is None or mean_sd(ref, key)[0] == 0:
+        return "n/a"
     (m, sd), (mr, sdr) = mean_sd(runs, key), mean_sd(ref, key)
     se = (sd ** 2 / len(runs) + sdr ** 2 / len(ref)) ** 0.5
     return f"{100.0 * (m - mr) / mr:+.1f}% +- {100.0 * se / mr:.1f}%"
 
 
 def fmt(runs, key, scale, digits):
+    if mean_sd(runs, key, scale) is None:
+        return "n/a"
     m, sd = mean_sd(runs, key, scale)
     return f"{m:.{digits}f} +- {sd:.{digits}f}"
+
+
+def numerical_share(runs):
+    """The worst run's numerical dissipation as a share of its actuator work."""
+    return max(abs(r["numerical_dissipation_J"]) / r["actuator_work_J"] for r in runs)
 
 
 def step_table(wormtune, config, duration, n):
@@ -62,9 +75,8 @@ def step_table(wormtune, config, duration, n):
     print("| dt_max | speed mm/s | slip loss J | numerical / actuator work (worst) | speed vs finest | slip vs finest | steps | wall s |")
     print("|---|---|---|---|---|---|---|---|")
     for dt, runs in zip(steps, rows):
-        share = max(abs(r["numerical_dissipation_J"]) / r["actuator_work_J"] for r in runs)
         print(f"| {dt * 1e3:g} ms | {fmt(runs, 'speed_mps', 1e3, 1)} | {fmt(runs, 'slip_loss_J', 1.0, 3)} "
-              f"| {100 * share:.3f}% | {vs(runs, ref, 'speed_mps')} | {vs(runs, ref, 'slip_loss_J')} "
+              f"| {100 * numerical_share(runs):.3f}% | {vs(runs, ref, 'speed_mps')} | {vs(runs, ref, 'slip_loss_J')} "
               f"| {runs[0]['steps']} | {mean_sd(runs, 'wall_time_s')[0]:.2f} |")
 
 
@@ -72,20 +84,19 @@ def period_table(wormtune, config, duration, n):
     """The control period with the step to match, against the default 1 ms: the faster
     settings an optimiser might use (the controller then also samples its forces less often;
     for the SHC ones that changes the network's own integration, so this is for the sine)."""
-    periods = [1e-3, 2e-3, 4e-3, 8e-3, 1.6e-2]
-    rows = [ensemble(wormtune, config, {"sim.control_dt_s": p, "sim.dt_max_s": p, "sim.event_dt_s": p,
-                                        "sim.duration_s": duration}, n)
-            for p in periods]
-    ref = rows[0]
     print(f"\nControl period = step ({config}, {duration} s, damper c = 0; mean +- sd over {n} starts 0.1 um apart):\n")
     print("| period | speed mm/s | slip loss J | COM speed in the narrowing mm/s | speed vs 1 ms | slip vs 1 ms "
           "| narrowing speed vs 1 ms | numerical / actuator work (worst) |")
     print("|---|---|---|---|---|---|---|---|")
-    for period, runs in zip(periods, rows):
-        share = max(abs(r["numerical_dissipation_J"]) / r["actuator_work_J"] for r in runs)
+    ref = None
+    for period in [1e-3, 2e-3, 4e-3, 8e-3, 1.6e-2]:
+        runs = ensemble(wormtune, config, {"sim.control_dt_s": period, "sim.dt_max_s": period,
+                                           "sim.event_dt_s": period, "sim.duration_s": duration}, n)
+        ref = ref or runs  # the first row, the default 1 ms
         print(f"| {period * 1e3:g} ms | {fmt(runs, 'speed_mps', 1e3, 1)} | {fmt(runs, 'slip_loss_J', 1.0, 3)} "
               f"| {fmt(runs, 'speed_narrowing_mps', 1e3, 1)} | {vs(runs, ref, 'speed_mps')} "
-              f"| {vs(runs, ref, 'slip_loss_J')} | {vs(runs, ref, 'speed_narrowing_mps')} | {100 * share:.4f}% |")
+              f"| {vs(runs, ref, 'slip_loss_J')} | {vs(runs, ref, 'speed_narrowing_mps')} "
+              f"| {100 * numerical_share(runs):.4f}% |")
 
 
 def damping_table(wormtune, config, duration, n):
