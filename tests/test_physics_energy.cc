@@ -375,6 +375,39 @@ TEST(PhysicsContactLaws, EveryStepOfANarrowingRunSatisfiesSignoriniAndCoulomb) {
   EXPECT_GT(max_slope, 0.08);                        // on the sloped walls too
 }
 
+// The values a step leaves for the ledger and for the next step's start are the laws at
+// the committed positions: carried there from Newton's last iterate by Taylor series, they
+// agree with a fresh evaluation within its own round-off (measured 5e-15 of each law's
+// scale; a series missing its linear term would be off by ~1e-8 of K l0; the quadratic term
+// matters only for last corrections near the series' bound, larger than seen here).
+TEST(PhysicsEnergy, EndOfStepValuesAreTheLawsAtTheCommittedPositions) {
+  Config c = trial(true, 3.0, 1e-3);
+  c.body.start_m = 0.25;
+  ASSERT_NO_THROW(validate(c, "this test"));
+  const Model model(c);
+  Stepper stepper(model);
+  SineController controller(c.controller.sine, model.n);
+  BodyState s = initial_state(model);
+  std::vector<double> force(model.n);
+  double worst = 0.0;
+  long carried = 0, segment_steps = 0;
+  for (int tick = 0; tick < 3000; ++tick) {
+    ControlInput in;
+    in.t = tick * 1e-3;
+    controller.tick(in, force);
+    const StepResult r = stepper.step(s, force, 1e-3);
+    ASSERT_EQ(r.outcome, StepResult::Outcome::accepted) << "t = " << in.t;
+    const Stepper::EndValuesCheck check = stepper.end_values_check();
+    worst = std::max(worst, check.worst);
+    carried += check.carried;
+    segment_steps += model.n;
+  }
+  std::printf("[ measured ] end-of-step values: worst %.2e of each law's scale; %ld of %ld carried\n",
+              worst, carried, segment_steps);
+  EXPECT_LE(worst, 1e-14);
+  EXPECT_GT(carried, segment_steps * 9 / 10);  // the series, not the fallback, is what is tested
+}
+
 TEST(PhysicsContactLaws, FreeSegmentsCarryExactlyNoContactForce) {
   // MODEL.md 2: a free segment has N = T = 0, and consumers test contact as N != 0 (the
   // metrics' mean nonzero normal force). Before commit 0606e03 the Newton solve left

@@ -56,12 +56,31 @@ Stepper::Stepper(const Model& model)
   proposals_.reserve(n_);  // no allocation in a step
 }
 
-// The start-of-step quantities of a segment of length l with its contact point at xbar.
-Stepper::SegmentAt Stepper::segment_at(double l, double xbar) const {
-  const SegmentLaw::Jets law = law_.jets(l);
+// The start-of-step quantities of a segment of length l with its contact point at xbar,
+// given its laws at l.
+Stepper::SegmentAt Stepper::segment_at(double l, double xbar, const SegmentLaw::Jets& law) const {
   const Jet wall = model_.pipe.jet(xbar);
   return {l, xbar, law.spring.value, law.height.value, law.angle.value, wall.value, wall.d1,
           std::sqrt(1.0 + wall.d1 * wall.d1)};
+}
+
+// Segment k's laws at its committed length l: those of the last Newton iterate, carried
+// over Newton's last correction by their Taylor series. For a correction below 1e-6 of the
+// length and of the height (the scales of the laws' singular ends, l -> 0 and h -> 0) the
+// series' cubic term is below 1e-18 of each value, so this is the evaluation at l to
+// round-off, without its sincos, log and acos; a larger correction gets them.
+bool Stepper::carries_to_end(int k, double l) const {
+  return std::abs(l - l1s_[k]) <= 1e-6 * std::min(l, jets1_[k].height.value);
+}
+
+SegmentLaw::Jets Stepper::laws_at_end(int k, double l) const {
+  if (!carries_to_end(k, l)) return law_.jets(l);
+  const SegmentLaw::Jets& at = jets1_[k];
+  const double d = l - l1s_[k];
+  auto carry = [d](const Jet& f) -> Jet {
+    return {f.value + d * (f.d1 + 0.5 * d * f.d2), f.d1 + d * f.d2, f.d2};
+  };
+  return {carry(at.spring), carry(at.height), carry(at.angle)};
 }
 
 // Contact modes start as they ended the last step (a new impact now counts as a stick);
@@ -78,7 +97,8 @@ void Stepper::begin(const BodyState& s, double dt) {
     bool contact = on_wall(mode_[k]);
     N_[k] = contact ? s.N[k] : 0.0;
     T_[k] = contact ? s.T[k] : 0.0;
-    start_[k] = continues ? end_[k] : segment_at(s.x[k + 1] - s.x[k], 0.5 * (s.x[k] + s.x[k + 1]));
+    const double l = s.x[k + 1] - s.x[k];
+    start_[k] = continues ? end_[k] : segment_at(l, 0.5 * (s.x[k] + s.x[k + 1]), law_.jets(l));
     vb0s_[k] = 0.5 * (s.v[k] + s.v[k + 1]);
   }
   for (int j = 0; j <= n_; ++j) u_[j] = dt * s.v[j];
@@ -133,7 +153,10 @@ StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt,
   // terms, the velocity projection and the next step's start values (so that the stored
   // energies telescope exactly from step to step).
   for (int j = 0; j <= n_; ++j) x1_[j] = s.x[j] + u_[j];
-  for (int k = 0; k < n_; ++k) end_[k] = segment_at(x1_[k + 1] - x1_[k], 0.5 * (x1_[k] + x1_[k + 1]));
+  for (int k = 0; k < n_; ++k) {
+    const double l = x1_[k + 1] - x1_[k];
+    end_[k] = segment_at(l, 0.5 * (x1_[k] + x1_[k + 1]), laws_at_end(k, l));
+  }
 
   // Energy ledger of the step.
   StepEnergy& e = r.energy;
@@ -365,6 +388,19 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
       jac_.add(iT(k), iN(k), mu * start_[k].cone * sigma);
     }
   }
+}
+
+Stepper::EndValuesCheck Stepper::end_values_check() const {
+  EndValuesCheck check;
+  for (int k = 0; k < n_; ++k) {
+    const SegmentAt& e = end_[k];
+    const SegmentLaw::Jets fresh = law_.jets(e.l);
+    check.worst = std::max({check.worst, std::abs(e.U - fresh.spring.value) / (model_.K * model_.l0),
+                            std::abs(e.h - fresh.height.value) / model_.l0,
+                            std::abs(e.phi - fresh.angle.value)});
+    check.carried += carries_to_end(k, e.l);
+  }
+  return check;
 }
 
 double Stepper::jacobian_mismatch(const BodyState& s, std::span<const double> force, double dt,

@@ -70,6 +70,16 @@ class Stepper {
 
   static constexpr double complementarity_tolerance = 1e-9;
 
+  // The segments' values at the end of the last accepted step (U, h, phi) against their
+  // evaluation afresh at its positions: the largest difference relative to each law's
+  // scale (K l0, l0, 1), and how many segments took them from the last Newton iterate's
+  // Taylor series. For tests.
+  struct EndValuesCheck {
+    double worst = 0;
+    int carried = 0;
+  };
+  EndValuesCheck end_values_check() const;
+
   // Largest relative difference between the Newton Jacobian and central finite differences
   // of the residual, at the displacements u (and forces N, T) for the modes of `s`. For tests.
   double jacobian_mismatch(const BodyState& s, std::span<const double> force, double dt,
@@ -116,7 +126,9 @@ class Stepper {
   struct SegmentAt {
     double l, xbar, U, h, phi, r, slope, cone;
   };
-  SegmentAt segment_at(double l, double xbar) const;
+  SegmentAt segment_at(double l, double xbar, const SegmentLaw::Jets& law) const;
+  SegmentLaw::Jets laws_at_end(int k, double l) const;
+  bool carries_to_end(int k, double l) const;
   // At the start of the step, and at the committed end (a memo: the next step starts from
   // it when it is given the state this one left, which gives the same values).
   std::vector<SegmentAt> start_, end_;
