@@ -684,21 +684,21 @@ it differs.
 **Ordering: reproduced against A for slip and cost of transport, not for speed; B and C
 are not separated.** Both SHC controllers lose far less energy to slip than A: C/A is
 about 0.7 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6); C's
-steady COT is about 0.4 of A's (paper 0.25) and its peak COT about 0.7 (paper 0.3; a
+steady COT is about 0.4 of A's (paper 0.25) and its peak COT about 0.8 (paper 0.3; a
 ratio of two maxima, the noisiest figure here). Over 20 seeds B and C lose the same
-energy to slip (C - B = +0.08 +- 0.13 J in the table of differences), against a gap to A
-of 2.4 J: the paper's B lay between A and C, ours does not; in steady COT B is even a
-little better (C - B = +0.09 +- 0.02 J/(kg m)). The gain over A comes from the SHC's
+energy to slip (C - B = -0.02 +- 0.14 J in the table of differences), against a gap to A
+of 2.5 J: the paper's B lay between A and C, ours does not; in steady COT B is even a
+little better (C - B = +0.10 +- 0.02 J/(kg m)). The gain over A comes from the SHC's
 anchor and progress modes, most of it while the head enters and crosses the converging
 half of the narrowing. The feedback does what it is meant to as the head enters the
 narrowing (COM 0.46-0.7 m: 0.8 J of slip against B's 1.2 J), gives it back in the
 straight pipe and as the tail leaves (1.0 against 0.6 J), and slows the worm in the
-narrowing (117 +- 11 against B's 143 +- 9 and A's 125 mm/s). These are hand-set gains:
+narrowing (121 +- 13 against B's 144 +- 9 and A's 125 mm/s). These are hand-set gains:
 the slip gain P_s is 5e5 N/(m s) instead of the paper's 5e6 (README, "Controllers B and
 C"), since pressing a slipping anchor harder only adds friction work here (with 5e6, C/A
 was 0.75 and C 7% slower than A in the straight pipe); tuning them is the optimisers'
-job. C is slightly slower than A in the straight pipe (156 against 160 mm/s, C - A = -3.6
-+- 1.0), not faster as in the paper (160 against 100): our A is much better than the
+job. C is slightly slower than A in the straight pipe (157 against 160 mm/s, C - A = -3.3
++- 0.8), not faster as in the paper (160 against 100): our A is much better than the
 paper's, 160 instead of 100 mm/s with half its slip loss. On an exact contact model an
 open-loop sine already anchors almost without slip in a straight pipe.
 
@@ -708,7 +708,7 @@ the force range -80..50 N, yet eq. 6's constants (A = 70 N, b = 7.5 N, clip 50 N
 `A_C_range` with eq. 6's waveform stretched onto -80..50 N (A = 80.9 N, b = 0.9 N,
 clip 50 N). With that range the paper's other two fit results, a clip at 70% of the
 amplitude and a mean at 10% of it, cannot both hold. Pressing harder (C's range) costs A
-slip in the narrowing (about 10.3 against 7.7 J), which brings it nearer the paper's
+slip in the narrowing (about 10.3 against 7.6 J), which brings it nearer the paper's
 15 J; the C/A slip ratio moves from about 0.7 to about 0.5 with the choice, on either
 side of the paper's 0.6.
 
@@ -739,7 +739,7 @@ every controller.
 seed's runs start k x 0.1 um further along the pipe. B and C draw their noise from the
 seed; the offsets give the deterministic A a spread too. A contact that sticks or slips by
 a hair changes the rest of a trial, so the undamped body turns round-off into a spread:
-in the narrowing pipe A's slip loss scatters by about 0.2 J and its speed by about 1%
+in the narrowing pipe A's slip loss scatters by about 0.1-0.2 J and its speed by about 1%
 over the offsets, while in the straight pipe an offset is a mere translation and A's runs
 agree to round-off. C scatters more than B (sd 0.5 against 0.3 J) because its feedback
 passes the body's sensitivity on to the SHC's timing: with the same seed, an offset of
