@@ -611,7 +611,8 @@ std::string differences_table(const json& comparison) {
     std::vector<std::string> cells = {d["label"].get<std::string>(), d["unit"].get<std::string>()};
     const int digits = d["digits"].get<int>() + 1;  // a difference needs a digit more
     for (const json& pair : d["ours"]) {
-      std::string text = pair["value"].is_null() ? "n/a" : signed_fixed(pair["value"].get<double>(), digits);
+      std::string text =
+          pair["value"].is_null() ? "n/a" : signed_fixed(pair["value"].get<double>(), digits);
       if (pair["se"].is_number()) text += " ± " + fixed(pair["se"].get<double>(), digits);
       cells.push_back(text);
     }
@@ -712,16 +713,17 @@ slip in the narrowing (about 10.3 against 7.6 J), which brings it nearer the pap
 15 J; the C/A slip ratio moves from about 0.7 to about 0.5 with the choice, on either
 side of the paper's 0.6.
 
-**Contact solver and time step.** The paper resolves contacts by Newton iterations,
-state guessing and step halving on a backward-difference step whose numerical damping
-enters its energies (Appendix 9.2-9.3). Ours solves the Coulomb complementarity exactly
-at every step with an energy-consistent scheme: the numerical dissipation of every run
-is round-off (`numerical_dissipation_J`), and mean speed and slip loss change by under 2%
-between 1 ms and 62.5 us steps (README, "Convergence with the step"). A backward-Euler step drains actuator work as numerical
-damping and smears sticking contacts into creep; both slow a gait and add apparent slip,
-which is where we expect most of the difference in A's speed and slip loss to come from.
-Peak normal forces are reported as 1 ms means (a few hundred N), not per-step peaks,
-which on a rigid wall scale like 1/dt (the paper's ~1000 N).
+**Contact solver and time step.** The paper resolves contacts by Newton iterations, state
+guessing and step halving on a backward-difference step whose numerical damping enters
+its energies (Appendix 9.2-9.3). Ours solves the Coulomb complementarity exactly at every
+step with an energy-consistent scheme: the numerical dissipation of every run is
+round-off (`numerical_dissipation_J`), and mean speed and slip loss change by under 2%
+between 1 ms and 62.5 us steps (README, "Convergence with the step"). A backward-Euler
+step drains actuator work as numerical damping and smears sticking contacts into creep;
+both slow a gait and add apparent slip, which is where we expect most of the difference
+in A's speed and slip loss to come from. Peak normal forces are reported as 1 ms means (a
+few hundred N), not per-step peaks, which on a rigid wall scale like 1/dt (the paper's
+~1000 N).
 
 **Metric windows.** Speeds are least-squares COM slopes after the 2 s start-up ramp, COT
 windows are 1 s long and start at every control tick after the ramp, the steady COT is
