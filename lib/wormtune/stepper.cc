@@ -56,23 +56,24 @@ Stepper::Stepper(const Model& model)
   proposals_.reserve(n_);  // no allocation in a step
 }
 
-// The start-of-step quantities of a segment of length l with its contact point at xbar,
-// given its laws at l.
+// A segment's quantities at one state (the start or the committed end of a step): length
+// l, contact point xbar, given its laws at l.
 Stepper::SegmentAt Stepper::segment_at(double l, double xbar, const SegmentLaw::Jets& law) const {
   const Jet wall = model_.pipe.jet(xbar);
   return {l, xbar, law.spring.value, law.height.value, law.angle.value, wall.value, wall.d1,
           std::sqrt(1.0 + wall.d1 * wall.d1)};
 }
 
-// Segment k's laws at its committed length l: those of the last Newton iterate, carried
-// over Newton's last correction by their Taylor series. For a correction below 1e-6 of the
-// length and of the height (the scales of the laws' singular ends, l -> 0 and h -> 0) the
-// series' cubic term is below 1e-18 of each value, so this is the evaluation at l to
-// round-off, without its sincos, log and acos; a larger correction gets them.
+// Whether Newton's last correction moved segment k's length to l by less than 1e-6 of the
+// length and of the height (the scales of the laws' singular ends, l -> 0 and h -> 0).
 bool Stepper::carries_to_end(int k, double l) const {
   return std::abs(l - l1s_[k]) <= 1e-6 * std::min(l, jets1_[k].height.value);
 }
 
+// Segment k's laws at its committed length l: then those of the last Newton iterate,
+// carried over that correction by their Taylor series, whose cubic term is below 1e-18 of
+// each value: the evaluation at l to round-off, without its sincos, log and acos (only the
+// values are used; the derivatives are carried one order less). Else evaluated afresh.
 SegmentLaw::Jets Stepper::laws_at_end(int k, double l) const {
   if (!carries_to_end(k, l)) return law_.jets(l);
   const SegmentLaw::Jets& at = jets1_[k];
