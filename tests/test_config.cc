@@ -312,6 +312,9 @@ TEST(Config, PipeRanges) {
       {"pipe: {narrowings: [{start_m: 0.1, length_m: 0.1, min_radius_m: 0.03},\n"
        "                    {start_m: 0.5, length_m: 0.1, min_radius_m: -0.01}]}",
        "pipe.narrowings[1].min_radius_m", "> 0"},
+      {"pipe: {narrowings: [{start_m: 0.5, length_m: 0.2, min_radius_m: 0.005},\n"
+       "                    {start_m: 0.5, length_m: 0.2, min_radius_m: 0.005}]}",
+       "pipe.narrowings", "the radius is -0.028"},
       {"pipe: {table: [[0, 0.038]]}", "pipe.table", "at least 2"},
       {"pipe: {table: [[0, 0.038], [0, 0.03]]}", "pipe.table[1]", "increase strictly"},
       {"pipe: {table: [[0, 0.038], [1, 0.03], [0.5, 0.03]]}", "pipe.table[2]", "increase strictly"},

@@ -743,6 +743,11 @@ void check_relations(const Config& c, const Where& where) {
   // The body must start clear of the wall (touching is fine): a segment that starts inside
   // a narrowing would be shot out of it by the first step's impact.
   const Pipe pipe(c.pipe);
+  if (const auto [x, r] = pipe.narrowest(); !(r > 0.0)) {
+    complain("pipe.narrowings", "overlap so that their depths add up to more than pipe.radius_m: the radius is " +
+                                    format_number(r) + " m at x = " + format_number(x) +
+                                    " m (it must stay > 0 everywhere)");
+  }
   const SegmentLaw law{b.link_length_m, b.spring_K_N};
   const double height = law.height(b.initial_length_m);
   for (int k = 0; k < b.segments; ++k) {

@@ -15,7 +15,8 @@ namespace wormtune {
 // A real-valued metric is null (std::nullopt) when it cannot be computed (too few ticks,
 // no progress, no narrowing) or would not be finite; it is never NaN or infinite.
 // "Post-ramp" ticks are those with t >= controller.sine.ramp_s (all ticks if the run ends
-// before the ramp does). "In the narrowing" means the COM lies in one of Pipe::features().
+// before the ramp does). "In the narrowing" means the COM lies in one of Pipe::features(),
+// where the pipe is narrower than at its entrance (a widening counts as straight).
 struct Summary {
   std::string controller;                          // config.controller.type
   int segments = 0;                                // n
