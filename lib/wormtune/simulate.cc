@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "wormtune/segment.h"
 #include "wormtune/stepper.h"
@@ -75,13 +76,19 @@ Sample sample(const Model& model, const BodyState& s, double t, const EnergyLedg
   return out;
 }
 
-std::string describe_failure(const StepResult& r, double t, double dt) {
+// `free_and_undamped`: no segment has touched the wall, and the body has no damper.
+std::string describe_failure(const StepResult& r, double t, double dt, bool free_and_undamped) {
   std::string what = r.outcome == StepResult::Outcome::length_limit
                          ? "a segment was driven to length 0 or 2 l0"
                          : "the contact step did not converge";
   char where[96];
   std::snprintf(where, sizeof where, " at t = %.6f s, even with the smallest step dt = %.3g s", t, dt);
-  return what + where;
+  const std::string why =
+      free_and_undamped ? "; no segment has touched the wall, and with body.damping_Ns_per_m = 0 nothing "
+                          "dissipates the actuators' work off it, so the free body's oscillation grew "
+                          "until a rhombus was pressed flat (a small damper, e.g. 0.1 N s/m, prevents it)"
+                        : "";
+  return what + where + why;
 }
 
 }  // namespace
@@ -105,6 +112,12 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
   std::vector<double> lengths(n);
   for (int k = 0; k < n; ++k) xbar_tick[k] = 0.5 * (s.x[k] + s.x[k + 1]);
   long total_newton = 0;
+  // Every way out, a failure included, leaves the diagnostics complete.
+  auto finish = [&]() -> Run {
+    run.stats.newton_iterations = total_newton;
+    run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return std::move(run);
+  };
   int level = 0;
   double impulse_max = 0.0;
   double next_progress = 1.0;
@@ -153,9 +166,10 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
         if (level == clock.finest) {
           run.status = r.outcome == StepResult::Outcome::length_limit ? RunStatus::length_limit
                                                                       : RunStatus::solver_failure;
-          run.reason = describe_failure(r, t + pos * unit, dt);
-          run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-          return run;
+          const bool touched = std::any_of(run.ticks.mean_normal.begin(), run.ticks.mean_normal.end(),
+                                           [](double N) { return N != 0.0; });
+          run.reason = describe_failure(r, t + pos * unit, dt, !touched && model.c_damper == 0.0);
+          return finish();
         }
         ++level;
         ++run.stats.halvings;
@@ -183,13 +197,11 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
       if (!std::isfinite(xj)) {
         run.status = RunStatus::non_finite;
         run.reason = "non-finite node position at t = " + std::to_string(t) + " s";
-        return run;
+        return finish();
       }
     }
   }
-  run.stats.newton_iterations = total_newton;
-  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return run;
+  return finish();
 }
 
 Run simulate(const Config& config, const SimulateOptions& options) {

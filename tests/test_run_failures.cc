@@ -1,0 +1,51 @@
+// A simulation that cannot go on stops with its reason and complete diagnostics, never
+// with NaN results; and the body's damper is what keeps a worm that cannot touch the wall
+// from tearing itself apart.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "wormtune/config.h"
+#include "wormtune/metrics.h"
+#include "wormtune/model.h"
+#include "wormtune/simulate.h"
+
+namespace wormtune {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+TEST(RunFailures, AFailedRunKeepsItsReasonAndDiagnostics) {
+  // 1000 N from the first tick on crushes a segment within a few steps.
+  Config c;
+  c.controller.sine.amplitude_N = 1000;
+  c.controller.sine.clip_N = 1000;
+  c.controller.sine.ramp_s = 0;
+  const wormtune::Run run = simulate(c);
+  ASSERT_EQ(run.status, RunStatus::length_limit);
+  EXPECT_THAT(run.reason, HasSubstr("driven to length 0 or 2 l0 at t = "));
+  EXPECT_THAT(run.reason, Not(HasSubstr("damper")));  // it was pressed against the wall
+  ASSERT_GT(run.stats.steps, 0);
+  EXPECT_GE(run.stats.newton_iterations, run.stats.steps);
+  EXPECT_LE(run.stats.newton_iterations, static_cast<long>(run.stats.steps) * run.stats.newton_max);
+  EXPECT_GT(run.wall_time_s, 0.0);
+  const Summary s = summarize(Model(c), c, run);
+  EXPECT_EQ(s.status, "length_limit");
+  ASSERT_TRUE(s.newton_iterations_mean.has_value());
+  EXPECT_GE(*s.newton_iterations_mean, 1.0);
+}
+
+TEST(RunFailures, AnUndampedBodyThatCannotTouchTheWallTearsAndIsToldWhy) {
+  // Off the wall nothing dissipates: the undamped body's oscillation, fed by every tick's
+  // force change, grows until a rhombus is pressed flat (about 10 s into the default trial).
+  Config c;
+  c.pipe.radius_m = 0.05;
+  c.body.damping_Ns_per_m = 0.0;
+  const wormtune::Run run = simulate(c);
+  ASSERT_EQ(run.status, RunStatus::length_limit);
+  EXPECT_THAT(run.reason, HasSubstr("no segment has touched the wall"));
+  EXPECT_THAT(run.reason, HasSubstr("body.damping_Ns_per_m"));
+}
+
+}  // namespace
+}  // namespace wormtune
