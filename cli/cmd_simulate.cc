@@ -1,4 +1,5 @@
 // wormtune simulate CONFIG: one run, its metrics and its result files.
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -31,8 +32,11 @@ sim.duration_s or until the head leaves the pipe; prints progress, then a short 
 Files written to the output directory (each one complete or absent):
   summary.json          the metrics (speeds, energies, cost of transport, forces, solver
                         statistics) and the run's status; written last, also on failure
-  series.csv            the time series at output.every_s: time, COM, energies, and per
-                        node position, per segment length, contact state and forces
+  series.csv            the time series at output.every_s (rounded to whole control
+                        periods): time, COM, the stored energies and every ledger term
+                        since t = 0, and per node position, per segment length, contact
+                        state (0 free, 1 stick, 2 impact: landed in this step and sticks,
+                        3 sliding backward, 4 sliding forward) and per-wall N, T, force F
   config.resolved.yaml  every parameter with its value: 'wormtune simulate' on it redoes
                         the run bit for bit
   controller_trace.csv  the controller's internal signals per tick (SHC controllers)
@@ -78,6 +82,13 @@ int run_simulate(const SimulateArgs& args) {
       std::cerr << std::fixed << std::setprecision(1) << "t = " << t << " s / " << duration
                 << " s\n";
     };
+  }
+  const double interval = sample_every_ticks(config) * config.sim.control_dt_s;
+  if (std::abs(interval - config.output.every_s) > 1e-9 * interval) {
+    std::cerr << "note: output.every_s = " << config.output.every_s
+              << " s is not a whole number of control periods (sim.control_dt_s = "
+              << config.sim.control_dt_s << " s): the time series is sampled every " << interval
+              << " s\n";
   }
   const Run run = simulate(config, options);
   const Summary summary = summarize(Model(config), config, run);

@@ -37,7 +37,11 @@ int main(int argc, char** argv) {
   app.footer(
       "Run 'wormtune COMMAND --help' for a command's options, exit codes and files; the\n"
       "config keys are in README.md. Example:\n"
-      "  wormtune simulate my.yaml --set controller.type=shc --out results/shc");
+      "  wormtune simulate my.yaml --set controller.type=shc --out results/shc\n"
+      "\n"
+      "Exit codes: 0 ok; 1 another error (e.g. a file could not be written); 2 bad\n"
+      "arguments or an invalid config (the message names the file and the key); 3 a\n"
+      "simulation failed (its summary.json says why).");
 
   const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),
                                          add_shc_analyze_command(app), add_reproduce_command(app)};

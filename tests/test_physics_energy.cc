@@ -98,6 +98,27 @@ TEST_F(FullTrial, LedgerClosesInTheStraightPipe) { expect_ledger_closes(*straigh
 
 TEST_F(FullTrial, LedgerClosesInTheNarrowingPipe) { expect_ledger_closes(*narrowing_, "narrowing"); }
 
+// series.csv carries every ledger term, so that the identity can be checked at each row:
+// work in = change of the stored energies (evaluated afresh at the sample) + the losses.
+TEST_F(FullTrial, TheTimeSeriesClosesTheLedgerAtEveryRow) {
+  const auto& series = narrowing_->series;
+  ASSERT_GT(series.size(), 50u);
+  const Sample& first = series.front();
+  const auto stored = [](const Sample& s) { return s.kinetic_J + s.spring_J + s.torsion_J; };
+  double worst = 0.0;
+  for (const Sample& s : series) {
+    const EnergyLedger& e = s.ledger;
+    const double residual = e.actuator_work_J + e.external_work_J - (stored(s) - stored(first)) - e.slip_loss_J -
+                            e.impact_loss_J - e.damper_loss_J - e.numerical_dissipation_J;
+    worst = std::max(worst, std::abs(residual));
+  }
+  const EnergyLedger& end = series.back().ledger;
+  std::printf("[ measured ] worst row residual %.3e J of W %.3f J\n", worst, end.actuator_work_J);
+  EXPECT_GT(end.slip_loss_J, 1.0);
+  EXPECT_GT(end.impact_loss_J, 0.0);
+  EXPECT_LT(worst, kLedgerRel * end.actuator_work_J);
+}
+
 TEST_F(FullTrial, ComplementarityHoldsOverTheNarrowingTrial) {
   const wormtune::Run& r = *narrowing_;
   ASSERT_EQ(r.status, RunStatus::ok) << r.reason;

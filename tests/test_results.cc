@@ -75,8 +75,12 @@ wormtune::Run two_segment_run() {
   s.kinetic_J = kAwkward[2];
   s.spring_J = kAwkward[3];
   s.torsion_J = kAwkward[4];
-  s.actuator_work_J = kAwkward[5];
-  s.slip_loss_J = kAwkward[6];
+  s.ledger.actuator_work_J = kAwkward[5];
+  s.ledger.external_work_J = -kAwkward[1];
+  s.ledger.slip_loss_J = kAwkward[6];
+  s.ledger.impact_loss_J = kAwkward[0];
+  s.ledger.damper_loss_J = kAwkward[2];
+  s.ledger.numerical_dissipation_J = kAwkward[5];
   s.x = {0.0, 0.04, 0.08 + 1e-17};
   s.length = {0.04, kAwkward[7]};
   s.state = {ContactState::stick, ContactState::slide_forward};
@@ -92,22 +96,27 @@ TEST(SeriesCsv, HeaderNamesEveryColumn) {
   const auto lines = split(series_csv(two_segment_run()), '\n');
   ASSERT_EQ(lines.size(), 3u);
   const std::vector<std::string> header = {
-      "t_s",  "com_m",  "kinetic_J", "spring_J", "torsion_J", "actuator_work_J", "slip_loss_J",
-      "x0_m", "x1_m",   "x2_m",      "l1_m",     "l2_m",      "state1",          "state2",
-      "N1_N", "N2_N",   "T1_N",      "T2_N",     "F1_N",      "F2_N"};
+      "t_s",           "com_m",         "kinetic_J",     "spring_J",
+      "torsion_J",     "actuator_work_J", "external_work_J", "slip_loss_J",
+      "impact_loss_J", "damper_loss_J", "numerical_dissipation_J",
+      "x0_m",          "x1_m",          "x2_m",          "l1_m",
+      "l2_m",          "state1",        "state2",        "N1_N",
+      "N2_N",          "T1_N",          "T2_N",          "F1_N",
+      "F2_N"};
   EXPECT_EQ(split(lines[0], ','), header);
 }
 
 TEST(SeriesCsv, RowsParseBackToTheSameDoubles) {
   const wormtune::Run run = two_segment_run();
   const auto row = split(split(series_csv(run), '\n')[1], ',');
-  ASSERT_EQ(row.size(), 20u);
+  ASSERT_EQ(row.size(), 24u);
   std::vector<double> values;
   for (const auto& field : row) values.push_back(parse_double(field));
   const Sample& s = run.series[0];
   const std::vector<double> expected = {
-      s.t, s.com, s.kinetic_J, s.spring_J, s.torsion_J, s.actuator_work_J, s.slip_loss_J,
-      s.x[0], s.x[1], s.x[2], s.length[0], s.length[1], 1, 4,
+      s.t, s.com, s.kinetic_J, s.spring_J, s.torsion_J, s.ledger.actuator_work_J,
+      s.ledger.external_work_J, s.ledger.slip_loss_J, s.ledger.impact_loss_J,
+      s.ledger.damper_loss_J, s.ledger.numerical_dissipation_J, s.x[0], s.x[1], s.x[2], s.length[0], s.length[1], 1, 4,
       s.normal[0], s.normal[1], s.tangential[0], s.tangential[1], s.force[0], s.force[1]};
   ASSERT_EQ(values.size(), expected.size());
   for (std::size_t k = 0; k < values.size(); ++k) {

@@ -172,14 +172,17 @@ std::string series_csv(const Run& run) {
   const int n = run.ticks.segments;
   Csv csv;
   csv << "t_s" << "com_m" << "kinetic_J" << "spring_J" << "torsion_J" << "actuator_work_J"
-      << "slip_loss_J";
+      << "external_work_J" << "slip_loss_J" << "impact_loss_J" << "damper_loss_J"
+      << "numerical_dissipation_J";
   csv.columns("x", 0, n, "_m").columns("l", 1, n, "_m").columns("state", 1, n, "");
   csv.columns("N", 1, n, "_N").columns("T", 1, n, "_N").columns("F", 1, n, "_N");
   csv.end_row();
   for (const Sample& s : run.series) {
     check_sample(s, static_cast<std::size_t>(n));
-    csv << s.t << s.com << s.kinetic_J << s.spring_J << s.torsion_J << s.actuator_work_J
-        << s.slip_loss_J;
+    const EnergyLedger& e = s.ledger;
+    csv << s.t << s.com << s.kinetic_J << s.spring_J << s.torsion_J << e.actuator_work_J
+        << e.external_work_J << e.slip_loss_J << e.impact_loss_J << e.damper_loss_J
+        << e.numerical_dissipation_J;
     csv.values(s.x).values(s.length).values(state_codes(s.state));
     csv.values(s.normal).values(s.tangential).values(s.force);
     csv.end_row();

@@ -21,8 +21,11 @@ void write_atomic(const std::filesystem::path& path, const std::string& contents
 // Every Summary field under its own name; std::nullopt becomes null.
 nlohmann::json to_json(const Summary& summary);
 
-// Run::series as CSV with a header row: t_s, com_m, kinetic_J, spring_J, torsion_J,
-// actuator_work_J, slip_loss_J, then x0_m..x{n}_m (nodes), l1_m..l{n}_m,
+// Run::series as CSV with a header row: t_s, com_m, the stored energies kinetic_J,
+// spring_J, torsion_J, the ledger's terms from t = 0 (actuator_work_J, external_work_J,
+// slip_loss_J, impact_loss_J, damper_loss_J, numerical_dissipation_J: the work in equals
+// the change of the stored energies plus the losses, to round-off, at every row), then
+// x0_m..x{n}_m (nodes), l1_m..l{n}_m,
 // state1..state{n} (ContactState as 0-4), N1_N..N{n}_N, T1_N..T{n}_N, F1_N..F{n}_N
 // (segments, per-wall forces). Numbers are written shortest-exact: they parse back to
 // the same doubles.

@@ -73,7 +73,8 @@ struct TickTrace {
 // Time-series sample at the output interval (forces are control-period means).
 struct Sample {
   double t = 0, com = 0;
-  double kinetic_J = 0, spring_J = 0, torsion_J = 0, actuator_work_J = 0, slip_loss_J = 0;
+  double kinetic_J = 0, spring_J = 0, torsion_J = 0;  // stored energies at t
+  EnergyLedger ledger;                                 // every ledger term, from t = 0 to t
   std::vector<double> x, length, normal, tangential, force;
   std::vector<ContactState> state;
 };

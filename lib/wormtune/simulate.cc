@@ -71,8 +71,7 @@ Sample sample(const Model& model, const BodyState& s, double t, const EnergyLedg
     }
   }
   for (double v : s.v) out.kinetic_J += 0.5 * model.m * v * v;
-  out.actuator_work_J = ledger.actuator_work_J;
-  out.slip_loss_J = ledger.slip_loss_J;
+  out.ledger = ledger;
   return out;
 }
 
@@ -93,6 +92,10 @@ std::string describe_failure(const StepResult& r, double t, double dt, bool free
 
 }  // namespace
 
+long sample_every_ticks(const Config& config) {
+  return std::max(1L, std::lround(config.output.every_s / config.sim.control_dt_s));
+}
+
 Run simulate(const Model& model, const Config& config, Controller& controller,
              const SimulateOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
@@ -101,7 +104,7 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
   const StepClock clock(sim);
   const double unit = sim.dt_max_s / std::ldexp(1.0, clock.finest);
   const long ticks_total = static_cast<long>(std::ceil(sim.duration_s / sim.control_dt_s - 1e-9));
-  const long sample_every = std::max(1L, std::lround(config.output.every_s / sim.control_dt_s));
+  const long sample_every = sample_every_ticks(config);
 
   Run run;
   run.ticks.segments = n;

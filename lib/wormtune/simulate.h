@@ -18,6 +18,10 @@ struct SimulateOptions {
   bool record_series = true;     // keep the time series at output.every_s
 };
 
+// Control ticks between time-series samples: output.every_s rounded to a whole number of
+// control periods, at least one (samples are taken at ticks).
+long sample_every_ticks(const Config& config);
+
 Run simulate(const Model& model, const Config& config, Controller& controller,
              const SimulateOptions& options = {});
 Run simulate(const Config& config, const SimulateOptions& options = {});
