@@ -139,6 +139,7 @@ TEST(PhysicsEnergy, FreeBodyConservesEnergyExactly) {
   // Energy recomputed from the state with the closed-form laws; 1e-10 relative: Newton
   // stops at 1e-12 l0 per step, which bounds the energy error per step to ~1e-13.
   Config c;
+  c.body.damping_Ns_per_m = 0.0;
   const Model model(c);
   Stepper stepper(model);
   BodyState s = initial_state(model);
@@ -164,6 +165,37 @@ TEST(PhysicsEnergy, FreeBodyConservesEnergyExactly) {
   EXPECT_LT(std::abs(ledger), 1e-10 * E0);
   EXPECT_EQ(numerical, 0.0);  // no contact, no projection
   EXPECT_NEAR(com, com0, 1e-12);
+}
+
+TEST(PhysicsEnergy, FreeBodyLosesToTheDamperWhatItsEnergyLosesAndNoMore) {
+  // The same free body with the default damper: the energy, recomputed from the state,
+  // falls by exactly the damper's booked loss c (dl)^2/dt per step and segment, which is
+  // therefore the work of the damper force the step applies; and it falls steadily.
+  Config c;
+  ASSERT_EQ(c.body.damping_Ns_per_m, 0.1);
+  const Model model(c);
+  Stepper stepper(model);
+  BodyState s = initial_state(model);
+  for (int j = 1; j <= model.n; ++j) s.x[j] = s.x[j - 1] + (j % 2 ? 0.035 : 0.045);
+  const std::vector<double> force(model.n, 0.0);
+  const double E0 = body_energy(model, s);
+  double damper = 0.0, worst = 0.0, previous = E0;
+  bool monotone = true;
+  for (int step = 0; step < 5000; ++step) {
+    StepResult r = stepper.step(s, force, 1e-3);
+    ASSERT_EQ(r.outcome, StepResult::Outcome::accepted) << "step " << step;
+    damper += r.energy.damper;
+    const double E = body_energy(model, s);
+    worst = std::max(worst, std::abs(E - (E0 - damper)));
+    monotone = monotone && E <= previous + 1e-12 * E0;
+    previous = E;
+  }
+  std::printf("[ measured ] damped free body: E0 %.6f J, damper loss %.6f J over 5 s, worst |E - (E0 - D)| %.3e J\n",
+              E0, damper, worst);
+  EXPECT_GT(damper, 0.05 * E0);  // a loss that matters, not round-off
+  EXPECT_LT(damper, E0);
+  EXPECT_LT(worst, 1e-10 * E0);
+  EXPECT_TRUE(monotone);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -106,11 +106,14 @@ TEST(PhysicsInvariants, FrictionlessWormUnderTheSineDoesNotMoveItsCentreOfMass) 
 
 TEST(PhysicsInvariants, APipeTooWideToTouchIsNotAnErrorTheWormJustCannotMove) {
   // r = 50 mm > l0: even a fully compressed segment (height 2 l0 = 80 mm) cannot reach the
-  // wall, so nothing pushes on the body and its centre of mass stays put (MODEL.md 3).
+  // wall, so nothing pushes on the body and its centre of mass stays put (MODEL.md 3), over
+  // the whole default trial: the default damper dissipates what the actuators put into the
+  // free body (without one it tears, test_run_failures.cc).
   Config c;
   c.pipe.radius_m = 0.05;
-  c.sim.duration_s = 3.0;
   const wormtune::Run run = simulate(c);
+  EXPECT_EQ(run.t_end, c.sim.duration_s);
+  EXPECT_GT(run.ledger.damper_loss_J, 0.5 * run.ledger.actuator_work_J);
   ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
   double worst_com = 0.0, worst_N = 0.0;
   for (double x : run.ticks.com) worst_com = std::max(worst_com, std::abs(x - run.ticks.com.front()));

@@ -281,6 +281,7 @@ TEST(PredictorTrap, AGuessPastFullExtensionDoesNotFailTheStep) {
   Config c;
   c.body.segments = 3;
   c.body.initial_length_m = 0.0799;  // l0 = 0.04: 2 l0 - l = 0.1 mm
+  c.body.damping_Ns_per_m = 0.0;     // so that the step's energy change is zero
   const Model model(c);
   Stepper stepper(model);
   BodyState s = initial_state(model);

@@ -17,7 +17,7 @@ struct BodyConfig {
   double link_length_m = 0.040;        // l0: rhombus link length = rest length
   double spring_K_N = 13.0;            // K of S(l) = K tan(pi/2 (l - l0)/l0)
   double torsion_k_Nm_per_rad = 1.0;   // k between adjacent rhombi
-  double damping_Ns_per_m = 0.0;       // c: viscous damper on dl/dt of each segment
+  double damping_Ns_per_m = 0.1;       // c: viscous damper on dl/dt of each segment (README, Damping)
   double initial_length_m = 0.040;     // every segment's length at t = 0 (at rest)
   double start_m = 0.0;                // tail node position at t = 0
 };
