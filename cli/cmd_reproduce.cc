@@ -45,7 +45,7 @@ constexpr const char* kFooter =
 each in the paper's 1.6 m pipe with its 38 -> 27 mm narrowing and in the straight 38 mm
 pipe, 12 segments, each once per seed (1-20). B and C are noise-driven; every controller's
 k-th run (k = 0..19) starts k x 0.1 um further along the pipe, which gives A and A_C_range
-a spread too: the undamped body amplifies round-off, so each start is another
+a spread too: the stick/slip decisions amplify round-off, so each start is another
 realisation of the same gait. A PLAN file has the keys base (a config), seeds,
 start_offset_m and runs; see configs/paper_reproduce.yaml.
 

@@ -7,7 +7,7 @@
 #   seeds: the noise-driven controllers (the SHC ones, B and C) run once per seed.
 #   start_offset_m: the k-th seed's runs (k = 0, 1, ...) start k * start_offset_m further
 #          along the pipe, and every controller runs once per seed, the sine too. The
-#          undamped body amplifies round-off, so each start is another realisation of the
+#          stick/slip decisions amplify round-off, so each start is another realisation of the
 #          same gait, and the spread over them says how far one run can be trusted.
 #   runs:  the controllers to compare. name: letters, digits, '_', '-' (columns and
 #          directories); label: for tables and plots; paper: the Table 3 column it is

@@ -30,8 +30,8 @@ struct Plan {
   Config base;                       // every run's config but its controller, pipe and seed
   std::vector<std::uint64_t> seeds;  // a stochastic controller runs once per seed
   // The k-th seed's runs (k = 0, 1, ...) start k * start_offset_m further along the pipe,
-  // and with an offset the deterministic controllers run once per seed too. The undamped
-  // body amplifies round-off, so a start a hair away is another realisation of the same
+  // and with an offset the deterministic controllers run once per seed too. The stick/slip
+  // decisions amplify round-off, so a start a hair away is another realisation of the same
   // gait; the spread over them shows how far one run's figures can be trusted. 0: none.
   double start_offset_m = 0.0;
   std::vector<PlanEntry> entries;

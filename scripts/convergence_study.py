@@ -5,12 +5,14 @@ Runs `wormtune simulate` on a config at several body steps (control periods, dam
 values) and prints
 Markdown tables: speed, slip loss, numerical dissipation as a share of the actuator work,
 and the change against the finest step. Each row is a mean over runs whose start differs
-by 0.1 um (body.start_m = k 1e-7 m): without a damper the gait's stick/slip choices are
-sensitive to round-off, so single runs scatter by a few per cent and compare poorly.
+by 0.1 um (body.start_m = k 1e-7 m): the gait's stick/slip choices are sensitive to
+round-off (the more so the smaller the damper), so single runs scatter by up to a few per
+cent and compare poorly. The step and period tables use the damper given by --damping
+(the default body's 0.1 N s/m); the damper table varies it.
 Standard library only.
 
 usage: scripts/convergence_study.py [--wormtune build/cli/wormtune] [--config CONFIG]
-                                    [--duration S] [--ensemble N]
+                                    [--duration S] [--ensemble N] [--damping C]
 """
 import argparse
 import json
@@ -29,8 +31,8 @@ def run(wormtune, config, overrides):
 
 
 def ensemble(wormtune, config, overrides, n):
-    """n runs whose start differs by 0.1 um: the c = 0 gait is sensitive to round-off
-    (single runs scatter by a few per cent), so each figure is a mean over such runs."""
+    """n runs whose start differs by 0.1 um: the gait is sensitive to round-off (single
+    runs scatter by up to a few per cent), so each figure is a mean over such runs."""
     return [run(wormtune, config, {**overrides, "body.start_m": k * 1e-7}) for k in range(n)]
 
 
@@ -66,12 +68,13 @@ def numerical_share(runs):
     return max(abs(r["numerical_dissipation_J"]) / r["actuator_work_J"] for r in runs)
 
 
-def step_table(wormtune, config, duration, n):
+def step_table(wormtune, config, duration, n, damping):
     steps = [1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5]
-    rows = [ensemble(wormtune, config, {"sim.dt_max_s": dt, "sim.event_dt_s": dt, "sim.duration_s": duration}, n)
+    rows = [ensemble(wormtune, config, {"sim.dt_max_s": dt, "sim.event_dt_s": dt, "sim.duration_s": duration,
+                                        "body.damping_Ns_per_m": damping}, n)
             for dt in steps]
     ref = rows[-1]
-    print(f"\nStep convergence ({config}, {duration} s, damper c = 0; mean +- sd over {n} starts 0.1 um apart):\n")
+    print(f"\nStep convergence ({config}, {duration} s, damper c = {damping:g}; mean +- sd over {n} starts 0.1 um apart):\n")
     print("| dt_max | speed mm/s | slip loss J | numerical / actuator work (worst) | speed vs finest | slip vs finest | steps | wall s |")
     print("|---|---|---|---|---|---|---|---|")
     for dt, runs in zip(steps, rows):
@@ -80,18 +83,19 @@ def step_table(wormtune, config, duration, n):
               f"| {runs[0]['steps']} | {mean_sd(runs, 'wall_time_s')[0]:.2f} |")
 
 
-def period_table(wormtune, config, duration, n):
+def period_table(wormtune, config, duration, n, damping):
     """The control period with the step to match, against the default 1 ms: the faster
     settings an optimiser might use (the controller then also samples its forces less often;
     for the SHC ones that changes the network's own integration, so this is for the sine)."""
-    print(f"\nControl period = step ({config}, {duration} s, damper c = 0; mean +- sd over {n} starts 0.1 um apart):\n")
+    print(f"\nControl period = step ({config}, {duration} s, damper c = {damping:g}; mean +- sd over {n} starts 0.1 um apart):\n")
     print("| period | speed mm/s | slip loss J | COM speed in the narrowing mm/s | speed vs 1 ms | slip vs 1 ms "
           "| narrowing speed vs 1 ms | numerical / actuator work (worst) |")
     print("|---|---|---|---|---|---|---|---|")
     ref = None
     for period in [1e-3, 2e-3, 4e-3, 8e-3, 1.6e-2]:
         runs = ensemble(wormtune, config, {"sim.control_dt_s": period, "sim.dt_max_s": period,
-                                           "sim.event_dt_s": period, "sim.duration_s": duration}, n)
+                                           "sim.event_dt_s": period, "output.every_s": period, "sim.duration_s": duration,
+                                           "body.damping_Ns_per_m": damping}, n)
         ref = ref or runs  # the first row, the default 1 ms
         print(f"| {period * 1e3:g} ms | {fmt(runs, 'speed_mps', 1e3, 1)} | {fmt(runs, 'slip_loss_J', 1.0, 3)} "
               f"| {fmt(runs, 'speed_narrowing_mps', 1e3, 1)} | {vs(runs, ref, 'speed_mps')} "
@@ -119,9 +123,10 @@ def main():
     p.add_argument("--config", default="configs/paper_sine_narrowing.yaml")
     p.add_argument("--duration", type=float, default=8.0)
     p.add_argument("--ensemble", type=int, default=8, help="runs per row, starts 0.1 um apart (default 8)")
+    p.add_argument("--damping", type=float, default=0.1, help="damper of the step and period tables, N s/m (default 0.1)")
     args = p.parse_args()
-    step_table(args.wormtune, args.config, args.duration, args.ensemble)
-    period_table(args.wormtune, args.config, args.duration, args.ensemble)
+    step_table(args.wormtune, args.config, args.duration, args.ensemble, args.damping)
+    period_table(args.wormtune, args.config, args.duration, args.ensemble, args.damping)
     damping_table(args.wormtune, args.config, args.duration, args.ensemble)
 
 

@@ -5,7 +5,7 @@ body:
   link_length_m: 0.04
   spring_K_N: 13
   torsion_k_Nm_per_rad: 1
-  damping_Ns_per_m: 0
+  damping_Ns_per_m: 0.1
   initial_length_m: 0.04
   start_m: 1.6999999999999998e-06
 friction:
