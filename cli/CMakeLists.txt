@@ -34,6 +34,29 @@ add_cli_test(set_unknown_key CONFIG_YAML "seed: 7"
 add_cli_test(set_bad_value CONFIG_YAML "seed: 7"
              ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out --set sim.duration_s=soon EXIT 2
              STDERR "sim\\.duration_s")
+# A run writes its files; rerunning its config.resolved.yaml is the same run, bit for bit
+# (a fixture: the second test needs the first's output).
+add_cli_test(simulate_run CONFIG_YAML "controller: {type: shc_feedback}\nsim: {duration_s: 0.5}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0
+             STDOUT "status +ok" "results +.*out")
+set_tests_properties(cli_simulate_run PROPERTIES FIXTURES_SETUP simulate_run)
+add_test(NAME cli_simulate_rerun_is_the_same_run
+         COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune>
+                 -DRUN_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_run/out
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_rerun
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_run.cmake)
+set_tests_properties(cli_simulate_rerun_is_the_same_run PROPERTIES FIXTURES_REQUIRED simulate_run)
+# A run that fails exits with 3, says why, and still writes its summary with the reason.
+add_cli_test(simulate_failure
+             CONFIG_YAML "controller: {sine: {amplitude_N: 1000, clip_N: 1000, ramp_s: 0}}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 3
+             STDOUT "status +length_limit" STDERR "simulation failed \\(length_limit\\): a segment was driven")
+set_tests_properties(cli_simulate_failure PROPERTIES FIXTURES_SETUP simulate_failure)
+add_test(NAME cli_simulate_failure_summary
+         COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_failure/out/summary.json)
+set_tests_properties(cli_simulate_failure_summary PROPERTIES
+                     FIXTURES_REQUIRED simulate_failure
+                     PASS_REGULAR_EXPRESSION "\"status\": \"length_limit\"")
 # B and C need whole SHC waves of at least 4 segments: a config error, before any run.
 add_cli_test(simulate_shc_partial_wave CONFIG_YAML "body: {segments: 7}\ncontroller: {type: shc}"
              ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
