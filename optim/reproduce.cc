@@ -68,7 +68,8 @@ class PlanReader {
     for (const auto& entry : map) {
       const std::string name = entry.first.IsScalar() ? entry.first.Scalar() : "?";
       if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-        fail(at(entry.first), prefix + name, "unknown key; allowed here: " + join(allowed));
+        const std::string where = prefix.empty() ? "at the top" : "in " + prefix.substr(0, prefix.size() - 1);
+        fail(at(entry.first), prefix + name, "unknown key; allowed " + where + ": " + join(allowed));
       }
       if (!seen.insert(name).second) fail(at(entry.first), prefix + name, "duplicate key");
     }

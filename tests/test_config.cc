@@ -176,8 +176,20 @@ TEST(Config, UnknownKeysAtAnyDepthWithSuggestions) {
       {"body: {segmnts: 12}", "body.segmnts", "did you mean 'body.segments'"},
       {"controller: {sine: {amplitude: 1}}", "controller.sine.amplitude",
        "did you mean 'controller.sine.amplitude_N'"},
-      {"controller: {shc: {alpha: 1}}", "controller.shc.alpha", "allowed here: alpha_per_s, gamma"},
+      {"controller: {shc: {alpha: 1}}", "controller.shc.alpha", "allowed in controller.shc: alpha_per_s, gamma"},
+      {"colour: red", "colour", "allowed at the top: seed, body"},
   });
+}
+
+TEST(Config, SetNamesTheUnknownPartAndExplainsListEntries) {
+  // An unknown section lists the keys allowed where it went wrong, not an empty list.
+  EXPECT_THAT(error_of("seed: 1", {"Sim.duration_s=1"}),
+              AllOf(HasSubstr("--set Sim.duration_s=1"), HasSubstr("did you mean 'sim.duration_s'"),
+                    HasSubstr("allowed at the top: seed, body")));
+  EXPECT_THAT(error_of("seed: 1", {"sim.durration_s=1"}), HasSubstr("allowed in sim: duration_s"));
+  EXPECT_THAT(error_of("seed: 1", {"pipe.narrowings[0].start_m=0.5"}),
+              AllOf(HasSubstr("pipe.narrowings[0].start_m"), HasSubstr("list entries cannot be set one by one"),
+                    HasSubstr("--set 'pipe.narrowings=[{")));
 }
 
 TEST(Config, UnknownKeyFarFromAnyKnownOneHasNoSuggestion) {

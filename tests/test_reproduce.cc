@@ -165,7 +165,7 @@ TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
   const std::vector<Case> cases = {
       {"bases: {}\nruns: [{name: a}]\n", "plan.yaml:1", "bases", "unknown key"},
       {"runs:\n  - name: a\n    contoller: {}\n", "plan.yaml:3", "runs[0].contoller",
-       "allowed here"},
+       "allowed in runs[0]: name"},
       // Inside base, parse_config's own checks, at the plan's lines.
       {"seeds: [1]\nbase:\n  seed: 2\n  body:\n    segmnts: 3\nruns: [{name: a}]\n", "plan.yaml:5",
        "body.segmnts", "unknown key"},

@@ -290,13 +290,18 @@ class KeySet {
     return best;
   }
 
-  // "unknown key (did you mean ...?); allowed here: ..." for `key` (relative to the set).
+  // "unknown key (did you mean ...?); allowed in <section>: ..." for `key` (relative to the set).
+  // The keys allowed are those of the deepest known section the key lies in.
   std::string unknown(const std::string& key, const std::string& prefix) const {
     const std::string near = closest(key);
-    const auto dot = key.rfind('.');
-    const std::string section = dot == std::string::npos ? "" : key.substr(0, dot + 1);
-    return "unknown key" + (near.empty() ? "" : " (did you mean '" + prefix + near + "'?)") +
-           "; allowed here: " + join(children(section));
+    std::string section;
+    for (auto dot = key.find('.'); dot != std::string::npos && is_section(key.substr(0, dot));
+         dot = key.find('.', dot + 1))
+      section = key.substr(0, dot + 1);
+    std::string where = prefix + section;
+    if (!where.empty()) where.pop_back();  // the trailing '.'
+    return "unknown key" + (near.empty() ? "" : " (did you mean '" + prefix + near + "'?)") + "; allowed " +
+           (where.empty() ? "at the top" : "in " + where) + ": " + join(children(section));
   }
 
  private:
@@ -387,6 +392,11 @@ Overrides parse_overrides(std::span<const std::string> texts, const std::string&
     const std::string key = text.substr(0, eq);
     const KeySet& keys = config_keys();
     if (keys.is_section(key)) fail(source.name, key, "is a section; --set its keys one by one");
+    if (const auto bracket = key.find('['); bracket != std::string::npos && keys.is_leaf(key.substr(0, bracket))) {
+      fail(source.name, key,
+           "list entries cannot be set one by one; set the whole list, e.g. --set '" + key.substr(0, bracket) +
+               "=[{start_m: 0.5, length_m: 0.2, min_radius_m: 0.03}]'");
+    }
     if (!keys.is_leaf(key)) fail(source.name, key, keys.unknown(key, ""));
     overrides.insert_or_assign(key, Override{parse_yaml(text.substr(eq + 1), source, key), source});
   }
@@ -754,9 +764,10 @@ void check_relations(const Config& c, const Where& where) {
     const double xbar = b.start_m + (k + 0.5) * b.initial_length_m, diameter = 2.0 * pipe.radius(xbar);
     if (height > diameter * (1.0 + 1e-9)) {
       complain("body.start_m",
-               "puts segment " + std::to_string(k) + " inside the pipe wall: at x = " + format_number(xbar) +
-                   " m its height " + format_number(height) + " m exceeds the pipe's diameter " +
-                   format_number(diameter) + " m (move the body, or lengthen body.initial_length_m)");
+               "puts segment " + std::to_string(k + 1) + " (of 1.." + std::to_string(b.segments) +
+                   ", from the tail) inside the pipe wall: at x = " + format_number(xbar) + " m its height " +
+                   format_number(height) + " m exceeds the pipe's diameter " + format_number(diameter) +
+                   " m (move the body, lengthen body.initial_length_m, or widen the pipe)");
     }
   }
   // Eq. 8 needs whole waves of at least 4 nodes: self, predecessor, successor and an
