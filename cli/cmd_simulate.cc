@@ -27,7 +27,9 @@ struct SimulateArgs {
 
 constexpr const char* kFooter =
     R"(Runs the body under the config's controller in its pipe, from rest, until
-sim.duration_s or until the head leaves the pipe; prints progress, then a short summary.
+sim.duration_s or until the worm leaves the pipe (sim.stop_at_pipe_end: the head out of its
+far end, or the whole body backward out of its entrance); prints progress, then a short
+summary.
 
 Files written to the output directory (each one complete or absent):
   summary.json          the metrics (speeds, energies, cost of transport, forces, solver

@@ -235,6 +235,18 @@ TEST(PhysicsInvariants, ReversingTheWaveReversesTheDirectionOfTravel) {
   EXPECT_NEAR(-vb, vf, 0.05 * vf);
 }
 
+TEST(PhysicsInvariants, AWormCrawlingBackwardStopsOnceItHasLeftThePipeWhole) {
+  // The reversed wave from the pipe's entrance: the run ends when the head has crawled out
+  // backward (x < 0), not at sim.duration_s in the void before the pipe.
+  Config c;
+  c.controller.sine.waves = -2;
+  const wormtune::Run run = simulate(c);
+  ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
+  std::printf("[ measured ] backward crawl out of the entrance: stopped at t = %.3f s\n", run.t_end);
+  EXPECT_LT(run.t_end, 0.75 * c.sim.duration_s);
+  EXPECT_LT(run.ticks.com.back(), -0.5 * c.body.segments * c.body.link_length_m + 0.05);
+}
+
 // Compares a run to its mirror image: x_j(t) - x_j(0) = -(x'_{n-j}(t) - x'_{n-j}(0)).
 double mirror_mismatch(const std::vector<std::vector<double>>& a, const std::vector<std::vector<double>>& b) {
   double worst = 0.0;

@@ -119,7 +119,8 @@ struct SimConfig {
   double dt_min_s = 1e-7;              // below this an unconverged step fails the run
   double control_dt_s = 1e-3;          // controller period (forces held in between)
   double event_dt_s = 1e-3;            // contact events are localised to this step (= dt_max: off)
-  bool stop_at_pipe_end = true;        // stop when the head node leaves the pipe
+  bool stop_at_pipe_end = true;        // stop when the head leaves the pipe's far end, or the
+                                       // whole body has crawled backward out of its entrance
 };
 
 struct OutputConfig {

@@ -148,7 +148,8 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
     if (options.record_series && tick % sample_every == 0)
       run.series.push_back(sample(model, s, t, run.ledger, mean_N, mean_T, force));
     run.t_end = t;
-    const bool out_of_pipe = sim.stop_at_pipe_end && s.x[n] > model.pipe.length();
+    // Out through the far end (the head leaves), or backward out of the entrance (all of it).
+    const bool out_of_pipe = sim.stop_at_pipe_end && (s.x[n] > model.pipe.length() || s.x[n] < 0.0);
     if (tick >= ticks_total || out_of_pipe) break;
     if (options.progress && t >= next_progress) {
       options.progress(t);
