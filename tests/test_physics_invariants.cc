@@ -317,6 +317,7 @@ TEST(PhysicsInvariants, SineWithReversedWaveIsTheExactMirrorWhenThePhasesLineUp)
   // differently, ~1e-15 N; the same indeterminacy tolerance as above).
   Config a = short_trial(3.0);
   a.pipe.length_m = 100.0;
+  a.body.start_m = 2.0;  // room to crawl backward
   a.controller.sine.waves = 12.0 / 13.0;
   a.output.every_s = 1e-3;
   Config b = a;
