@@ -184,15 +184,17 @@ TEST(PhysicsTraps, KineticFrictionAtALandingDoesNotReverseTheSlip) {
 }
 
 TEST(PhysicsTraps, ComplementarityRuleNewContactGetsItsStateFromKineticFriction) {
-  // The complementarity rule: a new contact sticks only if mu_k can hold it. At rest it
-  // sticks; at 0.1 m/s the impact's friction impulse mu_k N dt must stop the body's momentum
-  // for it to stick, which the landing impulse (N ~ 1e3 N over 1 ms) can or cannot do: both
-  // are lawful, but a sliding landing must slide in the direction of motion.
+  // The complementarity rule: a new contact sticks only if mu_k can hold it. The landing's
+  // normal impulse is about 0.089 N s per wall (see the next test), so kinetic friction can
+  // take at most 2 mu_k 0.089 = 0.018 N s of momentum from the middle segment's two nodes
+  // (0.2 kg) within the landing step: their contact point stops, and sticks, below about
+  // 0.09 m/s, and slides on, in its direction of motion, above it.
   int step = -1;
   EXPECT_EQ(landing_mode("complementarity", 0.0, &step), ContactState::impact);
-  const ContactState fast = landing_mode("complementarity", 0.1, &step);
-  std::printf("[ measured ] complementarity rule, landing at 0.1 m/s: mode %d\n", static_cast<int>(fast));
-  EXPECT_TRUE(fast == ContactState::slide_forward || fast == ContactState::impact);
+  EXPECT_EQ(landing_mode("complementarity", 0.05, &step), ContactState::impact);
+  EXPECT_EQ(landing_mode("complementarity", -0.05, &step), ContactState::impact);
+  EXPECT_EQ(landing_mode("complementarity", 0.1, &step), ContactState::slide_forward);
+  EXPECT_EQ(landing_mode("complementarity", -0.1, &step), ContactState::slide_backward);
 }
 
 // ---------------------------------------------------------------------------------------
