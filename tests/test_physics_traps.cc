@@ -141,8 +141,9 @@ ContactState landing_mode(const std::string& rule, double v0, int* landing_step)
 TEST(PhysicsTraps, PaperRuleNewContactMovingFastSlidesInItsDirection) {
   // The paper's rule: a new contact whose point moved more than 1e-4 l0 in the step (4 mm/s
   // at 1 ms) slides in its direction of motion; one at rest sticks. (Between 4 mm/s and about
-  // 2 cm/s the landing's own friction impulse, mu_k N dt with N ~ 90 N, stops the contact
-  // point within the step and it sticks after all: Coulomb-consistent, so not tested here.)
+  // 9 cm/s the landing's own friction impulse, mu_k N dt with N ~ 90 N, stops the contact
+  // point within the step and it sticks after all: Coulomb-consistent, and tested with the
+  // complementarity rule below.)
   int step_fwd = -1, step_bwd = -1, step_rest = -1;
   EXPECT_EQ(landing_mode("paper", +0.1, &step_fwd), ContactState::slide_forward);
   EXPECT_EQ(landing_mode("paper", -0.1, &step_bwd), ContactState::slide_backward);
