@@ -132,6 +132,14 @@ TEST_F(FullTrial, ComplementarityHoldsOverTheNarrowingTrial) {
 // ---------------------------------------------------------------------------------------
 // The discrete gradient conserves energy.
 
+// Off the wall at rest, with unequal lengths (35 and 45 mm in turn) that excite the
+// springs and the torsion.
+BodyState ringing_free_body(const Model& model) {
+  BodyState s = initial_state(model);
+  for (int j = 1; j <= model.n; ++j) s.x[j] = s.x[j - 1] + (j % 2 ? 0.035 : 0.045);
+  return s;
+}
+
 TEST(PhysicsEnergy, FreeBodyConservesEnergyExactly) {
   // Off the wall, unforced, undamped: the implicit-midpoint discrete-gradient step must
   // conserve spring + torsion + kinetic energy up to round-off (backward Euler would lose
@@ -142,8 +150,7 @@ TEST(PhysicsEnergy, FreeBodyConservesEnergyExactly) {
   c.body.damping_Ns_per_m = 0.0;
   const Model model(c);
   Stepper stepper(model);
-  BodyState s = initial_state(model);
-  for (int j = 1; j <= model.n; ++j) s.x[j] = s.x[j - 1] + (j % 2 ? 0.035 : 0.045);
+  BodyState s = ringing_free_body(model);
   const std::vector<double> force(model.n, 0.0);
   const double E0 = body_energy(model, s);
   double com0 = 0.0;
@@ -175,8 +182,7 @@ TEST(PhysicsEnergy, FreeBodyLosesToTheDamperWhatItsEnergyLosesAndNoMore) {
   ASSERT_EQ(c.body.damping_Ns_per_m, 0.1);
   const Model model(c);
   Stepper stepper(model);
-  BodyState s = initial_state(model);
-  for (int j = 1; j <= model.n; ++j) s.x[j] = s.x[j - 1] + (j % 2 ? 0.035 : 0.045);
+  BodyState s = ringing_free_body(model);
   const std::vector<double> force(model.n, 0.0);
   const double E0 = body_energy(model, s);
   double damper = 0.0, worst = 0.0, previous = E0;
