@@ -746,9 +746,9 @@ spread: in the narrowing pipe A's slip loss scatters by about 0.1 J and its spee
 1% over the offsets, while in the straight pipe an offset is a mere translation and A's
 runs agree to round-off. C's feedback passes the body's sensitivity on to the SHC's
 timing: with the same seed, an offset of 0.1-1.9 um alone moves C's slip loss by 0.26 J
-(median over 19 seeds; up to 1.3 J), B's by 0.07 J. The default damper (0.1 N s/m, 2-3%
-of the actuator work) halves that (0.65 J for C without it). Compare controllers on differences larger than their
-standard errors, sd / sqrt(n).
+(median over 19 seeds; up to 1.3 J), B's by 0.07 J. The default damper (0.1 N s/m, 3-7%
+of the actuator work) cuts that by 2.5x (0.65 J for C without it). Compare controllers on
+differences larger than their standard errors, sd / sqrt(n).
 )";
 
 }  // namespace

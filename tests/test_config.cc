@@ -190,6 +190,11 @@ TEST(Config, SetNamesTheUnknownPartAndExplainsListEntries) {
   EXPECT_THAT(error_of("seed: 1", {"pipe.narrowings[0].start_m=0.5"}),
               AllOf(HasSubstr("pipe.narrowings[0].start_m"), HasSubstr("list entries cannot be set one by one"),
                     HasSubstr("--set 'pipe.narrowings=[{")));
+  // The example fits the list: a table is a list of [x_m, r_m] pairs, and it parses.
+  EXPECT_THAT(error_of("seed: 1", {"pipe.table[0]=[0, 0.03]"}),
+              HasSubstr("--set 'pipe.table=[[0, 0.038], [0.7, 0.038], [0.86, 0.027], [1.02, 0.038]]'"));
+  EXPECT_NO_THROW(parse("seed: 1", {"pipe.table=[[0, 0.038], [0.7, 0.038], [0.86, 0.027], [1.02, 0.038]]"}));
+  EXPECT_NO_THROW(parse("seed: 1", {"pipe.narrowings=[{start_m: 0.5, length_m: 0.2, min_radius_m: 0.03}]"}));
 }
 
 TEST(Config, UnknownKeyFarFromAnyKnownOneHasNoSuggestion) {

@@ -247,6 +247,18 @@ TEST(PhysicsInvariants, AWormCrawlingBackwardStopsOnceItHasLeftThePipeWhole) {
   EXPECT_LT(run.ticks.com.back(), -0.5 * c.body.segments * c.body.link_length_m + 0.05);
 }
 
+TEST(PhysicsInvariants, AWormStartingBeforeTheEntranceCrawlsIn) {
+  // A body that starts partly before the pipe (head at -0.12 m) is not "out of the pipe":
+  // it crawls forward into it.
+  Config c;
+  c.body.start_m = -0.6;
+  c.sim.duration_s = 4.0;
+  const wormtune::Run run = simulate(c);
+  ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
+  EXPECT_EQ(run.t_end, c.sim.duration_s);
+  EXPECT_GT(run.ticks.com.back() - run.ticks.com.front(), 0.2);
+}
+
 // Compares a run to its mirror image: x_j(t) - x_j(0) = -(x'_{n-j}(t) - x'_{n-j}(0)).
 double mirror_mismatch(const std::vector<std::vector<double>>& a, const std::vector<std::vector<double>>& b) {
   double worst = 0.0;

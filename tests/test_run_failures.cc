@@ -16,15 +16,16 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 TEST(RunFailures, AFailedRunKeepsItsReasonAndDiagnostics) {
-  // 1000 N from the first tick on crushes a segment within a few steps.
+  // 1000 N from the first tick on crushes a segment against the wall within a few steps.
   Config c;
+  c.body.damping_Ns_per_m = 0.0;  // undamped, but not off the wall: no damper hint
   c.controller.sine.amplitude_N = 1000;
   c.controller.sine.clip_N = 1000;
   c.controller.sine.ramp_s = 0;
   const wormtune::Run run = simulate(c);
   ASSERT_EQ(run.status, RunStatus::length_limit);
   EXPECT_THAT(run.reason, HasSubstr("driven to length 0 or 2 l0 at t = "));
-  EXPECT_THAT(run.reason, Not(HasSubstr("damper")));  // it was pressed against the wall
+  EXPECT_THAT(run.reason, Not(HasSubstr("damper")));
   ASSERT_GT(run.stats.steps, 0);
   EXPECT_GE(run.stats.newton_iterations, run.stats.steps);
   EXPECT_LE(run.stats.newton_iterations, static_cast<long>(run.stats.steps) * run.stats.newton_max);
@@ -43,7 +44,7 @@ TEST(RunFailures, AnUndampedBodyThatCannotTouchTheWallTearsAndIsToldWhy) {
   c.body.damping_Ns_per_m = 0.0;
   const wormtune::Run run = simulate(c);
   ASSERT_EQ(run.status, RunStatus::length_limit);
-  EXPECT_THAT(run.reason, HasSubstr("no segment has touched the wall"));
+  EXPECT_THAT(run.reason, HasSubstr("the pipe is too wide for any segment to touch"));
   EXPECT_THAT(run.reason, HasSubstr("body.damping_Ns_per_m"));
 }
 

@@ -121,6 +121,7 @@ struct SimConfig {
   double event_dt_s = 1e-3;            // contact events are localised to this step (= dt_max: off)
   bool stop_at_pipe_end = true;        // stop when the head leaves the pipe's far end, or the
                                        // whole body has crawled backward out of its entrance
+                                       // (the head back before x = 0, once it has been in)
 };
 
 struct OutputConfig {

@@ -393,9 +393,11 @@ Overrides parse_overrides(std::span<const std::string> texts, const std::string&
     const KeySet& keys = config_keys();
     if (keys.is_section(key)) fail(source.name, key, "is a section; --set its keys one by one");
     if (const auto bracket = key.find('['); bracket != std::string::npos && keys.is_leaf(key.substr(0, bracket))) {
+      const std::string list = key.substr(0, bracket);
+      const std::string example = list == "pipe.table" ? "[[0, 0.038], [0.7, 0.038], [0.86, 0.027], [1.02, 0.038]]"
+                                                       : "[{start_m: 0.5, length_m: 0.2, min_radius_m: 0.03}]";
       fail(source.name, key,
-           "list entries cannot be set one by one; set the whole list, e.g. --set '" + key.substr(0, bracket) +
-               "=[{start_m: 0.5, length_m: 0.2, min_radius_m: 0.03}]'");
+           "list entries cannot be set one by one; set the whole list, e.g. --set '" + list + "=" + example + "'");
     }
     if (!keys.is_leaf(key)) fail(source.name, key, keys.unknown(key, ""));
     overrides.insert_or_assign(key, Override{parse_yaml(text.substr(eq + 1), source, key), source});

@@ -8,6 +8,8 @@ namespace wormtune {
 
 namespace {
 constexpr double two_pi = 2.0 * std::numbers::pi;
+// A raised cosine sampled this finely is within 2e-5 of its depth of its extreme.
+constexpr int kSamplesPerPiece = 512;
 }
 
 PipeConfig paper_narrowing_pipe() {
@@ -27,43 +29,62 @@ Pipe::Pipe(const PipeConfig& config)
     const double depth = 0.5 * (base_radius_ - nw.min_radius_m), w = two_pi / nw.length_m;
     narrowings_.push_back({nw, depth, depth * w, depth * w * w});
   }
-  features_ = table_.empty() ? narrower_stretches_of_narrowings() : narrower_stretches_of_table();
+  features_ = narrower_stretches();
 }
 
-// A raised-cosine narrowing is below the base radius on its whole open interval.
-std::vector<std::array<double, 2>> Pipe::narrower_stretches_of_narrowings() const {
-  std::vector<std::array<double, 2>> stretches;
-  for (const Shape& sh : narrowings_)
-    if (sh.depth > 0.0) stretches.push_back({sh.nw.start_m, sh.nw.start_m + sh.nw.length_m});
-  return merged(std::move(stretches));
-}
-
-// Each linear piece (and the constant one beyond the last row) is below the entrance radius
-// on an interval ending where it crosses that radius.
-std::vector<std::array<double, 2>> Pipe::narrower_stretches_of_table() const {
-  const double entrance = radius(0.0);
-  std::vector<std::array<double, 2>> stretches;
-  for (std::size_t i = 0; i + 1 < table_.size(); ++i) {
-    const auto [x0, r0] = table_[i];
-    const auto [x1, r1] = table_[i + 1];
-    if (r0 >= entrance && r1 >= entrance) continue;
-    const auto crossing = [&] { return x0 + (entrance - r0) / (r1 - r0) * (x1 - x0); };
-    stretches.push_back({r0 < entrance ? x0 : crossing(), r1 < entrance ? x1 : crossing()});
+// The profile's breakpoints within [lo, hi], both ends included: between two of them r(x)
+// is linear (a table) or a sum of at most one period of each raised cosine.
+std::vector<double> Pipe::pieces(double lo, double hi) const {
+  std::vector<double> xs{lo, hi};
+  for (const auto& row : table_) xs.push_back(row[0]);
+  for (const Shape& sh : narrowings_) {
+    xs.push_back(sh.nw.start_m);
+    xs.push_back(sh.nw.start_m + sh.nw.length_m);
   }
-  if (table_.back()[1] < entrance) stretches.push_back({table_.back()[0], std::max(length_, table_.back()[0])});
-  return merged(std::move(stretches));
+  std::erase_if(xs, [&](double x) { return x < lo || x > hi; });
+  std::sort(xs.begin(), xs.end());
+  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+  return xs;
 }
 
-std::vector<std::array<double, 2>> Pipe::merged(std::vector<std::array<double, 2>> stretches) {
-  std::sort(stretches.begin(), stretches.end());
-  std::vector<std::array<double, 2>> out;
-  for (const auto& st : stretches) {
-    if (!out.empty() && st[0] <= out.back()[1])
-      out.back()[1] = std::max(out.back()[1], st[1]);
-    else
-      out.push_back(st);
+// Samples each piece finely enough for a raised cosine (a piece holds at most one period of
+// each) and places every crossing of the entrance radius by bisection, to round-off.
+std::vector<std::array<double, 2>> Pipe::narrower_stretches() const {
+  // Narrower by more than round-off: a narrowing and a widening that cancel make none.
+  const double entrance = radius(0.0), below = entrance * (1.0 - 1e-12);
+  const auto narrower = [&](double x) { return radius(x) < below; };
+  const auto crossing = [&](double a, double b) {  // narrower(a) != narrower(b)
+    const bool at_a = narrower(a);
+    for (int i = 0; i < 200 && a < b; ++i) {
+      const double m = 0.5 * (a + b);
+      if (m <= a || m >= b) break;
+      (narrower(m) == at_a ? a : b) = m;
+    }
+    return b;
+  };
+  std::vector<std::array<double, 2>> stretches;
+  const std::vector<double> xs = pieces(0.0, length_);
+  bool inside = narrower(0.0);
+  double begin = 0.0, previous = 0.0;
+  for (std::size_t p = 0; p + 1 < xs.size(); ++p) {
+    for (int i = 1; i <= kSamplesPerPiece; ++i) {
+      const double x = xs[p] + (xs[p + 1] - xs[p]) * i / kSamplesPerPiece;
+      if (narrower(x) != inside) {
+        // A crossing at a breakpoint (a narrowing's edge) is that breakpoint: a raised cosine
+        // leaves its base radius tangentially, so r(x) stays within the 1e-12 for ~1e-6 of
+        // its length inside the edge, and the bisection stops there.
+        double at = crossing(previous, x);
+        for (const double edge : {xs[p], xs[p + 1]})
+          if (std::abs(at - edge) <= 1e-4 * (xs[p + 1] - xs[p])) at = edge;
+        if (inside) stretches.push_back({begin, at});
+        begin = at;
+        inside = !inside;
+      }
+      previous = x;
+    }
   }
-  return out;
+  if (inside) stretches.push_back({begin, length_});
+  return stretches;
 }
 
 // Raised cosine: r = r0 - (r0 - rmin)(1 - cos(2 pi (x - a)/L))/2 on [a, a + L] (MODEL.md 3);
@@ -91,22 +112,20 @@ Jet Pipe::jet(double x) const {
 }
 
 std::array<double, 2> Pipe::narrowest() const {
+  double lo = 0.0, hi = length_;
+  for (const Shape& sh : narrowings_) {
+    lo = std::min(lo, sh.nw.start_m);
+    hi = std::max(hi, sh.nw.start_m + sh.nw.length_m);
+  }
   std::array<double, 2> best{0.0, radius(0.0)};
   auto consider = [&](double x) {
-    if (x < 0.0 || x > length_) return;
     const double r = radius(x);
     if (r < best[1]) best = {x, r};
   };
-  consider(length_);
-  if (!table_.empty()) {
-    for (const auto& row : table_) consider(row[0]);
-    return best;
-  }
-  constexpr int samples = 4096;  // a raised cosine sampled this finely is within 1e-6 of its depth
-  for (const Shape& sh : narrowings_) {
-    consider(sh.nw.start_m + 0.5 * sh.nw.length_m);
-    for (int i = 1; i < samples; ++i) consider(sh.nw.start_m + sh.nw.length_m * i / samples);
-  }
+  for (const Shape& sh : narrowings_) consider(sh.nw.start_m + 0.5 * sh.nw.length_m);
+  const std::vector<double> xs = pieces(lo, hi);
+  for (std::size_t p = 0; p + 1 < xs.size(); ++p)
+    for (int i = 0; i <= kSamplesPerPiece; ++i) consider(xs[p] + (xs[p + 1] - xs[p]) * i / kSamplesPerPiece);
   return best;
 }
 

@@ -17,12 +17,13 @@ class Pipe {
   double radius(double x) const { return jet(x).value; }
   double slope(double x) const { return jet(x).d1; }
   double length() const { return length_; }
-  // The narrowest place in [0, length]: {x, r(x)}. Exact for a table and a single
-  // narrowing; where narrowings overlap, their sum's minimum to a 1e-6 relative sampling.
+  // The narrowest place of the profile, over [0, length] and any narrowing beyond it:
+  // {x, r(x)}. Exact for a table and a single narrowing; where narrowings overlap, their
+  // sum's minimum to within 2e-5 of their depth.
   std::array<double, 2> narrowest() const;
-  // [start, end] of every stretch where the pipe is narrower than at its entrance (x = 0),
-  // in order, overlapping ones merged: the narrowings of either kind of profile, not the
-  // widenings. Empty for a pipe that is nowhere narrower.
+  // [start, end] of every stretch of [0, length] where the pipe is narrower than at its
+  // entrance r(0), in order: the narrowings of either kind of profile, not the widenings
+  // (a narrowing inside a wider widening is none). Empty for a pipe nowhere narrower.
   const std::vector<std::array<double, 2>>& features() const { return features_; }
 
  private:
@@ -37,9 +38,8 @@ class Pipe {
   std::vector<Shape> narrowings_;
   std::vector<std::array<double, 2>> table_;  // piecewise-linear profile if not empty
   std::vector<std::array<double, 2>> features_;
-  std::vector<std::array<double, 2>> narrower_stretches_of_narrowings() const;
-  std::vector<std::array<double, 2>> narrower_stretches_of_table() const;
-  static std::vector<std::array<double, 2>> merged(std::vector<std::array<double, 2>> stretches);
+  std::vector<double> pieces(double lo, double hi) const;
+  std::vector<std::array<double, 2>> narrower_stretches() const;
 };
 
 // The paper's 1.6 m test pipe: 38 mm, a raised-cosine narrowing to 27 mm on [0.7, 1.016].

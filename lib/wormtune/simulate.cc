@@ -75,7 +75,8 @@ Sample sample(const Model& model, const BodyState& s, double t, const EnergyLedg
   return out;
 }
 
-// `free_and_undamped`: no segment has touched the wall, and the body has no damper.
+// `free_and_undamped`: the pipe is too wide for any segment to touch, and the body has no
+// damper.
 std::string describe_failure(const StepResult& r, double t, double dt, bool free_and_undamped) {
   std::string what = r.outcome == StepResult::Outcome::length_limit
                          ? "a segment was driven to length 0 or 2 l0"
@@ -83,17 +84,19 @@ std::string describe_failure(const StepResult& r, double t, double dt, bool free
   char where[96];
   std::snprintf(where, sizeof where, " at t = %.6f s, even with the smallest step dt = %.3g s", t, dt);
   const std::string why =
-      free_and_undamped ? "; no segment has touched the wall, and with body.damping_Ns_per_m = 0 nothing "
-                          "dissipates the actuators' work off it, so the free body's oscillation grew "
-                          "until a rhombus was pressed flat (a small damper, e.g. 0.1 N s/m, prevents it)"
-                        : "";
+      free_and_undamped && r.outcome == StepResult::Outcome::length_limit
+          ? "; the pipe is too wide for any segment to touch, and with body.damping_Ns_per_m = 0 "
+            "nothing off the wall dissipates the actuators' work: the free body's motion grows until a "
+            "rhombus is pressed flat (a small damper, e.g. 0.1 N s/m, prevents that)"
+          : "";
   return what + where + why;
 }
 
 }  // namespace
 
 long sample_every_ticks(const Config& config) {
-  return std::max(1L, std::lround(config.output.every_s / config.sim.control_dt_s));
+  const double periods = std::min(config.output.every_s / config.sim.control_dt_s, 1e15);  // no overflow
+  return std::max(1L, std::lround(periods));
 }
 
 Run simulate(const Model& model, const Config& config, Controller& controller,
@@ -111,6 +114,7 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
   run.ticks.reserve(ticks_total);
   Stepper stepper(model);
   BodyState s = initial_state(model);
+  bool head_was_inside = false;
   std::vector<double> force(n, 0.0), mean_N(n, 0.0), mean_T(n, 0.0), shift(n, 0.0), xbar_tick(n);
   std::vector<double> lengths(n);
   for (int k = 0; k < n; ++k) xbar_tick[k] = 0.5 * (s.x[k] + s.x[k + 1]);
@@ -148,8 +152,11 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
     if (options.record_series && tick % sample_every == 0)
       run.series.push_back(sample(model, s, t, run.ledger, mean_N, mean_T, force));
     run.t_end = t;
-    // Out through the far end (the head leaves), or backward out of the entrance (all of it).
-    const bool out_of_pipe = sim.stop_at_pipe_end && (s.x[n] > model.pipe.length() || s.x[n] < 0.0);
+    // Out through the far end (the head leaves), or backward out of the entrance whole (the
+    // head back before it, once it has been in: a body may start before the pipe).
+    head_was_inside = head_was_inside || s.x[n] >= 0.0;
+    const bool out_of_pipe =
+        sim.stop_at_pipe_end && (s.x[n] > model.pipe.length() || (head_was_inside && s.x[n] < 0.0));
     if (tick >= ticks_total || out_of_pipe) break;
     if (options.progress && t >= next_progress) {
       options.progress(t);
@@ -170,9 +177,9 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
         if (level == clock.finest) {
           run.status = r.outcome == StepResult::Outcome::length_limit ? RunStatus::length_limit
                                                                       : RunStatus::solver_failure;
-          const bool touched = std::any_of(run.ticks.mean_normal.begin(), run.ticks.mean_normal.end(),
-                                           [](double N) { return N != 0.0; });
-          run.reason = describe_failure(r, t + pos * unit, dt, !touched && model.c_damper == 0.0);
+          // Even a fully compressed rhombus (height 2 l0) stays off the narrowest wall.
+          const bool untouchable = model.l0 < model.pipe.narrowest()[1];
+          run.reason = describe_failure(r, t + pos * unit, dt, untouchable && model.c_damper == 0.0);
           return finish();
         }
         ++level;
