@@ -57,6 +57,12 @@ add_test(NAME cli_simulate_failure_summary
 set_tests_properties(cli_simulate_failure_summary PROPERTIES
                      FIXTURES_REQUIRED simulate_failure
                      PASS_REGULAR_EXPRESSION "\"status\": \"length_limit\"")
+# Samples are taken at control ticks: an interval that is not a whole number of periods is
+# rounded, and simulate says so.
+add_cli_test(simulate_every_s_rounded
+             CONFIG_YAML "sim: {duration_s: 0.05, control_dt_s: 0.003}\noutput: {every_s: 0.01}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0
+             STDERR "note: output\\.every_s = 0\\.01 s is not a whole number of control periods.*every 0\\.009 s")
 # B and C need whole SHC waves of at least 4 segments: a config error, before any run.
 add_cli_test(simulate_shc_partial_wave CONFIG_YAML "body: {segments: 7}\ncontroller: {type: shc}"
              ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
