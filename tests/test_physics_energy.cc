@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "wormtune/config.h"
@@ -268,7 +269,15 @@ struct Dissipation {
 
 // The default worm in the straight pipe under the paper's sine, stepped by hand so that a
 // test can look at every step (the controller acts every 1 ms).
+// The paper's narrowing pipe with the body starting 0.25 m in, on its approach.
+Config narrowing_from_its_approach(double duration) {
+  Config c = trial(true, duration, 1e-3);
+  c.body.start_m = 0.25;
+  return c;
+}
+
 struct SineDrive {
+  explicit SineDrive(Config config = {}) : c(std::move(config)) {}
   Config c;
   Model model{c};
   Stepper stepper{model};
@@ -375,14 +384,10 @@ bool advance(Stepper& stepper, BodyState& s, std::span<const double> force, doub
 }
 
 TEST(PhysicsContactLaws, EveryStepOfANarrowingRunSatisfiesSignoriniAndCoulomb) {
-  Config c = trial(true, 6.0, 1e-3);
-  c.body.start_m = 0.25;  // through the converging and most of the diverging part in 6 s
-  ASSERT_NO_THROW(validate(c, "this test"));
-  const Model model(c);
-  Stepper stepper(model);
-  SineController controller(c.controller.sine, model.n);
-  BodyState s = initial_state(model);
-  std::vector<double> force(model.n);
+  SineDrive w(narrowing_from_its_approach(6.0));  // the converging and most of the diverging part
+  ASSERT_NO_THROW(validate(w.c, "this test"));
+  const Model& model = w.model;
+  BodyState& s = w.s;
   const Pipe& pipe = model.pipe;
   // Gaps in l0 (the solver closes them to ~1e-12 l0); forces relative to K as the solver's
   // complementarity_tolerance; the stick compliance lets a contact point give by 1e-10 m/N.
@@ -391,11 +396,10 @@ TEST(PhysicsContactLaws, EveryStepOfANarrowingRunSatisfiesSignoriniAndCoulomb) {
   long checked[5] = {0, 0, 0, 0, 0}, halved = 0;
   double max_slope = 0.0;
   for (int tick = 0; tick < 6000; ++tick) {
-    ControlInput in;
-    in.t = tick * 1e-3;
-    controller.tick(in, force);
+    w.tick(tick);
+    const double t = tick * 1e-3;
     const BodyState s0 = s;
-    const bool single = advance(stepper, s, force, 1e-3);
+    const bool single = advance(w.stepper, s, w.force, 1e-3);
     if (HasFatalFailure()) return;
     halved += !single;
     for (int k = 0; k < model.n; ++k) {
@@ -405,7 +409,7 @@ TEST(PhysicsContactLaws, EveryStepOfANarrowingRunSatisfiesSignoriniAndCoulomb) {
       const double cone = std::sqrt(1.0 + std::pow(pipe.slope(xbar0), 2));
       const ContactState m = s.mode[k];
       ++checked[static_cast<int>(m)];
-      SCOPED_TRACE(::testing::Message() << "t = " << in.t << ", segment " << k << ", mode " << static_cast<int>(m));
+      SCOPED_TRACE(::testing::Message() << "t = " << t << ", segment " << k << ", mode " << static_cast<int>(m));
       if (!on_wall(m)) {
         ASSERT_GE(gap, -gap_tol);
         continue;
@@ -440,26 +444,18 @@ TEST(PhysicsContactLaws, EveryStepOfANarrowingRunSatisfiesSignoriniAndCoulomb) {
 // scale; a series missing its linear term would be off by ~1e-8 of K l0; the quadratic term
 // matters only for last corrections near the series' bound, larger than seen here).
 TEST(PhysicsEnergy, EndOfStepValuesAreTheLawsAtTheCommittedPositions) {
-  Config c = trial(true, 3.0, 1e-3);
-  c.body.start_m = 0.25;
-  ASSERT_NO_THROW(validate(c, "this test"));
-  const Model model(c);
-  Stepper stepper(model);
-  SineController controller(c.controller.sine, model.n);
-  BodyState s = initial_state(model);
-  std::vector<double> force(model.n);
+  SineDrive w(narrowing_from_its_approach(3.0));
+  ASSERT_NO_THROW(validate(w.c, "this test"));
   double worst = 0.0;
   long carried = 0, segment_steps = 0;
   for (int tick = 0; tick < 3000; ++tick) {
-    ControlInput in;
-    in.t = tick * 1e-3;
-    controller.tick(in, force);
-    const StepResult r = stepper.step(s, force, 1e-3);
-    ASSERT_EQ(r.outcome, StepResult::Outcome::accepted) << "t = " << in.t;
-    const Stepper::EndValuesCheck check = stepper.end_values_check();
+    w.tick(tick);
+    const StepResult r = w.stepper.step(w.s, w.force, 1e-3);
+    ASSERT_EQ(r.outcome, StepResult::Outcome::accepted) << "t = " << tick * 1e-3;
+    const Stepper::EndValuesCheck check = w.stepper.end_values_check();
     worst = std::max(worst, check.worst);
     carried += check.carried;
-    segment_steps += model.n;
+    segment_steps += w.model.n;
   }
   std::printf("[ measured ] end-of-step values: worst %.2e of each law's scale; %ld of %ld carried\n",
               worst, carried, segment_steps);
