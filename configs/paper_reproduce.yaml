@@ -3,7 +3,8 @@
 # the same plan). SI units; each key's unit is in its name.
 #
 #   base:  the config every run starts from (the keys of configs/*.yaml), except pipe:
-#          each entry names its pipes. Keys left out keep their defaults (the paper's).
+#          each entry names its pipes. Keys left out keep their defaults (the paper's values,
+#          and the small default damper of README, "Damping").
 #   seeds: the noise-driven controllers (the SHC ones, B and C) run once per seed.
 #   start_offset_m: the k-th seed's runs (k = 0, 1, ...) start k * start_offset_m further
 #          along the pipe, and every controller runs once per seed, the sine too. The
