@@ -756,7 +756,9 @@ differences larger than their standard errors, sd / sqrt(n).
 // ---- Plans ------------------------------------------------------------------------------
 
 Plan default_plan() {
-  Plan plan;  // base: config.h's defaults: the paper's body (with the default damper), friction, contact rule and times
+  // base: config.h's defaults, the paper's body (with the default damper), friction,
+  // contact rule and times.
+  Plan plan;
   // Over 20 seeds the mean slip loss of B and of C is known to about 0.1 J: five seeds left
   // C's 0.5 J spread undecided against B.
   plan.seeds = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20};
