@@ -8,7 +8,7 @@ namespace wormtune {
 
 namespace {
 constexpr double two_pi = 2.0 * std::numbers::pi;
-// A raised cosine sampled this finely is within 2e-5 of its depth of its extreme.
+// Samples this fine come within 1e-5 of a raised cosine's depth of its extreme.
 constexpr int kSamplesPerPiece = 512;
 }
 

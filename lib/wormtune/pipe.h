@@ -19,7 +19,7 @@ class Pipe {
   double length() const { return length_; }
   // The narrowest place of the profile, over [0, length] and any narrowing beyond it:
   // {x, r(x)}. Exact for a table and a single narrowing; where narrowings overlap, their
-  // sum's minimum to within 2e-5 of their depth.
+  // sum's minimum to within 1e-5 of their depth.
   std::array<double, 2> narrowest() const;
   // [start, end] of every stretch of [0, length] where the pipe is narrower than at its
   // entrance r(0), in order: the narrowings of either kind of profile, not the widenings

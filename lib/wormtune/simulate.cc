@@ -75,16 +75,16 @@ Sample sample(const Model& model, const BodyState& s, double t, const EnergyLedg
   return out;
 }
 
-// `free_and_undamped`: the pipe is too wide for any segment to touch, and the body has no
-// damper.
-std::string describe_failure(const StepResult& r, double t, double dt, bool free_and_undamped) {
+// `torn_in_free_air`: an undamped body, in a pipe too wide for any segment to touch, was
+// driven to a length limit.
+std::string describe_failure(const StepResult& r, double t, double dt, bool torn_in_free_air) {
   std::string what = r.outcome == StepResult::Outcome::length_limit
                          ? "a segment was driven to length 0 or 2 l0"
                          : "the contact step did not converge";
   char where[96];
   std::snprintf(where, sizeof where, " at t = %.6f s, even with the smallest step dt = %.3g s", t, dt);
   const std::string why =
-      free_and_undamped && r.outcome == StepResult::Outcome::length_limit
+      torn_in_free_air
           ? "; the pipe is too wide for any segment to touch, and with body.damping_Ns_per_m = 0 "
             "nothing off the wall dissipates the actuators' work: the free body's motion grows until a "
             "rhombus is pressed flat (a small damper, e.g. 0.1 N s/m, prevents that)"
@@ -178,8 +178,9 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
           run.status = r.outcome == StepResult::Outcome::length_limit ? RunStatus::length_limit
                                                                       : RunStatus::solver_failure;
           // Even a fully compressed rhombus (height 2 l0) stays off the narrowest wall.
-          const bool untouchable = model.l0 < model.pipe.narrowest()[1];
-          run.reason = describe_failure(r, t + pos * unit, dt, untouchable && model.c_damper == 0.0);
+          const bool torn_in_free_air = r.outcome == StepResult::Outcome::length_limit &&
+                                        model.c_damper == 0.0 && model.l0 < model.pipe.narrowest()[1];
+          run.reason = describe_failure(r, t + pos * unit, dt, torn_in_free_air);
           return finish();
         }
         ++level;
