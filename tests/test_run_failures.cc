@@ -38,10 +38,15 @@ TEST(RunFailures, AFailedRunKeepsItsReasonAndDiagnostics) {
 
 TEST(RunFailures, AnUndampedBodyThatCannotTouchTheWallTearsAndIsToldWhy) {
   // Off the wall nothing dissipates: the undamped body's oscillation, fed by every tick's
-  // force change, grows until a rhombus is pressed flat (about 10 s into the default trial).
+  // force change, grows until a rhombus is pressed flat. Under the paper's sine its kinetic
+  // energy reaches 10 J within 10 s, and when a rhombus goes flat is chaotic (9.7 s at
+  // 0.5.0, not within 30 s at 0.6.0); driven six times harder it tears within a few seconds
+  // (1.4 s at 0.5.0, 2.9 s at 0.6.0).
   Config c;
   c.pipe.radius_m = 0.05;
   c.body.damping_Ns_per_m = 0.0;
+  c.controller.sine.amplitude_N = 330.0;
+  c.controller.sine.clip_N = 300.0;
   const wormtune::Run run = simulate(c);
   ASSERT_EQ(run.status, RunStatus::length_limit);
   EXPECT_THAT(run.reason, HasSubstr("the pipe is too wide for any segment to touch"));

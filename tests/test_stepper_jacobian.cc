@@ -89,6 +89,26 @@ TEST(StepperJacobian, MatchesFiniteDifferencesOnTheSecantBranch) { expect_jacobi
 
 TEST(StepperJacobian, MatchesFiniteDifferencesOnTheExpansionBranch) { expect_jacobian_matches(1e-9); }
 
+// Chebyshev's second-order term against second differences of the residual along the
+// Newton step, scaled to 1e-5 m: the differences' own errors are the third-order terms,
+// ~(1e-5 m / 0.01 m) of the second, and round-off, ~1e-13 of the term. The term neglects
+// the wall's third derivative, and takes f''/3 for the secants' second derivative where a
+// length changed by less than 1e-3 of its distance to the laws' singular ends (the
+// probe's changes are ~1e-5 m). Measured: 6e-6 at worst. Leaving out a term shows as
+// 1e-2 (the torsion's cross term, the smallest) to O(1).
+TEST(StepperJacobian, SecondOrderTermMatchesSecondDifferences) {
+  const Model model(narrowing_body());
+  for (double x_start : {0.62, 0.75, 0.86}) {
+    for (double dt : {1e-3, 2.5e-4}) {
+      Probe p = make_probe(model, 1e-4, x_start);
+      Stepper stepper(model);
+      const double m = stepper.second_order_mismatch(p.state, p.force, dt, p.u, p.N, p.T, 1e-5);
+      std::printf("[ measured ] second-order mismatch, start %.2f m, dt %.2g s: %.3e\n", x_start, dt, m);
+      EXPECT_LT(m, 1e-4) << "start " << x_start << ", dt " << dt;
+    }
+  }
+}
+
 TEST(StepperJacobian, ProbesCoverEveryModeOnSlopedWalls) {
   // Guards the two tests above against a probe that silently stopped testing anything.
   const Model model(narrowing_body());

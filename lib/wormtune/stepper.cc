@@ -52,7 +52,8 @@ Stepper::Stepper(const Model& model)
       u_(n_ + 1), v1_(n_ + 1), N_(n_), T_(n_), mode_(n_), anchor_(n_), fresh_(n_), tries_(n_), mask_(n_), active_(3 * n_ + 1, 1),
       residual_(3 * n_ + 1), delta_(3 * n_ + 1),
       start_(n_), end_(n_), x1_(n_ + 1), end_x_(n_ + 1, std::numeric_limits<double>::quiet_NaN()), vb0s_(n_),
-      l1s_(n_), jets1_(n_), wall1_(n_), theta_mid_(n_ + 1), free_gap1_(n_) {
+      l1s_(n_), jets1_(n_), wall1_(n_), theta_mid_(n_ + 1), secants1_(n_), theta1_(n_ + 1), theta2_(n_ + 1),
+      free_gap1_(n_) {
   proposals_.reserve(n_);  // no allocation in a step
 }
 
@@ -64,24 +65,28 @@ Stepper::SegmentAt Stepper::segment_at(double l, double xbar, const SegmentLaw::
           std::sqrt(1.0 + wall.d1 * wall.d1)};
 }
 
-// Whether Newton's last correction moved segment k's length to l by less than 1e-6 of the
-// length and of the height (the scales of the laws' singular ends, l -> 0 and h -> 0).
+// Whether Newton's last correction moved segment k's length to l by less than 1e-5 of its
+// distance to the laws' singular ends (l -> 0, and l -> 2 l0 where the tan spring and the
+// height's derivatives blow up).
 bool Stepper::carries_to_end(int k, double l) const {
-  return std::abs(l - l1s_[k]) <= 1e-6 * std::min(l, jets1_[k].height.value);
+  return std::abs(l - l1s_[k]) <= 1e-5 * law_.singular_distance(l, l);
 }
 
 // Segment k's laws at its committed length l: then those of the last Newton iterate,
-// carried over that correction by their Taylor series, whose cubic term is below 1e-18 of
-// each value: the evaluation at l to round-off, without its sincos, log and acos (only the
-// values are used; the derivatives are carried one order less). Else evaluated afresh.
+// carried over that correction by their Taylor series to third order, whose quartic term
+// is below 1e-20 of each value: the evaluation at l to round-off, without its sincos, log
+// and acos (only the values are used; the derivatives are carried one order less). Else
+// evaluated afresh.
 SegmentLaw::Jets Stepper::laws_at_end(int k, double l) const {
   if (!carries_to_end(k, l)) return law_.jets(l);
   const SegmentLaw::Jets& at = jets1_[k];
+  const SegmentLaw::Thirds third = law_.thirds(l1s_[k], at);
   const double d = l - l1s_[k];
-  auto carry = [d](const Jet& f) -> Jet {
-    return {f.value + d * (f.d1 + 0.5 * d * f.d2), f.d1 + d * f.d2, f.d2};
+  auto carry = [d](const Jet& f, double f3) -> Jet {
+    return {f.value + d * (f.d1 + 0.5 * d * (f.d2 + d * f3 / 3.0)), f.d1 + d * (f.d2 + 0.5 * d * f3),
+            f.d2 + d * f3};
   };
-  return {carry(at.spring), carry(at.height), carry(at.angle)};
+  return {carry(at.spring, third.spring), carry(at.height, third.height), carry(at.angle, third.angle)};
 }
 
 // Contact modes start as they ended the last step (a new impact now counts as a stick);
@@ -235,6 +240,7 @@ bool Stepper::newton(const BodyState& s0, std::span<const double> force, double 
   const double tol_f =
       1e-9 * model_.K + length_resolution * (2.0 * model_.m / (dt * dt) + 1.0 / stick_compliance);
   double dx_last = 0.0, df_last = 0.0;  // the previous full correction's sizes, 0 if none
+  bool corrected_last = false;           // whether it had Chebyshev's correction
   for (int it = 1; it <= max_newton; ++it) {
     ++r.newton_iterations;
     assemble(s0, force, dt, true);
@@ -244,6 +250,25 @@ bool Stepper::newton(const BodyState& s0, std::span<const double> force, double 
     }
     for (std::size_t i = 0; i < residual_.size(); ++i) delta_[i] = -residual_[i];
     jac_.solve(delta_);
+    // Chebyshev's correction of the Newton step d: -J^-1 (1/2) F''[d, d] (residual_ serves
+    // as its scratch), which makes the iteration converge cubically. Where it is not small
+    // against d, the quadratic model is not to be trusted and the step stays Newton's.
+    // A step within 1000 tolerances needs no correction: Newton's own error after it is far
+    // below them.
+    double nx = 0.0, nf = 0.0, cx = 0.0, cf = 0.0;
+    for (int j = 0; j <= n_; ++j) nx = std::max(nx, std::abs(delta_[ix(j)]));
+    for (int k = 0; k < n_; ++k) nf = std::max({nf, std::abs(delta_[iN(k)]), std::abs(delta_[iT(k)])});
+    bool corrected = false;
+    if (nx > 1e3 * tol_x || nf > 1e3 * tol_f) {
+      second_order(delta_, force, dt, residual_);
+      for (double& ci : residual_) ci = -ci;
+      jac_.solve(residual_);
+      for (int j = 0; j <= n_; ++j) cx = std::max(cx, std::abs(residual_[ix(j)]));
+      for (int k = 0; k < n_; ++k) cf = std::max({cf, std::abs(residual_[iN(k)]), std::abs(residual_[iT(k)])});
+      corrected = cx <= 0.5 * nx && cf <= 0.5 * std::max(nf, tol_f);
+      if (corrected)
+        for (std::size_t i = 0; i < delta_.size(); ++i) delta_[i] += residual_[i];
+    }
     double alpha = 1.0;
     auto admissible = [&](double a) {
       for (int k = 0; k < n_; ++k) {
@@ -258,6 +283,14 @@ bool Stepper::newton(const BodyState& s0, std::span<const double> force, double 
         r.outcome = StepResult::Outcome::length_limit;
         return false;
       }
+    }
+    // How far the step reaches towards the laws' singular ends, relative to each segment's
+    // distance from them: where it is small, the laws' Taylor series converge fast and the
+    // corrections' ratios measure the order of convergence.
+    double reach = 0.0;
+    for (int k = 0; k < n_; ++k) {
+      const double l = length1(k);
+      reach = std::max(reach, std::abs(delta_[ix(k + 1)] - delta_[ix(k)]) / law_.singular_distance(l, l));
     }
     double dx = 0.0, df = 0.0;
     for (int j = 0; j <= n_; ++j) {
@@ -274,18 +307,26 @@ bool Stepper::newton(const BodyState& s0, std::span<const double> force, double 
       return false;
     }
     if (alpha == 1.0 && dx <= tol_x && df <= tol_f) return true;
-    // Converging quadratically, each next correction is about the last one times the
-    // square of its ratio to the one before; the forces also shrink with the positions
-    // (they are set by them through the stiff couplings), so the slower of the two ratios
-    // is taken for them. When both predicted corrections are far inside their tolerances,
-    // one more iteration (a quarter of a step's cost) would change the iterate by less.
-    if (alpha == 1.0 && dx_last > 0.0) {
-      const double cx = (dx / dx_last) * (dx / dx_last);
-      const double cf = df_last > 0.0 ? std::max(cx, (df / df_last) * (df / df_last)) : cx;
+    // Converging with order p (2 for Newton, 3 after two corrected steps in a row), each
+    // next correction is about the last one times its ratio to the one before to the power
+    // p; the forces also shrink with the positions (they are set by them through the stiff
+    // couplings), so the slower of the two ratios is taken for them. When both predicted
+    // corrections are far inside their tolerances, one more iteration (a third of a step's
+    // cost) would change the iterate by less. The ratios, not the correction's own size,
+    // measure the order: where a law's second derivative vanishes (the spring's at l0) the
+    // correction is small but the error is set by the third. They are trusted only for a
+    // step that reaches less than 1e-3 of the way to a singular end: further out a lucky
+    // ratio (after a line search, on a nearly flat rhombus) would stop Newton short.
+    if (alpha == 1.0 && dx_last > 0.0 && reach <= 1e-3) {
+      const bool cubic = corrected && corrected_last;
+      auto power = [cubic](double ratio) { return ratio * ratio * (cubic ? ratio : 1.0); };
+      const double cx = power(dx / dx_last);
+      const double cf = df_last > 0.0 ? std::max(cx, power(df / df_last)) : cx;
       if (dx * cx <= tol_x / 16 && df * cf <= tol_f / 16) return true;
     }
     dx_last = alpha == 1.0 ? dx : 0.0;
     df_last = alpha == 1.0 ? df : 0.0;
+    corrected_last = corrected;
   }
   r.outcome = StepResult::Outcome::not_converged;
   return false;
@@ -323,14 +364,15 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
     theta_mid_[k] = 0.5 * ((start_[k].phi - start_[k - 1].phi) + (jets1_[k].angle.value - jets1_[k - 1].angle.value));
 
   for (int k = 0; k < n_; ++k) {
-    const double la = start_[k].l, lb = l1s_[k];
+    const double la = start_[k].l, lb = l1s_[k], scale = law_.singular_distance(la, lb);
     const SegmentLaw::Jets& at = jets1_[k];
-    Secant S = secant(la, start_[k].U, lb, at.spring, l0);
-    Secant H = secant(la, start_[k].h, lb, at.height, l0);
-    Secant P = secant(la, start_[k].phi, lb, at.angle, l0);
+    const Secant S = secant(la, start_[k].U, lb, at.spring, scale);
+    const Secant H = secant(la, start_[k].h, lb, at.height, scale);
+    const Secant P = secant(la, start_[k].phi, lb, at.angle, scale);
     const bool contact = on_wall(mode_[k]);
     const double xb0 = start_[k].xbar, xb1 = xbar1(k);
     const Secant R = contact ? secant(xb0, start_[k].r, xb1, wall1_[k], l0) : Secant{};
+    secants1_[k] = {S, H, P, R};
 
     // Generalised force lengthening segment k: spring, actuator, damper, wall, torsion.
     const double dtheta = theta_mid_[k] - theta_mid_[k + 1];  // dE_torsion/dphi_k / kt
@@ -391,6 +433,52 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
   }
 }
 
+// Half the residual's second directional derivative along d, (1/2) F''[d, d], at the
+// iterate of the last assemble(): the quadratic term of the residual's Taylor series, which
+// Chebyshev's correction removes. Only the segments' laws and the wall are nonlinear (the
+// inertia and the tangent rows are linear), and their third derivatives are algebraic in
+// the jets, so this costs no libm. The wall's third derivative is left out (the secant of r
+// takes its exact second derivative where the contact point moved more than 1e-3 l0, else
+// zero): that only slows the correction's convergence on sloped walls.
+void Stepper::second_order(std::span<const double> d, std::span<const double> force, double dt,
+                           std::span<double> out) {
+  const double kt = model_.k_torsion, l0 = model_.l0, w = 2.0 * model_.m / (dt * dt);
+  auto dl = [&](int k) { return d[ix(k + 1)] - d[ix(k)]; };
+  std::fill(out.begin(), out.end(), 0.0);
+  // The joint angles' first and second derivatives along d (zero at the ends).
+  theta1_[0] = theta1_[n_] = theta2_[0] = theta2_[n_] = 0.0;
+  for (int k = 1; k < n_; ++k) {
+    const double e = dl(k), e_before = dl(k - 1);
+    theta1_[k] = 0.5 * (jets1_[k].angle.d1 * e - jets1_[k - 1].angle.d1 * e_before);
+    theta2_[k] = 0.5 * (jets1_[k].angle.d2 * e * e - jets1_[k - 1].angle.d2 * e_before * e_before);
+  }
+  for (int k = 0; k < n_; ++k) {
+    const double la = start_[k].l, lb = l1s_[k], e = dl(k), e2 = e * e;
+    const SegmentLaw::Jets& at = jets1_[k];
+    const SegmentLaw::Thirds third = law_.thirds(lb, at);
+    const Secants& sc = secants1_[k];
+    const double inverse_d = secant_d2_inverse(la, lb, law_.singular_distance(la, lb));
+    const double S2 = secant_d2(inverse_d, sc.S, at.spring, third.spring);
+    const double H2 = secant_d2(inverse_d, sc.H, at.height, third.height);
+    const double P2 = secant_d2(inverse_d, sc.P, at.angle, third.angle);
+    const bool contact = on_wall(mode_[k]);
+    const double dN = contact ? d[iN(k)] : 0.0;
+    const double dtheta = theta_mid_[k] - theta_mid_[k + 1];
+    const double D1 = theta1_[k] - theta1_[k + 1], D2 = theta2_[k] - theta2_[k + 1];
+    const double Q2 = -S2 * e2 - (force[k] + N_[k]) * H2 * e2 - 2.0 * dN * sc.H.d_db * e -
+                      kt * (D2 * sc.P.value + 2.0 * D1 * sc.P.d_db * e + dtheta * P2 * e2);
+    double A2 = 0.0;
+    if (contact) {
+      const double db = 0.5 * (d[ix(k)] + d[ix(k + 1)]);
+      const double R2 = secant_d2(secant_d2_inverse(start_[k].xbar, xbar1(k), l0), sc.R, wall1_[k], 0.0);
+      A2 = 2.0 * dN * sc.R.d_db * db + N_[k] * R2 * db * db;
+      out[iN(k)] = 0.5 * w * (2.0 * wall1_[k].d2 * db * db - at.height.d2 * e2);
+    }
+    out[ix(k)] += 0.5 * (Q2 - A2);
+    out[ix(k + 1)] += 0.5 * (-Q2 - A2);
+  }
+}
+
 Stepper::EndValuesCheck Stepper::end_values_check() const {
   EndValuesCheck check;
   for (int k = 0; k < n_; ++k) {
@@ -404,24 +492,27 @@ Stepper::EndValuesCheck Stepper::end_values_check() const {
   return check;
 }
 
+// The test probes' iterate: displacements u and, of the contacts, forces N and T.
+void Stepper::load_iterate(std::span<const double> u, std::span<const double> N, std::span<const double> T) {
+  std::copy(u.begin(), u.end(), u_.begin());
+  std::copy(N.begin(), N.end(), N_.begin());
+  std::copy(T.begin(), T.end(), T_.begin());
+}
+
+// The iterate's variable of unknown idx (the inverse of ix, iN, iT).
+double& Stepper::unknown(int idx) {
+  if (idx <= 1) return u_[idx];
+  const int seg = (idx - 2) / 3, kind = (idx - 2) % 3;
+  return kind == 0 ? N_[seg] : (kind == 1 ? T_[seg] : u_[seg + 2]);
+}
+
 double Stepper::jacobian_mismatch(const BodyState& s, std::span<const double> force, double dt,
                                   std::span<const double> u, std::span<const double> N,
                                   std::span<const double> T) {
   begin(s, dt);
   external_ = {};
-  auto load = [&] {
-    std::copy(u.begin(), u.end(), u_.begin());
-    std::copy(N.begin(), N.end(), N_.begin());
-    std::copy(T.begin(), T.end(), T_.begin());
-  };
-  // Unknown idx's variable and whether it is a displacement (the inverse of ix, iN, iT).
-  auto variable = [&](int idx) -> double& {
-    if (idx <= 1) return u_[idx];
-    const int seg = (idx - 2) / 3, kind = (idx - 2) % 3;
-    return kind == 0 ? N_[seg] : (kind == 1 ? T_[seg] : u_[seg + 2]);
-  };
   auto is_displacement = [](int idx) { return idx <= 1 || (idx - 2) % 3 == 2; };
-  load();
+  load_iterate(u, N, T);
   select_newton_unknowns();
   assemble(s, force, dt, true);
   const int size = 3 * n_ + 1;
@@ -430,15 +521,15 @@ double Stepper::jacobian_mismatch(const BodyState& s, std::span<const double> fo
   for (int col = 0; col < size; ++col) {
     if (!active_[col]) continue;
     const double h = is_displacement(col) ? 1e-9 * model_.l0 : 1e-6;
-    load();
-    variable(col) += h;
+    load_iterate(u, N, T);
+    unknown(col) += h;
     assemble(s, force, dt, false);
     plus = residual_;
-    load();
-    variable(col) -= h;
+    load_iterate(u, N, T);
+    unknown(col) -= h;
     assemble(s, force, dt, false);
     minus = residual_;
-    load();
+    load_iterate(u, N, T);
     assemble(s, force, dt, true);
     for (int row = 0; row < size; ++row) {
       if (!active_[row]) continue;
@@ -447,6 +538,42 @@ double Stepper::jacobian_mismatch(const BodyState& s, std::span<const double> fo
       double scale = std::max({std::abs(fd), std::abs(an), 1e-6 * 2.0 * model_.m / (dt * dt)});
       worst = std::max(worst, std::abs(fd - an) / scale);
     }
+  }
+  return worst;
+}
+
+double Stepper::second_order_mismatch(const BodyState& s, std::span<const double> force, double dt,
+                                      std::span<const double> u, std::span<const double> N,
+                                      std::span<const double> T, double size_m) {
+  begin(s, dt);
+  external_ = {};
+  load_iterate(u, N, T);
+  select_newton_unknowns();
+  assemble(s, force, dt, true);
+  if (!jac_.factor()) return std::numeric_limits<double>::infinity();
+  const int size = 3 * n_ + 1;
+  std::vector<double> d(size), base(size), term(size);
+  for (int i = 0; i < size; ++i) d[i] = -residual_[i];
+  jac_.solve(d);
+  double largest = 0.0;
+  for (int j = 0; j <= n_; ++j) largest = std::max(largest, std::abs(d[ix(j)]));
+  for (double& di : d) di *= size_m / largest;
+  second_order(d, force, dt, term);  // at the iterate of the last assemble()
+  for (int i = 0; i < size; ++i) base[i] = active_[i] ? unknown(i) : 0.0;
+  auto residual_along = [&](double a) {
+    for (int i = 0; i < size; ++i)
+      if (active_[i]) unknown(i) = base[i] + a * d[i];
+    assemble(s, force, dt, false);
+    return residual_;
+  };
+  const std::vector<double> plus = residual_along(1.0), minus = residual_along(-1.0), mid = residual_along(0.0);
+  double scale = 0.0;
+  for (int row = 0; row < size; ++row) scale = std::max(scale, std::abs(term[row]));
+  double worst = 0.0;
+  for (int row = 0; row < size; ++row) {
+    if (!active_[row]) continue;
+    const double fd = 0.5 * (plus[row] - 2.0 * mid[row] + minus[row]);
+    worst = std::max(worst, std::abs(fd - term[row]) / std::max({std::abs(fd), std::abs(term[row]), 1e-3 * scale}));
   }
   return worst;
 }

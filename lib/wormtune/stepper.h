@@ -84,12 +84,21 @@ class Stepper {
   // of the residual, at the displacements u (and forces N, T) for the modes of `s`. For tests.
   double jacobian_mismatch(const BodyState& s, std::span<const double> force, double dt,
                            std::span<const double> u, std::span<const double> N, std::span<const double> T);
+  // Largest relative difference between the second-order term of Chebyshev's correction,
+  // (1/2) F''[d, d], and second central differences of the residual along d, where d is the
+  // Newton step at the iterate (u, N, T) scaled to size_m in the displacements. For tests.
+  double second_order_mismatch(const BodyState& s, std::span<const double> force, double dt,
+                               std::span<const double> u, std::span<const double> N, std::span<const double> T,
+                               double size_m);
 
  private:
   void begin(const BodyState& s, double dt);
+  void load_iterate(std::span<const double> u, std::span<const double> N, std::span<const double> T);
+  double& unknown(int idx);
   void select_newton_unknowns();
   bool newton(const BodyState& s0, std::span<const double> force, double dt, StepResult& r);
   void assemble(const BodyState& s0, std::span<const double> force, double dt, bool jacobian);
+  void second_order(std::span<const double> d, std::span<const double> force, double dt, std::span<double> out);
   std::span<const double> external_;  // the current step's external node forces, or empty
   bool update_modes(double dt);
   void change_mode(int k, ContactState next);
@@ -141,6 +150,14 @@ class Stepper {
   std::vector<SegmentLaw::Jets> jets1_;
   std::vector<Jet> wall1_;
   std::vector<double> theta_mid_;
+  // The secants at the iterate (of the spring energy, height and link angle over the
+  // length, of the radius over the contact point), and the joint angles' derivatives along
+  // a correction (n+1).
+  struct Secants {
+    Secant S, H, P, R;
+  };
+  std::vector<Secants> secants1_;
+  std::vector<double> theta1_, theta2_;
   std::vector<double> free_gap1_;  // the free segments' gaps, from update_modes' last pass
 };
 
