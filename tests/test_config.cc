@@ -366,7 +366,19 @@ TEST(Config, ContactControllerAndOutputRanges) {
       {"controller: {feedback: {p: 0}}", "controller.feedback.p", "> 0"},
       {"output: {every_s: 0}", "output.every_s", "> 0"},
       {"output: {dir: ''}", "output.dir", "must not be empty"},
+      // The step clock's 64-bit units, and the tick count's long.
+      {"sim: {dt_min_s: 1e-22}", "sim.dt_min_s", "must be >= sim.control_dt_s / 2^50"},
+      {"sim: {duration_s: 1e20}", "sim.duration_s", "at most 1e9 control periods"},
+      // A body that starts past the far end would stop before its first step.
+      {"body: {segments: 400}", "body.segments", "beyond the pipe's far end at 1.6 m"},
+      {"body: {start_m: 1.7}", "body.start_m", "beyond the pipe's far end at 1.6 m"},
   });
+  EXPECT_NO_THROW(parse("body: {segments: 400}\nsim: {stop_at_pipe_end: false}"));
+}
+
+TEST(Config, OneYamlDocumentPerConfig) {
+  EXPECT_THAT(error_of("sim: {duration_s: 1}\n---\nsim: {duration_s: 2}\n"),
+              AllOf(HasSubstr("test.yaml:3"), HasSubstr("2 YAML documents")));
 }
 
 // Eq. 8's network needs whole waves of at least 4 segments, but only B and C have one.

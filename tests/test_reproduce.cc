@@ -390,7 +390,7 @@ TEST(Reproduce, RunsThatThrowAreRecordedAsErrorsAndRetried) {
   const fs::path dir = scratch_dir();
   const Plan plan = parse_plan(R"(base:
   body: {segments: 10000}
-  sim: {duration_s: 0.001}
+  sim: {duration_s: 0.001, stop_at_pipe_end: false}
 runs:
   - {name: huge, controller: {type: shc}, pipes: [straight]}
 )",

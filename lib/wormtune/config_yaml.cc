@@ -373,7 +373,13 @@ using Overrides = std::map<std::string, Override>;
 
 YAML::Node parse_yaml(const std::string& text, const Source& source, const std::string& key) {
   try {
-    return YAML::Load(text);
+    std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    if (documents.size() > 1) {
+      throw ConfigError(source.at(documents[1]) + ": " + key + (key.empty() ? "" : ": ") + "holds " +
+                        std::to_string(documents.size()) +
+                        " YAML documents (separated by ---): a config is one document");
+    }
+    return documents.empty() ? YAML::Node() : documents.front();
   } catch (const YAML::ParserException& e) {
     const std::string where =
         source.has_lines ? source.name + ":" + std::to_string(e.mark.line + 1) : source.name;
@@ -739,6 +745,17 @@ void check_relations(const Config& c, const Where& where) {
     complain("sim.control_dt_s", "must be >= sim.dt_max_s = " + format_number(s.dt_max_s) + order +
                                      ", got " + format_number(s.control_dt_s));
   }
+  // The step clock counts a control period in units of the finest step, in 64 bits.
+  if (s.control_dt_s / s.dt_min_s > 0x1p50) {
+    complain("sim.dt_min_s", "must be >= sim.control_dt_s / 2^50 = " + format_number(s.control_dt_s * 0x1p-50) +
+                                 " (steps are halved at most 50 times within a control period), got " +
+                                 format_number(s.dt_min_s));
+  }
+  if (s.duration_s / s.control_dt_s > 1e9) {
+    complain("sim.duration_s", "must be at most 1e9 control periods (sim.control_dt_s = " +
+                                   format_number(s.control_dt_s) + " s), got " + format_number(s.duration_s) +
+                                   " s");
+  }
   const double steps = s.control_dt_s / s.dt_max_s;
   if (std::abs(steps - std::round(steps)) > 1e-9 * steps) {
     complain("sim.control_dt_s",
@@ -771,6 +788,18 @@ void check_relations(const Config& c, const Where& where) {
                    format_number(height) + " m exceeds the pipe's diameter " + format_number(diameter) +
                    " m (move the body, lengthen body.initial_length_m, or widen the pipe)");
     }
+  }
+  // A run that stops at the pipe's far end must start short of it, or it stops before its
+  // first step.
+  const double head = b.start_m + b.segments * b.initial_length_m;
+  if (c.sim.stop_at_pipe_end && !(head < pipe.length())) {
+    const bool tail_outside = !(b.start_m < pipe.length());
+    complain(tail_outside ? "body.start_m" : "body.segments",
+             "puts the head at x = " + format_number(head) + " m, beyond the pipe's far end at " +
+                 format_number(pipe.length()) + " m, where the run stops before its first step" +
+                 " (body.segments = " + std::to_string(b.segments) + " of body.initial_length_m = " +
+                 format_number(b.initial_length_m) + " m from body.start_m = " + format_number(b.start_m) +
+                 " m): shorten or move the body, lengthen the pipe, or set sim.stop_at_pipe_end: false");
   }
   // Eq. 8 needs whole waves of at least 4 nodes: self, predecessor, successor and an
   // inhibited node. Checked here so that B and C fail on the config, not mid-batch.
