@@ -63,6 +63,11 @@ add_cli_test(simulate_every_s_rounded
              CONFIG_YAML "sim: {duration_s: 0.05, control_dt_s: 0.003}\noutput: {every_s: 0.01}"
              ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0
              STDERR "note: output\\.every_s = 0\\.01 s is not a whole number of control periods.*every 0\\.009 s")
+# So is a duration, rounded up to whole periods.
+add_cli_test(simulate_duration_rounded
+             CONFIG_YAML "sim: {duration_s: 0.01, control_dt_s: 0.003}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0
+             STDERR "note: sim\\.duration_s = 0\\.01 s is not a whole number of control periods.*lasts up to 0\\.012 s")
 # B and C need whole SHC waves of at least 4 segments: a config error, before any run.
 add_cli_test(simulate_shc_partial_wave CONFIG_YAML "body: {segments: 7}\ncontroller: {type: shc}"
              ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2

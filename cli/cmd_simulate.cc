@@ -92,6 +92,12 @@ int run_simulate(const SimulateArgs& args) {
               << config.sim.control_dt_s << " s): the time series is sampled every " << interval
               << " s\n";
   }
+  const double lasts = control_ticks(config.sim) * config.sim.control_dt_s;
+  if (std::abs(lasts - config.sim.duration_s) > 1e-9 * lasts) {
+    std::cerr << "note: sim.duration_s = " << config.sim.duration_s
+              << " s is not a whole number of control periods (sim.control_dt_s = "
+              << config.sim.control_dt_s << " s): the run lasts up to " << lasts << " s\n";
+  }
   const Run run = simulate(config, options);
   const Summary summary = summarize(Model(config), config, run);
   write_results(config.output.dir, config, run, summary);

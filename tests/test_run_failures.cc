@@ -1,12 +1,15 @@
 // A simulation that cannot go on stops with its reason and complete diagnostics, never
 // with NaN results; and the body's damper is what keeps a worm that cannot touch the wall
-// from tearing itself apart.
+// from tearing itself apart. A run that ends keeps its final state.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "wormtune/config.h"
 #include "wormtune/metrics.h"
 #include "wormtune/model.h"
+#include "wormtune/pipe.h"
 #include "wormtune/simulate.h"
 
 namespace wormtune {
@@ -51,6 +54,21 @@ TEST(RunFailures, AnUndampedBodyThatCannotTouchTheWallTearsAndIsToldWhy) {
   ASSERT_EQ(run.status, RunStatus::length_limit);
   EXPECT_THAT(run.reason, HasSubstr("the pipe is too wide for any segment to touch"));
   EXPECT_THAT(run.reason, HasSubstr("body.damping_Ns_per_m"));
+}
+
+TEST(RunEnds, TheSeriesEndsWithTheFinalStateOffTheSamplingGrid) {
+  // The paper trial stops when the head leaves the pipe, between two 0.1 s samples: the
+  // series still ends with the state the summary describes.
+  Config c;
+  c.pipe = paper_narrowing_pipe();
+  c.output.every_s = 0.1;
+  const wormtune::Run run = simulate(c);
+  ASSERT_EQ(run.status, RunStatus::ok);
+  ASSERT_GE(run.series.size(), 2u);
+  const double periods = run.t_end / 0.1;
+  ASSERT_GT(std::abs(periods - std::round(periods)), 1e-6) << "the trial ended on the grid: nothing tested";
+  EXPECT_EQ(run.series.back().t, run.t_end);
+  EXPECT_NEAR(run.series[run.series.size() - 2].t, 0.1 * std::floor(run.t_end / 0.1), 1e-9);
 }
 
 }  // namespace

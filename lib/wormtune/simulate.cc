@@ -94,6 +94,10 @@ std::string describe_failure(const StepResult& r, double t, double dt, bool torn
 
 }  // namespace
 
+long control_ticks(const SimConfig& sim) {
+  return static_cast<long>(std::ceil(sim.duration_s / sim.control_dt_s - 1e-9));
+}
+
 long sample_every_ticks(const Config& config) {
   const double periods = std::min(config.output.every_s / config.sim.control_dt_s, 1e15);  // no overflow
   return std::max(1L, std::lround(periods));
@@ -106,7 +110,7 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
   const SimConfig& sim = model.sim;
   const StepClock clock(sim);
   const double unit = sim.dt_max_s / std::ldexp(1.0, clock.finest);
-  const long ticks_total = static_cast<long>(std::ceil(sim.duration_s / sim.control_dt_s - 1e-9));
+  const long ticks_total = control_ticks(sim);
   const long sample_every = sample_every_ticks(config);
 
   Run run;
@@ -149,15 +153,16 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
       auto trace = controller.trace();
       if (!trace.empty()) run.controller_trace.emplace_back(trace.begin(), trace.end());
     }
-    if (options.record_series && tick % sample_every == 0)
-      run.series.push_back(sample(model, s, t, run.ledger, mean_N, mean_T, force));
     run.t_end = t;
     // Out through the far end (the head leaves), or backward out of the entrance whole (the
     // head back before it, once it has been in: a body may start before the pipe).
     head_was_inside = head_was_inside || s.x[n] >= 0.0;
     const bool out_of_pipe =
         sim.stop_at_pipe_end && (s.x[n] > model.pipe.length() || (head_was_inside && s.x[n] < 0.0));
-    if (tick >= ticks_total || out_of_pipe) break;
+    const bool last = tick >= ticks_total || out_of_pipe;
+    if (options.record_series && (tick % sample_every == 0 || last))  // the final state too
+      run.series.push_back(sample(model, s, t, run.ledger, mean_N, mean_T, force));
+    if (last) break;
     if (options.progress && t >= next_progress) {
       options.progress(t);
       next_progress += 1.0;

@@ -18,6 +18,9 @@ struct SimulateOptions {
   bool record_series = true;     // keep the time series at output.every_s
 };
 
+// Control periods a run of sim.duration_s lasts: the duration rounded up to whole periods.
+long control_ticks(const SimConfig& sim);
+
 // Control ticks between time-series samples: output.every_s rounded to a whole number of
 // control periods, at least one (samples are taken at ticks).
 long sample_every_ticks(const Config& config);
