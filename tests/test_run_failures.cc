@@ -56,6 +56,31 @@ TEST(RunFailures, AnUndampedBodyThatCannotTouchTheWallTearsAndIsToldWhy) {
   EXPECT_THAT(run.reason, HasSubstr("body.damping_Ns_per_m"));
 }
 
+TEST(RunFailures, ARunReportedOkHasItsLedgerClosed) {
+  // The undamped body in free air pumps itself up until rhombi go flat to within picometres,
+  // where the laws' round-off breaks the energy identity: such a run must not pass as ok.
+  // Over 8, 14 and 30 s it ends ok, then with the ledger open (-6e-8 and -3e-4 of the work).
+  int open = 0;
+  for (double duration : {8.0, 14.0, 30.0}) {
+    Config c;
+    c.pipe.radius_m = 0.05;
+    c.body.damping_Ns_per_m = 0.0;
+    c.sim.duration_s = duration;
+    const wormtune::Run run = simulate(c);
+    const double work = std::abs(run.ledger.actuator_work_J);
+    if (run.status == RunStatus::ok) {
+      EXPECT_LE(std::abs(run.ledger.residual_J()), kLedgerTolerance * work) << duration << " s";
+    } else if (run.status == RunStatus::energy_ledger) {
+      ++open;
+      EXPECT_GT(std::abs(run.ledger.residual_J()), kLedgerTolerance * work);
+      EXPECT_THAT(run.reason, HasSubstr("the energy ledger did not close"));
+      EXPECT_THAT(run.reason, HasSubstr("body.damping_Ns_per_m"));
+      EXPECT_EQ(std::string(to_string(run.status)), "energy_ledger");
+    }
+  }
+  EXPECT_GE(open, 1) << "no run exercised the open-ledger status";
+}
+
 TEST(RunEnds, TheSeriesEndsWithTheFinalStateOffTheSamplingGrid) {
   // The paper trial stops when the head leaves the pipe, between two 0.1 s samples: the
   // series still ends with the state the summary describes.

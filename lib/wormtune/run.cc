@@ -8,6 +8,7 @@ const char* to_string(RunStatus s) {
     case RunStatus::solver_failure: return "solver_failure";
     case RunStatus::length_limit: return "length_limit";
     case RunStatus::non_finite: return "non_finite";
+    case RunStatus::energy_ledger: return "energy_ledger";
   }
   return "unknown";  // not a RunStatus value: a corrupt Run
 }

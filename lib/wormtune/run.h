@@ -14,7 +14,11 @@ enum class RunStatus {
   solver_failure,     // a step did not converge even at dt_min
   length_limit,       // a segment was forced to length 0 or 2 l0
   non_finite,         // a NaN or infinity appeared in the state
+  energy_ledger,      // the energy ledger did not close to 1e-8 of the work
 };
+
+// The ledger's closing tolerance, relative to the work done on the body.
+constexpr double kLedgerTolerance = 1e-8;
 
 const char* to_string(RunStatus s);
 

@@ -77,6 +77,32 @@ Sample sample(const Model& model, const BodyState& s, double t, const EnergyLedg
 
 // `torn_in_free_air`: an undamped body, in a pipe too wide for any segment to touch, was
 // driven to a length limit.
+// The step that left the largest energy residual: how much, when it ended, and how close
+// the body then came to a segment's singular length (0 or 2 l0).
+struct WorstStep {
+  double residual_J = 0, t_s = 0, singular_distance_m = 0;
+};
+
+double nearest_singular_end(const Model& model, const BodyState& s) {
+  double nearest = model.l0;
+  for (int k = 0; k < model.n; ++k) {
+    const double l = s.x[k + 1] - s.x[k];
+    nearest = std::min({nearest, l, 2.0 * model.l0 - l});
+  }
+  return nearest;
+}
+
+std::string describe_open_ledger(double residual, double work, const WorstStep& worst) {
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "the energy ledger did not close: residual %.3g J, %.2g of the work done on the body (the "
+                "tolerance is %.0e); the largest step residual, %.3g J, came at t = %.6f s with a segment "
+                "%.3g m from length 0 or 2 l0. Nearly flat rhombi are beyond what double precision resolves "
+                "in the laws (an undamped body in free air gets there; body.damping_Ns_per_m keeps it away)",
+                residual, residual / work, kLedgerTolerance, worst.residual_J, worst.t_s, worst.singular_distance_m);
+  return text;
+}
+
 std::string describe_failure(const StepResult& r, double t, double dt, bool torn_in_free_air) {
   std::string what = r.outcome == StepResult::Outcome::length_limit
                          ? "a segment was driven to length 0 or 2 l0"
@@ -129,6 +155,7 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
     run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return std::move(run);
   };
+  WorstStep worst_step;
   int level = 0;
   double impulse_max = 0.0;
   double next_progress = 1.0;
@@ -194,6 +221,11 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
         continue;
       }
       add(run.ledger, r.energy);
+      EnergyLedger step_ledger;
+      add(step_ledger, r.energy);
+      if (std::abs(step_ledger.residual_J()) > std::abs(worst_step.residual_J)) {
+        worst_step = {step_ledger.residual_J(), t + (pos + clock.units(level)) * unit, nearest_singular_end(model, s)};
+      }
       for (int k = 0; k < n; ++k) {
         mean_N[k] += s.N[k] * dt / sim.control_dt_s;
         mean_T[k] += s.T[k] * dt / sim.control_dt_s;
@@ -217,6 +249,11 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
         return finish();
       }
     }
+  }
+  const double work = std::abs(run.ledger.actuator_work_J) + std::abs(run.ledger.external_work_J);
+  if (!(std::abs(run.ledger.residual_J()) <= kLedgerTolerance * work + 1e-15)) {
+    run.status = RunStatus::energy_ledger;
+    run.reason = describe_open_ledger(run.ledger.residual_J(), work, worst_step);
   }
   return finish();
 }
