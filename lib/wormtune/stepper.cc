@@ -229,6 +229,14 @@ void Stepper::select_newton_unknowns() {
   jac_.set_active(active_);
 }
 
+// The largest displacement and the largest force in a vector of the unknowns' layout.
+Stepper::Sizes Stepper::sizes(std::span<const double> d) const {
+  Sizes z;
+  for (int j = 0; j <= n_; ++j) z.x = std::max(z.x, std::abs(d[ix(j)]));
+  for (int k = 0; k < n_; ++k) z.f = std::max({z.f, std::abs(d[iN(k)]), std::abs(d[iT(k)])});
+  return z;
+}
+
 // Newton's method on the smooth system of the current modes; keeps every length inside
 // (0, 2 l0), where the spring law is defined.
 bool Stepper::newton(const BodyState& s0, std::span<const double> force, double dt, StepResult& r) {
@@ -252,20 +260,16 @@ bool Stepper::newton(const BodyState& s0, std::span<const double> force, double 
     jac_.solve(delta_);
     // Chebyshev's correction of the Newton step d: -J^-1 (1/2) F''[d, d] (residual_ serves
     // as its scratch), which makes the iteration converge cubically. Where it is not small
-    // against d, the quadratic model is not to be trusted and the step stays Newton's.
-    // A step within 1000 tolerances needs no correction: Newton's own error after it is far
-    // below them.
-    double nx = 0.0, nf = 0.0, cx = 0.0, cf = 0.0;
-    for (int j = 0; j <= n_; ++j) nx = std::max(nx, std::abs(delta_[ix(j)]));
-    for (int k = 0; k < n_; ++k) nf = std::max({nf, std::abs(delta_[iN(k)]), std::abs(delta_[iT(k)])});
+    // against d, the quadratic model is not to be trusted and the step stays Newton's; a
+    // step within 1000 tolerances needs none (Newton's own error after it is far below them).
+    const Sizes newton_step = sizes(delta_);
     bool corrected = false;
-    if (nx > 1e3 * tol_x || nf > 1e3 * tol_f) {
+    if (newton_step.x > 1e3 * tol_x || newton_step.f > 1e3 * tol_f) {
       second_order(delta_, force, dt, residual_);
       for (double& ci : residual_) ci = -ci;
       jac_.solve(residual_);
-      for (int j = 0; j <= n_; ++j) cx = std::max(cx, std::abs(residual_[ix(j)]));
-      for (int k = 0; k < n_; ++k) cf = std::max({cf, std::abs(residual_[iN(k)]), std::abs(residual_[iT(k)])});
-      corrected = cx <= 0.5 * nx && cf <= 0.5 * std::max(nf, tol_f);
+      const Sizes correction = sizes(residual_);
+      corrected = correction.x <= 0.5 * newton_step.x && correction.f <= 0.5 * std::max(newton_step.f, tol_f);
       if (corrected)
         for (std::size_t i = 0; i < delta_.size(); ++i) delta_[i] += residual_[i];
     }
@@ -284,24 +288,20 @@ bool Stepper::newton(const BodyState& s0, std::span<const double> force, double 
         return false;
       }
     }
-    // How far the step reaches towards the laws' singular ends, relative to each segment's
-    // distance from them: where it is small, the laws' Taylor series converge fast and the
-    // corrections' ratios measure the order of convergence.
-    double reach = 0.0;
+    // Whether the step reaches more than 1e-3 of some segment's way to the laws' singular
+    // ends: below that, their Taylor series converge fast and the corrections' ratios
+    // measure the order of convergence.
+    bool far_reaching = false;
     for (int k = 0; k < n_; ++k) {
       const double l = length1(k);
-      reach = std::max(reach, std::abs(delta_[ix(k + 1)] - delta_[ix(k)]) / law_.singular_distance(l, l));
+      far_reaching = far_reaching || std::abs(delta_[ix(k + 1)] - delta_[ix(k)]) > 1e-3 * law_.singular_distance(l, l);
     }
-    double dx = 0.0, df = 0.0;
-    for (int j = 0; j <= n_; ++j) {
-      u_[j] += alpha * delta_[ix(j)];
-      dx = std::max(dx, std::abs(delta_[ix(j)]));
-    }
+    for (int j = 0; j <= n_; ++j) u_[j] += alpha * delta_[ix(j)];
     for (int k = 0; k < n_; ++k) {
       N_[k] += alpha * delta_[iN(k)];
       T_[k] += alpha * delta_[iT(k)];
-      df = std::max({df, std::abs(delta_[iN(k)]), std::abs(delta_[iT(k)])});
     }
+    const auto [dx, df] = sizes(delta_);
     if (!std::isfinite(dx) || !std::isfinite(df)) {
       r.outcome = StepResult::Outcome::not_converged;
       return false;
@@ -317,7 +317,7 @@ bool Stepper::newton(const BodyState& s0, std::span<const double> force, double 
     // correction is small but the error is set by the third. They are trusted only for a
     // step that reaches less than 1e-3 of the way to a singular end: further out a lucky
     // ratio (after a line search, on a nearly flat rhombus) would stop Newton short.
-    if (alpha == 1.0 && dx_last > 0.0 && reach <= 1e-3) {
+    if (alpha == 1.0 && dx_last > 0.0 && !far_reaching) {
       const bool cubic = corrected && corrected_last;
       auto power = [cubic](double ratio) { return ratio * ratio * (cubic ? ratio : 1.0); };
       const double cx = power(dx / dx_last);

@@ -97,6 +97,10 @@ class Stepper {
   double& unknown(int idx);
   void select_newton_unknowns();
   bool newton(const BodyState& s0, std::span<const double> force, double dt, StepResult& r);
+  struct Sizes {
+    double x = 0, f = 0;
+  };
+  Sizes sizes(std::span<const double> d) const;
   void assemble(const BodyState& s0, std::span<const double> force, double dt, bool jacobian);
   void second_order(std::span<const double> d, std::span<const double> force, double dt, std::span<double> out);
   std::span<const double> external_;  // the current step's external node forces, or empty
