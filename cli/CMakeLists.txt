@@ -63,6 +63,9 @@ add_cli_test(simulate_every_s_rounded
              CONFIG_YAML "sim: {duration_s: 0.05, control_dt_s: 0.003}\noutput: {every_s: 0.01}"
              ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0
              STDERR "note: output\\.every_s = 0\\.01 s is not a whole number of control periods.*every 0\\.009 s")
+# An empty --out is an error, not the default directory.
+add_cli_test(simulate_empty_out CONFIG_YAML "sim: {duration_s: 0.01}"
+             ARGS simulate @CONFIG@ --quiet --out= EXIT 2 STDERR "--out")
 # So is a duration, rounded up to whole periods.
 add_cli_test(simulate_duration_rounded
              CONFIG_YAML "sim: {duration_s: 0.01, control_dt_s: 0.003}"

@@ -170,7 +170,7 @@ Command add_reproduce_command(CLI::App& app) {
       "reproduce", "the paper's controller comparison (Table 3) with plots: the main job");
   sub->add_option("PLAN", args->plan, "a plan YAML file; without it, the built-in default plan")
       ->check(CLI::ExistingFile);
-  sub->add_option("--out", args->out, "output directory")->type_name("DIR")->capture_default_str();
+  sub->add_option("--out", args->out, "output directory")->check(kNonEmptyDir)->type_name("DIR")->capture_default_str();
   sub->add_option("--jobs", args->jobs, "runs at once (default: the number of cores)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--seeds", args->seeds,

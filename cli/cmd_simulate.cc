@@ -123,6 +123,7 @@ Command add_simulate_command(CLI::App& app) {
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   sub->add_option("--out", args->out, "output directory; overrides output.dir, even a --set one")
+      ->check(kNonEmptyDir)
       ->type_name("DIR");
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr (the summary still prints)");
   sub->footer(kFooter);

@@ -23,6 +23,11 @@ struct Command {
   std::function<int()> run;  // does the work after parsing; returns an ExitCode
 };
 
+// An output directory option's check: "" would silently mean the default.
+inline const CLI::Validator kNonEmptyDir(
+    [](const std::string& value) { return value.empty() ? std::string("must not be empty") : std::string(); },
+    "");
+
 Command add_simulate_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_shc_analyze_command(CLI::App& app);

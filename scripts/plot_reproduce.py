@@ -167,7 +167,7 @@ def fig12(r, plots):
 def fig7_8(r, plots):
     """Figs. 7/8: each SHC node's activation over time, active above the threshold."""
     t = r.trace["t_s"]
-    values = [k for k in r.trace if k != "t_s"][: r.n]  # the first n trace columns: a_1..a_n
+    values = [f"a{i + 1}" for i in range(r.n)]
     threshold = r.entry["activation_threshold"]
     fig, axes = plt.subplots(r.n, 1, figsize=(12, 0.7 * r.n + 1.5), sharex=True,
                              constrained_layout=True)

@@ -131,12 +131,14 @@ TEST(SeriesCsv, RejectsASampleOfAnotherBody) {
   EXPECT_THROW(series_csv(run), std::invalid_argument);
 }
 
-TEST(ControllerTraceCsv, TimeThenOneColumnPerValue) {
+TEST(ControllerTraceCsv, TimeThenOneNamedColumnPerValue) {
   wormtune::Run run;
   run.ticks.t = {0.0, 0.001};
   run.controller_trace = {{1.0, 0.5, 0.25}, {0.9, 0.1, 1e-12}};
-  EXPECT_EQ(controller_trace_csv(run),
-            "t_s,value1,value2,value3\n0,1,0.5,0.25\n0.001,0.9,0.1,1e-12\n");
+  run.controller_trace_names = {"a1", "anchor1", "eta1"};
+  EXPECT_EQ(controller_trace_csv(run), "t_s,a1,anchor1,eta1\n0,1,0.5,0.25\n0.001,0.9,0.1,1e-12\n");
+  run.controller_trace_names.pop_back();
+  EXPECT_THROW(controller_trace_csv(run), std::invalid_argument);
 }
 
 // Every key summary.json must have, in the order of the list in metrics.h.
@@ -181,6 +183,7 @@ TEST(WriteResults, WritesEveryFileAndARerunnableConfig) {
   wormtune::Run run = two_segment_run();
   run.ticks.t = {0.0};
   run.controller_trace = {{0.95}};
+  run.controller_trace_names = {"a1"};
   Summary summary;
   summary.status = "ok";
   write_results(dir, config, run, summary);

@@ -196,9 +196,12 @@ std::string controller_trace_csv(const Run& run) {
   if (!trace.empty() && trace.size() != run.ticks.t.size()) {
     throw std::invalid_argument("controller_trace_csv: not one trace row per control tick");
   }
+  if (!trace.empty() && run.controller_trace_names.size() != width) {
+    throw std::invalid_argument("controller_trace_csv: not one name per trace value");
+  }
   Csv csv;
   csv << "t_s";
-  csv.columns("value", 1, static_cast<int>(width), "");
+  for (const std::string& name : run.controller_trace_names) csv << name;
   csv.end_row();
   for (std::size_t k = 0; k < trace.size(); ++k) {
     if (trace[k].size() != width) {

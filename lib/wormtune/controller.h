@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
+#include <vector>
 
 #include "wormtune/config.h"
 #include "wormtune/contact_state.h"
@@ -28,8 +30,10 @@ class Controller {
   virtual ~Controller() = default;
   // Writes the n actuator forces (positive lengthens the segment) for the coming period.
   virtual void tick(const ControlInput& in, std::span<double> force_N) = 0;
-  // Internal signals worth plotting (e.g. SHC activations); empty if none.
+  // Internal signals worth plotting (e.g. SHC activations); empty if none. Their names,
+  // one per value, head the columns of controller_trace.csv.
   virtual std::span<const double> trace() const { return {}; }
+  virtual std::vector<std::string> trace_names() const { return {}; }
 };
 
 // Builds the controller that config.controller.type names.

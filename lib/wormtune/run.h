@@ -92,6 +92,7 @@ struct Run {
   TickTrace ticks;
   std::vector<Sample> series;
   std::vector<std::vector<double>> controller_trace;  // per tick, e.g. SHC activations
+  std::vector<std::string> controller_trace_names;    // one per value of a tick's trace
   double wall_time_s = 0;
 };
 

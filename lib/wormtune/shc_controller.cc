@@ -152,6 +152,13 @@ void ShcController::update_noise(std::span<const double> mean_normal_N) {
   }
 }
 
+std::vector<std::string> ShcController::trace_names() const {
+  std::vector<std::string> names;
+  for (const char* signal : {"a", "anchor", "eta"})
+    for (int i = 1; i <= n_; ++i) names.push_back(signal + std::to_string(i));
+  return names;
+}
+
 void ShcController::record_trace() {
   const auto n = static_cast<std::size_t>(n_);
   const auto a = network_.activation();

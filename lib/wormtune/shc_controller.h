@@ -90,6 +90,7 @@ class ShcController : public Controller {
   // Per tick, 3n values: the activations a_1..a_n (after the tick's SHC step), the modes
   // (1 anchor, 0 progress) and the noise magnitudes eta_1..eta_n used in that step.
   std::span<const double> trace() const override { return trace_; }
+  std::vector<std::string> trace_names() const override;  // a1.., anchor1.., eta1..
 
   const ShcNetwork& network() const { return network_; }
   const AnchorProgressLaw& law() const { return law_; }

@@ -141,6 +141,7 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
 
   Run run;
   run.ticks.segments = n;
+  run.controller_trace_names = controller.trace_names();
   run.ticks.reserve(std::min(ticks_total, 100000L));  // most runs stop at the pipe's end
   Stepper stepper(model);
   BodyState s = initial_state(model);
