@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
+#include <vector>
 
 #include "wormtune/segment.h"
+#include "wormtune/segment_batch.h"
 
 namespace wormtune {
 namespace {
@@ -108,6 +111,57 @@ TEST(SegmentLaws, SecantDerivativesMatch) {
     EXPECT_NEAR(secant(a, c.F(a), b, c.jet(b), l0).d_db, 0.5 * c.jet(a).d2, 1e-6 * std::abs(c.jet(a).d2))
         << c.name;
   }
+}
+
+// The laws four at a time (libmvec) against one at a time, over the whole admissible range
+// including 1e-6 l0 from the singular ends: every jet within 8 ulps of its own size or of
+// its law's scale (libmvec promises 4 per function; a lane mixed up or a wrong formula in
+// jets_from is off by O(1)). Measured on the development machine: 3 ulps at worst.
+TEST(SegmentLawsBatch, VectorPathAgreesWithTheScalarLaws) {
+  if (!vector_laws_available()) GTEST_SKIP() << "no AVX2 and FMA here: jets_at is the scalar law";
+  std::vector<double> lengths;
+  for (double f = 1e-6; f < 2.0; f *= 1.07) lengths.push_back(f * l0);
+  for (double f = 1e-6; f < 1.0; f *= 1.07) lengths.push_back((2.0 - f) * l0);
+  std::vector<SegmentLaw::Jets> vector(lengths.size()), scalar(lengths.size());
+  jets_at(law, lengths, vector, true);
+  jets_at(law, lengths, scalar, false);
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  double worst = 0.0;
+  auto compare = [&](const Jet& v, const Jet& s, double scale, double l) {
+    const double parts[3][2] = {{v.value, s.value}, {v.d1, s.d1}, {v.d2, s.d2}};
+    for (int i = 0; i < 3; ++i) {
+      const double size = std::max(std::abs(parts[i][1]), scale / std::pow(l0, i));
+      const double ulps = std::abs(parts[i][0] - parts[i][1]) / (eps * size);
+      worst = std::max(worst, ulps);
+      EXPECT_LE(ulps, 8.0) << "l = " << l << ", derivative " << i;
+    }
+  };
+  for (std::size_t k = 0; k < lengths.size(); ++k) {
+    compare(vector[k].spring, scalar[k].spring, K * l0, lengths[k]);
+    compare(vector[k].height, scalar[k].height, l0, lengths[k]);
+    compare(vector[k].angle, scalar[k].angle, 1.0, lengths[k]);
+  }
+  std::printf("[ measured ] vector laws against scalar: %.2f ulps at worst over %zu lengths\n", worst,
+              lengths.size());
+}
+
+// A length's jets do not depend on its place among the others (in a group of four or in
+// the padded tail): mirrored or translated bodies see the same laws.
+TEST(SegmentLawsBatch, ALengthsJetsDoNotDependOnItsPlace) {
+  const std::vector<double> lengths = {0.031, 0.017, 0.031, 0.052, 0.017, 0.031, 0.052};
+  std::vector<SegmentLaw::Jets> out(lengths.size());
+  jets_at(law, lengths, out);
+  auto same = [](const SegmentLaw::Jets& a, const SegmentLaw::Jets& b) {
+    return a.spring.value == b.spring.value && a.spring.d1 == b.spring.d1 && a.spring.d2 == b.spring.d2 &&
+           a.height.value == b.height.value && a.angle.value == b.angle.value && a.angle.d2 == b.angle.d2;
+  };
+  EXPECT_TRUE(same(out[0], out[2]));  // lanes 0 and 2
+  EXPECT_TRUE(same(out[0], out[5]));  // lane 0 and the tail
+  EXPECT_TRUE(same(out[1], out[4]));
+  EXPECT_TRUE(same(out[3], out[6]));
+  std::vector<SegmentLaw::Jets> alone(1);
+  jets_at(law, std::span<const double>(lengths.data() + 3, 1), alone);
+  EXPECT_TRUE(same(out[3], alone[0]));
 }
 
 }  // namespace

@@ -46,12 +46,17 @@ struct SegmentLaw {
     Jet spring, height, angle;
   };
   Jets jets(double l) const {
-    const double a = arg(l), c = std::cos(a), sn = std::sin(a);
-    const double h = height(l), h3 = h * h * h;
-    return {{-energy_scale_ * std::log(c), K * sn / c, stiffness_ / (c * c)},
-            {h, -l / h, -1.0 / h - l * l / h3},
-            {std::acos(l / (2.0 * l0)), -1.0 / h, -l / h3}};
+    const double a = arg(l), c = std::cos(a);
+    return jets_from(l, c, std::sin(a), std::log(c), std::acos(l / (2.0 * l0)));
   }
+  // The jets at l from the costly parts: cos and sin of arg(l), log of that cos, and
+  // acos(l / 2 l0) (segment_batch.cc evaluates them four at a time).
+  Jets jets_from(double l, double c, double sn, double log_c, double phi) const {
+    const double h = height(l), h3 = h * h * h;
+    return {{-energy_scale_ * log_c, K * sn / c, stiffness_ / (c * c)}, {h, -l / h, -1.0 / h - l * l / h3},
+            {phi, -1.0 / h, -l / h3}};
+  }
+  double arg(double l) const { return half_pi * (l - l0) / l0; }
   // The third derivatives of the three laws at l, from their jets there (no libm): the
   // second-order terms of the step's Newton correction need them.
   struct Thirds {
@@ -65,7 +70,6 @@ struct SegmentLaw {
 
  private:
   static constexpr double half_pi = 0.5 * std::numbers::pi;
-  double arg(double l) const { return half_pi * (l - l0) / l0; }
   // The laws' constant factors, divided out once (the same bits as in each evaluation).
   double energy_scale_;  // 2 K l0 / pi
   double stiffness_;     // K (pi/2) / l0

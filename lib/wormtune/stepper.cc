@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "wormtune/segment_batch.h"
+
 namespace wormtune {
 
 namespace {
@@ -354,9 +356,9 @@ void Stepper::assemble(const BodyState& s0, std::span<const double> force, doubl
   // (no wall force acts on a free segment: its N and T are exactly zero).
   for (int k = 0; k < n_; ++k) {
     l1s_[k] = length1(k);
-    jets1_[k] = law_.jets(l1s_[k]);
     if (on_wall(mode_[k])) wall1_[k] = pipe.jet(xbar1(k));
   }
+  jets_at(law_, l1s_, jets1_);
   // Joint angles at the midpoint of the step: theta_mid_[k] is the joint between segments
   // k-1 and k (theta_mid_[0] = theta_mid_[n] = 0, no joint at the ends).
   theta_mid_[0] = theta_mid_[n_] = 0.0;
