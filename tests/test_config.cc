@@ -379,6 +379,7 @@ TEST(Config, ContactControllerAndOutputRanges) {
 TEST(Config, OneYamlDocumentPerConfig) {
   EXPECT_THAT(error_of("sim: {duration_s: 1}\n---\nsim: {duration_s: 2}\n"),
               AllOf(HasSubstr("test.yaml:3"), HasSubstr("2 YAML documents")));
+  EXPECT_EQ(parse("---\nsim: {duration_s: 2}\n---\n").sim.duration_s, 2.0);  // markers around one
 }
 
 // Eq. 8's network needs whole waves of at least 4 segments, but only B and C have one.

@@ -113,6 +113,29 @@ TEST(SegmentLaws, SecantDerivativesMatch) {
   }
 }
 
+// The third derivatives (Chebyshev's correction needs them) against central differences of
+// the second derivatives, over the admissible range: the differences' error is (h/L)^2 ~
+// 1e-8 plus round-off, eps / (h/L) ~ 1e-12 relative (measured: 3e-8 at worst); a wrong
+// term or factor is O(1).
+TEST(SegmentLaws, ThirdDerivativesAreTheSlopesOfTheSecond) {
+  double worst = 0.0;
+  for (double f = 0.02; f < 1.98; f += 0.01) {
+    const double l = f * l0, h = 1e-4 * law.singular_distance(l, l);
+    const SegmentLaw::Jets at = law.jets(l), plus = law.jets(l + h), minus = law.jets(l - h);
+    const SegmentLaw::Thirds third = law.thirds(l, at);
+    const double fd[3] = {(plus.spring.d2 - minus.spring.d2) / (2 * h), (plus.height.d2 - minus.height.d2) / (2 * h),
+                          (plus.angle.d2 - minus.angle.d2) / (2 * h)};
+    const double an[3] = {third.spring, third.height, third.angle};
+    const double scale[3] = {K / (l0 * l0), 1.0 / (l0 * l0), 1.0 / (l0 * l0 * l0)};  // each law's scale / l0^3
+    for (int i = 0; i < 3; ++i) {
+      const double rel = std::abs(an[i] - fd[i]) / std::max(std::abs(fd[i]), scale[i]);
+      worst = std::max(worst, rel);
+      EXPECT_LT(rel, 1e-6) << "l = " << l << ", law " << i;
+    }
+  }
+  std::printf("[ measured ] third derivatives against differences: %.2e at worst\n", worst);
+}
+
 // The laws four at a time (libmvec) against one at a time, over the whole admissible range
 // including 1e-6 l0 from the singular ends: every jet within 8 ulps of its own size or of
 // its law's scale (libmvec promises 4 per function; a lane mixed up or a wrong formula in

@@ -89,25 +89,34 @@ TEST(StepperJacobian, MatchesFiniteDifferencesOnTheSecantBranch) { expect_jacobi
 
 TEST(StepperJacobian, MatchesFiniteDifferencesOnTheExpansionBranch) { expect_jacobian_matches(1e-9); }
 
-// Chebyshev's second-order term against second differences of the residual along the
-// Newton step, scaled to 1e-5 m: the differences' own errors are the third-order terms,
-// ~(1e-5 m / 0.01 m) of the second, and round-off, ~1e-13 of the term. The term neglects
-// the wall's third derivative, and takes f''/3 for the secants' second derivative where a
-// length changed by less than 1e-3 of its distance to the laws' singular ends (the
-// probe's changes are ~1e-5 m). Measured: 6e-6 at worst. Leaving out a term shows as
-// 1e-2 (the torsion's cross term, the smallest) to O(1).
-TEST(StepperJacobian, SecondOrderTermMatchesSecondDifferences) {
+// Chebyshev's second-order term against central second differences of the residual along
+// the Newton step d: their own error is fourth order, (|d| / 0.02 m)^2, plus round-off.
+// With displacements ~1e-4 m every length changes by more than 1e-3 of its distance to
+// the laws' singular ends, so the secants take their exact second derivative, and |d| =
+// 1e-5 m: measured 6e-6 at worst, against 1e-2 (the torsion's cross term, the smallest) to
+// O(1) for a term left out. With displacements ~5e-6 m the lengths change by less than
+// 1e-3 of that distance, the secants take their leading term f''/3 (the laws' third
+// derivatives), exact to O(5e-6 m / 0.02 m), and |d| = 3e-6 m: there the differences'
+// round-off, eps U / (dl |d|^2), dominates (measured 9e-4 at worst, falling as the sizes
+// grow), against O(1) for wrong third derivatives. The wall's third derivative is left
+// out: only sliding contacts on sloped walls feel it.
+void expect_second_order_matches(double u_scale, double d_size, double tolerance) {
   const Model model(narrowing_body());
   for (double x_start : {0.62, 0.75, 0.86}) {
     for (double dt : {1e-3, 2.5e-4}) {
-      Probe p = make_probe(model, 1e-4, x_start);
+      Probe p = make_probe(model, u_scale, x_start);
       Stepper stepper(model);
-      const double m = stepper.second_order_mismatch(p.state, p.force, dt, p.u, p.N, p.T, 1e-5);
-      std::printf("[ measured ] second-order mismatch, start %.2f m, dt %.2g s: %.3e\n", x_start, dt, m);
-      EXPECT_LT(m, 1e-4) << "start " << x_start << ", dt " << dt;
+      const double m = stepper.second_order_mismatch(p.state, p.force, dt, p.u, p.N, p.T, d_size);
+      std::printf("[ measured ] second-order mismatch, u ~ %.0e m, start %.2f m, dt %.2g s: %.3e\n", u_scale,
+                  x_start, dt, m);
+      EXPECT_LT(m, tolerance) << "start " << x_start << ", dt " << dt;
     }
   }
 }
+
+TEST(StepperJacobian, SecondOrderTermMatchesSecondDifferences) { expect_second_order_matches(1e-4, 1e-5, 1e-4); }
+
+TEST(StepperJacobian, SecondOrderTermMatchesOnTheLeadingTermBand) { expect_second_order_matches(5e-6, 3e-6, 3e-3); }
 
 TEST(StepperJacobian, ProbesCoverEveryModeOnSlopedWalls) {
   // Guards the two tests above against a probe that silently stopped testing anything.

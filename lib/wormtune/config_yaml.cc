@@ -374,6 +374,7 @@ using Overrides = std::map<std::string, Override>;
 YAML::Node parse_yaml(const std::string& text, const Source& source, const std::string& key) {
   try {
     std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    while (documents.size() > 1 && documents.back().IsNull()) documents.pop_back();  // a trailing ---
     if (documents.size() > 1) {
       throw ConfigError(source.at(documents[1]) + ": " + key + (key.empty() ? "" : ": ") + "holds " +
                         std::to_string(documents.size()) +
@@ -792,7 +793,7 @@ void check_relations(const Config& c, const Where& where) {
   // A run that stops at the pipe's far end must start short of it, or it stops before its
   // first step.
   const double head = b.start_m + b.segments * b.initial_length_m;
-  if (c.sim.stop_at_pipe_end && !(head < pipe.length())) {
+  if (c.sim.stop_at_pipe_end && !(head <= pipe.length())) {
     const bool tail_outside = !(b.start_m < pipe.length());
     complain(tail_outside ? "body.start_m" : "body.segments",
              "puts the head at x = " + format_number(head) + " m, beyond the pipe's far end at " +

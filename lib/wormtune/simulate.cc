@@ -75,8 +75,6 @@ Sample sample(const Model& model, const BodyState& s, double t, const EnergyLedg
   return out;
 }
 
-// `torn_in_free_air`: an undamped body, in a pipe too wide for any segment to touch, was
-// driven to a length limit.
 // The step that left the largest energy residual: how much, when it ended, and how close
 // the body then came to a segment's singular length (0 or 2 l0).
 struct WorstStep {
@@ -99,10 +97,12 @@ std::string describe_open_ledger(double residual, double work, const WorstStep& 
                 "tolerance is %.0e); the largest step residual, %.3g J, came at t = %.6f s with a segment "
                 "%.3g m from length 0 or 2 l0. Nearly flat rhombi are beyond what double precision resolves "
                 "in the laws (an undamped body in free air gets there; body.damping_Ns_per_m keeps it away)",
-                residual, residual / work, kLedgerTolerance, worst.residual_J, worst.t_s, worst.singular_distance_m);
+                residual, work > 0.0 ? residual / work : 0.0, kLedgerTolerance, worst.residual_J, worst.t_s, worst.singular_distance_m);
   return text;
 }
 
+// `torn_in_free_air`: an undamped body, in a pipe too wide for any segment to touch, was
+// driven to a length limit.
 std::string describe_failure(const StepResult& r, double t, double dt, bool torn_in_free_air) {
   std::string what = r.outcome == StepResult::Outcome::length_limit
                          ? "a segment was driven to length 0 or 2 l0"
