@@ -686,20 +686,20 @@ it differs.
 **Ordering: reproduced against A for slip and cost of transport, not for speed; B and C
 are not separated.** Both SHC controllers lose far less energy to slip than A: C/A is
 about 0.7 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6); C's
-steady COT is about 0.4 of A's (paper 0.25) and its peak COT about 0.75 (paper 0.3; a
+steady COT is about 0.4 of A's (paper 0.25) and its peak COT about 0.8 (paper 0.3; a
 ratio of two maxima, the noisiest figure here). Over 20 seeds B and C lose the same
-energy to slip (C - B = +0.11 +- 0.12 J in the table of differences), against a gap to A
-of 2.5 J: the paper's B lay between A and C, ours does not; in steady COT B is even a
+energy to slip (C - B = +0.01 +- 0.12 J in the table of differences), against a gap to A
+of 2.6 J: the paper's B lay between A and C, ours does not; in steady COT B is even a
 little better (C - B = +0.06 +- 0.02 J/(kg m)). The gain over A comes from the SHC's
 anchor and progress modes, most of it while the head enters and crosses the converging
 half of the narrowing. The feedback does what it is meant to as the head enters the
 narrowing (COM 0.46-0.7 m: 0.8 J of slip against B's 1.2 J), gives it back over the rest
-of the trial (4.3 against 3.8 J), and slows the worm in the narrowing (119 +- 14 against
-B's 144 +- 10 and A's 126 mm/s). These are hand-set gains:
+of the trial (4.2 against 3.8 J), and slows the worm in the narrowing (122 +- 9 against
+B's 144 +- 9 and A's 126 mm/s). These are hand-set gains:
 the slip gain P_s is 5e5 N/(m s) instead of the paper's 5e6 (README, "Controllers B and
 C"), since pressing a slipping anchor harder only adds friction work here (with 5e6, C/A
 was 0.75 and C 7% slower than A in the straight pipe); tuning them is the optimisers'
-job. C is about as fast as A in the straight pipe (158 against 160 mm/s, C - A = -2.3 +-
+job. C is about as fast as A in the straight pipe (159 against 160 mm/s, C - A = -1.1 +-
 1.0), not faster as in the paper (160 against 100): our A is much better than the
 paper's, 160 instead of 100 mm/s with half its slip loss. On an exact contact model an
 open-loop sine already anchors almost without slip in a straight pipe.
