@@ -20,6 +20,8 @@
 #include "wormtune/sine_controller.h"
 #include "wormtune/stepper.h"
 
+#include "paper_sine.h"
+
 namespace wormtune {
 namespace {
 
@@ -57,15 +59,6 @@ void advance(Stepper& stepper, BodyState& s, std::span<const double> force, doub
   ASSERT_LT(depth, 12) << "step failed even at dt = " << dt;
   advance(stepper, s, force, 0.5 * dt, depth + 1);
   advance(stepper, s, force, 0.5 * dt, depth + 1);
-}
-
-// The paper's clipped sine (eq. 6) on 0-based segment k, with the amplitude ramp of
-// SineConfig. Written out here so that a mirrored pattern can reuse the same values bit
-// for bit.
-double paper_sine(const SineConfig& c, int n, double t, int k) {
-  const double ramp = std::min(1.0, t / c.ramp_s);
-  const double phase = 2.0 * std::numbers::pi * (c.frequency_Hz * t + c.waves * (k + 1) / n);
-  return std::min(c.clip_N, ramp * c.amplitude_N * std::sin(phase) + ramp * c.offset_N);
 }
 
 // ---------------------------------------------------------------------------------------
