@@ -47,7 +47,8 @@ Exit codes:
   0  the run finished
   1  another error, e.g. a result file could not be written
   2  bad arguments or an invalid config (the message names the file and the key)
-  3  the simulation failed (solver failure, length limit, non-finite state);
+  3  the simulation failed (solver failure, length limit, non-finite state, or an energy
+     ledger that did not close);
      summary.json says why
 
 Every config key, its unit and default: see the configuration reference in README.md.)";
@@ -57,7 +58,9 @@ std::string fixed(std::optional<double> v, int digits, double scale = 1) {
   if (!v) return "n/a";
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << *v * scale;
-  return s.str();
+  std::string text = s.str();
+  if (text.front() == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);  // no "-0.0"
+  return text;
 }
 
 void print_summary(std::ostream& out, const Summary& s, const std::string& dir) {
