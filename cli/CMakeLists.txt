@@ -63,9 +63,16 @@ add_cli_test(simulate_every_s_rounded
              CONFIG_YAML "sim: {duration_s: 0.05, control_dt_s: 0.003}\noutput: {every_s: 0.01}"
              ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0
              STDERR "note: output\\.every_s = 0\\.01 s is not a whole number of control periods.*every 0\\.009 s")
-# An empty --out is an error, not the default directory.
-add_cli_test(simulate_empty_out CONFIG_YAML "sim: {duration_s: 0.01}"
-             ARGS simulate @CONFIG@ --quiet --out= EXIT 2 STDERR "--out")
+# An empty --out is an error, not the default directory (an empty argument, which the list
+# arguments of add_cli_test cannot carry).
+foreach(command simulate reproduce)
+  set(config_arg "")
+  if(command STREQUAL "simulate")
+    set(config_arg ${PROJECT_SOURCE_DIR}/configs/paper_sine_straight.yaml)
+  endif()
+  add_test(NAME cli_${command}_empty_out COMMAND wormtune ${command} ${config_arg} --out "")
+  set_tests_properties(cli_${command}_empty_out PROPERTIES PASS_REGULAR_EXPRESSION "--out: must not be empty")
+endforeach()
 # So is a duration, rounded up to whole periods.
 add_cli_test(simulate_duration_rounded
              CONFIG_YAML "sim: {duration_s: 0.01, control_dt_s: 0.003}"

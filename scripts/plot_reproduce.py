@@ -291,9 +291,14 @@ def shown_runs(out, comparison):
 
 
 def main():
+    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     out = Path(sys.argv[1])
+    if not (out / "comparison.json").is_file():
+        sys.exit(f"plot_reproduce.py: {out} has no comparison.json (not a wormtune reproduce output)")
     comparison = json.loads((out / "comparison.json").read_text())
     plots = out / "plots"
     plots.mkdir(exist_ok=True)

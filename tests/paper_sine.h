@@ -12,9 +12,10 @@
 namespace wormtune {
 
 inline double paper_sine(const SineConfig& c, int n, double t, int k) {
-  const double ramp = std::min(1.0, t / c.ramp_s);
+  const double ramp = c.ramp_s > 0.0 ? std::min(1.0, t / c.ramp_s) : 1.0;
+  const double offset = c.ramp_offset ? ramp * c.offset_N : c.offset_N;
   const double phase = 2.0 * std::numbers::pi * (c.frequency_Hz * t + c.waves * (k + 1) / n);
-  return std::min(c.clip_N, ramp * c.amplitude_N * std::sin(phase) + ramp * c.offset_N);
+  return std::min(c.clip_N, ramp * c.amplitude_N * std::sin(phase) + offset);
 }
 
 }  // namespace wormtune

@@ -374,6 +374,7 @@ TEST(Config, ContactControllerAndOutputRanges) {
       {"body: {start_m: 1.7}", "body.start_m", "beyond the pipe's far end at 1.6 m"},
   });
   EXPECT_NO_THROW(parse("body: {segments: 400}\nsim: {stop_at_pipe_end: false}"));
+  EXPECT_NO_THROW(parse("body: {start_m: 1.12}"));  // 12 x 40 mm: the head exactly at the end
 }
 
 TEST(Config, OneYamlDocumentPerConfig) {

@@ -145,6 +145,8 @@ TEST(SegmentLawsBatch, VectorPathAgreesWithTheScalarLaws) {
   std::vector<double> lengths;
   for (double f = 1e-6; f < 2.0; f *= 1.07) lengths.push_back(f * l0);
   for (double f = 1e-6; f < 1.0; f *= 1.07) lengths.push_back((2.0 - f) * l0);
+  lengths.push_back(0.9 * l0);  // not a multiple of four: the padded tail too
+  ASSERT_NE(lengths.size() % 4, 0u);
   std::vector<SegmentLaw::Jets> vector(lengths.size()), scalar(lengths.size());
   jets_at(law, lengths, vector, true);
   jets_at(law, lengths, scalar, false);
@@ -174,9 +176,9 @@ TEST(SegmentLawsBatch, ALengthsJetsDoNotDependOnItsPlace) {
   const std::vector<double> lengths = {0.031, 0.017, 0.031, 0.052, 0.017, 0.031, 0.052};
   std::vector<SegmentLaw::Jets> out(lengths.size());
   jets_at(law, lengths, out);
-  auto same = [](const SegmentLaw::Jets& a, const SegmentLaw::Jets& b) {
-    return a.spring.value == b.spring.value && a.spring.d1 == b.spring.d1 && a.spring.d2 == b.spring.d2 &&
-           a.height.value == b.height.value && a.angle.value == b.angle.value && a.angle.d2 == b.angle.d2;
+  auto same_jet = [](const Jet& a, const Jet& b) { return a.value == b.value && a.d1 == b.d1 && a.d2 == b.d2; };
+  auto same = [&](const SegmentLaw::Jets& a, const SegmentLaw::Jets& b) {
+    return same_jet(a.spring, b.spring) && same_jet(a.height, b.height) && same_jet(a.angle, b.angle);
   };
   EXPECT_TRUE(same(out[0], out[2]));  // lanes 0 and 2
   EXPECT_TRUE(same(out[0], out[5]));  // lane 0 and the tail

@@ -1,23 +1,30 @@
 #include "wormtune/segment_batch.h"
 
-#include <immintrin.h>
-
 #include <algorithm>
 #include <cmath>
 
+// The vector path needs x86-64 and glibc's libmvec with acos (glibc 2.35); CMake defines
+// WORMTUNE_HAVE_LIBMVEC when it links one. Elsewhere the laws are evaluated one by one.
+#if defined(WORMTUNE_HAVE_LIBMVEC) && defined(__x86_64__)
+#define WORMTUNE_VECTOR_LAWS 1
+#include <immintrin.h>
+
 // glibc's AVX2 variants (x86_64 vector ABI, libmvec): four lanes, each as the scalar
-// function to within 4 ulps.
+// function to within 4 ulps. Declared with the target they are built for, so that no
+// caller without AVX can pass them ymm arguments.
 extern "C" {
-__m256d _ZGVdN4v_cos(__m256d);
-__m256d _ZGVdN4v_sin(__m256d);
-__m256d _ZGVdN4v_log(__m256d);
-__m256d _ZGVdN4v_acos(__m256d);
+__attribute__((target("avx2,fma"))) __m256d _ZGVdN4v_cos(__m256d);
+__attribute__((target("avx2,fma"))) __m256d _ZGVdN4v_sin(__m256d);
+__attribute__((target("avx2,fma"))) __m256d _ZGVdN4v_log(__m256d);
+__attribute__((target("avx2,fma"))) __m256d _ZGVdN4v_acos(__m256d);
 }
+#endif
 
 namespace wormtune {
 
 namespace {
 
+#ifdef WORMTUNE_VECTOR_LAWS
 // Four lengths at once: the sincos, log and acos of SegmentLaw::jets in vector calls, the
 // rest lane by lane in the same arithmetic as the scalar law.
 __attribute__((target("avx2,fma"))) void jets4(const SegmentLaw& law, const double* l, SegmentLaw::Jets* out) {
@@ -34,29 +41,38 @@ __attribute__((target("avx2,fma"))) void jets4(const SegmentLaw& law, const doub
   _mm256_store_pd(phi, _ZGVdN4v_acos(_mm256_load_pd(ratio)));
   for (int i = 0; i < 4; ++i) out[i] = law.jets_from(l[i], c[i], s[i], log_c[i], phi[i]);
 }
+#endif
 
 }  // namespace
 
 bool vector_laws_available() {
+#ifdef WORMTUNE_VECTOR_LAWS
   static const bool available = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   return available;
+#else
+  return false;
+#endif
 }
 
 void jets_at(const SegmentLaw& law, std::span<const double> l, std::span<SegmentLaw::Jets> out, bool vector) {
-  const std::size_t n = l.size();
-  if (!vector) {
-    for (std::size_t i = 0; i < n; ++i) out[i] = law.jets(l[i]);
+  const std::size_t n = std::min(l.size(), out.size());
+#ifdef WORMTUNE_VECTOR_LAWS
+  if (vector && vector_laws_available()) {
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4) jets4(law, l.data() + i, out.data() + i);
+    if (i < n) {  // the last few, padded with the rest length (lanes are independent)
+      double tail[4] = {law.l0, law.l0, law.l0, law.l0};
+      SegmentLaw::Jets tail_out[4];
+      std::copy(l.begin() + static_cast<std::ptrdiff_t>(i), l.begin() + static_cast<std::ptrdiff_t>(n), tail);
+      jets4(law, tail, tail_out);
+      std::copy(tail_out, tail_out + (n - i), out.begin() + static_cast<std::ptrdiff_t>(i));
+    }
     return;
   }
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) jets4(law, l.data() + i, out.data() + i);
-  if (i < n) {  // the last few, padded with the rest length (lanes are independent)
-    double tail[4] = {law.l0, law.l0, law.l0, law.l0};
-    SegmentLaw::Jets tail_out[4];
-    std::copy(l.begin() + static_cast<std::ptrdiff_t>(i), l.end(), tail);
-    jets4(law, tail, tail_out);
-    std::copy(tail_out, tail_out + (n - i), out.begin() + static_cast<std::ptrdiff_t>(i));
-  }
+#else
+  (void)vector;
+#endif
+  for (std::size_t i = 0; i < n; ++i) out[i] = law.jets(l[i]);
 }
 
 }  // namespace wormtune

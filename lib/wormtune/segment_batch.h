@@ -12,7 +12,8 @@ namespace wormtune {
 bool vector_laws_available();
 
 // out[i] = law.jets(l[i]) to within a few ulps (libmvec's bound is 4), the same for a
-// length whatever its place in the span. `vector` chooses the path (tests compare them).
+// length whatever its place in the span. `vector` false takes the scalar laws even where
+// the vector path is available (tests compare the two).
 void jets_at(const SegmentLaw& law, std::span<const double> l, std::span<SegmentLaw::Jets> out,
              bool vector = vector_laws_available());
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -97,7 +98,7 @@ std::string describe_open_ledger(double residual, double work, const WorstStep& 
                 "tolerance is %.0e); the largest step residual, %.3g J, came at t = %.6f s with a segment "
                 "%.3g m from length 0 or 2 l0. Nearly flat rhombi are beyond what double precision resolves "
                 "in the laws (an undamped body in free air gets there; body.damping_Ns_per_m keeps it away)",
-                residual, work > 0.0 ? residual / work : 0.0, kLedgerTolerance, worst.residual_J, worst.t_s, worst.singular_distance_m);
+                residual, work > 0.0 ? residual / work : std::numeric_limits<double>::infinity(), kLedgerTolerance, worst.residual_J, worst.t_s, worst.singular_distance_m);
   return text;
 }
 
