@@ -98,7 +98,8 @@ std::string describe_open_ledger(double residual, double work, const WorstStep& 
                 "tolerance is %.0e); the largest step residual, %.3g J, came at t = %.6f s with a segment "
                 "%.3g m from length 0 or 2 l0. Nearly flat rhombi are beyond what double precision resolves "
                 "in the laws (an undamped body in free air gets there; body.damping_Ns_per_m keeps it away)",
-                residual, work > 0.0 ? residual / work : std::numeric_limits<double>::infinity(), kLedgerTolerance, worst.residual_J, worst.t_s, worst.singular_distance_m);
+                residual, work > 0.0 ? residual / work : std::numeric_limits<double>::infinity(),
+                kLedgerTolerance, worst.residual_J, worst.t_s, worst.singular_distance_m);
   return text;
 }
 
@@ -226,7 +227,8 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
       EnergyLedger step_ledger;
       add(step_ledger, r.energy);
       if (std::abs(step_ledger.residual_J()) > std::abs(worst_step.residual_J)) {
-        worst_step = {step_ledger.residual_J(), t + (pos + clock.units(level)) * unit, nearest_singular_end(model, s)};
+        const double t_end = t + (pos + clock.units(level)) * unit;
+        worst_step = {step_ledger.residual_J(), t_end, nearest_singular_end(model, s)};
       }
       for (int k = 0; k < n; ++k) {
         mean_N[k] += s.N[k] * dt / sim.control_dt_s;

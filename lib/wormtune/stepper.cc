@@ -296,7 +296,8 @@ bool Stepper::newton(const BodyState& s0, std::span<const double> force, double 
     bool far_reaching = false;
     for (int k = 0; k < n_; ++k) {
       const double l = length1(k);
-      far_reaching = far_reaching || std::abs(delta_[ix(k + 1)] - delta_[ix(k)]) > 1e-3 * law_.singular_distance(l, l);
+      const double change = std::abs(delta_[ix(k + 1)] - delta_[ix(k)]);
+      far_reaching = far_reaching || change > 1e-3 * law_.singular_distance(l, l);
     }
     for (int j = 0; j <= n_; ++j) u_[j] += alpha * delta_[ix(j)];
     for (int k = 0; k < n_; ++k) {
