@@ -139,9 +139,9 @@ TEST(SegmentLaws, ThirdDerivativesAreTheSlopesOfTheSecond) {
 // The laws four at a time (libmvec) against one at a time, over the whole admissible range
 // including 1e-6 l0 from the singular ends: every jet within 8 ulps of its own size or of
 // its law's scale (libmvec promises 4 per function; a lane mixed up or a wrong formula in
-// jets_from is off by O(1)). Measured on the development machine: 3 ulps at worst.
+// jets_from is off by O(1)). Measured on the development machine: 3 ulps at worst. Where
+// the CPU or the build has no vector path, jets_at must be the scalar law to the bit.
 TEST(SegmentLawsBatch, VectorPathAgreesWithTheScalarLaws) {
-  if (!vector_laws_available()) GTEST_SKIP() << "no AVX2 and FMA here: jets_at is the scalar law";
   std::vector<double> lengths;
   for (double f = 1e-6; f < 2.0; f *= 1.07) lengths.push_back(f * l0);
   for (double f = 1e-6; f < 1.0; f *= 1.07) lengths.push_back((2.0 - f) * l0);
@@ -165,6 +165,9 @@ TEST(SegmentLawsBatch, VectorPathAgreesWithTheScalarLaws) {
     compare(vector[k].spring, scalar[k].spring, K * l0, lengths[k]);
     compare(vector[k].height, scalar[k].height, l0, lengths[k]);
     compare(vector[k].angle, scalar[k].angle, 1.0, lengths[k]);
+  }
+  if (!vector_laws_available()) {
+    EXPECT_EQ(worst, 0.0) << "the fallback is not the scalar law";
   }
   std::printf("[ measured ] vector laws against scalar: %.2f ulps at worst over %zu lengths\n", worst,
               lengths.size());

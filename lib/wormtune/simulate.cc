@@ -83,10 +83,11 @@ struct WorstStep {
 };
 
 double nearest_singular_end(const Model& model, const BodyState& s) {
+  const SegmentLaw law{model.l0, model.K};
   double nearest = model.l0;
   for (int k = 0; k < model.n; ++k) {
     const double l = s.x[k + 1] - s.x[k];
-    nearest = std::min({nearest, l, 2.0 * model.l0 - l});
+    nearest = std::min(nearest, law.singular_distance(l, l));
   }
   return nearest;
 }
