@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "wormtune/config.h"
@@ -67,18 +68,55 @@ TEST(RunFailures, ARunReportedOkHasItsLedgerClosed) {
     c.body.damping_Ns_per_m = 0.0;
     c.sim.duration_s = duration;
     const wormtune::Run run = simulate(c);
-    const double work = std::abs(run.ledger.actuator_work_J);
+    // The body does work, so the work is the scale.
+    EXPECT_EQ(run.energy_scale_J, std::abs(run.ledger.actuator_work_J));
     if (run.status == RunStatus::ok) {
-      EXPECT_LE(std::abs(run.ledger.residual_J()), kLedgerTolerance * work) << duration << " s";
+      EXPECT_LE(std::abs(run.ledger.residual_J()), kLedgerTolerance * run.energy_scale_J) << duration << " s";
     } else if (run.status == RunStatus::energy_ledger) {
       ++open;
-      EXPECT_GT(std::abs(run.ledger.residual_J()), kLedgerTolerance * work);
+      EXPECT_GT(std::abs(run.ledger.residual_J()), kLedgerTolerance * run.energy_scale_J);
       EXPECT_THAT(run.reason, HasSubstr("the energy ledger did not close"));
       EXPECT_THAT(run.reason, HasSubstr("body.damping_Ns_per_m"));
       EXPECT_EQ(std::string(to_string(run.status)), "energy_ledger");
     }
   }
   EXPECT_GE(open, 1) << "no run exercised the open-ledger status";
+}
+
+TEST(RunEnds, ABodyDoingNoWorkIsMeasuredAgainstItsOwnEnergy) {
+  // Unactuated, a body started off its springs' rest length rings on its own energy, and a
+  // resting one still leaves round-off (some 1e-15 J): neither may fail against zero work.
+  // Their scale is the energy stored at the start, or the springs' n K l0 if larger.
+  for (double start_length : {0.035, 0.078}) {
+    Config c;
+    c.body.initial_length_m = start_length;
+    c.pipe.radius_m = 0.1;  // free air
+    c.controller.sine.amplitude_N = 0.0;
+    c.controller.sine.offset_N = 0.0;
+    c.sim.duration_s = 1.0;
+    const wormtune::Run run = simulate(c);
+    EXPECT_EQ(run.status, RunStatus::ok) << run.reason;
+    EXPECT_EQ(run.ledger.actuator_work_J, 0.0);
+    EXPECT_GT(run.ledger.damper_loss_J, 1e-3) << "the body did not ring: nothing tested";
+    EXPECT_NE(run.ledger.residual_J(), 0.0) << "no round-off left: nothing tested";
+    const Sample& first = run.series.front();
+    const double stored = first.kinetic_J + first.spring_J + first.torsion_J;
+    const double springs = 12 * c.body.spring_K_N * c.body.link_length_m;
+    EXPECT_EQ(run.energy_scale_J, std::max(stored, springs));
+    EXPECT_LE(std::abs(run.ledger.residual_J()), kLedgerTolerance * run.energy_scale_J);
+    if (start_length > 0.07) {
+      EXPECT_GT(stored, springs) << "the start's energy is not the scale: untested";
+    }
+  }
+
+  Config resting;  // a long body in the first tick of the ramp: no force, no stored energy
+  resting.body.segments = 1000;
+  resting.pipe.length_m = 50.0;
+  resting.sim.duration_s = 0.001;
+  const wormtune::Run rest = simulate(resting);
+  EXPECT_EQ(rest.status, RunStatus::ok) << rest.reason;
+  EXPECT_EQ(rest.ledger.actuator_work_J, 0.0);
+  EXPECT_DOUBLE_EQ(rest.energy_scale_J, 1000 * resting.body.spring_K_N * resting.body.link_length_m);
 }
 
 TEST(RunEnds, TheSeriesEndsWithTheFinalStateOffTheSamplingGrid) {

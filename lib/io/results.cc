@@ -144,6 +144,7 @@ nlohmann::json to_json(const Summary& s) {
       {"actuator_work_J", nullable(s.actuator_work_J)},
       {"stored_energy_change_J", nullable(s.stored_energy_change_J)},
       {"energy_residual_J", nullable(s.energy_residual_J)},
+      {"energy_scale_J", nullable(s.energy_scale_J)},
       {"damper_loss_J", nullable(s.damper_loss_J)},
       {"cot_steady_J_per_kg_m", nullable(s.cot_steady_J_per_kg_m)},
       {"cot_max_J_per_kg_m", nullable(s.cot_max_J_per_kg_m)},

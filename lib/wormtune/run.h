@@ -14,10 +14,10 @@ enum class RunStatus {
   solver_failure,     // a step did not converge even at dt_min
   length_limit,       // a segment was forced to length 0 or 2 l0
   non_finite,         // a NaN or infinity appeared in the state
-  energy_ledger,      // the energy ledger did not close to 1e-8 of the work
+  energy_ledger,      // the energy ledger did not close to 1e-8 of the run's energy scale
 };
 
-// The ledger's closing tolerance, relative to the work done on the body.
+// The ledger's closing tolerance, relative to the run's energy scale (Run::energy_scale_J).
 constexpr double kLedgerTolerance = 1e-8;
 
 const char* to_string(RunStatus s);
@@ -88,6 +88,10 @@ struct Run {
   std::string reason;                // human-readable cause when status != ok
   double t_end = 0;
   EnergyLedger ledger;
+  // What the ledger's residual is measured against: the work done on the body, or where
+  // that is smaller (a body left to itself), its stored energy at the start or, if larger,
+  // its springs' energy scale n K l0, the size of the round-off a resting body still makes.
+  double energy_scale_J = 0;
   SolverStats stats;
   TickTrace ticks;
   std::vector<Sample> series;

@@ -50,10 +50,30 @@ void add(EnergyLedger& l, const StepEnergy& e) {
   l.numerical_dissipation_J += e.numerical;
 }
 
+// The energies a state stores: kinetic, in the tan springs, in the torsion springs.
+struct StoredEnergy {
+  double kinetic_J = 0, spring_J = 0, torsion_J = 0;
+  double total_J() const { return kinetic_J + spring_J + torsion_J; }
+};
+
+StoredEnergy stored_energy(const Model& model, const BodyState& s) {
+  const SegmentLaw law{model.l0, model.K};
+  StoredEnergy e;
+  for (int k = 0; k < model.n; ++k) {
+    const double l = s.x[k + 1] - s.x[k];
+    e.spring_J += law.spring_energy(l);
+    if (k + 1 < model.n) {
+      const double th = law.angle(s.x[k + 2] - s.x[k + 1]) - law.angle(l);
+      e.torsion_J += 0.5 * model.k_torsion * th * th;
+    }
+  }
+  for (double v : s.v) e.kinetic_J += 0.5 * model.m * v * v;
+  return e;
+}
+
 Sample sample(const Model& model, const BodyState& s, double t, const EnergyLedger& ledger,
               const std::vector<double>& mean_N, const std::vector<double>& mean_T,
               const std::vector<double>& force) {
-  const SegmentLaw law{model.l0, model.K};
   Sample out;
   out.t = t;
   out.com = com(s.x);
@@ -62,16 +82,11 @@ Sample sample(const Model& model, const BodyState& s, double t, const EnergyLedg
   out.tangential = mean_T;
   out.force = force;
   out.state = s.mode;
-  for (int k = 0; k < model.n; ++k) {
-    double l = s.x[k + 1] - s.x[k];
-    out.length.push_back(l);
-    out.spring_J += law.spring_energy(l);
-    if (k + 1 < model.n) {
-      double th = law.angle(s.x[k + 2] - s.x[k + 1]) - law.angle(l);
-      out.torsion_J += 0.5 * model.k_torsion * th * th;
-    }
-  }
-  for (double v : s.v) out.kinetic_J += 0.5 * model.m * v * v;
+  for (int k = 0; k < model.n; ++k) out.length.push_back(s.x[k + 1] - s.x[k]);
+  const StoredEnergy stored = stored_energy(model, s);
+  out.kinetic_J = stored.kinetic_J;
+  out.spring_J = stored.spring_J;
+  out.torsion_J = stored.torsion_J;
   out.ledger = ledger;
   return out;
 }
@@ -92,16 +107,22 @@ double nearest_singular_end(const Model& model, const BodyState& s) {
   return nearest;
 }
 
-std::string describe_open_ledger(double residual, double work, const WorstStep& worst) {
-  char text[512];
+// `scale_J`: the run's energy scale (Run::energy_scale_J).
+std::string describe_open_ledger(double residual, double scale_J, const Model& model, const WorstStep& worst) {
+  char text[640];
   std::snprintf(text, sizeof text,
-                "the energy ledger did not close: residual %.3g J, %.2g of the work done on the body (the "
+                "the energy ledger did not close: residual %.3g J, %.2g of the run's energy scale %.3g J (the "
                 "tolerance is %.0e); the largest step residual, %.3g J, came at t = %.6f s with a segment "
-                "%.3g m from length 0 or 2 l0. Nearly flat rhombi are beyond what double precision resolves "
-                "in the laws (an undamped body in free air gets there; body.damping_Ns_per_m keeps it away)",
-                residual, work > 0.0 ? residual / work : std::numeric_limits<double>::infinity(),
-                kLedgerTolerance, worst.residual_J, worst.t_s, worst.singular_distance_m);
-  return text;
+                "%.3g m from length 0 or 2 l0",
+                residual, residual / scale_J, scale_J, kLedgerTolerance, worst.residual_J, worst.t_s,
+                worst.singular_distance_m);
+  // Where the laws' derivatives blow up, their round-off does too.
+  const bool nearly_flat = worst.singular_distance_m < 1e-3 * model.l0;
+  return std::string(text) +
+         (nearly_flat ? ". Nearly flat rhombi are beyond what double precision resolves in the laws (an "
+                        "undamped body in free air gets there; body.damping_Ns_per_m keeps it away)"
+                      : ". No segment was near a singular length: this is not expected, please report it "
+                        "with the run's config.resolved.yaml");
 }
 
 // `torn_in_free_air`: an undamped body, in a pipe too wide for any segment to touch, was
@@ -148,18 +169,27 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
   run.ticks.reserve(std::min(ticks_total, 100000L));  // most runs stop at the pipe's end
   Stepper stepper(model);
   BodyState s = initial_state(model);
+  const double stored_at_start_J = stored_energy(model, s).total_J();
   bool head_was_inside = false;
   std::vector<double> force(n, 0.0), mean_N(n, 0.0), mean_T(n, 0.0), shift(n, 0.0), xbar_tick(n);
   std::vector<double> lengths(n);
   for (int k = 0; k < n; ++k) xbar_tick[k] = 0.5 * (s.x[k] + s.x[k + 1]);
   long total_newton = 0;
-  // Every way out, a failure included, leaves the diagnostics complete.
+  WorstStep worst_step;
+  // Every way out, a failure included, leaves the diagnostics complete; a run that got to
+  // its end fails still if its ledger did not close.
   auto finish = [&]() -> Run {
+    const double work = std::abs(run.ledger.actuator_work_J) + std::abs(run.ledger.external_work_J);
+    run.energy_scale_J = std::max({work, stored_at_start_J, model.n * model.K * model.l0});
+    if (run.status == RunStatus::ok &&
+        !(std::abs(run.ledger.residual_J()) <= kLedgerTolerance * run.energy_scale_J)) {
+      run.status = RunStatus::energy_ledger;
+      run.reason = describe_open_ledger(run.ledger.residual_J(), run.energy_scale_J, model, worst_step);
+    }
     run.stats.newton_iterations = total_newton;
     run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return std::move(run);
   };
-  WorstStep worst_step;
   int level = 0;
   double impulse_max = 0.0;
   double next_progress = 1.0;
@@ -254,11 +284,6 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
         return finish();
       }
     }
-  }
-  const double work = std::abs(run.ledger.actuator_work_J) + std::abs(run.ledger.external_work_J);
-  if (!(std::abs(run.ledger.residual_J()) <= kLedgerTolerance * work + 1e-15)) {
-    run.status = RunStatus::energy_ledger;
-    run.reason = describe_open_ledger(run.ledger.residual_J(), work, worst_step);
   }
   return finish();
 }
