@@ -287,6 +287,19 @@ std::string dump(const json& j) {
   return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
+// Whether the resolved config an earlier run wrote is `config`, wherever its output went
+// (the same directory may be named another way, or have been moved).
+bool same_run(const std::string& resolved, const Config& config) {
+  Config earlier;
+  try {
+    earlier = parse_config(resolved, "an earlier run's config.resolved.yaml");
+  } catch (const std::exception&) {
+    return false;  // not a config of this version: run again
+  }
+  earlier.output.dir = config.output.dir;
+  return to_yaml(earlier) == to_yaml(config);
+}
+
 // The summary of an earlier run of exactly this config, if its directory holds one.
 // write_results writes summary.json last, so with it the other files are complete; the
 // time series must be there too (the published reference results leave it out), since
@@ -294,7 +307,7 @@ std::string dump(const json& j) {
 std::optional<json> earlier_summary(const Config& config) {
   const fs::path dir = config.output.dir;
   const auto resolved = read_text(dir / "config.resolved.yaml");
-  if (!resolved || *resolved != to_yaml(config) || !fs::exists(dir / "series.csv")) return std::nullopt;
+  if (!resolved || !same_run(*resolved, config) || !fs::exists(dir / "series.csv")) return std::nullopt;
   const auto text = read_text(dir / "summary.json");
   if (!text) return std::nullopt;
   json summary = json::parse(*text, nullptr, false);

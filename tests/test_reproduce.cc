@@ -256,6 +256,13 @@ TEST(Reproduce, ResumeSkipsRunsFinishedWithTheSameConfig) {
     }
   }
   EXPECT_EQ(fs::last_write_time(summary), written);
+
+  // The same directory by another name is the same run: output.dir is not compared.
+  const Reproduction renamed = run_plan(plan, dir / "." / "A_straight" / "..", 2);
+  for (std::size_t r = 0; r < renamed.runs.size(); ++r) {
+    EXPECT_TRUE(renamed.outcomes[r].skipped) << renamed.runs[r].name;
+  }
+  EXPECT_EQ(fs::last_write_time(summary), written);
 }
 
 TEST(Reproduce, ComparisonHasEveryTable3Quantity) {
