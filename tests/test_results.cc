@@ -12,6 +12,8 @@
 #include <system_error>
 #include <vector>
 
+#include <unistd.h>
+
 #include "scratch_files.h"
 #include "io/results.h"
 #include "wormtune/config_yaml.h"
@@ -205,6 +207,24 @@ TEST(WriteResults, WritesEveryFileAndARerunnableConfig) {
   run.controller_trace.clear();
   write_results(dir, config, run, summary);
   EXPECT_FALSE(fs::exists(dir / "controller_trace.csv"));
+}
+
+TEST(WriteResults, RemovesTheTemporaryFilesOfKilledWriters) {
+  const fs::path dir = scratch_dir() / "run";
+  fs::create_directories(dir);
+  const std::string alive = std::to_string(::getpid());
+  // A pid above Linux's largest (2^22) belongs to no process.
+  for (const std::string& name : std::vector<std::string>{
+           ".series.csv.tmp.999999999.0", ".summary.json.tmp.999999999.3", ".series.csv.tmp." + alive + ".7",
+           ".notes.txt.tmp.999999999.0", ".series.csv.tmp.x.0"}) {
+    std::ofstream(dir / name) << "partial";
+  }
+  Summary summary;
+  summary.status = "ok";
+  write_results(dir, Config{}, two_segment_run(), summary);
+  EXPECT_EQ(entries(dir), (std::vector<std::string>{".notes.txt.tmp.999999999.0", ".series.csv.tmp." + alive + ".7",
+                                                     ".series.csv.tmp.x.0", "config.resolved.yaml", "series.csv",
+                                                     "summary.json"}));
 }
 
 }  // namespace

@@ -1,11 +1,13 @@
 #include "io/results.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <charconv>
+#include <initializer_list>
 #include <optional>
 #include <stdexcept>
 #include <string_view>
@@ -26,6 +28,30 @@ fs::path temp_path(const fs::path& path) {
   const std::string name = path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
                            std::to_string(counter++);
   return path.parent_path() / ('.' + name);
+}
+
+// The process id in a temporary name of temp_path(), if `name` is one for `target`.
+std::optional<long> writer_of(const std::string& name, const std::string& target) {
+  const std::string prefix = '.' + target + ".tmp.";
+  if (!name.starts_with(prefix)) return std::nullopt;
+  long pid = 0;
+  const char* first = name.data() + prefix.size();
+  const auto [end, ec] = std::from_chars(first, name.data() + name.size(), pid);
+  if (ec != std::errc{} || end == first || *end != '.') return std::nullopt;
+  return pid;
+}
+
+// Removes from `dir` the temporary files of `targets` left by writers that were killed
+// before they could rename them (a process that no longer exists); a live writer's stay.
+void remove_stale_temporaries(const fs::path& dir, std::initializer_list<const char*> targets) {
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(dir, error)) {
+    const std::string name = entry.path().filename().string();
+    for (const char* target : targets) {
+      const auto pid = writer_of(name, target);
+      if (pid && ::kill(static_cast<pid_t>(*pid), 0) != 0 && errno == ESRCH) fs::remove(entry.path(), error);
+    }
+  }
 }
 
 // Creates `file` (which must not exist), writes `contents` and syncs it to disk.
@@ -219,6 +245,7 @@ void write_results(const fs::path& dir, const Config& config, const Run& run,
                    const Summary& summary) {
   // summary.json goes last: where it exists, the other files are complete and of this run.
   fs::remove(dir / "summary.json");
+  remove_stale_temporaries(dir, {"summary.json", "config.resolved.yaml", "series.csv", "controller_trace.csv"});
   Config resolved = config;
   resolved.output.dir = dir.string();
   write_atomic(dir / "config.resolved.yaml", to_yaml(resolved));

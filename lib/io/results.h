@@ -36,6 +36,7 @@ std::string controller_trace_csv(const Run& run);
 // Writes summary.json, series.csv, config.resolved.yaml and, if the controller traced
 // anything, controller_trace.csv into `dir`. The resolved config names `dir` as its
 // output.dir, so `wormtune simulate dir/config.resolved.yaml` redoes the same run there.
+// Temporary files of these that a killed writer left in `dir` are removed.
 void write_results(const std::filesystem::path& dir, const Config& config, const Run& run,
                    const Summary& summary);
 
