@@ -73,6 +73,11 @@ foreach(command simulate reproduce)
   add_test(NAME cli_${command}_empty_out COMMAND wormtune ${command} ${config_arg} --out "")
   set_tests_properties(cli_${command}_empty_out PROPERTIES PASS_REGULAR_EXPRESSION "--out: must not be empty")
 endforeach()
+# An output directory that cannot be used is found before the simulation, not after it.
+add_cli_test(simulate_out_is_a_file ARGS simulate @CONFIG@ --out @CONFIG@ EXIT 1
+             STDERR "^error: cannot create the output directory '[^']*config\\.yaml': Not a directory")
+add_cli_test(reproduce_out_is_a_file ARGS reproduce --no-plots --out @CONFIG@/results EXIT 1
+             STDERR "^error: cannot create the output directory")
 # So is a duration, rounded up to whole periods.
 add_cli_test(simulate_duration_rounded
              CONFIG_YAML "sim: {duration_s: 0.01, control_dt_s: 0.003}"

@@ -101,6 +101,7 @@ int run_simulate(const SimulateArgs& args) {
               << " s is not a whole number of control periods (sim.control_dt_s = "
               << config.sim.control_dt_s << " s): the run lasts up to " << lasts << " s\n";
   }
+  prepare_output_dir(config.output.dir);
   const Run run = simulate(config, options);
   const Summary summary = summarize(Model(config), config, run);
   write_results(config.output.dir, config, run, summary);

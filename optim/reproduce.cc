@@ -861,6 +861,7 @@ bool Reproduction::all_ok() const {
 }
 
 Reproduction reproduce(const Plan& plan, const ReproduceOptions& options) {
+  prepare_output_dir(options.out);
   Reproduction r;
   r.runs = expand(plan, options.out);
   r.outcomes.resize(r.runs.size());

@@ -369,6 +369,7 @@ TEST(Config, ContactControllerAndOutputRanges) {
       // The step clock's 64-bit units, and the tick count's long.
       {"sim: {dt_min_s: 1e-22}", "sim.dt_min_s", "must be >= sim.control_dt_s / 2^50"},
       {"sim: {duration_s: 1e20}", "sim.duration_s", "at most 1e9 control periods"},
+      {"output: {every_s: 1e300}", "output.every_s", "at most 1e9 control periods"},
       // A body that starts past the far end would stop before its first step.
       {"body: {segments: 400}", "body.segments", "beyond the pipe's far end at 1.6 m"},
       {"body: {start_m: 1.7}", "body.start_m", "beyond the pipe's far end at 1.6 m"},

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "wormtune/config.h"
 #include "wormtune/pipe.h"
@@ -66,6 +68,15 @@ TEST(StepControl, ContactEventsAreLocalisedDownToTheEventStep) {
   const double travel = plain.ticks.com.back() - plain.ticks.com.front();
   const double travel_refined = refined.ticks.com.back() - refined.ticks.com.front();
   EXPECT_NEAR(travel_refined, travel, 0.05 * travel);
+}
+
+TEST(StepControl, ADurationLastsWholeControlPeriodsAtLeastOne) {
+  SimConfig sim;  // 1 ms periods
+  for (const auto& [duration, ticks] : std::vector<std::pair<double, long>>{
+           {14.0, 14000}, {0.0105, 11}, {0.001, 1}, {1e-300, 1}, {0.35, 350}}) {
+    sim.duration_s = duration;
+    EXPECT_EQ(control_ticks(sim), ticks) << duration;
+  }
 }
 
 }  // namespace

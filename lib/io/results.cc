@@ -141,6 +141,17 @@ nlohmann::json nullable(const std::optional<T>& v) {
 
 }  // namespace
 
+void prepare_output_dir(const fs::path& dir) {
+  const std::string named = "the output directory '" + dir.string() + "'";
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error) throw std::system_error(error, "cannot create " + named);
+  if (!fs::is_directory(dir)) throw std::system_error(ENOTDIR, std::generic_category(), "cannot use " + named);
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    throw std::system_error(errno, std::generic_category(), "cannot write to " + named);
+  }
+}
+
 void write_atomic(const fs::path& path, const std::string& contents) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   const fs::path temp = temp_path(path);

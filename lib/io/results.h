@@ -18,6 +18,10 @@ namespace wormtune {
 // over `path`; creates the missing directories. Throws std::system_error on failure.
 void write_atomic(const std::filesystem::path& path, const std::string& contents);
 
+// Creates `dir` if it is missing and checks that files can be written there, so that a job
+// finds out before it simulates rather than after. Throws std::system_error naming `dir`.
+void prepare_output_dir(const std::filesystem::path& dir);
+
 // Every Summary field under its own name; std::nullopt becomes null.
 nlohmann::json to_json(const Summary& summary);
 

@@ -757,6 +757,11 @@ void check_relations(const Config& c, const Where& where) {
                                    format_number(s.control_dt_s) + " s), got " + format_number(s.duration_s) +
                                    " s");
   }
+  if (c.output.every_s / s.control_dt_s > 1e9) {
+    complain("output.every_s", "must be at most 1e9 control periods (sim.control_dt_s = " +
+                                   format_number(s.control_dt_s) + " s), got " + format_number(c.output.every_s) +
+                                   " s");
+  }
   const double steps = s.control_dt_s / s.dt_max_s;
   if (std::abs(steps - std::round(steps)) > 1e-9 * steps) {
     complain("sim.control_dt_s",

@@ -145,12 +145,11 @@ std::string describe_failure(const StepResult& r, double t, double dt, bool torn
 }  // namespace
 
 long control_ticks(const SimConfig& sim) {
-  return static_cast<long>(std::ceil(sim.duration_s / sim.control_dt_s - 1e-9));
+  return std::max(1L, static_cast<long>(std::ceil(sim.duration_s / sim.control_dt_s - 1e-9)));
 }
 
 long sample_every_ticks(const Config& config) {
-  const double periods = std::min(config.output.every_s / config.sim.control_dt_s, 1e15);  // no overflow
-  return std::max(1L, std::lround(periods));
+  return std::max(1L, std::lround(config.output.every_s / config.sim.control_dt_s));  // at most 1e9 (validate)
 }
 
 Run simulate(const Model& model, const Config& config, Controller& controller,

@@ -18,7 +18,8 @@ struct SimulateOptions {
   bool record_series = true;     // keep the time series at output.every_s
 };
 
-// Control periods a run of sim.duration_s lasts: the duration rounded up to whole periods.
+// Control periods a run of sim.duration_s lasts: the duration rounded up to whole periods
+// (at least one).
 long control_ticks(const SimConfig& sim);
 
 // Control ticks between time-series samples: output.every_s rounded to a whole number of
