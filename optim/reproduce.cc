@@ -11,6 +11,7 @@
 #include <exception>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -36,7 +37,7 @@ constexpr double kMaxStartOffset = 1e-3;  // m; Plan::start_offset_m
 // ---- Plan files -------------------------------------------------------------------------
 
 [[noreturn]] void fail(const std::string& where, const std::string& key, const std::string& what) {
-  throw ConfigError(where + ": " + key + ": " + what);
+  throw ConfigError(where, key, what);
 }
 
 std::string join(const std::vector<std::string>& items) {
@@ -155,13 +156,15 @@ class PlanReader {
                         end - static_cast<std::size_t>(begin.pos));
   }
 
-  // An entry's controller map as "controller.dotted.key=value" overrides for parse_config.
-  static void flatten(const YAML::Node& map, const std::string& prefix,
-                      std::vector<std::string>& out) {
+  // An entry's controller map as "controller.dotted.key=value" overrides for parse_config,
+  // and where in the plan each key is.
+  void flatten(const YAML::Node& map, const std::string& prefix, std::vector<std::string>& out,
+               std::map<std::string, std::string>& lines) const {
     for (const auto& entry : map) {
       const std::string key = prefix + entry.first.Scalar();
+      lines[key] = at(entry.first);
       if (entry.second.IsMap()) {
-        flatten(entry.second, key + ".", out);
+        flatten(entry.second, key + ".", out, lines);
         continue;
       }
       YAML::Emitter value;
@@ -203,9 +206,19 @@ class PlanReader {
     if (const YAML::Node c = node["controller"]; c && !c.IsNull()) {
       if (!c.IsMap()) fail(at(c), key + ".controller", "expected a map of controller keys");
       std::vector<std::string> overrides;
-      flatten(c, "controller.", overrides);
-      entry.controller =
-          parse_config(base, at(c) + ": " + key + ".controller", overrides).controller;
+      std::map<std::string, std::string> lines;
+      flatten(c, "controller.", overrides, lines);
+      try {
+        entry.controller = parse_config(base, origin_, overrides).controller;
+      } catch (const ConfigError& e) {
+        // An entry's key at its line; a base key that the entry's controller conflicts with
+        // (e.g. the body's segment count and the SHC's waves), at the controller.
+        if (e.key().empty()) throw;
+        const bool own = e.key().starts_with("controller.");
+        const auto line = lines.find(e.key());
+        throw ConfigError(line != lines.end() ? line->second : at(c), (own ? key + "." : "base.") + e.key(),
+                          e.problem());
+      }
     }
     entry.pipes = node["pipes"] ? read_pipes(node["pipes"], key + ".pipes")
                                 : std::vector<std::string>(kPipes.begin(), kPipes.end());
@@ -220,7 +233,7 @@ YAML::Node PlanReader::load() const {
   try {
     return YAML::Load(text_);
   } catch (const YAML::ParserException& e) {
-    throw ConfigError(origin_ + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
+    throw ConfigError(origin_ + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + yaml_problem(e));
   }
 }
 
@@ -244,10 +257,19 @@ Plan PlanReader::read() const {
       if (entry.first.Scalar() == "pipe") {
         fail(at(entry.first), "base.pipe", "the pipes are chosen per entry (runs[].pipes)");
       }
+      if (entry.first.Scalar() == "output" && entry.second.IsMap() && entry.second["dir"]) {
+        fail(at(entry.second["dir"]), "base.output.dir",
+             "each run writes to a directory of its own under reproduce's --out");
+      }
     }
     base = base_text(root, b);
   }
-  plan.base = parse_config(base, origin_);
+  try {
+    plan.base = parse_config(base, origin_);
+  } catch (const ConfigError& e) {
+    if (e.key().empty()) throw;
+    throw ConfigError(e.where(), "base." + e.key(), e.problem());
+  }
   plan.seeds = root["seeds"] ? read_seeds(root["seeds"]) : std::vector<std::uint64_t>{1};
   if (root["start_offset_m"]) plan.start_offset_m = read_start_offset(root["start_offset_m"]);
 

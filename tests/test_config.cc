@@ -167,6 +167,9 @@ TEST(Config, FileMustBeAMap) {
 TEST(Config, InvalidYamlNamesTheLine) {
   EXPECT_THAT(error_of("seed: 1\nbody: {segments: 3\n"),
               AllOf(HasSubstr("test.yaml:"), HasSubstr("invalid YAML")));
+  // yaml-cpp's own words for this are "bad file".
+  EXPECT_THAT(error_of("seed: 1\nbody: " + std::string(1000, '[') + std::string(1000, ']') + "\n"),
+              AllOf(HasSubstr("test.yaml:2: invalid YAML: nested deeper than"), Not(HasSubstr("bad file"))));
 }
 
 TEST(Config, UnknownKeysAtAnyDepthWithSuggestions) {

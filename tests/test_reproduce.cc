@@ -168,20 +168,25 @@ TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
        "allowed in runs[0]: name"},
       // Inside base, parse_config's own checks, at the plan's lines.
       {"seeds: [1]\nbase:\n  seed: 2\n  body:\n    segmnts: 3\nruns: [{name: a}]\n", "plan.yaml:5",
-       "body.segmnts", "unknown key"},
-      {"base:\n  sim: {duration_s: soon}\nruns: [{name: a}]\n", "plan.yaml:2", "sim.duration_s",
+       "base.body.segmnts", "unknown key"},
+      {"base:\n  sim: {duration_s: soon}\nruns: [{name: a}]\n", "plan.yaml:2", "base.sim.duration_s",
        "expected a number"},
+      {"base:\n  sim:\n    duration_s: -1\nruns: [{name: a}]\n", "plan.yaml:3", "base.sim.duration_s", "> 0"},
+      {"base:\n  output: {dir: elsewhere}\nruns: [{name: a}]\n", "plan.yaml:2", "base.output.dir",
+       "a directory of its own"},
       {"base:\n  pipe: {preset: straight}\nruns: [{name: a}]\n", "plan.yaml:2", "base.pipe",
        "per entry"},
-      {"runs:\n  - name: a\n    controller: {sine: {amplitud_N: 3}}\n", "runs[0].controller",
-       "controller.sine.amplitud_N", "unknown key"},
+      {"runs:\n  - name: a\n    controller: {sine: {amplitud_N: 3}}\n", "plan.yaml:3",
+       "runs[0].controller.sine.amplitud_N", "unknown key"},
       {"runs:\n  - name: a\n    controller: {sine: {amplitude_N: \"70\"}}\n", "plan.yaml:3",
-       "controller.sine.amplitude_N", "string"},
-      {"runs:\n  - name: a\n    controller: {type: shcc}\n", "plan.yaml:3", "controller.type",
+       "runs[0].controller.sine.amplitude_N", "string"},
+      {"runs:\n  - name: a\n    controller:\n      sine:\n        amplitude_N: -1\n", "plan.yaml:5",
+       "runs[0].controller.sine.amplitude_N", ">= 0"},
+      {"runs:\n  - name: a\n    controller: {type: shcc}\n", "plan.yaml:3", "runs[0].controller.type",
        "one of"},
       // An SHC entry on a body without whole waves of 4 segments, before anything runs.
       {"base:\n  body: {segments: 7}\nruns:\n  - name: b\n    controller: {type: shc}\n",
-       "plan.yaml:5", "body.segments", "controller.shc.waves"},
+       "plan.yaml:5", "base.body.segments", "controller.shc.waves"},
       {"seeds: [1, x]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds[1]", "non-negative integer"},
       {"seeds: [1, 1]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds[1]", "duplicate"},
       {"start_offset_m: -1e-7\nruns: [{name: a}]\n", "plan.yaml:1", "start_offset_m", "[0, 0.001]"},
@@ -196,9 +201,7 @@ TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
       {"seeds: [1]\n", "plan.yaml", "runs", "non-empty list"},
   };
   for (const Case& c : cases) {
-    EXPECT_THAT(error_of(c.yaml),
-                AllOf(HasSubstr(c.where), HasSubstr(c.key + ": "), HasSubstr(c.what)))
-        << c.yaml;
+    EXPECT_THAT(error_of(c.yaml), AllOf(HasSubstr(c.where + ": " + c.key + ": "), HasSubstr(c.what))) << c.yaml;
   }
   EXPECT_THAT(error_of("{runs: [{name: a}]}"), HasSubstr("block style"));
   EXPECT_THAT(error_of("runs: [\n"), AllOf(HasSubstr("plan.yaml:"), HasSubstr("invalid YAML")));

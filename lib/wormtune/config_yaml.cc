@@ -1,5 +1,6 @@
 #include "wormtune/config_yaml.h"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -174,7 +175,7 @@ std::string join(const std::vector<std::string>& items) {
 }
 
 [[noreturn]] void fail(const std::string& where, const std::string& key, const std::string& what) {
-  throw ConfigError(where + ": " + key + ": " + what);
+  throw ConfigError(where, key, what);
 }
 
 // Where a YAML value came from, for error messages.
@@ -371,20 +372,34 @@ struct Override {
 };
 using Overrides = std::map<std::string, Override>;
 
+}  // namespace
+
+std::string yaml_problem(const YAML::ParserException& e) {
+  // yaml-cpp's own message for too deep a nesting is "bad file".
+  if (const auto* deep = dynamic_cast<const YAML::DeepRecursion*>(&e)) {
+    return "nested deeper than the " + std::to_string(deep->depth() - 1) + " levels the reader allows";
+  }
+  return e.msg;
+}
+
+namespace {
+
 YAML::Node parse_yaml(const std::string& text, const Source& source, const std::string& key) {
+  auto error = [&key](const std::string& where, const std::string& problem) {
+    return key.empty() ? ConfigError(where + ": " + problem) : ConfigError(where, key, problem);
+  };
   try {
     std::vector<YAML::Node> documents = YAML::LoadAll(text);
     while (documents.size() > 1 && documents.back().IsNull()) documents.pop_back();  // a trailing ---
     if (documents.size() > 1) {
-      throw ConfigError(source.at(documents[1]) + ": " + key + (key.empty() ? "" : ": ") + "holds " +
-                        std::to_string(documents.size()) +
-                        " YAML documents (separated by ---): a config is one document");
+      throw error(source.at(documents[1]), "holds " + std::to_string(documents.size()) +
+                                               " YAML documents (separated by ---): a config is one document");
     }
     return documents.empty() ? YAML::Node() : documents.front();
   } catch (const YAML::ParserException& e) {
     const std::string where =
         source.has_lines ? source.name + ":" + std::to_string(e.mark.line + 1) : source.name;
-    throw ConfigError(where + ": " + key + (key.empty() ? "" : ": ") + "invalid YAML: " + e.msg);
+    throw error(where, "invalid YAML: " + yaml_problem(e));
   }
 }
 

@@ -10,11 +10,25 @@
 
 #include "wormtune/config.h"
 
+namespace YAML {
+class ParserException;
+}
+
 namespace wormtune {
 
 class ConfigError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  // A message without a key, e.g. about a file that cannot be read.
+  explicit ConfigError(const std::string& message) : std::runtime_error(message) {}
+  // "where: key: problem", where names the file (and line) and key the dotted config key.
+  ConfigError(const std::string& where, const std::string& key, const std::string& problem)
+      : std::runtime_error(where + ": " + key + ": " + problem), where_(where), key_(key), problem_(problem) {}
+  const std::string& where() const { return where_; }
+  const std::string& key() const { return key_; }  // empty for a message without a key
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string where_, key_, problem_;
 };
 
 // Loads `file`, then applies each override "dotted.key=value" (value parsed as YAML),
@@ -27,5 +41,8 @@ Config parse_config(const std::string& yaml, const std::string& origin,
 std::string to_yaml(const Config& config);
 // Checks ranges and cross-field rules; throws ConfigError naming `origin` and the key.
 void validate(const Config& config, const std::string& origin);
+
+// What a YAML parse error says, in words (for the plan reader too).
+std::string yaml_problem(const YAML::ParserException& e);
 
 }  // namespace wormtune
