@@ -302,8 +302,11 @@ TEST(Config, BodyAndFrictionRanges) {
 TEST(Config, TheBodyStartsClearOfTheWall) {
   expect_errors({
       // 12 segments from 0.5 m reach into the 27 mm throat of the paper's narrowing.
-      {"pipe: {preset: paper_narrowing}\nbody: {start_m: 0.5}", "body.start_m", "inside the pipe wall"},
-      {"pipe: {radius_m: 0.03}", "body.start_m", "exceeds the pipe's diameter"},
+      {"pipe: {preset: paper_narrowing}\nbody: {start_m: 0.5}", "test.yaml:2: body.start_m: ", "inside the pipe wall"},
+      // The error names the key that was set, at its line.
+      {"pipe: {radius_m: 0.03}", "test.yaml:1: pipe.radius_m: ", "exceeds the pipe's diameter"},
+      {"seed: 1\nbody: {initial_length_m: 0.02}\npipe: {radius_m: 0.0385}", "test.yaml:2: body.initial_length_m: ",
+       "inside the pipe wall"},
   });
   // Touching is fine: a body at the contact length of a 38 mm pipe (h = 2 r).
   const double contact_length = 2.0 * std::sqrt(0.04 * 0.04 - 0.038 * 0.038);

@@ -10,6 +10,7 @@
 #include <concepts>
 #include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <optional>
@@ -728,6 +729,14 @@ void check_relations(const Config& c, const Where& where) {
   const auto complain = [&](const std::string& key, const std::string& what) {
     fail(where(key), key, what);
   };
+  // The first of `keys` that the file or a --set gave a value (a key left at its default is
+  // where the origin is), else the first.
+  const auto first_set = [&](std::initializer_list<const char*> keys) -> std::string {
+    const std::string unset = where("");
+    for (const char* key : keys)
+      if (where(key) != unset) return key;
+    return *keys.begin();
+  };
   const BodyConfig& b = c.body;
   if (!(b.initial_length_m < 2 * b.link_length_m)) {
     complain("body.initial_length_m",
@@ -803,7 +812,9 @@ void check_relations(const Config& c, const Where& where) {
   for (int k = 0; k < b.segments; ++k) {
     const double xbar = b.start_m + (k + 0.5) * b.initial_length_m, diameter = 2.0 * pipe.radius(xbar);
     if (height > diameter * (1.0 + 1e-9)) {
-      complain("body.start_m",
+      // Blame a key the user set: the body's placement or size, or the pipe's profile.
+      complain(first_set({"body.start_m", "body.initial_length_m", "body.link_length_m", "pipe.radius_m",
+                          "pipe.narrowings", "pipe.table", "pipe.preset"}),
                "puts segment " + std::to_string(k + 1) + " (of 1.." + std::to_string(b.segments) +
                    ", from the tail) inside the pipe wall: at x = " + format_number(xbar) + " m its height " +
                    format_number(height) + " m exceeds the pipe's diameter " + format_number(diameter) +
