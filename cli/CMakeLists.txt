@@ -78,6 +78,8 @@ add_cli_test(simulate_out_is_a_file ARGS simulate @CONFIG@ --out @CONFIG@ EXIT 1
              STDERR "^error: cannot create the output directory '[^']*config\\.yaml': Not a directory")
 add_cli_test(reproduce_out_is_a_file ARGS reproduce --no-plots --out @CONFIG@/results EXIT 1
              STDERR "^error: cannot create the output directory")
+add_cli_test(reproduce_too_many_seeds ARGS reproduce --seeds 100000000 --no-plots --out @WORK_DIR@/out EXIT 2
+             STDERR "--seeds: Value 100000000 not in range 1 to 10000")
 # So is a duration, rounded up to whole periods.
 add_cli_test(simulate_duration_rounded
              CONFIG_YAML "sim: {duration_s: 0.01, control_dt_s: 0.003}"

@@ -177,7 +177,7 @@ Command add_reproduce_command(CLI::App& app) {
                   "run each controller once per seed 1..N instead of the plan's seeds (the "
                   "deterministic ones only with a start offset)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, static_cast<int>(Plan::max_seeds)));
   sub->add_flag("--no-plots", args->no_plots, "do not run the plot script");
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr (the tables still print)");
   sub->footer(kFooter);

@@ -110,6 +110,9 @@ class PlanReader {
     if (!node.IsSequence() || node.size() == 0) {
       fail(at(node), "seeds", "expected a non-empty list of integers");
     }
+    if (node.size() > Plan::max_seeds) {
+      fail(at(node), "seeds", "at most " + std::to_string(Plan::max_seeds) + " seeds, got " + std::to_string(node.size()));
+    }
     std::vector<std::uint64_t> seeds;
     for (std::size_t i = 0; i < node.size(); ++i) {
       const std::string key = "seeds[" + std::to_string(i) + "]";

@@ -27,6 +27,8 @@ struct PlanEntry {
 };
 
 struct Plan {
+  // Seeds a plan may have: each is a run per entry and pipe, a few seconds of a core.
+  static constexpr std::size_t max_seeds = 10000;
   Config base;                       // every run's config but its controller, pipe and seed
   std::vector<std::uint64_t> seeds;  // a stochastic controller runs once per seed
   // The k-th seed's runs (k = 0, 1, ...) start k * start_offset_m further along the pipe,

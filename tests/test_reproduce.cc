@@ -159,6 +159,8 @@ TEST(Plan, StartOffsetsGiveEveryEntryOneRunPerSeed) {
 }
 
 TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
+  std::string many_seeds = "0";
+  for (int seed = 1; seed <= 10000; ++seed) many_seeds += ", " + std::to_string(seed);
   struct Case {
     std::string yaml, where, key, what;
   };
@@ -188,6 +190,7 @@ TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
       {"base:\n  body: {segments: 7}\nruns:\n  - name: b\n    controller: {type: shc}\n",
        "plan.yaml:5", "base.body.segments", "controller.shc.waves"},
       {"seeds: [1, x]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds[1]", "non-negative integer"},
+      {"seeds: [" + many_seeds + "]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds", "at most 10000 seeds, got 10001"},
       {"seeds: [1, 1]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds[1]", "duplicate"},
       {"start_offset_m: -1e-7\nruns: [{name: a}]\n", "plan.yaml:1", "start_offset_m", "[0, 0.001]"},
       {"start_offset_m: 0.01\nruns: [{name: a}]\n", "plan.yaml:1", "start_offset_m", "[0, 0.001]"},
