@@ -127,10 +127,14 @@ Command add_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* sub = app.add_subcommand("bench", "measure the simulation speed (paper setup, and scaling with n)");
   sub->add_option("--repeats", args->repeats, "runs per case; the median wall time is reported")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   sub->add_option("--duration", args->scaling_duration_s, "simulated seconds per scaling case")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--sizes", args->sizes, "segment counts of the scaling table")->check(CLI::Range(3, 10000));
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--sizes", args->sizes, "segment counts of the scaling table")
+      ->check(CLI::Range(3, 10000))
+      ->capture_default_str();
   sub->add_flag("--skip-reproduction", args->skip_reproduction, "leave out the timing of the whole reproduction");
   sub->add_option("--set", args->overrides,
                   "override a config key in the paper and scaling cases, as in 'wormtune simulate' "
@@ -149,7 +153,11 @@ Command add_bench_command(CLI::App& app) {
       "A faster setting for an optimiser is a longer control period with a step to match:\n"
       "  wormtune bench --set sim.control_dt_s=0.004 --set sim.dt_max_s=0.004 \\\n"
       "                 --set sim.event_dt_s=0.004\n"
-      "(README, \"Measured figures\", has its accuracy).");
+      "(README, \"Measured figures\", has its accuracy).\n\n"
+      "Exit codes:\n"
+      "  0  every case ran (a case whose run failed says so in its status)\n"
+      "  1  another error\n"
+      "  2  bad arguments or an invalid --set (the message names the key)");
   return {sub, [args] { return run_bench(*args); }};
 }
 
