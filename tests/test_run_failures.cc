@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "wormtune/config.h"
 #include "wormtune/metrics.h"
@@ -68,13 +69,14 @@ TEST(RunFailures, ARunReportedOkHasItsLedgerClosed) {
     c.body.damping_Ns_per_m = 0.0;
     c.sim.duration_s = duration;
     const wormtune::Run run = simulate(c);
-    // The body does work, so the work is the scale.
-    EXPECT_EQ(run.energy_scale_J, std::abs(run.ledger.actuator_work_J));
+    // The body starts at rest and unstrained: the tolerance is 1e-8 of the work (and round-off).
+    const double work = std::abs(run.ledger.actuator_work_J);
+    EXPECT_NEAR(run.ledger_tolerance_J, kLedgerTolerance * work, 1e-3 * kLedgerTolerance * work);
     if (run.status == RunStatus::ok) {
-      EXPECT_LE(std::abs(run.ledger.residual_J()), kLedgerTolerance * run.energy_scale_J) << duration << " s";
+      EXPECT_LE(std::abs(run.ledger.residual_J()), run.ledger_tolerance_J) << duration << " s";
     } else if (run.status == RunStatus::energy_ledger) {
       ++open;
-      EXPECT_GT(std::abs(run.ledger.residual_J()), kLedgerTolerance * run.energy_scale_J);
+      EXPECT_GT(std::abs(run.ledger.residual_J()), run.ledger_tolerance_J);
       EXPECT_THAT(run.reason, HasSubstr("the energy ledger did not close"));
       EXPECT_THAT(run.reason, HasSubstr("body.damping_Ns_per_m"));
       EXPECT_EQ(std::string(to_string(run.status)), "energy_ledger");
@@ -83,10 +85,17 @@ TEST(RunFailures, ARunReportedOkHasItsLedgerClosed) {
   EXPECT_GE(open, 1) << "no run exercised the open-ledger status";
 }
 
+TEST(LedgerTolerance, RelativeToTheWorkOrTheStartingEnergyPlusRoundOff) {
+  const double ulp16 = 16 * std::numeric_limits<double>::epsilon();
+  EXPECT_DOUBLE_EQ(ledger_tolerance_J(10.0, 2.0, 6.0, 100), 1e-8 * 10.0 + ulp16 * 6.0 * 10.0);
+  EXPECT_DOUBLE_EQ(ledger_tolerance_J(-10.0, 2.0, 6.0, 100), ledger_tolerance_J(10.0, 2.0, 6.0, 100));
+  EXPECT_DOUBLE_EQ(ledger_tolerance_J(1.0, 30.0, 6.0, 4), 1e-8 * 30.0 + ulp16 * 6.0 * 2.0);
+  EXPECT_DOUBLE_EQ(ledger_tolerance_J(0.0, 0.0, 520.0, 0), ulp16 * 520.0);  // no step yet counts as one
+}
+
 TEST(RunEnds, ABodyDoingNoWorkIsMeasuredAgainstItsOwnEnergy) {
   // Unactuated, a body started off its springs' rest length rings on its own energy, and a
   // resting one still leaves round-off (some 1e-15 J): neither may fail against zero work.
-  // Their scale is the energy stored at the start, or the springs' n K l0 if larger.
   for (double start_length : {0.035, 0.078}) {
     Config c;
     c.body.initial_length_m = start_length;
@@ -101,12 +110,9 @@ TEST(RunEnds, ABodyDoingNoWorkIsMeasuredAgainstItsOwnEnergy) {
     EXPECT_NE(run.ledger.residual_J(), 0.0) << "no round-off left: nothing tested";
     const Sample& first = run.series.front();
     const double stored = first.kinetic_J + first.spring_J + first.torsion_J;
-    const double springs = 12 * c.body.spring_K_N * c.body.link_length_m;
-    EXPECT_EQ(run.energy_scale_J, std::max(stored, springs));
-    EXPECT_LE(std::abs(run.ledger.residual_J()), kLedgerTolerance * run.energy_scale_J);
-    if (start_length > 0.07) {
-      EXPECT_GT(stored, springs) << "the start's energy is not the scale: untested";
-    }
+    EXPECT_EQ(run.ledger_tolerance_J,
+              ledger_tolerance_J(0.0, stored, 12 * c.body.spring_K_N * c.body.link_length_m, run.stats.steps));
+    EXPECT_LE(std::abs(run.ledger.residual_J()), run.ledger_tolerance_J);
   }
 
   Config resting;  // a long body in the first tick of the ramp: no force, no stored energy
@@ -116,7 +122,8 @@ TEST(RunEnds, ABodyDoingNoWorkIsMeasuredAgainstItsOwnEnergy) {
   const wormtune::Run rest = simulate(resting);
   EXPECT_EQ(rest.status, RunStatus::ok) << rest.reason;
   EXPECT_EQ(rest.ledger.actuator_work_J, 0.0);
-  EXPECT_DOUBLE_EQ(rest.energy_scale_J, 1000 * resting.body.spring_K_N * resting.body.link_length_m);
+  EXPECT_NE(rest.ledger.residual_J(), 0.0) << "no round-off left: nothing tested";
+  EXPECT_EQ(rest.ledger_tolerance_J, ledger_tolerance_J(0.0, 0.0, 1000 * 13.0 * 0.04, 1));
 }
 
 TEST(RunEnds, TheSeriesEndsWithTheFinalStateOffTheSamplingGrid) {

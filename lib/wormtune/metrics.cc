@@ -259,7 +259,7 @@ Summary summarize(const Model& model, const Config& config, const Run& run) {
   s.reason = run.reason;
   s.wall_time_s = run.wall_time_s;
   summarize_ledger(run.ledger, s);
-  s.energy_scale_J = finite(run.energy_scale_J);
+  s.energy_tolerance_J = finite(run.ledger_tolerance_J);
   summarize_solver(run.stats, s);
   if (!run.ticks.t.empty()) {
     s.distance_m = finite(run.ticks.com.back() - run.ticks.com.front());

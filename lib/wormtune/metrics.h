@@ -35,7 +35,7 @@ struct Summary {
   std::optional<double> actuator_work_J;
   std::optional<double> stored_energy_change_J;
   std::optional<double> energy_residual_J;         // work minus stored change minus losses
-  std::optional<double> energy_scale_J;            // what the residual is measured against (Run)
+  std::optional<double> energy_tolerance_J;        // what |energy_residual_J| must not exceed (Run)
   std::optional<double> damper_loss_J;
 
   // Frictional cost of transport, J/(kg m), M = (n+1) m.

@@ -14,11 +14,17 @@ enum class RunStatus {
   solver_failure,     // a step did not converge even at dt_min
   length_limit,       // a segment was forced to length 0 or 2 l0
   non_finite,         // a NaN or infinity appeared in the state
-  energy_ledger,      // the energy ledger did not close to 1e-8 of the run's energy scale
+  energy_ledger,      // the energy ledger did not close (ledger_tolerance_J)
 };
 
-// The ledger's closing tolerance, relative to the run's energy scale (Run::energy_scale_J).
+// The ledger's closing tolerance, relative to the energies of the run.
 constexpr double kLedgerTolerance = 1e-8;
+
+// The largest energy residual a run may end with: kLedgerTolerance of the larger of the work
+// done on the body and the energy it stored at the start, plus round-off, which a body
+// doing no work still makes: 16 ulps of its springs' energy scale n K l0 per step, growing
+// as the square root of the steps.
+double ledger_tolerance_J(double work_J, double stored_at_start_J, double springs_scale_J, long steps);
 
 const char* to_string(RunStatus s);
 
@@ -88,10 +94,8 @@ struct Run {
   std::string reason;                // human-readable cause when status != ok
   double t_end = 0;
   EnergyLedger ledger;
-  // What the ledger's residual is measured against: the work done on the body, or where
-  // that is smaller (a body left to itself), its stored energy at the start or, if larger,
-  // its springs' energy scale n K l0, the size of the round-off a resting body still makes.
-  double energy_scale_J = 0;
+  double ledger_tolerance_J = 0;     // what |ledger.residual_J()| must not exceed
+
   SolverStats stats;
   TickTrace ticks;
   std::vector<Sample> series;

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <string>
 #include <utility>
 
@@ -107,22 +106,24 @@ double nearest_singular_end(const Model& model, const BodyState& s) {
   return nearest;
 }
 
-// `scale_J`: the run's energy scale (Run::energy_scale_J).
-std::string describe_open_ledger(double residual, double scale_J, const Model& model, const WorstStep& worst) {
+std::string describe_open_ledger(double residual, double tolerance, const Model& model, const WorstStep& worst) {
   char text[640];
   std::snprintf(text, sizeof text,
-                "the energy ledger did not close: residual %.3g J, %.2g of the run's energy scale %.3g J (the "
-                "tolerance is %.0e); the largest step residual, %.3g J, came at t = %.6f s with a segment "
-                "%.3g m from length 0 or 2 l0",
-                residual, residual / scale_J, scale_J, kLedgerTolerance, worst.residual_J, worst.t_s,
-                worst.singular_distance_m);
+                "the energy ledger did not close: residual %.3g J, beyond its tolerance %.3g J (1e-8 of the "
+                "work or of the energy stored at the start, and round-off); the largest step residual, %.3g J, "
+                "came at t = %.6f s with a segment %.3g m from length 0 or 2 l0",
+                residual, tolerance, worst.residual_J, worst.t_s, worst.singular_distance_m);
   // Where the laws' derivatives blow up, their round-off does too.
   const bool nearly_flat = worst.singular_distance_m < 1e-3 * model.l0;
-  return std::string(text) +
-         (nearly_flat ? ". Nearly flat rhombi are beyond what double precision resolves in the laws (an "
-                        "undamped body in free air gets there; body.damping_Ns_per_m keeps it away)"
-                      : ". No segment was near a singular length: this is not expected, please report it "
-                        "with the run's config.resolved.yaml");
+  const char* advice = !nearly_flat ? ". No segment was near a singular length: this is not expected, please "
+                                      "report it with the run's config.resolved.yaml"
+                       : model.c_damper == 0.0 ? ". Nearly flat rhombi are beyond what double precision resolves "
+                                                 "in the laws (an undamped body in free air gets there; "
+                                                 "body.damping_Ns_per_m keeps it away)"
+                                               : ". Nearly flat rhombi are beyond what double precision resolves "
+                                                 "in the laws: start or drive the body further from length 0 "
+                                                 "or 2 l0";
+  return std::string(text) + advice;
 }
 
 // `torn_in_free_air`: an undamped body, in a pipe too wide for any segment to touch, was
@@ -179,11 +180,11 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
   // its end fails still if its ledger did not close.
   auto finish = [&]() -> Run {
     const double work = std::abs(run.ledger.actuator_work_J) + std::abs(run.ledger.external_work_J);
-    run.energy_scale_J = std::max({work, stored_at_start_J, model.n * model.K * model.l0});
-    if (run.status == RunStatus::ok &&
-        !(std::abs(run.ledger.residual_J()) <= kLedgerTolerance * run.energy_scale_J)) {
+    run.ledger_tolerance_J =
+        ledger_tolerance_J(work, stored_at_start_J, model.n * model.K * model.l0, run.stats.steps);
+    if (run.status == RunStatus::ok && !(std::abs(run.ledger.residual_J()) <= run.ledger_tolerance_J)) {
       run.status = RunStatus::energy_ledger;
-      run.reason = describe_open_ledger(run.ledger.residual_J(), run.energy_scale_J, model, worst_step);
+      run.reason = describe_open_ledger(run.ledger.residual_J(), run.ledger_tolerance_J, model, worst_step);
     }
     run.stats.newton_iterations = total_newton;
     run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
