@@ -27,13 +27,24 @@ Config hard_driven() {
   return c;
 }
 
-TEST(StepControl, AStepThatDoesNotConvergeIsHalved) {
+TEST(StepControl, AStepThatDoesNotConvergeIsHalvedAndGrowsBack) {
   const wormtune::Run run = simulate(hard_driven());
   ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
   EXPECT_GE(run.stats.halvings, 1);
   EXPECT_EQ(run.stats.event_refinements, 0);  // events are not localised by default
   EXPECT_LT(run.stats.min_dt_s, hard_driven().sim.dt_max_s);
   EXPECT_GT(run.t_end, 6.0);  // on to the pipe's end
+  // After a halving the step grows back: a few extra steps each, not half steps from then on.
+  const auto ticks = static_cast<long>(run.ticks.t.size());
+  EXPECT_LE(run.stats.steps, ticks + 8 * run.stats.halvings);
+}
+
+TEST(StepControl, TheSmallestStepIsTried) {
+  Config c = hard_driven();
+  c.sim.dt_min_s = c.sim.dt_max_s / 2;  // one halving allowed, and one is what the run needs
+  const wormtune::Run run = simulate(c);
+  ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
+  EXPECT_EQ(run.stats.min_dt_s, c.sim.dt_min_s);
 }
 
 TEST(StepControl, ARunFailsOnlyWhenTheSmallestStepFails) {
@@ -62,8 +73,8 @@ TEST(StepControl, ContactEventsAreLocalisedDownToTheEventStep) {
   // to three refinements each); the steps after it grow back one level at a time.
   EXPECT_GT(refined.stats.event_refinements, 100);
   EXPECT_EQ(refined.stats.min_dt_s, c.sim.event_dt_s);
-  EXPECT_GE(refined.stats.halvings, refined.stats.event_refinements);
-  EXPECT_GT(refined.stats.steps, plain.stats.steps + refined.stats.event_refinements);
+  EXPECT_GT(refined.stats.steps, plain.stats.steps + refined.stats.event_refinements / 3);
+  EXPECT_LE(refined.stats.steps, plain.stats.steps + 4 * refined.stats.event_refinements);
   // The same gait, localised: the COM travel agrees to a few per cent.
   const double travel = plain.ticks.com.back() - plain.ticks.com.front();
   const double travel_refined = refined.ticks.com.back() - refined.ticks.com.front();
