@@ -147,7 +147,7 @@ TEST(ControllerTraceCsv, TimeThenOneNamedColumnPerValue) {
 const std::vector<std::string> kSummaryKeys = {
     "wormtune_version", "controller", "segments", "sim_time_s", "distance_m", "speed_mps", "speed_straight_mps",
     "speed_narrowing_mps", "slip_loss_J", "impact_loss_J", "numerical_dissipation_J",
-    "actuator_work_J", "stored_energy_change_J", "energy_residual_J", "energy_scale_J", "damper_loss_J",
+    "actuator_work_J", "stored_energy_change_J", "energy_residual_J", "energy_tolerance_J", "damper_loss_J",
     "cot_steady_J_per_kg_m", "cot_max_J_per_kg_m", "cot_worst_case_estimate",
     "cot_nonanchoring_estimate", "mean_normal_force_N", "max_normal_force_N",
     "max_impact_impulse_Ns", "passed_narrowing", "status", "reason", "steps", "wall_time_s",
@@ -216,15 +216,17 @@ TEST(WriteResults, RemovesTheTemporaryFilesOfKilledWriters) {
   // A pid above Linux's largest (2^22) belongs to no process.
   for (const std::string& name : std::vector<std::string>{
            ".series.csv.tmp.999999999.0", ".summary.json.tmp.999999999.3", ".series.csv.tmp." + alive + ".7",
-           ".notes.txt.tmp.999999999.0", ".series.csv.tmp.x.0"}) {
+           ".notes.txt.tmp.999999999.0", ".series.csv.tmp.x.0", ".series.csv.tmp.-5.0"}) {
     std::ofstream(dir / name) << "partial";
   }
   Summary summary;
   summary.status = "ok";
   write_results(dir, Config{}, two_segment_run(), summary);
-  EXPECT_EQ(entries(dir), (std::vector<std::string>{".notes.txt.tmp.999999999.0", ".series.csv.tmp." + alive + ".7",
-                                                     ".series.csv.tmp.x.0", "config.resolved.yaml", "series.csv",
-                                                     "summary.json"}));
+  std::vector<std::string> left = {".notes.txt.tmp.999999999.0", ".series.csv.tmp." + alive + ".7",
+                                   ".series.csv.tmp.-5.0", ".series.csv.tmp.x.0", "config.resolved.yaml",
+                                   "series.csv", "summary.json"};
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(entries(dir), left);
 }
 
 }  // namespace

@@ -7,7 +7,6 @@
 #include <atomic>
 #include <cerrno>
 #include <charconv>
-#include <initializer_list>
 #include <optional>
 #include <stdexcept>
 #include <string_view>
@@ -31,26 +30,25 @@ fs::path temp_path(const fs::path& path) {
 }
 
 // The process id in a temporary name of temp_path(), if `name` is one for `target`.
-std::optional<long> writer_of(const std::string& name, const std::string& target) {
+std::optional<pid_t> writer_of(const std::string& name, const std::string& target) {
   const std::string prefix = '.' + target + ".tmp.";
   if (!name.starts_with(prefix)) return std::nullopt;
-  long pid = 0;
+  pid_t pid = 0;
   const char* first = name.data() + prefix.size();
   const auto [end, ec] = std::from_chars(first, name.data() + name.size(), pid);
-  if (ec != std::errc{} || end == first || *end != '.') return std::nullopt;
+  if (ec != std::errc{} || end == first || *end != '.' || pid <= 0) return std::nullopt;
   return pid;
 }
 
-// Removes from `dir` the temporary files of `targets` left by writers that were killed
-// before they could rename them (a process that no longer exists); a live writer's stay.
-void remove_stale_temporaries(const fs::path& dir, std::initializer_list<const char*> targets) {
+// Removes the temporary files of `path` that writers killed before they could rename them
+// left beside it: those of processes that no longer exist (on this machine: a writer on
+// another host sharing the directory would look dead). A live writer's stay.
+void remove_stale_temporaries(const fs::path& path) {
   std::error_code error;
-  for (const auto& entry : fs::directory_iterator(dir, error)) {
-    const std::string name = entry.path().filename().string();
-    for (const char* target : targets) {
-      const auto pid = writer_of(name, target);
-      if (pid && ::kill(static_cast<pid_t>(*pid), 0) != 0 && errno == ESRCH) fs::remove(entry.path(), error);
-    }
+  const std::string target = path.filename().string();
+  for (const auto& entry : fs::directory_iterator(path.parent_path().empty() ? "." : path.parent_path(), error)) {
+    const auto pid = writer_of(entry.path().filename().string(), target);
+    if (pid && ::kill(*pid, 0) != 0 && errno == ESRCH) fs::remove(entry.path(), error);
   }
 }
 
@@ -146,14 +144,21 @@ void prepare_output_dir(const fs::path& dir) {
   std::error_code error;
   fs::create_directories(dir, error);
   if (error) throw std::system_error(error, "cannot create " + named);
-  if (!fs::is_directory(dir)) throw std::system_error(ENOTDIR, std::generic_category(), "cannot use " + named);
-  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
-    throw std::system_error(errno, std::generic_category(), "cannot write to " + named);
+  // A file written and removed: permissions, read-only mounts, ACLs and quotas all show.
+  const fs::path probe = temp_path(dir / "probe");
+  try {
+    write_synced(probe, "");
+  } catch (const std::system_error& e) {
+    throw std::system_error(e.code(), "cannot write to " + named);
   }
+  fs::remove(probe);
 }
+
+const char* version() { return WORMTUNE_VERSION; }
 
 void write_atomic(const fs::path& path, const std::string& contents) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  remove_stale_temporaries(path);
   const fs::path temp = temp_path(path);
   try {
     write_synced(temp, contents);
@@ -167,7 +172,7 @@ void write_atomic(const fs::path& path, const std::string& contents) {
 
 nlohmann::json to_json(const Summary& s) {
   return {
-      {"wormtune_version", WORMTUNE_VERSION},  // which code made the result
+      {"wormtune_version", version()},  // which code made the result
       {"controller", s.controller},
       {"segments", s.segments},
       {"sim_time_s", s.sim_time_s},
@@ -181,7 +186,7 @@ nlohmann::json to_json(const Summary& s) {
       {"actuator_work_J", nullable(s.actuator_work_J)},
       {"stored_energy_change_J", nullable(s.stored_energy_change_J)},
       {"energy_residual_J", nullable(s.energy_residual_J)},
-      {"energy_scale_J", nullable(s.energy_scale_J)},
+      {"energy_tolerance_J", nullable(s.energy_tolerance_J)},
       {"damper_loss_J", nullable(s.damper_loss_J)},
       {"cot_steady_J_per_kg_m", nullable(s.cot_steady_J_per_kg_m)},
       {"cot_max_J_per_kg_m", nullable(s.cot_max_J_per_kg_m)},
@@ -256,13 +261,13 @@ void write_results(const fs::path& dir, const Config& config, const Run& run,
                    const Summary& summary) {
   // summary.json goes last: where it exists, the other files are complete and of this run.
   fs::remove(dir / "summary.json");
-  remove_stale_temporaries(dir, {"summary.json", "config.resolved.yaml", "series.csv", "controller_trace.csv"});
   Config resolved = config;
   resolved.output.dir = dir.string();
   write_atomic(dir / "config.resolved.yaml", to_yaml(resolved));
   write_atomic(dir / "series.csv", series_csv(run));
   if (run.controller_trace.empty()) {
     fs::remove(dir / "controller_trace.csv");  // a stale one from an earlier run
+    remove_stale_temporaries(dir / "controller_trace.csv");
   } else {
     write_atomic(dir / "controller_trace.csv", controller_trace_csv(run));
   }

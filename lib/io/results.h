@@ -15,12 +15,16 @@
 namespace wormtune {
 
 // Writes `contents` to a temporary file beside `path`, syncs it to disk and renames it
-// over `path`; creates the missing directories. Throws std::system_error on failure.
+// over `path`; creates the missing directories. The temporary files of `path` that killed
+// writers left are removed. Throws std::system_error on failure.
 void write_atomic(const std::filesystem::path& path, const std::string& contents);
 
 // Creates `dir` if it is missing and checks that files can be written there, so that a job
 // finds out before it simulates rather than after. Throws std::system_error naming `dir`.
 void prepare_output_dir(const std::filesystem::path& dir);
+
+// The version of wormtune that writes the results, as in summary.json's wormtune_version.
+const char* version();
 
 // Every Summary field under its own name; std::nullopt becomes null.
 nlohmann::json to_json(const Summary& summary);
@@ -40,7 +44,6 @@ std::string controller_trace_csv(const Run& run);
 // Writes summary.json, series.csv, config.resolved.yaml and, if the controller traced
 // anything, controller_trace.csv into `dir`. The resolved config names `dir` as its
 // output.dir, so `wormtune simulate dir/config.resolved.yaml` redoes the same run there.
-// Temporary files of these that a killed writer left in `dir` are removed.
 void write_results(const std::filesystem::path& dir, const Config& config, const Run& run,
                    const Summary& summary);
 
