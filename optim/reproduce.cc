@@ -40,6 +40,18 @@ constexpr double kMaxStartOffset = 1e-3;  // m; Plan::start_offset_m
   throw ConfigError(where, key, what);
 }
 
+// Does `check` (a parse or validation of the base's config) with its errors naming the keys
+// as the plan has them: base.<key>.
+template <class Check>
+auto in_base(const Check& check) {
+  try {
+    return check();
+  } catch (const ConfigError& e) {
+    if (e.key().empty()) throw;
+    throw ConfigError(e.where(), "base." + e.key(), e.problem());
+  }
+}
+
 std::string join(const std::vector<std::string>& items) {
   std::string s;
   for (const auto& item : items) s += (s.empty() ? "" : ", ") + item;
@@ -160,14 +172,17 @@ class PlanReader {
   }
 
   // An entry's controller map as "controller.dotted.key=value" overrides for parse_config,
-  // and where in the plan each key is.
-  void flatten(const YAML::Node& map, const std::string& prefix, std::vector<std::string>& out,
-               std::map<std::string, std::string>& lines) const {
+  // and where in the plan each key is; `entry` names the entry in messages.
+  void flatten(const YAML::Node& map, const std::string& prefix, const std::string& entry_key,
+               std::vector<std::string>& out, std::map<std::string, std::string>& lines) const {
     for (const auto& entry : map) {
       const std::string key = prefix + entry.first.Scalar();
-      lines[key] = at(entry.first);
+      if (!entry.first.IsScalar() || entry.first.Scalar().find_first_of(".=") != std::string::npos) {
+        fail(at(entry.first), entry_key + "." + key, "a key is a plain name; write nested maps instead");
+      }
+      if (!lines.emplace(key, at(entry.first)).second) fail(at(entry.first), entry_key + "." + key, "duplicate key");
       if (entry.second.IsMap()) {
-        flatten(entry.second, key + ".", out, lines);
+        flatten(entry.second, key + ".", entry_key, out, lines);
         continue;
       }
       YAML::Emitter value;
@@ -210,17 +225,18 @@ class PlanReader {
       if (!c.IsMap()) fail(at(c), key + ".controller", "expected a map of controller keys");
       std::vector<std::string> overrides;
       std::map<std::string, std::string> lines;
-      flatten(c, "controller.", overrides, lines);
+      flatten(c, "controller.", key, overrides, lines);
       try {
         entry.controller = parse_config(base, origin_, overrides).controller;
       } catch (const ConfigError& e) {
-        // An entry's key at its line; a base key that the entry's controller conflicts with
-        // (e.g. the body's segment count and the SHC's waves), at the controller.
+        // A key the entry set, at its line; else a base key (or a default) that the entry
+        // conflicts with, e.g. the body's segment count with the SHC's waves: at the base's
+        // line if it has one, else at the entry's controller.
         if (e.key().empty()) throw;
-        const bool own = e.key().starts_with("controller.");
-        const auto line = lines.find(e.key());
-        throw ConfigError(line != lines.end() ? line->second : at(c), (own ? key + "." : "base.") + e.key(),
-                          e.problem());
+        if (const auto line = lines.find(e.key()); line != lines.end()) {
+          throw ConfigError(line->second, key + "." + e.key(), e.problem());
+        }
+        throw ConfigError(e.where() != origin_ ? e.where() : at(c), "base." + e.key(), e.problem());
       }
     }
     entry.pipes = node["pipes"] ? read_pipes(node["pipes"], key + ".pipes")
@@ -267,12 +283,7 @@ Plan PlanReader::read() const {
     }
     base = base_text(root, b);
   }
-  try {
-    plan.base = parse_config(base, origin_);
-  } catch (const ConfigError& e) {
-    if (e.key().empty()) throw;
-    throw ConfigError(e.where(), "base." + e.key(), e.problem());
-  }
+  plan.base = in_base([&] { return parse_config(base, origin_); });
   plan.seeds = root["seeds"] ? read_seeds(root["seeds"]) : std::vector<std::uint64_t>{1};
   if (root["start_offset_m"]) plan.start_offset_m = read_start_offset(root["start_offset_m"]);
 
@@ -325,10 +336,11 @@ bool same_run(const std::string& resolved, const Config& config) {
   return to_yaml(earlier) == to_yaml(config);
 }
 
-// The summary of an earlier run of exactly this config, if its directory holds one.
-// write_results writes summary.json last, so with it the other files are complete; the
-// time series must be there too (the published reference results leave it out), since
-// the plots read it.
+// The summary of an earlier run of exactly this config by this version, if its directory
+// holds one. write_results writes summary.json last, so with it the other files are
+// complete; the time series must be there too (the published reference results leave it
+// out), since the plots read it. Where the directory has moved since, its resolved config
+// is rewritten to name where it is now.
 std::optional<json> earlier_summary(const Config& config) {
   const fs::path dir = config.output.dir;
   const auto resolved = read_text(dir / "config.resolved.yaml");
@@ -336,7 +348,8 @@ std::optional<json> earlier_summary(const Config& config) {
   const auto text = read_text(dir / "summary.json");
   if (!text) return std::nullopt;
   json summary = json::parse(*text, nullptr, false);
-  if (summary.is_discarded()) return std::nullopt;
+  if (summary.is_discarded() || summary.value("wormtune_version", "") != version()) return std::nullopt;
+  if (*resolved != to_yaml(config)) write_atomic(dir / "config.resolved.yaml", to_yaml(config));
   return summary;
 }
 
@@ -359,6 +372,7 @@ json record_error(const Config& config, const std::string& reason) {
 RunOutcome execute(const PlannedRun& planned) {
   const Config& config = planned.config;
   if (auto earlier = earlier_summary(config)) return {std::move(*earlier), true};
+  prepare_output_dir(config.output.dir);
   Run run;
   Summary summary;
   try {
@@ -842,6 +856,19 @@ bool runs_per_seed(const Plan& plan, const PlanEntry& entry) {
   return is_stochastic(entry.controller) || plan.start_offset_m > 0.0;
 }
 
+namespace {
+
+// A run's config as expand() made it: what can go wrong there comes from the base (say a
+// body that the k-th start offset moves into the narrowing's wall).
+void validate_run(const PlannedRun& run, std::size_t k, double start_offset_m) {
+  const std::string offset = k > 0 && start_offset_m > 0.0
+                                 ? " (started " + std::to_string(k) + " start_offset_m further along)"
+                                 : "";
+  in_base([&] { validate(run.config, "plan run " + run.title + offset); });
+}
+
+}  // namespace
+
 std::vector<PlannedRun> expand(const Plan& plan, const std::filesystem::path& out) {
   std::vector<PlannedRun> runs;
   std::set<std::string> names;
@@ -868,7 +895,7 @@ std::vector<PlannedRun> expand(const Plan& plan, const std::filesystem::path& ou
         if (seed) run.config.seed = *seed;
         run.config.body.start_m += static_cast<double>(k) * plan.start_offset_m;
         run.config.output.dir = (out / run.name).string();
-        validate(run.config, "plan entry " + entry.name);
+        validate_run(run, k, plan.start_offset_m);
         if (!names.insert(run.name).second) throw ConfigError("plan: two runs named " + run.name);
         runs.push_back(std::move(run));
       }
@@ -886,9 +913,9 @@ bool Reproduction::all_ok() const {
 }
 
 Reproduction reproduce(const Plan& plan, const ReproduceOptions& options) {
-  prepare_output_dir(options.out);
   Reproduction r;
-  r.runs = expand(plan, options.out);
+  r.runs = expand(plan, options.out);  // an invalid plan leaves no directory behind
+  prepare_output_dir(options.out);
   r.outcomes.resize(r.runs.size());
   std::vector<std::exception_ptr> errors(r.runs.size());
   std::mutex progress_mutex;

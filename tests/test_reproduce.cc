@@ -186,9 +186,17 @@ TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
        "runs[0].controller.sine.amplitude_N", ">= 0"},
       {"runs:\n  - name: a\n    controller: {type: shcc}\n", "plan.yaml:3", "runs[0].controller.type",
        "one of"},
+      {"runs:\n  - name: a\n    controller: {sine.amplitude_N: 3}\n", "plan.yaml:3",
+       "runs[0].controller.sine.amplitude_N", "plain name"},
+      {"runs:\n  - name: a\n    controller:\n      type: sine\n      type: shc\n", "plan.yaml:5",
+       "runs[0].controller.type", "duplicate key"},
       // An SHC entry on a body without whole waves of 4 segments, before anything runs.
       {"base:\n  body: {segments: 7}\nruns:\n  - name: b\n    controller: {type: shc}\n",
-       "plan.yaml:5", "base.body.segments", "controller.shc.waves"},
+       "plan.yaml:2", "base.body.segments", "controller.shc.waves"},
+      // The entry sets max_N; the min_N it conflicts with is the base's.
+      {"base:\n  controller:\n    limits:\n      min_N: 40\nruns:\n  - name: a\n    controller:\n"
+       "      limits: {max_N: 30}\n",
+       "plan.yaml:4", "base.controller.limits.min_N", "must be < controller.limits.max_N = 30"},
       {"seeds: [1, x]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds[1]", "non-negative integer"},
       {"seeds: [" + many_seeds + "]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds", "at most 10000 seeds, got 10001"},
       {"seeds: [1, 1]\nruns: [{name: a}]\n", "plan.yaml:1", "seeds[1]", "duplicate"},
@@ -209,6 +217,23 @@ TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
   EXPECT_THAT(error_of("{runs: [{name: a}]}"), HasSubstr("block style"));
   EXPECT_THAT(error_of("runs: [\n"), AllOf(HasSubstr("plan.yaml:"), HasSubstr("invalid YAML")));
   EXPECT_THAT(error_of("- 1\n"), HasSubstr("must be a map"));
+}
+
+TEST(Plan, ARunThatStartsInTheWallNamesItselfAndItsOffset) {
+  // Offsets of 1 mm move the 300th seed's body into the narrowing (from 0.76 m on).
+  std::string seeds = "1";
+  for (int seed = 2; seed <= 500; ++seed) seeds += ", " + std::to_string(seed);
+  const Plan plan =
+      parse_plan("start_offset_m: 0.001\nseeds: [" + seeds + "]\nruns:\n  - {name: a, pipes: [paper_narrowing]}\n",
+                 "plan.yaml");
+  try {
+    expand(plan, "out");
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "base.body.start_m");
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("plan run a seed 300 narrowing (started 299 start_offset_m further"),
+                                HasSubstr("inside the pipe wall")));
+  }
 }
 
 TEST(Plan, LoadNamesTheMissingFile) {
@@ -263,12 +288,24 @@ TEST(Reproduce, ResumeSkipsRunsFinishedWithTheSameConfig) {
   }
   EXPECT_EQ(fs::last_write_time(summary), written);
 
-  // The same directory by another name is the same run: output.dir is not compared.
-  const Reproduction renamed = run_plan(plan, dir / "." / "A_straight" / "..", 2);
+  // The same directory by another name is the same run: output.dir is not compared, and
+  // the resolved config is rewritten to name the directory as it is now called.
+  const fs::path renamed_dir = dir / "." / "A_straight" / "..";
+  const Reproduction renamed = run_plan(plan, renamed_dir, 2);
   for (std::size_t r = 0; r < renamed.runs.size(); ++r) {
     EXPECT_TRUE(renamed.outcomes[r].skipped) << renamed.runs[r].name;
   }
   EXPECT_EQ(fs::last_write_time(summary), written);
+  EXPECT_EQ(load_config(dir / "A_straight" / "config.resolved.yaml").output.dir, (renamed_dir / "A_straight").string());
+
+  // A result of another version is not taken: its program may have changed.
+  json older = json::parse(read_file(summary));
+  older["wormtune_version"] = "0.0.1";
+  std::ofstream(summary) << older.dump(2);
+  const Reproduction newer = run_plan(plan, dir, 2);
+  for (std::size_t r = 0; r < newer.runs.size(); ++r) {
+    EXPECT_EQ(newer.outcomes[r].skipped, newer.runs[r].name != "A_straight") << newer.runs[r].name;
+  }
 }
 
 TEST(Reproduce, ComparisonHasEveryTable3Quantity) {
