@@ -308,6 +308,9 @@ TEST(Config, TheBodyStartsClearOfTheWall) {
       {"seed: 1\nbody: {initial_length_m: 0.02}\npipe: {radius_m: 0.0385}", "test.yaml:2: body.initial_length_m: ",
        "inside the pipe wall"},
   });
+  // A --set is the latest word: 40 segments from the file's start reach into the narrowing.
+  EXPECT_THAT(error_of("pipe: {preset: paper_narrowing}\nbody: {start_m: 0.0}", {"body.segments=40"}),
+              HasSubstr("--set body.segments=40: body.segments: puts segment 20"));
   // Touching is fine: a body at the contact length of a 38 mm pipe (h = 2 r).
   const double contact_length = 2.0 * std::sqrt(0.04 * 0.04 - 0.038 * 0.038);
   EXPECT_NO_THROW(parse("body: {initial_length_m: " + std::to_string(contact_length) + "}"));

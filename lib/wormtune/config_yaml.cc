@@ -373,18 +373,6 @@ struct Override {
 };
 using Overrides = std::map<std::string, Override>;
 
-}  // namespace
-
-std::string yaml_problem(const YAML::ParserException& e) {
-  // yaml-cpp's own message for too deep a nesting is "bad file".
-  if (const auto* deep = dynamic_cast<const YAML::DeepRecursion*>(&e)) {
-    return "nested deeper than the " + std::to_string(deep->depth() - 1) + " levels the reader allows";
-  }
-  return e.msg;
-}
-
-namespace {
-
 YAML::Node parse_yaml(const std::string& text, const Source& source, const std::string& key) {
   auto error = [&key](const std::string& where, const std::string& problem) {
     return key.empty() ? ConfigError(where + ": " + problem) : ConfigError(where, key, problem);
@@ -404,10 +392,13 @@ YAML::Node parse_yaml(const std::string& text, const Source& source, const std::
   }
 }
 
+// How a --set names itself where a key was set: "file, --set key=value".
+constexpr std::string_view kSetMarker = ", --set ";
+
 Overrides parse_overrides(std::span<const std::string> texts, const std::string& origin) {
   Overrides overrides;
   for (const auto& text : texts) {
-    const Source source{origin + ", --set " + text, false};
+    const Source source{origin + std::string(kSetMarker) + text, false};
     const auto eq = text.find('=');
     if (eq == std::string::npos) {
       throw ConfigError(source.name + ": expected dotted.key=value, found no '='");
@@ -729,10 +720,12 @@ void check_relations(const Config& c, const Where& where) {
   const auto complain = [&](const std::string& key, const std::string& what) {
     fail(where(key), key, what);
   };
-  // The first of `keys` that the file or a --set gave a value (a key left at its default is
-  // where the origin is), else the first.
+  // The first of `keys` that a --set gave a value (the latest word), else the first the file
+  // did (a key left at its default is where the origin is), else the first.
   const auto first_set = [&](std::initializer_list<const char*> keys) -> std::string {
     const std::string unset = where("");
+    for (const char* key : keys)
+      if (where(key).find(kSetMarker) != std::string::npos) return key;
     for (const char* key : keys)
       if (where(key) != unset) return key;
     return *keys.begin();
@@ -776,15 +769,12 @@ void check_relations(const Config& c, const Where& where) {
                                  " (steps are halved at most 50 times within a control period), got " +
                                  format_number(s.dt_min_s));
   }
-  if (s.duration_s / s.control_dt_s > 1e9) {
-    complain("sim.duration_s", "must be at most 1e9 control periods (sim.control_dt_s = " +
-                                   format_number(s.control_dt_s) + " s), got " + format_number(s.duration_s) +
-                                   " s");
-  }
-  if (c.output.every_s / s.control_dt_s > 1e9) {
-    complain("output.every_s", "must be at most 1e9 control periods (sim.control_dt_s = " +
-                                   format_number(s.control_dt_s) + " s), got " + format_number(c.output.every_s) +
-                                   " s");
+  // Tick counts are longs, and a run's traces are reserved by them.
+  for (const auto& [key, value] : {std::pair{"sim.duration_s", s.duration_s}, {"output.every_s", c.output.every_s}}) {
+    if (value / s.control_dt_s > 1e9) {
+      complain(key, "must be at most 1e9 control periods (sim.control_dt_s = " + format_number(s.control_dt_s) +
+                        " s), got " + format_number(value) + " s");
+    }
   }
   const double steps = s.control_dt_s / s.dt_max_s;
   if (std::abs(steps - std::round(steps)) > 1e-9 * steps) {
@@ -813,8 +803,8 @@ void check_relations(const Config& c, const Where& where) {
     const double xbar = b.start_m + (k + 0.5) * b.initial_length_m, diameter = 2.0 * pipe.radius(xbar);
     if (height > diameter * (1.0 + 1e-9)) {
       // Blame a key the user set: the body's placement or size, or the pipe's profile.
-      complain(first_set({"body.start_m", "body.initial_length_m", "body.link_length_m", "pipe.radius_m",
-                          "pipe.narrowings", "pipe.table", "pipe.preset"}),
+      complain(first_set({"body.start_m", "body.segments", "body.initial_length_m", "body.link_length_m",
+                          "pipe.radius_m", "pipe.narrowings", "pipe.table", "pipe.preset"}),
                "puts segment " + std::to_string(k + 1) + " (of 1.." + std::to_string(b.segments) +
                    ", from the tail) inside the pipe wall: at x = " + format_number(xbar) + " m its height " +
                    format_number(height) + " m exceeds the pipe's diameter " + format_number(diameter) +
@@ -905,6 +895,14 @@ std::string to_yaml(const Config& config) {
 
 void validate(const Config& config, const std::string& origin) {
   validate_at(config, [&origin](const std::string&) { return origin; });
+}
+
+std::string yaml_problem(const YAML::ParserException& e) {
+  // yaml-cpp's own message for too deep a nesting is "bad file".
+  if (const auto* deep = dynamic_cast<const YAML::DeepRecursion*>(&e)) {
+    return "nested deeper than the " + std::to_string(deep->depth() - 1) + " levels the reader allows";
+  }
+  return e.msg;
 }
 
 }  // namespace wormtune
