@@ -51,10 +51,10 @@ start_offset_m and runs; see configs/paper_reproduce.yaml.
 
 The runs go in parallel (--jobs); each is a pure function of its config, so the results
 are the same at any thread count. A run whose directory already holds a summary.json
-written for the same resolved config (output.dir aside, so a moved or renamed --out
-still counts) is not rerun ("skip"): an interrupted reproduction resumes where it stopped.
-Only the config is compared, not the program: after a change to the simulator, use a new
---out or delete the old one.
+written by this version of wormtune for the same resolved config (output.dir aside, so a
+moved or renamed --out still counts) is not rerun ("skip"): an interrupted reproduction
+resumes where it stopped. The version is all that is compared of the program: after a
+change to the simulator that keeps it, use a new --out or delete the old one.
 
 Files in the output directory (each one complete or absent):
   <run>/           one directory per run, as 'wormtune simulate' writes it: summary.json,
