@@ -13,6 +13,7 @@
 
 #include "wormtune/config.h"
 #include "wormtune/config_yaml.h"
+#include "wormtune/metrics.h"
 #include "wormtune/model.h"
 #include "wormtune/pipe.h"
 #include "wormtune/simulate.h"
@@ -213,6 +214,7 @@ constexpr double kNegligibleRel = 1e-8;
 
 struct StepPair {
   wormtune::Run coarse, fine;
+  double coarse_speed, fine_speed;  // COM speed after the ramp (summary.json's speed_mps)
 };
 
 StepPair run_pair(bool narrowing) {
@@ -222,7 +224,10 @@ StepPair run_pair(bool narrowing) {
   // started 0.2 mm inside the wall and was shot out).
   if (narrowing) coarse.body.start_m = fine.body.start_m = 0.25;
   validate(coarse, "run_pair");  // throws (and fails the test) on an invalid setup
-  return {simulate(coarse), simulate(fine)};
+  StepPair pair{simulate(coarse), simulate(fine), 0.0, 0.0};
+  pair.coarse_speed = summarize(Model(coarse), coarse, pair.coarse).speed_mps.value_or(0.0);
+  pair.fine_speed = summarize(Model(fine), fine, pair.fine).speed_mps.value_or(0.0);
+  return pair;
 }
 
 void expect_converged(const StepPair& p, const char* name) {
@@ -231,12 +236,14 @@ void expect_converged(const StepPair& p, const char* name) {
   const double dc = p.coarse.ticks.com.back() - p.coarse.ticks.com.front();
   const double df = p.fine.ticks.com.back() - p.fine.ticks.com.front();
   const EnergyLedger &a = p.coarse.ledger, &b = p.fine.ledger;
-  std::printf("[ measured ] %s, 5 s, dt 1 ms vs 0.25 ms: COM %.5f vs %.5f m, slip %.5f vs %.5f J, "
-              "numerical %.3e vs %.3e J, impact %.4f vs %.4f J\n",
-              name, dc, df, a.slip_loss_J, b.slip_loss_J, a.numerical_dissipation_J, b.numerical_dissipation_J,
-              a.impact_loss_J, b.impact_loss_J);
+  std::printf("[ measured ] %s, 5 s, dt 1 ms vs 0.25 ms: COM %.5f vs %.5f m, speed after the ramp %.5f vs "
+              "%.5f m/s, slip %.5f vs %.5f J, numerical %.3e vs %.3e J, impact %.4f vs %.4f J\n",
+              name, dc, df, p.coarse_speed, p.fine_speed, a.slip_loss_J, b.slip_loss_J, a.numerical_dissipation_J,
+              b.numerical_dissipation_J, a.impact_loss_J, b.impact_loss_J);
   // 5%: the brief's bound for the quantities the study reports (measured <= 1.2%).
   EXPECT_NEAR(dc, df, 0.05 * df);
+  ASSERT_GT(p.fine_speed, 0.05) << "the worm did not crawl: nothing tested";
+  EXPECT_NEAR(p.coarse_speed, p.fine_speed, 0.05 * p.fine_speed);
   EXPECT_NEAR(a.slip_loss_J, b.slip_loss_J, 0.05 * b.slip_loss_J);
   EXPECT_LT(std::abs(a.residual_J()), kLedgerRel * a.actuator_work_J);
   EXPECT_LT(std::abs(b.residual_J()), kLedgerRel * b.actuator_work_J);
