@@ -115,6 +115,7 @@ TEST_F(StraightRun, SpeedIsTheSlopeAfterTheRamp) {
   expect_rel(s.speed_straight_mps, v);
   EXPECT_EQ(s.speed_narrowing_mps, std::nullopt);
   EXPECT_EQ(s.passed_narrowing, std::nullopt);  // no narrowing to pass
+  EXPECT_TRUE(s.narrowings_m.empty());
 }
 
 TEST_F(StraightRun, CostOfTransportIgnoresTheRamp) {
@@ -209,6 +210,9 @@ TEST(Metrics, NarrowingSpeedsAndCost) {
   expect_rel(s.cot_max_J_per_kg_m, kA2 / (kMass * kV2));  // a window wholly inside
   ASSERT_TRUE(s.passed_narrowing);
   EXPECT_TRUE(*s.passed_narrowing);  // COM 1.64 m > 1.016 m, the narrowing's end
+  ASSERT_EQ(s.narrowings_m.size(), 1u);  // where it is, for plots and readers of summary.json
+  EXPECT_DOUBLE_EQ(s.narrowings_m[0][0], 0.7);
+  EXPECT_DOUBLE_EQ(s.narrowings_m[0][1], 0.7 + 0.316);
 }
 
 TEST(Metrics, RunEndingInTheNarrowingDidNotPassIt) {

@@ -150,7 +150,7 @@ const std::vector<std::string> kSummaryKeys = {
     "actuator_work_J", "stored_energy_change_J", "energy_residual_J", "energy_tolerance_J", "damper_loss_J",
     "cot_steady_J_per_kg_m", "cot_max_J_per_kg_m", "cot_worst_case_estimate",
     "cot_nonanchoring_estimate", "mean_normal_force_N", "max_normal_force_N",
-    "max_impact_impulse_Ns", "passed_narrowing", "status", "reason", "steps", "wall_time_s",
+    "max_impact_impulse_Ns", "passed_narrowing", "narrowings_m", "status", "reason", "steps", "wall_time_s",
     "halvings", "event_refinements", "newton_iterations_mean", "newton_iterations_max",
     "active_set_passes_mean", "active_set_max", "worst_complementarity", "min_dt_s"};
 

@@ -196,6 +196,7 @@ nlohmann::json to_json(const Summary& s) {
       {"max_normal_force_N", nullable(s.max_normal_force_N)},
       {"max_impact_impulse_Ns", nullable(s.max_impact_impulse_Ns)},
       {"passed_narrowing", nullable(s.passed_narrowing)},
+      {"narrowings_m", s.narrowings_m},
       {"status", s.status},
       {"reason", s.reason},
       {"steps", s.steps},

@@ -254,6 +254,7 @@ Summary summarize(const Model& model, const Config& config, const Run& run) {
   Summary s;
   s.controller = config.controller.type;
   s.segments = model.n;
+  s.narrowings_m = model.pipe.features();
   s.sim_time_s = run.t_end;
   s.status = to_string(run.status);
   s.reason = run.reason;

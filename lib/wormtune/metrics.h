@@ -3,8 +3,10 @@
 // Run's per-tick trace. Every field becomes a key of summary.json under the same name.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "wormtune/config.h"
 #include "wormtune/model.h"
@@ -50,6 +52,8 @@ struct Summary {
   std::optional<double> max_impact_impulse_Ns;     // largest normal impulse of one step
   // Whether the COM got past the last narrowing; null for a pipe without one.
   std::optional<bool> passed_narrowing;
+  // Where the pipe is narrower than at its entrance: [start, end] in m (Pipe::features).
+  std::vector<std::array<double, 2>> narrowings_m;
 
   std::string status;                              // to_string(Run::status)
   std::string reason;                              // why, when status is not "ok"
