@@ -142,7 +142,7 @@ add_cli_test(reproduce_failed_run
              ARGS reproduce @CONFIG@ --out @WORK_DIR@/out --no-plots EXIT 3
              STDERR "FAILED, length_limit" "1 of 1 runs failed")
 if(EXISTS /usr/bin/python3)
-  execute_process(COMMAND /usr/bin/python3 -c "import matplotlib"
+  execute_process(COMMAND /usr/bin/python3 -c "import matplotlib, yaml"
                   RESULT_VARIABLE matplotlib_missing OUTPUT_QUIET ERROR_QUIET)
   if(matplotlib_missing EQUAL 0)
     set(tiny_out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/reproduce_tiny/out)
@@ -159,6 +159,18 @@ if(EXISTS /usr/bin/python3)
                      ${tiny_out}/plots/fig12_kymograph_wide.png
                      ${tiny_out}/plots/table3_spread.png)
     set_tests_properties(plot_reproduce_pngs PROPERTIES FIXTURES_REQUIRED reproduce_plots)
+    # One simulate run (the SHC with feedback, so with its activations too).
+    set(run_out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_run/out)
+    add_test(NAME plot_run COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_run.py ${run_out})
+    set_tests_properties(plot_run PROPERTIES FIXTURES_REQUIRED simulate_run FIXTURES_SETUP run_plots
+                                             PASS_REGULAR_EXPRESSION "energy_cot.png, force_progress.png, kymograph.png, shc.png")
+    add_test(NAME plot_run_pngs
+             COMMAND ${CMAKE_COMMAND} -E md5sum ${run_out}/plots/kymograph.png ${run_out}/plots/energy_cot.png
+                     ${run_out}/plots/force_progress.png ${run_out}/plots/shc.png)
+    set_tests_properties(plot_run_pngs PROPERTIES FIXTURES_REQUIRED run_plots)
+    add_test(NAME plot_run_not_a_run COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_run.py
+                                             ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(plot_run_not_a_run PROPERTIES WILL_FAIL TRUE)
   endif()
 endif()
 # bench: the table columns that stay meaningful when the machine's speed drifts (the

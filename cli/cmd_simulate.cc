@@ -51,6 +51,9 @@ Exit codes:
      ledger that did not close);
      summary.json says why
 
+Plots of a run (kymograph, energies and cost of transport, forces; SHC activations):
+  /usr/bin/python3 scripts/plot_run.py DIR   -> DIR/plots/
+
 Every config key, its unit and default: see the configuration reference in README.md.)";
 
 // "123.4" with `digits` decimals after scaling, or "n/a" for a metric without a value.

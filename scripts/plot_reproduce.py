@@ -90,7 +90,7 @@ def shade_narrowing_x(ax, run, vertical=True, label=True):
         span(a, b, color="0.9", zorder=0, label="narrowing" if label else None)
 
 
-def fig11(runs, plots):
+def fig11(runs, plots, title="Controllers in the paper's narrowing pipe", file="fig11_force_progress_slip.png"):
     """Fig. 11: segment 6's force per controller, COM against time, slip against COM."""
     k = len(runs)
     fig = plt.figure(figsize=(10, 2 * k + 7), constrained_layout=True)
@@ -119,12 +119,12 @@ def fig11(runs, plots):
     for ax in (com_ax, slip_ax):
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
-    fig.suptitle("Controllers in the paper's narrowing pipe (after Fig. 11)")
-    fig.savefig(plots / "fig11_force_progress_slip.png", dpi=120)
+    fig.suptitle(f"{title} (after Fig. 11)")
+    fig.savefig(plots / file, dpi=120)
     plt.close(fig)
 
 
-def fig12(r, plots):
+def fig12(r, plots, file=None):
     """Fig. 12: node positions over time, segments coloured by their contact state."""
     t, n = r.series["t_s"], r.n
     x = r.columns("x", "_m", 0, n)
@@ -160,11 +160,11 @@ def fig12(r, plots):
     bar.set_label("free segment length (mm)")
     ax.set_title(f"{r.label}, {r.run['pipe']} pipe\nnode positions (black lines) and "
                  "segments coloured by contact state (after Fig. 12)", fontsize=10)
-    fig.savefig(plots / f"fig12_kymograph_{r.entry['name']}.png", dpi=120)
+    fig.savefig(plots / (file or f"fig12_kymograph_{r.entry['name']}.png"), dpi=120)
     plt.close(fig)
 
 
-def fig7_8(r, plots):
+def fig7_8(r, plots, file=None):
     """Figs. 7/8: each SHC node's activation over time, active above the threshold."""
     t = r.trace["t_s"]
     values = [f"a{i + 1}" for i in range(r.n)]
@@ -189,7 +189,7 @@ def fig7_8(r, plots):
                    loc="lower left", bbox_to_anchor=(0, 1.02), ncol=4, fontsize=8)
     fig.suptitle(f"{r.label}, {r.run['pipe']} pipe: SHC node activations, segment 1 (tail) "
                  "at the bottom (after Figs. 7, 8)", fontsize=10)
-    fig.savefig(plots / f"fig7_8_shc_{r.entry['name']}.png", dpi=120)
+    fig.savefig(plots / (file or f"fig7_8_shc_{r.entry['name']}.png"), dpi=120)
     plt.close(fig)
 
 
@@ -206,7 +206,8 @@ def window_cot(r):
     return t, cot
 
 
-def fig10(runs, plots):
+def fig10(runs, plots, title="Energies and cost of transport in the paper's narrowing pipe",
+          file="fig10_energy_cot.png"):
     """Fig. 10: energies, actuator work against losses, and the 1 s COT, per controller."""
     fig, axes = plt.subplots(len(runs), 3, figsize=(16, 3.2 * len(runs)), squeeze=False,
                              sharex=True, sharey="col", constrained_layout=True)
@@ -238,8 +239,8 @@ def fig10(runs, plots):
         c_ax.set_yscale("log")
     for ax in axes[-1]:
         ax.set_xlabel("time (s)")
-    fig.suptitle("Energies and cost of transport in the paper's narrowing pipe (after Fig. 10)")
-    fig.savefig(plots / "fig10_energy_cot.png", dpi=110)
+    fig.suptitle(f"{title} (after Fig. 10)")
+    fig.savefig(plots / file, dpi=110)
     plt.close(fig)
 
 
