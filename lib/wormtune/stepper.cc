@@ -161,6 +161,14 @@ StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt,
   // terms, the velocity projection and the next step's start values (so that the stored
   // energies telescope exactly from step to step).
   for (int j = 0; j <= n_; ++j) x1_[j] = s.x[j] + u_[j];
+  // Newton kept l0 + u differences admissible; the positions themselves can still round a
+  // length onto 0 or 2 l0, where the laws are not defined.
+  for (int k = 0; k < n_; ++k) {
+    if (!law_.admissible(x1_[k + 1] - x1_[k])) {
+      r.outcome = StepResult::Outcome::length_limit;
+      return r;
+    }
+  }
   for (int k = 0; k < n_; ++k) {
     const double l = x1_[k + 1] - x1_[k];
     end_[k] = segment_at(l, 0.5 * (x1_[k] + x1_[k + 1]), laws_at_end(k, l));
