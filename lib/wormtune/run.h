@@ -22,8 +22,8 @@ constexpr double kLedgerTolerance = 1e-8;
 
 // The largest energy residual a run may end with: kLedgerTolerance of the larger of the work
 // done on the body and the energy it stored at the start, plus round-off, which a body
-// doing no work still makes: 16 ulps of its springs' energy scale n K l0 per step, growing
-// as the square root of the steps.
+// doing no work still makes: 16 ulps of its springs' energy scale n K l0 times the square
+// root of the steps (round-off adds up like a random walk).
 double ledger_tolerance_J(double work_J, double stored_at_start_J, double springs_scale_J, long steps);
 
 const char* to_string(RunStatus s);

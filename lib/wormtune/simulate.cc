@@ -109,21 +109,18 @@ double nearest_singular_end(const Model& model, const BodyState& s) {
 std::string describe_open_ledger(double residual, double tolerance, const Model& model, const WorstStep& worst) {
   char text[640];
   std::snprintf(text, sizeof text,
-                "the energy ledger did not close: residual %.3g J, beyond its tolerance %.3g J (1e-8 of the "
+                "the energy ledger did not close: residual %.3g J, beyond its tolerance %.3g J (%.0e of the "
                 "work or of the energy stored at the start, and round-off); the largest step residual, %.3g J, "
                 "came at t = %.6f s with a segment %.3g m from length 0 or 2 l0",
-                residual, tolerance, worst.residual_J, worst.t_s, worst.singular_distance_m);
+                residual, tolerance, kLedgerTolerance, worst.residual_J, worst.t_s, worst.singular_distance_m);
   // Where the laws' derivatives blow up, their round-off does too.
-  const bool nearly_flat = worst.singular_distance_m < 1e-3 * model.l0;
-  const char* advice = !nearly_flat ? ". No segment was near a singular length: this is not expected, please "
-                                      "report it with the run's config.resolved.yaml"
-                       : model.c_damper == 0.0 ? ". Nearly flat rhombi are beyond what double precision resolves "
-                                                 "in the laws (an undamped body in free air gets there; "
-                                                 "body.damping_Ns_per_m keeps it away)"
-                                               : ". Nearly flat rhombi are beyond what double precision resolves "
-                                                 "in the laws: start or drive the body further from length 0 "
-                                                 "or 2 l0";
-  return std::string(text) + advice;
+  if (!(worst.singular_distance_m < 1e-3 * model.l0)) {
+    return std::string(text) + ". No segment was near a singular length: this is not expected, please report "
+                               "it with the run's config.resolved.yaml";
+  }
+  return std::string(text) + ". Nearly flat rhombi are beyond what double precision resolves in the laws" +
+         (model.c_damper == 0.0 ? " (an undamped body in free air gets there; body.damping_Ns_per_m keeps it away)"
+                                : ": start or drive the body further from length 0 or 2 l0");
 }
 
 // `torn_in_free_air`: an undamped body, in a pipe too wide for any segment to touch, was
