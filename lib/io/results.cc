@@ -145,13 +145,16 @@ void prepare_output_dir(const fs::path& dir) {
   fs::create_directories(dir, error);
   if (error) throw std::system_error(error, "cannot create " + named);
   // A file written and removed: permissions, read-only mounts, ACLs and quotas all show.
+  remove_stale_temporaries(dir / "probe");
   const fs::path probe = temp_path(dir / "probe");
   try {
     write_synced(probe, "");
   } catch (const std::system_error& e) {
+    fs::remove(probe, error);
     throw std::system_error(e.code(), "cannot write to " + named);
   }
-  fs::remove(probe);
+  fs::remove(probe, error);
+  if (error) throw std::system_error(error, "cannot remove a file from " + named);
 }
 
 const char* version() { return WORMTUNE_VERSION; }
