@@ -170,7 +170,22 @@ if(EXISTS /usr/bin/python3)
     set_tests_properties(plot_run_pngs PROPERTIES FIXTURES_REQUIRED run_plots)
     add_test(NAME plot_run_not_a_run COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_run.py
                                              ${CMAKE_CURRENT_BINARY_DIR})
-    set_tests_properties(plot_run_not_a_run PROPERTIES WILL_FAIL TRUE)
+    set_tests_properties(plot_run_not_a_run PROPERTIES PASS_REGULAR_EXPRESSION "not a wormtune simulate output")
+    # A failed run that stopped in its first tick has a single sample: nothing to draw.
+    add_test(NAME plot_run_single_sample COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_run.py
+                                                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_failure/out)
+    set_tests_properties(plot_run_single_sample PROPERTIES FIXTURES_REQUIRED simulate_failure
+                                                           PASS_REGULAR_EXPRESSION "fewer than two samples")
+    # The sine (no activations) on a body shorter than segment 6, in a pipe given as a table
+    # that narrows.
+    add_cli_test(simulate_short_sine
+                 CONFIG_YAML "body: {segments: 4}\ncontroller: {sine: {waves: 1}}\nsim: {duration_s: 0.5}\npipe: {table: [[0, 0.038], [0.5, 0.038], [0.6, 0.036], [1.6, 0.036]]}"
+                 ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0 STDOUT "status +ok")
+    set_tests_properties(cli_simulate_short_sine PROPERTIES FIXTURES_SETUP simulate_short_sine)
+    add_test(NAME plot_run_short_sine COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_run.py
+                                              ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_short_sine/out)
+    set_tests_properties(plot_run_short_sine PROPERTIES FIXTURES_REQUIRED simulate_short_sine
+                         PASS_REGULAR_EXPRESSION "plots in .*: energy_cot.png, force_progress.png, kymograph.png\n")
   endif()
 endif()
 # bench: the table columns that stay meaningful when the machine's speed drifts (the

@@ -127,13 +127,14 @@ def fig11(runs, plots, title="Controllers in the paper's narrowing pipe", file="
 def fig12(r, plots, file=None):
     """Fig. 12: node positions over time, segments coloured by their contact state."""
     t, n = r.series["t_s"], r.n
-    x = r.columns("x", "_m", 0, n)
-    state = r.columns("state", "", 1, n).astype(int)
-    length = r.columns("l", "_m", 1, n)
-    t1 = np.append(t[1:], t[-1] + (t[-1] - t[-2] if len(t) > 1 else 0.01))
-    # One rectangle per segment and sample: [x_{i-1}, x_i] x [t_k, t_{k+1}].
+    # One rectangle per segment and sample up to the last, which ends the picture:
+    # [x_{i-1}, x_i] x [t_k, t_{k+1}].
+    nodes = r.columns("x", "_m", 0, n)
+    x = nodes[:-1]
+    state = r.columns("state", "", 1, n).astype(int)[:-1]
+    length = r.columns("l", "_m", 1, n)[:-1]
     left, right = x[:, :-1], x[:, 1:]
-    lo, hi = np.repeat(t[:, None], n, 1), np.repeat(t1[:, None], n, 1)
+    lo, hi = np.repeat(t[:-1, None], n, 1), np.repeat(t[1:, None], n, 1)
     corners = ((left, lo), (right, lo), (right, hi), (left, hi))
     quads = np.stack([np.stack(c, -1) for c in corners], 2)
     shade = matplotlib.colors.Normalize(length.min() * 1e3, length.max() * 1e3)
@@ -143,17 +144,18 @@ def fig12(r, plots, file=None):
     fig, ax = plt.subplots(figsize=(9, 10), constrained_layout=True)
     ax.add_collection(PolyCollection(quads.reshape(-1, 4, 2), facecolors=colours.reshape(-1, 4),
                                      edgecolors="none"))
-    ax.plot(x, t, color="black", lw=0.4)
+    ax.plot(nodes, t, color="black", lw=0.4)
     ax.plot(r.series["com_m"], t, color="darkorange", lw=2, label="COM")
     for a, b in r.run["narrowings_m"]:
         for edge in (a, b):
             ax.axvline(edge, color="black", ls="--", lw=1)
-    ax.set(xlim=(x.min() - 0.02, x.max() + 0.02), ylim=(t[0], t1[-1]),
+    ax.set(xlim=(nodes.min() - 0.02, nodes.max() + 0.02), ylim=(t[0], t[-1]),
            xlabel="position along the pipe (m)", ylabel="time (s)")
     handles = [Patch(color=c, label=name) for name, c in STATES.values()]
     handles += [Patch(color=FREE_CMAP(0.5), label="free (shade: segment length)"),
-                plt.Line2D([], [], color="darkorange", lw=2, label="COM"),
-                plt.Line2D([], [], color="black", ls="--", label="narrowing ends")]
+                plt.Line2D([], [], color="darkorange", lw=2, label="COM")]
+    if r.run["narrowings_m"]:
+        handles.append(plt.Line2D([], [], color="black", ls="--", label="narrowing ends"))
     ax.legend(handles=handles, loc="upper left", fontsize=8, framealpha=0.9)
     bar = fig.colorbar(matplotlib.cm.ScalarMappable(norm=shade, cmap=FREE_CMAP), ax=ax,
                        fraction=0.04, aspect=40)
@@ -282,22 +284,28 @@ def shown_runs(out, comparison):
     for entry in comparison["entries"]:
         own = [r for r in comparison["runs"] if r["entry"] == entry["name"]]
         own.sort(key=lambda r: r["pipe"] != "paper_narrowing")  # stable: plan order within
-        ready = [r for r in own if (out / r["name"] / "series.csv").exists()]
-        if ready:
-            shown.append(RunData(out, ready[0], entry))
+        ready = (RunData(out, r, entry) for r in own if (out / r["name"] / "series.csv").exists())
+        first = next((d for d in ready if len(d.series["t_s"]) >= 2), None)  # a time series, not a point
+        if first:
+            shown.append(first)
         else:
             print(f"plot_reproduce.py: {entry['name']}: no run with a time series",
                   file=sys.stderr)
     return shown
 
 
-def main():
+def directory_argument(doc):
+    """The one command-line argument, a directory; --help prints `doc` and exits."""
     if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
-        print(__doc__)
-        return
+        print(doc)
+        sys.exit(0)
     if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    out = Path(sys.argv[1])
+        sys.exit(doc)
+    return Path(sys.argv[1])
+
+
+def main():
+    out = directory_argument(__doc__)
     if not (out / "comparison.json").is_file():
         sys.exit(f"plot_reproduce.py: {out} has no comparison.json (not a wormtune reproduce output)")
     comparison = json.loads((out / "comparison.json").read_text())

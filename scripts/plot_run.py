@@ -8,19 +8,19 @@ Reads DIR/summary.json, series.csv, config.resolved.yaml and, for the SHC contro
 controller_trace.csv. Writes DIR/plots/:
   kymograph.png       node positions over time, segments coloured by contact state
   energy_cot.png      stored energies, actuator work against slip loss, 1 s cost of transport
-  force_progress.png  segment 6's actuator force, COM progress, slip loss against progress
+  force_progress.png  segment 6's actuator force (the last one's in a shorter body), COM
+                      progress, slip loss against progress
   shc.png             SHC activations (SHC controllers only)
 The time series is as dense as output.every_s made it: a kymograph wants 0.01 s or less.
 """
 import json
 import sys
-from pathlib import Path
 
 import yaml
 
 import plot_reproduce as figures
 
-PIPES = {"paper_narrowing": "the paper's narrowing pipe", "straight": "a straight pipe"}
+FILES = ("kymograph.png", "energy_cot.png", "force_progress.png", "shc.png")
 
 
 def run_data(out):
@@ -28,9 +28,9 @@ def run_data(out):
     config = yaml.safe_load((out / "config.resolved.yaml").read_text())
     summary = json.loads((out / "summary.json").read_text())
     controller = config["controller"]["type"]
-    preset = config["pipe"]["preset"]  # "straight" also for pipes given by narrowings or a table
+    # By what the run met, not by its preset: a table or narrowings replace a preset's profile.
     run = {"name": out.name, "seed": config["seed"], "status": summary["status"],
-           "pipe": "given" if preset == "straight" and summary["narrowings_m"] else preset,
+           "pipe": "narrowing" if summary["narrowings_m"] else "straight",
            "narrowings_m": summary["narrowings_m"],
            "total_mass_kg": (config["body"]["segments"] + 1) * config["body"]["node_mass_kg"]}
     entry = {"name": out.name, "label": controller, "stochastic": controller != "sine",
@@ -39,13 +39,14 @@ def run_data(out):
     return figures.RunData(out.parent, run, entry)
 
 
+def pipe_description(narrowings):
+    if not narrowings:
+        return "a straight pipe"
+    return "a pipe narrower at " + ", ".join(f"{a:.2f}-{b:.2f} m" for a, b in narrowings)
+
+
 def main():
-    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
-        print(__doc__)
-        return
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    out = Path(sys.argv[1]).resolve()
+    out = figures.directory_argument(__doc__).resolve()
     missing = [f for f in ("summary.json", "series.csv", "config.resolved.yaml") if not (out / f).is_file()]
     if missing:
         sys.exit(f"plot_run.py: {out} has no {', '.join(missing)} (not a wormtune simulate output)")
@@ -54,13 +55,15 @@ def main():
         sys.exit(f"plot_run.py: {out}/series.csv has fewer than two samples")
     plots = out / "plots"
     plots.mkdir(exist_ok=True)
-    pipe = PIPES.get(r.run["pipe"], "the given pipe")
-    figures.fig12(r, plots, file="kymograph.png")
-    figures.fig10([r], plots, title=f"Energies and cost of transport in {pipe}", file="energy_cot.png")
-    figures.fig11([r], plots, title=f"{r.entry['label']} in {pipe}", file="force_progress.png")
+    for name in FILES:  # an earlier run's, e.g. an SHC run's activations
+        (plots / name).unlink(missing_ok=True)
+    pipe = pipe_description(r.run["narrowings_m"])
+    figures.fig12(r, plots, file=FILES[0])
+    figures.fig10([r], plots, title=f"Energies and cost of transport in {pipe}", file=FILES[1])
+    figures.fig11([r], plots, title=f"{r.entry['label']} in {pipe}", file=FILES[2])
     if r.trace is not None and r.entry["activation_threshold"] is not None:
-        figures.fig7_8(r, plots, file="shc.png")
-    print(f"plots in {plots}: " + ", ".join(sorted(p.name for p in plots.glob("*.png"))))
+        figures.fig7_8(r, plots, file=FILES[3])
+    print(f"plots in {plots}: " + ", ".join(sorted(name for name in FILES if (plots / name).exists())))
 
 
 if __name__ == "__main__":
