@@ -74,8 +74,8 @@ Exit codes:
   1  another error, e.g. a result file could not be written
   2  bad arguments, or an invalid plan or config (the message names the file and the key)
   3  some run failed (solver failure, length limit, non-finite state, an energy ledger
-     that did not close, or an error such as a controller type not implemented yet); every run's summary.json is still written,
-     and so are the comparison files)";
+     that did not close, a record beyond its memory budget, or an error); every run's
+     summary.json is still written, and so are the comparison files)";
 
 std::string number(const json& summary, const char* key, double scale, int digits) {
   const json& v = summary.value(key, json());

@@ -47,8 +47,8 @@ Exit codes:
   0  the run finished
   1  another error, e.g. a result file could not be written
   2  bad arguments or an invalid config (the message names the file and the key)
-  3  the simulation failed (solver failure, length limit, non-finite state, or an energy
-     ledger that did not close);
+  3  the simulation failed (solver failure, length limit, non-finite state, an energy
+     ledger that did not close, or a record beyond its 4 GiB memory budget);
      summary.json says why
 
 Plots of a run (kymograph, energies and cost of transport, forces; SHC activations):

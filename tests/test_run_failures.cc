@@ -85,6 +85,25 @@ TEST(RunFailures, ARunReportedOkHasItsLedgerClosed) {
   EXPECT_GE(open, 1) << "no run exercised the open-ledger status";
 }
 
+TEST(RunFailures, ARunWhoseRecordOutgrowsItsBudgetStopsAndSaysWhy) {
+  // The per-tick trace, 232 bytes a tick for 12 segments, plus the series: 1 MiB lasts some
+  // 3.5 s. The budget is checked every 1024 ticks.
+  Config c;
+  SimulateOptions options;
+  options.max_record_bytes = std::size_t{1} << 20;
+  const wormtune::Run run = simulate(c, options);
+  ASSERT_EQ(run.status, RunStatus::memory_limit) << run.reason;
+  EXPECT_EQ(std::string(to_string(run.status)), "memory_limit");
+  EXPECT_THAT(run.reason, HasSubstr("beyond its budget: shorten sim.duration_s"));
+  EXPECT_GT(run.record_bytes(), options.max_record_bytes);
+  EXPECT_GT(run.t_end, 2.0);
+  EXPECT_LT(run.t_end, 6.0);
+  EXPECT_NEAR(std::remainder(run.t_end, 1.024), 0.0, 1e-9);
+  const auto per_tick = (5 + 2 * 12) * sizeof(double);
+  EXPECT_LT(run.record_bytes(), options.max_record_bytes + 1024 * (per_tick + 128));  // one check late at most
+  EXPECT_EQ(summarize(Model(c), c, run).status, "memory_limit");
+}
+
 TEST(LedgerTolerance, RelativeToTheWorkOrTheStartingEnergyPlusRoundOff) {
   const double ulp16 = 16 * std::numeric_limits<double>::epsilon();
   EXPECT_DOUBLE_EQ(ledger_tolerance_J(10.0, 2.0, 6.0, 100), 1e-8 * 10.0 + ulp16 * 6.0 * 10.0);

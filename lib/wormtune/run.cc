@@ -13,8 +13,19 @@ const char* to_string(RunStatus s) {
     case RunStatus::length_limit: return "length_limit";
     case RunStatus::non_finite: return "non_finite";
     case RunStatus::energy_ledger: return "energy_ledger";
+    case RunStatus::memory_limit: return "memory_limit";
   }
   return "unknown";  // not a RunStatus value: a corrupt Run
+}
+
+std::size_t Run::record_bytes() const {
+  const auto n = static_cast<std::size_t>(ticks.segments);
+  const std::size_t per_tick = (5 + 2 * n) * sizeof(double) +
+                               (controller_trace.empty() ? 0
+                                                         : sizeof(std::vector<double>) +
+                                                               controller_trace.front().size() * sizeof(double));
+  const std::size_t per_sample = sizeof(Sample) + (5 * n + 1) * sizeof(double) + n * sizeof(ContactState);
+  return ticks.t.size() * per_tick + series.size() * per_sample;
 }
 
 double ledger_tolerance_J(double work_J, double stored_at_start_J, double springs_scale_J, long steps) {

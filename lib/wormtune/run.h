@@ -2,6 +2,7 @@
 // traces the metrics and the output files are made from.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@ enum class RunStatus {
   length_limit,       // a segment was forced to length 0 or 2 l0
   non_finite,         // a NaN or infinity appeared in the state
   energy_ledger,      // the energy ledger did not close (ledger_tolerance_J)
+  memory_limit,       // the run's record outgrew its budget (SimulateOptions::max_record_bytes)
 };
 
 // The ledger's closing tolerance, relative to the energies of the run.
@@ -95,13 +97,15 @@ struct Run {
   double t_end = 0;
   EnergyLedger ledger;
   double ledger_tolerance_J = 0;     // what |ledger.residual_J()| must not exceed
-
   SolverStats stats;
   TickTrace ticks;
   std::vector<Sample> series;
   std::vector<std::vector<double>> controller_trace;  // per tick, e.g. SHC activations
   std::vector<std::string> controller_trace_names;    // one per value of a tick's trace
   double wall_time_s = 0;
+
+  // About how many bytes the record above holds: it grows with the simulated time.
+  std::size_t record_bytes() const;
 };
 
 }  // namespace wormtune

@@ -123,6 +123,16 @@ std::string describe_open_ledger(double residual, double tolerance, const Model&
                                 : ": start or drive the body further from length 0 or 2 l0");
 }
 
+std::string describe_memory_limit(std::size_t bytes, double t) {
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "the run's record (the per-tick trace the metrics need, the time series, the controller's "
+                "trace) reached %.3g GB at t = %.3f s, beyond its budget: shorten sim.duration_s or sample less "
+                "often (output.every_s)",
+                static_cast<double>(bytes) * 1e-9, t);
+  return text;
+}
+
 // `torn_in_free_air`: an undamped body, in a pipe too wide for any segment to touch, was
 // driven to a length limit.
 std::string describe_failure(const StepResult& r, double t, double dt, bool torn_in_free_air) {
@@ -212,6 +222,11 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
       if (!trace.empty()) run.controller_trace.emplace_back(trace.begin(), trace.end());
     }
     run.t_end = t;
+    if (tick % 1024 == 0 && run.record_bytes() > options.max_record_bytes) {
+      run.status = RunStatus::memory_limit;
+      run.reason = describe_memory_limit(run.record_bytes(), t);
+      return finish();
+    }
     // Out through the far end (the head leaves), or backward out of the entrance whole (the
     // head back before it, once it has been in: a body may start before the pipe).
     head_was_inside = head_was_inside || s.x[n] >= 0.0;

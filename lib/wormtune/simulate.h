@@ -16,6 +16,10 @@ struct SimulateOptions {
   // Called about every simulated second with the current time; for progress output.
   std::function<void(double t)> progress;
   bool record_series = true;     // keep the time series at output.every_s
+  // A run whose record (Run::record_bytes) outgrows this stops with memory_limit, rather
+  // than the machine running out of memory: 4 GiB is some 5 simulated hours of the paper
+  // body at 1 ms.
+  std::size_t max_record_bytes = std::size_t{4} << 30;
 };
 
 // Control periods a run of sim.duration_s lasts: the duration rounded up to whole periods
