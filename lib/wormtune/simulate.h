@@ -17,7 +17,7 @@ struct SimulateOptions {
   std::function<void(double t)> progress;
   bool record_series = true;     // keep the time series at output.every_s
   // A run whose record (Run::record_bytes) outgrows this stops with memory_limit, rather
-  // than the machine running out of memory: 4 GiB is some 5 simulated hours of the paper
+  // than the machine running out of memory: 4 GiB is some 4 simulated hours of the paper
   // body at 1 ms.
   std::size_t max_record_bytes = std::size_t{4} << 30;
 };
