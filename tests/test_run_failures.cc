@@ -94,7 +94,7 @@ TEST(RunFailures, ARunWhoseRecordOutgrowsItsBudgetStopsAndSaysWhy) {
   const wormtune::Run run = simulate(c, options);
   ASSERT_EQ(run.status, RunStatus::memory_limit) << run.reason;
   EXPECT_EQ(std::string(to_string(run.status)), "memory_limit");
-  EXPECT_THAT(run.reason, HasSubstr("beyond its budget: shorten sim.duration_s"));
+  EXPECT_THAT(run.reason, HasSubstr("beyond its 0.000977 GiB budget: shorten sim.duration_s"));
   EXPECT_GT(run.record_bytes(), options.max_record_bytes);
   EXPECT_GT(run.t_end, 2.0);
   EXPECT_LT(run.t_end, 6.0);

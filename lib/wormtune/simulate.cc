@@ -123,13 +123,14 @@ std::string describe_open_ledger(double residual, double tolerance, const Model&
                                 : ": start or drive the body further from length 0 or 2 l0");
 }
 
-std::string describe_memory_limit(std::size_t bytes, double t) {
+std::string describe_memory_limit(std::size_t bytes, std::size_t budget, double t) {
   char text[320];
+  constexpr double gib = 1024.0 * 1024.0 * 1024.0;
   std::snprintf(text, sizeof text,
                 "the run's record (the per-tick trace the metrics need, the time series, the controller's "
-                "trace) reached %.3g GB at t = %.3f s, beyond its budget: shorten sim.duration_s or sample less "
-                "often (output.every_s)",
-                static_cast<double>(bytes) * 1e-9, t);
+                "trace) reached %.3g GiB at t = %.3f s, beyond its %.3g GiB budget: shorten sim.duration_s or "
+                "sample less often (output.every_s)",
+                static_cast<double>(bytes) / gib, t, static_cast<double>(budget) / gib);
   return text;
 }
 
@@ -224,7 +225,7 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
     run.t_end = t;
     if (tick % 1024 == 0 && run.record_bytes() > options.max_record_bytes) {
       run.status = RunStatus::memory_limit;
-      run.reason = describe_memory_limit(run.record_bytes(), t);
+      run.reason = describe_memory_limit(run.record_bytes(), options.max_record_bytes, t);
       return finish();
     }
     // Out through the far end (the head leaves), or backward out of the entrance whole (the

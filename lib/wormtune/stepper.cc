@@ -161,8 +161,9 @@ StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt,
   // terms, the velocity projection and the next step's start values (so that the stored
   // energies telescope exactly from step to step).
   for (int j = 0; j <= n_; ++j) x1_[j] = s.x[j] + u_[j];
-  // Newton kept l0 + u differences admissible; the positions themselves can still round a
-  // length onto 0 or 2 l0, where the laws are not defined.
+  // Newton kept the lengths start + (u_{k+1} - u_k) admissible; the positions x0 + u can
+  // still round a length onto 0 or 2 l0, where the laws are not defined. Checked before
+  // end_, the next step's memo, is overwritten.
   for (int k = 0; k < n_; ++k) {
     if (!law_.admissible(x1_[k + 1] - x1_[k])) {
       r.outcome = StepResult::Outcome::length_limit;
