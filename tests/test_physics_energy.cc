@@ -493,5 +493,31 @@ TEST(PhysicsContactLaws, FreeSegmentsCarryExactlyNoContactForce) {
   EXPECT_EQ(nonzero, 0);
 }
 
+// Positive actuator work (not a ledger term) against what it must be. A free body (a pipe
+// too wide to touch) under a constant force, overdamped (at 50 N s/m a segment still
+// overshoots by a hair: 0.1% of the work comes back): every segment lengthens
+// monotonically from rest, so every step's work has one sign and the positive work is the
+// net work, to round-off. Undamped, the same force makes the segments ring: the springs
+// push back on the actuators on half of each swing, so the positive work exceeds the net.
+TEST(PhysicsEnergy, PositiveActuatorWorkIsTheNetWorkWhenNoActuatorEverAbsorbs) {
+  auto constant_force = [](double damping) {
+    Config c;
+    c.pipe.radius_m = 0.05;
+    c.controller.sine = {.amplitude_N = 0.0, .offset_N = 5.0, .clip_N = 50.0, .ramp_s = 0.0};
+    c.body.damping_Ns_per_m = damping;
+    c.sim.duration_s = 2.0;
+    return simulate(c);
+  };
+  const wormtune::Run overdamped = constant_force(200.0), ringing = constant_force(0.0);
+  ASSERT_EQ(overdamped.status, RunStatus::ok) << overdamped.reason;
+  ASSERT_EQ(ringing.status, RunStatus::ok) << ringing.reason;
+  const EnergyLedger &o = overdamped.ledger, &r = ringing.ledger;
+  std::printf("[ measured ] overdamped: W %.6e J, W+ %.6e J; ringing: W %.6e J, W+ %.6e J\n",
+              o.actuator_work_J, o.actuator_positive_work_J, r.actuator_work_J, r.actuator_positive_work_J);
+  EXPECT_GT(o.actuator_work_J, 1e-4);
+  EXPECT_NEAR(o.actuator_positive_work_J, o.actuator_work_J, 1e-12 * o.actuator_work_J);
+  EXPECT_GT(r.actuator_positive_work_J, 1.5 * r.actuator_work_J);
+}
+
 }  // namespace
 }  // namespace wormtune

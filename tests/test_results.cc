@@ -147,7 +147,7 @@ TEST(ControllerTraceCsv, TimeThenOneNamedColumnPerValue) {
 const std::vector<std::string> kSummaryKeys = {
     "wormtune_version", "controller", "segments", "sim_time_s", "distance_m", "speed_mps", "speed_straight_mps",
     "speed_narrowing_mps", "slip_loss_J", "impact_loss_J", "numerical_dissipation_J",
-    "actuator_work_J", "stored_energy_change_J", "energy_residual_J", "energy_tolerance_J", "damper_loss_J",
+    "actuator_work_J", "actuator_positive_work_J", "stored_energy_change_J", "energy_residual_J", "energy_tolerance_J", "damper_loss_J",
     "cot_steady_J_per_kg_m", "cot_max_J_per_kg_m", "cot_worst_case_estimate",
     "cot_nonanchoring_estimate", "mean_normal_force_N", "max_normal_force_N",
     "max_impact_impulse_Ns", "passed_narrowing", "narrowings_m", "status", "reason", "steps", "wall_time_s",

@@ -187,6 +187,7 @@ nlohmann::json to_json(const Summary& s) {
       {"impact_loss_J", nullable(s.impact_loss_J)},
       {"numerical_dissipation_J", nullable(s.numerical_dissipation_J)},
       {"actuator_work_J", nullable(s.actuator_work_J)},
+      {"actuator_positive_work_J", nullable(s.actuator_positive_work_J)},
       {"stored_energy_change_J", nullable(s.stored_energy_change_J)},
       {"energy_residual_J", nullable(s.energy_residual_J)},
       {"energy_tolerance_J", nullable(s.energy_tolerance_J)},

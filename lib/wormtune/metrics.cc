@@ -226,6 +226,7 @@ void summarize_ledger(const EnergyLedger& e, Summary& s) {
   s.impact_loss_J = finite(e.impact_loss_J);
   s.numerical_dissipation_J = finite(e.numerical_dissipation_J);
   s.actuator_work_J = finite(e.actuator_work_J);
+  s.actuator_positive_work_J = finite(e.actuator_positive_work_J);
   s.stored_energy_change_J = finite(e.stored_change_J());
   s.energy_residual_J = finite(e.residual_J());
   s.damper_loss_J = finite(e.damper_loss_J);

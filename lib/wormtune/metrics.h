@@ -35,6 +35,7 @@ struct Summary {
   std::optional<double> impact_loss_J;
   std::optional<double> numerical_dissipation_J;
   std::optional<double> actuator_work_J;
+  std::optional<double> actuator_positive_work_J;  // summed where each actuator's power > 0
   std::optional<double> stored_energy_change_J;
   std::optional<double> energy_residual_J;         // work minus stored change minus losses
   std::optional<double> energy_tolerance_J;        // what |energy_residual_J| must not exceed (Run)

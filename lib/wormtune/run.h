@@ -42,6 +42,9 @@ struct EnergyLedger {
   double impact_loss_J = 0;          // inelastic impacts of new contacts (>= 0)
   double damper_loss_J = 0;          // viscous damper (>= 0)
   double numerical_dissipation_J = 0;  // what the scheme itself dissipates (>= 0)
+  // Not a term of the balance: each actuator's work summed over the steps where it was
+  // positive, what a motor that cannot recover energy must supply (>= actuator_work_J).
+  double actuator_positive_work_J = 0;
 
   double stored_change_J() const { return spring_change_J + torsion_change_J + kinetic_change_J; }
   double residual_J() const {

@@ -47,6 +47,7 @@ void add(EnergyLedger& l, const StepEnergy& e) {
   l.impact_loss_J += e.impact;
   l.damper_loss_J += e.damper;
   l.numerical_dissipation_J += e.numerical;
+  l.actuator_positive_work_J += e.actuator_positive_work;
 }
 
 // The energies a state stores: kinetic, in the tan springs, in the torsion springs.

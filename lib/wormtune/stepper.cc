@@ -180,7 +180,9 @@ StepResult Stepper::step(BodyState& s, std::span<const double> force, double dt,
   for (int k = 0; k < n_; ++k) {
     const SegmentAt &a = start_[k], &b = end_[k];
     const double dl = length1(k) - a.l;
-    e.actuator_work -= force[k] * (b.h - a.h);
+    const double work = -force[k] * (b.h - a.h);
+    e.actuator_work += work;
+    e.actuator_positive_work += std::max(work, 0.0);
     e.spring += b.U - a.U;
     e.damper += model_.c_damper * dl * dl / dt;
     e.slip -= 2.0 * T_[k] * (xbar1(k) - a.xbar);

@@ -43,6 +43,7 @@ BodyState initial_state(const Model& model);
 struct StepEnergy {
   double actuator_work = 0, external_work = 0, spring = 0, torsion = 0, kinetic = 0;
   double slip = 0, impact = 0, damper = 0, numerical = 0;
+  double actuator_positive_work = 0;  // each actuator's work where it is positive (not a ledger term)
 };
 
 struct StepResult {
