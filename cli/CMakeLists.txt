@@ -141,6 +141,15 @@ add_cli_test(reproduce_failed_run
  controller: {sine: {amplitude_N: 1000, clip_N: 1000, ramp_s: 0}}}"
              ARGS reproduce @CONFIG@ --out @WORK_DIR@/out --no-plots EXIT 3
              STDERR "FAILED, length_limit" "1 of 1 runs failed")
+# compare reads what simulate and reproduce wrote: a row per run, a row per entry and pipe.
+add_cli_test(compare_runs
+             ARGS compare ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/reproduce_tiny/out
+                  ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_run/out --out @WORK_DIR@/out --no-plots
+             EXIT 0 STDOUT "\\| A, paper_narrowing \\| reproduce \\| 1 \\| [0-9]+ \\| [0-9.]+ \\|.*\\| no \\|"
+             "\\| wide, straight \\| reproduce \\| 1 \\|" "\\| out \\| simulate \\| 1 \\|")
+set_tests_properties(cli_compare_runs PROPERTIES FIXTURES_REQUIRED "reproduce_tiny;simulate_run"
+                                                 FIXTURES_SETUP compare_runs)
+add_cli_test(compare_not_a_result ARGS compare @WORK_DIR@ EXIT 2 STDERR "compare_not_a_result: not a result directory")
 if(EXISTS /usr/bin/python3)
   execute_process(COMMAND /usr/bin/python3 -c "import matplotlib, yaml"
                   RESULT_VARIABLE matplotlib_missing OUTPUT_QUIET ERROR_QUIET)
@@ -159,6 +168,9 @@ if(EXISTS /usr/bin/python3)
                      ${tiny_out}/plots/fig12_kymograph_wide.png
                      ${tiny_out}/plots/table3_spread.png)
     set_tests_properties(plot_reproduce_pngs PROPERTIES FIXTURES_REQUIRED reproduce_plots)
+    add_test(NAME plot_compare COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_compare.py
+                                       ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/compare_runs/out)
+    set_tests_properties(plot_compare PROPERTIES FIXTURES_REQUIRED compare_runs PASS_REGULAR_EXPRESSION "compare.png")
     # One simulate run (the SHC with feedback, so with its activations too).
     set(run_out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_run/out)
     add_test(NAME plot_run COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_run.py ${run_out})

@@ -1,0 +1,76 @@
+// wormtune compare DIR...: the results of any commands side by side.
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "io/results.h"
+#include "optim/result_table.h"
+#include "plot_script.h"
+
+namespace wormtune::cli {
+namespace {
+
+using nlohmann::json;
+
+struct CompareArgs {
+  std::vector<std::string> dirs;
+  std::string out = "results/compare";
+  bool no_plots = false;
+};
+
+constexpr const char* kPlotScript = "scripts/plot_compare.py";
+
+constexpr const char* kFooter =
+    R"(Reads what the other commands wrote and puts it in one table, a row per result:
+  a run directory (summary.json: simulate, a reproduce run, a replay)   one row
+  a reproduce output (comparison.json)          one row per entry and pipe, means over seeds
+Columns: speed (summary.json speed_mps, after the ramp), slip loss per metre of COM travel,
+steady cost of transport (eq. 17), positive actuator work per metre (what a motor that
+cannot recover energy supplies), peak per-wall normal force (a control-period mean), and
+whether the worm passed the narrowing (runs that did, of those in a pipe with one). A
+figure over several runs is the mean over those that finished (status ok); "n/a" where
+a run has no such figure (e.g. slip per metre of a worm that did not move).
+
+Files written to --out (each complete or absent):
+  compare.md    the table (also printed)
+  compare.json  the same rows, numbers in SI units, null where there is none
+  compare.png   bar charts of the columns (scripts/plot_compare.py)
+
+Exit codes:
+  0  the table was written
+  1  another error, e.g. a file could not be written
+  2  bad arguments, or a directory that holds no result this command can read (named))";
+
+int run_compare(const CompareArgs& args) {
+  std::vector<ResultRow> rows;
+  for (const std::string& dir : args.dirs) {
+    for (ResultRow& row : read_result_rows(dir)) rows.push_back(std::move(row));
+  }
+  prepare_output_dir(args.out);
+  json j = {{"wormtune_version", version()}, {"sources", args.dirs}, {"rows", json::array()}};
+  for (const ResultRow& row : rows) j["rows"].push_back(to_json(row));
+  const std::string md = result_table_markdown(rows);
+  write_atomic(args.out + "/compare.json", j.dump(2) + "\n");
+  write_atomic(args.out + "/compare.md", "# wormtune compare\n\n" + md);
+  std::cout << md;
+  if (!args.no_plots) run_plot_script(kPlotScript, args.out);
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_compare_command(CLI::App& app) {
+  auto args = std::make_shared<CompareArgs>();
+  CLI::App* sub = app.add_subcommand("compare", "a side-by-side table of any results (runs, reproductions)");
+  sub->add_option("DIR", args->dirs, "result directories written by other wormtune commands")
+      ->required()
+      ->type_name("DIR...");
+  sub->add_option("--out", args->out, "output directory")->check(kNonEmptyDir)->type_name("DIR")->capture_default_str();
+  sub->add_flag("--no-plots", args->no_plots, "do not run the plot script");
+  sub->footer(kFooter);
+  return {sub, [args] { return run_compare(*args); }};
+}
+
+}  // namespace wormtune::cli

@@ -1,0 +1,88 @@
+// The compare table: what each column is, over which runs, and which directories it reads.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "io/results.h"
+#include "optim/result_table.h"
+#include "scratch_files.h"
+#include "wormtune/config_yaml.h"
+
+namespace wormtune {
+namespace {
+
+using nlohmann::json;
+using testing_support::scratch_dir;
+
+json summary(const char* status, double distance, double slip, double positive_work, json passed = nullptr) {
+  return {{"status", status},         {"speed_mps", distance / 10.0}, {"distance_m", distance},
+          {"slip_loss_J", slip},      {"cot_steady_J_per_kg_m", 0.5}, {"actuator_positive_work_J", positive_work},
+          {"max_normal_force_N", 200}, {"passed_narrowing", passed}};
+}
+
+TEST(ResultTable, FiguresAreMeansOverTheRunsThatFinishedAndRatesPerMetreOfTravel) {
+  const ResultRow row = summarize_runs("C", "reproduce", "dir",
+                                       {summary("ok", 1.0, 4.0, 10.0, true), summary("ok", 2.0, 2.0, 30.0, false),
+                                        summary("length_limit", 0.1, 100.0, 100.0, false)});
+  EXPECT_EQ(row.runs, 3u);
+  EXPECT_EQ(row.ok_runs, 2u);
+  EXPECT_DOUBLE_EQ(*row.speed_mps, 0.15);
+  EXPECT_DOUBLE_EQ(*row.slip_per_m_J_per_m, (4.0 / 1.0 + 2.0 / 2.0) / 2);
+  EXPECT_DOUBLE_EQ(*row.positive_work_per_m_J_per_m, (10.0 + 15.0) / 2);
+  EXPECT_EQ(*row.passed, 1u);
+  EXPECT_EQ(*row.in_narrowing_pipe, 2u);
+}
+
+TEST(ResultTable, AWormThatDidNotMoveHasNoRatePerMetreAndAStraightPipeNoNarrowingColumn) {
+  const ResultRow row = summarize_runs("stuck", "simulate", "dir", {summary("ok", 0.0, 3.0, 5.0)});
+  EXPECT_FALSE(row.slip_per_m_J_per_m);
+  EXPECT_FALSE(row.positive_work_per_m_J_per_m);
+  EXPECT_FALSE(row.in_narrowing_pipe);
+  EXPECT_NE(result_table_markdown({row}).find("| stuck | simulate | 1 | 0 | n/a | 0.500 | n/a | 200 | - |"),
+            std::string::npos)
+      << result_table_markdown({row});
+}
+
+TEST(ResultTable, ReadsARunDirectoryAndAReproductionByEntryAndPipe) {
+  const auto dir = scratch_dir("result_table");
+  const auto write = [](const std::filesystem::path& file, const json& j) { write_atomic(file, j.dump()); };
+  write(dir / "run" / "summary.json", summary("ok", 1.0, 1.0, 2.0));
+  const json runs = json::array({{{"name", "A_seed1_x"}, {"entry", "A"}, {"pipe", "x"}},
+                                 {{"name", "B_seed1_x"}, {"entry", "B"}, {"pipe", "x"}},
+                                 {{"name", "A_seed2_x"}, {"entry", "A"}, {"pipe", "x"}}});
+  write(dir / "rep" / "comparison.json", {{"runs", runs}});
+  write(dir / "rep" / "A_seed1_x" / "summary.json", summary("ok", 1.0, 1.0, 2.0));
+  write(dir / "rep" / "A_seed2_x" / "summary.json", summary("ok", 1.0, 3.0, 2.0));
+  write(dir / "rep" / "B_seed1_x" / "summary.json", summary("ok", 1.0, 7.0, 2.0));
+
+  const auto single = read_result_rows(dir / "run");
+  ASSERT_EQ(single.size(), 1u);
+  EXPECT_EQ(single[0].name, "run");
+  const auto rows = read_result_rows(dir / "rep");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].name, "A, x");
+  EXPECT_EQ(rows[0].runs, 2u);
+  EXPECT_DOUBLE_EQ(*rows[0].slip_per_m_J_per_m, 2.0);
+  EXPECT_EQ(rows[1].name, "B, x");
+  EXPECT_DOUBLE_EQ(*rows[1].slip_per_m_J_per_m, 7.0);
+}
+
+TEST(ResultTable, ADirectoryWithoutResultsOrWithABrokenFileIsANamedError) {
+  const auto dir = scratch_dir("result_table");
+  const auto expect_error = [](const std::filesystem::path& d, const std::string& names) {
+    try {
+      read_result_rows(d);
+      ADD_FAILURE() << d << " was read";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(names), std::string::npos) << e.what();
+    }
+  };
+  expect_error(dir / "absent", "absent: not a directory");
+  std::filesystem::create_directories(dir / "empty");
+  expect_error(dir / "empty", "empty: not a result directory");
+  write_atomic(dir / "broken" / "summary.json", "{\"status\": ");
+  expect_error(dir / "broken", "summary.json: cannot read it as a JSON object");
+}
+
+}  // namespace
+}  // namespace wormtune
