@@ -13,6 +13,13 @@ endif()
 # changes no result (nothing reads errno); it lets sqrt compile to the (exactly rounded)
 # instruction instead of a library call.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
+# The sanitizer suite (scripts/test.sh --sanitize builds it in build-asan/): AddressSanitizer
+# with leak detection and UndefinedBehaviorSanitizer, which stops at the first report.
+option(WORMTUNE_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(WORMTUNE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp 0.7 REQUIRED)

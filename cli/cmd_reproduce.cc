@@ -136,7 +136,7 @@ int run_reproduce(const ReproduceArgs& args) {
     plan.seeds.clear();
     for (int s = 1; s <= args.seeds; ++s) plan.seeds.push_back(static_cast<std::uint64_t>(s));
   }
-  ReproduceOptions options{.out = args.out, .jobs = args.jobs, .progress = {}};
+  ReproduceOptions options{.out = args.out, .jobs = args.jobs, .progress = {}, .simulate = {}};
   if (!args.quiet) {
     options.progress = [](const PlannedRun& run, const RunOutcome& outcome, std::size_t done,
                           std::size_t total) {

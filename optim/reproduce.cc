@@ -258,13 +258,14 @@ YAML::Node PlanReader::load() const {
 
 Plan PlanReader::read() const {
   const YAML::Node root = load();  // const: lookups of absent keys must not insert them
+  // An empty plan is at its first line.
+  const std::string top = root.Mark().is_null() ? origin_ + ":1" : at(root);
   if (!root.IsMap()) {
-    throw ConfigError(origin_ +
-                      ": the plan must be a map of the keys base, seeds, start_offset_m, runs");
+    throw ConfigError(top + ": the plan must be a map of the keys base, seeds, start_offset_m, runs");
   }
   // base_text cuts the base out line by line: that needs one top-level key per line.
   if (root.Style() == YAML::EmitterStyle::Flow) {
-    throw ConfigError(origin_ + ": write the plan in block style, one top-level key per line");
+    throw ConfigError(top + ": write the plan in block style, one top-level key per line");
   }
   check_keys(root, {"base", "seeds", "start_offset_m", "runs"}, "");
 
@@ -369,14 +370,14 @@ json record_error(const Config& config, const std::string& reason) {
   return j;
 }
 
-RunOutcome execute(const PlannedRun& planned) {
+RunOutcome execute(const PlannedRun& planned, const std::function<Run(const Config&)>& simulate_run) {
   const Config& config = planned.config;
   if (auto earlier = earlier_summary(config)) return {std::move(*earlier), true};
   prepare_output_dir(config.output.dir);
   Run run;
   Summary summary;
   try {
-    run = simulate(config, SimulateOptions{.progress = {}, .record_series = true});
+    run = simulate_run ? simulate_run(config) : simulate(config, SimulateOptions{.progress = {}, .record_series = true});
     summary = summarize(Model(config), config, run);
   } catch (const std::exception& e) {
     return {record_error(config, e.what()), false};
@@ -922,7 +923,7 @@ Reproduction reproduce(const Plan& plan, const ReproduceOptions& options) {
   std::size_t done = 0;
   parallel_for(r.runs.size(), options.jobs, [&](std::size_t i) {
     try {
-      r.outcomes[i] = execute(r.runs[i]);
+      r.outcomes[i] = execute(r.runs[i], options.simulate);
       const std::lock_guard lock(progress_mutex);
       ++done;
       if (options.progress) options.progress(r.runs[i], r.outcomes[i], done, r.runs.size());

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "wormtune/config.h"
+#include "wormtune/run.h"
 
 namespace wormtune {
 
@@ -91,6 +92,9 @@ struct ReproduceOptions {
   std::function<void(const PlannedRun& run, const RunOutcome& outcome, std::size_t done,
                      std::size_t total)>
       progress;
+  // One run's simulation; empty: wormtune::simulate. A test stands in one that throws, as
+  // a run that cannot get its memory would, to see it recorded and retried.
+  std::function<Run(const Config&)> simulate;
 };
 
 struct Reproduction {

@@ -170,6 +170,9 @@ TEST(Config, InvalidYamlNamesTheLine) {
   // yaml-cpp's own words for this are "bad file".
   EXPECT_THAT(error_of("seed: 1\nbody: " + std::string(1000, '[') + std::string(1000, ']') + "\n"),
               AllOf(HasSubstr("test.yaml:2: invalid YAML: nested deeper than"), Not(HasSubstr("bad file"))));
+  // yaml-cpp 0.7's LoadAll runs forever on these, allocating (found by tests/fuzz_configs.py).
+  EXPECT_THAT(error_of("[]\n,"), HasSubstr("test.yaml:2: invalid YAML: unexpected ','"));
+  EXPECT_THAT(error_of("{seed: 1}\n,"), HasSubstr("test.yaml:2: invalid YAML: unexpected ','"));
 }
 
 TEST(Config, UnknownKeysAtAnyDepthWithSuggestions) {

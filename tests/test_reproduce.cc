@@ -9,11 +9,10 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include "scratch_files.h"
 #include "optim/reproduce.h"
@@ -59,7 +58,7 @@ runs:
 )";
 
 Reproduction run_plan(const Plan& plan, const fs::path& out, int jobs) {
-  return reproduce(plan, {.out = out, .jobs = jobs, .progress = {}});
+  return reproduce(plan, {.out = out, .jobs = jobs, .progress = {}, .simulate = {}});
 }
 
 json without_wall_time(json summary) {
@@ -88,7 +87,8 @@ TEST(Plan, ShippedFileIsTheDefaultPlan) {
 }
 
 TEST(Plan, DefaultPlanRunsEveryControllerInBothPipesOverSeeds) {
-  const auto runs = expand(default_plan(), "out");
+  const Plan plan = default_plan();
+  const auto runs = expand(plan, "out");
   EXPECT_EQ(runs.size(), 4u * 2u * 20u);
   std::set<std::string> names;
   for (const PlannedRun& r : runs) names.insert(r.name);
@@ -107,7 +107,7 @@ TEST(Plan, DefaultPlanRunsEveryControllerInBothPipesOverSeeds) {
     EXPECT_EQ(r.config.body.start_m, static_cast<double>(*r.seed - 1) * 1e-7) << r.name;
   }
   // A with C's range spans -80..50 N with eq. 6's share of the cycle clipped.
-  const SineConfig& s = default_plan().entries[1].controller.sine;
+  const SineConfig& s = plan.entries[1].controller.sine;
   EXPECT_NEAR(s.offset_N - s.amplitude_N, -80.0, 1e-9);
   EXPECT_EQ(s.clip_N, 50.0);
   EXPECT_NEAR((s.clip_N - s.offset_N) / s.amplitude_N, 42.5 / 70.0, 1e-3);
@@ -411,55 +411,36 @@ runs:
               AllOf(HasSubstr("## Failed runs"), HasSubstr("violent_straight: length_limit")));
 }
 
-// Caps this process's address space at its current size plus `headroom` bytes while in
-// scope, so that a larger allocation fails as it would on a machine without the memory.
-class AddressSpaceLimit {
- public:
-  explicit AddressSpaceLimit(std::size_t headroom) {
-    EXPECT_EQ(getrlimit(RLIMIT_AS, &saved_), 0);
-    std::size_t pages = 0;
-    std::ifstream("/proc/self/statm") >> pages;  // the first field: the size in pages
-    EXPECT_GT(pages, 0u);
-    rlimit limit = saved_;
-    limit.rlim_cur = std::min<rlim_t>(pages * sysconf(_SC_PAGESIZE) + headroom, saved_.rlim_max);
-    EXPECT_EQ(setrlimit(RLIMIT_AS, &limit), 0);
-  }
-  ~AddressSpaceLimit() { setrlimit(RLIMIT_AS, &saved_); }
-  AddressSpaceLimit(const AddressSpaceLimit&) = delete;
-  AddressSpaceLimit& operator=(const AddressSpaceLimit&) = delete;
-
- private:
-  rlimit saved_{};
-};
-
-// A run that throws gets a summary.json with status "error". A valid config throws only
-// when the run cannot get its resources: the SHC network of the largest body allowed,
-// 10000 segments, has a dense 10000 x 10000 connection matrix (800 MB), here with 256 MB
-// of address space to spare.
+// A run that throws gets a summary.json with status "error" and the reason, and no config
+// to resume from, so that the next reproduction runs it again. A valid config throws only
+// when the run cannot get its resources, which the stand-in simulation here plays.
 TEST(Reproduce, RunsThatThrowAreRecordedAsErrorsAndRetried) {
   const fs::path dir = scratch_dir();
   const Plan plan = parse_plan(R"(base:
-  body: {segments: 10000}
-  sim: {duration_s: 0.001, stop_at_pipe_end: false}
+  sim: {duration_s: 0.01}
 runs:
-  - {name: huge, controller: {type: shc}, pipes: [straight]}
+  - {name: huge, pipes: [straight]}
 )",
                                "plan.yaml");
-  const AddressSpaceLimit limit(std::size_t{256} << 20);
-  const Reproduction r = run_plan(plan, dir, 1);
+  const auto out_of_memory = [](const Config&) -> wormtune::Run { throw std::runtime_error("no memory for the run"); };
+  const Reproduction r = reproduce(plan, {.out = dir, .jobs = 1, .progress = {}, .simulate = out_of_memory});
   EXPECT_FALSE(r.all_ok());
   EXPECT_EQ(r.outcomes[0].summary["status"], "error");
-  EXPECT_THAT(r.outcomes[0].summary["reason"].get<std::string>(), HasSubstr("bad_alloc"));
-  const fs::path run_dir = dir / "huge_seed1_straight";
+  EXPECT_EQ(r.outcomes[0].summary["reason"], "no memory for the run");
+  const fs::path run_dir = dir / "huge_straight";
   EXPECT_TRUE(fs::exists(run_dir / "summary.json"));
-  // A run that threw has no config to resume from: it is retried next time.
   EXPECT_FALSE(fs::exists(run_dir / "config.resolved.yaml"));
-  EXPECT_FALSE(run_plan(plan, dir, 1).outcomes[0].skipped);
 
   const json& speed = r.comparison["quantities"][0]["ours"];
   EXPECT_EQ(speed["huge"]["n"], 0);
   EXPECT_EQ(speed["huge"]["runs"], 1);
-  EXPECT_THAT(read_file(dir / "comparison.md"), HasSubstr("huge_seed1_straight: error"));
+  EXPECT_THAT(read_file(dir / "comparison.md"), HasSubstr("huge_straight: error"));
+
+  // The next reproduction runs it again (it is not skipped), and then it is done.
+  const Reproduction again = run_plan(plan, dir, 1);
+  EXPECT_FALSE(again.outcomes[0].skipped);
+  EXPECT_TRUE(again.outcomes[0].ok()) << again.outcomes[0].summary["reason"];
+  EXPECT_TRUE(run_plan(plan, dir, 1).outcomes[0].skipped);
 }
 
 // The whole default reproduction: every run finishes and every controller gets every

@@ -1,6 +1,7 @@
 #include "wormtune/config_yaml.h"
 
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -373,12 +374,42 @@ struct Override {
 };
 using Overrides = std::map<std::string, Override>;
 
+// YAML::LoadAll without its endless loop: after a stray ',' outside a flow collection,
+// yaml-cpp 0.7's parser reports an empty document without consuming the ',', and LoadAll
+// asks for the next one forever, allocating as it goes (jbeder/yaml-cpp#1040). So the
+// documents are walked once first: one that starts where the last one did is that case.
+std::vector<YAML::Node> load_all(const std::string& text) {
+  struct DocumentStarts : YAML::EventHandler {
+    std::vector<YAML::Mark> marks;
+    void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+    void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnMapEnd() override {}
+  };
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  while (parser.HandleNextDocument(starts)) {
+    const auto& m = starts.marks;
+    if (m.size() >= 2 && m.back().pos == m[m.size() - 2].pos) {
+      const auto pos = static_cast<std::size_t>(m.back().pos);
+      throw YAML::ParserException(m.back(), "unexpected '" + text.substr(pos, 1) + "'");
+    }
+  }
+  return YAML::LoadAll(text);
+}
+
 YAML::Node parse_yaml(const std::string& text, const Source& source, const std::string& key) {
   auto error = [&key](const std::string& where, const std::string& problem) {
     return key.empty() ? ConfigError(where + ": " + problem) : ConfigError(where, key, problem);
   };
   try {
-    std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    std::vector<YAML::Node> documents = load_all(text);
     while (documents.size() > 1 && documents.back().IsNull()) documents.pop_back();  // a trailing ---
     if (documents.size() > 1) {
       throw error(source.at(documents[1]), "holds " + std::to_string(documents.size()) +

@@ -1,0 +1,398 @@
+#!/usr/bin/python3
+"""Config fuzzer: mutates every shipped job file under configs/ and runs wormtune on each
+mutant for a short simulated time.
+
+Usage: /usr/bin/python3 tests/fuzz_configs.py --wormtune build/cli/wormtune
+           [--configs configs] [--count 3000] [--seed 1] [--jobs 2] [--timeout 60]
+           [--only I] [--keep DIR]
+
+A mutant is a shipped file with 1-3 of: a value scaled, negated, made NaN, .inf, -.inf,
+huge, tiny, zero, a string, a list, a map or null; a key deleted or misspelt; a list
+item dropped or repeated; then, for some, its YAML text broken (a key line repeated,
+which makes a duplicate key, a character dropped or inserted, the text cut short, a tab
+in the indentation). Mutant I of seed S is the same on every machine (splitmix64, no
+library RNG), so `--seed S --only I` reruns one.
+
+A mutant FAILS when wormtune
+  * exits with a code other than 0, 2 or 3, is killed by a signal, or runs past --timeout;
+  * prints a sanitizer report (the ASan build's suite runs the fuzzer too);
+  * exits 2 with a message that does not name the mutant's file and a key or a line;
+  * exits 0 or 3 without its result file, or writes NaN or an infinity into a result
+    file (summary.json, comparison.json, the CSVs).
+Failing mutants are written to --keep with the command that runs them. Exit status: 0 if
+every mutant passed, 1 if one failed.
+
+Each kind of job file maps to its command in KINDS below (one line a kind); a kind whose
+command the binary does not have is skipped with a note.
+"""
+import argparse
+import concurrent.futures
+import csv
+import json
+import math
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import yaml
+
+SHORT_S = 0.05  # simulated seconds a mutant runs at most
+
+
+# ---- Keeping mutants short ---------------------------------------------------------------
+
+def short_config(doc):
+    """Clamps sim.duration_s to SHORT_S (adding it where absent); other values are left as
+    the mutation made them, so that NaN, infinities and strings still reach validation."""
+    if not isinstance(doc, dict):
+        return
+    sim = doc.setdefault("sim", {})
+    if isinstance(sim, dict):
+        d = sim.get("duration_s", math.inf)
+        if d is math.inf or (isinstance(d, (int, float)) and not isinstance(d, bool)
+                             and math.isfinite(d) and d > SHORT_S):
+            sim["duration_s"] = SHORT_S
+
+
+def short_plan(doc):
+    """A plan: its base as a config, and at most two seeds."""
+    if not isinstance(doc, dict):
+        return
+    if isinstance(doc.get("base", {}), dict):
+        short_config(doc.setdefault("base", {}))
+    if isinstance(doc.get("seeds"), list):
+        doc["seeds"] = doc["seeds"][:2]
+
+
+# ---- Kinds of job files ------------------------------------------------------------------
+
+class Kind:
+    def __init__(self, name, args, recognises, shorten, result):
+        self.name = name            # the wormtune command
+        self.args = args            # its arguments; {job} the mutant, {out} its output dir
+        self.recognises = recognises  # (path relative to configs/, top-level keys) -> bool
+        self.shorten = shorten      # edits the parsed mutant so that it runs briefly
+        self.result = result        # the file an exit 0 or 3 must leave in {out}, or None
+
+
+def in_dir(name):
+    return lambda rel, keys: name in rel.parts[:-1]
+
+
+# The first kind that recognises a file takes it. The job kinds of the optimiser issues
+# (tune, fit-sine, gait) are recognised by their directory: a kind whose command the binary
+# lacks is skipped with a note.
+KINDS = [
+    Kind("tune", ["tune", "{job}", "--out", "{out}"], in_dir("tune"), short_plan, None),
+    Kind("fit-sine", ["fit-sine", "{job}", "--out", "{out}"], in_dir("fit"), short_plan, None),
+    Kind("gait", ["gait", "{job}", "--out", "{out}"], in_dir("gait"), short_plan, None),
+    Kind("reproduce", ["reproduce", "{job}", "--no-plots", "--quiet", "--jobs", "1", "--out", "{out}"],
+         lambda rel, keys: "runs" in keys, short_plan, "comparison.json"),
+    Kind("simulate", ["simulate", "{job}", "--quiet", "--out", "{out}"],
+         lambda rel, keys: True, short_config, "summary.json"),
+]
+
+
+def kind_of(rel, doc):
+    keys = set(doc) if isinstance(doc, dict) else set()
+    return next(k for k in KINDS if k.recognises(rel, keys))
+
+
+def commands_of(wormtune):
+    """The subcommands `wormtune --help` lists."""
+    text = subprocess.run([wormtune, "--help"], capture_output=True, text=True, check=True).stdout
+    section = text.split("Subcommands:", 1)[1]
+    return set(re.findall(r"^  (\S+)", section, re.M))
+
+
+# ---- A portable RNG ----------------------------------------------------------------------
+
+class Rng:
+    """splitmix64: the same stream on every machine and Python version."""
+    MASK = (1 << 64) - 1
+
+    def __init__(self, seed):
+        self.state = seed & self.MASK
+
+    def next(self):
+        self.state = (self.state + 0x9E3779B97F4A7C15) & self.MASK
+        z = self.state
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & self.MASK
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & self.MASK
+        return z ^ (z >> 31)
+
+    def below(self, n):
+        return self.next() % n
+
+    def pick(self, items):
+        return items[self.below(len(items))]
+
+
+# ---- Mutations ---------------------------------------------------------------------------
+
+FACTORS = [10, 1000, 1e6, 0.1, 1e-3, 1e-6, -1, 2, 0.5, 1.0001]
+HUGE = [1e308, -1e308, 1.7976931348623157e308, 1e20, -1e20, 1e9, 1e16, 2**63, 2**64, -2**63 - 1]
+TINY = [5e-324, 1e-308, -1e-308, 1e-300, 1e-15, 1e-9, 0, 0.0, -0.0]
+STRINGS = ["abc", "", "1e3x", "0x10", "yes", "~", "12 N", "nan", "inf", "ünïcode", "a" * 300, "-"]
+LISTS = [[], [1], [1, 2], [[0, 0.03], [1, 0.03]], ["x"], [{"start_m": 0.5}], [[]]]
+MAPS = [{}, {"a": 1}, {"start_m": 0.5, "length_m": 0.2, "min_radius_m": 0.03}, {"type": "sine"}]
+
+
+def is_number(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
+def value_mutations(x):
+    """(name, function of the rng giving the new value) for a value x."""
+    out = [("nan", lambda r: math.nan), ("inf", lambda r: math.inf), ("-inf", lambda r: -math.inf),
+           ("huge", lambda r: r.pick(HUGE)), ("tiny", lambda r: r.pick(TINY)),
+           ("string", lambda r: r.pick(STRINGS)), ("list", lambda r: r.pick(LISTS)),
+           ("map", lambda r: r.pick(MAPS)), ("null", lambda r: None), ("bool", lambda r: r.pick([True, False]))]
+    if is_number(x):
+        out += [("scaled", lambda r: x * r.pick(FACTORS)), ("negated", lambda r: -x),
+                ("fraction", lambda r: x + 0.5)] * 3  # the likeliest to pass validation
+    return out
+
+
+def nodes(doc, path=()):
+    """Every (path, value) below doc, containers included."""
+    yield path, doc
+    if isinstance(doc, dict):
+        for k, v in doc.items():
+            yield from nodes(v, path + (k,))
+    elif isinstance(doc, list):
+        for i, v in enumerate(doc):
+            yield from nodes(v, path + (i,))
+
+
+def misspell(key, r):
+    if not key:
+        return "x"
+    i = r.below(len(key))
+    op = r.below(3)
+    if op == 0:
+        return key[:i] + key[i + 1:]                     # a letter dropped
+    if op == 1:
+        return key[:i] + r.pick("aeiou_.-") + key[i:]    # one inserted
+    return key[:i] + key[i].swapcase() + key[i + 1:]     # one in the wrong case
+
+
+def mutate_structure(doc, r):
+    """Applies one mutation to the parsed doc (in place when possible); returns (doc, what)."""
+    path, value = r.pick(list(nodes(doc)))
+    if not path:
+        name, make = r.pick(value_mutations(value))
+        return make(r), "the whole file -> " + name
+    parent = doc
+    for p in path[:-1]:
+        parent = parent[p]
+    last = path[-1]
+    where = ".".join(str(p) for p in path)
+    op = r.below(10)
+    if isinstance(parent, dict) and op == 0:
+        del parent[last]
+        return doc, "deleted " + where
+    if isinstance(parent, dict) and op == 1:
+        new = misspell(str(last), r)
+        parent[new] = parent.pop(last)
+        return doc, "misspelt " + where + " as " + new
+    if isinstance(parent, list) and op <= 1:
+        if op == 0:
+            del parent[last]
+            return doc, "dropped " + where
+        parent.insert(last, parent[last])
+        return doc, "repeated " + where
+    name, make = r.pick(value_mutations(value))
+    parent[last] = make(r)
+    return doc, where + " -> " + name + " " + repr(parent[last])[:40]
+
+
+def break_text(text, r):
+    """Breaks the YAML text (or makes a duplicate key); returns (text, what)."""
+    lines = text.split("\n")
+    op = r.below(6)
+    if op == 0:
+        keyed = [i for i, line in enumerate(lines) if re.match(r"\s*[\w-]+:", line)]
+        if keyed:
+            i = r.pick(keyed)
+            indent = re.match(r"\s*", lines[i]).group()
+            lines.insert(i + 1, indent + lines[i].strip())
+            return "\n".join(lines), "repeated the key line " + str(i + 1)
+    pos = r.below(len(text) + 1)
+    if op == 1:
+        return text[:pos] + text[pos + 1:], "dropped a character at " + str(pos)
+    if op == 2:
+        c = r.pick(list(":[]{}-,#&*!|>%@`'\"\t\\"))
+        return text[:pos] + c + text[pos:], "inserted " + repr(c) + " at " + str(pos)
+    if op == 3:
+        return text[:pos], "cut at " + str(pos)
+    if op == 4:
+        indented = [i for i, line in enumerate(lines) if line.startswith(" ")]
+        if indented:
+            i = r.pick(indented)
+            lines[i] = "\t" + lines[i].lstrip()
+            return "\n".join(lines), "a tab indents line " + str(i + 1)
+    return text + "\n---\n" + text, "two documents"
+
+
+def dump(doc):
+    return yaml.safe_dump(doc, sort_keys=False, allow_unicode=True, width=1000)
+
+
+def make_mutant(source, kind, seed, index):
+    """Mutant `index` of `source`: its YAML text and what was done to it."""
+    r = Rng(seed * 0x100000001B3 + index)
+    doc = yaml.safe_load(source)
+    done = []
+    for _ in range(1 + r.below(3)):
+        doc, what = mutate_structure(doc, r)
+        done.append(what)
+    kind.shorten(doc)
+    text = dump(doc)
+    if r.below(4) == 0:
+        text, what = break_text(text, r)
+        done.append(what)
+    return text, done
+
+
+# ---- Checks ------------------------------------------------------------------------------
+
+def non_finite_in(out):
+    """The first result file under `out` holding NaN or an infinity, with where, or None."""
+    for path in sorted(out.rglob("*")):
+        if path.suffix == ".json":
+            found = []
+
+            def walk(x, at):
+                if isinstance(x, float) and not math.isfinite(x):
+                    found.append(at)
+                elif isinstance(x, dict):
+                    for k, v in x.items():
+                        walk(v, at + "." + k)
+                elif isinstance(x, list):
+                    for i, v in enumerate(x):
+                        walk(v, at + "[" + str(i) + "]")
+            walk(json.loads(path.read_text()), "")
+            if found:
+                return f"{path.name}: {found[0]}"
+        elif path.suffix == ".csv":
+            with path.open() as f:
+                for row_number, row in enumerate(csv.reader(f), 1):
+                    for cell in row:
+                        if cell.strip().lower().lstrip("+-") in ("nan", "inf", "infinity"):
+                            return f"{path.name}: row {row_number}: {cell}"
+    return None
+
+
+def names_file_and_key(stderr, job):
+    """Whether an exit-2 message names the file and a dotted key or a line of it."""
+    at = re.escape(str(job))
+    return bool(re.search(at + r":\d+", stderr) or
+                re.search(at + r"(:\d+)?: [A-Za-z_][\w.\[\]-]*: ", stderr))
+
+
+def problem(proc, kind, job, out, timed_out):
+    """What is wrong with a finished mutant's run, or None."""
+    if timed_out:
+        return "no exit within the timeout (a hang?)"
+    if proc.returncode < 0:
+        return f"killed by signal {-proc.returncode}"
+    if "Sanitizer" in proc.stderr or "runtime error:" in proc.stderr:
+        return "sanitizer report"
+    if proc.returncode not in (0, 2, 3):
+        return f"exit code {proc.returncode}"
+    if proc.returncode == 2:
+        return None if names_file_and_key(proc.stderr, job) else "exit 2 without the file and a key or line"
+    if kind.result and not (out / kind.result).exists():
+        return f"exit {proc.returncode} without {kind.result}"
+    bad = non_finite_in(out)
+    return f"non-finite number in {bad}" if bad else None
+
+
+def run_mutant(wormtune, kind, text, work, timeout):
+    """Runs one mutant in its own directory; returns (exit code or None, problem, stderr)."""
+    work.mkdir(parents=True)
+    job, out = work / "job.yaml", work / "out"
+    job.write_text(text)
+    args = [wormtune] + [a.format(job=job, out=out) for a in kind.args]
+    try:
+        proc = subprocess.run(args, capture_output=True, text=True, errors="replace", timeout=timeout)
+        return proc.returncode, problem(proc, kind, job, out, False), proc.stderr
+    except subprocess.TimeoutExpired as e:
+        stderr = e.stderr.decode(errors="replace") if isinstance(e.stderr, bytes) else (e.stderr or "")
+        return None, problem(None, kind, job, out, True), stderr
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+# ---- Main --------------------------------------------------------------------------------
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--wormtune", required=True, help="the wormtune binary")
+    ap.add_argument("--configs", default=str(pathlib.Path(__file__).resolve().parent.parent / "configs"),
+                    help="the directory of job files, searched recursively (default: the repository's configs/)")
+    ap.add_argument("--count", type=int, default=3000, help="mutants to run (default 3000)")
+    ap.add_argument("--seed", type=int, default=1, help="the mutants' seed (default 1)")
+    ap.add_argument("--jobs", type=int, default=2, help="mutants run at once (default 2)")
+    ap.add_argument("--timeout", type=float, default=60.0, help="seconds a mutant may run (default 60)")
+    ap.add_argument("--only", type=int, help="run only mutant ONLY (print it and its output)")
+    ap.add_argument("--keep", default="fuzz_failures", help="where failing mutants go (default ./fuzz_failures)")
+    args = ap.parse_args()
+
+    root = pathlib.Path(args.configs)
+    have = commands_of(args.wormtune)
+    sources = []
+    for path in sorted(root.rglob("*.yaml")):
+        rel = path.relative_to(root)
+        text = path.read_text()
+        kind = kind_of(rel, yaml.safe_load(text))
+        if kind.name in have:
+            sources.append((rel, text, kind))
+        else:
+            print(f"note: skipping {rel}: no '{kind.name}' command in this wormtune")
+    if not sources:
+        sys.exit(f"error: no job files under {root}")
+
+    indices = [args.only] if args.only is not None else range(args.count)
+    tally, failures = {}, []
+    started = time.monotonic()
+    with tempfile.TemporaryDirectory(prefix="wormtune_fuzz_") as scratch, \
+            concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+        def one(i):
+            rel, source, kind = sources[i % len(sources)]
+            text, done = make_mutant(source, kind, args.seed, i)
+            code, bad, stderr = run_mutant(args.wormtune, kind, text, pathlib.Path(scratch) / str(i), args.timeout)
+            return i, rel, kind, text, done, code, bad, stderr
+
+        for n, (i, rel, kind, text, done, code, bad, stderr) in enumerate(pool.map(one, indices), 1):
+            tally[code] = tally.get(code, 0) + 1
+            if args.only is not None:
+                print(f"mutant {i} of {rel} ({kind.name}): {'; '.join(done)}\n{text}\nexit {code}\n{stderr}")
+            if bad:
+                failures.append(i)
+                keep = pathlib.Path(args.keep)
+                keep.mkdir(parents=True, exist_ok=True)
+                saved = keep / f"seed{args.seed}_mutant{i}.yaml"
+                saved.write_text(text)
+                print(f"FAIL mutant {i} of {rel} ({'; '.join(done)}): {bad}\n"
+                      f"  rerun: {sys.argv[0]} --wormtune {args.wormtune} --seed {args.seed} --only {i}\n"
+                      f"  saved: {saved}\n  stderr: {stderr.strip()[-600:]}", flush=True)
+            if n % 1000 == 0:
+                rate = n / (time.monotonic() - started)
+                print(f"[{n}/{len(indices)}] {rate:.0f} mutants/s, {len(failures)} failed", flush=True)
+
+    elapsed = time.monotonic() - started
+    codes = ", ".join(f"exit {c}: {k}" if c is not None else f"timeout: {k}" for c, k in sorted(
+        tally.items(), key=lambda item: -1 if item[0] is None else item[0]))
+    print(f"{len(indices)} mutants of {len(sources)} files (seed {args.seed}) in {elapsed:.0f} s "
+          f"({len(indices) / elapsed:.0f}/s): {codes}; {len(failures)} failed")
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
