@@ -13,3 +13,24 @@ foreach(src ${test_sources})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The config fuzzer: WORMTUNE_FUZZ_COUNT mutants of every job file in configs/ (see
+# tests/fuzz_configs.py), on both cores; then its checks against a wormtune that misbehaves.
+set(WORMTUNE_FUZZ_COUNT 3000 CACHE STRING "mutants the config fuzzer runs in ctest")
+execute_process(COMMAND /usr/bin/python3 -c "import yaml" RESULT_VARIABLE pyyaml_missing OUTPUT_QUIET ERROR_QUIET)
+if(pyyaml_missing EQUAL 0)
+  set(fuzz /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_configs.py --configs ${PROJECT_SOURCE_DIR}/configs
+      --keep ${CMAKE_CURRENT_BINARY_DIR}/fuzz_failures)
+  add_test(NAME fuzz_configs COMMAND ${fuzz} --wormtune $<TARGET_FILE:wormtune> --count ${WORMTUNE_FUZZ_COUNT})
+  set_tests_properties(fuzz_configs PROPERTIES PROCESSORS 2 TIMEOUT 1500)
+  foreach(mode_and_finding "crash;killed by signal 11" "hang;no exit within the timeout" "exit1;exit code 1"
+          "nan;non-finite number in summary.json: .speed_mps" "unnamed;exit 2 without the file and a key"
+          "nofile;exit 0 without summary.json")
+    list(GET mode_and_finding 0 mode)
+    list(GET mode_and_finding 1 finding)
+    add_test(NAME fuzz_configs_finds_${mode}
+             COMMAND ${CMAKE_COMMAND} -E env FAKE_WORMTUNE=${mode}
+                     ${fuzz} --wormtune ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_fake_wormtune.sh --count 5 --timeout 2)
+    set_tests_properties(fuzz_configs_finds_${mode} PROPERTIES PASS_REGULAR_EXPRESSION "FAIL mutant .*${finding}")
+  endforeach()
+endif()

@@ -272,7 +272,7 @@ TEST(Config, NarrowingEntriesAreStrict) {
 TEST(Config, NonFiniteNumbersAreRejectedEverywhere) {
   expect_errors({
       {"body: {node_mass_kg: .nan}", "body.node_mass_kg", "must be a finite number > 0, got .nan"},
-      {"body: {start_m: .inf}", "body.start_m", "must be a finite number, got .inf"},
+      {"body: {start_m: .inf}", "body.start_m", "must be a finite number in [-10000, 10000], got .inf"},
       {"friction: {mu_kinetic_backward: -.inf}", "friction.mu_kinetic_backward", "finite"},
       {"controller: {limits: {min_N: -.inf}}", "controller.limits.min_N", "finite"},
       {"pipe: {narrowings: [{start_m: .nan, length_m: 0.1, min_radius_m: 0.03}]}",
@@ -287,9 +287,9 @@ TEST(Config, BodyAndFrictionRanges) {
       {"body: {segments: 10001}", "body.segments", "in [3, 10000]"},
       {"body: {node_mass_kg: 0}", "body.node_mass_kg", "> 0"},
       {"body: {link_length_m: 0}", "body.link_length_m", "> 0"},
-      {"body: {spring_K_N: -1}", "body.spring_K_N", "> 0"},
-      {"body: {torsion_k_Nm_per_rad: -0.1}", "body.torsion_k_Nm_per_rad", ">= 0"},
-      {"body: {damping_Ns_per_m: -1}", "body.damping_Ns_per_m", ">= 0"},
+      {"body: {spring_K_N: -1}", "body.spring_K_N", "in (0, 1.0e+05]"},
+      {"body: {torsion_k_Nm_per_rad: -0.1}", "body.torsion_k_Nm_per_rad", "in [0, 10000]"},
+      {"body: {damping_Ns_per_m: -1}", "body.damping_Ns_per_m", "in [0, 10000]"},
       {"body: {initial_length_m: 0}", "body.initial_length_m", "> 0"},
       {"body: {link_length_m: 0.04, initial_length_m: 0.08}", "body.initial_length_m",
        "< 2 * body.link_length_m"},
@@ -356,14 +356,14 @@ TEST(Config, ContactControllerAndOutputRanges) {
       {"contact: {new_contact_rule: sticky}", "contact.new_contact_rule",
        "one of paper, complementarity"},
       {"controller: {type: pid}", "controller.type", "one of sine, shc, shc_feedback"},
-      {"controller: {sine: {amplitude_N: -1}}", "controller.sine.amplitude_N", ">= 0"},
-      {"controller: {sine: {clip_N: 0}}", "controller.sine.clip_N", "> 0"},
+      {"controller: {sine: {amplitude_N: -1}}", "controller.sine.amplitude_N", "in [0, 1.0e+05]"},
+      {"controller: {sine: {clip_N: 0}}", "controller.sine.clip_N", "in (0, 1.0e+05]"},
       {"controller: {sine: {frequency_Hz: 0}}", "controller.sine.frequency_Hz", "> 0"},
       {"controller: {sine: {ramp_s: -1}}", "controller.sine.ramp_s", ">= 0"},
       {"controller: {sine: {waves: 0}}", "controller.sine.waves", "!= 0"},
-      {"controller: {shc: {alpha_per_s: 0}}", "controller.shc.alpha_per_s", "> 0"},
-      {"controller: {shc: {gamma: 0}}", "controller.shc.gamma", "> 0"},
-      {"controller: {shc: {zeta: -1}}", "controller.shc.zeta", ">= 0"},
+      {"controller: {shc: {alpha_per_s: 0}}", "controller.shc.alpha_per_s", "in (0, 1.0e+06]"},
+      {"controller: {shc: {gamma: 0}}", "controller.shc.gamma", "in (0, 1.0e+06]"},
+      {"controller: {shc: {zeta: -1}}", "controller.shc.zeta", "in [0, 1.0e+06]"},
       {"controller: {shc: {eps: -1e-12}}", "controller.shc.eps", ">= 0"},
       {"controller: {shc: {threshold: 0}}", "controller.shc.threshold", "in (0, 1)"},
       {"controller: {shc: {threshold: 1}}", "controller.shc.threshold", "in (0, 1)"},
@@ -371,11 +371,11 @@ TEST(Config, ContactControllerAndOutputRanges) {
       {"controller: {shc: {waves: 1.5}}", "controller.shc.waves", "expected an integer"},
       {"controller: {limits: {min_N: 60, max_N: 50}}", "controller.limits.min_N",
        "must be < controller.limits.max_N"},
-      {"controller: {limits: {max_rise_N: 0}}", "controller.limits.max_rise_N", "> 0"},
-      {"controller: {limits: {max_drop_N: 0}}", "controller.limits.max_drop_N", "> 0"},
+      {"controller: {limits: {max_rise_N: 0}}", "controller.limits.max_rise_N", "in (0, 1.0e+05]"},
+      {"controller: {limits: {max_drop_N: 0}}", "controller.limits.max_drop_N", "in (0, 1.0e+05]"},
       {"controller: {progress: {fbar: mean}}", "controller.progress.fbar", "one of dwell, cycle"},
-      {"controller: {feedback: {kappa: -1}}", "controller.feedback.kappa", ">= 0"},
-      {"controller: {feedback: {p: 0}}", "controller.feedback.p", "> 0"},
+      {"controller: {feedback: {kappa: -1}}", "controller.feedback.kappa", "in [0, 1]"},
+      {"controller: {feedback: {p: 0}}", "controller.feedback.p", "in (0, 10]"},
       {"output: {every_s: 0}", "output.every_s", "> 0"},
       {"output: {dir: ''}", "output.dir", "must not be empty"},
       // The step clock's 64-bit units, and the tick count's long.
@@ -388,6 +388,30 @@ TEST(Config, ContactControllerAndOutputRanges) {
   });
   EXPECT_NO_THROW(parse("body: {segments: 400}\nsim: {stop_at_pipe_end: false}"));
   EXPECT_NO_THROW(parse("body: {start_m: 1.12}"));  // 12 x 40 mm: the head exactly at the end
+}
+
+// Finite values far outside what a robot of this kind can be, which used to reach the
+// solver and fail there (an offset of -1e308 N as a solver_failure), name their key.
+TEST(Config, AbsurdFiniteValuesAreRangeErrors) {
+  expect_errors({
+      {"controller: {sine: {offset_N: -1e308}}", "controller.sine.offset_N", "in [-1.0e+05, 1.0e+05]"},
+      {"controller: {sine: {amplitude_N: 1e30}}", "controller.sine.amplitude_N", "in [0, 1.0e+05]"},
+      {"controller: {limits: {min_N: -2e5}}", "controller.limits.min_N", "in [-1.0e+05, 1.0e+05]"},
+      {"controller: {progress: {R_N: 1e6}}", "controller.progress.R_N", "in (0, 1.0e+05]"},
+      {"body: {spring_K_N: 1e30}", "body.spring_K_N", "in (0, 1.0e+05]"},
+      {"body: {torsion_k_Nm_per_rad: 1e30}", "body.torsion_k_Nm_per_rad", "in [0, 10000]"},
+      {"body: {damping_Ns_per_m: 1e30}", "body.damping_Ns_per_m", "in [0, 10000]"},
+      {"body: {start_m: -1e30}", "body.start_m", "in [-10000, 10000]"},
+      {"controller: {shc: {alpha_per_s: 1e308}}", "controller.shc.alpha_per_s", "in (0, 1.0e+06]"},
+      {"controller: {shc: {zeta: 1e308}}", "controller.shc.zeta", "in [0, 1.0e+06]"},
+      {"controller: {feedback: {p: 1e3}}", "controller.feedback.p", "in (0, 10]"},
+      {"controller: {feedback: {kappa: 2}}", "controller.feedback.kappa", "in [0, 1]"},
+      // A 0.05 s run of one 1e6 s control period would last 1e6 s.
+      {"sim: {control_dt_s: 1e6}", "sim.control_dt_s", "in (0, 1]"},
+  });
+  // The edges are allowed.
+  EXPECT_NO_THROW(parse("controller: {sine: {offset_N: -1e5, amplitude_N: 1e5, clip_N: 1e5}}"));
+  EXPECT_NO_THROW(parse("body: {start_m: -1e4}\nsim: {control_dt_s: 1, dt_max_s: 1, event_dt_s: 1}"));
 }
 
 TEST(Config, OneYamlDocumentPerConfig) {

@@ -49,6 +49,24 @@ constexpr Range non_negative{.lo = 0};
 constexpr Range unit_open{.lo = 0, .hi = 1, .lo_open = true, .hi_open = true};
 constexpr Range nonzero{.nonzero = true};
 constexpr Range segment_count{.lo = 3, .hi = 10000};
+// Bounds where a physical range exists (README, "Configuration reference"), some 10^3 to
+// 10^4 times the paper's values: beyond them a run only meets the solver's limits (a
+// force of -1e308 N failed there as a solver_failure), and the user should hear the key.
+constexpr double kMaxForce_N = 1e5;  // the paper's forces stay within 100 N, its K is 13 N
+constexpr Range force{.lo = -kMaxForce_N, .hi = kMaxForce_N};
+constexpr Range force_size{.lo = 0, .hi = kMaxForce_N};
+constexpr Range positive_force{.lo = 0, .hi = kMaxForce_N, .lo_open = true};
+constexpr Range torsion_stiffness{.lo = 0, .hi = 1e4};  // N m/rad; the paper's is 1
+constexpr Range damping{.lo = 0, .hi = 1e4};            // N s/m; the default is 0.1
+// Positions within 10 km of the entrance (a body started 10 km before it crawls as one at
+// 0; at 1e30 m the positions' round-off exceeds a step's motion and the solver fails).
+constexpr Range position{.lo = -1e4, .hi = 1e4};
+// The SHC's alpha (1/s: a time constant of 1 us or more), gamma and zeta; the paper's 200, 3, 0.025.
+constexpr Range shc_gain{.lo = 0, .hi = 1e6, .lo_open = true};
+constexpr Range shc_coupling{.lo = 0, .hi = 1e6};
+constexpr Range control_period{.lo = 0, .hi = 1, .lo_open = true};  // s: the gait's period is about 1 s
+constexpr Range feedback_gain{.lo = 0, .hi = 1};        // eta = eps + kappa N^p; the paper's 3e-6
+constexpr Range feedback_power{.lo = 0, .hi = 10, .lo_open = true};  // the paper's 1.5
 constexpr Range wave_count{.lo = 1};
 
 // The allowed values of a string; none listed means any non-empty string.
@@ -77,11 +95,11 @@ void visit_fields(C& c, V& v) {
   v("body.segments", body.segments, segment_count);
   v("body.node_mass_kg", body.node_mass_kg, positive);
   v("body.link_length_m", body.link_length_m, positive);
-  v("body.spring_K_N", body.spring_K_N, positive);
-  v("body.torsion_k_Nm_per_rad", body.torsion_k_Nm_per_rad, non_negative);
-  v("body.damping_Ns_per_m", body.damping_Ns_per_m, non_negative);
+  v("body.spring_K_N", body.spring_K_N, positive_force);
+  v("body.torsion_k_Nm_per_rad", body.torsion_k_Nm_per_rad, torsion_stiffness);
+  v("body.damping_Ns_per_m", body.damping_Ns_per_m, damping);
   v("body.initial_length_m", body.initial_length_m, positive);
-  v("body.start_m", body.start_m, any_finite);
+  v("body.start_m", body.start_m, position);
 
   auto& friction = c.friction;
   v("friction.mu_static", friction.mu_static, non_negative);
@@ -101,44 +119,44 @@ void visit_fields(C& c, V& v) {
 
   auto& ctrl = c.controller;
   v("controller.type", ctrl.type, Choices{controller_types});
-  v("controller.sine.amplitude_N", ctrl.sine.amplitude_N, non_negative);
-  v("controller.sine.offset_N", ctrl.sine.offset_N, any_finite);
-  v("controller.sine.clip_N", ctrl.sine.clip_N, positive);
+  v("controller.sine.amplitude_N", ctrl.sine.amplitude_N, force_size);
+  v("controller.sine.offset_N", ctrl.sine.offset_N, force);
+  v("controller.sine.clip_N", ctrl.sine.clip_N, positive_force);
   v("controller.sine.frequency_Hz", ctrl.sine.frequency_Hz, positive);
   v("controller.sine.waves", ctrl.sine.waves, nonzero);
   v("controller.sine.ramp_s", ctrl.sine.ramp_s, non_negative);
   v("controller.sine.ramp_offset", ctrl.sine.ramp_offset);
-  v("controller.shc.alpha_per_s", ctrl.shc.alpha_per_s, positive);
-  v("controller.shc.gamma", ctrl.shc.gamma, positive);
-  v("controller.shc.zeta", ctrl.shc.zeta, non_negative);
+  v("controller.shc.alpha_per_s", ctrl.shc.alpha_per_s, shc_gain);
+  v("controller.shc.gamma", ctrl.shc.gamma, shc_gain);
+  v("controller.shc.zeta", ctrl.shc.zeta, shc_coupling);
   v("controller.shc.eps", ctrl.shc.eps, non_negative);
   v("controller.shc.threshold", ctrl.shc.threshold, unit_open);
   v("controller.shc.waves", ctrl.shc.waves, wave_count);
-  v("controller.anchor.G_max_N", ctrl.anchor.G_max_N, non_negative);
+  v("controller.anchor.G_max_N", ctrl.anchor.G_max_N, force_size);
   v("controller.anchor.P_s_N_per_m_s", ctrl.anchor.P_s_N_per_m_s, non_negative);
   v("controller.anchor.P_N_per_s", ctrl.anchor.P_N_per_s, non_negative);
   v("controller.anchor.eps_slip_m", ctrl.anchor.eps_slip_m, non_negative);
-  v("controller.anchor.N_set_N", ctrl.anchor.N_set_N, non_negative);
+  v("controller.anchor.N_set_N", ctrl.anchor.N_set_N, force_size);
   v("controller.anchor.onset_after_decrement", ctrl.anchor.onset_after_decrement);
   v("controller.anchor.limit_jumps", ctrl.anchor.limit_jumps);
-  v("controller.limits.max_N", ctrl.limits.max_N, any_finite);
-  v("controller.limits.min_N", ctrl.limits.min_N, any_finite);
-  v("controller.limits.max_rise_N", ctrl.limits.max_rise_N, positive);
-  v("controller.limits.max_drop_N", ctrl.limits.max_drop_N, positive);
-  v("controller.progress.R_N", ctrl.progress.R_N, positive);
+  v("controller.limits.max_N", ctrl.limits.max_N, force);
+  v("controller.limits.min_N", ctrl.limits.min_N, force);
+  v("controller.limits.max_rise_N", ctrl.limits.max_rise_N, positive_force);
+  v("controller.limits.max_drop_N", ctrl.limits.max_drop_N, positive_force);
+  v("controller.progress.R_N", ctrl.progress.R_N, positive_force);
   v("controller.progress.c1", ctrl.progress.c1, any_finite);
   v("controller.progress.c2", ctrl.progress.c2, any_finite);
   v("controller.progress.fbar", ctrl.progress.fbar, Choices{fbar_kinds});
   v("controller.progress.fbar_scale", ctrl.progress.fbar_scale, positive);
   v("controller.progress.jacobian_ratio", ctrl.progress.jacobian_ratio);
-  v("controller.feedback.kappa", ctrl.feedback.kappa, non_negative);
-  v("controller.feedback.p", ctrl.feedback.p, positive);
+  v("controller.feedback.kappa", ctrl.feedback.kappa, feedback_gain);
+  v("controller.feedback.p", ctrl.feedback.p, feedback_power);
 
   auto& sim = c.sim;
   v("sim.duration_s", sim.duration_s, positive);
   v("sim.dt_max_s", sim.dt_max_s, positive);
   v("sim.dt_min_s", sim.dt_min_s, positive);
-  v("sim.control_dt_s", sim.control_dt_s, positive);
+  v("sim.control_dt_s", sim.control_dt_s, control_period);
   v("sim.event_dt_s", sim.event_dt_s, positive);
   v("sim.stop_at_pipe_end", sim.stop_at_pipe_end);
 

@@ -1,0 +1,16 @@
+#!/bin/sh
+# A wormtune that misbehaves as FAKE_WORMTUNE says, to check that tests/fuzz_configs.py
+# catches each kind of failure: crash, hang, exit1, nan (in summary.json), unnamed (an
+# exit 2 whose message names no file), nofile (exit 0 without summary.json).
+if [ "$1" = "--help" ]; then printf 'Subcommands:\n  simulate    one run\n  reproduce   a plan\n'; exit 0; fi
+job=$2
+while [ $# -gt 0 ]; do [ "$1" = "--out" ] && out=$2; shift; done
+case "$FAKE_WORMTUNE" in
+  crash) kill -SEGV $$ ;;
+  hang) sleep 30 ;;
+  exit1) exit 1 ;;
+  nan) mkdir -p "$out" && echo '{"speed_mps": NaN}' > "$out/summary.json" && echo '{}' > "$out/comparison.json" ;;
+  unnamed) echo "error: something is wrong" >&2; exit 2 ;;
+  named) echo "error: $job:3: sim.dt_max_s: must be > 0" >&2; exit 2 ;;
+  nofile) ;;
+esac
