@@ -848,7 +848,9 @@ Plan load_plan(const std::filesystem::path& file) {
 }
 
 Plan parse_plan(const std::string& yaml, const std::string& origin) {
-  return PlanReader(yaml, origin).read();
+  Plan plan = PlanReader(yaml, origin).read();
+  plan.origin = origin;
+  return plan;
 }
 
 bool is_stochastic(const ControllerConfig& controller) { return controller.type != "sine"; }
@@ -861,11 +863,11 @@ namespace {
 
 // A run's config as expand() made it: what can go wrong there comes from the base (say a
 // body that the k-th start offset moves into the narrowing's wall).
-void validate_run(const PlannedRun& run, std::size_t k, double start_offset_m) {
-  const std::string offset = k > 0 && start_offset_m > 0.0
-                                 ? " (started " + std::to_string(k) + " start_offset_m further along)"
+void validate_run(const PlannedRun& run, std::size_t k, const Plan& plan) {
+  const std::string offset = k > 0 && plan.start_offset_m > 0.0
+                                 ? ", started " + std::to_string(k) + " start_offset_m further along"
                                  : "";
-  in_base([&] { validate(run.config, "plan run " + run.title + offset); });
+  in_base([&] { validate(run.config, plan.origin + " (run " + run.title + offset + ")"); });
 }
 
 }  // namespace
@@ -896,7 +898,7 @@ std::vector<PlannedRun> expand(const Plan& plan, const std::filesystem::path& ou
         if (seed) run.config.seed = *seed;
         run.config.body.start_m += static_cast<double>(k) * plan.start_offset_m;
         run.config.output.dir = (out / run.name).string();
-        validate_run(run, k, plan.start_offset_m);
+        validate_run(run, k, plan);
         if (!names.insert(run.name).second) throw ConfigError("plan: two runs named " + run.name);
         runs.push_back(std::move(run));
       }

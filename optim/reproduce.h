@@ -38,6 +38,7 @@ struct Plan {
   // gait; the spread over them shows how far one run's figures can be trusted. 0: none.
   double start_offset_m = 0.0;
   std::vector<PlanEntry> entries;
+  std::string origin = "the built-in plan";  // its file, for the messages of expand()
 };
 
 // The paper's comparison: A (eq. 6), A with C's force range, B and C over seeds 1-20

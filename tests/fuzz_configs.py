@@ -289,10 +289,11 @@ def non_finite_in(out):
 
 
 def names_file_and_key(stderr, job):
-    """Whether an exit-2 message names the file and a dotted key or a line of it."""
+    """Whether an exit-2 message names the file and a dotted key or a line of it: "file:3",
+    "file: key: ", or "file (run A narrowing): key: " for a run of a plan."""
     at = re.escape(str(job))
     return bool(re.search(at + r":\d+", stderr) or
-                re.search(at + r"(:\d+)?: [A-Za-z_][\w.\[\]-]*: ", stderr))
+                re.search(at + r"(:\d+)?( \([^)\n]*\))?: [A-Za-z_][\w.\[\]-]*: ", stderr))
 
 
 def problem(proc, kind, job, out, timed_out):

@@ -231,7 +231,7 @@ TEST(Plan, ARunThatStartsInTheWallNamesItselfAndItsOffset) {
     ADD_FAILURE() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.key(), "base.body.start_m");
-    EXPECT_THAT(e.what(), AllOf(HasSubstr("plan run a seed 300 narrowing (started 299 start_offset_m further"),
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("plan.yaml (run a seed 300 narrowing, started 299 start_offset_m further"),
                                 HasSubstr("inside the pipe wall")));
   }
 }
