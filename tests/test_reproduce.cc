@@ -183,7 +183,7 @@ TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
       {"runs:\n  - name: a\n    controller: {sine: {amplitude_N: \"70\"}}\n", "plan.yaml:3",
        "runs[0].controller.sine.amplitude_N", "string"},
       {"runs:\n  - name: a\n    controller:\n      sine:\n        amplitude_N: -1\n", "plan.yaml:5",
-       "runs[0].controller.sine.amplitude_N", ">= 0"},
+       "runs[0].controller.sine.amplitude_N", "in [0, 1.0e+05]"},
       {"runs:\n  - name: a\n    controller: {type: shcc}\n", "plan.yaml:3", "runs[0].controller.type",
        "one of"},
       {"runs:\n  - name: a\n    controller: {sine.amplitude_N: 3}\n", "plan.yaml:3",
