@@ -58,6 +58,8 @@ std::string join(const std::vector<std::string>& items) {
   return s;
 }
 
+constexpr std::size_t kMaxNameLength = 200;
+
 // Reads a plan's YAML, naming the origin and the line of each node in its errors.
 class PlanReader {
  public:
@@ -212,6 +214,12 @@ class PlanReader {
     if (!plain) {
       fail(at(node["name"]), key + ".name",
            "only letters, digits, '_' and '-': it names directories");
+    }
+    // A run's directory is the name with "_seed<n>_narrowing", within a file name's 255 bytes.
+    if (entry.name.size() > kMaxNameLength) {
+      fail(at(node["name"]), key + ".name",
+           "at most " + std::to_string(kMaxNameLength) + " characters (it names directories), got " +
+               std::to_string(entry.name.size()));
     }
     if (node["label"]) entry.label = read_string(node["label"], key + ".label");
     if (node["paper"]) {

@@ -186,6 +186,8 @@ TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
        "runs[0].controller.sine.amplitude_N", "in [0, 1.0e+05]"},
       {"runs:\n  - name: a\n    controller: {type: shcc}\n", "plan.yaml:3", "runs[0].controller.type",
        "one of"},
+      // Its run directories must fit a file name (found by tests/fuzz_configs.py).
+      {"runs:\n  - name: " + std::string(201, 'a') + "\n", "plan.yaml:2", "runs[0].name", "at most 200 characters"},
       {"runs:\n  - name: a\n    controller: {sine.amplitude_N: 3}\n", "plan.yaml:3",
        "runs[0].controller.sine.amplitude_N", "plain name"},
       {"runs:\n  - name: a\n    controller:\n      type: sine\n      type: shc\n", "plan.yaml:5",
