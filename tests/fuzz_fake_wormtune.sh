@@ -7,7 +7,7 @@ job=$2
 while [ $# -gt 0 ]; do [ "$1" = "--out" ] && out=$2; shift; done
 case "$FAKE_WORMTUNE" in
   crash) kill -SEGV $$ ;;
-  hang) sleep 30 ;;
+  hang) exec sleep 30 ;;
   exit1) exit 1 ;;
   nan) mkdir -p "$out" && echo '{"speed_mps": NaN}' > "$out/summary.json" && echo '{}' > "$out/comparison.json" ;;
   unnamed) echo "error: something is wrong" >&2; exit 2 ;;
