@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cc)
+# The tests' scratch files (testing::TempDir) live in the build directory: in a shared /tmp
+# two builds running the same test (Release and sanitizer, two checkouts) removed each
+# other's directories.
+set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch)
+file(MAKE_DIRECTORY ${scratch})
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -11,7 +16,7 @@ foreach(src ${test_sources})
   if(TARGET wormtune_optim)
     target_link_libraries(${name} PRIVATE wormtune_optim)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT TEST_TMPDIR=${scratch})
 endforeach()
 
 # The config fuzzer: WORMTUNE_FUZZ_COUNT mutants of every job file in configs/ (see
