@@ -2,12 +2,13 @@
 # The whole test suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer
 # (which stops at its first report), built RelWithDebInfo in build-asan/. The config fuzzer
 # runs 300 mutants here (a sanitized run is some 3x slower; the Release suite runs 3000).
+# No leak needs a suppression: LeakSanitizer reports none, in our code or the system
+# libraries (yaml-cpp, SUNDIALS), over the whole suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWORMTUNE_SANITIZE=ON -DWORMTUNE_FUZZ_COUNT=300 >/dev/null
 cmake --build build-asan -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:strict_init_order=1
-export LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp:print_suppressions=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
