@@ -79,27 +79,34 @@ class Kind:
         self.result = result        # the file an exit 0 or 3 must leave in {out}, or None
 
 
-def in_dir(name):
-    return lambda rel, keys: name in rel.parts[:-1]
+def named(word):
+    """Files in a directory `word` (configs/tune/...) or whose name starts with it (configs/ci/tune_small.yaml)."""
+    return lambda rel, keys: word in rel.parts[:-1] or rel.name.startswith(word)
 
 
-# The first kind that recognises a file takes it. The job kinds of the optimiser issues
-# (tune, fit-sine, gait) are recognised by their directory: a kind whose command the binary
-# lacks is skipped with a note.
+def keys_within(*allowed):
+    return lambda rel, keys: bool(keys) and keys <= set(allowed)
+
+
+# The first kind that recognises a file takes it; a file no kind recognises, or of a kind
+# whose command the binary lacks, is skipped with a note. The optimiser issues' job kinds
+# are recognised by their directory or file name; their lines may need the job's own way
+# of running briefly (an evaluation budget) in `args` or `shorten`.
 KINDS = [
-    Kind("tune", ["tune", "{job}", "--out", "{out}"], in_dir("tune"), short_plan, None),
-    Kind("fit-sine", ["fit-sine", "{job}", "--out", "{out}"], in_dir("fit"), short_plan, None),
-    Kind("gait", ["gait", "{job}", "--out", "{out}"], in_dir("gait"), short_plan, None),
+    Kind("tune", ["tune", "{job}", "--out", "{out}"], named("tune"), short_plan, None),
+    Kind("fit-sine", ["fit-sine", "{job}", "--out", "{out}"], named("fit"), short_plan, None),
+    Kind("gait", ["gait", "{job}", "--out", "{out}"], named("gait"), short_plan, None),
     Kind("reproduce", ["reproduce", "{job}", "--no-plots", "--quiet", "--jobs", "1", "--out", "{out}"],
-         lambda rel, keys: "runs" in keys, short_plan, "comparison.json"),
+         keys_within("base", "seeds", "start_offset_m", "runs"), short_plan, "comparison.json"),
     Kind("simulate", ["simulate", "{job}", "--quiet", "--out", "{out}"],
-         lambda rel, keys: True, short_config, "summary.json"),
+         keys_within("seed", "body", "friction", "pipe", "contact", "controller", "sim", "output"),
+         short_config, "summary.json"),
 ]
 
 
 def kind_of(rel, doc):
     keys = set(doc) if isinstance(doc, dict) else set()
-    return next(k for k in KINDS if k.recognises(rel, keys))
+    return next((k for k in KINDS if k.recognises(rel, keys)), None)
 
 
 def commands_of(wormtune):
@@ -352,7 +359,9 @@ def main():
         rel = path.relative_to(root)
         text = path.read_text()
         kind = kind_of(rel, yaml.safe_load(text))
-        if kind.name in have:
+        if kind is None:
+            print(f"note: skipping {rel}: no kind in {pathlib.Path(__file__).name}'s KINDS recognises it")
+        elif kind.name in have:
             sources.append((rel, text, kind))
         else:
             print(f"note: skipping {rel}: no '{kind.name}' command in this wormtune")
