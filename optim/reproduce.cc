@@ -58,6 +58,8 @@ std::string join(const std::vector<std::string>& items) {
   return s;
 }
 
+constexpr std::size_t kMaxNameLength = 200;
+
 // Reads a plan's YAML, naming the origin and the line of each node in its errors.
 class PlanReader {
  public:
@@ -213,6 +215,12 @@ class PlanReader {
       fail(at(node["name"]), key + ".name",
            "only letters, digits, '_' and '-': it names directories");
     }
+    // A run's directory is the name with "_seed<n>_narrowing", within a file name's 255 bytes.
+    if (entry.name.size() > kMaxNameLength) {
+      fail(at(node["name"]), key + ".name",
+           "at most " + std::to_string(kMaxNameLength) + " characters (it names directories), got " +
+               std::to_string(entry.name.size()));
+    }
     if (node["label"]) entry.label = read_string(node["label"], key + ".label");
     if (node["paper"]) {
       entry.paper = read_string(node["paper"], key + ".paper");
@@ -258,13 +266,14 @@ YAML::Node PlanReader::load() const {
 
 Plan PlanReader::read() const {
   const YAML::Node root = load();  // const: lookups of absent keys must not insert them
+  // An empty plan is at its first line.
+  const std::string top = root.Mark().is_null() ? origin_ + ":1" : at(root);
   if (!root.IsMap()) {
-    throw ConfigError(origin_ +
-                      ": the plan must be a map of the keys base, seeds, start_offset_m, runs");
+    throw ConfigError(top + ": the plan must be a map of the keys base, seeds, start_offset_m, runs");
   }
   // base_text cuts the base out line by line: that needs one top-level key per line.
   if (root.Style() == YAML::EmitterStyle::Flow) {
-    throw ConfigError(origin_ + ": write the plan in block style, one top-level key per line");
+    throw ConfigError(top + ": write the plan in block style, one top-level key per line");
   }
   check_keys(root, {"base", "seeds", "start_offset_m", "runs"}, "");
 
@@ -369,14 +378,14 @@ json record_error(const Config& config, const std::string& reason) {
   return j;
 }
 
-RunOutcome execute(const PlannedRun& planned) {
+RunOutcome execute(const PlannedRun& planned, const std::function<Run(const Config&)>& simulate_run) {
   const Config& config = planned.config;
   if (auto earlier = earlier_summary(config)) return {std::move(*earlier), true};
   prepare_output_dir(config.output.dir);
   Run run;
   Summary summary;
   try {
-    run = simulate(config, SimulateOptions{.progress = {}, .record_series = true});
+    run = simulate_run ? simulate_run(config) : simulate(config, SimulateOptions{.progress = {}, .record_series = true});
     summary = summarize(Model(config), config, run);
   } catch (const std::exception& e) {
     return {record_error(config, e.what()), false};
@@ -847,7 +856,9 @@ Plan load_plan(const std::filesystem::path& file) {
 }
 
 Plan parse_plan(const std::string& yaml, const std::string& origin) {
-  return PlanReader(yaml, origin).read();
+  Plan plan = PlanReader(yaml, origin).read();
+  plan.origin = origin;
+  return plan;
 }
 
 bool is_stochastic(const ControllerConfig& controller) { return controller.type != "sine"; }
@@ -860,11 +871,11 @@ namespace {
 
 // A run's config as expand() made it: what can go wrong there comes from the base (say a
 // body that the k-th start offset moves into the narrowing's wall).
-void validate_run(const PlannedRun& run, std::size_t k, double start_offset_m) {
-  const std::string offset = k > 0 && start_offset_m > 0.0
-                                 ? " (started " + std::to_string(k) + " start_offset_m further along)"
+void validate_run(const PlannedRun& run, std::size_t k, const Plan& plan) {
+  const std::string offset = k > 0 && plan.start_offset_m > 0.0
+                                 ? ", started " + std::to_string(k) + " start_offset_m further along"
                                  : "";
-  in_base([&] { validate(run.config, "plan run " + run.title + offset); });
+  in_base([&] { validate(run.config, plan.origin + " (run " + run.title + offset + ")"); });
 }
 
 }  // namespace
@@ -895,7 +906,7 @@ std::vector<PlannedRun> expand(const Plan& plan, const std::filesystem::path& ou
         if (seed) run.config.seed = *seed;
         run.config.body.start_m += static_cast<double>(k) * plan.start_offset_m;
         run.config.output.dir = (out / run.name).string();
-        validate_run(run, k, plan.start_offset_m);
+        validate_run(run, k, plan);
         if (!names.insert(run.name).second) throw ConfigError("plan: two runs named " + run.name);
         runs.push_back(std::move(run));
       }
@@ -922,7 +933,7 @@ Reproduction reproduce(const Plan& plan, const ReproduceOptions& options) {
   std::size_t done = 0;
   parallel_for(r.runs.size(), options.jobs, [&](std::size_t i) {
     try {
-      r.outcomes[i] = execute(r.runs[i]);
+      r.outcomes[i] = execute(r.runs[i], options.simulate);
       const std::lock_guard lock(progress_mutex);
       ++done;
       if (options.progress) options.progress(r.runs[i], r.outcomes[i], done, r.runs.size());

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "wormtune/config.h"
+#include "wormtune/run.h"
 
 namespace wormtune {
 
@@ -37,6 +38,7 @@ struct Plan {
   // gait; the spread over them shows how far one run's figures can be trusted. 0: none.
   double start_offset_m = 0.0;
   std::vector<PlanEntry> entries;
+  std::string origin = "the built-in plan";  // its file, for the messages of expand()
 };
 
 // The paper's comparison: A (eq. 6), A with C's force range, B and C over seeds 1-20
@@ -91,6 +93,9 @@ struct ReproduceOptions {
   std::function<void(const PlannedRun& run, const RunOutcome& outcome, std::size_t done,
                      std::size_t total)>
       progress;
+  // One run's simulation; empty: wormtune::simulate. A test stands in one that throws, as
+  // a run that cannot get its memory would, to see it recorded and retried.
+  std::function<Run(const Config&)> simulate;
 };
 
 struct Reproduction {
