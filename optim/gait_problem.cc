@@ -1,0 +1,417 @@
+#include "optim/gait_problem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+namespace wormtune {
+
+namespace {
+
+int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+int mod(int a, int b) { return a - b * floor_div(a, b); }
+
+// Uniform cubic B-spline basis on [t_k, t_{k+1}], u in [0, 1): the weights of controls
+// k-1..k+2 in the value, and in its first and second derivative (per h, h^2).
+struct Basis {
+  double w[4], d1[4], d2[4];
+};
+Basis basis(double u) {
+  const double u2 = u * u, u3 = u2 * u, r = 1.0 - u;
+  return {{r * r * r / 6.0, (3 * u3 - 6 * u2 + 4) / 6.0, (-3 * u3 + 3 * u2 + 3 * u + 1) / 6.0, u3 / 6.0},
+          {-0.5 * r * r, 1.5 * u2 - 2 * u, -1.5 * u2 + u + 0.5, 0.5 * u2},
+          {r, 3 * u - 2, -3 * u + 1, u}};
+}
+
+// At a knot (u = 0) the weights of controls k-1, k, k+1.
+constexpr double kX[3] = {1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0};
+constexpr double kV[3] = {-0.5, 0.0, 0.5};
+constexpr double kA[3] = {1.0, -2.0, 1.0};
+
+constexpr double kSpeedScale = 0.1;     // m/s: the max-speed objective in units of it
+constexpr double kForceSqScale = 1e3;   // N^2 s/m
+
+// A segment's generalised force Q (lengthening it; stepper.cc's Q in continuous time) and
+// its partial derivatives with respect to the lengths of segments s-1, s, s+1.
+struct SegmentForce {
+  double Q, dQ[3], dh;  // dh = h'(l): dQ/dF = dQ/dN = -dh
+};
+
+std::vector<SegmentForce> segment_forces(const Model& model, const SegmentLaw& law, const Kinematics& q,
+                                         std::span<const double> F, std::span<const double> N) {
+  const int n = model.n;
+  std::vector<SegmentLaw::Jets> jet(n);
+  std::vector<double> theta(n + 1, 0.0);  // theta[s]: joint between s-1 and s; 0 at the ends
+  for (int s = 0; s < n; ++s) jet[s] = law.jets(q.x[s + 1] - q.x[s]);
+  for (int s = 1; s < n; ++s) theta[s] = jet[s].angle.value - jet[s - 1].angle.value;
+  std::vector<SegmentForce> out(n);
+  const double kt = model.k_torsion;
+  for (int s = 0; s < n; ++s) {
+    const SegmentLaw::Jets& j = jet[s];
+    const double ldot = q.v[s + 1] - q.v[s], dtheta = theta[s] - theta[s + 1], p1 = j.angle.d1;
+    const double joints = (s >= 1 ? 1.0 : 0.0) + (s + 1 < n ? 1.0 : 0.0);
+    SegmentForce& f = out[s];
+    f.dh = j.height.d1;
+    f.Q = -j.spring.d1 - (F[s] + N[s]) * j.height.d1 - model.c_damper * ldot - kt * dtheta * p1;
+    f.dQ[1] = -j.spring.d2 - (F[s] + N[s]) * j.height.d2 - kt * (joints * p1 * p1 + dtheta * j.angle.d2);
+    f.dQ[0] = s >= 1 ? kt * jet[s - 1].angle.d1 * p1 : 0.0;
+    f.dQ[2] = s + 1 < n ? kt * jet[s + 1].angle.d1 * p1 : 0.0;
+  }
+  return out;
+}
+
+}  // namespace
+
+bool ContactSchedule::contact_on_interval(int i, int k) const {
+  const int kk = mod(k, knots);
+  const int phase = static_cast<int>(std::floor((kk + 0.5) * per_wave / knots));
+  return (i + phase) % per_wave < anchors;
+}
+
+bool ContactSchedule::anchored_control(int i, int k) const {
+  for (int j = k - 2; j <= k + 1; ++j)
+    if (contact_on_interval(i, j)) return true;
+  return false;
+}
+
+double contact_length(double l0, double radius_m) { return 2.0 * std::sqrt(l0 * l0 - radius_m * radius_m); }
+
+void node_residuals(const Model& model, const SegmentLaw& law, const Kinematics& q, std::span<const double> F,
+                    std::span<const double> N, std::span<const double> T, std::span<double> out) {
+  const int n = model.n;
+  const std::vector<SegmentForce> f = segment_forces(model, law, q, F, N);
+  for (int j = 0; j <= n; ++j) {
+    double r = model.m * q.a[j];
+    if (j < n) r += f[j].Q - T[j];
+    if (j >= 1) r += -f[j - 1].Q - T[j - 1];
+    out[j] = r;
+  }
+}
+
+GaitProblem::GaitProblem(const Model& model, const GaitSpec& spec)
+    : model_(model), spec_(spec), law_(model.l0, model.K), lc_(contact_length(model.l0, spec.radius_m)) {
+  const ContactSchedule& cs = spec_.schedule;
+  const int n = model.n, K = cs.knots;
+  if (cs.n != n) throw std::invalid_argument("the schedule's segment count differs from the body's");
+  n_vars_ = period_index() + 1;
+  force_start_.resize(K);
+  contact_slot_.assign(K * n, -1);
+  for (int k = 0; k < K; ++k) {
+    force_start_[k] = n_vars_;
+    n_vars_ += n;
+    for (int i = 0; i < n; ++i) {
+      if (!cs.contact_at_knot(i, k)) continue;
+      contact_slot_[k * n + i] = n_vars_;
+      n_vars_ += 2;
+      friction_.push_back({k, i});
+    }
+  }
+  eom_rows_ = K * (n + 1);
+  // Linear rows on the controls.
+  const double lfree_lo = std::max(spec_.length_min_m, lc_);
+  for (int k = 0; k < K; ++k) {
+    for (int i = 0; i < n; ++i) {
+      const bool anchored = cs.anchored_control(i, k);
+      const double lo = anchored ? lc_ : lfree_lo, hi = anchored ? lc_ : spec_.length_max_m;
+      linear_.push_back({{{i + 1, k}, {i, k}}, {1.0, -1.0}, lo, hi});
+    }
+    // One midpoint continuity per block of segments anchored at controls k-1 and k.
+    for (int i = 0; i < n; ++i) {
+      const bool held = cs.anchored_control(i, k) && cs.anchored_control(i, k - 1);
+      const bool held_before = i > 0 && cs.anchored_control(i - 1, k) && cs.anchored_control(i - 1, k - 1);
+      if (held && !held_before)
+        linear_.push_back({{{i, k}, {i + 1, k}, {i, k - 1}, {i + 1, k - 1}}, {0.5, 0.5, -0.5, -0.5}, 0.0, 0.0});
+    }
+  }
+  friction_start_ = eom_rows_ + static_cast<int>(linear_.size());
+  n_cons_ = friction_start_ + 2 * static_cast<int>(friction_.size());
+  if (spec_.speed_required_mps > 0) speed_row_ = n_cons_++;
+
+  // The Jacobian's pattern: one pass at the initial guess records every (row, column) in
+  // call order; jacobian_values makes the same calls.
+  std::map<std::pair<int, int>, int> slot;
+  const std::vector<double> z0 = initial_guess();
+  jacobian(z0, [&](int row, int col, double) {
+    auto [it, fresh] = slot.try_emplace({row, col}, static_cast<int>(rows_.size()));
+    if (fresh) {
+      rows_.push_back(row);
+      cols_.push_back(col);
+    }
+    call_slot_.push_back(it->second);
+  });
+}
+
+void GaitProblem::bounds(std::span<double> x_lo, std::span<double> x_hi, std::span<double> g_lo,
+                         std::span<double> g_hi) const {
+  const double inf = 1e20;
+  const int n = model_.n, K = spec_.schedule.knots;
+  std::fill(x_lo.begin(), x_lo.end(), -inf);
+  std::fill(x_hi.begin(), x_hi.end(), inf);
+  x_lo[control(0, 0)] = x_hi[control(0, 0)] = 0.0;  // translation
+  x_lo[stride_index()] = -1.0;
+  x_hi[stride_index()] = 1.0;
+  if (spec_.period_free) {
+    x_lo[period_index()] = spec_.period_min_s;
+    x_hi[period_index()] = spec_.period_max_s;
+  } else {
+    x_lo[period_index()] = x_hi[period_index()] = spec_.period_s;
+  }
+  for (int k = 0; k < K; ++k) {
+    for (int i = 0; i < n; ++i) {
+      x_lo[force_index(k, i)] = spec_.force_min_N;
+      x_hi[force_index(k, i)] = spec_.force_max_N;
+      if (normal_index(k, i) >= 0) x_lo[normal_index(k, i)] = spec_.normal_min_N;
+    }
+  }
+  std::fill(g_lo.begin(), g_lo.begin() + eom_rows_, 0.0);
+  std::fill(g_hi.begin(), g_hi.begin() + eom_rows_, 0.0);
+  for (std::size_t r = 0; r < linear_.size(); ++r) {
+    g_lo[eom_rows_ + r] = linear_[r].lo;
+    g_hi[eom_rows_ + r] = linear_[r].hi;
+  }
+  for (std::size_t f = 0; f < friction_.size(); ++f) {
+    const int r = friction_start_ + 2 * static_cast<int>(f);
+    g_lo[r] = -inf;  // T - frac mu N <= 0
+    g_hi[r] = 0.0;
+    g_lo[r + 1] = 0.0;  // T + frac mu N >= 0
+    g_hi[r + 1] = inf;
+  }
+  if (speed_row_ >= 0) g_lo[speed_row_] = g_hi[speed_row_] = 0.0;
+}
+
+// A kinematic start: anchored segments at lc, free ones at the middle of their range
+// (raised-cosine in between, as the schedule's controls switch), nodes stacked from the tail
+// with the tail moving at the stride this profile would give; forces zero, N at 10 N.
+std::vector<double> GaitProblem::initial_guess() const {
+  const ContactSchedule& cs = spec_.schedule;
+  const int n = model_.n, K = cs.knots;
+  std::vector<double> z(n_vars_, 0.0);
+  const double lfree = 0.5 * (std::max(spec_.length_min_m, lc_) + spec_.length_max_m);
+  const double stride = std::max(0.0, (cs.per_wave - cs.anchors - 1) * (lfree - lc_));
+  const double period = spec_.speed_required_mps > 0 ? std::max(spec_.period_min_s, std::min(spec_.period_max_s, stride / spec_.speed_required_mps))
+                                                     : spec_.period_s;
+  for (int k = 0; k < K; ++k) {
+    double x = stride * k / K;
+    z[control(0, k)] = k == 0 ? 0.0 : x;
+    for (int i = 0; i < n; ++i) {
+      x += cs.anchored_control(i, k) ? lc_ : lfree;
+      z[control(i + 1, k)] = x;
+    }
+    for (int i = 0; i < n; ++i)
+      if (normal_index(k, i) >= 0) z[normal_index(k, i)] = std::max(10.0, spec_.normal_min_N);
+  }
+  z[stride_index()] = spec_.speed_required_mps > 0 ? spec_.speed_required_mps * period : stride;
+  z[period_index()] = period;
+  return z;
+}
+
+double GaitProblem::control_value(std::span<const double> z, int j, int k) const {
+  const int K = spec_.schedule.knots;
+  return z[control(j, mod(k, K))] + floor_div(k, K) * z[stride_index()];
+}
+
+void GaitProblem::add_control(const Sink& add, int row, int j, int k, double d) const {
+  const int K = spec_.schedule.knots, wraps = floor_div(k, K);
+  add(row, control(j, mod(k, K)), d);
+  if (wraps != 0) add(row, stride_index(), wraps * d);
+}
+
+Kinematics GaitProblem::knot_kinematics(std::span<const double> z, int k) const {
+  const int n = model_.n;
+  const double h = z[period_index()] / spec_.schedule.knots;
+  Kinematics q{std::vector<double>(n + 1), std::vector<double>(n + 1), std::vector<double>(n + 1)};
+  for (int j = 0; j <= n; ++j) {
+    const double c[3] = {control_value(z, j, k - 1), control_value(z, j, k), control_value(z, j, k + 1)};
+    q.x[j] = kX[0] * c[0] + kX[1] * c[1] + kX[2] * c[2];
+    q.v[j] = (kV[0] * c[0] + kV[2] * c[2]) / h;
+    q.a[j] = (kA[0] * c[0] + kA[1] * c[1] + kA[2] * c[2]) / (h * h);
+  }
+  return q;
+}
+
+Kinematics GaitProblem::kinematics(std::span<const double> z, double t) const {
+  const int n = model_.n, K = spec_.schedule.knots;
+  const double h = z[period_index()] / K, s = t / h;
+  const int k = static_cast<int>(std::floor(s));
+  const Basis b = basis(s - k);
+  Kinematics q{std::vector<double>(n + 1, 0.0), std::vector<double>(n + 1, 0.0), std::vector<double>(n + 1, 0.0)};
+  for (int j = 0; j <= n; ++j) {
+    for (int m = 0; m < 4; ++m) {
+      const double c = control_value(z, j, k - 1 + m);
+      q.x[j] += b.w[m] * c;
+      q.v[j] += b.d1[m] * c / h;
+      q.a[j] += b.d2[m] * c / (h * h);
+    }
+  }
+  return q;
+}
+
+namespace {
+
+// The actuator's power on segment s, -F dh/dt, and its derivatives.
+struct Power {
+  double p, dF, dl, dldot;
+};
+Power actuator_power(const SegmentLaw& law, double F, double l, double ldot) {
+  const SegmentLaw::Jets j = law.jets(l);
+  return {-F * j.height.d1 * ldot, -j.height.d1 * ldot, -F * j.height.d2 * ldot, -F * j.height.d1};
+}
+
+}  // namespace
+
+double GaitProblem::objective(std::span<const double> z) const {
+  std::vector<double> grad(n_vars_);
+  // The gradient pass computes the value too; one code path for both.
+  return objective_value_and_gradient(z, grad);
+}
+
+void GaitProblem::objective_gradient(std::span<const double> z, std::span<double> grad) const {
+  objective_value_and_gradient(z, grad);
+}
+
+double GaitProblem::objective_value_and_gradient(std::span<const double> z, std::span<double> grad) const {
+  std::fill(grad.begin(), grad.end(), 0.0);
+  const int n = model_.n, K = spec_.schedule.knots;
+  const double stride = z[stride_index()], T = z[period_index()], h = T / K;
+  const int is = stride_index(), it = period_index();
+  if (spec_.objective == GaitObjective::max_speed) {
+    grad[is] = -1.0 / (T * kSpeedScale);
+    grad[it] = stride / (T * T * kSpeedScale);
+    return -stride / (T * kSpeedScale);
+  }
+  double sum = 0.0;  // sum over knots and segments of the integrand
+  for (int k = 0; k < K; ++k) {
+    if (spec_.objective == GaitObjective::min_force_squared) {
+      for (int i = 0; i < n; ++i) {
+        const double F = z[force_index(k, i)];
+        sum += F * F;
+        grad[force_index(k, i)] += 2.0 * F;
+      }
+      continue;
+    }
+    const Kinematics q = knot_kinematics(z, k);
+    for (int i = 0; i < n; ++i) {
+      const double l = q.x[i + 1] - q.x[i], ldot = q.v[i + 1] - q.v[i];
+      const Power pw = actuator_power(law_, z[force_index(k, i)], l, ldot);
+      const double e = spec_.smoothing_W, root = std::sqrt(pw.p * pw.p + e * e);
+      sum += 0.5 * (pw.p + root);
+      const double dpos = 0.5 * (1.0 + pw.p / root);
+      grad[force_index(k, i)] += dpos * pw.dF;
+      // l and ldot through the controls k-1..k+1 of nodes i and i+1; ldot also through T.
+      for (int m = 0; m < 3; ++m) {
+        const double d = dpos * (pw.dl * kX[m] + pw.dldot * kV[m] / h);
+        for (auto [node, sign] : {std::pair{i + 1, 1.0}, std::pair{i, -1.0}}) {
+          const int kk = mod(k - 1 + m, K), wraps = floor_div(k - 1 + m, K);
+          grad[control(node, kk)] += sign * d;
+          if (wraps != 0) grad[is] += wraps * sign * d;
+        }
+      }
+      grad[it] += dpos * pw.dldot * (-ldot / T);
+    }
+  }
+  // value = h sum / stride (per metre), scaled.
+  const double scale = spec_.objective == GaitObjective::min_force_squared ? kForceSqScale : 1.0;
+  const double factor = h / (stride * scale);
+  for (double& g : grad) g *= factor;
+  const double value = sum * factor;
+  grad[it] += value / T;
+  grad[is] += -value / stride;
+  return value;
+}
+
+void GaitProblem::constraint_values(std::span<const double> z, std::span<double> g) const {
+  const int n = model_.n, K = spec_.schedule.knots;
+  std::vector<double> N(n), T(n), r(n + 1);
+  for (int k = 0; k < K; ++k) {
+    const Kinematics q = knot_kinematics(z, k);
+    for (int i = 0; i < n; ++i) {
+      const int c = normal_index(k, i);
+      N[i] = c >= 0 ? z[c] : 0.0;
+      T[i] = c >= 0 ? z[c + 1] : 0.0;
+    }
+    node_residuals(model_, law_, q, z.subspan(force_index(k, 0), n), N, T, r);
+    std::copy(r.begin(), r.end(), g.begin() + k * (n + 1));
+  }
+  for (std::size_t row = 0; row < linear_.size(); ++row) {
+    double v = 0.0;
+    for (std::size_t t = 0; t < linear_[row].terms.size(); ++t)
+      v += linear_[row].coef[t] * control_value(z, linear_[row].terms[t].first, linear_[row].terms[t].second);
+    g[eom_rows_ + row] = v;
+  }
+  const double bound = spec_.friction_fraction * model_.mu_s;
+  for (std::size_t f = 0; f < friction_.size(); ++f) {
+    const int c = normal_index(friction_[f].first, friction_[f].second);
+    g[friction_start_ + 2 * f] = z[c + 1] - bound * z[c];
+    g[friction_start_ + 2 * f + 1] = z[c + 1] + bound * z[c];
+  }
+  if (speed_row_ >= 0) g[speed_row_] = z[stride_index()] - spec_.speed_required_mps * z[period_index()];
+}
+
+void GaitProblem::jacobian_values(std::span<const double> z, std::span<double> values) const {
+  std::fill(values.begin(), values.end(), 0.0);
+  std::size_t call = 0;
+  jacobian(z, [&](int, int, double v) { values[call_slot_[call++]] += v; });
+}
+
+void GaitProblem::jacobian(std::span<const double> z, const Sink& add) const {
+  const int n = model_.n, K = spec_.schedule.knots;
+  const double T = z[period_index()], h = T / K;
+  const double m = model_.m, c = model_.c_damper;
+  std::vector<double> N(n), Tt(n);
+  for (int k = 0; k < K; ++k) {
+    const Kinematics q = knot_kinematics(z, k);
+    for (int i = 0; i < n; ++i) {
+      const int s = normal_index(k, i);
+      N[i] = s >= 0 ? z[s] : 0.0;
+      Tt[i] = s >= 0 ? z[s + 1] : 0.0;
+    }
+    const std::vector<SegmentForce> f = segment_forces(model_, law_, q, z.subspan(force_index(k, 0), n), N);
+    // d(Q_s)/d(l_t) for |s - t| <= 1.
+    auto dQ = [&](int s, int t) { return (s < 0 || s >= n || t < s - 1 || t > s + 1) ? 0.0 : f[s].dQ[t - s + 1]; };
+    for (int j = 0; j <= n; ++j) {
+      const int row = k * (n + 1) + j;
+      // R_j = m a_j + Q_j - Q_{j-1} - T_j - T_{j-1}.
+      auto dR_dl = [&](int t) { return (j < n ? dQ(j, t) : 0.0) - (j >= 1 ? dQ(j - 1, t) : 0.0); };
+      double dR_dT = 0.0;
+      for (int p = std::max(0, j - 2); p <= std::min(n, j + 2); ++p) {
+        const double dx = (p >= 1 ? dR_dl(p - 1) : 0.0) - (p < n ? dR_dl(p) : 0.0);
+        // Damper: Q_s has -c (v_{s+1} - v_s).
+        double dv = 0.0;
+        if (j < n) dv += p == j + 1 ? -c : (p == j ? c : 0.0);
+        if (j >= 1) dv -= p == j ? -c : (p == j - 1 ? c : 0.0);
+        const double da = p == j ? m : 0.0;
+        for (int w = 0; w < 3; ++w) add_control(add, row, p, k - 1 + w, dx * kX[w] + dv * kV[w] / h + da * kA[w] / (h * h));
+        dR_dT += dv * q.v[p] * (-1.0 / T) + da * q.a[p] * (-2.0 / T);
+      }
+      add(row, period_index(), dR_dT);
+      for (int s : {j - 1, j}) {
+        if (s < 0 || s >= n) continue;
+        const double side = s == j ? 1.0 : -1.0;  // +Q_j, -Q_{j-1}
+        add(row, force_index(k, s), -side * f[s].dh);
+        if (normal_index(k, s) >= 0) {
+          add(row, normal_index(k, s), -side * f[s].dh);
+          add(row, tangential_index(k, s), -1.0);
+        }
+      }
+    }
+  }
+  for (std::size_t r = 0; r < linear_.size(); ++r)
+    for (std::size_t t = 0; t < linear_[r].terms.size(); ++t)
+      add_control(add, eom_rows_ + static_cast<int>(r), linear_[r].terms[t].first, linear_[r].terms[t].second,
+                  linear_[r].coef[t]);
+  const double bound = spec_.friction_fraction * model_.mu_s;
+  for (std::size_t fr = 0; fr < friction_.size(); ++fr) {
+    const int s = normal_index(friction_[fr].first, friction_[fr].second), row = friction_start_ + 2 * static_cast<int>(fr);
+    add(row, s, -bound);
+    add(row, s + 1, 1.0);
+    add(row + 1, s, bound);
+    add(row + 1, s + 1, 1.0);
+  }
+  if (speed_row_ >= 0) {
+    add(speed_row_, stride_index(), 1.0);
+    add(speed_row_, period_index(), -spec_.speed_required_mps);
+  }
+}
+
+}  // namespace wormtune

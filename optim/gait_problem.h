@@ -1,0 +1,155 @@
+// One period of a no-slip travelling-wave gait of the worm in a pipe of constant radius,
+// as a nonlinear program in the project's own types (no solver in sight: ipopt_adapter.h
+// hands it to Ipopt).
+//
+// Route: a reduced form on a C2 profile, not a transcription of the stepper. The decisions
+// are the control points c_j^k of a periodic uniform cubic B-spline x_j(t) for every node j
+// (K controls per period, c^{k+K} = c^k + stride), the stride, the period, and at each knot
+// t_k = k T/K the actuator forces F and the per-wall contact forces N, T of the segments in
+// contact there. The node equations of motion (MODEL.md eq. 3 with the damper, the same
+// force terms as stepper.cc's residual, in continuous time) are equality constraints at every
+// knot, with the spline's exact position, velocity and acceleration: that is exact inverse
+// dynamics of the profile, and the force split that statics leaves open (N against F at an
+// anchor, T between adjacent anchors) stays a decision. Why not the stepper's own step as
+// defects: with 20..60 knots per period the knot spacing is 17..50 ms, while the body's
+// axial mode (node mass 0.1 kg between tan springs of 510..750 N/m at 25..40 mm) has a
+// period of some 70..90 ms, so a defect of one implicit-midpoint step that long describes a
+// different body and its optimum does not replay; the spline is exact between the knots,
+// and the replay samples its inverse dynamics at 1 ms (gait_solution.h).
+//
+// The contact schedule (ContactSchedule) acts on the spline's control points, and the
+// B-spline's convex-hull property makes it hold for all t, not only at the knots:
+//  * an anchored segment has its length controls at lc (gap 0) and its midpoint controls
+//    constant: its length is exactly lc and its contact point exactly still on the whole
+//    interval where its four controls are anchored (zero slip by construction);
+//  * a free segment's length controls lie in [max(lmin, lc), lmax]: its length, a convex
+//    combination of them, never goes below lc (gap >= 0) nor above lmax;
+//  * landing and release are C2 (length, rate and acceleration continuous): no impulses.
+// Redundancy: adjacent anchored segments share a node, so only one midpoint-continuity
+// equation is written per block of segments anchored at two successive controls (the
+// block's lengths fix the rest); the tail node's first control is fixed at 0 (translation).
+//
+// Derivatives: the constraint Jacobian is exact and analytic (the segment laws' jets from
+// wormtune/segment.h), its sparsity fixed by the schedule. The Hessian is left to Ipopt's
+// L-BFGS: the constraints' curvature needs the laws' third derivatives and the B-spline chain
+// of every product term, and L-BFGS reaches 1e-8 in a few hundred cheap iterations (see
+// README, "No-slip gaits").
+#pragma once
+
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "wormtune/model.h"
+#include "wormtune/segment.h"
+
+namespace wormtune {
+
+// Which segments touch the wall when. Phase p = 0..s-1 of the period (s segments per
+// wave); in phase p segment i (0-based, tail first) is in contact iff (i + p) mod s < a, so
+// the anchor block moves one segment toward the tail per phase (the body moves forward).
+// Contact is decided per knot interval [t_k, t_{k+1}] by the phase of its middle.
+struct ContactSchedule {
+  int n = 12, knots = 60, per_wave = 6, anchors = 1;
+  bool contact_on_interval(int i, int k) const;   // k any integer (periodic)
+  // Control k of segment i is anchored iff an interval that needs it (k-2..k+1) is in contact.
+  bool anchored_control(int i, int k) const;
+  // In contact at the knot t_k: on the interval before or after it.
+  bool contact_at_knot(int i, int k) const { return contact_on_interval(i, k - 1) || contact_on_interval(i, k); }
+};
+
+enum class GaitObjective { max_speed, min_positive_work, min_force_squared };
+
+struct GaitSpec {
+  ContactSchedule schedule;
+  double radius_m = 0.038;
+  double length_min_m = 0.010, length_max_m = 0.070;  // bounds on the segment lengths
+  double force_min_N = -80.0, force_max_N = 50.0;
+  double friction_fraction = 1.0;  // anchors use at most this fraction of mu_s N (margin)
+  double normal_min_N = 0.0;       // minimum anchor normal force (margin)
+  double period_s = 1.0 / 0.95;    // the period, or its start value when free
+  bool period_free = false;
+  double period_min_s = 0.2, period_max_s = 5.0;
+  GaitObjective objective = GaitObjective::max_speed;
+  double speed_required_mps = 0;   // > 0: speed = stride / period is constrained to it
+  double smoothing_W = 0.01;       // of the positive part in the positive-work objective
+};
+
+// The contact length: a rhombus whose height is the pipe's diameter.
+double contact_length(double l0, double radius_m);
+
+// The node kinematics of the profile at one instant.
+struct Kinematics {
+  std::vector<double> x, v, a;  // n+1 each
+};
+
+// Residuals of the n+1 node equations m a_j - (forces on node j) at one instant, given the
+// kinematics, actuator forces F (n) and per-wall N, T (n; zero for free segments). The same
+// force terms as the stepper's: positive F lengthens, each wall's T acts on both nodes.
+void node_residuals(const Model& model, const SegmentLaw& law, const Kinematics& q, std::span<const double> F,
+                    std::span<const double> N, std::span<const double> T, std::span<double> out);
+
+class GaitProblem {
+ public:
+  GaitProblem(const Model& model, const GaitSpec& spec);
+
+  int variables() const { return n_vars_; }
+  int constraints() const { return n_cons_; }
+  void bounds(std::span<double> x_lo, std::span<double> x_hi, std::span<double> g_lo, std::span<double> g_hi) const;
+  std::vector<double> initial_guess() const;
+  double objective(std::span<const double> z) const;
+  void objective_gradient(std::span<const double> z, std::span<double> grad) const;
+  void constraint_values(std::span<const double> z, std::span<double> g) const;
+  // The Jacobian's fixed pattern (row, column), and its values in that order.
+  const std::vector<int>& jacobian_rows() const { return rows_; }
+  const std::vector<int>& jacobian_cols() const { return cols_; }
+  void jacobian_values(std::span<const double> z, std::span<double> values) const;
+
+  // Where things live in z.
+  int control(int j, int k) const { return k * (model_.n + 1) + j; }  // 0 <= k < K
+  int stride_index() const { return (model_.n + 1) * spec_.schedule.knots; }
+  int period_index() const { return stride_index() + 1; }
+  int force_index(int k, int i) const { return force_start_[k] + i; }
+  int normal_index(int k, int i) const { return contact_slot_[k * model_.n + i]; }  // -1: free there
+  int tangential_index(int k, int i) const { return normal_index(k, i) + 1; }
+
+  // Node positions, velocities, accelerations at time t in [0, T) (any t, from the spline).
+  Kinematics kinematics(std::span<const double> z, double t) const;
+  // The same at knot k (three controls each).
+  Kinematics knot_kinematics(std::span<const double> z, int k) const;
+
+  const Model& model() const { return model_; }
+  const GaitSpec& spec() const { return spec_; }
+  double lc() const { return lc_; }
+  // Rows of each constraint family, for reports.
+  int eom_rows() const { return eom_rows_; }
+
+ private:
+  using Sink = std::function<void(int row, int col, double value)>;
+  void jacobian(std::span<const double> z, const Sink& add) const;
+  double objective_value_and_gradient(std::span<const double> z, std::span<double> grad) const;
+  double control_value(std::span<const double> z, int j, int k) const;  // k periodic
+  // Adds d(value)/d(control j at k) for a periodic k: the control and, past a wrap, stride.
+  void add_control(const Sink& add, int row, int j, int k, double d) const;
+
+  const Model& model_;
+  GaitSpec spec_;
+  SegmentLaw law_;
+  double lc_;
+  int n_vars_ = 0, n_cons_ = 0, eom_rows_ = 0;
+  std::vector<int> force_start_, contact_slot_;
+  // Linear rows: anchored lengths, midpoint continuity, free length bounds.
+  struct LinearRow {
+    std::vector<std::pair<int, int>> terms;  // (node, control k) pairs with coefficients below
+    std::vector<double> coef;
+    double lo, hi;
+  };
+  std::vector<LinearRow> linear_;
+  int friction_start_ = 0, speed_row_ = -1;
+  std::vector<std::pair<int, int>> friction_;  // (knot, segment) of each friction row pair
+  std::vector<int> rows_, cols_;
+  std::vector<int> call_slot_;  // the Jacobian entry each call of jacobian() adds to
+};
+
+}  // namespace wormtune

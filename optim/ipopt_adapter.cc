@@ -1,0 +1,124 @@
+#include "optim/ipopt_adapter.h"
+
+#include <algorithm>
+#include <chrono>
+#include <span>
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+
+namespace wormtune {
+
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+const char* status_name(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
+    case Ipopt::Internal_Error: return "Internal_Error";
+  }
+  return "Unknown_Status";
+}
+
+class GaitTnlp : public Ipopt::TNLP {
+ public:
+  GaitTnlp(const GaitProblem& p, const std::vector<double>& start, IpoptResult& out) : p_(p), start_(start), out_(out) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
+    n = p_.variables();
+    m = p_.constraints();
+    nnz_jac = static_cast<Index>(p_.jacobian_rows().size());
+    nnz_h = 0;
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
+    p_.bounds({xl, std::size_t(n)}, {xu, std::size_t(n)}, {gl, std::size_t(m)}, {gu, std::size_t(m)});
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+    if (init_x) std::copy(start_.begin(), start_.begin() + n, x);
+    return true;
+  }
+  bool eval_f(Index n, const Number* x, bool, Number& f) override {
+    f = p_.objective({x, std::size_t(n)});
+    return true;
+  }
+  bool eval_grad_f(Index n, const Number* x, bool, Number* g) override {
+    p_.objective_gradient({x, std::size_t(n)}, {g, std::size_t(n)});
+    return true;
+  }
+  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    p_.constraint_values({x, std::size_t(n)}, {g, std::size_t(m)});
+    return true;
+  }
+  bool eval_jac_g(Index n, const Number* x, bool, Index, Index nele, Index* rows, Index* cols, Number* values) override {
+    if (values == nullptr) {
+      std::copy(p_.jacobian_rows().begin(), p_.jacobian_rows().end(), rows);
+      std::copy(p_.jacobian_cols().begin(), p_.jacobian_cols().end(), cols);
+    } else {
+      p_.jacobian_values({x, std::size_t(n)}, {values, std::size_t(nele)});
+    }
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
+                         const Number*, const Number*, Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    out_.z.assign(x, x + n);
+    out_.objective = obj;
+  }
+
+ private:
+  const GaitProblem& p_;
+  const std::vector<double>& start_;
+  IpoptResult& out_;
+};
+
+}  // namespace
+
+IpoptResult solve_with_ipopt(const GaitProblem& problem, const IpoptOptions& options,
+                             const std::vector<double>& start) {
+  IpoptResult result;
+  result.z = start;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetNumericValue("tol", options.tolerance);
+  app->Options()->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
+  app->Options()->SetIntegerValue("max_iter", options.max_iterations);
+  app->Options()->SetStringValue("linear_solver", options.linear_solver);
+  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetIntegerValue("print_level", options.print_level);
+  app->Options()->SetStringValue("sb", "yes");  // no banner
+  const auto t0 = std::chrono::steady_clock::now();
+  Ipopt::ApplicationReturnStatus status = app->Initialize();
+  if (status == Ipopt::Solve_Succeeded) {
+    Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new GaitTnlp(problem, start, result);
+    status = app->OptimizeTNLP(tnlp);
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.status = status_name(status);
+  result.succeeded = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  if (Ipopt::IsValid(app->Statistics())) result.iterations = app->Statistics()->IterationCount();
+  return result;
+}
+
+}  // namespace wormtune

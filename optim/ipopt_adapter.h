@@ -1,0 +1,32 @@
+// Hands a GaitProblem to Ipopt (Debian's coinor-libipopt-dev) and returns what it found.
+// Thin: every number comes from the problem; this file only translates calls.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "optim/gait_problem.h"
+
+namespace wormtune {
+
+struct IpoptOptions {
+  double tolerance = 1e-8;          // Ipopt's tol (scaled NLP error)
+  double constraint_tolerance = 1e-9;  // constr_viol_tol, in the constraints' units (N, m)
+  int max_iterations = 3000;
+  std::string linear_solver = "mumps";
+  int print_level = 0;              // Ipopt's own output (0: none)
+};
+
+struct IpoptResult {
+  std::string status;               // Ipopt's ApplicationReturnStatus by name, e.g. Solve_Succeeded
+  bool succeeded = false;           // Solve_Succeeded or Solved_To_Acceptable_Level
+  int iterations = 0;
+  double seconds = 0;               // wall time of the solve
+  double objective = 0;
+  std::vector<double> z;            // the last iterate (the solution if succeeded)
+};
+
+IpoptResult solve_with_ipopt(const GaitProblem& problem, const IpoptOptions& options,
+                             const std::vector<double>& start);
+
+}  // namespace wormtune
