@@ -31,6 +31,7 @@ constexpr double kA[3] = {1.0, -2.0, 1.0};
 
 constexpr double kSpeedScale = 0.1;     // m/s: the max-speed objective in units of it
 constexpr double kForceSqScale = 1e3;   // N^2 s/m
+constexpr double kForceScale = 10.0;    // N
 
 // A segment's generalised force Q (lengthening it; stepper.cc's Q in continuous time) and
 // its partial derivatives with respect to the lengths of segments s-1, s, s+1.
@@ -204,6 +205,20 @@ std::vector<double> GaitProblem::initial_guess() const {
   z[stride_index()] = spec_.speed_required_mps > 0 ? spec_.speed_required_mps * period : stride;
   z[period_index()] = period;
   return z;
+}
+
+std::vector<double> GaitProblem::variable_scales() const {
+  std::vector<double> s(n_vars_, 1.0 / kForceScale);
+  std::fill(s.begin(), s.begin() + stride_index() + 1, 1.0 / model_.l0);
+  s[period_index()] = 1.0;
+  return s;
+}
+
+std::vector<double> GaitProblem::constraint_scales() const {
+  std::vector<double> s(n_cons_, 1.0 / kForceScale);
+  std::fill(s.begin() + eom_rows_, s.begin() + friction_start_, 1.0 / model_.l0);
+  if (speed_row_ >= 0) s[speed_row_] = 1.0 / model_.l0;
+  return s;
 }
 
 double GaitProblem::control_value(std::span<const double> z, int j, int k) const {

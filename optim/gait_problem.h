@@ -98,6 +98,10 @@ class GaitProblem {
   int constraints() const { return n_cons_; }
   void bounds(std::span<double> x_lo, std::span<double> x_hi, std::span<double> g_lo, std::span<double> g_hi) const;
   std::vector<double> initial_guess() const;
+  // Scaling: each variable and constraint multiplied by its scale is of order one
+  // (positions and strides in units of l0, forces in units of 10 N).
+  std::vector<double> variable_scales() const;
+  std::vector<double> constraint_scales() const;
   double objective(std::span<const double> z) const;
   void objective_gradient(std::span<const double> z, std::span<double> grad) const;
   void constraint_values(std::span<const double> z, std::span<double> g) const;

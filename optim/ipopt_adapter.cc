@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <span>
 
 #include <IpIpoptApplication.hpp>
@@ -38,6 +39,22 @@ const char* status_name(Ipopt::ApplicationReturnStatus s) {
     case Ipopt::Internal_Error: return "Internal_Error";
   }
   return "Unknown_Status";
+}
+
+// An option by its text: an integer, a number, else a string (Ipopt checks the type).
+void set_option(Ipopt::OptionsList& list, const std::string& name, const std::string& value) {
+  char* end = nullptr;
+  const long i = std::strtol(value.c_str(), &end, 10);
+  if (!value.empty() && *end == '\0') {
+    list.SetIntegerValue(name, static_cast<Index>(i));
+    return;
+  }
+  const double d = std::strtod(value.c_str(), &end);
+  if (!value.empty() && *end == '\0') {
+    list.SetNumericValue(name, d);
+    return;
+  }
+  list.SetStringValue(name, value);
 }
 
 class GaitTnlp : public Ipopt::TNLP {
@@ -81,6 +98,15 @@ class GaitTnlp : public Ipopt::TNLP {
     }
     return true;
   }
+  bool get_scaling_parameters(Number& obj, bool& use_x, Index n, Number* x, bool& use_g, Index m,
+                              Number* g) override {
+    obj = 1.0;
+    use_x = use_g = true;
+    const std::vector<double> xs = p_.variable_scales(), gs = p_.constraint_scales();
+    std::copy(xs.begin(), xs.begin() + n, x);
+    std::copy(gs.begin(), gs.begin() + m, g);
+    return true;
+  }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
                          const Number*, const Number*, Number obj, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
@@ -106,8 +132,15 @@ IpoptResult solve_with_ipopt(const GaitProblem& problem, const IpoptOptions& opt
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetStringValue("linear_solver", options.linear_solver);
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  // SR1 rather than BFGS updates: the objective is often linear (the speed), so the
+  // Lagrangian's curvature is the constraints' alone and indefinite; BFGS stalled at steps of
+  // 3e-3 (300 iterations without converging on the 6-segment problem), SR1 solved it in 31.
+  app->Options()->SetStringValue("limited_memory_update_type", "sr1");
+  app->Options()->SetStringValue("nlp_scaling_method", "user-scaling");
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
   app->Options()->SetIntegerValue("print_level", options.print_level);
   app->Options()->SetStringValue("sb", "yes");  // no banner
+  for (const auto& [name, value] : options.extra) set_option(*app->Options(), name, value);
   const auto t0 = std::chrono::steady_clock::now();
   Ipopt::ApplicationReturnStatus status = app->Initialize();
   if (status == Ipopt::Solve_Succeeded) {

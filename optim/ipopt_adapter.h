@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "optim/gait_problem.h"
@@ -15,6 +16,7 @@ struct IpoptOptions {
   int max_iterations = 3000;
   std::string linear_solver = "mumps";
   int print_level = 0;              // Ipopt's own output (0: none)
+  std::vector<std::pair<std::string, std::string>> extra;  // any other Ipopt option, by name
 };
 
 struct IpoptResult {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "optim/gait_problem.h"
 #include "optim/ipopt_adapter.h"
@@ -97,6 +98,17 @@ TEST(GaitProblem, SmallMaxSpeedGaitSolves) {
   const GaitSpec spec = small_spec();
   const GaitProblem p(model, spec);
   IpoptOptions options;
+  options.print_level = std::getenv("GAIT_PRINT") ? 5 : 0;
+  options.max_iterations = std::getenv("GAIT_PRINT") ? 300 : 3000;
+  if (const char* e = std::getenv("GAIT_OPT")) {
+    std::string a = e;
+    for (std::size_t p = 0; p < a.size();) {
+      std::size_t c = a.find(',', p), q = a.find('=', p);
+      if (c == std::string::npos) c = a.size();
+      options.extra.push_back({a.substr(p, q - p), a.substr(q + 1, c - q - 1)});
+      p = c + 1;
+    }
+  }
   const IpoptResult r = solve_with_ipopt(p, options, p.initial_guess());
   EXPECT_EQ(r.status, "Solve_Succeeded");
   std::printf("iterations %d, %.3f s, stride %.4f m\n", r.iterations, r.seconds, r.z[p.stride_index()]);
