@@ -64,10 +64,16 @@ std::vector<SegmentForce> segment_forces(const Model& model, const SegmentLaw& l
 
 }  // namespace
 
-bool ContactSchedule::contact_on_interval(int i, int k) const {
+bool ContactSchedule::phase_contact(int i, int k) const {
   const int kk = mod(k, knots);
   const int phase = static_cast<int>(std::floor((kk + 0.5) * per_wave / knots));
   return (i + phase) % per_wave < anchors;
+}
+
+bool ContactSchedule::contact_on_interval(int i, int k) const {
+  for (int j = k; j <= k + overlap; ++j)
+    if (phase_contact(i, j)) return true;
+  return false;
 }
 
 bool ContactSchedule::anchored_control(int i, int k) const {

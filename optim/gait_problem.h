@@ -50,13 +50,20 @@ namespace wormtune {
 // wave); in phase p segment i (0-based, tail first) is in contact iff (i + p) mod s < a, so
 // the anchor block moves one segment toward the tail per phase (the body moves forward).
 // Contact is decided per knot interval [t_k, t_{k+1}] by the phase of its middle.
+// `overlap` knot intervals before a phase begins its new anchor lands already, so that each
+// wave always holds one anchor with N > 0 while the other lands or lifts off (with none, the
+// friction of a whole wave passed through zero at each handover and the replay slid).
 struct ContactSchedule {
-  int n = 12, knots = 60, per_wave = 6, anchors = 1;
+  int n = 12, knots = 60, per_wave = 6, anchors = 1, overlap = 1;
+  bool phase_contact(int i, int k) const;  // the phase rule alone
   bool contact_on_interval(int i, int k) const;   // k any integer (periodic)
   // Control k of segment i is anchored iff an interval that needs it (k-2..k+1) is in contact.
   bool anchored_control(int i, int k) const;
-  // In contact at the knot t_k: on the interval before or after it.
-  bool contact_at_knot(int i, int k) const { return contact_on_interval(i, k - 1) || contact_on_interval(i, k); }
+  // In contact at the knot t_k with its own forces: on the intervals before and after it.
+  // A segment lands and lifts off with N = T = 0: otherwise its friction would pass to the
+  // other anchors in a jump at that instant, beyond what they hold (the 6-segment max-speed
+  // gait needed 2.2 times mu_s N just after a release that the knots did not see).
+  bool contact_at_knot(int i, int k) const { return contact_on_interval(i, k - 1) && contact_on_interval(i, k); }
 };
 
 enum class GaitObjective { max_speed, min_positive_work, min_force_squared };

@@ -7,6 +7,7 @@
 
 #include "optim/gait_problem.h"
 #include "optim/ipopt_adapter.h"
+#include "optim/gait_solution.h"
 #include "wormtune/config.h"
 
 namespace wormtune {
@@ -93,25 +94,66 @@ TEST(GaitProblem, ObjectiveGradientMatchesFiniteDifferences) {
   }
 }
 
-TEST(GaitProblem, SmallMaxSpeedGaitSolves) {
-  const Model model(small_body());
-  const GaitSpec spec = small_spec();
-  const GaitProblem p(model, spec);
-  IpoptOptions options;
-  options.print_level = std::getenv("GAIT_PRINT") ? 5 : 0;
-  options.max_iterations = std::getenv("GAIT_PRINT") ? 300 : 3000;
-  if (const char* e = std::getenv("GAIT_OPT")) {
-    std::string a = e;
-    for (std::size_t p = 0; p < a.size();) {
-      std::size_t c = a.find(',', p), q = a.find('=', p);
-      if (c == std::string::npos) c = a.size();
-      options.extra.push_back({a.substr(p, q - p), a.substr(q + 1, c - q - 1)});
-      p = c + 1;
-    }
-  }
-  const IpoptResult r = solve_with_ipopt(p, options, p.initial_guess());
-  EXPECT_EQ(r.status, "Solve_Succeeded");
-  std::printf("iterations %d, %.3f s, stride %.4f m\n", r.iterations, r.seconds, r.z[p.stride_index()]);
+// The small problem of the issue: 6 segments, 2 waves of 3, one anchor per wave, 20 knots.
+// Solved once for the tests below.
+struct SmallSolve {
+  Model model{small_body()};
+  GaitProblem problem{model, small_spec()};
+  IpoptResult result = solve_with_ipopt(problem, IpoptOptions{}, problem.initial_guess());
+  std::vector<GaitSample> samples = sample_gait(problem, result.z, 1000);
+  GaitChecks checks = check_gait(problem, result.z, samples);
+};
+const SmallSolve& small_solve() {
+  static const SmallSolve s;
+  return s;
+}
+
+TEST(GaitProblem, SmallMaxSpeedGaitSolvesWithoutSlip) {
+  const SmallSolve& s = small_solve();
+  EXPECT_EQ(s.result.status, "Solve_Succeeded");
+  EXPECT_LT(s.checks.worst_slip_m, 1e-9);
+  EXPECT_LT(s.checks.worst_gap_m, 1e-9);
+  EXPECT_LT(s.checks.eom_residual_knots_N, 1e-6);
+  EXPECT_LT(s.checks.eom_residual_samples_N, 1e-9);
+  // Friction is constrained at the knots; between them (the fine grid) the forces the
+  // dynamics need may use somewhat more: 13% on this 50 ms grid (README: the margins).
+  for (int k = 0; k < s.problem.spec().schedule.knots; ++k)
+    for (int i = 0; i < 6; ++i)
+      if (const int c = s.problem.normal_index(k, i); c >= 0)
+        EXPECT_LE(std::abs(s.result.z[c + 1]), s.model.mu_s * s.result.z[c] + 1e-6);
+  EXPECT_LT(s.checks.worst_friction_use, 1.25);
+  EXPECT_LE(s.checks.peak_force_N, 50.0 + 1e-6);
+  EXPECT_GE(s.checks.min_force_N, -80.0 - 1e-6);
+}
+
+// The geometric bound on the stride. The anchors never slip, and at each handover the new
+// anchor lands right behind the old one, lc further back: each wave's anchor block walks
+// back one segment and lc per phase, s phases per period. Segment i next anchors where the
+// block of the wave ahead (segment i+s, at X_{i+s}) has walked back s times, so the stride is
+// X_{i+s} - s lc - X_i = D - s lc, where D, the distance between the two waves' anchors, is
+// constant (both are still). D spans s segment lengths (half of each anchor's own); at a
+// handover a + 1 of them sit at lc and the other s - a - 1 at most at lmax, so
+//   stride <= (s - a - 1) (lmax - lc).
+TEST(GaitProblem, MaxSpeedStrideMeetsTheGeometricBound) {
+  const SmallSolve& s = small_solve();
+  const ContactSchedule& cs = s.problem.spec().schedule;
+  const double bound = (cs.per_wave - cs.anchors - 1) * (s.problem.spec().length_max_m - s.problem.lc());
+  EXPECT_LE(s.checks.stride_m, bound + 1e-8);
+  EXPECT_GT(s.checks.stride_m, 0.95 * bound);
+}
+
+// Open loop, the simulator's contact model follows the optimised trajectory over a period.
+TEST(GaitProblem, ReplayFollowsTheOptimisedTrajectory) {
+  const SmallSolve& s = small_solve();
+  Config config = small_body();
+  config.output.every_s = 0.001;
+  const wormtune::Run run = replay_gait(s.problem, s.samples, config, 1);
+  ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
+  const double deviation = replay_deviation_m(s.problem, s.result.z, run);
+  std::printf("replay deviation over one period %.3g m, slip loss %.3g J\n", deviation, run.ledger.slip_loss_J);
+  // Open loop, nothing pulls the replay back: it drifts by some 3 mm over the period, where
+  // the friction between the knots exceeds the cone (7% of the 45 mm stride).
+  EXPECT_LT(deviation, 5e-3);
 }
 
 }  // namespace

@@ -176,7 +176,7 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
   run.controller_trace_names = controller.trace_names();
   run.ticks.reserve(std::min(ticks_total, 100000L));  // most runs stop at the pipe's end
   Stepper stepper(model);
-  BodyState s = initial_state(model);
+  BodyState s = options.initial_state ? *options.initial_state : initial_state(model);
   const double stored_at_start_J = stored_energy(model, s).total_J();
   bool head_was_inside = false;
   std::vector<double> force(n, 0.0), mean_N(n, 0.0), mean_T(n, 0.0), shift(n, 0.0), xbar_tick(n);

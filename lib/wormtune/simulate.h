@@ -9,6 +9,7 @@
 #include "wormtune/controller.h"
 #include "wormtune/model.h"
 #include "wormtune/run.h"
+#include "wormtune/stepper.h"
 
 namespace wormtune {
 
@@ -16,6 +17,9 @@ struct SimulateOptions {
   // Called about every simulated second with the current time; for progress output.
   std::function<void(double t)> progress;
   bool record_series = true;     // keep the time series at output.every_s
+  // Where the body starts; null: at rest, every segment at body.initial_length_m (e.g. a
+  // replayed gait starts on its trajectory, its anchors sticking).
+  const BodyState* initial_state = nullptr;
   // A run whose record (Run::record_bytes) outgrows this stops with memory_limit, rather
   // than the machine running out of memory: 4 GiB is some 4 simulated hours of the paper
   // body at 1 ms.

@@ -1,0 +1,58 @@
+// A solved gait on a fine time grid, its checks against the body's equations, and its
+// open-loop replay in the simulator.
+#pragma once
+
+#include <vector>
+
+#include "optim/gait_problem.h"
+#include "wormtune/config.h"
+#include "wormtune/run.h"
+#include "wormtune/stepper.h"
+
+namespace wormtune {
+
+// One instant of the gait: node positions and velocities, segment lengths, actuator and
+// per-wall contact forces, contact flags.
+struct GaitSample {
+  double t;
+  std::vector<double> x, v, length, F, N, T;
+  std::vector<char> contact;
+};
+
+// The gait at `samples` instants t = r T / samples of one period. Between the knots the
+// profile is the spline's; the forces are its exact inverse dynamics: N and T interpolated
+// linearly between the knots (zero where a segment is free), F interpolated likewise (a
+// segment that lands or lifts off interpolates towards F + N, the force the free side
+// needs) and then corrected, with the tangential forces, by the least change that satisfies
+// the node equations exactly.
+std::vector<GaitSample> sample_gait(const GaitProblem& p, const std::vector<double>& z, int samples);
+
+struct GaitChecks {
+  double speed_mps, stride_m, period_s;
+  double peak_force_N, min_force_N, peak_normal_N, min_anchor_normal_N;
+  double worst_slip_m;            // largest move of a contact point while it is in contact
+  double worst_gap_m;             // largest |gap| in contact, or penetration when free
+  double worst_complementarity_Nm;  // largest gap x N
+  double worst_friction_use;      // largest |T| / (mu_s N) in contact
+  double eom_residual_knots_N;    // largest node-equation residual at the knots
+  double eom_residual_samples_N;  // the same on the fine grid (the correction's round-off)
+  double positive_work_per_m_J;   // integral of max(0, -F dh/dt) over a period, per stride
+  double force_squared_per_m;     // integral of sum F^2 dt over a period, per stride (N^2 s/m)
+};
+GaitChecks check_gait(const GaitProblem& p, const std::vector<double>& z, const std::vector<GaitSample>& samples);
+
+// The body's state at sample s: on the trajectory, anchors sticking where they are.
+BodyState state_at(const GaitProblem& p, const GaitSample& s);
+
+// The replay: the sampled actuator forces played back open loop (PlaybackController) from
+// the trajectory's state at t = 0, for `periods` periods, in the full contact model of
+// `config` (its body must be the problem's). The config's time step and contact rules apply.
+Run replay_gait(const GaitProblem& p, const std::vector<GaitSample>& samples, Config config, int periods);
+
+// Largest distance of a replayed node from the optimised trajectory over the first period.
+double replay_deviation_m(const GaitProblem& p, const std::vector<double>& z, const Run& run);
+
+// The replay's COM speed over each period (from the ticks).
+std::vector<double> speed_per_period(const Run& run, double period_s);
+
+}  // namespace wormtune
