@@ -1,0 +1,9 @@
+# A small max-speed gait for CI (seconds): 6 segments, 2 waves of 3, one anchor, 20 knots.
+name: ci_gait_small
+model:
+  body: {segments: 6}
+schedule: {per_wave: 3, anchors: 1}
+knots: 20
+frequency: {Hz: 1.0}
+objective: max_speed
+replay: {periods: 5}

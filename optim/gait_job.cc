@@ -1,0 +1,381 @@
+#include "optim/gait_job.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
+
+#include "io/results.h"
+#include "optim/gait_solution.h"
+#include "wormtune/config_yaml.h"
+#include "wormtune/metrics.h"
+
+namespace wormtune {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Where a node is, for error messages: "file:line".
+struct Where {
+  std::string origin;
+  std::string at(const YAML::Node& node) const {
+    const YAML::Mark m = node.Mark();
+    return m.is_null() ? origin : origin + ":" + std::to_string(m.line + 1);
+  }
+};
+
+void only_keys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& prefix,
+               const Where& w) {
+  if (!map.IsMap()) throw ConfigError(w.at(map), prefix.empty() ? "(job)" : prefix, "must be a mapping");
+  for (const auto& kv : map) {
+    const std::string key = kv.first.as<std::string>();
+    if (!allowed.count(key)) {
+      std::string list;
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw ConfigError(w.at(kv.first), prefix.empty() ? key : prefix + "." + key, "unknown key (known: " + list + ")");
+    }
+  }
+}
+
+template <class T>
+void read(const YAML::Node& map, const std::string& key, const std::string& prefix, const Where& w, T& out) {
+  const YAML::Node node = map[key];
+  if (!node) return;
+  const std::string dotted = prefix.empty() ? key : prefix + "." + key;
+  try {
+    out = node.as<T>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(w.at(node), dotted, "wrong type");
+  }
+}
+
+void require(bool ok, const YAML::Node& node, const std::string& key, const Where& w, const std::string& problem) {
+  if (!ok) throw ConfigError(w.at(node), key, problem);
+}
+
+const char* objective_name(GaitObjective o) {
+  switch (o) {
+    case GaitObjective::max_speed: return "max_speed";
+    case GaitObjective::min_positive_work: return "min_positive_work";
+    case GaitObjective::min_force_squared: return "min_force_squared";
+  }
+  return "?";
+}
+
+}  // namespace
+
+const char* gait_job_reference() {
+  return R"(A job file (YAML; every key optional unless marked):
+  name: paper_095Hz            results/<name>/ (unless --out)
+  model:                       the body, friction, contact rules and the replay's time step,
+    body: {...}                  as config keys of 'wormtune simulate' (README, Configuration
+    friction: {...}              reference); the pipe is straight, of radius pipe_radius_m
+    contact: {...}
+    sim: {dt_max_s: 0.001, ...}
+  pipe_radius_m: 0.038
+  schedule: {per_wave: 6, anchors: 1, overlap: 1}
+                               segments per wave, anchored segments per wave, knot intervals
+                               a new anchor lands before the old lifts off
+  knots: 60                    knots per period (>= 3 per phase)
+  bounds: {length_min_m: 0.010, length_max_m: 0.070, force_min_N: -80, force_max_N: 50}
+  margins: {friction_fraction: 1.0, normal_min_N: 0}
+                               anchors use at most friction_fraction of mu_s N, and press with
+                               at least normal_min_N while fully landed
+  frequency: {Hz: 0.95, free: false, min_Hz: 0.2, max_Hz: 5}
+                               fixed at Hz, or free in [min_Hz, max_Hz] starting at Hz
+  objective: max_speed         or min_positive_work (positive actuator work per metre), or
+                               min_force_squared (integral of sum F^2 dt per metre)
+  speed_mps: 0.159             the required speed of a min_* objective
+  sweep: {speeds_mps: [0.05, 0.1, 0.15]}
+                               a min_* gait at each speed: the speed/effort Pareto front
+  replay: {periods: 5, samples_per_period: 0}
+                               open-loop replay length; force table rows per period (0: one
+                               per control period)
+  ipopt: {tolerance: 1e-8, max_iterations: 3000, linear_solver: mumps, print_level: 0})";
+}
+
+GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(origin + ":" + std::to_string(e.mark.line + 1), "(job)", yaml_problem(e));
+  }
+  const Where w{origin};
+  GaitJob job;
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  only_keys(root, {"name", "model", "pipe_radius_m", "schedule", "knots", "bounds", "margins", "frequency",
+                   "objective", "speed_mps", "sweep", "replay", "ipopt"},
+            "", w);
+  read(root, "name", "", w, job.name);
+  require(!job.name.empty() && job.name.find('/') == std::string::npos, root["name"], "name", w,
+          "must be a non-empty directory name");
+  if (const YAML::Node m = root["model"]) {
+    only_keys(m, {"body", "friction", "contact", "sim"}, "model", w);
+    YAML::Emitter out;
+    out << m;
+    job.model = parse_config(out.c_str(), w.at(m) + " (model)");
+  }
+  GaitSpec& s = job.spec;
+  read(root, "pipe_radius_m", "", w, s.radius_m);
+  const double l0 = job.model.body.link_length_m;
+  require(s.radius_m > 0 && s.radius_m < l0, root["pipe_radius_m"], "pipe_radius_m", w,
+          "must be in (0, l0): the rhombus must reach the wall");
+  s.schedule.n = job.model.body.segments;
+  if (const YAML::Node n = root["schedule"]) {
+    only_keys(n, {"per_wave", "anchors", "overlap"}, "schedule", w);
+    read(n, "per_wave", "schedule", w, s.schedule.per_wave);
+    read(n, "anchors", "schedule", w, s.schedule.anchors);
+    read(n, "overlap", "schedule", w, s.schedule.overlap);
+  }
+  read(root, "knots", "", w, s.schedule.knots);
+  const ContactSchedule& cs = s.schedule;
+  require(cs.per_wave >= 3 && cs.per_wave <= cs.n, root["schedule"], "schedule.per_wave", w,
+          "must be in [3, body.segments]");
+  require(cs.anchors >= 1 && cs.anchors <= cs.per_wave - 2, root["schedule"], "schedule.anchors", w,
+          "must be in [1, per_wave - 2]");
+  require(cs.knots >= 3 * cs.per_wave && cs.knots <= 2000, root["knots"], "knots", w,
+          "must be in [3 per_wave, 2000] (at least three knot intervals per phase)");
+  require(cs.overlap >= 0 && cs.overlap < cs.knots / cs.per_wave - 1, root["schedule"], "schedule.overlap", w,
+          "must be >= 0 and shorter than a phase less one knot interval");
+  if (const YAML::Node b = root["bounds"]) {
+    only_keys(b, {"length_min_m", "length_max_m", "force_min_N", "force_max_N"}, "bounds", w);
+    read(b, "length_min_m", "bounds", w, s.length_min_m);
+    read(b, "length_max_m", "bounds", w, s.length_max_m);
+    read(b, "force_min_N", "bounds", w, s.force_min_N);
+    read(b, "force_max_N", "bounds", w, s.force_max_N);
+  }
+  const double lc = contact_length(l0, s.radius_m);
+  require(s.length_min_m > 0 && s.length_min_m <= lc, root["bounds"], "bounds.length_min_m", w,
+          "must be in (0, lc], lc = " + std::to_string(lc) + " m, the length at which a segment touches the wall");
+  require(s.length_max_m > lc && s.length_max_m < 2 * l0, root["bounds"], "bounds.length_max_m", w,
+          "must be in (lc, 2 l0), lc = " + std::to_string(lc) + " m");
+  require(s.force_min_N < s.force_max_N, root["bounds"], "bounds.force_min_N", w, "must be below force_max_N");
+  if (const YAML::Node m = root["margins"]) {
+    only_keys(m, {"friction_fraction", "normal_min_N"}, "margins", w);
+    read(m, "friction_fraction", "margins", w, s.friction_fraction);
+    read(m, "normal_min_N", "margins", w, s.normal_min_N);
+  }
+  require(s.friction_fraction > 0 && s.friction_fraction <= 1, root["margins"], "margins.friction_fraction", w,
+          "must be in (0, 1]");
+  require(s.normal_min_N >= 0, root["margins"], "margins.normal_min_N", w, "must be >= 0");
+  double hz = 0.95, min_hz = 0.2, max_hz = 5.0;
+  if (const YAML::Node f = root["frequency"]) {
+    only_keys(f, {"Hz", "free", "min_Hz", "max_Hz"}, "frequency", w);
+    read(f, "Hz", "frequency", w, hz);
+    read(f, "free", "frequency", w, s.period_free);
+    read(f, "min_Hz", "frequency", w, min_hz);
+    read(f, "max_Hz", "frequency", w, max_hz);
+  }
+  require(hz > 0 && min_hz > 0 && min_hz < max_hz && (!s.period_free || (hz >= min_hz && hz <= max_hz)),
+          root["frequency"], "frequency", w, "needs 0 < min_Hz < max_Hz, and Hz between them when free");
+  s.period_s = 1.0 / hz;
+  s.period_min_s = 1.0 / max_hz;
+  s.period_max_s = 1.0 / min_hz;
+  std::string objective = "max_speed";
+  read(root, "objective", "", w, objective);
+  if (objective == "max_speed") s.objective = GaitObjective::max_speed;
+  else if (objective == "min_positive_work") s.objective = GaitObjective::min_positive_work;
+  else if (objective == "min_force_squared") s.objective = GaitObjective::min_force_squared;
+  else throw ConfigError(w.at(root["objective"]), "objective", "must be max_speed, min_positive_work or min_force_squared");
+  read(root, "speed_mps", "", w, s.speed_required_mps);
+  if (const YAML::Node sw = root["sweep"]) {
+    only_keys(sw, {"speeds_mps"}, "sweep", w);
+    read(sw, "speeds_mps", "sweep", w, job.sweep_speeds_mps);
+    require(!job.sweep_speeds_mps.empty(), sw, "sweep.speeds_mps", w, "must list at least one speed");
+    for (double v : job.sweep_speeds_mps) require(v > 0, sw, "sweep.speeds_mps", w, "speeds must be > 0");
+    require(s.objective != GaitObjective::max_speed, root["objective"], "objective", w,
+            "a sweep needs min_positive_work or min_force_squared");
+  }
+  require(s.objective == GaitObjective::max_speed ? !root["speed_mps"] : (s.speed_required_mps > 0 || root["sweep"]),
+          root["speed_mps"], "speed_mps", w,
+          "a min_* objective needs speed_mps > 0 (or a sweep); max_speed takes none");
+  if (const YAML::Node r = root["replay"]) {
+    only_keys(r, {"periods", "samples_per_period"}, "replay", w);
+    read(r, "periods", "replay", w, job.replay_periods);
+    read(r, "samples_per_period", "replay", w, job.samples_per_period);
+  }
+  require(job.replay_periods >= 1 && job.replay_periods <= 1000, root["replay"], "replay.periods", w, "must be in [1, 1000]");
+  require(job.samples_per_period >= 0 && job.samples_per_period <= 100000, root["replay"],
+          "replay.samples_per_period", w, "must be in [0, 100000]");
+  if (const YAML::Node ip = root["ipopt"]) {
+    only_keys(ip, {"tolerance", "max_iterations", "linear_solver", "print_level"}, "ipopt", w);
+    read(ip, "tolerance", "ipopt", w, job.ipopt.tolerance);
+    read(ip, "max_iterations", "ipopt", w, job.ipopt.max_iterations);
+    read(ip, "linear_solver", "ipopt", w, job.ipopt.linear_solver);
+    read(ip, "print_level", "ipopt", w, job.ipopt.print_level);
+  }
+  require(job.ipopt.tolerance > 0 && job.ipopt.max_iterations >= 0 && job.ipopt.print_level >= 0 &&
+              job.ipopt.print_level <= 12,
+          root["ipopt"], "ipopt", w, "needs tolerance > 0, max_iterations >= 0, print_level in [0, 12]");
+  // The replay's pipe: straight, of the gait's radius, long enough never to end.
+  job.model.pipe = PipeConfig{};
+  job.model.pipe.radius_m = s.radius_m;
+  job.model.pipe.length_m = 1e6;
+  return job;
+}
+
+GaitJob load_gait_job(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError("cannot read the job file '" + file.string() + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_gait_job(text.str(), file.string());
+}
+
+namespace {
+
+std::string gait_csv(const std::vector<GaitSample>& samples) {
+  std::ostringstream out;
+  const std::size_t n = samples.front().F.size();
+  out << "t_s";
+  for (std::size_t i = 1; i <= n; ++i) out << ",l" << i << "_m";
+  for (std::size_t j = 0; j <= n; ++j) out << ",x" << j << "_m";
+  for (const char* f : {"F", "N", "T"})
+    for (std::size_t i = 1; i <= n; ++i) out << "," << f << i << "_N";
+  for (std::size_t i = 1; i <= n; ++i) out << ",contact" << i;
+  out << "\n";
+  char buf[32];
+  auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, ",%.17g", v);
+    out << buf;
+  };
+  for (const GaitSample& s : samples) {
+    std::snprintf(buf, sizeof buf, "%.17g", s.t);
+    out << buf;
+    for (double v : s.length) put(v);
+    for (double v : s.x) put(v);
+    for (const auto* f : {&s.F, &s.N, &s.T})
+      for (double v : *f) put(v);
+    for (char c : s.contact) out << "," << int(c);
+    out << "\n";
+  }
+  return out.str();
+}
+
+// Solves one gait from `start` (empty: the problem's own guess), writes it into `dir`.
+struct OneGait {
+  bool solved, replayed;
+  std::string line;
+  json record;
+  std::vector<double> z;
+};
+
+OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const std::vector<double>& start, const fs::path& dir) {
+  const Model model(job.model);
+  const GaitProblem problem(model, spec);
+  const IpoptResult r = solve_with_ipopt(problem, job.ipopt, start.empty() ? problem.initial_guess() : start);
+  const double period = r.z[problem.period_index()];
+  const int samples = job.samples_per_period > 0
+                          ? job.samples_per_period
+                          : std::max(1, static_cast<int>(std::lround(period / job.model.sim.control_dt_s)));
+  const std::vector<GaitSample> grid = sample_gait(problem, r.z, samples);
+  const GaitChecks c = check_gait(problem, r.z, grid);
+  const ContactSchedule& cs = spec.schedule;
+  const double bound = (cs.per_wave - cs.anchors - 1) * (spec.length_max_m - problem.lc());
+
+  Config replay_config = job.model;
+  replay_config.output.dir = (dir / "replay").string();
+  const Run run = replay_gait(problem, grid, replay_config, job.replay_periods);
+  Config written = replay_config;
+  written.controller.type = "playback";
+  const Summary summary = summarize(model, written, run);
+  write_results(dir / "replay", written, run, summary);
+  const std::vector<double> speeds = speed_per_period(run, period);
+  const double replay_distance = run.ticks.com.empty() ? 0.0 : run.ticks.com.back() - run.ticks.com.front();
+
+  json j;
+  j["wormtune_version"] = version();
+  j["job"] = job.name;
+  j["ipopt"] = {{"status", r.status}, {"iterations", r.iterations}, {"seconds", r.seconds},
+                {"hessian", "limited-memory (SR1)"}};
+  j["objective"] = {{"name", objective_name(spec.objective)}, {"value", r.objective}};
+  j["speed_required_mps"] = spec.speed_required_mps > 0 ? json(spec.speed_required_mps) : json(nullptr);
+  j["speed_mps"] = c.speed_mps;
+  j["stride_m"] = c.stride_m;
+  j["period_s"] = c.period_s;
+  j["frequency_Hz"] = 1.0 / c.period_s;
+  j["geometric_stride_bound_m"] = bound;
+  j["contact_length_m"] = problem.lc();
+  j["schedule"] = {{"segments", cs.n}, {"knots", cs.knots}, {"per_wave", cs.per_wave}, {"anchors", cs.anchors},
+                   {"overlap", cs.overlap}};
+  j["margins"] = {{"friction_fraction", spec.friction_fraction}, {"normal_min_N", spec.normal_min_N}};
+  j["peak_force_N"] = c.peak_force_N;
+  j["min_force_N"] = c.min_force_N;
+  j["peak_normal_force_N"] = c.peak_normal_N;
+  j["min_anchor_normal_force_N"] = c.min_anchor_normal_N;
+  j["worst_slip_m"] = c.worst_slip_m;
+  j["worst_gap_m"] = c.worst_gap_m;
+  j["worst_complementarity_Nm"] = c.worst_complementarity_Nm;
+  j["worst_friction_use"] = c.worst_friction_use;
+  j["eom_residual_knots_N"] = c.eom_residual_knots_N;
+  j["eom_residual_samples_N"] = c.eom_residual_samples_N;
+  j["actuator_positive_work_per_m_J"] = c.positive_work_per_m_J;
+  j["force_squared_per_m_N2s_per_m"] = c.force_squared_per_m;
+  // What a comparison reads: the gait never slips, so its slip loss and COT are zero.
+  j["slip_loss_per_m_J"] = 0.0;
+  j["cot_steady_J_per_kg_m"] = 0.0;
+  j["replay"] = {{"status", summary.status},
+                 {"reason", summary.reason},
+                 {"periods", job.replay_periods},
+                 {"speed_per_period_mps", speeds},
+                 {"speed_mps", summary.speed_mps ? json(*summary.speed_mps) : json(nullptr)},
+                 {"slip_loss_J", run.ledger.slip_loss_J},
+                 {"slip_loss_per_m_J", replay_distance > 0 ? json(run.ledger.slip_loss_J / replay_distance) : json(nullptr)},
+                 {"cot_steady_J_per_kg_m", summary.cot_steady_J_per_kg_m ? json(*summary.cot_steady_J_per_kg_m) : json(nullptr)},
+                 {"deviation_first_period_m", replay_deviation_m(problem, r.z, run)},
+                 {"dir", "replay"}};
+  write_atomic(dir / "gait.csv", gait_csv(grid));
+  write_atomic(dir / "gait.json", j.dump(2) + "\n");
+
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%s: %s, %d iterations, %.2f s; speed %.4f m/s, stride %.4f m (bound %.4f), %.3f Hz; "
+                "work+ %.2f J/m; replay %s, %.4f m/s, slip %.3g J",
+                dir.filename().string().c_str(), r.status.c_str(), r.iterations, r.seconds, c.speed_mps, c.stride_m, bound,
+                1.0 / c.period_s, c.positive_work_per_m_J, summary.status.c_str(),
+                summary.speed_mps ? *summary.speed_mps : 0.0, run.ledger.slip_loss_J);
+  return {r.succeeded, run.status == RunStatus::ok, line, j, r.z};
+}
+
+}  // namespace
+
+GaitOutcome run_gait_job(const GaitJob& job, const fs::path& dir, const std::function<void(const std::string&)>& progress) {
+  prepare_output_dir(dir);
+  GaitOutcome outcome;
+  if (job.sweep_speeds_mps.empty()) {
+    const OneGait g = solve_one(job, job.spec, {}, dir);
+    outcome = {g.solved, g.replayed, {g.line}};
+    progress(g.line);
+    return outcome;
+  }
+  json front = json::array();
+  std::vector<double> start;  // each speed starts from the last one's solution
+  for (double v : job.sweep_speeds_mps) {
+    GaitSpec spec = job.spec;
+    spec.speed_required_mps = v;
+    char name[32];
+    std::snprintf(name, sizeof name, "v%.3f", v);
+    const OneGait g = solve_one(job, spec, start, dir / name);
+    if (g.solved) start = g.z;
+    outcome.solved = outcome.solved && g.solved;
+    outcome.replayed = outcome.replayed && g.replayed;
+    outcome.lines.push_back(g.line);
+    progress(g.line);
+    front.push_back({{"dir", name}, {"speed_mps", g.record["speed_mps"]}, {"status", g.record["ipopt"]["status"]},
+                     {"actuator_positive_work_per_m_J", g.record["actuator_positive_work_per_m_J"]},
+                     {"force_squared_per_m_N2s_per_m", g.record["force_squared_per_m_N2s_per_m"]},
+                     {"frequency_Hz", g.record["frequency_Hz"]},
+                     {"replay_speed_mps", g.record["replay"]["speed_mps"]}});
+  }
+  write_atomic(dir / "pareto.json", json{{"objective", objective_name(job.spec.objective)}, {"front", front}}.dump(2) + "\n");
+  return outcome;
+}
+
+}  // namespace wormtune

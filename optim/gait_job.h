@@ -1,0 +1,43 @@
+// `wormtune gait JOB.yaml`: the job file, and running it (solve, check, replay, write).
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "optim/gait_problem.h"
+#include "optim/ipopt_adapter.h"
+#include "wormtune/config.h"
+
+namespace wormtune {
+
+struct GaitJob {
+  std::string name = "gait";       // results/<name>/ unless --out says otherwise
+  Config model;                    // body, friction, contact and sim of the replay (config keys)
+  GaitSpec spec;
+  std::vector<double> sweep_speeds_mps;  // non-empty: one min-effort gait per speed
+  int replay_periods = 5;
+  int samples_per_period = 0;      // 0: one per control period of the replay (sim.control_dt_s)
+  IpoptOptions ipopt;
+};
+
+// Reads and validates a job; throws ConfigError naming the file, line and dotted key.
+GaitJob load_gait_job(const std::filesystem::path& file);
+GaitJob parse_gait_job(const std::string& yaml, const std::string& origin);
+
+// The job's text of every key, for --help and for gait.json.
+const char* gait_job_reference();
+
+struct GaitOutcome {
+  bool solved = true;              // every Ipopt solve succeeded
+  bool replayed = true;            // every replay ran to its end
+  std::vector<std::string> lines;  // one line per gait for the terminal
+};
+
+// Runs the job into `dir`: one gait, or one per sweep speed in dir/v<speed>/ and the Pareto
+// front in dir/pareto.json. `progress` gets a line per solve.
+GaitOutcome run_gait_job(const GaitJob& job, const std::filesystem::path& dir,
+                         const std::function<void(const std::string&)>& progress);
+
+}  // namespace wormtune
