@@ -188,6 +188,39 @@ if(EXISTS /usr/bin/python3)
                          PASS_REGULAR_EXPRESSION "plots in .*: energy_cot.png, force_progress.png, kymograph.png\n")
   endif()
 endif()
+# gait: --help, strict jobs, the small CI gait, an Ipopt failure (exit 3, gait.json written).
+add_cli_test(gait_help ARGS gait --help EXIT 0
+             STDOUT "Exit codes" "gait\\.json" "schedule:" "min_positive_work" "replay/")
+add_cli_test(gait_unknown_key CONFIG_YAML "knotz: 20" ARGS gait @CONFIG@ --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:1: knotz: unknown key")
+add_cli_test(gait_bad_model CONFIG_YAML "model: {body: {segmnts: 6}}" ARGS gait @CONFIG@ --out @WORK_DIR@/out
+             EXIT 2 STDERR "body\\.segmnts")
+add_cli_test(gait_bad_range CONFIG_YAML "bounds: {length_max_m: 0.09}" ARGS gait @CONFIG@ --out @WORK_DIR@/out
+             EXIT 2 STDERR "config\\.yaml:1: bounds\\.length_max_m: must be in \\(lc, 2 l0\\)")
+add_cli_test(gait_min_work_without_speed CONFIG_YAML "objective: min_positive_work" ARGS gait @CONFIG@
+             --out @WORK_DIR@/out EXIT 2 STDERR "speed_mps")
+add_cli_test(gait_small ARGS gait ${CMAKE_SOURCE_DIR}/configs/ci/gait_small.yaml --out @WORK_DIR@/out --no-plots
+             EXIT 0 STDOUT "Solve_Succeeded" "stride 0\\.045[0-9] m \\(bound 0\\.0450\\)" "replay ok")
+set_tests_properties(cli_gait_small PROPERTIES FIXTURES_SETUP gait_small)
+add_cli_test(gait_ipopt_failure
+             CONFIG_YAML "model: {body: {segments: 6}}\nschedule: {per_wave: 3}\nknots: 20\nipopt: {max_iterations: 2}"
+             ARGS gait @CONFIG@ --out @WORK_DIR@/out --no-plots EXIT 3
+             STDOUT "Maximum_Iterations_Exceeded" STDERR "Ipopt did not succeed")
+set_tests_properties(cli_gait_ipopt_failure PROPERTIES FIXTURES_SETUP gait_ipopt_failure)
+add_test(NAME cli_gait_ipopt_failure_json
+         COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_ipopt_failure/out/gait.json)
+set_tests_properties(cli_gait_ipopt_failure_json PROPERTIES FIXTURES_REQUIRED gait_ipopt_failure
+                     PASS_REGULAR_EXPRESSION "\"status\": \"Maximum_Iterations_Exceeded\"")
+if(matplotlib_missing EQUAL 0)
+  add_test(NAME plot_gait COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_gait.py
+                                  ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_small/out)
+  set_tests_properties(plot_gait PROPERTIES FIXTURES_REQUIRED gait_small FIXTURES_SETUP gait_plots
+                                            PASS_REGULAR_EXPRESSION "plots in")
+  add_test(NAME plot_gait_pngs COMMAND ${CMAKE_COMMAND} -E md5sum
+                                       ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_small/out/plots/gait.png
+                                       ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_small/out/plots/schedule.png)
+  set_tests_properties(plot_gait_pngs PROPERTIES FIXTURES_REQUIRED gait_plots)
+endif()
 # bench: the table columns that stay meaningful when the machine's speed drifts (the
 # paper case always runs its whole trial, about a tenth of a second).
 add_cli_test(bench_small ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction EXIT 0

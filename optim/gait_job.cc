@@ -317,6 +317,7 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const std::vector<do
   j["eom_residual_knots_N"] = c.eom_residual_knots_N;
   j["eom_residual_samples_N"] = c.eom_residual_samples_N;
   j["actuator_positive_work_per_m_J"] = c.positive_work_per_m_J;
+  j["actuator_net_work_per_m_J"] = c.net_work_per_m_J;
   j["force_squared_per_m_N2s_per_m"] = c.force_squared_per_m;
   // What a comparison reads: the gait never slips, so its slip loss and COT are zero.
   j["slip_loss_per_m_J"] = 0.0;
@@ -327,6 +328,7 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const std::vector<do
                  {"speed_per_period_mps", speeds},
                  {"speed_mps", summary.speed_mps ? json(*summary.speed_mps) : json(nullptr)},
                  {"slip_loss_J", run.ledger.slip_loss_J},
+                 {"actuator_work_per_m_J", replay_distance > 0 ? json(run.ledger.actuator_work_J / replay_distance) : json(nullptr)},
                  {"slip_loss_per_m_J", replay_distance > 0 ? json(run.ledger.slip_loss_J / replay_distance) : json(nullptr)},
                  {"cot_steady_J_per_kg_m", summary.cot_steady_J_per_kg_m ? json(*summary.cot_steady_J_per_kg_m) : json(nullptr)},
                  {"deviation_first_period_m", replay_deviation_m(problem, r.z, run)},

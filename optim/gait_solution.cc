@@ -92,7 +92,7 @@ GaitChecks check_gait(const GaitProblem& p, const std::vector<double>& z, const 
   // wrap itself is exact, by the periodicity of the controls).
   std::vector<double> anchor(n, 0.0), res(n + 1);
   std::vector<char> was(n, 0);
-  double work = 0, force_sq = 0;
+  double work = 0, net_work = 0, force_sq = 0;
   const double dt = c.period_s / samples.size();
   for (const GaitSample& s : samples) {
     for (int i = 0; i < n; ++i) {
@@ -112,7 +112,9 @@ GaitChecks check_gait(const GaitProblem& p, const std::vector<double>& z, const 
       c.peak_force_N = std::max(c.peak_force_N, s.F[i]);
       c.min_force_N = std::min(c.min_force_N, s.F[i]);
       const double ldot = s.v[i + 1] - s.v[i];
-      work += std::max(0.0, -s.F[i] * law.jets(s.length[i]).height.d1 * ldot) * dt;
+      const double power = -s.F[i] * law.jets(s.length[i]).height.d1 * ldot;
+      work += std::max(0.0, power) * dt;
+      net_work += power * dt;
       force_sq += s.F[i] * s.F[i] * dt;
     }
     const Kinematics q{s.x, s.v, p.kinematics(z, s.t).a};
@@ -123,6 +125,7 @@ GaitChecks check_gait(const GaitProblem& p, const std::vector<double>& z, const 
   p.constraint_values(z, g);
   for (int r = 0; r < p.eom_rows(); ++r) c.eom_residual_knots_N = std::max(c.eom_residual_knots_N, std::abs(g[r]));
   c.positive_work_per_m_J = work / c.stride_m;
+  c.net_work_per_m_J = net_work / c.stride_m;
   c.force_squared_per_m = force_sq / c.stride_m;
   return c;
 }

@@ -37,6 +37,7 @@ struct GaitChecks {
   double eom_residual_knots_N;    // largest node-equation residual at the knots
   double eom_residual_samples_N;  // the same on the fine grid (the correction's round-off)
   double positive_work_per_m_J;   // integral of max(0, -F dh/dt) over a period, per stride
+  double net_work_per_m_J;        // integral of -F dh/dt (what the damper takes), per stride
   double force_squared_per_m;     // integral of sum F^2 dt over a period, per stride (N^2 s/m)
 };
 GaitChecks check_gait(const GaitProblem& p, const std::vector<double>& z, const std::vector<GaitSample>& samples);

@@ -118,9 +118,11 @@ TEST(GaitProblem, SmallMaxSpeedGaitSolvesWithoutSlip) {
   // Friction is constrained at the knots; between them (the fine grid) the forces the
   // dynamics need may use somewhat more: 13% on this 50 ms grid (README: the margins).
   for (int k = 0; k < s.problem.spec().schedule.knots; ++k)
-    for (int i = 0; i < 6; ++i)
-      if (const int c = s.problem.normal_index(k, i); c >= 0)
+    for (int i = 0; i < 6; ++i) {
+      if (const int c = s.problem.normal_index(k, i); c >= 0) {
         EXPECT_LE(std::abs(s.result.z[c + 1]), s.model.mu_s * s.result.z[c] + 1e-6);
+      }
+    }
   EXPECT_LT(s.checks.worst_friction_use, 1.25);
   EXPECT_LE(s.checks.peak_force_N, 50.0 + 1e-6);
   EXPECT_GE(s.checks.min_force_N, -80.0 - 1e-6);
