@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "commands.h"
+#include "optim/gait_problem.h"
+#include "optim/ipopt_adapter.h"
 #include "optim/reproduce.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/pipe.h"
@@ -92,6 +94,17 @@ void time_reproduction() {
   }
 }
 
+// The fastest no-slip gait of the paper's worm at 0.95 Hz, 60 knots (configs/gait/
+// paper_095Hz.yaml without its replay): the goal is under 2 s.
+void time_gait() {
+  const Model model{Config{}};
+  const GaitProblem problem(model, GaitSpec{});
+  const IpoptResult r = solve_with_ipopt(problem, IpoptOptions{}, problem.initial_guess());
+  std::cout << "\ngait: 12 segments, 60 knots, max speed at 0.95 Hz: " << std::setprecision(2) << r.seconds
+            << " s, " << r.iterations << " Ipopt iterations (" << r.status << "), " << problem.variables()
+            << " variables, " << problem.constraints() << " constraints\n";
+}
+
 int run_bench(const BenchArgs& args) {
   std::cout << std::fixed;
   const Config paper = scaled_setup(12, 14.0, args.overrides);  // a bad --set stops here
@@ -117,6 +130,7 @@ int run_bench(const BenchArgs& args) {
               << std::setprecision(3) << per_step / n << std::setw(14) << std::setprecision(2) << s.newton_per_step
               << std::setw(13) << s.passes_per_step << "  " << s.status << "\n";
   }
+  time_gait();
   if (!args.skip_reproduction) time_reproduction();
   return kExitOk;
 }
@@ -148,7 +162,8 @@ Command add_bench_command(CLI::App& app) {
       "stretch that pipe with the body. Cost per step should grow linearly with the number\n"
       "of segments: us/step/segment should stay flat. Newton iterations and active-set\n"
       "passes per step are the same on every run: where the speed of the machine drifts,\n"
-      "compare them. Last, the whole default reproduction (wormtune reproduce, without\n"
+      "compare them. Then the max-speed no-slip gait of the paper worm (wormtune gait, 60\n"
+      "knots, Ipopt; goal under 2 s). Last, the whole default reproduction (wormtune reproduce, without\n"
       "plots) on 1 and on all cores (its own plan: --set does not apply to it).\n\n"
       "A faster setting for an optimiser is a longer control period with a step to match:\n"
       "  wormtune bench --set sim.control_dt_s=0.004 --set sim.dt_max_s=0.004 \\\n"

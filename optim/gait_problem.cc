@@ -232,7 +232,8 @@ double GaitProblem::control_value(std::span<const double> z, int j, int k) const
   return z[control(j, mod(k, K))] + floor_div(k, K) * z[stride_index()];
 }
 
-void GaitProblem::add_control(const Sink& add, int row, int j, int k, double d) const {
+template <class Sink>
+void GaitProblem::add_control(Sink& add, int row, int j, int k, double d) const {
   const int K = spec_.schedule.knots, wraps = floor_div(k, K);
   add(row, control(j, mod(k, K)), d);
   if (wraps != 0) add(row, stride_index(), wraps * d);
@@ -375,7 +376,8 @@ void GaitProblem::jacobian_values(std::span<const double> z, std::span<double> v
   jacobian(z, [&](int, int, double v) { values[call_slot_[call++]] += v; });
 }
 
-void GaitProblem::jacobian(std::span<const double> z, const Sink& add) const {
+template <class Sink>
+void GaitProblem::jacobian(std::span<const double> z, Sink&& add) const {
   const int n = model_.n, K = spec_.schedule.knots;
   const double T = z[period_index()], h = T / K;
   const double m = model_.m, c = model_.c_damper;

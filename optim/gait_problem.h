@@ -36,7 +36,6 @@
 // README, "No-slip gaits").
 #pragma once
 
-#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -137,12 +136,14 @@ class GaitProblem {
   int eom_rows() const { return eom_rows_; }
 
  private:
-  using Sink = std::function<void(int row, int col, double value)>;
-  void jacobian(std::span<const double> z, const Sink& add) const;
+  // Calls add(row, column, value) for every Jacobian term, the same calls at every z.
+  template <class Sink>
+  void jacobian(std::span<const double> z, Sink&& add) const;
   double objective_value_and_gradient(std::span<const double> z, std::span<double> grad) const;
   double control_value(std::span<const double> z, int j, int k) const;  // k periodic
   // Adds d(value)/d(control j at k) for a periodic k: the control and, past a wrap, stride.
-  void add_control(const Sink& add, int row, int j, int k, double d) const;
+  template <class Sink>
+  void add_control(Sink& add, int row, int j, int k, double d) const;
 
   const Model& model_;
   GaitSpec spec_;
