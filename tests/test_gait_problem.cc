@@ -9,6 +9,7 @@
 #include "optim/ipopt_adapter.h"
 #include "optim/gait_solution.h"
 #include "wormtune/config.h"
+#include "wormtune/simulate.h"
 
 namespace wormtune {
 namespace {
@@ -92,6 +93,49 @@ TEST(GaitProblem, ObjectiveGradientMatchesFiniteDifferences) {
     }
     EXPECT_LT(worst, 1e-5) << static_cast<int>(o);
   }
+}
+
+// The inverse dynamics' node equations against the simulator's: a body driven by the sine
+// controller (20 N, lengths well inside (0, 2 l0)) in a pipe too wide to touch (N = T = 0),
+// stepped at dt; its accelerations by central differences of the positions leave residuals
+// in node_residuals of the scheme's second order: a quarter of them at half the step. A
+// sign error in any force term (spring, actuator, damper, torsion) leaves newtons at any dt.
+double worst_node_residual(double dt) {
+  Config c = small_body();
+  c.pipe.radius_m = 0.05;  // > l0: never touches
+  c.sim.duration_s = 0.3;
+  c.sim.dt_max_s = c.sim.control_dt_s = c.sim.event_dt_s = dt;
+  c.output.every_s = dt;
+  c.controller.sine.ramp_s = 0.0;
+  c.controller.sine.amplitude_N = 20.0;
+  const Model model(c);
+  const wormtune::Run run = simulate(c);
+  EXPECT_EQ(run.status, RunStatus::ok);
+  const SegmentLaw law(model.l0, model.K);
+  std::vector<double> zero(6, 0.0), res(7);
+  double worst = 0;
+  for (std::size_t r = 1; r + 1 < run.series.size(); ++r) {
+    const Sample &a = run.series[r - 1], &b = run.series[r], &d = run.series[r + 1];
+    if (std::abs(b.t - a.t - dt) > 1e-9 || std::abs(d.t - b.t - dt) > 1e-9) continue;  // the final sample
+    Kinematics q{b.x, std::vector<double>(7), std::vector<double>(7)};
+    for (int j = 0; j < 7; ++j) {
+      q.v[j] = (d.x[j] - a.x[j]) / (2 * dt);
+      q.a[j] = (d.x[j] - 2 * b.x[j] + a.x[j]) / (dt * dt);
+    }
+    // A sample's force is the one held over the step into it: the mean of two acts at b.
+    std::vector<double> F(6);
+    for (int i = 0; i < 6; ++i) F[i] = 0.5 * (b.force[i] + d.force[i]);
+    node_residuals(model, law, q, F, zero, zero, res);
+    for (double v : res) worst = std::max(worst, std::abs(v));
+  }
+  return worst;
+}
+
+TEST(GaitProblem, NodeEquationsMatchTheSimulator) {
+  const double coarse = worst_node_residual(1e-4), fine = worst_node_residual(5e-5);
+  std::printf("worst node residual %.3g N at 0.1 ms, %.3g N at 0.05 ms (m a reaches some 77 N)\n", coarse, fine);
+  EXPECT_LT(fine, 0.1);
+  EXPECT_NEAR(coarse / fine, 4.0, 0.5);
 }
 
 // The small problem of the issue: 6 segments, 2 waves of 3, one anchor per wave, 20 knots.
