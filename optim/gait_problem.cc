@@ -32,6 +32,7 @@ constexpr double kA[3] = {1.0, -2.0, 1.0};
 constexpr double kSpeedScale = 0.1;     // m/s: the max-speed objective in units of it
 constexpr double kForceSqScale = 1e3;   // N^2 s/m
 constexpr double kForceScale = 10.0;    // N
+constexpr double kPowerScale = 1.0;     // W
 
 // A segment's generalised force Q (lengthening it; stepper.cc's Q in continuous time) and
 // its partial derivatives with respect to the lengths of segments s-1, s, s+1.
@@ -114,6 +115,10 @@ GaitProblem::GaitProblem(const Model& model, const GaitSpec& spec)
       friction_.push_back({k, i});
     }
   }
+  if (positive_work()) {
+    power_start_ = n_vars_;
+    n_vars_ += K * n;
+  }
   eom_rows_ = K * (n + 1);
   // Linear rows on the controls.
   const double lfree_lo = std::max(spec_.length_min_m, lc_);
@@ -134,6 +139,10 @@ GaitProblem::GaitProblem(const Model& model, const GaitSpec& spec)
   friction_start_ = eom_rows_ + static_cast<int>(linear_.size());
   n_cons_ = friction_start_ + 2 * static_cast<int>(friction_.size());
   if (spec_.speed_required_mps > 0) speed_row_ = n_cons_++;
+  if (positive_work()) {
+    power_row_ = n_cons_;
+    n_cons_ += K * n;
+  }
 
   // The Jacobian's pattern: one pass at the initial guess records every (row, column) in
   // call order; jacobian_values makes the same calls.
@@ -185,6 +194,11 @@ void GaitProblem::bounds(std::span<double> x_lo, std::span<double> x_hi, std::sp
     g_hi[r + 1] = inf;
   }
   if (speed_row_ >= 0) g_lo[speed_row_] = g_hi[speed_row_] = 0.0;
+  if (positive_work()) {
+    std::fill(x_lo.begin() + power_start_, x_lo.begin() + power_start_ + K * n, 0.0);
+    std::fill(g_lo.begin() + power_row_, g_lo.end(), 0.0);  // w - p >= 0
+    std::fill(g_hi.begin() + power_row_, g_hi.end(), inf);
+  }
 }
 
 // A kinematic start: anchored segments at lc, free ones at the middle of their range
@@ -210,6 +224,11 @@ std::vector<double> GaitProblem::initial_guess() const {
   }
   z[stride_index()] = spec_.speed_required_mps > 0 ? spec_.speed_required_mps * period : stride;
   z[period_index()] = period;
+  if (positive_work())
+    for (int k = 0; k < K; ++k) {
+      const Kinematics q = knot_kinematics(z, k);
+      for (int i = 0; i < n; ++i) z[power_index(k, i)] = std::max(0.0, knot_power(z, q, k, i).p);
+    }
   return z;
 }
 
@@ -217,6 +236,7 @@ std::vector<double> GaitProblem::variable_scales() const {
   std::vector<double> s(n_vars_, 1.0 / kForceScale);
   std::fill(s.begin(), s.begin() + stride_index() + 1, 1.0 / model_.l0);
   s[period_index()] = 1.0;
+  if (positive_work()) std::fill(s.begin() + power_start_, s.end(), 1.0 / kPowerScale);
   return s;
 }
 
@@ -224,6 +244,7 @@ std::vector<double> GaitProblem::constraint_scales() const {
   std::vector<double> s(n_cons_, 1.0 / kForceScale);
   std::fill(s.begin() + eom_rows_, s.begin() + friction_start_, 1.0 / model_.l0);
   if (speed_row_ >= 0) s[speed_row_] = 1.0 / model_.l0;
+  if (positive_work()) std::fill(s.begin() + power_row_, s.end(), 1.0 / kPowerScale);
   return s;
 }
 
@@ -269,18 +290,6 @@ Kinematics GaitProblem::kinematics(std::span<const double> z, double t) const {
   return q;
 }
 
-namespace {
-
-// The actuator's power on segment s, -F dh/dt, and its derivatives.
-struct Power {
-  double p, dF, dl, dldot;
-};
-Power actuator_power(const SegmentLaw& law, double F, double l, double ldot) {
-  const SegmentLaw::Jets j = law.jets(l);
-  return {-F * j.height.d1 * ldot, -j.height.d1 * ldot, -F * j.height.d2 * ldot, -F * j.height.d1};
-}
-
-}  // namespace
 
 double GaitProblem::objective(std::span<const double> z) const {
   std::vector<double> grad(n_vars_);
@@ -302,44 +311,32 @@ double GaitProblem::objective_value_and_gradient(std::span<const double> z, std:
     grad[it] = stride / (T * T * kSpeedScale);
     return -stride / (T * kSpeedScale);
   }
-  double sum = 0.0;  // sum over knots and segments of the integrand
+  // h sum / stride (per metre) of F^2, or of the power's positive parts w.
+  const bool work = positive_work();
+  const double scale = work ? 1.0 : kForceSqScale, factor = h / (stride * scale);
+  double sum = 0.0;
   for (int k = 0; k < K; ++k) {
-    if (spec_.objective == GaitObjective::min_force_squared) {
-      for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < n; ++i) {
+      if (work) {
+        sum += z[power_index(k, i)];
+        grad[power_index(k, i)] = factor;
+      } else {
         const double F = z[force_index(k, i)];
         sum += F * F;
-        grad[force_index(k, i)] += 2.0 * F;
+        grad[force_index(k, i)] = 2.0 * F * factor;
       }
-      continue;
-    }
-    const Kinematics q = knot_kinematics(z, k);
-    for (int i = 0; i < n; ++i) {
-      const double l = q.x[i + 1] - q.x[i], ldot = q.v[i + 1] - q.v[i];
-      const Power pw = actuator_power(law_, z[force_index(k, i)], l, ldot);
-      const double e = spec_.smoothing_W, root = std::sqrt(pw.p * pw.p + e * e);
-      sum += 0.5 * (pw.p + root);
-      const double dpos = 0.5 * (1.0 + pw.p / root);
-      grad[force_index(k, i)] += dpos * pw.dF;
-      // l and ldot through the controls k-1..k+1 of nodes i and i+1; ldot also through T.
-      for (int m = 0; m < 3; ++m) {
-        const double d = dpos * (pw.dl * kX[m] + pw.dldot * kV[m] / h);
-        for (auto [node, sign] : {std::pair{i + 1, 1.0}, std::pair{i, -1.0}}) {
-          const int kk = mod(k - 1 + m, K), wraps = floor_div(k - 1 + m, K);
-          grad[control(node, kk)] += sign * d;
-          if (wraps != 0) grad[is] += wraps * sign * d;
-        }
-      }
-      grad[it] += dpos * pw.dldot * (-ldot / T);
     }
   }
-  // value = h sum / stride (per metre), scaled.
-  const double scale = spec_.objective == GaitObjective::min_force_squared ? kForceSqScale : 1.0;
-  const double factor = h / (stride * scale);
-  for (double& g : grad) g *= factor;
   const double value = sum * factor;
-  grad[it] += value / T;
-  grad[is] += -value / stride;
+  grad[it] = value / T;
+  grad[is] = -value / stride;
   return value;
+}
+
+GaitProblem::Power GaitProblem::knot_power(std::span<const double> z, const Kinematics& q, int k, int i) const {
+  const double l = q.x[i + 1] - q.x[i], ldot = q.v[i + 1] - q.v[i], F = z[force_index(k, i)];
+  const SegmentLaw::Jets j = law_.jets(l);
+  return {-F * j.height.d1 * ldot, -j.height.d1 * ldot, -F * j.height.d2 * ldot, -F * j.height.d1, ldot};
 }
 
 void GaitProblem::constraint_values(std::span<const double> z, std::span<double> g) const {
@@ -368,6 +365,11 @@ void GaitProblem::constraint_values(std::span<const double> z, std::span<double>
     g[friction_start_ + 2 * f + 1] = z[c + 1] + bound * z[c];
   }
   if (speed_row_ >= 0) g[speed_row_] = z[stride_index()] - spec_.speed_required_mps * z[period_index()];
+  if (positive_work())
+    for (int k = 0; k < K; ++k) {
+      const Kinematics q = knot_kinematics(z, k);
+      for (int i = 0; i < n; ++i) g[power_row_ + k * n + i] = z[power_index(k, i)] - knot_power(z, q, k, i).p;
+    }
 }
 
 void GaitProblem::jacobian_values(std::span<const double> z, std::span<double> values) const {
@@ -434,6 +436,23 @@ void GaitProblem::jacobian(std::span<const double> z, Sink&& add) const {
   if (speed_row_ >= 0) {
     add(speed_row_, stride_index(), 1.0);
     add(speed_row_, period_index(), -spec_.speed_required_mps);
+  }
+  if (!positive_work()) return;
+  for (int k = 0; k < K; ++k) {
+    const Kinematics q = knot_kinematics(z, k);
+    for (int i = 0; i < n; ++i) {
+      const int row = power_row_ + k * n + i;
+      const Power pw = knot_power(z, q, k, i);
+      add(row, power_index(k, i), 1.0);
+      add(row, force_index(k, i), -pw.dF);
+      // l and ldot through the controls k-1..k+1 of nodes i+1 (+) and i (-); ldot through T.
+      for (int m = 0; m < 3; ++m) {
+        const double d = -(pw.dl * kX[m] + pw.dldot * kV[m] / h);
+        add_control(add, row, i + 1, k - 1 + m, d);
+        add_control(add, row, i, k - 1 + m, -d);
+      }
+      add(row, period_index(), pw.dldot * pw.ldot / T);
+    }
   }
 }
 

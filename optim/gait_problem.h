@@ -79,7 +79,6 @@ struct GaitSpec {
   double period_min_s = 0.2, period_max_s = 5.0;
   GaitObjective objective = GaitObjective::max_speed;
   double speed_required_mps = 0;   // > 0: speed = stride / period is constrained to it
-  double smoothing_W = 0.01;       // of the positive part in the positive-work objective
 };
 
 // The contact length: a rhombus whose height is the pipe's diameter.
@@ -123,6 +122,10 @@ class GaitProblem {
   int force_index(int k, int i) const { return force_start_[k] + i; }
   int normal_index(int k, int i) const { return contact_slot_[k * model_.n + i]; }  // -1: free there
   int tangential_index(int k, int i) const { return normal_index(k, i) + 1; }
+  // The positive part of segment i's actuator power at knot k (min_positive_work only): a
+  // variable w >= 0 with w >= -F dh/dt, so that the objective sum w is smooth and, at the
+  // optimum, the positive work itself.
+  int power_index(int k, int i) const { return power_start_ + k * model_.n + i; }
 
   // Node positions, velocities, accelerations at time t in [0, T) (any t, from the spline).
   Kinematics kinematics(std::span<const double> z, double t) const;
@@ -140,6 +143,11 @@ class GaitProblem {
   template <class Sink>
   void jacobian(std::span<const double> z, Sink&& add) const;
   double objective_value_and_gradient(std::span<const double> z, std::span<double> grad) const;
+  // Segment i's actuator power -F h'(l) ldot at knot k, and its derivatives.
+  struct Power {
+    double p, dF, dl, dldot, ldot;
+  };
+  Power knot_power(std::span<const double> z, const Kinematics& q, int k, int i) const;
   double control_value(std::span<const double> z, int j, int k) const;  // k periodic
   // Adds d(value)/d(control j at k) for a periodic k: the control and, past a wrap, stride.
   template <class Sink>
@@ -158,7 +166,8 @@ class GaitProblem {
     double lo, hi;
   };
   std::vector<LinearRow> linear_;
-  int friction_start_ = 0, speed_row_ = -1;
+  int friction_start_ = 0, speed_row_ = -1, power_start_ = -1, power_row_ = -1;
+  bool positive_work() const { return spec_.objective == GaitObjective::min_positive_work; }
   std::vector<std::pair<int, int>> friction_;  // (knot, segment) of each friction row pair
   std::vector<int> rows_, cols_;
   std::vector<int> call_slot_;  // the Jacobian entry each call of jacobian() adds to

@@ -45,6 +45,8 @@ TEST(GaitProblem, ConstraintJacobianMatchesFiniteDifferences) {
     GaitSpec spec = small_spec();
     spec.period_free = free_period;
     spec.speed_required_mps = 0.05;
+    // With the positive-work objective come its power rows (w >= -F dh/dt).
+    spec.objective = free_period ? GaitObjective::min_positive_work : GaitObjective::max_speed;
     const GaitProblem p(model, spec);
     const std::vector<double> z = perturbed(p);
     std::vector<double> values(p.jacobian_rows().size());
