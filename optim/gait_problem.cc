@@ -339,16 +339,21 @@ GaitProblem::Power GaitProblem::knot_power(std::span<const double> z, const Kine
   return {-F * j.height.d1 * ldot, -j.height.d1 * ldot, -F * j.height.d2 * ldot, -F * j.height.d1, ldot};
 }
 
+void GaitProblem::knot_contact_forces(std::span<const double> z, int k, std::vector<double>& N,
+                                      std::vector<double>& T) const {
+  for (int i = 0; i < model_.n; ++i) {
+    const int c = normal_index(k, i);
+    N[i] = c >= 0 ? z[c] : 0.0;
+    T[i] = c >= 0 ? z[c + 1] : 0.0;
+  }
+}
+
 void GaitProblem::constraint_values(std::span<const double> z, std::span<double> g) const {
   const int n = model_.n, K = spec_.schedule.knots;
   std::vector<double> N(n), T(n), r(n + 1);
   for (int k = 0; k < K; ++k) {
     const Kinematics q = knot_kinematics(z, k);
-    for (int i = 0; i < n; ++i) {
-      const int c = normal_index(k, i);
-      N[i] = c >= 0 ? z[c] : 0.0;
-      T[i] = c >= 0 ? z[c + 1] : 0.0;
-    }
+    knot_contact_forces(z, k, N, T);
     node_residuals(model_, law_, q, z.subspan(force_index(k, 0), n), N, T, r);
     std::copy(r.begin(), r.end(), g.begin() + k * (n + 1));
   }
@@ -386,11 +391,7 @@ void GaitProblem::jacobian(std::span<const double> z, Sink&& add) const {
   std::vector<double> N(n), Tt(n);
   for (int k = 0; k < K; ++k) {
     const Kinematics q = knot_kinematics(z, k);
-    for (int i = 0; i < n; ++i) {
-      const int s = normal_index(k, i);
-      N[i] = s >= 0 ? z[s] : 0.0;
-      Tt[i] = s >= 0 ? z[s + 1] : 0.0;
-    }
+    knot_contact_forces(z, k, N, Tt);
     const std::vector<SegmentForce> f = segment_forces(model_, law_, q, z.subspan(force_index(k, 0), n), N);
     // d(Q_s)/d(l_t) for |s - t| <= 1.
     auto dQ = [&](int s, int t) { return (s < 0 || s >= n || t < s - 1 || t > s + 1) ? 0.0 : f[s].dQ[t - s + 1]; };

@@ -147,6 +147,8 @@ class GaitProblem {
   struct Power {
     double p, dF, dl, dldot, ldot;
   };
+  // The per-wall N and T of every segment at knot k (zero where it is free).
+  void knot_contact_forces(std::span<const double> z, int k, std::vector<double>& N, std::vector<double>& T) const;
   Power knot_power(std::span<const double> z, const Kinematics& q, int k, int i) const;
   double control_value(std::span<const double> z, int j, int k) const;  // k periodic
   // Adds d(value)/d(control j at k) for a periodic k: the control and, past a wrap, stride.
