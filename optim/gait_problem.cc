@@ -117,7 +117,7 @@ GaitProblem::GaitProblem(const Model& model, const GaitSpec& spec)
   }
   if (positive_work()) {
     power_start_ = n_vars_;
-    n_vars_ += K * n;
+    n_vars_ += 2 * K * n;
   }
   eom_rows_ = K * (n + 1);
   // Linear rows on the controls.
@@ -141,7 +141,7 @@ GaitProblem::GaitProblem(const Model& model, const GaitSpec& spec)
   if (spec_.speed_required_mps > 0) speed_row_ = n_cons_++;
   if (positive_work()) {
     power_row_ = n_cons_;
-    n_cons_ += K * n;
+    n_cons_ += 2 * K * n;
   }
 
   // The Jacobian's pattern: one pass at the initial guess records every (row, column) in
@@ -195,7 +195,7 @@ void GaitProblem::bounds(std::span<double> x_lo, std::span<double> x_hi, std::sp
   }
   if (speed_row_ >= 0) g_lo[speed_row_] = g_hi[speed_row_] = 0.0;
   if (positive_work()) {
-    std::fill(x_lo.begin() + power_start_, x_lo.begin() + power_start_ + K * n, 0.0);
+    std::fill(x_lo.begin() + power_start_, x_lo.begin() + power_start_ + 2 * K * n, 0.0);
     std::fill(g_lo.begin() + power_row_, g_lo.end(), 0.0);  // w - p >= 0
     std::fill(g_hi.begin() + power_row_, g_hi.end(), inf);
   }
@@ -225,10 +225,8 @@ std::vector<double> GaitProblem::initial_guess() const {
   z[stride_index()] = spec_.speed_required_mps > 0 ? spec_.speed_required_mps * period : stride;
   z[period_index()] = period;
   if (positive_work())
-    for (int k = 0; k < K; ++k) {
-      const Kinematics q = knot_kinematics(z, k);
-      for (int i = 0; i < n; ++i) z[power_index(k, i)] = std::max(0.0, knot_power(z, q, k, i).p);
-    }
+    for (int p = 0; p < 2 * K; ++p)
+      for (int i = 0; i < n; ++i) z[power_index(p, i)] = std::max(0.0, power_at(z, p, i).p);
   return z;
 }
 
@@ -317,9 +315,11 @@ double GaitProblem::objective_value_and_gradient(std::span<const double> z, std:
   double sum = 0.0;
   for (int k = 0; k < K; ++k) {
     for (int i = 0; i < n; ++i) {
-      if (work) {
-        sum += z[power_index(k, i)];
-        grad[power_index(k, i)] = factor;
+      if (work) {  // knots and midpoints, h/2 each
+        for (int p : {2 * k, 2 * k + 1}) {
+          sum += 0.5 * z[power_index(p, i)];
+          grad[power_index(p, i)] = 0.5 * factor;
+        }
       } else {
         const double F = z[force_index(k, i)];
         sum += F * F;
@@ -333,8 +333,35 @@ double GaitProblem::objective_value_and_gradient(std::span<const double> z, std:
   return value;
 }
 
-GaitProblem::Power GaitProblem::knot_power(std::span<const double> z, const Kinematics& q, int k, int i) const {
-  const double l = q.x[i + 1] - q.x[i], ldot = q.v[i + 1] - q.v[i], F = z[force_index(k, i)];
+GaitProblem::PowerPoint GaitProblem::power_point(int p) const {
+  PowerPoint pt{p / 2, {}, {}, 1.0, 0.0};
+  if (p % 2 == 0) {
+    for (int m = 0; m < 3; ++m) {
+      pt.wx[m] = kX[m];
+      pt.wv[m] = kV[m];
+    }
+  } else {
+    const Basis b = basis(0.5);
+    for (int m = 0; m < 4; ++m) {
+      pt.wx[m] = b.w[m];
+      pt.wv[m] = b.d1[m];
+    }
+    pt.f0 = pt.f1 = 0.5;  // F linear between the knots
+  }
+  return pt;
+}
+
+GaitProblem::Power GaitProblem::power_at(std::span<const double> z, int p, int i) const {
+  const PowerPoint pt = power_point(p);
+  const int K = spec_.schedule.knots;
+  const double h = z[period_index()] / K;
+  double l = 0, ldot = 0;
+  for (int m = 0; m < 4; ++m) {
+    const double dl = control_value(z, i + 1, pt.k - 1 + m) - control_value(z, i, pt.k - 1 + m);
+    l += pt.wx[m] * dl;
+    ldot += pt.wv[m] * dl / h;
+  }
+  const double F = pt.f0 * z[force_index(pt.k, i)] + pt.f1 * z[force_index((pt.k + 1) % K, i)];
   const SegmentLaw::Jets j = law_.jets(l);
   return {-F * j.height.d1 * ldot, -j.height.d1 * ldot, -F * j.height.d2 * ldot, -F * j.height.d1, ldot};
 }
@@ -371,10 +398,8 @@ void GaitProblem::constraint_values(std::span<const double> z, std::span<double>
   }
   if (speed_row_ >= 0) g[speed_row_] = z[stride_index()] - spec_.speed_required_mps * z[period_index()];
   if (positive_work())
-    for (int k = 0; k < K; ++k) {
-      const Kinematics q = knot_kinematics(z, k);
-      for (int i = 0; i < n; ++i) g[power_row_ + k * n + i] = z[power_index(k, i)] - knot_power(z, q, k, i).p;
-    }
+    for (int p = 0; p < 2 * K; ++p)
+      for (int i = 0; i < n; ++i) g[power_row_ + p * n + i] = z[power_index(p, i)] - power_at(z, p, i).p;
 }
 
 void GaitProblem::jacobian_values(std::span<const double> z, std::span<double> values) const {
@@ -439,18 +464,20 @@ void GaitProblem::jacobian(std::span<const double> z, Sink&& add) const {
     add(speed_row_, period_index(), -spec_.speed_required_mps);
   }
   if (!positive_work()) return;
-  for (int k = 0; k < K; ++k) {
-    const Kinematics q = knot_kinematics(z, k);
+  for (int p = 0; p < 2 * K; ++p) {
+    const PowerPoint pt = power_point(p);
     for (int i = 0; i < n; ++i) {
-      const int row = power_row_ + k * n + i;
-      const Power pw = knot_power(z, q, k, i);
-      add(row, power_index(k, i), 1.0);
-      add(row, force_index(k, i), -pw.dF);
-      // l and ldot through the controls k-1..k+1 of nodes i+1 (+) and i (-); ldot through T.
-      for (int m = 0; m < 3; ++m) {
-        const double d = -(pw.dl * kX[m] + pw.dldot * kV[m] / h);
-        add_control(add, row, i + 1, k - 1 + m, d);
-        add_control(add, row, i, k - 1 + m, -d);
+      const int row = power_row_ + p * n + i;
+      const Power pw = power_at(z, p, i);
+      add(row, power_index(p, i), 1.0);
+      add(row, force_index(pt.k, i), -pw.dF * pt.f0);
+      if (pt.f1 != 0.0) add(row, force_index((pt.k + 1) % K, i), -pw.dF * pt.f1);
+      // l and ldot through the controls k-1..k+2 of nodes i+1 (+) and i (-); ldot through T.
+      for (int m = 0; m < 4; ++m) {
+        if (pt.wx[m] == 0.0 && pt.wv[m] == 0.0) continue;
+        const double d = -(pw.dl * pt.wx[m] + pw.dldot * pt.wv[m] / h);
+        add_control(add, row, i + 1, pt.k - 1 + m, d);
+        add_control(add, row, i, pt.k - 1 + m, -d);
       }
       add(row, period_index(), pw.dldot * pw.ldot / T);
     }

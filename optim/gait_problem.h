@@ -122,10 +122,12 @@ class GaitProblem {
   int force_index(int k, int i) const { return force_start_[k] + i; }
   int normal_index(int k, int i) const { return contact_slot_[k * model_.n + i]; }  // -1: free there
   int tangential_index(int k, int i) const { return normal_index(k, i) + 1; }
-  // The positive part of segment i's actuator power at knot k (min_positive_work only): a
+  // The positive part of segment i's actuator power at point p (min_positive_work only): a
   // variable w >= 0 with w >= -F dh/dt, so that the objective sum w is smooth and, at the
-  // optimum, the positive work itself.
-  int power_index(int k, int i) const { return power_start_ + k * model_.n + i; }
+  // optimum, the positive work itself. Points p = 2k are the knots, p = 2k + 1 the interval
+  // midpoints (F linear there): the knots alone let the optimiser hide positive power
+  // between them (0.75 J/m at the knots, 33 J/m on a 1 ms grid).
+  int power_index(int p, int i) const { return power_start_ + p * model_.n + i; }
 
   // Node positions, velocities, accelerations at time t in [0, T) (any t, from the spline).
   Kinematics kinematics(std::span<const double> z, double t) const;
@@ -143,13 +145,19 @@ class GaitProblem {
   template <class Sink>
   void jacobian(std::span<const double> z, Sink&& add) const;
   double objective_value_and_gradient(std::span<const double> z, std::span<double> grad) const;
-  // Segment i's actuator power -F h'(l) ldot at knot k, and its derivatives.
+  // The per-wall N and T of every segment at knot k (zero where it is free).
+  void knot_contact_forces(std::span<const double> z, int k, std::vector<double>& N, std::vector<double>& T) const;
+  // Segment i's actuator power -F h'(l) ldot at power point p, and its derivatives; a
+  // point's weights of controls k-1..k+2 in l and in ldot (per h), and of F_k, F_{k+1}.
   struct Power {
     double p, dF, dl, dldot, ldot;
   };
-  // The per-wall N and T of every segment at knot k (zero where it is free).
-  void knot_contact_forces(std::span<const double> z, int k, std::vector<double>& N, std::vector<double>& T) const;
-  Power knot_power(std::span<const double> z, const Kinematics& q, int k, int i) const;
+  struct PowerPoint {
+    int k;
+    double wx[4], wv[4], f0, f1;
+  };
+  PowerPoint power_point(int p) const;
+  Power power_at(std::span<const double> z, int p, int i) const;
   double control_value(std::span<const double> z, int j, int k) const;  // k periodic
   // Adds d(value)/d(control j at k) for a periodic k: the control and, past a wrap, stride.
   template <class Sink>
