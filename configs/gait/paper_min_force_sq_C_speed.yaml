@@ -1,0 +1,11 @@
+# The paper's worm in the 38 mm pipe: the no-slip gait of least integral of sum F^2 dt per
+# metre at controller C's straight-pipe speed (0.159 m/s, results/reproduce), frequency free.
+name: gait_paper_min_force_sq_C_speed
+pipe_radius_m: 0.038
+schedule: {per_wave: 6, anchors: 1, overlap: 1}
+knots: 60
+bounds: {length_min_m: 0.010, length_max_m: 0.070, force_min_N: -80, force_max_N: 50}
+frequency: {Hz: 0.95, free: true, min_Hz: 0.2, max_Hz: 5}
+objective: min_force_squared
+speed_mps: 0.159
+replay: {periods: 5}
