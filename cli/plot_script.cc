@@ -13,12 +13,13 @@ namespace wormtune::cli {
 
 namespace {
 constexpr const char* kPython = "/usr/bin/python3";  // Debian's, which has matplotlib
-}
+}  // namespace
 
-void run_plot_script(const char* script, const std::string& dir) {
+void run_plot_script(const std::string& script, const std::string& dir) {
   namespace fs = std::filesystem;
   if (!fs::exists(kPython)) {
-    std::cerr << "warning: no plots: " << kPython << " not found (Debian: apt-get install python3-matplotlib)\n";
+    std::cerr << "warning: no plots: " << kPython
+              << " not found (Debian: apt-get install python3-matplotlib)\n";
     return;
   }
   if (!fs::exists(script)) {
@@ -33,9 +34,10 @@ void run_plot_script(const char* script, const std::string& dir) {
   argv.push_back(nullptr);
   pid_t pid = 0;
   int status = 0;
-  if (posix_spawn(&pid, kPython, nullptr, nullptr, argv.data(), environ) != 0 || waitpid(pid, &status, 0) != pid ||
-      !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::cerr << "warning: the plot script failed; the results in " << dir << " are complete, only plots are missing\n";
+  if (posix_spawn(&pid, kPython, nullptr, nullptr, argv.data(), environ) != 0 ||
+      waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::cerr << "warning: the plot script failed; the results in " << dir
+              << " are complete, only plots are missing\n";
   }
 }
 
