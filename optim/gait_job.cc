@@ -375,8 +375,9 @@ GaitOutcome run_gait_job(const GaitJob& job, const fs::path& dir, const std::fun
                      {"force_squared_per_m_N2s_per_m", g.record["force_squared_per_m_N2s_per_m"]},
                      {"frequency_Hz", g.record["frequency_Hz"]},
                      {"replay_speed_mps", g.record["replay"]["speed_mps"]}});
+    // After every speed: an interrupted sweep keeps the front it has.
+    write_atomic(dir / "pareto.json", json{{"objective", objective_name(job.spec.objective)}, {"front", front}}.dump(2) + "\n");
   }
-  write_atomic(dir / "pareto.json", json{{"objective", objective_name(job.spec.objective)}, {"front", front}}.dump(2) + "\n");
   return outcome;
 }
 
