@@ -27,6 +27,7 @@ command the binary does not have is skipped with a note.
 """
 import argparse
 import concurrent.futures
+import copy
 import csv
 import json
 import math
@@ -193,7 +194,7 @@ def mutate_structure(doc, r):
     path, value = r.pick(list(nodes(doc)))
     if not path:
         name, make = r.pick(value_mutations(value))
-        return make(r), "the whole file -> " + name
+        return copy.deepcopy(make(r)), "the whole file -> " + name
     parent = doc
     for p in path[:-1]:
         parent = parent[p]
@@ -211,10 +212,10 @@ def mutate_structure(doc, r):
         if op == 0:
             del parent[last]
             return doc, "dropped " + where
-        parent.insert(last, parent[last])
+        parent.insert(last, copy.deepcopy(parent[last]))
         return doc, "repeated " + where
     name, make = r.pick(value_mutations(value))
-    parent[last] = make(r)
+    parent[last] = copy.deepcopy(make(r))  # not the constant itself, which later mutations would edit
     return doc, where + " -> " + name + " " + repr(parent[last])[:40]
 
 
@@ -251,9 +252,10 @@ def dump(doc):
 
 
 def make_mutant(source, kind, seed, index):
-    """Mutant `index` of `source`: its YAML text and what was done to it."""
+    """Mutant `index` of `source` (a parsed job file, left as it is): its YAML text and what
+    was done to it."""
     r = Rng(seed * 0x100000001B3 + index)
-    doc = yaml.safe_load(source)
+    doc = copy.deepcopy(source)
     done = []
     for _ in range(1 + r.below(3)):
         doc, what = mutate_structure(doc, r)
@@ -357,12 +359,12 @@ def main():
     sources = []
     for path in sorted(root.rglob("*.yaml")):
         rel = path.relative_to(root)
-        text = path.read_text()
-        kind = kind_of(rel, yaml.safe_load(text))
+        doc = yaml.safe_load(path.read_text())
+        kind = kind_of(rel, doc)
         if kind is None:
             print(f"note: skipping {rel}: no kind in {pathlib.Path(__file__).name}'s KINDS recognises it")
         elif kind.name in have:
-            sources.append((rel, text, kind))
+            sources.append((rel, doc, kind))
         else:
             print(f"note: skipping {rel}: no '{kind.name}' command in this wormtune")
     if not sources:
