@@ -58,8 +58,8 @@ constexpr Range force_size{.lo = 0, .hi = kMaxForce_N};
 constexpr Range positive_force{.lo = 0, .hi = kMaxForce_N, .lo_open = true};
 constexpr Range torsion_stiffness{.lo = 0, .hi = 1e4};  // N m/rad; the paper's is 1
 constexpr Range damping{.lo = 0, .hi = 1e4};            // N s/m; the default is 0.1
-// Positions within 10 km of the entrance (a body started 10 km before it crawls as one at
-// 0; at 1e30 m the positions' round-off exceeds a step's motion and the solver fails).
+// Positions within 10 km of the entrance (a body started 10 km before it ran as usual; one
+// at -1e30 m, where a position's round-off dwarfs a step's motion, failed in the solver).
 constexpr Range position{.lo = -1e4, .hi = 1e4};
 // The SHC's alpha (1/s: a time constant of 1 us or more), gamma and zeta; the paper's 200, 3, 0.025.
 constexpr Range shc_gain{.lo = 0, .hi = 1e6, .lo_open = true};
