@@ -25,7 +25,14 @@ constexpr const char* kPlotScript = "scripts/plot_compare.py";
 constexpr const char* kFooter =
     R"(Reads what the other commands wrote and puts it in one table, a row per result:
   a run directory (summary.json: simulate, a reproduce run, a replay)   one row
-  a reproduce output (comparison.json)          one row per entry and pipe, means over seeds
+  a reproduce output (comparison.json)      a row per entry and pipe, means over seeds
+  a tune output (tune.json)                 the start and the best point, a row per
+                                            scenario (means over its seeds; a tuning keeps
+                                            no runs: no forces or positive work, run its
+                                            best_plan.yaml with reproduce for those)
+  a fit-sine output (fit.json, runs/)       a row per controller and pipe of its runs
+  a gait output (gait.json, replay/)        the optimum, and its open-loop replay
+  a gait sweep (pareto.json)                each point's optimum and replay
 Columns: speed (summary.json speed_mps, after the ramp), slip loss per metre of COM travel,
 steady cost of transport (eq. 17), positive actuator work per metre (what a motor that
 cannot recover energy supplies), peak per-wall normal force (a control-period mean), and
@@ -63,7 +70,7 @@ int run_compare(const CompareArgs& args) {
 
 Command add_compare_command(CLI::App& app) {
   auto args = std::make_shared<CompareArgs>();
-  CLI::App* sub = app.add_subcommand("compare", "a side-by-side table of any results (runs, reproductions)");
+  CLI::App* sub = app.add_subcommand("compare", "a side-by-side table of any results: runs, reproductions, tunings, fits, gaits");
   sub->add_option("DIR", args->dirs, "result directories written by other wormtune commands")
       ->required()
       ->type_name("DIR...");

@@ -1,5 +1,6 @@
 #include "optim/result_table.h"
 
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -68,6 +69,99 @@ std::vector<ResultRow> reproduce_rows(const fs::path& dir, const json& compariso
   return rows;
 }
 
+// A tune.json point's rows: its mean metrics per scenario (a tuning keeps no run files,
+// so the forces and the positive work are not there: run best_plan.yaml for them).
+std::vector<ResultRow> tune_rows(const fs::path& dir, const json& tune) {
+  std::vector<ResultRow> rows;
+  for (const char* point : {"start", "best"}) {
+    for (const json& scenario : tune.value(point, json::object()).value("scenarios", json::array())) {
+      const json& metrics = scenario.value("metrics", json::object());
+      const auto mean = [&](const char* key) { return number(metrics.value(key, json::object()), "mean"); };
+      ResultRow row;
+      row.name = dir.filename().string() + " " + point + ", " + scenario.value("name", "");
+      row.kind = "tune";
+      row.source = dir.string();
+      row.runs = scenario.value("runs", 0u);
+      row.ok_runs = scenario.value("ok", 0u);
+      row.speed_mps = mean("speed");
+      row.slip_per_m_J_per_m = mean("slip_loss_per_m");
+      row.cot_steady_J_per_kg_m = mean("cot_steady");
+      rows.push_back(std::move(row));
+    }
+  }
+  return rows;
+}
+
+// A run directory's name without the seed or start offset it was run for.
+std::string without_run_index(const std::string& name) {
+  for (const char* tag : {"_seed", "_offset"}) {
+    const auto at = name.rfind(tag);
+    if (at != std::string::npos && at + std::string(tag).size() < name.size() &&
+        name.find_first_not_of("0123456789", at + std::string(tag).size()) == std::string::npos) {
+      return name.substr(0, at);
+    }
+  }
+  return name;
+}
+
+// fit-sine's runs (runs/<controller>_<pipe>_seed<k>): a row per controller and pipe.
+std::vector<ResultRow> fit_rows(const fs::path& dir) {
+  std::vector<fs::path> run_dirs;
+  if (fs::is_directory(dir / "runs")) {
+    for (const auto& entry : fs::directory_iterator(dir / "runs")) {
+      if (fs::exists(entry.path() / "summary.json")) run_dirs.push_back(entry.path());
+    }
+  }
+  std::sort(run_dirs.begin(), run_dirs.end());  // directory order is the file system's
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<json>> groups;
+  for (const fs::path& run : run_dirs) {
+    const std::string group = without_run_index(run.filename().string());
+    if (!groups.contains(group)) order.push_back(group);
+    groups[group].push_back(read_json(run / "summary.json"));
+  }
+  std::vector<ResultRow> rows;
+  for (const std::string& group : order) {
+    rows.push_back(summarize_runs(dir.filename().string() + " " + group, "fit-sine", dir.string(), groups[group]));
+  }
+  return rows;
+}
+
+// A gait's optimum (gait.json: no slip by construction) and its replay's run.
+std::vector<ResultRow> gait_rows(const fs::path& dir, const std::string& name) {
+  const json gait = read_json(dir / "gait.json");
+  ResultRow row;
+  row.name = name + " optimum";
+  row.kind = "gait";
+  row.source = dir.string();
+  // An optimum Ipopt did not reach is shown all the same, counted as "0 ok of 1".
+  const std::string status = gait.value("ipopt", json::object()).value("status", "");
+  row.runs = 1;
+  row.ok_runs = status == "Solve_Succeeded" || status == "Solved_To_Acceptable_Level" ? 1 : 0;
+  row.speed_mps = number(gait, "speed_mps");
+  row.slip_per_m_J_per_m = number(gait, "slip_loss_per_m_J");
+  row.cot_steady_J_per_kg_m = number(gait, "cot_steady_J_per_kg_m");
+  row.positive_work_per_m_J_per_m = number(gait, "actuator_positive_work_per_m_J");
+  row.peak_normal_N = number(gait, "peak_normal_force_N");
+  std::vector<ResultRow> rows = {row};
+  if (fs::exists(dir / "replay" / "summary.json")) {
+    rows.push_back(summarize_runs(name + " replay", "gait replay", (dir / "replay").string(),
+                                  {read_json(dir / "replay" / "summary.json")}));
+  }
+  return rows;
+}
+
+// A sweep's points (pareto.json's front, each a directory of its own).
+std::vector<ResultRow> sweep_rows(const fs::path& dir, const json& pareto) {
+  std::vector<ResultRow> rows;
+  for (const json& point : pareto.value("front", json::array())) {
+    const std::string sub = point.value("dir", "");
+    if (!fs::exists(dir / sub / "gait.json")) continue;  // a point whose solve wrote nothing
+    for (ResultRow& row : gait_rows(dir / sub, dir.filename().string() + " " + sub)) rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
 std::string fixed(std::optional<double> v, double scale, int digits) {
   if (!v) return "n/a";
   std::ostringstream s;
@@ -116,12 +210,17 @@ ResultRow summarize_runs(std::string name, std::string kind, std::string source,
 std::vector<ResultRow> read_result_rows(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw ConfigError(dir.string() + ": not a directory");
   if (fs::exists(dir / "comparison.json")) return reproduce_rows(dir, read_json(dir / "comparison.json"));
+  if (fs::exists(dir / "tune.json")) return tune_rows(dir, read_json(dir / "tune.json"));
+  if (fs::exists(dir / "fit.json")) return fit_rows(dir);
+  if (fs::exists(dir / "gait.json")) return gait_rows(dir, dir.filename().string());
+  if (fs::exists(dir / "pareto.json")) return sweep_rows(dir, read_json(dir / "pareto.json"));
   if (fs::exists(dir / "summary.json")) {
     return {summarize_runs(dir.filename().string(), "simulate", dir.string(), {read_json(dir / "summary.json")})};
   }
   throw ConfigError(dir.string() +
-                    ": not a result directory: it holds none of summary.json (a run) or "
-                    "comparison.json (reproduce)");
+                    ": not a result directory: it holds none of summary.json (a run), "
+                    "comparison.json (reproduce), tune.json (tune), fit.json (fit-sine), gait.json "
+                    "or pareto.json (gait)");
 }
 
 json to_json(const ResultRow& row) {

@@ -2,6 +2,10 @@
 // back and put in the same columns. A directory is recognised by its files:
 //   summary.json     a run of `simulate` (or any run directory): one row
 //   comparison.json  a `reproduce` output: one row per entry and pipe, means over its runs
+//   tune.json        a `tune` output: the start and the best point, a row per scenario
+//   fit.json         a `fit-sine` output: its runs (runs/), a row per controller and pipe
+//   gait.json        a `gait` output: the optimum, and its open-loop replay (replay/)
+//   pareto.json      a `gait` sweep: each point's optimum and replay
 // Each row's figures are means over the runs that finished (status ok).
 #pragma once
 

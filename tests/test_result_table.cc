@@ -67,6 +67,48 @@ TEST(ResultTable, ReadsARunDirectoryAndAReproductionByEntryAndPipe) {
   EXPECT_DOUBLE_EQ(*rows[1].slip_per_m_J_per_m, 7.0);
 }
 
+TEST(ResultTable, ReadsATuningAGaitWithItsReplayAndAFitsRunsByControllerAndPipe) {
+  const auto dir = scratch_dir("result_table");
+  const auto write = [](const std::filesystem::path& file, const json& j) { write_atomic(file, j.dump()); };
+  const auto scenario = [](const char* name, double slip) {
+    return json{{"name", name}, {"runs", 5}, {"ok", 4},
+                {"metrics", {{"speed", {{"mean", 0.12}}}, {"slip_loss_per_m", {{"mean", slip}}},
+                             {"cot_steady", {{"mean", nullptr}}}}}};
+  };
+  write(dir / "tuned" / "tune.json", {{"start", {{"scenarios", {scenario("narrowing", 6.0)}}}},
+                                      {"best", {{"scenarios", {scenario("narrowing", 0.3)}}}}});
+  const auto tuned = read_result_rows(dir / "tuned");
+  ASSERT_EQ(tuned.size(), 2u);
+  EXPECT_EQ(tuned[0].name, "tuned start, narrowing");
+  EXPECT_EQ(tuned[1].name, "tuned best, narrowing");
+  EXPECT_DOUBLE_EQ(*tuned[1].slip_per_m_J_per_m, 0.3);
+  EXPECT_EQ(tuned[1].ok_runs, 4u);
+  EXPECT_FALSE(tuned[1].cot_steady_J_per_kg_m);
+
+  write(dir / "gait" / "gait.json", {{"ipopt", {{"status", "Solve_Succeeded"}}}, {"speed_mps", 0.17},
+                                     {"slip_loss_per_m_J", 0.0}, {"actuator_positive_work_per_m_J", 56.9},
+                                     {"peak_normal_force_N", 63.1}});
+  write(dir / "gait" / "replay" / "summary.json", summary("ok", 1.0, 0.05, 50.0));
+  const auto gait = read_result_rows(dir / "gait");
+  ASSERT_EQ(gait.size(), 2u);
+  EXPECT_EQ(gait[0].name, "gait optimum");
+  EXPECT_EQ(gait[0].ok_runs, 1u);
+  EXPECT_DOUBLE_EQ(*gait[0].positive_work_per_m_J_per_m, 56.9);
+  EXPECT_EQ(gait[1].name, "gait replay");
+  EXPECT_DOUBLE_EQ(*gait[1].slip_per_m_J_per_m, 0.05);
+
+  write(dir / "fit" / "fit.json", json::object());
+  write(dir / "fit" / "runs" / "source_narrowing_seed2" / "summary.json", summary("ok", 1.0, 4.0, 1.0));
+  write(dir / "fit" / "runs" / "source_narrowing_seed1" / "summary.json", summary("ok", 1.0, 6.0, 1.0));
+  write(dir / "fit" / "runs" / "fitted_sine_narrowing_offset0" / "summary.json", summary("ok", 1.0, 7.0, 1.0));
+  const auto fit = read_result_rows(dir / "fit");
+  ASSERT_EQ(fit.size(), 2u);
+  EXPECT_EQ(fit[0].name, "fit fitted_sine_narrowing");
+  EXPECT_EQ(fit[1].name, "fit source_narrowing");
+  EXPECT_EQ(fit[1].runs, 2u);
+  EXPECT_DOUBLE_EQ(*fit[1].slip_per_m_J_per_m, 5.0);
+}
+
 TEST(ResultTable, ADirectoryWithoutResultsOrWithABrokenFileIsANamedError) {
   const auto dir = scratch_dir("result_table");
   const auto expect_error = [](const std::filesystem::path& d, const std::string& names) {
