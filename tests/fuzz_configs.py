@@ -69,6 +69,49 @@ def short_plan(doc):
         doc["seeds"] = doc["seeds"][:2]
 
 
+def clamp(doc, key, most):
+    """doc[key] at most `most` where it is a number (absent: set), as short_config does."""
+    v = doc.get(key, math.inf) if isinstance(doc, dict) else None
+    if v is math.inf or (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > most):
+        doc[key] = most
+
+
+def short_tune(doc):
+    """A tuning job: its base and scenarios' configs short, at most two seeds, two
+    evaluations, a one-evaluation polish and a robustness stage of one fresh seed and no
+    finer step (a run of 0.05 s fails as stalled: the job then exits 3, no point succeeded)."""
+    if not isinstance(doc, dict):
+        return
+    short_plan(doc)
+    for scenario in doc.get("scenarios", []) if isinstance(doc.get("scenarios"), list) else []:
+        if isinstance(scenario, dict) and isinstance(scenario.get("set"), dict):
+            short_config(scenario["set"])
+    if isinstance(doc.setdefault("stop", {}), dict):
+        clamp(doc["stop"], "evaluations", 2)
+        doc["stop"].pop("time_s", None)
+    if isinstance(doc.get("polish"), dict):
+        clamp(doc["polish"], "evaluations", 1)
+    if isinstance(doc.get("robustness"), dict):
+        r = doc["robustness"]
+        if isinstance(r.get("seeds"), list):
+            r["seeds"] = r["seeds"][:1]
+        if r.get("finer_step") is True:
+            r["finer_step"] = False
+
+
+def short_gait(doc):
+    """A gait job: a few Ipopt iterations, one replayed period, at most two sweep speeds."""
+    if not isinstance(doc, dict):
+        return
+    if isinstance(doc.setdefault("ipopt", {}), dict):
+        clamp(doc["ipopt"], "max_iterations", 3)
+    if isinstance(doc.setdefault("replay", {}), dict):
+        clamp(doc["replay"], "periods", 1)
+    sweep = doc.get("sweep")
+    if isinstance(sweep, dict) and isinstance(sweep.get("speeds_mps"), list):
+        sweep["speeds_mps"] = sweep["speeds_mps"][:2]
+
+
 # ---- Kinds of job files ------------------------------------------------------------------
 
 class Kind:
@@ -90,13 +133,14 @@ def keys_within(*allowed):
 
 
 # The first kind that recognises a file takes it; a file no kind recognises, or of a kind
-# whose command the binary lacks, is skipped with a note. The optimiser issues' job kinds
-# are recognised by their directory or file name; their lines may need the job's own way
-# of running briefly (an evaluation budget) in `args` or `shorten`.
+# whose command the binary lacks, is skipped with a note. The optimisers' jobs are
+# recognised by their directory or file name (configs/tune/, configs/ci/tune_*.yaml).
+# fit-sine has no job file: its SOURCE is a config (simulated: a simulate kind's file).
 KINDS = [
-    Kind("tune", ["tune", "{job}", "--out", "{out}"], named("tune"), short_plan, None),
-    Kind("fit-sine", ["fit-sine", "{job}", "--out", "{out}"], named("fit"), short_plan, None),
-    Kind("gait", ["gait", "{job}", "--out", "{out}"], named("gait"), short_plan, None),
+    Kind("tune", ["tune", "{job}", "--no-plots", "--quiet", "--jobs", "1", "--out", "{out}"], named("tune"),
+         short_tune, "tune.json"),
+    Kind("gait", ["gait", "{job}", "--no-plots", "--quiet", "--out", "{out}"], named("gait"), short_gait,
+         "gait.json"),
     Kind("reproduce", ["reproduce", "{job}", "--no-plots", "--quiet", "--jobs", "1", "--out", "{out}"],
          keys_within("base", "seeds", "start_offset_m", "runs"), short_plan, "comparison.json"),
     Kind("simulate", ["simulate", "{job}", "--quiet", "--out", "{out}"],
