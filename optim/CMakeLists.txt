@@ -2,9 +2,11 @@
 # reproduction of the paper (reproduce.cc, which writes result files: wormtune_io).
 # SUNDIALS 6.4 (Debian); SUNDIALS::cvode and ::nvecserial alias the shared libraries.
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial)
+# Ceres 2.1 (Debian) for the sine fit; never with -march=native (see the top CMakeLists).
+find_package(Ceres 2.1 REQUIRED)
 
 file(GLOB optim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(wormtune_optim ${optim_sources})
 target_include_directories(wormtune_optim PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(wormtune_optim PUBLIC wormtune_core wormtune_io
-                      PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial)
+                      PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial Ceres::ceres)

@@ -1,0 +1,429 @@
+// The clipped-sine fit (sine_fit.h): starting values from the data, the Ceres problem in
+// centred time, the phase starts, the clip's test, the covariance.
+#include "optim/sine_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+#include <ceres/ceres.h>
+
+namespace wormtune {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+enum Shape { kA, kB, kC, kF };  // the shared parameter block: A, b, c, f
+
+double wrap(double phase) {  // to (-pi, pi]
+  const double w = phase - kTwoPi * std::floor(phase / kTwoPi);
+  return w > std::numbers::pi ? w - kTwoPi : w;
+}
+
+// The model in time centred on the trace (tc = t - t_mid, phase psi at t_mid), which keeps
+// f and the phase nearly uncorrelated; with clip, the exact min's active branch.
+template <typename T>
+T clipped_sine(const T* shape, const T& psi, double tc, bool clip) {
+  const T g = shape[kA] * sin(kTwoPi * shape[kF] * tc + psi) + shape[kB];
+  return (clip && shape[kC] < g) ? shape[kC] : g;
+}
+
+// Every residual of one trace in one block: one call per evaluation (no robust loss).
+struct TraceResidual {
+  TraceView trace;
+  double t_mid;
+  bool clip;
+  template <typename T>
+  bool operator()(const T* shape, const T* psi, T* r) const {
+    for (std::size_t i = 0; i < trace.t.size(); ++i)
+      r[i] = clipped_sine(shape, psi[0], trace.t[i] - t_mid, clip) - T(trace.F[i]);
+    return true;
+  }
+};
+
+// One sample's residual: a robust loss acts on each residual block, so one per sample.
+struct SampleResidual {
+  double tc, F;
+  bool clip;
+  template <typename T>
+  bool operator()(const T* shape, const T* psi, T* r) const {
+    r[0] = clipped_sine(shape, psi[0], tc, clip) - T(F);
+    return true;
+  }
+};
+
+double t_mid(const TraceView& trace) { return 0.5 * (trace.t.front() + trace.t.back()); }
+
+void check_options(const FitOptions& o) {
+  if (o.loss != "none" && o.loss != "huber" && o.loss != "cauchy")
+    throw FitInputError(FitInputError::Kind::bad_option, "unknown loss '" + o.loss + "' (none, huber or cauchy)");
+  if (o.loss != "none" && !(o.loss_scale_N > 0 && std::isfinite(o.loss_scale_N)))
+    throw FitInputError(FitInputError::Kind::bad_option, "the robust loss's scale must be a positive number of N");
+  if (o.phase_starts < 1) throw FitInputError(FitInputError::Kind::bad_option, "phase_starts must be at least 1");
+}
+
+ceres::LossFunction* make_loss(const FitOptions& o) {
+  if (o.loss == "huber") return new ceres::HuberLoss(o.loss_scale_N);
+  if (o.loss == "cauchy") return new ceres::CauchyLoss(o.loss_scale_N);
+  return nullptr;
+}
+
+// The parameters of a (pooled) solve: the shape block and a centred phase per trace.
+struct Parameters {
+  std::array<double, 4> shape{};
+  std::vector<double> psi;
+  bool clip = true;
+};
+
+struct Solved {
+  Parameters p;
+  double cost = 0;
+  int iterations = 0;
+  std::array<std::array<double, 4>, 4> cov_shape{};  // unscaled (J^T J)^-1 blocks
+  std::vector<std::array<double, 4>> cov_shape_psi;
+  std::vector<double> var_psi;
+  bool covariance_ok = false;
+};
+
+constexpr int kProbeIterations = 3;   // a phase start's trial: enough to find its basin
+constexpr int kFullIterations = 200;
+
+// The Ceres problem of `traces` from `start`, solved for at most `iterations`, then its
+// covariance if asked (covariance_ok says whether the data determine every parameter).
+Solved solve(std::span<const TraceView> traces, const Parameters& start, const FitOptions& options,
+             double f_start, int iterations, bool covariance) {
+  Solved out{start, 0, 0, {}, {}, {}, false};
+  Parameters& p = out.p;
+  ceres::Problem problem;
+  ceres::LossFunction* loss = make_loss(options);  // owned by the problem, shared by its blocks
+  for (std::size_t k = 0; k < traces.size(); ++k) {
+    const double mid = t_mid(traces[k]);
+    if (loss == nullptr) {
+      const auto n = static_cast<int>(traces[k].t.size());
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TraceResidual, ceres::DYNAMIC, 4, 1>(
+                                   new TraceResidual{traces[k], mid, p.clip}, n),
+                               nullptr, p.shape.data(), &p.psi[k]);
+    } else {
+      for (std::size_t i = 0; i < traces[k].t.size(); ++i)
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SampleResidual, 1, 4, 1>(
+                                     new SampleResidual{traces[k].t[i] - mid, traces[k].F[i], p.clip}),
+                                 loss, p.shape.data(), &p.psi[k]);
+    }
+  }
+  // A > 0 and f > 0, with f kept within an octave of the data's crossings.
+  problem.SetParameterLowerBound(p.shape.data(), kA, 0.0);
+  problem.SetParameterLowerBound(p.shape.data(), kF, 0.5 * f_start);
+  problem.SetParameterUpperBound(p.shape.data(), kF, 2.0 * f_start);
+  if (!p.clip) problem.SetManifold(p.shape.data(), new ceres::SubsetManifold(4, {kC}));
+
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.num_threads = 1;  // one thread: the same bits every time
+  so.max_num_iterations = iterations;
+  so.function_tolerance = 1e-14;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-13;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (!summary.IsSolutionUsable()) throw FitFailure("the sine fit failed: " + summary.message);
+  out.cost = summary.final_cost;
+  out.iterations = static_cast<int>(summary.iterations.size());
+  if (!covariance) return out;
+
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.num_threads = 1;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks{{p.shape.data(), p.shape.data()}};
+  for (const double& psi : p.psi) {
+    blocks.emplace_back(p.shape.data(), &psi);
+    blocks.emplace_back(&psi, &psi);
+  }
+  if (!cov.Compute(blocks, &problem)) return out;
+  out.covariance_ok = true;
+  cov.GetCovarianceBlock(p.shape.data(), p.shape.data(), out.cov_shape[0].data());
+  out.cov_shape_psi.resize(p.psi.size());
+  out.var_psi.resize(p.psi.size());
+  for (std::size_t k = 0; k < p.psi.size(); ++k) {
+    cov.GetCovarianceBlock(p.shape.data(), &p.psi[k], out.cov_shape_psi[k].data());
+    cov.GetCovarianceBlock(&p.psi[k], &p.psi[k], &out.var_psi[k]);
+  }
+  return out;
+}
+
+// Sum of squared exact residuals, and how many samples sit on the clip.
+struct Residuals {
+  double rss = 0;
+  long clipped = 0;
+};
+Residuals residuals(std::span<const TraceView> traces, const Parameters& p) {
+  Residuals r;
+  for (std::size_t k = 0; k < traces.size(); ++k) {
+    const double mid = t_mid(traces[k]);
+    for (std::size_t i = 0; i < traces[k].t.size(); ++i) {
+      const double tc = traces[k].t[i] - mid;
+      const double g = p.shape[kA] * std::sin(kTwoPi * p.shape[kF] * tc + p.psi[k]) + p.shape[kB];
+      if (p.clip && p.shape[kC] < g) ++r.clipped;
+      const double e = clipped_sine(p.shape.data(), p.psi[k], tc, p.clip) - traces[k].F[i];
+      r.rss += e * e;
+    }
+  }
+  return r;
+}
+
+void check_trace(const TraceView& trace) {
+  if (trace.t.size() != trace.F.size()) throw std::invalid_argument("fit_clipped_sine: t and F differ in length");
+  for (std::size_t i = 0; i < trace.t.size(); ++i) {
+    if (!std::isfinite(trace.t[i]) || !std::isfinite(trace.F[i])) {
+      std::ostringstream m;
+      m << "the force trace has a non-finite value (NaN or infinity) at sample " << i << ", t = " << trace.t[i]
+        << " s";
+      throw FitInputError(FitInputError::Kind::non_finite, m.str());
+    }
+  }
+  const auto [lo, hi] = std::minmax_element(trace.F.begin(), trace.F.end());
+  if (trace.F.empty() || *hi - *lo <= 1e-9 * std::max(1.0, std::abs(*hi)))
+    throw FitInputError(FitInputError::Kind::constant_force,
+                        "the force is constant over the window: there is no sine to fit");
+}
+
+// Upward crossings of `level` by the running median of 5 samples (which isolated outliers
+// do not move), with a hysteresis of a quarter of `amplitude` against noise, their times
+// interpolated; the frequency is their count over their span.
+double crossing_frequency(const TraceView& trace, double level, double amplitude) {
+  const std::size_t n = trace.F.size();
+  std::vector<double> smooth(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t lo = i < 2 ? 0 : i - 2, hi = std::min(n, i + 3);
+    std::array<double, 5> w{};
+    std::copy(trace.F.begin() + lo, trace.F.begin() + hi, w.begin());
+    std::nth_element(w.begin(), w.begin() + (hi - lo) / 2, w.begin() + (hi - lo));
+    smooth[i] = w[(hi - lo) / 2];
+  }
+  std::vector<double> up;
+  bool below = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (smooth[i] < level - 0.25 * amplitude) below = true;
+    if (below && smooth[i] > level + 0.25 * amplitude) {
+      std::size_t j = i;
+      while (j > 0 && smooth[j - 1] >= level) --j;
+      if (j > 0) {
+        const double w = (level - smooth[j - 1]) / (smooth[j] - smooth[j - 1]);
+        up.push_back(trace.t[j - 1] + w * (trace.t[j] - trace.t[j - 1]));
+      }
+      below = false;
+    }
+  }
+  if (up.size() < 3) {
+    std::ostringstream m;
+    m << "the window [" << trace.t.front() << ", " << trace.t.back() << "] s holds fewer than two periods of the force ("
+      << (up.empty() ? 0 : up.size() - 1) << " whole cycle" << (up.size() == 2 ? "" : "s")
+      << " between upward crossings of its median); fit a longer window";
+    throw FitInputError(FitInputError::Kind::short_window, m.str());
+  }
+  return static_cast<double>(up.size() - 1) / (up.back() - up.front());
+}
+
+// Starting values of one trace (its phase centred), from the sample distribution: for
+// g = A sin + b, the p-quantile is b - A cos(pi p) below the clip (p = 0.05: a few outliers do not move it), and the median is b
+// while less than half of the samples are clipped.
+struct Start {
+  Parameters p;
+  double f = 0;
+};
+Start start_values(const TraceView& trace) {
+  std::vector<double> sorted(trace.F.begin(), trace.F.end());
+  std::sort(sorted.begin(), sorted.end());
+  auto quantile = [&](double q) {
+    const double x = q * static_cast<double>(sorted.size() - 1);
+    const auto i = static_cast<std::size_t>(x);
+    return i + 1 < sorted.size() ? sorted[i] + (x - i) * (sorted[i + 1] - sorted[i]) : sorted.back();
+  };
+  const double b = quantile(0.5);
+  const double A = std::max((b - quantile(0.05)) / std::cos(std::numbers::pi * 0.05), 1e-6 * (sorted.back() - sorted.front()));
+  const double f = crossing_frequency(trace, b, A);
+  // The fundamental's phase: its projection on sin and cos (clipping the crests keeps it).
+  const double mid = t_mid(trace);
+  double s = 0, c = 0;
+  for (std::size_t i = 0; i < trace.t.size(); ++i) {
+    const double theta = kTwoPi * f * (trace.t[i] - mid);
+    s += (trace.F[i] - b) * std::sin(theta);
+    c += (trace.F[i] - b) * std::cos(theta);
+  }
+  return {Parameters{{A, b, sorted.back(), f}, {std::atan2(c, s)}, true}, f};
+}
+
+// The answer in the caller's terms: phases at t = 0 and standard errors, with
+// var(phi) = var(psi) + w^2 var(f) - 2 w cov(psi, f), w = 2 pi t_mid.
+SineFit make_fit(std::span<const TraceView> traces, const Solved& s) {
+  if (!s.covariance_ok)
+    throw FitFailure("the sine fit's covariance is singular: the data do not determine every parameter");
+  SineFit fit;
+  for (const TraceView& t : traces) fit.samples += static_cast<long>(t.t.size());
+  const Residuals r = residuals(traces, s.p);
+  double mean = 0, tss = 0;
+  for (const TraceView& t : traces)
+    for (double F : t.F) mean += F;
+  mean /= static_cast<double>(fit.samples);
+  for (const TraceView& t : traces)
+    for (double F : t.F) tss += (F - mean) * (F - mean);
+  const int p = 3 + (s.p.clip ? 1 : 0) + static_cast<int>(traces.size());
+  const double dof = static_cast<double>(std::max(1L, fit.samples - p));
+  const double sigma2 = 2.0 * s.cost / dof;
+  auto est = [&](int i) { return Estimate{s.p.shape[i], std::sqrt(std::max(0.0, sigma2 * s.cov_shape[i][i]))}; };
+  fit.A = est(kA);
+  fit.b = est(kB);
+  fit.f = est(kF);
+  fit.clip_active = s.p.clip;
+  fit.c = s.p.clip ? est(kC) : Estimate{fit.A.value + fit.b.value, 0.0};
+  for (std::size_t k = 0; k < traces.size(); ++k) {
+    const double w = kTwoPi * t_mid(traces[k]);
+    const double var = s.var_psi[k] + w * w * s.cov_shape[kF][kF] - 2.0 * w * s.cov_shape_psi[k][kF];
+    fit.phi.push_back({wrap(s.p.psi[k] - w * s.p.shape[kF]), std::sqrt(std::max(0.0, sigma2 * var))});
+  }
+  fit.clipped_samples = r.clipped;
+  fit.rmse_N = std::sqrt(r.rss / static_cast<double>(fit.samples));
+  fit.r2 = tss > 0 ? 1.0 - r.rss / tss : 0.0;
+  fit.cost = s.cost;
+  fit.iterations = s.iterations;
+  return fit;
+}
+
+// The clip stays when samples sit on it and it pays for its parameter (BIC).
+bool clip_pays(const Solved& clipped, const Solved& sine, long samples) {
+  const double n = static_cast<double>(samples);
+  return clipped.cost > 0 ? n * std::log(sine.cost / clipped.cost) > std::log(n) : sine.cost > 0;
+}
+
+Solved fit_one(const TraceView& trace, const FitOptions& options) {
+  check_options(options);
+  check_trace(trace);
+  const Start start = start_values(trace);
+  const std::span<const TraceView> one(&trace, 1);
+  if (options.loss != "none") {  // a robust loss far from the answer stalls: start at least squares'
+    FitOptions plain = options;
+    plain.loss = "none";
+    return solve(one, fit_one(trace, plain).p, options, start.f, kFullIterations, true);
+  }
+  // Each phase start gets a few iterations; the best one is solved to the end.
+  Solved probe;
+  for (int j = 0; j < options.phase_starts; ++j) {
+    Parameters p = start.p;
+    p.psi[0] += kTwoPi * j / options.phase_starts;
+    Solved s = solve(one, p, options, start.f, kProbeIterations, false);
+    if (j == 0 || s.cost < probe.cost) probe = std::move(s);
+  }
+  Solved best = solve(one, probe.p, options, start.f, kFullIterations, false);
+  const Residuals r = residuals(one, best.p);
+  const double rmse = std::sqrt(r.rss / static_cast<double>(trace.t.size()));
+  const auto& sh = best.p.shape;
+  if (r.clipped < 3 || sh[kC] > sh[kA] + sh[kB] - 3.0 * rmse) {  // is the clip worth having?
+    Parameters p = best.p;
+    p.clip = false;
+    Solved sine = solve(one, p, options, start.f, kFullIterations, false);
+    if (r.clipped < 3 || !clip_pays(best, sine, static_cast<long>(trace.t.size()))) best = std::move(sine);
+  }
+  Solved answer = solve(one, best.p, options, start.f, 0, true);  // the covariance at the answer
+  answer.iterations = best.iterations;
+  return answer;
+}
+
+}  // namespace
+
+const char* to_string(FitInputError::Kind kind) {
+  switch (kind) {
+    case FitInputError::Kind::short_window: return "short_window";
+    case FitInputError::Kind::constant_force: return "constant_force";
+    case FitInputError::Kind::non_finite: return "non_finite";
+    case FitInputError::Kind::missing_column: return "missing_column";
+    case FitInputError::Kind::not_a_run: return "not_a_run";
+    case FitInputError::Kind::bad_option: return "bad_option";
+  }
+  return "unknown";
+}
+
+double ClippedSine::operator()(double t) const {
+  const double g = A * std::sin(kTwoPi * f * t + phi) + b;
+  return clip_active ? std::min(c, g) : g;
+}
+
+ClippedSine SineFit::model(std::size_t trace) const {
+  return {A.value, b.value, c.value, f.value, phi.at(trace).value, clip_active};
+}
+
+double estimate_frequency(const TraceView& trace) {
+  check_trace(trace);
+  return start_values(trace).f;
+}
+
+SineFit fit_clipped_sine(std::span<const double> t, std::span<const double> F, const FitOptions& options) {
+  const TraceView trace{t, F};
+  return make_fit(std::span<const TraceView>(&trace, 1), fit_one(trace, options));
+}
+
+SineFit fit_clipped_sine_pooled(std::span<const TraceView> traces, const FitOptions& options) {
+  if (traces.empty()) throw std::invalid_argument("fit_clipped_sine_pooled: no traces");
+  std::vector<Solved> each;
+  for (const TraceView& trace : traces) each.push_back(fit_one(trace, options));
+  if (traces.size() == 1) return make_fit(traces, each[0]);
+  // Start from the median of the separate fits, each trace from its own phase.
+  Parameters p;
+  for (int i = 0; i < 4; ++i) {
+    std::vector<double> v;
+    for (const Solved& s : each) v.push_back(s.p.shape[i]);
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    p.shape[i] = v[v.size() / 2];
+  }
+  const auto clipped = std::count_if(each.begin(), each.end(), [](const Solved& s) { return s.p.clip; });
+  p.clip = 2 * clipped > static_cast<long>(each.size());
+  for (const Solved& s : each) p.psi.push_back(s.p.psi[0]);
+  return make_fit(traces, solve(traces, p, options, p.shape[kF], kFullIterations, true));
+}
+
+double exact_cost(const SineFit& fit, std::span<const TraceView> traces) {
+  double cost = 0;
+  for (std::size_t k = 0; k < traces.size(); ++k) {
+    const ClippedSine m = fit.model(k);
+    for (std::size_t i = 0; i < traces[k].t.size(); ++i) {
+      const double e = m(traces[k].t[i]) - traces[k].F[i];
+      cost += 0.5 * e * e;
+    }
+  }
+  return cost;
+}
+
+WaveEstimate waves_from_phases(std::span<const double> phases, int segments) {
+  WaveEstimate w;
+  if (phases.empty()) return w;
+  w.unwrapped.push_back(phases[0]);
+  for (std::size_t i = 1; i < phases.size(); ++i) w.unwrapped.push_back(w.unwrapped.back() + wrap(phases[i] - phases[i - 1]));
+  const double n = static_cast<double>(phases.size());
+  if (phases.size() < 2) return w;
+  double si = 0, sp = 0, sii = 0, sip = 0;
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    const double x = static_cast<double>(i + 1);
+    si += x;
+    sp += w.unwrapped[i];
+    sii += x * x;
+    sip += x * w.unwrapped[i];
+  }
+  const double slope = (n * sip - si * sp) / (n * sii - si * si);
+  w.waves = slope * segments / kTwoPi;
+  return w;
+}
+
+SineConfig fitted_sine_config(const SineFit& fit, double waves, const SineConfig& base) {
+  SineConfig s = base;
+  s.amplitude_N = fit.A.value;
+  s.offset_N = fit.b.value;
+  s.clip_N = fit.clip_active ? fit.c.value : fit.A.value + fit.b.value;
+  s.frequency_Hz = fit.f.value;
+  s.waves = waves;
+  if (!(s.clip_N > 0) || waves == 0)
+    throw FitFailure("the fitted sine cannot drive controller A: it needs a positive clip and a nonzero wave count");
+  return s;
+}
+
+}  // namespace wormtune
