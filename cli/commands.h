@@ -32,5 +32,6 @@ Command add_simulate_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_shc_analyze_command(CLI::App& app);
 Command add_reproduce_command(CLI::App& app);
+Command add_fit_sine_command(CLI::App& app);
 
 }  // namespace wormtune::cli

@@ -1,0 +1,44 @@
+// The `wormtune fit-sine` job: read or simulate the source, fit the clipped sine, write the
+// fit's files, close the loop. The CLI only parses options and prints.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "optim/sine_fit_report.h"
+#include "wormtune/config.h"
+
+namespace wormtune {
+
+struct FitSineJob {
+  std::filesystem::path source;         // a config file (simulated first) or a run directory
+  std::vector<std::string> overrides;   // --set, applied by load_config (config sources only)
+  std::vector<std::uint64_t> seeds;     // a config source's seeds; empty: its own seed
+  FitSineRequest request;
+  std::filesystem::path out;            // results/<name>
+  bool close_loop = true;
+  std::function<void(const std::string&)> progress;  // a line per simulation
+};
+
+struct FitSineOutcome {
+  SineFitReport report;
+  Config source;             // the (first seed's) source config
+  nlohmann::json loop;       // loop.json (null without close_loop)
+  int failed_runs = 0;       // runs of the loop whose status is not ok
+};
+
+// The default output directory of a source: results/fit_<the config's or directory's name>.
+std::filesystem::path default_fit_out(const std::filesystem::path& source);
+
+// Writes into job.out: fit.json, fit_trace.csv, fitted_sine.yaml and, closing the loop,
+// loop.json, loop.md and runs/<controller>_<pipe>[_seed<k>]/ (each as simulate writes it;
+// a config source's own runs are runs/source_<pipe>_seed<k>/, which the fit reads).
+// Throws FitInputError (bad input), ConfigError (a bad config or --set), FitFailure.
+FitSineOutcome run_fit_sine(const FitSineJob& job);
+
+}  // namespace wormtune
