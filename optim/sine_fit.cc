@@ -190,9 +190,9 @@ void check_trace(const TraceView& trace) {
 }
 
 // Upward crossings of `level` by the running median of 5 samples (which isolated outliers
-// do not move), with a hysteresis of a quarter of `amplitude` against noise, their times
-// interpolated; the frequency is their count over their span.
-double crossing_frequency(const TraceView& trace, double level, double amplitude) {
+// do not move), with a hysteresis of `band` against noise, their times interpolated; the
+// frequency is their count over their span.
+double crossing_frequency(const TraceView& trace, double level, double band) {
   const std::size_t n = trace.F.size();
   std::vector<double> smooth(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -205,8 +205,8 @@ double crossing_frequency(const TraceView& trace, double level, double amplitude
   std::vector<double> up;
   bool below = false;
   for (std::size_t i = 0; i < n; ++i) {
-    if (smooth[i] < level - 0.25 * amplitude) below = true;
-    if (below && smooth[i] > level + 0.25 * amplitude) {
+    if (smooth[i] < level - band) below = true;
+    if (below && smooth[i] > level + band) {
       std::size_t j = i;
       while (j > 0 && smooth[j - 1] >= level) --j;
       if (j > 0) {
@@ -220,7 +220,7 @@ double crossing_frequency(const TraceView& trace, double level, double amplitude
     std::ostringstream m;
     m << "the window [" << trace.t.front() << ", " << trace.t.back() << "] s holds fewer than two periods of the force ("
       << (up.empty() ? 0 : up.size() - 1) << " whole cycle" << (up.size() == 2 ? "" : "s")
-      << " between upward crossings of its median); fit a longer window";
+      << " between upward crossings of its mid level); fit a longer window";
     throw FitInputError(FitInputError::Kind::short_window, m.str());
   }
   return static_cast<double>(up.size() - 1) / (up.back() - up.front());
@@ -243,7 +243,11 @@ Start start_values(const TraceView& trace) {
   };
   const double b = quantile(0.5);
   const double A = std::max((b - quantile(0.05)) / std::cos(std::numbers::pi * 0.05), 1e-6 * (sorted.back() - sorted.front()));
-  const double f = crossing_frequency(trace, b, A);
+  // The crossings' level: midway between the 5% and 95% quantiles (the median sits high when
+  // much of a cycle is clipped), with an eighth of that range as the hysteresis (C's crests
+  // vary by a quarter of it).
+  const double q05 = quantile(0.05), q95 = quantile(0.95);
+  const double f = crossing_frequency(trace, 0.5 * (q05 + q95), 0.125 * (q95 - q05));
   // The fundamental's phase: its projection on sin and cos (clipping the crests keeps it).
   const double mid = t_mid(trace);
   double s = 0, c = 0;

@@ -95,7 +95,8 @@ struct SineFit {
 // FitFailure when the solver fails.
 SineFit fit_clipped_sine(std::span<const double> t, std::span<const double> F, const FitOptions& options);
 
-// The starting frequency of a fit (Hz): upward crossings of the median over their span.
+// The starting frequency of a fit (Hz): upward crossings of the mid level (halfway between
+// the 5% and 95% quantiles) over their span.
 // Throws FitInputError like the fit.
 double estimate_frequency(const TraceView& trace);
 

@@ -53,6 +53,16 @@ json to_json(const SineFit& f) {
           {"iterations", f.iterations}};
 }
 
+// A fit of one trace's segment; an error names them.
+SineFit fit_segment(const TraceView& v, const FitOptions& options, int segment, std::uint64_t seed) {
+  try {
+    return fit_clipped_sine(v.t, v.F, options);
+  } catch (const FitInputError& e) {
+    throw FitInputError(e.kind(), "segment " + std::to_string(segment) + ", seed " + std::to_string(seed) + ": " +
+                                      e.what());
+  }
+}
+
 }  // namespace
 
 SineFitReport fit_sine_report(std::span<const ForceTrace> traces, std::span<const std::uint64_t> seeds,
@@ -70,7 +80,8 @@ SineFitReport fit_sine_report(std::span<const ForceTrace> traces, std::span<cons
   }
   std::vector<TraceView> views;
   for (const ForceTrace& t : traces) views.push_back(t.window(request.segment, r.window[0], r.window[1]));
-  for (const TraceView& v : views) r.per_seed.push_back(fit_clipped_sine(v.t, v.F, request.fit));
+  for (std::size_t k = 0; k < views.size(); ++k)
+    r.per_seed.push_back(fit_segment(views[k], request.fit, request.segment, seeds[k]));
   r.pooled = fit_clipped_sine_pooled(views, request.fit);
   r.A = spread_of(r.per_seed, [](const SineFit& f) { return f.A.value; });
   r.b = spread_of(r.per_seed, [](const SineFit& f) { return f.b.value; });
@@ -83,7 +94,7 @@ SineFitReport fit_sine_report(std::span<const ForceTrace> traces, std::span<cons
   std::vector<double> phases;
   for (int i = 1; i <= traces[0].segments(); ++i) {
     const TraceView v = traces[0].window(i, r.window[0], r.window[1]);
-    SineFit fit = i == request.segment ? r.per_seed[0] : fit_clipped_sine(v.t, v.F, request.fit);
+    SineFit fit = i == request.segment ? r.per_seed[0] : fit_segment(v, request.fit, i, seeds[0]);
     phases.push_back(fit.phi[0].value);
     segment_fits.push_back(fit);
     r.segments.push_back({i, std::move(fit)});
