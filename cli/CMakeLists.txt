@@ -201,3 +201,52 @@ add_cli_test(bench_set ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-r
              " 6 +13 ")
 add_cli_test(bench_set_unknown_key ARGS bench --skip-reproduction --set sim.dt_maxx=1 EXIT 2
              STDERR "sim\\.dt_maxx" "did you mean 'sim\\.dt_max_s'")
+
+# fit-sine: controller A's own run fitted back to eq. 6 (the fit, the wave, the loop), then
+# the run directory it wrote fitted from its series.csv, and fitted_sine.yaml simulated;
+# each bad input with its named error and exit 2.
+add_cli_test(fit_sine_help ARGS fit-sine --help EXIT 0
+             STDOUT "min\\(c, A sin\\(2 pi f t \\+ phi\\) \\+ b\\)" "exactly" "run directory" "from the tail"
+                    "--window" "--seeds" "--all-segments" "--loss" "fit\\.json" "fitted_sine\\.yaml" "loop\\.md"
+                    "Exit codes")
+add_cli_test(fit_sine_sine_run CONFIG_YAML "sim: {duration_s: 8}"
+             ARGS fit-sine @CONFIG@ --no-plots --quiet --all-segments --out @WORK_DIR@/out EXIT 0
+             STDOUT "A +70\\.000 ± 0\\.000 N" "b +7\\.500 ± 0\\.000 N" "c +50\\.000 ± 0\\.000 N"
+                    "f +0\\.95000 ± 0\\.00000 Hz" "waves 2\\.000 .*toward the tail" "R\\^2 1\\.00000"
+                    "\n +12 +70\\.000 +7\\.500 +50\\.000")
+set_tests_properties(cli_fit_sine_sine_run PROPERTIES FIXTURES_SETUP fit_sine_run)
+set(fit_out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/fit_sine_sine_run/out)
+add_cli_test(fit_sine_run_directory ARGS fit-sine ${fit_out}/runs/source_straight_seed1 --no-plots --no-loop
+             --out @WORK_DIR@/out EXIT 0 STDOUT "A +70\\.000" "c +50\\.000" "samples")
+add_cli_test(fit_sine_fitted_yaml_runs ARGS simulate ${fit_out}/fitted_sine.yaml --quiet --out @WORK_DIR@/out
+             EXIT 0 STDOUT "status +ok")
+add_test(NAME cli_fit_sine_loop_md COMMAND ${CMAKE_COMMAND} -E cat ${fit_out}/loop.md)
+set_tests_properties(cli_fit_sine_run_directory cli_fit_sine_fitted_yaml_runs cli_fit_sine_loop_md
+                     PROPERTIES FIXTURES_REQUIRED fit_sine_run)
+# The source is controller A itself: the fitted sine is the same controller, run for run.
+set_tests_properties(cli_fit_sine_loop_md PROPERTIES PASS_REGULAR_EXPRESSION
+                     "speed after the ramp \\| mm/s \\| 160\\.0 \\(n=1\\) \\| 160\\.0 \\(n=1\\).*slip loss over the run \\| J \\| 1\\.3 \\(n=1\\) \\| 1\\.3 \\(n=1\\)")
+add_cli_test(fit_sine_not_a_run ARGS fit-sine @WORK_DIR@ --no-plots EXIT 2
+             STDERR "error \\(not_a_run\\): .* is not a run directory")
+add_cli_test(fit_sine_constant_force CONFIG_YAML "controller: {sine: {amplitude_N: 0}}\nsim: {duration_s: 5}"
+             ARGS fit-sine @CONFIG@ --no-plots --quiet --out @WORK_DIR@/out EXIT 2 STDERR "error \\(constant_force\\)")
+add_cli_test(fit_sine_short_window CONFIG_YAML "sim: {duration_s: 6}"
+             ARGS fit-sine @CONFIG@ --no-plots --quiet --window 3 4.5 --out @WORK_DIR@/out EXIT 2
+             STDERR "error \\(short_window\\): segment 6, seed 1: the window \\[3, 4\\.5\\] s holds fewer than two periods")
+add_cli_test(fit_sine_bad_segment CONFIG_YAML "sim: {duration_s: 6}"
+             ARGS fit-sine @CONFIG@ --no-plots --quiet --segment 13 --out @WORK_DIR@/out EXIT 2
+             STDERR "segment 13 is not one of the body's 1\\.\\.12")
+add_cli_test(fit_sine_bad_set CONFIG_YAML "seed: 2"
+             ARGS fit-sine @CONFIG@ --no-plots --set controller.sine.clip=3 --out @WORK_DIR@/out EXIT 2
+             STDERR "controller\\.sine\\.clip")
+add_cli_test(fit_sine_bad_window CONFIG_YAML "seed: 2"
+             ARGS fit-sine @CONFIG@ --no-plots --window 5 4 --out @WORK_DIR@/out EXIT 2 STDERR "T0 must be below T1")
+if(DEFINED matplotlib_missing AND matplotlib_missing EQUAL 0)
+  add_test(NAME plot_fit COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_fit.py ${fit_out})
+  set_tests_properties(plot_fit PROPERTIES FIXTURES_REQUIRED fit_sine_run FIXTURES_SETUP fit_plot
+                                           PASS_REGULAR_EXPRESSION "plot in .*: fit\\.png")
+  add_test(NAME plot_fit_png COMMAND ${CMAKE_COMMAND} -E md5sum ${fit_out}/fit.png)
+  set_tests_properties(plot_fit_png PROPERTIES FIXTURES_REQUIRED fit_plot)
+  add_test(NAME plot_fit_not_a_fit COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_fit.py ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(plot_fit_not_a_fit PROPERTIES PASS_REGULAR_EXPRESSION "not a wormtune fit-sine output")
+endif()

@@ -37,7 +37,7 @@ constexpr const char* kFooter =
 The min is treated exactly (each sample's residual is that of its active branch); when
 no sample is clipped, or the clip does not pay for its parameter (BIC), the clip is
 reported inactive. Starting values come from the data (f from the upward crossings of the
-median, A and b from the quantiles, c from the top, phi from the fundamental), with
+mid level, A and b from the quantiles, c from the top, phi from the fundamental), with
 --phase-starts starts; standard errors from ceres::Covariance scaled by the residual
 variance; R^2 and RMSE. Single-threaded: the same input gives the same bits.
 

@@ -117,7 +117,7 @@ std::string loop_markdown(const json& comparison) {
      << "`, mean ± sd over its seeds) and of controller A with the fitted parameters "
         "(`fitted_sine.yaml`, deterministic: one run), beside the paper's Table 3 values of C "
         "and of the A fitted to it, in the pipe where the paper measured each. The runs' "
-        "directories are under `loop/`.\n\n"
+        "directories are under `runs/`.\n\n"
      << "| pipe | quantity | unit | source | fitted sine | paper C | paper A |\n"
      << "| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& [pipe, controllers] : comparison.at("pipes").items()) {
