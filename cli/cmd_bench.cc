@@ -11,8 +11,10 @@
 
 #include "commands.h"
 #include "optim/reproduce.h"
+#include "optim/sine_fit.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/pipe.h"
+#include "wormtune/rng.h"
 #include "wormtune/simulate.h"
 
 namespace wormtune::cli {
@@ -92,6 +94,30 @@ void time_reproduction() {
   }
 }
 
+// The sine fit (fit-sine) of a 10 s trace at 1 ms: eq. 6's clipped sine with 2 N of noise,
+// fitted from its data with the default phase starts and the covariance.
+void time_sine_fit(int repeats) {
+  const ClippedSine truth{70.0, 7.5, 50.0, 0.95, 0.3, true};
+  Rng rng(1, 1000);
+  std::vector<double> t, F;
+  for (int k = 0; k < 10000; ++k) {
+    t.push_back(2.0 + k * 1e-3);
+    F.push_back(truth(t.back()) + 2.0 * rng.normal());
+  }
+  std::vector<double> walls;
+  SineFit fit;
+  for (int r = 0; r < std::max(repeats, 5); ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    fit = fit_clipped_sine(t, F, {});
+    walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(walls.begin(), walls.end());
+  std::cout << "\nsine fit (fit-sine): a 10 s trace at 1 ms (10000 samples), " << FitOptions{}.phase_starts
+            << " phase starts and the covariance, median of " << walls.size() << "\n  "
+            << std::setprecision(1) << walls[walls.size() / 2] * 1e3 << " ms (goal < 20 ms); A = " << std::setprecision(2)
+            << fit.A.value << " ± " << fit.A.se << " N of 70\n";
+}
+
 int run_bench(const BenchArgs& args) {
   std::cout << std::fixed;
   const Config paper = scaled_setup(12, 14.0, args.overrides);  // a bad --set stops here
@@ -117,6 +143,7 @@ int run_bench(const BenchArgs& args) {
               << std::setprecision(3) << per_step / n << std::setw(14) << std::setprecision(2) << s.newton_per_step
               << std::setw(13) << s.passes_per_step << "  " << s.status << "\n";
   }
+  time_sine_fit(args.repeats);
   if (!args.skip_reproduction) time_reproduction();
   return kExitOk;
 }
@@ -148,7 +175,8 @@ Command add_bench_command(CLI::App& app) {
       "stretch that pipe with the body. Cost per step should grow linearly with the number\n"
       "of segments: us/step/segment should stay flat. Newton iterations and active-set\n"
       "passes per step are the same on every run: where the speed of the machine drifts,\n"
-      "compare them. Last, the whole default reproduction (wormtune reproduce, without\n"
+      "compare them. Then the sine fit of fit-sine on a 10 s trace at 1 ms (goal < 20 ms).\n"
+      "Last, the whole default reproduction (wormtune reproduce, without\n"
       "plots) on 1 and on all cores (its own plan: --set does not apply to it).\n\n"
       "A faster setting for an optimiser is a longer control period with a step to match:\n"
       "  wormtune bench --set sim.control_dt_s=0.004 --set sim.dt_max_s=0.004 \\\n"
