@@ -192,7 +192,7 @@ endif()
 # paper case always runs its whole trial, about a tenth of a second).
 add_cli_test(bench_small ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction EXIT 0
              STDOUT "paper setup: 12 segments" "Newton iterations and [0-9.]+ active-set passes per step"
-             "newton/step +passes/step" " 6 +50 ")
+             "newton/step +passes/step" " 6 +50 " "sine fit .*10000 samples.*ms wall, [0-9.]+ ms CPU .*A = 70\\.[01]")
 # --set reaches every case: a 4 ms period takes a quarter of the paper trial's 1 ms steps
 # (9.5 s until the head leaves the pipe), and the scaling case 0.05 s / 4 ms = 13 steps.
 add_cli_test(bench_set ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction

@@ -1,6 +1,7 @@
 // wormtune bench: how fast the core runs, on the paper's setup and as the body grows.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <thread>
 #include <iomanip>
@@ -104,17 +105,21 @@ void time_sine_fit(int repeats) {
     t.push_back(2.0 + k * 1e-3);
     F.push_back(truth(t.back()) + 2.0 * rng.normal());
   }
-  std::vector<double> walls;
+  std::vector<double> walls, cpus;  // the CPU time too: on a shared machine the wall time drifts
   SineFit fit;
   for (int r = 0; r < std::max(repeats, 5); ++r) {
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     fit = fit_clipped_sine(t, F, {});
+    cpus.push_back(static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
     walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   std::sort(walls.begin(), walls.end());
+  std::sort(cpus.begin(), cpus.end());
   std::cout << "\nsine fit (fit-sine): a 10 s trace at 1 ms (10000 samples), " << FitOptions{}.phase_starts
             << " phase starts and the covariance, median of " << walls.size() << "\n  "
-            << std::setprecision(1) << walls[walls.size() / 2] * 1e3 << " ms (goal < 20 ms); A = " << std::setprecision(2)
+            << std::setprecision(1) << walls[walls.size() / 2] * 1e3 << " ms wall, " << cpus[cpus.size() / 2] * 1e3
+            << " ms CPU (goal < 20 ms); A = " << std::setprecision(2)
             << fit.A.value << " ± " << fit.A.se << " N of 70\n";
 }
 
