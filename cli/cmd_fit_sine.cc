@@ -85,7 +85,7 @@ std::string pm(const Estimate& e, int digits) {
 
 std::string spread(const Spread& s, int digits) {
   std::ostringstream o;
-  o << std::fixed << std::setprecision(digits) << "sd " << s.sd << " [" << s.min << ", " << s.max << "]";
+  o << std::fixed << std::setprecision(digits) << "mean " << s.mean << " sd " << s.sd << " [" << s.min << ", " << s.max << "]";
   return o.str();
 }
 
