@@ -14,7 +14,8 @@ namespace wormtune {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-enum Shape { kA, kB, kC, kF };  // the shared parameter block: A, b, c, f
+enum Shape { kA, kB, kC };  // the shared parameter block: A, b, c
+enum Rate { kF, kPsi };    // each trace's block: f and its centred phase
 
 double wrap(double phase) {  // to (-pi, pi]
   const double w = phase - kTwoPi * std::floor(phase / kTwoPi);
@@ -24,8 +25,8 @@ double wrap(double phase) {  // to (-pi, pi]
 // The model in time centred on the trace (tc = t - t_mid, phase psi at t_mid), which keeps
 // f and the phase nearly uncorrelated; with clip, the exact min's active branch.
 template <typename T>
-T clipped_sine(const T* shape, const T& psi, double tc, bool clip) {
-  const T g = shape[kA] * sin(kTwoPi * shape[kF] * tc + psi) + shape[kB];
+T clipped_sine(const T* shape, const T* rate, double tc, bool clip) {
+  const T g = shape[kA] * sin(kTwoPi * rate[kF] * tc + rate[kPsi]) + shape[kB];
   return (clip && shape[kC] < g) ? shape[kC] : g;
 }
 
@@ -38,9 +39,9 @@ struct TraceResidual {
   double t_mid;
   bool clip;
   template <typename T>
-  bool operator()(const T* shape, const T* psi, T* r) const {
+  bool operator()(const T* shape, const T* rate, T* r) const {
     for (std::size_t i = 0; i < trace.t.size(); ++i)
-      r[i] = clipped_sine(shape, psi[0], trace.t[i] - t_mid, clip) - T(trace.F[i]);
+      r[i] = clipped_sine(shape, rate, trace.t[i] - t_mid, clip) - T(trace.F[i]);
     return true;
   }
 };
@@ -50,8 +51,8 @@ struct SampleResidual {
   double tc, F;
   bool clip;
   template <typename T>
-  bool operator()(const T* shape, const T* psi, T* r) const {
-    r[0] = clipped_sine(shape, psi[0], tc, clip) - T(F);
+  bool operator()(const T* shape, const T* rate, T* r) const {
+    r[0] = clipped_sine(shape, rate, tc, clip) - T(F);
     return true;
   }
 };
@@ -72,10 +73,12 @@ ceres::LossFunction* make_loss(const FitOptions& o) {
   return nullptr;
 }
 
-// The parameters of a (pooled) solve: the shape block and a centred phase per trace.
+// The parameters of a (pooled) solve: the shared shape block, and each trace's rate block
+// (its frequency and centred phase: seeds of an SHC controller run at their own rates,
+// and a shared f would make their phases drift apart and shrink the common amplitude).
 struct Parameters {
-  std::array<double, 4> shape{};
-  std::vector<double> psi;
+  std::array<double, 3> shape{};
+  std::vector<std::array<double, 2>> rate;
   bool clip = true;
 };
 
@@ -83,9 +86,8 @@ struct Solved {
   Parameters p;
   double cost = 0;
   int iterations = 0;
-  std::array<std::array<double, 4>, 4> cov_shape{};  // unscaled (J^T J)^-1 blocks
-  std::vector<std::array<double, 4>> cov_shape_psi;
-  std::vector<double> var_psi;
+  std::array<double, 9> cov_shape{};          // unscaled (J^T J)^-1 blocks, row-major
+  std::vector<std::array<double, 4>> cov_rate;  // each trace's 2 x 2
   bool covariance_ok = false;
 };
 
@@ -95,8 +97,8 @@ constexpr int kFullIterations = 200;
 // The Ceres problem of `traces` from `start`, solved for at most `iterations`, then its
 // covariance if asked (covariance_ok says whether the data determine every parameter).
 Solved solve(std::span<const TraceView> traces, const Parameters& start, const FitOptions& options,
-             double f_start, int iterations, bool covariance) {
-  Solved out{start, 0, 0, {}, {}, {}, false};
+             int iterations, bool covariance) {
+  Solved out{start, 0, 0, {}, {}, false};
   Parameters& p = out.p;
   ceres::Problem problem;
   ceres::LossFunction* loss = make_loss(options);  // owned by the problem, shared by its blocks
@@ -106,22 +108,22 @@ Solved solve(std::span<const TraceView> traces, const Parameters& start, const F
       for (std::size_t first = 0; first < traces[k].t.size(); first += kChunk) {
         const std::size_t n = std::min(kChunk, traces[k].t.size() - first);
         const TraceView chunk{traces[k].t.subspan(first, n), traces[k].F.subspan(first, n)};
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TraceResidual, ceres::DYNAMIC, 4, 1>(
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TraceResidual, ceres::DYNAMIC, 3, 2>(
                                      new TraceResidual{chunk, mid, p.clip}, static_cast<int>(n)),
-                                 nullptr, p.shape.data(), &p.psi[k]);
+                                 nullptr, p.shape.data(), p.rate[k].data());
       }
     } else {
       for (std::size_t i = 0; i < traces[k].t.size(); ++i)
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SampleResidual, 1, 4, 1>(
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SampleResidual, 1, 3, 2>(
                                      new SampleResidual{traces[k].t[i] - mid, traces[k].F[i], p.clip}),
-                                 loss, p.shape.data(), &p.psi[k]);
+                                 loss, p.shape.data(), p.rate[k].data());
     }
+    // f > 0, kept within an octave of where it starts (the data's crossings).
+    problem.SetParameterLowerBound(p.rate[k].data(), kF, 0.5 * start.rate[k][kF]);
+    problem.SetParameterUpperBound(p.rate[k].data(), kF, 2.0 * start.rate[k][kF]);
   }
-  // A > 0 and f > 0, with f kept within an octave of the data's crossings.
-  problem.SetParameterLowerBound(p.shape.data(), kA, 0.0);
-  problem.SetParameterLowerBound(p.shape.data(), kF, 0.5 * f_start);
-  problem.SetParameterUpperBound(p.shape.data(), kF, 2.0 * f_start);
-  if (!p.clip) problem.SetManifold(p.shape.data(), new ceres::SubsetManifold(4, {kC}));
+  problem.SetParameterLowerBound(p.shape.data(), kA, 0.0);  // A > 0
+  if (!p.clip) problem.SetManifold(p.shape.data(), new ceres::SubsetManifold(3, {kC}));
 
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
@@ -143,19 +145,13 @@ Solved solve(std::span<const TraceView> traces, const Parameters& start, const F
   co.num_threads = 1;
   ceres::Covariance cov(co);
   std::vector<std::pair<const double*, const double*>> blocks{{p.shape.data(), p.shape.data()}};
-  for (const double& psi : p.psi) {
-    blocks.emplace_back(p.shape.data(), &psi);
-    blocks.emplace_back(&psi, &psi);
-  }
+  for (const auto& rate : p.rate) blocks.emplace_back(rate.data(), rate.data());
   if (!cov.Compute(blocks, &problem)) return out;
   out.covariance_ok = true;
-  cov.GetCovarianceBlock(p.shape.data(), p.shape.data(), out.cov_shape[0].data());
-  out.cov_shape_psi.resize(p.psi.size());
-  out.var_psi.resize(p.psi.size());
-  for (std::size_t k = 0; k < p.psi.size(); ++k) {
-    cov.GetCovarianceBlock(p.shape.data(), &p.psi[k], out.cov_shape_psi[k].data());
-    cov.GetCovarianceBlock(&p.psi[k], &p.psi[k], &out.var_psi[k]);
-  }
+  cov.GetCovarianceBlock(p.shape.data(), p.shape.data(), out.cov_shape.data());
+  out.cov_rate.resize(p.rate.size());
+  for (std::size_t k = 0; k < p.rate.size(); ++k)
+    cov.GetCovarianceBlock(p.rate[k].data(), p.rate[k].data(), out.cov_rate[k].data());
   return out;
 }
 
@@ -170,9 +166,9 @@ Residuals residuals(std::span<const TraceView> traces, const Parameters& p) {
     const double mid = t_mid(traces[k]);
     for (std::size_t i = 0; i < traces[k].t.size(); ++i) {
       const double tc = traces[k].t[i] - mid;
-      const double g = p.shape[kA] * std::sin(kTwoPi * p.shape[kF] * tc + p.psi[k]) + p.shape[kB];
+      const double g = p.shape[kA] * std::sin(kTwoPi * p.rate[k][kF] * tc + p.rate[k][kPsi]) + p.shape[kB];
       if (p.clip && p.shape[kC] < g) ++r.clipped;
-      const double e = clipped_sine(p.shape.data(), p.psi[k], tc, p.clip) - traces[k].F[i];
+      const double e = clipped_sine(p.shape.data(), p.rate[k].data(), tc, p.clip) - traces[k].F[i];
       r.rss += e * e;
     }
   }
@@ -262,11 +258,12 @@ Start start_values(const TraceView& trace) {
     s += (trace.F[i] - b) * std::sin(theta);
     c += (trace.F[i] - b) * std::cos(theta);
   }
-  return {Parameters{{A, b, sorted.back(), f}, {std::atan2(c, s)}, true}, f};
+  return {Parameters{{A, b, sorted.back()}, {{f, std::atan2(c, s)}}, true}, f};
 }
 
 // The answer in the caller's terms: phases at t = 0 and standard errors, with
-// var(phi) = var(psi) + w^2 var(f) - 2 w cov(psi, f), w = 2 pi t_mid.
+// var(phi) = var(psi) + w^2 var(f) - 2 w cov(psi, f), w = 2 pi t_mid; f is the traces'
+// mean, its standard error sqrt(sum var(f_k)) / K (their covariances left out).
 SineFit make_fit(std::span<const TraceView> traces, const Solved& s) {
   if (!s.covariance_ok)
     throw FitFailure("the sine fit's covariance is singular: the data do not determine every parameter");
@@ -279,20 +276,26 @@ SineFit make_fit(std::span<const TraceView> traces, const Solved& s) {
   mean /= static_cast<double>(fit.samples);
   for (const TraceView& t : traces)
     for (double F : t.F) tss += (F - mean) * (F - mean);
-  const int p = 3 + (s.p.clip ? 1 : 0) + static_cast<int>(traces.size());
+  const double K = static_cast<double>(traces.size());
+  const int p = 2 + (s.p.clip ? 1 : 0) + 2 * static_cast<int>(traces.size());
   const double dof = static_cast<double>(std::max(1L, fit.samples - p));
   const double sigma2 = 2.0 * s.cost / dof;
-  auto est = [&](int i) { return Estimate{s.p.shape[i], std::sqrt(std::max(0.0, sigma2 * s.cov_shape[i][i]))}; };
-  fit.A = est(kA);
-  fit.b = est(kB);
-  fit.f = est(kF);
+  auto se = [&](double var) { return std::sqrt(std::max(0.0, sigma2 * var)); };
+  fit.A = {s.p.shape[kA], se(s.cov_shape[4 * kA])};
+  fit.b = {s.p.shape[kB], se(s.cov_shape[4 * kB])};
   fit.clip_active = s.p.clip;
-  fit.c = s.p.clip ? est(kC) : Estimate{fit.A.value + fit.b.value, 0.0};
+  fit.c = s.p.clip ? Estimate{s.p.shape[kC], se(s.cov_shape[4 * kC])} : Estimate{fit.A.value + fit.b.value, 0.0};
+  double var_f_sum = 0;
   for (std::size_t k = 0; k < traces.size(); ++k) {
     const double w = kTwoPi * t_mid(traces[k]);
-    const double var = s.var_psi[k] + w * w * s.cov_shape[kF][kF] - 2.0 * w * s.cov_shape_psi[k][kF];
-    fit.phi.push_back({wrap(s.p.psi[k] - w * s.p.shape[kF]), std::sqrt(std::max(0.0, sigma2 * var))});
+    const auto& [f, psi] = s.p.rate[k];
+    const auto& cov = s.cov_rate[k];  // [var f, cov, cov, var psi]
+    fit.f_trace.push_back({f, se(cov[0])});
+    fit.phi.push_back({wrap(psi - w * f), se(cov[3] + w * w * cov[0] - 2.0 * w * cov[1])});
+    fit.f.value += f / K;
+    var_f_sum += cov[0];
   }
+  fit.f.se = se(var_f_sum) / K;
   fit.clipped_samples = r.clipped;
   fit.rmse_N = std::sqrt(r.rss / static_cast<double>(fit.samples));
   fit.r2 = tss > 0 ? 1.0 - r.rss / tss : 0.0;
@@ -315,27 +318,27 @@ Solved fit_one(const TraceView& trace, const FitOptions& options) {
   if (options.loss != "none") {  // a robust loss far from the answer stalls: start at least squares'
     FitOptions plain = options;
     plain.loss = "none";
-    return solve(one, fit_one(trace, plain).p, options, start.f, kFullIterations, true);
+    return solve(one, fit_one(trace, plain).p, options, kFullIterations, true);
   }
   // Each phase start gets a few iterations; the best one is solved to the end.
   Solved probe;
   for (int j = 0; j < options.phase_starts; ++j) {
     Parameters p = start.p;
-    p.psi[0] += kTwoPi * j / options.phase_starts;
-    Solved s = solve(one, p, options, start.f, kProbeIterations, false);
+    p.rate[0][kPsi] += kTwoPi * j / options.phase_starts;
+    Solved s = solve(one, p, options, kProbeIterations, false);
     if (j == 0 || s.cost < probe.cost) probe = std::move(s);
   }
-  Solved best = solve(one, probe.p, options, start.f, kFullIterations, false);
+  Solved best = solve(one, probe.p, options, kFullIterations, false);
   const Residuals r = residuals(one, best.p);
   const double rmse = std::sqrt(r.rss / static_cast<double>(trace.t.size()));
   const auto& sh = best.p.shape;
   if (r.clipped < 3 || sh[kC] > sh[kA] + sh[kB] - 3.0 * rmse) {  // is the clip worth having?
     Parameters p = best.p;
     p.clip = false;
-    Solved sine = solve(one, p, options, start.f, kFullIterations, false);
+    Solved sine = solve(one, p, options, kFullIterations, false);
     if (r.clipped < 3 || !clip_pays(best, sine, static_cast<long>(trace.t.size()))) best = std::move(sine);
   }
-  Solved answer = solve(one, best.p, options, start.f, 0, true);  // the covariance at the answer
+  Solved answer = solve(one, best.p, options, 0, true);  // the covariance at the answer
   answer.iterations = best.iterations;
   return answer;
 }
@@ -360,7 +363,7 @@ double ClippedSine::operator()(double t) const {
 }
 
 ClippedSine SineFit::model(std::size_t trace) const {
-  return {A.value, b.value, c.value, f.value, phi.at(trace).value, clip_active};
+  return {A.value, b.value, c.value, f_trace.at(trace).value, phi.at(trace).value, clip_active};
 }
 
 double estimate_frequency(const TraceView& trace) {
@@ -378,9 +381,9 @@ SineFit fit_clipped_sine_pooled(std::span<const TraceView> traces, const FitOpti
   std::vector<Solved> each;
   for (const TraceView& trace : traces) each.push_back(fit_one(trace, options));
   if (traces.size() == 1) return make_fit(traces, each[0]);
-  // Start from the median of the separate fits, each trace from its own phase.
+  // Start from the median of the separate fits' shapes, each trace from its own rate.
   Parameters p;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < 3; ++i) {
     std::vector<double> v;
     for (const Solved& s : each) v.push_back(s.p.shape[i]);
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -388,8 +391,8 @@ SineFit fit_clipped_sine_pooled(std::span<const TraceView> traces, const FitOpti
   }
   const auto clipped = std::count_if(each.begin(), each.end(), [](const Solved& s) { return s.p.clip; });
   p.clip = 2 * clipped > static_cast<long>(each.size());
-  for (const Solved& s : each) p.psi.push_back(s.p.psi[0]);
-  return make_fit(traces, solve(traces, p, options, p.shape[kF], kFullIterations, true));
+  for (const Solved& s : each) p.rate.push_back(s.p.rate[0]);
+  return make_fit(traces, solve(traces, p, options, kFullIterations, true));
 }
 
 double exact_cost(const SineFit& fit, std::span<const TraceView> traces) {

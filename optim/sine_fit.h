@@ -4,7 +4,9 @@
 //
 // the clipped sine of eq. 6 (Daltorio et al. 2013, section 5.1: the paper fitted it to
 // controller C's 6th-segment force). Several traces (seeds, or segments) can be pooled:
-// they share A, b, c and f, and each has its own phase.
+// they share the waveform A, b, c, and each has its own frequency and phase (an SHC
+// controller's seeds run at rates a few percent apart; one shared f would let their
+// phases drift apart over the window and shrink the common amplitude).
 //
 // The min is treated EXACTLY: each sample's residual is that of its active branch,
 // min(c, g) - F with g = A sin(.) + b, so the clip's Jacobian column is 1 on the clipped
@@ -73,7 +75,9 @@ struct Estimate {
 };
 
 struct SineFit {
-  Estimate A, b, c, f;           // c is A + b (the sine's top, no clip) when !clip_active
+  Estimate A, b, c;              // c is A + b (the sine's top, no clip) when !clip_active
+  Estimate f;                    // the traces' mean frequency
+  std::vector<Estimate> f_trace; // one per trace
   std::vector<Estimate> phi;     // one per trace, at t = 0, wrapped to (-pi, pi]
   bool clip_active = true;
   long samples = 0;
@@ -100,8 +104,8 @@ SineFit fit_clipped_sine(std::span<const double> t, std::span<const double> F, c
 // Throws FitInputError like the fit.
 double estimate_frequency(const TraceView& trace);
 
-// Fits the traces together (shared A, b, c, f; a phase each), starting from the median of
-// their separate fits. One trace gives fit_clipped_sine's answer.
+// Fits the traces together (shared A, b, c; a frequency and a phase each), starting from
+// the median of their separate fits. One trace gives fit_clipped_sine's answer.
 SineFit fit_clipped_sine_pooled(std::span<const TraceView> traces, const FitOptions& options);
 
 // The exact model's cost 1/2 sum (min(c, A sin + b) - F)^2 over the traces, for checking.

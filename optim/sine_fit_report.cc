@@ -36,13 +36,15 @@ json to_json(const Spread& s) { return {{"mean", s.mean}, {"sd", s.sd}, {"min", 
 
 // One fit's estimates; with its phases (one per trace) when asked.
 json to_json(const SineFit& f) {
-  json phases = json::array();
+  json phases = json::array(), rates = json::array();
   for (const Estimate& p : f.phi) phases.push_back(to_json(p));
+  for (const Estimate& r : f.f_trace) rates.push_back(to_json(r));
   return {{"A_N", to_json(f.A)},
           {"b_N", to_json(f.b)},
           {"c_N", f.clip_active ? to_json(f.c) : json()},
           {"clip_active", f.clip_active},
           {"f_Hz", to_json(f.f)},
+          {"f_per_trace_Hz", rates},
           {"phi_rad", phases},
           {"b_over_A", f.b_over_A()},
           {"c_over_A", f.clip_active ? json(f.c_over_A()) : json()},

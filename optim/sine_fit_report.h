@@ -39,7 +39,7 @@ struct SineFitReport {
   int segment = 6;
   std::array<double, 2> window{};           // s, common to every trace
   std::vector<std::uint64_t> seeds;         // one per trace
-  SineFit pooled;                           // the segment over every trace: shared A, b, c, f
+  SineFit pooled;                           // the segment over every trace: shared A, b, c
   std::vector<SineFit> per_seed;            // each trace's own fit
   Spread A, b, c, f, b_over_A, c_over_A;    // over per_seed
   std::vector<SegmentFit> segments;         // every segment of the first trace

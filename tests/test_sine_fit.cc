@@ -156,16 +156,22 @@ TEST(SineFit, ARobustLossIgnoresOutliers) {
   EXPECT_NEAR(huber.c.value, kPaper.c, 0.3);
 }
 
-TEST(SineFit, PoolsTracesWithTheirOwnPhases) {
+// Pooled traces share the waveform and keep their own rates: one at 0.9 Hz beside one at
+// 0.95 Hz does not shrink the common amplitude.
+TEST(SineFit, PoolsTracesWithTheirOwnFrequenciesAndPhases) {
   Rng rng(13, 105);
   ClippedSine other = kPaper;
   other.phi = -2.0;
+  other.f = 0.9;
   const Synthetic s1 = sample(kPaper, 2, 10, 2e-3, 2.0, &rng), s2 = sample(other, 2, 10, 2e-3, 2.0, &rng);
   const TraceView traces[] = {s1.view(), s2.view()};
   const SineFit fit = fit_clipped_sine_pooled(traces, {});
   ASSERT_EQ(fit.phi.size(), 2u);
   EXPECT_NEAR(fit.phi[0].value, 0.3, 5 * fit.phi[0].se);
   EXPECT_NEAR(fit.phi[1].value, -2.0, 5 * fit.phi[1].se);
+  EXPECT_NEAR(fit.f_trace[0].value, 0.95, 5 * fit.f_trace[0].se);
+  EXPECT_NEAR(fit.f_trace[1].value, 0.9, 5 * fit.f_trace[1].se);
+  EXPECT_NEAR(fit.f.value, 0.925, 5 * fit.f.se);
   EXPECT_NEAR(fit.A.value, 70, 5 * fit.A.se);
   EXPECT_NEAR(fit.c.value, 50, 5 * fit.c.se);
   const SineFit one = fit_clipped_sine(s1.t, s1.F, {});
