@@ -122,7 +122,7 @@ int run_fit_sine(const FitSineArgs& args) {
   for (int s = 1; s <= args.seeds; ++s) job.seeds.push_back(static_cast<std::uint64_t>(s));
   job.request.segment = args.segment;
   if (!args.window.empty()) job.request.window = std::array<double, 2>{args.window[0], args.window[1]};
-  job.request.fit = {args.loss, args.loss_scale, args.phase_starts};
+  job.request.fit = {.loss = args.loss, .loss_scale_N = args.loss_scale, .phase_starts = args.phase_starts};
   job.out = args.out.empty() ? default_fit_out(args.source) : std::filesystem::path(args.out);
   job.close_loop = !args.no_loop;
   if (!args.quiet) job.progress = [](const std::string& line) { std::cerr << line << "\n"; };

@@ -65,6 +65,8 @@ void check_options(const FitOptions& o) {
   if (o.loss != "none" && !(o.loss_scale_N > 0 && std::isfinite(o.loss_scale_N)))
     throw FitInputError(FitInputError::Kind::bad_option, "the robust loss's scale must be a positive number of N");
   if (o.phase_starts < 1) throw FitInputError(FitInputError::Kind::bad_option, "phase_starts must be at least 1");
+  if (!(o.frequency_start_Hz >= 0 && std::isfinite(o.frequency_start_Hz)))
+    throw FitInputError(FitInputError::Kind::bad_option, "the starting frequency must be >= 0 Hz (0: from the data)");
 }
 
 ceres::LossFunction* make_loss(const FitOptions& o) {
@@ -235,7 +237,7 @@ struct Start {
   Parameters p;
   double f = 0;
 };
-Start start_values(const TraceView& trace) {
+Start start_values(const TraceView& trace, double frequency_start) {
   std::vector<double> sorted(trace.F.begin(), trace.F.end());
   std::sort(sorted.begin(), sorted.end());
   auto quantile = [&](double q) {
@@ -249,7 +251,14 @@ Start start_values(const TraceView& trace) {
   // much of a cycle is clipped), with an eighth of that range as the hysteresis (C's crests
   // vary by a quarter of it).
   const double q05 = quantile(0.05), q95 = quantile(0.95);
-  const double f = crossing_frequency(trace, 0.5 * (q05 + q95), 0.125 * (q95 - q05));
+  const double f =
+      frequency_start > 0 ? frequency_start : crossing_frequency(trace, 0.5 * (q05 + q95), 0.125 * (q95 - q05));
+  if ((trace.t.back() - trace.t.front()) * f < 2.0) {
+    std::ostringstream m;
+    m << "the window [" << trace.t.front() << ", " << trace.t.back() << "] s is shorter than two periods of "
+      << f << " Hz; fit a longer window";
+    throw FitInputError(FitInputError::Kind::short_window, m.str());
+  }
   // The fundamental's phase: its projection on sin and cos (clipping the crests keeps it).
   const double mid = t_mid(trace);
   double s = 0, c = 0;
@@ -313,7 +322,7 @@ bool clip_pays(const Solved& clipped, const Solved& sine, long samples) {
 Solved fit_one(const TraceView& trace, const FitOptions& options) {
   check_options(options);
   check_trace(trace);
-  const Start start = start_values(trace);
+  const Start start = start_values(trace, options.frequency_start_Hz);
   const std::span<const TraceView> one(&trace, 1);
   if (options.loss != "none") {  // a robust loss far from the answer stalls: start at least squares'
     FitOptions plain = options;
@@ -368,7 +377,7 @@ ClippedSine SineFit::model(std::size_t trace) const {
 
 double estimate_frequency(const TraceView& trace) {
   check_trace(trace);
-  return start_values(trace).f;
+  return start_values(trace, 0.0).f;
 }
 
 SineFit fit_clipped_sine(std::span<const double> t, std::span<const double> F, const FitOptions& options) {

@@ -66,7 +66,11 @@ struct TraceView {
 struct FitOptions {
   std::string loss = "none";   // "none", "huber" or "cauchy"
   double loss_scale_N = 1.0;   // the robust loss's scale: residuals beyond it count less
-  int phase_starts = 4;        // phi0 + 2 pi j / phase_starts, j = 0.., each solved to the end
+  int phase_starts = 4;        // phi0 + 2 pi j / phase_starts, j = 0..: one step each, the best solved
+  // > 0: the fit starts at this frequency (and keeps within an octave of it) instead of the
+  // data's crossings, e.g. at segment 6's for the other segments of the same body, whose
+  // irregular cycles can miscount.
+  double frequency_start_Hz = 0;
 };
 
 struct Estimate {

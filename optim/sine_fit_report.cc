@@ -92,11 +92,14 @@ SineFitReport fit_sine_report(std::span<const ForceTrace> traces, std::span<cons
   r.b_over_A = spread_of(r.per_seed, [](const SineFit& f) { return f.b_over_A(); });
   r.c_over_A = spread_of(r.per_seed, [](const SineFit& f) { return f.c_over_A(); });
 
+  // The other segments start at the fitted segment's frequency: one body, one SHC rate.
   std::vector<SineFit> segment_fits;
   std::vector<double> phases;
+  FitOptions at_rate = request.fit;
+  at_rate.frequency_start_Hz = r.per_seed[0].f.value;
   for (int i = 1; i <= traces[0].segments(); ++i) {
     const TraceView v = traces[0].window(i, r.window[0], r.window[1]);
-    SineFit fit = i == request.segment ? r.per_seed[0] : fit_segment(v, request.fit, i, seeds[0]);
+    SineFit fit = i == request.segment ? r.per_seed[0] : fit_segment(v, at_rate, i, seeds[0]);
     phases.push_back(fit.phi[0].value);
     segment_fits.push_back(fit);
     r.segments.push_back({i, std::move(fit)});
