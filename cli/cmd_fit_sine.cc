@@ -65,7 +65,9 @@ Files in the output directory (default results/fit_<source name>; each complete 
   fitted_sine.yaml  the source config with controller A = the fit: 'wormtune simulate' runs it
   loop.json, loop.md  the closed loop: the source controller and the fitted sine in the
                     source's pipe (for the paper's narrowing pipe, in the straight one too):
-                    speed, slip loss, steady and max COT, force range, beside the paper's
+                    speed, slip loss, steady and max COT, force range, beside the paper's;
+                    the source once per seed, the (deterministic) fitted sine as often, its
+                    k-th run starting k x 0.1 um further along (round-off spread)
   runs/             every simulated run, as 'wormtune simulate' writes it
 
 Exit codes:

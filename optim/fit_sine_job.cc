@@ -9,6 +9,8 @@ namespace wormtune {
 namespace fs = std::filesystem;
 using Kind = FitInputError::Kind;
 
+constexpr double kStartOffset_m = 1e-7;  // the default plan's start_offset_m
+
 namespace {
 
 std::string run_name(const std::string& controller, const std::string& pipe, const std::uint64_t* seed) {
@@ -77,12 +79,21 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
   const std::vector<LoopPipe> pipes = loop_pipes(outcome.source.pipe);
   for (std::size_t p = cells.size(); p < pipes.size(); ++p)
     cells.push_back(simulate_source(outcome.source, seeds, job, pipes[p]));
+  // The sine is deterministic: as in reproduce's default plan, its k-th run starts k x 0.1 um
+  // further along, one per seed, so that its figures get the round-off spread of the
+  // stick/slip decisions too.
   for (const LoopPipe& pipe : pipes) {
-    Config c = fitted;
-    c.pipe = pipe.pipe;
-    const std::string name = run_name("fitted_sine", pipe.name, nullptr);
-    if (job.progress) job.progress("simulating the fitted sine, " + pipe.name + " pipe -> runs/" + name);
-    cells.push_back({"fitted_sine", pipe.name, {fitted.seed}, {simulate_and_write(c, job.out / "runs" / name)}});
+    LoopCell cell{"fitted_sine", pipe.name, {}, {}};
+    for (std::uint64_t k = 0; k < seeds.size(); ++k) {
+      Config c = fitted;
+      c.pipe = pipe.pipe;
+      c.body.start_m += static_cast<double>(k) * kStartOffset_m;
+      const std::string name = "fitted_sine_" + pipe.name + "_offset" + std::to_string(k);
+      if (job.progress) job.progress("simulating the fitted sine, " + pipe.name + " pipe -> runs/" + name);
+      cell.seeds.push_back(k);
+      cell.runs.push_back(simulate_and_write(c, job.out / "runs" / name));
+    }
+    cells.push_back(std::move(cell));
   }
   for (const LoopCell& cell : cells)
     for (const LoopRun& run : cell.runs) outcome.failed_runs += run.summary.status != "ok";

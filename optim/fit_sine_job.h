@@ -36,8 +36,9 @@ struct FitSineOutcome {
 std::filesystem::path default_fit_out(const std::filesystem::path& source);
 
 // Writes into job.out: fit.json, fit_trace.csv, fitted_sine.yaml and, closing the loop,
-// loop.json, loop.md and runs/<controller>_<pipe>[_seed<k>]/ (each as simulate writes it;
-// a config source's own runs are runs/source_<pipe>_seed<k>/, which the fit reads).
+// loop.json, loop.md and the runs as simulate writes them: runs/source_<pipe>_seed<s>/
+// (a config source's first pipe's are the ones the fit reads) and
+// runs/fitted_sine_<pipe>_offset<k>/ (the k-th starts k x 0.1 um further along).
 // Throws FitInputError (bad input), ConfigError (a bad config or --set), FitFailure.
 FitSineOutcome run_fit_sine(const FitSineJob& job);
 

@@ -115,7 +115,8 @@ std::string loop_markdown(const json& comparison) {
   md << "# Closing the loop: " << source << " against the sine fitted to it\n\n"
      << "Each pipe's runs of the source controller (`" << source
      << "`, mean ± sd over its seeds) and of controller A with the fitted parameters "
-        "(`fitted_sine.yaml`, deterministic: one run), beside the paper's Table 3 values of C "
+        "(`fitted_sine.yaml`; deterministic, so its k-th run starts k x 0.1 um further along, "
+        "one per seed, for the round-off spread of the stick/slip decisions), beside the paper's Table 3 values of C "
         "and of the A fitted to it, in the pipe where the paper measured each. The runs' "
         "directories are under `runs/`.\n\n"
      << "| pipe | quantity | unit | source | fitted sine | paper C | paper A |\n"
@@ -143,7 +144,7 @@ std::string loop_markdown(const json& comparison) {
   for (const auto& [pipe, controllers] : comparison.at("pipes").items())
     for (const auto& [controller, c] : controllers.items())
       for (const json& f : c.at("failed"))
-        md << "\nFailed: " << controller << " in " << pipe << ", seed " << f.at("seed") << ": "
+        md << "\nFailed: " << controller << " in " << pipe << ", seed (or offset) " << f.at("seed") << ": "
            << f.at("status").get<std::string>() << ", " << f.at("reason").get<std::string>() << "\n";
   return md.str();
 }

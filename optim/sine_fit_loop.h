@@ -42,7 +42,7 @@ std::vector<LoopPipe> loop_pipes(const PipeConfig& source);
 struct LoopCell {
   std::string controller;  // "source" or "fitted_sine"
   std::string pipe;
-  std::vector<std::uint64_t> seeds;
+  std::vector<std::uint64_t> seeds;  // the source's seeds; the fitted sine's start-offset indices
   std::vector<LoopRun> runs;
 };
 
