@@ -231,8 +231,9 @@ double crossing_frequency(const TraceView& trace, double level, double band) {
 }
 
 // Starting values of one trace (its phase centred), from the sample distribution: for
-// g = A sin + b, the p-quantile is b - A cos(pi p) below the clip (p = 0.05: a few outliers do not move it), and the median is b
-// while less than half of the samples are clipped.
+// g = A sin + b, the p-quantile is b - A cos(pi p) below the clip (p = 0.05: a few outliers
+// do not move it), and the median is b while less than half of the samples are clipped.
+// The frequency is `frequency_start` if positive, else the crossings'.
 struct Start {
   Parameters p;
   double f = 0;
@@ -246,7 +247,8 @@ Start start_values(const TraceView& trace, double frequency_start) {
     return i + 1 < sorted.size() ? sorted[i] + (x - i) * (sorted[i + 1] - sorted[i]) : sorted.back();
   };
   const double b = quantile(0.5);
-  const double A = std::max((b - quantile(0.05)) / std::cos(std::numbers::pi * 0.05), 1e-6 * (sorted.back() - sorted.front()));
+  const double A =
+      std::max((b - quantile(0.05)) / std::cos(std::numbers::pi * 0.05), 1e-6 * (sorted.back() - sorted.front()));
   // The crossings' level: midway between the 5% and 95% quantiles (the median sits high when
   // much of a cycle is clipped), with an eighth of that range as the hysteresis (C's crests
   // vary by a quarter of it).
@@ -329,7 +331,7 @@ Solved fit_one(const TraceView& trace, const FitOptions& options) {
     plain.loss = "none";
     return solve(one, fit_one(trace, plain).p, options, kFullIterations, true);
   }
-  // Each phase start gets a few iterations; the best one is solved to the end.
+  // Each phase start gets one step; the best one is solved to the end.
   Solved probe;
   for (int j = 0; j < options.phase_starts; ++j) {
     Parameters p = start.p;

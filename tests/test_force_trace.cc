@@ -81,6 +81,29 @@ TEST(ForceTrace, BadDirectoriesGetTheirNamedErrors) {
   EXPECT_EQ(kind_of(area / "nan"), FitInputError::Kind::not_a_run);  // no forces at all
 }
 
+// Without series.csv, a controller_trace.csv with F{i}_N columns holds the forces.
+TEST(ForceTrace, AControllerTraceWithForcesIsReadToo) {
+  const auto area = scratch_dir("force_trace");
+  const auto run = write_run(area / "run");
+  const auto dir = area / "trace_only";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(run / "config.resolved.yaml", dir / "config.resolved.yaml");
+  std::ofstream csv(dir / "controller_trace.csv");
+  csv << "t_s,a1";
+  for (int i = 1; i <= 12; ++i) csv << ",F" << i << "_N";
+  csv << "\n";
+  for (int k = 1; k <= 3; ++k) {
+    csv << k * 0.001 << ",0.5";
+    for (int i = 1; i <= 12; ++i) csv << "," << 10 * k + i;
+    csv << "\n";
+  }
+  csv.close();
+  const RunDirectory read = read_run_directory(dir);
+  ASSERT_EQ(read.trace.t.size(), 3u);
+  EXPECT_DOUBLE_EQ(read.trace.t[2], 0.002);  // dated by the tick that set it
+  EXPECT_EQ(read.trace.F[11][2], 42.0);
+}
+
 TEST(ForceTrace, ASegmentOutsideTheBodyIsAnError) {
   Config config;
   config.sim.duration_s = 0.1;
