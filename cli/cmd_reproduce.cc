@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "commands.h"
-#include "optim/reproduce.h"
 #include "plot_script.h"
+#include "optim/reproduce.h"
 
 namespace wormtune::cli {
 namespace {

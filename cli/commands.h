@@ -32,6 +32,7 @@ Command add_simulate_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_shc_analyze_command(CLI::App& app);
 Command add_reproduce_command(CLI::App& app);
+Command add_compare_command(CLI::App& app);
 Command add_fit_sine_command(CLI::App& app);
 
 }  // namespace wormtune::cli

@@ -11,14 +11,18 @@ extern char** environ;
 
 namespace wormtune::cli {
 
+namespace {
+constexpr const char* kPython = "/usr/bin/python3";  // Debian's, which has matplotlib
+}  // namespace
+
 void run_plot_script(const std::string& script, const std::string& dir) {
-  constexpr const char* kPython = "/usr/bin/python3";  // Debian's, which has matplotlib
-  if (!std::filesystem::exists(kPython)) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(kPython)) {
     std::cerr << "warning: no plots: " << kPython
               << " not found (Debian: apt-get install python3-matplotlib)\n";
     return;
   }
-  if (!std::filesystem::exists(script)) {
+  if (!fs::exists(script)) {
     std::cerr << "warning: no plots: " << script
               << " not found; run wormtune from the repository root, or the script by hand\n";
     return;
