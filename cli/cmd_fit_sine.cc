@@ -58,7 +58,8 @@ wave count and direction of the fitted controller A (positive: toward the tail, 
 Files in the output directory (default results/fit_<source name>; each complete or absent):
   fit.json          A, b, c, f, phi with standard errors, b/A, c/A, R^2, RMSE, the
                     window; each seed's fit and the spread over seeds; every segment's
-                    fit and unwrapped phase, their spread, the wave count; the paper's values
+                    fit and unwrapped phase, their spread, the wave count; the paper's
+                    values; what reruns it (source, --set, seeds, options, version)
   fit_trace.csv     the fitted segment's data, fit and residual over the window (first seed)
   fit.png           a few cycles of data and fit, and the residuals (scripts/plot_fit.py;
                     not with --no-plots; without Python/matplotlib a warning)

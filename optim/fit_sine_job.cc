@@ -67,7 +67,17 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
   fitted.seed = seeds.front();
   fitted.output.dir = (job.out / "fitted_sine").string();
   validate(fitted, "the fitted sine");
-  write_atomic(job.out / "fit.json", to_json(outcome.report).dump(2) + "\n");
+  // Beside the fit, what reruns it: the source, its overrides and seeds, the options, the version.
+  nlohmann::json fit = to_json(outcome.report);
+  fit["rerun"] = {{"source", job.source.string()},
+                  {"set", job.overrides},
+                  {"seeds", seeds},
+                  {"window_given", job.request.window.has_value()},
+                  {"loss", job.request.fit.loss},
+                  {"loss_scale_N", job.request.fit.loss_scale_N},
+                  {"phase_starts", job.request.fit.phase_starts},
+                  {"wormtune_version", version()}};
+  write_atomic(job.out / "fit.json", fit.dump(2) + "\n");
   write_atomic(job.out / "fit_trace.csv", fit_trace_csv(outcome.report, traces.front()));
   write_atomic(job.out / "fitted_sine.yaml",
                "# Controller A fitted by 'wormtune fit-sine " + job.source.string() + "' (see fit.json).\n" +
