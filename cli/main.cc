@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
 
   const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),
                                          add_shc_analyze_command(app), add_reproduce_command(app),
-                                         add_compare_command(app)};
+                                         add_compare_command(app), add_fit_sine_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
