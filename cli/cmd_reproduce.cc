@@ -1,7 +1,4 @@
 // wormtune reproduce [PLAN]: the paper's controller comparison (its Table 3) with plots.
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -14,9 +11,8 @@
 #include <vector>
 
 #include "commands.h"
+#include "plot_script.h"
 #include "optim/reproduce.h"
-
-extern char** environ;
 
 namespace wormtune::cli {
 namespace {
@@ -33,7 +29,6 @@ struct ReproduceArgs {
   bool quiet = false;
 };
 
-constexpr const char* kPython = "/usr/bin/python3";  // Debian's, which has matplotlib
 constexpr const char* kPlotScript = "scripts/plot_reproduce.py";
 
 constexpr const char* kFooter =
@@ -103,33 +98,6 @@ std::string progress_line(const PlannedRun& run, const RunOutcome& outcome, std:
   return line.str();
 }
 
-// Runs the plot script. Plots are a convenience: without Python or matplotlib the results
-// stand, so this only warns.
-void plot(const std::string& out) {
-  if (!fs::exists(kPython)) {
-    std::cerr << "warning: no plots: " << kPython
-              << " not found (Debian: apt-get install python3-matplotlib)\n";
-    return;
-  }
-  if (!fs::exists(kPlotScript)) {
-    std::cerr << "warning: no plots: " << kPlotScript
-              << " not found; run wormtune from the repository root, or the script by hand\n";
-    return;
-  }
-  std::cout.flush();  // the script writes to the same stdout
-  std::vector<std::string> args = {kPython, kPlotScript, out};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  int status = 0;
-  if (posix_spawn(&pid, kPython, nullptr, nullptr, argv.data(), environ) != 0 ||
-      waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::cerr << "warning: the plot script failed; the results in " << out
-              << " are complete, only plots are missing\n";
-  }
-}
-
 int run_reproduce(const ReproduceArgs& args) {
   Plan plan = args.plan.empty() ? default_plan() : load_plan(args.plan);
   if (args.seeds > 0) {
@@ -151,7 +119,7 @@ int run_reproduce(const ReproduceArgs& args) {
             << r.runs.size() << " runs in " << std::fixed << std::setprecision(1) << wall.count()
             << " s on " << args.jobs << " threads; results in " << args.out
             << " (comparison.md, comparison.json, one directory per run)\n";
-  if (!args.no_plots) plot(args.out);
+  if (!args.no_plots) run_plot_script(kPlotScript, args.out);
 
   const auto failed = std::count_if(r.outcomes.begin(), r.outcomes.end(),
                                     [](const RunOutcome& o) { return !o.ok(); });

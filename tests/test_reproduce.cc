@@ -62,6 +62,12 @@ Reproduction run_plan(const Plan& plan, const fs::path& out, int jobs) {
   return reproduce(plan, {.out = out, .jobs = jobs, .progress = {}});
 }
 
+std::vector<std::string> pipe_names(const PlanEntry& entry) {
+  std::vector<std::string> names;
+  for (const PlanPipe& pipe : entry.pipes) names.push_back(pipe.name);
+  return names;
+}
+
 json without_wall_time(json summary) {
   summary.erase("wall_time_s");
   return summary;
@@ -128,11 +134,37 @@ runs:
   EXPECT_EQ(plan.seeds, (std::vector<std::uint64_t>{7, 3}));
   EXPECT_EQ(plan.entries[0].controller.sine.frequency_Hz, 0.5);
   EXPECT_EQ(plan.entries[0].controller.sine.clip_N, 45.0);
-  EXPECT_EQ(plan.entries[0].pipes, std::vector<std::string>{"straight"});
+  EXPECT_EQ(pipe_names(plan.entries[0]), std::vector<std::string>{"straight"});
   EXPECT_EQ(plan.entries[1].controller.type, "shc");
   EXPECT_EQ(plan.entries[1].controller.sine.clip_N, 40.0);
-  EXPECT_EQ(plan.entries[1].pipes, (std::vector<std::string>{"paper_narrowing", "straight"}));
+  EXPECT_EQ(pipe_names(plan.entries[1]), (std::vector<std::string>{"paper_narrowing", "straight"}));
   EXPECT_EQ(expand(plan, "o").back().name, "b_seed3_straight");
+}
+
+// A pipe may be any pipe config under a name: its keys override the preset's as in a config.
+TEST(Plan, PipeMapsAreAnyPipeConfig) {
+  const Plan plan = parse_plan(R"(runs:
+  - name: a
+    pipes:
+      - straight
+      - name: deep
+        preset: paper_narrowing
+        narrowings: [{start_m: 0.5, length_m: 0.4, min_radius_m: 0.024}]
+)",
+                               "plan.yaml");
+  ASSERT_EQ(pipe_names(plan.entries[0]), (std::vector<std::string>{"straight", "deep"}));
+  const PipeConfig& deep = plan.entries[0].pipes[1].config;
+  EXPECT_EQ(deep.preset, "paper_narrowing");
+  ASSERT_EQ(deep.narrowings.size(), 1u);
+  EXPECT_EQ(deep.narrowings[0].min_radius_m, 0.024);
+  EXPECT_EQ(deep.narrowings[0].start_m, 0.5);
+  const auto runs = expand(plan, "o");
+  EXPECT_EQ(runs.back().name, "a_deep");
+  EXPECT_EQ(runs.back().config.pipe.narrowings[0].length_m, 0.4);
+  EXPECT_THAT(error_of("runs:\n  - name: a\n    pipes:\n      - name: bad\n        radius_m: -1\n"),
+              AllOf(HasSubstr("plan.yaml:5"), HasSubstr("runs[0].pipes[0].radius_m")));
+  EXPECT_THAT(error_of("runs: [{name: a, pipes: [{preset: straight}]}]\n"),
+              HasSubstr("runs[0].pipes[0].name: missing"));
 }
 
 // With a start offset every entry runs once per seed, the k-th seed's runs k offsets along;

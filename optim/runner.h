@@ -1,0 +1,51 @@
+// The shared runner: a list of runs, each a name, a title and a resolved config, executed
+// on a few threads. Every run is a pure function of its config, so the outcomes do not
+// depend on the thread count. A file-writing run leaves its result files (write_results)
+// in its config's output.dir and is not rerun while they stand; an in-memory run (for an
+// objective function) records no time series and writes nothing.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "wormtune/config.h"
+
+namespace wormtune {
+
+struct RunSpec {
+  std::string name;   // its directory under the job's output: "C_seed2_narrowing"
+  std::string title;  // for progress lines: "C seed 2 narrowing"
+  Config config;      // resolved; output.dir is where a file-writing run writes
+};
+
+// What a run left: the content of its summary.json.
+struct RunOutcome {
+  nlohmann::json summary;
+  bool skipped = false;  // it had run before with the same resolved config: not rerun
+  bool ok() const;       // its status is "ok"
+};
+
+struct RunnerOptions {
+  int jobs = 1;             // runs at once
+  bool write_files = true;  // write each run's results and resume from them; else memory only
+  // Called as each run finishes or is skipped, one call at a time; `done` counts the runs
+  // finished so far, this one included; `index` is the run's place in the list.
+  std::function<void(std::size_t index, const RunOutcome& outcome, std::size_t done, std::size_t total)>
+      progress;
+};
+
+// Runs every run and returns their outcomes in the list's order. A run that throws (e.g.
+// out of memory) gets the status "error" and the reason (and, writing files, a
+// summary.json saying so). Throws on a result file that cannot be written.
+std::vector<RunOutcome> run_all(const std::vector<RunSpec>& runs, const RunnerOptions& options);
+
+// Calls work(i) for every i in [0, count), on up to `jobs` threads (this one included).
+void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& work);
+
+// JSON text as every result file has it: indented, invalid UTF-8 replaced, a final newline.
+std::string dump(const nlohmann::json& j);
+
+}  // namespace wormtune
