@@ -441,6 +441,21 @@ TEST(Config, TimeStepRules) {
       3e-3);
 }
 
+// Unless set, sim.event_dt_s follows sim.dt_max_s: a finer step is one override, and the
+// resolved config states the value it followed; set explicitly, it stays.
+TEST(Config, EventStepFollowsTheLargestStepUnlessSet) {
+  const Config finer = parse("seed: 1", {"sim.dt_max_s=0.00025"});
+  EXPECT_EQ(finer.sim.dt_max_s, 0.00025);
+  EXPECT_EQ(finer.sim.event_dt_s, 0.00025);
+  EXPECT_THAT(to_yaml(finer), HasSubstr("event_dt_s: 0.00025"));
+  EXPECT_EQ(parse("sim: {dt_max_s: 5.0e-4}").sim.event_dt_s, 5e-4);
+  EXPECT_EQ(parse("sim: {dt_max_s: 5.0e-4, event_dt_s: 1.0e-4}").sim.event_dt_s, 1e-4);
+  EXPECT_EQ(parse("seed: 1", {"sim.dt_max_s=0.0005", "sim.event_dt_s=0.0001"}).sim.event_dt_s, 1e-4);
+  EXPECT_THAT(error_of("sim: {event_dt_s: 2.0e-3}", {"sim.dt_max_s=0.001"}), HasSubstr("must be >= sim.event_dt_s"));
+  // The resolved config reads back to itself.
+  EXPECT_EQ(to_yaml(parse(to_yaml(finer))), to_yaml(finer));
+}
+
 TEST(Config, RangeErrorsNameTheLine) {
   EXPECT_THAT(error_of("seed: 1\nbody:\n  node_mass_kg: -1\n"),
               HasSubstr("test.yaml:3: body.node_mass_kg"));

@@ -118,7 +118,8 @@ struct SimConfig {
   double dt_max_s = 1e-3;              // largest body step; must divide control_dt_s
   double dt_min_s = 1e-7;              // below this an unconverged step fails the run
   double control_dt_s = 1e-3;          // controller period (forces held in between)
-  double event_dt_s = 1e-3;            // contact events are localised to this step (= dt_max: off)
+  double event_dt_s = 1e-3;            // contact events are localised to this step (= dt_max: off);
+                                       // a config file without it follows dt_max_s
   bool stop_at_pipe_end = true;        // stop when the head leaves the pipe's far end, or the
                                        // whole body has crawled backward out of its entrance
                                        // (the head back before x = 0, once it has been in)

@@ -354,6 +354,7 @@ class Locations {
  public:
   explicit Locations(std::string origin) : origin_(std::move(origin)) {}
   void set(const std::string& key, std::string where) { where_[key] = std::move(where); }
+  bool has(const std::string& key) const { return where_.contains(key); }
   std::string operator()(const std::string& key) const {
     const auto it = where_.find(key);
     return it == where_.end() ? origin_ : it->second;
@@ -879,6 +880,9 @@ Config parse_config(const std::string& yaml, const std::string& origin,
     config.pipe = paper_narrowing_pipe();
     visit_fields(config, loader);
   }
+  // Unless set, contact events are localised to the largest step (no refinement): a finer
+  // dt_max_s alone is then a finer run, not a conflict with event_dt_s's default.
+  if (!locations.has("sim.event_dt_s")) config.sim.event_dt_s = config.sim.dt_max_s;
   validate_at(config, std::cref(locations));
   return config;
 }
