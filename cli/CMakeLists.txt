@@ -186,6 +186,11 @@ if(EXISTS /usr/bin/python3)
                                               ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_short_sine/out)
     set_tests_properties(plot_run_short_sine PROPERTIES FIXTURES_REQUIRED simulate_short_sine
                          PASS_REGULAR_EXPRESSION "plots in .*: energy_cot.png, force_progress.png, kymograph.png\n")
+    # The tuning plots of a CI job's directory.
+    add_test(NAME plot_tune COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_tune.py
+                                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out)
+    set_tests_properties(plot_tune PROPERTIES FIXTURES_REQUIRED tune_ci
+                         PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png")
   endif()
 endif()
 # bench: the table columns that stay meaningful when the machine's speed drifts (the
@@ -201,3 +206,31 @@ add_cli_test(bench_set ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-r
              " 6 +13 ")
 add_cli_test(bench_set_unknown_key ARGS bench --skip-reproduction --set sim.dt_maxx=1 EXIT 2
              STDERR "sim\\.dt_maxx" "did you mean 'sim\\.dt_max_s'")
+# tune: help, a CI job's files and plots, a bad job, a changed job against an old
+# directory, and an interrupted (SIGTERM) and a killed (SIGKILL) job resuming to the same
+# tune.json.
+add_cli_test(tune_help ARGS tune --help EXIT 0
+             STDOUT "parameters:" "slip_loss_per_m" "GN_MLSL_LDS" "AUGLAG" "evaluations\\.csv" "130")
+add_cli_test(tune_ci ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --quiet --out @WORK_DIR@/out
+             --set stop.evaluations=10 EXIT 0
+             STDOUT "finished after 11 evaluations" "GN_DIRECT_L inside AUGLAG" "best: ")
+set_tests_properties(cli_tune_ci PROPERTIES FIXTURES_SETUP tune_ci)
+add_test(NAME cli_tune_ci_best_config_runs
+         COMMAND wormtune simulate ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out/best_config.yaml --quiet
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/best_run)
+set_tests_properties(cli_tune_ci_best_config_runs PROPERTIES FIXTURES_REQUIRED tune_ci PASS_REGULAR_EXPRESSION "status +ok")
+add_test(NAME cli_tune_ci_best_plan_runs
+         COMMAND wormtune reproduce ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out/best_plan.yaml --quiet --no-plots
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/best_plan)
+set_tests_properties(cli_tune_ci_best_plan_runs PROPERTIES FIXTURES_REQUIRED tune_ci PASS_REGULAR_EXPRESSION "runs in")
+add_cli_test(tune_bad_parameter CONFIG_YAML "objective: speed\nalgorithm: {name: LN_SBPLX}\nparameters:\n  - {key: controller.sine.amplitud_N, lower: 1, upper: 2}"
+             ARGS tune @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:4: parameters\\[0\\]\\.key" "amplitud_N")
+add_cli_test(tune_changed_job ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --quiet --no-plots
+             --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out --set stop.evaluations=11 EXIT 2
+             STDERR "holds a tuning of another job \\(changed: job\\)")
+set_tests_properties(cli_tune_changed_job PROPERTIES FIXTURES_REQUIRED tune_ci)
+add_test(NAME cli_tune_interrupted_resumes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_tune_resume.sh $<TARGET_FILE:wormtune>
+                 ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_resume)
+set_tests_properties(cli_tune_interrupted_resumes PROPERTIES PASS_REGULAR_EXPRESSION "resumed to the same tune.json")

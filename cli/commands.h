@@ -16,6 +16,7 @@ enum ExitCode : int {
   kExitError = 1,      // anything unexpected, e.g. a result file that cannot be written
   kExitUsage = 2,      // bad arguments or an invalid config
   kExitRunFailed = 3,  // the simulation stopped with a status other than ok
+  kExitInterrupted = 130,  // stopped by SIGINT or SIGTERM (128 + SIGINT); rerun to resume
 };
 
 struct Command {
@@ -32,5 +33,6 @@ Command add_simulate_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_shc_analyze_command(CLI::App& app);
 Command add_reproduce_command(CLI::App& app);
+Command add_tune_command(CLI::App& app);
 
 }  // namespace wormtune::cli

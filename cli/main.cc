@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
       "simulation failed (its summary.json says why).");
 
   const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),
-                                         add_shc_analyze_command(app), add_reproduce_command(app)};
+                                         add_shc_analyze_command(app), add_reproduce_command(app),
+                                         add_tune_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,10 +1,14 @@
-# optim: objective functions, solver adapters (NLopt, Ceres, Ipopt, SUNDIALS) and the
-# reproduction of the paper (reproduce.cc, which writes result files: wormtune_io).
+# optim: the shared runner and plans, objective functions, solver adapters (NLopt, Ceres,
+# Ipopt, SUNDIALS), tuning and the reproduction of the paper (which write result files:
+# wormtune_io).
 # SUNDIALS 6.4 (Debian); SUNDIALS::cvode and ::nvecserial alias the shared libraries.
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial)
+# NLopt 2.7 (Debian's libnlopt-cxx-dev): NLopt::nlopt; nlopt.hpp wraps its C API (StoGO,
+# which only the nlopt_cxx build has, is not used).
+find_package(NLopt 2.7 REQUIRED)
 
 file(GLOB optim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(wormtune_optim ${optim_sources})
 target_include_directories(wormtune_optim PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(wormtune_optim PUBLIC wormtune_core wormtune_io
-                      PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial)
+                      PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial NLopt::nlopt)

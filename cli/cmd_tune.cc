@@ -1,0 +1,214 @@
+// wormtune tune JOB: NLopt over a tuning job's objective (optim/tune.h), with progress
+// lines, resume, plots and exit codes.
+#include <csignal>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "commands.h"
+#include "optim/nlopt_adapter.h"
+#include "optim/tune.h"
+#include "plot_script.h"
+
+namespace wormtune::cli {
+namespace {
+
+using nlohmann::json;
+
+struct TuneArgs {
+  std::string job;
+  std::vector<std::string> sets;
+  std::string out;  // default: results/tune/<job file's stem>
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  bool no_plots = false;
+  bool quiet = false;
+};
+
+constexpr const char* kPlotScript = "scripts/plot_tune.py";
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void request_stop(int) { g_stop.store(true); }
+
+std::string help_footer() {
+  std::ostringstream s;
+  s << R"(A JOB is a YAML map (see configs/tune/*.yaml; strict: unknown keys, wrong values and bad
+bounds are errors naming the file, line and key, before anything runs):
+  base:         a config (inline map) or a config file's path (relative to the job)
+  parameters:   - {key: controller.shc.gamma, lower: 1.5, upper: 6, scale: log, start: 3}
+                any real-valued config key; scale lin (default) or log (bounds > 0); start
+                defaults to the base's value. NLopt searches the unit cube; a log scale
+                maps it geometrically, so decades are searched evenly.
+  scenarios:    - {name: narrowing, set: {pipe: {preset: paper_narrowing}}}
+                named config overrides (any keys: pipe, friction, body, ...)
+  seeds:        [1, 2, 3, 4, 5]  every scenario runs over them, the same at every point
+  start_offset_m: the k-th seed's runs start k * this further along (also gives the sine a spread)
+  objective:    a metric, or {terms: [{metric, weight}], over_scenarios: mean | worst}
+  constraints:  {min_speed_mps: 0.1, shc_screen: {interval_min_s: 0.05, interval_max_s: 1}}
+  algorithm:    {name: GN_DIRECT_L, local: LN_BOBYQA (GN_MLSL_LDS only), seed: 1}
+  stop:         {evaluations: 500, time_s: 0, ftol_rel: 0, xtol_rel: 0}   (0: off)
+  polish:       {algorithm: LN_BOBYQA, evaluations: 50}   a local search from the best
+  robustness:   {seeds: [fresh ones], scenarios: [held-out {name, set}], finer_step: true}
+
+Metrics (per run; a scenario's value is the mean over its seeds, with their sd):
+)";
+  for (std::size_t m = 0; m < kMetricCount; ++m) {
+    s << "  " << std::left << std::setw(20) << to_string(static_cast<Metric>(m)) << describe(static_cast<Metric>(m))
+      << "\n";
+  }
+  s << R"(The objective is minimised: the weighted sum of the terms per run, averaged over the seeds,
+then the mean (or the worst) over the scenarios. A run fails if its status is not ok, it
+moved less than 1 cm forward (stalled or went backward), did not pass its pipe's
+narrowing, or lacks a metric the objective needs; a point with a failed run scores
+1e6 * (2 - g), g the mean share of the pipe its runs covered: below every success, and
+better the farther the worms got. The SHC screen (shc-analyze's prediction, no body
+simulated) and invalid values score 2e6. Constraints are g(x) <= 0: min_speed_mps
+(mean speed over all runs) and shc_screen (the predicted onset interval in the band).
+
+Algorithms (NLopt's names; the stochastic ones are seeded with algorithm.seed):
+)";
+  for (const AlgorithmInfo& a : algorithms()) {
+    s << "  " << std::left << std::setw(15) << a.name << a.description
+      << (a.constraints ? "" : "; with constraints, inside AUGLAG") << "\n";
+  }
+  s << R"(
+Every distinct point is evaluated once (memoised by its exact bits). The start is
+evaluated first, then the global stage, then the polish. Progress lines go to stderr.
+
+Files in --out (default results/tune/<job name>; each complete or absent):
+  job.json          the resolved job (with --set applied)
+  evaluations.csv   one row per evaluation, appended and flushed: index, stage, status,
+                    objective, the parameters, the constraints, each scenario's value, seed
+                    sd, runs ok, progress and metrics (mean and sd), wall time, reason, the
+                    unit coordinates u.<key> (pandas reads it)
+  tune.json         best and start with per-scenario metrics and seed spread, the stages
+                    (algorithm, whether AUGLAG wrapped it, NLopt's result), the robustness
+                    re-evaluation of the best (fresh seeds, held-out scenarios, 4x finer
+                    step), the job and the version; no wall times (see timing.json)
+  timing.json       this session's wall time and evaluations per second
+  best_config.yaml  the best in the first scenario: wormtune simulate best_config.yaml
+  best_plan.yaml    start against best in every scenario's pipe: wormtune reproduce best_plan.yaml
+  convergence.png, parameters.png   by /usr/bin/python3 scripts/plot_tune.py DIR
+
+Interrupting (Ctrl-C, SIGTERM) stops after the running evaluation, writes tune.json with
+the best so far and exits 130. Running the same job into the same --out resumes: NLopt,
+seeded, asks the same points again and evaluations.csv answers them, so tune.json ends
+bit-identical to an uninterrupted run's (a time_s limit aside). A kill loses at most the
+running evaluation. A directory holding another job (its job.json differs) is refused.
+
+Exit codes:
+  0    finished; the best point succeeded and meets the constraints
+  1    another error, e.g. a file could not be written
+  2    bad arguments, an invalid job or config, or --out holding another job
+  3    finished, but no evaluated point succeeded and met the constraints
+  130  interrupted (SIGINT or SIGTERM); rerun to resume)";
+  return s.str();
+}
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+std::string general(double v) {
+  std::ostringstream s;
+  s << std::setprecision(5) << v;
+  return s.str();
+}
+
+std::string duration(double s) {
+  if (s < 120) return fixed(s, 0) + " s";
+  if (s < 7200) return fixed(s / 60, 1) + " min";
+  return fixed(s / 3600, 1) + " h";
+}
+
+// "[12/501] global: 3.214 (ok) best 3.101 | 0.8 eval/s, 15 s elapsed, ~10 min left"
+std::string progress_line(const TuneProgress& p) {
+  std::ostringstream line;
+  line << "[" << p.done << "/" << p.budget << "] " << p.stage << ": " << general(p.last->objective) << " ("
+       << p.last->status << (p.from_log ? ", from the log" : "") << ")  best " << general(p.best->objective)
+       << "  | " << fixed(p.computed_per_s, 2) << " eval/s, " << duration(p.elapsed_s) << " elapsed";
+  if (p.computed_per_s > 0 && p.budget > p.done) {
+    line << ", at most ~" << duration(static_cast<double>(p.budget - p.done) / p.computed_per_s) << " left";
+  }
+  return line.str();
+}
+
+void print_summary(const TuneResult& r, const std::string& out) {
+  const json& s = r.summary;
+  std::cout << (r.interrupted ? "interrupted" : "finished") << " after " << s["evaluations"] << " evaluations ("
+            << s["failed"] << " failed)\n";
+  for (const json& stage : s["stages"]) {
+    std::cout << "  " << stage["stage"].get<std::string>() << ": " << stage["algorithm"].get<std::string>()
+              << (stage["auglag"].get<bool>() ? " inside AUGLAG" : "") << ", " << stage["evaluations"]
+              << " evaluations, " << stage["result"].get<std::string>() << "\n";
+  }
+  for (const char* which : {"start", "best"}) {
+    const json& e = s[which];
+    if (e.is_null()) continue;
+    std::cout << "  " << which << ": " << general(e["objective"].get<double>()) << " (" << e["status"].get<std::string>()
+              << (e["feasible"].get<bool>() ? "" : ", infeasible") << ")";
+    for (const auto& [key, value] : e["parameters"].items()) std::cout << "  " << key << "=" << general(value.get<double>());
+    std::cout << "\n";
+  }
+  if (const json& rob = s["robustness"]; rob.is_object()) {
+    for (const char* which : {"fresh_seeds", "held_out", "finer_step"}) {
+      if (rob[which].is_null()) continue;
+      std::cout << "  best, " << which << ": " << general(rob[which]["objective"].get<double>()) << " ("
+                << rob[which]["status"].get<std::string>() << ")\n";
+    }
+  }
+  std::cout << "results in " << out << " (tune.json, evaluations.csv, best_config.yaml, best_plan.yaml)\n";
+}
+
+int run_tune(const TuneArgs& args) {
+  const TuneJob job = load_tune_job(args.job, args.sets);
+  const std::string out =
+      args.out.empty() ? (std::filesystem::path("results/tune") / std::filesystem::path(args.job).stem()).string() : args.out;
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  TuneOptions options{.out = out, .jobs = args.jobs, .stop = &g_stop, .progress = {}};
+  if (!args.quiet) options.progress = [](const TuneProgress& p) { std::cerr << progress_line(p) << "\n"; };
+  const TuneResult r = tune(job, options);
+  print_summary(r, out);
+  if (!args.no_plots) run_plot_script(kPlotScript, out);
+  if (r.interrupted) {
+    std::cerr << "interrupted: the best so far is in " << out << "/tune.json; run the same command again to resume\n";
+    return kExitInterrupted;
+  }
+  if (!r.best_ok) {
+    std::cerr << "no evaluated point succeeded and met the constraints; evaluations.csv says why\n";
+    return kExitRunFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_tune_command(CLI::App& app) {
+  auto args = std::make_shared<TuneArgs>();
+  CLI::App* sub = app.add_subcommand("tune", "tune a controller with NLopt over scenarios and seeds (resumable)");
+  sub->add_option("JOB", args->job, "a tuning job YAML file (configs/tune/*.yaml)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--set", args->sets, "override a job key, e.g. stop.evaluations=50 or base.sim.duration_s=4")
+      ->type_name("KEY=VALUE");
+  sub->add_option("--out", args->out, "output directory (default: results/tune/<job name>)")
+      ->check(kNonEmptyDir)
+      ->type_name("DIR");
+  sub->add_option("--jobs", args->jobs, "threads for an evaluation's runs (default: the number of cores)")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("--no-plots", args->no_plots, "do not run the plot script");
+  sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
+  sub->footer(help_footer());
+  return {sub, [args] { return run_tune(*args); }};
+}
+
+}  // namespace wormtune::cli

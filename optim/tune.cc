@@ -1,0 +1,322 @@
+#include "optim/tune.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <set>
+
+#include "io/results.h"
+#include "optim/evaluation_log.h"
+#include "optim/nlopt_adapter.h"
+#include "optim/plan.h"
+#include "optim/runner.h"
+#include "optim/yaml_reader.h"
+#include "wormtune/config_yaml.h"
+
+namespace wormtune {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+bool feasible(const Evaluation& e) {
+  if (e.status != "ok") return false;
+  for (double g : e.constraints) {
+    if (g > 0) return false;
+  }
+  return true;
+}
+
+// Whether a is better than b: feasible successes first, then the lower objective.
+bool better(const Evaluation& a, const Evaluation& b) {
+  if (feasible(a) != feasible(b)) return feasible(a);
+  return a.objective < b.objective;
+}
+
+json optional_json(const std::optional<double>& x) { return x ? json(*x) : json(); }
+
+json evaluation_json(const Objective& objective, const Evaluation& e) {
+  const ObjectiveSpec& spec = objective.spec();
+  json parameters = json::object(), constraints = json::object(), scenarios = json::array();
+  for (std::size_t i = 0; i < spec.parameters.size(); ++i) parameters[spec.parameters[i].key] = e.values[i];
+  const auto names = objective.constraint_names();
+  for (std::size_t i = 0; i < names.size(); ++i) constraints[names[i]] = e.constraints[i];
+  for (const ScenarioResult& s : e.scenarios) {
+    json metrics = json::object();
+    for (std::size_t m = 0; m < kMetricCount; ++m) {
+      metrics[to_string(static_cast<Metric>(m))] = {{"mean", optional_json(s.metrics[m].mean)},
+                                                    {"sd", optional_json(s.metrics[m].sd)}};
+    }
+    scenarios.push_back({{"name", s.name},
+                         {"value", optional_json(s.value)},
+                         {"value_sd", optional_json(s.value_sd)},
+                         {"ok", s.ok},
+                         {"runs", s.runs},
+                         {"progress", s.progress},
+                         {"metrics", metrics}});
+  }
+  return {{"status", e.status},     {"reason", e.reason},          {"objective", e.objective},
+          {"feasible", feasible(e)}, {"parameters", parameters},    {"u", e.u},
+          {"constraints", constraints}, {"scenarios", scenarios}};
+}
+
+// The session: the distinct points in the order NLopt asked them, answered from the memo
+// (which holds the earlier sessions' rows) or computed and logged.
+class Session {
+ public:
+  Session(const TuneJob& job, const TuneOptions& options, Objective& objective, EvaluationLog& log)
+      : job_(job), options_(options), objective_(objective), log_(log), start_(Clock::now()) {
+    for (const LoggedEvaluation& row : log.rows()) objective.remember(row.evaluation);
+    budget_ = 1 + static_cast<std::size_t>(job.global.evaluations) +
+              (job.polish ? static_cast<std::size_t>(job.polish->evaluations) : 0);
+  }
+
+  // Answers NLopt at u in `stage`, whose budget of distinct points is `budget`.
+  const Evaluation& ask(std::span<const double> u, const std::string& stage, std::size_t budget) {
+    if (options_.stop != nullptr && options_.stop->load()) throw SolverStop("INTERRUPTED");
+    auto key = bits_of(u);
+    if (seen_.contains(key)) return objective_.evaluate(u);
+    if (in_stage_ >= budget) throw SolverStop("MAXEVAL_REACHED");
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (job_.time_s > 0 && elapsed > job_.time_s) throw SolverStop("MAXTIME_REACHED");
+    const bool from_log = objective_.known(u);
+    const std::size_t computed_before = objective_.computed();
+    const Evaluation& e = objective_.evaluate(u);
+    if (!from_log) log_.append({log_.rows().size(), stage, e});
+    if (objective_.computed() > computed_before) ++computed_;
+    seen_.insert(std::move(key));
+    order_.push_back({stage, &e});
+    ++in_stage_;
+    if (best_ == nullptr || better(e, *best_)) best_ = &e;
+    if (options_.progress) {
+      const double t = std::chrono::duration<double>(Clock::now() - start_).count();
+      options_.progress({.done = order_.size(), .budget = budget_, .stage = stage, .last = &e, .best = best_,
+                         .from_log = from_log, .elapsed_s = t,
+                         .computed_per_s = t > 0 ? static_cast<double>(computed_) / t : 0.0});
+    }
+    return e;
+  }
+
+  // Runs one stage; returns its entry of tune.json's stages.
+  json stage(const std::string& name, const TuneStage& stage, std::span<const double> start) {
+    in_stage_ = 0;
+    SolverProblem problem{.start = {start.begin(), start.end()},
+                          .constraints = objective_.constraint_names().size(),
+                          .evaluate = [&](std::span<const double> u, std::span<double> g) {
+                            const Evaluation& e = ask(u, name, static_cast<std::size_t>(stage.evaluations));
+                            std::copy(e.constraints.begin(), e.constraints.end(), g.begin());
+                            return e.objective;
+                          }};
+    // NLopt's own count includes repeated points, which the memo answers for free.
+    const SolverSettings settings{.algorithm = stage.algorithm, .local = stage.local, .seed = job_.algorithm_seed,
+                                  .ftol_rel = job_.ftol_rel, .xtol_rel = job_.xtol_rel,
+                                  .max_evaluations = 10 * stage.evaluations + 100};
+    const SolverResult r = solve(problem, settings);
+    if (r.result == "INTERRUPTED") interrupted_ = true;
+    return {{"stage", name},
+            {"algorithm", stage.algorithm},
+            {"local", find_algorithm(stage.algorithm)->needs_local ? json(stage.local) : json()},
+            {"auglag", r.auglag},
+            {"result", r.result},
+            {"evaluations", in_stage_}};
+  }
+
+  void start_point(std::span<const double> u0) {
+    in_stage_ = 0;
+    try {
+      ask(u0, "start", 1);
+    } catch (const SolverStop&) {
+      interrupted_ = true;
+    }
+  }
+
+  bool interrupted() const { return interrupted_; }
+  const Evaluation* best() const { return best_; }
+  const Evaluation* first() const { return order_.empty() ? nullptr : order_.front().second; }
+  std::size_t count() const { return order_.size(); }
+  std::size_t computed() const { return computed_; }
+  std::size_t failed() const {
+    return static_cast<std::size_t>(std::count_if(order_.begin(), order_.end(), [](const auto& o) { return o.second->status != "ok"; }));
+  }
+  double elapsed_s() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+ private:
+  const TuneJob& job_;
+  const TuneOptions& options_;
+  Objective& objective_;
+  EvaluationLog& log_;
+  Clock::time_point start_;
+  std::set<std::vector<std::uint64_t>> seen_;
+  std::vector<std::pair<std::string, const Evaluation*>> order_;  // memo entries never move
+  const Evaluation* best_ = nullptr;
+  std::size_t in_stage_ = 0, computed_ = 0, budget_ = 0;
+  bool interrupted_ = false;
+};
+
+// The best point again: on fresh seeds, on the held-out scenarios, at a 4x finer step.
+json robustness(const TuneJob& job, const Evaluation& best, int jobs) {
+  const auto again = [&](ObjectiveSpec spec) -> json {
+    spec.jobs = jobs;
+    Objective objective(std::move(spec));
+    return evaluation_json(objective, objective.evaluate(best.u));
+  };
+  json r = {{"fresh_seeds", nullptr}, {"held_out", nullptr}, {"finer_step", nullptr}};
+  if (!job.robustness_seeds.empty()) {
+    ObjectiveSpec spec = job.objective;
+    spec.seeds = job.robustness_seeds;
+    r["fresh_seeds"] = again(spec);
+  }
+  if (!job.held_out.empty()) {
+    ObjectiveSpec spec = job.objective;
+    spec.scenarios = job.held_out;
+    r["held_out"] = again(spec);
+  }
+  if (job.finer_step) {
+    ObjectiveSpec spec = job.objective;
+    for (Scenario& s : spec.scenarios) {
+      const Config c = parse_config(spec.base_yaml, spec.origin, s.overrides);
+      s.overrides.push_back("sim.dt_max_s=" + shortest(c.sim.dt_max_s / 4));
+      s.overrides.push_back("sim.event_dt_s=" + shortest(c.sim.event_dt_s / 4));
+    }
+    r["finer_step"] = again(spec);
+  }
+  return r;
+}
+
+// A config section of `config` as a YAML node.
+YAML::Node section(const Config& config, const char* name) { return YAML::Load(to_yaml(config))[name]; }
+
+// best_plan.yaml: the start and the best as two entries, run in every scenario's pipe (a
+// preset by its name where the scenario's pipe is one).
+std::string best_plan(const TuneJob& job, const Objective& objective, const Evaluation& start, const Evaluation& best) {
+  const ObjectiveSpec& spec = objective.spec();
+  YAML::Node base = YAML::Load(to_yaml(job.base));
+  base.remove("pipe");
+  base["output"].remove("dir");
+  YAML::Node pipes(YAML::NodeType::Sequence);
+  std::set<std::string> skipped;
+  for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
+    const Config c = parse_config(spec.base_yaml, spec.origin, objective.scenario_overrides(start.values, s));
+    for (const std::string& o : spec.scenarios[s].overrides) {
+      if (!o.starts_with("pipe.")) skipped.insert(spec.scenarios[s].name);
+    }
+    YAML::Node pipe = section(c, "pipe");
+    std::string name = spec.scenarios[s].name;
+    for (const char* preset : {"paper_narrowing", "straight"}) {
+      Config p = c;
+      p.pipe = preset_pipe(preset).config;
+      if (to_yaml(p) == to_yaml(c)) name = preset;
+    }
+    if (name == "paper_narrowing" || name == "straight") {
+      pipes.push_back(name);
+    } else {
+      YAML::Node named(YAML::NodeType::Map);
+      named["name"] = name;
+      for (const auto& kv : pipe) named[kv.first] = kv.second;
+      pipes.push_back(named);
+    }
+  }
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "base" << YAML::Value << base;
+  out << YAML::Key << "seeds" << YAML::Value << YAML::Flow << spec.seeds;
+  out << YAML::Key << "start_offset_m" << YAML::Value << spec.start_offset_m;
+  out << YAML::Key << "runs" << YAML::Value << YAML::BeginSeq;
+  for (const auto& [name, e] : {std::pair{"start", &start}, std::pair{"best", &best}}) {
+    const Config c = parse_config(spec.base_yaml, spec.origin, objective.scenario_overrides(e->values, 0));
+    out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << name << YAML::Key << "label" << YAML::Value
+        << std::string("the tuning job's ") + name << YAML::Key << "controller" << YAML::Value
+        << section(c, "controller") << YAML::Key << "pipes" << YAML::Value << pipes << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+  std::string header =
+      "# Written by `wormtune tune`: the job's start against its best, in every scenario's pipe.\n"
+      "# Run it with: wormtune reproduce best_plan.yaml --out DIR\n";
+  for (const Parameter& p : spec.parameters) {
+    if (!p.key.starts_with("controller.")) {
+      header += "# Note: parameter " + p.key + " is not a controller key; a plan's entries set only the controller.\n";
+    }
+  }
+  for (const std::string& name : skipped) {
+    header += "# Note: scenario " + name + " sets keys beyond its pipe; here it runs with the base's.\n";
+  }
+  return header + out.c_str() + "\n";
+}
+
+void check_job(const fs::path& out, const json& job) {
+  const fs::path file = out / "job.json";
+  if (const auto text = read_text(file)) {
+    const json earlier = json::parse(*text, nullptr, false);
+    if (earlier != job) {
+      std::string changed;
+      if (earlier.is_object()) {
+        for (const auto& [key, value] : job.items()) {
+          if (!earlier.contains(key) || earlier[key] != value) changed += (changed.empty() ? "" : ", ") + key;
+        }
+      }
+      throw ConfigError(out.string() + ": holds a tuning of another job (changed: " +
+                        (changed.empty() ? std::string("its job.json") : changed) +
+                        "); it does not resume into it: use another --out, or delete it to start again");
+    }
+    return;
+  }
+  if (fs::exists(out / "evaluations.csv")) {
+    throw ConfigError(out.string() + ": has an evaluations.csv without job.json; use another --out");
+  }
+  write_atomic(file, dump(job));
+}
+
+}  // namespace
+
+TuneResult tune(const TuneJob& job, const TuneOptions& options) {
+  const json job_json = {{"wormtune_version", version()}, {"job", to_json(job)}};
+  prepare_output_dir(options.out);
+  check_job(options.out, job_json);
+  ObjectiveSpec spec = job.objective;
+  spec.jobs = options.jobs;
+  Objective objective(std::move(spec));
+  EvaluationLog log(options.out / "evaluations.csv", objective);
+  Session session(job, options, objective, log);
+
+  std::vector<double> u0;
+  for (const Parameter& p : job.objective.parameters) u0.push_back(to_unit(p, p.start));
+  session.start_point(u0);
+  json stages = json::array();
+  if (!session.interrupted()) stages.push_back(session.stage("global", job.global, u0));
+  if (job.polish && !session.interrupted()) stages.push_back(session.stage("polish", *job.polish, session.best()->u));
+
+  TuneResult result;
+  result.interrupted = session.interrupted();
+  const Evaluation* best = session.best();
+  json summary = {{"wormtune_version", version()},
+                  {"status", result.interrupted ? "interrupted" : "finished"},
+                  {"evaluations", session.count()},
+                  {"failed", session.failed()},
+                  {"stages", stages},
+                  {"start", session.first() ? evaluation_json(objective, *session.first()) : json()},
+                  {"best", best ? evaluation_json(objective, *best) : json()},
+                  {"robustness", nullptr},
+                  {"job", job_json["job"]}};
+  if (best != nullptr && !result.interrupted) {
+    summary["robustness"] = robustness(job, *best, options.jobs);
+    Config best_config =
+        parse_config(job.objective.base_yaml, job.objective.origin, objective.scenario_overrides(best->values, 0));
+    best_config.output.dir = (options.out / "best_run").string();
+    write_atomic(options.out / "best_config.yaml", to_yaml(best_config));
+    write_atomic(options.out / "best_plan.yaml", best_plan(job, objective, *session.first(), *best));
+  }
+  write_atomic(options.out / "tune.json", dump(summary));
+  const double wall = session.elapsed_s();
+  write_atomic(options.out / "timing.json",
+               dump({{"wall_time_s", wall},
+                     {"computed", session.computed()},
+                     {"from_log", session.count() - session.computed()},
+                     {"computed_per_s", wall > 0 ? static_cast<double>(session.computed()) / wall : 0.0},
+                     {"jobs", options.jobs}}));
+  result.best_ok = best != nullptr && feasible(*best);
+  result.summary = std::move(summary);
+  return result;
+}
+
+}  // namespace wormtune

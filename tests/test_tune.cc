@@ -1,0 +1,252 @@
+// The objective layer and the tuner (optim/parameters.h, objective.h, tune_job.h, tune.h):
+// log scales, determinism across thread counts, memoisation, the ranking of failures, the
+// job's validation, every algorithm on a CI job, improvement on the start, and tune.json
+// the same to the bit when run twice or interrupted and resumed.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "optim/nlopt_adapter.h"
+#include "optim/objective.h"
+#include "optim/parameters.h"
+#include "optim/tune.h"
+#include "optim/tune_job.h"
+#include "scratch_files.h"
+#include "wormtune/config_yaml.h"
+
+namespace wormtune {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+const fs::path kSourceDir = fs::path(__FILE__).parent_path().parent_path();
+const fs::path kSineJob = kSourceDir / "configs/ci/tune_sine.yaml";
+const fs::path kShcJob = kSourceDir / "configs/ci/tune_shc.yaml";
+
+fs::path scratch_dir() { return testing_support::scratch_dir("wormtune_test_tune"); }
+using testing_support::read_file;
+
+TEST(Parameters, LogScaleMapsTheUnitIntervalGeometrically) {
+  const Parameter p{.key = "k", .lower = 1e-6, .upper = 1e-2, .log = true, .start = 1e-3};
+  EXPECT_EQ(to_value(p, 0.0), 1e-6);
+  EXPECT_EQ(to_value(p, 1.0), 1e-2);
+  EXPECT_NEAR(to_value(p, 0.5), 1e-4, 1e-4 * 1e-12);   // the geometric mean
+  EXPECT_NEAR(to_value(p, 0.25), 1e-5, 1e-5 * 1e-12);  // a decade per quarter
+  EXPECT_EQ(to_value(p, to_unit(p, 1e-3)), 1e-3);       // the start exactly
+  EXPECT_NEAR(to_unit(p, 1e-4), 0.5, 1e-14);
+  EXPECT_EQ(to_value(p, -1.0), 1e-6);  // clamped
+  const Parameter lin{.key = "k", .lower = 2, .upper = 6, .log = false, .start = 3};
+  EXPECT_EQ(to_value(lin, 0.5), 4.0);
+  EXPECT_EQ(to_unit(lin, 5.0), 0.75);
+}
+
+// A one-scenario objective on the CI sine job's base, with `overrides`.
+ObjectiveSpec sine_spec(const std::vector<std::string>& overrides, int jobs = 1) {
+  ObjectiveSpec spec = load_tune_job(kSineJob).objective;
+  spec.scenarios = {{"s", overrides}};
+  spec.jobs = jobs;
+  return spec;
+}
+
+TEST(Objective, SameBitsAtOneAndTwoThreads) {
+  ObjectiveSpec one = load_tune_job(kShcJob).objective;
+  ObjectiveSpec two = one;
+  one.jobs = 1;
+  two.jobs = 2;
+  Objective a(one), b(two);
+  const std::vector<double> u = {0.3, 0.6, 0.45};
+  const Evaluation& ea = a.evaluate(u);
+  const Evaluation& eb = b.evaluate(u);
+  ASSERT_EQ(ea.status, "ok") << ea.reason;
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(ea.objective), std::bit_cast<std::uint64_t>(eb.objective));
+  ASSERT_EQ(ea.scenarios.size(), eb.scenarios.size());
+  for (std::size_t s = 0; s < ea.scenarios.size(); ++s) {
+    EXPECT_EQ(ea.scenarios[s].value, eb.scenarios[s].value);
+    EXPECT_EQ(ea.scenarios[s].value_sd, eb.scenarios[s].value_sd);
+    EXPECT_EQ(ea.scenarios[s].runs, 2);  // two seeds
+  }
+  EXPECT_EQ(ea.constraints, eb.constraints);
+}
+
+TEST(Objective, MemoisesByTheExactBits) {
+  Objective o(load_tune_job(kSineJob).objective);
+  const std::vector<double> u = {0.5, 0.5};
+  const Evaluation& first = o.evaluate(u);
+  EXPECT_EQ(o.computed(), 1u);
+  const Evaluation& again = o.evaluate(u);
+  EXPECT_EQ(o.computed(), 1u);
+  EXPECT_EQ(&first, &again);
+  const std::vector<double> next = {0.5, std::nextafter(0.5, 1.0)};  // one ulp away: another point
+  EXPECT_FALSE(o.known(next));
+  o.evaluate(next);
+  EXPECT_EQ(o.computed(), 2u);
+}
+
+// A stalled, a backward, a failed and a stuck run against a slow success: every failure is
+// finite and ranks below the success; among failures the one that got farther ranks best.
+TEST(Objective, FailuresRankBelowEverySuccessByHowFarTheWormGot) {
+  const std::vector<double> u = {0.5, 0.5};
+  const auto value = [&](const std::vector<std::string>& overrides) {
+    Objective o(sine_spec(overrides));
+    const Evaluation& e = o.evaluate(u);
+    EXPECT_TRUE(std::isfinite(e.objective));
+    return e;
+  };
+  // Parameters at u: amplitude 70 N, frequency ~0.89 Hz; each case overrides what it needs.
+  const Evaluation slow = value({"controller.sine.offset_N=20", "controller.sine.clip_N=40"});
+  const Evaluation stalled = value({"controller.sine.ramp_s=400"});
+  const Evaluation backward = value({"controller.sine.waves=-2"});
+  const Evaluation failed = value({"controller.sine.clip_N=5000", "controller.sine.offset_N=900", "controller.sine.ramp_s=0"});
+  const Evaluation stuck = value({"pipe.narrowings=[{start_m: 0.3, length_m: 0.15, min_radius_m: 0.027}]"});
+  ASSERT_EQ(slow.status, "ok") << slow.reason;
+  EXPECT_LT(slow.objective, kFailurePenalty);
+  for (const Evaluation* f : {&stalled, &backward, &failed, &stuck}) {
+    EXPECT_EQ(f->status, "failed") << f->reason;
+    EXPECT_GT(f->objective, slow.objective) << f->reason;
+    EXPECT_GE(f->objective, kFailurePenalty);
+    EXPECT_LE(f->objective, 2 * kFailurePenalty);
+  }
+  EXPECT_THAT(stalled.reason, HasSubstr("stalled or crawled backward"));
+  EXPECT_THAT(backward.reason, HasSubstr("stalled or crawled backward"));
+  EXPECT_THAT(failed.reason, HasSubstr("length_limit"));
+  EXPECT_THAT(stuck.reason, HasSubstr("did not pass the narrowing"));
+  // The stuck worm crawled up to the narrowing: farther than the others.
+  EXPECT_GT(stuck.scenarios[0].progress, 0.2);
+  EXPECT_LT(stuck.objective, stalled.objective);
+  EXPECT_LT(stuck.objective, backward.objective);
+  EXPECT_LT(stuck.objective, failed.objective);
+}
+
+TEST(Objective, ScreenRejectsANetworkWithoutItsDwellBeforeSimulating) {
+  ObjectiveSpec spec = load_tune_job(kShcJob).objective;
+  spec.screen = ShcScreen{.interval_min_s = 10.0, .interval_max_s = 20.0};  // no network dwells that long here
+  Objective o(spec);
+  const Evaluation& e = o.evaluate(std::vector<double>{0.5, 0.5, 0.5});
+  EXPECT_EQ(e.status, "screened");
+  EXPECT_EQ(e.objective, 2 * kFailurePenalty);
+  EXPECT_GT(e.constraints.back(), 0.0);
+  EXPECT_EQ(e.scenarios[0].runs, 0);  // nothing simulated
+}
+
+std::string job_error(const std::string& yaml, const std::vector<std::string>& sets = {}) {
+  try {
+    parse_tune_job(yaml, "job.yaml", sets);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(TuneJob, EachBadJobGetsItsError) {
+  const std::string head = "objective: speed\nalgorithm: {name: GN_DIRECT_L}\nparameters:\n";
+  struct Case {
+    std::string parameters, where, key, problem;
+  };
+  const std::vector<Case> cases = {
+      {"  - {key: controller.sine.amplitde_N, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key", "amplitde_N"},
+      {"  - {key: controller.type, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key", "controller.type"},
+      {"  - {key: body.segments, lower: 6, upper: 12}\n", "job.yaml:4", "parameters[0].key", "integer"},
+      {"  - {key: output.dir, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key", "not a real-valued"},
+      {"  - {key: controller.sine.amplitude_N, lower: 80, upper: 60}\n", "job.yaml:4", "parameters[0].upper", "must be > lower"},
+      {"  - {key: controller.sine.offset_N, lower: 0, upper: 10, scale: log}\n", "job.yaml:4", "parameters[0].lower", "log scale"},
+      {"  - {key: controller.sine.amplitude_N, lower: 10, upper: 60}\n", "job.yaml:4", "parameters[0].start", "outside"},
+      {"  - {key: controller.sine.amplitude_N, lower: 10, upper: 90,\n     start: 95}\n", "job.yaml:5", "parameters[0].start", "outside"},
+      {"  - {key: controller.sine.clip_N, lower: -5, upper: 60}\n", "job.yaml:4", "parameters[0].lower", "clip_N"},
+      {"  - {key: controller.sine.amplitude_N, lower: 10, upper: 90, scael: log}\n", "job.yaml:4", "parameters[0].scael", "unknown key"},
+  };
+  for (const Case& c : cases) {
+    EXPECT_THAT(job_error(head + c.parameters), AllOf(HasSubstr(c.where + ": " + c.key), HasSubstr(c.problem)))
+        << c.parameters;
+  }
+  const std::string param = "  - {key: controller.sine.amplitude_N, lower: 10, upper: 90}\n";
+  EXPECT_THAT(job_error("objective: speed\nalgorithm: {name: GN_DIRECT}\nparameters:\n" + param),
+              AllOf(HasSubstr("job.yaml:2: algorithm.name"), HasSubstr("GN_DIRECT_L")));
+  EXPECT_THAT(job_error("objective: slip\nalgorithm: {name: GN_DIRECT_L}\nparameters:\n" + param),
+              AllOf(HasSubstr("job.yaml:1: objective"), HasSubstr("slip_loss_per_m")));
+  EXPECT_THAT(job_error(head + param + "scenarios:\n  - name: s\n    set: {friction: {mu_static: -1}}\n"),
+              HasSubstr("job.yaml:7: scenarios[0].set.friction.mu_static"));
+  EXPECT_THAT(job_error(head + param + "stop: {evaluatons: 5}\n"), HasSubstr("job.yaml:5: stop.evaluatons: unknown key"));
+  EXPECT_THAT(job_error(head + param + "constraints: {shc_screen: {interval_min_s: 0.1, interval_max_s: 1}}\n"),
+              HasSubstr("controller.type is sine"));
+  EXPECT_THAT(job_error(head + param, {"stop.evaluations=0"}), HasSubstr("stop.evaluations"));
+  EXPECT_THAT(job_error(head + param, {"base.sim.duration_s=-1"}), HasSubstr("sim.duration_s"));
+  EXPECT_EQ(job_error(head + param), "no error");
+}
+
+TuneResult run_job(const fs::path& job, const fs::path& out, const std::vector<std::string>& sets = {},
+                   const std::atomic<bool>* stop = nullptr, std::function<void(const TuneProgress&)> progress = {}) {
+  return tune(load_tune_job(job, sets), {.out = out, .jobs = 2, .stop = stop, .progress = std::move(progress)});
+}
+
+TEST(Tune, EveryAlgorithmRunsACiJob) {
+  const fs::path dir = scratch_dir();
+  for (const AlgorithmInfo& a : algorithms()) {
+    const TuneResult r = run_job(kSineJob, dir / a.name, {"algorithm.name=" + std::string(a.name), "stop.evaluations=12",
+                                                          "robustness.finer_step=false"});
+    EXPECT_FALSE(r.interrupted);
+    EXPECT_TRUE(r.best_ok) << a.name;
+    const auto& stage = r.summary["stages"][0];
+    EXPECT_EQ(stage["algorithm"], a.name);
+    EXPECT_EQ(stage["auglag"], !a.constraints) << a.name;  // the job has a speed constraint
+    EXPECT_GE(r.summary["evaluations"].get<int>(), 4) << a.name;
+    EXPECT_LE(r.summary["evaluations"].get<int>(), 13) << a.name;
+  }
+}
+
+TEST(Tune, ACiJobImprovesOnItsStart) {
+  const TuneResult r = run_job(kShcJob, scratch_dir());
+  ASSERT_TRUE(r.best_ok);
+  const auto& start = r.summary["start"];
+  const auto& best = r.summary["best"];
+  ASSERT_EQ(start["status"], "ok") << start["reason"];
+  EXPECT_LT(best["objective"].get<double>(), start["objective"].get<double>());
+  EXPECT_TRUE(r.summary["robustness"]["fresh_seeds"].is_object());
+  EXPECT_TRUE(r.summary["robustness"]["finer_step"].is_object());
+}
+
+TEST(Tune, RunTwiceGivesTheSameTuneJson) {
+  const fs::path dir = scratch_dir();
+  run_job(kShcJob, dir / "a");
+  run_job(kShcJob, dir / "b");
+  EXPECT_EQ(read_file(dir / "a" / "tune.json"), read_file(dir / "b" / "tune.json"));
+  // Run again into a finished directory: every point comes from the log, nothing is computed.
+  run_job(kShcJob, dir / "a");
+  EXPECT_EQ(read_file(dir / "a" / "tune.json"), read_file(dir / "b" / "tune.json"));
+  EXPECT_THAT(read_file(dir / "a" / "timing.json"), HasSubstr("\"computed\": 0"));
+}
+
+TEST(Tune, InterruptedJobResumesToTheSameTuneJson) {
+  const fs::path dir = scratch_dir();
+  run_job(kShcJob, dir / "whole");
+  std::atomic<bool> stop{false};
+  const TuneResult cut = run_job(kShcJob, dir / "cut", {}, &stop, [&](const TuneProgress& p) {
+    if (p.done == 7) stop = true;
+  });
+  EXPECT_TRUE(cut.interrupted);
+  EXPECT_EQ(cut.summary["status"], "interrupted");
+  EXPECT_EQ(cut.summary["evaluations"], 7);
+  const TuneResult resumed = run_job(kShcJob, dir / "cut");
+  EXPECT_FALSE(resumed.interrupted);
+  EXPECT_EQ(read_file(dir / "cut" / "tune.json"), read_file(dir / "whole" / "tune.json"));
+}
+
+TEST(Tune, AChangedJobRefusesTheOldDirectory) {
+  const fs::path dir = scratch_dir();
+  run_job(kSineJob, dir, {"stop.evaluations=5"});
+  try {
+    run_job(kSineJob, dir, {"stop.evaluations=6"});
+    FAIL() << "resumed into another job's directory";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("another job"), HasSubstr("job")));
+  }
+}
+
+}  // namespace
+}  // namespace wormtune
