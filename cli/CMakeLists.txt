@@ -195,12 +195,12 @@ if(EXISTS /usr/bin/python3)
 endif()
 # bench: the table columns that stay meaningful when the machine's speed drifts (the
 # paper case always runs its whole trial, about a tenth of a second).
-add_cli_test(bench_small ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction EXIT 0
+add_cli_test(bench_small ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction --skip-objective EXIT 0
              STDOUT "paper setup: 12 segments" "Newton iterations and [0-9.]+ active-set passes per step"
              "newton/step +passes/step" " 6 +50 ")
 # --set reaches every case: a 4 ms period takes a quarter of the paper trial's 1 ms steps
 # (9.5 s until the head leaves the pipe), and the scaling case 0.05 s / 4 ms = 13 steps.
-add_cli_test(bench_set ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction
+add_cli_test(bench_set ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction --skip-objective
              --set sim.control_dt_s=0.004 --set sim.dt_max_s=0.004 --set sim.event_dt_s=0.004 EXIT 0
              STDOUT "every case with --set sim\\.control_dt_s=0\\.004" " 2[2-4][0-9][0-9] steps"
              " 6 +13 ")
@@ -234,3 +234,8 @@ add_test(NAME cli_tune_interrupted_resumes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_tune_resume.sh $<TARGET_FILE:wormtune>
                  ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_resume)
 set_tests_properties(cli_tune_interrupted_resumes PROPERTIES PASS_REGULAR_EXPRESSION "resumed to the same tune.json")
+# bench times a tuning job's objective on 1 and 2 threads against bare simulate calls.
+add_cli_test(bench_objective ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction
+             --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml EXIT 0
+             STDOUT "objective: .*tune_shc\\.yaml at its start, 2 runs per evaluation"
+             "objective, 1 thread .* evaluations/s, layer overhead -?[0-9.]+%" "objective, 2 threads .*x of 1 thread")

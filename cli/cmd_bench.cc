@@ -10,8 +10,13 @@
 #include <vector>
 
 #include "commands.h"
+#include "optim/objective.h"
+#include "optim/plan.h"
 #include "optim/reproduce.h"
+#include "optim/tune_job.h"
 #include "wormtune/config_yaml.h"
+#include "wormtune/metrics.h"
+#include "wormtune/model.h"
 #include "wormtune/pipe.h"
 #include "wormtune/simulate.h"
 
@@ -23,6 +28,8 @@ struct BenchArgs {
   double scaling_duration_s = 3.0;
   std::vector<int> sizes = {12, 24, 48, 96, 150};
   bool skip_reproduction = false;
+  bool skip_objective = false;
+  std::string objective_job = "configs/tune/shc_c.yaml";
   std::vector<std::string> overrides;  // config keys set in every case
 };
 
@@ -92,6 +99,75 @@ void time_reproduction() {
   }
 }
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// The objective of a tuning job at its start: evaluations per second on 1 and 2 threads,
+// and what the layer (config resolution, runner, reduction) adds over bare simulate and
+// summarize calls on the same runs, one after the other.
+void time_objective(const std::string& job_file, int repeats) {
+  const TuneJob job = load_tune_job(job_file);
+  const ObjectiveSpec& spec = job.objective;
+  std::vector<double> u, values;
+  for (const Parameter& p : spec.parameters) {
+    u.push_back(to_unit(p, p.start));
+    values.push_back(p.start);
+  }
+  std::vector<Config> configs;  // the runs of one evaluation, as the objective makes them
+  const Objective shape(spec);
+  for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
+    const Config c = parse_config(spec.base_yaml, spec.origin, shape.scenario_overrides(values, s));
+    const bool per_seed = is_stochastic(c.controller) || spec.start_offset_m > 0;
+    for (std::size_t k = 0; k < (per_seed ? spec.seeds.size() : 1); ++k) {
+      configs.push_back(c);
+      if (per_seed) {
+        configs.back().seed = spec.seeds[k];
+        configs.back().body.start_m += static_cast<double>(k) * spec.start_offset_m;
+      }
+    }
+  }
+  std::cout << "\nobjective: " << job_file << " at its start, " << configs.size() << " runs per evaluation, median of "
+            << repeats << "\n";
+  std::vector<double> bare;
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    for (const Config& c : configs) {
+      const Run run = simulate(c, SimulateOptions{.progress = {}, .record_series = false});
+      summarize(Model(c), c, run);
+    }
+    bare.push_back(seconds_since(start));
+  }
+  const double t_bare = median(bare);
+  std::cout << "  bare simulate + summarize, 1 thread   " << std::setprecision(3) << t_bare << " s\n";
+  double t_one = 0;
+  for (int jobs : {1, 2}) {
+    std::vector<double> walls;
+    for (int r = 0; r < repeats; ++r) {
+      ObjectiveSpec fresh = spec;  // a fresh memo: every repeat computes
+      fresh.jobs = jobs;
+      Objective objective(std::move(fresh));
+      const auto start = std::chrono::steady_clock::now();
+      objective.evaluate(u);
+      walls.push_back(seconds_since(start));
+    }
+    const double t = median(walls);
+    if (jobs == 1) t_one = t;
+    std::cout << "  objective, " << jobs << " thread" << (jobs > 1 ? "s" : " ") << "                 " << std::setprecision(3)
+              << t << " s = " << std::setprecision(3) << 1.0 / t << " evaluations/s";
+    if (jobs == 1) {
+      std::cout << ", layer overhead " << std::setprecision(1) << (t / t_bare - 1.0) * 100 << "%\n";
+    } else {
+      std::cout << ", " << std::setprecision(2) << t_one / t << "x of 1 thread\n";
+    }
+  }
+}
+
 int run_bench(const BenchArgs& args) {
   std::cout << std::fixed;
   const Config paper = scaled_setup(12, 14.0, args.overrides);  // a bad --set stops here
@@ -117,6 +193,7 @@ int run_bench(const BenchArgs& args) {
               << std::setprecision(3) << per_step / n << std::setw(14) << std::setprecision(2) << s.newton_per_step
               << std::setw(13) << s.passes_per_step << "  " << s.status << "\n";
   }
+  if (!args.skip_objective) time_objective(args.objective_job, args.repeats);
   if (!args.skip_reproduction) time_reproduction();
   return kExitOk;
 }
@@ -136,6 +213,10 @@ Command add_bench_command(CLI::App& app) {
       ->check(CLI::Range(3, 10000))
       ->capture_default_str();
   sub->add_flag("--skip-reproduction", args->skip_reproduction, "leave out the timing of the whole reproduction");
+  sub->add_flag("--skip-objective", args->skip_objective, "leave out the timing of the tuning objective");
+  sub->add_option("--objective-job", args->objective_job, "the tuning job whose objective is timed")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   sub->add_option("--set", args->overrides,
                   "override a config key in the paper and scaling cases, as in 'wormtune simulate' "
                   "(e.g. sim.control_dt_s=0.004); repeatable")
@@ -149,7 +230,10 @@ Command add_bench_command(CLI::App& app) {
       "of segments: us/step/segment should stay flat. Newton iterations and active-set\n"
       "passes per step are the same on every run: where the speed of the machine drifts,\n"
       "compare them. Last, the whole default reproduction (wormtune reproduce, without\n"
-      "plots) on 1 and on all cores (its own plan: --set does not apply to it).\n\n"
+      "plots) on 1 and on all cores (its own plan: --set does not apply to it). Before it,\n"
+      "the objective of a tuning job (--objective-job) at its start: evaluations per second\n"
+      "on 1 and 2 threads, and the time the objective layer adds over bare simulate calls\n"
+      "on the same runs (goals: under 3%, and 2 threads at least 1.8x of 1).\n\n"
       "A faster setting for an optimiser is a longer control period with a step to match:\n"
       "  wormtune bench --set sim.control_dt_s=0.004 --set sim.dt_max_s=0.004 \\\n"
       "                 --set sim.event_dt_s=0.004\n"

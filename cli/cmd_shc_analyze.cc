@@ -76,9 +76,7 @@ Exit codes:
   2  bad arguments or an invalid config (the message names the file and the key))";
 
 ShcParams shc_params(const Config& config, const std::string& origin, double sim_time_s) {
-  ShcParams p;
-  p.n = config.body.segments;
-  p.waves = config.controller.shc.waves;
+  ShcParams p = shc_params_of(config);
   // The config's validation checks this only when B or C will run; the analysis always needs it.
   if (p.n % p.waves != 0 || p.n / p.waves < 4) {
     throw ConfigError(origin + ": body.segments: " + std::to_string(p.n) + " nodes with " +
@@ -92,13 +90,6 @@ ShcParams shc_params(const Config& config, const std::string& origin, double sim
                       ": controller.shc.eps: must be > 0 for shc-analyze (the dwell grows "
                       "like ln(1/eps)), got 0");
   }
-  p.alpha = shc.alpha_per_s;
-  p.gamma = shc.gamma;
-  p.zeta = shc.zeta;
-  p.eta = shc.eps;
-  p.threshold = shc.threshold;
-  p.dt = config.sim.control_dt_s;
-  p.seed = config.seed;
   p.sim_time = sim_time_s;
   return p;
 }

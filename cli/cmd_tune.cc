@@ -53,7 +53,8 @@ bounds are errors naming the file, line and key, before anything runs):
   start_offset_m: the k-th seed's runs start k * this further along (also gives the sine a spread)
   objective:    a metric, or {terms: [{metric, weight}], over_scenarios: mean | worst}
   constraints:  {min_speed_mps: 0.1, shc_screen: {interval_min_s: 0.05, interval_max_s: 1}}
-  algorithm:    {name: GN_DIRECT_L, local: LN_BOBYQA (GN_MLSL_LDS only), seed: 1}
+  algorithm:    {name: GN_DIRECT_L, local: LN_BOBYQA (GN_MLSL_LDS only), seed: 1,
+                 population: N (CRS2, ISRES, ESCH, MLSL; default NLopt's)}
   stop:         {evaluations: 500, time_s: 0, ftol_rel: 0, xtol_rel: 0}   (0: off)
   polish:       {algorithm: LN_BOBYQA, evaluations: 50}   a local search from the best
   robustness:   {seeds: [fresh ones], scenarios: [held-out {name, set}], finer_step: true}
@@ -91,7 +92,7 @@ Files in --out (default results/tune/<job name>; each complete or absent):
                     unit coordinates u.<key> (pandas reads it)
   tune.json         best and start with per-scenario metrics and seed spread, the stages
                     (algorithm, whether AUGLAG wrapped it, NLopt's result), the robustness
-                    re-evaluation of the best (fresh seeds, held-out scenarios, 4x finer
+                    re-evaluation of best and start (fresh seeds, held-out scenarios, 4x finer
                     step), the job and the version; no wall times (see timing.json)
   timing.json       this session's wall time and evaluations per second
   best_config.yaml  the best in the first scenario: wormtune simulate best_config.yaml
@@ -163,8 +164,11 @@ void print_summary(const TuneResult& r, const std::string& out) {
   if (const json& rob = s["robustness"]; rob.is_object()) {
     for (const char* which : {"fresh_seeds", "held_out", "finer_step"}) {
       if (rob[which].is_null()) continue;
-      std::cout << "  best, " << which << ": " << general(rob[which]["objective"].get<double>()) << " ("
-                << rob[which]["status"].get<std::string>() << ")\n";
+      const json& best = rob[which]["best"];
+      const json& start = rob[which]["start"];
+      std::cout << "  " << which << ": best " << general(best["objective"].get<double>()) << " ("
+                << best["status"].get<std::string>() << "), start " << general(start["objective"].get<double>()) << " ("
+                << start["status"].get<std::string>() << ")\n";
     }
   }
   std::cout << "results in " << out << " (tune.json, evaluations.csv, best_config.yaml, best_plan.yaml)\n";

@@ -82,17 +82,32 @@ std::string EvaluationLog::header() const {
 
 std::string EvaluationLog::row_text(const LoggedEvaluation& row) const {
   const Evaluation& e = row.evaluation;
-  std::string r = std::to_string(row.index) + "," + row.stage + "," + e.status + "," + shortest(e.objective);
-  for (double v : e.values) r += "," + shortest(v);
-  for (double g : e.constraints) r += "," + shortest(g);
+  std::string r = std::to_string(row.index);
+  const auto add = [&r](const std::string& cell_text) {
+    r += ',';
+    r += cell_text;
+  };
+  add(row.stage);
+  add(e.status);
+  add(shortest(e.objective));
+  for (double v : e.values) add(shortest(v));
+  for (double g : e.constraints) add(shortest(g));
   for (const ScenarioResult& s : e.scenarios) {
-    r += "," + cell(s.value) + "," + cell(s.value_sd) + "," + std::to_string(s.ok) + "," + std::to_string(s.runs) +
-         "," + shortest(s.progress);
-    for (const Stat& m : s.metrics) r += "," + cell(m.mean) + "," + cell(m.sd);
+    add(cell(s.value));
+    add(cell(s.value_sd));
+    add(std::to_string(s.ok));
+    add(std::to_string(s.runs));
+    add(shortest(s.progress));
+    for (const Stat& m : s.metrics) {
+      add(cell(m.mean));
+      add(cell(m.sd));
+    }
   }
-  r += "," + shortest(e.wall_time_s) + "," + quoted(e.reason);
-  for (double u : e.u) r += "," + shortest(u);
-  return r + "\n";
+  add(shortest(e.wall_time_s));
+  add(quoted(e.reason));
+  for (double u : e.u) add(shortest(u));
+  r += '\n';
+  return r;
 }
 
 LoggedEvaluation EvaluationLog::parse_row(const std::vector<std::string>& cells) const {

@@ -126,6 +126,7 @@ SolverResult solve(const SolverProblem& problem, const SolverSettings& settings)
 
   nlopt::opt inner = make(nlopt_id(settings.algorithm), n, settings);
   if (info->needs_local) inner.set_local_optimizer(make(nlopt_id(settings.local), n, settings));
+  if (settings.population > 0) inner.set_population(static_cast<unsigned>(settings.population));
   nlopt::opt opt = inner;
   if (out.auglag) {
     opt = make(nlopt::AUGLAG, n, settings);

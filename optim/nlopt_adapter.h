@@ -34,6 +34,7 @@ struct SolverSettings {
   double ftol_rel = 0;          // 0: off
   double xtol_rel = 0;          // 0: off
   int max_evaluations = 100;    // NLopt's maxeval (calls, memo hits included)
+  int population = 0;           // of the stochastic global ones; 0: NLopt's default
 };
 
 // Thrown by an evaluation to end the solve cleanly (a budget, a time limit, a signal).

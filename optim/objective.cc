@@ -90,16 +90,7 @@ Stat stat(const std::vector<double>& values) {
 // The screen's violation: 0 inside the band, the relative distance outside it, 1 without
 // a cycle (no saddle with an unstable and a stable direction, or no finite prediction).
 double screen_violation(const ShcScreen& screen, const Config& config) {
-  const ShcConfig& shc = config.controller.shc;
-  ShcParams p;
-  p.n = config.body.segments;
-  p.waves = shc.waves;
-  p.alpha = shc.alpha_per_s;
-  p.gamma = shc.gamma;
-  p.zeta = shc.zeta;
-  p.eta = shc.eps;
-  p.threshold = shc.threshold;
-  p.dt = config.sim.control_dt_s;
+  ShcParams p = shc_params_of(config);
   p.sim_time = 0;  // the prediction only: no SDE run
   try {
     const ShcAnalysis a = analyze_shc(p);

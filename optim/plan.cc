@@ -141,11 +141,7 @@ Plan PlanReader::read() const {
   plan.seeds = root["seeds"] ? read_seeds(root["seeds"], "seeds", Plan::max_seeds) : std::vector<std::uint64_t>{1};
   if (root["start_offset_m"]) plan.start_offset_m = read_start_offset(root["start_offset_m"]);
 
-  const YAML::Node runs = root["runs"];
-  if (!runs || !runs.IsSequence() || runs.size() == 0) {
-    if (runs) fail(runs, "runs", "expected a non-empty list of entries");
-    throw ConfigError(origin(), "runs", "expected a non-empty list of entries");
-  }
+  const YAML::Node runs = read_list(root, "runs", "a non-empty list of entries");
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::string key = "runs[" + std::to_string(i) + "]";
     PlanEntry entry = read_entry(runs[i], key, base, plan.base);

@@ -282,6 +282,21 @@ double stone_holmes_passage_time(double delta, double eps, double lambda_u, doub
   return stone_holmes_quadrature(delta, eps, lambda_u, lambda_s);
 }
 
+ShcParams shc_params_of(const Config& config) {
+  const ShcConfig& shc = config.controller.shc;
+  ShcParams p;
+  p.n = config.body.segments;
+  p.waves = shc.waves;
+  p.alpha = shc.alpha_per_s;
+  p.gamma = shc.gamma;
+  p.zeta = shc.zeta;
+  p.eta = shc.eps;
+  p.threshold = shc.threshold;
+  p.dt = config.sim.control_dt_s;
+  p.seed = config.seed;
+  return p;
+}
+
 ShcAnalysis analyze_shc(const ShcParams& p) {
   ShcAnalysis out;
   const Eigen::MatrixXd rho = p.alpha * shc_connection_matrix(p.n, p.waves, p.gamma, p.zeta);

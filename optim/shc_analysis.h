@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "wormtune/config.h"
+
 namespace wormtune {
 
 struct ShcParams {
@@ -60,5 +62,9 @@ Eigen::MatrixXd lv_jacobian(const Eigen::MatrixXd& rho, double alpha, const Eige
 double stone_holmes_passage_time(double delta, double eps, double lambda_u, double lambda_s);
 
 ShcAnalysis analyze_shc(const ShcParams& params);
+
+// The network of a config's SHC controller (body.segments nodes, controller.shc, the
+// control period as the step, the config's seed); the SDE run keeps its default length.
+ShcParams shc_params_of(const Config& config);
 
 }  // namespace wormtune

@@ -112,7 +112,8 @@ class Session {
     // NLopt's own count includes repeated points, which the memo answers for free.
     const SolverSettings settings{.algorithm = stage.algorithm, .local = stage.local, .seed = job_.algorithm_seed,
                                   .ftol_rel = job_.ftol_rel, .xtol_rel = job_.xtol_rel,
-                                  .max_evaluations = 10 * stage.evaluations + 100};
+                                  .max_evaluations = 10 * stage.evaluations + 100,
+                                  .population = stage.population};
     const SolverResult r = solve(problem, settings);
     if (r.result == "INTERRUPTED") interrupted_ = true;
     return {{"stage", name},
@@ -155,12 +156,14 @@ class Session {
   bool interrupted_ = false;
 };
 
-// The best point again: on fresh seeds, on the held-out scenarios, at a 4x finer step.
-json robustness(const TuneJob& job, const Evaluation& best, int jobs) {
+// The best point, and the start beside it, again: on fresh seeds, on the held-out
+// scenarios, at a 4x finer step.
+json robustness(const TuneJob& job, const Evaluation& start, const Evaluation& best, int jobs) {
   const auto again = [&](ObjectiveSpec spec) -> json {
     spec.jobs = jobs;
     Objective objective(std::move(spec));
-    return evaluation_json(objective, objective.evaluate(best.u));
+    return {{"best", evaluation_json(objective, objective.evaluate(best.u))},
+            {"start", evaluation_json(objective, objective.evaluate(start.u))}};
   };
   json r = {{"fresh_seeds", nullptr}, {"held_out", nullptr}, {"finer_step", nullptr}};
   if (!job.robustness_seeds.empty()) {
@@ -299,7 +302,7 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
                   {"robustness", nullptr},
                   {"job", job_json["job"]}};
   if (best != nullptr && !result.interrupted) {
-    summary["robustness"] = robustness(job, *best, options.jobs);
+    summary["robustness"] = robustness(job, *session.first(), *best, options.jobs);
     Config best_config =
         parse_config(job.objective.base_yaml, job.objective.origin, objective.scenario_overrides(best->values, 0));
     best_config.output.dir = (options.out / "best_run").string();

@@ -10,7 +10,8 @@
 //   evaluations.csv    one row per evaluation (optim/evaluation_log.h)
 //   tune.json          best and start (parameters, objective, constraints, per-scenario
 //                      metrics with their seed spread), the stages with NLopt's results,
-//                      the robustness re-evaluations, the job; no wall times, so that a
+//                      the robustness re-evaluations of best and start, the job; no wall
+//                      times, so that a
 //                      resumed job's is bit-identical to an uninterrupted one's
 //   timing.json        wall time and evaluations per second of this session
 //   best_config.yaml   the best parameters in the first scenario: `wormtune simulate` runs it

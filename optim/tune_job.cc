@@ -308,11 +308,7 @@ TuneJob JobReader::read(const std::vector<std::string>& overrides) const {
   } else {
     spec.scenarios = {{"base", base_overrides}};
   }
-  const YAML::Node params = root["parameters"];
-  if (!params || !params.IsSequence() || params.size() == 0) {
-    if (params) fail(params, "parameters", "expected a non-empty list of {key, lower, upper, scale, start}");
-    throw ConfigError(origin(), "parameters", "missing; a job tunes at least one parameter");
-  }
+  const YAML::Node params = read_list(root, "parameters", "a non-empty list of {key, lower, upper, scale, start}");
   for (std::size_t i = 0; i < params.size(); ++i) {
     const std::string key = "parameters[" + std::to_string(i) + "]";
     Parameter p = parameter(params[i], key, base_yaml, base_origin, base_overrides);
@@ -333,7 +329,7 @@ TuneJob JobReader::read(const std::vector<std::string>& overrides) const {
     if (alg) fail(alg, "algorithm", "expected a map with name, local, seed");
     throw ConfigError(origin(), "algorithm", "missing; e.g. algorithm: {name: GN_DIRECT_L}");
   }
-  check_keys(alg, {"name", "local", "seed"}, "algorithm.");
+  check_keys(alg, {"name", "local", "seed", "population"}, "algorithm.");
   if (!alg["name"]) fail(alg, "algorithm.name", "missing");
   job.global.algorithm = algorithm(alg["name"], "algorithm.name", false);
   job.global.local = alg["local"] ? algorithm(alg["local"], "algorithm.local", true) : "LN_BOBYQA";
@@ -341,6 +337,7 @@ TuneJob JobReader::read(const std::vector<std::string>& overrides) const {
     fail(alg["local"], "algorithm.local", "only GN_MLSL_LDS runs a local algorithm");
   }
   if (alg["seed"]) job.algorithm_seed = read_seed(alg["seed"], "algorithm.seed");
+  job.global.population = count(alg, "population", "algorithm.population", 0);
 
   const YAML::Node stop = root["stop"] ? root["stop"] : YAML::Node(YAML::NodeType::Map);
   if (!stop.IsMap()) fail(stop, "stop", "expected a map with evaluations, time_s, ftol_rel, xtol_rel");
@@ -354,7 +351,7 @@ TuneJob JobReader::read(const std::vector<std::string>& overrides) const {
     if (!polish.IsMap()) fail(polish, "polish", "expected a map with algorithm, evaluations");
     check_keys(polish, {"algorithm", "evaluations"}, "polish.");
     if (!polish["algorithm"]) fail(polish, "polish.algorithm", "missing");
-    job.polish = TuneStage{.algorithm = algorithm(polish["algorithm"], "polish.algorithm", true), .local = "",
+    job.polish = TuneStage{.algorithm = algorithm(polish["algorithm"], "polish.algorithm", true), .local = "", .population = 0,
                            .evaluations = count(polish, "evaluations", "polish.evaluations", 50)};
   }
   if (const YAML::Node r = root["robustness"]; r && !r.IsNull()) {
@@ -411,7 +408,8 @@ json to_json(const TuneJob& job) {
                                  {"interval_max_s", s.screen->interval_max_s}};
   }
   const auto stage = [](const TuneStage& t) {
-    return json{{"algorithm", t.algorithm}, {"local", t.local}, {"evaluations", t.evaluations}};
+    return json{{"algorithm", t.algorithm}, {"local", t.local}, {"population", t.population},
+                {"evaluations", t.evaluations}};
   };
   return {{"base", to_yaml(job.base)},
           {"parameters", parameters},

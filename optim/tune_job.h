@@ -13,7 +13,8 @@
 //                name alone; metrics: slip_loss_per_m, cot_steady, cot_max, speed
 //                (maximised), actuator_work_per_m
 //   constraints: {min_speed_mps: v, shc_screen: {interval_min_s, interval_max_s}}
-//   algorithm:   {name, local (for GN_MLSL_LDS; default LN_BOBYQA), seed (default 1)}
+//   algorithm:   {name, local (for GN_MLSL_LDS; default LN_BOBYQA), seed (default 1),
+//                population (of the stochastic global algorithms; default NLopt's)}
 //   stop:        {evaluations (default 100), time_s, ftol_rel, xtol_rel (0: off)}
 //   polish:      {algorithm (a local one), evaluations}: a local search from the best
 //   robustness:  {seeds: fresh seeds, scenarios: held-out {name, set}, finer_step: true}
@@ -38,6 +39,7 @@ namespace wormtune {
 struct TuneStage {
   std::string algorithm;   // NLopt's name
   std::string local;       // for GN_MLSL_LDS
+  int population = 0;      // 0: NLopt's default
   int evaluations = 0;     // budget of distinct points
 };
 

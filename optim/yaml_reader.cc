@@ -61,6 +61,13 @@ std::string YamlReader::read_string(const YAML::Node& node, const std::string& k
   return node.Scalar();
 }
 
+YAML::Node YamlReader::read_list(const YAML::Node& root, const std::string& key, const std::string& expected) const {
+  const YAML::Node list = root[key];
+  if (!list) throw ConfigError(origin_, key, "missing; expected " + expected);
+  if (!list.IsSequence() || list.size() == 0) fail(list, key, "expected " + expected);
+  return list;
+}
+
 std::string YamlReader::read_name(const YAML::Node& node, const std::string& key) const {
   const std::string name = read_string(node, key);
   const bool plain = std::all_of(name.begin(), name.end(), [](unsigned char c) {

@@ -38,6 +38,9 @@ class YamlReader {
   void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed,
                   const std::string& prefix) const;
   std::string read_string(const YAML::Node& node, const std::string& key) const;
+  // The non-empty list at the top-level key `key` of `root`; "expected <expected>" if it
+  // is missing, empty or not a list.
+  YAML::Node read_list(const YAML::Node& root, const std::string& key, const std::string& expected) const;
   // A plain name: letters, digits, '_' and '-' (it names directories and columns).
   std::string read_name(const YAML::Node& node, const std::string& key) const;
   std::uint64_t read_seed(const YAML::Node& node, const std::string& key) const;

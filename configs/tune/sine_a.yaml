@@ -1,0 +1,45 @@
+# Tuning controller A (the clipped sine, eq. 6): its amplitude, offset, clip and frequency
+# (the wave count stays 2, the paper's), for the least slip loss per metre of travel
+# over four pipes, subject to passing every narrowing (a run that does not pass fails and
+# ranks below every success) and a mean speed of at least 0.1 m/s.
+#   wormtune tune configs/tune/sine_a.yaml --jobs 2       (results/tune/sine_a/)
+# shc_c.yaml and shc_b.yaml share its scenarios, seeds, objective, constraints, algorithm
+# and budget, so the three tuned controllers compare fairly (README, "Tuning").
+base:
+  controller: {type: sine}           # every other key: the paper's values (config.h)
+parameters:
+  - {key: controller.sine.amplitude_N, lower: 20, upper: 120}
+  - {key: controller.sine.offset_N, lower: -30, upper: 30}
+  - {key: controller.sine.clip_N, lower: 10, upper: 80}
+  - {key: controller.sine.frequency_Hz, lower: 0.3, upper: 3.0, scale: log}
+scenarios:
+  - name: narrowing               # the paper's pipe: 38 -> 27 mm over 0.7..1.016 m
+    set: {pipe: {preset: paper_narrowing}}
+  - name: straight                # 38 mm throughout
+    set: {pipe: {preset: straight}}
+  - name: shallow                 # 38 -> 31 mm, where the paper's narrows
+    set: {pipe: {preset: paper_narrowing, narrowings: [{start_m: 0.7, length_m: 0.316, min_radius_m: 0.031}]}}
+  - name: deep_long               # 38 -> 25 mm over half a metre
+    set: {pipe: {preset: paper_narrowing, narrowings: [{start_m: 0.6, length_m: 0.5, min_radius_m: 0.025}]}}
+# The same five seeds as shc_c.yaml and shc_b.yaml: the sine draws no noise, but the k-th
+# seed's runs start k x 0.1 um further along, so it gets five runs per scenario and a spread
+# too (the stick/slip decisions amplify round-off).
+seeds: [1, 2, 3, 4, 5]
+start_offset_m: 1.0e-7
+objective:
+  terms: [{metric: slip_loss_per_m, weight: 1}]
+  over_scenarios: mean
+constraints:
+  min_speed_mps: 0.1
+algorithm: {name: GN_ISRES, population: 40, seed: 1}   # takes the constraints itself (no AUGLAG)
+stop: {evaluations: 500}
+polish: {algorithm: LN_COBYLA, evaluations: 60}
+robustness:
+  seeds: [101, 102, 103, 104, 105]
+  scenarios:
+    - name: held_out_profile      # a pipe profile not tuned on: two narrowings, 38 -> 29 and 38 -> 30 mm
+      set: {pipe: {preset: paper_narrowing, narrowings: [{start_m: 0.55, length_m: 0.25, min_radius_m: 0.029},
+                                                         {start_m: 0.95, length_m: 0.3, min_radius_m: 0.030}]}}
+    - name: friction_plus_20      # the paper's pipe with 20% more friction
+      set: {pipe: {preset: paper_narrowing}, friction: {mu_static: 0.144, mu_kinetic: 0.12}}
+  finer_step: true
