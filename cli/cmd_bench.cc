@@ -1,6 +1,7 @@
 // wormtune bench: how fast the core runs, on the paper's setup and as the body grows.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <thread>
 #include <iomanip>
@@ -103,6 +104,14 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// CPU time of the whole process: on a machine shared with other jobs, the one-thread
+// comparison by CPU time still holds where the wall times do not.
+double process_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -134,38 +143,36 @@ void time_objective(const std::string& job_file, int repeats) {
   }
   std::cout << "\nobjective: " << job_file << " at its start, " << configs.size() << " runs per evaluation, median of "
             << repeats << "\n";
-  std::vector<double> bare;
+  // The three cases take turns in every repeat, so that a drift of the machine's speed
+  // (other jobs starting or ending) touches them alike.
+  std::vector<double> wall[3], cpu[3];
   for (int r = 0; r < repeats; ++r) {
-    const auto start = std::chrono::steady_clock::now();
-    for (const Config& c : configs) {
-      const Run run = simulate(c, SimulateOptions{.progress = {}, .record_series = false});
-      summarize(Model(c), c, run);
-    }
-    bare.push_back(seconds_since(start));
-  }
-  const double t_bare = median(bare);
-  std::cout << "  bare simulate + summarize, 1 thread   " << std::setprecision(3) << t_bare << " s\n";
-  double t_one = 0;
-  for (int jobs : {1, 2}) {
-    std::vector<double> walls;
-    for (int r = 0; r < repeats; ++r) {
+    for (int c = 0; c < 3; ++c) {
       ObjectiveSpec fresh = spec;  // a fresh memo: every repeat computes
-      fresh.jobs = jobs;
-      Objective objective(std::move(fresh));
+      fresh.jobs = c;              // case 1: one thread, case 2: two
       const auto start = std::chrono::steady_clock::now();
-      objective.evaluate(u);
-      walls.push_back(seconds_since(start));
-    }
-    const double t = median(walls);
-    if (jobs == 1) t_one = t;
-    std::cout << "  objective, " << jobs << " thread" << (jobs > 1 ? "s" : " ") << "                 " << std::setprecision(3)
-              << t << " s = " << std::setprecision(3) << 1.0 / t << " evaluations/s";
-    if (jobs == 1) {
-      std::cout << ", layer overhead " << std::setprecision(1) << (t / t_bare - 1.0) * 100 << "%\n";
-    } else {
-      std::cout << ", " << std::setprecision(2) << t_one / t << "x of 1 thread\n";
+      const double cpu0 = process_cpu_s();
+      if (c == 0) {
+        for (const Config& config : configs) {
+          const Run run = simulate(config, SimulateOptions{.progress = {}, .record_series = false});
+          summarize(Model(config), config, run);
+        }
+      } else {
+        Objective(std::move(fresh)).evaluate(u);
+      }
+      wall[c].push_back(seconds_since(start));
+      cpu[c].push_back(process_cpu_s() - cpu0);
     }
   }
+  const double t_bare = median(wall[0]), cpu_bare = median(cpu[0]);
+  const double t_one = median(wall[1]), cpu_one = median(cpu[1]), t_two = median(wall[2]);
+  std::cout << std::setprecision(3) << "  bare simulate + summarize, 1 thread   " << t_bare << " s (cpu " << cpu_bare
+            << " s)\n"
+            << "  objective, 1 thread                  " << t_one << " s = " << 1.0 / t_one << " evaluations/s (cpu "
+            << cpu_one << " s), layer overhead " << std::setprecision(1) << (t_one / t_bare - 1.0) * 100 << "% wall, "
+            << (cpu_one / cpu_bare - 1.0) * 100 << "% cpu\n"
+            << std::setprecision(3) << "  objective, 2 threads                 " << t_two << " s = " << 1.0 / t_two
+            << " evaluations/s, " << std::setprecision(2) << t_one / t_two << "x of 1 thread\n";
 }
 
 int run_bench(const BenchArgs& args) {
