@@ -238,4 +238,4 @@ set_tests_properties(cli_tune_interrupted_resumes PROPERTIES PASS_REGULAR_EXPRES
 add_cli_test(bench_objective ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction
              --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml EXIT 0
              STDOUT "objective: .*tune_shc\\.yaml at its start, 2 runs per evaluation"
-             "objective, 1 thread .* evaluations/s, layer overhead -?[0-9.]+%" "objective, 2 threads .*x of 1 thread")
+             "objective, 1 thread .* evaluations/s .cpu [0-9.]+ s., layer overhead -?[0-9.]+% wall, -?[0-9.]+% cpu" "objective, 2 threads .*x of 1 thread")
