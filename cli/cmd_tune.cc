@@ -69,8 +69,8 @@ Metrics (per run; a scenario's value is the mean over its seeds, with their sd):
 then the mean (or the worst) over the scenarios. A run fails if its status is not ok, it
 moved less than 1 cm forward (stalled or went backward), did not pass its pipe's
 narrowing, or lacks a metric the objective needs; a point with a failed run scores
-1e6 * (2 - g), g the mean share of the pipe its runs covered: below every success, and
-better the farther the worms got. The SHC screen (shc-analyze's prediction, no body
+1e6 * (2 - g), g the mean share of the pipe its runs covered: it ranks below every
+success (which scores under 1e6), and the farther the worms got the better. The SHC screen (shc-analyze's prediction, no body
 simulated) and invalid values score 2e6. Constraints are g(x) <= 0: min_speed_mps
 (mean speed over all runs) and shc_screen (the predicted onset interval in the band).
 
