@@ -208,7 +208,7 @@ Evaluation Objective::compute(std::span<const double> u) const {
     return finish(e);
   }
 
-  const std::vector<RunOutcome> outcomes = run_all(runs, {.jobs = spec_.jobs, .write_files = false, .progress = {}});
+  const std::vector<RunOutcome> outcomes = run_all(runs, {.jobs = spec_.jobs, .write_files = false, .progress = {}, .simulate = {}});
 
   // Reduce in the runs' order: the same bits at any thread count.
   std::vector<std::vector<double>> f(spec_.scenarios.size());
