@@ -37,12 +37,19 @@ constexpr const char* kFooter =
   A_C_range  the same waveform over C's force range -80..50 N (A = 80.9 N, b = 0.9 N)
   B          SHC network without feedback (controller.type shc)
   C          SHC network with contact-force feedback (controller.type shc_feedback)
+  A_fit      the paper's own pipeline: a clipped sine FITTED to C's segment-6 force in
+             the narrowing pipe, pooled over the seeds (A, b, clip, f; waves from the
+             phases of every segment), then run like the others
 each in the paper's 1.6 m pipe with its 38 -> 27 mm narrowing and in the straight 38 mm
 pipe, 12 segments, each once per seed (1-20). B and C are noise-driven; every controller's
-k-th run (k = 0..19) starts k x 0.1 um further along the pipe, which gives A and A_C_range
-a spread too: the stick/slip decisions amplify round-off, so each start is another
+k-th run (k = 0..19) starts k x 0.1 um further along the pipe, which gives the sines a
+spread too: the stick/slip decisions amplify round-off, so each start is another
 realisation of the same gait. A PLAN file has the keys base (a config), seeds,
-start_offset_m and runs; see configs/paper_reproduce.yaml.
+start_offset_m and runs; an entry with fit: {entry: C, segment: 6, pipe: paper_narrowing}
+is a sine fitted to that entry's runs before it runs. See configs/paper_reproduce.yaml.
+
+Two stages on one runner: first every entry without a fit, then the fits (from the source
+runs' series.csv, sampled at output.every_s) and the fitted entries' runs.
 
 The runs go in parallel (--jobs); each is a pure function of its config, so the results
 are the same at any thread count. A run whose directory already holds a summary.json
@@ -54,9 +61,13 @@ change to the simulator that keeps it, use a new --out or delete the old one.
 Files in the output directory (each one complete or absent):
   <run>/           one directory per run, as 'wormtune simulate' writes it: summary.json,
                    series.csv, config.resolved.yaml, controller_trace.csv (SHC)
+  fit_<entry>.json a fitted entry's fit, as 'wormtune fit-sine' writes fit.json (A, b, c,
+                   f, phi with standard errors, b/A, c/A, the seeds' and segments' fits,
+                   the wave, the fitted sine), and the source runs it was read from
   comparison.json  ours beside the paper's Table 3 for every controller (mean, sd, n and
                    the values over seeds), the C/A ratios, C's differences to the
-                   others with their standard errors, and an index of the runs
+                   others with their standard errors, an index of the runs, and "fits":
+                   each fit's A, b, c, f, b/A and c/A beside the paper's 0.10 and 0.70
   comparison.md    the same as tables, how each value is measured, and the explanation of
                    the differences
   plots/           Figs. 7/8, 10, 11 and 12 of the paper from our runs, and Table 3
@@ -70,7 +81,9 @@ Exit codes:
   2  bad arguments, or an invalid plan or config (the message names the file and the key)
   3  some run failed (solver failure, length limit, non-finite state, an energy ledger
      that did not close, a record beyond its memory budget, or an error); every run's
-     summary.json is still written, and so are the comparison files)";
+     summary.json is still written, and so are the comparison files; a fit that cannot
+     be made (no finished source run, bad data) gives its entry's runs the status
+     fit_failed and its reason in fit_<entry>.json)";
 
 std::string number(const json& summary, const char* key, double scale, int digits) {
   const json& v = summary.value(key, json());

@@ -13,7 +13,9 @@
 #   runs:  the controllers to compare. name: letters, digits, '_', '-' (columns and
 #          directories); label: for tables and plots; paper: the Table 3 column it is
 #          compared with (A or C); controller: keys overriding base.controller;
-#          pipes: paper_narrowing (1.6 m, 38 -> 27 mm) and/or straight (1.6 m, 38 mm).
+#          pipes: paper_narrowing (1.6 m, 38 -> 27 mm) and/or straight (1.6 m, 38 mm);
+#          fit: {entry, segment, pipe}: a sine entry fitted, before it runs, to segment
+#          `segment` (1..n from the tail) of another entry's runs in `pipe` over the seeds.
 
 base:
   seed: 1
@@ -72,4 +74,15 @@ runs:
     label: "SHC with contact-force feedback"
     paper: C
     controller: {type: shc_feedback}
+    pipes: [paper_narrowing, straight]
+
+  # The paper's own pipeline (section 5.1): controller A fitted to C's output on segment 6
+  # in the narrowing pipe, pooled over the seeds, then run. Its amplitude, offset, clip,
+  # frequency and waves come from the fit (fit_A_fit.json beside the runs); the sine keys
+  # of the base (the ramp) stay.
+  - name: A_fit
+    label: "clipped sine fitted to C's segment 6 (narrowing pipe, every seed)"
+    paper: A
+    controller: {type: sine}
+    fit: {entry: C, segment: 6, pipe: paper_narrowing}
     pipes: [paper_narrowing, straight]

@@ -1,6 +1,7 @@
 #include "optim/plan.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -85,9 +86,9 @@ class PlanReader : YamlReader {
   PlanEntry read_entry(const YAML::Node& node, const std::string& key, const std::string& base,
                        const Config& base_config) const {
     if (!node.IsMap()) {
-      fail(node, key, "expected a map with name, label, paper, controller, pipes");
+      fail(node, key, "expected a map with name, label, paper, controller, pipes, fit");
     }
-    check_keys(node, {"name", "label", "paper", "controller", "pipes"}, key + ".");
+    check_keys(node, {"name", "label", "paper", "controller", "pipes", "fit"}, key + ".");
     PlanEntry entry;
     if (!node["name"]) fail(node, key + ".name", "missing; every entry needs a name");
     entry.name = read_name(node["name"], key + ".name");
@@ -107,7 +108,51 @@ class PlanReader : YamlReader {
       entry.controller = with_overrides(base, overrides, lines, c, key).controller;
     }
     entry.pipes = node["pipes"] ? read_pipes(node["pipes"], key + ".pipes", base) : default_pipes();
+    if (node["fit"]) entry.fit = read_fit(node["fit"], key + ".fit", base_config.body.segments);
     return entry;
+  }
+
+  // The fit map's own keys; check_fit looks at the entry it names once all are read.
+  PlanFit read_fit(const YAML::Node& node, const std::string& key, int segments) const {
+    if (!node.IsMap()) fail(node, key, "expected a map {entry: NAME, segment: 1..n, pipe: PIPE}");
+    check_keys(node, {"entry", "segment", "pipe"}, key + ".");
+    PlanFit fit;
+    if (!node["entry"]) fail(node, key + ".entry", "missing; name the entry whose output is fitted");
+    fit.entry = read_name(node["entry"], key + ".entry");
+    if (const YAML::Node s = node["segment"]) {
+      const std::string expected = "a segment number 1.." + std::to_string(segments) + " (from the tail)";
+      const double segment = read_number(s, key + ".segment", expected);
+      if (!(segment >= 1 && segment <= segments && segment == std::floor(segment))) {
+        fail(s, key + ".segment", "expected " + expected + ", got '" + YAML::Dump(s) + "'");
+      }
+      fit.segment = static_cast<int>(segment);
+    }
+    if (node["pipe"]) fit.pipe = read_name(node["pipe"], key + ".pipe");
+    return fit;
+  }
+
+  // A fitted entry is a sine; its source another entry, an SHC one, not itself fitted,
+  // that runs in the fit's pipe.
+  void check_fit(const Plan& plan, const PlanEntry& entry, const YAML::Node& node, const std::string& key) const {
+    const PlanFit& fit = *entry.fit;
+    if (entry.controller.type != "sine") {
+      fail(node, key, "a fitted entry's controller.type must be sine, not " + entry.controller.type);
+    }
+    const auto source = std::find_if(plan.entries.begin(), plan.entries.end(),
+                                     [&](const PlanEntry& e) { return e.name == fit.entry; });
+    if (source == plan.entries.end() || source->name == entry.name) {
+      fail(node["entry"], key + ".entry", "expected the name of another entry of the plan, got '" + fit.entry + "'");
+    }
+    if (!is_stochastic(source->controller)) {
+      fail(node["entry"], key + ".entry",
+           "'" + fit.entry + "' is a " + source->controller.type +
+               " controller; the fit's source must be an SHC one (shc, shc_feedback)");
+    }
+    if (std::none_of(source->pipes.begin(), source->pipes.end(),
+                     [&](const PlanPipe& p) { return p.name == fit.pipe; })) {
+      fail(node["pipe"] ? node["pipe"] : node, key + ".pipe",
+           "'" + fit.entry + "' does not run in the pipe '" + fit.pipe + "'");
+    }
   }
 };
 
@@ -151,6 +196,10 @@ Plan PlanReader::read() const {
       if (other.name == entry.name) fail(runs[i], key + ".name", "duplicate name '" + entry.name + "'");
     }
     plan.entries.push_back(std::move(entry));
+  }
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string key = "runs[" + std::to_string(i) + "]";
+    if (plan.entries[i].fit) check_fit(plan, plan.entries[i], runs[i]["fit"], key + ".fit");
   }
   return plan;
 }

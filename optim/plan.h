@@ -25,6 +25,16 @@ PlanPipe preset_pipe(const std::string& preset);
 // Both presets, the default of an entry's pipes.
 std::vector<PlanPipe> default_pipes();
 
+// A sine entry's fit to another entry's output, made before it runs (the paper's own
+// pipeline, section 5.1): its amplitude, offset, clip and frequency are fitted to segment
+// `segment` of the `entry`'s runs in `pipe`, pooled over the plan's seeds; its wave count
+// comes from the phases of every segment of the first seed's run (sine_fit_report.h).
+struct PlanFit {
+  std::string entry;                     // the source: another entry, an SHC controller
+  int segment = 6;                       // 1..n from the tail; the paper's 6th
+  std::string pipe = "paper_narrowing";  // one of the source's pipes (PlanPipe::name)
+};
+
 // One controller of a plan.
 struct PlanEntry {
   std::string name;             // letters, digits, '_' and '-': a table column, a directory prefix
@@ -32,6 +42,9 @@ struct PlanEntry {
   std::string paper;            // the paper's Table 3 column it stands for: "A", "C" or ""
   ControllerConfig controller;  // the base config's controller with the entry's overrides
   std::vector<PlanPipe> pipes;  // the pipes it runs in
+  // Set: a sine fitted to another entry before it runs; `controller.sine` holds the ramp
+  // until reproduce() puts the fit's amplitude, offset, clip, frequency and waves in.
+  std::optional<PlanFit> fit;
 };
 
 struct Plan {
@@ -58,7 +71,10 @@ struct Plan {
 //          override the base's) and pipes (default: [paper_narrowing, straight]): each a
 //          preset's name or a map of pipe keys with a name, e.g.
 //          {name: deep, preset: paper_narrowing, narrowings: [{start_m: 0.7,
-//          length_m: 0.316, min_radius_m: 0.024}]}
+//          length_m: 0.316, min_radius_m: 0.024}]}; and fit (default: none), a map
+//          {entry: C, segment: 6, pipe: paper_narrowing} (PlanFit; segment and pipe
+//          default to these): the entry's controller must be a sine, `entry` another
+//          entry with an SHC controller (not itself fitted) that runs in that pipe
 // Strict like load_config: an unknown key or a wrong value throws ConfigError naming the
 // file, the line and the key.
 Plan load_plan(const std::filesystem::path& file);

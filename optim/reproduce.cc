@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "io/results.h"
+#include "optim/plan_fit.h"
 #include "wormtune/pipe.h"
 
 namespace wormtune {
@@ -291,6 +292,53 @@ std::string differences_table(const json& comparison) {
   return md;
 }
 
+// "52.75 ± 0.16"
+std::string with_error(const json& estimate, int digits) {
+  if (estimate.is_null()) return "none";
+  return fixed(estimate["value"].get<double>(), digits) + " ± " + fixed(estimate["se"].get<double>(), digits);
+}
+
+// "52.9 ± 4.4 [44.0, 60.4]"
+std::string spread(const json& s, int digits) {
+  return fixed(s["mean"].get<double>(), digits) + " ± " + fixed(s["sd"].get<double>(), digits) + " [" +
+         fixed(s["min"].get<double>(), digits) + ", " + fixed(s["max"].get<double>(), digits) + "]";
+}
+
+// Each fitted entry's fit beside the paper's (section 5.1).
+std::string fits_table(const json& comparison) {
+  std::string md;
+  for (const json& fit : comparison.value("fits", json::array())) {
+    md += "Fit of " + fit["entry"].get<std::string>() + " to " + fit["source"].get<std::string>() +
+          "'s segment " + std::to_string(fit["segment"].get<int>()) + " in " + fit["pipe"].get<std::string>() +
+          ", pooled over " + std::to_string(fit["seeds"].size()) + " seeds (" + fit["file"].get<std::string>() + ")";
+    if (fit["status"] != "ok") {
+      md += ": failed, " + fit["reason"].get<std::string>() + "\n";
+      continue;
+    }
+    const auto& w = fit["window_s"];
+    md += ", window " + fixed(w[0].get<double>(), 2) + "-" + fixed(w[1].get<double>(), 2) + " s, R^2 = " +
+          fixed(fit["r2"].get<double>(), 2) + ", RMSE = " + fixed(fit["rmse_N"].get<double>(), 1) + " N:\n\n" +
+          row({"parameter", "paper", "pooled fit ± se", "seeds' own fits: mean ± sd [min, max]"}) +
+          row({"---", "---", "---", "---"});
+    struct Param {
+      const char *key, *label, *paper;
+      int digits;
+    };
+    for (const Param& p : {Param{"A_N", "A, N", "70", 2}, Param{"b_N", "b, N", "7.5", 2},
+                           Param{"c_N", "c (clip), N", "50", 2}, Param{"f_Hz", "f, Hz", "0.95", 4}}) {
+      const json& e = fit[p.key];
+      md += row({p.label, p.paper, with_error(e, p.digits), e.is_null() ? "" : spread(e["over_seeds"], p.digits - 1)});
+    }
+    for (const char* key : {"b_over_A", "c_over_A"}) {
+      const json& q = fit[key];
+      md += row({key == std::string("b_over_A") ? "b/A" : "c/A", fixed(q["paper"].get<double>(), 2),
+                 q["value"].is_null() ? "none" : fixed(q["value"].get<double>(), 3), spread(q["over_seeds"], 2)});
+    }
+    md += row({"waves", "2", fixed(fit["waves"].get<double>(), 2) + " (the first seed's segments)", ""});
+  }
+  return md;
+}
+
 std::string entries_list(const json& comparison) {
   std::string md;
   for (const json& e : comparison["entries"]) {
@@ -449,10 +497,13 @@ Plan default_plan() {
   c.type = "shc_feedback";
 
   plan.entries = {
-      {"A", "clipped sine, eq. 6 (-62.5..50 N)", "A", a, pipes},
-      {"A_C_range", "clipped sine over C's force range (-80..50 N)", "A", a_range, pipes},
-      {"B", "SHC, no feedback", "", b, pipes},
-      {"C", "SHC with contact-force feedback", "C", c, pipes},
+      {"A", "clipped sine, eq. 6 (-62.5..50 N)", "A", a, pipes, std::nullopt},
+      {"A_C_range", "clipped sine over C's force range (-80..50 N)", "A", a_range, pipes, std::nullopt},
+      {"B", "SHC, no feedback", "", b, pipes, std::nullopt},
+      {"C", "SHC with contact-force feedback", "C", c, pipes, std::nullopt},
+      // The paper's own pipeline (section 5.1): A fitted to C's segment 6 before it runs.
+      {"A_fit", "clipped sine fitted to C's segment 6 (narrowing pipe, every seed)", "A", a, pipes,
+       PlanFit{.entry = "C", .segment = 6, .pipe = "paper_narrowing"}},
   };
   return plan;
 }
@@ -467,21 +518,58 @@ Reproduction reproduce(const Plan& plan, const ReproduceOptions& options) {
   Reproduction r;
   r.runs = expand(plan, options.out);  // an invalid plan leaves no directory behind
   prepare_output_dir(options.out);
-  RunnerOptions runner{.jobs = options.jobs, .write_files = true, .progress = {}, .simulate = options.simulate};
-  if (options.progress) {
-    runner.progress = [&](std::size_t i, const RunOutcome& outcome, std::size_t done, std::size_t total) {
-      options.progress(r.runs[i], outcome, done, total);
-    };
+  r.outcomes.resize(r.runs.size());
+  std::size_t finished = 0;  // runs of earlier stages, for the progress count
+  // Runs the runs that `in_stage` picks on the one shared runner.
+  const auto run_stage = [&](const auto& in_stage) {
+    std::vector<std::size_t> picked;
+    for (std::size_t i = 0; i < r.runs.size(); ++i) {
+      if (in_stage(r.runs[i])) picked.push_back(i);
+    }
+    std::vector<RunSpec> specs;
+    for (std::size_t i : picked) specs.push_back(r.runs[i]);
+    RunnerOptions runner{.jobs = options.jobs, .write_files = true, .progress = {}, .simulate = options.simulate};
+    if (options.progress) {
+      runner.progress = [&](std::size_t i, const RunOutcome& outcome, std::size_t done, std::size_t) {
+        options.progress(r.runs[picked[i]], outcome, finished + done, r.runs.size());
+      };
+    }
+    const std::vector<RunOutcome> outcomes = run_all(specs, runner);
+    for (std::size_t k = 0; k < picked.size(); ++k) r.outcomes[picked[k]] = outcomes[k];
+    finished += picked.size();
+  };
+
+  // Stage one: every entry but the fitted ones. Then the fits, and the fitted sines' runs.
+  run_stage([&](const PlannedRun& run) { return !plan.entries[run.entry].fit; });
+  Plan fitted = plan;
+  json fits = json::array();
+  std::vector<bool> fit_ok(plan.entries.size(), false);
+  for (std::size_t e = 0; e < plan.entries.size(); ++e) {
+    if (!plan.entries[e].fit) continue;
+    const EntryFit fit = fit_entry(plan, e, r.runs, r.outcomes);
+    write_atomic(options.out / fit_file_name(plan.entries[e]), dump(fit.file));
+    fits.push_back(fit.summary);
+    if (fit.report) fitted.entries[e].controller.sine = fit.report->fitted;
+    fit_ok[e] = fit.report.has_value();
   }
-  r.outcomes = run_all(std::vector<RunSpec>(r.runs.begin(), r.runs.end()), runner);
-  r.comparison = compare(plan, r.runs, r.outcomes);
+  r.runs = expand(fitted, options.out);  // the same runs in the same order, fitted
+  run_stage([&](const PlannedRun& run) { return fit_ok[run.entry]; });
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    if (plan.entries[r.runs[i].entry].fit && !fit_ok[r.runs[i].entry]) {
+      r.outcomes[i].summary = {{"status", "fit_failed"},
+                               {"reason", "the sine could not be fitted; see " +
+                                              fit_file_name(plan.entries[r.runs[i].entry])}};
+    }
+  }
+
+  r.comparison = compare(fitted, r.runs, r.outcomes, fits);
   write_atomic(options.out / "comparison.json", dump(r.comparison));
   write_atomic(options.out / "comparison.md", comparison_markdown(r.comparison));
   return r;
 }
 
 nlohmann::json compare(const Plan& plan, const std::vector<PlannedRun>& runs,
-                       const std::vector<RunOutcome>& outcomes) {
+                       const std::vector<RunOutcome>& outcomes, const nlohmann::json& fits) {
   json quantities = json::array();
   for (const Quantity& q : kQuantities) {
     quantities.push_back(quantity_json(q, plan, runs, outcomes));
@@ -497,12 +585,13 @@ nlohmann::json compare(const Plan& plan, const std::vector<PlannedRun>& runs,
           {"runs", runs_json(plan, runs, outcomes)},
           {"quantities", quantities},
           {"ratios", ratios},
-          {"differences", differences}};
+          {"differences", differences},
+          {"fits", fits}};
 }
 
 std::string comparison_tables(const nlohmann::json& comparison) {
   std::string md = quantities_table(comparison);
-  for (const std::string& table : {ratios_table(comparison), differences_table(comparison)}) {
+  for (const std::string& table : {ratios_table(comparison), differences_table(comparison), fits_table(comparison)}) {
     if (!table.empty()) md += "\n" + table;
   }
   return md;

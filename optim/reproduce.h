@@ -17,7 +17,8 @@
 
 namespace wormtune {
 
-// The paper's comparison: A (eq. 6), A with C's force range, B and C over seeds 1-20
+// The paper's comparison: A (eq. 6), A with C's force range, B, C, and A_fit (the sine
+// fitted to C's segment 6 in the narrowing pipe, the paper's own pipeline) over seeds 1-20
 // (start offsets of 0.1 um), each in the paper's narrowing pipe and in the straight pipe.
 // configs/paper_reproduce.yaml is the same plan as a file.
 Plan default_plan();
@@ -43,7 +44,10 @@ struct Reproduction {
 
 // Runs the plan (each run is a pure function of its config, so the results do not depend
 // on options.jobs), writes out/<run>/ with write_results for each run, then
-// out/comparison.json and out/comparison.md. A run that throws (e.g. out of memory) gets
+// out/comparison.json and out/comparison.md. In two stages on the one runner: first every
+// entry without a fit; then each fitted entry's fit (optim/plan_fit.h), written to
+// out/fit_<entry>.json, and the fitted sines' runs (a fit that fails gives its runs the
+// status fit_failed). A run that throws (e.g. out of memory) gets
 // a summary.json with status "error" and the reason. Throws on an output file that cannot
 // be written.
 Reproduction reproduce(const Plan& plan, const ReproduceOptions& options);
@@ -52,9 +56,11 @@ Reproduction reproduce(const Plan& plan, const ReproduceOptions& options);
 // and entry: mean, sample sd, n and the values over the entry's ok runs; the paper's
 // values; the ratios of the paper's C to A entries; the differences of the paper's C
 // entries to every other entry, with their standard errors. Also an index of the runs
-// and entries (the plot script reads it).
+// and entries (the plot script reads it), and `fits`, the fitted entries' fits
+// (EntryFit::summary, optim/plan_fit.h) as comparison.json's "fits".
 nlohmann::json compare(const Plan& plan, const std::vector<PlannedRun>& runs,
-                       const std::vector<RunOutcome>& outcomes);
+                       const std::vector<RunOutcome>& outcomes,
+                       const nlohmann::json& fits = nlohmann::json::array());
 // The comparison's tables as Markdown (comparison.md has them, and the CLI prints them).
 std::string comparison_tables(const nlohmann::json& comparison);
 // comparison.md: the tables, then the hand-written explanation of the differences.

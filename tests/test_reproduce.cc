@@ -15,7 +15,9 @@
 
 
 #include "scratch_files.h"
+#include "optim/force_trace.h"
 #include "optim/reproduce.h"
+#include "optim/sine_fit_report.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/controller.h"
 
@@ -82,6 +84,12 @@ TEST(Plan, ShippedFileIsTheDefaultPlan) {
     EXPECT_EQ(shipped.entries[e].name, built_in.entries[e].name);
     EXPECT_EQ(shipped.entries[e].label, built_in.entries[e].label);
     EXPECT_EQ(shipped.entries[e].paper, built_in.entries[e].paper);
+    ASSERT_EQ(shipped.entries[e].fit.has_value(), built_in.entries[e].fit.has_value()) << shipped.entries[e].name;
+    if (const auto& fit = shipped.entries[e].fit) {
+      EXPECT_EQ(fit->entry, built_in.entries[e].fit->entry);
+      EXPECT_EQ(fit->segment, built_in.entries[e].fit->segment);
+      EXPECT_EQ(fit->pipe, built_in.entries[e].fit->pipe);
+    }
   }
   // The runs' resolved configs cover the base, the controllers, the pipes and the seeds.
   const auto a = expand(shipped, "out"), b = expand(built_in, "out");
@@ -95,11 +103,12 @@ TEST(Plan, ShippedFileIsTheDefaultPlan) {
 TEST(Plan, DefaultPlanRunsEveryControllerInBothPipesOverSeeds) {
   const Plan plan = default_plan();
   const auto runs = expand(plan, "out");
-  EXPECT_EQ(runs.size(), 4u * 2u * 20u);
+  EXPECT_EQ(runs.size(), 5u * 2u * 20u);
   std::set<std::string> names;
   for (const PlannedRun& r : runs) names.insert(r.name);
   for (const char* name : {"A_seed1_narrowing", "A_seed5_straight", "A_C_range_seed3_narrowing",
-                           "B_seed1_straight", "C_seed2_narrowing", "C_seed5_straight"}) {
+                           "B_seed1_straight", "C_seed2_narrowing", "C_seed5_straight",
+                           "A_fit_seed20_straight"}) {
     EXPECT_TRUE(names.count(name)) << name;
   }
   for (const PlannedRun& r : runs) {
@@ -117,6 +126,57 @@ TEST(Plan, DefaultPlanRunsEveryControllerInBothPipesOverSeeds) {
   EXPECT_NEAR(s.offset_N - s.amplitude_N, -80.0, 1e-9);
   EXPECT_EQ(s.clip_N, 50.0);
   EXPECT_NEAR((s.clip_N - s.offset_N) / s.amplitude_N, 42.5 / 70.0, 1e-3);
+  // A_fit is the paper's pipeline: a sine fitted to C's segment 6 in the narrowing pipe.
+  const PlanEntry& fitted = plan.entries.back();
+  ASSERT_TRUE(fitted.fit.has_value());
+  EXPECT_EQ(fitted.paper, "A");
+  EXPECT_EQ(fitted.controller.type, "sine");
+  EXPECT_EQ(fitted.fit->entry, "C");
+  EXPECT_EQ(fitted.fit->segment, 6);
+  EXPECT_EQ(fitted.fit->pipe, "paper_narrowing");
+}
+
+TEST(Plan, FitMapsNameTheirSourceWithDefaults) {
+  const Plan plan = parse_plan(
+      "runs:\n  - {name: C, controller: {type: shc_feedback}}\n"
+      "  - {name: A_fit, fit: {entry: C}}\n"
+      "  - {name: A_fit4, fit: {entry: C, segment: 4, pipe: straight}}\n",
+      "plan.yaml");
+  EXPECT_FALSE(plan.entries[0].fit.has_value());
+  ASSERT_TRUE(plan.entries[1].fit.has_value());
+  EXPECT_EQ(plan.entries[1].fit->entry, "C");
+  EXPECT_EQ(plan.entries[1].fit->segment, 6);
+  EXPECT_EQ(plan.entries[1].fit->pipe, "paper_narrowing");
+  EXPECT_EQ(plan.entries[2].fit->segment, 4);
+  EXPECT_EQ(plan.entries[2].fit->pipe, "straight");
+}
+
+TEST(Plan, BadFitMapsNameTheLineAndTheKey) {
+  const std::string c = "runs:\n  - {name: C, controller: {type: shc_feedback}}\n  - name: F\n";
+  struct Case {
+    std::string yaml, where, key, what;
+  };
+  const std::vector<Case> cases = {
+      {c + "    fit: {entry: C, segmnt: 6}\n", "plan.yaml:4", "runs[1].fit.segmnt", "unknown key"},
+      {c + "    fit: C\n", "plan.yaml:4", "runs[1].fit", "expected a map"},
+      {c + "    fit: {segment: 6}\n", "plan.yaml:4", "runs[1].fit.entry", "missing"},
+      {c + "    fit: {entry: D}\n", "plan.yaml:4", "runs[1].fit.entry", "another entry of the plan, got 'D'"},
+      {c + "    fit: {entry: F}\n", "plan.yaml:4", "runs[1].fit.entry", "another entry"},
+      {c + "    fit: {entry: C, segment: 13}\n", "plan.yaml:4", "runs[1].fit.segment", "1..12"},
+      {c + "    fit: {entry: C, segment: 2.5}\n", "plan.yaml:4", "runs[1].fit.segment", "1..12"},
+      {"runs:\n  - {name: C, controller: {type: shc_feedback}, pipes: [straight]}\n  - name: F\n"
+       "    fit: {entry: C}\n",
+       "plan.yaml:4", "runs[1].fit.pipe", "does not run in the pipe 'paper_narrowing'"},
+      // The source must be an SHC controller: a sine has no output to fit that it lacks.
+      {"runs:\n  - {name: A}\n  - name: F\n    fit: {entry: A}\n", "plan.yaml:4", "runs[1].fit.entry",
+       "must be an SHC one"},
+      // The fitted entry itself must be a sine.
+      {c + "    controller: {type: shc}\n    fit: {entry: C}\n", "plan.yaml:5", "runs[1].fit",
+       "controller.type must be sine, not shc"},
+  };
+  for (const Case& k : cases) {
+    EXPECT_THAT(error_of(k.yaml), AllOf(HasSubstr(k.where + ": " + k.key + ": "), HasSubstr(k.what))) << k.yaml;
+  }
 }
 
 TEST(Plan, ControllerOverridesApplyOnTopOfTheBase) {
@@ -479,6 +539,96 @@ runs:
 
 // The whole default reproduction: every run finishes and every controller gets every
 // Table 3 quantity, the noise-driven ones with a spread over the seeds.
+// C over two seeds in the narrowing pipe, 7 s (the ramp, two periods, then the fit's
+// window), and a sine fitted to its segment 6 in both pipes.
+const std::string kFitPlan = R"(base:
+  sim: {duration_s: 7.0}
+  output: {every_s: 0.01}
+seeds: [1, 2]
+runs:
+  - name: C
+    paper: C
+    controller: {type: shc_feedback}
+    pipes: [paper_narrowing]
+  - name: A_fit
+    paper: A
+    fit: {entry: C, segment: 6, pipe: paper_narrowing}
+)";
+
+TEST(Reproduce, AFittedEntryRunsTheSineFittedToItsSourceAndResumes) {
+  const fs::path dir = scratch_dir();
+  const Plan plan = parse_plan(kFitPlan, "fit plan");
+  const Reproduction r = run_plan(plan, dir, 2);
+  ASSERT_TRUE(r.all_ok());
+  ASSERT_EQ(r.runs.size(), 4u);  // C in one pipe over two seeds; the deterministic sine once per pipe
+
+  // The fit, made independently from C's run directories, is the one written and run.
+  std::vector<ForceTrace> traces;
+  for (const char* run : {"C_seed1_narrowing", "C_seed2_narrowing"}) {
+    traces.push_back(read_run_directory(dir / run).trace);
+  }
+  const std::vector<std::uint64_t> seeds = {1, 2};
+  const SineFitReport expected = fit_sine_report(traces, seeds, SineConfig{}, FitSineRequest{});
+  const json file = json::parse(read_file(dir / "fit_A_fit.json"));
+  EXPECT_EQ(file["fit"]["A_N"]["value"].get<double>(), expected.pooled.A.value);
+  EXPECT_EQ(file["source"]["seeds"], json(seeds));
+  // C's segment 6 swings by tens of newtons at about the sine's rate: not eq. 6's defaults.
+  EXPECT_GT(expected.fitted.amplitude_N, 20.0);
+  EXPECT_LT(expected.fitted.amplitude_N, 90.0);
+  EXPECT_NE(expected.fitted.amplitude_N, SineConfig{}.amplitude_N);
+  EXPECT_GT(expected.fitted.frequency_Hz, 0.7);
+  EXPECT_LT(expected.fitted.frequency_Hz, 1.3);
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    if (plan.entries[r.runs[i].entry].name != "A_fit") continue;
+    const SineConfig& run = load_config(dir / r.runs[i].name / "config.resolved.yaml").controller.sine;
+    EXPECT_EQ(run.amplitude_N, expected.fitted.amplitude_N) << r.runs[i].name;
+    EXPECT_EQ(run.offset_N, expected.fitted.offset_N) << r.runs[i].name;
+    EXPECT_EQ(run.clip_N, expected.fitted.clip_N) << r.runs[i].name;
+    EXPECT_EQ(run.frequency_Hz, expected.fitted.frequency_Hz) << r.runs[i].name;
+    EXPECT_EQ(run.waves, expected.fitted.waves) << r.runs[i].name;
+    EXPECT_EQ(r.runs[i].config.controller.sine.amplitude_N, expected.fitted.amplitude_N);
+  }
+
+  // comparison.json reports the fit beside the paper's ratios; C is compared with A_fit.
+  const json& fit = r.comparison["fits"].at(0);
+  EXPECT_EQ(fit["entry"], "A_fit");
+  EXPECT_EQ(fit["source"], "C");
+  EXPECT_EQ(fit["b_over_A"]["value"].get<double>(), expected.pooled.b_over_A());
+  EXPECT_EQ(fit["b_over_A"]["paper"], 0.10);
+  EXPECT_EQ(fit["c_over_A"]["paper"], 0.70);
+  EXPECT_EQ(fit["A_N"]["se"].get<double>(), expected.pooled.A.se);
+  EXPECT_EQ(fit["A_N"]["over_seeds"]["sd"].get<double>(), expected.A.sd);
+  EXPECT_EQ(r.comparison["ratios"][0]["ours"][0]["denominator"], "A_fit");
+  EXPECT_THAT(read_file(dir / "comparison.md"), HasSubstr("Fit of A_fit to C's segment 6"));
+
+  // A rerun skips every run, the fitted ones too: the fit comes out the same.
+  const auto written = fs::last_write_time(dir / "A_fit_straight" / "summary.json");
+  const Reproduction again = run_plan(plan, dir, 1);
+  for (std::size_t i = 0; i < again.runs.size(); ++i) {
+    EXPECT_TRUE(again.outcomes[i].skipped) << again.runs[i].name;
+  }
+  EXPECT_EQ(fs::last_write_time(dir / "A_fit_straight" / "summary.json"), written);
+  EXPECT_EQ(json::parse(read_file(dir / "fit_A_fit.json")), file);
+}
+
+TEST(Reproduce, AFitWithoutSourceRunsFailsItsEntryByName) {
+  const fs::path dir = scratch_dir();
+  ReproduceOptions options{.out = dir, .jobs = 1, .progress = {}, .simulate = {}};
+  options.simulate = [](const Config& config, const SimulateOptions& o) -> wormtune::Run {
+    if (config.controller.type != "sine") throw std::runtime_error("out of memory");
+    return simulate(config, o);
+  };
+  const Reproduction r = reproduce(parse_plan(kFitPlan, "fit plan"), options);
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    const bool fitted = r.runs[i].name.rfind("A_fit", 0) == 0;
+    EXPECT_EQ(r.outcomes[i].summary["status"], fitted ? "fit_failed" : "error") << r.runs[i].name;
+    EXPECT_FALSE(fs::exists(dir / r.runs[i].name / "summary.json") && fitted) << r.runs[i].name;
+  }
+  EXPECT_EQ(r.comparison["fits"][0]["status"], "fit_failed");
+  EXPECT_THAT(r.comparison["fits"][0]["reason"].get<std::string>(), HasSubstr("no run of C"));
+  EXPECT_THAT(read_file(dir / "comparison.md"), HasSubstr("failed, no run of C"));
+}
+
 TEST(Reproduce, DefaultPlanGivesEveryQuantityForEveryController) {
   const fs::path dir = scratch_dir();
   const Reproduction r = run_plan(default_plan(), dir, 2);
@@ -491,8 +641,10 @@ TEST(Reproduce, DefaultPlanGivesEveryQuantityForEveryController) {
       EXPECT_TRUE(ours["sd"].is_number()) << q["key"] << " " << entry;  // every entry: 20 runs
     }
   }
+  ASSERT_EQ(r.comparison["fits"].size(), 1u);
+  EXPECT_EQ(r.comparison["fits"][0]["status"], "ok") << r.comparison["fits"][0]["reason"];
   for (const json& ratio : r.comparison["ratios"]) {
-    ASSERT_EQ(ratio["ours"].size(), 2u);  // C / A and C / A_C_range
+    ASSERT_EQ(ratio["ours"].size(), 3u);  // C / A, C / A_C_range and C / A_fit
     for (const json& pair : ratio["ours"]) {
       EXPECT_TRUE(pair["value"].is_number()) << ratio["quantity"];
     }
