@@ -402,7 +402,8 @@ it differs.
 
 **Ordering: reproduced against A for slip and cost of transport, not for speed; B and C
 are not separated.** Both SHC controllers lose far less energy to slip than A: C/A is
-about 0.7 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6); C's
+about 0.7 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6), but
+0.95 against the sine fitted to C itself (A_fit, below); C's
 steady COT is about 0.4 of A's (paper 0.25) and its peak COT about 0.8 (paper 0.3; a
 ratio of two maxima, the noisiest figure here). Over 20 seeds B and C lose the same
 energy to slip (C - B = +0.01 +- 0.12 J in the table of differences), against a gap to A
@@ -430,6 +431,41 @@ amplitude and a mean at 10% of it, cannot both hold. Pressing harder (C's range)
 slip in the narrowing (about 10.0 against 7.6 J), which brings it nearer the paper's
 15 J; the C/A slip ratio moves from about 0.7 to about 0.5 with the choice, on either
 side of the paper's 0.6.
+
+**A fitted to our C (`A_fit`): the paper's own pipeline.** Section 5.1 obtained A by a
+least-squares fit of a clipped sine to C's force on segment 6. A_fit does that with our C
+before it runs: segment 6 of C's 20 narrowing-pipe runs, read from their series.csv
+(10 ms samples), from two periods after the ramp to where the first head leaves the pipe
+(4.0-7.6 s), pooled (shared A, b, clip; a frequency and a phase per seed), the wave count
+from the phases of seed 1's twelve segments (fit_A_fit.json; `wormtune fit-sine`, README
+"Fitting the sine"). It gives A = 53.7 N, b = 7.7 N, clip 41.6 N, 0.97 Hz, 1.93 waves:
+b/A = 0.14 (seeds 0.14 +- 0.07) against the paper's 0.10 and c/A = 0.77 (seeds 0.78 +-
+0.07) against 0.70. Our C's force is not a clipped sine: it ramps up and down almost
+linearly, holds at the 50 N limit, anchors at -50..-80 N with the servo's dips, and its
+cycles vary in length (the seeds' rates spread over 0.92-1.03 Hz). A least-squares sine of
+one frequency takes the fundamental, whose amplitude is below the signal's swing (R^2 =
+0.75, RMSE 19 N), so A comes out below the paper's 70 N and the clip at 42 N, where it best
+matches plateaus of different heights; b, the least well determined (seed sd 4 N), moves
+with the share of a cycle C spends anchoring. The standard errors in the fit table treat
+the residuals as independent, which the residuals of a smooth misfit are not: fit-sine's
+fit of every 1 ms tick of the same runs gives A = 52.8 +- 0.2 N, 2 of these standard errors
+away; the seeds' spread is the honest uncertainty. The paper's A = 70 N with a clip at
+50 N and a trough at -62.5 N is not what a least-squares fit to C's -80..50 N output gives
+either, and we cannot tell how the paper weighted its fit.
+
+Closing the loop, C against the sine fitted to it loses 5.0 against 5.3 J to slip in the
+narrowing pipe (C/A_fit = 0.95, C - A_fit = -0.27 +- 0.11 J), where the paper's A lost
+15 J against C's 9 J (0.60). Among our sines slip grows with the force swing: A_fit swings
+over 88 N (-46..42 N) and loses 5.3 J, eq. 6's A over 112.5 N and 7.6 J, A_C_range over
+130 N and 10.0 J. A fit that keeps only C's fundamental also drops the swing that makes an
+open-loop sine slip, so against its own fit C keeps the paper's advantage in the straight
+pipe's steady COT (0.37 against 1.10 J/(kg m), a third; the paper's C/A 0.25) but not in
+the narrowing: there A_fit is as fast (125 against C's 122 mm/s) and its worst second
+costs less (11.7 against 13.1 J/(kg m); paper 0.30). In the straight pipe A_fit is the
+fastest controller (170 mm/s). Our reading, not tested here: what C gains over a sine
+is its anchor mode (the slip and normal-force servo of eqs. 10-13), which no fitted
+waveform carries over; against eq. 6's larger swing that gain shows, against its own
+fundamental hardly.
 
 **Contact solver and time step.** The paper resolves contacts by Newton iterations, state
 guessing and step halving on a backward-difference step whose numerical damping enters
