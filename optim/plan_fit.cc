@@ -1,6 +1,7 @@
 #include "optim/plan_fit.h"
 
 #include "io/results.h"
+#include "wormtune/config_yaml.h"
 
 namespace wormtune {
 namespace {
@@ -82,6 +83,18 @@ EntryFit fit_entry(const Plan& plan, std::size_t e, const std::vector<PlannedRun
       fit.failure = error.what();
     } catch (const FitFailure& error) {
       fit.failure = error.what();
+    }
+  }
+  if (fit.report) {
+    // A fit of odd data may give a sine eq. 6 does not allow (say a negative clip).
+    Config fitted = plan.base;
+    fitted.controller = entry.controller;
+    fitted.controller.sine = fit.report->fitted;
+    try {
+      validate(fitted, "the sine fitted for " + entry.name);
+    } catch (const ConfigError& error) {
+      fit.failure = error.what();
+      fit.report.reset();
     }
   }
   if (fit.report) {
