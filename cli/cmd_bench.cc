@@ -1,6 +1,7 @@
 // wormtune bench: how fast the core runs, on the paper's setup and as the body grows.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <thread>
 #include <iomanip>
@@ -12,9 +13,16 @@
 #include "commands.h"
 #include "optim/gait_problem.h"
 #include "optim/ipopt_adapter.h"
+#include "optim/objective.h"
+#include "optim/plan.h"
 #include "optim/reproduce.h"
+#include "optim/sine_fit.h"
+#include "optim/tune_job.h"
 #include "wormtune/config_yaml.h"
+#include "wormtune/metrics.h"
+#include "wormtune/model.h"
 #include "wormtune/pipe.h"
+#include "wormtune/rng.h"
 #include "wormtune/simulate.h"
 
 namespace wormtune::cli {
@@ -25,6 +33,8 @@ struct BenchArgs {
   double scaling_duration_s = 3.0;
   std::vector<int> sizes = {12, 24, 48, 96, 150};
   bool skip_reproduction = false;
+  bool skip_objective = false;
+  std::string objective_job = "configs/tune/shc_c.yaml";
   std::vector<std::string> overrides;  // config keys set in every case
 };
 
@@ -94,6 +104,23 @@ void time_reproduction() {
   }
 }
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// CPU time of the whole process: on a machine shared with other jobs, the one-thread
+// comparison by CPU time still holds where the wall times do not.
+double process_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
 // The fastest no-slip gait of the paper's worm at 0.95 Hz, 60 knots (configs/gait/
 // paper_095Hz.yaml without its replay): the goal is under 2 s.
 void time_gait() {
@@ -103,6 +130,90 @@ void time_gait() {
   std::cout << "\ngait: 12 segments, 60 knots, max speed at 0.95 Hz: " << std::setprecision(2) << r.seconds
             << " s, " << r.iterations << " Ipopt iterations (" << r.status << "), " << problem.variables()
             << " variables, " << problem.constraints() << " constraints\n";
+}
+
+// The sine fit (fit-sine) of a 10 s trace at 1 ms: eq. 6's clipped sine with 2 N of noise,
+// fitted from its data with the default phase starts and the covariance.
+void time_sine_fit(int repeats) {
+  const ClippedSine truth{70.0, 7.5, 50.0, 0.95, 0.3, true};
+  Rng rng(1, 1000);
+  std::vector<double> t, F;
+  for (int k = 0; k < 10000; ++k) {
+    t.push_back(2.0 + k * 1e-3);
+    F.push_back(truth(t.back()) + 2.0 * rng.normal());
+  }
+  std::vector<double> walls, cpus;  // the CPU time too: on a shared machine the wall time drifts
+  SineFit fit;
+  for (int r = 0; r < std::max(repeats, 5); ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    const double cpu0 = process_cpu_s();
+    fit = fit_clipped_sine(t, F, {});
+    cpus.push_back(process_cpu_s() - cpu0);
+    walls.push_back(seconds_since(start));
+  }
+  std::cout << "\nsine fit (fit-sine): a 10 s trace at 1 ms (10000 samples), " << FitOptions{}.phase_starts
+            << " phase starts and the covariance, median of " << walls.size() << "\n  "
+            << std::setprecision(1) << median(walls) * 1e3 << " ms wall, " << median(cpus) * 1e3
+            << " ms CPU (goal < 20 ms); A = " << std::setprecision(2)
+            << fit.A.value << " ± " << fit.A.se << " N of 70\n";
+}
+
+// The objective of a tuning job at its start: evaluations per second on 1 and 2 threads,
+// and what the layer (config resolution, runner, reduction) adds over bare simulate and
+// summarize calls on the same runs, one after the other.
+void time_objective(const std::string& job_file, int repeats) {
+  const TuneJob job = load_tune_job(job_file);
+  const ObjectiveSpec& spec = job.objective;
+  std::vector<double> u, values;
+  for (const Parameter& p : spec.parameters) {
+    u.push_back(to_unit(p, p.start));
+    values.push_back(p.start);
+  }
+  std::vector<Config> configs;  // the runs of one evaluation, as the objective makes them
+  const Objective shape(spec);
+  for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
+    const Config c = parse_config(spec.base_yaml, spec.origin, shape.scenario_overrides(values, s));
+    const bool per_seed = is_stochastic(c.controller) || spec.start_offset_m > 0;
+    for (std::size_t k = 0; k < (per_seed ? spec.seeds.size() : 1); ++k) {
+      configs.push_back(c);
+      if (per_seed) {
+        configs.back().seed = spec.seeds[k];
+        configs.back().body.start_m += static_cast<double>(k) * spec.start_offset_m;
+      }
+    }
+  }
+  std::cout << "\nobjective: " << job_file << " at its start, " << configs.size() << " runs per evaluation, median of "
+            << repeats << "\n";
+  // The three cases take turns in every repeat, so that a drift of the machine's speed
+  // (other jobs starting or ending) touches them alike.
+  std::vector<double> wall[3], cpu[3];
+  for (int r = 0; r < repeats; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      ObjectiveSpec fresh = spec;  // a fresh memo: every repeat computes
+      fresh.jobs = c;              // case 1: one thread, case 2: two
+      const auto start = std::chrono::steady_clock::now();
+      const double cpu0 = process_cpu_s();
+      if (c == 0) {
+        for (const Config& config : configs) {
+          const Run run = simulate(config, SimulateOptions{.progress = {}, .record_series = false});
+          summarize(Model(config), config, run);
+        }
+      } else {
+        Objective(std::move(fresh)).evaluate(u);
+      }
+      wall[c].push_back(seconds_since(start));
+      cpu[c].push_back(process_cpu_s() - cpu0);
+    }
+  }
+  const double t_bare = median(wall[0]), cpu_bare = median(cpu[0]);
+  const double t_one = median(wall[1]), cpu_one = median(cpu[1]), t_two = median(wall[2]);
+  std::cout << std::setprecision(3) << "  bare simulate + summarize, 1 thread   " << t_bare << " s (cpu " << cpu_bare
+            << " s)\n"
+            << "  objective, 1 thread                  " << t_one << " s = " << 1.0 / t_one << " evaluations/s (cpu "
+            << cpu_one << " s), layer overhead " << std::setprecision(1) << (t_one / t_bare - 1.0) * 100 << "% wall, "
+            << (cpu_one / cpu_bare - 1.0) * 100 << "% cpu\n"
+            << std::setprecision(3) << "  objective, 2 threads                 " << t_two << " s = " << 1.0 / t_two
+            << " evaluations/s, " << std::setprecision(2) << t_one / t_two << "x of 1 thread\n";
 }
 
 int run_bench(const BenchArgs& args) {
@@ -131,6 +242,8 @@ int run_bench(const BenchArgs& args) {
               << std::setw(13) << s.passes_per_step << "  " << s.status << "\n";
   }
   time_gait();
+  time_sine_fit(args.repeats);
+  if (!args.skip_objective) time_objective(args.objective_job, args.repeats);
   if (!args.skip_reproduction) time_reproduction();
   return kExitOk;
 }
@@ -150,6 +263,10 @@ Command add_bench_command(CLI::App& app) {
       ->check(CLI::Range(3, 10000))
       ->capture_default_str();
   sub->add_flag("--skip-reproduction", args->skip_reproduction, "leave out the timing of the whole reproduction");
+  sub->add_flag("--skip-objective", args->skip_objective, "leave out the timing of the tuning objective");
+  sub->add_option("--objective-job", args->objective_job, "the tuning job whose objective is timed")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   sub->add_option("--set", args->overrides,
                   "override a config key in the paper and scaling cases, as in 'wormtune simulate' "
                   "(e.g. sim.control_dt_s=0.004); repeatable")
@@ -163,8 +280,13 @@ Command add_bench_command(CLI::App& app) {
       "of segments: us/step/segment should stay flat. Newton iterations and active-set\n"
       "passes per step are the same on every run: where the speed of the machine drifts,\n"
       "compare them. Then the max-speed no-slip gait of the paper worm (wormtune gait, 60\n"
-      "knots, Ipopt; goal under 2 s). Last, the whole default reproduction (wormtune reproduce, without\n"
-      "plots) on 1 and on all cores (its own plan: --set does not apply to it).\n\n"
+      "knots, Ipopt; goal under 2 s); the sine fit of fit-sine on a 10 s trace at 1 ms (goal\n"
+      "< 20 ms);\n"
+      "the objective of a tuning job (--objective-job) at its start: evaluations per second\n"
+      "on 1 and 2 threads, and the time the objective layer adds over bare simulate calls\n"
+      "on the same runs (goals: under 3%, and 2 threads at least 1.8x of 1). Last, the whole\n"
+      "default reproduction (wormtune reproduce, without plots) on 1 and on all cores (its\n"
+      "own plan: --set does not apply to it).\n\n"
       "A faster setting for an optimiser is a longer control period with a step to match:\n"
       "  wormtune bench --set sim.control_dt_s=0.004 --set sim.dt_max_s=0.004 \\\n"
       "                 --set sim.event_dt_s=0.004\n"

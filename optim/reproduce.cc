@@ -1,411 +1,20 @@
 #include "optim/reproduce.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <array>
-#include <atomic>
-#include <cctype>
-#include <charconv>
 #include <cmath>
-#include <exception>
-#include <fstream>
 #include <iomanip>
-#include <map>
-#include <mutex>
-#include <set>
+#include <optional>
 #include <sstream>
-#include <string_view>
-#include <thread>
 
 #include "io/results.h"
-#include "wormtune/config_yaml.h"
-#include "wormtune/metrics.h"
-#include "wormtune/model.h"
+#include "optim/plan_fit.h"
 #include "wormtune/pipe.h"
-#include "wormtune/simulate.h"
 
 namespace wormtune {
 namespace {
 
-namespace fs = std::filesystem;
 using nlohmann::json;
-
-constexpr std::array<std::string_view, 2> kPipes{"paper_narrowing", "straight"};
-constexpr double kMaxStartOffset = 1e-3;  // m; Plan::start_offset_m
-
-// ---- Plan files -------------------------------------------------------------------------
-
-[[noreturn]] void fail(const std::string& where, const std::string& key, const std::string& what) {
-  throw ConfigError(where, key, what);
-}
-
-// Does `check` (a parse or validation of the base's config) with its errors naming the keys
-// as the plan has them: base.<key>.
-template <class Check>
-auto in_base(const Check& check) {
-  try {
-    return check();
-  } catch (const ConfigError& e) {
-    if (e.key().empty()) throw;
-    throw ConfigError(e.where(), "base." + e.key(), e.problem());
-  }
-}
-
-std::string join(const std::vector<std::string>& items) {
-  std::string s;
-  for (const auto& item : items) s += (s.empty() ? "" : ", ") + item;
-  return s;
-}
-
-constexpr std::size_t kMaxNameLength = 200;
-
-// Reads a plan's YAML, naming the origin and the line of each node in its errors.
-class PlanReader {
- public:
-  PlanReader(const std::string& text, std::string origin)
-      : text_(text), origin_(std::move(origin)) {}
-
-  Plan read() const;
-
- private:
-  YAML::Node load() const;
-
-  std::string at(const YAML::Node& node) const {
-    const YAML::Mark mark = node.Mark();
-    return mark.is_null() ? origin_ : origin_ + ":" + std::to_string(mark.line + 1);
-  }
-
-  // Rejects keys of `map` not in `allowed`, and duplicates.
-  void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed,
-                  const std::string& prefix) const {
-    std::set<std::string> seen;
-    for (const auto& entry : map) {
-      const std::string name = entry.first.IsScalar() ? entry.first.Scalar() : "?";
-      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-        const std::string where = prefix.empty() ? "at the top" : "in " + prefix.substr(0, prefix.size() - 1);
-        fail(at(entry.first), prefix + name, "unknown key; allowed " + where + ": " + join(allowed));
-      }
-      if (!seen.insert(name).second) fail(at(entry.first), prefix + name, "duplicate key");
-    }
-  }
-
-  std::string read_string(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar() || node.Scalar().empty()) {
-      fail(at(node), key, "expected a non-empty string");
-    }
-    return node.Scalar();
-  }
-
-  std::uint64_t read_seed(const YAML::Node& node, const std::string& key) const {
-    std::uint64_t seed = 0;
-    const std::string text = node.IsScalar() && node.Tag() != "!" ? node.Scalar() : "";
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
-    if (text.empty() || error != std::errc() || end != text.data() + text.size()) {
-      fail(at(node), key, "expected a non-negative integer, got '" + YAML::Dump(node) + "'");
-    }
-    return seed;
-  }
-
-  double read_start_offset(const YAML::Node& node) const {
-    double offset = 0.0;
-    const std::string text = node.IsScalar() && node.Tag() != "!" ? node.Scalar() : "";
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), offset);
-    if (text.empty() || error != std::errc() || end != text.data() + text.size() ||
-        !(offset >= 0.0 && offset <= kMaxStartOffset)) {
-      fail(at(node), "start_offset_m",
-           "expected a number of metres in [0, 0.001] (a perturbation of the start; the start "
-           "itself is base.body.start_m), got '" + YAML::Dump(node) + "'");
-    }
-    return offset;
-  }
-
-  std::vector<std::uint64_t> read_seeds(const YAML::Node& node) const {
-    if (!node.IsSequence() || node.size() == 0) {
-      fail(at(node), "seeds", "expected a non-empty list of integers");
-    }
-    if (node.size() > Plan::max_seeds) {
-      fail(at(node), "seeds", "at most " + std::to_string(Plan::max_seeds) + " seeds, got " + std::to_string(node.size()));
-    }
-    std::vector<std::uint64_t> seeds;
-    for (std::size_t i = 0; i < node.size(); ++i) {
-      const std::string key = "seeds[" + std::to_string(i) + "]";
-      const std::uint64_t seed = read_seed(node[i], key);
-      if (std::find(seeds.begin(), seeds.end(), seed) != seeds.end()) {
-        fail(at(node[i]), key, "duplicate seed");
-      }
-      seeds.push_back(seed);
-    }
-    return seeds;
-  }
-
-  std::vector<std::string> read_pipes(const YAML::Node& node, const std::string& key) const {
-    const std::string expected = "a non-empty list of pipe presets (paper_narrowing, straight)";
-    if (!node.IsSequence() || node.size() == 0) fail(at(node), key, "expected " + expected);
-    std::vector<std::string> pipes;
-    for (std::size_t i = 0; i < node.size(); ++i) {
-      const std::string item = key + "[" + std::to_string(i) + "]";
-      const std::string pipe = read_string(node[i], item);
-      if (std::find(kPipes.begin(), kPipes.end(), pipe) == kPipes.end()) {
-        fail(at(node[i]), item, "expected one of " + expected);
-      }
-      if (std::find(pipes.begin(), pipes.end(), pipe) != pipes.end()) {
-        fail(at(node[i]), item, "duplicate pipe");
-      }
-      pipes.push_back(pipe);
-    }
-    return pipes;
-  }
-
-  // The base: section as a config document of its own, at the same lines and columns as in
-  // the plan, so that parse_config's messages point into the plan file. It reaches from the
-  // base's value to the next top-level key.
-  std::string base_text(const YAML::Node& root, const YAML::Node& base) const {
-    const YAML::Mark begin = base.Mark();
-    std::size_t end = text_.size();
-    for (const auto& entry : root) {
-      const auto pos = static_cast<std::size_t>(entry.first.Mark().pos);
-      if (pos > static_cast<std::size_t>(begin.pos)) end = std::min(end, pos);
-    }
-    return std::string(static_cast<std::size_t>(begin.line), '\n') +
-           std::string(static_cast<std::size_t>(begin.column), ' ') +
-           text_.substr(static_cast<std::size_t>(begin.pos),
-                        end - static_cast<std::size_t>(begin.pos));
-  }
-
-  // An entry's controller map as "controller.dotted.key=value" overrides for parse_config,
-  // and where in the plan each key is; `entry` names the entry in messages.
-  void flatten(const YAML::Node& map, const std::string& prefix, const std::string& entry_key,
-               std::vector<std::string>& out, std::map<std::string, std::string>& lines) const {
-    for (const auto& entry : map) {
-      const std::string key = prefix + entry.first.Scalar();
-      if (!entry.first.IsScalar() || entry.first.Scalar().find_first_of(".=") != std::string::npos) {
-        fail(at(entry.first), entry_key + "." + key, "a key is a plain name; write nested maps instead");
-      }
-      if (!lines.emplace(key, at(entry.first)).second) fail(at(entry.first), entry_key + "." + key, "duplicate key");
-      if (entry.second.IsMap()) {
-        flatten(entry.second, key + ".", entry_key, out, lines);
-        continue;
-      }
-      YAML::Emitter value;
-      value << YAML::Flow;
-      // A quoted value stays a string: parse_config rejects "70" where a number is due.
-      if (entry.second.IsScalar() && entry.second.Tag() == "!") {
-        value << YAML::DoubleQuoted << entry.second.Scalar();
-      } else {
-        value << entry.second;
-      }
-      out.push_back(key + "=" + value.c_str());
-    }
-  }
-
-  PlanEntry read_entry(const YAML::Node& node, const std::string& key, const std::string& base,
-                       const Config& base_config) const {
-    if (!node.IsMap()) {
-      fail(at(node), key, "expected a map with name, label, paper, controller, pipes");
-    }
-    check_keys(node, {"name", "label", "paper", "controller", "pipes"}, key + ".");
-    PlanEntry entry;
-    if (!node["name"]) fail(at(node), key + ".name", "missing; every entry needs a name");
-    entry.name = read_string(node["name"], key + ".name");
-    const bool plain = std::all_of(entry.name.begin(), entry.name.end(), [](unsigned char c) {
-      return std::isalnum(c) || c == '_' || c == '-';
-    });
-    if (!plain) {
-      fail(at(node["name"]), key + ".name",
-           "only letters, digits, '_' and '-': it names directories");
-    }
-    // A run's directory is the name with "_seed<n>_narrowing", within a file name's 255 bytes.
-    if (entry.name.size() > kMaxNameLength) {
-      fail(at(node["name"]), key + ".name",
-           "at most " + std::to_string(kMaxNameLength) + " characters (it names directories), got " +
-               std::to_string(entry.name.size()));
-    }
-    if (node["label"]) entry.label = read_string(node["label"], key + ".label");
-    if (node["paper"]) {
-      entry.paper = read_string(node["paper"], key + ".paper");
-      if (entry.paper != "A" && entry.paper != "C") {
-        fail(at(node["paper"]), key + ".paper", "expected A or C (the paper's Table 3 columns)");
-      }
-    }
-    entry.controller = base_config.controller;
-    if (const YAML::Node c = node["controller"]; c && !c.IsNull()) {
-      if (!c.IsMap()) fail(at(c), key + ".controller", "expected a map of controller keys");
-      std::vector<std::string> overrides;
-      std::map<std::string, std::string> lines;
-      flatten(c, "controller.", key, overrides, lines);
-      try {
-        entry.controller = parse_config(base, origin_, overrides).controller;
-      } catch (const ConfigError& e) {
-        // A key the entry set, at its line; else a base key (or a default) that the entry
-        // conflicts with, e.g. the body's segment count with the SHC's waves: at the base's
-        // line if it has one, else at the entry's controller.
-        if (e.key().empty()) throw;
-        if (const auto line = lines.find(e.key()); line != lines.end()) {
-          throw ConfigError(line->second, key + "." + e.key(), e.problem());
-        }
-        throw ConfigError(e.where() != origin_ ? e.where() : at(c), "base." + e.key(), e.problem());
-      }
-    }
-    entry.pipes = node["pipes"] ? read_pipes(node["pipes"], key + ".pipes")
-                                : std::vector<std::string>(kPipes.begin(), kPipes.end());
-    return entry;
-  }
-
-  const std::string& text_;
-  std::string origin_;
-};
-
-YAML::Node PlanReader::load() const {
-  try {
-    return YAML::Load(text_);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(origin_ + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + yaml_problem(e));
-  }
-}
-
-Plan PlanReader::read() const {
-  const YAML::Node root = load();  // const: lookups of absent keys must not insert them
-  // An empty plan is at its first line.
-  const std::string top = root.Mark().is_null() ? origin_ + ":1" : at(root);
-  if (!root.IsMap()) {
-    throw ConfigError(top + ": the plan must be a map of the keys base, seeds, start_offset_m, runs");
-  }
-  // base_text cuts the base out line by line: that needs one top-level key per line.
-  if (root.Style() == YAML::EmitterStyle::Flow) {
-    throw ConfigError(top + ": write the plan in block style, one top-level key per line");
-  }
-  check_keys(root, {"base", "seeds", "start_offset_m", "runs"}, "");
-
-  Plan plan;
-  std::string base;
-  if (const YAML::Node b = root["base"]; b && !b.IsNull()) {
-    if (!b.IsMap()) fail(at(b), "base", "expected a map of config keys");
-    for (const auto& entry : b) {
-      if (entry.first.Scalar() == "pipe") {
-        fail(at(entry.first), "base.pipe", "the pipes are chosen per entry (runs[].pipes)");
-      }
-      if (entry.first.Scalar() == "output" && entry.second.IsMap() && entry.second["dir"]) {
-        fail(at(entry.second["dir"]), "base.output.dir",
-             "each run writes to a directory of its own under reproduce's --out");
-      }
-    }
-    base = base_text(root, b);
-  }
-  plan.base = in_base([&] { return parse_config(base, origin_); });
-  plan.seeds = root["seeds"] ? read_seeds(root["seeds"]) : std::vector<std::uint64_t>{1};
-  if (root["start_offset_m"]) plan.start_offset_m = read_start_offset(root["start_offset_m"]);
-
-  const YAML::Node runs = root["runs"];
-  if (!runs || !runs.IsSequence() || runs.size() == 0) {
-    fail(runs ? at(runs) : origin_, "runs", "expected a non-empty list of entries");
-  }
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const std::string key = "runs[" + std::to_string(i) + "]";
-    PlanEntry entry = read_entry(runs[i], key, base, plan.base);
-    for (const PlanEntry& other : plan.entries) {
-      if (other.name == entry.name) {
-        fail(at(runs[i]), key + ".name", "duplicate name '" + entry.name + "'");
-      }
-    }
-    plan.entries.push_back(std::move(entry));
-  }
-  return plan;
-}
-
-std::optional<std::string> read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// ---- Running ----------------------------------------------------------------------------
-
-PipeConfig pipe_preset(const std::string& preset) {
-  return preset == "paper_narrowing" ? paper_narrowing_pipe() : PipeConfig{};
-}
-
-std::string dump(const json& j) {
-  // Invalid UTF-8 in a failure reason must not cost the file.
-  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
-}
-
-// Whether the resolved config an earlier run wrote is `config`, wherever its output went
-// (the same directory may be named another way, or have been moved).
-bool same_run(const std::string& resolved, const Config& config) {
-  Config earlier;
-  try {
-    earlier = parse_config(resolved, "an earlier run's config.resolved.yaml");
-  } catch (const std::exception&) {
-    return false;  // not a config of this version: run again
-  }
-  earlier.output.dir = config.output.dir;
-  return to_yaml(earlier) == to_yaml(config);
-}
-
-// The summary of an earlier run of exactly this config by this version, if its directory
-// holds one. write_results writes summary.json last, so with it the other files are
-// complete; the time series must be there too (the published reference results leave it
-// out), since the plots read it. Where the directory has moved since, its resolved config
-// is rewritten to name where it is now.
-std::optional<json> earlier_summary(const Config& config) {
-  const fs::path dir = config.output.dir;
-  const auto resolved = read_text(dir / "config.resolved.yaml");
-  if (!resolved || !same_run(*resolved, config) || !fs::exists(dir / "series.csv")) return std::nullopt;
-  const auto text = read_text(dir / "summary.json");
-  if (!text) return std::nullopt;
-  json summary = json::parse(*text, nullptr, false);
-  if (summary.is_discarded() || summary.value("wormtune_version", "") != version()) return std::nullopt;
-  if (*resolved != to_yaml(config)) write_atomic(dir / "config.resolved.yaml", to_yaml(config));
-  return summary;
-}
-
-// A run that threw leaves only its summary.json, without a config to resume from.
-json record_error(const Config& config, const std::string& reason) {
-  const fs::path dir = config.output.dir;
-  for (const char* stale : {"config.resolved.yaml", "series.csv", "controller_trace.csv"}) {
-    fs::remove(dir / stale);
-  }
-  Summary summary;
-  summary.controller = config.controller.type;
-  summary.segments = config.body.segments;
-  summary.status = "error";
-  summary.reason = reason;
-  const json j = to_json(summary);
-  write_atomic(dir / "summary.json", dump(j));
-  return j;
-}
-
-RunOutcome execute(const PlannedRun& planned, const std::function<Run(const Config&)>& simulate_run) {
-  const Config& config = planned.config;
-  if (auto earlier = earlier_summary(config)) return {std::move(*earlier), true};
-  prepare_output_dir(config.output.dir);
-  Run run;
-  Summary summary;
-  try {
-    run = simulate_run ? simulate_run(config) : simulate(config, SimulateOptions{.progress = {}, .record_series = true});
-    summary = summarize(Model(config), config, run);
-  } catch (const std::exception& e) {
-    return {record_error(config, e.what()), false};
-  }
-  write_results(config.output.dir, config, run, summary);
-  return {to_json(summary), false};
-}
-
-// Calls work(i) for every i in [0, count), on up to `jobs` threads (this one included).
-template <class Work>
-void parallel_for(std::size_t count, int jobs, const Work& work) {
-  std::atomic<std::size_t> next{0};
-  const auto worker = [&] {
-    for (std::size_t i = next++; i < count; i = next++) work(i);
-  };
-  std::vector<std::jthread> helpers;
-  const auto threads = std::min<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), count);
-  for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(worker);
-  worker();
-}  // the jthreads join here
 
 // ---- The comparison ---------------------------------------------------------------------
 
@@ -683,6 +292,53 @@ std::string differences_table(const json& comparison) {
   return md;
 }
 
+// "52.75 ± 0.16"
+std::string with_error(const json& estimate, int digits) {
+  if (estimate.is_null()) return "none";
+  return fixed(estimate["value"].get<double>(), digits) + " ± " + fixed(estimate["se"].get<double>(), digits);
+}
+
+// "52.9 ± 4.4 [44.0, 60.4]"
+std::string spread(const json& s, int digits) {
+  return fixed(s["mean"].get<double>(), digits) + " ± " + fixed(s["sd"].get<double>(), digits) + " [" +
+         fixed(s["min"].get<double>(), digits) + ", " + fixed(s["max"].get<double>(), digits) + "]";
+}
+
+// Each fitted entry's fit beside the paper's (section 5.1).
+std::string fits_table(const json& comparison) {
+  std::string md;
+  for (const json& fit : comparison.value("fits", json::array())) {
+    md += "Fit of " + fit["entry"].get<std::string>() + " to " + fit["source"].get<std::string>() +
+          "'s segment " + std::to_string(fit["segment"].get<int>()) + " in " + fit["pipe"].get<std::string>() +
+          ", pooled over " + std::to_string(fit["seeds"].size()) + " seeds (" + fit["file"].get<std::string>() + ")";
+    if (fit["status"] != "ok") {
+      md += ": failed, " + fit["reason"].get<std::string>() + "\n";
+      continue;
+    }
+    const auto& w = fit["window_s"];
+    md += ", window " + fixed(w[0].get<double>(), 2) + "-" + fixed(w[1].get<double>(), 2) + " s, R^2 = " +
+          fixed(fit["r2"].get<double>(), 2) + ", RMSE = " + fixed(fit["rmse_N"].get<double>(), 1) + " N:\n\n" +
+          row({"parameter", "paper", "pooled fit ± se", "seeds' own fits: mean ± sd [min, max]"}) +
+          row({"---", "---", "---", "---"});
+    struct Param {
+      const char *key, *label, *paper;
+      int digits;
+    };
+    for (const Param& p : {Param{"A_N", "A, N", "70", 2}, Param{"b_N", "b, N", "7.5", 2},
+                           Param{"c_N", "c (clip), N", "50", 2}, Param{"f_Hz", "f, Hz", "0.95", 4}}) {
+      const json& e = fit[p.key];
+      md += row({p.label, p.paper, with_error(e, p.digits), e.is_null() ? "" : spread(e["over_seeds"], p.digits - 1)});
+    }
+    for (const char* key : {"b_over_A", "c_over_A"}) {
+      const json& q = fit[key];
+      md += row({key == std::string("b_over_A") ? "b/A" : "c/A", fixed(q["paper"].get<double>(), 2),
+                 q["value"].is_null() ? "none" : fixed(q["value"].get<double>(), 3), spread(q["over_seeds"], 2)});
+    }
+    md += row({"waves", "2", fixed(fit["waves"].get<double>(), 2) + " (the first seed's segments)", ""});
+  }
+  return md;
+}
+
 std::string entries_list(const json& comparison) {
   std::string md;
   for (const json& e : comparison["entries"]) {
@@ -746,7 +402,8 @@ it differs.
 
 **Ordering: reproduced against A for slip and cost of transport, not for speed; B and C
 are not separated.** Both SHC controllers lose far less energy to slip than A: C/A is
-about 0.7 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6); C's
+about 0.7 against eq. 6's A and about 0.5 against A with C's force range (paper 0.6), but
+0.95 against the sine fitted to C itself (A_fit, below); C's
 steady COT is about 0.4 of A's (paper 0.25) and its peak COT about 0.8 (paper 0.3; a
 ratio of two maxima, the noisiest figure here). Over 20 seeds B and C lose the same
 energy to slip (C - B = +0.01 +- 0.12 J in the table of differences), against a gap to A
@@ -774,6 +431,41 @@ amplitude and a mean at 10% of it, cannot both hold. Pressing harder (C's range)
 slip in the narrowing (about 10.0 against 7.6 J), which brings it nearer the paper's
 15 J; the C/A slip ratio moves from about 0.7 to about 0.5 with the choice, on either
 side of the paper's 0.6.
+
+**A fitted to our C (`A_fit`): the paper's own pipeline.** Section 5.1 obtained A by a
+least-squares fit of a clipped sine to C's force on segment 6. A_fit does that with our C
+before it runs: segment 6 of C's 20 narrowing-pipe runs, read from their series.csv
+(10 ms samples), from two periods after the ramp to where the first head leaves the pipe
+(4.0-7.6 s), pooled (shared A, b, clip; a frequency and a phase per seed), the wave count
+from the phases of seed 1's twelve segments (fit_A_fit.json; `wormtune fit-sine`, README
+"Fitting the sine"). It gives A = 53.7 N, b = 7.7 N, clip 41.6 N, 0.97 Hz, 1.93 waves:
+b/A = 0.14 (seeds 0.14 +- 0.07) against the paper's 0.10 and c/A = 0.77 (seeds 0.78 +-
+0.07) against 0.70. Our C's force is not a clipped sine: it ramps up and down almost
+linearly, holds at the 50 N limit, anchors at -50..-80 N with the servo's dips, and its
+cycles vary in length (the seeds' rates spread over 0.92-1.03 Hz). A least-squares sine of
+one frequency takes the fundamental, whose amplitude is below the signal's swing (R^2 =
+0.75, RMSE 19 N), so A comes out below the paper's 70 N and the clip at 42 N, where it best
+matches plateaus of different heights; b, the least well determined (seed sd 4 N), moves
+with the share of a cycle C spends anchoring. The standard errors in the fit table treat
+the residuals as independent, which the residuals of a smooth misfit are not: fit-sine's
+fit of every 1 ms tick of the same runs gives A = 52.8 +- 0.2 N, 2 of these standard errors
+away; the seeds' spread is the honest uncertainty. The paper's A = 70 N with a clip at
+50 N and a trough at -62.5 N is not what a least-squares fit to C's -80..50 N output gives
+either, and we cannot tell how the paper weighted its fit.
+
+Closing the loop, C against the sine fitted to it loses 5.0 against 5.3 J to slip in the
+narrowing pipe (C/A_fit = 0.95, C - A_fit = -0.27 +- 0.11 J), where the paper's A lost
+15 J against C's 9 J (0.60). Among our sines slip grows with the force swing: A_fit swings
+over 88 N (-46..42 N) and loses 5.3 J, eq. 6's A over 112.5 N and 7.6 J, A_C_range over
+130 N and 10.0 J. A fit that keeps only C's fundamental also drops the swing that makes an
+open-loop sine slip, so against its own fit C keeps the paper's advantage in the straight
+pipe's steady COT (0.37 against 1.10 J/(kg m), a third; the paper's C/A 0.25) but not in
+the narrowing: there A_fit is as fast (125 against C's 122 mm/s) and its worst second
+costs less (11.7 against 13.1 J/(kg m); paper 0.30). In the straight pipe A_fit is the
+fastest controller (170 mm/s). Our reading, not tested here: what C gains over a sine
+is its anchor mode (the slip and normal-force servo of eqs. 10-13), which no fitted
+waveform carries over; against eq. 6's larger swing that gain shows, against its own
+fundamental hardly.
 
 **Contact solver and time step.** The paper resolves contacts by Newton iterations, state
 guessing and step halving on a backward-difference step whose numerical damping enters
@@ -825,7 +517,7 @@ Plan default_plan() {
   // C's 0.5 J spread undecided against B.
   plan.seeds = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20};
   plan.start_offset_m = 1e-7;
-  const std::vector<std::string> pipes(kPipes.begin(), kPipes.end());
+  const std::vector<PlanPipe> pipes = default_pipes();
 
   ControllerConfig a;  // the defaults are eq. 6: A = 70 N, b = 7.5 N, clip 50 N, 0.95 Hz, 2 waves
   // Eq. 6's waveform mapped affinely onto C's range -80..50 N: the clip stays at 50 N and
@@ -841,83 +533,18 @@ Plan default_plan() {
   c.type = "shc_feedback";
 
   plan.entries = {
-      {"A", "clipped sine, eq. 6 (-62.5..50 N)", "A", a, pipes},
-      {"A_C_range", "clipped sine over C's force range (-80..50 N)", "A", a_range, pipes},
-      {"B", "SHC, no feedback", "", b, pipes},
-      {"C", "SHC with contact-force feedback", "C", c, pipes},
+      {"A", "clipped sine, eq. 6 (-62.5..50 N)", "A", a, pipes, std::nullopt},
+      {"A_C_range", "clipped sine over C's force range (-80..50 N)", "A", a_range, pipes, std::nullopt},
+      {"B", "SHC, no feedback", "", b, pipes, std::nullopt},
+      {"C", "SHC with contact-force feedback", "C", c, pipes, std::nullopt},
+      // The paper's own pipeline (section 5.1): A fitted to C's segment 6 before it runs.
+      {"A_fit", "clipped sine fitted to C's segment 6 (narrowing pipe, every seed)", "A", a, pipes,
+       PlanFit{.entry = "C", .segment = 6, .pipe = "paper_narrowing"}},
   };
   return plan;
 }
 
-Plan load_plan(const std::filesystem::path& file) {
-  const auto text = read_text(file);
-  if (!text) throw ConfigError(file.string() + ": cannot read plan file");
-  return parse_plan(*text, file.string());
-}
-
-Plan parse_plan(const std::string& yaml, const std::string& origin) {
-  Plan plan = PlanReader(yaml, origin).read();
-  plan.origin = origin;
-  return plan;
-}
-
-bool is_stochastic(const ControllerConfig& controller) { return controller.type != "sine"; }
-
-bool runs_per_seed(const Plan& plan, const PlanEntry& entry) {
-  return is_stochastic(entry.controller) || plan.start_offset_m > 0.0;
-}
-
-namespace {
-
-// A run's config as expand() made it: what can go wrong there comes from the base (say a
-// body that the k-th start offset moves into the narrowing's wall).
-void validate_run(const PlannedRun& run, std::size_t k, const Plan& plan) {
-  const std::string offset = k > 0 && plan.start_offset_m > 0.0
-                                 ? ", started " + std::to_string(k) + " start_offset_m further along"
-                                 : "";
-  in_base([&] { validate(run.config, plan.origin + " (run " + run.title + offset + ")"); });
-}
-
-}  // namespace
-
-std::vector<PlannedRun> expand(const Plan& plan, const std::filesystem::path& out) {
-  std::vector<PlannedRun> runs;
-  std::set<std::string> names;
-  for (std::size_t e = 0; e < plan.entries.size(); ++e) {
-    const PlanEntry& entry = plan.entries[e];
-    std::vector<std::optional<std::uint64_t>> seeds = {std::nullopt};
-    if (runs_per_seed(plan, entry)) {
-      if (plan.seeds.empty()) throw ConfigError("plan: no seeds for " + entry.name);
-      seeds.assign(plan.seeds.begin(), plan.seeds.end());
-    }
-    for (std::size_t k = 0; k < seeds.size(); ++k) {
-      const auto& seed = seeds[k];
-      for (const std::string& pipe : entry.pipes) {
-        const std::string where = pipe == "paper_narrowing" ? "narrowing" : pipe;
-        const std::string seed_text = seed ? std::to_string(*seed) : "";
-        PlannedRun run{.name = entry.name + (seed ? "_seed" + seed_text : "") + "_" + where,
-                       .title = entry.name + (seed ? " seed " + seed_text : "") + " " + where,
-                       .entry = e,
-                       .pipe = pipe,
-                       .seed = seed,
-                       .config = plan.base};
-        run.config.controller = entry.controller;
-        run.config.pipe = pipe_preset(pipe);
-        if (seed) run.config.seed = *seed;
-        run.config.body.start_m += static_cast<double>(k) * plan.start_offset_m;
-        run.config.output.dir = (out / run.name).string();
-        validate_run(run, k, plan);
-        if (!names.insert(run.name).second) throw ConfigError("plan: two runs named " + run.name);
-        runs.push_back(std::move(run));
-      }
-    }
-  }
-  return runs;
-}
-
 // ---- Reproduction -----------------------------------------------------------------------
-
-bool RunOutcome::ok() const { return summary.value("status", "") == "ok"; }
 
 bool Reproduction::all_ok() const {
   return std::all_of(outcomes.begin(), outcomes.end(), [](const RunOutcome& o) { return o.ok(); });
@@ -928,30 +555,57 @@ Reproduction reproduce(const Plan& plan, const ReproduceOptions& options) {
   r.runs = expand(plan, options.out);  // an invalid plan leaves no directory behind
   prepare_output_dir(options.out);
   r.outcomes.resize(r.runs.size());
-  std::vector<std::exception_ptr> errors(r.runs.size());
-  std::mutex progress_mutex;
-  std::size_t done = 0;
-  parallel_for(r.runs.size(), options.jobs, [&](std::size_t i) {
-    try {
-      r.outcomes[i] = execute(r.runs[i], options.simulate);
-      const std::lock_guard lock(progress_mutex);
-      ++done;
-      if (options.progress) options.progress(r.runs[i], r.outcomes[i], done, r.runs.size());
-    } catch (...) {
-      errors[i] = std::current_exception();  // rethrown below, once every thread is done
+  std::size_t finished = 0;  // runs of earlier stages, for the progress count
+  // Runs the runs that `in_stage` picks on the one shared runner.
+  const auto run_stage = [&](const auto& in_stage) {
+    std::vector<std::size_t> picked;
+    for (std::size_t i = 0; i < r.runs.size(); ++i) {
+      if (in_stage(r.runs[i])) picked.push_back(i);
     }
-  });
-  for (const auto& error : errors) {
-    if (error) std::rethrow_exception(error);
+    std::vector<RunSpec> specs;
+    for (std::size_t i : picked) specs.push_back(r.runs[i]);
+    RunnerOptions runner{.jobs = options.jobs, .write_files = true, .progress = {}, .simulate = options.simulate};
+    if (options.progress) {
+      runner.progress = [&](std::size_t i, const RunOutcome& outcome, std::size_t done, std::size_t) {
+        options.progress(r.runs[picked[i]], outcome, finished + done, r.runs.size());
+      };
+    }
+    const std::vector<RunOutcome> outcomes = run_all(specs, runner);
+    for (std::size_t k = 0; k < picked.size(); ++k) r.outcomes[picked[k]] = outcomes[k];
+    finished += picked.size();
+  };
+
+  // Stage one: every entry but the fitted ones. Then the fits, and the fitted sines' runs.
+  run_stage([&](const PlannedRun& run) { return !plan.entries[run.entry].fit; });
+  Plan fitted = plan;
+  json fits = json::array();
+  std::vector<bool> fit_ok(plan.entries.size(), false);
+  for (std::size_t e = 0; e < plan.entries.size(); ++e) {
+    if (!plan.entries[e].fit) continue;
+    const EntryFit fit = fit_entry(plan, e, r.runs, r.outcomes);
+    write_atomic(options.out / fit_file_name(plan.entries[e]), dump(fit.file));
+    fits.push_back(fit.summary);
+    if (fit.report) fitted.entries[e].controller.sine = fit.report->fitted;
+    fit_ok[e] = fit.report.has_value();
   }
-  r.comparison = compare(plan, r.runs, r.outcomes);
+  r.runs = expand(fitted, options.out);  // the same runs in the same order, fitted
+  run_stage([&](const PlannedRun& run) { return fit_ok[run.entry]; });
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    if (plan.entries[r.runs[i].entry].fit && !fit_ok[r.runs[i].entry]) {
+      r.outcomes[i].summary = {{"status", "fit_failed"},
+                               {"reason", "the sine could not be fitted; see " +
+                                              fit_file_name(plan.entries[r.runs[i].entry])}};
+    }
+  }
+
+  r.comparison = compare(fitted, r.runs, r.outcomes, fits);
   write_atomic(options.out / "comparison.json", dump(r.comparison));
   write_atomic(options.out / "comparison.md", comparison_markdown(r.comparison));
   return r;
 }
 
 nlohmann::json compare(const Plan& plan, const std::vector<PlannedRun>& runs,
-                       const std::vector<RunOutcome>& outcomes) {
+                       const std::vector<RunOutcome>& outcomes, const nlohmann::json& fits) {
   json quantities = json::array();
   for (const Quantity& q : kQuantities) {
     quantities.push_back(quantity_json(q, plan, runs, outcomes));
@@ -967,12 +621,13 @@ nlohmann::json compare(const Plan& plan, const std::vector<PlannedRun>& runs,
           {"runs", runs_json(plan, runs, outcomes)},
           {"quantities", quantities},
           {"ratios", ratios},
-          {"differences", differences}};
+          {"differences", differences},
+          {"fits", fits}};
 }
 
 std::string comparison_tables(const nlohmann::json& comparison) {
   std::string md = quantities_table(comparison);
-  for (const std::string& table : {ratios_table(comparison), differences_table(comparison)}) {
+  for (const std::string& table : {ratios_table(comparison), differences_table(comparison), fits_table(comparison)}) {
     if (!table.empty()) md += "\n" + table;
   }
   return md;
