@@ -128,6 +128,8 @@ void time_sine_fit(int repeats) {
             << std::setprecision(1) << walls[walls.size() / 2] * 1e3 << " ms wall, " << cpus[cpus.size() / 2] * 1e3
             << " ms CPU (goal < 20 ms); A = " << std::setprecision(2)
             << fit.A.value << " ± " << fit.A.se << " N of 70\n";
+}
+
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
