@@ -1,10 +1,12 @@
 // wormtune fit-sine SOURCE: the clipped sine fitted to a controller's force, and the loop
 // closed with it.
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "commands.h"
@@ -28,6 +30,7 @@ struct FitSineArgs {
   bool no_plots = false;
   bool no_loop = false;
   bool quiet = false;
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 };
 
 constexpr const char* kFooter =
@@ -43,7 +46,8 @@ variance; R^2 and RMSE. Single-threaded: the same input gives the same bits.
 
 SOURCE is either
   a config file  simulated first (with --set), once per seed with --seeds N (1..N); the
-                 fit reads every control tick's force (sim.control_dt_s apart), or
+                 fit reads every control tick's force (sim.control_dt_s apart) from the
+                 runs' series.csv, or
   a run directory  that 'wormtune simulate' wrote: its config.resolved.yaml and the
                  F{i}_N columns of series.csv (at output.every_s), or of controller_trace.csv
                  where that holds them.
@@ -69,7 +73,14 @@ Files in the output directory (default results/fit_<source name>; each complete 
                     speed, slip loss, steady and max COT, force range, beside the paper's;
                     the source once per seed, the (deterministic) fitted sine as often, its
                     k-th run starting k x 0.1 um further along (round-off spread)
-  runs/             every simulated run, as 'wormtune simulate' writes it
+  runs/             every simulated run, as 'wormtune simulate' writes it, its series
+                    at every control tick (output.every_s = sim.control_dt_s: the fit
+                    and the force range read every tick's force from series.csv)
+
+The runs go on the shared runner, --jobs at once; each is a pure function of its config,
+so the results are the same at any thread count. A run whose directory already holds a
+summary.json written by this version for the same resolved config is not rerun ("skip,
+done before"): an interrupted fit-sine resumes where it stopped, to the same bits.
 
 Exit codes:
   0  fitted, and every run of the loop finished
@@ -128,6 +139,7 @@ int run_fit_sine(const FitSineArgs& args) {
   job.request.fit = {.loss = args.loss, .loss_scale_N = args.loss_scale, .phase_starts = args.phase_starts};
   job.out = args.out.empty() ? default_fit_out(args.source) : std::filesystem::path(args.out);
   job.close_loop = !args.no_loop;
+  job.jobs = args.jobs;
   if (!args.quiet) job.progress = [](const std::string& line) { std::cerr << line << "\n"; };
 
   FitSineOutcome outcome;
@@ -142,6 +154,8 @@ int run_fit_sine(const FitSineArgs& args) {
   }
   print_report(outcome.report, args.all_segments);
   if (!args.no_plots) run_plot_script("scripts/plot_fit.py", job.out.string());
+  if (outcome.skipped_runs > 0)
+    std::cout << outcome.skipped_runs << " run(s) done before with the same config, not rerun\n";
   std::cout << "results in " << job.out.string() << " (fit.json, fitted_sine.yaml"
             << (job.close_loop ? ", loop.md" : "") << ")\n";
   if (outcome.failed_runs > 0) {
@@ -176,6 +190,9 @@ Command add_fit_sine_command(CLI::App& app) {
   sub->add_option("--out", args->out, "output directory (default results/fit_<source name>)")->check(kNonEmptyDir)->type_name("DIR");
   sub->add_flag("--no-plots", args->no_plots, "do not run scripts/plot_fit.py");
   sub->add_flag("--no-loop", args->no_loop, "fit only: do not simulate the fitted sine");
+  sub->add_option("--jobs", args->jobs, "runs at once (threads); the results are the same at any count")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   sub->footer(kFooter);
   return {sub, [args] {

@@ -1,7 +1,11 @@
 // The fit-sine job (fit_sine_job.h).
 #include "optim/fit_sine_job.h"
 
+#include <iomanip>
+#include <sstream>
+
 #include "io/results.h"
+#include "optim/runner.h"
 #include "optim/sine_fit_loop.h"
 #include "wormtune/config_yaml.h"
 
@@ -13,25 +17,103 @@ constexpr double kStartOffset_m = 1e-7;  // the default plan's start_offset_m
 
 namespace {
 
-std::string run_name(const std::string& controller, const std::string& pipe, const std::uint64_t* seed) {
-  return controller + "_" + pipe + (seed ? "_seed" + std::to_string(*seed) : "");
+// One controller's runs in one pipe, before they run.
+struct PlannedCell {
+  std::string controller;  // "source" or "fitted_sine"
+  std::string pipe;
+  std::vector<std::uint64_t> seeds;  // the source's seeds; the fitted sine's start-offset indices
+  std::vector<RunSpec> runs;
+};
+
+// Every run records its series at every control tick, so that the fit and the force range
+// read from series.csv every tick's force, as the run had it in memory.
+RunSpec run_spec(Config config, const std::string& name, const std::string& title, const fs::path& out) {
+  config.output.every_s = config.sim.control_dt_s;
+  config.output.dir = (out / "runs" / name).string();
+  return {name, title, std::move(config)};
 }
 
 // The source's runs in one pipe, one per seed.
-LoopCell simulate_source(const Config& source, const std::vector<std::uint64_t>& seeds, const FitSineJob& job,
-                         const LoopPipe& pipe) {
-  LoopCell cell{"source", pipe.name, seeds, {}};
+PlannedCell source_cell(const Config& source, const std::vector<std::uint64_t>& seeds, const LoopPipe& pipe,
+                        const fs::path& out) {
+  PlannedCell cell{"source", pipe.name, seeds, {}};
   for (std::uint64_t seed : seeds) {
     Config c = source;
     c.seed = seed;
     c.pipe = pipe.pipe;
-    const std::string name = run_name("source", pipe.name, &seed);
-    if (job.progress)
-      job.progress("simulating " + source.controller.type + ", seed " + std::to_string(seed) + ", " + pipe.name +
-                   " pipe -> runs/" + name);
-    cell.runs.push_back(simulate_and_write(c, job.out / "runs" / name));
+    cell.runs.push_back(run_spec(c, "source_" + pipe.name + "_seed" + std::to_string(seed),
+                                 source.controller.type + " seed " + std::to_string(seed) + ", " + pipe.name, out));
   }
   return cell;
+}
+
+// The sine is deterministic: as in reproduce's default plan, its k-th run starts k x 0.1 um
+// further along, one per seed, so that its figures get the round-off spread of the
+// stick/slip decisions too.
+PlannedCell fitted_cell(const Config& fitted, std::size_t count, const LoopPipe& pipe, const fs::path& out) {
+  PlannedCell cell{"fitted_sine", pipe.name, {}, {}};
+  for (std::uint64_t k = 0; k < count; ++k) {
+    Config c = fitted;
+    c.pipe = pipe.pipe;
+    c.body.start_m += static_cast<double>(k) * kStartOffset_m;
+    cell.seeds.push_back(k);
+    cell.runs.push_back(run_spec(c, "fitted_sine_" + pipe.name + "_offset" + std::to_string(k),
+                                 "fitted sine offset " + std::to_string(k) + ", " + pipe.name, out));
+  }
+  return cell;
+}
+
+// "[3/10] shc_feedback seed 2, narrowing -> runs/source_narrowing_seed2: ok, 0.1 s"
+std::string progress_line(const RunSpec& run, const RunOutcome& outcome, std::size_t done, std::size_t total) {
+  const nlohmann::json& s = outcome.summary;
+  std::ostringstream line;
+  line << "[" << done << "/" << total << "] " << run.title << " -> runs/" << run.name << ": ";
+  if (outcome.skipped) line << "skip, done before (";
+  if (outcome.ok()) {
+    line << "ok";
+  } else {
+    line << "FAILED, " << s.value("status", "") << ": " << s.value("reason", "");
+  }
+  if (outcome.skipped) return line.str() + ")";
+  line << ", " << std::fixed << std::setprecision(1) << s.value("wall_time_s", 0.0) << " s";
+  return line.str();
+}
+
+// A run's every tick's forces, from the series.csv it wrote; none for a run that threw.
+ForceTrace forces(const RunSpec& run) {
+  const fs::path dir = run.config.output.dir;
+  if (!fs::exists(dir / "series.csv")) return {};
+  return read_run_directory(dir).trace;
+}
+
+// A cell run, with its runs' forces.
+struct RanCell {
+  LoopCell cell;
+  std::vector<ForceTrace> traces;
+};
+
+// Every cell's runs at once on the shared runner, cell by cell.
+std::vector<RanCell> run_cells(const std::vector<PlannedCell>& cells, const FitSineJob& job, FitSineOutcome& outcome) {
+  std::vector<RunSpec> specs;
+  for (const PlannedCell& cell : cells) specs.insert(specs.end(), cell.runs.begin(), cell.runs.end());
+  RunnerOptions options{.jobs = job.jobs, .write_files = true, .progress = {}, .simulate = {}};
+  if (job.progress)
+    options.progress = [&](std::size_t i, const RunOutcome& o, std::size_t done, std::size_t total) {
+      job.progress(progress_line(specs[i], o, done, total));
+    };
+  const std::vector<RunOutcome> outcomes = run_all(specs, options);
+  std::vector<RanCell> out;
+  std::size_t i = 0;
+  for (const PlannedCell& planned : cells) {
+    RanCell ran{{planned.controller, planned.pipe, planned.seeds, {}}, {}};
+    for (const RunSpec& run : planned.runs) {
+      outcome.skipped_runs += outcomes[i].skipped;
+      ran.traces.push_back(forces(run));
+      ran.cell.runs.push_back(loop_run(outcomes[i++].summary, ran.traces.back(), run.config.controller.sine.ramp_s));
+    }
+    out.push_back(std::move(ran));
+  }
+  return out;
 }
 
 }  // namespace
@@ -58,8 +140,16 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
   } else {
     outcome.source = load_config(job.source, job.overrides);
     if (seeds.empty()) seeds = {outcome.source.seed};
-    cells.push_back(simulate_source(outcome.source, seeds, job, loop_pipes(outcome.source.pipe).front()));
-    for (LoopRun& run : cells[0].runs) traces.push_back(std::move(run.trace));
+    RanCell ran = std::move(
+        run_cells({source_cell(outcome.source, seeds, loop_pipes(outcome.source.pipe).front(), job.out)}, job, outcome)
+            .front());
+    for (std::size_t k = 0; k < seeds.size(); ++k)
+      if (ran.traces[k].t.empty())
+        throw FitFailure("the source run of seed " + std::to_string(seeds[k]) + " left no forces to fit (" +
+                         ran.cell.runs[k].summary.value("status", "") + ": " +
+                         ran.cell.runs[k].summary.value("reason", "") + ")");
+    traces = std::move(ran.traces);
+    cells.push_back(std::move(ran.cell));
   }
 
   outcome.report = fit_sine_report(traces, seeds, outcome.source.controller.sine, job.request);
@@ -87,26 +177,13 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
   // The loop: the source in the other pipes (a run directory's in all of them: rerun from
   // its config), then the fitted sine in each.
   const std::vector<LoopPipe> pipes = loop_pipes(outcome.source.pipe);
+  std::vector<PlannedCell> loop;
   for (std::size_t p = cells.size(); p < pipes.size(); ++p)
-    cells.push_back(simulate_source(outcome.source, seeds, job, pipes[p]));
-  // The sine is deterministic: as in reproduce's default plan, its k-th run starts k x 0.1 um
-  // further along, one per seed, so that its figures get the round-off spread of the
-  // stick/slip decisions too.
-  for (const LoopPipe& pipe : pipes) {
-    LoopCell cell{"fitted_sine", pipe.name, {}, {}};
-    for (std::uint64_t k = 0; k < seeds.size(); ++k) {
-      Config c = fitted;
-      c.pipe = pipe.pipe;
-      c.body.start_m += static_cast<double>(k) * kStartOffset_m;
-      const std::string name = "fitted_sine_" + pipe.name + "_offset" + std::to_string(k);
-      if (job.progress) job.progress("simulating the fitted sine, " + pipe.name + " pipe -> runs/" + name);
-      cell.seeds.push_back(k);
-      cell.runs.push_back(simulate_and_write(c, job.out / "runs" / name));
-    }
-    cells.push_back(std::move(cell));
-  }
+    loop.push_back(source_cell(outcome.source, seeds, pipes[p], job.out));
+  for (const LoopPipe& pipe : pipes) loop.push_back(fitted_cell(fitted, seeds.size(), pipe, job.out));
+  for (RanCell& ran : run_cells(loop, job, outcome)) cells.push_back(std::move(ran.cell));
   for (const LoopCell& cell : cells)
-    for (const LoopRun& run : cell.runs) outcome.failed_runs += run.summary.status != "ok";
+    for (const LoopRun& run : cell.runs) outcome.failed_runs += run.summary.value("status", "") != "ok";
   outcome.loop = loop_comparison(cells, outcome.source.controller.type);
   write_atomic(job.out / "loop.json", outcome.loop.dump(2) + "\n");
   write_atomic(job.out / "loop.md", loop_markdown(outcome.loop));

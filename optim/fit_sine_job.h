@@ -22,7 +22,8 @@ struct FitSineJob {
   FitSineRequest request;
   std::filesystem::path out;            // results/<name>
   bool close_loop = true;
-  std::function<void(const std::string&)> progress;  // a line per simulation
+  int jobs = 1;                         // runs at once (the shared runner's threads)
+  std::function<void(const std::string&)> progress;  // a line per run, as it finishes or is skipped
 };
 
 struct FitSineOutcome {
@@ -30,16 +31,21 @@ struct FitSineOutcome {
   Config source;             // the (first seed's) source config
   nlohmann::json loop;       // loop.json (null without close_loop)
   int failed_runs = 0;       // runs of the loop whose status is not ok
+  int skipped_runs = 0;      // runs done before with the same resolved config: not rerun
 };
 
 // The default output directory of a source: results/fit_<the config's or directory's name>.
 std::filesystem::path default_fit_out(const std::filesystem::path& source);
 
 // Writes into job.out: fit.json, fit_trace.csv, fitted_sine.yaml and, closing the loop,
-// loop.json, loop.md and the runs as simulate writes them: runs/source_<pipe>_seed<s>/
-// (a config source's first pipe's are the ones the fit reads) and
-// runs/fitted_sine_<pipe>_offset<k>/ (the k-th starts k x 0.1 um further along).
-// Throws FitInputError (bad input), ConfigError (a bad config or --set), FitFailure.
+// loop.json, loop.md and the runs as the shared runner writes them (run_all, on job.jobs
+// threads): runs/source_<pipe>_seed<s>/ (a config source's first pipe's are the ones the
+// fit reads) and runs/fitted_sine_<pipe>_offset<k>/ (the k-th starts k x 0.1 um further
+// along). Every run records its series at every control tick (output.every_s =
+// sim.control_dt_s): the fit and the force range read every tick's force from series.csv.
+// A run whose directory holds the same resolved config is not rerun, so an interrupted
+// job resumes. Throws FitInputError (bad input), ConfigError (a bad config or --set),
+// FitFailure (also for a source run that left no forces).
 FitSineOutcome run_fit_sine(const FitSineJob& job);
 
 }  // namespace wormtune

@@ -7,10 +7,6 @@
 #include <optional>
 #include <sstream>
 
-#include "io/results.h"
-#include "wormtune/model.h"
-#include "wormtune/pipe.h"
-#include "wormtune/simulate.h"
 
 namespace wormtune {
 namespace {
@@ -41,10 +37,11 @@ constexpr Metric kMetrics[] = {
 std::optional<double> metric(const LoopRun& run, const std::string& key) {
   if (key == "force_min_N") return run.force_min_N;
   if (key == "force_max_N") return run.force_max_N;
-  const json s = to_json(run.summary);
-  const json& v = s.value(key, json());
+  const json& v = run.summary.value(key, json());
   return v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
 }
+
+bool ok(const LoopRun& run) { return run.summary.value("status", "") == "ok"; }
 
 std::string fixed(double v, int digits) {
   std::ostringstream s;
@@ -54,16 +51,12 @@ std::string fixed(double v, int digits) {
 
 }  // namespace
 
-LoopRun simulate_and_write(const Config& config, const std::filesystem::path& dir) {
-  Config c = config;
-  c.output.dir = dir.string();
-  const Run run = simulate(c);
-  LoopRun out{summarize(Model(c), c, run), force_trace(run, c), 0, 0};
-  write_results(dir, c, run, out.summary);
+LoopRun loop_run(json summary, const ForceTrace& trace, double ramp_s) {
+  LoopRun out{std::move(summary), 0, 0};
   bool any = false;
-  for (std::size_t k = 0; k < out.trace.t.size(); ++k) {
-    if (out.trace.t[k] < c.controller.sine.ramp_s) continue;
-    for (const auto& F : out.trace.F) {
+  for (std::size_t k = 0; k < trace.t.size(); ++k) {
+    if (trace.t[k] < ramp_s) continue;
+    for (const auto& F : trace.F) {
       out.force_min_N = any ? std::min(out.force_min_N, F[k]) : F[k];
       out.force_max_N = any ? std::max(out.force_max_N, F[k]) : F[k];
       any = true;
@@ -85,7 +78,7 @@ json loop_comparison(const std::vector<LoopCell>& cells, const std::string& sour
     for (const Metric& m : kMetrics) {
       std::vector<double> v;
       for (const LoopRun& r : cell.runs)
-        if (r.summary.status == "ok")
+        if (ok(r))
           if (auto x = metric(r, m.key)) v.push_back(*x * m.scale);
       double mean = 0, ss = 0;
       for (double x : v) mean += x / static_cast<double>(v.size());
@@ -97,9 +90,9 @@ json loop_comparison(const std::vector<LoopCell>& cells, const std::string& sour
     }
     json failed = json::array();
     for (std::size_t k = 0; k < cell.runs.size(); ++k)
-      if (cell.runs[k].summary.status != "ok")
-        failed.push_back({{"seed", cell.seeds[k]}, {"status", cell.runs[k].summary.status},
-                          {"reason", cell.runs[k].summary.reason}});
+      if (!ok(cell.runs[k]))
+        failed.push_back({{"seed", cell.seeds[k]}, {"status", cell.runs[k].summary.value("status", "")},
+                          {"reason", cell.runs[k].summary.value("reason", "")}});
     out["pipes"][cell.pipe][cell.controller] = {{"seeds", cell.seeds}, {"metrics", metrics}, {"failed", failed}};
   }
   json paper = json::object();

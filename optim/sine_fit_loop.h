@@ -4,8 +4,6 @@
 #pragma once
 
 #include <cstdint>
-#include <filesystem>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -13,21 +11,18 @@
 
 #include "optim/force_trace.h"
 #include "wormtune/config.h"
-#include "wormtune/metrics.h"
 
 namespace wormtune {
 
-// One simulated run of the loop, as it was written to its directory.
+// One run of the loop, as the runner left it.
 struct LoopRun {
-  Summary summary;
-  ForceTrace trace;       // every tick's forces (the fit reads a config source's from here)
+  nlohmann::json summary;  // its summary.json
   double force_min_N = 0;  // the actuator forces' range after the ramp, over all segments
   double force_max_N = 0;
 };
 
-// THE place where fit-sine simulates: simulate, summarize, write_results into `dir`.
-// (The shared runner will take its place.)
-LoopRun simulate_and_write(const Config& config, const std::filesystem::path& dir);
+// The run of `summary` whose every tick's forces are `trace` (ramp_s: controller.sine.ramp_s).
+LoopRun loop_run(nlohmann::json summary, const ForceTrace& trace, double ramp_s);
 
 // The pipes to close the loop in: the source's own, and for the paper's narrowing pipe the
 // straight one too (the paper measures straight-pipe speed and COT there). Named
