@@ -224,7 +224,7 @@ add_cli_test(bench_set_unknown_key ARGS bench --skip-reproduction --set sim.dt_m
 # each bad input with its named error and exit 2.
 add_cli_test(fit_sine_help ARGS fit-sine --help EXIT 0
              STDOUT "min\\(c, A sin\\(2 pi f t \\+ phi\\) \\+ b\\)" "exactly" "run directory" "from the tail"
-                    "--window" "--seeds" "--all-segments" "--loss" "fit\\.json" "fitted_sine\\.yaml" "loop\\.md"
+                    "--window" "--seeds" "--all-segments" "--loss" "--jobs" "not rerun" "fit\\.json" "fitted_sine\\.yaml" "loop\\.md"
                     "Exit codes")
 add_cli_test(fit_sine_sine_run CONFIG_YAML "sim: {duration_s: 8}"
              ARGS fit-sine @CONFIG@ --no-plots --quiet --all-segments --out @WORK_DIR@/out EXIT 0
@@ -243,6 +243,11 @@ set_tests_properties(cli_fit_sine_run_directory cli_fit_sine_fitted_yaml_runs cl
 # The source is controller A itself: the fitted sine is the same controller, run for run.
 set_tests_properties(cli_fit_sine_loop_md PROPERTIES PASS_REGULAR_EXPRESSION
                      "speed after the ramp \\| mm/s \\| 160\\.0 \\(n=1\\) \\| 160\\.0 \\(n=1\\).*slip loss over the run \\| J \\| 1\\.3 \\(n=1\\) \\| 1\\.3 \\(n=1\\)")
+# An interrupted fit-sine resumes: the runs done are skipped, the fit is the same bytes.
+add_test(NAME cli_fit_sine_resumes
+         COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune>
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/fit_sine_resumes
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_fit_resume.cmake)
 add_cli_test(fit_sine_not_a_run ARGS fit-sine @WORK_DIR@ --no-plots EXIT 2
              STDERR "error \\(not_a_run\\): .* is not a run directory")
 add_cli_test(fit_sine_constant_force CONFIG_YAML "controller: {sine: {amplitude_N: 0}}\nsim: {duration_s: 5}"
