@@ -53,6 +53,23 @@ TEST(ForceTrace, ARunDirectoryReadsBackTheTicksForces) {
   }
 }
 
+// fit-sine's runs record their series at every control tick, and the fit reads their
+// forces back from series.csv: that must be the Run's own trace, bit for bit, every tick.
+TEST(ForceTrace, ASeriesAtEveryTickReadsBackAsTheRunsOwnTrace) {
+  Config config;
+  config.controller.type = "shc_feedback";  // a force that is not a smooth function of time
+  config.sim.duration_s = 0.5;
+  config.output.every_s = config.sim.control_dt_s;
+  const auto dir = scratch_dir("force_trace") / "every_tick";
+  const wormtune::Run run = simulate(config);
+  write_results(dir, config, run, summarize(Model(config), config, run));
+  const ForceTrace ticks = force_trace(run, config);
+  const RunDirectory read = read_run_directory(dir);
+  ASSERT_EQ(ticks.t.size(), 500u);
+  EXPECT_EQ(read.trace.t, ticks.t);
+  EXPECT_EQ(read.trace.F, ticks.F);
+}
+
 TEST(ForceTrace, BadDirectoriesGetTheirNamedErrors) {
   const auto area = scratch_dir("force_trace");
   EXPECT_EQ(kind_of(area / "absent"), FitInputError::Kind::not_a_run);
