@@ -173,8 +173,13 @@ GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
     read(f, "min_Hz", "frequency", w, min_hz);
     read(f, "max_Hz", "frequency", w, max_hz);
   }
-  require(hz > 0 && min_hz > 0 && min_hz < max_hz && (!s.period_free || (hz >= min_hz && hz <= max_hz)),
-          root["frequency"], "frequency", w, "needs 0 < min_Hz < max_Hz, and Hz between them when free");
+  // A gait period of 20 ms (50 Hz) is still 20 control periods of the replay at 1 ms; one
+  // of 100 s (0.01 Hz) is no travelling wave a worm robot makes.
+  const auto in_range = [](double f) { return f >= 0.01 && f <= 50.0; };
+  require(in_range(hz) && in_range(min_hz) && in_range(max_hz) && min_hz < max_hz &&
+              (!s.period_free || (hz >= min_hz && hz <= max_hz)),
+          root["frequency"], "frequency", w,
+          "needs 0.01 <= min_Hz < max_Hz <= 50, Hz in [0.01, 50], and Hz between them when free");
   s.period_s = 1.0 / hz;
   s.period_min_s = 1.0 / max_hz;
   s.period_max_s = 1.0 / min_hz;

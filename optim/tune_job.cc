@@ -134,8 +134,8 @@ class JobReader : YamlReader {
       try {
         parse_config(base_yaml, base_origin, s.overrides);
       } catch (const ConfigError& e) {
-        if (const auto line = lines.find(e.key()); line != lines.end()) {
-          throw ConfigError(line->second, key + ".set." + e.key(), e.problem());
+        if (const std::string* line = line_of(lines, e.key())) {
+          throw ConfigError(*line, key + ".set." + e.key(), e.problem());
         }
         throw;
       }
@@ -275,7 +275,11 @@ class JobReader : YamlReader {
 
 TuneJob JobReader::read(const std::vector<std::string>& overrides) const {
   YAML::Node root = load();
-  if (!root.IsMap()) throw ConfigError(origin() + ": the job must be a map of the keys " + join(kTopKeys));
+  // An empty job is at its first line.
+  if (!root.IsMap()) {
+    throw ConfigError((root.Mark().is_null() ? origin() + ":1" : at(root)) + ": the job must be a map of the keys " +
+                      join(kTopKeys));
+  }
   if (root.Style() == YAML::EmitterStyle::Flow) {
     throw ConfigError(origin() + ": write the job in block style, one top-level key per line");
   }

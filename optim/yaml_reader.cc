@@ -165,6 +165,16 @@ void YamlReader::flatten(const YAML::Node& map, const std::string& prefix, const
   }
 }
 
+const std::string* YamlReader::line_of(const std::map<std::string, std::string>& lines, const std::string& key) {
+  for (std::string k = key; !k.empty();) {
+    if (const auto line = lines.find(k); line != lines.end()) return &line->second;
+    const auto cut = k.find_last_of(".[");
+    if (cut == std::string::npos) break;
+    k.resize(cut);
+  }
+  return nullptr;
+}
+
 Config YamlReader::with_overrides(const std::string& base, const std::vector<std::string>& overrides,
                                   const std::map<std::string, std::string>& lines, const YAML::Node& owner_node,
                                   const std::string& owner, const std::string& strip) const {
@@ -172,8 +182,8 @@ Config YamlReader::with_overrides(const std::string& base, const std::vector<std
     return parse_config(base, origin_, overrides);
   } catch (const ConfigError& e) {
     if (e.key().empty()) throw;
-    if (const auto line = lines.find(e.key()); line != lines.end()) {
-      throw ConfigError(line->second, owner + "." + e.key().substr(strip.size()), e.problem());
+    if (const std::string* line = line_of(lines, e.key())) {
+      throw ConfigError(*line, owner + "." + e.key().substr(strip.size()), e.problem());
     }
     throw ConfigError(e.where() != origin_ ? e.where() : at(owner_node), "base." + e.key(), e.problem());
   }

@@ -61,6 +61,10 @@ class YamlReader {
   void flatten(const YAML::Node& map, const std::string& prefix, const std::string& owner,
                std::vector<std::string>& out, std::map<std::string, std::string>& lines) const;
 
+  // Where flatten found `key`, or the nearest key above it that it found: a list's item
+  // (pipe.narrowings[0].length_m) is at its list's line (pipe.narrowings). Null if none.
+  static const std::string* line_of(const std::map<std::string, std::string>& lines, const std::string& key);
+
   // parse_config of the base section's text with `overrides` that flatten made from the map
   // at `owner_node`. An error names the key where the map set it, as owner.key (less the
   // overrides' prefix `strip`); else it is the base's (or a default's) that the overrides

@@ -120,7 +120,7 @@ class Kind:
         self.args = args            # its arguments; {job} the mutant, {out} its output dir
         self.recognises = recognises  # (path relative to configs/, top-level keys) -> bool
         self.shorten = shorten      # edits the parsed mutant so that it runs briefly
-        self.result = result        # the file an exit 0 or 3 must leave in {out}, or None
+        self.result = result        # the file an exit 0 or 3 must leave in {out} (or one of a tuple), or None
 
 
 def named(word):
@@ -140,7 +140,7 @@ KINDS = [
     Kind("tune", ["tune", "{job}", "--no-plots", "--quiet", "--jobs", "1", "--out", "{out}"], named("tune"),
          short_tune, "tune.json"),
     Kind("gait", ["gait", "{job}", "--no-plots", "--quiet", "--out", "{out}"], named("gait"), short_gait,
-         "gait.json"),
+         ("gait.json", "pareto.json")),
     Kind("reproduce", ["reproduce", "{job}", "--no-plots", "--quiet", "--jobs", "1", "--out", "{out}"],
          keys_within("base", "seeds", "start_offset_m", "runs"), short_plan, "comparison.json"),
     Kind("simulate", ["simulate", "{job}", "--quiet", "--out", "{out}"],
@@ -361,8 +361,9 @@ def problem(proc, kind, job, out, timed_out):
         return f"exit code {proc.returncode}"
     if proc.returncode == 2:
         return None if names_file_and_key(proc.stderr, job) else "exit 2 without the file and a key or line"
-    if kind.result and not (out / kind.result).exists():
-        return f"exit {proc.returncode} without {kind.result}"
+    results = (kind.result,) if isinstance(kind.result, str) else kind.result or ()
+    if results and not any((out / r).exists() for r in results):
+        return f"exit {proc.returncode} without {' or '.join(results)}"
     bad = non_finite_in(out)
     return f"non-finite number in {bad}" if bad else None
 
