@@ -1,5 +1,9 @@
 #include "optim/gait_job.h"
 
+#include <type_traits>
+
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -53,6 +57,12 @@ void read(const YAML::Node& map, const std::string& key, const std::string& pref
   } catch (const YAML::Exception&) {
     throw ConfigError(w.at(node), dotted, "wrong type");
   }
+  // .nan and .inf parse as doubles: no key of a job takes them.
+  const auto finite = [&](double v) {
+    if (!std::isfinite(v)) throw ConfigError(w.at(node), dotted, "must be a finite number");
+  };
+  if constexpr (std::is_floating_point_v<T>) finite(out);
+  if constexpr (std::is_same_v<T, std::vector<double>>) std::for_each(out.begin(), out.end(), finite);
 }
 
 void require(bool ok, const YAML::Node& node, const std::string& key, const Where& w, const std::string& problem) {
@@ -164,7 +174,8 @@ GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
   }
   require(s.friction_fraction > 0 && s.friction_fraction <= 1, root["margins"], "margins.friction_fraction", w,
           "must be in (0, 1]");
-  require(s.normal_min_N >= 0, root["margins"], "margins.normal_min_N", w, "must be >= 0");
+  require(s.normal_min_N >= 0 && s.normal_min_N <= 1e5, root["margins"], "margins.normal_min_N", w,
+          "must be in [0, 1e5] N");
   double hz = 0.95, min_hz = 0.2, max_hz = 5.0;
   if (const YAML::Node f = root["frequency"]) {
     only_keys(f, {"Hz", "free", "min_Hz", "max_Hz"}, "frequency", w);
@@ -194,10 +205,11 @@ GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
     only_keys(sw, {"speeds_mps"}, "sweep", w);
     read(sw, "speeds_mps", "sweep", w, job.sweep_speeds_mps);
     require(!job.sweep_speeds_mps.empty(), sw, "sweep.speeds_mps", w, "must list at least one speed");
-    for (double v : job.sweep_speeds_mps) require(v > 0, sw, "sweep.speeds_mps", w, "speeds must be > 0");
+    for (double v : job.sweep_speeds_mps) require(v > 0 && v <= 10, sw, "sweep.speeds_mps", w, "speeds must be in (0, 10] m/s");
     require(s.objective != GaitObjective::max_speed, root["objective"], "objective", w,
             "a sweep needs min_positive_work or min_force_squared");
   }
+  require(s.speed_required_mps <= 10, root["speed_mps"], "speed_mps", w, "must be at most 10 m/s");
   require(s.objective == GaitObjective::max_speed ? !root["speed_mps"] : (s.speed_required_mps > 0 || root["sweep"]),
           root["speed_mps"], "speed_mps", w,
           "a min_* objective needs speed_mps > 0 (or a sweep); max_speed takes none");

@@ -166,11 +166,9 @@ void YamlReader::flatten(const YAML::Node& map, const std::string& prefix, const
 }
 
 const std::string* YamlReader::line_of(const std::map<std::string, std::string>& lines, const std::string& key) {
-  for (std::string k = key; !k.empty();) {
+  // Not a map's line for its keys: a key the map did not set is the base's, not the map's.
+  for (const std::string& k : {key, key.substr(0, key.find('['))}) {
     if (const auto line = lines.find(k); line != lines.end()) return &line->second;
-    const auto cut = k.find_last_of(".[");
-    if (cut == std::string::npos) break;
-    k.resize(cut);
   }
   return nullptr;
 }

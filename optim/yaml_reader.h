@@ -61,8 +61,8 @@ class YamlReader {
   void flatten(const YAML::Node& map, const std::string& prefix, const std::string& owner,
                std::vector<std::string>& out, std::map<std::string, std::string>& lines) const;
 
-  // Where flatten found `key`, or the nearest key above it that it found: a list's item
-  // (pipe.narrowings[0].length_m) is at its list's line (pipe.narrowings). Null if none.
+  // Where flatten found `key`; a list's item (pipe.narrowings[0].length_m) is at its list's
+  // line (pipe.narrowings), which flatten passes on whole. Null if neither.
   static const std::string* line_of(const std::map<std::string, std::string>& lines, const std::string& key);
 
   // parse_config of the base section's text with `overrides` that flatten made from the map

@@ -481,6 +481,13 @@ TEST(Config, EventStepFollowsTheLargestStepUnlessSet) {
   EXPECT_THAT(error_of("sim: {event_dt_s: 2.0e-3}", {"sim.dt_max_s=0.001"}), HasSubstr("must be >= sim.event_dt_s"));
   // The resolved config reads back to itself.
   EXPECT_EQ(to_yaml(parse(to_yaml(finer))), to_yaml(finer));
+  // A resolved config states event_dt_s = dt_max_s (no refinement): checking a tuned
+  // result at a finer step is still the one override, and the refinement stays off.
+  const std::string resolved = to_yaml(parse("seed: 1"));
+  const Config checked = parse(resolved, {"sim.dt_max_s=0.00025"});
+  EXPECT_EQ(checked.sim.event_dt_s, 0.00025);
+  // A file that refines events below its step keeps that.
+  EXPECT_EQ(parse("sim: {dt_max_s: 1.0e-3, event_dt_s: 1.0e-4}", {"sim.dt_max_s=0.0005"}).sim.event_dt_s, 1e-4);
 }
 
 TEST(Config, RangeErrorsNameTheLine) {

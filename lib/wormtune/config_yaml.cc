@@ -930,8 +930,26 @@ Config parse_config(const std::string& yaml, const std::string& origin,
     visit_fields(config, loader);
   }
   // Unless set, contact events are localised to the largest step (no refinement): a finer
-  // dt_max_s alone is then a finer run, not a conflict with event_dt_s's default.
-  if (!locations.has("sim.event_dt_s")) config.sim.event_dt_s = config.sim.dt_max_s;
+  // dt_max_s alone is then a finer run, not a conflict with event_dt_s's default. A file
+  // that states event_dt_s = dt_max_s (as every resolved config does) says the same "no
+  // refinement", so a --set of dt_max_s alone carries event_dt_s along too.
+  const auto file_sim = [&](const char* key, double fallback) {
+    const YAML::Node sim = root.IsMap() ? root["sim"] : YAML::Node();
+    const YAML::Node v = sim && sim.IsMap() ? sim[key] : YAML::Node();
+    try {
+      return v && v.IsScalar() ? v.as<double>() : fallback;
+    } catch (const YAML::Exception&) {
+      return std::numeric_limits<double>::quiet_NaN();  // the loader has rejected it already
+    }
+  };
+  const SimConfig defaults;
+  const bool refinement_off_in_file =
+      file_sim("event_dt_s", defaults.event_dt_s) == file_sim("dt_max_s", defaults.dt_max_s);
+  if (!locations.has("sim.event_dt_s") ||
+      (parsed_overrides.contains("sim.dt_max_s") && !parsed_overrides.contains("sim.event_dt_s") &&
+       refinement_off_in_file)) {
+    config.sim.event_dt_s = config.sim.dt_max_s;
+  }
   validate_at(config, std::cref(locations));
   return config;
 }
