@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "io/results.h"
 #include "optim/nlopt_adapter.h"
 #include "optim/tune.h"
 #include "plot_script.h"
@@ -111,12 +112,6 @@ Exit codes:
   2    bad arguments, an invalid job or config, or --out holding another job
   3    finished, but no evaluated point succeeded and met the constraints
   130  interrupted (SIGINT or SIGTERM); rerun to resume)";
-  return s.str();
-}
-
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
   return s.str();
 }
 

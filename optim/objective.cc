@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "io/results.h"
 #include "optim/plan.h"
 #include "optim/runner.h"
 #include "optim/shc_analysis.h"
@@ -37,28 +38,20 @@ constexpr MetricInfo kMetrics[kMetricCount] = {
      "actuator work per metre of COM travel, J/m (actuator_work_J / distance_m)"},
 };
 
-std::optional<double> number(const json& summary, const char* key) {
-  const json& v = summary.value(key, json());
-  return v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
-}
 
 // A run's metrics, in Metric order (null where the summary lacks what they need).
 std::vector<std::optional<double>> metrics_of(const json& s) {
-  const auto distance = number(s, "distance_m");
-  const auto per_m = [&](const char* key) -> std::optional<double> {
-    const auto v = number(s, key);
-    if (!v || !distance || !(*distance > 0)) return std::nullopt;
-    return *v / *distance;
-  };
-  return {per_m("slip_loss_J"), number(s, "cot_steady_J_per_kg_m"), number(s, "cot_max_J_per_kg_m"),
-          number(s, "speed_mps"), per_m("actuator_work_J")};
+  const auto distance = json_number(s, "distance_m");
+  const auto per_m = [&](const char* key) { return per_metre(json_number(s, key), distance); };
+  return {per_m("slip_loss_J"), json_number(s, "cot_steady_J_per_kg_m"), json_number(s, "cot_max_J_per_kg_m"),
+          json_number(s, "speed_mps"), per_m("actuator_work_J")};
 }
 
 // Why a run does not count as a success, or "" if it does.
 std::string failure_of(const RunSpec& run, const json& s, const std::vector<std::optional<double>>& metrics,
                        const std::vector<Term>& terms) {
   if (s.value("status", "") != "ok") return run.title + ": " + s.value("status", "") + " (" + s.value("reason", "") + ")";
-  const auto distance = number(s, "distance_m");
+  const auto distance = json_number(s, "distance_m");
   if (!distance || *distance < kStall_m) {
     return run.title + ": stalled or crawled backward (COM moved " +
            (distance ? shortest(*distance) + " m" : std::string("nothing")) + ")";
@@ -220,10 +213,10 @@ Evaluation Objective::compute(std::span<const double> u) const {
     const std::size_t s = scenario_of[r];
     const json& summary = outcomes[r].summary;
     const auto metrics = metrics_of(summary);
-    const double got = std::clamp(number(summary, "distance_m").value_or(0.0) / runs[r].config.pipe.length_m, 0.0, 1.0);
+    const double got = std::clamp(json_number(summary, "distance_m").value_or(0.0) / runs[r].config.pipe.length_m, 0.0, 1.0);
     progress[s] += got;
     progress_sum += got;
-    speed_sum += number(summary, "speed_mps").value_or(0.0);
+    speed_sum += json_number(summary, "speed_mps").value_or(0.0);
     ++count[s];
     const std::string failure = failure_of(runs[r], summary, metrics, spec_.terms);
     if (!failure.empty()) {

@@ -204,12 +204,6 @@ json runs_json(const Plan& plan, const std::vector<PlannedRun>& runs,
 
 // ---- Markdown ---------------------------------------------------------------------------
 
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
-
 // "118", "118 ± 3 (n=5)", "118 (n=1 of 5)", "n/a"; "-" where the entry has no such run.
 std::string cell(const json& s, int digits) {
   const auto n = s["n"].get<std::size_t>(), runs = s["runs"].get<std::size_t>();

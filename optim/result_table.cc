@@ -7,6 +7,7 @@
 #include <sstream>
 #include <utility>
 
+#include "io/results.h"
 #include "wormtune/config_yaml.h"
 
 namespace wormtune {
@@ -24,10 +25,6 @@ json read_json(const fs::path& file) {
   return j;
 }
 
-std::optional<double> number(const json& j, const char* key) {
-  const json& v = j.value(key, json());
-  return v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
-}
 
 // Mean of the values that exist; null if none does.
 class Mean {
@@ -46,10 +43,6 @@ class Mean {
   std::size_t n_ = 0;
 };
 
-std::optional<double> per_metre(std::optional<double> value, std::optional<double> distance) {
-  if (!value || !distance || !(*distance > 0)) return std::nullopt;  // standing still has no rate
-  return *value / *distance;
-}
 
 std::vector<ResultRow> reproduce_rows(const fs::path& dir, const json& comparison) {
   const json& runs = comparison.value("runs", json());
@@ -76,7 +69,7 @@ std::vector<ResultRow> tune_rows(const fs::path& dir, const json& tune) {
   for (const char* point : {"start", "best"}) {
     for (const json& scenario : tune.value(point, json::object()).value("scenarios", json::array())) {
       const json& metrics = scenario.value("metrics", json::object());
-      const auto mean = [&](const char* key) { return number(metrics.value(key, json::object()), "mean"); };
+      const auto mean = [&](const char* key) { return json_number(metrics.value(key, json::object()), "mean"); };
       ResultRow row;
       row.name = dir.filename().string() + " " + point + ", " + scenario.value("name", "");
       row.kind = "tune";
@@ -138,11 +131,11 @@ std::vector<ResultRow> gait_rows(const fs::path& dir, const std::string& name) {
   const std::string status = gait.value("ipopt", json::object()).value("status", "");
   row.runs = 1;
   row.ok_runs = status == "Solve_Succeeded" || status == "Solved_To_Acceptable_Level" ? 1 : 0;
-  row.speed_mps = number(gait, "speed_mps");
-  row.slip_per_m_J_per_m = number(gait, "slip_loss_per_m_J");
-  row.cot_steady_J_per_kg_m = number(gait, "cot_steady_J_per_kg_m");
-  row.positive_work_per_m_J_per_m = number(gait, "actuator_positive_work_per_m_J");
-  row.peak_normal_N = number(gait, "peak_normal_force_N");
+  row.speed_mps = json_number(gait, "speed_mps");
+  row.slip_per_m_J_per_m = json_number(gait, "slip_loss_per_m_J");
+  row.cot_steady_J_per_kg_m = json_number(gait, "cot_steady_J_per_kg_m");
+  row.positive_work_per_m_J_per_m = json_number(gait, "actuator_positive_work_per_m_J");
+  row.peak_normal_N = json_number(gait, "peak_normal_force_N");
   std::vector<ResultRow> rows = {row};
   if (fs::exists(dir / "replay" / "summary.json")) {
     rows.push_back(summarize_runs(name + " replay", "gait replay", (dir / "replay").string(),
@@ -162,12 +155,7 @@ std::vector<ResultRow> sweep_rows(const fs::path& dir, const json& pareto) {
   return rows;
 }
 
-std::string fixed(std::optional<double> v, double scale, int digits) {
-  if (!v) return "n/a";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << *v * scale;
-  return s.str();
-}
+std::string cell(std::optional<double> v, double scale, int digits) { return v ? fixed(*v * scale, digits) : "n/a"; }
 
 std::string passed_cell(const ResultRow& row) {
   if (!row.in_narrowing_pipe) return "-";
@@ -188,12 +176,12 @@ ResultRow summarize_runs(std::string name, std::string kind, std::string source,
     ++row.runs;
     if (s.value("status", "") != "ok") continue;
     ++row.ok_runs;
-    const auto distance = number(s, "distance_m");
-    speed.add(number(s, "speed_mps"));
-    slip.add(per_metre(number(s, "slip_loss_J"), distance));
-    cot.add(number(s, "cot_steady_J_per_kg_m"));
-    work.add(per_metre(number(s, "actuator_positive_work_J"), distance));
-    peak.add(number(s, "max_normal_force_N"));
+    const auto distance = json_number(s, "distance_m");
+    speed.add(json_number(s, "speed_mps"));
+    slip.add(per_metre(json_number(s, "slip_loss_J"), distance));
+    cot.add(json_number(s, "cot_steady_J_per_kg_m"));
+    work.add(per_metre(json_number(s, "actuator_positive_work_J"), distance));
+    peak.add(json_number(s, "max_normal_force_N"));
     if (const json& p = s.value("passed_narrowing", json()); p.is_boolean()) {
       row.in_narrowing_pipe = row.in_narrowing_pipe.value_or(0) + 1;
       row.passed = row.passed.value_or(0) + (p.get<bool>() ? 1 : 0);
@@ -247,9 +235,9 @@ std::string result_table_markdown(const std::vector<ResultRow>& rows) {
   for (const ResultRow& r : rows) {
     const std::string runs = r.ok_runs == r.runs ? std::to_string(r.runs)
                                                  : std::to_string(r.ok_runs) + " ok of " + std::to_string(r.runs);
-    md += "| " + r.name + " | " + r.kind + " | " + runs + " | " + fixed(r.speed_mps, 1e3, 0) + " | " +
-          fixed(r.slip_per_m_J_per_m, 1, 2) + " | " + fixed(r.cot_steady_J_per_kg_m, 1, 3) + " | " +
-          fixed(r.positive_work_per_m_J_per_m, 1, 2) + " | " + fixed(r.peak_normal_N, 1, 0) + " | " +
+    md += "| " + r.name + " | " + r.kind + " | " + runs + " | " + cell(r.speed_mps, 1e3, 0) + " | " +
+          cell(r.slip_per_m_J_per_m, 1, 2) + " | " + cell(r.cot_steady_J_per_kg_m, 1, 3) + " | " +
+          cell(r.positive_work_per_m_J_per_m, 1, 2) + " | " + cell(r.peak_normal_N, 1, 0) + " | " +
           passed_cell(r) + " |\n";
   }
   return md;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "io/results.h"
 
 namespace wormtune {
 namespace {
@@ -37,17 +38,10 @@ constexpr Metric kMetrics[] = {
 std::optional<double> metric(const LoopRun& run, const std::string& key) {
   if (key == "force_min_N") return run.force_min_N;
   if (key == "force_max_N") return run.force_max_N;
-  const json& v = run.summary.value(key, json());
-  return v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
+  return json_number(run.summary, key.c_str());
 }
 
 bool ok(const LoopRun& run) { return run.summary.value("status", "") == "ok"; }
-
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
 
 }  // namespace
 

@@ -7,7 +7,9 @@
 #include <atomic>
 #include <cerrno>
 #include <charconv>
+#include <iomanip>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
@@ -279,6 +281,22 @@ void write_results(const fs::path& dir, const Config& config, const Run& run,
   // Invalid UTF-8 in a failure reason must not cost the summary.
   const auto json = to_json(summary).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
   write_atomic(dir / "summary.json", json + "\n");
+}
+
+std::optional<double> json_number(const nlohmann::json& j, const char* key) {
+  const nlohmann::json& v = j.value(key, nlohmann::json());
+  return v.is_number() ? std::optional<double>(v.get<double>()) : std::nullopt;
+}
+
+std::optional<double> per_metre(std::optional<double> value, std::optional<double> distance_m) {
+  if (!value || !distance_m || !(*distance_m > 0)) return std::nullopt;
+  return *value / *distance_m;
+}
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
 }
 
 }  // namespace wormtune

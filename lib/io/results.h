@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -28,6 +29,14 @@ const char* version();
 
 // Every Summary field under its own name; std::nullopt becomes null.
 nlohmann::json to_json(const Summary& summary);
+
+// Reading a summary.json back: the number under `key`, or none (missing, null or not a number).
+std::optional<double> json_number(const nlohmann::json& j, const char* key);
+// A quantity per metre of COM travel; none without forward progress (standing still has no rate).
+std::optional<double> per_metre(std::optional<double> value, std::optional<double> distance_m);
+
+// `v` with `digits` decimals, as the result tables print numbers.
+std::string fixed(double v, int digits);
 
 // Run::series as CSV with a header row: t_s, com_m, the stored energies kinetic_J,
 // spring_J, torsion_J, the ledger's terms from t = 0 (actuator_work_J, external_work_J,
