@@ -126,9 +126,12 @@ double median(std::vector<double> v) {
 void time_gait() {
   const Model model{Config{}};
   const GaitProblem problem(model, GaitSpec{});
+  const double cpu0 = process_cpu_s();
   const IpoptResult r = solve_with_ipopt(problem, IpoptOptions{}, problem.initial_guess());
-  std::cout << "\ngait: 12 segments, 60 knots, max speed at 0.95 Hz: " << std::setprecision(2) << r.seconds
-            << " s, " << r.iterations << " Ipopt iterations (" << r.status << "), " << problem.variables()
+  const double cpu = process_cpu_s() - cpu0;
+  std::cout << "\ngait: 12 segments, 60 knots (" << problem.spec().points_per_interval
+            << " collocation points per interval), max speed at 0.95 Hz: " << std::setprecision(2) << r.seconds
+            << " s wall, " << cpu << " s CPU, " << r.iterations << " Ipopt iterations (" << r.status << "), " << problem.variables()
             << " variables, " << problem.constraints() << " constraints\n";
 }
 

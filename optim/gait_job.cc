@@ -93,6 +93,9 @@ const char* gait_job_reference() {
                                segments per wave, anchored segments per wave, knot intervals
                                a new anchor lands before the old lifts off
   knots: 60                    knots per period (>= 3 per phase)
+  points_per_interval: 2       collocation points per knot interval: the equations of motion,
+                               friction and margins hold at each (1: at the knots only; the
+                               friction between them then exceeds the cone)
   bounds: {length_min_m: 0.010, length_max_m: 0.070, force_min_N: -80, force_max_N: 50}
   margins: {friction_fraction: 1.0, normal_min_N: 0}
                                anchors use at most friction_fraction of mu_s N, and press with
@@ -120,7 +123,8 @@ GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
   const Where w{origin};
   GaitJob job;
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  only_keys(root, {"name", "model", "pipe_radius_m", "schedule", "knots", "bounds", "margins", "frequency",
+  only_keys(root, {"name", "model", "pipe_radius_m", "schedule", "knots", "points_per_interval", "bounds",
+                   "margins", "frequency",
                    "objective", "speed_mps", "sweep", "replay", "ipopt"},
             "", w);
   read(root, "name", "", w, job.name);
@@ -145,6 +149,9 @@ GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
     read(n, "overlap", "schedule", w, s.schedule.overlap);
   }
   read(root, "knots", "", w, s.schedule.knots);
+  read(root, "points_per_interval", "", w, s.points_per_interval);
+  require(s.points_per_interval >= 1 && s.points_per_interval <= 8, root["points_per_interval"],
+          "points_per_interval", w, "must be in [1, 8]");
   const ContactSchedule& cs = s.schedule;
   require(cs.per_wave >= 3 && cs.per_wave <= cs.n, root["schedule"], "schedule.per_wave", w,
           "must be in [3, body.segments]");
@@ -320,7 +327,7 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const std::vector<do
   j["frequency_Hz"] = 1.0 / c.period_s;
   j["geometric_stride_bound_m"] = bound;
   j["contact_length_m"] = problem.lc();
-  j["schedule"] = {{"segments", cs.n}, {"knots", cs.knots}, {"per_wave", cs.per_wave}, {"anchors", cs.anchors},
+  j["schedule"] = {{"segments", cs.n}, {"knots", cs.knots}, {"points_per_interval", spec.points_per_interval}, {"per_wave", cs.per_wave}, {"anchors", cs.anchors},
                    {"overlap", cs.overlap}};
   j["margins"] = {{"friction_fraction", spec.friction_fraction}, {"normal_min_N", spec.normal_min_N}};
   j["peak_force_N"] = c.peak_force_N;
@@ -331,7 +338,7 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const std::vector<do
   j["worst_gap_m"] = c.worst_gap_m;
   j["worst_complementarity_Nm"] = c.worst_complementarity_Nm;
   j["worst_friction_use"] = c.worst_friction_use;
-  j["eom_residual_knots_N"] = c.eom_residual_knots_N;
+  j["eom_residual_collocation_N"] = c.eom_residual_points_N;
   j["eom_residual_samples_N"] = c.eom_residual_samples_N;
   j["actuator_positive_work_per_m_J"] = c.positive_work_per_m_J;
   j["actuator_net_work_per_m_J"] = c.net_work_per_m_J;

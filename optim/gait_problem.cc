@@ -24,11 +24,6 @@ Basis basis(double u) {
           {r, 3 * u - 2, -3 * u + 1, u}};
 }
 
-// At a knot (u = 0) the weights of controls k-1, k, k+1.
-constexpr double kX[3] = {1.0 / 6.0, 4.0 / 6.0, 1.0 / 6.0};
-constexpr double kV[3] = {-0.5, 0.0, 0.5};
-constexpr double kA[3] = {1.0, -2.0, 1.0};
-
 constexpr double kSpeedScale = 0.1;     // m/s: the max-speed objective in units of it
 constexpr double kForceSqScale = 1e3;   // N^2 s/m
 constexpr double kForceScale = 10.0;    // N
@@ -100,26 +95,27 @@ void node_residuals(const Model& model, const SegmentLaw& law, const Kinematics&
 GaitProblem::GaitProblem(const Model& model, const GaitSpec& spec)
     : model_(model), spec_(spec), law_(model.l0, model.K), lc_(contact_length(model.l0, spec.radius_m)) {
   const ContactSchedule& cs = spec_.schedule;
-  const int n = model.n, K = cs.knots;
+  const int n = model.n, K = cs.knots, P = points();
   if (cs.n != n) throw std::invalid_argument("the schedule's segment count differs from the body's");
+  if (spec_.points_per_interval < 1) throw std::invalid_argument("points_per_interval must be at least 1");
   n_vars_ = period_index() + 1;
-  force_start_.resize(K);
-  contact_slot_.assign(K * n, -1);
-  for (int k = 0; k < K; ++k) {
-    force_start_[k] = n_vars_;
+  force_start_.resize(P);
+  contact_slot_.assign(P * n, -1);
+  for (int p = 0; p < P; ++p) {
+    force_start_[p] = n_vars_;
     n_vars_ += n;
     for (int i = 0; i < n; ++i) {
-      if (!cs.contact_at_knot(i, k)) continue;
-      contact_slot_[k * n + i] = n_vars_;
+      if (!contact_at_point(i, p)) continue;
+      contact_slot_[p * n + i] = n_vars_;
       n_vars_ += 2;
-      friction_.push_back({k, i});
+      friction_.push_back({p, i});
     }
   }
   if (positive_work()) {
     power_start_ = n_vars_;
-    n_vars_ += 2 * K * n;
+    n_vars_ += 2 * P * n;
   }
-  eom_rows_ = K * (n + 1);
+  eom_rows_ = P * (n + 1);
   // Linear rows on the controls.
   const double lfree_lo = std::max(spec_.length_min_m, lc_);
   for (int k = 0; k < K; ++k) {
@@ -141,7 +137,7 @@ GaitProblem::GaitProblem(const Model& model, const GaitSpec& spec)
   if (spec_.speed_required_mps > 0) speed_row_ = n_cons_++;
   if (positive_work()) {
     power_row_ = n_cons_;
-    n_cons_ += 2 * K * n;
+    n_cons_ += 2 * P * n;
   }
 
   // The Jacobian's pattern: one pass at the initial guess records every (row, column) in
@@ -161,7 +157,7 @@ GaitProblem::GaitProblem(const Model& model, const GaitSpec& spec)
 void GaitProblem::bounds(std::span<double> x_lo, std::span<double> x_hi, std::span<double> g_lo,
                          std::span<double> g_hi) const {
   const double inf = 1e20;
-  const int n = model_.n, K = spec_.schedule.knots;
+  const int n = model_.n, P = points();
   std::fill(x_lo.begin(), x_lo.end(), -inf);
   std::fill(x_hi.begin(), x_hi.end(), inf);
   x_lo[control(0, 0)] = x_hi[control(0, 0)] = 0.0;  // translation
@@ -173,11 +169,11 @@ void GaitProblem::bounds(std::span<double> x_lo, std::span<double> x_hi, std::sp
   } else {
     x_lo[period_index()] = x_hi[period_index()] = spec_.period_s;
   }
-  for (int k = 0; k < K; ++k) {
+  for (int p = 0; p < P; ++p) {
     for (int i = 0; i < n; ++i) {
-      x_lo[force_index(k, i)] = spec_.force_min_N;
-      x_hi[force_index(k, i)] = spec_.force_max_N;
-      if (normal_index(k, i) >= 0) x_lo[normal_index(k, i)] = spec_.normal_min_N;
+      x_lo[force_index(p, i)] = spec_.force_min_N;
+      x_hi[force_index(p, i)] = spec_.force_max_N;
+      if (normal_index(p, i) >= 0) x_lo[normal_index(p, i)] = spec_.normal_min_N;
     }
   }
   std::fill(g_lo.begin(), g_lo.begin() + eom_rows_, 0.0);
@@ -195,7 +191,7 @@ void GaitProblem::bounds(std::span<double> x_lo, std::span<double> x_hi, std::sp
   }
   if (speed_row_ >= 0) g_lo[speed_row_] = g_hi[speed_row_] = 0.0;
   if (positive_work()) {
-    std::fill(x_lo.begin() + power_start_, x_lo.begin() + power_start_ + 2 * K * n, 0.0);
+    std::fill(x_lo.begin() + power_start_, x_lo.begin() + power_start_ + 2 * P * n, 0.0);
     std::fill(g_lo.begin() + power_row_, g_lo.end(), 0.0);  // w - p >= 0
     std::fill(g_hi.begin() + power_row_, g_hi.end(), inf);
   }
@@ -219,14 +215,15 @@ std::vector<double> GaitProblem::initial_guess() const {
       x += cs.anchored_control(i, k) ? lc_ : lfree;
       z[control(i + 1, k)] = x;
     }
-    for (int i = 0; i < n; ++i)
-      if (normal_index(k, i) >= 0) z[normal_index(k, i)] = std::max(10.0, spec_.normal_min_N);
   }
+  for (int p = 0; p < points(); ++p)
+    for (int i = 0; i < n; ++i)
+      if (normal_index(p, i) >= 0) z[normal_index(p, i)] = std::max(10.0, spec_.normal_min_N);
   z[stride_index()] = spec_.speed_required_mps > 0 ? spec_.speed_required_mps * period : stride;
   z[period_index()] = period;
   if (positive_work())
-    for (int p = 0; p < 2 * K; ++p)
-      for (int i = 0; i < n; ++i) z[power_index(p, i)] = std::max(0.0, power_at(z, p, i).p);
+    for (int q = 0; q < 2 * points(); ++q)
+      for (int i = 0; i < n; ++i) z[power_index(q, i)] = std::max(0.0, power_at(z, q, i).p);
   return z;
 }
 
@@ -258,24 +255,26 @@ void GaitProblem::add_control(Sink& add, int row, int j, int k, double d) const 
   if (wraps != 0) add(row, stride_index(), wraps * d);
 }
 
-Kinematics GaitProblem::knot_kinematics(std::span<const double> z, int k) const {
-  const int n = model_.n;
-  const double h = z[period_index()] / spec_.schedule.knots;
-  Kinematics q{std::vector<double>(n + 1), std::vector<double>(n + 1), std::vector<double>(n + 1)};
-  for (int j = 0; j <= n; ++j) {
-    const double c[3] = {control_value(z, j, k - 1), control_value(z, j, k), control_value(z, j, k + 1)};
-    q.x[j] = kX[0] * c[0] + kX[1] * c[1] + kX[2] * c[2];
-    q.v[j] = (kV[0] * c[0] + kV[2] * c[2]) / h;
-    q.a[j] = (kA[0] * c[0] + kA[1] * c[1] + kA[2] * c[2]) / (h * h);
-  }
-  return q;
+bool GaitProblem::contact_at_point(int i, int p) const {
+  const int k = point_knot(p);
+  return p % spec_.points_per_interval == 0 ? spec_.schedule.contact_at_knot(i, k)
+                                            : spec_.schedule.contact_on_interval(i, k);
+}
+
+Kinematics GaitProblem::point_kinematics(std::span<const double> z, int p) const {
+  return spline_kinematics(z, point_knot(p), point_u(p));
 }
 
 Kinematics GaitProblem::kinematics(std::span<const double> z, double t) const {
-  const int n = model_.n, K = spec_.schedule.knots;
-  const double h = z[period_index()] / K, s = t / h;
+  const double s = t / (z[period_index()] / spec_.schedule.knots);
   const int k = static_cast<int>(std::floor(s));
-  const Basis b = basis(s - k);
+  return spline_kinematics(z, k, s - k);
+}
+
+Kinematics GaitProblem::spline_kinematics(std::span<const double> z, int k, double u) const {
+  const int n = model_.n;
+  const double h = z[period_index()] / spec_.schedule.knots;
+  const Basis b = basis(u);
   Kinematics q{std::vector<double>(n + 1, 0.0), std::vector<double>(n + 1, 0.0), std::vector<double>(n + 1, 0.0)};
   for (int j = 0; j <= n; ++j) {
     for (int m = 0; m < 4; ++m) {
@@ -287,7 +286,6 @@ Kinematics GaitProblem::kinematics(std::span<const double> z, double t) const {
   }
   return q;
 }
-
 
 double GaitProblem::objective(std::span<const double> z) const {
   std::vector<double> grad(n_vars_);
@@ -301,29 +299,30 @@ void GaitProblem::objective_gradient(std::span<const double> z, std::span<double
 
 double GaitProblem::objective_value_and_gradient(std::span<const double> z, std::span<double> grad) const {
   std::fill(grad.begin(), grad.end(), 0.0);
-  const int n = model_.n, K = spec_.schedule.knots;
-  const double stride = z[stride_index()], T = z[period_index()], h = T / K;
+  const int n = model_.n, P = points();
+  const double stride = z[stride_index()], T = z[period_index()], dt = T / P;
   const int is = stride_index(), it = period_index();
   if (spec_.objective == GaitObjective::max_speed) {
     grad[is] = -1.0 / (T * kSpeedScale);
     grad[it] = stride / (T * T * kSpeedScale);
     return -stride / (T * kSpeedScale);
   }
-  // h sum / stride (per metre) of F^2, or of the power's positive parts w.
+  // dt sum / stride (per metre) of F^2, or of the power's positive parts w; dt is the
+  // spacing of the collocation points.
   const bool work = positive_work();
-  const double scale = work ? 1.0 : kForceSqScale, factor = h / (stride * scale);
+  const double scale = work ? 1.0 : kForceSqScale, factor = dt / (stride * scale);
   double sum = 0.0;
-  for (int k = 0; k < K; ++k) {
+  for (int p = 0; p < P; ++p) {
     for (int i = 0; i < n; ++i) {
-      if (work) {  // knots and midpoints, h/2 each
-        for (int p : {2 * k, 2 * k + 1}) {
-          sum += 0.5 * z[power_index(p, i)];
-          grad[power_index(p, i)] = 0.5 * factor;
+      if (work) {  // the points and the midpoints between them, dt/2 each
+        for (int q : {2 * p, 2 * p + 1}) {
+          sum += 0.5 * z[power_index(q, i)];
+          grad[power_index(q, i)] = 0.5 * factor;
         }
       } else {
-        const double F = z[force_index(k, i)];
+        const double F = z[force_index(p, i)];
         sum += F * F;
-        grad[force_index(k, i)] = 2.0 * F * factor;
+        grad[force_index(p, i)] = 2.0 * F * factor;
       }
     }
   }
@@ -333,56 +332,49 @@ double GaitProblem::objective_value_and_gradient(std::span<const double> z, std:
   return value;
 }
 
-GaitProblem::PowerPoint GaitProblem::power_point(int p) const {
-  PowerPoint pt{p / 2, {}, {}, 1.0, 0.0};
-  if (p % 2 == 0) {
-    for (int m = 0; m < 3; ++m) {
-      pt.wx[m] = kX[m];
-      pt.wv[m] = kV[m];
-    }
-  } else {
-    const Basis b = basis(0.5);
-    for (int m = 0; m < 4; ++m) {
-      pt.wx[m] = b.w[m];
-      pt.wv[m] = b.d1[m];
-    }
-    pt.f0 = pt.f1 = 0.5;  // F linear between the knots
+GaitProblem::PowerPoint GaitProblem::power_point(int q) const {
+  const int p = q / 2, C = spec_.points_per_interval;
+  const bool between = q % 2 == 1;  // F linear between the collocation points
+  PowerPoint pt{point_knot(p), {}, {}, p, (p + 1) % points(), between ? 0.5 : 1.0, between ? 0.5 : 0.0};
+  const Basis b = basis(point_u(p) + (between ? 0.5 / C : 0.0));
+  for (int m = 0; m < 4; ++m) {
+    pt.wx[m] = b.w[m];
+    pt.wv[m] = b.d1[m];
   }
   return pt;
 }
 
-GaitProblem::Power GaitProblem::power_at(std::span<const double> z, int p, int i) const {
-  const PowerPoint pt = power_point(p);
-  const int K = spec_.schedule.knots;
-  const double h = z[period_index()] / K;
+GaitProblem::Power GaitProblem::power_at(std::span<const double> z, int q, int i) const {
+  const PowerPoint pt = power_point(q);
+  const double h = z[period_index()] / spec_.schedule.knots;
   double l = 0, ldot = 0;
   for (int m = 0; m < 4; ++m) {
     const double dl = control_value(z, i + 1, pt.k - 1 + m) - control_value(z, i, pt.k - 1 + m);
     l += pt.wx[m] * dl;
     ldot += pt.wv[m] * dl / h;
   }
-  const double F = pt.f0 * z[force_index(pt.k, i)] + pt.f1 * z[force_index((pt.k + 1) % K, i)];
+  const double F = pt.f0 * z[force_index(pt.p0, i)] + pt.f1 * z[force_index(pt.p1, i)];
   const SegmentLaw::Jets j = law_.jets(l);
   return {-F * j.height.d1 * ldot, -j.height.d1 * ldot, -F * j.height.d2 * ldot, -F * j.height.d1, ldot};
 }
 
-void GaitProblem::knot_contact_forces(std::span<const double> z, int k, std::vector<double>& N,
-                                      std::vector<double>& T) const {
+void GaitProblem::point_contact_forces(std::span<const double> z, int p, std::vector<double>& N,
+                                       std::vector<double>& T) const {
   for (int i = 0; i < model_.n; ++i) {
-    const int c = normal_index(k, i);
+    const int c = normal_index(p, i);
     N[i] = c >= 0 ? z[c] : 0.0;
     T[i] = c >= 0 ? z[c + 1] : 0.0;
   }
 }
 
 void GaitProblem::constraint_values(std::span<const double> z, std::span<double> g) const {
-  const int n = model_.n, K = spec_.schedule.knots;
+  const int n = model_.n, P = points();
   std::vector<double> N(n), T(n), r(n + 1);
-  for (int k = 0; k < K; ++k) {
-    const Kinematics q = knot_kinematics(z, k);
-    knot_contact_forces(z, k, N, T);
-    node_residuals(model_, law_, q, z.subspan(force_index(k, 0), n), N, T, r);
-    std::copy(r.begin(), r.end(), g.begin() + k * (n + 1));
+  for (int p = 0; p < P; ++p) {
+    const Kinematics q = point_kinematics(z, p);
+    point_contact_forces(z, p, N, T);
+    node_residuals(model_, law_, q, z.subspan(force_index(p, 0), n), N, T, r);
+    std::copy(r.begin(), r.end(), g.begin() + p * (n + 1));
   }
   for (std::size_t row = 0; row < linear_.size(); ++row) {
     double v = 0.0;
@@ -398,8 +390,8 @@ void GaitProblem::constraint_values(std::span<const double> z, std::span<double>
   }
   if (speed_row_ >= 0) g[speed_row_] = z[stride_index()] - spec_.speed_required_mps * z[period_index()];
   if (positive_work())
-    for (int p = 0; p < 2 * K; ++p)
-      for (int i = 0; i < n; ++i) g[power_row_ + p * n + i] = z[power_index(p, i)] - power_at(z, p, i).p;
+    for (int q = 0; q < 2 * P; ++q)
+      for (int i = 0; i < n; ++i) g[power_row_ + q * n + i] = z[power_index(q, i)] - power_at(z, q, i).p;
 }
 
 void GaitProblem::jacobian_values(std::span<const double> z, std::span<double> values) const {
@@ -410,18 +402,22 @@ void GaitProblem::jacobian_values(std::span<const double> z, std::span<double> v
 
 template <class Sink>
 void GaitProblem::jacobian(std::span<const double> z, Sink&& add) const {
-  const int n = model_.n, K = spec_.schedule.knots;
+  const int n = model_.n, K = spec_.schedule.knots, P = points();
   const double T = z[period_index()], h = T / K;
   const double m = model_.m, c = model_.c_damper;
   std::vector<double> N(n), Tt(n);
-  for (int k = 0; k < K; ++k) {
-    const Kinematics q = knot_kinematics(z, k);
-    knot_contact_forces(z, k, N, Tt);
-    const std::vector<SegmentForce> f = segment_forces(model_, law_, q, z.subspan(force_index(k, 0), n), N);
+  for (int pt = 0; pt < P; ++pt) {
+    const int k = point_knot(pt);
+    const Basis b = basis(point_u(pt));
+    // At a knot (u = 0) control k+2 has no weight: it is left out of the pattern.
+    const int controls = pt % spec_.points_per_interval == 0 ? 3 : 4;
+    const Kinematics q = point_kinematics(z, pt);
+    point_contact_forces(z, pt, N, Tt);
+    const std::vector<SegmentForce> f = segment_forces(model_, law_, q, z.subspan(force_index(pt, 0), n), N);
     // d(Q_s)/d(l_t) for |s - t| <= 1.
     auto dQ = [&](int s, int t) { return (s < 0 || s >= n || t < s - 1 || t > s + 1) ? 0.0 : f[s].dQ[t - s + 1]; };
     for (int j = 0; j <= n; ++j) {
-      const int row = k * (n + 1) + j;
+      const int row = pt * (n + 1) + j;
       // R_j = m a_j + Q_j - Q_{j-1} - T_j - T_{j-1}.
       auto dR_dl = [&](int t) { return (j < n ? dQ(j, t) : 0.0) - (j >= 1 ? dQ(j - 1, t) : 0.0); };
       double dR_dT = 0.0;
@@ -432,17 +428,18 @@ void GaitProblem::jacobian(std::span<const double> z, Sink&& add) const {
         if (j < n) dv += p == j + 1 ? -c : (p == j ? c : 0.0);
         if (j >= 1) dv -= p == j ? -c : (p == j - 1 ? c : 0.0);
         const double da = p == j ? m : 0.0;
-        for (int w = 0; w < 3; ++w) add_control(add, row, p, k - 1 + w, dx * kX[w] + dv * kV[w] / h + da * kA[w] / (h * h));
+        for (int w = 0; w < controls; ++w)
+          add_control(add, row, p, k - 1 + w, dx * b.w[w] + dv * b.d1[w] / h + da * b.d2[w] / (h * h));
         dR_dT += dv * q.v[p] * (-1.0 / T) + da * q.a[p] * (-2.0 / T);
       }
       add(row, period_index(), dR_dT);
       for (int s : {j - 1, j}) {
         if (s < 0 || s >= n) continue;
         const double side = s == j ? 1.0 : -1.0;  // +Q_j, -Q_{j-1}
-        add(row, force_index(k, s), -side * f[s].dh);
-        if (normal_index(k, s) >= 0) {
-          add(row, normal_index(k, s), -side * f[s].dh);
-          add(row, tangential_index(k, s), -1.0);
+        add(row, force_index(pt, s), -side * f[s].dh);
+        if (normal_index(pt, s) >= 0) {
+          add(row, normal_index(pt, s), -side * f[s].dh);
+          add(row, tangential_index(pt, s), -1.0);
         }
       }
     }
@@ -464,14 +461,14 @@ void GaitProblem::jacobian(std::span<const double> z, Sink&& add) const {
     add(speed_row_, period_index(), -spec_.speed_required_mps);
   }
   if (!positive_work()) return;
-  for (int p = 0; p < 2 * K; ++p) {
-    const PowerPoint pt = power_point(p);
+  for (int qp = 0; qp < 2 * P; ++qp) {
+    const PowerPoint pt = power_point(qp);
     for (int i = 0; i < n; ++i) {
-      const int row = power_row_ + p * n + i;
-      const Power pw = power_at(z, p, i);
-      add(row, power_index(p, i), 1.0);
-      add(row, force_index(pt.k, i), -pw.dF * pt.f0);
-      if (pt.f1 != 0.0) add(row, force_index((pt.k + 1) % K, i), -pw.dF * pt.f1);
+      const int row = power_row_ + qp * n + i;
+      const Power pw = power_at(z, qp, i);
+      add(row, power_index(qp, i), 1.0);
+      add(row, force_index(pt.p0, i), -pw.dF * pt.f0);
+      if (pt.f1 != 0.0) add(row, force_index(pt.p1, i), -pw.dF * pt.f1);
       // l and ldot through the controls k-1..k+2 of nodes i+1 (+) and i (-); ldot through T.
       for (int m = 0; m < 4; ++m) {
         if (pt.wx[m] == 0.0 && pt.wv[m] == 0.0) continue;

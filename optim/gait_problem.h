@@ -4,12 +4,13 @@
 //
 // Route: a reduced form on a C2 profile, not a transcription of the stepper. The decisions
 // are the control points c_j^k of a periodic uniform cubic B-spline x_j(t) for every node j
-// (K controls per period, c^{k+K} = c^k + stride), the stride, the period, and at each knot
-// t_k = k T/K the actuator forces F and the per-wall contact forces N, T of the segments in
-// contact there. The node equations of motion (MODEL.md eq. 3 with the damper, the same
-// force terms as stepper.cc's residual, in continuous time) are equality constraints at every
-// knot, with the spline's exact position, velocity and acceleration: that is exact inverse
-// dynamics of the profile, and the force split that statics leaves open (N against F at an
+// (K controls per period, c^{k+K} = c^k + stride), the stride, the period, and at each
+// collocation point t_p = p T/(C K) (C = points_per_interval per knot interval; every C-th
+// point is a knot t_k = k T/K) the actuator forces F and the per-wall contact forces N, T of
+// the segments in contact there. The node equations of motion (MODEL.md eq. 3 with the
+// damper, the same force terms as stepper.cc's residual, in continuous time) are equality
+// constraints at every point, with the spline's exact position, velocity and acceleration:
+// exact inverse dynamics of the profile, and the force split that statics leaves open (N against F at an
 // anchor, T between adjacent anchors) stays a decision. Why not the stepper's own step as
 // defects: with 20..60 knots per period the knot spacing is 17..50 ms, while the body's
 // axial mode (node mass 0.1 kg between tan springs of 510..750 N/m at 25..40 mm) has a
@@ -25,6 +26,10 @@
 //  * a free segment's length controls lie in [max(lmin, lc), lmax]: its length, a convex
 //    combination of them, never goes below lc (gap >= 0) nor above lmax;
 //  * landing and release are C2 (length, rate and acceleration continuous): no impulses.
+// Friction (two linear inequalities, |T| <= f mu_s N) and N >= normal_min hold at every
+// point. With the knots alone (C = 1) the friction the dynamics need between them, on the
+// replay's 1 ms grid, reached 1.13 mu_s N on the 6-segment gait and 1.22 at 5 Hz: the
+// interior points bound it there too (README, "No-slip gaits").
 // Redundancy: adjacent anchored segments share a node, so only one midpoint-continuity
 // equation is written per block of segments anchored at two successive controls (the
 // block's lengths fix the rest); the tail node's first control is fixed at 0 (translation).
@@ -72,6 +77,7 @@ struct GaitSpec {
   double radius_m = 0.038;
   double length_min_m = 0.010, length_max_m = 0.070;  // bounds on the segment lengths
   double force_min_N = -80.0, force_max_N = 50.0;
+  int points_per_interval = 2;     // collocation points per knot interval (1: the knots only)
   double friction_fraction = 1.0;  // anchors use at most this fraction of mu_s N (margin)
   double normal_min_N = 0.0;       // minimum anchor normal force (margin)
   double period_s = 1.0 / 0.95;    // the period, or its start value when free
@@ -115,24 +121,33 @@ class GaitProblem {
   const std::vector<int>& jacobian_cols() const { return cols_; }
   void jacobian_values(std::span<const double> z, std::span<double> values) const;
 
+  // The collocation points p = 0..points()-1: in knot interval point_knot(p) at the
+  // fraction point_u(p) of it; knot k is point k C.
+  int points() const { return spec_.points_per_interval * spec_.schedule.knots; }
+  int point_knot(int p) const { return p / spec_.points_per_interval; }
+  double point_u(int p) const { return double(p % spec_.points_per_interval) / spec_.points_per_interval; }
+  // In contact at point p with its own N, T: at a knot, contact_at_knot; inside an interval,
+  // contact on it.
+  bool contact_at_point(int i, int p) const;
+
   // Where things live in z.
   int control(int j, int k) const { return k * (model_.n + 1) + j; }  // 0 <= k < K
   int stride_index() const { return (model_.n + 1) * spec_.schedule.knots; }
   int period_index() const { return stride_index() + 1; }
-  int force_index(int k, int i) const { return force_start_[k] + i; }
-  int normal_index(int k, int i) const { return contact_slot_[k * model_.n + i]; }  // -1: free there
-  int tangential_index(int k, int i) const { return normal_index(k, i) + 1; }
-  // The positive part of segment i's actuator power at point p (min_positive_work only): a
-  // variable w >= 0 with w >= -F dh/dt, so that the objective sum w is smooth and, at the
-  // optimum, the positive work itself. Points p = 2k are the knots, p = 2k + 1 the interval
-  // midpoints (F linear there): the knots alone let the optimiser hide positive power
-  // between them (0.75 J/m at the knots, 33 J/m on a 1 ms grid).
-  int power_index(int p, int i) const { return power_start_ + p * model_.n + i; }
+  int force_index(int p, int i) const { return force_start_[p] + i; }
+  int normal_index(int p, int i) const { return contact_slot_[p * model_.n + i]; }  // -1: free there
+  int tangential_index(int p, int i) const { return normal_index(p, i) + 1; }
+  // The positive part of segment i's actuator power at power point q (min_positive_work
+  // only): a variable w >= 0 with w >= -F dh/dt, so that the objective sum w is smooth and,
+  // at the optimum, the positive work itself. Points q = 2p are the collocation points,
+  // q = 2p + 1 the midpoints between them (F linear there): the knots alone let the
+  // optimiser hide positive power between them (0.75 J/m at the knots, 33 J/m on a 1 ms grid).
+  int power_index(int q, int i) const { return power_start_ + q * model_.n + i; }
 
   // Node positions, velocities, accelerations at time t in [0, T) (any t, from the spline).
   Kinematics kinematics(std::span<const double> z, double t) const;
-  // The same at knot k (three controls each).
-  Kinematics knot_kinematics(std::span<const double> z, int k) const;
+  // The same at collocation point p.
+  Kinematics point_kinematics(std::span<const double> z, int p) const;
 
   const Model& model() const { return model_; }
   const GaitSpec& spec() const { return spec_; }
@@ -145,19 +160,24 @@ class GaitProblem {
   template <class Sink>
   void jacobian(std::span<const double> z, Sink&& add) const;
   double objective_value_and_gradient(std::span<const double> z, std::span<double> grad) const;
-  // The per-wall N and T of every segment at knot k (zero where it is free).
-  void knot_contact_forces(std::span<const double> z, int k, std::vector<double>& N, std::vector<double>& T) const;
-  // Segment i's actuator power -F h'(l) ldot at power point p, and its derivatives; a
-  // point's weights of controls k-1..k+2 in l and in ldot (per h), and of F_k, F_{k+1}.
+  // At u in [0, 1] of knot interval k, from its controls k-1..k+2.
+  Kinematics spline_kinematics(std::span<const double> z, int k, double u) const;
+  // The per-wall N and T of every segment at collocation point p (zero where it is free).
+  void point_contact_forces(std::span<const double> z, int p, std::vector<double>& N, std::vector<double>& T) const;
+  // Segment i's actuator power -F h'(l) ldot at power point q, and its derivatives; a
+  // point's weights of controls k-1..k+2 in l and in ldot (per h), and of the forces at
+  // collocation points p0, p1.
   struct Power {
     double p, dF, dl, dldot, ldot;
   };
   struct PowerPoint {
     int k;
-    double wx[4], wv[4], f0, f1;
+    double wx[4], wv[4];
+    int p0, p1;
+    double f0, f1;
   };
-  PowerPoint power_point(int p) const;
-  Power power_at(std::span<const double> z, int p, int i) const;
+  PowerPoint power_point(int q) const;
+  Power power_at(std::span<const double> z, int q, int i) const;
   double control_value(std::span<const double> z, int j, int k) const;  // k periodic
   // Adds d(value)/d(control j at k) for a periodic k: the control and, past a wrap, stride.
   template <class Sink>
@@ -178,7 +198,7 @@ class GaitProblem {
   std::vector<LinearRow> linear_;
   int friction_start_ = 0, speed_row_ = -1, power_start_ = -1, power_row_ = -1;
   bool positive_work() const { return spec_.objective == GaitObjective::min_positive_work; }
-  std::vector<std::pair<int, int>> friction_;  // (knot, segment) of each friction row pair
+  std::vector<std::pair<int, int>> friction_;  // (point, segment) of each friction row pair
   std::vector<int> rows_, cols_;
   std::vector<int> call_slot_;  // the Jacobian entry each call of jacobian() adds to
 };

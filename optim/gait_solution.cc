@@ -12,16 +12,17 @@ namespace wormtune {
 
 namespace {
 
-// A segment's knot forces as the interval [t_k, t_{k+1}] sees them: in contact on it, the
-// knot's own; free on it, F + N (the force that holds the same generalised force free).
-struct KnotForces {
+// A segment's forces at collocation point q as the knot interval it ends or begins sees
+// them: in contact on it, the point's own; free on it, F + N (the force that holds the same
+// generalised force free).
+struct PointForces {
   double F, N, T;
 };
-KnotForces knot_forces(const GaitProblem& p, const std::vector<double>& z, int k, int i, bool contact) {
-  const int K = p.spec().schedule.knots, kk = ((k % K) + K) % K;
-  const int c = p.normal_index(kk, i);
-  const double F = z[p.force_index(kk, i)], N = c >= 0 ? z[c] : 0.0, T = c >= 0 ? z[c + 1] : 0.0;
-  return contact ? KnotForces{F, N, T} : KnotForces{F + N, 0.0, 0.0};
+PointForces point_forces(const GaitProblem& p, const std::vector<double>& z, int q, int i, bool contact) {
+  const int P = p.points(), qq = ((q % P) + P) % P;
+  const int c = p.normal_index(qq, i);
+  const double F = z[p.force_index(qq, i)], N = c >= 0 ? z[c] : 0.0, T = c >= 0 ? z[c + 1] : 0.0;
+  return contact ? PointForces{F, N, T} : PointForces{F + N, 0.0, 0.0};
 }
 
 }  // namespace
@@ -29,14 +30,14 @@ KnotForces knot_forces(const GaitProblem& p, const std::vector<double>& z, int k
 std::vector<GaitSample> sample_gait(const GaitProblem& p, const std::vector<double>& z, int samples) {
   const Model& model = p.model();
   const SegmentLaw law(model.l0, model.K);
-  const int n = model.n, K = p.spec().schedule.knots;
-  const double period = z[p.period_index()], h = period / K;
+  const int n = model.n, P = p.points();
+  const double period = z[p.period_index()], dt = period / P;
   std::vector<GaitSample> out;
   out.reserve(samples);
   for (int r = 0; r < samples; ++r) {
     const double t = r * period / samples;
-    const int k = std::min(K - 1, static_cast<int>(std::floor(t / h)));
-    const double u = t / h - k;
+    const int q0 = std::min(P - 1, static_cast<int>(std::floor(t / dt))), k = p.point_knot(q0);
+    const double u = t / dt - q0;
     const Kinematics q = p.kinematics(z, t);
     GaitSample s{t, q.x, q.v, std::vector<double>(n), std::vector<double>(n), std::vector<double>(n),
                  std::vector<double>(n), std::vector<char>(n)};
@@ -45,7 +46,7 @@ std::vector<GaitSample> sample_gait(const GaitProblem& p, const std::vector<doub
       s.length[i] = q.x[i + 1] - q.x[i];
       const bool contact = p.spec().schedule.contact_on_interval(i, k);
       s.contact[i] = contact;
-      const KnotForces a = knot_forces(p, z, k, i, contact), b = knot_forces(p, z, k + 1, i, contact);
+      const PointForces a = point_forces(p, z, q0, i, contact), b = point_forces(p, z, q0 + 1, i, contact);
       s.F[i] = (1 - u) * a.F + u * b.F;
       s.N[i] = (1 - u) * a.N + u * b.N;
       s.T[i] = (1 - u) * a.T + u * b.T;
@@ -123,7 +124,7 @@ GaitChecks check_gait(const GaitProblem& p, const std::vector<double>& z, const 
   }
   std::vector<double> g(p.constraints());
   p.constraint_values(z, g);
-  for (int r = 0; r < p.eom_rows(); ++r) c.eom_residual_knots_N = std::max(c.eom_residual_knots_N, std::abs(g[r]));
+  for (int r = 0; r < p.eom_rows(); ++r) c.eom_residual_points_N = std::max(c.eom_residual_points_N, std::abs(g[r]));
   c.positive_work_per_m_J = work / c.stride_m;
   c.net_work_per_m_J = net_work / c.stride_m;
   c.force_squared_per_m = force_sq / c.stride_m;

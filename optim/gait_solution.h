@@ -19,11 +19,10 @@ struct GaitSample {
   std::vector<char> contact;
 };
 
-// The gait at `samples` instants t = r T / samples of one period. Between the knots the
-// profile is the spline's; the forces are its exact inverse dynamics: N and T interpolated
-// linearly between the knots (zero where a segment is free), F interpolated likewise (a
-// segment that lands or lifts off interpolates towards F + N, the force the free side
-// needs) and then corrected, with the tangential forces, by the least change that satisfies
+// The gait at `samples` instants t = r T / samples of one period. The profile is the
+// spline's; the forces are its exact inverse dynamics: N and T interpolated linearly between
+// the collocation points (zero where a segment is free), F likewise (a segment that lands or
+// lifts off interpolates towards F + N, the force the free side needs) and then corrected, with the tangential forces, by the least change that satisfies
 // the node equations exactly.
 std::vector<GaitSample> sample_gait(const GaitProblem& p, const std::vector<double>& z, int samples);
 
@@ -34,7 +33,7 @@ struct GaitChecks {
   double worst_gap_m;             // largest |gap| in contact, or penetration when free
   double worst_complementarity_Nm;  // largest gap x N
   double worst_friction_use;      // largest |T| / (mu_s N) in contact
-  double eom_residual_knots_N;    // largest node-equation residual at the knots
+  double eom_residual_points_N;   // largest node-equation residual at the collocation points
   double eom_residual_samples_N;  // the same on the fine grid (the correction's round-off)
   double positive_work_per_m_J;   // integral of max(0, -F dh/dt) over a period, per stride
   double net_work_per_m_J;        // integral of -F dh/dt (what the damper takes), per stride

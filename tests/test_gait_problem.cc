@@ -44,6 +44,8 @@ TEST(GaitProblem, ConstraintJacobianMatchesFiniteDifferences) {
     const Model model(small_body());
     GaitSpec spec = small_spec();
     spec.period_free = free_period;
+    // Knots and midpoints; and three points per interval (u = 1/3, 2/3: every basis weight).
+    spec.points_per_interval = free_period ? 3 : 2;
     spec.speed_required_mps = 0.05;
     // With the positive-work objective come its power rows (w >= -F dh/dt).
     spec.objective = free_period ? GaitObjective::min_positive_work : GaitObjective::max_speed;
@@ -74,12 +76,34 @@ TEST(GaitProblem, ConstraintJacobianMatchesFiniteDifferences) {
   }
 }
 
+// With one point per interval the problem is the knots-only one: its rows and variables.
+TEST(GaitProblem, CollocationPointsAddTheirRows) {
+  const Model model(small_body());
+  GaitSpec spec = small_spec();
+  spec.points_per_interval = 1;
+  const GaitProblem knots(model, spec);
+  spec.points_per_interval = 2;
+  const GaitProblem mid(model, spec);
+  EXPECT_EQ(knots.eom_rows(), 20 * 7);
+  EXPECT_EQ(mid.eom_rows(), 40 * 7);
+  EXPECT_EQ(mid.point_knot(3), 1);
+  EXPECT_DOUBLE_EQ(mid.point_u(3), 0.5);
+  // A segment in contact on an interval has its own N, T at the interval's midpoint, also
+  // where it lands or lifts off (N = T = 0 at those knots).
+  for (int k = 0; k < 20; ++k)
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_EQ(mid.normal_index(2 * k + 1, i) >= 0, spec.schedule.contact_on_interval(i, k));
+      EXPECT_EQ(mid.normal_index(2 * k, i) >= 0, spec.schedule.contact_at_knot(i, k));
+    }
+}
+
 TEST(GaitProblem, ObjectiveGradientMatchesFiniteDifferences) {
   for (GaitObjective o : {GaitObjective::max_speed, GaitObjective::min_positive_work, GaitObjective::min_force_squared}) {
     const Model model(small_body());
     GaitSpec spec = small_spec();
     spec.objective = o;
     spec.period_free = true;
+    spec.points_per_interval = 3;
     const GaitProblem p(model, spec);
     const std::vector<double> z = perturbed(p);
     std::vector<double> grad(p.variables());
@@ -159,19 +183,25 @@ TEST(GaitProblem, SmallMaxSpeedGaitSolvesWithoutSlip) {
   EXPECT_EQ(s.result.status, "Solve_Succeeded");
   EXPECT_LT(s.checks.worst_slip_m, 1e-9);
   EXPECT_LT(s.checks.worst_gap_m, 1e-9);
-  EXPECT_LT(s.checks.eom_residual_knots_N, 1e-6);
+  EXPECT_LT(s.checks.eom_residual_points_N, 1e-6);
   EXPECT_LT(s.checks.eom_residual_samples_N, 1e-9);
-  // Friction is constrained at the knots; between them (the fine grid) the forces the
-  // dynamics need may use somewhat more: 13% on this 50 ms grid (README: the margins).
-  for (int k = 0; k < s.problem.spec().schedule.knots; ++k)
+  for (int p = 0; p < s.problem.points(); ++p)
     for (int i = 0; i < 6; ++i) {
-      if (const int c = s.problem.normal_index(k, i); c >= 0) {
+      if (const int c = s.problem.normal_index(p, i); c >= 0) {
         EXPECT_LE(std::abs(s.result.z[c + 1]), s.model.mu_s * s.result.z[c] + 1e-6);
       }
     }
-  EXPECT_LT(s.checks.worst_friction_use, 1.25);
   EXPECT_LE(s.checks.peak_force_N, 50.0 + 1e-6);
   EXPECT_GE(s.checks.min_force_N, -80.0 - 1e-6);
+}
+
+// Friction is constrained at the knots and the interval midpoints; on the fine grid (1 ms)
+// the friction the dynamics need stays within the cone too, to a stated 1%. With the knots
+// alone it reached 1.13 mu_s N here (0.86 with the midpoints).
+TEST(GaitProblem, FrictionHoldsBetweenTheCollocationPoints) {
+  const SmallSolve& s = small_solve();
+  std::printf("worst friction use on the fine grid %.4f of mu_s N\n", s.checks.worst_friction_use);
+  EXPECT_LE(s.checks.worst_friction_use, s.problem.spec().friction_fraction + 0.01);
 }
 
 // The geometric bound on the stride. The anchors never slip, and at each handover the new
@@ -208,9 +238,10 @@ TEST(GaitProblem, ReplayFollowsTheOptimisedTrajectory) {
   ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
   const double deviation = replay_deviation_m(s.problem, s.result.z, run);
   std::printf("replay deviation over one period %.3g m, slip loss %.3g J\n", deviation, run.ledger.slip_loss_J);
-  // Open loop, nothing pulls the replay back: it drifts by some 3 mm over the period, where
-  // the friction between the knots exceeds the cone (7% of the 45 mm stride).
-  EXPECT_LT(deviation, 5e-3);
+  // Open loop, nothing pulls the replay back: it drifts by some 0.3 mm over the period
+  // (0.6% of the 45 mm stride; 3 mm with the knots alone, whose friction between them
+  // exceeded the cone).
+  EXPECT_LT(deviation, 1e-3);
 }
 
 }  // namespace
