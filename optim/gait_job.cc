@@ -15,6 +15,7 @@
 
 #include "io/results.h"
 #include "optim/gait_solution.h"
+#include "optim/gait_starts.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
 
@@ -106,11 +107,18 @@ const char* gait_job_reference() {
                                min_force_squared (integral of sum F^2 dt per metre)
   speed_mps: 0.159             the required speed of a min_* objective
   sweep: {speeds_mps: [0.05, 0.1, 0.15]}
-                               a min_* gait at each speed: the speed/effort Pareto front
+                               a min_* gait at each speed: the speed/effort Pareto front; each
+                               speed also starts from the last one's solution (warm)
+  starts: {perturbed: 0, controller_A: false}
+                               solve also from this many deterministic perturbations of the
+                               kinematic start, and from a simulated cycle of controller A; the
+                               best is kept, gait.json lists every start and the spread
   replay: {periods: 5, samples_per_period: 0}
                                open-loop replay length; force table rows per period (0: one
                                per control period)
-  ipopt: {tolerance: 1e-8, max_iterations: 3000, linear_solver: mumps, print_level: 0})";
+  ipopt: {tolerance: 1e-8, max_iterations: 3000, linear_solver: mumps, print_level: 0, progress_s: 1}
+                               progress_s: a progress line (iteration, objective, primal and
+                               dual infeasibility, time) at most this often (0: every iteration))";
 }
 
 GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
@@ -124,8 +132,7 @@ GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
   GaitJob job;
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   only_keys(root, {"name", "model", "pipe_radius_m", "schedule", "knots", "points_per_interval", "bounds",
-                   "margins", "frequency",
-                   "objective", "speed_mps", "sweep", "replay", "ipopt"},
+                   "margins", "frequency", "objective", "speed_mps", "sweep", "starts", "replay", "ipopt"},
             "", w);
   read(root, "name", "", w, job.name);
   require(!job.name.empty() && job.name.find('/') == std::string::npos, root["name"], "name", w,
@@ -220,6 +227,13 @@ GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
   require(s.objective == GaitObjective::max_speed ? !root["speed_mps"] : (s.speed_required_mps > 0 || root["sweep"]),
           root["speed_mps"], "speed_mps", w,
           "a min_* objective needs speed_mps > 0 (or a sweep); max_speed takes none");
+  if (const YAML::Node st = root["starts"]) {
+    only_keys(st, {"perturbed", "controller_A"}, "starts", w);
+    read(st, "perturbed", "starts", w, job.perturbed_starts);
+    read(st, "controller_A", "starts", w, job.controller_start);
+  }
+  require(job.perturbed_starts >= 0 && job.perturbed_starts <= 100, root["starts"], "starts.perturbed", w,
+          "must be in [0, 100]");
   if (const YAML::Node r = root["replay"]) {
     only_keys(r, {"periods", "samples_per_period"}, "replay", w);
     read(r, "periods", "replay", w, job.replay_periods);
@@ -229,15 +243,17 @@ GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
   require(job.samples_per_period >= 0 && job.samples_per_period <= 100000, root["replay"],
           "replay.samples_per_period", w, "must be in [0, 100000]");
   if (const YAML::Node ip = root["ipopt"]) {
-    only_keys(ip, {"tolerance", "max_iterations", "linear_solver", "print_level"}, "ipopt", w);
+    only_keys(ip, {"tolerance", "max_iterations", "linear_solver", "print_level", "progress_s"}, "ipopt", w);
+    read(ip, "progress_s", "ipopt", w, job.ipopt.progress_every_s);
     read(ip, "tolerance", "ipopt", w, job.ipopt.tolerance);
     read(ip, "max_iterations", "ipopt", w, job.ipopt.max_iterations);
     read(ip, "linear_solver", "ipopt", w, job.ipopt.linear_solver);
     read(ip, "print_level", "ipopt", w, job.ipopt.print_level);
   }
   require(job.ipopt.tolerance > 0 && job.ipopt.max_iterations >= 0 && job.ipopt.print_level >= 0 &&
-              job.ipopt.print_level <= 12,
-          root["ipopt"], "ipopt", w, "needs tolerance > 0, max_iterations >= 0, print_level in [0, 12]");
+              job.ipopt.print_level <= 12 && job.ipopt.progress_every_s >= 0,
+          root["ipopt"], "ipopt", w,
+          "needs tolerance > 0, max_iterations >= 0, print_level in [0, 12], progress_s >= 0");
   // The replay's pipe: straight, of the gait's radius, long enough never to end.
   job.model.pipe = PipeConfig{};
   job.model.pipe.radius_m = s.radius_m;
@@ -283,18 +299,77 @@ std::string gait_csv(const std::vector<GaitSample>& samples) {
   return out.str();
 }
 
-// Solves one gait from `start` (empty: the problem's own guess), writes it into `dir`.
+using Progress = std::function<void(const std::string&)>;
+
+// The problem solved from every start the job names (and first from `warm`, a neighbour's
+// solution, with its multipliers): the best solution (the least objective of those that
+// succeeded, else the first start's), every start's record and their spread.
+struct Solved {
+  IpoptResult best;
+  json starts, spread;
+  std::string chosen;
+};
+
+Solved solve_from_starts(const GaitJob& job, const GaitProblem& problem, const IpoptResult* warm,
+                         const std::string& label, const Progress& progress) {
+  std::vector<std::pair<std::string, std::vector<double>>> starts;
+  if (warm != nullptr) starts.push_back({"neighbour", warm->z});
+  starts.push_back({"kinematic", problem.initial_guess()});
+  for (int s = 1; s <= job.perturbed_starts; ++s)
+    starts.push_back({"perturbed_" + std::to_string(s), perturbed_start(problem, static_cast<std::uint64_t>(s))});
+  if (job.controller_start) starts.push_back({"controller_A", simulated_start(problem, job.model)});
+  Solved out{{}, json::array(), json::object(), ""};
+  bool have = false;
+  double lo = 0, hi = 0;
+  int solved = 0;
+  for (const auto& [name, z] : starts) {
+    IpoptOptions options = job.ipopt;
+    options.progress = [&, name = name](const IpoptProgress& p) {
+      char line[256];
+      std::snprintf(line, sizeof line, "  %s, start %s: iteration %d%s, objective %.8g, primal inf %.2e, dual inf %.2e, %.1f s",
+                    label.c_str(), name.c_str(), p.iteration, p.restoration ? " (restoration)" : "", p.objective,
+                    p.primal_infeasibility, p.dual_infeasibility, p.seconds);
+      progress(line);
+    };
+    IpoptResult r = solve_with_ipopt(problem, options, z, name == "neighbour" ? warm : nullptr);
+    const double stride = r.z[problem.stride_index()], period = r.z[problem.period_index()];
+    out.starts.push_back({{"start", name}, {"status", r.status}, {"iterations", r.iterations}, {"seconds", r.seconds},
+                          {"objective", r.objective}, {"speed_mps", stride / period}, {"stride_m", stride},
+                          {"period_s", period}});
+    if (r.succeeded) {
+      lo = solved == 0 ? r.objective : std::min(lo, r.objective);
+      hi = solved == 0 ? r.objective : std::max(hi, r.objective);
+      ++solved;
+    }
+    // Better by more than round-off: equal optima keep the earlier start.
+    const bool better = !have || (r.succeeded && (!out.best.succeeded ||
+                                                  r.objective < out.best.objective - 1e-9 * std::max(1.0, std::abs(out.best.objective))));
+    if (better) {
+      out.best = std::move(r);
+      out.chosen = name;
+      have = true;
+    }
+  }
+  out.spread = {{"starts", starts.size()}, {"succeeded", solved},
+                {"objective_min", solved ? json(lo) : json(nullptr)}, {"objective_max", solved ? json(hi) : json(nullptr)},
+                {"objective_relative_spread", solved && lo != 0 ? json((hi - lo) / std::abs(lo)) : json(nullptr)}};
+  return out;
+}
+
+// Solves one gait (from the job's starts, and `warm` if given), writes it into `dir`.
 struct OneGait {
   bool solved, replayed;
   std::string line;
   json record;
-  std::vector<double> z;
+  IpoptResult result;
 };
 
-OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const std::vector<double>& start, const fs::path& dir) {
+OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const IpoptResult* warm, const fs::path& dir,
+                  const Progress& progress) {
   const Model model(job.model);
   const GaitProblem problem(model, spec);
-  const IpoptResult r = solve_with_ipopt(problem, job.ipopt, start.empty() ? problem.initial_guess() : start);
+  Solved solved = solve_from_starts(job, problem, warm, dir.filename().string(), progress);
+  const IpoptResult& r = solved.best;
   const double period = r.z[problem.period_index()];
   const int samples = job.samples_per_period > 0
                           ? job.samples_per_period
@@ -320,6 +395,11 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const std::vector<do
   j["ipopt"] = {{"status", r.status}, {"iterations", r.iterations}, {"seconds", r.seconds},
                 {"hessian", "limited-memory (SR1)"}};
   j["objective"] = {{"name", objective_name(spec.objective)}, {"value", r.objective}};
+  // Every start's outcome, and the spread of the objective over those that succeeded: a
+  // spread above the tolerance says the optimum depends on the start (local optima).
+  j["start"] = solved.chosen;
+  j["starts"] = solved.starts;
+  j["start_spread"] = solved.spread;
   j["speed_required_mps"] = spec.speed_required_mps > 0 ? json(spec.speed_required_mps) : json(nullptr);
   j["speed_mps"] = c.speed_mps;
   j["stride_m"] = c.stride_m;
@@ -362,12 +442,12 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const std::vector<do
 
   char line[512];
   std::snprintf(line, sizeof line,
-                "%s: %s, %d iterations, %.2f s; speed %.4f m/s, stride %.4f m (bound %.4f), %.3f Hz; "
+                "%s: %s (start %s), %d iterations, %.2f s; speed %.4f m/s, stride %.4f m (bound %.4f), %.3f Hz; "
                 "work+ %.2f J/m; replay %s, %.4f m/s, slip %.3g J",
-                dir.filename().string().c_str(), r.status.c_str(), r.iterations, r.seconds, c.speed_mps, c.stride_m, bound,
+                dir.filename().string().c_str(), r.status.c_str(), solved.chosen.c_str(), r.iterations, r.seconds, c.speed_mps, c.stride_m, bound,
                 1.0 / c.period_s, c.positive_work_per_m_J, summary.status.c_str(),
                 summary.speed_mps ? *summary.speed_mps : 0.0, run.ledger.slip_loss_J);
-  return {r.succeeded, run.status == RunStatus::ok, line, j, r.z};
+  return {r.succeeded, run.status == RunStatus::ok, line, j, std::move(solved.best)};
 }
 
 }  // namespace
@@ -376,25 +456,26 @@ GaitOutcome run_gait_job(const GaitJob& job, const fs::path& dir, const std::fun
   prepare_output_dir(dir);
   GaitOutcome outcome;
   if (job.sweep_speeds_mps.empty()) {
-    const OneGait g = solve_one(job, job.spec, {}, dir);
+    const OneGait g = solve_one(job, job.spec, nullptr, dir, progress);
     outcome = {g.solved, g.replayed, {g.line}};
     progress(g.line);
     return outcome;
   }
   json front = json::array();
-  std::vector<double> start;  // each speed starts from the last one's solution
+  IpoptResult last;  // each speed starts also from the last one's solution, if it succeeded
   for (double v : job.sweep_speeds_mps) {
     GaitSpec spec = job.spec;
     spec.speed_required_mps = v;
     char name[32];
     std::snprintf(name, sizeof name, "v%.3f", v);
-    const OneGait g = solve_one(job, spec, start, dir / name);
-    if (g.solved) start = g.z;
+    OneGait g = solve_one(job, spec, last.succeeded ? &last : nullptr, dir / name, progress);
+    if (g.solved) last = std::move(g.result);
     outcome.solved = outcome.solved && g.solved;
     outcome.replayed = outcome.replayed && g.replayed;
     outcome.lines.push_back(g.line);
     progress(g.line);
     front.push_back({{"dir", name}, {"speed_mps", g.record["speed_mps"]}, {"status", g.record["ipopt"]["status"]},
+                     {"start", g.record["start"]}, {"start_spread", g.record["start_spread"]},
                      {"actuator_positive_work_per_m_J", g.record["actuator_positive_work_per_m_J"]},
                      {"force_squared_per_m_N2s_per_m", g.record["force_squared_per_m_N2s_per_m"]},
                      {"frequency_Hz", g.record["frequency_Hz"]},

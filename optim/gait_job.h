@@ -19,6 +19,10 @@ struct GaitJob {
   std::vector<double> sweep_speeds_mps;  // non-empty: one min-effort gait per speed
   int replay_periods = 5;
   int samples_per_period = 0;      // 0: one per control period of the replay (sim.control_dt_s)
+  // The starts besides the kinematic profile: its perturbations (seeds 1..), and a simulated
+  // cycle of controller A (optim/gait_starts.h). The best solution is kept.
+  int perturbed_starts = 0;
+  bool controller_start = false;
   IpoptOptions ipopt;
 };
 
@@ -36,7 +40,8 @@ struct GaitOutcome {
 };
 
 // Runs the job into `dir`: one gait, or one per sweep speed in dir/v<speed>/ and the Pareto
-// front in dir/pareto.json. `progress` gets a line per solve.
+// front in dir/pareto.json. `progress` gets a line per solve, and Ipopt's progress every
+// ipopt.progress_every_s of a solve.
 GaitOutcome run_gait_job(const GaitJob& job, const std::filesystem::path& dir,
                          const std::function<void(const std::string&)>& progress);
 

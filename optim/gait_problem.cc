@@ -221,10 +221,14 @@ std::vector<double> GaitProblem::initial_guess() const {
       if (normal_index(p, i) >= 0) z[normal_index(p, i)] = std::max(10.0, spec_.normal_min_N);
   z[stride_index()] = spec_.speed_required_mps > 0 ? spec_.speed_required_mps * period : stride;
   z[period_index()] = period;
-  if (positive_work())
-    for (int q = 0; q < 2 * points(); ++q)
-      for (int i = 0; i < n; ++i) z[power_index(q, i)] = std::max(0.0, power_at(z, q, i).p);
+  fill_slacks(z);
   return z;
+}
+
+void GaitProblem::fill_slacks(std::vector<double>& z) const {
+  if (!positive_work()) return;
+  for (int q = 0; q < 2 * points(); ++q)
+    for (int i = 0; i < model_.n; ++i) z[power_index(q, i)] = std::max(0.0, power_at(z, q, i).p);
 }
 
 std::vector<double> GaitProblem::variable_scales() const {

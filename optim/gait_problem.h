@@ -109,6 +109,9 @@ class GaitProblem {
   int constraints() const { return n_cons_; }
   void bounds(std::span<double> x_lo, std::span<double> x_hi, std::span<double> g_lo, std::span<double> g_hi) const;
   std::vector<double> initial_guess() const;
+  // Sets the positive-power slacks of z (min_positive_work only) to max(0, power): a start
+  // that satisfies their rows.
+  void fill_slacks(std::vector<double>& z) const;
   // Scaling: each variable and constraint multiplied by its scale is of order one
   // (positions and strides in units of l0, forces in units of 10 N).
   std::vector<double> variable_scales() const;

@@ -59,7 +59,9 @@ void set_option(Ipopt::OptionsList& list, const std::string& name, const std::st
 
 class GaitTnlp : public Ipopt::TNLP {
  public:
-  GaitTnlp(const GaitProblem& p, const std::vector<double>& start, IpoptResult& out) : p_(p), start_(start), out_(out) {}
+  GaitTnlp(const GaitProblem& p, const std::vector<double>& start, const IpoptResult* warm, const IpoptOptions& options,
+           IpoptResult& out)
+      : p_(p), start_(start), warm_(warm), options_(options), out_(out) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = p_.variables();
@@ -73,8 +75,16 @@ class GaitTnlp : public Ipopt::TNLP {
     p_.bounds({xl, std::size_t(n)}, {xu, std::size_t(n)}, {gl, std::size_t(m)}, {gu, std::size_t(m)});
     return true;
   }
-  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* zl, Number* zu, Index m,
+                          bool init_lambda, Number* lambda) override {
     if (init_x) std::copy(start_.begin(), start_.begin() + n, x);
+    if (init_z || init_lambda) {
+      if (warm_ == nullptr || warm_->z_lower.size() != std::size_t(n) || warm_->lambda.size() != std::size_t(m))
+        return false;
+      std::copy(warm_->z_lower.begin(), warm_->z_lower.end(), zl);
+      std::copy(warm_->z_upper.begin(), warm_->z_upper.end(), zu);
+      std::copy(warm_->lambda.begin(), warm_->lambda.end(), lambda);
+    }
     return true;
   }
   bool eval_f(Index n, const Number* x, bool, Number& f) override {
@@ -107,23 +117,42 @@ class GaitTnlp : public Ipopt::TNLP {
     std::copy(gs.begin(), gs.begin() + m, g);
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
-                         const Number*, const Number*, Number obj, const Ipopt::IpoptData*,
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj, Number inf_pr, Number inf_du,
+                             Number, Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    if (!options_.progress) return true;
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    if (reported_ && t < next_report_s_) return true;
+    reported_ = true;
+    next_report_s_ = t + options_.progress_every_s;
+    options_.progress({static_cast<int>(iter), obj, inf_pr, inf_du, t, mode == Ipopt::RestorationPhaseMode});
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* zl, const Number* zu, Index m,
+                         const Number*, const Number* lambda, Number obj, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
     out_.z.assign(x, x + n);
+    out_.z_lower.assign(zl, zl + n);
+    out_.z_upper.assign(zu, zu + n);
+    out_.lambda.assign(lambda, lambda + m);
     out_.objective = obj;
   }
 
  private:
   const GaitProblem& p_;
   const std::vector<double>& start_;
+  const IpoptResult* warm_;
+  const IpoptOptions& options_;
   IpoptResult& out_;
+  const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  bool reported_ = false;
+  double next_report_s_ = 0;
 };
 
 }  // namespace
 
 IpoptResult solve_with_ipopt(const GaitProblem& problem, const IpoptOptions& options,
-                             const std::vector<double>& start) {
+                             const std::vector<double>& start, const IpoptResult* warm) {
   IpoptResult result;
   result.z = start;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -140,11 +169,19 @@ IpoptResult solve_with_ipopt(const GaitProblem& problem, const IpoptOptions& opt
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   app->Options()->SetIntegerValue("print_level", options.print_level);
   app->Options()->SetStringValue("sb", "yes");  // no banner
+  if (warm != nullptr) {
+    // The multipliers of the neighbour's solution, and a barrier small enough not to push
+    // the start back into the interior.
+    app->Options()->SetStringValue("warm_start_init_point", "yes");
+    app->Options()->SetNumericValue("mu_init", 1e-4);
+    app->Options()->SetNumericValue("warm_start_bound_push", 1e-6);
+    app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-6);
+  }
   for (const auto& [name, value] : options.extra) set_option(*app->Options(), name, value);
   const auto t0 = std::chrono::steady_clock::now();
   Ipopt::ApplicationReturnStatus status = app->Initialize();
   if (status == Ipopt::Solve_Succeeded) {
-    Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new GaitTnlp(problem, start, result);
+    Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new GaitTnlp(problem, start, warm, options, result);
     status = app->OptimizeTNLP(tnlp);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

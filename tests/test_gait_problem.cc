@@ -8,6 +8,7 @@
 #include "optim/gait_problem.h"
 #include "optim/ipopt_adapter.h"
 #include "optim/gait_solution.h"
+#include "optim/gait_starts.h"
 #include "wormtune/config.h"
 #include "wormtune/simulate.h"
 
@@ -227,6 +228,26 @@ TEST(GaitProblem, MaxSpeedOptimumDoesNotDependOnTheStart) {
   const IpoptResult r = solve_with_ipopt(s.problem, IpoptOptions{}, perturbed(s.problem));
   EXPECT_EQ(r.status, "Solve_Succeeded");
   EXPECT_NEAR(r.z[s.problem.stride_index()], s.checks.stride_m, 1e-7);
+}
+
+// The same from the job's other starts: the kinematic profile perturbed (free lengths by up
+// to a quarter of their range, forces by 10 N), and a simulated cycle of controller A (at
+// 0.29 m/s and slipping, far from the no-slip optimum).
+TEST(GaitProblem, MaxSpeedOptimumDoesNotDependOnTheJobStarts) {
+  const SmallSolve& s = small_solve();
+  for (const std::vector<double>& z : {perturbed_start(s.problem, 1), simulated_start(s.problem, small_body())}) {
+    const IpoptResult r = solve_with_ipopt(s.problem, IpoptOptions{}, z);
+    EXPECT_EQ(r.status, "Solve_Succeeded");
+    EXPECT_NEAR(r.z[s.problem.stride_index()], s.checks.stride_m, 1e-7);
+  }
+}
+
+// A start is deterministic, and the perturbed ones differ by seed.
+TEST(GaitProblem, StartsAreDeterministic) {
+  const SmallSolve& s = small_solve();
+  EXPECT_EQ(perturbed_start(s.problem, 2), perturbed_start(s.problem, 2));
+  EXPECT_NE(perturbed_start(s.problem, 1), perturbed_start(s.problem, 2));
+  EXPECT_EQ(simulated_start(s.problem, small_body()), simulated_start(s.problem, small_body()));
 }
 
 // Open loop, the simulator's contact model follows the optimised trajectory over a period.
