@@ -7,4 +7,7 @@ knots: 60
 bounds: {length_min_m: 0.010, length_max_m: 0.070, force_min_N: -80, force_max_N: 50}
 frequency: {Hz: 0.95}
 objective: max_speed
+# The kinematic start, two perturbations of it and a cycle of controller A: gait.json
+# lists each one's optimum and their spread.
+starts: {perturbed: 2, controller_A: true}
 replay: {periods: 5}

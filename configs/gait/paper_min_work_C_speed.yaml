@@ -8,4 +8,7 @@ bounds: {length_min_m: 0.010, length_max_m: 0.070, force_min_N: -80, force_max_N
 frequency: {Hz: 0.95, free: true, min_Hz: 0.2, max_Hz: 5}
 objective: min_positive_work
 speed_mps: 0.159
+# The kinematic start, one perturbation of it and a cycle of controller A (an effort
+# optimum is local: gait.json lists each start's optimum and their spread).
+starts: {perturbed: 1, controller_A: true}
 replay: {periods: 5}
