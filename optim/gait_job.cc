@@ -116,9 +116,12 @@ const char* gait_job_reference() {
   replay: {periods: 5, samples_per_period: 0}
                                open-loop replay length; force table rows per period (0: one
                                per control period)
-  ipopt: {tolerance: 1e-8, max_iterations: 3000, linear_solver: mumps, print_level: 0, progress_s: 1}
+  ipopt: {tolerance: 1e-8, max_iterations: 3000, linear_solver: mumps, print_level: 0, progress_s: 1,
+          hessian: exact}
                                progress_s: a progress line (iteration, objective, primal and
-                               dual infeasibility, time) at most this often (0: every iteration))";
+                               dual infeasibility, time) at most this often (0: every iteration);
+                               hessian: exact (optim/gait_hessian.h) or limited-memory (L-BFGS
+                               with SR1 updates: 3..12 times the iterations))";
 }
 
 GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
@@ -243,8 +246,13 @@ GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
   require(job.samples_per_period >= 0 && job.samples_per_period <= 100000, root["replay"],
           "replay.samples_per_period", w, "must be in [0, 100000]");
   if (const YAML::Node ip = root["ipopt"]) {
-    only_keys(ip, {"tolerance", "max_iterations", "linear_solver", "print_level", "progress_s"}, "ipopt", w);
+    only_keys(ip, {"tolerance", "max_iterations", "linear_solver", "print_level", "progress_s", "hessian"}, "ipopt", w);
     read(ip, "progress_s", "ipopt", w, job.ipopt.progress_every_s);
+    std::string hessian = "exact";
+    read(ip, "hessian", "ipopt", w, hessian);
+    require(hessian == "exact" || hessian == "limited-memory", ip["hessian"], "ipopt.hessian", w,
+            "must be exact or limited-memory");
+    job.ipopt.exact_hessian = hessian == "exact";
     read(ip, "tolerance", "ipopt", w, job.ipopt.tolerance);
     read(ip, "max_iterations", "ipopt", w, job.ipopt.max_iterations);
     read(ip, "linear_solver", "ipopt", w, job.ipopt.linear_solver);
@@ -393,7 +401,7 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const IpoptResult* w
   j["wormtune_version"] = version();
   j["job"] = job.name;
   j["ipopt"] = {{"status", r.status}, {"iterations", r.iterations}, {"seconds", r.seconds},
-                {"hessian", "limited-memory (SR1)"}};
+                {"hessian", job.ipopt.exact_hessian ? "exact" : "limited-memory (SR1)"}};
   j["objective"] = {{"name", objective_name(spec.objective)}, {"value", r.objective}};
   // Every start's outcome, and the spread of the objective over those that succeeded: a
   // spread above the tolerance says the optimum depends on the start (local optima).

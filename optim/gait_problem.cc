@@ -12,20 +12,6 @@ namespace {
 int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 int mod(int a, int b) { return a - b * floor_div(a, b); }
 
-// Uniform cubic B-spline basis on [t_k, t_{k+1}], u in [0, 1): the weights of controls
-// k-1..k+2 in the value, and in its first and second derivative (per h, h^2).
-struct Basis {
-  double w[4], d1[4], d2[4];
-};
-Basis basis(double u) {
-  const double u2 = u * u, u3 = u2 * u, r = 1.0 - u;
-  return {{r * r * r / 6.0, (3 * u3 - 6 * u2 + 4) / 6.0, (-3 * u3 + 3 * u2 + 3 * u + 1) / 6.0, u3 / 6.0},
-          {-0.5 * r * r, 1.5 * u2 - 2 * u, -1.5 * u2 + u + 0.5, 0.5 * u2},
-          {r, 3 * u - 2, -3 * u + 1, u}};
-}
-
-constexpr double kSpeedScale = 0.1;     // m/s: the max-speed objective in units of it
-constexpr double kForceSqScale = 1e3;   // N^2 s/m
 constexpr double kForceScale = 10.0;    // N
 constexpr double kPowerScale = 1.0;     // W
 
@@ -59,6 +45,13 @@ std::vector<SegmentForce> segment_forces(const Model& model, const SegmentLaw& l
 }
 
 }  // namespace
+
+SplineBasis spline_basis(double u) {
+  const double u2 = u * u, u3 = u2 * u, r = 1.0 - u;
+  return {{r * r * r / 6.0, (3 * u3 - 6 * u2 + 4) / 6.0, (-3 * u3 + 3 * u2 + 3 * u + 1) / 6.0, u3 / 6.0},
+          {-0.5 * r * r, 1.5 * u2 - 2 * u, -1.5 * u2 + u + 0.5, 0.5 * u2},
+          {r, 3 * u - 2, -3 * u + 1, u}};
+}
 
 bool ContactSchedule::phase_contact(int i, int k) const {
   const int kk = mod(k, knots);
@@ -265,6 +258,11 @@ bool GaitProblem::contact_at_point(int i, int p) const {
                                             : spec_.schedule.contact_on_interval(i, k);
 }
 
+void GaitProblem::control_terms(int j, int k, double d, std::vector<std::pair<int, double>>& out) const {
+  auto append = [&](int, int col, double v) { out.push_back({col, v}); };
+  add_control(append, 0, j, k, d);
+}
+
 Kinematics GaitProblem::point_kinematics(std::span<const double> z, int p) const {
   return spline_kinematics(z, point_knot(p), point_u(p));
 }
@@ -278,7 +276,7 @@ Kinematics GaitProblem::kinematics(std::span<const double> z, double t) const {
 Kinematics GaitProblem::spline_kinematics(std::span<const double> z, int k, double u) const {
   const int n = model_.n;
   const double h = z[period_index()] / spec_.schedule.knots;
-  const Basis b = basis(u);
+  const SplineBasis b = spline_basis(u);
   Kinematics q{std::vector<double>(n + 1, 0.0), std::vector<double>(n + 1, 0.0), std::vector<double>(n + 1, 0.0)};
   for (int j = 0; j <= n; ++j) {
     for (int m = 0; m < 4; ++m) {
@@ -340,7 +338,7 @@ GaitProblem::PowerPoint GaitProblem::power_point(int q) const {
   const int p = q / 2, C = spec_.points_per_interval;
   const bool between = q % 2 == 1;  // F linear between the collocation points
   PowerPoint pt{point_knot(p), {}, {}, p, (p + 1) % points(), between ? 0.5 : 1.0, between ? 0.5 : 0.0};
-  const Basis b = basis(point_u(p) + (between ? 0.5 / C : 0.0));
+  const SplineBasis b = spline_basis(point_u(p) + (between ? 0.5 / C : 0.0));
   for (int m = 0; m < 4; ++m) {
     pt.wx[m] = b.w[m];
     pt.wv[m] = b.d1[m];
@@ -412,7 +410,7 @@ void GaitProblem::jacobian(std::span<const double> z, Sink&& add) const {
   std::vector<double> N(n), Tt(n);
   for (int pt = 0; pt < P; ++pt) {
     const int k = point_knot(pt);
-    const Basis b = basis(point_u(pt));
+    const SplineBasis b = spline_basis(point_u(pt));
     // At a knot (u = 0) control k+2 has no weight: it is left out of the pattern.
     const int controls = pt % spec_.points_per_interval == 0 ? 3 : 4;
     const Kinematics q = point_kinematics(z, pt);

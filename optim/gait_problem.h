@@ -87,6 +87,17 @@ struct GaitSpec {
   double speed_required_mps = 0;   // > 0: speed = stride / period is constrained to it
 };
 
+// Uniform cubic B-spline basis on [t_k, t_{k+1}], u in [0, 1): the weights of controls
+// k-1..k+2 in the value, and in its first and second derivative (per h, h^2).
+struct SplineBasis {
+  double w[4], d1[4], d2[4];
+};
+SplineBasis spline_basis(double u);
+
+// The objectives' units (their values are of order one in them).
+constexpr double kSpeedScale = 0.1;    // m/s: the max-speed objective is -speed / kSpeedScale
+constexpr double kForceSqScale = 1e3;  // N^2 s/m
+
 // The contact length: a rhombus whose height is the pipe's diameter.
 double contact_length(double l0, double radius_m);
 
@@ -102,6 +113,8 @@ void node_residuals(const Model& model, const SegmentLaw& law, const Kinematics&
                     std::span<const double> N, std::span<const double> T, std::span<double> out);
 
 class GaitProblem {
+  friend class GaitHessian;
+
  public:
   GaitProblem(const Model& model, const GaitSpec& spec);
 
@@ -146,6 +159,10 @@ class GaitProblem {
   // q = 2p + 1 the midpoints between them (F linear there): the knots alone let the
   // optimiser hide positive power between them (0.75 J/m at the knots, 33 J/m on a 1 ms grid).
   int power_index(int q, int i) const { return power_start_ + q * model_.n + i; }
+
+  // Appends (variable, coefficient) of d times node j's control k (k periodic: the control,
+  // and the stride past a wrap) to `out`.
+  void control_terms(int j, int k, double d, std::vector<std::pair<int, double>>& out) const;
 
   // Node positions, velocities, accelerations at time t in [0, T) (any t, from the spline).
   Kinematics kinematics(std::span<const double> z, double t) const;

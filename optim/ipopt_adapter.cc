@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <memory>
 #include <span>
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
+
+#include "optim/gait_hessian.h"
 
 namespace wormtune {
 
@@ -61,13 +64,15 @@ class GaitTnlp : public Ipopt::TNLP {
  public:
   GaitTnlp(const GaitProblem& p, const std::vector<double>& start, const IpoptResult* warm, const IpoptOptions& options,
            IpoptResult& out)
-      : p_(p), start_(start), warm_(warm), options_(options), out_(out) {}
+      : p_(p), start_(start), warm_(warm), options_(options), out_(out) {
+    if (options.exact_hessian) hessian_ = std::make_unique<GaitHessian>(p);
+  }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = p_.variables();
     m = p_.constraints();
     nnz_jac = static_cast<Index>(p_.jacobian_rows().size());
-    nnz_h = 0;
+    nnz_h = hessian_ ? static_cast<Index>(hessian_->rows().size()) : 0;
     style = C_STYLE;
     return true;
   }
@@ -108,6 +113,17 @@ class GaitTnlp : public Ipopt::TNLP {
     }
     return true;
   }
+  bool eval_h(Index n, const Number* x, bool, Number sigma, Index m, const Number* lambda, bool, Index nele,
+              Index* rows, Index* cols, Number* values) override {
+    if (!hessian_) return false;
+    if (values == nullptr) {
+      std::copy(hessian_->rows().begin(), hessian_->rows().end(), rows);
+      std::copy(hessian_->cols().begin(), hessian_->cols().end(), cols);
+    } else {
+      hessian_->values({x, std::size_t(n)}, sigma, {lambda, std::size_t(m)}, {values, std::size_t(nele)});
+    }
+    return true;
+  }
   bool get_scaling_parameters(Number& obj, bool& use_x, Index n, Number* x, bool& use_g, Index m,
                               Number* g) override {
     obj = 1.0;
@@ -144,6 +160,7 @@ class GaitTnlp : public Ipopt::TNLP {
   const IpoptResult* warm_;
   const IpoptOptions& options_;
   IpoptResult& out_;
+  std::unique_ptr<GaitHessian> hessian_;  // null: L-BFGS
   const std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   bool reported_ = false;
   double next_report_s_ = 0;
@@ -160,7 +177,7 @@ IpoptResult solve_with_ipopt(const GaitProblem& problem, const IpoptOptions& opt
   app->Options()->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetStringValue("linear_solver", options.linear_solver);
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetStringValue("hessian_approximation", options.exact_hessian ? "exact" : "limited-memory");
   // SR1 rather than BFGS updates: the objective is often linear (the speed), so the
   // Lagrangian's curvature is the constraints' alone and indefinite; BFGS stalled at steps of
   // 3e-3 (300 iterations without converging on the 6-segment problem), SR1 solved it in 31.

@@ -24,6 +24,7 @@ struct IpoptOptions {
   double constraint_tolerance = 1e-9;  // constr_viol_tol, in the constraints' units (N, m)
   int max_iterations = 3000;
   std::string linear_solver = "mumps";
+  bool exact_hessian = true;        // GaitHessian; else L-BFGS with SR1 updates
   int print_level = 0;              // Ipopt's own output (0: none)
   std::vector<std::pair<std::string, std::string>> extra;  // any other Ipopt option, by name
   // Called at the first iteration and then at most once per progress_every_s (none if null).

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "optim/gait_hessian.h"
 #include "optim/gait_problem.h"
 #include "optim/ipopt_adapter.h"
 #include "optim/gait_solution.h"
@@ -119,6 +120,63 @@ TEST(GaitProblem, ObjectiveGradientMatchesFiniteDifferences) {
       worst = std::max(worst, std::abs(grad[j] - fd) / (1.0 + std::abs(fd)));
     }
     EXPECT_LT(worst, 1e-5) << static_cast<int>(o);
+  }
+}
+
+// The Lagrangian's Hessian against central differences of its analytic gradient
+// sigma grad f + J^T lambda, with multipliers of either sign on every row, for each objective
+// (the power rows come with min_positive_work), fixed and free period, 2 and 3 points.
+TEST(GaitProblem, LagrangianHessianMatchesFiniteDifferences) {
+  for (GaitObjective o : {GaitObjective::max_speed, GaitObjective::min_positive_work, GaitObjective::min_force_squared}) {
+    const Model model(small_body());
+    GaitSpec spec = small_spec();
+    spec.objective = o;
+    spec.period_free = o != GaitObjective::max_speed;
+    spec.speed_required_mps = o == GaitObjective::max_speed ? 0.0 : 0.05;
+    spec.points_per_interval = o == GaitObjective::min_force_squared ? 2 : 3;
+    const GaitProblem p(model, spec);
+    const GaitHessian hess(p);
+    const std::vector<double> z = perturbed(p);
+    const int nv = p.variables(), m = p.constraints();
+    std::vector<double> lambda(m);
+    std::uint64_t state = 777;
+    for (double& l : lambda) {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      l = static_cast<double>(state >> 11) * 0x1p-53 - 0.5;
+    }
+    const double sigma = 0.7;
+    // grad L = sigma grad f + J^T lambda.
+    const auto gradient = [&](const std::vector<double>& x) {
+      std::vector<double> g(nv), jac(p.jacobian_rows().size());
+      p.objective_gradient(x, g);
+      for (double& v : g) v *= sigma;
+      p.jacobian_values(x, jac);
+      for (std::size_t e = 0; e < jac.size(); ++e) g[p.jacobian_cols()[e]] += lambda[p.jacobian_rows()[e]] * jac[e];
+      return g;
+    };
+    std::vector<double> values(hess.rows().size());
+    hess.values(z, sigma, lambda, values);
+    std::vector<std::vector<double>> analytic(nv, std::vector<double>(nv, 0.0));
+    for (std::size_t e = 0; e < values.size(); ++e) {
+      ASSERT_GE(hess.rows()[e], hess.cols()[e]);  // the lower triangle
+      analytic[hess.rows()[e]][hess.cols()[e]] += values[e];
+    }
+    double worst = 0, largest = 0;
+    for (int c = 0; c < nv; ++c) {
+      std::vector<double> zp = z, zm = z;
+      const double step = c < p.stride_index() ? 1e-7 : 1e-6;
+      zp[c] += step;
+      zm[c] -= step;
+      const std::vector<double> gp = gradient(zp), gm = gradient(zm);
+      for (int r = c; r < nv; ++r) {
+        const double fd = (gp[r] - gm[r]) / (2 * step);
+        largest = std::max(largest, std::abs(fd));
+        worst = std::max(worst, std::abs(analytic[r][c] - fd) / (1.0 + std::abs(fd)));
+      }
+    }
+    std::printf("objective %d: %zu Hessian entries, worst relative error %.3g (largest entry %.3g)\n",
+                static_cast<int>(o), values.size(), worst, largest);
+    EXPECT_LT(worst, 1e-4) << static_cast<int>(o);
   }
 }
 
