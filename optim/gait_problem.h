@@ -35,10 +35,9 @@
 // block's lengths fix the rest); the tail node's first control is fixed at 0 (translation).
 //
 // Derivatives: the constraint Jacobian is exact and analytic (the segment laws' jets from
-// wormtune/segment.h), its sparsity fixed by the schedule. The Hessian is left to Ipopt's
-// L-BFGS: the constraints' curvature needs the laws' third derivatives and the B-spline chain
-// of every product term, and L-BFGS reaches 1e-8 in a few hundred cheap iterations (see
-// README, "No-slip gaits").
+// wormtune/segment.h), its sparsity fixed by the schedule. The Lagrangian's Hessian is exact
+// too (optim/gait_hessian.h, with the laws' third derivatives): L-BFGS took 3..12 times the
+// iterations (README, "No-slip gaits").
 #pragma once
 
 #include <span>
