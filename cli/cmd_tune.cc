@@ -59,6 +59,8 @@ bounds are errors naming the file, line and key, before anything runs):
   stop:         {evaluations: 500, time_s: 0, ftol_rel: 0, xtol_rel: 0}   (0: off)
   polish:       {algorithm: LN_BOBYQA, evaluations: 50}   a local search from the best
   robustness:   {seeds: [fresh ones], scenarios: [held-out {name, set}], finer_step: true}
+                the fresh seeds' start offsets continue after the tuning seeds' (the sixth
+                offset after five seeds), so even a deterministic sine runs new runs on them
 
 Metrics (per run; a scenario's value is the mean over its seeds, with their sd):
 )";

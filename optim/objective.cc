@@ -174,7 +174,7 @@ Evaluation Objective::compute(std::span<const double> u) const {
         RunSpec run{.name = scenario.name, .title = scenario.name, .config = config};
         if (per_seed) {
           run.config.seed = spec_.seeds[k];
-          run.config.body.start_m += static_cast<double>(k) * spec_.start_offset_m;
+          run.config.body.start_m += static_cast<double>(spec_.first_offset_index + k) * spec_.start_offset_m;
           run.title += " seed " + std::to_string(spec_.seeds[k]);
           validate(run.config, spec_.origin + ", scenario " + run.title);
         }

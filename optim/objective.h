@@ -63,7 +63,10 @@ struct ObjectiveSpec {
   std::vector<Parameter> parameters;
   std::vector<Scenario> scenarios;
   std::vector<std::uint64_t> seeds;
-  double start_offset_m = 0;  // the k-th seed's runs start k * this further along (Plan's)
+  double start_offset_m = 0;  // the k-th seed's runs start (first_offset_index + k) * this further along
+  // 0 for the tuning seeds (Plan's convention); the robustness stage's fresh seeds continue
+  // after them, so that a deterministic controller's fresh runs are new runs, not the tuning's.
+  std::size_t first_offset_index = 0;
   std::vector<Term> terms;
   bool worst_case = false;               // over scenarios: the worst instead of the mean
   std::optional<double> min_speed_mps;   // constraint: mean speed over all runs >= this

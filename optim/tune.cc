@@ -169,7 +169,9 @@ json robustness(const TuneJob& job, const Evaluation& start, const Evaluation& b
   if (!job.robustness_seeds.empty()) {
     ObjectiveSpec spec = job.objective;
     spec.seeds = job.robustness_seeds;
+    spec.first_offset_index = job.objective.seeds.size();  // fresh start offsets too
     r["fresh_seeds"] = again(spec);
+    r["fresh_seeds"]["first_offset_index"] = spec.first_offset_index;
   }
   if (!job.held_out.empty()) {
     ObjectiveSpec spec = job.objective;

@@ -17,7 +17,9 @@
 //                population (of the stochastic global algorithms; default NLopt's)}
 //   stop:        {evaluations (default 100), time_s, ftol_rel, xtol_rel (0: off)}
 //   polish:      {algorithm (a local one), evaluations}: a local search from the best
-//   robustness:  {seeds: fresh seeds, scenarios: held-out {name, set}, finer_step: true}
+//   robustness:  {seeds: fresh seeds, scenarios: held-out {name, set}, finer_step: true};
+//                the fresh seeds' start offsets continue after the tuning seeds' (k = 5, 6,
+//                ... after five), so a deterministic controller's fresh runs are new ones
 //
 // Strict: an unknown key, a wrong value, a key that is not a numeric config key, empty
 // bounds, a log scale with a bound <= 0 or a start outside the bounds throw ConfigError

@@ -124,6 +124,29 @@ TEST(Objective, FailuresRankBelowEverySuccessByHowFarTheWormGot) {
   EXPECT_LT(stuck.objective, failed.objective);
 }
 
+// The sine draws no noise: only the start offsets tell its seeds apart. Seeds 3 and 4 with
+// the offsets continued after two seeds are the last two runs of the four-seed objective.
+TEST(Objective, OffsetBaseContinuesTheStartOffsets) {
+  ObjectiveSpec all = sine_spec({"pipe.narrowings=[{start_m: 0.25, length_m: 0.15, min_radius_m: 0.035}]"});
+  all.start_offset_m = 1e-7;
+  all.seeds = {1, 2, 3, 4};
+  ObjectiveSpec first = all, rest = all, rest_at_zero = all;
+  first.seeds = {1, 2};
+  rest.seeds = rest_at_zero.seeds = {3, 4};
+  rest.first_offset_index = 2;
+  const std::vector<double> u = {0.5, 0.5};
+  const auto value = [&](const ObjectiveSpec& spec) {
+    Objective o(spec);
+    const Evaluation& e = o.evaluate(u);
+    EXPECT_EQ(e.status, "ok") << e.reason;
+    return e.objective;
+  };
+  const double v_all = value(all), v_first = value(first), v_rest = value(rest);
+  EXPECT_NEAR(v_all, (v_first + v_rest) / 2, 1e-12 * std::abs(v_all));
+  EXPECT_NE(v_rest, v_first);                // other offsets, other runs
+  EXPECT_EQ(value(rest_at_zero), v_first);   // the old offsets: the tuning's own runs again
+}
+
 TEST(Objective, ScreenRejectsANetworkWithoutItsDwellBeforeSimulating) {
   ObjectiveSpec spec = load_tune_job(kShcJob).objective;
   spec.screen = ShcScreen{.interval_min_s = 10.0, .interval_max_s = 20.0};  // no network dwells that long here
@@ -237,6 +260,21 @@ TEST(Tune, InterruptedJobResumesToTheSameTuneJson) {
   EXPECT_EQ(read_file(dir / "cut" / "tune.json"), read_file(dir / "whole" / "tune.json"));
 }
 
+// The robustness stage's fresh seeds are new runs even for the deterministic sine: their
+// start offsets continue after the tuning seeds', so the narrowing's value differs.
+TEST(Tune, FreshSeedsAreFreshForADeterministicSine) {
+  const TuneResult r = run_job(kSineJob, scratch_dir(),
+                               {"stop.evaluations=2", "start_offset_m=1e-7", "seeds=[1, 2]", "robustness.seeds=[3, 4]",
+                                "robustness.finer_step=false", "robustness.scenarios=[]"});
+  const auto& tuned = r.summary["best"]["scenarios"][1];
+  const auto& fresh = r.summary["robustness"]["fresh_seeds"]["best"]["scenarios"][1];
+  ASSERT_EQ(tuned["name"], "narrowing");
+  ASSERT_TRUE(tuned["value"].is_number() && fresh["value"].is_number());
+  EXPECT_NE(tuned["value"].get<double>(), fresh["value"].get<double>());
+  EXPECT_EQ(r.summary["robustness"]["fresh_seeds"]["first_offset_index"], 2);
+}
+
+// A changed job is refused, naming what changed; a changed budget resumes.
 TEST(Tune, AChangedJobRefusesTheOldDirectory) {
   const fs::path dir = scratch_dir();
   run_job(kSineJob, dir, {"stop.evaluations=5"});
