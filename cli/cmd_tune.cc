@@ -106,7 +106,10 @@ Interrupting (Ctrl-C, SIGTERM) stops after the running evaluation, writes tune.j
 the best so far and exits 130. Running the same job into the same --out resumes: NLopt,
 seeded, asks the same points again and evaluations.csv answers them, so tune.json ends
 bit-identical to an uninterrupted run's (a time_s limit aside). A kill loses at most the
-running evaluation. A directory holding another job (its job.json differs) is refused.
+running evaluation. A directory holding another job (its job.json differs) is refused,
+naming the keys that changed; only the budgets (stop.evaluations, polish.evaluations) may
+change: the log answers the points it holds, so a larger budget extends the run and ends
+with the tune.json of an uninterrupted run with it (evaluations.csv keeps every row).
 
 Exit codes:
   0    finished; the best point succeeded and meets the constraints

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <set>
+#include <sstream>
 
 #include "io/results.h"
 #include "optim/evaluation_log.h"
@@ -249,22 +250,74 @@ std::string best_plan(const TuneJob& job, const Objective& objective, const Eval
   return header + out.c_str() + "\n";
 }
 
+// A JSON value in a message, cut short.
+std::string shown(const json& value) {
+  const std::string text = value.is_null() ? "absent" : value.dump();
+  return text.size() > 60 ? text.substr(0, 57) + "..." : text;
+}
+
+// The dotted paths where two resolved jobs differ, each with its old and new value; the
+// base config (a YAML text) by its first differing line.
+void differences(const json& was, const json& now, const std::string& path, std::vector<std::string>& out) {
+  if (was == now) return;
+  if (was.is_object() && now.is_object()) {
+    for (const auto& [key, value] : now.items()) differences(was.value(key, json()), value, path + "." + key, out);
+    for (const auto& [key, value] : was.items()) {
+      if (!now.contains(key)) differences(value, json(), path + "." + key, out);
+    }
+    return;
+  }
+  if (was.is_array() && now.is_array() && was.size() == now.size()) {
+    for (std::size_t i = 0; i < now.size(); ++i) differences(was[i], now[i], path + "[" + std::to_string(i) + "]", out);
+    return;
+  }
+  const auto multi_line = [](const json& j) { return j.is_string() && j.get<std::string>().find('\n') != std::string::npos; };
+  if (multi_line(was) && multi_line(now)) {
+    std::istringstream a(was.get<std::string>()), b(now.get<std::string>());
+    for (std::string la, lb;;) {
+      const bool more_a = static_cast<bool>(std::getline(a, la)), more_b = static_cast<bool>(std::getline(b, lb));
+      if (!more_a && !more_b) break;
+      if (!more_a) la = "(end)";
+      if (!more_b) lb = "(end)";
+      if (la != lb) {
+        const auto trimmed = [](const std::string& line) { return line.substr(std::min(line.find_first_not_of(' '), line.size())); };
+        out.push_back(path + " (line '" + trimmed(la) + "' -> '" + trimmed(lb) + "')");
+        return;
+      }
+    }
+  }
+  out.push_back(path + " (" + shown(was) + " -> " + shown(now) + ")");
+}
+
+// Budgets may change between sessions: a point's evaluation does not depend on them (the
+// objective is the job without its budgets), and a session counts a point the log answers
+// as one it computes, so a session with new budgets asks NLopt's points in the order an
+// uninterrupted run with them asks them, and ends with its tune.json. Rows of the old
+// budgets' points that the new run never asks stay in the log.
+bool budget_only(const std::vector<std::string>& changes) {
+  return std::all_of(changes.begin(), changes.end(), [](const std::string& c) {
+    return c.starts_with("job.algorithm.evaluations ") || c.starts_with("job.polish.evaluations ");
+  });
+}
+
 void check_job(const fs::path& out, const json& job) {
   const fs::path file = out / "job.json";
   if (const auto text = read_text(file)) {
     const json earlier = json::parse(*text, nullptr, false);
-    if (earlier != job) {
-      std::string changed;
-      if (earlier.is_object()) {
-        for (const auto& [key, value] : job.items()) {
-          if (!earlier.contains(key) || earlier[key] != value) changed += (changed.empty() ? "" : ", ") + key;
-        }
-      }
-      throw ConfigError(out.string() + ": holds a tuning of another job (changed: " +
-                        (changed.empty() ? std::string("its job.json") : changed) +
-                        "); it does not resume into it: use another --out, or delete it to start again");
+    if (earlier == job) return;
+    std::vector<std::string> changes;
+    if (earlier.is_object()) differences(earlier, job, "", changes);
+    for (std::string& c : changes) c.erase(0, 1);  // the leading dot
+    if (!changes.empty() && budget_only(changes)) {
+      write_atomic(file, dump(job));
+      return;
     }
-    return;
+    std::string changed = changes.empty() ? "its job.json is not a job's" : changes.front();
+    for (std::size_t i = 1; i < std::min<std::size_t>(changes.size(), 3); ++i) changed += ", " + changes[i];
+    if (changes.size() > 3) changed += " and " + std::to_string(changes.size() - 3) + " more";
+    throw ConfigError(out.string() + ": holds a tuning of another job (changed: " + changed +
+                      "); it resumes only the same job (its budgets, stop.evaluations and polish.evaluations, may "
+                      "change): use another --out, or delete it to start again");
   }
   if (fs::exists(out / "evaluations.csv")) {
     throw ConfigError(out.string() + ": has an evaluations.csv without job.json; use another --out");

@@ -277,13 +277,42 @@ TEST(Tune, FreshSeedsAreFreshForADeterministicSine) {
 // A changed job is refused, naming what changed; a changed budget resumes.
 TEST(Tune, AChangedJobRefusesTheOldDirectory) {
   const fs::path dir = scratch_dir();
-  run_job(kSineJob, dir, {"stop.evaluations=5"});
-  try {
-    run_job(kSineJob, dir, {"stop.evaluations=6"});
-    FAIL() << "resumed into another job's directory";
-  } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), AllOf(HasSubstr("another job"), HasSubstr("job")));
-  }
+  run_job(kSineJob, dir, {"stop.evaluations=5", "robustness.finer_step=false"});
+  const auto refusal = [&](const std::vector<std::string>& sets) -> std::string {
+    try {
+      run_job(kSineJob, dir, sets);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "resumed into another job's directory";
+  };
+  EXPECT_THAT(refusal({"stop.evaluations=5", "robustness.finer_step=false", "objective=speed"}),
+              AllOf(HasSubstr("another job"), HasSubstr("changed: job.objective.terms[0].metric (\"slip_loss_per_m\" -> \"speed\")")));
+  EXPECT_THAT(refusal({"stop.evaluations=5", "robustness.finer_step=false", "base.sim.duration_s=3.5"}),
+              HasSubstr("changed: job.base (line 'duration_s: 4' -> 'duration_s: 3.5')"));
+  EXPECT_THAT(refusal({"stop.evaluations=5"}), HasSubstr("changed: job.robustness.finer_step (false -> true)"));
+}
+
+// A job resumed with a larger budget ends with the tune.json of an uninterrupted run with
+// that budget, computing only the points the log does not hold; the old polish's rows stay
+// in the log unasked.
+TEST(Tune, ALargerBudgetResumesToTheLongerRunsTuneJson) {
+  const fs::path dir = scratch_dir();
+  const std::vector<std::string> sets = {"polish.algorithm=LN_BOBYQA", "polish.evaluations=3", "robustness.finer_step=false"};
+  const auto with = [&](const std::string& budget) {
+    std::vector<std::string> all = sets;
+    all.push_back("stop.evaluations=" + budget);
+    return all;
+  };
+  run_job(kSineJob, dir / "extended", with("5"));
+  const TuneResult extended = run_job(kSineJob, dir / "extended", with("9"));
+  const TuneResult whole = run_job(kSineJob, dir / "whole", with("9"));
+  EXPECT_EQ(extended.summary["stages"][0]["evaluations"], 9);
+  EXPECT_EQ(read_file(dir / "extended" / "tune.json"), read_file(dir / "whole" / "tune.json"));
+  const auto timing = nlohmann::json::parse(read_file(dir / "extended" / "timing.json"));
+  EXPECT_GE(timing["from_log"].get<int>(), 6);  // the start and the first five global points
+  EXPECT_EQ(timing["from_log"].get<int>() + timing["computed"].get<int>(), whole.summary["evaluations"].get<int>());
+  EXPECT_THAT(read_file(dir / "extended" / "job.json"), HasSubstr("\"evaluations\": 9"));
 }
 
 }  // namespace
