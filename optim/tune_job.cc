@@ -50,18 +50,35 @@ void apply_set(YAML::Node root, const std::string& text, const std::string& orig
   path.back()[parts.back()] = value;
 }
 
-// The number at a dotted key of a config, if it holds one.
-std::optional<double> value_at(const Config& config, const std::string& key) {
+// A config's error at a config key of the job's `owner` ("base", "scenarios[0].set"):
+// the key and the keys the problem suggests, as the job names them.
+ConfigError in_job(const ConfigError& e, const std::string& where, const std::string& owner) {
+  std::string problem = e.problem();
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"did you mean '", "did you mean '" + owner + "."},
+                                 {"allowed in ", "allowed in " + owner + "."},
+                                 {"allowed at the top", "allowed in " + owner}}) {
+    if (const auto at = problem.find(from); at != std::string::npos) problem.replace(at, from.size(), to);
+  }
+  return ConfigError(where, owner + "." + e.key(), problem);
+}
+
+// The scalar at a dotted key of a config; undefined if there is none.
+YAML::Node scalar_at(const Config& config, const std::string& key) {
   YAML::Node value = YAML::Load(to_yaml(config));
   for (std::size_t begin = 0;;) {
     const auto dot = key.find('.', begin);
-    if (!value.IsMap()) return std::nullopt;
+    if (!value.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
     value.reset(value[key.substr(begin, dot - begin)]);
     if (dot == std::string::npos) break;
     begin = dot + 1;
   }
+  return value.IsScalar() ? value : YAML::Node(YAML::NodeType::Undefined);
+}
+
+// The number a scalar holds, if it holds one.
+std::optional<double> number_in(const YAML::Node& scalar) {
   double x = 0;
-  const std::string text = value.IsScalar() ? value.Scalar() : "";
+  const std::string text = scalar.IsScalar() ? scalar.Scalar() : "";
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), x);
   if (text.empty() || error != std::errc() || end != text.data() + text.size()) return std::nullopt;
   return x;
@@ -72,9 +89,26 @@ class JobReader : YamlReader {
   JobReader(const std::string& text, std::string origin, std::filesystem::path dir)
       : YamlReader(text, std::move(origin)), dir_(std::move(dir)) {}
 
-  TuneJob read(const std::vector<std::string>& overrides) const;
+  // The job; an error at a key a --set gave (or inside it) names the --set, not a line.
+  TuneJob read(const std::vector<std::string>& overrides) const {
+    try {
+      return read_job(overrides);
+    } catch (const ConfigError& e) {
+      for (const std::string& o : overrides) {
+        const std::string set_key = o.substr(0, o.find('='));
+        const std::string& k = e.key();
+        if (!o.starts_with("base.") && !k.empty() &&
+            (k == set_key || k.starts_with(set_key + ".") || k.starts_with(set_key + "["))) {
+          throw ConfigError(origin() + ", --set " + o, k, e.problem());
+        }
+      }
+      throw;
+    }
+  }
 
  private:
+  TuneJob read_job(const std::vector<std::string>& overrides) const;
+
   double number(const YAML::Node& map, const std::string& name, const std::string& key, double fallback,
                 double min, const std::string& expected) const {
     if (!map[name]) return fallback;
@@ -135,7 +169,7 @@ class JobReader : YamlReader {
         parse_config(base_yaml, base_origin, s.overrides);
       } catch (const ConfigError& e) {
         if (const std::string* line = line_of(lines, e.key())) {
-          throw ConfigError(*line, key + ".set." + e.key(), e.problem());
+          throw in_job(e, *line, key + ".set");
         }
         throw;
       }
@@ -179,11 +213,16 @@ class JobReader : YamlReader {
         fail(at_node, at_key, "'" + p.key + "' = " + value + ": " + (e.key().empty() ? e.what() : e.key() + ": " + e.problem()));
       }
     };
-    // A real-valued key takes 0.5 (an integer, a bool or a choice does not) and holds a
-    // number in the base (a string key takes anything).
+    // A real-valued key holds a number in the base (a choice or a string does not) and
+    // takes 0.5 (an integer or a bool does not).
+    const YAML::Node held = scalar_at(parse_config(base_yaml, base_origin, base_overrides), p.key);
+    const std::optional<double> base_value = number_in(held);
+    const std::string not_real = "a parameter needs a real-valued config key";
+    if (held.IsScalar() && !base_value) {
+      fail(node["key"], key + ".key", "'" + p.key + "' is not numeric (it holds '" + held.Scalar() + "'): " + not_real);
+    }
     probe(node["key"], key + ".key", "0.5");
-    const std::optional<double> base_value = value_at(parse_config(base_yaml, base_origin, base_overrides), p.key);
-    if (!base_value) fail(node["key"], key + ".key", "'" + p.key + "' is not a real-valued config key");
+    if (!base_value) fail(node["key"], key + ".key", "'" + p.key + "' holds no number in the base: " + not_real);
     const std::string bound = "a finite number";
     p.lower = read_number(node["lower"], key + ".lower", bound);
     p.upper = read_number(node["upper"], key + ".upper", bound);
@@ -273,7 +312,7 @@ class JobReader : YamlReader {
   std::filesystem::path dir_;
 };
 
-TuneJob JobReader::read(const std::vector<std::string>& overrides) const {
+TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
   YAML::Node root = load();
   // An empty job is at its first line.
   if (!root.IsMap()) {
@@ -303,7 +342,9 @@ TuneJob JobReader::read(const std::vector<std::string>& overrides) const {
       return parse_config(base_yaml, base_origin, base_overrides);
     } catch (const ConfigError& e) {
       if (e.key().empty() || base_origin != origin()) throw;
-      throw ConfigError(e.where(), "base." + e.key(), e.problem());
+      std::string where = e.where();  // a --set of the base as the user wrote it: base.key=value
+      if (const auto set = where.find(", --set "); set != std::string::npos) where.insert(set + 8, "base.");
+      throw in_job(e, where, "base");
     }
   }();
 

@@ -25,6 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const fs::path kSourceDir = fs::path(__FILE__).parent_path().parent_path();
 const fs::path kSineJob = kSourceDir / "configs/ci/tune_sine.yaml";
@@ -174,9 +175,10 @@ TEST(TuneJob, EachBadJobGetsItsError) {
   };
   const std::vector<Case> cases = {
       {"  - {key: controller.sine.amplitde_N, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key", "amplitde_N"},
-      {"  - {key: controller.type, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key", "controller.type"},
+      {"  - {key: controller.type, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key",
+       "'controller.type' is not numeric (it holds 'sine')"},
       {"  - {key: body.segments, lower: 6, upper: 12}\n", "job.yaml:4", "parameters[0].key", "integer"},
-      {"  - {key: output.dir, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key", "not a real-valued"},
+      {"  - {key: output.dir, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key", "is not numeric"},
       {"  - {key: controller.sine.amplitude_N, lower: 80, upper: 60}\n", "job.yaml:4", "parameters[0].upper", "must be > lower"},
       {"  - {key: controller.sine.offset_N, lower: 0, upper: 10, scale: log}\n", "job.yaml:4", "parameters[0].lower", "log scale"},
       {"  - {key: controller.sine.amplitude_N, lower: 10, upper: 60}\n", "job.yaml:4", "parameters[0].start", "outside"},
@@ -199,7 +201,20 @@ TEST(TuneJob, EachBadJobGetsItsError) {
   EXPECT_THAT(job_error(head + param + "constraints: {shc_screen: {interval_min_s: 0.1, interval_max_s: 1}}\n"),
               HasSubstr("controller.type is sine"));
   EXPECT_THAT(job_error(head + param, {"stop.evaluations=0"}), HasSubstr("stop.evaluations"));
+  // A --set's error names the --set, not the job file's first line.
+  EXPECT_THAT(job_error(head + param, {"stop.evaluations=abc"}),
+              AllOf(HasSubstr("job.yaml, --set stop.evaluations=abc: stop.evaluations"), Not(HasSubstr("job.yaml:1"))));
+  EXPECT_THAT(job_error(head + param, {"robustness={seeds: [1, x]}"}),
+              HasSubstr("job.yaml, --set robustness={seeds: [1, x]}: robustness.seeds"));
   EXPECT_THAT(job_error(head + param, {"base.sim.duration_s=-1"}), HasSubstr("sim.duration_s"));
+  // A misspelt base key's hint keeps the job's prefix.
+  EXPECT_THAT(job_error("base:\n  body: {segmnts: 8}\n" + head + param),
+              AllOf(HasSubstr("job.yaml:2: base.body.segmnts"), HasSubstr("did you mean 'base.body.segments'")));
+  EXPECT_THAT(job_error(head + param, {"base.body.segmnts=8"}),
+              AllOf(HasSubstr("job.yaml, --set base.body.segmnts=8: base.body.segmnts"),
+                    HasSubstr("did you mean 'base.body.segments'")));
+  EXPECT_THAT(job_error(head + param + "scenarios:\n  - name: s\n    set: {body: {segmnts: 8}}\n"),
+              HasSubstr("did you mean 'scenarios[0].set.body.segments'"));
   EXPECT_EQ(job_error(head + param), "no error");
 }
 
