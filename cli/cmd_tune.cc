@@ -94,7 +94,8 @@ Files in --out (default results/tune/<job name>; each complete or absent):
                     sd, runs ok, progress and metrics (mean and sd), wall time, reason, the
                     unit coordinates u.<key> (pandas reads it)
   tune.json         best and start with per-scenario metrics and seed spread, the stages
-                    (algorithm, whether AUGLAG wrapped it, NLopt's result), the robustness
+                    (algorithm, whether AUGLAG wrapped it, NLopt's result), where each
+                    scenario's pipe narrows (narrowings_m, as summary.json has it), the robustness
                     re-evaluation of best and start (fresh seeds, held-out scenarios, 4x finer
                     step), the job and the version; no wall times (see timing.json)
   timing.json       this session's wall time and evaluations per second

@@ -62,8 +62,18 @@ std::vector<ResultRow> reproduce_rows(const fs::path& dir, const json& compariso
   return rows;
 }
 
+// Whether a tuning scenario's pipe has a narrowing, as tune.json says (null if it does not).
+std::optional<bool> narrowing_in(const json& tune, const std::string& scenario) {
+  for (const json& s : tune.value("scenarios", json::array())) {
+    if (s.value("name", "") == scenario && s.contains("narrowings_m")) return !s["narrowings_m"].empty();
+  }
+  return std::nullopt;
+}
+
 // A tune.json point's rows: its mean metrics per scenario (a tuning keeps no run files,
-// so the forces and the positive work are not there: run best_plan.yaml for them).
+// so the forces and the positive work are not there: run best_plan.yaml for them). In a
+// narrowing, a run that succeeded passed it; a failed one counts as not passed (tune.json
+// keeps why only for the point's first failure).
 std::vector<ResultRow> tune_rows(const fs::path& dir, const json& tune) {
   std::vector<ResultRow> rows;
   for (const char* point : {"start", "best"}) {
@@ -79,6 +89,10 @@ std::vector<ResultRow> tune_rows(const fs::path& dir, const json& tune) {
       row.speed_mps = mean("speed");
       row.slip_per_m_J_per_m = mean("slip_loss_per_m");
       row.cot_steady_J_per_kg_m = mean("cot_steady");
+      if (narrowing_in(tune, scenario.value("name", "")).value_or(false)) {
+        row.in_narrowing_pipe = row.runs;
+        row.passed = row.ok_runs;
+      }
       rows.push_back(std::move(row));
     }
   }

@@ -13,6 +13,7 @@
 #include "optim/plan.h"
 #include "optim/runner.h"
 #include "optim/yaml_reader.h"
+#include "wormtune/pipe.h"
 #include "wormtune/config_yaml.h"
 
 namespace wormtune {
@@ -300,6 +301,19 @@ bool budget_only(const std::vector<std::string>& changes) {
   });
 }
 
+// Where each tuning scenario's pipe narrows (summary.json's narrowings_m): what a reader
+// of tune.json needs to know which scenarios have a narrowing to pass.
+json scenario_pipes(const ObjectiveSpec& spec, const Objective& objective) {
+  std::vector<double> start;
+  for (const Parameter& p : spec.parameters) start.push_back(p.start);
+  json list = json::array();
+  for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
+    const Config c = parse_config(spec.base_yaml, spec.origin, objective.scenario_overrides(start, s));
+    list.push_back({{"name", spec.scenarios[s].name}, {"narrowings_m", Pipe(c.pipe).features()}});
+  }
+  return list;
+}
+
 void check_job(const fs::path& out, const json& job) {
   const fs::path file = out / "job.json";
   if (const auto text = read_text(file)) {
@@ -352,6 +366,7 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
                   {"evaluations", session.count()},
                   {"failed", session.failed()},
                   {"stages", stages},
+                  {"scenarios", scenario_pipes(objective.spec(), objective)},
                   {"start", session.first() ? evaluation_json(objective, *session.first()) : json()},
                   {"best", best ? evaluation_json(objective, *best) : json()},
                   {"robustness", nullptr},

@@ -10,6 +10,7 @@
 //   evaluations.csv    one row per evaluation (optim/evaluation_log.h)
 //   tune.json          best and start (parameters, objective, constraints, per-scenario
 //                      metrics with their seed spread), the stages with NLopt's results,
+//                      where each scenario's pipe narrows,
 //                      the robustness re-evaluations of best and start, the job; no wall
 //                      times, so that a
 //                      resumed job's is bit-identical to an uninterrupted one's

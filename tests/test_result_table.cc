@@ -1,4 +1,5 @@
 // The compare table: what each column is, over which runs, and which directories it reads.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -12,6 +13,7 @@ namespace wormtune {
 namespace {
 
 using nlohmann::json;
+using ::testing::HasSubstr;
 using testing_support::scratch_dir;
 
 json summary(const char* status, double distance, double slip, double positive_work, json passed = nullptr) {
@@ -75,15 +77,25 @@ TEST(ResultTable, ReadsATuningAGaitWithItsReplayAndAFitsRunsByControllerAndPipe)
                 {"metrics", {{"speed", {{"mean", 0.12}}}, {"slip_loss_per_m", {{"mean", slip}}},
                              {"cot_steady", {{"mean", nullptr}}}}}};
   };
-  write(dir / "tuned" / "tune.json", {{"start", {{"scenarios", {scenario("narrowing", 6.0)}}}},
-                                      {"best", {{"scenarios", {scenario("narrowing", 0.3)}}}}});
+  // Where each scenario's pipe narrows: whether it has a narrowing to pass.
+  const json pipes = {{{"name", "narrowing"}, {"narrowings_m", {{0.7, 1.016}}}},
+                      {{"name", "straight"}, {"narrowings_m", json::array()}}};
+  write(dir / "tuned" / "tune.json", {{"start", {{"scenarios", {scenario("narrowing", 6.0), scenario("straight", 5.0)}}}},
+                                      {"best", {{"scenarios", {scenario("narrowing", 0.3), scenario("straight", 0.2)}}}},
+                                      {"scenarios", pipes}});
   const auto tuned = read_result_rows(dir / "tuned");
-  ASSERT_EQ(tuned.size(), 2u);
+  ASSERT_EQ(tuned.size(), 4u);
   EXPECT_EQ(tuned[0].name, "tuned start, narrowing");
-  EXPECT_EQ(tuned[1].name, "tuned best, narrowing");
-  EXPECT_DOUBLE_EQ(*tuned[1].slip_per_m_J_per_m, 0.3);
-  EXPECT_EQ(tuned[1].ok_runs, 4u);
-  EXPECT_FALSE(tuned[1].cot_steady_J_per_kg_m);
+  EXPECT_EQ(tuned[2].name, "tuned best, narrowing");
+  EXPECT_DOUBLE_EQ(*tuned[2].slip_per_m_J_per_m, 0.3);
+  EXPECT_EQ(tuned[2].ok_runs, 4u);
+  EXPECT_FALSE(tuned[2].cot_steady_J_per_kg_m);
+  // The four successes passed the narrowing, the failure counts as not passed; the
+  // straight pipe has none to pass.
+  EXPECT_EQ(tuned[2].in_narrowing_pipe, 5u);
+  EXPECT_EQ(tuned[2].passed, 4u);
+  EXPECT_FALSE(tuned[3].in_narrowing_pipe);
+  EXPECT_THAT(result_table_markdown(tuned), HasSubstr("| 4 of 5 |"));
 
   write(dir / "gait" / "gait.json", {{"ipopt", {{"status", "Solve_Succeeded"}}}, {"speed_mps", 0.17},
                                      {"slip_loss_per_m_J", 0.0}, {"actuator_positive_work_per_m_J", 56.9},

@@ -287,6 +287,10 @@ TEST(Tune, FreshSeedsAreFreshForADeterministicSine) {
   ASSERT_TRUE(tuned["value"].is_number() && fresh["value"].is_number());
   EXPECT_NE(tuned["value"].get<double>(), fresh["value"].get<double>());
   EXPECT_EQ(r.summary["robustness"]["fresh_seeds"]["first_offset_index"], 2);
+  // Where each scenario's pipe narrows: the straight one nowhere, the other at 0.25-0.40 m.
+  EXPECT_TRUE(r.summary["scenarios"][0]["narrowings_m"].empty());
+  ASSERT_EQ(r.summary["scenarios"][1]["narrowings_m"].size(), 1u);
+  EXPECT_NEAR(r.summary["scenarios"][1]["narrowings_m"][0][0].get<double>(), 0.25, 1e-9);
 }
 
 // A changed job is refused, naming what changed; a changed budget resumes.
