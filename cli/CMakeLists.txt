@@ -309,7 +309,7 @@ endif()
 # directory, and an interrupted (SIGTERM) and a killed (SIGKILL) job resuming to the same
 # tune.json.
 add_cli_test(tune_help ARGS tune --help EXIT 0
-             STDOUT "parameters:" "slip_loss_per_m" "GN_MLSL_LDS" "AUGLAG" "evaluations\\.csv" "130")
+             STDOUT "parameters:" "slip_loss_per_m" "actuator_positive_work_per_m" "GN_MLSL_LDS" "AUGLAG" "evaluations\\.csv" "130")
 add_cli_test(tune_ci ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --quiet --out @WORK_DIR@/out
              --set stop.evaluations=10 EXIT 0
              STDOUT "finished after 11 evaluations" "GN_DIRECT_L inside AUGLAG" "best: ")

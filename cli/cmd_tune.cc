@@ -65,8 +65,7 @@ bounds are errors naming the file, line and key, before anything runs):
 Metrics (per run; a scenario's value is the mean over its seeds, with their sd):
 )";
   for (std::size_t m = 0; m < kMetricCount; ++m) {
-    s << "  " << std::left << std::setw(20) << to_string(static_cast<Metric>(m)) << describe(static_cast<Metric>(m))
-      << "\n";
+    s << "  " << to_string(static_cast<Metric>(m)) << "\n      " << describe(static_cast<Metric>(m)) << "\n";
   }
   s << R"(The objective is minimised: the weighted sum of the terms per run, averaged over the seeds,
 then the mean (or the worst) over the scenarios. A run fails if its status is not ok, it

@@ -47,6 +47,16 @@ std::vector<std::string> split(const std::string& line) {
   return cells;
 }
 
+// "column 23 is 'x', this job's is 'y'": where a log's header departs from the job's.
+std::string first_difference(const std::vector<std::string>& found, const std::vector<std::string>& wanted) {
+  for (std::size_t i = 0; i < std::max(found.size(), wanted.size()); ++i) {
+    const std::string f = i < found.size() ? "'" + found[i] + "'" : "missing";
+    const std::string w = i < wanted.size() ? "'" + wanted[i] + "'" : "none";
+    if (f != w) return "column " + std::to_string(i + 1) + " is " + f + ", this job's is " + w;
+  }
+  return "the same columns";
+}
+
 struct BadRow {};
 
 double to_double(const std::string& text) {
@@ -151,7 +161,9 @@ EvaluationLog::EvaluationLog(const std::filesystem::path& file, const Objective&
   if (const auto text = read_text(file); text && !text->empty()) {
     const auto end_of_header = text->find('\n');
     if (end_of_header == std::string::npos || text->substr(0, end_of_header) != header()) {
-      throw ConfigError(file.string() + ": its columns are not this job's; use another --out");
+      throw ConfigError(file.string() + ": its columns are not this job's (" +
+                        first_difference(split(text->substr(0, end_of_header)), split(header())) +
+                        "; another job's, or one written by a wormtune with other columns); use another --out");
     }
     good = end_of_header + 1;
     for (std::size_t begin = good; begin < text->size();) {

@@ -35,7 +35,9 @@ constexpr MetricInfo kMetrics[kMetricCount] = {
     {Metric::cot_max, "cot_max", "largest cost of transport over 1 s windows, J/(kg m) (cot_max_J_per_kg_m)"},
     {Metric::speed, "speed", "mean COM speed after the ramp, m/s (speed_mps); maximised: it enters as -speed"},
     {Metric::actuator_work_per_m, "actuator_work_per_m",
-     "actuator work per metre of COM travel, J/m (actuator_work_J / distance_m)"},
+     "net actuator work per metre of COM travel, J/m (actuator_work_J / distance_m: positive minus negative)"},
+    {Metric::actuator_positive_work_per_m, "actuator_positive_work_per_m",
+     "positive actuator work per metre of COM travel, J/m (actuator_positive_work_J / distance_m; as compare and gait report it)"},
 };
 
 
@@ -44,7 +46,7 @@ std::vector<std::optional<double>> metrics_of(const json& s) {
   const auto distance = json_number(s, "distance_m");
   const auto per_m = [&](const char* key) { return per_metre(json_number(s, key), distance); };
   return {per_m("slip_loss_J"), json_number(s, "cot_steady_J_per_kg_m"), json_number(s, "cot_max_J_per_kg_m"),
-          json_number(s, "speed_mps"), per_m("actuator_work_J")};
+          json_number(s, "speed_mps"), per_m("actuator_work_J"), per_m("actuator_positive_work_J")};
 }
 
 // Why a run does not count as a success, or "" if it does.

@@ -31,8 +31,10 @@ namespace wormtune {
 
 constexpr double kFailurePenalty = 1e6;
 
-enum class Metric { slip_loss_per_m, cot_steady, cot_max, speed, actuator_work_per_m };
-constexpr std::size_t kMetricCount = 5;
+// actuator_work_per_m is the net work (positive minus negative); compare and gait report
+// the positive work, actuator_positive_work_per_m.
+enum class Metric { slip_loss_per_m, cot_steady, cot_max, speed, actuator_work_per_m, actuator_positive_work_per_m };
+constexpr std::size_t kMetricCount = 6;
 // Its name in jobs, CSV columns and tune.json: "slip_loss_per_m", ...
 const char* to_string(Metric m);
 std::optional<Metric> metric_from_string(const std::string& name);

@@ -71,7 +71,7 @@ std::optional<bool> narrowing_in(const json& tune, const std::string& scenario) 
 }
 
 // A tune.json point's rows: its mean metrics per scenario (a tuning keeps no run files,
-// so the forces and the positive work are not there: run best_plan.yaml for them). In a
+// so the forces are not there: run best_plan.yaml for them). In a
 // narrowing, a run that succeeded passed it; a failed one counts as not passed (tune.json
 // keeps why only for the point's first failure).
 std::vector<ResultRow> tune_rows(const fs::path& dir, const json& tune) {
@@ -89,6 +89,7 @@ std::vector<ResultRow> tune_rows(const fs::path& dir, const json& tune) {
       row.speed_mps = mean("speed");
       row.slip_per_m_J_per_m = mean("slip_loss_per_m");
       row.cot_steady_J_per_kg_m = mean("cot_steady");
+      row.positive_work_per_m_J_per_m = mean("actuator_positive_work_per_m");  // absent from older tune.json
       if (narrowing_in(tune, scenario.value("name", "")).value_or(false)) {
         row.in_narrowing_pipe = row.runs;
         row.passed = row.ok_runs;

@@ -75,7 +75,7 @@ TEST(ResultTable, ReadsATuningAGaitWithItsReplayAndAFitsRunsByControllerAndPipe)
   const auto scenario = [](const char* name, double slip) {
     return json{{"name", name}, {"runs", 5}, {"ok", 4},
                 {"metrics", {{"speed", {{"mean", 0.12}}}, {"slip_loss_per_m", {{"mean", slip}}},
-                             {"cot_steady", {{"mean", nullptr}}}}}};
+                             {"cot_steady", {{"mean", nullptr}}}, {"actuator_positive_work_per_m", {{"mean", 40.5}}}}}};
   };
   // Where each scenario's pipe narrows: whether it has a narrowing to pass.
   const json pipes = {{{"name", "narrowing"}, {"narrowings_m", {{0.7, 1.016}}}},
@@ -90,6 +90,7 @@ TEST(ResultTable, ReadsATuningAGaitWithItsReplayAndAFitsRunsByControllerAndPipe)
   EXPECT_DOUBLE_EQ(*tuned[2].slip_per_m_J_per_m, 0.3);
   EXPECT_EQ(tuned[2].ok_runs, 4u);
   EXPECT_FALSE(tuned[2].cot_steady_J_per_kg_m);
+  EXPECT_DOUBLE_EQ(*tuned[2].positive_work_per_m_J_per_m, 40.5);
   // The four successes passed the narrowing, the failure counts as not passed; the
   // straight pipe has none to pass.
   EXPECT_EQ(tuned[2].in_narrowing_pipe, 5u);

@@ -11,9 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "io/results.h"
 #include "optim/nlopt_adapter.h"
 #include "optim/objective.h"
 #include "optim/parameters.h"
+#include "optim/runner.h"
 #include "optim/tune.h"
 #include "optim/tune_job.h"
 #include "scratch_files.h"
@@ -146,6 +148,28 @@ TEST(Objective, OffsetBaseContinuesTheStartOffsets) {
   EXPECT_NEAR(v_all, (v_first + v_rest) / 2, 1e-12 * std::abs(v_all));
   EXPECT_NE(v_rest, v_first);                // other offsets, other runs
   EXPECT_EQ(value(rest_at_zero), v_first);   // the old offsets: the tuning's own runs again
+}
+
+// actuator_positive_work_per_m is summary.json's positive work (what compare and gait
+// report) per metre of travel; actuator_work_per_m stays the net work, smaller by the
+// negative work the actuators do.
+TEST(Objective, PositiveWorkPerMetreIsTheSummarysPositiveWorkOverTheDistance) {
+  ObjectiveSpec spec = sine_spec({});
+  spec.terms = {{Metric::actuator_positive_work_per_m, 1.0}};
+  Objective o(spec);
+  const std::vector<double> u = {0.5, 0.5};
+  const Evaluation& e = o.evaluate(u);
+  ASSERT_EQ(e.status, "ok") << e.reason;
+  const RunSpec run{.name = "s", .title = "s", .config = parse_config(spec.base_yaml, spec.origin, o.scenario_overrides(e.values, 0))};
+  const auto outcomes = run_all({run}, {.jobs = 1, .write_files = false, .progress = {}, .simulate = {}});
+  const auto& summary = outcomes[0].summary;
+  const double expected = summary["actuator_positive_work_J"].get<double>() / summary["distance_m"].get<double>();
+  const auto& metrics = e.scenarios[0].metrics;
+  EXPECT_EQ(e.objective, expected);
+  EXPECT_EQ(*metrics[static_cast<std::size_t>(Metric::actuator_positive_work_per_m)].mean, expected);
+  const double net = *metrics[static_cast<std::size_t>(Metric::actuator_work_per_m)].mean;
+  EXPECT_EQ(net, summary["actuator_work_J"].get<double>() / summary["distance_m"].get<double>());
+  EXPECT_LT(net, expected);
 }
 
 TEST(Objective, ScreenRejectsANetworkWithoutItsDwellBeforeSimulating) {
@@ -310,6 +334,26 @@ TEST(Tune, AChangedJobRefusesTheOldDirectory) {
   EXPECT_THAT(refusal({"stop.evaluations=5", "robustness.finer_step=false", "base.sim.duration_s=3.5"}),
               HasSubstr("changed: job.base (line 'duration_s: 4' -> 'duration_s: 3.5')"));
   EXPECT_THAT(refusal({"stop.evaluations=5"}), HasSubstr("changed: job.robustness.finer_step (false -> true)"));
+}
+
+// A log whose columns are not the job's (another job's, or another wormtune's) is refused,
+// naming the first column that differs.
+TEST(Tune, ALogWithOtherColumnsIsRefusedNamingTheColumn) {
+  const fs::path dir = scratch_dir();
+  const std::vector<std::string> sets = {"stop.evaluations=2", "robustness.finer_step=false"};
+  run_job(kSineJob, dir, sets);
+  std::string log = read_file(dir / "evaluations.csv");
+  const std::string column = ",narrowing.actuator_positive_work_per_m,";
+  ASSERT_NE(log.find(column), std::string::npos);
+  log.replace(log.find(column), column.size(), ",narrowing.work,");
+  write_atomic(dir / "evaluations.csv", log);
+  try {
+    run_job(kSineJob, dir, sets);
+    FAIL() << "resumed from a log with other columns";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("its columns are not this job's"),
+                                HasSubstr("is 'narrowing.work', this job's is 'narrowing.actuator_positive_work_per_m'")));
+  }
 }
 
 // A job resumed with a larger budget ends with the tune.json of an uninterrupted run with
