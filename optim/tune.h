@@ -6,7 +6,8 @@
 // again and the log answers them, so the final tune.json is the same to the bit.
 //
 // Files in the output directory (each written atomically, or appended and flushed):
-//   job.json           the resolved job; a directory holding another job's is refused
+//   job.json           the resolved job; a directory holding another job's is refused,
+//                      naming what changed, unless only the budgets did (see check_job)
 //   evaluations.csv    one row per evaluation (optim/evaluation_log.h)
 //   tune.json          best and start (parameters, objective, constraints, per-scenario
 //                      metrics with their seed spread), the stages with NLopt's results,
