@@ -219,6 +219,17 @@ add_cli_test(gait_min_work_without_speed CONFIG_YAML "objective: min_positive_wo
 add_cli_test(gait_small ARGS gait ${CMAKE_SOURCE_DIR}/configs/ci/gait_small.yaml --out @WORK_DIR@/out --no-plots
              EXIT 0 STDOUT "Solve_Succeeded" "stride 0\\.045[0-9] m \\(bound 0\\.0450\\)" "replay ok")
 set_tests_properties(cli_gait_small PROPERTIES FIXTURES_SETUP gait_small)
+# Its replay is a playback run: 'wormtune simulate replay/config.resolved.yaml' redoes it bit
+# for bit (summary.json, series.csv), from the table and start state written beside it.
+add_test(NAME cli_gait_replay_reruns
+         COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune>
+                 -DRUN_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_small/out/replay
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_replay_rerun
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_run.cmake)
+set_tests_properties(cli_gait_replay_reruns PROPERTIES FIXTURES_REQUIRED gait_small)
+add_cli_test(simulate_playback_without_table CONFIG_YAML "controller:\n  type: playback\n  playback: {file: absent.csv}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:3: controller\\.playback\\.file: cannot read '.*absent\\.csv': no such file")
 add_cli_test(gait_ipopt_failure
              CONFIG_YAML "model: {body: {segments: 6}}\nschedule: {per_wave: 3}\nknots: 20\nipopt: {max_iterations: 2}"
              ARGS gait @CONFIG@ --out @WORK_DIR@/out --no-plots EXIT 3

@@ -33,7 +33,8 @@ Files in results/<name>/ (or --out; each one complete or absent):
   gait.csv    one period on the replay's control grid: lengths, node positions, actuator,
               normal and friction forces and contact flags per segment
   replay/     the replay as 'wormtune simulate' writes a run (summary.json, series.csv,
-              config.resolved.yaml: controller.type playback, which simulate cannot rerun)
+              config.resolved.yaml of controller.type playback with its force table and
+              start state: 'wormtune simulate replay/config.resolved.yaml' replays it again)
   plots/      lengths and forces over one period, the contact schedule (and for a sweep
               pareto.png), by /usr/bin/python3 scripts/plot_gait.py DIR
   For a sweep: one such directory per speed (v0.100/ ...) and pareto.json.

@@ -31,6 +31,19 @@ sim.duration_s or until the worm leaves the pipe (sim.stop_at_pipe_end: the head
 far end, or the whole body backward out of its entrance); prints progress, then a short
 summary.
 
+Controllers (controller.type): sine (A, eq. 6), shc (B), shc_feedback (C), and playback:
+a periodic table of actuator forces played open loop, as 'wormtune gait' replays its gaits:
+  controller: {type: playback, playback: {file: forces.csv, period_s: 1.05,
+                                          start_file: start.csv}}
+  file        CSV with the header t_s,F1_N,...,Fn_N (n = body.segments) and one row per
+              sample of one period, row r at t = r period_s / rows; linearly interpolated,
+              repeated every period_s
+  start_file  optional CSV of one row, the body's state at t = 0 (instead of rest): header
+              x0_m..xn_m,v0_mps..vn_mps,mode1..moden,anchor1_m..anchorn_m,N1_N..Nn_N,
+              T1_N..Tn_N (mode as in series.csv)
+  Relative paths are relative to the config file's directory (to the current directory
+  in a --set); a bad file is an error naming its line.
+
 Files written to the output directory (each one complete or absent):
   summary.json          the metrics (speeds, energies, cost of transport, forces, solver
                         statistics) and the run's status; written last, also on failure
@@ -41,6 +54,8 @@ Files written to the output directory (each one complete or absent):
                         3 sliding backward, 4 sliding forward) and per-wall N, T, force F
   config.resolved.yaml  every parameter with its value: 'wormtune simulate' on it redoes
                         the run bit for bit
+  playback_forces.csv,  a playback's table and start state, which config.resolved.yaml
+  playback_start.csv    names (copies: the directory reruns wherever it is moved)
   controller_trace.csv  the controller's internal signals per tick (SHC controllers)
 
 Exit codes:

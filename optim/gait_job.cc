@@ -17,6 +17,7 @@
 #include "optim/gait_solution.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
+#include "wormtune/simulate.h"
 
 namespace wormtune {
 
@@ -297,11 +298,10 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const std::vector<do
   const ContactSchedule& cs = spec.schedule;
   const double bound = (cs.per_wave - cs.anchors - 1) * (spec.length_max_m - problem.lc());
 
-  Config replay_config = job.model;
-  replay_config.output.dir = (dir / "replay").string();
-  const Run run = replay_gait(problem, grid, replay_config, job.replay_periods);
-  Config written = replay_config;
-  written.controller.type = "playback";
+  Config base = job.model;
+  base.output.dir = (dir / "replay").string();
+  const Config written = replay_config(problem, grid, base, job.replay_periods);
+  const Run run = simulate(written);
   const Summary summary = summarize(model, written, run);
   write_results(dir / "replay", written, run, summary);
   const std::vector<double> speeds = speed_per_period(run, period);

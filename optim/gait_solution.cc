@@ -5,7 +5,7 @@
 
 #include <Eigen/Dense>
 
-#include "wormtune/playback_controller.h"
+#include "wormtune/playback_table.h"
 #include "wormtune/simulate.h"
 
 namespace wormtune {
@@ -144,20 +144,21 @@ BodyState state_at(const GaitProblem& p, const GaitSample& s) {
   return b;
 }
 
-Run replay_gait(const GaitProblem& p, const std::vector<GaitSample>& samples, Config config, int periods) {
-  std::vector<std::vector<double>> table;
-  for (const GaitSample& s : samples) table.push_back(s.F);
-  const double period = samples.size() * (samples.size() > 1 ? samples[1].t - samples[0].t : 0.0);
-  PlaybackController controller(period, table);
+Config replay_config(const GaitProblem& p, const std::vector<GaitSample>& samples, Config config, int periods) {
+  PlaybackConfig& playback = config.controller.playback;
+  playback.forces.clear();
+  for (const GaitSample& s : samples) playback.forces.push_back(s.F);
+  playback.period_s = samples.size() * (samples.size() > 1 ? samples[1].t - samples[0].t : 0.0);
+  playback.start = playback_start_values(state_at(p, samples.front()));
   config.controller.type = "playback";
-  config.controller.sine.ramp_s = period;  // the metrics' "post-ramp" ticks: after the first period
-  config.sim.duration_s = periods * period;
+  config.controller.sine.ramp_s = playback.period_s;  // the metrics' "post-ramp" ticks: after the first period
+  config.sim.duration_s = periods * playback.period_s;
   config.sim.stop_at_pipe_end = false;
-  const Model model(config);
-  const BodyState start = state_at(p, samples.front());
-  SimulateOptions options;
-  options.initial_state = &start;
-  return simulate(model, config, controller, options);
+  return config;
+}
+
+Run replay_gait(const GaitProblem& p, const std::vector<GaitSample>& samples, Config config, int periods) {
+  return simulate(replay_config(p, samples, std::move(config), periods));
 }
 
 double replay_deviation_m(const GaitProblem& p, const std::vector<double>& z, const Run& run) {

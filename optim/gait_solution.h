@@ -45,9 +45,13 @@ GaitChecks check_gait(const GaitProblem& p, const std::vector<double>& z, const 
 // The body's state at sample s: on the trajectory, anchors sticking where they are.
 BodyState state_at(const GaitProblem& p, const GaitSample& s);
 
-// The replay: the sampled actuator forces played back open loop (PlaybackController) from
-// the trajectory's state at t = 0, for `periods` periods, in the full contact model of
-// `config` (its body must be the problem's). The config's time step and contact rules apply.
+// The replay's config: `config` (its body must be the problem's; its time step and contact
+// rules apply) with controller.type playback, the sampled actuator forces as its table,
+// the trajectory's state at t = 0 as its start, and `periods` periods to run. It is what
+// replay/config.resolved.yaml holds: 'wormtune simulate' on it replays the gait again.
+Config replay_config(const GaitProblem& p, const std::vector<GaitSample>& samples, Config config, int periods);
+
+// The replay: simulate(replay_config(...)), the forces open loop in the full contact model.
 Run replay_gait(const GaitProblem& p, const std::vector<GaitSample>& samples, Config config, int periods);
 
 // Largest distance of a replayed node from the optimised trajectory over the first period.

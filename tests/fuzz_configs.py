@@ -191,7 +191,9 @@ HUGE = [1e308, -1e308, 1.7976931348623157e308, 1e20, -1e20, 1e9, 1e16, 2**63, 2*
 TINY = [5e-324, 1e-308, -1e-308, 1e-300, 1e-15, 1e-9, 0, 0.0, -0.0]
 STRINGS = ["abc", "", "1e3x", "0x10", "yes", "~", "12 N", "nan", "inf", "ünïcode", "a" * 300, "-"]
 LISTS = [[], [1], [1, 2], [[0, 0.03], [1, 0.03]], ["x"], [{"start_m": 0.5}], [[]]]
-MAPS = [{}, {"a": 1}, {"start_m": 0.5, "length_m": 0.2, "min_radius_m": 0.03}, {"type": "sine"}]
+# The last is a playback controller whose table is not beside the mutant: a named exit 2.
+MAPS = [{}, {"a": 1}, {"start_m": 0.5, "length_m": 0.2, "min_radius_m": 0.03}, {"type": "sine"},
+        {"type": "playback", "playback": {"file": "forces.csv", "period_s": 1}}]
 
 
 def is_number(x):

@@ -51,6 +51,7 @@ bool same(const Config& a, const Config& b) {
         std::tie(ctrl.progress.R_N, ctrl.progress.c1, ctrl.progress.c2, ctrl.progress.fbar,
                  ctrl.progress.fbar_scale, ctrl.progress.jacobian_ratio),
         std::tie(ctrl.feedback.kappa, ctrl.feedback.p),
+        std::tie(ctrl.playback.file, ctrl.playback.period_s, ctrl.playback.start_file),
         std::tie(sim.duration_s, sim.dt_max_s, sim.dt_min_s, sim.control_dt_s, sim.event_dt_s,
                  sim.stop_at_pipe_end),
         std::tie(out.dir, out.every_s));
@@ -79,6 +80,7 @@ Config everything_changed() {
   ctrl.limits = {40.0, -60.0, 8.0, 4.0};
   ctrl.progress = {90.0, 0.5, 0.3, "cycle", 1.5, true};
   ctrl.feedback = {1e-5, 2.0};
+  ctrl.playback.period_s = 0.7;  // its files are read for controller.type playback only
   c.sim = {10.0, 5e-4, 1e-8, 2e-3, 1e-4, false};
   c.output = {"results/it's: a \"path\"", 0.02};
   return c;

@@ -13,9 +13,11 @@
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
+#include <tuple>
 #include <vector>
 
 #include "wormtune/config_yaml.h"
+#include "wormtune/playback_table.h"
 
 namespace wormtune {
 namespace fs = std::filesystem;
@@ -270,6 +272,21 @@ void write_results(const fs::path& dir, const Config& config, const Run& run,
   fs::remove(dir / "summary.json");
   Config resolved = config;
   resolved.output.dir = dir.string();
+  // A playback's table and start state go beside the config, which names them there: the
+  // directory reruns wherever it is moved.
+  PlaybackConfig& playback = resolved.controller.playback;
+  const bool playing = resolved.controller.type == "playback";
+  const bool starts = playing && !playback.start.empty();
+  for (const auto& [name, file, written, csv] :
+       {std::tuple{"playback_forces.csv", &playback.file, playing, playing ? playback_forces_csv(playback) : ""},
+        {"playback_start.csv", &playback.start_file, starts, playback_start_csv(playback)}}) {
+    if (written) {
+      write_atomic(dir / name, csv);
+      *file = name;
+    } else {
+      fs::remove(dir / name);  // a stale one from an earlier run
+    }
+  }
   write_atomic(dir / "config.resolved.yaml", to_yaml(resolved));
   write_atomic(dir / "series.csv", series_csv(run));
   if (run.controller_trace.empty()) {

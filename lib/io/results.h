@@ -51,8 +51,10 @@ std::string series_csv(const Run& run);
 std::string controller_trace_csv(const Run& run);
 
 // Writes summary.json, series.csv, config.resolved.yaml and, if the controller traced
-// anything, controller_trace.csv into `dir`. The resolved config names `dir` as its
-// output.dir, so `wormtune simulate dir/config.resolved.yaml` redoes the same run there.
+// anything, controller_trace.csv into `dir`; for controller.type playback also its force
+// table and start state (playback_forces.csv, playback_start.csv), which the resolved config
+// names. The resolved config names `dir` as its output.dir, so `wormtune simulate
+// dir/config.resolved.yaml` redoes the same run there.
 void write_results(const std::filesystem::path& dir, const Config& config, const Run& run,
                    const Summary& summary);
 

@@ -103,14 +103,26 @@ struct FeedbackConfig {                // controller C, eq. 16: eta = eps + kapp
   double p = 1.5;
 };
 
+// Open-loop playback of a periodic force table (the replays of `wormtune gait`). The files
+// are CSV (playback_table.h); a relative path is relative to the config file's directory.
+// Loading a config reads them into `forces` and `start` and keeps their paths absolute.
+struct PlaybackConfig {
+  std::string file;                    // the force table: t_s, F1_N..Fn_N over one period
+  double period_s = 1.0;               // the table's period: row r is the force at r period_s / rows
+  std::string start_file;              // the body's state at t = 0; "": at rest, as body.* place it
+  std::vector<std::vector<double>> forces;  // from `file`: n forces per row, interpolated linearly
+  std::vector<double> start;           // from `start_file`: x[n+1], v[n+1], mode[n], anchor[n], N[n], T[n]
+};
+
 struct ControllerConfig {
-  std::string type = "sine";           // "sine" (A), "shc" (B), "shc_feedback" (C)
+  std::string type = "sine";           // "sine" (A), "shc" (B), "shc_feedback" (C), "playback"
   SineConfig sine;
   ShcConfig shc;
   AnchorConfig anchor;
   ForceLimitConfig limits;
   ProgressConfig progress;
   FeedbackConfig feedback;
+  PlaybackConfig playback;
 };
 
 struct SimConfig {

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "wormtune/pipe.h"
+#include "wormtune/playback_table.h"
 #include "wormtune/segment.h"
 
 namespace wormtune {
@@ -76,7 +77,7 @@ struct Choices {
 
 constexpr std::array<std::string_view, 2> pipe_presets{"straight", "paper_narrowing"};
 constexpr std::array<std::string_view, 2> contact_rules{"paper", "complementarity"};
-constexpr std::array<std::string_view, 3> controller_types{"sine", "shc", "shc_feedback"};
+constexpr std::array<std::string_view, 4> controller_types{"sine", "shc", "shc_feedback", "playback"};
 constexpr std::array<std::string_view, 2> fbar_kinds{"dwell", "cycle"};
 constexpr Choices any_text{};
 
@@ -151,6 +152,9 @@ void visit_fields(C& c, V& v) {
   v("controller.progress.jacobian_ratio", ctrl.progress.jacobian_ratio);
   v("controller.feedback.kappa", ctrl.feedback.kappa, feedback_gain);
   v("controller.feedback.p", ctrl.feedback.p, feedback_power);
+  v("controller.playback.file", ctrl.playback.file);  // checked as it is read (read_playback_files)
+  v("controller.playback.period_s", ctrl.playback.period_s, positive);
+  v("controller.playback.start_file", ctrl.playback.start_file);
 
   auto& sim = c.sim;
   v("sim.duration_s", sim.duration_s, positive);
@@ -886,10 +890,65 @@ void check_relations(const Config& c, const Where& where) {
   }
 }
 
+// Reads controller.playback's files into the config. A path from the file is relative to its
+// directory `dir`, one from a --set to the current directory; both are kept absolute, so
+// that to_yaml's text finds them from anywhere.
+void read_playback_files(PlaybackConfig& p, const std::filesystem::path& dir, const Locations& where) {
+  const auto resolve = [&](std::string& file, const std::string& key) {
+    std::filesystem::path path = file;
+    if (path.is_relative() && where(key).find(kSetMarker) == std::string::npos) path = dir / path;
+    file = std::filesystem::absolute(path).lexically_normal().string();
+    return std::filesystem::path(file);
+  };
+  const std::string table = "controller.playback.file", start = "controller.playback.start_file";
+  if (!p.file.empty()) p.forces = read_playback_forces(resolve(p.file, table), p.period_s, kMaxForce_N, where(table), table);
+  if (!p.start_file.empty()) p.start = read_playback_start(resolve(p.start_file, start), where(start), start);
+}
+
+// A playback's table and start state against the body (once the body's keys are valid).
+void check_playback(const Config& c, const Where& where) {
+  const PlaybackConfig& p = c.controller.playback;
+  const BodyConfig& b = c.body;
+  const auto complain = [&](const std::string& key, const std::string& what) { fail(where(key), key, what); };
+  if (c.controller.type != "playback") {
+    for (const auto& [key, file] : {std::pair{"controller.playback.file", p.file}, {"controller.playback.start_file", p.start_file}}) {
+      if (!file.empty()) complain(key, "is read by controller.type playback only, not " + c.controller.type);
+    }
+    return;
+  }
+  if (p.forces.empty()) complain("controller.playback.file", "must name a force table (CSV) for controller.type playback");
+  if (const std::size_t columns = p.forces.front().size(); columns != static_cast<std::size_t>(b.segments)) {
+    complain("controller.playback.file", "holds " + std::to_string(columns) + " force columns, but body.segments = " +
+                                             std::to_string(b.segments) + " (" + p.file + ")");
+  }
+  if (p.start.empty()) return;
+  const std::size_t n = (p.start.size() - 2) / 6;
+  if (n != static_cast<std::size_t>(b.segments)) {
+    complain("controller.playback.start_file", "is the state of " + std::to_string(n) + " segments, but body.segments = " +
+                                                   std::to_string(b.segments) + " (" + p.start_file + ")");
+  }
+  // Every segment between 0 and 2 l0, and not into the wall (an anchor touches it: gap 0 to round-off).
+  const SegmentLaw law{b.link_length_m, b.spring_K_N};
+  const Pipe pipe(c.pipe);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double l = p.start[k + 1] - p.start[k], xbar = 0.5 * (p.start[k] + p.start[k + 1]);
+    if (!(l > 0 && l < 2 * b.link_length_m)) {
+      complain("controller.playback.start_file", "gives segment " + std::to_string(k + 1) + " the length " +
+                                                     format_number(l) + " m, outside (0, 2 body.link_length_m) (" +
+                                                     p.start_file + ")");
+    }
+    if (law.height(l) > 2.0 * pipe.radius(xbar) * (1.0 + 1e-6)) {
+      complain("controller.playback.start_file", "puts segment " + std::to_string(k + 1) + " inside the pipe wall at x = " +
+                                                     format_number(xbar) + " m (" + p.start_file + ")");
+    }
+  }
+}
+
 void validate_at(const Config& config, const Where& where) {
   const Checker check(where, "");
   visit_fields(config, check);
   check_relations(config, where);
+  check_playback(config, where);
 }
 
 }  // namespace
@@ -950,6 +1009,7 @@ Config parse_config(const std::string& yaml, const std::string& origin,
        refinement_off_in_file)) {
     config.sim.event_dt_s = config.sim.dt_max_s;
   }
+  read_playback_files(config.controller.playback, std::filesystem::path(origin).parent_path(), locations);
   validate_at(config, std::cref(locations));
   return config;
 }

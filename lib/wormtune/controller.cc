@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "wormtune/playback_controller.h"
 #include "wormtune/shc_controller.h"
 #include "wormtune/sine_controller.h"
 
@@ -12,7 +13,8 @@ std::unique_ptr<Controller> make_controller(const Config& config) {
   if (c.type == "sine") return std::make_unique<SineController>(c.sine, config.body.segments);
   if (c.type == "shc") return std::make_unique<ShcController>(config, NoiseFeedback::none);
   if (c.type == "shc_feedback") return std::make_unique<ShcController>(config, NoiseFeedback::normal_force);
-  throw std::invalid_argument("controller.type '" + c.type + "' is not one of sine, shc, shc_feedback");
+  if (c.type == "playback") return std::make_unique<PlaybackController>(c.playback.period_s, c.playback.forces);
+  throw std::invalid_argument("controller.type '" + c.type + "' is not one of sine, shc, shc_feedback, playback");
 }
 
 }  // namespace wormtune

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "wormtune/playback_table.h"
 #include "wormtune/segment.h"
 #include "wormtune/stepper.h"
 
@@ -305,6 +306,13 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
 Run simulate(const Config& config, const SimulateOptions& options) {
   Model model(config);
   auto controller = make_controller(config);
+  const PlaybackConfig& playback = config.controller.playback;
+  if (config.controller.type == "playback" && !playback.start.empty() && options.initial_state == nullptr) {
+    const BodyState start = playback_start_state(playback);
+    SimulateOptions from_start = options;
+    from_start.initial_state = &start;
+    return simulate(model, config, *controller, from_start);
+  }
   return simulate(model, config, *controller, options);
 }
 

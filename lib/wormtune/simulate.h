@@ -36,6 +36,8 @@ long sample_every_ticks(const Config& config);
 
 Run simulate(const Model& model, const Config& config, Controller& controller,
              const SimulateOptions& options = {});
+// The controller config.controller.type names; a playback with a start state starts there
+// (unless options.initial_state says otherwise).
 Run simulate(const Config& config, const SimulateOptions& options = {});
 
 }  // namespace wormtune

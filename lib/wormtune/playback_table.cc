@@ -1,0 +1,222 @@
+#include "wormtune/playback_table.h"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "wormtune/config_yaml.h"
+
+namespace wormtune {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::size_t begin = 0;
+  for (auto comma = line.find(','); comma != std::string::npos; comma = line.find(',', begin)) {
+    cells.push_back(line.substr(begin, comma - begin));
+    begin = comma + 1;
+  }
+  cells.push_back(line.substr(begin));
+  return cells;
+}
+
+std::string shortest(double x) {
+  std::array<char, 32> buf{};
+  return std::string(buf.data(), std::to_chars(buf.data(), buf.data() + buf.size(), x).ptr);
+}
+
+// A CSV of numbers under a header row, with each row's line in the file.
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  std::vector<int> lines;
+};
+
+// Reads `path` strictly: a header, then rows of as many finite numbers (blank lines and a
+// trailing '\r' aside). `check_header` rejects a header it does not expect.
+template <class CheckHeader>
+Csv read_csv(const fs::path& path, const std::string& named_at, const std::string& key, CheckHeader check_header) {
+  const std::string file = path.string(), named = " (the file " + key + " names at " + named_at + ")";
+  std::error_code error;
+  if (!fs::is_regular_file(path, error)) {
+    throw ConfigError(named_at, key,
+                      "cannot read '" + file + "': " + (fs::exists(path, error) ? "not a regular file" : "no such file"));
+  }
+  std::ifstream in(path, std::ios::binary);
+  Csv csv;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    const auto fail = [&](const std::string& problem) {
+      throw ConfigError(file + ":" + std::to_string(number), key, problem + named);
+    };
+    std::vector<std::string> cells = split(line);
+    if (csv.header.empty()) {
+      csv.header = std::move(cells);
+      if (const std::string problem = check_header(csv.header); !problem.empty()) fail(problem);
+      continue;
+    }
+    if (cells.size() != csv.header.size()) {
+      fail("a row of " + std::to_string(cells.size()) + " values under a header of " +
+           std::to_string(csv.header.size()) + " columns");
+    }
+    std::vector<double> row(cells.size());
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const std::string& text = cells[c];
+      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), row[c]);
+      if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
+        fail(csv.header[c] + ": '" + text + "' is not a number");
+      }
+      if (!std::isfinite(row[c])) fail(csv.header[c] + ": '" + text + "' is not a finite number");
+    }
+    csv.rows.push_back(std::move(row));
+    csv.lines.push_back(number);
+  }
+  if (csv.header.empty()) throw ConfigError(file + ":1", key, "empty: expected a header row" + named);
+  return csv;
+}
+
+// "F1_N", ..., "Fn_N" style names, `first` the first index.
+std::vector<std::string> names(const std::string& prefix, int first, int last, const std::string& unit) {
+  std::vector<std::string> out;
+  for (int i = first; i <= last; ++i) out.push_back(prefix + std::to_string(i) + unit);
+  return out;
+}
+
+std::vector<std::string> start_header(int n) {
+  std::vector<std::string> header;
+  for (auto part : {names("x", 0, n, "_m"), names("v", 0, n, "_mps"), names("mode", 1, n, ""),
+                    names("anchor", 1, n, "_m"), names("N", 1, n, "_N"), names("T", 1, n, "_N")}) {
+    header.insert(header.end(), part.begin(), part.end());
+  }
+  return header;
+}
+
+std::string joined(const std::vector<std::string>& cells) {
+  std::string s;
+  for (const std::string& c : cells) {
+    if (!s.empty()) s += ',';
+    s += c;
+  }
+  return s;
+}
+
+std::string csv_row(const std::vector<double>& values) {
+  std::vector<std::string> cells;
+  for (double v : values) cells.push_back(shortest(v));
+  return joined(cells) + "\n";
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> read_playback_forces(const fs::path& path, double period_s, double max_force_N,
+                                                      const std::string& named_at, const std::string& key) {
+  const auto header_problem = [](const std::vector<std::string>& h) -> std::string {
+    std::vector<std::string> expected = names("F", 1, static_cast<int>(h.size()) - 1, "_N");
+    expected.insert(expected.begin(), "t_s");
+    if (h.size() >= 2 && h == expected) return "";
+    return "the header must be t_s,F1_N,...,Fn_N (one force per segment), got '" + joined(h) + "'";
+  };
+  Csv csv = read_csv(path, named_at, key, header_problem);
+  const std::string named = " (the file " + key + " names at " + named_at + ")";
+  if (csv.rows.empty()) throw ConfigError(path.string(), key, "holds no rows: a table needs at least one" + named);
+  std::vector<std::vector<double>> forces;
+  const double rows = static_cast<double>(csv.rows.size());
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    const std::string at = path.string() + ":" + std::to_string(csv.lines[r]);
+    const std::vector<double>& row = csv.rows[r];
+    const double t = r * period_s / rows;
+    if (period_s > 0 && std::isfinite(period_s) && !(std::abs(row[0] - t) <= 1e-9 * period_s)) {
+      throw ConfigError(at, key,
+                        "t_s = " + shortest(row[0]) + " s, but row " + std::to_string(r) + " of " +
+                            std::to_string(csv.rows.size()) + " belongs at r period_s / rows = " + shortest(t) +
+                            " s (controller.playback.period_s = " + shortest(period_s) + ")" + named);
+    }
+    for (std::size_t c = 1; c < row.size(); ++c) {
+      if (!(std::abs(row[c]) <= max_force_N)) {
+        throw ConfigError(at, key,
+                          csv.header[c] + " = " + shortest(row[c]) + " N is beyond +-" + shortest(max_force_N) + " N" +
+                              named);
+      }
+    }
+    forces.emplace_back(row.begin() + 1, row.end());
+  }
+  return forces;
+}
+
+std::vector<double> read_playback_start(const fs::path& path, const std::string& named_at, const std::string& key) {
+  const auto header_problem = [](const std::vector<std::string>& h) -> std::string {
+    const int n = (static_cast<int>(h.size()) - 2) / 6;
+    if (n >= 1 && h == start_header(n)) return "";
+    return "the header must be x0_m..xn_m,v0_mps..vn_mps,mode1..moden,anchor1_m..anchorn_m,N1_N..Nn_N,T1_N..Tn_N "
+           "for a body of n segments, got '" + joined(h) + "'";
+  };
+  Csv csv = read_csv(path, named_at, key, header_problem);
+  const std::string named = " (the file " + key + " names at " + named_at + ")";
+  if (csv.rows.size() != 1) {
+    throw ConfigError(path.string(), key,
+                      "holds " + std::to_string(csv.rows.size()) + " rows: a start state is one row" + named);
+  }
+  const std::vector<double>& row = csv.rows.front();
+  const int n = (static_cast<int>(row.size()) - 2) / 6;
+  for (int i = 0; i < n; ++i) {
+    const double mode = row[2 * (n + 1) + i];
+    if (!(mode == std::floor(mode) && mode >= 0 && mode <= 4)) {
+      throw ConfigError(path.string() + ":" + std::to_string(csv.lines.front()), key,
+                        "mode" + std::to_string(i + 1) + " = " + shortest(mode) +
+                            " is not a contact state (0 free, 1 stick, 2 impact, 3 sliding backward, 4 sliding "
+                            "forward)" + named);
+    }
+  }
+  return row;
+}
+
+std::string playback_forces_csv(const PlaybackConfig& p) {
+  const int n = p.forces.empty() ? 0 : static_cast<int>(p.forces.front().size());
+  std::vector<std::string> header = names("F", 1, n, "_N");
+  header.insert(header.begin(), "t_s");
+  std::string out = joined(header) + "\n";
+  const double rows = static_cast<double>(p.forces.size());
+  for (std::size_t r = 0; r < p.forces.size(); ++r) {
+    std::vector<double> row = p.forces[r];
+    row.insert(row.begin(), r * p.period_s / rows);
+    out += csv_row(row);
+  }
+  return out;
+}
+
+std::string playback_start_csv(const PlaybackConfig& p) {
+  if (p.start.empty()) return "";
+  return joined(start_header((static_cast<int>(p.start.size()) - 2) / 6)) + "\n" + csv_row(p.start);
+}
+
+BodyState playback_start_state(const PlaybackConfig& p) {
+  const std::size_t n = (p.start.size() - 2) / 6;
+  const auto part = [&](std::size_t begin, std::size_t count) {
+    return std::vector<double>(p.start.begin() + begin, p.start.begin() + begin + count);
+  };
+  BodyState s;
+  s.x = part(0, n + 1);
+  s.v = part(n + 1, n + 1);
+  for (double mode : part(2 * (n + 1), n)) s.mode.push_back(static_cast<ContactState>(static_cast<int>(mode)));
+  s.anchor = part(2 * (n + 1) + n, n);
+  s.N = part(2 * (n + 1) + 2 * n, n);
+  s.T = part(2 * (n + 1) + 3 * n, n);
+  return s;
+}
+
+std::vector<double> playback_start_values(const BodyState& s) {
+  std::vector<double> values = s.x;
+  values.insert(values.end(), s.v.begin(), s.v.end());
+  for (ContactState mode : s.mode) values.push_back(static_cast<int>(mode));
+  for (const auto* part : {&s.anchor, &s.N, &s.T}) values.insert(values.end(), part->begin(), part->end());
+  return values;
+}
+
+}  // namespace wormtune

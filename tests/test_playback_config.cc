@@ -1,0 +1,172 @@
+// controller.type playback as a config: its CSV files read strictly (file, line, key),
+// found beside the config, written beside a run's config.resolved.yaml, and rerun from
+// there bit for bit.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "io/results.h"
+#include "scratch_files.h"
+#include "wormtune/config_yaml.h"
+#include "wormtune/metrics.h"
+#include "wormtune/model.h"
+#include "wormtune/playback_table.h"
+#include "wormtune/simulate.h"
+
+namespace wormtune {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using testing_support::read_file;
+using testing_support::scratch_dir;
+
+void write(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+// A 3-segment body's table: two rows over a 0.5 s period.
+const std::string kTable = "t_s,F1_N,F2_N,F3_N\n0,10,-5,0\n0.25,-10,5,2.5\n";
+const std::string kConfig =
+    "body: {segments: 3}\ncontroller:\n  type: playback\n  playback: {file: forces.csv, period_s: 0.5}\n"
+    "sim: {duration_s: 1.5}\n";
+
+// The ConfigError of loading dir/config.yaml, or "" (and a failure) if it loads.
+std::string error_of(const fs::path& dir, const std::string& config, const std::string& table) {
+  write(dir / "config.yaml", config);
+  write(dir / "forces.csv", table);
+  try {
+    load_config(dir / "config.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ConfigError for:\n" << config << table;
+  return "";
+}
+
+TEST(PlaybackConfig, ReadsTheTableBesideTheConfigAndPlaysIt) {
+  const fs::path dir = scratch_dir("playback");
+  write(dir / "forces.csv", kTable);
+  write(dir / "config.yaml", kConfig);
+  const fs::path elsewhere = scratch_dir("playback_cwd");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(elsewhere);  // relative to the config's directory, not the current one
+  const Config c = load_config(dir / "config.yaml");
+  fs::current_path(cwd);
+  const PlaybackConfig& p = c.controller.playback;
+  ASSERT_EQ(p.forces.size(), 2u);
+  EXPECT_EQ(p.forces[1], (std::vector<double>{-10, 5, 2.5}));
+  EXPECT_EQ(fs::path(p.file), fs::absolute(dir / "forces.csv").lexically_normal());
+  // The controller the run uses is the table's: 0.125 s into a period, halfway between the rows.
+  std::vector<double> f(3);
+  ControlInput in;
+  in.t = 0.625;  // a period later
+  make_controller(c)->tick(in, f);
+  EXPECT_DOUBLE_EQ(f[0], 0.0);
+  EXPECT_DOUBLE_EQ(f[2], 1.25);
+}
+
+TEST(PlaybackConfig, BadTablesNameTheFileTheLineAndTheKey) {
+  const fs::path dir = scratch_dir("playback");
+  const std::string table = (dir / "forces.csv").string();
+  const std::string key = "controller.playback.file";
+  struct Case {
+    std::string config, table, where, what;
+  };
+  const std::string nan_row = "t_s,F1_N,F2_N,F3_N\n0,10,-5,0\n0.25,-10,nan,2.5\n";
+  for (const Case& c : {
+           Case{kConfig, "t_s,F1_N,F2_N,F3_N\n0,10,-5,0\n0.25,-10,5\n", table + ":3", "a row of 3 values under a header of 4"},
+           Case{kConfig, nan_row, table + ":3", "F2_N: 'nan' is not a finite number"},
+           Case{kConfig, "t_s,F1_N,F2_N,F3_N\n0,10,-5,0\n0.25,-10,five,2.5\n", table + ":3", "'five' is not a number"},
+           Case{kConfig, "t_s,F1,F2,F3\n0,1,2,3\n", table + ":1", "the header must be t_s,F1_N,...,Fn_N"},
+           Case{kConfig, "t_s,F1_N,F2_N,F3_N\n", table, "holds no rows"},
+           Case{kConfig, "t_s,F1_N,F2_N,F3_N\n0,10,-5,0\n0.3,-10,5,2.5\n", table + ":3", "belongs at r period_s / rows = 0.25"},
+           Case{kConfig, "t_s,F1_N,F2_N,F3_N\n0,10,-5,1e6\n", table + ":2", "F3_N = 1e+06 N is beyond +-1e+05 N"},
+           Case{kConfig, "t_s,F1_N,F2_N\n0,10,-5\n", "config.yaml:4", "holds 2 force columns, but body.segments = 3"},
+       }) {
+    SCOPED_TRACE(c.table);
+    EXPECT_THAT(error_of(dir, c.config, c.table), AllOf(HasSubstr(c.where + ": " + key), HasSubstr(c.what)));
+  }
+}
+
+TEST(PlaybackConfig, BadKeysNameTheConfigLine) {
+  const fs::path dir = scratch_dir("playback");
+  struct Case {
+    std::string config, key, what;
+  };
+  for (const Case& c : {
+           Case{"body: {segments: 3}\ncontroller:\n  type: playback\n  playback: {file: absent.csv}\n",
+                "config.yaml:4: controller.playback.file", "absent.csv': no such file"},
+           Case{"controller: {type: playback}\n", "controller.playback.file", "must name a force table"},
+           Case{"body: {segments: 3}\ncontroller:\n  type: playback\n  playback:\n    file: forces.csv\n"
+                "    period_s: -0.5\n",
+                "config.yaml:6: controller.playback.period_s", "must be a finite number > 0, got -0.5"},
+           Case{"body: {segments: 3}\ncontroller:\n  type: playback\n  playback:\n    file: forces.csv\n"
+                "    period_s: 0\n",
+                "config.yaml:6: controller.playback.period_s", "> 0"},
+           Case{"body: {segments: 3}\ncontroller:\n  playback: {file: forces.csv, period_s: 0.5}\n",
+                "config.yaml:3: controller.playback.file", "read by controller.type playback only, not sine"},
+       }) {
+    SCOPED_TRACE(c.config);
+    EXPECT_THAT(error_of(dir, c.config, kTable), AllOf(HasSubstr(c.key), HasSubstr(c.what)));
+  }
+}
+
+TEST(PlaybackConfig, BadStartStatesAreNamed) {
+  const fs::path dir = scratch_dir("playback");
+  const std::string start = (dir / "start.csv").string();
+  const std::string with_start =
+      "body: {segments: 3}\ncontroller:\n  type: playback\n  playback: {file: forces.csv, period_s: 0.5, "
+      "start_file: start.csv}\n";
+  const std::string header = "x0_m,x1_m,x2_m,x3_m,v0_mps,v1_mps,v2_mps,v3_mps,mode1,mode2,mode3,anchor1_m,anchor2_m,"
+                             "anchor3_m,N1_N,N2_N,N3_N,T1_N,T2_N,T3_N\n";
+  struct Case {
+    std::string csv, where, what;
+  };
+  for (const Case& c : {
+           Case{header + "0,0.04,0.08,0.12,0,0,0,0,0,7,0,0,0,0,0,0,0,0,0,0\n", start + ":2", "mode2 = 7 is not a contact state"},
+           Case{header, start, "holds 0 rows"},
+           Case{"x0_m,x1_m\n0,1\n", start + ":1", "the header must be x0_m..xn_m"},
+           Case{header + "0,0.04,0.03,0.12,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n", "config.yaml:4",
+                "gives segment 2 the length -0.01"},
+           Case{header + "0,0.04,0.08,0.09,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n", "config.yaml:4",
+                "puts segment 3 inside the pipe wall"},
+       }) {
+    SCOPED_TRACE(c.csv);
+    write(dir / "start.csv", c.csv);
+    EXPECT_THAT(error_of(dir, with_start, kTable),
+                AllOf(HasSubstr(c.where + ": controller.playback.start_file"), HasSubstr(c.what)));
+  }
+}
+
+// A run from a start state writes its table and start beside its config; the config reruns
+// the run bit for bit from another directory, and names the copies, not the originals.
+TEST(PlaybackConfig, AResolvedConfigRerunsFromItsOwnCopies) {
+  const fs::path dir = scratch_dir("playback");
+  write(dir / "forces.csv", kTable);
+  write(dir / "config.yaml", kConfig);
+  Config c = load_config(dir / "config.yaml");
+  BodyState start = initial_state(Model(c));
+  start.x[3] += 0.01;  // segment 3 starts stretched and moving
+  start.v[3] = 0.02;
+  c.controller.playback.start = playback_start_values(start);
+  const wormtune::Run first = simulate(c);
+  ASSERT_EQ(first.status, RunStatus::ok) << first.reason;
+  write_results(dir / "run", c, first, summarize(Model(c), c, first));
+  const std::string resolved = read_file(dir / "run" / "config.resolved.yaml");
+  EXPECT_THAT(resolved, AllOf(HasSubstr("file: playback_forces.csv"), HasSubstr("start_file: playback_start.csv")));
+  fs::rename(dir / "run", dir / "moved");
+  const Config again = load_config(dir / "moved" / "config.resolved.yaml");
+  EXPECT_EQ(again.controller.playback.forces, c.controller.playback.forces);
+  EXPECT_EQ(again.controller.playback.start, c.controller.playback.start);
+  const wormtune::Run second = simulate(again);
+  EXPECT_EQ(series_csv(second), series_csv(first));
+  EXPECT_NE(series_csv(second), series_csv(simulate(load_config(dir / "config.yaml"))));  // the start mattered
+}
+
+}  // namespace
+}  // namespace wormtune
