@@ -59,7 +59,7 @@ default is the paper's 6th. The default window runs from two periods after the r
 shortest run. Every segment is fitted too: the phases, unwrapped along the body, give the
 wave count and direction of the fitted controller A (positive: toward the tail, forward).
 
-Files in the output directory (default results/fit_<source name>; each complete or absent):
+Files in the output directory (default results/fit-sine/<source name>; each complete or absent):
   fit.json          A, b, c, f, phi with standard errors, b/A, c/A, R^2, RMSE, the
                     window; each seed's fit and the spread over seeds; every segment's
                     fit and unwrapped phase, their spread, the wave count; the paper's
@@ -187,7 +187,7 @@ Command add_fit_sine_command(CLI::App& app) {
   sub->add_option("--loss", args->loss, "robust loss")->check(CLI::IsMember({"none", "huber", "cauchy"}))->capture_default_str();
   sub->add_option("--loss-scale", args->loss_scale, "the robust loss's scale, N")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--phase-starts", args->phase_starts, "phase starts of the fit")->check(CLI::Range(1, 64))->capture_default_str();
-  sub->add_option("--out", args->out, "output directory (default results/fit_<source name>)")->check(kNonEmptyDir)->type_name("DIR");
+  sub->add_option("--out", args->out, "output directory (default results/fit-sine/<source name>)")->check(kNonEmptyDir)->type_name("DIR");
   sub->add_flag("--no-plots", args->no_plots, "do not run scripts/plot_fit.py");
   sub->add_flag("--no-loop", args->no_loop, "fit only: do not simulate the fitted sine");
   sub->add_option("--jobs", args->jobs, "runs at once (threads); the results are the same at any count")

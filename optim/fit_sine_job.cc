@@ -121,7 +121,7 @@ std::vector<RanCell> run_cells(const std::vector<PlannedCell>& cells, const FitS
 fs::path default_fit_out(const fs::path& source) {
   const fs::path clean = source.lexically_normal();
   const std::string name = (clean.has_filename() ? clean : clean.parent_path()).stem().string();
-  return fs::path("results") / ("fit_" + name);
+  return fs::path("results") / "fit-sine" / name;
 }
 
 FitSineOutcome run_fit_sine(const FitSineJob& job) {

@@ -34,7 +34,7 @@ struct FitSineOutcome {
   int skipped_runs = 0;      // runs done before with the same resolved config: not rerun
 };
 
-// The default output directory of a source: results/fit_<the config's or directory's name>.
+// The default output directory of a source: results/fit-sine/<the config's or directory's name>.
 std::filesystem::path default_fit_out(const std::filesystem::path& source);
 
 // Writes into job.out: fit.json, fit_trace.csv, fitted_sine.yaml and, closing the loop,

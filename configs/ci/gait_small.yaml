@@ -1,5 +1,4 @@
 # A small max-speed gait for CI (seconds): 6 segments, 2 waves of 3, one anchor, 20 knots.
-name: ci_gait_small
 model:
   body: {segments: 6}
 schedule: {per_wave: 3, anchors: 1}

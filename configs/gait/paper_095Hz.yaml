@@ -1,6 +1,5 @@
 # The paper's worm (12 segments, 2 waves of 6) in the 38 mm pipe: the fastest no-slip gait
 # at controller A's and C's 0.95 Hz, one anchor per wave, 60 knots.
-name: gait_paper_095Hz
 pipe_radius_m: 0.038
 schedule: {per_wave: 6, anchors: 1, overlap: 1}
 knots: 60

@@ -1,6 +1,5 @@
 # As paper_095Hz.yaml with margins (80% of mu_s N, N >= 5 N): the fastest no-slip gait
 # at controller A's and C's 0.95 Hz, one anchor per wave, 60 knots.
-name: gait_paper_095Hz_margins
 pipe_radius_m: 0.038
 schedule: {per_wave: 6, anchors: 1, overlap: 1}
 knots: 60

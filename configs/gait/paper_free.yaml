@@ -1,6 +1,5 @@
 # The paper's worm in the 38 mm pipe: the fastest no-slip gait with the frequency free in
 # 0.2..5 Hz: the body's own ceiling under the -80..50 N force bounds.
-name: gait_paper_free
 pipe_radius_m: 0.038
 schedule: {per_wave: 6, anchors: 1, overlap: 1}
 knots: 60

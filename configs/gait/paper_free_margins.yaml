@@ -1,7 +1,6 @@
 # As paper_free.yaml, with robustness margins: anchors use at most 80% of mu_s N and press
 # with at least 5 N. The fastest no-slip gait with the frequency free in
 # 0.2..5 Hz: the body's own ceiling under the -80..50 N force bounds.
-name: gait_paper_free_margins
 pipe_radius_m: 0.038
 schedule: {per_wave: 6, anchors: 1, overlap: 1}
 knots: 60

@@ -1,6 +1,5 @@
 # The paper's worm in the 38 mm pipe: the no-slip gait of least positive actuator work per
 # metre at controller C's straight-pipe speed (0.159 m/s, results/reproduce), frequency free.
-name: gait_paper_min_work_C_speed
 pipe_radius_m: 0.038
 schedule: {per_wave: 6, anchors: 1, overlap: 1}
 knots: 60

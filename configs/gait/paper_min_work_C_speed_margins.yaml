@@ -1,6 +1,5 @@
 # As paper_min_work_C_speed.yaml with margins (80% of mu_s N, N >= 5 N): the no-slip gait of
 # least positive actuator work per metre at controller C's straight-pipe speed, frequency free.
-name: gait_paper_min_work_C_speed_margins
 pipe_radius_m: 0.038
 schedule: {per_wave: 6, anchors: 1, overlap: 1}
 knots: 60

@@ -1,6 +1,5 @@
 # The speed/effort Pareto front of the paper's worm in the 38 mm pipe: the least positive
 # actuator work per metre at each required speed, frequency free.
-name: gait_paper_sweep
 pipe_radius_m: 0.038
 schedule: {per_wave: 6, anchors: 1, overlap: 1}
 knots: 60
