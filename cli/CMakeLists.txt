@@ -207,7 +207,10 @@ if(EXISTS /usr/bin/python3)
 endif()
 # gait: --help, strict jobs, the small CI gait, an Ipopt failure (exit 3, gait.json written).
 add_cli_test(gait_help ARGS gait --help EXIT 0
-             STDOUT "Exit codes" "gait\\.json" "schedule:" "min_positive_work" "replay/")
+             STDOUT "Exit codes" "gait\\.json" "schedule:" "min_positive_work" "replay/" "--set KEY=VALUE"
+             "results/gait/<name>")
+add_cli_test(gait_set_bad_value ARGS gait ${CMAKE_SOURCE_DIR}/configs/ci/gait_small.yaml --set knots=2 --out @WORK_DIR@/out
+             EXIT 2 STDERR "gait_small\\.yaml, --set knots=2: knots: must be in")
 add_cli_test(gait_unknown_key CONFIG_YAML "knotz: 20" ARGS gait @CONFIG@ --out @WORK_DIR@/out EXIT 2
              STDERR "config\\.yaml:1: knotz: unknown key")
 add_cli_test(gait_bad_model CONFIG_YAML "model: {body: {segmnts: 6}}" ARGS gait @CONFIG@ --out @WORK_DIR@/out

@@ -1,6 +1,7 @@
 // wormtune gait JOB.yaml: optimal no-slip gaits with Ipopt, checked and replayed.
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "optim/gait_job.h"
@@ -11,7 +12,8 @@ namespace {
 
 struct GaitArgs {
   std::string job;
-  std::string out;  // default results/<name>
+  std::vector<std::string> sets;
+  std::string out;  // default results/gait/<name>
   bool no_plots = false;
   bool quiet = false;
 };
@@ -24,7 +26,11 @@ open loop in the simulator's full contact model (README, "No-slip gaits (gait)")
 
 %JOB%
 
-Files in results/<name>/ (or --out; each one complete or absent):
+--set KEY=VALUE overrides a job key by its dotted path, the value read as YAML (knots=30,
+frequency.Hz=1.2, 'sweep.speeds_mps=[0.05, 0.1]', model.sim.dt_max_s=5e-4); an error in
+the value names the --set.
+
+Files in results/gait/<name>/ (or --out; each one complete or absent):
   gait.json   Ipopt's status, iterations and time, the objective, speed, stride, period,
               the geometric stride bound, peak forces, worst slip, gap, complementarity
               and friction use, the equations-of-motion residual (at the knots and on the
@@ -53,8 +59,8 @@ std::string footer() {
 }
 
 int run_gait(const GaitArgs& args) {
-  const GaitJob job = load_gait_job(args.job);
-  const std::string out = args.out.empty() ? "results/" + job.name : args.out;
+  const GaitJob job = load_gait_job(args.job, args.sets);
+  const std::string out = args.out.empty() ? "results/gait/" + job.name : args.out;
   const GaitOutcome outcome = run_gait_job(job, out, [&](const std::string& line) {
     if (!args.quiet) std::cout << line << "\n" << std::flush;
   });
@@ -71,7 +77,10 @@ Command add_gait_command(CLI::App& app) {
   auto args = std::make_shared<GaitArgs>();
   CLI::App* sub = app.add_subcommand("gait", "optimal no-slip gaits with Ipopt, replayed in the simulator");
   sub->add_option("JOB", args->job, "the job file (YAML, keys below)")->required();
-  sub->add_option("--out", args->out, "output directory (default results/<name>)")->check(kNonEmptyDir);
+  sub->add_option("--set", args->sets, "override a job key, its value read as YAML (knots=30); repeatable")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  sub->add_option("--out", args->out, "output directory (default results/gait/<name>)")->check(kNonEmptyDir);
   sub->add_flag("--no-plots", args->no_plots, "write no plots");
   sub->add_flag("--quiet", args->quiet, "no progress output");
   sub->footer(footer());

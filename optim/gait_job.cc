@@ -15,6 +15,7 @@
 
 #include "io/results.h"
 #include "optim/gait_solution.h"
+#include "optim/yaml_reader.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
 #include "wormtune/simulate.h"
@@ -83,7 +84,8 @@ const char* objective_name(GaitObjective o) {
 
 const char* gait_job_reference() {
   return R"(A job file (YAML; every key optional unless marked):
-  name: paper_095Hz            results/<name>/ (unless --out)
+  name: paper_095Hz            results/gait/<name>/ (unless --out); default: the job file's
+                               name less .yaml
   model:                       the body, friction, contact rules and the replay's time step,
     body: {...}                  as config keys of 'wormtune simulate' (README, Configuration
     friction: {...}              reference); the pipe is straight, of radius pipe_radius_m
@@ -111,19 +113,18 @@ const char* gait_job_reference() {
   ipopt: {tolerance: 1e-8, max_iterations: 3000, linear_solver: mumps, print_level: 0})";
 }
 
-GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(origin + ":" + std::to_string(e.mark.line + 1), "(job)", yaml_problem(e));
-  }
+namespace {
+
+const std::vector<std::string> kJobKeys = {"name",   "model",     "pipe_radius_m", "schedule", "knots",
+                                           "bounds", "margins",   "frequency",     "objective", "speed_mps",
+                                           "sweep",  "replay",    "ipopt"};
+
+// `root` is not const: a missing key's node must still give its (null) mark.
+GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& name) {
   const Where w{origin};
   GaitJob job;
-  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  only_keys(root, {"name", "model", "pipe_radius_m", "schedule", "knots", "bounds", "margins", "frequency",
-                   "objective", "speed_mps", "sweep", "replay", "ipopt"},
-            "", w);
+  job.name = name;
+  only_keys(root, {kJobKeys.begin(), kJobKeys.end()}, "", w);
   read(root, "name", "", w, job.name);
   require(!job.name.empty() && job.name.find('/') == std::string::npos, root["name"], "name", w,
           "must be a non-empty directory name");
@@ -239,12 +240,33 @@ GaitJob parse_gait_job(const std::string& yaml, const std::string& origin) {
   return job;
 }
 
-GaitJob load_gait_job(const fs::path& file) {
+}  // namespace
+
+GaitJob parse_gait_job(const std::string& yaml, const std::string& origin, const std::vector<std::string>& sets,
+                       const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(origin + ":" + std::to_string(e.mark.line + 1), "(job)", yaml_problem(e));
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  try {
+    if (root.IsMap()) {
+      for (const std::string& set : sets) apply_set(root, set, origin, kJobKeys);
+    }
+    return read_job(root, origin, name);
+  } catch (const ConfigError& e) {
+    throw blame_set(e, sets, origin, "model.");
+  }
+}
+
+GaitJob load_gait_job(const fs::path& file, const std::vector<std::string>& sets) {
   std::ifstream in(file);
   if (!in) throw ConfigError("cannot read the job file '" + file.string() + "'");
   std::stringstream text;
   text << in.rdbuf();
-  return parse_gait_job(text.str(), file.string());
+  return parse_gait_job(text.str(), file.string(), sets, file.stem().string());
 }
 
 namespace {

@@ -13,7 +13,7 @@
 namespace wormtune {
 
 struct GaitJob {
-  std::string name = "gait";       // results/<name>/ unless --out says otherwise
+  std::string name = "gait";       // results/gait/<name>/ unless --out says otherwise
   Config model;                    // body, friction, contact and sim of the replay (config keys)
   GaitSpec spec;
   std::vector<double> sweep_speeds_mps;  // non-empty: one min-effort gait per speed
@@ -22,9 +22,13 @@ struct GaitJob {
   IpoptOptions ipopt;
 };
 
-// Reads and validates a job; throws ConfigError naming the file, line and dotted key.
-GaitJob load_gait_job(const std::filesystem::path& file);
-GaitJob parse_gait_job(const std::string& yaml, const std::string& origin);
+// Reads and validates a job, after the overrides `sets` ("dotted.key=value", the value read
+// as YAML, as tune's --set; model.* reach the model's config keys); throws ConfigError
+// naming the file, line and dotted key, or the --set it is about. The name defaults to the
+// job file's stem (`name` for a text).
+GaitJob load_gait_job(const std::filesystem::path& file, const std::vector<std::string>& sets = {});
+GaitJob parse_gait_job(const std::string& yaml, const std::string& origin, const std::vector<std::string>& sets = {},
+                       const std::string& name = "gait");
 
 // The job's text of every key, for --help and for gait.json.
 const char* gait_job_reference();

@@ -17,39 +17,6 @@ const std::vector<std::string> kTopKeys = {"base",        "parameters", "scenari
                                            "start_offset_m", "objective", "constraints", "algorithm",
                                            "stop",        "polish",     "robustness"};
 
-// Sets a --set "a.b.c=value" in the job's tree (maps only; base.* go to the base config).
-void apply_set(YAML::Node root, const std::string& text, const std::string& origin) {
-  const auto eq = text.find('=');
-  const std::string where = origin + ", --set " + text;
-  if (eq == std::string::npos || eq == 0) throw ConfigError(where + ": expected dotted.key=value");
-  const std::string key = text.substr(0, eq);
-  YAML::Node value;
-  try {
-    value = YAML::Load(text.substr(eq + 1));
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(where, key, "invalid YAML: " + yaml_problem(e));
-  }
-  std::vector<std::string> parts;
-  for (std::size_t begin = 0;;) {
-    const auto dot = key.find('.', begin);
-    parts.push_back(key.substr(begin, dot - begin));
-    if (dot == std::string::npos) break;
-    begin = dot + 1;
-  }
-  if (std::find(kTopKeys.begin(), kTopKeys.end(), parts[0]) == kTopKeys.end()) {
-    throw ConfigError(where, key, "unknown key; allowed at the top: " + join(kTopKeys));
-  }
-  std::vector<YAML::Node> path = {root};
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = path.back()[parts[i]];
-    if (!next.IsDefined() || next.IsNull()) next = YAML::Node(YAML::NodeType::Map);
-    if (!next.IsMap()) throw ConfigError(where, key, "'" + parts[i] + "' is not a map: set the whole value");
-    path.back()[parts[i]] = next;
-    path.push_back(next);
-  }
-  path.back()[parts.back()] = value;
-}
-
 // A config's error at a config key of the job's `owner` ("base", "scenarios[0].set"):
 // the key and the keys the problem suggests, as the job names them.
 ConfigError in_job(const ConfigError& e, const std::string& where, const std::string& owner) {
@@ -327,7 +294,7 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
     if (o.starts_with("base.")) {
       base_overrides.push_back(o.substr(5));
     } else {
-      apply_set(root, o, origin());
+      apply_set(root, o, origin(), kTopKeys);
     }
   }
   check_keys(root, kTopKeys, "");

@@ -26,6 +26,67 @@ std::string join(const std::vector<std::string>& items) {
   return s;
 }
 
+namespace {
+
+std::string set_origin(const std::string& origin, const std::string& text) { return origin + ", --set " + text; }
+
+// Whether `a` and `b` are the same dotted key, or one lies inside the other.
+bool nested(const std::string& a, const std::string& b) {
+  const auto inside = [](const std::string& inner, const std::string& outer) {
+    return inner.size() > outer.size() && inner.starts_with(outer) &&
+           (inner[outer.size()] == '.' || inner[outer.size()] == '[');
+  };
+  return a == b || inside(a, b) || inside(b, a);
+}
+
+}  // namespace
+
+void apply_set(YAML::Node root, const std::string& text, const std::string& origin,
+               const std::vector<std::string>& top_keys) {
+  const auto eq = text.find('=');
+  const std::string where = set_origin(origin, text);
+  if (eq == std::string::npos || eq == 0) throw ConfigError(where + ": expected dotted.key=value");
+  const std::string key = text.substr(0, eq);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text.substr(eq + 1));
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(where, key, "invalid YAML: " + yaml_problem(e));
+  }
+  std::vector<std::string> parts;
+  for (std::size_t begin = 0;;) {
+    const auto dot = key.find('.', begin);
+    parts.push_back(key.substr(begin, dot - begin));
+    if (dot == std::string::npos) break;
+    begin = dot + 1;
+  }
+  if (std::find(top_keys.begin(), top_keys.end(), parts[0]) == top_keys.end()) {
+    throw ConfigError(where, key, "unknown key; allowed at the top: " + join(top_keys));
+  }
+  std::vector<YAML::Node> path = {root};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = path.back()[parts[i]];
+    if (!next.IsDefined() || next.IsNull()) next = YAML::Node(YAML::NodeType::Map);
+    if (!next.IsMap()) throw ConfigError(where, key, "'" + parts[i] + "' is not a map: set the whole value");
+    path.back()[parts[i]] = next;
+    path.push_back(next);
+  }
+  path.back()[parts.back()] = value;
+}
+
+ConfigError blame_set(const ConfigError& error, const std::vector<std::string>& sets, const std::string& origin,
+                      const std::string& section) {
+  if (error.key().empty()) return error;
+  for (const std::string& text : sets) {
+    const std::string key = text.substr(0, text.find('='));
+    const bool in_section = !section.empty() && key.starts_with(section);
+    if (nested(key, error.key()) || (in_section && nested(key.substr(section.size()), error.key()))) {
+      return ConfigError(set_origin(origin, text), error.key(), error.problem());
+    }
+  }
+  return error;
+}
+
 YAML::Node YamlReader::load() const {
   try {
     return YAML::Load(text_);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "wormtune/config.h"
+#include "wormtune/config_yaml.h"
 
 namespace wormtune {
 
@@ -21,6 +22,19 @@ std::optional<std::string> read_text(const std::filesystem::path& file);
 
 // "a, b, c"
 std::string join(const std::vector<std::string>& items);
+
+// A --set on a job file: "dotted.key=value" (the value read as YAML) set in the job's tree
+// `root`, creating the maps on the way; the key's first part must be one of `top_keys`. Its
+// own errors name it: "origin, --set dotted.key=value: key: problem".
+void apply_set(YAML::Node root, const std::string& text, const std::string& origin,
+               const std::vector<std::string>& top_keys);
+
+// `error` as the --set among `sets` whose key it is about (the same key, one inside it or
+// one around it) would name it, or `error` itself: the job file's line of a value a --set
+// replaced names the wrong thing. A set under `section` ("model.") also owns the key without
+// it (a section parse_config read as a config of its own).
+ConfigError blame_set(const ConfigError& error, const std::vector<std::string>& sets, const std::string& origin,
+                      const std::string& section = "");
 
 class YamlReader {
  public:

@@ -1,0 +1,71 @@
+// The gait job's --set overrides and its name (optim/gait_job.h).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "optim/gait_job.h"
+#include "scratch_files.h"
+#include "wormtune/config_yaml.h"
+
+namespace wormtune {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kJob = "model:\n  body: {segments: 6}\nschedule: {per_wave: 3, anchors: 1}\nknots: 20\n";
+
+std::string error_of(const std::vector<std::string>& sets) {
+  try {
+    parse_gait_job(kJob, "job.yaml", sets);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ConfigError";
+  return "";
+}
+
+TEST(GaitJob, SetOverridesTheJobsKeysAndTheModelsConfigKeys) {
+  const GaitJob job = parse_gait_job(kJob, "job.yaml",
+                                     {"knots=30", "model.sim.dt_max_s=5e-4", "model.sim.control_dt_s=5e-4",
+                                      "objective=min_positive_work", "sweep.speeds_mps=[0.02, 0.04]", "name=other"});
+  EXPECT_EQ(job.spec.schedule.knots, 30);
+  EXPECT_EQ(job.model.sim.dt_max_s, 5e-4);
+  EXPECT_EQ(job.model.body.segments, 6);  // the file's, beside the set's
+  EXPECT_EQ(job.sweep_speeds_mps, (std::vector<double>{0.02, 0.04}));
+  EXPECT_EQ(job.name, "other");
+  EXPECT_EQ(parse_gait_job(kJob, "job.yaml", {"knots=30", "knots=40"}).spec.schedule.knots, 40);  // the last wins
+}
+
+TEST(GaitJob, ErrorsNameTheSet) {
+  EXPECT_THAT(error_of({"knots=2"}), HasSubstr("job.yaml, --set knots=2: knots: must be in [3 per_wave, 2000]"));
+  EXPECT_THAT(error_of({"knots=many"}), HasSubstr("job.yaml, --set knots=many: knots: wrong type"));
+  EXPECT_THAT(error_of({"knotz=20"}), HasSubstr("job.yaml, --set knotz=20: knotz: unknown key; allowed at the top"));
+  EXPECT_THAT(error_of({"knots"}), HasSubstr("job.yaml, --set knots: expected dotted.key=value"));
+  EXPECT_THAT(error_of({"frequency.Hz=100"}), HasSubstr("job.yaml, --set frequency.Hz=100: frequency: needs"));
+  EXPECT_THAT(error_of({"model.sim.dt_max_s=-1"}),
+              HasSubstr("job.yaml, --set model.sim.dt_max_s=-1: sim.dt_max_s: must be a finite number > 0"));
+  EXPECT_THAT(error_of({"model.controller.type=shc"}), HasSubstr("--set model.controller.type=shc: model.controller: unknown key"));
+  EXPECT_THAT(error_of({"schedule={per_wave: 2}"}), HasSubstr("--set schedule={per_wave: 2}: schedule.per_wave"));
+  EXPECT_THAT(error_of({"knots=30", "replay.periods=0"}), HasSubstr("--set replay.periods=0: replay.periods"));
+  // An error about a key no --set touched keeps the file's line.
+  try {
+    parse_gait_job(kJob + "bounds: {force_min_N: 60}\n", "job.yaml", {"knots=30"});
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("job.yaml:5: bounds.force_min_N"));
+  }
+}
+
+TEST(GaitJob, TheNameDefaultsToTheJobFilesStem) {
+  const auto dir = testing_support::scratch_dir("gait_job");
+  std::ofstream(dir / "my_gait.yaml") << kJob;
+  EXPECT_EQ(load_gait_job(dir / "my_gait.yaml").name, "my_gait");
+  std::ofstream(dir / "named.yaml") << kJob << "name: elsewhere\n";
+  EXPECT_EQ(load_gait_job(dir / "named.yaml").name, "elsewhere");
+}
+
+}  // namespace
+}  // namespace wormtune
