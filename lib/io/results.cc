@@ -13,7 +13,6 @@
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
-#include <tuple>
 #include <vector>
 
 #include "wormtune/config_yaml.h"
@@ -276,17 +275,16 @@ void write_results(const fs::path& dir, const Config& config, const Run& run,
   // directory reruns wherever it is moved.
   PlaybackConfig& playback = resolved.controller.playback;
   const bool playing = resolved.controller.type == "playback";
-  const bool starts = playing && !playback.start.empty();
-  for (const auto& [name, file, written, csv] :
-       {std::tuple{"playback_forces.csv", &playback.file, playing, playing ? playback_forces_csv(playback) : ""},
-        {"playback_start.csv", &playback.start_file, starts, playback_start_csv(playback)}}) {
+  const auto beside = [&](const char* name, std::string& file, bool written, const std::string& csv) {
     if (written) {
       write_atomic(dir / name, csv);
-      *file = name;
+      file = name;
     } else {
       fs::remove(dir / name);  // a stale one from an earlier run
     }
-  }
+  };
+  beside("playback_forces.csv", playback.file, playing, playing ? playback_forces_csv(playback) : "");
+  beside("playback_start.csv", playback.start_file, playing && !playback.start.empty(), playback_start_csv(playback));
   write_atomic(dir / "config.resolved.yaml", to_yaml(resolved));
   write_atomic(dir / "series.csv", series_csv(run));
   if (run.controller_trace.empty()) {

@@ -901,45 +901,50 @@ void read_playback_files(PlaybackConfig& p, const std::filesystem::path& dir, co
     return std::filesystem::path(file);
   };
   const std::string table = "controller.playback.file", start = "controller.playback.start_file";
-  if (!p.file.empty()) p.forces = read_playback_forces(resolve(p.file, table), p.period_s, kMaxForce_N, where(table), table);
-  if (!p.start_file.empty()) p.start = read_playback_start(resolve(p.start_file, start), where(start), start);
+  if (!p.file.empty()) {
+    p.forces = read_playback_forces(resolve(p.file, table), p.period_s, kMaxForce_N, where(table), table);
+  }
+  if (!p.start_file.empty()) {
+    p.start = read_playback_start(resolve(p.start_file, start), where(start), start);
+  }
 }
 
 // A playback's table and start state against the body (once the body's keys are valid).
 void check_playback(const Config& c, const Where& where) {
   const PlaybackConfig& p = c.controller.playback;
   const BodyConfig& b = c.body;
+  const std::string table = "controller.playback.file", start = "controller.playback.start_file";
   const auto complain = [&](const std::string& key, const std::string& what) { fail(where(key), key, what); };
   if (c.controller.type != "playback") {
-    for (const auto& [key, file] : {std::pair{"controller.playback.file", p.file}, {"controller.playback.start_file", p.start_file}}) {
+    for (const auto& [key, file] : {std::pair{table, p.file}, {start, p.start_file}}) {
       if (!file.empty()) complain(key, "is read by controller.type playback only, not " + c.controller.type);
     }
     return;
   }
-  if (p.forces.empty()) complain("controller.playback.file", "must name a force table (CSV) for controller.type playback");
+  if (p.forces.empty()) complain(table, "must name a force table (CSV) for controller.type playback");
   if (const std::size_t columns = p.forces.front().size(); columns != static_cast<std::size_t>(b.segments)) {
-    complain("controller.playback.file", "holds " + std::to_string(columns) + " force columns, but body.segments = " +
-                                             std::to_string(b.segments) + " (" + p.file + ")");
+    complain(table, "holds " + std::to_string(columns) + " force columns, but body.segments = " +
+                        std::to_string(b.segments) + " (" + p.file + ")");
   }
   if (p.start.empty()) return;
   const std::size_t n = (p.start.size() - 2) / 6;
   if (n != static_cast<std::size_t>(b.segments)) {
-    complain("controller.playback.start_file", "is the state of " + std::to_string(n) + " segments, but body.segments = " +
-                                                   std::to_string(b.segments) + " (" + p.start_file + ")");
+    complain(start, "is the state of " + std::to_string(n) + " segments, but body.segments = " +
+                        std::to_string(b.segments) + " (" + p.start_file + ")");
   }
-  // Every segment between 0 and 2 l0, and not into the wall (an anchor touches it: gap 0 to round-off).
+  // Every segment in (0, 2 l0) and clear of the wall (an anchor touches it: gap 0 to round-off).
   const SegmentLaw law{b.link_length_m, b.spring_K_N};
   const Pipe pipe(c.pipe);
   for (std::size_t k = 0; k < n; ++k) {
     const double l = p.start[k + 1] - p.start[k], xbar = 0.5 * (p.start[k] + p.start[k + 1]);
+    const std::string segment = "segment " + std::to_string(k + 1);
     if (!(l > 0 && l < 2 * b.link_length_m)) {
-      complain("controller.playback.start_file", "gives segment " + std::to_string(k + 1) + " the length " +
-                                                     format_number(l) + " m, outside (0, 2 body.link_length_m) (" +
-                                                     p.start_file + ")");
+      complain(start, "gives " + segment + " the length " + format_number(l) +
+                          " m, outside (0, 2 body.link_length_m) (" + p.start_file + ")");
     }
     if (law.height(l) > 2.0 * pipe.radius(xbar) * (1.0 + 1e-6)) {
-      complain("controller.playback.start_file", "puts segment " + std::to_string(k + 1) + " inside the pipe wall at x = " +
-                                                     format_number(xbar) + " m (" + p.start_file + ")");
+      complain(start, "puts " + segment + " inside the pipe wall at x = " + format_number(xbar) + " m (" +
+                          p.start_file + ")");
     }
   }
 }

@@ -30,6 +30,11 @@ std::string shortest(double x) {
   return std::string(buf.data(), std::to_chars(buf.data(), buf.data() + buf.size(), x).ptr);
 }
 
+// What an error in a playback file adds: which key named it, where.
+std::string named_by(const std::string& key, const std::string& named_at) {
+  return " (the file " + key + " names at " + named_at + ")";
+}
+
 // A CSV of numbers under a header row, with each row's line in the file.
 struct Csv {
   std::vector<std::string> header;
@@ -41,13 +46,13 @@ struct Csv {
 // trailing '\r' aside). `check_header` rejects a header it does not expect.
 template <class CheckHeader>
 Csv read_csv(const fs::path& path, const std::string& named_at, const std::string& key, CheckHeader check_header) {
-  const std::string file = path.string(), named = " (the file " + key + " names at " + named_at + ")";
+  const std::string file = path.string(), named = named_by(key, named_at);
   std::error_code error;
-  if (!fs::is_regular_file(path, error)) {
-    throw ConfigError(named_at, key,
-                      "cannot read '" + file + "': " + (fs::exists(path, error) ? "not a regular file" : "no such file"));
-  }
   std::ifstream in(path, std::ios::binary);
+  if (!fs::is_regular_file(path, error) || !in) {
+    const char* why = !fs::exists(path, error) ? "no such file" : in ? "not a regular file" : "not readable";
+    throw ConfigError(named_at, key, "cannot read '" + file + "': " + why);
+  }
   Csv csv;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
@@ -124,7 +129,7 @@ std::vector<std::vector<double>> read_playback_forces(const fs::path& path, doub
     return "the header must be t_s,F1_N,...,Fn_N (one force per segment), got '" + joined(h) + "'";
   };
   Csv csv = read_csv(path, named_at, key, header_problem);
-  const std::string named = " (the file " + key + " names at " + named_at + ")";
+  const std::string named = named_by(key, named_at);
   if (csv.rows.empty()) throw ConfigError(path.string(), key, "holds no rows: a table needs at least one" + named);
   std::vector<std::vector<double>> forces;
   const double rows = static_cast<double>(csv.rows.size());
@@ -158,7 +163,7 @@ std::vector<double> read_playback_start(const fs::path& path, const std::string&
            "for a body of n segments, got '" + joined(h) + "'";
   };
   Csv csv = read_csv(path, named_at, key, header_problem);
-  const std::string named = " (the file " + key + " names at " + named_at + ")";
+  const std::string named = named_by(key, named_at);
   if (csv.rows.size() != 1) {
     throw ConfigError(path.string(), key,
                       "holds " + std::to_string(csv.rows.size()) + " rows: a start state is one row" + named);
