@@ -26,10 +26,10 @@ struct SimulateArgs {
 };
 
 constexpr const char* kFooter =
-    R"(Runs the body under the config's controller in its pipe, from rest, until
-sim.duration_s or until the worm leaves the pipe (sim.stop_at_pipe_end: the head out of its
-far end, or the whole body backward out of its entrance); prints progress, then a short
-summary.
+    R"(Runs the body under the config's controller in its pipe, from rest (or a playback's
+start state), until sim.duration_s or until the worm leaves the pipe (sim.stop_at_pipe_end:
+the head out of its far end, or the whole body backward out of its entrance); prints
+progress, then a short summary.
 
 Controllers (controller.type): sine (A, eq. 6), shc (B), shc_feedback (C), and playback:
 a periodic table of actuator forces played open loop, as 'wormtune gait' replays its gaits:
