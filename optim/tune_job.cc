@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <iterator>
 #include <map>
 
 #include "optim/nlopt_adapter.h"
@@ -61,15 +62,10 @@ class JobReader : YamlReader {
     try {
       return read_job(overrides);
     } catch (const ConfigError& e) {
-      for (const std::string& o : overrides) {
-        const std::string set_key = o.substr(0, o.find('='));
-        const std::string& k = e.key();
-        if (!o.starts_with("base.") && !k.empty() &&
-            (k == set_key || k.starts_with(set_key + ".") || k.starts_with(set_key + "["))) {
-          throw ConfigError(origin() + ", --set " + o, k, e.problem());
-        }
-      }
-      throw;
+      std::vector<std::string> job_sets;  // a base.* error is the base config's, which names its --set
+      std::copy_if(overrides.begin(), overrides.end(), std::back_inserter(job_sets),
+                   [](const std::string& o) { return !o.starts_with("base."); });
+      throw blame_set(e, job_sets, origin());
     }
   }
 

@@ -27,7 +27,7 @@ std::string error_of(const std::vector<std::string>& sets) {
   return "";
 }
 
-TEST(GaitJob, SetOverridesTheJobsKeysAndTheModelsConfigKeys) {
+TEST(GaitJobSet, SetOverridesTheJobsKeysAndTheModelsConfigKeys) {
   const GaitJob job = parse_gait_job(kJob, "job.yaml",
                                      {"knots=30", "model.sim.dt_max_s=5e-4", "model.sim.control_dt_s=5e-4",
                                       "objective=min_positive_work", "sweep.speeds_mps=[0.02, 0.04]", "name=other"});
@@ -39,7 +39,7 @@ TEST(GaitJob, SetOverridesTheJobsKeysAndTheModelsConfigKeys) {
   EXPECT_EQ(parse_gait_job(kJob, "job.yaml", {"knots=30", "knots=40"}).spec.schedule.knots, 40);  // the last wins
 }
 
-TEST(GaitJob, ErrorsNameTheSet) {
+TEST(GaitJobSet, ErrorsNameTheSet) {
   EXPECT_THAT(error_of({"knots=2"}), HasSubstr("job.yaml, --set knots=2: knots: must be in [3 per_wave, 2000]"));
   EXPECT_THAT(error_of({"knots=many"}), HasSubstr("job.yaml, --set knots=many: knots: wrong type"));
   EXPECT_THAT(error_of({"knotz=20"}), HasSubstr("job.yaml, --set knotz=20: knotz: unknown key; allowed at the top"));
@@ -59,7 +59,7 @@ TEST(GaitJob, ErrorsNameTheSet) {
   }
 }
 
-TEST(GaitJob, TheNameDefaultsToTheJobFilesStem) {
+TEST(GaitJobSet, TheNameDefaultsToTheJobFilesStem) {
   const auto dir = testing_support::scratch_dir("gait_job");
   std::ofstream(dir / "my_gait.yaml") << kJob;
   EXPECT_EQ(load_gait_job(dir / "my_gait.yaml").name, "my_gait");
