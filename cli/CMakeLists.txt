@@ -207,7 +207,10 @@ if(EXISTS /usr/bin/python3)
 endif()
 # gait: --help, strict jobs, the small CI gait, an Ipopt failure (exit 3, gait.json written).
 add_cli_test(gait_help ARGS gait --help EXIT 0
-             STDOUT "Exit codes" "gait\\.json" "schedule:" "min_positive_work" "replay/")
+             STDOUT "Exit codes" "gait\\.json" "schedule:" "min_positive_work" "replay/" "--set KEY=VALUE"
+             "results/gait/<name>")
+add_cli_test(gait_set_bad_value ARGS gait ${CMAKE_SOURCE_DIR}/configs/ci/gait_small.yaml --set knots=2 --out @WORK_DIR@/out
+             EXIT 2 STDERR "gait_small\\.yaml, --set knots=2: knots: must be in")
 add_cli_test(gait_unknown_key CONFIG_YAML "knotz: 20" ARGS gait @CONFIG@ --out @WORK_DIR@/out EXIT 2
              STDERR "config\\.yaml:1: knotz: unknown key")
 add_cli_test(gait_bad_model CONFIG_YAML "model: {body: {segmnts: 6}}" ARGS gait @CONFIG@ --out @WORK_DIR@/out
@@ -219,6 +222,17 @@ add_cli_test(gait_min_work_without_speed CONFIG_YAML "objective: min_positive_wo
 add_cli_test(gait_small ARGS gait ${CMAKE_SOURCE_DIR}/configs/ci/gait_small.yaml --out @WORK_DIR@/out --no-plots
              EXIT 0 STDOUT "Solve_Succeeded" "stride 0\\.045[0-9] m \\(bound 0\\.0450\\)" "replay ok")
 set_tests_properties(cli_gait_small PROPERTIES FIXTURES_SETUP gait_small)
+# Its replay is a playback run: 'wormtune simulate replay/config.resolved.yaml' redoes it bit
+# for bit (summary.json, series.csv), from the table and start state written beside it.
+add_test(NAME cli_gait_replay_reruns
+         COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune>
+                 -DRUN_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_small/out/replay
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_replay_rerun
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_run.cmake)
+set_tests_properties(cli_gait_replay_reruns PROPERTIES FIXTURES_REQUIRED gait_small)
+add_cli_test(simulate_playback_without_table CONFIG_YAML "controller:\n  type: playback\n  playback: {file: absent.csv}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:3: controller\\.playback\\.file: cannot read '.*absent\\.csv': no such file")
 add_cli_test(gait_ipopt_failure
              CONFIG_YAML "model: {body: {segments: 6}}\nschedule: {per_wave: 3}\nknots: 20\nipopt: {max_iterations: 2}"
              ARGS gait @CONFIG@ --out @WORK_DIR@/out --no-plots EXIT 3
@@ -309,7 +323,7 @@ endif()
 # directory, and an interrupted (SIGTERM) and a killed (SIGKILL) job resuming to the same
 # tune.json.
 add_cli_test(tune_help ARGS tune --help EXIT 0
-             STDOUT "parameters:" "slip_loss_per_m" "GN_MLSL_LDS" "AUGLAG" "evaluations\\.csv" "130")
+             STDOUT "parameters:" "slip_loss_per_m" "actuator_positive_work_per_m" "GN_MLSL_LDS" "AUGLAG" "evaluations\\.csv" "130")
 add_cli_test(tune_ci ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --quiet --out @WORK_DIR@/out
              --set stop.evaluations=10 EXIT 0
              STDOUT "finished after 11 evaluations" "GN_DIRECT_L inside AUGLAG" "best: ")
@@ -326,8 +340,8 @@ add_cli_test(tune_bad_parameter CONFIG_YAML "objective: speed\nalgorithm: {name:
              ARGS tune @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
              STDERR "config\\.yaml:4: parameters\\[0\\]\\.key" "amplitud_N")
 add_cli_test(tune_changed_job ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --quiet --no-plots
-             --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out --set stop.evaluations=11 EXIT 2
-             STDERR "holds a tuning of another job \\(changed: job\\)")
+             --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out --set stop.evaluations=10 --set objective=speed EXIT 2
+             STDERR "holds a tuning of another job \\(changed: job\\.objective\\.terms\\[0\\]\\.metric")
 set_tests_properties(cli_tune_changed_job PROPERTIES FIXTURES_REQUIRED tune_ci)
 add_test(NAME cli_tune_interrupted_resumes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_tune_resume.sh $<TARGET_FILE:wormtune>

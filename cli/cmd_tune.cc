@@ -59,12 +59,13 @@ bounds are errors naming the file, line and key, before anything runs):
   stop:         {evaluations: 500, time_s: 0, ftol_rel: 0, xtol_rel: 0}   (0: off)
   polish:       {algorithm: LN_BOBYQA, evaluations: 50}   a local search from the best
   robustness:   {seeds: [fresh ones], scenarios: [held-out {name, set}], finer_step: true}
+                the fresh seeds' start offsets continue after the tuning seeds' (the sixth
+                offset after five seeds), so even a deterministic sine runs new runs on them
 
 Metrics (per run; a scenario's value is the mean over its seeds, with their sd):
 )";
   for (std::size_t m = 0; m < kMetricCount; ++m) {
-    s << "  " << std::left << std::setw(20) << to_string(static_cast<Metric>(m)) << describe(static_cast<Metric>(m))
-      << "\n";
+    s << "  " << to_string(static_cast<Metric>(m)) << "\n      " << describe(static_cast<Metric>(m)) << "\n";
   }
   s << R"(The objective is minimised: the weighted sum of the terms per run, averaged over the seeds,
 then the mean (or the worst) over the scenarios. A run fails if its status is not ok, it
@@ -92,7 +93,8 @@ Files in --out (default results/tune/<job name>; each complete or absent):
                     sd, runs ok, progress and metrics (mean and sd), wall time, reason, the
                     unit coordinates u.<key> (pandas reads it)
   tune.json         best and start with per-scenario metrics and seed spread, the stages
-                    (algorithm, whether AUGLAG wrapped it, NLopt's result), the robustness
+                    (algorithm, whether AUGLAG wrapped it, NLopt's result), where each
+                    scenario's pipe narrows (narrowings_m, as summary.json has it), the robustness
                     re-evaluation of best and start (fresh seeds, held-out scenarios, 4x finer
                     step), the job and the version; no wall times (see timing.json)
   timing.json       this session's wall time and evaluations per second
@@ -104,7 +106,10 @@ Interrupting (Ctrl-C, SIGTERM) stops after the running evaluation, writes tune.j
 the best so far and exits 130. Running the same job into the same --out resumes: NLopt,
 seeded, asks the same points again and evaluations.csv answers them, so tune.json ends
 bit-identical to an uninterrupted run's (a time_s limit aside). A kill loses at most the
-running evaluation. A directory holding another job (its job.json differs) is refused.
+running evaluation. A directory holding another job (its job.json differs) is refused,
+naming the keys that changed; only the budgets (stop.evaluations, polish.evaluations) may
+change: the log answers the points it holds, so a larger budget extends the run and ends
+with the tune.json of an uninterrupted run with it (evaluations.csv keeps every row).
 
 Exit codes:
   0    finished; the best point succeeded and meets the constraints

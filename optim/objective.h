@@ -31,8 +31,10 @@ namespace wormtune {
 
 constexpr double kFailurePenalty = 1e6;
 
-enum class Metric { slip_loss_per_m, cot_steady, cot_max, speed, actuator_work_per_m };
-constexpr std::size_t kMetricCount = 5;
+// actuator_work_per_m is the net work (positive minus negative); compare and gait report
+// the positive work, actuator_positive_work_per_m.
+enum class Metric { slip_loss_per_m, cot_steady, cot_max, speed, actuator_work_per_m, actuator_positive_work_per_m };
+constexpr std::size_t kMetricCount = 6;
 // Its name in jobs, CSV columns and tune.json: "slip_loss_per_m", ...
 const char* to_string(Metric m);
 std::optional<Metric> metric_from_string(const std::string& name);
@@ -63,7 +65,10 @@ struct ObjectiveSpec {
   std::vector<Parameter> parameters;
   std::vector<Scenario> scenarios;
   std::vector<std::uint64_t> seeds;
-  double start_offset_m = 0;  // the k-th seed's runs start k * this further along (Plan's)
+  double start_offset_m = 0;  // the k-th seed's runs start (first_offset_index + k) * this further along
+  // 0 for the tuning seeds (Plan's convention); the robustness stage's fresh seeds continue
+  // after them, so that a deterministic controller's fresh runs are new runs, not the tuning's.
+  std::size_t first_offset_index = 0;
   std::vector<Term> terms;
   bool worst_case = false;               // over scenarios: the worst instead of the mean
   std::optional<double> min_speed_mps;   // constraint: mean speed over all runs >= this

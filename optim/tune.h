@@ -6,10 +6,12 @@
 // again and the log answers them, so the final tune.json is the same to the bit.
 //
 // Files in the output directory (each written atomically, or appended and flushed):
-//   job.json           the resolved job; a directory holding another job's is refused
+//   job.json           the resolved job; a directory holding another job's is refused,
+//                      naming what changed, unless only the budgets did (see check_job)
 //   evaluations.csv    one row per evaluation (optim/evaluation_log.h)
 //   tune.json          best and start (parameters, objective, constraints, per-scenario
 //                      metrics with their seed spread), the stages with NLopt's results,
+//                      where each scenario's pipe narrows,
 //                      the robustness re-evaluations of best and start, the job; no wall
 //                      times, so that a
 //                      resumed job's is bit-identical to an uninterrupted one's

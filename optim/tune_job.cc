@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <iterator>
 #include <map>
 
 #include "optim/nlopt_adapter.h"
@@ -17,51 +18,35 @@ const std::vector<std::string> kTopKeys = {"base",        "parameters", "scenari
                                            "start_offset_m", "objective", "constraints", "algorithm",
                                            "stop",        "polish",     "robustness"};
 
-// Sets a --set "a.b.c=value" in the job's tree (maps only; base.* go to the base config).
-void apply_set(YAML::Node root, const std::string& text, const std::string& origin) {
-  const auto eq = text.find('=');
-  const std::string where = origin + ", --set " + text;
-  if (eq == std::string::npos || eq == 0) throw ConfigError(where + ": expected dotted.key=value");
-  const std::string key = text.substr(0, eq);
-  YAML::Node value;
-  try {
-    value = YAML::Load(text.substr(eq + 1));
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(where, key, "invalid YAML: " + yaml_problem(e));
+// A config's error at a config key of the job's `owner` ("base", "scenarios[0].set"):
+// the key and the keys the problem suggests, as the job names them.
+ConfigError in_job(const ConfigError& e, const std::string& where, const std::string& owner) {
+  std::string problem = e.problem();
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"did you mean '", "did you mean '" + owner + "."},
+                                 {"allowed in ", "allowed in " + owner + "."},
+                                 {"allowed at the top", "allowed in " + owner}}) {
+    if (const auto at = problem.find(from); at != std::string::npos) problem.replace(at, from.size(), to);
   }
-  std::vector<std::string> parts;
-  for (std::size_t begin = 0;;) {
-    const auto dot = key.find('.', begin);
-    parts.push_back(key.substr(begin, dot - begin));
-    if (dot == std::string::npos) break;
-    begin = dot + 1;
-  }
-  if (std::find(kTopKeys.begin(), kTopKeys.end(), parts[0]) == kTopKeys.end()) {
-    throw ConfigError(where, key, "unknown key; allowed at the top: " + join(kTopKeys));
-  }
-  std::vector<YAML::Node> path = {root};
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = path.back()[parts[i]];
-    if (!next.IsDefined() || next.IsNull()) next = YAML::Node(YAML::NodeType::Map);
-    if (!next.IsMap()) throw ConfigError(where, key, "'" + parts[i] + "' is not a map: set the whole value");
-    path.back()[parts[i]] = next;
-    path.push_back(next);
-  }
-  path.back()[parts.back()] = value;
+  return ConfigError(where, owner + "." + e.key(), problem);
 }
 
-// The number at a dotted key of a config, if it holds one.
-std::optional<double> value_at(const Config& config, const std::string& key) {
+// The scalar at a dotted key of a config; undefined if there is none.
+YAML::Node scalar_at(const Config& config, const std::string& key) {
   YAML::Node value = YAML::Load(to_yaml(config));
   for (std::size_t begin = 0;;) {
     const auto dot = key.find('.', begin);
-    if (!value.IsMap()) return std::nullopt;
+    if (!value.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
     value.reset(value[key.substr(begin, dot - begin)]);
     if (dot == std::string::npos) break;
     begin = dot + 1;
   }
+  return value.IsScalar() ? value : YAML::Node(YAML::NodeType::Undefined);
+}
+
+// The number a scalar holds, if it holds one.
+std::optional<double> number_in(const YAML::Node& scalar) {
   double x = 0;
-  const std::string text = value.IsScalar() ? value.Scalar() : "";
+  const std::string text = scalar.IsScalar() ? scalar.Scalar() : "";
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), x);
   if (text.empty() || error != std::errc() || end != text.data() + text.size()) return std::nullopt;
   return x;
@@ -72,9 +57,21 @@ class JobReader : YamlReader {
   JobReader(const std::string& text, std::string origin, std::filesystem::path dir)
       : YamlReader(text, std::move(origin)), dir_(std::move(dir)) {}
 
-  TuneJob read(const std::vector<std::string>& overrides) const;
+  // The job; an error at a key a --set gave (or inside it) names the --set, not a line.
+  TuneJob read(const std::vector<std::string>& overrides) const {
+    try {
+      return read_job(overrides);
+    } catch (const ConfigError& e) {
+      std::vector<std::string> job_sets;  // a base.* error is the base config's, which names its --set
+      std::copy_if(overrides.begin(), overrides.end(), std::back_inserter(job_sets),
+                   [](const std::string& o) { return !o.starts_with("base."); });
+      throw blame_set(e, job_sets, origin());
+    }
+  }
 
  private:
+  TuneJob read_job(const std::vector<std::string>& overrides) const;
+
   double number(const YAML::Node& map, const std::string& name, const std::string& key, double fallback,
                 double min, const std::string& expected) const {
     if (!map[name]) return fallback;
@@ -135,7 +132,7 @@ class JobReader : YamlReader {
         parse_config(base_yaml, base_origin, s.overrides);
       } catch (const ConfigError& e) {
         if (const std::string* line = line_of(lines, e.key())) {
-          throw ConfigError(*line, key + ".set." + e.key(), e.problem());
+          throw in_job(e, *line, key + ".set");
         }
         throw;
       }
@@ -179,11 +176,16 @@ class JobReader : YamlReader {
         fail(at_node, at_key, "'" + p.key + "' = " + value + ": " + (e.key().empty() ? e.what() : e.key() + ": " + e.problem()));
       }
     };
-    // A real-valued key takes 0.5 (an integer, a bool or a choice does not) and holds a
-    // number in the base (a string key takes anything).
+    // A real-valued key holds a number in the base (a choice or a string does not) and
+    // takes 0.5 (an integer or a bool does not).
+    const YAML::Node held = scalar_at(parse_config(base_yaml, base_origin, base_overrides), p.key);
+    const std::optional<double> base_value = number_in(held);
+    const std::string not_real = "a parameter needs a real-valued config key";
+    if (held.IsScalar() && !base_value) {
+      fail(node["key"], key + ".key", "'" + p.key + "' is not numeric (it holds '" + held.Scalar() + "'): " + not_real);
+    }
     probe(node["key"], key + ".key", "0.5");
-    const std::optional<double> base_value = value_at(parse_config(base_yaml, base_origin, base_overrides), p.key);
-    if (!base_value) fail(node["key"], key + ".key", "'" + p.key + "' is not a real-valued config key");
+    if (!base_value) fail(node["key"], key + ".key", "'" + p.key + "' holds no number in the base: " + not_real);
     const std::string bound = "a finite number";
     p.lower = read_number(node["lower"], key + ".lower", bound);
     p.upper = read_number(node["upper"], key + ".upper", bound);
@@ -273,7 +275,7 @@ class JobReader : YamlReader {
   std::filesystem::path dir_;
 };
 
-TuneJob JobReader::read(const std::vector<std::string>& overrides) const {
+TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
   YAML::Node root = load();
   // An empty job is at its first line.
   if (!root.IsMap()) {
@@ -288,7 +290,7 @@ TuneJob JobReader::read(const std::vector<std::string>& overrides) const {
     if (o.starts_with("base.")) {
       base_overrides.push_back(o.substr(5));
     } else {
-      apply_set(root, o, origin());
+      apply_set(root, o, origin(), kTopKeys);
     }
   }
   check_keys(root, kTopKeys, "");
@@ -303,7 +305,9 @@ TuneJob JobReader::read(const std::vector<std::string>& overrides) const {
       return parse_config(base_yaml, base_origin, base_overrides);
     } catch (const ConfigError& e) {
       if (e.key().empty() || base_origin != origin()) throw;
-      throw ConfigError(e.where(), "base." + e.key(), e.problem());
+      std::string where = e.where();  // a --set of the base as the user wrote it: base.key=value
+      if (const auto set = where.find(", --set "); set != std::string::npos) where.insert(set + 8, "base.");
+      throw in_job(e, where, "base");
     }
   }();
 

@@ -11,13 +11,15 @@
 //   start_offset_m: the k-th seed's runs start k * this further along, in [0, 0.001]
 //   objective:   {terms: [{metric, weight}], over_scenarios: mean | worst}, or a metric's
 //                name alone; metrics: slip_loss_per_m, cot_steady, cot_max, speed
-//                (maximised), actuator_work_per_m
+//                (maximised), actuator_work_per_m (net), actuator_positive_work_per_m
 //   constraints: {min_speed_mps: v, shc_screen: {interval_min_s, interval_max_s}}
 //   algorithm:   {name, local (for GN_MLSL_LDS; default LN_BOBYQA), seed (default 1),
 //                population (of the stochastic global algorithms; default NLopt's)}
 //   stop:        {evaluations (default 100), time_s, ftol_rel, xtol_rel (0: off)}
 //   polish:      {algorithm (a local one), evaluations}: a local search from the best
-//   robustness:  {seeds: fresh seeds, scenarios: held-out {name, set}, finer_step: true}
+//   robustness:  {seeds: fresh seeds, scenarios: held-out {name, set}, finer_step: true};
+//                the fresh seeds' start offsets continue after the tuning seeds' (k = 5, 6,
+//                ... after five), so a deterministic controller's fresh runs are new ones
 //
 // Strict: an unknown key, a wrong value, a key that is not a numeric config key, empty
 // bounds, a log scale with a bound <= 0 or a start outside the bounds throw ConfigError

@@ -11,9 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "io/results.h"
 #include "optim/nlopt_adapter.h"
 #include "optim/objective.h"
 #include "optim/parameters.h"
+#include "optim/runner.h"
 #include "optim/tune.h"
 #include "optim/tune_job.h"
 #include "scratch_files.h"
@@ -25,6 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const fs::path kSourceDir = fs::path(__FILE__).parent_path().parent_path();
 const fs::path kSineJob = kSourceDir / "configs/ci/tune_sine.yaml";
@@ -124,6 +127,51 @@ TEST(Objective, FailuresRankBelowEverySuccessByHowFarTheWormGot) {
   EXPECT_LT(stuck.objective, failed.objective);
 }
 
+// The sine draws no noise: only the start offsets tell its seeds apart. Seeds 3 and 4 with
+// the offsets continued after two seeds are the last two runs of the four-seed objective.
+TEST(Objective, OffsetBaseContinuesTheStartOffsets) {
+  ObjectiveSpec all = sine_spec({"pipe.narrowings=[{start_m: 0.25, length_m: 0.15, min_radius_m: 0.035}]"});
+  all.start_offset_m = 1e-7;
+  all.seeds = {1, 2, 3, 4};
+  ObjectiveSpec first = all, rest = all, rest_at_zero = all;
+  first.seeds = {1, 2};
+  rest.seeds = rest_at_zero.seeds = {3, 4};
+  rest.first_offset_index = 2;
+  const std::vector<double> u = {0.5, 0.5};
+  const auto value = [&](const ObjectiveSpec& spec) {
+    Objective o(spec);
+    const Evaluation& e = o.evaluate(u);
+    EXPECT_EQ(e.status, "ok") << e.reason;
+    return e.objective;
+  };
+  const double v_all = value(all), v_first = value(first), v_rest = value(rest);
+  EXPECT_NEAR(v_all, (v_first + v_rest) / 2, 1e-12 * std::abs(v_all));
+  EXPECT_NE(v_rest, v_first);                // other offsets, other runs
+  EXPECT_EQ(value(rest_at_zero), v_first);   // the old offsets: the tuning's own runs again
+}
+
+// actuator_positive_work_per_m is summary.json's positive work (what compare and gait
+// report) per metre of travel; actuator_work_per_m stays the net work, smaller by the
+// negative work the actuators do.
+TEST(Objective, PositiveWorkPerMetreIsTheSummarysPositiveWorkOverTheDistance) {
+  ObjectiveSpec spec = sine_spec({});
+  spec.terms = {{Metric::actuator_positive_work_per_m, 1.0}};
+  Objective o(spec);
+  const std::vector<double> u = {0.5, 0.5};
+  const Evaluation& e = o.evaluate(u);
+  ASSERT_EQ(e.status, "ok") << e.reason;
+  const RunSpec run{.name = "s", .title = "s", .config = parse_config(spec.base_yaml, spec.origin, o.scenario_overrides(e.values, 0))};
+  const auto outcomes = run_all({run}, {.jobs = 1, .write_files = false, .progress = {}, .simulate = {}});
+  const auto& summary = outcomes[0].summary;
+  const double expected = summary["actuator_positive_work_J"].get<double>() / summary["distance_m"].get<double>();
+  const auto& metrics = e.scenarios[0].metrics;
+  EXPECT_EQ(e.objective, expected);
+  EXPECT_EQ(*metrics[static_cast<std::size_t>(Metric::actuator_positive_work_per_m)].mean, expected);
+  const double net = *metrics[static_cast<std::size_t>(Metric::actuator_work_per_m)].mean;
+  EXPECT_EQ(net, summary["actuator_work_J"].get<double>() / summary["distance_m"].get<double>());
+  EXPECT_LT(net, expected);
+}
+
 TEST(Objective, ScreenRejectsANetworkWithoutItsDwellBeforeSimulating) {
   ObjectiveSpec spec = load_tune_job(kShcJob).objective;
   spec.screen = ShcScreen{.interval_min_s = 10.0, .interval_max_s = 20.0};  // no network dwells that long here
@@ -151,9 +199,10 @@ TEST(TuneJob, EachBadJobGetsItsError) {
   };
   const std::vector<Case> cases = {
       {"  - {key: controller.sine.amplitde_N, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key", "amplitde_N"},
-      {"  - {key: controller.type, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key", "controller.type"},
+      {"  - {key: controller.type, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key",
+       "'controller.type' is not numeric (it holds 'sine')"},
       {"  - {key: body.segments, lower: 6, upper: 12}\n", "job.yaml:4", "parameters[0].key", "integer"},
-      {"  - {key: output.dir, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key", "not a real-valued"},
+      {"  - {key: output.dir, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key", "is not numeric"},
       {"  - {key: controller.sine.amplitude_N, lower: 80, upper: 60}\n", "job.yaml:4", "parameters[0].upper", "must be > lower"},
       {"  - {key: controller.sine.offset_N, lower: 0, upper: 10, scale: log}\n", "job.yaml:4", "parameters[0].lower", "log scale"},
       {"  - {key: controller.sine.amplitude_N, lower: 10, upper: 60}\n", "job.yaml:4", "parameters[0].start", "outside"},
@@ -176,7 +225,20 @@ TEST(TuneJob, EachBadJobGetsItsError) {
   EXPECT_THAT(job_error(head + param + "constraints: {shc_screen: {interval_min_s: 0.1, interval_max_s: 1}}\n"),
               HasSubstr("controller.type is sine"));
   EXPECT_THAT(job_error(head + param, {"stop.evaluations=0"}), HasSubstr("stop.evaluations"));
+  // A --set's error names the --set, not the job file's first line.
+  EXPECT_THAT(job_error(head + param, {"stop.evaluations=abc"}),
+              AllOf(HasSubstr("job.yaml, --set stop.evaluations=abc: stop.evaluations"), Not(HasSubstr("job.yaml:1"))));
+  EXPECT_THAT(job_error(head + param, {"robustness={seeds: [1, x]}"}),
+              HasSubstr("job.yaml, --set robustness={seeds: [1, x]}: robustness.seeds"));
   EXPECT_THAT(job_error(head + param, {"base.sim.duration_s=-1"}), HasSubstr("sim.duration_s"));
+  // A misspelt base key's hint keeps the job's prefix.
+  EXPECT_THAT(job_error("base:\n  body: {segmnts: 8}\n" + head + param),
+              AllOf(HasSubstr("job.yaml:2: base.body.segmnts"), HasSubstr("did you mean 'base.body.segments'")));
+  EXPECT_THAT(job_error(head + param, {"base.body.segmnts=8"}),
+              AllOf(HasSubstr("job.yaml, --set base.body.segmnts=8: base.body.segmnts"),
+                    HasSubstr("did you mean 'base.body.segments'")));
+  EXPECT_THAT(job_error(head + param + "scenarios:\n  - name: s\n    set: {body: {segmnts: 8}}\n"),
+              HasSubstr("did you mean 'scenarios[0].set.body.segments'"));
   EXPECT_EQ(job_error(head + param), "no error");
 }
 
@@ -237,15 +299,83 @@ TEST(Tune, InterruptedJobResumesToTheSameTuneJson) {
   EXPECT_EQ(read_file(dir / "cut" / "tune.json"), read_file(dir / "whole" / "tune.json"));
 }
 
+// The robustness stage's fresh seeds are new runs even for the deterministic sine: their
+// start offsets continue after the tuning seeds', so the narrowing's value differs.
+TEST(Tune, FreshSeedsAreFreshForADeterministicSine) {
+  const TuneResult r = run_job(kSineJob, scratch_dir(),
+                               {"stop.evaluations=2", "start_offset_m=1e-7", "seeds=[1, 2]", "robustness.seeds=[3, 4]",
+                                "robustness.finer_step=false", "robustness.scenarios=[]"});
+  const auto& tuned = r.summary["best"]["scenarios"][1];
+  const auto& fresh = r.summary["robustness"]["fresh_seeds"]["best"]["scenarios"][1];
+  ASSERT_EQ(tuned["name"], "narrowing");
+  ASSERT_TRUE(tuned["value"].is_number() && fresh["value"].is_number());
+  EXPECT_NE(tuned["value"].get<double>(), fresh["value"].get<double>());
+  EXPECT_EQ(r.summary["robustness"]["fresh_seeds"]["first_offset_index"], 2);
+  // Where each scenario's pipe narrows: the straight one nowhere, the other at 0.25-0.40 m.
+  EXPECT_TRUE(r.summary["scenarios"][0]["narrowings_m"].empty());
+  ASSERT_EQ(r.summary["scenarios"][1]["narrowings_m"].size(), 1u);
+  EXPECT_NEAR(r.summary["scenarios"][1]["narrowings_m"][0][0].get<double>(), 0.25, 1e-9);
+}
+
+// A changed job is refused, naming what changed; a changed budget resumes.
 TEST(Tune, AChangedJobRefusesTheOldDirectory) {
   const fs::path dir = scratch_dir();
-  run_job(kSineJob, dir, {"stop.evaluations=5"});
+  run_job(kSineJob, dir, {"stop.evaluations=5", "robustness.finer_step=false"});
+  const auto refusal = [&](const std::vector<std::string>& sets) -> std::string {
+    try {
+      run_job(kSineJob, dir, sets);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "resumed into another job's directory";
+  };
+  EXPECT_THAT(refusal({"stop.evaluations=5", "robustness.finer_step=false", "objective=speed"}),
+              AllOf(HasSubstr("another job"), HasSubstr("changed: job.objective.terms[0].metric (\"slip_loss_per_m\" -> \"speed\")")));
+  EXPECT_THAT(refusal({"stop.evaluations=5", "robustness.finer_step=false", "base.sim.duration_s=3.5"}),
+              HasSubstr("changed: job.base (line 'duration_s: 4' -> 'duration_s: 3.5')"));
+  EXPECT_THAT(refusal({"stop.evaluations=5"}), HasSubstr("changed: job.robustness.finer_step (false -> true)"));
+}
+
+// A log whose columns are not the job's (another job's, or another wormtune's) is refused,
+// naming the first column that differs.
+TEST(Tune, ALogWithOtherColumnsIsRefusedNamingTheColumn) {
+  const fs::path dir = scratch_dir();
+  const std::vector<std::string> sets = {"stop.evaluations=2", "robustness.finer_step=false"};
+  run_job(kSineJob, dir, sets);
+  std::string log = read_file(dir / "evaluations.csv");
+  const std::string column = ",narrowing.actuator_positive_work_per_m,";
+  ASSERT_NE(log.find(column), std::string::npos);
+  log.replace(log.find(column), column.size(), ",narrowing.work,");
+  write_atomic(dir / "evaluations.csv", log);
   try {
-    run_job(kSineJob, dir, {"stop.evaluations=6"});
-    FAIL() << "resumed into another job's directory";
+    run_job(kSineJob, dir, sets);
+    FAIL() << "resumed from a log with other columns";
   } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), AllOf(HasSubstr("another job"), HasSubstr("job")));
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("its columns are not this job's"),
+                                HasSubstr("is 'narrowing.work', this job's is 'narrowing.actuator_positive_work_per_m'")));
   }
+}
+
+// A job resumed with a larger budget ends with the tune.json of an uninterrupted run with
+// that budget, computing only the points the log does not hold; the old polish's rows stay
+// in the log unasked.
+TEST(Tune, ALargerBudgetResumesToTheLongerRunsTuneJson) {
+  const fs::path dir = scratch_dir();
+  const std::vector<std::string> sets = {"polish.algorithm=LN_BOBYQA", "polish.evaluations=3", "robustness.finer_step=false"};
+  const auto with = [&](const std::string& budget) {
+    std::vector<std::string> all = sets;
+    all.push_back("stop.evaluations=" + budget);
+    return all;
+  };
+  run_job(kSineJob, dir / "extended", with("5"));
+  const TuneResult extended = run_job(kSineJob, dir / "extended", with("9"));
+  const TuneResult whole = run_job(kSineJob, dir / "whole", with("9"));
+  EXPECT_EQ(extended.summary["stages"][0]["evaluations"], 9);
+  EXPECT_EQ(read_file(dir / "extended" / "tune.json"), read_file(dir / "whole" / "tune.json"));
+  const auto timing = nlohmann::json::parse(read_file(dir / "extended" / "timing.json"));
+  EXPECT_GE(timing["from_log"].get<int>(), 6);  // the start and the first five global points
+  EXPECT_EQ(timing["from_log"].get<int>() + timing["computed"].get<int>(), whole.summary["evaluations"].get<int>());
+  EXPECT_THAT(read_file(dir / "extended" / "job.json"), HasSubstr("\"evaluations\": 9"));
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "wormtune/config_yaml.h"
+#include "wormtune/playback_table.h"
 
 namespace wormtune {
 namespace fs = std::filesystem;
@@ -270,6 +271,20 @@ void write_results(const fs::path& dir, const Config& config, const Run& run,
   fs::remove(dir / "summary.json");
   Config resolved = config;
   resolved.output.dir = dir.string();
+  // A playback's table and start state go beside the config, which names them there: the
+  // directory reruns wherever it is moved.
+  PlaybackConfig& playback = resolved.controller.playback;
+  const bool playing = resolved.controller.type == "playback";
+  const auto beside = [&](const char* name, std::string& file, bool written, const std::string& csv) {
+    if (written) {
+      write_atomic(dir / name, csv);
+      file = name;
+    } else {
+      fs::remove(dir / name);  // a stale one from an earlier run
+    }
+  };
+  beside("playback_forces.csv", playback.file, playing, playing ? playback_forces_csv(playback) : "");
+  beside("playback_start.csv", playback.start_file, playing && !playback.start.empty(), playback_start_csv(playback));
   write_atomic(dir / "config.resolved.yaml", to_yaml(resolved));
   write_atomic(dir / "series.csv", series_csv(run));
   if (run.controller_trace.empty()) {
