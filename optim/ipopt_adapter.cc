@@ -177,6 +177,11 @@ IpoptResult solve_with_ipopt(const GaitProblem& problem, const IpoptOptions& opt
   app->Options()->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetStringValue("linear_solver", options.linear_solver);
+  // MUMPS' AMD ordering: its automatic choice (METIS here) ordered the same matrix
+  // differently from run to run, and the min-work iterates then differed in the 8th digit by
+  // iteration 30 and ended in different local optima (179..259 iterations). AMD repeats to
+  // the bit.
+  app->Options()->SetIntegerValue("mumps_pivot_order", 0);
   app->Options()->SetStringValue("hessian_approximation", options.exact_hessian ? "exact" : "limited-memory");
   // SR1 rather than BFGS updates: the objective is often linear (the speed), so the
   // Lagrangian's curvature is the constraints' alone and indefinite; BFGS stalled at steps of
