@@ -1,12 +1,12 @@
 # As paper_free.yaml, with robustness margins: anchors use at most 80% of mu_s N and press
 # with at least 5 N. The fastest no-slip gait with the frequency free in
-# 0.2..5 Hz: the body's own ceiling under the -80..50 N force bounds.
+# 0.2..50 Hz: the body's own ceiling under the -80..50 N force bounds lies inside it.
 pipe_radius_m: 0.038
 schedule: {per_wave: 6, anchors: 1, overlap: 1}
 knots: 60
 bounds: {length_min_m: 0.010, length_max_m: 0.070, force_min_N: -80, force_max_N: 50}
 margins: {friction_fraction: 0.8, normal_min_N: 5}
-frequency: {Hz: 0.95, free: true, min_Hz: 0.2, max_Hz: 5}
+frequency: {Hz: 0.95, free: true, min_Hz: 0.2, max_Hz: 50}
 objective: max_speed
 # The kinematic start, two perturbations of it and a cycle of controller A: gait.json
 # lists each one's optimum and their spread.

@@ -29,7 +29,7 @@ controller:
     clip_N: 50
     frequency_Hz: 0.95
     waves: 2
-    ramp_s: 2
+    ramp_s: 0.5304733087247855
     ramp_offset: true
   shc:
     alpha_per_s: 200
@@ -61,13 +61,17 @@ controller:
   feedback:
     kappa: 3.0e-06
     p: 1.5
+  playback:
+    file: playback_forces.csv
+    period_s: 0.5304733087247855
+    start_file: playback_start.csv
 sim:
-  duration_s: 14
+  duration_s: 2.6523665436239274
   dt_max_s: 0.001
   dt_min_s: 1.0e-07
   control_dt_s: 0.001
   event_dt_s: 0.001
-  stop_at_pipe_end: true
+  stop_at_pipe_end: false
 output:
   dir: results/gait/paper_min_work_C_speed/replay
   every_s: 0.01
