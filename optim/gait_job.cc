@@ -448,6 +448,7 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const IpoptResult* w
   j["worst_gap_m"] = c.worst_gap_m;
   j["worst_complementarity_Nm"] = c.worst_complementarity_Nm;
   j["worst_friction_use"] = c.worst_friction_use;
+  j["worst_friction_excess_N"] = c.worst_friction_excess_N;
   j["eom_residual_collocation_N"] = c.eom_residual_points_N;
   j["eom_residual_samples_N"] = c.eom_residual_samples_N;
   j["actuator_positive_work_per_m_J"] = c.positive_work_per_m_J;

@@ -88,6 +88,7 @@ GaitChecks check_gait(const GaitProblem& p, const std::vector<double>& z, const 
   c.speed_mps = c.stride_m / c.period_s;
   c.min_force_N = 1e300;
   c.min_anchor_normal_N = 1e300;
+  c.worst_friction_excess_N = -1e300;
   const double two_r = 2.0 * p.spec().radius_m;
   // Each contact's point where it began (a contact open at t = 0 is checked from there: the
   // wrap itself is exact, by the periodicity of the controls).
@@ -104,7 +105,9 @@ GaitChecks check_gait(const GaitProblem& p, const std::vector<double>& z, const 
         c.worst_slip_m = std::max(c.worst_slip_m, std::abs(xbar - anchor[i]));
         c.worst_gap_m = std::max(c.worst_gap_m, std::abs(gap));
         c.worst_complementarity_Nm = std::max(c.worst_complementarity_Nm, std::abs(gap * s.N[i]));
-        if (s.N[i] > 0) c.worst_friction_use = std::max(c.worst_friction_use, std::abs(s.T[i]) / (model.mu_s * s.N[i]));
+        if (s.N[i] >= kFrictionUseMinNormal_N)
+          c.worst_friction_use = std::max(c.worst_friction_use, std::abs(s.T[i]) / (model.mu_s * s.N[i]));
+        c.worst_friction_excess_N = std::max(c.worst_friction_excess_N, std::abs(s.T[i]) - model.mu_s * s.N[i]);
         c.peak_normal_N = std::max(c.peak_normal_N, s.N[i]);
         c.min_anchor_normal_N = std::min(c.min_anchor_normal_N, s.N[i]);
       } else {

@@ -26,13 +26,19 @@ struct GaitSample {
 // the node equations exactly.
 std::vector<GaitSample> sample_gait(const GaitProblem& p, const std::vector<double>& z, int samples);
 
+constexpr double kFrictionUseMinNormal_N = 0.01;
+
 struct GaitChecks {
   double speed_mps, stride_m, period_s;
   double peak_force_N, min_force_N, peak_normal_N, min_anchor_normal_N;
   double worst_slip_m;            // largest move of a contact point while it is in contact
   double worst_gap_m;             // largest |gap| in contact, or penetration when free
   double worst_complementarity_Nm;  // largest gap x N
-  double worst_friction_use;      // largest |T| / (mu_s N) in contact
+  // Largest |T| / (mu_s N) in contact where N >= kFrictionUseMinNormal_N: a segment that
+  // lands or lifts off passes through N = T = 0, where the ratio of two round-offs means
+  // nothing; the excess below covers those instants in newtons.
+  double worst_friction_use;
+  double worst_friction_excess_N;  // largest |T| - mu_s N in contact (<= 0: inside the cone)
   double eom_residual_points_N;   // largest node-equation residual at the collocation points
   double eom_residual_samples_N;  // the same on the fine grid (the correction's round-off)
   double positive_work_per_m_J;   // integral of max(0, -F dh/dt) over a period, per stride

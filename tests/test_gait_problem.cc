@@ -259,8 +259,12 @@ TEST(GaitProblem, SmallMaxSpeedGaitSolvesWithoutSlip) {
 // alone it reached 1.13 mu_s N here (0.86 with the midpoints).
 TEST(GaitProblem, FrictionHoldsBetweenTheCollocationPoints) {
   const SmallSolve& s = small_solve();
-  std::printf("worst friction use on the fine grid %.4f of mu_s N\n", s.checks.worst_friction_use);
+  std::printf("worst friction use on the fine grid %.4f of mu_s N, excess %.3g N\n", s.checks.worst_friction_use,
+              s.checks.worst_friction_excess_N);
   EXPECT_LE(s.checks.worst_friction_use, s.problem.spec().friction_fraction + 0.01);
+  // Also where N is below the ratio's floor (landing, lift-off): |T| - mu_s N stays below a
+  // hundredth of the floor's friction, so no contact outside the ratio slips either.
+  EXPECT_LT(s.checks.worst_friction_excess_N, 0.01 * s.model.mu_s * kFrictionUseMinNormal_N);
 }
 
 // The geometric bound on the stride. The anchors never slip, and at each handover the new
