@@ -139,9 +139,11 @@ GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& 
   GaitJob job;
   job.name = name;
   only_keys(root, {kJobKeys.begin(), kJobKeys.end()}, "", w);
-  read(root, "name", "", w, job.name);
-  require(!job.name.empty() && job.name.find('/') == std::string::npos, root["name"], "name", w,
-          "must be a non-empty directory name");
+  // The name is a directory under results/gait/: a plain name, as a plan's or a scenario's
+  // is (not "..", which wrote into results/, nor a null, which read as "null").
+  if (root["name"]) job.name = YamlReader("", origin).read_name(root["name"], "name");
+  require(!job.name.empty() && job.name != "." && job.name != ".." && job.name.find('/') == std::string::npos,
+          root["name"], "name", w, "must be a non-empty directory name");
   if (const YAML::Node m = root["model"]) {
     only_keys(m, {"body", "friction", "contact", "sim"}, "model", w);
     YAML::Emitter out;

@@ -67,5 +67,23 @@ TEST(GaitJobSet, TheNameDefaultsToTheJobFilesStem) {
   EXPECT_EQ(load_gait_job(dir / "named.yaml").name, "elsewhere");
 }
 
+// The name is a directory under results/gait/: ".." would write into results/ itself, and
+// an empty --set name= (a YAML null) into results/gait/null.
+TEST(GaitJobSet, TheNameIsAPlainDirectoryName) {
+  EXPECT_THAT(error_of({"name=.."}), HasSubstr("job.yaml, --set name=..: name: only letters, digits"));
+  EXPECT_THAT(error_of({"name="}), HasSubstr("job.yaml, --set name=: name: expected a non-empty string"));
+  EXPECT_THAT(error_of({"name=a/b"}), HasSubstr("--set name=a/b: name: only letters"));
+  try {
+    parse_gait_job(kJob + "name: ~\n", "job.yaml");
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("job.yaml:5: name: expected a non-empty string"));
+  }
+  for (const char* stem : {".", ".."}) {  // the stems of job files named "..yaml" and "...yaml"
+    EXPECT_THROW(parse_gait_job(kJob, "job.yaml", {}, stem), ConfigError) << stem;
+  }
+  EXPECT_EQ(parse_gait_job(kJob, "job.yaml", {"name=paper-2_b"}).name, "paper-2_b");
+}
+
 }  // namespace
 }  // namespace wormtune
