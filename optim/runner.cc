@@ -21,16 +21,23 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Whether the resolved config an earlier run wrote is `config`, wherever its output went
-// (the same directory may be named another way, or have been moved).
-bool same_run(const std::string& resolved, const Config& config) {
+// Whether the resolved config an earlier run wrote into `dir` is `config`, wherever its
+// output went (the same directory may be named another way, or have been moved). A
+// playback's table and start state count by what they hold: the earlier run's are the
+// copies beside its config, which names them relative to `dir`.
+bool same_run(const fs::path& dir, const std::string& resolved, const Config& config) {
   Config earlier;
   try {
-    earlier = parse_config(resolved, "an earlier run's config.resolved.yaml");
+    earlier = parse_config(resolved, (dir / "config.resolved.yaml").string());
   } catch (const std::exception&) {
     return false;  // not a config of this version: run again
   }
   earlier.output.dir = config.output.dir;
+  PlaybackConfig& played = earlier.controller.playback;
+  const PlaybackConfig& playing = config.controller.playback;
+  if (played.forces != playing.forces || played.start != playing.start) return false;
+  played.file = playing.file;
+  played.start_file = playing.start_file;
   return to_yaml(earlier) == to_yaml(config);
 }
 
@@ -42,12 +49,14 @@ bool same_run(const std::string& resolved, const Config& config) {
 std::optional<json> earlier_summary(const Config& config) {
   const fs::path dir = config.output.dir;
   const auto resolved = read_text(dir / "config.resolved.yaml");
-  if (!resolved || !same_run(*resolved, config) || !fs::exists(dir / "series.csv")) return std::nullopt;
+  if (!resolved || !same_run(dir, *resolved, config) || !fs::exists(dir / "series.csv")) return std::nullopt;
   const auto text = read_text(dir / "summary.json");
   if (!text) return std::nullopt;
   json summary = json::parse(*text, nullptr, false);
   if (summary.is_discarded() || summary.value("wormtune_version", "") != version()) return std::nullopt;
-  if (*resolved != to_yaml(config)) write_atomic(dir / "config.resolved.yaml", to_yaml(config));
+  if (const std::string now = to_yaml(resolved_in(dir, config)); *resolved != now) {
+    write_atomic(dir / "config.resolved.yaml", now);
+  }
   return summary;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "io/results.h"
+#include "optim/runner.h"
 #include "scratch_files.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
@@ -166,6 +167,30 @@ TEST(PlaybackConfig, AResolvedConfigRerunsFromItsOwnCopies) {
   const wormtune::Run second = simulate(again);
   EXPECT_EQ(series_csv(second), series_csv(first));
   EXPECT_NE(series_csv(second), series_csv(simulate(load_config(dir / "config.yaml"))));  // the start mattered
+}
+
+// The runner resumes a playback run by what its table holds: an unchanged table skips the
+// run (from any current directory), a changed one runs it again, and the directory keeps
+// naming its own copies.
+TEST(PlaybackConfig, AResumedRunComparesTheTablesNotTheirNames) {
+  const fs::path dir = scratch_dir("playback");
+  write(dir / "forces.csv", kTable);
+  write(dir / "config.yaml", kConfig);
+  const auto run_once = [&] {
+    Config c = load_config(dir / "config.yaml");
+    c.output.dir = (dir / "run").string();
+    return run_all({RunSpec{.name = "run", .title = "run", .config = c}}, RunnerOptions{}).front();
+  };
+  ASSERT_FALSE(run_once().skipped);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(scratch_dir("playback_cwd"));  // no playback_forces.csv here
+  const RunOutcome again = run_once();
+  fs::current_path(cwd);
+  EXPECT_TRUE(again.skipped);
+  EXPECT_THAT(read_file(dir / "run" / "config.resolved.yaml"), HasSubstr("file: playback_forces.csv"));
+  write(dir / "forces.csv", "t_s,F1_N,F2_N,F3_N\n0,20,-5,0\n0.25,-10,5,2.5\n");
+  EXPECT_FALSE(run_once().skipped);  // a new table is a new run
+  EXPECT_THAT(read_file(dir / "run" / "playback_forces.csv"), HasSubstr("0,20,-5,0"));
 }
 
 }  // namespace

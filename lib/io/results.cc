@@ -265,26 +265,35 @@ std::string controller_trace_csv(const Run& run) {
   return csv.str();
 }
 
+Config resolved_in(const fs::path& dir, const Config& config) {
+  Config resolved = config;
+  resolved.output.dir = dir.string();
+  PlaybackConfig& playback = resolved.controller.playback;
+  if (resolved.controller.type == "playback") {
+    playback.file = "playback_forces.csv";
+    if (!playback.start.empty()) playback.start_file = "playback_start.csv";
+  }
+  return resolved;
+}
+
 void write_results(const fs::path& dir, const Config& config, const Run& run,
                    const Summary& summary) {
   // summary.json goes last: where it exists, the other files are complete and of this run.
   fs::remove(dir / "summary.json");
-  Config resolved = config;
-  resolved.output.dir = dir.string();
+  const Config resolved = resolved_in(dir, config);
   // A playback's table and start state go beside the config, which names them there: the
   // directory reruns wherever it is moved.
-  PlaybackConfig& playback = resolved.controller.playback;
+  const PlaybackConfig& playback = resolved.controller.playback;
   const bool playing = resolved.controller.type == "playback";
-  const auto beside = [&](const char* name, std::string& file, bool written, const std::string& csv) {
+  const auto beside = [&](const char* name, bool written, const std::string& csv) {
     if (written) {
       write_atomic(dir / name, csv);
-      file = name;
     } else {
       fs::remove(dir / name);  // a stale one from an earlier run
     }
   };
-  beside("playback_forces.csv", playback.file, playing, playing ? playback_forces_csv(playback) : "");
-  beside("playback_start.csv", playback.start_file, playing && !playback.start.empty(), playback_start_csv(playback));
+  beside("playback_forces.csv", playing, playing ? playback_forces_csv(playback) : "");
+  beside("playback_start.csv", playing && !playback.start.empty(), playback_start_csv(playback));
   write_atomic(dir / "config.resolved.yaml", to_yaml(resolved));
   write_atomic(dir / "series.csv", series_csv(run));
   if (run.controller_trace.empty()) {

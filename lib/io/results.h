@@ -57,5 +57,8 @@ std::string controller_trace_csv(const Run& run);
 // dir/config.resolved.yaml` redoes the same run there.
 void write_results(const std::filesystem::path& dir, const Config& config, const Run& run,
                    const Summary& summary);
+// `config` as write_results writes its config.resolved.yaml into `dir`: output.dir is `dir`,
+// and a playback names the copies of its table and start state there.
+Config resolved_in(const std::filesystem::path& dir, const Config& config);
 
 }  // namespace wormtune
