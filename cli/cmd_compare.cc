@@ -28,7 +28,8 @@ constexpr const char* kFooter =
   a reproduce output (comparison.json)      a row per entry and pipe, means over seeds
   a tune output (tune.json)                 the start and the best point, a row per
                                             scenario (means over its seeds; a tuning keeps
-                                            no runs: no forces or positive work, run its
+                                            no runs: no forces, and no positive work in a
+                                            tune.json older than 0.8.0; run its
                                             best_plan.yaml with reproduce for those)
   a fit-sine output (fit.json, runs/)       a row per controller and pipe of its runs
   a gait output (gait.json, replay/)        the optimum, and its open-loop replay
