@@ -341,7 +341,7 @@ add_cli_test(tune_bad_parameter CONFIG_YAML "objective: speed\nalgorithm: {name:
              STDERR "config\\.yaml:4: parameters\\[0\\]\\.key" "amplitud_N")
 add_cli_test(tune_changed_job ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --quiet --no-plots
              --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out --set stop.evaluations=10 --set objective=speed EXIT 2
-             STDERR "holds a tuning of another job \\(changed: job\\.objective\\.terms\\[0\\]\\.metric")
+             STDERR "holds a tuning of another job \\(changed: objective\\.terms\\[0\\]\\.metric")
 set_tests_properties(cli_tune_changed_job PROPERTIES FIXTURES_REQUIRED tune_ci)
 add_test(NAME cli_tune_interrupted_resumes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_tune_resume.sh $<TARGET_FILE:wormtune>

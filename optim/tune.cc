@@ -297,8 +297,22 @@ void differences(const json& was, const json& now, const std::string& path, std:
 // budgets' points that the new run never asks stay in the log.
 bool budget_only(const std::vector<std::string>& changes) {
   return std::all_of(changes.begin(), changes.end(), [](const std::string& c) {
-    return c.starts_with("job.algorithm.evaluations ") || c.starts_with("job.polish.evaluations ");
+    return c.starts_with("stop.evaluations ") || c.starts_with("polish.evaluations ");
   });
+}
+
+// A change's job.json path ("job.algorithm.evaluations (5 -> 9)") as the job file's key
+// ("stop.evaluations (5 -> 9)"): job.json keeps a stage's algorithm and budget together.
+std::string as_job_key(std::string change) {
+  if (change.starts_with("job.")) change.erase(0, 4);
+  for (const auto& [stored, key] : {std::pair{"algorithm.algorithm", "algorithm.name"},
+                                    {"algorithm.evaluations", "stop.evaluations"},
+                                    {"algorithm_seed", "algorithm.seed"}}) {
+    if (change.starts_with(std::string(stored) + " ") || change.starts_with(std::string(stored) + ".")) {
+      return key + change.substr(std::string(stored).size());
+    }
+  }
+  return change;
 }
 
 // Where each tuning scenario's pipe narrows (summary.json's narrowings_m): what a reader
@@ -321,7 +335,7 @@ void check_job(const fs::path& out, const json& job) {
     if (earlier == job) return;
     std::vector<std::string> changes;
     if (earlier.is_object()) differences(earlier, job, "", changes);
-    for (std::string& c : changes) c.erase(0, 1);  // the leading dot
+    for (std::string& c : changes) c = as_job_key(c.substr(1));  // less the leading dot
     if (!changes.empty() && budget_only(changes)) {
       write_atomic(file, dump(job));
       return;

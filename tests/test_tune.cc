@@ -330,10 +330,15 @@ TEST(Tune, AChangedJobRefusesTheOldDirectory) {
     return "resumed into another job's directory";
   };
   EXPECT_THAT(refusal({"stop.evaluations=5", "robustness.finer_step=false", "objective=speed"}),
-              AllOf(HasSubstr("another job"), HasSubstr("changed: job.objective.terms[0].metric (\"slip_loss_per_m\" -> \"speed\")")));
+              AllOf(HasSubstr("another job"), HasSubstr("changed: objective.terms[0].metric (\"slip_loss_per_m\" -> \"speed\")")));
   EXPECT_THAT(refusal({"stop.evaluations=5", "robustness.finer_step=false", "base.sim.duration_s=3.5"}),
-              HasSubstr("changed: job.base (line 'duration_s: 4' -> 'duration_s: 3.5')"));
-  EXPECT_THAT(refusal({"stop.evaluations=5"}), HasSubstr("changed: job.robustness.finer_step (false -> true)"));
+              HasSubstr("changed: base (line 'duration_s: 4' -> 'duration_s: 3.5')"));
+  EXPECT_THAT(refusal({"stop.evaluations=5"}), HasSubstr("changed: robustness.finer_step (false -> true)"));
+  // Named by the job file's keys, not job.json's (which keeps a stage's name and budget together).
+  EXPECT_THAT(refusal({"stop.evaluations=6", "robustness.finer_step=false", "algorithm.name=GN_CRS2_LM"}),
+              HasSubstr("changed: algorithm.name (\"GN_DIRECT_L\" -> \"GN_CRS2_LM\"), stop.evaluations (5 -> 6)"));
+  EXPECT_THAT(refusal({"stop.evaluations=5", "robustness.finer_step=false", "algorithm.seed=7"}),
+              HasSubstr("changed: algorithm.seed (1 -> 7)"));
 }
 
 // A log whose columns are not the job's (another job's, or another wormtune's) is refused,
