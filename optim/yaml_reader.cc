@@ -77,7 +77,9 @@ void apply_set(YAML::Node root, const std::string& text, const std::string& orig
 ConfigError blame_set(const ConfigError& error, const std::vector<std::string>& sets, const std::string& origin,
                       const std::string& section) {
   if (error.key().empty()) return error;
-  for (const std::string& text : sets) {
+  // The last --set of a key is the one that took effect.
+  for (auto set = sets.rbegin(); set != sets.rend(); ++set) {
+    const std::string& text = *set;
     const std::string key = text.substr(0, text.find('='));
     const bool in_section = !section.empty() && key.starts_with(section);
     if (nested(key, error.key()) || (in_section && nested(key.substr(section.size()), error.key()))) {

@@ -29,7 +29,7 @@ std::string join(const std::vector<std::string>& items);
 void apply_set(YAML::Node root, const std::string& text, const std::string& origin,
                const std::vector<std::string>& top_keys);
 
-// `error` as the --set among `sets` whose key it is about (the same key, one inside it or
+// `error` as the last --set among `sets` whose key it is about (the same key, one inside it or
 // one around it) would name it, or `error` itself: the job file's line of a value a --set
 // replaced names the wrong thing. A set under `section` ("model.") also owns the key without
 // it (a section parse_config read as a config of its own).

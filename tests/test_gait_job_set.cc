@@ -50,6 +50,9 @@ TEST(GaitJobSet, ErrorsNameTheSet) {
   EXPECT_THAT(error_of({"model.controller.type=shc"}), HasSubstr("--set model.controller.type=shc: model.controller: unknown key"));
   EXPECT_THAT(error_of({"schedule={per_wave: 2}"}), HasSubstr("--set schedule={per_wave: 2}: schedule.per_wave"));
   EXPECT_THAT(error_of({"knots=30", "replay.periods=0"}), HasSubstr("--set replay.periods=0: replay.periods"));
+  // Of two --sets of a key the last took effect, and is named.
+  EXPECT_THAT(error_of({"knots=30", "knots=2"}), HasSubstr("job.yaml, --set knots=2: knots: must be in"));
+  EXPECT_THAT(error_of({"frequency.Hz=100", "frequency={Hz: 200}"}), HasSubstr("--set frequency={Hz: 200}: frequency"));
   // An error about a key no --set touched keeps the file's line.
   try {
     parse_gait_job(kJob + "bounds: {force_min_N: 60}\n", "job.yaml", {"knots=30"});

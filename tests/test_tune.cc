@@ -228,6 +228,8 @@ TEST(TuneJob, EachBadJobGetsItsError) {
   // A --set's error names the --set, not the job file's first line.
   EXPECT_THAT(job_error(head + param, {"stop.evaluations=abc"}),
               AllOf(HasSubstr("job.yaml, --set stop.evaluations=abc: stop.evaluations"), Not(HasSubstr("job.yaml:1"))));
+  EXPECT_THAT(job_error(head + param, {"stop.evaluations=30", "stop.evaluations=abc"}),
+              HasSubstr("job.yaml, --set stop.evaluations=abc: stop.evaluations"));  // the last one took effect
   EXPECT_THAT(job_error(head + param, {"robustness={seeds: [1, x]}"}),
               HasSubstr("job.yaml, --set robustness={seeds: [1, x]}: robustness.seeds"));
   EXPECT_THAT(job_error(head + param, {"base.sim.duration_s=-1"}), HasSubstr("sim.duration_s"));
