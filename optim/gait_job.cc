@@ -85,8 +85,8 @@ const char* objective_name(GaitObjective o) {
 
 const char* gait_job_reference() {
   return R"(A job file (YAML; every key optional unless marked):
-  name: paper_095Hz            results/gait/<name>/ (unless --out); default: the job file's
-                               name less .yaml
+  name: paper_095Hz            results/gait/<name>/ (unless --out; letters, digits, '_' and
+                               '-'); default: the job file's name less .yaml
   model:                       the body, friction, contact rules and the replay's time step,
     body: {...}                  as config keys of 'wormtune simulate' (README, Configuration
     friction: {...}              reference); the pipe is straight, of radius pipe_radius_m
