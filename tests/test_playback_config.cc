@@ -105,10 +105,14 @@ TEST(PlaybackConfig, BadKeysNameTheConfigLine) {
            Case{"controller: {type: playback}\n", "controller.playback.file", "must name a force table"},
            Case{"body: {segments: 3}\ncontroller:\n  type: playback\n  playback:\n    file: forces.csv\n"
                 "    period_s: -0.5\n",
-                "config.yaml:6: controller.playback.period_s", "must be a finite number > 0, got -0.5"},
+                "config.yaml:6: controller.playback.period_s", "must be a finite number in [1.0e-06, 1.0e+09], got -0.5"},
            Case{"body: {segments: 3}\ncontroller:\n  type: playback\n  playback:\n    file: forces.csv\n"
                 "    period_s: 0\n",
-                "config.yaml:6: controller.playback.period_s", "> 0"},
+                "config.yaml:6: controller.playback.period_s", "in [1.0e-06, 1.0e+09]"},
+           // A denormal period overflowed t / period_s to inf and the forces to NaN.
+           Case{"body: {segments: 3}\ncontroller:\n  type: playback\n  playback:\n    file: forces.csv\n"
+                "    period_s: 5e-324\n",
+                "config.yaml:6: controller.playback.period_s", "in [1.0e-06, 1.0e+09]"},
            Case{"body: {segments: 3}\ncontroller:\n  playback: {file: forces.csv, period_s: 0.5}\n",
                 "config.yaml:3: controller.playback.file", "read by controller.type playback only, not sine"},
        }) {

@@ -66,6 +66,8 @@ constexpr Range position{.lo = -1e4, .hi = 1e4};
 constexpr Range shc_gain{.lo = 0, .hi = 1e6, .lo_open = true};
 constexpr Range shc_coupling{.lo = 0, .hi = 1e6};
 constexpr Range control_period{.lo = 0, .hi = 1, .lo_open = true};  // s: the gait's period is about 1 s
+// s: t / period_s stays finite over any run (a denormal period made the forces NaN).
+constexpr Range playback_period{.lo = 1e-6, .hi = 1e9};
 constexpr Range feedback_gain{.lo = 0, .hi = 1};        // eta = eps + kappa N^p; the paper's 3e-6
 constexpr Range feedback_power{.lo = 0, .hi = 10, .lo_open = true};  // the paper's 1.5
 constexpr Range wave_count{.lo = 1};
@@ -153,7 +155,7 @@ void visit_fields(C& c, V& v) {
   v("controller.feedback.kappa", ctrl.feedback.kappa, feedback_gain);
   v("controller.feedback.p", ctrl.feedback.p, feedback_power);
   v("controller.playback.file", ctrl.playback.file);  // checked as it is read (read_playback_files)
-  v("controller.playback.period_s", ctrl.playback.period_s, positive);
+  v("controller.playback.period_s", ctrl.playback.period_s, playback_period);
   v("controller.playback.start_file", ctrl.playback.start_file);
 
   auto& sim = c.sim;
@@ -902,7 +904,9 @@ void read_playback_files(PlaybackConfig& p, const std::filesystem::path& dir, co
   };
   const std::string table = "controller.playback.file", start = "controller.playback.start_file";
   if (!p.file.empty()) {
-    p.forces = read_playback_forces(resolve(p.file, table), p.period_s, kMaxForce_N, where(table), table);
+    // An invalid period is its own key's error (validate_at), not a t_s grid's.
+    const double period = allows(playback_period, p.period_s) ? p.period_s : 0.0;
+    p.forces = read_playback_forces(resolve(p.file, table), period, kMaxForce_N, where(table), table);
   }
   if (!p.start_file.empty()) {
     p.start = read_playback_start(resolve(p.start_file, start), where(start), start);
