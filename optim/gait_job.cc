@@ -85,8 +85,8 @@ const char* objective_name(GaitObjective o) {
 
 const char* gait_job_reference() {
   return R"(A job file (YAML; every key optional unless marked):
-  name: paper_095Hz            results/gait/<name>/ (unless --out); default: the job file's
-                               name less .yaml
+  name: paper_095Hz            results/gait/<name>/ (unless --out; letters, digits, '_' and
+                               '-'); default: the job file's name less .yaml
   model:                       the body, friction, contact rules and the replay's time step,
     body: {...}                  as config keys of 'wormtune simulate' (README, Configuration
     friction: {...}              reference); the pipe is straight, of radius pipe_radius_m
@@ -139,9 +139,11 @@ GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& 
   GaitJob job;
   job.name = name;
   only_keys(root, {kJobKeys.begin(), kJobKeys.end()}, "", w);
-  read(root, "name", "", w, job.name);
-  require(!job.name.empty() && job.name.find('/') == std::string::npos, root["name"], "name", w,
-          "must be a non-empty directory name");
+  // The name is a directory under results/gait/: a plain name, as a plan's or a scenario's
+  // is (not "..", which wrote into results/, nor a null, which read as "null").
+  if (root["name"]) job.name = YamlReader("", origin).read_name(root["name"], "name");
+  require(!job.name.empty() && job.name != "." && job.name != ".." && job.name.find('/') == std::string::npos,
+          root["name"], "name", w, "must be a non-empty directory name");
   if (const YAML::Node m = root["model"]) {
     only_keys(m, {"body", "friction", "contact", "sim"}, "model", w);
     YAML::Emitter out;

@@ -50,6 +50,9 @@ TEST(GaitJobSet, ErrorsNameTheSet) {
   EXPECT_THAT(error_of({"model.controller.type=shc"}), HasSubstr("--set model.controller.type=shc: model.controller: unknown key"));
   EXPECT_THAT(error_of({"schedule={per_wave: 2}"}), HasSubstr("--set schedule={per_wave: 2}: schedule.per_wave"));
   EXPECT_THAT(error_of({"knots=30", "replay.periods=0"}), HasSubstr("--set replay.periods=0: replay.periods"));
+  // Of two --sets of a key the last took effect, and is named.
+  EXPECT_THAT(error_of({"knots=30", "knots=2"}), HasSubstr("job.yaml, --set knots=2: knots: must be in"));
+  EXPECT_THAT(error_of({"frequency.Hz=100", "frequency={Hz: 200}"}), HasSubstr("--set frequency={Hz: 200}: frequency"));
   // An error about a key no --set touched keeps the file's line.
   try {
     parse_gait_job(kJob + "bounds: {force_min_N: 60}\n", "job.yaml", {"knots=30"});
@@ -65,6 +68,24 @@ TEST(GaitJobSet, TheNameDefaultsToTheJobFilesStem) {
   EXPECT_EQ(load_gait_job(dir / "my_gait.yaml").name, "my_gait");
   std::ofstream(dir / "named.yaml") << kJob << "name: elsewhere\n";
   EXPECT_EQ(load_gait_job(dir / "named.yaml").name, "elsewhere");
+}
+
+// The name is a directory under results/gait/: ".." would write into results/ itself, and
+// an empty --set name= (a YAML null) into results/gait/null.
+TEST(GaitJobSet, TheNameIsAPlainDirectoryName) {
+  EXPECT_THAT(error_of({"name=.."}), HasSubstr("job.yaml, --set name=..: name: only letters, digits"));
+  EXPECT_THAT(error_of({"name="}), HasSubstr("job.yaml, --set name=: name: expected a non-empty string"));
+  EXPECT_THAT(error_of({"name=a/b"}), HasSubstr("--set name=a/b: name: only letters"));
+  try {
+    parse_gait_job(kJob + "name: ~\n", "job.yaml");
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("job.yaml:5: name: expected a non-empty string"));
+  }
+  for (const char* stem : {".", ".."}) {  // the stems of job files named "..yaml" and "...yaml"
+    EXPECT_THROW(parse_gait_job(kJob, "job.yaml", {}, stem), ConfigError) << stem;
+  }
+  EXPECT_EQ(parse_gait_job(kJob, "job.yaml", {"name=paper-2_b"}).name, "paper-2_b");
 }
 
 }  // namespace

@@ -228,6 +228,8 @@ TEST(TuneJob, EachBadJobGetsItsError) {
   // A --set's error names the --set, not the job file's first line.
   EXPECT_THAT(job_error(head + param, {"stop.evaluations=abc"}),
               AllOf(HasSubstr("job.yaml, --set stop.evaluations=abc: stop.evaluations"), Not(HasSubstr("job.yaml:1"))));
+  EXPECT_THAT(job_error(head + param, {"stop.evaluations=30", "stop.evaluations=abc"}),
+              HasSubstr("job.yaml, --set stop.evaluations=abc: stop.evaluations"));  // the last one took effect
   EXPECT_THAT(job_error(head + param, {"robustness={seeds: [1, x]}"}),
               HasSubstr("job.yaml, --set robustness={seeds: [1, x]}: robustness.seeds"));
   EXPECT_THAT(job_error(head + param, {"base.sim.duration_s=-1"}), HasSubstr("sim.duration_s"));
@@ -330,10 +332,15 @@ TEST(Tune, AChangedJobRefusesTheOldDirectory) {
     return "resumed into another job's directory";
   };
   EXPECT_THAT(refusal({"stop.evaluations=5", "robustness.finer_step=false", "objective=speed"}),
-              AllOf(HasSubstr("another job"), HasSubstr("changed: job.objective.terms[0].metric (\"slip_loss_per_m\" -> \"speed\")")));
+              AllOf(HasSubstr("another job"), HasSubstr("changed: objective.terms[0].metric (\"slip_loss_per_m\" -> \"speed\")")));
   EXPECT_THAT(refusal({"stop.evaluations=5", "robustness.finer_step=false", "base.sim.duration_s=3.5"}),
-              HasSubstr("changed: job.base (line 'duration_s: 4' -> 'duration_s: 3.5')"));
-  EXPECT_THAT(refusal({"stop.evaluations=5"}), HasSubstr("changed: job.robustness.finer_step (false -> true)"));
+              HasSubstr("changed: base (line 'duration_s: 4' -> 'duration_s: 3.5')"));
+  EXPECT_THAT(refusal({"stop.evaluations=5"}), HasSubstr("changed: robustness.finer_step (false -> true)"));
+  // Named by the job file's keys, not job.json's (which keeps a stage's name and budget together).
+  EXPECT_THAT(refusal({"stop.evaluations=6", "robustness.finer_step=false", "algorithm.name=GN_CRS2_LM"}),
+              HasSubstr("changed: algorithm.name (\"GN_DIRECT_L\" -> \"GN_CRS2_LM\"), stop.evaluations (5 -> 6)"));
+  EXPECT_THAT(refusal({"stop.evaluations=5", "robustness.finer_step=false", "algorithm.seed=7"}),
+              HasSubstr("changed: algorithm.seed (1 -> 7)"));
 }
 
 // A log whose columns are not the job's (another job's, or another wormtune's) is refused,
