@@ -61,6 +61,10 @@ controller:
   feedback:
     kappa: 3.0e-06
     p: 1.5
+  playback:
+    file: ""
+    period_s: 1
+    start_file: ""
 sim:
   duration_s: 14
   dt_max_s: 0.001
