@@ -307,7 +307,8 @@ std::string as_job_key(std::string change) {
   if (change.starts_with("job.")) change.erase(0, 4);
   for (const auto& [stored, key] : {std::pair{"algorithm.algorithm", "algorithm.name"},
                                     {"algorithm.evaluations", "stop.evaluations"},
-                                    {"algorithm_seed", "algorithm.seed"}}) {
+                                    {"algorithm_seed", "algorithm.seed"},
+                                    {"base_playback", "base.controller.playback"}}) {
     if (change.starts_with(std::string(stored) + " ") || change.starts_with(std::string(stored) + ".")) {
       return key + change.substr(std::string(stored).size());
     }

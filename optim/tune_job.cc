@@ -8,6 +8,7 @@
 #include "optim/nlopt_adapter.h"
 #include "optim/yaml_reader.h"
 #include "wormtune/config_yaml.h"
+#include "wormtune/playback_table.h"
 
 namespace wormtune {
 namespace {
@@ -419,7 +420,7 @@ json to_json(const TuneJob& job) {
     return json{{"algorithm", t.algorithm}, {"local", t.local}, {"population", t.population},
                 {"evaluations", t.evaluations}};
   };
-  return {{"base", to_yaml(job.base)},
+  json out = {{"base", to_yaml(job.base)},
           {"parameters", parameters},
           {"scenarios", scenarios_json(s.scenarios)},
           {"seeds", s.seeds},
@@ -432,6 +433,12 @@ json to_json(const TuneJob& job) {
           {"polish", job.polish ? stage(*job.polish) : json()},
           {"robustness",
            {{"seeds", job.robustness_seeds}, {"scenarios", scenarios_json(job.held_out)}, {"finer_step", job.finer_step}}}};
+  // The base's text names a playback's files only: their content too, so that a changed
+  // table refuses to resume the old evaluations.
+  if (const PlaybackConfig& p = job.base.controller.playback; job.base.controller.type == "playback") {
+    out["base_playback"] = {{"file", playback_forces_csv(p)}, {"start_file", playback_start_csv(p)}};
+  }
+  return out;
 }
 
 }  // namespace wormtune

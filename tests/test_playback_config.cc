@@ -9,7 +9,10 @@
 #include <string>
 
 #include "io/results.h"
+#include "optim/plan.h"
 #include "optim/runner.h"
+#include "optim/tune.h"
+#include "optim/tune_job.h"
 #include "scratch_files.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
@@ -195,6 +198,64 @@ TEST(PlaybackConfig, AResumedRunComparesTheTablesNotTheirNames) {
   write(dir / "forces.csv", "t_s,F1_N,F2_N,F3_N\n0,20,-5,0\n0.25,-10,5,2.5\n");
   EXPECT_FALSE(run_once().skipped);  // a new table is a new run
   EXPECT_THAT(read_file(dir / "run" / "playback_forces.csv"), HasSubstr("0,20,-5,0"));
+}
+
+// A path inside a plan's entry or a tune job's scenario counts from that file's directory,
+// as one in a config does, not from the current directory (they reach parse_config as
+// overrides, like a --set, which does count from the current directory).
+TEST(PlaybackConfig, APlanOrTuneJobFindsTheTableBesideItself) {
+  const fs::path dir = scratch_dir("playback_jobs");
+  write(dir / "forces.csv", kTable);
+  write(dir / "plan.yaml",
+        "base: {body: {segments: 3}, sim: {duration_s: 1.5}}\n"
+        "runs:\n  - {name: P, controller: {type: playback, playback: {file: forces.csv, period_s: 0.5}}}\n");
+  write(dir / "job.yaml",
+        "base: {body: {segments: 3}, controller: {type: sine}}\n"
+        "parameters: [{key: controller.sine.amplitude_N, lower: 30, upper: 110}]\n"
+        "scenarios:\n  - {name: p, set: {controller: {type: playback, playback: {file: forces.csv, period_s: 0.5}}}}\n"
+        "objective: {terms: [{metric: speed, weight: -1}]}\nalgorithm: {name: GN_DIRECT_L}\n");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(scratch_dir("playback_jobs_cwd"));  // no forces.csv here
+  const auto plan = [&] { return load_plan(dir / "plan.yaml"); };
+  const auto job = [&] { return load_tune_job(dir / "job.yaml"); };
+  std::string plan_error, job_error;
+  try {
+    EXPECT_EQ(plan().entries.front().controller.playback.forces.size(), 2u);
+  } catch (const ConfigError& e) {
+    plan_error = e.what();
+  }
+  try {
+    job();
+  } catch (const ConfigError& e) {
+    job_error = e.what();
+  }
+  fs::current_path(cwd);
+  EXPECT_EQ(plan_error, "");
+  EXPECT_EQ(job_error, "");
+}
+
+// A tune job's job.json holds its base's playback table, not just its path: a changed table
+// refuses to resume the evaluations of the old one, naming the key.
+TEST(PlaybackConfig, ATuneJobRefusesToResumeWithAChangedTable) {
+  const fs::path dir = scratch_dir("playback_tune");
+  write(dir / "forces.csv", kTable);
+  write(dir / "job.yaml",
+        "base: {body: {segments: 3}, sim: {duration_s: 1.0},\n"
+        "       controller: {type: playback, playback: {file: forces.csv, period_s: 0.5}}}\n"
+        "parameters: [{key: sim.duration_s, lower: 0.8, upper: 1.2}]\n"
+        "scenarios: [{name: straight}]\n"
+        "objective: speed\nalgorithm: {name: GN_DIRECT_L}\nstop: {evaluations: 1}\n"
+        "robustness: {scenarios: [], finer_step: false}\n");
+  const auto run = [&] { return tune(load_tune_job(dir / "job.yaml"), {.out = dir / "out", .jobs = 1, .stop = nullptr, .progress = {}}); };
+  run();
+  EXPECT_NO_THROW(run());  // the same table resumes
+  write(dir / "forces.csv", "t_s,F1_N,F2_N,F3_N\n0,20,-5,0\n0.25,-10,5,2.5\n");
+  try {
+    run();
+    ADD_FAILURE() << "resumed the evaluations of another table";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("changed: base.controller.playback.file (line '0,10,-5,0' -> '0,20,-5,0')"));
+  }
 }
 
 }  // namespace

@@ -962,6 +962,10 @@ void validate_at(const Config& config, const Where& where) {
 
 }  // namespace
 
+bool is_path_key(const std::string& key) {
+  return key == "controller.playback.file" || key == "controller.playback.start_file";
+}
+
 Config load_config(const std::filesystem::path& file, std::span<const std::string> overrides) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(file, error)) {

@@ -37,6 +37,9 @@ Config load_config(const std::filesystem::path& file, std::span<const std::strin
 // The same from YAML text; `origin` names it in error messages.
 Config parse_config(const std::string& yaml, const std::string& origin,
                     std::span<const std::string> overrides = {});
+// Whether a config key holds a file path (controller.playback.file, .start_file): relative
+// to the file that holds it, or to the current directory when given by a --set.
+bool is_path_key(const std::string& key);
 // Every key with its value (defaults included): load_config of this text gives `config` back.
 std::string to_yaml(const Config& config);
 // Checks ranges and cross-field rules; throws ConfigError naming `origin` and the key.
