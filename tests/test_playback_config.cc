@@ -6,6 +6,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <string>
 
 #include "io/results.h"
@@ -17,6 +19,7 @@
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
 #include "wormtune/model.h"
+#include "wormtune/pipe.h"
 #include "wormtune/playback_table.h"
 #include "wormtune/simulate.h"
 
@@ -148,6 +151,51 @@ TEST(PlaybackConfig, BadStartStatesAreNamed) {
     write(dir / "start.csv", c.csv);
     EXPECT_THAT(error_of(dir, with_start, kTable),
                 AllOf(HasSubstr(c.where + ": controller.playback.start_file"), HasSubstr(c.what)));
+  }
+}
+
+// A start state's contact columns agree with the geometry: a segment on the wall touches it
+// and holds its anchor near its middle, N >= 0, and a free segment carries no force.
+TEST(PlaybackConfig, StartStatesMatchTheWall) {
+  const fs::path dir = scratch_dir("playback_wall");
+  const std::string with_start =
+      "body: {segments: 3}\ncontroller:\n  type: playback\n  playback: {file: forces.csv, period_s: 0.5, "
+      "start_file: start.csv}\n";
+  const std::string header = "x0_m,x1_m,x2_m,x3_m,v0_mps,v1_mps,v2_mps,v3_mps,mode1,mode2,mode3,anchor1_m,anchor2_m,"
+                             "anchor3_m,N1_N,N2_N,N3_N,T1_N,T2_N,T3_N\n";
+  // Segment 1 just touches the wall (h(l) = 2 sqrt(l0^2 - l^2/4) = 2 r); 2 and 3 are free.
+  const Config defaults;
+  const double l0 = defaults.body.link_length_m, r = Pipe(defaults.pipe).radius(0.0);
+  const double touch = 2 * std::sqrt(l0 * l0 - r * r), free_l = defaults.body.initial_length_m;
+  const auto exact = [](double v) {
+    std::ostringstream out;
+    out << std::setprecision(17) << v;
+    return out.str();
+  };
+  const auto row = [&](const std::string& mode1, double anchor1, const std::string& contact) {
+    return header + "0," + exact(touch) + "," + exact(touch + free_l) + "," +
+           exact(touch + 2 * free_l) + ",0,0,0,0," + mode1 + ",0,0," + exact(anchor1) + ",0,0," +
+           contact + "\n";
+  };
+  write(dir / "forces.csv", kTable);
+  write(dir / "config.yaml", with_start);
+  write(dir / "start.csv", row("1", touch / 2, "2,0,0,0.5,0,0"));
+  EXPECT_NO_THROW(load_config(dir / "config.yaml"));  // the state a run could be in
+  struct Case {
+    std::string csv, what;
+  };
+  for (const Case& c : {
+           Case{row("1", touch / 2, "-2,0,0,0.5,0,0"), "N1_N = -2 N < 0"},
+           Case{row("1", touch / 2, "2,0,0,0.5,3,0"), "the free segment 2 (mode2 = 0) N2_N = 0 N and T2_N = 3 N"},
+           Case{row("1", touch / 2, "2,1,0,0.5,0,0"), "the free segment 2 (mode2 = 0) N2_N = 1 N"},
+           Case{row("1", touch / 2 + 2 * l0, "2,0,0,0.5,0,0"), "holds segment 1's anchor1_m"},
+           Case{header + "0,0.04,0.08,0.12,0,0,0,0,2,0,0,0.02,0,0,2,0,0,0,0,0\n", "puts segment 1 on the wall (mode1 = 2)"},
+       }) {
+    SCOPED_TRACE(c.csv);
+    write(dir / "start.csv", c.csv);
+    EXPECT_THAT(error_of(dir, with_start, kTable),
+                AllOf(HasSubstr("config.yaml:4: controller.playback.start_file"), HasSubstr(c.what),
+                      HasSubstr((dir / "start.csv").string())));
   }
 }
 

@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "wormtune/contact_state.h"
 #include "wormtune/pipe.h"
 #include "wormtune/playback_table.h"
 #include "wormtune/segment.h"
@@ -913,6 +914,10 @@ void read_playback_files(PlaybackConfig& p, const std::filesystem::path& dir, co
   }
 }
 
+// How far a start state's segment on the wall may be clear of it, m: above a gait's
+// round-off (the 12 replay starts under results/gait pass), far below any real gap.
+constexpr double kContactGap_m = 1e-9;
+
 // A playback's table and start state against the body (once the body's keys are valid).
 void check_playback(const Config& c, const Where& where) {
   const PlaybackConfig& p = c.controller.playback;
@@ -949,6 +954,32 @@ void check_playback(const Config& c, const Where& where) {
     if (law.height(l) > 2.0 * pipe.radius(xbar) * (1.0 + 1e-6)) {
       complain(start, "puts " + segment + " inside the pipe wall at x = " + format_number(xbar) + " m (" +
                           p.start_file + ")");
+    }
+    // The contact columns must agree with the geometry, or the stepper starts from a state
+    // it could never reach: a segment on the wall touches it (gap within kContactGap_m, the
+    // round-off of a gait's solution), holds its contact point within a segment length of
+    // its middle, and is pressed (N >= 0); a free one carries no force.
+    const std::size_t mode_at = 2 * (n + 1), anchor_at = mode_at + n, N_at = anchor_at + n, T_at = N_at + n;
+    const auto mode = static_cast<ContactState>(static_cast<int>(p.start[mode_at + k]));
+    const double gap = 2.0 * pipe.radius(xbar) - law.height(l), N = p.start[N_at + k], T = p.start[T_at + k];
+    const std::string i = std::to_string(k + 1), in_file = " (" + p.start_file + ")";
+    if (!(N >= 0)) complain(start, "gives N" + i + "_N = " + format_number(N) + " N < 0: a wall only pushes" + in_file);
+    if (!on_wall(mode)) {
+      if (N != 0 || T != 0) {
+        complain(start, "gives the free " + segment + " (mode" + i + " = 0) N" + i + "_N = " + format_number(N) +
+                            " N and T" + i + "_N = " + format_number(T) + " N: a free segment carries none" + in_file);
+      }
+      continue;
+    }
+    if (!(gap <= kContactGap_m)) {
+      complain(start, "puts " + segment + " on the wall (mode" + i + " = " + std::to_string(static_cast<int>(mode)) +
+                          ") " + format_number(gap) + " m clear of it (at most " + format_number(kContactGap_m) +
+                          " m)" + in_file);
+    }
+    if (sticking(mode) && !(std::abs(p.start[anchor_at + k] - xbar) <= b.link_length_m)) {
+      complain(start, "holds " + segment + "'s anchor" + i + "_m = " + format_number(p.start[anchor_at + k]) +
+                          " m more than body.link_length_m from its middle at x = " + format_number(xbar) + " m" +
+                          in_file);
     }
   }
 }
