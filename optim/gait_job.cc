@@ -350,8 +350,10 @@ Solved solve_from_starts(const GaitJob& job, const GaitProblem& problem, const I
   starts.push_back({"kinematic", problem.initial_guess()});
   for (int s = 1; s <= job.perturbed_starts; ++s)
     starts.push_back({"perturbed_" + std::to_string(s), perturbed_start(problem, static_cast<std::uint64_t>(s))});
-  if (job.controller_start) starts.push_back({"controller_A", simulated_start(problem, job.model)});
   Solved out{{}, json::array(), json::object(), ""};
+  SimulatedStart simulated;
+  if (job.controller_start) simulated = simulated_start(problem, job.model);
+  if (job.controller_start && simulated.failure.empty()) starts.push_back({"controller_A", simulated.z});
   bool have = false;
   double lo = 0, hi = 0;
   int solved = 0;
@@ -383,6 +385,7 @@ Solved solve_from_starts(const GaitJob& job, const GaitProblem& problem, const I
       have = true;
     }
   }
+  if (!simulated.failure.empty()) out.starts.push_back({{"start", "controller_A"}, {"status", simulated.failure}});
   out.spread = {{"starts", starts.size()}, {"succeeded", solved},
                 {"objective_min", solved ? json(lo) : json(nullptr)}, {"objective_max", solved ? json(hi) : json(nullptr)},
                 {"objective_relative_spread", solved && lo != 0 ? json((hi - lo) / std::abs(lo)) : json(nullptr)}};

@@ -38,7 +38,7 @@ std::vector<double> perturbed_start(const GaitProblem& p, std::uint64_t seed) {
   return z;
 }
 
-std::vector<double> simulated_start(const GaitProblem& p, Config config) {
+SimulatedStart simulated_start(const GaitProblem& p, Config config) {
   const GaitSpec& spec = p.spec();
   const ContactSchedule& cs = spec.schedule;
   const int n = p.model().n, K = cs.knots, P = p.points();
@@ -51,13 +51,19 @@ std::vector<double> simulated_start(const GaitProblem& p, Config config) {
   config.sim.stop_at_pipe_end = false;
   config.output.every_s = config.sim.control_dt_s;
   const Run run = simulate(config);
+  // Its last two periods are the window searched below: a failed or short run has none.
+  if (run.status != RunStatus::ok) {
+    return {{}, "start_failed: controller A's run: " + std::string(to_string(run.status)) + ": " + run.reason};
+  }
+  if (run.series.size() < 2 || run.t_end - 2.0 * T < run.series.front().t) {
+    return {{}, "start_failed: controller A's run holds less than two periods"};
+  }
   std::vector<double> z = p.initial_guess();
-  if (run.series.size() < 2) return z;
   const double dt = run.series[1].t - run.series[0].t;
   // The sample nearest t (clamped to the run).
   const auto at = [&](double t) -> const Sample& {
-    const auto r = static_cast<std::size_t>(std::lround((t - run.series.front().t) / dt));
-    return run.series[std::min(r, run.series.size() - 1)];
+    const double r = std::round((t - run.series.front().t) / dt);
+    return run.series[static_cast<std::size_t>(std::clamp(r, 0.0, static_cast<double>(run.series.size() - 1)))];
   };
   const auto touching = [](ContactState s) { return s != ContactState::free; };
   // The window [t0, t0 + T] within the last two periods whose contacts agree best with the
@@ -82,7 +88,6 @@ std::vector<double> simulated_start(const GaitProblem& p, Config config) {
     const Sample& smp = at(t0 + k * h);
     for (int j = 0; j <= n; ++j) z[p.control(j, k)] = smp.x[j] - x0;
   }
-  z[p.control(0, 0)] = 0.0;
   z[p.stride_index()] = at(t0 + T).x[0] - x0;
   for (int q = 0; q < P; ++q) {
     const Sample& smp = at(t0 + q * T / P);
@@ -95,7 +100,7 @@ std::vector<double> simulated_start(const GaitProblem& p, Config config) {
     }
   }
   p.fill_slacks(z);
-  return z;
+  return {z, ""};
 }
 
 }  // namespace wormtune

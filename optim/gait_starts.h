@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "optim/gait_problem.h"
@@ -21,7 +22,12 @@ std::vector<double> perturbed_start(const GaitProblem& p, std::uint64_t seed);
 // contact rules): the node positions at the knots, its forces at the collocation points and
 // the stride of its last full period, its phase shifted to agree best with the schedule's
 // contacts. A's anchors slip and do not follow the schedule: the start is infeasible, but
-// it is the body's own motion.
-std::vector<double> simulated_start(const GaitProblem& p, Config config);
+// it is the body's own motion. A failed run, or one short of its last two periods, gives
+// no start: `failure` says why ("start_failed: ...").
+struct SimulatedStart {
+  std::vector<double> z;
+  std::string failure;  // "" if z is a start
+};
+SimulatedStart simulated_start(const GaitProblem& p, Config config);
 
 }  // namespace wormtune

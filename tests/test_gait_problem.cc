@@ -1,4 +1,5 @@
 // The no-slip gait problem (optim/gait_problem.h) and its Ipopt solve.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 
 namespace wormtune {
 namespace {
+using ::testing::HasSubstr;
 
 Config small_body() {
   Config c;
@@ -297,7 +299,7 @@ TEST(GaitProblem, MaxSpeedOptimumDoesNotDependOnTheStart) {
 // 0.29 m/s and slipping, far from the no-slip optimum).
 TEST(GaitProblem, MaxSpeedOptimumDoesNotDependOnTheJobStarts) {
   const SmallSolve& s = small_solve();
-  for (const std::vector<double>& z : {perturbed_start(s.problem, 1), simulated_start(s.problem, small_body())}) {
+  for (const std::vector<double>& z : {perturbed_start(s.problem, 1), simulated_start(s.problem, small_body()).z}) {
     const IpoptResult r = solve_with_ipopt(s.problem, IpoptOptions{}, z);
     EXPECT_EQ(r.status, "Solve_Succeeded");
     EXPECT_NEAR(r.z[s.problem.stride_index()], s.checks.stride_m, 1e-7);
@@ -309,7 +311,18 @@ TEST(GaitProblem, StartsAreDeterministic) {
   const SmallSolve& s = small_solve();
   EXPECT_EQ(perturbed_start(s.problem, 2), perturbed_start(s.problem, 2));
   EXPECT_NE(perturbed_start(s.problem, 1), perturbed_start(s.problem, 2));
-  EXPECT_EQ(simulated_start(s.problem, small_body()), simulated_start(s.problem, small_body()));
+  EXPECT_EQ(simulated_start(s.problem, small_body()).z, simulated_start(s.problem, small_body()).z);
+}
+
+// A controller-A run that fails gives no start, and says why.
+TEST(GaitProblem, AFailedControllerRunGivesNoStart) {
+  const SmallSolve& s = small_solve();
+  EXPECT_EQ(simulated_start(s.problem, small_body()).failure, "");
+  Config weak = small_body();
+  weak.body.spring_K_N = 0.01;
+  const SimulatedStart failed = simulated_start(s.problem, weak);
+  EXPECT_THAT(failed.failure, HasSubstr("start_failed: controller A's run: "));
+  EXPECT_TRUE(failed.z.empty());
 }
 
 // Open loop, the simulator's contact model follows the optimised trajectory over a period.
