@@ -68,7 +68,7 @@ int run_gait(const GaitArgs& args) {
   });
   if (!args.no_plots) run_plot_script("scripts/plot_gait.py", out);
   if (!args.quiet) std::cout << "results  " << out << "\n";
-  if (!outcome.solved) std::cerr << "error: Ipopt did not succeed (see gait.json)\n";
+  for (const std::string& failed : outcome.failed) std::cerr << "error: Ipopt did not succeed: " << failed << "\n";
   if (!outcome.replayed) std::cerr << "error: a replay failed (see replay/summary.json)\n";
   return outcome.solved && outcome.replayed ? kExitOk : kExitRunFailed;
 }

@@ -124,7 +124,7 @@ const char* gait_job_reference() {
                                progress_s: a progress line (iteration, objective, primal and
                                dual infeasibility, time) at most this often (0: every iteration);
                                hessian: exact (optim/gait_hessian.h) or limited-memory (L-BFGS
-                               with SR1 updates: 3..12 times the iterations))";
+                               with SR1 updates: about 3 to 9 times the iterations))";
 }
 
 namespace {
@@ -231,8 +231,11 @@ GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& 
             "a sweep needs min_positive_work or min_force_squared");
   }
   require(s.speed_required_mps <= 10, root["speed_mps"], "speed_mps", w, "must be at most 10 m/s");
-  require(s.objective == GaitObjective::max_speed ? !root["speed_mps"] : (s.speed_required_mps > 0 || root["sweep"]),
-          root["speed_mps"], "speed_mps", w,
+  // Without speed_mps the objective asks for it: blamed on the objective (a --set of it names
+  // itself, through blame_set), else on speed_mps.
+  const bool speed_given = static_cast<bool>(root["speed_mps"]);
+  require(s.objective == GaitObjective::max_speed ? !speed_given : (s.speed_required_mps > 0 || root["sweep"]),
+          speed_given ? root["speed_mps"] : root["objective"], speed_given ? "speed_mps" : "objective", w,
           "a min_* objective needs speed_mps > 0 (or a sweep); max_speed takes none");
   if (const YAML::Node st = root["starts"]) {
     only_keys(st, {"perturbed", "controller_A"}, "starts", w);
@@ -486,6 +489,11 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const IpoptResult* w
   return {r.succeeded, run.status == RunStatus::ok, line, j, std::move(solved.best)};
 }
 
+// An unsolved gait for the terminal: "Maximum_Iterations_Exceeded (dir/gait.json)".
+std::string failure(const OneGait& g, const fs::path& dir) {
+  return g.result.status + " (" + (dir / "gait.json").string() + ")";
+}
+
 }  // namespace
 
 GaitOutcome run_gait_job(const GaitJob& job, const fs::path& dir, const std::function<void(const std::string&)>& progress) {
@@ -493,7 +501,8 @@ GaitOutcome run_gait_job(const GaitJob& job, const fs::path& dir, const std::fun
   GaitOutcome outcome;
   if (job.sweep_speeds_mps.empty()) {
     const OneGait g = solve_one(job, job.spec, nullptr, dir, progress);
-    outcome = {g.solved, g.replayed, {g.line}};
+    outcome = {g.solved, g.replayed, {g.line}, {}};
+    if (!g.solved) outcome.failed.push_back(failure(g, dir));
     progress(g.line);
     return outcome;
   }
@@ -507,6 +516,7 @@ GaitOutcome run_gait_job(const GaitJob& job, const fs::path& dir, const std::fun
     OneGait g = solve_one(job, spec, last.succeeded ? &last : nullptr, dir / name, progress);
     if (g.solved) last = std::move(g.result);
     outcome.solved = outcome.solved && g.solved;
+    if (!g.solved) outcome.failed.push_back(failure(g, dir / name));
     outcome.replayed = outcome.replayed && g.replayed;
     outcome.lines.push_back(g.line);
     progress(g.line);

@@ -41,6 +41,7 @@ struct GaitOutcome {
   bool solved = true;              // every Ipopt solve succeeded
   bool replayed = true;            // every replay ran to its end
   std::vector<std::string> lines;  // one line per gait for the terminal
+  std::vector<std::string> failed;  // per unsolved gait: Ipopt's status and its gait.json
 };
 
 // Runs the job into `dir`: one gait, or one per sweep speed in dir/v<speed>/ and the Pareto

@@ -36,7 +36,7 @@
 //
 // Derivatives: the constraint Jacobian is exact and analytic (the segment laws' jets from
 // wormtune/segment.h), its sparsity fixed by the schedule. The Lagrangian's Hessian is exact
-// too (optim/gait_hessian.h, with the laws' third derivatives): L-BFGS took 3..12 times the
+// too (optim/gait_hessian.h, with the laws' third derivatives): L-BFGS took about 3 to 9 times the
 // iterations (README, "No-slip gaits").
 #pragma once
 

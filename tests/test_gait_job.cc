@@ -61,6 +61,23 @@ TEST(GaitJob, ReportsEveryStartAndTheSpread) {
   EXPECT_EQ(lines.back().rfind(label + ": Solve_Succeeded (start kinematic)", 0), 0u) << lines.back();
 }
 
+// An unsolved gait names Ipopt's status and its gait.json; a controller-A run that fails
+// (a spring too weak for A's forces) is a start_failed entry, not a start.
+TEST(GaitJob, FailuresAreNamed) {
+  const GaitJob job = parse_gait_job(kSmallJob, "test",
+                                     {"ipopt.max_iterations=2", "starts.perturbed=0", "model.body.spring_K_N=0.01"});
+  const auto dir = scratch_dir("gait_job_failures");
+  const GaitOutcome outcome = run_gait_job(job, dir, [](const std::string&) {});
+  EXPECT_FALSE(outcome.solved);
+  ASSERT_EQ(outcome.failed.size(), 1u);
+  EXPECT_EQ(outcome.failed[0], "Maximum_Iterations_Exceeded (" + (dir / "gait.json").string() + ")");
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "gait.json"));
+  ASSERT_EQ(j["starts"].size(), 2u);
+  EXPECT_EQ(j["starts"][1]["start"], "controller_A");
+  EXPECT_EQ(j["starts"][1]["status"].get<std::string>().rfind("start_failed: controller A's run: ", 0), 0u)
+      << j["starts"][1]["status"];
+}
+
 TEST(GaitJob, ValidatesTheNewKeys) {
   for (const char* bad : {"starts: {perturbed: -1}", "starts: {perturbed: 1, seeds: 2}", "points_per_interval: 0",
                           "points_per_interval: 9", "ipopt: {progress_s: -1}", "starts: {controller_A: 3}"}) {

@@ -50,6 +50,9 @@ TEST(GaitJobSet, ErrorsNameTheSet) {
   EXPECT_THAT(error_of({"model.controller.type=shc"}), HasSubstr("--set model.controller.type=shc: model.controller: unknown key"));
   EXPECT_THAT(error_of({"schedule={per_wave: 2}"}), HasSubstr("--set schedule={per_wave: 2}: schedule.per_wave"));
   EXPECT_THAT(error_of({"knots=30", "replay.periods=0"}), HasSubstr("--set replay.periods=0: replay.periods"));
+  // A --set objective that needs a speed the file does not give names itself.
+  EXPECT_THAT(error_of({"objective=min_positive_work"}),
+              HasSubstr("job.yaml, --set objective=min_positive_work: objective: a min_* objective needs speed_mps"));
   // Of two --sets of a key the last took effect, and is named.
   EXPECT_THAT(error_of({"knots=30", "knots=2"}), HasSubstr("job.yaml, --set knots=2: knots: must be in"));
   EXPECT_THAT(error_of({"frequency.Hz=100", "frequency={Hz: 200}"}), HasSubstr("--set frequency={Hz: 200}: frequency"));
