@@ -219,8 +219,9 @@ void YamlReader::flatten(const YAML::Node& map, const std::string& prefix, const
     YAML::Emitter value;
     value << YAML::Flow;
     // A path written in this file counts from its directory, not from where the program
-    // runs (as a --set's would, in parse_config): so it is made absolute here.
-    if (entry.second.IsScalar() && is_path_key(key) && std::filesystem::path(entry.second.Scalar()).is_relative()) {
+    // runs (as a --set's would, in parse_config): so it is made absolute here ("" is none).
+    if (entry.second.IsScalar() && is_path_key(key) && !entry.second.Scalar().empty() &&
+        std::filesystem::path(entry.second.Scalar()).is_relative()) {
       const std::filesystem::path dir = std::filesystem::path(origin_).parent_path();
       value << YAML::DoubleQuoted << std::filesystem::absolute(dir / entry.second.Scalar()).lexically_normal().string();
     } else if (entry.second.IsScalar() && entry.second.Tag() == "!") {

@@ -256,7 +256,8 @@ TEST(PlaybackConfig, APlanOrTuneJobFindsTheTableBesideItself) {
   write(dir / "forces.csv", kTable);
   write(dir / "plan.yaml",
         "base: {body: {segments: 3}, sim: {duration_s: 1.5}}\n"
-        "runs:\n  - {name: P, controller: {type: playback, playback: {file: forces.csv, period_s: 0.5}}}\n");
+        "runs:\n  - {name: P, controller: {type: playback, playback: {file: forces.csv, period_s: 0.5}}}\n"
+        "  - {name: S, controller: {type: sine, playback: {file: \"\", start_file: \"\"}}}\n");  // "": none
   write(dir / "job.yaml",
         "base: {body: {segments: 3}, controller: {type: sine}}\n"
         "parameters: [{key: controller.sine.amplitude_N, lower: 30, upper: 110}]\n"
