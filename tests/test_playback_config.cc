@@ -6,14 +6,20 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <string>
 
 #include "io/results.h"
+#include "optim/plan.h"
 #include "optim/runner.h"
+#include "optim/tune.h"
+#include "optim/tune_job.h"
 #include "scratch_files.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
 #include "wormtune/model.h"
+#include "wormtune/pipe.h"
 #include "wormtune/playback_table.h"
 #include "wormtune/simulate.h"
 
@@ -148,6 +154,51 @@ TEST(PlaybackConfig, BadStartStatesAreNamed) {
   }
 }
 
+// A start state's contact columns agree with the geometry: a segment on the wall touches it
+// and holds its anchor near its middle, N >= 0, and a free segment carries no force.
+TEST(PlaybackConfig, StartStatesMatchTheWall) {
+  const fs::path dir = scratch_dir("playback_wall");
+  const std::string with_start =
+      "body: {segments: 3}\ncontroller:\n  type: playback\n  playback: {file: forces.csv, period_s: 0.5, "
+      "start_file: start.csv}\n";
+  const std::string header = "x0_m,x1_m,x2_m,x3_m,v0_mps,v1_mps,v2_mps,v3_mps,mode1,mode2,mode3,anchor1_m,anchor2_m,"
+                             "anchor3_m,N1_N,N2_N,N3_N,T1_N,T2_N,T3_N\n";
+  // Segment 1 just touches the wall (h(l) = 2 sqrt(l0^2 - l^2/4) = 2 r); 2 and 3 are free.
+  const Config defaults;
+  const double l0 = defaults.body.link_length_m, r = Pipe(defaults.pipe).radius(0.0);
+  const double touch = 2 * std::sqrt(l0 * l0 - r * r), free_l = defaults.body.initial_length_m;
+  const auto exact = [](double v) {
+    std::ostringstream out;
+    out << std::setprecision(17) << v;
+    return out.str();
+  };
+  const auto row = [&](const std::string& mode1, double anchor1, const std::string& contact) {
+    return header + "0," + exact(touch) + "," + exact(touch + free_l) + "," +
+           exact(touch + 2 * free_l) + ",0,0,0,0," + mode1 + ",0,0," + exact(anchor1) + ",0,0," +
+           contact + "\n";
+  };
+  write(dir / "forces.csv", kTable);
+  write(dir / "config.yaml", with_start);
+  write(dir / "start.csv", row("1", touch / 2, "2,0,0,0.5,0,0"));
+  EXPECT_NO_THROW(load_config(dir / "config.yaml"));  // the state a run could be in
+  struct Case {
+    std::string csv, what;
+  };
+  for (const Case& c : {
+           Case{row("1", touch / 2, "-2,0,0,0.5,0,0"), "N1_N = -2 N < 0"},
+           Case{row("1", touch / 2, "2,0,0,0.5,3,0"), "the free segment 2 (mode2 = 0) N2_N = 0 N and T2_N = 3 N"},
+           Case{row("1", touch / 2, "2,1,0,0.5,0,0"), "the free segment 2 (mode2 = 0) N2_N = 1 N"},
+           Case{row("1", touch / 2 + 2 * l0, "2,0,0,0.5,0,0"), "holds segment 1's anchor1_m"},
+           Case{header + "0,0.04,0.08,0.12,0,0,0,0,2,0,0,0.02,0,0,2,0,0,0,0,0\n", "puts segment 1 on the wall (mode1 = 2)"},
+       }) {
+    SCOPED_TRACE(c.csv);
+    write(dir / "start.csv", c.csv);
+    EXPECT_THAT(error_of(dir, with_start, kTable),
+                AllOf(HasSubstr("config.yaml:4: controller.playback.start_file"), HasSubstr(c.what),
+                      HasSubstr((dir / "start.csv").string())));
+  }
+}
+
 // A run from a start state writes its table and start beside its config; the config reruns
 // the run bit for bit from another directory, and names the copies, not the originals.
 TEST(PlaybackConfig, AResolvedConfigRerunsFromItsOwnCopies) {
@@ -195,6 +246,65 @@ TEST(PlaybackConfig, AResumedRunComparesTheTablesNotTheirNames) {
   write(dir / "forces.csv", "t_s,F1_N,F2_N,F3_N\n0,20,-5,0\n0.25,-10,5,2.5\n");
   EXPECT_FALSE(run_once().skipped);  // a new table is a new run
   EXPECT_THAT(read_file(dir / "run" / "playback_forces.csv"), HasSubstr("0,20,-5,0"));
+}
+
+// A path inside a plan's entry or a tune job's scenario counts from that file's directory,
+// as one in a config does, not from the current directory (they reach parse_config as
+// overrides, like a --set, which does count from the current directory).
+TEST(PlaybackConfig, APlanOrTuneJobFindsTheTableBesideItself) {
+  const fs::path dir = scratch_dir("playback_jobs");
+  write(dir / "forces.csv", kTable);
+  write(dir / "plan.yaml",
+        "base: {body: {segments: 3}, sim: {duration_s: 1.5}}\n"
+        "runs:\n  - {name: P, controller: {type: playback, playback: {file: forces.csv, period_s: 0.5}}}\n"
+        "  - {name: S, controller: {type: sine, playback: {file: \"\", start_file: \"\"}}}\n");  // "": none
+  write(dir / "job.yaml",
+        "base: {body: {segments: 3}, controller: {type: sine}}\n"
+        "parameters: [{key: controller.sine.amplitude_N, lower: 30, upper: 110}]\n"
+        "scenarios:\n  - {name: p, set: {controller: {type: playback, playback: {file: forces.csv, period_s: 0.5}}}}\n"
+        "objective: {terms: [{metric: speed, weight: -1}]}\nalgorithm: {name: GN_DIRECT_L}\n");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(scratch_dir("playback_jobs_cwd"));  // no forces.csv here
+  const auto plan = [&] { return load_plan(dir / "plan.yaml"); };
+  const auto job = [&] { return load_tune_job(dir / "job.yaml"); };
+  std::string plan_error, job_error;
+  try {
+    EXPECT_EQ(plan().entries.front().controller.playback.forces.size(), 2u);
+  } catch (const ConfigError& e) {
+    plan_error = e.what();
+  }
+  try {
+    job();
+  } catch (const ConfigError& e) {
+    job_error = e.what();
+  }
+  fs::current_path(cwd);
+  EXPECT_EQ(plan_error, "");
+  EXPECT_EQ(job_error, "");
+}
+
+// A tune job's job.json holds its base's playback table, not just its path: a changed table
+// refuses to resume the evaluations of the old one, naming the key.
+TEST(PlaybackConfig, ATuneJobRefusesToResumeWithAChangedTable) {
+  const fs::path dir = scratch_dir("playback_tune");
+  write(dir / "forces.csv", kTable);
+  write(dir / "job.yaml",
+        "base: {body: {segments: 3}, sim: {duration_s: 1.0},\n"
+        "       controller: {type: playback, playback: {file: forces.csv, period_s: 0.5}}}\n"
+        "parameters: [{key: sim.duration_s, lower: 0.8, upper: 1.2}]\n"
+        "scenarios: [{name: straight}]\n"
+        "objective: speed\nalgorithm: {name: GN_DIRECT_L}\nstop: {evaluations: 1}\n"
+        "robustness: {scenarios: [], finer_step: false}\n");
+  const auto run = [&] { return tune(load_tune_job(dir / "job.yaml"), {.out = dir / "out", .jobs = 1, .stop = nullptr, .progress = {}}); };
+  run();
+  EXPECT_NO_THROW(run());  // the same table resumes
+  write(dir / "forces.csv", "t_s,F1_N,F2_N,F3_N\n0,20,-5,0\n0.25,-10,5,2.5\n");
+  try {
+    run();
+    ADD_FAILURE() << "resumed the evaluations of another table";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("changed: base.controller.playback.file (line '0,10,-5,0' -> '0,20,-5,0')"));
+  }
 }
 
 }  // namespace
