@@ -1,8 +1,6 @@
 #include "optim/parameters.h"
 
 #include <algorithm>
-#include <array>
-#include <charconv>
 #include <cmath>
 
 namespace wormtune {
@@ -27,12 +25,6 @@ std::vector<double> to_values(std::span<const Parameter> parameters, std::span<c
   std::vector<double> values(parameters.size());
   for (std::size_t i = 0; i < parameters.size(); ++i) values[i] = to_value(parameters[i], u[i]);
   return values;
-}
-
-std::string shortest(double x) {
-  std::array<char, 32> buf{};
-  const auto end = std::to_chars(buf.data(), buf.data() + buf.size(), x).ptr;
-  return std::string(buf.data(), end);
 }
 
 std::vector<std::string> to_overrides(std::span<const Parameter> parameters, std::span<const double> values) {

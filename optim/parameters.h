@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "wormtune/number_text.h"
+
 namespace wormtune {
 
 struct Parameter {
@@ -31,8 +33,5 @@ std::vector<double> to_values(std::span<const Parameter> parameters, std::span<c
 // "key=value" overrides with the values written shortest-exact (they parse back to the
 // same doubles).
 std::vector<std::string> to_overrides(std::span<const Parameter> parameters, std::span<const double> values);
-
-// Shortest text that reads back to the same double (std::to_chars).
-std::string shortest(double x);
 
 }  // namespace wormtune

@@ -8,7 +8,7 @@
 #include "optim/nlopt_adapter.h"
 #include "optim/yaml_reader.h"
 #include "wormtune/config_yaml.h"
-#include "wormtune/playback_table.h"
+#include "io/results.h"
 
 namespace wormtune {
 namespace {

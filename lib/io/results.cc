@@ -241,6 +241,28 @@ std::string series_csv(const Run& run) {
   return csv.str();
 }
 
+std::string playback_forces_csv(const PlaybackConfig& p) {
+  Csv csv;
+  for (const std::string& column : playback_force_columns(p.forces.empty() ? 0 : static_cast<int>(p.forces.front().size())))
+    csv << column;
+  csv.end_row();
+  const double rows = static_cast<double>(p.forces.size());
+  for (std::size_t r = 0; r < p.forces.size(); ++r) {
+    csv << r * p.period_s / rows;
+    csv.values(p.forces[r]).end_row();
+  }
+  return csv.str();
+}
+
+std::string playback_start_csv(const PlaybackConfig& p) {
+  if (p.start.empty()) return "";
+  Csv csv;
+  for (const std::string& column : playback_start_columns((static_cast<int>(p.start.size()) - 2) / 6)) csv << column;
+  csv.end_row();
+  csv.values(p.start).end_row();
+  return csv.str();
+}
+
 std::string controller_trace_csv(const Run& run) {
   const auto& trace = run.controller_trace;
   const std::size_t width = trace.empty() ? 0 : trace.front().size();

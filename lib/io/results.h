@@ -49,6 +49,10 @@ std::string fixed(double v, int digits);
 std::string series_csv(const Run& run);
 // Run::controller_trace as CSV: t_s, then value1..value{k}, one row per control tick.
 std::string controller_trace_csv(const Run& run);
+// controller.playback's force table and start state as wormtune/playback_table.h reads
+// them, shortest-exact; the start state is "" without one.
+std::string playback_forces_csv(const PlaybackConfig& playback);
+std::string playback_start_csv(const PlaybackConfig& playback);
 
 // Writes summary.json, series.csv, config.resolved.yaml and, if the controller traced
 // anything, controller_trace.csv into `dir`; for controller.type playback also its force

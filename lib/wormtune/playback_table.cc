@@ -1,12 +1,12 @@
 #include "wormtune/playback_table.h"
 
-#include <array>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "wormtune/config_yaml.h"
+#include "wormtune/number_text.h"
 
 namespace wormtune {
 
@@ -23,11 +23,6 @@ std::vector<std::string> split(const std::string& line) {
   }
   cells.push_back(line.substr(begin));
   return cells;
-}
-
-std::string shortest(double x) {
-  std::array<char, 32> buf{};
-  return std::string(buf.data(), std::to_chars(buf.data(), buf.data() + buf.size(), x).ptr);
 }
 
 // What an error in a playback file adds: which key named it, where.
@@ -94,15 +89,6 @@ std::vector<std::string> names(const std::string& prefix, int first, int last, c
   return out;
 }
 
-std::vector<std::string> start_header(int n) {
-  std::vector<std::string> header;
-  for (auto part : {names("x", 0, n, "_m"), names("v", 0, n, "_mps"), names("mode", 1, n, ""),
-                    names("anchor", 1, n, "_m"), names("N", 1, n, "_N"), names("T", 1, n, "_N")}) {
-    header.insert(header.end(), part.begin(), part.end());
-  }
-  return header;
-}
-
 std::string joined(const std::vector<std::string>& cells) {
   std::string s;
   for (const std::string& c : cells) {
@@ -112,20 +98,27 @@ std::string joined(const std::vector<std::string>& cells) {
   return s;
 }
 
-std::string csv_row(const std::vector<double>& values) {
-  std::vector<std::string> cells;
-  for (double v : values) cells.push_back(shortest(v));
-  return joined(cells) + "\n";
+}  // namespace
+
+std::vector<std::string> playback_force_columns(int n) {
+  std::vector<std::string> columns = names("F", 1, n, "_N");
+  columns.insert(columns.begin(), "t_s");
+  return columns;
 }
 
-}  // namespace
+std::vector<std::string> playback_start_columns(int n) {
+  std::vector<std::string> columns;
+  for (auto part : {names("x", 0, n, "_m"), names("v", 0, n, "_mps"), names("mode", 1, n, ""),
+                    names("anchor", 1, n, "_m"), names("N", 1, n, "_N"), names("T", 1, n, "_N")}) {
+    columns.insert(columns.end(), part.begin(), part.end());
+  }
+  return columns;
+}
 
 std::vector<std::vector<double>> read_playback_forces(const fs::path& path, double period_s, double max_force_N,
                                                       const std::string& named_at, const std::string& key) {
   const auto header_problem = [](const std::vector<std::string>& h) -> std::string {
-    std::vector<std::string> expected = names("F", 1, static_cast<int>(h.size()) - 1, "_N");
-    expected.insert(expected.begin(), "t_s");
-    if (h.size() >= 2 && h == expected) return "";
+    if (h.size() >= 2 && h == playback_force_columns(static_cast<int>(h.size()) - 1)) return "";
     return "the header must be t_s,F1_N,...,Fn_N (one force per segment), got '" + joined(h) + "'";
   };
   Csv csv = read_csv(path, named_at, key, header_problem);
@@ -158,7 +151,7 @@ std::vector<std::vector<double>> read_playback_forces(const fs::path& path, doub
 std::vector<double> read_playback_start(const fs::path& path, const std::string& named_at, const std::string& key) {
   const auto header_problem = [](const std::vector<std::string>& h) -> std::string {
     const int n = (static_cast<int>(h.size()) - 2) / 6;
-    if (n >= 1 && h == start_header(n)) return "";
+    if (n >= 1 && h == playback_start_columns(n)) return "";
     return "the header must be x0_m..xn_m,v0_mps..vn_mps,mode1..moden,anchor1_m..anchorn_m,N1_N..Nn_N,T1_N..Tn_N "
            "for a body of n segments, got '" + joined(h) + "'";
   };
@@ -180,25 +173,6 @@ std::vector<double> read_playback_start(const fs::path& path, const std::string&
     }
   }
   return row;
-}
-
-std::string playback_forces_csv(const PlaybackConfig& p) {
-  const int n = p.forces.empty() ? 0 : static_cast<int>(p.forces.front().size());
-  std::vector<std::string> header = names("F", 1, n, "_N");
-  header.insert(header.begin(), "t_s");
-  std::string out = joined(header) + "\n";
-  const double rows = static_cast<double>(p.forces.size());
-  for (std::size_t r = 0; r < p.forces.size(); ++r) {
-    std::vector<double> row = p.forces[r];
-    row.insert(row.begin(), r * p.period_s / rows);
-    out += csv_row(row);
-  }
-  return out;
-}
-
-std::string playback_start_csv(const PlaybackConfig& p) {
-  if (p.start.empty()) return "";
-  return joined(start_header((static_cast<int>(p.start.size()) - 2) / 6)) + "\n" + csv_row(p.start);
 }
 
 BodyState playback_start_state(const PlaybackConfig& p) {

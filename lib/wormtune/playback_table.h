@@ -1,7 +1,7 @@
 // The files of controller.playback: a force table and a start state, as CSV with a header
 // row. They are read strictly (a problem is a ConfigError at the CSV's line, under the
-// config key that names the file) and written shortest-exact, so that the copies a run
-// writes beside its config.resolved.yaml rerun it bit for bit.
+// config key that names the file); io/results.h writes them shortest-exact, so that the
+// copies a run writes beside its config.resolved.yaml rerun it bit for bit.
 //
 //   force table   t_s,F1_N,...,Fn_N; one row per sample of one period, row r at
 //                 t = r period_s / rows (the controller interpolates linearly between rows
@@ -31,8 +31,9 @@ std::vector<std::vector<double>> read_playback_forces(const std::filesystem::pat
 std::vector<double> read_playback_start(const std::filesystem::path& path, const std::string& named_at,
                                         const std::string& key);
 
-std::string playback_forces_csv(const PlaybackConfig& playback);
-std::string playback_start_csv(const PlaybackConfig& playback);  // "" without a start state
+// The files' columns for a body of n segments.
+std::vector<std::string> playback_force_columns(int n);
+std::vector<std::string> playback_start_columns(int n);
 
 // PlaybackConfig::start as the body state a run starts from, and back.
 BodyState playback_start_state(const PlaybackConfig& playback);
