@@ -6,7 +6,7 @@
 
 #include "commands.h"
 #include "io/results.h"
-#include "optim/result_table.h"
+#include "optim/compare/result_table.h"
 #include "plot_script.h"
 
 namespace wormtune::cli {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "optim/fit_sine_job.h"
+#include "optim/fit/fit_sine_job.h"
 #include "plot_script.h"
 
 namespace wormtune::cli {

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "optim/gait_job.h"
+#include "optim/gait/gait_job.h"
 #include "plot_script.h"
 
 namespace wormtune::cli {

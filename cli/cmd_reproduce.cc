@@ -12,7 +12,7 @@
 
 #include "commands.h"
 #include "plot_script.h"
-#include "optim/reproduce.h"
+#include "optim/reproduce/reproduce.h"
 
 namespace wormtune::cli {
 namespace {

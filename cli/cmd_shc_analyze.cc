@@ -13,7 +13,7 @@
 
 #include "commands.h"
 #include "io/results.h"
-#include "optim/shc_analysis.h"
+#include "optim/analysis/shc_analysis.h"
 #include "wormtune/config_yaml.h"
 
 namespace wormtune::cli {

@@ -1,4 +1,4 @@
-// wormtune tune JOB: NLopt over a tuning job's objective (optim/tune.h), with progress
+// wormtune tune JOB: NLopt over a tuning job's objective (optim/tune/tune.h), with progress
 // lines, resume, plots and exit codes.
 #include <csignal>
 
@@ -15,8 +15,8 @@
 
 #include "commands.h"
 #include "io/results.h"
-#include "optim/nlopt_adapter.h"
-#include "optim/tune.h"
+#include "optim/tune/nlopt_adapter.h"
+#include "optim/tune/tune.h"
 #include "plot_script.h"
 
 namespace wormtune::cli {

@@ -1,6 +1,13 @@
-# optim: the shared runner and plans, objective functions, solver adapters (NLopt, Ceres,
-# Ipopt, SUNDIALS), tuning and the reproduction of the paper (which write result files:
-# wormtune_io).
+# optim: everything built on the simulation core, a folder per idea (one library,
+# wormtune_optim; the arrows are the only includes allowed between folders):
+#   run/        the shared runner, plans and YAML job reading      -> core, io
+#   analysis/   the SHC network without the body (SUNDIALS CVODE)  -> core
+#   fit/        the sine fit (Ceres), its loop and the fit-sine job -> run
+#   reproduce/  the paper reproduction and a plan's fitted entries  -> run, fit
+#   tune/       objectives, parameters, the evaluation log, tune (NLopt) -> run, analysis
+#   gait/       no-slip gaits: problem, Hessian, starts, solution, job (Ipopt) -> run
+#   compare/    compare's table of whatever the other commands wrote -> core
+# Result files are written through wormtune_io.
 # SUNDIALS 6.4 (Debian); SUNDIALS::cvode and ::nvecserial alias the shared libraries.
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial)
 # Ipopt 3.11 (Debian's coinor-libipopt-dev) for the no-slip gaits (ipopt_adapter.cc).
@@ -12,7 +19,10 @@ find_package(Ceres 2.1 REQUIRED)
 # which only the nlopt_cxx build has, is not used).
 find_package(NLopt 2.7 REQUIRED)
 
-file(GLOB optim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+set(optim_folders run analysis fit reproduce tune gait compare)
+list(TRANSFORM optim_folders APPEND /*.cc OUTPUT_VARIABLE optim_globs)
+list(TRANSFORM optim_globs PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+file(GLOB optim_sources CONFIGURE_DEPENDS ${optim_globs})
 add_library(wormtune_optim ${optim_sources})
 target_include_directories(wormtune_optim PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(wormtune_optim PUBLIC wormtune_core wormtune_io

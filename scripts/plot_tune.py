@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from plot_reproduce import directory_argument  # noqa: E402
 
-PENALTY = 1e6  # optim/objective.h: kFailurePenalty; successes score below it
+PENALTY = 1e6  # optim/tune/objective.h: kFailurePenalty; successes score below it
 
 
 def read_rows(path):

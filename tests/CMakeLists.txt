@@ -28,6 +28,16 @@ if(pyyaml_missing EQUAL 0)
       --keep ${CMAKE_CURRENT_BINARY_DIR}/fuzz_failures)
   add_test(NAME fuzz_configs COMMAND ${fuzz} --wormtune $<TARGET_FILE:wormtune> --count ${WORMTUNE_FUZZ_COUNT})
   set_tests_properties(fuzz_configs PROPERTIES PROCESSORS 2 TIMEOUT 1500)
+  # The mutants that once failed (tests/fuzz_corpus/<kind>/), replayed as they are.
+  add_test(NAME fuzz_corpus COMMAND ${fuzz} --wormtune $<TARGET_FILE:wormtune>
+                                    --corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus)
+  set_tests_properties(fuzz_corpus PROPERTIES PASS_REGULAR_EXPRESSION "replayed: [0-9]+ passed, 0 failed")
+  add_test(NAME fuzz_corpus_finds_crash
+           COMMAND ${CMAKE_COMMAND} -E env FAKE_WORMTUNE=crash
+                   ${fuzz} --wormtune ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_fake_wormtune.sh
+                   --corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus --timeout 2)
+  set_tests_properties(fuzz_corpus_finds_crash PROPERTIES
+                       PASS_REGULAR_EXPRESSION "FAIL gait/[^\n]*killed by signal 11.*replayed: 0 passed, 5 failed")
   foreach(mode_and_finding "crash;killed by signal 11" "hang;no exit within the timeout" "exit1;exit code 1"
           "nan;non-finite number in summary.json: .speed_mps" "unnamed;exit 2 without the file and a key"
           "nofile;exit 0 without summary.json")
@@ -39,3 +49,6 @@ if(pyyaml_missing EQUAL 0)
     set_tests_properties(fuzz_configs_finds_${mode} PROPERTIES PASS_REGULAR_EXPRESSION "FAIL mutant .*${finding}")
   endforeach()
 endif()
+
+# The command-line tool, run as a user runs it.
+add_subdirectory(cli)

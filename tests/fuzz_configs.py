@@ -5,6 +5,7 @@ mutant for a short simulated time.
 Usage: /usr/bin/python3 tests/fuzz_configs.py --wormtune build/cli/wormtune
            [--configs configs] [--count 3000] [--seed 1] [--jobs 2] [--timeout 60]
            [--only I] [--keep DIR]
+       /usr/bin/python3 tests/fuzz_configs.py --wormtune build/cli/wormtune --corpus tests/fuzz_corpus
 
 A mutant is a shipped file with 1-3 of: a value scaled, negated, made NaN, .inf, -.inf,
 huge, tiny, zero, a string, a list, a map or null; a key deleted or misspelt; a list
@@ -21,6 +22,10 @@ A mutant FAILS when wormtune
     file (summary.json, comparison.json, the CSVs).
 Failing mutants are written to --keep with the command that runs them. Exit status: 0 if
 every mutant passed, 1 if one failed.
+
+--corpus DIR replays the mutants kept under DIR instead (tests/fuzz_corpus/: every mutant
+that once failed, in a folder named as its kind's files are, e.g. gait/), each as it is,
+with the same checks: a fixed bug stays fixed.
 
 Each kind of job file maps to its command in KINDS below (one line a kind); a kind whose
 command the binary does not have is skipped with a note.
@@ -386,6 +391,32 @@ def run_mutant(wormtune, kind, text, work, timeout):
         shutil.rmtree(work, ignore_errors=True)
 
 
+def replay_corpus(wormtune, root, timeout):
+    """Runs every kept mutant under root as it is; returns the exit status (1 if one failed)."""
+    kept = sorted(root.rglob("*.yaml"))
+    if not kept:
+        return f"error: no kept mutants under {root}"
+    failed = 0
+    with tempfile.TemporaryDirectory(prefix="wormtune_corpus_") as scratch:
+        for n, path in enumerate(kept):
+            rel = path.relative_to(root)
+            try:
+                doc = yaml.safe_load(path.read_text())
+            except yaml.YAMLError:
+                doc = None  # broken YAML is a mutant too; its kind is its folder's
+            kind = kind_of(rel, doc) or next((k for k in KINDS if k.name == rel.parts[0]), None)
+            if kind is None:
+                return f"error: {rel}: no kind in KINDS recognises it (put it in a folder named as its kind)"
+            code, bad, stderr = run_mutant(wormtune, kind, path.read_text(), pathlib.Path(scratch) / str(n), timeout)
+            print(f"{'FAIL' if bad else 'ok'} {rel} ({kind.name}): exit {code}" + (f": {bad}" if bad else ""),
+                  flush=True)
+            if bad:
+                failed += 1
+                print(f"  stderr: {stderr.strip()[-600:]}", flush=True)
+    print(f"{len(kept)} kept mutants replayed: {len(kept) - failed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
 # ---- Main --------------------------------------------------------------------------------
 
 def main():
@@ -398,8 +429,11 @@ def main():
     ap.add_argument("--jobs", type=int, default=2, help="mutants run at once (default 2)")
     ap.add_argument("--timeout", type=float, default=60.0, help="seconds a mutant may run (default 60)")
     ap.add_argument("--only", type=int, help="run only mutant ONLY (print it and its output)")
-    ap.add_argument("--keep", default="fuzz_failures", help="where failing mutants go (default ./fuzz_failures)")
+    ap.add_argument("--keep", default="fuzz_failures", help="where failing mutants go (default ./fuzz_failures; once its bug is fixed, add a mutant to tests/fuzz_corpus/<kind>/)")
+    ap.add_argument("--corpus", help="replay the kept mutants under CORPUS (e.g. tests/fuzz_corpus) instead")
     args = ap.parse_args()
+    if args.corpus:
+        sys.exit(replay_corpus(args.wormtune, pathlib.Path(args.corpus), args.timeout))
 
     root = pathlib.Path(args.configs)
     have = commands_of(args.wormtune)

@@ -1,4 +1,4 @@
-// Reading a run's forces (optim/force_trace.h): a run directory written by write_results
+// Reading a run's forces (optim/fit/force_trace.h): a run directory written by write_results
 // reads back as the Run's own per-tick forces, dated by their tick; bad directories get
 // their named errors.
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "io/results.h"
-#include "optim/force_trace.h"
+#include "optim/fit/force_trace.h"
 #include "scratch_files.h"
 #include "wormtune/metrics.h"
 #include "wormtune/model.h"

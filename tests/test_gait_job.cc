@@ -1,4 +1,4 @@
-// `wormtune gait` jobs (optim/gait_job.h): the starts, their spread, and Ipopt's progress.
+// `wormtune gait` jobs (optim/gait/gait_job.h): the starts, their spread, and Ipopt's progress.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "optim/gait_job.h"
+#include "optim/gait/gait_job.h"
 #include "wormtune/config_yaml.h"
 #include "scratch_files.h"
 

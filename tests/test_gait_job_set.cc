@@ -1,4 +1,4 @@
-// The gait job's --set overrides and its name (optim/gait_job.h).
+// The gait job's --set overrides and its name (optim/gait/gait_job.h).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "optim/gait_job.h"
+#include "optim/gait/gait_job.h"
 #include "scratch_files.h"
 #include "wormtune/config_yaml.h"
 

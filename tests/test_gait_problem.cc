@@ -1,4 +1,4 @@
-// The no-slip gait problem (optim/gait_problem.h) and its Ipopt solve.
+// The no-slip gait problem (optim/gait/gait_problem.h) and its Ipopt solve.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -6,11 +6,11 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "optim/gait_hessian.h"
-#include "optim/gait_problem.h"
-#include "optim/ipopt_adapter.h"
-#include "optim/gait_solution.h"
-#include "optim/gait_starts.h"
+#include "optim/gait/gait_hessian.h"
+#include "optim/gait/gait_problem.h"
+#include "optim/gait/ipopt_adapter.h"
+#include "optim/gait/gait_solution.h"
+#include "optim/gait/gait_starts.h"
 #include "wormtune/config.h"
 #include "wormtune/simulate.h"
 

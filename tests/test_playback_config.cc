@@ -11,10 +11,10 @@
 #include <string>
 
 #include "io/results.h"
-#include "optim/plan.h"
-#include "optim/runner.h"
-#include "optim/tune.h"
-#include "optim/tune_job.h"
+#include "optim/run/plan.h"
+#include "optim/run/runner.h"
+#include "optim/tune/tune.h"
+#include "optim/tune/tune_job.h"
 #include "scratch_files.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"

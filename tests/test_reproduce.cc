@@ -1,4 +1,4 @@
-// The paper reproduction (optim/reproduce.h): plan files, expansion into runs, parallel
+// The paper reproduction (optim/reproduce/reproduce.h): plan files, expansion into runs, parallel
 // and resumable execution, and the comparison with the paper's Table 3.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,9 +15,9 @@
 
 
 #include "scratch_files.h"
-#include "optim/force_trace.h"
-#include "optim/reproduce.h"
-#include "optim/sine_fit_report.h"
+#include "optim/fit/force_trace.h"
+#include "optim/reproduce/reproduce.h"
+#include "optim/fit/sine_fit_report.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/controller.h"
 

@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "io/results.h"
-#include "optim/result_table.h"
+#include "optim/compare/result_table.h"
 #include "scratch_files.h"
 #include "wormtune/config_yaml.h"
 

@@ -1,4 +1,4 @@
-#include "optim/shc_analysis.h"
+#include "optim/analysis/shc_analysis.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,4 @@
-// The clipped-sine fit (optim/sine_fit.h) on synthetic traces of known parameters, and on
+// The clipped-sine fit (optim/fit/sine_fit.h) on synthetic traces of known parameters, and on
 // a run of controller A itself.
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <numbers>
 #include <vector>
 
-#include "optim/force_trace.h"
-#include "optim/sine_fit.h"
+#include "optim/fit/force_trace.h"
+#include "optim/fit/sine_fit.h"
 #include "wormtune/rng.h"
 #include "wormtune/simulate.h"
 

@@ -1,4 +1,4 @@
-// The objective layer and the tuner (optim/parameters.h, objective.h, tune_job.h, tune.h):
+// The objective layer and the tuner (optim/tune/parameters.h, objective.h, tune_job.h, tune.h):
 // log scales, determinism across thread counts, memoisation, the ranking of failures, the
 // job's validation, every algorithm on a CI job, improvement on the start, and tune.json
 // the same to the bit when run twice or interrupted and resumed.
@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "io/results.h"
-#include "optim/nlopt_adapter.h"
-#include "optim/objective.h"
-#include "optim/parameters.h"
-#include "optim/runner.h"
-#include "optim/tune.h"
-#include "optim/tune_job.h"
+#include "optim/tune/nlopt_adapter.h"
+#include "optim/tune/objective.h"
+#include "optim/tune/parameters.h"
+#include "optim/run/runner.h"
+#include "optim/tune/tune.h"
+#include "optim/tune/tune_job.h"
 #include "scratch_files.h"
 #include "wormtune/config_yaml.h"
 

@@ -1,0 +1,152 @@
+#include "optim/run/runner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "io/results.h"
+#include "optim/run/yaml_reader.h"
+#include "wormtune/config_yaml.h"
+#include "wormtune/metrics.h"
+#include "wormtune/model.h"
+#include "wormtune/simulate.h"
+
+namespace wormtune {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Whether the resolved config an earlier run wrote into `dir` is `config`, wherever its
+// output went (the same directory may be named another way, or have been moved). A
+// playback's table and start state count by what they hold: the earlier run's are the
+// copies beside its config, which names them relative to `dir`.
+bool same_run(const fs::path& dir, const std::string& resolved, const Config& config) {
+  Config earlier;
+  try {
+    earlier = parse_config(resolved, (dir / "config.resolved.yaml").string());
+  } catch (const std::exception&) {
+    return false;  // not a config of this version: run again
+  }
+  earlier.output.dir = config.output.dir;
+  PlaybackConfig& played = earlier.controller.playback;
+  const PlaybackConfig& playing = config.controller.playback;
+  if (played.forces != playing.forces || played.start != playing.start) return false;
+  played.file = playing.file;
+  played.start_file = playing.start_file;
+  return to_yaml(earlier) == to_yaml(config);
+}
+
+// The summary of an earlier run of exactly this config by this version, if its directory
+// holds one. write_results writes summary.json last, so with it the other files are
+// complete; the time series must be there too (the published reference results leave it
+// out), since the plots read it. Where the directory has moved since, its resolved config
+// is rewritten to name where it is now.
+std::optional<json> earlier_summary(const Config& config) {
+  const fs::path dir = config.output.dir;
+  const auto resolved = read_text(dir / "config.resolved.yaml");
+  if (!resolved || !same_run(dir, *resolved, config) || !fs::exists(dir / "series.csv")) return std::nullopt;
+  const auto text = read_text(dir / "summary.json");
+  if (!text) return std::nullopt;
+  json summary = json::parse(*text, nullptr, false);
+  if (summary.is_discarded() || summary.value("wormtune_version", "") != version()) return std::nullopt;
+  if (const std::string now = to_yaml(resolved_in(dir, config)); *resolved != now) {
+    write_atomic(dir / "config.resolved.yaml", now);
+  }
+  return summary;
+}
+
+json error_summary(const Config& config, const std::string& reason) {
+  Summary summary;
+  summary.controller = config.controller.type;
+  summary.segments = config.body.segments;
+  summary.status = "error";
+  summary.reason = reason;
+  return to_json(summary);
+}
+
+// A run that threw leaves only its summary.json, without a config to resume from.
+json record_error(const Config& config, const std::string& reason) {
+  const fs::path dir = config.output.dir;
+  for (const char* stale : {"config.resolved.yaml", "series.csv", "controller_trace.csv"}) {
+    fs::remove(dir / stale);
+  }
+  const json j = error_summary(config, reason);
+  write_atomic(dir / "summary.json", dump(j));
+  return j;
+}
+
+RunOutcome execute(const RunSpec& spec, const RunnerOptions& options) {
+  const Config& config = spec.config;
+  const auto simulate_run = [&](bool record_series) {
+    const SimulateOptions simulate_options{.progress = {}, .record_series = record_series};
+    return options.simulate ? options.simulate(config, simulate_options) : simulate(config, simulate_options);
+  };
+  if (!options.write_files) {
+    try {
+      const Run run = simulate_run(false);
+      return {to_json(summarize(Model(config), config, run)), false};
+    } catch (const std::exception& e) {
+      return {error_summary(config, e.what()), false};
+    }
+  }
+  if (auto earlier = earlier_summary(config)) return {std::move(*earlier), true};
+  prepare_output_dir(config.output.dir);
+  Run run;
+  Summary summary;
+  try {
+    run = simulate_run(true);
+    summary = summarize(Model(config), config, run);
+  } catch (const std::exception& e) {
+    return {record_error(config, e.what()), false};
+  }
+  write_results(config.output.dir, config, run, summary);
+  return {to_json(summary), false};
+}
+
+}  // namespace
+
+bool RunOutcome::ok() const { return summary.value("status", "") == "ok"; }
+
+std::string dump(const json& j) {
+  // Invalid UTF-8 in a failure reason must not cost the file.
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+void parallel_for(std::size_t count, int jobs, const std::function<void(std::size_t)>& work) {
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (std::size_t i = next++; i < count; i = next++) work(i);
+  };
+  std::vector<std::jthread> helpers;
+  const auto threads = std::min<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), count);
+  for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(worker);
+  worker();
+}  // the jthreads join here
+
+std::vector<RunOutcome> run_all(const std::vector<RunSpec>& runs, const RunnerOptions& options) {
+  std::vector<RunOutcome> outcomes(runs.size());
+  std::vector<std::exception_ptr> errors(runs.size());
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  parallel_for(runs.size(), options.jobs, [&](std::size_t i) {
+    try {
+      outcomes[i] = execute(runs[i], options);
+      const std::lock_guard lock(progress_mutex);
+      ++done;
+      if (options.progress) options.progress(i, outcomes[i], done, runs.size());
+    } catch (...) {
+      errors[i] = std::current_exception();  // rethrown below, once every thread is done
+    }
+  });
+  for (const auto& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+  return outcomes;
+}
+
+}  // namespace wormtune

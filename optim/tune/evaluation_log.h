@@ -1,0 +1,50 @@
+// evaluations.csv, the tuning job's study: one row per distinct point evaluated, appended
+// and flushed as each evaluation ends, so that a killed job loses at most the running one.
+// Numbers are written shortest-exact, so that a row read back is the evaluation to the bit
+// (wall times aside): a resumed job answers NLopt's points from it.
+//
+// Columns: index, stage, status, objective, the parameters' values by key, the constraint
+// values by name, then per scenario <name>.value, .value_sd, .ok, .runs, .progress and
+// every metric's mean and sd (<name>.<metric>, <name>.<metric>_sd), then wall_time_s,
+// reason, and the unit coordinates u.<key>. An empty cell is a missing value.
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "optim/tune/objective.h"
+
+namespace wormtune {
+
+struct LoggedEvaluation {
+  std::size_t index = 0;
+  std::string stage;  // "start", "global", "polish"
+  Evaluation evaluation;
+};
+
+class EvaluationLog {
+ public:
+  // Opens `file` for appending, after reading the rows it holds (a torn last row, from a
+  // kill mid-write, is cut off). Throws ConfigError if its header is not this objective's.
+  EvaluationLog(const std::filesystem::path& file, const Objective& objective);
+  ~EvaluationLog();
+  EvaluationLog(const EvaluationLog&) = delete;
+  EvaluationLog& operator=(const EvaluationLog&) = delete;
+
+  const std::vector<LoggedEvaluation>& rows() const { return rows_; }
+  // Appends a row and flushes it to disk.
+  void append(const LoggedEvaluation& row);
+
+ private:
+  std::string header() const;
+  std::string row_text(const LoggedEvaluation& row) const;
+  LoggedEvaluation parse_row(const std::vector<std::string>& cells) const;
+
+  const Objective& objective_;
+  std::FILE* out_ = nullptr;
+  std::vector<LoggedEvaluation> rows_;
+};
+
+}  // namespace wormtune

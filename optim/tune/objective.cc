@@ -1,0 +1,272 @@
+#include "optim/tune/objective.h"
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+
+#include "io/results.h"
+#include "optim/run/plan.h"
+#include "optim/run/runner.h"
+#include "optim/analysis/shc_analysis.h"
+#include "wormtune/config_yaml.h"
+
+namespace wormtune {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kStall_m = 0.01;  // a run whose COM moved less than this forward stalled
+constexpr double kBestFailure = kFailurePenalty;
+constexpr double kNoSimulation = 2 * kFailurePenalty;
+constexpr double kSuccessCap = 0.999 * kFailurePenalty;
+
+struct MetricInfo {
+  Metric metric;
+  const char* name;
+  const char* text;
+};
+
+constexpr MetricInfo kMetrics[kMetricCount] = {
+    {Metric::slip_loss_per_m, "slip_loss_per_m",
+     "slip loss over the run per metre of COM travel, J/m (summary.json slip_loss_J / distance_m)"},
+    {Metric::cot_steady, "cot_steady",
+     "steady frictional cost of transport, J/(kg m) (cot_steady_J_per_kg_m; needs straight pipe after the ramp)"},
+    {Metric::cot_max, "cot_max", "largest cost of transport over 1 s windows, J/(kg m) (cot_max_J_per_kg_m)"},
+    {Metric::speed, "speed", "mean COM speed after the ramp, m/s (speed_mps); maximised: it enters as -speed"},
+    {Metric::actuator_work_per_m, "actuator_work_per_m",
+     "net actuator work per metre of COM travel, J/m (actuator_work_J / distance_m: positive minus negative)"},
+    {Metric::actuator_positive_work_per_m, "actuator_positive_work_per_m",
+     "positive actuator work per metre of COM travel, J/m (actuator_positive_work_J / distance_m; as compare and gait report it)"},
+};
+
+
+// A run's metrics, in Metric order (null where the summary lacks what they need).
+std::vector<std::optional<double>> metrics_of(const json& s) {
+  const auto distance = json_number(s, "distance_m");
+  const auto per_m = [&](const char* key) { return per_metre(json_number(s, key), distance); };
+  return {per_m("slip_loss_J"), json_number(s, "cot_steady_J_per_kg_m"), json_number(s, "cot_max_J_per_kg_m"),
+          json_number(s, "speed_mps"), per_m("actuator_work_J"), per_m("actuator_positive_work_J")};
+}
+
+// Why a run does not count as a success, or "" if it does.
+std::string failure_of(const RunSpec& run, const json& s, const std::vector<std::optional<double>>& metrics,
+                       const std::vector<Term>& terms) {
+  if (s.value("status", "") != "ok") return run.title + ": " + s.value("status", "") + " (" + s.value("reason", "") + ")";
+  const auto distance = json_number(s, "distance_m");
+  if (!distance || *distance < kStall_m) {
+    return run.title + ": stalled or crawled backward (COM moved " +
+           (distance ? shortest(*distance) + " m" : std::string("nothing")) + ")";
+  }
+  if (s.value("passed_narrowing", json()) == json(false)) return run.title + ": did not pass the narrowing";
+  for (const Term& t : terms) {
+    if (!metrics[static_cast<std::size_t>(t.metric)]) {
+      return run.title + std::string(": no value of ") + to_string(t.metric);
+    }
+  }
+  return "";
+}
+
+Stat stat(const std::vector<double>& values) {
+  Stat s;
+  if (values.empty()) return s;
+  double mean = 0;
+  for (double v : values) mean += v;
+  mean /= static_cast<double>(values.size());
+  s.mean = mean;
+  if (values.size() > 1) {
+    double ss = 0;
+    for (double v : values) ss += (v - mean) * (v - mean);
+    s.sd = std::sqrt(ss / static_cast<double>(values.size() - 1));
+  }
+  return s;
+}
+
+// The screen's violation: 0 inside the band, the relative distance outside it, 1 without
+// a cycle (no saddle with an unstable and a stable direction, or no finite prediction).
+double screen_violation(const ShcScreen& screen, const Config& config) {
+  ShcParams p = shc_params_of(config);
+  p.sim_time = 0;  // the prediction only: no SDE run
+  try {
+    const ShcAnalysis a = analyze_shc(p);
+    const double interval = a.predicted_interval_s;
+    if (!(a.lambda_u > 0) || !(a.lambda_s > 0) || !std::isfinite(interval) || !(interval > 0)) return 1.0;
+    if (interval < screen.interval_min_s) return (screen.interval_min_s - interval) / screen.interval_min_s;
+    if (interval > screen.interval_max_s) return std::min(1.0, (interval - screen.interval_max_s) / screen.interval_max_s);
+    return 0.0;
+  } catch (const std::exception&) {
+    return 1.0;
+  }
+}
+
+}  // namespace
+
+const char* to_string(Metric m) { return kMetrics[static_cast<std::size_t>(m)].name; }
+
+const char* describe(Metric m) { return kMetrics[static_cast<std::size_t>(m)].text; }
+
+std::optional<Metric> metric_from_string(const std::string& name) {
+  for (const MetricInfo& info : kMetrics) {
+    if (name == info.name) return info.metric;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::uint64_t> bits_of(std::span<const double> u) {
+  std::vector<std::uint64_t> bits;
+  for (double x : u) bits.push_back(std::bit_cast<std::uint64_t>(x));
+  return bits;
+}
+
+Objective::Objective(ObjectiveSpec spec) : spec_(std::move(spec)) {
+  for (const Scenario& s : spec_.scenarios) parse_config(spec_.base_yaml, spec_.origin, s.overrides);
+}
+
+std::vector<std::string> Objective::constraint_names() const {
+  std::vector<std::string> names;
+  if (spec_.min_speed_mps) names.push_back("min_speed");
+  if (spec_.screen) names.push_back("shc_screen");
+  return names;
+}
+
+std::vector<std::string> Objective::scenario_overrides(std::span<const double> values, std::size_t scenario) const {
+  std::vector<std::string> overrides = spec_.scenarios[scenario].overrides;
+  for (std::string& o : to_overrides(spec_.parameters, values)) overrides.push_back(std::move(o));
+  return overrides;
+}
+
+bool Objective::known(std::span<const double> u) const { return memo_.contains(bits_of(u)); }
+
+void Objective::remember(Evaluation evaluation) {
+  auto key = bits_of(evaluation.u);
+  memo_.insert_or_assign(std::move(key), std::move(evaluation));
+}
+
+const Evaluation& Objective::evaluate(std::span<const double> u) {
+  auto key = bits_of(u);
+  if (const auto it = memo_.find(key); it != memo_.end()) return it->second;
+  Evaluation e = compute(u);
+  ++computed_;
+  return memo_.emplace(std::move(key), std::move(e)).first->second;
+}
+
+Evaluation Objective::compute(std::span<const double> u) const {
+  const auto start = std::chrono::steady_clock::now();
+  Evaluation e;
+  e.u.assign(u.begin(), u.end());
+  e.values = to_values(spec_.parameters, u);
+  const auto finish = [&](Evaluation& done) -> Evaluation {
+    done.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return done;
+  };
+  const double no_speed = spec_.min_speed_mps.value_or(0.0);
+
+  // The runs: every scenario over its seeds, in order.
+  std::vector<RunSpec> runs;
+  std::vector<std::size_t> scenario_of;
+  double violation = 0;
+  try {
+    for (std::size_t s = 0; s < spec_.scenarios.size(); ++s) {
+      const Scenario& scenario = spec_.scenarios[s];
+      const Config config = parse_config(spec_.base_yaml, spec_.origin, scenario_overrides(e.values, s));
+      if (s == 0 && spec_.screen) violation = screen_violation(*spec_.screen, config);
+      const bool per_seed = is_stochastic(config.controller) || spec_.start_offset_m > 0;
+      const std::size_t seeds = per_seed ? spec_.seeds.size() : 1;
+      for (std::size_t k = 0; k < seeds; ++k) {
+        RunSpec run{.name = scenario.name, .title = scenario.name, .config = config};
+        if (per_seed) {
+          run.config.seed = spec_.seeds[k];
+          run.config.body.start_m += static_cast<double>(spec_.first_offset_index + k) * spec_.start_offset_m;
+          run.title += " seed " + std::to_string(spec_.seeds[k]);
+          validate(run.config, spec_.origin + ", scenario " + run.title);
+        }
+        runs.push_back(std::move(run));
+        scenario_of.push_back(s);
+      }
+    }
+  } catch (const ConfigError& error) {
+    e.status = "invalid";
+    e.reason = error.what();
+  }
+  if (spec_.min_speed_mps) e.constraints.push_back(no_speed);
+  if (spec_.screen) e.constraints.push_back(violation);
+  if (e.status.empty() && violation > 0) {
+    e.status = "screened";
+    e.reason = "the SHC screen rejects the network (violation " + shortest(violation) + ")";
+  }
+  if (!e.status.empty()) {
+    e.objective = kNoSimulation;
+    for (const Scenario& s : spec_.scenarios) {
+      e.scenarios.push_back({.name = s.name, .runs = 0, .ok = 0, .value = {}, .value_sd = {},
+                             .metrics = std::vector<Stat>(kMetricCount), .progress = 0});
+    }
+    return finish(e);
+  }
+
+  const std::vector<RunOutcome> outcomes = run_all(runs, {.jobs = spec_.jobs, .write_files = false, .progress = {}, .simulate = {}});
+
+  // Reduce in the runs' order: the same bits at any thread count.
+  std::vector<std::vector<double>> f(spec_.scenarios.size());
+  std::vector<std::vector<std::vector<double>>> m(spec_.scenarios.size(), std::vector<std::vector<double>>(kMetricCount));
+  std::vector<double> progress(spec_.scenarios.size(), 0.0);
+  std::vector<int> count(spec_.scenarios.size(), 0), ok(spec_.scenarios.size(), 0);
+  double speed_sum = 0, progress_sum = 0;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const std::size_t s = scenario_of[r];
+    const json& summary = outcomes[r].summary;
+    const auto metrics = metrics_of(summary);
+    const double got = std::clamp(json_number(summary, "distance_m").value_or(0.0) / runs[r].config.pipe.length_m, 0.0, 1.0);
+    progress[s] += got;
+    progress_sum += got;
+    speed_sum += json_number(summary, "speed_mps").value_or(0.0);
+    ++count[s];
+    const std::string failure = failure_of(runs[r], summary, metrics, spec_.terms);
+    if (!failure.empty()) {
+      if (e.reason.empty()) e.reason = failure;
+      continue;
+    }
+    ++ok[s];
+    double value = 0;
+    for (const Term& t : spec_.terms) {
+      const double x = *metrics[static_cast<std::size_t>(t.metric)];
+      value += t.weight * (t.metric == Metric::speed ? -x : x);
+    }
+    f[s].push_back(value);
+    for (std::size_t i = 0; i < kMetricCount; ++i) {
+      if (metrics[i]) m[s][i].push_back(*metrics[i]);
+    }
+  }
+
+  bool all_ok = true;
+  double aggregate = spec_.worst_case ? -HUGE_VAL : 0.0;
+  for (std::size_t s = 0; s < spec_.scenarios.size(); ++s) {
+    ScenarioResult result{.name = spec_.scenarios[s].name, .runs = count[s], .ok = ok[s], .value = {},
+                          .value_sd = {}, .metrics = {}, .progress = progress[s] / count[s]};
+    for (std::size_t i = 0; i < kMetricCount; ++i) result.metrics.push_back(stat(m[s][i]));
+    if (ok[s] == count[s]) {
+      const Stat v = stat(f[s]);
+      result.value = v.mean;
+      result.value_sd = v.sd;
+      aggregate = spec_.worst_case ? std::max(aggregate, *v.mean) : aggregate + *v.mean;
+    } else {
+      all_ok = false;
+    }
+    e.scenarios.push_back(std::move(result));
+  }
+  if (!spec_.worst_case) aggregate /= static_cast<double>(spec_.scenarios.size());
+  const double mean_progress = progress_sum / static_cast<double>(runs.size());
+  if (all_ok && std::isfinite(aggregate)) {
+    e.status = "ok";
+    e.objective = std::min(aggregate, kSuccessCap);
+  } else {
+    e.status = "failed";
+    if (e.reason.empty()) e.reason = "a value is not finite";
+    e.objective = kBestFailure * (2.0 - mean_progress);
+  }
+  if (spec_.min_speed_mps) {
+    e.constraints[0] = *spec_.min_speed_mps - speed_sum / static_cast<double>(runs.size());
+  }
+  return finish(e);
+}
+
+}  // namespace wormtune

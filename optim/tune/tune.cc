@@ -1,0 +1,410 @@
+#include "optim/tune/tune.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <set>
+#include <sstream>
+
+#include "io/results.h"
+#include "optim/tune/evaluation_log.h"
+#include "optim/tune/nlopt_adapter.h"
+#include "optim/run/plan.h"
+#include "optim/run/runner.h"
+#include "optim/run/yaml_reader.h"
+#include "wormtune/pipe.h"
+#include "wormtune/config_yaml.h"
+
+namespace wormtune {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+bool feasible(const Evaluation& e) {
+  if (e.status != "ok") return false;
+  for (double g : e.constraints) {
+    if (g > 0) return false;
+  }
+  return true;
+}
+
+// Whether a is better than b: feasible successes first, then the lower objective.
+bool better(const Evaluation& a, const Evaluation& b) {
+  if (feasible(a) != feasible(b)) return feasible(a);
+  return a.objective < b.objective;
+}
+
+json optional_json(const std::optional<double>& x) { return x ? json(*x) : json(); }
+
+json evaluation_json(const Objective& objective, const Evaluation& e) {
+  const ObjectiveSpec& spec = objective.spec();
+  json parameters = json::object(), constraints = json::object(), scenarios = json::array();
+  for (std::size_t i = 0; i < spec.parameters.size(); ++i) parameters[spec.parameters[i].key] = e.values[i];
+  const auto names = objective.constraint_names();
+  for (std::size_t i = 0; i < names.size(); ++i) constraints[names[i]] = e.constraints[i];
+  for (const ScenarioResult& s : e.scenarios) {
+    json metrics = json::object();
+    for (std::size_t m = 0; m < kMetricCount; ++m) {
+      metrics[to_string(static_cast<Metric>(m))] = {{"mean", optional_json(s.metrics[m].mean)},
+                                                    {"sd", optional_json(s.metrics[m].sd)}};
+    }
+    scenarios.push_back({{"name", s.name},
+                         {"value", optional_json(s.value)},
+                         {"value_sd", optional_json(s.value_sd)},
+                         {"ok", s.ok},
+                         {"runs", s.runs},
+                         {"progress", s.progress},
+                         {"metrics", metrics}});
+  }
+  return {{"status", e.status},     {"reason", e.reason},          {"objective", e.objective},
+          {"feasible", feasible(e)}, {"parameters", parameters},    {"u", e.u},
+          {"constraints", constraints}, {"scenarios", scenarios}};
+}
+
+// The session: the distinct points in the order NLopt asked them, answered from the memo
+// (which holds the earlier sessions' rows) or computed and logged.
+class Session {
+ public:
+  Session(const TuneJob& job, const TuneOptions& options, Objective& objective, EvaluationLog& log)
+      : job_(job), options_(options), objective_(objective), log_(log), start_(Clock::now()) {
+    for (const LoggedEvaluation& row : log.rows()) objective.remember(row.evaluation);
+    budget_ = 1 + static_cast<std::size_t>(job.global.evaluations) +
+              (job.polish ? static_cast<std::size_t>(job.polish->evaluations) : 0);
+  }
+
+  // Answers NLopt at u in `stage`, whose budget of distinct points is `budget`.
+  const Evaluation& ask(std::span<const double> u, const std::string& stage, std::size_t budget) {
+    if (options_.stop != nullptr && options_.stop->load()) throw SolverStop("INTERRUPTED");
+    auto key = bits_of(u);
+    if (seen_.contains(key)) return objective_.evaluate(u);
+    if (in_stage_ >= budget) throw SolverStop("MAXEVAL_REACHED");
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (job_.time_s > 0 && elapsed > job_.time_s) throw SolverStop("MAXTIME_REACHED");
+    const bool from_log = objective_.known(u);
+    const std::size_t computed_before = objective_.computed();
+    const Evaluation& e = objective_.evaluate(u);
+    if (!from_log) log_.append({log_.rows().size(), stage, e});
+    if (objective_.computed() > computed_before) ++computed_;
+    seen_.insert(std::move(key));
+    order_.push_back({stage, &e});
+    ++in_stage_;
+    if (best_ == nullptr || better(e, *best_)) best_ = &e;
+    if (options_.progress) {
+      const double t = std::chrono::duration<double>(Clock::now() - start_).count();
+      options_.progress({.done = order_.size(), .budget = budget_, .stage = stage, .last = &e, .best = best_,
+                         .from_log = from_log, .elapsed_s = t,
+                         .computed_per_s = t > 0 ? static_cast<double>(computed_) / t : 0.0});
+    }
+    return e;
+  }
+
+  // Runs one stage; returns its entry of tune.json's stages.
+  json stage(const std::string& name, const TuneStage& stage, std::span<const double> start) {
+    in_stage_ = 0;
+    SolverProblem problem{.start = {start.begin(), start.end()},
+                          .constraints = objective_.constraint_names().size(),
+                          .evaluate = [&](std::span<const double> u, std::span<double> g) {
+                            const Evaluation& e = ask(u, name, static_cast<std::size_t>(stage.evaluations));
+                            std::copy(e.constraints.begin(), e.constraints.end(), g.begin());
+                            return e.objective;
+                          }};
+    // NLopt's own count includes repeated points, which the memo answers for free.
+    const SolverSettings settings{.algorithm = stage.algorithm, .local = stage.local, .seed = job_.algorithm_seed,
+                                  .ftol_rel = job_.ftol_rel, .xtol_rel = job_.xtol_rel,
+                                  .max_evaluations = 10 * stage.evaluations + 100,
+                                  .population = stage.population};
+    const SolverResult r = solve(problem, settings);
+    if (r.result == "INTERRUPTED") interrupted_ = true;
+    return {{"stage", name},
+            {"algorithm", stage.algorithm},
+            {"local", find_algorithm(stage.algorithm)->needs_local ? json(stage.local) : json()},
+            {"auglag", r.auglag},
+            {"result", r.result},
+            {"evaluations", in_stage_}};
+  }
+
+  void start_point(std::span<const double> u0) {
+    in_stage_ = 0;
+    try {
+      ask(u0, "start", 1);
+    } catch (const SolverStop&) {
+      interrupted_ = true;
+    }
+  }
+
+  bool interrupted() const { return interrupted_; }
+  const Evaluation* best() const { return best_; }
+  const Evaluation* first() const { return order_.empty() ? nullptr : order_.front().second; }
+  std::size_t count() const { return order_.size(); }
+  std::size_t computed() const { return computed_; }
+  std::size_t failed() const {
+    return static_cast<std::size_t>(std::count_if(order_.begin(), order_.end(), [](const auto& o) { return o.second->status != "ok"; }));
+  }
+  double elapsed_s() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+ private:
+  const TuneJob& job_;
+  const TuneOptions& options_;
+  Objective& objective_;
+  EvaluationLog& log_;
+  Clock::time_point start_;
+  std::set<std::vector<std::uint64_t>> seen_;
+  std::vector<std::pair<std::string, const Evaluation*>> order_;  // memo entries never move
+  const Evaluation* best_ = nullptr;
+  std::size_t in_stage_ = 0, computed_ = 0, budget_ = 0;
+  bool interrupted_ = false;
+};
+
+// The best point, and the start beside it, again: on fresh seeds, on the held-out
+// scenarios, at a 4x finer step.
+json robustness(const TuneJob& job, const Evaluation& start, const Evaluation& best, int jobs) {
+  const auto again = [&](ObjectiveSpec spec) -> json {
+    spec.jobs = jobs;
+    Objective objective(std::move(spec));
+    return {{"best", evaluation_json(objective, objective.evaluate(best.u))},
+            {"start", evaluation_json(objective, objective.evaluate(start.u))}};
+  };
+  json r = {{"fresh_seeds", nullptr}, {"held_out", nullptr}, {"finer_step", nullptr}};
+  if (!job.robustness_seeds.empty()) {
+    ObjectiveSpec spec = job.objective;
+    spec.seeds = job.robustness_seeds;
+    spec.first_offset_index = job.objective.seeds.size();  // fresh start offsets too
+    r["fresh_seeds"] = again(spec);
+    r["fresh_seeds"]["first_offset_index"] = spec.first_offset_index;
+  }
+  if (!job.held_out.empty()) {
+    ObjectiveSpec spec = job.objective;
+    spec.scenarios = job.held_out;
+    r["held_out"] = again(spec);
+  }
+  if (job.finer_step) {
+    ObjectiveSpec spec = job.objective;
+    for (Scenario& s : spec.scenarios) {
+      const Config c = parse_config(spec.base_yaml, spec.origin, s.overrides);
+      s.overrides.push_back("sim.dt_max_s=" + shortest(c.sim.dt_max_s / 4));
+      s.overrides.push_back("sim.event_dt_s=" + shortest(c.sim.event_dt_s / 4));
+    }
+    r["finer_step"] = again(spec);
+  }
+  return r;
+}
+
+// A config section of `config` as a YAML node.
+YAML::Node section(const Config& config, const char* name) { return YAML::Load(to_yaml(config))[name]; }
+
+// best_plan.yaml: the start and the best as two entries, run in every scenario's pipe (a
+// preset by its name where the scenario's pipe is one).
+std::string best_plan(const TuneJob& job, const Objective& objective, const Evaluation& start, const Evaluation& best) {
+  const ObjectiveSpec& spec = objective.spec();
+  YAML::Node base = YAML::Load(to_yaml(job.base));
+  base.remove("pipe");
+  base["output"].remove("dir");
+  YAML::Node pipes(YAML::NodeType::Sequence);
+  std::set<std::string> skipped;
+  for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
+    const Config c = parse_config(spec.base_yaml, spec.origin, objective.scenario_overrides(start.values, s));
+    for (const std::string& o : spec.scenarios[s].overrides) {
+      if (!o.starts_with("pipe.")) skipped.insert(spec.scenarios[s].name);
+    }
+    YAML::Node pipe = section(c, "pipe");
+    std::string name = spec.scenarios[s].name;
+    for (const char* preset : {"paper_narrowing", "straight"}) {
+      Config p = c;
+      p.pipe = preset_pipe(preset).config;
+      if (to_yaml(p) == to_yaml(c)) name = preset;
+    }
+    if (name == "paper_narrowing" || name == "straight") {
+      pipes.push_back(name);
+    } else {
+      YAML::Node named(YAML::NodeType::Map);
+      named["name"] = name;
+      for (const auto& kv : pipe) named[kv.first] = kv.second;
+      pipes.push_back(named);
+    }
+  }
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "base" << YAML::Value << base;
+  out << YAML::Key << "seeds" << YAML::Value << YAML::Flow << spec.seeds;
+  out << YAML::Key << "start_offset_m" << YAML::Value << spec.start_offset_m;
+  out << YAML::Key << "runs" << YAML::Value << YAML::BeginSeq;
+  for (const auto& [name, e] : {std::pair{"start", &start}, std::pair{"best", &best}}) {
+    const Config c = parse_config(spec.base_yaml, spec.origin, objective.scenario_overrides(e->values, 0));
+    out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << name << YAML::Key << "label" << YAML::Value
+        << std::string("the tuning job's ") + name << YAML::Key << "controller" << YAML::Value
+        << section(c, "controller") << YAML::Key << "pipes" << YAML::Value << pipes << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+  std::string header =
+      "# Written by `wormtune tune`: the job's start against its best, in every scenario's pipe.\n"
+      "# Run it with: wormtune reproduce best_plan.yaml --out DIR\n";
+  for (const Parameter& p : spec.parameters) {
+    if (!p.key.starts_with("controller.")) {
+      header += "# Note: parameter " + p.key + " is not a controller key; a plan's entries set only the controller.\n";
+    }
+  }
+  for (const std::string& name : skipped) {
+    header += "# Note: scenario " + name + " sets keys beyond its pipe; here it runs with the base's.\n";
+  }
+  return header + out.c_str() + "\n";
+}
+
+// A JSON value in a message, cut short.
+std::string shown(const json& value) {
+  const std::string text = value.is_null() ? "absent" : value.dump();
+  return text.size() > 60 ? text.substr(0, 57) + "..." : text;
+}
+
+// The dotted paths where two resolved jobs differ, each with its old and new value; the
+// base config (a YAML text) by its first differing line.
+void differences(const json& was, const json& now, const std::string& path, std::vector<std::string>& out) {
+  if (was == now) return;
+  if (was.is_object() && now.is_object()) {
+    for (const auto& [key, value] : now.items()) differences(was.value(key, json()), value, path + "." + key, out);
+    for (const auto& [key, value] : was.items()) {
+      if (!now.contains(key)) differences(value, json(), path + "." + key, out);
+    }
+    return;
+  }
+  if (was.is_array() && now.is_array() && was.size() == now.size()) {
+    for (std::size_t i = 0; i < now.size(); ++i) differences(was[i], now[i], path + "[" + std::to_string(i) + "]", out);
+    return;
+  }
+  const auto multi_line = [](const json& j) { return j.is_string() && j.get<std::string>().find('\n') != std::string::npos; };
+  if (multi_line(was) && multi_line(now)) {
+    std::istringstream a(was.get<std::string>()), b(now.get<std::string>());
+    for (std::string la, lb;;) {
+      const bool more_a = static_cast<bool>(std::getline(a, la)), more_b = static_cast<bool>(std::getline(b, lb));
+      if (!more_a && !more_b) break;
+      if (!more_a) la = "(end)";
+      if (!more_b) lb = "(end)";
+      if (la != lb) {
+        const auto trimmed = [](const std::string& line) { return line.substr(std::min(line.find_first_not_of(' '), line.size())); };
+        out.push_back(path + " (line '" + trimmed(la) + "' -> '" + trimmed(lb) + "')");
+        return;
+      }
+    }
+  }
+  out.push_back(path + " (" + shown(was) + " -> " + shown(now) + ")");
+}
+
+// Budgets may change between sessions: a point's evaluation does not depend on them (the
+// objective is the job without its budgets), and a session counts a point the log answers
+// as one it computes, so a session with new budgets asks NLopt's points in the order an
+// uninterrupted run with them asks them, and ends with its tune.json. Rows of the old
+// budgets' points that the new run never asks stay in the log.
+bool budget_only(const std::vector<std::string>& changes) {
+  return std::all_of(changes.begin(), changes.end(), [](const std::string& c) {
+    return c.starts_with("stop.evaluations ") || c.starts_with("polish.evaluations ");
+  });
+}
+
+// A change's job.json path ("job.algorithm.evaluations (5 -> 9)") as the job file's key
+// ("stop.evaluations (5 -> 9)"): job.json keeps a stage's algorithm and budget together.
+std::string as_job_key(std::string change) {
+  if (change.starts_with("job.")) change.erase(0, 4);
+  for (const auto& [stored, key] : {std::pair{"algorithm.algorithm", "algorithm.name"},
+                                    {"algorithm.evaluations", "stop.evaluations"},
+                                    {"algorithm_seed", "algorithm.seed"},
+                                    {"base_playback", "base.controller.playback"}}) {
+    if (change.starts_with(std::string(stored) + " ") || change.starts_with(std::string(stored) + ".")) {
+      return key + change.substr(std::string(stored).size());
+    }
+  }
+  return change;
+}
+
+// Where each tuning scenario's pipe narrows (summary.json's narrowings_m): what a reader
+// of tune.json needs to know which scenarios have a narrowing to pass.
+json scenario_pipes(const ObjectiveSpec& spec, const Objective& objective) {
+  std::vector<double> start;
+  for (const Parameter& p : spec.parameters) start.push_back(p.start);
+  json list = json::array();
+  for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
+    const Config c = parse_config(spec.base_yaml, spec.origin, objective.scenario_overrides(start, s));
+    list.push_back({{"name", spec.scenarios[s].name}, {"narrowings_m", Pipe(c.pipe).features()}});
+  }
+  return list;
+}
+
+void check_job(const fs::path& out, const json& job) {
+  const fs::path file = out / "job.json";
+  if (const auto text = read_text(file)) {
+    const json earlier = json::parse(*text, nullptr, false);
+    if (earlier == job) return;
+    std::vector<std::string> changes;
+    if (earlier.is_object()) differences(earlier, job, "", changes);
+    for (std::string& c : changes) c = as_job_key(c.substr(1));  // less the leading dot
+    if (!changes.empty() && budget_only(changes)) {
+      write_atomic(file, dump(job));
+      return;
+    }
+    std::string changed = changes.empty() ? "its job.json is not a job's" : changes.front();
+    for (std::size_t i = 1; i < std::min<std::size_t>(changes.size(), 3); ++i) changed += ", " + changes[i];
+    if (changes.size() > 3) changed += " and " + std::to_string(changes.size() - 3) + " more";
+    throw ConfigError(out.string() + ": holds a tuning of another job (changed: " + changed +
+                      "); it resumes only the same job (its budgets, stop.evaluations and polish.evaluations, may "
+                      "change): use another --out, or delete it to start again");
+  }
+  if (fs::exists(out / "evaluations.csv")) {
+    throw ConfigError(out.string() + ": has an evaluations.csv without job.json; use another --out");
+  }
+  write_atomic(file, dump(job));
+}
+
+}  // namespace
+
+TuneResult tune(const TuneJob& job, const TuneOptions& options) {
+  const json job_json = {{"wormtune_version", version()}, {"job", to_json(job)}};
+  prepare_output_dir(options.out);
+  check_job(options.out, job_json);
+  ObjectiveSpec spec = job.objective;
+  spec.jobs = options.jobs;
+  Objective objective(std::move(spec));
+  EvaluationLog log(options.out / "evaluations.csv", objective);
+  Session session(job, options, objective, log);
+
+  std::vector<double> u0;
+  for (const Parameter& p : job.objective.parameters) u0.push_back(to_unit(p, p.start));
+  session.start_point(u0);
+  json stages = json::array();
+  if (!session.interrupted()) stages.push_back(session.stage("global", job.global, u0));
+  if (job.polish && !session.interrupted()) stages.push_back(session.stage("polish", *job.polish, session.best()->u));
+
+  TuneResult result;
+  result.interrupted = session.interrupted();
+  const Evaluation* best = session.best();
+  json summary = {{"wormtune_version", version()},
+                  {"status", result.interrupted ? "interrupted" : "finished"},
+                  {"evaluations", session.count()},
+                  {"failed", session.failed()},
+                  {"stages", stages},
+                  {"scenarios", scenario_pipes(objective.spec(), objective)},
+                  {"start", session.first() ? evaluation_json(objective, *session.first()) : json()},
+                  {"best", best ? evaluation_json(objective, *best) : json()},
+                  {"robustness", nullptr},
+                  {"job", job_json["job"]}};
+  if (best != nullptr && !result.interrupted) {
+    summary["robustness"] = robustness(job, *session.first(), *best, options.jobs);
+    Config best_config =
+        parse_config(job.objective.base_yaml, job.objective.origin, objective.scenario_overrides(best->values, 0));
+    best_config.output.dir = (options.out / "best_run").string();
+    write_atomic(options.out / "best_config.yaml", to_yaml(best_config));
+    write_atomic(options.out / "best_plan.yaml", best_plan(job, objective, *session.first(), *best));
+  }
+  write_atomic(options.out / "tune.json", dump(summary));
+  const double wall = session.elapsed_s();
+  write_atomic(options.out / "timing.json",
+               dump({{"wall_time_s", wall},
+                     {"computed", session.computed()},
+                     {"from_log", session.count() - session.computed()},
+                     {"computed_per_s", wall > 0 ? static_cast<double>(session.computed()) / wall : 0.0},
+                     {"jobs", options.jobs}}));
+  result.best_ok = best != nullptr && feasible(*best);
+  result.summary = std::move(summary);
+  return result;
+}
+
+}  // namespace wormtune

@@ -1,0 +1,350 @@
+# The command-line tool's tests: each runs wormtune and checks its exit code, output and
+# files (the helpers beside this file).
+# add_cli_test(NAME ARGS arg... EXIT code [CONFIG_YAML text] [STDOUT regex...] [STDERR regex...])
+# runs wormtune with ARGS and checks its exact exit code and that its output matches every
+# regex. CONFIG_YAML is written to a config file; @CONFIG@ and @WORK_DIR@ in ARGS name that
+# file and the test's scratch directory.
+function(add_cli_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "EXIT;CONFIG_YAML" "ARGS;STDOUT;STDERR")
+  add_test(NAME cli_${name}
+           COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune>
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/${name}
+                   -DEXPECT_EXIT=${arg_EXIT} "-DCONFIG_YAML=${arg_CONFIG_YAML}"
+                   "-DARGS=${arg_ARGS}" "-DEXPECT_STDOUT=${arg_STDOUT}"
+                   "-DEXPECT_STDERR=${arg_STDERR}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+endfunction()
+
+add_cli_test(help ARGS --help EXIT 0 STDOUT "earthworm" "simulate")
+add_cli_test(simulate_help ARGS simulate --help EXIT 0
+             STDOUT "--set" "--out" "--quiet" "Exit codes" "summary\\.json" "README")
+add_cli_test(bench_help ARGS bench --help EXIT 0 STDOUT "--repeats [^ ]*=3" "--sizes .*=\\[12,24,48,96,150\\]" "Exit codes")
+add_cli_test(no_command EXIT 2 STDERR "subcommand")
+add_cli_test(unknown_option ARGS simulate @CONFIG@ --bogus EXIT 2 STDERR "--bogus")
+add_cli_test(missing_config ARGS simulate @WORK_DIR@/absent.yaml EXIT 2 STDERR "absent\\.yaml")
+add_cli_test(unknown_key CONFIG_YAML "body: {segmnts: 12}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
+             STDERR "body\\.segmnts" "config\\.yaml")
+add_cli_test(set_unknown_key CONFIG_YAML "seed: 7"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out --set sim.bogus=1 EXIT 2
+             STDERR "sim\\.bogus")
+add_cli_test(set_bad_value CONFIG_YAML "seed: 7"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out --set sim.duration_s=soon EXIT 2
+             STDERR "sim\\.duration_s")
+# A run writes its files; rerunning its config.resolved.yaml is the same run, bit for bit
+# (a fixture: the second test needs the first's output).
+add_cli_test(simulate_run CONFIG_YAML "controller: {type: shc_feedback}\nsim: {duration_s: 0.5}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0
+             STDOUT "status +ok" "results +.*out")
+set_tests_properties(cli_simulate_run PROPERTIES FIXTURES_SETUP simulate_run)
+add_test(NAME cli_simulate_rerun_is_the_same_run
+         COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune>
+                 -DRUN_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_run/out
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_rerun
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_run.cmake)
+set_tests_properties(cli_simulate_rerun_is_the_same_run PROPERTIES FIXTURES_REQUIRED simulate_run)
+# A run that fails exits with 3, says why, and still writes its summary with the reason.
+add_cli_test(simulate_failure
+             CONFIG_YAML "controller: {sine: {amplitude_N: 1000, clip_N: 1000, ramp_s: 0}}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 3
+             STDOUT "status +length_limit" STDERR "simulation failed \\(length_limit\\): a segment was driven")
+set_tests_properties(cli_simulate_failure PROPERTIES FIXTURES_SETUP simulate_failure)
+add_test(NAME cli_simulate_failure_summary
+         COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_failure/out/summary.json)
+set_tests_properties(cli_simulate_failure_summary PROPERTIES
+                     FIXTURES_REQUIRED simulate_failure
+                     PASS_REGULAR_EXPRESSION "\"status\": \"length_limit\"")
+# Samples are taken at control ticks: an interval that is not a whole number of periods is
+# rounded, and simulate says so.
+add_cli_test(simulate_every_s_rounded
+             CONFIG_YAML "sim: {duration_s: 0.05, control_dt_s: 0.003}\noutput: {every_s: 0.01}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0
+             STDERR "note: output\\.every_s = 0\\.01 s is not a whole number of control periods.*every 0\\.009 s")
+# An empty --out is an error, not the default directory (an empty argument, which the list
+# arguments of add_cli_test cannot carry).
+foreach(command simulate reproduce)
+  set(config_arg "")
+  if(command STREQUAL "simulate")
+    set(config_arg ${PROJECT_SOURCE_DIR}/configs/paper_sine_straight.yaml)
+  endif()
+  add_test(NAME cli_${command}_empty_out COMMAND wormtune ${command} ${config_arg} --out "")
+  set_tests_properties(cli_${command}_empty_out PROPERTIES PASS_REGULAR_EXPRESSION "--out: must not be empty")
+endforeach()
+# An output directory that cannot be used is found before the simulation, not after it.
+add_cli_test(simulate_out_is_a_file ARGS simulate @CONFIG@ --out @CONFIG@ EXIT 1
+             STDERR "^error: cannot create the output directory '[^']*config\\.yaml': Not a directory")
+add_cli_test(reproduce_out_is_a_file ARGS reproduce --no-plots --out @CONFIG@/results EXIT 1
+             STDERR "^error: cannot create the output directory")
+add_cli_test(reproduce_too_many_seeds ARGS reproduce --seeds 100000000 --no-plots --out @WORK_DIR@/out EXIT 2
+             STDERR "--seeds: Value 100000000 not in range 1 to 10000")
+# So is a duration, rounded up to whole periods.
+add_cli_test(simulate_duration_rounded
+             CONFIG_YAML "sim: {duration_s: 0.01, control_dt_s: 0.003}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0
+             STDERR "note: sim\\.duration_s = 0\\.01 s is not a whole number of control periods.*lasts up to 0\\.012 s")
+# B and C need whole SHC waves of at least 4 segments: a config error, before any run.
+add_cli_test(simulate_shc_partial_wave CONFIG_YAML "body: {segments: 7}\ncontroller: {type: shc}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:1: body\\.segments" "controller\\.shc\\.waves = 2")
+
+# shc-analyze: the SHC network of the paper config; the JSON it writes is checked by a
+# second test that needs the first (a fixture).
+add_cli_test(shc_analyze_paper
+             ARGS shc-analyze ${CMAKE_SOURCE_DIR}/configs/paper_sine_narrowing.yaml --sim-time 20
+                  --out @WORK_DIR@/shc.json
+             EXIT 0 STDOUT "lambda_u" "Stone-Holmes" "dwell above" "onset interval" "Euler-Maruyama")
+set_tests_properties(cli_shc_analyze_paper PROPERTIES FIXTURES_SETUP shc_analyze_json)
+add_test(NAME cli_shc_analyze_paper_json
+         COMMAND ${CMAKE_COMMAND} -E cat
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/shc_analyze_paper/shc.json)
+set_tests_properties(cli_shc_analyze_paper_json PROPERTIES
+                     FIXTURES_REQUIRED shc_analyze_json
+                     PASS_REGULAR_EXPRESSION "\"predicted\": {[^}]*\"dwell_above_threshold_s\": 0\\.[0-9]+")
+add_cli_test(shc_analyze_help ARGS shc-analyze --help EXIT 0
+             STDOUT "Stone-Holmes" "saddle" "AMBIGUOUS" "controller\\.shc\\.waves" "Exit codes")
+# The wave count is controller.shc.waves, whatever the sine controller's.
+add_cli_test(shc_analyze_shc_waves
+             CONFIG_YAML "body: {segments: 12}\ncontroller: {sine: {waves: 1}, shc: {waves: 3}}"
+             ARGS shc-analyze @CONFIG@ --sim-time 4 EXIT 0 STDOUT "12 nodes, 3 waves")
+add_cli_test(shc_analyze_partial_wave
+             CONFIG_YAML "body: {segments: 12}\ncontroller: {shc: {waves: 5}}"
+             ARGS shc-analyze @CONFIG@ EXIT 2 STDERR "body\\.segments" "controller\\.shc\\.waves")
+add_cli_test(shc_analyze_bad_set CONFIG_YAML "seed: 7"
+             ARGS shc-analyze @CONFIG@ --set controller.shc.gamma=strong EXIT 2
+             STDERR "controller\\.shc\\.gamma")
+
+# reproduce: bad plans, a tiny plan of two sine controllers (4 runs of 3 s), a failed run;
+# then the plot script on the tiny plan's output, if Debian's Python has matplotlib.
+add_cli_test(reproduce_help ARGS reproduce --help EXIT 0
+             STDOUT "--jobs" "--seeds" "--no-plots" "comparison\\.json" "plots/"
+                    "paper_reproduce\\.yaml" "Exit codes")
+add_cli_test(reproduce_unknown_key CONFIG_YAML "seeds: [1]\nrunz: [{name: a}]"
+             ARGS reproduce @CONFIG@ --out @WORK_DIR@/out EXIT 2 STDERR "config\\.yaml:2: runz")
+add_cli_test(reproduce_shc_partial_wave
+             CONFIG_YAML "base:\n  body: {segments: 7}\nruns:\n  - {name: B, controller: {type: shc}}"
+             ARGS reproduce @CONFIG@ --out @WORK_DIR@/out --no-plots EXIT 2
+             STDERR "body\\.segments" "controller\\.shc\\.waves")
+add_cli_test(reproduce_tiny
+             CONFIG_YAML "base:\n  body: {start_m: 0.25}\n  sim: {duration_s: 3}\n\
+  output: {every_s: 0.02}\nruns:\n  - {name: A, paper: A}\n\
+  - {name: wide, paper: C, controller: {sine: {amplitude_N: 80.9, offset_N: 0.9}}}"
+             ARGS reproduce @CONFIG@ --out @WORK_DIR@/out --jobs 2 --no-plots EXIT 0
+             STDOUT "speed, straight pipe \\| mm/s \\| 100 \\| 160" "wide / A" "4 runs"
+             STDERR "\\[4/4\\] " "mm/s, slip")
+set_tests_properties(cli_reproduce_tiny PROPERTIES FIXTURES_SETUP reproduce_tiny)
+add_cli_test(reproduce_failed_run
+             CONFIG_YAML "base: {sim: {duration_s: 0.5}}\nruns:\n  - {name: violent, pipes: [straight],\
+ controller: {sine: {amplitude_N: 1000, clip_N: 1000, ramp_s: 0}}}"
+             ARGS reproduce @CONFIG@ --out @WORK_DIR@/out --no-plots EXIT 3
+             STDERR "FAILED, length_limit" "1 of 1 runs failed")
+# compare reads what simulate and reproduce wrote: a row per run, a row per entry and pipe.
+add_cli_test(compare_runs
+             ARGS compare ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/reproduce_tiny/out
+                  ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_run/out --out @WORK_DIR@/out --no-plots
+             EXIT 0 STDOUT "\\| A, paper_narrowing \\| reproduce \\| 1 \\| [0-9]+ \\| [0-9.]+ \\|.*\\| no \\|"
+             "\\| wide, straight \\| reproduce \\| 1 \\|" "\\| out \\| simulate \\| 1 \\|")
+set_tests_properties(cli_compare_runs PROPERTIES FIXTURES_REQUIRED "reproduce_tiny;simulate_run"
+                                                 FIXTURES_SETUP compare_runs)
+add_cli_test(compare_not_a_result ARGS compare @WORK_DIR@ EXIT 2 STDERR "compare_not_a_result: not a result directory")
+if(EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 -c "import matplotlib, yaml"
+                  RESULT_VARIABLE matplotlib_missing OUTPUT_QUIET ERROR_QUIET)
+  if(matplotlib_missing EQUAL 0)
+    set(tiny_out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/reproduce_tiny/out)
+    add_test(NAME plot_reproduce
+             COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_reproduce.py ${tiny_out})
+    set_tests_properties(plot_reproduce PROPERTIES FIXTURES_REQUIRED reproduce_tiny
+                                                   FIXTURES_SETUP reproduce_plots)
+    # md5sum fails on a missing file.
+    add_test(NAME plot_reproduce_pngs
+             COMMAND ${CMAKE_COMMAND} -E md5sum
+                     ${tiny_out}/plots/fig11_force_progress_slip.png
+                     ${tiny_out}/plots/fig10_energy_cot.png
+                     ${tiny_out}/plots/fig12_kymograph_A.png
+                     ${tiny_out}/plots/fig12_kymograph_wide.png
+                     ${tiny_out}/plots/table3_spread.png)
+    set_tests_properties(plot_reproduce_pngs PROPERTIES FIXTURES_REQUIRED reproduce_plots)
+    add_test(NAME plot_compare COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_compare.py
+                                       ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/compare_runs/out)
+    set_tests_properties(plot_compare PROPERTIES FIXTURES_REQUIRED compare_runs PASS_REGULAR_EXPRESSION "compare.png")
+    # One simulate run (the SHC with feedback, so with its activations too).
+    set(run_out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_run/out)
+    add_test(NAME plot_run COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_run.py ${run_out})
+    set_tests_properties(plot_run PROPERTIES FIXTURES_REQUIRED simulate_run FIXTURES_SETUP run_plots
+                                             PASS_REGULAR_EXPRESSION "energy_cot.png, force_progress.png, kymograph.png, shc.png")
+    add_test(NAME plot_run_pngs
+             COMMAND ${CMAKE_COMMAND} -E md5sum ${run_out}/plots/kymograph.png ${run_out}/plots/energy_cot.png
+                     ${run_out}/plots/force_progress.png ${run_out}/plots/shc.png)
+    set_tests_properties(plot_run_pngs PROPERTIES FIXTURES_REQUIRED run_plots)
+    add_test(NAME plot_run_not_a_run COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_run.py
+                                             ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(plot_run_not_a_run PROPERTIES PASS_REGULAR_EXPRESSION "not a wormtune simulate output")
+    # A failed run that stopped in its first tick has a single sample: nothing to draw.
+    add_test(NAME plot_run_single_sample COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_run.py
+                                                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_failure/out)
+    set_tests_properties(plot_run_single_sample PROPERTIES FIXTURES_REQUIRED simulate_failure
+                                                           PASS_REGULAR_EXPRESSION "fewer than two samples")
+    # The sine (no activations) on a body shorter than segment 6, in a pipe given as a table
+    # that narrows.
+    add_cli_test(simulate_short_sine
+                 CONFIG_YAML "body: {segments: 4}\ncontroller: {sine: {waves: 1}}\nsim: {duration_s: 0.5}\npipe: {table: [[0, 0.038], [0.5, 0.038], [0.6, 0.036], [1.6, 0.036]]}"
+                 ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0 STDOUT "status +ok")
+    set_tests_properties(cli_simulate_short_sine PROPERTIES FIXTURES_SETUP simulate_short_sine)
+    add_test(NAME plot_run_short_sine COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_run.py
+                                              ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_short_sine/out)
+    set_tests_properties(plot_run_short_sine PROPERTIES FIXTURES_REQUIRED simulate_short_sine
+                         PASS_REGULAR_EXPRESSION "plots in .*: energy_cot.png, force_progress.png, kymograph.png\n")
+    # The tuning plots of a CI job's directory.
+    add_test(NAME plot_tune COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_tune.py
+                                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out)
+    set_tests_properties(plot_tune PROPERTIES FIXTURES_REQUIRED tune_ci
+                         PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png")
+  endif()
+endif()
+# gait: --help, strict jobs, the small CI gait, an Ipopt failure (exit 3, gait.json written).
+add_cli_test(gait_help ARGS gait --help EXIT 0
+             STDOUT "Exit codes" "gait\\.json" "schedule:" "min_positive_work" "replay/" "--set KEY=VALUE"
+             "results/gait/<name>")
+add_cli_test(gait_set_bad_value ARGS gait ${CMAKE_SOURCE_DIR}/configs/ci/gait_small.yaml --set knots=2 --out @WORK_DIR@/out
+             EXIT 2 STDERR "gait_small\\.yaml, --set knots=2: knots: must be in")
+add_cli_test(gait_unknown_key CONFIG_YAML "knotz: 20" ARGS gait @CONFIG@ --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:1: knotz: unknown key")
+add_cli_test(gait_bad_model CONFIG_YAML "model: {body: {segmnts: 6}}" ARGS gait @CONFIG@ --out @WORK_DIR@/out
+             EXIT 2 STDERR "body\\.segmnts")
+add_cli_test(gait_bad_range CONFIG_YAML "bounds: {length_max_m: 0.09}" ARGS gait @CONFIG@ --out @WORK_DIR@/out
+             EXIT 2 STDERR "config\\.yaml:1: bounds\\.length_max_m: must be in \\(lc, 2 l0\\)")
+add_cli_test(gait_min_work_without_speed CONFIG_YAML "objective: min_positive_work" ARGS gait @CONFIG@
+             --out @WORK_DIR@/out EXIT 2 STDERR "speed_mps")
+add_cli_test(gait_small ARGS gait ${CMAKE_SOURCE_DIR}/configs/ci/gait_small.yaml --out @WORK_DIR@/out --no-plots
+             EXIT 0 STDOUT "Solve_Succeeded" "stride 0\\.045[0-9] m \\(bound 0\\.0450\\)" "replay ok")
+set_tests_properties(cli_gait_small PROPERTIES FIXTURES_SETUP gait_small)
+# Its replay is a playback run: 'wormtune simulate replay/config.resolved.yaml' redoes it bit
+# for bit (summary.json, series.csv), from the table and start state written beside it.
+add_test(NAME cli_gait_replay_reruns
+         COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune>
+                 -DRUN_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_small/out/replay
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_replay_rerun
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_run.cmake)
+set_tests_properties(cli_gait_replay_reruns PROPERTIES FIXTURES_REQUIRED gait_small)
+add_cli_test(simulate_playback_without_table CONFIG_YAML "controller:\n  type: playback\n  playback: {file: absent.csv}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:3: controller\\.playback\\.file: cannot read '.*absent\\.csv': no such file")
+add_cli_test(gait_ipopt_failure
+             CONFIG_YAML "model: {body: {segments: 6}}\nschedule: {per_wave: 3}\nknots: 20\nipopt: {max_iterations: 2}"
+             ARGS gait @CONFIG@ --out @WORK_DIR@/out --no-plots EXIT 3
+             STDOUT "Maximum_Iterations_Exceeded" STDERR "Ipopt did not succeed")
+set_tests_properties(cli_gait_ipopt_failure PROPERTIES FIXTURES_SETUP gait_ipopt_failure)
+add_test(NAME cli_gait_ipopt_failure_json
+         COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_ipopt_failure/out/gait.json)
+set_tests_properties(cli_gait_ipopt_failure_json PROPERTIES FIXTURES_REQUIRED gait_ipopt_failure
+                     PASS_REGULAR_EXPRESSION "\"status\": \"Maximum_Iterations_Exceeded\"")
+if(matplotlib_missing EQUAL 0)
+  add_test(NAME plot_gait COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_gait.py
+                                  ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_small/out)
+  set_tests_properties(plot_gait PROPERTIES FIXTURES_REQUIRED gait_small FIXTURES_SETUP gait_plots
+                                            PASS_REGULAR_EXPRESSION "plots in")
+  add_test(NAME plot_gait_pngs COMMAND ${CMAKE_COMMAND} -E md5sum
+                                       ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_small/out/plots/gait.png
+                                       ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_small/out/plots/schedule.png)
+  set_tests_properties(plot_gait_pngs PROPERTIES FIXTURES_REQUIRED gait_plots)
+endif()
+# bench: the table columns that stay meaningful when the machine's speed drifts (the
+# paper case always runs its whole trial, about a tenth of a second).
+add_cli_test(bench_small ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction --skip-objective EXIT 0
+             STDOUT "paper setup: 12 segments" "Newton iterations and [0-9.]+ active-set passes per step"
+             "newton/step +passes/step" " 6 +50 " "sine fit .*10000 samples.*ms wall, [0-9.]+ ms CPU .*A = 70\\.[01]")
+# --set reaches every case: a 4 ms period takes a quarter of the paper trial's 1 ms steps
+# (9.5 s until the head leaves the pipe), and the scaling case 0.05 s / 4 ms = 13 steps.
+add_cli_test(bench_set ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction --skip-objective
+             --set sim.control_dt_s=0.004 --set sim.dt_max_s=0.004 --set sim.event_dt_s=0.004 EXIT 0
+             STDOUT "every case with --set sim\\.control_dt_s=0\\.004" " 2[2-4][0-9][0-9] steps"
+             " 6 +13 ")
+add_cli_test(bench_set_unknown_key ARGS bench --skip-reproduction --set sim.dt_maxx=1 EXIT 2
+             STDERR "sim\\.dt_maxx" "did you mean 'sim\\.dt_max_s'")
+
+# fit-sine: controller A's own run fitted back to eq. 6 (the fit, the wave, the loop), then
+# the run directory it wrote fitted from its series.csv, and fitted_sine.yaml simulated;
+# each bad input with its named error and exit 2.
+add_cli_test(fit_sine_help ARGS fit-sine --help EXIT 0
+             STDOUT "min\\(c, A sin\\(2 pi f t \\+ phi\\) \\+ b\\)" "exactly" "run directory" "from the tail"
+                    "--window" "--seeds" "--all-segments" "--loss" "--jobs" "not rerun" "fit\\.json" "fitted_sine\\.yaml" "loop\\.md"
+                    "Exit codes")
+add_cli_test(fit_sine_sine_run CONFIG_YAML "sim: {duration_s: 8}"
+             ARGS fit-sine @CONFIG@ --no-plots --quiet --all-segments --out @WORK_DIR@/out EXIT 0
+             STDOUT "A +70\\.000 ± 0\\.000 N" "b +7\\.500 ± 0\\.000 N" "c +50\\.000 ± 0\\.000 N"
+                    "f +0\\.95000 ± 0\\.00000 Hz" "waves 2\\.000 .*toward the tail" "R\\^2 1\\.00000"
+                    "\n +12 +70\\.000 +7\\.500 +50\\.000")
+set_tests_properties(cli_fit_sine_sine_run PROPERTIES FIXTURES_SETUP fit_sine_run)
+set(fit_out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/fit_sine_sine_run/out)
+add_cli_test(fit_sine_run_directory ARGS fit-sine ${fit_out}/runs/source_straight_seed1 --no-plots --no-loop
+             --out @WORK_DIR@/out EXIT 0 STDOUT "A +70\\.000" "c +50\\.000" "samples")
+add_cli_test(fit_sine_fitted_yaml_runs ARGS simulate ${fit_out}/fitted_sine.yaml --quiet --out @WORK_DIR@/out
+             EXIT 0 STDOUT "status +ok")
+add_test(NAME cli_fit_sine_loop_md COMMAND ${CMAKE_COMMAND} -E cat ${fit_out}/loop.md)
+set_tests_properties(cli_fit_sine_run_directory cli_fit_sine_fitted_yaml_runs cli_fit_sine_loop_md
+                     PROPERTIES FIXTURES_REQUIRED fit_sine_run)
+# The source is controller A itself: the fitted sine is the same controller, run for run.
+set_tests_properties(cli_fit_sine_loop_md PROPERTIES PASS_REGULAR_EXPRESSION
+                     "speed after the ramp \\| mm/s \\| 160\\.0 \\(n=1\\) \\| 160\\.0 \\(n=1\\).*slip loss over the run \\| J \\| 1\\.3 \\(n=1\\) \\| 1\\.3 \\(n=1\\)")
+# An interrupted fit-sine resumes: the runs done are skipped, the fit is the same bytes.
+add_test(NAME cli_fit_sine_resumes
+         COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune>
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/fit_sine_resumes
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_fit_resume.cmake)
+add_cli_test(fit_sine_not_a_run ARGS fit-sine @WORK_DIR@ --no-plots EXIT 2
+             STDERR "error \\(not_a_run\\): .* is not a run directory")
+add_cli_test(fit_sine_constant_force CONFIG_YAML "controller: {sine: {amplitude_N: 0}}\nsim: {duration_s: 5}"
+             ARGS fit-sine @CONFIG@ --no-plots --quiet --out @WORK_DIR@/out EXIT 2 STDERR "error \\(constant_force\\)")
+add_cli_test(fit_sine_short_window CONFIG_YAML "sim: {duration_s: 6}"
+             ARGS fit-sine @CONFIG@ --no-plots --quiet --window 3 4.5 --out @WORK_DIR@/out EXIT 2
+             STDERR "error \\(short_window\\): segment 6, seed 1: the window \\[3, 4\\.5\\] s holds fewer than two periods")
+add_cli_test(fit_sine_bad_segment CONFIG_YAML "sim: {duration_s: 6}"
+             ARGS fit-sine @CONFIG@ --no-plots --quiet --segment 13 --out @WORK_DIR@/out EXIT 2
+             STDERR "segment 13 is not one of the body's 1\\.\\.12")
+add_cli_test(fit_sine_bad_set CONFIG_YAML "seed: 2"
+             ARGS fit-sine @CONFIG@ --no-plots --set controller.sine.clip=3 --out @WORK_DIR@/out EXIT 2
+             STDERR "controller\\.sine\\.clip")
+add_cli_test(fit_sine_bad_window CONFIG_YAML "seed: 2"
+             ARGS fit-sine @CONFIG@ --no-plots --window 5 4 --out @WORK_DIR@/out EXIT 2 STDERR "T0 must be below T1")
+if(DEFINED matplotlib_missing AND matplotlib_missing EQUAL 0)
+  add_test(NAME plot_fit COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_fit.py ${fit_out})
+  set_tests_properties(plot_fit PROPERTIES FIXTURES_REQUIRED fit_sine_run FIXTURES_SETUP fit_plot
+                                           PASS_REGULAR_EXPRESSION "plot in .*: fit\\.png")
+  add_test(NAME plot_fit_png COMMAND ${CMAKE_COMMAND} -E md5sum ${fit_out}/fit.png)
+  set_tests_properties(plot_fit_png PROPERTIES FIXTURES_REQUIRED fit_plot)
+  add_test(NAME plot_fit_not_a_fit COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_fit.py ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(plot_fit_not_a_fit PROPERTIES PASS_REGULAR_EXPRESSION "not a wormtune fit-sine output")
+endif()
+# tune: help, a CI job's files and plots, a bad job, a changed job against an old
+# directory, and an interrupted (SIGTERM) and a killed (SIGKILL) job resuming to the same
+# tune.json.
+add_cli_test(tune_help ARGS tune --help EXIT 0
+             STDOUT "parameters:" "slip_loss_per_m" "actuator_positive_work_per_m" "GN_MLSL_LDS" "AUGLAG" "evaluations\\.csv" "130")
+add_cli_test(tune_ci ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --quiet --out @WORK_DIR@/out
+             --set stop.evaluations=10 EXIT 0
+             STDOUT "finished after 11 evaluations" "GN_DIRECT_L inside AUGLAG" "best: ")
+set_tests_properties(cli_tune_ci PROPERTIES FIXTURES_SETUP tune_ci)
+add_test(NAME cli_tune_ci_best_config_runs
+         COMMAND wormtune simulate ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out/best_config.yaml --quiet
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/best_run)
+set_tests_properties(cli_tune_ci_best_config_runs PROPERTIES FIXTURES_REQUIRED tune_ci PASS_REGULAR_EXPRESSION "status +ok")
+add_test(NAME cli_tune_ci_best_plan_runs
+         COMMAND wormtune reproduce ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out/best_plan.yaml --quiet --no-plots
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/best_plan)
+set_tests_properties(cli_tune_ci_best_plan_runs PROPERTIES FIXTURES_REQUIRED tune_ci PASS_REGULAR_EXPRESSION "runs in")
+add_cli_test(tune_bad_parameter CONFIG_YAML "objective: speed\nalgorithm: {name: LN_SBPLX}\nparameters:\n  - {key: controller.sine.amplitud_N, lower: 1, upper: 2}"
+             ARGS tune @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:4: parameters\\[0\\]\\.key" "amplitud_N")
+add_cli_test(tune_changed_job ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --quiet --no-plots
+             --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out --set stop.evaluations=10 --set objective=speed EXIT 2
+             STDERR "holds a tuning of another job \\(changed: objective\\.terms\\[0\\]\\.metric")
+set_tests_properties(cli_tune_changed_job PROPERTIES FIXTURES_REQUIRED tune_ci)
+add_test(NAME cli_tune_interrupted_resumes
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_tune_resume.sh $<TARGET_FILE:wormtune>
+                 ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_resume)
+set_tests_properties(cli_tune_interrupted_resumes PROPERTIES PASS_REGULAR_EXPRESSION "resumed to the same tune.json")
+# bench times a tuning job's objective on 1 and 2 threads against bare simulate calls.
+add_cli_test(bench_objective ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction
+             --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml EXIT 0
+             STDOUT "objective: .*tune_shc\\.yaml at its start, 2 runs per evaluation"
+             "objective, 1 thread .* evaluations/s .cpu [0-9.]+ s., layer overhead -?[0-9.]+% wall, -?[0-9.]+% cpu" "objective, 2 threads .*x of 1 thread")
