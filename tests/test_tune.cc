@@ -264,6 +264,20 @@ TEST(Tune, EveryAlgorithmRunsACiJob) {
   }
 }
 
+// GN_CRS2_LM inside AUGLAG converges onto the CI job's lower corner after 94 distinct
+// points and then asks the same ones again and again: the memo answers them for free, the
+// stage restarts from the best with the next seed, and the budget of distinct points is
+// spent (NLopt's own count, repeats included, stopped it at 94 or fewer of 100).
+TEST(Tune, TheBudgetCountsDistinctPointsWhenTheAlgorithmRepeats) {
+  const TuneResult r = run_job(kShcJob, scratch_dir(), {"stop.evaluations=100", "robustness.finer_step=false"});
+  const auto& stage = r.summary["stages"][0];
+  EXPECT_EQ(stage["algorithm"], "GN_CRS2_LM");
+  EXPECT_EQ(stage["result"], "MAXEVAL_REACHED");
+  EXPECT_EQ(stage["evaluations"], 100);
+  EXPECT_GE(stage["restarts"], 1);
+  EXPECT_EQ(r.summary["evaluations"], 101);  // the start and 100 distinct points
+}
+
 TEST(Tune, ACiJobImprovesOnItsStart) {
   const TuneResult r = run_job(kShcJob, scratch_dir());
   ASSERT_TRUE(r.best_ok);

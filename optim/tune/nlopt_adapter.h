@@ -33,7 +33,7 @@ struct SolverSettings {
   std::uint64_t seed = 1;       // nlopt::srand: the stochastic algorithms' sample points
   double ftol_rel = 0;          // 0: off
   double xtol_rel = 0;          // 0: off
-  int max_evaluations = 100;    // NLopt's maxeval (calls, memo hits included)
+  int max_evaluations = 100;    // NLopt's maxeval (calls, memo hits included); 0: none
   int population = 0;           // of the stochastic global ones; 0: NLopt's default
 };
 

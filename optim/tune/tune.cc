@@ -79,7 +79,12 @@ class Session {
   const Evaluation& ask(std::span<const double> u, const std::string& stage, std::size_t budget) {
     if (options_.stop != nullptr && options_.stop->load()) throw SolverStop("INTERRUPTED");
     auto key = bits_of(u);
-    if (seen_.contains(key)) return objective_.evaluate(u);
+    if (seen_.contains(key)) {
+      // A memo answer is free, but an algorithm that only repeats itself has converged.
+      if (++repeats_ > kMaxRepeats) throw SolverStop("REPEATS_ONLY");
+      return objective_.evaluate(u);
+    }
+    repeats_ = 0;
     if (in_stage_ >= budget) throw SolverStop("MAXEVAL_REACHED");
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     if (job_.time_s > 0 && elapsed > job_.time_s) throw SolverStop("MAXTIME_REACHED");
@@ -104,6 +109,7 @@ class Session {
   // Runs one stage; returns its entry of tune.json's stages.
   json stage(const std::string& name, const TuneStage& stage, std::span<const double> start) {
     in_stage_ = 0;
+    repeats_ = 0;
     SolverProblem problem{.start = {start.begin(), start.end()},
                           .constraints = objective_.constraint_names().size(),
                           .evaluate = [&](std::span<const double> u, std::span<double> g) {
@@ -111,23 +117,35 @@ class Session {
                             std::copy(e.constraints.begin(), e.constraints.end(), g.begin());
                             return e.objective;
                           }};
-    // NLopt's own count includes repeated points, which the memo answers for free.
-    const SolverSettings settings{.algorithm = stage.algorithm, .local = stage.local, .seed = job_.algorithm_seed,
-                                  .ftol_rel = job_.ftol_rel, .xtol_rel = job_.xtol_rel,
-                                  .max_evaluations = 10 * stage.evaluations + 100,
-                                  .population = stage.population};
-    const SolverResult r = solve(problem, settings);
+    // No NLopt maxeval: its count includes repeated points, which the memo answers for
+    // free, so the budget of distinct points (ask) ends the stage.
+    SolverSettings settings{.algorithm = stage.algorithm, .local = stage.local, .seed = job_.algorithm_seed,
+                            .ftol_rel = job_.ftol_rel, .xtol_rel = job_.xtol_rel,
+                            .max_evaluations = 0, .population = stage.population};
+    SolverResult r = solve(problem, settings);
+    // One that has converged onto its own points before the budget is spent restarts from
+    // the best with the next seed, as long as a restart finds new points.
+    int restarts = 0;
+    for (std::size_t before = 0; r.result == "REPEATS_ONLY" && in_stage_ > before; ++restarts) {
+      before = in_stage_;
+      repeats_ = 0;
+      problem.start = best_->u;
+      settings.seed = job_.algorithm_seed + static_cast<std::uint64_t>(restarts) + 1;
+      r = solve(problem, settings);
+    }
     if (r.result == "INTERRUPTED") interrupted_ = true;
     return {{"stage", name},
             {"algorithm", stage.algorithm},
             {"local", find_algorithm(stage.algorithm)->needs_local ? json(stage.local) : json()},
             {"auglag", r.auglag},
             {"result", r.result},
+            {"restarts", restarts},
             {"evaluations", in_stage_}};
   }
 
   void start_point(std::span<const double> u0) {
     in_stage_ = 0;
+    repeats_ = 0;
     try {
       ask(u0, "start", 1);
     } catch (const SolverStop&) {
@@ -154,7 +172,10 @@ class Session {
   std::set<std::vector<std::uint64_t>> seen_;
   std::vector<std::pair<std::string, const Evaluation*>> order_;  // memo entries never move
   const Evaluation* best_ = nullptr;
-  std::size_t in_stage_ = 0, computed_ = 0, budget_ = 0;
+  // Consecutive memo answers after which a stage ends: an algorithm stuck on a few points
+  // (a corner it clips to, a converged simplex) would otherwise ask them forever.
+  static constexpr std::size_t kMaxRepeats = 10000;
+  std::size_t in_stage_ = 0, computed_ = 0, budget_ = 0, repeats_ = 0;
   bool interrupted_ = false;
 };
 
