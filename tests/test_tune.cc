@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "io/results.h"
+#include "optim/tune/aggregate.h"
 #include "optim/tune/nlopt_adapter.h"
 #include "optim/tune/objective.h"
 #include "optim/tune/parameters.h"
@@ -125,6 +126,69 @@ TEST(Objective, FailuresRankBelowEverySuccessByHowFarTheWormGot) {
   EXPECT_LT(stuck.objective, stalled.objective);
   EXPECT_LT(stuck.objective, backward.objective);
   EXPECT_LT(stuck.objective, failed.objective);
+}
+
+TEST(Aggregate, CvarAndQuantileOnKnownValues) {
+  const std::vector<double> v = {3, 10, 1, 8, 5, 2, 9, 4, 7, 6};  // 1..10, shuffled
+  EXPECT_EQ(cvar(v, 0.25), (10 + 9 + 0.5 * 8) / 2.5);              // two and a half of ten
+  EXPECT_EQ(cvar(v, 0.3), (10 + 9 + 8) / 3.0);
+  EXPECT_EQ(cvar(v, 0.1), 10);                                     // the worst one
+  EXPECT_EQ(cvar(v, 0.01), 10);                                    // less than one run: still the worst
+  EXPECT_EQ(cvar(v, 1.0), 5.5);                                    // all: the mean
+  EXPECT_EQ(quantile(v, 0.5), 5.5);
+  EXPECT_DOUBLE_EQ(quantile(v, 0.9), 9.1);                         // position 8.1 of 0..9
+  EXPECT_EQ(quantile(v, 0.0), 1);
+  EXPECT_EQ(quantile(v, 1.0), 10);
+  EXPECT_EQ(aggregate(v, {.kind = AggregateKind::worst}), 10);
+  EXPECT_EQ(aggregate(v, {.kind = AggregateKind::mean}), 5.5);
+  EXPECT_EQ(aggregate(std::vector<double>{4.0}, {.kind = AggregateKind::quantile, .q = 0.3}), 4.0);
+}
+
+// Two scenarios of the deterministic sine (one run each), one of them blocked by a
+// narrowing no worm passes: without min_pass_rate the point fails; with 0.5 it scores its
+// passing run and meets the pass rate; with 0.6 it fails and violates it by 0.1.
+TEST(Objective, MinPassRateScoresAPointThatFailsSomeRunsByTheOthers) {
+  const std::vector<double> u = {0.5, 0.5};
+  ObjectiveSpec spec = sine_spec({});
+  spec.scenarios = {{"open", {}}, {"blocked", {"pipe.narrowings=[{start_m: 0.3, length_m: 0.15, min_radius_m: 0.02}]"}}};
+  const Evaluation all = Objective(spec).evaluate(u);
+  EXPECT_EQ(all.status, "failed");
+  spec.min_pass_rate = 0.5;
+  const Evaluation half = Objective(spec).evaluate(u);
+  ASSERT_EQ(half.status, "ok") << half.reason;
+  ASSERT_TRUE(half.scenarios[0].value.has_value());
+  EXPECT_EQ(half.objective, *half.scenarios[0].value);
+  EXPECT_EQ(half.scenarios[1].ok, 0);
+  EXPECT_EQ(half.constraints.back(), 0.0);
+  EXPECT_EQ(Objective(spec).constraint_names().back(), "pass_rate");
+  spec.min_pass_rate = 0.6;
+  const Evaluation most = Objective(spec).evaluate(u);
+  EXPECT_EQ(most.status, "failed");
+  EXPECT_DOUBLE_EQ(most.constraints.back(), 0.1);
+  EXPECT_EQ(most.objective, all.objective);  // today's failure ranking
+}
+
+// Pooled over the runs of both scenarios (two seeds, start offsets: four runs): the worst
+// run, not the worst scenario mean; the mean of four runs equals the mean of the two means.
+TEST(Objective, AnAggregatePoolsTheRunsOfEveryScenario) {
+  const std::vector<double> u = {0.5, 0.5};
+  ObjectiveSpec spec = load_tune_job(kSineJob).objective;
+  spec.seeds = {1, 2};
+  spec.start_offset_m = 1e-4;
+  const Evaluation two_level = Objective(spec).evaluate(u);
+  ASSERT_EQ(two_level.status, "ok") << two_level.reason;
+  spec.over_runs = Aggregate{.kind = AggregateKind::worst};
+  const Evaluation worst = Objective(spec).evaluate(u);
+  spec.over_runs = Aggregate{.kind = AggregateKind::mean};
+  const Evaluation mean = Objective(spec).evaluate(u);
+  spec.over_runs = Aggregate{.kind = AggregateKind::cvar, .alpha = 0.5};
+  const Evaluation cvar_half = Objective(spec).evaluate(u);
+  double worst_mean = 0;
+  for (const ScenarioResult& s : two_level.scenarios) worst_mean = std::max(worst_mean, *s.value);
+  EXPECT_GT(worst.objective, worst_mean);  // its seeds differ: the worst run is above its scenario's mean
+  EXPECT_NEAR(mean.objective, two_level.objective, 1e-12 * two_level.objective);
+  EXPECT_LT(cvar_half.objective, worst.objective);
+  EXPECT_GT(cvar_half.objective, mean.objective);
 }
 
 // The sine draws no noise: only the start offsets tell its seeds apart. Seeds 3 and 4 with
@@ -241,6 +305,20 @@ TEST(TuneJob, EachBadJobGetsItsError) {
                     HasSubstr("did you mean 'base.body.segments'")));
   EXPECT_THAT(job_error(head + param + "scenarios:\n  - name: s\n    set: {body: {segmnts: 8}}\n"),
               HasSubstr("did you mean 'scenarios[0].set.body.segments'"));
+  EXPECT_THAT(job_error(head + param, {"objective={metric: speed, aggregate: cvar, over_scenarios: mean}"}),
+              HasSubstr("objective.aggregate: pools the runs"));
+  EXPECT_THAT(job_error(head + param, {"objective={metric: speed, aggregate: median}"}),
+              HasSubstr("objective.aggregate: expected mean, worst, cvar or quantile"));
+  EXPECT_THAT(job_error(head + param, {"objective={metric: speed, aggregate: cvar, alpha: 0}"}),
+              HasSubstr("objective.alpha: expected a fraction in (0, 1]"));
+  EXPECT_THAT(job_error(head + param, {"objective={metric: speed, aggregate: cvar, q: 0.5}"}),
+              HasSubstr("objective.q: belongs to aggregate: quantile"));
+  EXPECT_THAT(job_error(head + param, {"objective={metric: speed, aggregate: quantile, q: 1.5}"}),
+              HasSubstr("objective.q: expected a fraction in [0, 1]"));
+  EXPECT_THAT(job_error(head + param, {"constraints={min_pass_rate: 0}"}),
+              HasSubstr("constraints.min_pass_rate: expected a fraction in (0, 1]"));
+  EXPECT_EQ(job_error(head + param, {"objective={metric: speed, aggregate: cvar, alpha: 0.2}", "constraints={min_pass_rate: 0.9}"}),
+            "no error");
   EXPECT_EQ(job_error(head + param), "no error");
 }
 

@@ -126,6 +126,7 @@ std::vector<std::string> Objective::constraint_names() const {
   std::vector<std::string> names;
   if (spec_.min_speed_mps) names.push_back("min_speed");
   if (spec_.screen) names.push_back("shc_screen");
+  if (spec_.min_pass_rate) names.push_back("pass_rate");
   return names;
 }
 
@@ -190,6 +191,7 @@ Evaluation Objective::compute(std::span<const double> u) const {
   }
   if (spec_.min_speed_mps) e.constraints.push_back(no_speed);
   if (spec_.screen) e.constraints.push_back(violation);
+  if (spec_.min_pass_rate) e.constraints.push_back(*spec_.min_pass_rate);  // nothing passed
   if (e.status.empty() && violation > 0) {
     e.status = "screened";
     e.reason = "the SHC screen rejects the network (violation " + shortest(violation) + ")";
@@ -210,6 +212,7 @@ Evaluation Objective::compute(std::span<const double> u) const {
   std::vector<std::vector<std::vector<double>>> m(spec_.scenarios.size(), std::vector<std::vector<double>>(kMetricCount));
   std::vector<double> progress(spec_.scenarios.size(), 0.0);
   std::vector<int> count(spec_.scenarios.size(), 0), ok(spec_.scenarios.size(), 0);
+  std::vector<double> pooled;  // f of every successful run, in the runs' order
   double speed_sum = 0, progress_sum = 0;
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const std::size_t s = scenario_of[r];
@@ -232,30 +235,36 @@ Evaluation Objective::compute(std::span<const double> u) const {
       value += t.weight * (t.metric == Metric::speed ? -x : x);
     }
     f[s].push_back(value);
+    pooled.push_back(value);
     for (std::size_t i = 0; i < kMetricCount; ++i) {
       if (metrics[i]) m[s][i].push_back(*metrics[i]);
     }
   }
 
-  bool all_ok = true;
+  // Without min_pass_rate every run must succeed; with it, the scenarios' values are over
+  // their successful runs, and a scenario without one leaves the two-level aggregate.
+  const double pass_rate = static_cast<double>(pooled.size()) / static_cast<double>(runs.size());
+  const bool passed = spec_.min_pass_rate ? !pooled.empty() && pass_rate >= *spec_.min_pass_rate
+                                          : pooled.size() == runs.size();
   double aggregate = spec_.worst_case ? -HUGE_VAL : 0.0;
+  int counted = 0;
   for (std::size_t s = 0; s < spec_.scenarios.size(); ++s) {
     ScenarioResult result{.name = spec_.scenarios[s].name, .runs = count[s], .ok = ok[s], .value = {},
                           .value_sd = {}, .metrics = {}, .progress = progress[s] / count[s]};
     for (std::size_t i = 0; i < kMetricCount; ++i) result.metrics.push_back(stat(m[s][i]));
-    if (ok[s] == count[s]) {
+    if (ok[s] == count[s] || (spec_.min_pass_rate && ok[s] > 0)) {
       const Stat v = stat(f[s]);
       result.value = v.mean;
       result.value_sd = v.sd;
       aggregate = spec_.worst_case ? std::max(aggregate, *v.mean) : aggregate + *v.mean;
-    } else {
-      all_ok = false;
+      ++counted;
     }
     e.scenarios.push_back(std::move(result));
   }
-  if (!spec_.worst_case) aggregate /= static_cast<double>(spec_.scenarios.size());
+  if (!spec_.worst_case) aggregate /= static_cast<double>(counted);
+  if (spec_.over_runs && passed) aggregate = wormtune::aggregate(pooled, *spec_.over_runs);
   const double mean_progress = progress_sum / static_cast<double>(runs.size());
-  if (all_ok && std::isfinite(aggregate)) {
+  if (passed && std::isfinite(aggregate)) {
     e.status = "ok";
     e.objective = std::min(aggregate, kSuccessCap);
   } else {
@@ -266,6 +275,7 @@ Evaluation Objective::compute(std::span<const double> u) const {
   if (spec_.min_speed_mps) {
     e.constraints[0] = *spec_.min_speed_mps - speed_sum / static_cast<double>(runs.size());
   }
+  if (spec_.min_pass_rate) e.constraints.back() = *spec_.min_pass_rate - pass_rate;
   return finish(e);
 }
 

@@ -6,13 +6,15 @@
 //   run value     f = sum_i w_i m_i over the job's terms (speed enters as -speed)
 //   scenario      mean of f over its seeds (common random numbers: the same seeds at
 //                 every point), with the sample sd over the seeds
-//   objective     mean (or the worst) over the scenarios
+//   objective     mean (or the worst) over the scenarios; or, with an aggregate, the mean,
+//                 worst, CVaR or quantile of f over every run of every scenario, pooled
 //
 // A run fails if its status is not ok, if the COM moved less than 1 cm forward (a stall
 // or a backward crawl), if it did not get past its pipe's last narrowing, or if a metric
 // the objective needs is null. A point with a failed run scores
 //   kFailurePenalty * (2 - g),  g = mean over all its runs of clamp(distance / pipe length, 0, 1)
-// in [1e6, 2e6]: below every success (whose values are capped just under 1e6) and, among
+// in [1e6, 2e6] (with min_pass_rate: a point whose share of successful runs is below it;
+// one at or above it scores its successful runs, and the share is a constraint): below every success (whose values are capped just under 1e6) and, among
 // failures, better the farther the worms got. A point the SHC screen rejects, or whose
 // values the config rejects, scores 2e6 without a simulation. No value is NaN or infinite.
 // Evaluations are memoised by the exact bits of u.
@@ -25,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "optim/tune/aggregate.h"
 #include "optim/tune/parameters.h"
 
 namespace wormtune {
@@ -71,6 +74,8 @@ struct ObjectiveSpec {
   std::size_t first_offset_index = 0;
   std::vector<Term> terms;
   bool worst_case = false;               // over scenarios: the worst instead of the mean
+  std::optional<Aggregate> over_runs;    // instead: pooled over every run of every scenario
+  std::optional<double> min_pass_rate;   // constraint: successful runs / runs >= this, in (0, 1]
   std::optional<double> min_speed_mps;   // constraint: mean speed over all runs >= this
   std::optional<ShcScreen> screen;       // constraint, checked before anything simulates
   int jobs = 1;                          // threads for an evaluation's runs
@@ -108,7 +113,7 @@ class Objective {
 
   const ObjectiveSpec& spec() const { return spec_; }
   std::size_t dimension() const { return spec_.parameters.size(); }
-  // "min_speed", "shc_screen": the constraints the spec has, in order.
+  // "min_speed", "shc_screen", "pass_rate": the constraints the spec has, in order.
   std::vector<std::string> constraint_names() const;
 
   // The evaluation at u, from the memo if u was evaluated (or remembered) before.

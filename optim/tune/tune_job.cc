@@ -228,8 +228,10 @@ class JobReader : YamlReader {
       spec.terms = {{metric(node, "objective"), 1.0}};
       return;
     }
-    if (!node.IsMap()) fail(node, "objective", "expected a metric's name or a map with metric or terms, over_scenarios");
-    check_keys(node, {"metric", "terms", "over_scenarios"}, "objective.");
+    if (!node.IsMap()) {
+      fail(node, "objective", "expected a metric's name or a map with metric or terms, over_scenarios or aggregate");
+    }
+    check_keys(node, {"metric", "terms", "over_scenarios", "aggregate", "alpha", "q"}, "objective.");
     if (node["metric"] && node["terms"]) fail(node["terms"], "objective.terms", "give metric or terms, not both");
     if (node["metric"]) spec.terms = {{metric(node["metric"], "objective.metric"), 1.0}};
     if (const YAML::Node terms = node["terms"]) {
@@ -249,11 +251,37 @@ class JobReader : YamlReader {
       if (over != "mean" && over != "worst") fail(node["over_scenarios"], "objective.over_scenarios", "expected mean or worst");
       spec.worst_case = over == "worst";
     }
+    if (node["aggregate"]) {
+      if (node["over_scenarios"]) {
+        fail(node["aggregate"], "objective.aggregate", "pools the runs of every scenario: give it or over_scenarios, not both");
+      }
+      const auto kind = aggregate_from_string(read_string(node["aggregate"], "objective.aggregate"));
+      if (!kind) fail(node["aggregate"], "objective.aggregate", "expected mean, worst, cvar or quantile");
+      spec.over_runs = Aggregate{.kind = *kind};
+    }
+    const auto fraction = [&](const char* name, AggregateKind needs, double low, bool low_open) {
+      const std::string key = std::string("objective.") + name;
+      if (!node[name]) return;
+      if (!spec.over_runs || spec.over_runs->kind != needs) {
+        fail(node[name], key, std::string("belongs to aggregate: ") + to_string(needs));
+      }
+      const std::string range = low_open ? "a fraction in (0, 1]" : "a fraction in [0, 1]";
+      const double x = read_number(node[name], key, range);
+      if (!(low_open ? x > low : x >= low) || !(x <= 1)) fail(node[name], key, "expected " + range + ", got " + shortest(x));
+      (needs == AggregateKind::cvar ? spec.over_runs->alpha : spec.over_runs->q) = x;
+    };
+    fraction("alpha", AggregateKind::cvar, 0, true);
+    fraction("q", AggregateKind::quantile, 0, false);
   }
 
   void constraints(const YAML::Node& node, ObjectiveSpec& spec, const Config& base) const {
-    if (!node.IsMap()) fail(node, "constraints", "expected a map with min_speed_mps, shc_screen");
-    check_keys(node, {"min_speed_mps", "shc_screen"}, "constraints.");
+    if (!node.IsMap()) fail(node, "constraints", "expected a map with min_speed_mps, shc_screen, min_pass_rate");
+    check_keys(node, {"min_speed_mps", "shc_screen", "min_pass_rate"}, "constraints.");
+    if (const YAML::Node p = node["min_pass_rate"]) {
+      const double x = read_number(p, "constraints.min_pass_rate", "a fraction in (0, 1]");
+      if (!(x > 0 && x <= 1)) fail(p, "constraints.min_pass_rate", "expected a fraction in (0, 1], got " + shortest(x));
+      spec.min_pass_rate = x;
+    }
     if (node["min_speed_mps"]) {
       spec.min_speed_mps = number(node, "min_speed_mps", "constraints.min_speed_mps", 0, 0, "a speed >= 0 in m/s");
     }
@@ -412,6 +440,7 @@ json to_json(const TuneJob& job) {
   for (const Term& t : s.terms) terms.push_back({{"metric", to_string(t.metric)}, {"weight", t.weight}});
   json constraints = json::object();
   if (s.min_speed_mps) constraints["min_speed_mps"] = *s.min_speed_mps;
+  if (s.min_pass_rate) constraints["min_pass_rate"] = *s.min_pass_rate;
   if (s.screen) {
     constraints["shc_screen"] = {{"interval_min_s", s.screen->interval_min_s},
                                  {"interval_max_s", s.screen->interval_max_s}};
@@ -433,6 +462,12 @@ json to_json(const TuneJob& job) {
           {"polish", job.polish ? stage(*job.polish) : json()},
           {"robustness",
            {{"seeds", job.robustness_seeds}, {"scenarios", scenarios_json(job.held_out)}, {"finer_step", job.finer_step}}}};
+  if (const auto& a = s.over_runs) {  // only when given: older jobs' job.json stays as it was
+    out["objective"].erase("over_scenarios");
+    out["objective"]["aggregate"] = to_string(a->kind);
+    if (a->kind == AggregateKind::cvar) out["objective"]["alpha"] = a->alpha;
+    if (a->kind == AggregateKind::quantile) out["objective"]["q"] = a->q;
+  }
   // The base's text names a playback's files only: their content too, so that a changed
   // table refuses to resume the old evaluations.
   if (const PlaybackConfig& p = job.base.controller.playback; job.base.controller.type == "playback") {

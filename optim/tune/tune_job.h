@@ -9,10 +9,11 @@
 //                (pipe, friction, body, ...); default: one scenario "base" without overrides
 //   seeds:       the seeds every scenario runs over, the same at every point (default [1])
 //   start_offset_m: the k-th seed's runs start k * this further along, in [0, 0.001]
-//   objective:   {terms: [{metric, weight}], over_scenarios: mean | worst}, or a metric's
+//   objective:   {terms: [{metric, weight}], over_scenarios: mean | worst, or aggregate: mean |
+//                worst | cvar (alpha) | quantile (q) over every run; docs/robust-tuning.md}, or a metric's
 //                name alone; metrics: slip_loss_per_m, cot_steady, cot_max, speed
 //                (maximised), actuator_work_per_m (net), actuator_positive_work_per_m
-//   constraints: {min_speed_mps: v, shc_screen: {interval_min_s, interval_max_s}}
+//   constraints: {min_speed_mps: v, shc_screen: {interval_min_s, interval_max_s}, min_pass_rate}
 //   algorithm:   {name, local (for GN_MLSL_LDS; default LN_BOBYQA), seed (default 1),
 //                population (of the stochastic global algorithms; default NLopt's)}
 //   stop:        {evaluations (default 100), time_s, ftol_rel, xtol_rel (0: off)}
