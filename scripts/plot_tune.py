@@ -9,6 +9,8 @@ Reads only what wormtune wrote: DIR/evaluations.csv and DIR/tune.json. Writes in
                    penalty of 1e6 or more) are drawn apart, at the top
   parameters.png   each parameter against the evaluation's index, coloured by objective
                    (successes; failures in grey), its bounds as the axis limits
+  draws.png        with random scenarios: the radius profiles of their drawn pipes
+                   (DIR/draws/profiles.csv)
 """
 import csv
 import json
@@ -54,9 +56,11 @@ def convergence(rows, summary, out):
     start = summary.get("start") or {}
     if start.get("status") == "ok":
         ax.axhline(start["objective"], color="tab:green", ls="--", label="start")
-    terms = summary["job"]["objective"]["terms"]
-    ax.set_ylabel(" + ".join(f"{t['weight']:g} {t['metric']}" for t in terms) +
-                  f" ({summary['job']['objective']['over_scenarios']} over scenarios)")
+    objective = summary["job"]["objective"]
+    over = (f"{objective['over_scenarios']} over scenarios" if "over_scenarios" in objective else
+            objective["aggregate"] + "".join(f" {k} {objective[k]:g}" for k in ("alpha", "q") if k in objective) +
+            " over runs")
+    ax.set_ylabel(" + ".join(f"{t['weight']:g} {t['metric']}" for t in objective["terms"]) + f" ({over})")
     ax.set_xlabel("evaluation")
     stages = ", ".join(f"{s['stage']} {s['algorithm']}{' in AUGLAG' if s['auglag'] else ''}"
                        for s in summary["stages"])
@@ -100,6 +104,26 @@ def parameters(rows, summary, out):
     plt.close(fig)
 
 
+def draws(path, out):
+    """draws.png: the radius profile of every drawn pipe (draws/profiles.csv)."""
+    profiles = {}
+    for r in read_rows(path):
+        x, radius = profiles.setdefault(r["draw"], ([], []))
+        x.append(float(r["x_m"]))
+        radius.append(1000 * float(r["radius_m"]))
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    for name, (x, radius) in profiles.items():
+        ax.plot(x, radius, lw=0.9, alpha=0.8, label=name if len(profiles) <= 10 else None)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("pipe radius (mm)")
+    ax.set_title(f"the {len(profiles)} drawn pipes of the random scenarios (at the tuning seeds)", fontsize=9)
+    if len(profiles) <= 10:
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "draws.png", dpi=110)
+    plt.close(fig)
+
+
 def main():
     out = directory_argument(__doc__)
     if not (out / "tune.json").is_file() or not (out / "evaluations.csv").is_file():
@@ -110,7 +134,11 @@ def main():
         raise SystemExit("plot_tune.py: no evaluation to plot")
     convergence(rows, summary, out)
     parameters(rows, summary, out)
-    print(f"plots in {out}: convergence.png, parameters.png")
+    written = "convergence.png, parameters.png"
+    if (out / "draws" / "profiles.csv").is_file():
+        draws(out / "draws" / "profiles.csv", out)
+        written += ", draws.png"
+    print(f"plots in {out}: {written}")
 
 
 if __name__ == "__main__":

@@ -54,7 +54,7 @@ TEST(Parameters, LogScaleMapsTheUnitIntervalGeometrically) {
 // A one-scenario objective on the CI sine job's base, with `overrides`.
 ObjectiveSpec sine_spec(const std::vector<std::string>& overrides, int jobs = 1) {
   ObjectiveSpec spec = load_tune_job(kSineJob).objective;
-  spec.scenarios = {{"s", overrides}};
+  spec.scenarios = {{"s", overrides, {}}};
   spec.jobs = jobs;
   return spec;
 }
@@ -150,7 +150,7 @@ TEST(Aggregate, CvarAndQuantileOnKnownValues) {
 TEST(Objective, MinPassRateScoresAPointThatFailsSomeRunsByTheOthers) {
   const std::vector<double> u = {0.5, 0.5};
   ObjectiveSpec spec = sine_spec({});
-  spec.scenarios = {{"open", {}}, {"blocked", {"pipe.narrowings=[{start_m: 0.3, length_m: 0.15, min_radius_m: 0.02}]"}}};
+  spec.scenarios = {{"open", {}, {}}, {"blocked", {"pipe.narrowings=[{start_m: 0.3, length_m: 0.15, min_radius_m: 0.02}]"}, {}}};
   const Evaluation all = Objective(spec).evaluate(u);
   EXPECT_EQ(all.status, "failed");
   spec.min_pass_rate = 0.5;
@@ -189,6 +189,47 @@ TEST(Objective, AnAggregatePoolsTheRunsOfEveryScenario) {
   EXPECT_NEAR(mean.objective, two_level.objective, 1e-12 * two_level.objective);
   EXPECT_LT(cvar_half.objective, worst.objective);
   EXPECT_GT(cvar_half.objective, mean.objective);
+}
+
+const fs::path kRandomJob = kSourceDir / "configs/ci/tune_random.yaml";
+
+// The draw is a pure function of (draw_seed, scenario name, seed) on the portable Rng:
+// these exact overrides on every platform and compiler.
+TEST(Distribution, GoldenDraw) {
+  const TuneJob job = load_tune_job(kRandomJob);
+  const Scenario& s = job.objective.scenarios[0];
+  ASSERT_TRUE(s.random.has_value());
+  const Config config = parse_config(job.objective.base_yaml, job.objective.origin, s.overrides);
+  EXPECT_THAT(draw(*s.random, config, 1, "drawn", 1), ::testing::ElementsAre(
+                  "pipe.length_m=0.8833708013846636",
+                  "pipe.narrowings=[{start_m: 0.5520470459812072, length_m: 0.07898768557389946, min_radius_m: 0.03375035294177108}]",
+                  "friction.mu_static=0.13120211086714048", "friction.mu_kinetic=0.10984882787218986",
+                  "body.node_mass_kg=0.09421343539452025", "body.spring_K_N=13.989742063728766"));
+  // Another seed, name or draw_seed: another pipe.
+  const auto first = draw(*s.random, config, 1, "drawn", 1);
+  EXPECT_NE(draw(*s.random, config, 1, "drawn", 2), first);
+  EXPECT_NE(draw(*s.random, config, 1, "other", 1), first);
+  EXPECT_NE(draw(*s.random, config, 2, "drawn", 1), first);
+}
+
+// Common random numbers: every point runs the same drawn pipes, friction and bodies (only
+// the parameters differ), and each seed its own; a second objective draws them again.
+TEST(Distribution, TheSameDrawsAtEveryEvaluation) {
+  const TuneJob job = load_tune_job(kRandomJob);
+  const Objective a(job.objective), b(job.objective);
+  const auto at = a.runs(std::vector<double>{40, 0.5});
+  const auto elsewhere = a.runs(std::vector<double>{100, 1.8});
+  const auto again = b.runs(std::vector<double>{40, 0.5});
+  ASSERT_EQ(at.runs.size(), 4u);
+  for (std::size_t r = 0; r < at.runs.size(); ++r) {
+    const Config& c = at.runs[r].config;
+    Config other = elsewhere.runs[r].config;
+    EXPECT_NE(other.controller.sine.amplitude_N, c.controller.sine.amplitude_N);
+    other.controller = c.controller;
+    EXPECT_EQ(to_yaml(other), to_yaml(c)) << r;  // all but the parameters
+    EXPECT_EQ(to_yaml(again.runs[r].config), to_yaml(c)) << r;
+    if (r > 0) EXPECT_NE(at.runs[r - 1].config.pipe.length_m, c.pipe.length_m);  // each seed its own pipe
+  }
 }
 
 // The sine draws no noise: only the start offsets tell its seeds apart. Seeds 3 and 4 with
@@ -318,6 +359,28 @@ TEST(TuneJob, EachBadJobGetsItsError) {
   EXPECT_THAT(job_error(head + param, {"constraints={min_pass_rate: 0}"}),
               HasSubstr("constraints.min_pass_rate: expected a fraction in (0, 1]"));
   EXPECT_EQ(job_error(head + param, {"objective={metric: speed, aggregate: cvar, alpha: 0.2}", "constraints={min_pass_rate: 0.9}"}),
+            "no error");
+  // Each impossible random: block, at its file line and key.
+  const std::string drawn = head + param + "scenarios:\n  - name: d\n    random:\n";
+  const std::vector<std::array<std::string, 2>> bad_blocks = {
+      {"      length_m: [2.0, 1.6]\n", "job.yaml:8: scenarios[0].random.length_m: an inverted range"},
+      {"      narrowings: {count: [-1, 2], radius_m: [0.02, 0.03]}\n", "job.yaml:8: scenarios[0].random.narrowings.count: a count below 0"},
+      {"      narrowings: {count: [3, 1], radius_m: [0.02, 0.03]}\n", "job.yaml:8: scenarios[0].random.narrowings.count: an inverted range"},
+      {"      narrowings: {count: [0, 2], radius_m: [0, 0.03]}\n", "job.yaml:8: scenarios[0].random.narrowings.radius_m: a narrowing's radius must be > 0"},
+      {"      narrowings: {count: [0, 2], radius_m: [0.03, 0.04]}\n",
+       "job.yaml:8: scenarios[0].random.narrowings.radius_m: a narrowing's radius must be below the entrance radius"},
+      {"      widenings: {count: [0, 2], radius_m: [0.03, 0.04]}\n",
+       "job.yaml:8: scenarios[0].random.widenings.radius_m: a widening's radius must be above the entrance radius"},
+      {"      mu_static: [0.08, 0.1]\n      mu_kinetic: [0.09, 0.1]\n",
+       "job.yaml:9: scenarios[0].random.mu_kinetic: mu_kinetic (from 0.09) could exceed mu_static (from 0.08)"},
+      {"      mu_static: [0.05, 0.1]\n", "job.yaml:8: scenarios[0].random.mu_static: mu_kinetic (from 0.1) could exceed"},
+      {"      narrowings: {count: [0, 9], length_m: [0.2, 0.3], radius_m: [0.02, 0.03]}\n",
+       "job.yaml:8: scenarios[0].random: 9 features of at least 0.2 m do not fit"},
+      {"      spring_K: 1.5\n", "job.yaml:8: scenarios[0].random.spring_K: expected a fraction in [0, 1)"},
+      {"      lenght_m: [1, 2]\n", "job.yaml:8: scenarios[0].random.lenght_m"},
+  };
+  for (const auto& [block, error] : bad_blocks) EXPECT_THAT(job_error(drawn + block), HasSubstr(error)) << block;
+  EXPECT_EQ(job_error(drawn + "      length_m: [1.6, 2.4]\n      narrowings: {count: [0, 3], radius_m: [0.024, 0.034]}\n"),
             "no error");
   EXPECT_EQ(job_error(head + param), "no error");
 }

@@ -11,7 +11,8 @@ namespace wormtune {
 
 // One stream per purpose, so that adding draws for one purpose never shifts another's.
 namespace rng_stream {
-inline constexpr std::uint64_t shc_noise = 1;  // SHC network noise, eq. 7
+inline constexpr std::uint64_t shc_noise = 1;      // SHC network noise, eq. 7
+inline constexpr std::uint64_t scenario_draw = 2;  // a tuning scenario's random: block (optim/tune/distribution.h)
 }  // namespace rng_stream
 
 class Rng {

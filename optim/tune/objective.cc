@@ -119,7 +119,22 @@ std::vector<std::uint64_t> bits_of(std::span<const double> u) {
 }
 
 Objective::Objective(ObjectiveSpec spec) : spec_(std::move(spec)) {
-  for (const Scenario& s : spec_.scenarios) parse_config(spec_.base_yaml, spec_.origin, s.overrides);
+  for (const Scenario& s : spec_.scenarios) {
+    const Config config = parse_config(spec_.base_yaml, spec_.origin, s.overrides);
+    auto& draws = draws_.emplace_back();
+    if (!s.random) continue;
+    for (const std::uint64_t seed : spec_.seeds) {
+      draws.push_back(draw(*s.random, config, spec_.draw_seed, s.name, seed));
+      std::vector<std::string> overrides = s.overrides;
+      overrides.insert(overrides.end(), draws.back().begin(), draws.back().end());
+      try {
+        parse_config(spec_.base_yaml, spec_.origin, overrides);
+      } catch (const ConfigError& e) {
+        throw ConfigError(spec_.origin + ": scenario " + s.name + "'s random: block draws an invalid config for seed " +
+                          std::to_string(seed) + " (" + e.what() + "); narrow its ranges");
+      }
+    }
+  }
 }
 
 std::vector<std::string> Objective::constraint_names() const {
@@ -134,6 +149,37 @@ std::vector<std::string> Objective::scenario_overrides(std::span<const double> v
   std::vector<std::string> overrides = spec_.scenarios[scenario].overrides;
   for (std::string& o : to_overrides(spec_.parameters, values)) overrides.push_back(std::move(o));
   return overrides;
+}
+
+Objective::Runs Objective::runs(std::span<const double> values) const {
+  Runs out;
+  for (std::size_t s = 0; s < spec_.scenarios.size(); ++s) {
+    const Scenario& scenario = spec_.scenarios[s];
+    const std::vector<std::string> overrides = scenario_overrides(values, s);
+    const Config config = parse_config(spec_.base_yaml, spec_.origin, overrides);
+    const bool per_seed = scenario.random || is_stochastic(config.controller) || spec_.start_offset_m > 0;
+    const std::size_t seeds = per_seed ? spec_.seeds.size() : 1;
+    for (std::size_t k = 0; k < seeds; ++k) {
+      RunSpec run{.name = scenario.name, .title = scenario.name, .config = config};
+      if (scenario.random) {  // the draw goes before the parameters, like the scenario's set
+        std::vector<std::string> drawn = scenario.overrides;
+        drawn.insert(drawn.end(), draws_[s][k].begin(), draws_[s][k].end());
+        for (std::string& o : to_overrides(spec_.parameters, values)) drawn.push_back(std::move(o));
+        run.config = parse_config(spec_.base_yaml, spec_.origin, drawn);
+      }
+      if (per_seed) {
+        run.config.seed = spec_.seeds[k];
+        run.config.body.start_m += static_cast<double>(spec_.first_offset_index + k) * spec_.start_offset_m;
+        run.title += " seed " + std::to_string(spec_.seeds[k]);
+        run.name += "_seed" + std::to_string(spec_.seeds[k]);
+        validate(run.config, spec_.origin + ", scenario " + run.title);
+      }
+      out.runs.push_back(std::move(run));
+      out.scenario.push_back(s);
+      out.seed.push_back(per_seed ? spec_.seeds[k] : 0);
+    }
+  }
+  return out;
 }
 
 bool Objective::known(std::span<const double> u) const { return memo_.contains(bits_of(u)); }
@@ -162,29 +208,14 @@ Evaluation Objective::compute(std::span<const double> u) const {
   };
   const double no_speed = spec_.min_speed_mps.value_or(0.0);
 
-  // The runs: every scenario over its seeds, in order.
   std::vector<RunSpec> runs;
   std::vector<std::size_t> scenario_of;
   double violation = 0;
   try {
-    for (std::size_t s = 0; s < spec_.scenarios.size(); ++s) {
-      const Scenario& scenario = spec_.scenarios[s];
-      const Config config = parse_config(spec_.base_yaml, spec_.origin, scenario_overrides(e.values, s));
-      if (s == 0 && spec_.screen) violation = screen_violation(*spec_.screen, config);
-      const bool per_seed = is_stochastic(config.controller) || spec_.start_offset_m > 0;
-      const std::size_t seeds = per_seed ? spec_.seeds.size() : 1;
-      for (std::size_t k = 0; k < seeds; ++k) {
-        RunSpec run{.name = scenario.name, .title = scenario.name, .config = config};
-        if (per_seed) {
-          run.config.seed = spec_.seeds[k];
-          run.config.body.start_m += static_cast<double>(spec_.first_offset_index + k) * spec_.start_offset_m;
-          run.title += " seed " + std::to_string(spec_.seeds[k]);
-          validate(run.config, spec_.origin + ", scenario " + run.title);
-        }
-        runs.push_back(std::move(run));
-        scenario_of.push_back(s);
-      }
-    }
+    Runs all = this->runs(e.values);
+    runs = std::move(all.runs);
+    scenario_of = std::move(all.scenario);
+    if (spec_.screen) violation = screen_violation(*spec_.screen, runs.front().config);
   } catch (const ConfigError& error) {
     e.status = "invalid";
     e.reason = error.what();

@@ -28,7 +28,9 @@
 #include <vector>
 
 #include "optim/tune/aggregate.h"
+#include "optim/tune/distribution.h"
 #include "optim/tune/parameters.h"
+#include "optim/run/runner.h"
 
 namespace wormtune {
 
@@ -49,10 +51,12 @@ struct Term {
   double weight = 1.0;
 };
 
-// A named set of config overrides ("dotted.key=value"), run over the job's seeds.
+// A named set of config overrides ("dotted.key=value"), run over the job's seeds; with a
+// distribution, each seed's run draws its own pipe, friction and body on top of them.
 struct Scenario {
   std::string name;
   std::vector<std::string> overrides;
+  std::optional<Distribution> random;
 };
 
 // The SHC screen: the network's saddle must have an unstable and a stable direction and
@@ -68,6 +72,7 @@ struct ObjectiveSpec {
   std::vector<Parameter> parameters;
   std::vector<Scenario> scenarios;
   std::vector<std::uint64_t> seeds;
+  std::uint64_t draw_seed = 1;  // the random scenarios' draws: (draw_seed, name, seed)
   double start_offset_m = 0;  // the k-th seed's runs start (first_offset_index + k) * this further along
   // 0 for the tuning seeds (Plan's convention); the robustness stage's fresh seeds continue
   // after them, so that a deterministic controller's fresh runs are new runs, not the tuning's.
@@ -129,10 +134,20 @@ class Objective {
   // writes. Throws ConfigError if the config rejects the values.
   std::vector<std::string> scenario_overrides(std::span<const double> values, std::size_t scenario) const;
 
+  struct Runs {
+    std::vector<RunSpec> runs;           // every scenario over its seeds, in order
+    std::vector<std::size_t> scenario;   // each run's scenario
+    std::vector<std::uint64_t> seed;     // each run's seed (0 where a scenario runs once)
+  };
+  // The runs of a point with these parameter values. Throws ConfigError if a config
+  // rejects them.
+  Runs runs(std::span<const double> values) const;
+
  private:
   Evaluation compute(std::span<const double> u) const;
 
   ObjectiveSpec spec_;
+  std::vector<std::vector<std::vector<std::string>>> draws_;  // [scenario][seed]: its draw
   std::map<std::vector<std::uint64_t>, Evaluation> memo_;
   std::size_t computed_ = 0;
 };

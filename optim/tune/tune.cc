@@ -350,6 +350,30 @@ json scenario_pipes(const ObjectiveSpec& spec, const Objective& objective) {
   return list;
 }
 
+// draws/<scenario>_seed<k>.yaml: every drawn run of the random scenarios at the start, a
+// plain config that `wormtune simulate` runs; and draws/profiles.csv, their radius
+// profiles every 5 mm, which plot_tune.py draws as draws.png.
+void write_draws(const fs::path& out, const Objective& objective, std::span<const double> start) {
+  const Objective::Runs all = objective.runs(start);
+  std::string profiles = "draw,x_m,radius_m\n";
+  for (std::size_t r = 0; r < all.runs.size(); ++r) {
+    if (!objective.spec().scenarios[all.scenario[r]].random) continue;
+    Config config = all.runs[r].config;
+    const std::string& name = all.runs[r].name;
+    config.output.dir = (out / "draws" / name).string();
+    fs::create_directories(out / "draws");
+    write_atomic(out / "draws" / (name + ".yaml"),
+                 "# Drawn by `wormtune tune` (scenario " + objective.spec().scenarios[all.scenario[r]].name +
+                     ", seed " + std::to_string(all.seed[r]) + ") at the job's start: wormtune simulate runs it\n" +
+                     to_yaml(config));
+    const Pipe pipe(config.pipe);
+    for (int i = 0; i * 0.005 <= pipe.length(); ++i) {
+      profiles += name + "," + shortest(i * 0.005) + "," + shortest(pipe.radius(i * 0.005)) + "\n";
+    }
+  }
+  if (profiles.find('\n') + 1 < profiles.size()) write_atomic(out / "draws" / "profiles.csv", profiles);
+}
+
 void check_job(const fs::path& out, const json& job) {
   const fs::path file = out / "job.json";
   if (const auto text = read_text(file)) {
@@ -387,8 +411,12 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
   EvaluationLog log(options.out / "evaluations.csv", objective);
   Session session(job, options, objective, log);
 
-  std::vector<double> u0;
-  for (const Parameter& p : job.objective.parameters) u0.push_back(to_unit(p, p.start));
+  std::vector<double> u0, start_values;
+  for (const Parameter& p : job.objective.parameters) {
+    u0.push_back(to_unit(p, p.start));
+    start_values.push_back(p.start);
+  }
+  write_draws(options.out, objective, start_values);
   session.start_point(u0);
   json stages = json::array();
   if (!session.interrupted()) stages.push_back(session.stage("global", job.global, u0));

@@ -16,8 +16,8 @@ namespace {
 using nlohmann::json;
 
 const std::vector<std::string> kTopKeys = {"base",        "parameters", "scenarios", "seeds",
-                                           "start_offset_m", "objective", "constraints", "algorithm",
-                                           "stop",        "polish",     "robustness"};
+                                           "draw_seed",   "start_offset_m", "objective", "constraints",
+                                           "algorithm",   "stop",        "polish",     "robustness"};
 
 // A config's error at a config key of the job's `owner` ("base", "scenarios[0].set"):
 // the key and the keys the problem suggests, as the job names them.
@@ -119,10 +119,10 @@ class JobReader : YamlReader {
 
   Scenario scenario(const YAML::Node& node, const std::string& key, const std::string& base_yaml,
                     const std::string& base_origin, const std::vector<std::string>& base_overrides) const {
-    if (!node.IsMap()) fail(node, key, "expected a map with name and set");
-    check_keys(node, {"name", "set"}, key + ".");
+    if (!node.IsMap()) fail(node, key, "expected a map with name, set and random");
+    check_keys(node, {"name", "set", "random"}, key + ".");
     if (!node["name"]) fail(node, key + ".name", "missing; every scenario needs a name");
-    Scenario s{.name = read_name(node["name"], key + ".name"), .overrides = base_overrides};
+    Scenario s{.name = read_name(node["name"], key + ".name"), .overrides = base_overrides, .random = {}};
     if (const YAML::Node set = node["set"]; set && !set.IsNull()) {
       if (!set.IsMap()) fail(set, key + ".set", "expected a map of config keys");
       std::vector<std::string> overrides;
@@ -137,6 +137,9 @@ class JobReader : YamlReader {
         }
         throw;
       }
+    }
+    if (const YAML::Node random = node["random"]; random && !random.IsNull()) {
+      s.random = read_distribution(*this, random, key + ".random", parse_config(base_yaml, base_origin, s.overrides));
     }
     return s;
   }
@@ -343,7 +346,7 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
   if (const YAML::Node s = root["scenarios"]) {
     spec.scenarios = scenarios(s, "scenarios", base_yaml, base_origin, base_overrides, true);
   } else {
-    spec.scenarios = {{"base", base_overrides}};
+    spec.scenarios = {{"base", base_overrides, {}}};
   }
   const YAML::Node params = read_list(root, "parameters", "a non-empty list of {key, lower, upper, scale, start}");
   for (std::size_t i = 0; i < params.size(); ++i) {
@@ -355,6 +358,7 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
     spec.parameters.push_back(std::move(p));
   }
   spec.seeds = root["seeds"] ? read_seeds(root["seeds"], "seeds", TuneJob::max_seeds) : std::vector<std::uint64_t>{1};
+  if (root["draw_seed"]) spec.draw_seed = read_seed(root["draw_seed"], "draw_seed");
   spec.start_offset_m = number(root, "start_offset_m", "start_offset_m", 0, 0, "a number of metres in [0, 0.001]");
   if (spec.start_offset_m > 1e-3) fail(root["start_offset_m"], "start_offset_m", "expected a number of metres in [0, 0.001]");
   if (!root["objective"]) throw ConfigError(origin(), "objective", "missing; e.g. objective: slip_loss_per_m");
@@ -412,7 +416,10 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
 
 json scenarios_json(const std::vector<Scenario>& scenarios) {
   json list = json::array();
-  for (const Scenario& s : scenarios) list.push_back({{"name", s.name}, {"overrides", s.overrides}});
+  for (const Scenario& s : scenarios) {
+    list.push_back({{"name", s.name}, {"overrides", s.overrides}});
+    if (s.random) list.back()["random"] = to_json(*s.random);  // only then: older jobs' job.json stays
+  }
   return list;
 }
 
@@ -462,6 +469,10 @@ json to_json(const TuneJob& job) {
           {"polish", job.polish ? stage(*job.polish) : json()},
           {"robustness",
            {{"seeds", job.robustness_seeds}, {"scenarios", scenarios_json(job.held_out)}, {"finer_step", job.finer_step}}}};
+  const auto drawn = [](const std::vector<Scenario>& list) {
+    return std::any_of(list.begin(), list.end(), [](const Scenario& x) { return x.random.has_value(); });
+  };
+  if (drawn(s.scenarios) || drawn(job.held_out)) out["draw_seed"] = s.draw_seed;
   if (const auto& a = s.over_runs) {  // only when given: older jobs' job.json stays as it was
     out["objective"].erase("over_scenarios");
     out["objective"]["aggregate"] = to_string(a->kind);

@@ -5,9 +5,10 @@
 //                file (relative to the job file); scenarios and parameters override it
 //   parameters:  a list of {key, lower, upper, scale (lin or log, default lin), start
 //                (default: the base's value)}; key: any numeric config key
-//   scenarios:   a list of {name, set}: set is a map of config keys overriding the base
+//   scenarios:   a list of {name, set, random}: set is a map of config keys overriding the base
 //                (pipe, friction, body, ...); default: one scenario "base" without overrides
 //   seeds:       the seeds every scenario runs over, the same at every point (default [1])
+//   draw_seed:   with a scenario's random: block (optim/tune/distribution.h), the draws' seed (default 1)
 //   start_offset_m: the k-th seed's runs start k * this further along, in [0, 0.001]
 //   objective:   {terms: [{metric, weight}], over_scenarios: mean | worst, or aggregate: mean |
 //                worst | cvar (alpha) | quantile (q) over every run; docs/robust-tuning.md}, or a metric's

@@ -199,6 +199,10 @@ if(EXISTS /usr/bin/python3)
                                     ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out)
     set_tests_properties(plot_tune PROPERTIES FIXTURES_REQUIRED tune_ci
                          PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png")
+    add_test(NAME plot_tune_draws COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_tune.py
+                                          ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out)
+    set_tests_properties(plot_tune_draws PROPERTIES FIXTURES_REQUIRED tune_random
+                         PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png, draws.png")
   endif()
 endif()
 # gait: --help, strict jobs, the small CI gait, an Ipopt failure (exit 3, gait.json written).
@@ -332,6 +336,16 @@ add_test(NAME cli_tune_ci_best_plan_runs
          COMMAND wormtune reproduce ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out/best_plan.yaml --quiet --no-plots
                  --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/best_plan)
 set_tests_properties(cli_tune_ci_best_plan_runs PROPERTIES FIXTURES_REQUIRED tune_ci PASS_REGULAR_EXPRESSION "runs in")
+# A robust CI job: a random: scenario (its draws written as configs simulate runs), CVaR over
+# the runs and a pass rate.
+add_cli_test(tune_random ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_random.yaml --quiet --no-plots
+             --out @WORK_DIR@/out EXIT 0
+             STDOUT "finished after 17 evaluations" "best: .*\\(ok\\)" "fresh_seeds: best")
+set_tests_properties(cli_tune_random PROPERTIES FIXTURES_SETUP tune_random)
+add_test(NAME cli_tune_random_draw_runs
+         COMMAND wormtune simulate ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out/draws/drawn_seed3.yaml --quiet
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/draw_run)
+set_tests_properties(cli_tune_random_draw_runs PROPERTIES FIXTURES_REQUIRED tune_random PASS_REGULAR_EXPRESSION "status +ok")
 add_cli_test(tune_bad_parameter CONFIG_YAML "objective: speed\nalgorithm: {name: LN_SBPLX}\nparameters:\n  - {key: controller.sine.amplitud_N, lower: 1, upper: 2}"
              ARGS tune @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
              STDERR "config\\.yaml:4: parameters\\[0\\]\\.key" "amplitud_N")
