@@ -52,12 +52,19 @@ bounds are errors naming the file, line and key, before anything runs):
                 named config overrides (any keys: pipe, friction, body, ...)
   seeds:        [1, 2, 3, 4, 5]  every scenario runs over them, the same at every point
   start_offset_m: the k-th seed's runs start k * this further along (also gives the sine a spread)
-  objective:    a metric, or {terms: [{metric, weight}], over_scenarios: mean | worst}
-  constraints:  {min_speed_mps: 0.1, shc_screen: {interval_min_s: 0.05, interval_max_s: 1}}
+  objective:    a metric, or {terms: [{metric, weight}], over_scenarios: mean | worst}, or
+                {metric, aggregate: mean | worst | cvar (alpha: 0.1) | quantile (q: 0.9)} over
+                every run of every scenario
+  draw_seed:    1: the draws of scenarios with a random: block (pipes, friction, body per
+                seed; docs/robust-tuning.md)
+  constraints:  {min_speed_mps: 0.1, shc_screen: {interval_min_s: 0.05, interval_max_s: 1},
+                 min_pass_rate: 0.99}
   algorithm:    {name: GN_DIRECT_L, local: LN_BOBYQA (GN_MLSL_LDS only), seed: 1,
                  population: N (CRS2, ISRES, ESCH, MLSL; default NLopt's)}
   stop:         {evaluations: 500, time_s: 0, ftol_rel: 0, xtol_rel: 0}   (0: off)
   polish:       {algorithm: LN_BOBYQA, evaluations: 50}   a local search from the best
+  validation:   {seeds: [not tuning seeds], scenarios: [...], top: 5}  the best 5 points again on
+                these runs; the answer (best) is the best there (docs/robust-tuning.md)
   robustness:   {seeds: [fresh ones], scenarios: [held-out {name, set}], finer_step: true}
                 the fresh seeds' start offsets continue after the tuning seeds' (the sixth
                 offset after five seeds), so even a deterministic sine runs new runs on them
@@ -160,6 +167,16 @@ void print_summary(const TuneResult& r, const std::string& out) {
               << (e["feasible"].get<bool>() ? "" : ", infeasible") << ")";
     for (const auto& [key, value] : e["parameters"].items()) std::cout << "  " << key << "=" << general(value.get<double>());
     std::cout << "\n";
+  }
+  if (const json& v = s.value("validation", json()); v.is_object()) {
+    std::cout << "  validation (tuning -> validation value of the best " << v["top"].size() << "):";
+    for (std::size_t r = 0; r < v["top"].size(); ++r) {
+      const json& p = v["top"][r];
+      std::cout << (r == v["chosen"].get<std::size_t>() ? "  [" : "  ") << general(p["tuning"]["objective"].get<double>())
+                << " -> " << general(p["validation"]["objective"].get<double>())
+                << (r == v["chosen"].get<std::size_t>() ? "]" : "");
+    }
+    std::cout << "  ([chosen] is the best)\n";
   }
   if (const json& rob = s["robustness"]; rob.is_object()) {
     for (const char* which : {"fresh_seeds", "held_out", "finer_step"}) {

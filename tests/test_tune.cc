@@ -27,6 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::AllOf;
+using nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -228,7 +229,9 @@ TEST(Distribution, TheSameDrawsAtEveryEvaluation) {
     other.controller = c.controller;
     EXPECT_EQ(to_yaml(other), to_yaml(c)) << r;  // all but the parameters
     EXPECT_EQ(to_yaml(again.runs[r].config), to_yaml(c)) << r;
-    if (r > 0) EXPECT_NE(at.runs[r - 1].config.pipe.length_m, c.pipe.length_m);  // each seed its own pipe
+    if (r > 0) {
+      EXPECT_NE(at.runs[r - 1].config.pipe.length_m, c.pipe.length_m);  // each seed its own pipe
+    }
   }
 }
 
@@ -382,6 +385,10 @@ TEST(TuneJob, EachBadJobGetsItsError) {
   for (const auto& [block, error] : bad_blocks) EXPECT_THAT(job_error(drawn + block), HasSubstr(error)) << block;
   EXPECT_EQ(job_error(drawn + "      length_m: [1.6, 2.4]\n      narrowings: {count: [0, 3], radius_m: [0.024, 0.034]}\n"),
             "no error");
+  EXPECT_THAT(job_error(head + param + "seeds: [1, 2]\nvalidation: {seeds: [3, 2]}\n"),
+              HasSubstr("job.yaml:6: validation.seeds[1]: a tuning seed"));
+  EXPECT_THAT(job_error(head + param + "validation: {top: 3}\n"), HasSubstr("validation.seeds: missing"));
+  EXPECT_THAT(job_error(head + param + "validation: {seeds: [5], top: 0}\n"), HasSubstr("validation.top"));
   EXPECT_EQ(job_error(head + param), "no error");
 }
 
@@ -417,6 +424,32 @@ TEST(Tune, TheBudgetCountsDistinctPointsWhenTheAlgorithmRepeats) {
   EXPECT_EQ(stage["evaluations"], 100);
   EXPECT_GE(stage["restarts"], 1);
   EXPECT_EQ(r.summary["evaluations"], 101);  // the start and 100 distinct points
+}
+
+// The CI sine's best points on a tighter narrowing than it was tuned on: the search's best
+// (rank 0) is not the best there, and the answer is the one that is, as a fresh
+// evaluation of each on the validation runs shows; tune.json's best is that point.
+TEST(Tune, ValidationChoosesThePointThatIsBetterOnTheValidationRuns) {
+  const std::vector<std::string> sets = {
+      "stop.evaluations=20", "robustness.finer_step=false",
+      "validation={seeds: [21], top: 5, scenarios: [{name: tight, set: {pipe: {narrowings: "
+      "[{start_m: 0.25, length_m: 0.15, min_radius_m: 0.031}]}}}]}"};
+  const TuneResult r = run_job(kSineJob, scratch_dir(), sets);
+  const json& v = r.summary["validation"];
+  ASSERT_EQ(v["top"].size(), 5u);
+  const TuneJob job = load_tune_job(kSineJob, sets);
+  ObjectiveSpec spec = job.objective;
+  spec.seeds = job.validation->seeds;
+  spec.scenarios = job.validation->scenarios;
+  Objective validation(spec);
+  std::vector<double> fresh;
+  for (const json& p : v["top"]) fresh.push_back(validation.evaluate(p["tuning"]["u"].get<std::vector<double>>()).objective);
+  const auto winner = static_cast<std::size_t>(std::min_element(fresh.begin(), fresh.end()) - fresh.begin());
+  EXPECT_NE(winner, 0u);  // the search's best is not the best on validation
+  EXPECT_EQ(v["chosen"], winner);
+  EXPECT_EQ(v["top"][winner]["validation"]["objective"], fresh[winner]);
+  EXPECT_EQ(r.summary["best"]["u"], v["top"][winner]["tuning"]["u"]);
+  EXPECT_LT(v["top"][0]["tuning"]["objective"].get<double>(), r.summary["best"]["objective"].get<double>());
 }
 
 TEST(Tune, ACiJobImprovesOnItsStart) {

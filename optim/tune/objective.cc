@@ -4,6 +4,7 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <set>
 
 #include "io/results.h"
 #include "optim/run/plan.h"
@@ -112,6 +113,19 @@ std::optional<Metric> metric_from_string(const std::string& name) {
   return std::nullopt;
 }
 
+bool feasible(const Evaluation& e) {
+  if (e.status != "ok") return false;
+  for (double g : e.constraints) {
+    if (g > 0) return false;
+  }
+  return true;
+}
+
+bool better(const Evaluation& a, const Evaluation& b) {
+  if (feasible(a) != feasible(b)) return feasible(a);
+  return a.objective < b.objective;
+}
+
 std::vector<std::uint64_t> bits_of(std::span<const double> u) {
   std::vector<std::uint64_t> bits;
   for (double x : u) bits.push_back(std::bit_cast<std::uint64_t>(x));
@@ -190,32 +204,20 @@ void Objective::remember(Evaluation evaluation) {
 }
 
 const Evaluation& Objective::evaluate(std::span<const double> u) {
-  auto key = bits_of(u);
-  if (const auto it = memo_.find(key); it != memo_.end()) return it->second;
-  Evaluation e = compute(u);
-  ++computed_;
-  return memo_.emplace(std::move(key), std::move(e)).first->second;
+  if (const auto it = memo_.find(bits_of(u)); it != memo_.end()) return it->second;
+  return *evaluate_batch({std::vector<double>(u.begin(), u.end())}).front();
 }
 
-Evaluation Objective::compute(std::span<const double> u) const {
-  const auto start = std::chrono::steady_clock::now();
-  Evaluation e;
+Objective::Pending Objective::prepare(std::span<const double> u) const {
+  Pending p;
+  Evaluation& e = p.evaluation;
   e.u.assign(u.begin(), u.end());
   e.values = to_values(spec_.parameters, u);
-  const auto finish = [&](Evaluation& done) -> Evaluation {
-    done.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return done;
-  };
   const double no_speed = spec_.min_speed_mps.value_or(0.0);
-
-  std::vector<RunSpec> runs;
-  std::vector<std::size_t> scenario_of;
   double violation = 0;
   try {
-    Runs all = this->runs(e.values);
-    runs = std::move(all.runs);
-    scenario_of = std::move(all.scenario);
-    if (spec_.screen) violation = screen_violation(*spec_.screen, runs.front().config);
+    p.runs = runs(e.values);
+    if (spec_.screen) violation = screen_violation(*spec_.screen, p.runs.runs.front().config);
   } catch (const ConfigError& error) {
     e.status = "invalid";
     e.reason = error.what();
@@ -228,15 +230,20 @@ Evaluation Objective::compute(std::span<const double> u) const {
     e.reason = "the SHC screen rejects the network (violation " + shortest(violation) + ")";
   }
   if (!e.status.empty()) {
+    p.runs = {};
     e.objective = kNoSimulation;
     for (const Scenario& s : spec_.scenarios) {
       e.scenarios.push_back({.name = s.name, .runs = 0, .ok = 0, .value = {}, .value_sd = {},
                              .metrics = std::vector<Stat>(kMetricCount), .progress = 0});
     }
-    return finish(e);
   }
+  return p;
+}
 
-  const std::vector<RunOutcome> outcomes = run_all(runs, {.jobs = spec_.jobs, .write_files = false, .progress = {}, .simulate = {}});
+void Objective::reduce(Pending& p, std::span<const RunOutcome> outcomes) const {
+  Evaluation& e = p.evaluation;
+  const std::vector<RunSpec>& runs = p.runs.runs;
+  const std::vector<std::size_t>& scenario_of = p.runs.scenario;
 
   // Reduce in the runs' order: the same bits at any thread count.
   std::vector<std::vector<double>> f(spec_.scenarios.size());
@@ -307,7 +314,37 @@ Evaluation Objective::compute(std::span<const double> u) const {
     e.constraints[0] = *spec_.min_speed_mps - speed_sum / static_cast<double>(runs.size());
   }
   if (spec_.min_pass_rate) e.constraints.back() = *spec_.min_pass_rate - pass_rate;
-  return finish(e);
+}
+
+std::vector<const Evaluation*> Objective::evaluate_batch(const std::vector<std::vector<double>>& points) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Pending> pending;
+  std::set<std::vector<std::uint64_t>> queued;
+  for (const std::vector<double>& u : points) {
+    auto key = bits_of(u);
+    if (!memo_.contains(key) && queued.insert(std::move(key)).second) pending.push_back(prepare(u));
+  }
+  std::vector<RunSpec> all;
+  for (const Pending& p : pending) all.insert(all.end(), p.runs.runs.begin(), p.runs.runs.end());
+  const std::vector<RunOutcome> outcomes =
+      all.empty() ? std::vector<RunOutcome>{}
+                  : run_all(all, {.jobs = spec_.jobs, .write_files = false, .progress = {}, .simulate = {}});
+  // Reduced point by point in the batch's order: the same bits as one at a time.
+  std::size_t offset = 0;
+  for (Pending& p : pending) {
+    if (!p.evaluation.status.empty()) continue;
+    reduce(p, std::span(outcomes).subspan(offset, p.runs.runs.size()));
+    offset += p.runs.runs.size();
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (Pending& p : pending) {
+    p.evaluation.wall_time_s = wall / static_cast<double>(pending.size());  // the batch's share
+    memo_.emplace(bits_of(p.evaluation.u), std::move(p.evaluation));
+    ++computed_;
+  }
+  std::vector<const Evaluation*> out;
+  for (const std::vector<double>& u : points) out.push_back(&memo_.at(bits_of(u)));
+  return out;
 }
 
 }  // namespace wormtune

@@ -123,6 +123,10 @@ class Objective {
 
   // The evaluation at u, from the memo if u was evaluated (or remembered) before.
   const Evaluation& evaluate(std::span<const double> u);
+  // The evaluations at every point, in order: what the memo lacks is computed with all its
+  // runs in one run_all call (a whole generation on every thread), reduced point by point
+  // in order, so each is the same to the bit as evaluate's.
+  std::vector<const Evaluation*> evaluate_batch(const std::vector<std::vector<double>>& points);
   // Puts an evaluation (e.g. read back from a log) into the memo.
   void remember(Evaluation evaluation);
   // Whether u is in the memo.
@@ -144,13 +148,23 @@ class Objective {
   Runs runs(std::span<const double> values) const;
 
  private:
-  Evaluation compute(std::span<const double> u) const;
+  struct Pending {
+    Evaluation evaluation;  // its status set already if nothing is to simulate
+    Runs runs;
+  };
+  Pending prepare(std::span<const double> u) const;
+  void reduce(Pending& p, std::span<const RunOutcome> outcomes) const;
 
   ObjectiveSpec spec_;
   std::vector<std::vector<std::vector<std::string>>> draws_;  // [scenario][seed]: its draw
   std::map<std::vector<std::uint64_t>, Evaluation> memo_;
   std::size_t computed_ = 0;
 };
+
+// Whether e succeeded and meets every constraint.
+bool feasible(const Evaluation& e);
+// Whether a is better than b: feasible successes first, then the lower objective.
+bool better(const Evaluation& a, const Evaluation& b);
 
 // The memo key: the bits of each coordinate.
 std::vector<std::uint64_t> bits_of(std::span<const double> u);

@@ -10,6 +10,7 @@
 #include "io/results.h"
 #include "optim/tune/evaluation_log.h"
 #include "optim/tune/nlopt_adapter.h"
+#include "optim/tune/validation.h"
 #include "optim/run/plan.h"
 #include "optim/run/runner.h"
 #include "optim/run/yaml_reader.h"
@@ -22,20 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
-
-bool feasible(const Evaluation& e) {
-  if (e.status != "ok") return false;
-  for (double g : e.constraints) {
-    if (g > 0) return false;
-  }
-  return true;
-}
-
-// Whether a is better than b: feasible successes first, then the lower objective.
-bool better(const Evaluation& a, const Evaluation& b) {
-  if (feasible(a) != feasible(b)) return feasible(a);
-  return a.objective < b.objective;
-}
 
 json optional_json(const std::optional<double>& x) { return x ? json(*x) : json(); }
 
@@ -156,6 +143,11 @@ class Session {
   bool interrupted() const { return interrupted_; }
   const Evaluation* best() const { return best_; }
   const Evaluation* first() const { return order_.empty() ? nullptr : order_.front().second; }
+  std::vector<const Evaluation*> points() const {
+    std::vector<const Evaluation*> list;
+    for (const auto& o : order_) list.push_back(o.second);
+    return list;
+  }
   std::size_t count() const { return order_.size(); }
   std::size_t computed() const { return computed_; }
   std::size_t failed() const {
@@ -211,6 +203,33 @@ json robustness(const TuneJob& job, const Evaluation& start, const Evaluation& b
     r["finer_step"] = again(spec);
   }
   return r;
+}
+
+// The validation stage: the search's best K points on the validation runs, and which one
+// won there (tune.json's "validation"); `best` becomes that one.
+json validation_stage(const TuneJob& job, const std::vector<const Evaluation*>& points, const Objective& tuning,
+                      int jobs, const Evaluation*& best) {
+  const ValidationSpec& v = *job.validation;
+  ObjectiveSpec spec = job.objective;
+  spec.seeds = v.seeds;
+  if (!v.scenarios.empty()) spec.scenarios = v.scenarios;
+  // After the tuning and the fresh seeds' start offsets: a deterministic controller's
+  // validation runs are new runs too.
+  spec.first_offset_index = job.objective.seeds.size() + job.robustness_seeds.size();
+  spec.jobs = jobs;
+  Objective objective(std::move(spec));
+  const Validated validated = validate(points, static_cast<std::size_t>(v.top), objective);
+  json top = json::array();
+  for (const ValidatedPoint& p : validated.top) {
+    top.push_back({{"point", p.point},
+                   {"tuning", evaluation_json(tuning, *p.tuning)},
+                   {"validation", evaluation_json(objective, *p.validation)}});
+  }
+  best = validated.top[validated.chosen].tuning;
+  return {{"seeds", v.seeds},
+          {"first_offset_index", objective.spec().first_offset_index},
+          {"chosen", validated.chosen},
+          {"top", top}};
 }
 
 // A config section of `config` as a YAML node.
@@ -425,6 +444,10 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
   TuneResult result;
   result.interrupted = session.interrupted();
   const Evaluation* best = session.best();
+  json validation;
+  if (job.validation && best != nullptr && !result.interrupted) {
+    validation = validation_stage(job, session.points(), objective, options.jobs, best);
+  }
   json summary = {{"wormtune_version", version()},
                   {"status", result.interrupted ? "interrupted" : "finished"},
                   {"evaluations", session.count()},
@@ -435,6 +458,7 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
                   {"best", best ? evaluation_json(objective, *best) : json()},
                   {"robustness", nullptr},
                   {"job", job_json["job"]}};
+  if (job.validation) summary["validation"] = validation;  // only then: other jobs' tune.json stays as it was
   if (best != nullptr && !result.interrupted) {
     summary["robustness"] = robustness(job, *session.first(), *best, options.jobs);
     Config best_config =

@@ -1,6 +1,7 @@
 // `wormtune tune`: a job's objective (optim/tune/objective.h) minimised by NLopt
 // (optim/tune/nlopt_adapter.h): the start first, then the global stage, then an optional local
-// polish from the best point, then the best re-evaluated for robustness (fresh seeds,
+// polish from the best point, then, with a validation block, the best K points again on the
+// validation runs and the best there chosen, then the best re-evaluated for robustness (fresh seeds,
 // held-out scenarios, a 4x finer step). Every distinct point is a row of evaluations.csv;
 // a job run again into the same directory resumes: NLopt, seeded, asks the same points
 // again and the log answers them, so the final tune.json is the same to the bit.
@@ -9,7 +10,7 @@
 //   job.json           the resolved job; a directory holding another job's is refused,
 //                      naming what changed, unless only the budgets did (see check_job)
 //   evaluations.csv    one row per evaluation (optim/tune/evaluation_log.h)
-//   tune.json          best and start (parameters, objective, constraints, per-scenario
+//   tune.json          best (with validation: the chosen) and start (parameters, objective, constraints, per-scenario
 //                      metrics with their seed spread), the stages with NLopt's results,
 //                      where each scenario's pipe narrows,
 //                      the robustness re-evaluations of best and start, the job; no wall

@@ -17,7 +17,7 @@ using nlohmann::json;
 
 const std::vector<std::string> kTopKeys = {"base",        "parameters", "scenarios", "seeds",
                                            "draw_seed",   "start_offset_m", "objective", "constraints",
-                                           "algorithm",   "stop",        "polish",     "robustness"};
+                                           "algorithm",   "stop",        "polish",     "validation", "robustness"};
 
 // A config's error at a config key of the job's `owner` ("base", "scenarios[0].set"):
 // the key and the keys the problem suggests, as the job names them.
@@ -395,6 +395,23 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
     job.polish = TuneStage{.algorithm = algorithm(polish["algorithm"], "polish.algorithm", true), .local = "", .population = 0,
                            .evaluations = count(polish, "evaluations", "polish.evaluations", 50)};
   }
+  if (const YAML::Node v = root["validation"]; v && !v.IsNull()) {
+    if (!v.IsMap()) fail(v, "validation", "expected a map with seeds, scenarios, top");
+    check_keys(v, {"seeds", "scenarios", "top"}, "validation.");
+    if (!v["seeds"]) fail(v, "validation.seeds", "missing; validation needs seeds other than the tuning seeds");
+    ValidationSpec validation;
+    validation.seeds = read_seeds(v["seeds"], "validation.seeds", TuneJob::max_seeds);
+    for (std::size_t i = 0; i < validation.seeds.size(); ++i) {
+      if (std::find(spec.seeds.begin(), spec.seeds.end(), validation.seeds[i]) != spec.seeds.end()) {
+        fail(v["seeds"][i], "validation.seeds[" + std::to_string(i) + "]", "a tuning seed: validation seeds must be disjoint from them");
+      }
+    }
+    if (v["scenarios"]) {
+      validation.scenarios = scenarios(v["scenarios"], "validation.scenarios", base_yaml, base_origin, base_overrides, true);
+    }
+    validation.top = count(v, "top", "validation.top", 5);
+    job.validation = std::move(validation);
+  }
   if (const YAML::Node r = root["robustness"]; r && !r.IsNull()) {
     if (!r.IsMap()) fail(r, "robustness", "expected a map with seeds, scenarios, finer_step");
     check_keys(r, {"seeds", "scenarios", "finer_step"}, "robustness.");
@@ -472,7 +489,11 @@ json to_json(const TuneJob& job) {
   const auto drawn = [](const std::vector<Scenario>& list) {
     return std::any_of(list.begin(), list.end(), [](const Scenario& x) { return x.random.has_value(); });
   };
-  if (drawn(s.scenarios) || drawn(job.held_out)) out["draw_seed"] = s.draw_seed;
+  const bool validation_drawn = job.validation && drawn(job.validation->scenarios);
+  if (drawn(s.scenarios) || drawn(job.held_out) || validation_drawn) out["draw_seed"] = s.draw_seed;
+  if (const auto& v = job.validation) {
+    out["validation"] = {{"seeds", v->seeds}, {"scenarios", scenarios_json(v->scenarios)}, {"top", v->top}};
+  }
   if (const auto& a = s.over_runs) {  // only when given: older jobs' job.json stays as it was
     out["objective"].erase("over_scenarios");
     out["objective"]["aggregate"] = to_string(a->kind);

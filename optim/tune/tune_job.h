@@ -19,6 +19,8 @@
 //                population (of the stochastic global algorithms; default NLopt's)}
 //   stop:        {evaluations (default 100), time_s, ftol_rel, xtol_rel (0: off)}
 //   polish:      {algorithm (a local one), evaluations}: a local search from the best
+//   validation:  {seeds, scenarios, top (default 5)}: the best `top` points again on these
+//                seeds (not tuning seeds), the answer chosen there; docs/robust-tuning.md
 //   robustness:  {seeds: fresh seeds, scenarios: held-out {name, set}, finer_step: true};
 //                the fresh seeds' start offsets continue after the tuning seeds' (k = 5, 6,
 //                ... after five), so a deterministic controller's fresh runs are new ones
@@ -47,6 +49,15 @@ struct TuneStage {
   int evaluations = 0;     // budget of distinct points
 };
 
+// The selection on validation runs: the best `top` distinct points of the search again,
+// on seeds disjoint from the tuning seeds (and optionally other scenarios); the answer is
+// the best of them there.
+struct ValidationSpec {
+  std::vector<std::uint64_t> seeds;
+  std::vector<Scenario> scenarios;  // empty: the tuning scenarios
+  int top = 5;
+};
+
 struct TuneJob {
   static constexpr std::size_t max_seeds = 1000;
   Config base;                        // the resolved base (with --set base.* applied)
@@ -59,6 +70,7 @@ struct TuneJob {
   std::vector<std::uint64_t> robustness_seeds;     // fresh seeds; empty: none
   std::vector<Scenario> held_out;                  // held-out scenarios
   bool finer_step = true;                          // re-evaluate the best at dt_max_s / 4
+  std::optional<ValidationSpec> validation;
 };
 
 // Reads a job; `overrides` are --set "dotted.key=value" on the job's keys (base.* reach
