@@ -19,6 +19,14 @@ find_package(Ceres 2.1 REQUIRED)
 # which only the nlopt_cxx build has, is not used).
 find_package(NLopt 2.7 REQUIRED)
 
+# pagmo2 2.18 (Debian's libpagmo-dev), optional: the population methods of tune/
+# (pagmo_adapter.cc); a build without it keeps working, their names then say pagmo is not
+# built in. -DWORMTUNE_WITH_PAGMO=OFF builds without it on a machine that has it.
+option(WORMTUNE_WITH_PAGMO "tune's population methods from pagmo2 (if found)" ON)
+if(WORMTUNE_WITH_PAGMO)
+  find_package(pagmo CONFIG QUIET)
+endif()
+
 set(optim_folders run analysis fit reproduce tune gait compare)
 list(TRANSFORM optim_folders APPEND /*.cc OUTPUT_VARIABLE optim_globs)
 list(TRANSFORM optim_globs PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
@@ -27,3 +35,11 @@ add_library(wormtune_optim ${optim_sources})
 target_include_directories(wormtune_optim PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(wormtune_optim PUBLIC wormtune_core wormtune_io
                       PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial PkgConfig::IPOPT Ceres::ceres NLopt::nlopt)
+if(WORMTUNE_WITH_PAGMO AND pagmo_FOUND)
+  target_link_libraries(wormtune_optim PRIVATE Pagmo::pagmo)
+  target_compile_definitions(wormtune_optim PRIVATE WORMTUNE_HAVE_PAGMO)
+  message(STATUS "pagmo2 ${pagmo_VERSION}: tune's population methods (cmaes, xnes, pso, sade)")
+  set(WORMTUNE_PAGMO_BUILT ON PARENT_SCOPE)  # the tests of those methods
+else()
+  message(STATUS "pagmo2 not used: tune's population methods are not built in")
+endif()

@@ -15,6 +15,7 @@
 #include "optim/tune/aggregate.h"
 #include "optim/tune/nlopt_adapter.h"
 #include "optim/tune/objective.h"
+#include "optim/tune/pagmo_adapter.h"
 #include "optim/tune/parameters.h"
 #include "optim/run/runner.h"
 #include "optim/tune/tune.h"
@@ -400,7 +401,7 @@ TuneResult run_job(const fs::path& job, const fs::path& out, const std::vector<s
 TEST(Tune, EveryAlgorithmRunsACiJob) {
   const fs::path dir = scratch_dir();
   for (const AlgorithmInfo& a : algorithms()) {
-    const TuneResult r = run_job(kSineJob, dir / a.name, {"algorithm.name=" + std::string(a.name), "stop.evaluations=12",
+    const TuneResult r = run_job(kSineJob, dir / a.name, {"algorithm.name=" + std::string(a.name), "stop.evaluations=20",
                                                           "robustness.finer_step=false"});
     EXPECT_FALSE(r.interrupted);
     EXPECT_TRUE(r.best_ok) << a.name;
@@ -450,6 +451,28 @@ TEST(Tune, ValidationChoosesThePointThatIsBetterOnTheValidationRuns) {
   EXPECT_EQ(v["top"][winner]["validation"]["objective"], fresh[winner]);
   EXPECT_EQ(r.summary["best"]["u"], v["top"][winner]["tuning"]["u"]);
   EXPECT_LT(v["top"][0]["tuning"]["objective"].get<double>(), r.summary["best"]["objective"].get<double>());
+}
+
+// pagmo's four population methods on the robust CI job: whole generations, every point of
+// the second pass answered from its batch, the budget of distinct points spent exactly,
+// and tune.json the same to the bit at 1 and 2 threads.
+TEST(Tune, PopulationMethodsRunWholeGenerationsTheSameAtOneAndTwoThreads) {
+  if (!pagmo_built()) GTEST_SKIP() << "built without pagmo";
+  const fs::path dir = scratch_dir();
+  for (const AlgorithmInfo& a : pagmo_algorithms()) {
+    const std::vector<std::string> sets = {"algorithm.name=" + std::string(a.name), "stop.evaluations=20",
+                                           "seeds=[1]", "robustness.seeds=[11]"};
+    const TuneJob job = load_tune_job(kSourceDir / "configs/ci/tune_cmaes.yaml", sets);
+    const TuneResult one = tune(job, {.out = dir / a.name / "1", .jobs = 1, .stop = nullptr, .progress = {}});
+    const TuneResult two = tune(job, {.out = dir / a.name / "2", .jobs = 2, .stop = nullptr, .progress = {}});
+    const json& stage = one.summary["stages"][0];
+    EXPECT_EQ(stage["result"], "MAXEVAL_REACHED") << a.name;
+    EXPECT_EQ(stage["evaluations"], 20) << a.name;  // the first 7 (the start among them) and two of 7
+    EXPECT_EQ(stage["outside_batches"], 0) << a.name;
+    EXPECT_EQ(stage["generations"], 2) << a.name;
+    EXPECT_LT(one.summary["best"]["objective"].get<double>(), one.summary["start"]["objective"].get<double>()) << a.name;
+    EXPECT_EQ(read_file(dir / a.name / "1" / "tune.json"), read_file(dir / a.name / "2" / "tune.json")) << a.name;
+  }
 }
 
 TEST(Tune, ACiJobImprovesOnItsStart) {

@@ -13,6 +13,7 @@ namespace wormtune {
 namespace rng_stream {
 inline constexpr std::uint64_t shc_noise = 1;      // SHC network noise, eq. 7
 inline constexpr std::uint64_t scenario_draw = 2;  // a tuning scenario's random: block (optim/tune/distribution.h)
+inline constexpr std::uint64_t population_start = 3;  // a pagmo search's first generation (optim/tune/pagmo_adapter.h)
 }  // namespace rng_stream
 
 class Rng {

@@ -10,6 +10,7 @@
 #include "io/results.h"
 #include "optim/tune/evaluation_log.h"
 #include "optim/tune/nlopt_adapter.h"
+#include "optim/tune/pagmo_adapter.h"
 #include "optim/tune/validation.h"
 #include "optim/run/plan.h"
 #include "optim/run/runner.h"
@@ -23,6 +24,16 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
+
+// A population method's fitness, with the constraints folded in: a feasible success
+// scores its objective (below 0.999e6), an infeasible success 0.999e6 + 1e3 v (v the sum
+// of the violations, at most 1), a failure its penalty (1e6 and above), in that order.
+double penalised(const Evaluation& e) {
+  if (e.status != "ok" || feasible(e)) return e.objective;
+  double v = 0;
+  for (double g : e.constraints) v += std::max(g, 0.0);
+  return 0.999 * kFailurePenalty + 1e3 * std::min(v, 1.0);
+}
 
 json optional_json(const std::optional<double>& x) { return x ? json(*x) : json(); }
 
@@ -73,28 +84,51 @@ class Session {
     }
     repeats_ = 0;
     if (in_stage_ >= budget) throw SolverStop("MAXEVAL_REACHED");
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    if (job_.time_s > 0 && elapsed > job_.time_s) throw SolverStop("MAXTIME_REACHED");
+    check_time();
     const bool from_log = objective_.known(u);
     const std::size_t computed_before = objective_.computed();
     const Evaluation& e = objective_.evaluate(u);
-    if (!from_log) log_.append({log_.rows().size(), stage, e});
-    if (objective_.computed() > computed_before) ++computed_;
-    seen_.insert(std::move(key));
-    order_.push_back({stage, &e});
-    ++in_stage_;
-    if (best_ == nullptr || better(e, *best_)) best_ = &e;
-    if (options_.progress) {
-      const double t = std::chrono::duration<double>(Clock::now() - start_).count();
-      options_.progress({.done = order_.size(), .budget = budget_, .stage = stage, .last = &e, .best = best_,
-                         .from_log = from_log, .elapsed_s = t,
-                         .computed_per_s = t > 0 ? static_cast<double>(computed_) / t : 0.0});
-    }
+    computed_ += objective_.computed() - computed_before;
+    record(stage, e, from_log);
     return e;
+  }
+
+  // Answers a population method's generation: its new distinct points, up to the budget,
+  // computed as one batch and logged in order; then MAXEVAL_REACHED if the budget ended it.
+  std::vector<const Evaluation*> ask_batch(const std::vector<std::vector<double>>& us, const std::string& stage,
+                                           std::size_t budget) {
+    if (options_.stop != nullptr && options_.stop->load()) throw SolverStop("INTERRUPTED");
+    std::vector<std::vector<double>> fresh;
+    std::set<std::vector<std::uint64_t>> queued;
+    bool over = false;
+    for (const std::vector<double>& u : us) {
+      auto key = bits_of(u);
+      if (seen_.contains(key) || queued.contains(key)) continue;
+      if (in_stage_ + fresh.size() >= budget) {
+        over = true;
+        break;
+      }
+      queued.insert(std::move(key));
+      fresh.push_back(u);
+    }
+    repeats_ = fresh.empty() ? repeats_ + us.size() : 0;
+    if (repeats_ > kMaxRepeats) throw SolverStop("REPEATS_ONLY");
+    if (!fresh.empty()) check_time();
+    std::vector<bool> from_log;
+    for (const std::vector<double>& u : fresh) from_log.push_back(objective_.known(u));
+    const std::size_t computed_before = objective_.computed();
+    const std::vector<const Evaluation*> evaluations = objective_.evaluate_batch(fresh);
+    computed_ += objective_.computed() - computed_before;
+    for (std::size_t i = 0; i < fresh.size(); ++i) record(stage, *evaluations[i], from_log[i]);
+    if (over) throw SolverStop("MAXEVAL_REACHED");
+    std::vector<const Evaluation*> out;
+    for (const std::vector<double>& u : us) out.push_back(&objective_.evaluate(u));  // all in the memo now
+    return out;
   }
 
   // Runs one stage; returns its entry of tune.json's stages.
   json stage(const std::string& name, const TuneStage& stage, std::span<const double> start) {
+    if (is_pagmo_name(stage.algorithm)) return population_stage(name, stage, start);
     in_stage_ = 0;
     repeats_ = 0;
     SolverProblem problem{.start = {start.begin(), start.end()},
@@ -130,6 +164,33 @@ class Session {
             {"evaluations", in_stage_}};
   }
 
+  // A pagmo population method's stage (optim/tune/pagmo_adapter.h): whole generations.
+  json population_stage(const std::string& name, const TuneStage& stage, std::span<const double> start) {
+    in_stage_ = 0;
+    repeats_ = 0;
+    const BatchProblem problem{.start = {start.begin(), start.end()},
+                               .evaluate = [&](const std::vector<std::vector<double>>& us) {
+                                 std::vector<double> f;
+                                 for (const Evaluation* e : ask_batch(us, name, static_cast<std::size_t>(stage.evaluations))) {
+                                   f.push_back(penalised(*e));
+                                 }
+                                 return f;
+                               }};
+    const PopulationResult r = solve_population(problem, {.algorithm = stage.algorithm, .seed = job_.algorithm_seed,
+                                                          .population = stage.population, .ftol_rel = job_.ftol_rel,
+                                                          .xtol_rel = job_.xtol_rel});
+    if (r.result == "INTERRUPTED") interrupted_ = true;
+    return {{"stage", name},
+            {"algorithm", stage.algorithm},
+            {"local", nullptr},
+            {"auglag", false},
+            {"constraints", "penalty"},
+            {"result", r.result},
+            {"generations", r.generations},
+            {"outside_batches", r.outside_batches},
+            {"evaluations", in_stage_}};
+  }
+
   void start_point(std::span<const double> u0) {
     in_stage_ = 0;
     repeats_ = 0;
@@ -142,6 +203,29 @@ class Session {
 
   bool interrupted() const { return interrupted_; }
   const Evaluation* best() const { return best_; }
+
+ private:
+  void check_time() const {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (job_.time_s > 0 && elapsed > job_.time_s) throw SolverStop("MAXTIME_REACHED");
+  }
+
+  // A distinct point of the stage, in the order asked: logged unless the log holds it.
+  void record(const std::string& stage, const Evaluation& e, bool from_log) {
+    if (!from_log) log_.append({log_.rows().size(), stage, e});
+    seen_.insert(bits_of(e.u));
+    order_.push_back({stage, &e});
+    ++in_stage_;
+    if (best_ == nullptr || better(e, *best_)) best_ = &e;
+    if (options_.progress) {
+      const double t = std::chrono::duration<double>(Clock::now() - start_).count();
+      options_.progress({.done = order_.size(), .budget = budget_, .stage = stage, .last = &e, .best = best_,
+                         .from_log = from_log, .elapsed_s = t,
+                         .computed_per_s = t > 0 ? static_cast<double>(computed_) / t : 0.0});
+    }
+  }
+
+ public:
   const Evaluation* first() const { return order_.empty() ? nullptr : order_.front().second; }
   std::vector<const Evaluation*> points() const {
     std::vector<const Evaluation*> list;

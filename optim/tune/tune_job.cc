@@ -6,6 +6,7 @@
 #include <map>
 
 #include "optim/tune/nlopt_adapter.h"
+#include "optim/tune/pagmo_adapter.h"
 #include "optim/run/yaml_reader.h"
 #include "wormtune/config_yaml.h"
 #include "io/results.h"
@@ -90,10 +91,19 @@ class JobReader : YamlReader {
 
   std::string algorithm(const YAML::Node& node, const std::string& key, bool local_only) const {
     const std::string name = read_string(node, key);
+    if (!local_only && is_pagmo_name(name) && !pagmo_built()) {
+      fail(node, key, name + " is a pagmo2 algorithm, and this build has no pagmo (install libpagmo-dev and rebuild)");
+    }
     const AlgorithmInfo* info = find_algorithm(name);
     std::vector<std::string> names;
     for (const AlgorithmInfo& a : algorithms()) {
       if (!local_only || !a.global) names.push_back(a.name);
+    }
+    if (!local_only) {
+      for (const AlgorithmInfo& a : pagmo_algorithms()) {
+        names.push_back(a.name);
+        if (name == a.name) info = &a;
+      }
     }
     if (info == nullptr || (local_only && info->global)) {
       fail(node, key, "expected one of " + join(names) + ", got '" + name + "'");
@@ -374,11 +384,15 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
   if (!alg["name"]) fail(alg, "algorithm.name", "missing");
   job.global.algorithm = algorithm(alg["name"], "algorithm.name", false);
   job.global.local = alg["local"] ? algorithm(alg["local"], "algorithm.local", true) : "LN_BOBYQA";
-  if (alg["local"] && !find_algorithm(job.global.algorithm)->needs_local) {
+  if (alg["local"] && (is_pagmo_name(job.global.algorithm) || !find_algorithm(job.global.algorithm)->needs_local)) {
     fail(alg["local"], "algorithm.local", "only GN_MLSL_LDS runs a local algorithm");
   }
   if (alg["seed"]) job.algorithm_seed = read_seed(alg["seed"], "algorithm.seed");
   job.global.population = count(alg, "population", "algorithm.population", 0);
+  if (is_pagmo_name(job.global.algorithm) && job.global.population > 0 && job.global.population < kPagmoMinPopulation) {
+    fail(alg["population"], "algorithm.population",
+         "pagmo's " + job.global.algorithm + " needs a population of at least " + std::to_string(kPagmoMinPopulation));
+  }
 
   const YAML::Node stop = root["stop"] ? root["stop"] : YAML::Node(YAML::NodeType::Map);
   if (!stop.IsMap()) fail(stop, "stop", "expected a map with evaluations, time_s, ftol_rel, xtol_rel");

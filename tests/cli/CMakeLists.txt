@@ -357,6 +357,17 @@ add_test(NAME cli_tune_interrupted_resumes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_tune_resume.sh $<TARGET_FILE:wormtune>
                  ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_resume)
 set_tests_properties(cli_tune_interrupted_resumes PROPERTIES PASS_REGULAR_EXPRESSION "resumed to the same tune.json")
+# pagmo2 CMA-ES over a random: scenario in whole generations, stopped and resumed (run on
+# 1 thread, resumed on 2: the same tune.json); without pagmo its name says so (exit 2).
+if(WORMTUNE_PAGMO_BUILT)
+  add_test(NAME cli_tune_cmaes_resumes
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_tune_resume.sh $<TARGET_FILE:wormtune>
+                   ${PROJECT_SOURCE_DIR}/configs/ci/tune_cmaes.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_cmaes_resume)
+  set_tests_properties(cli_tune_cmaes_resumes PROPERTIES PASS_REGULAR_EXPRESSION "resumed to the same tune.json")
+else()
+  add_cli_test(tune_cmaes_not_built ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_cmaes.yaml --quiet --out @WORK_DIR@/out
+               EXIT 2 STDERR "algorithm\\.name: cmaes is a pagmo2 algorithm, and this build has no pagmo")
+endif()
 # bench times a tuning job's objective on 1 and 2 threads against bare simulate calls.
 add_cli_test(bench_objective ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction
              --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml EXIT 0
