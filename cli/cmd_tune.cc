@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "io/results.h"
 #include "optim/tune/nlopt_adapter.h"
+#include "optim/tune/pagmo_adapter.h"
 #include "optim/tune/tune.h"
 #include "plot_script.h"
 
@@ -89,6 +90,9 @@ Algorithms (NLopt's names; the stochastic ones are seeded with algorithm.seed):
     s << "  " << std::left << std::setw(15) << a.name << a.description
       << (a.constraints ? "" : "; with constraints, inside AUGLAG") << "\n";
   }
+  s << "Population methods (pagmo2; whole generations on every thread, constraints as a penalty):\n";
+  if (pagmo_algorithms().empty()) s << "  cmaes, xnes, pso, sade: not built in (this build has no pagmo)\n";
+  for (const AlgorithmInfo& a : pagmo_algorithms()) s << "  " << std::left << std::setw(15) << a.name << a.description << "\n";
   s << R"(
 Every distinct point is evaluated once (memoised by its exact bits). The start is
 evaluated first, then the global stage, then the polish. Progress lines go to stderr.
