@@ -35,6 +35,7 @@ struct BenchArgs {
   bool skip_reproduction = false;
   bool skip_objective = false;
   std::string objective_job = "configs/tune/shc_c.yaml";
+  int batch = 1;
   std::vector<std::string> overrides;  // config keys set in every case
 };
 
@@ -164,28 +165,27 @@ void time_sine_fit(int repeats) {
 // The objective of a tuning job at its start: evaluations per second on 1 and 2 threads,
 // and what the layer (config resolution, runner, reduction) adds over bare simulate and
 // summarize calls on the same runs, one after the other.
-void time_objective(const std::string& job_file, int repeats) {
+// The objective of a tuning job on a batch of points (the start, and batch - 1 points
+// uniform in the cube): one evaluation at a time through NLopt's path for a batch of 1, a
+// whole generation in one run_all call (as the population methods hand it) otherwise.
+void time_objective(const std::string& job_file, int repeats, int batch) {
   const TuneJob job = load_tune_job(job_file);
   const ObjectiveSpec& spec = job.objective;
-  std::vector<double> u, values;
-  for (const Parameter& p : spec.parameters) {
-    u.push_back(to_unit(p, p.start));
-    values.push_back(p.start);
+  std::vector<std::vector<double>> points(1);
+  for (const Parameter& p : spec.parameters) points[0].push_back(to_unit(p, p.start));
+  Rng rng(1, rng_stream::population_start);
+  while (points.size() < static_cast<std::size_t>(batch)) {
+    std::vector<double>& u = points.emplace_back(spec.parameters.size());
+    for (double& c : u) c = rng.uniform();
   }
-  std::vector<Config> configs;  // the runs of one evaluation, as the objective makes them
+  std::vector<Config> configs;  // the runs of the batch, as the objective makes them
   const Objective shape(spec);
-  for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
-    const Config c = parse_config(spec.base_yaml, spec.origin, shape.scenario_overrides(values, s));
-    const bool per_seed = is_stochastic(c.controller) || spec.start_offset_m > 0;
-    for (std::size_t k = 0; k < (per_seed ? spec.seeds.size() : 1); ++k) {
-      configs.push_back(c);
-      if (per_seed) {
-        configs.back().seed = spec.seeds[k];
-        configs.back().body.start_m += static_cast<double>(k) * spec.start_offset_m;
-      }
-    }
+  for (const std::vector<double>& u : points) {
+    for (const RunSpec& run : shape.runs(to_values(spec.parameters, u)).runs) configs.push_back(run.config);
   }
-  std::cout << "\nobjective: " << job_file << " at its start, " << configs.size() << " runs per evaluation, median of "
+  std::cout << "\nobjective: " << job_file << " at its start" << (batch > 1 ? " and " + std::to_string(batch - 1) + " more points" : "")
+            << ", " << configs.size() / points.size() << " runs per evaluation"
+            << (batch > 1 ? ", whole batches of " + std::to_string(batch) + " evaluations" : "") << ", median of "
             << repeats << "\n";
   // The three cases take turns in every repeat, so that a drift of the machine's speed
   // (other jobs starting or ending) touches them alike.
@@ -202,20 +202,21 @@ void time_objective(const std::string& job_file, int repeats) {
           summarize(Model(config), config, run);
         }
       } else {
-        Objective(std::move(fresh)).evaluate(u);
+        Objective(std::move(fresh)).evaluate_batch(points);
       }
       wall[c].push_back(seconds_since(start));
       cpu[c].push_back(process_cpu_s() - cpu0);
     }
   }
+  const double n = static_cast<double>(points.size());
   const double t_bare = median(wall[0]), cpu_bare = median(cpu[0]);
   const double t_one = median(wall[1]), cpu_one = median(cpu[1]), t_two = median(wall[2]);
   std::cout << std::setprecision(3) << "  bare simulate + summarize, 1 thread   " << t_bare << " s (cpu " << cpu_bare
             << " s)\n"
-            << "  objective, 1 thread                  " << t_one << " s = " << 1.0 / t_one << " evaluations/s (cpu "
+            << "  objective, 1 thread                  " << t_one << " s = " << n / t_one << " evaluations/s (cpu "
             << cpu_one << " s), layer overhead " << std::setprecision(1) << (t_one / t_bare - 1.0) * 100 << "% wall, "
             << (cpu_one / cpu_bare - 1.0) * 100 << "% cpu\n"
-            << std::setprecision(3) << "  objective, 2 threads                 " << t_two << " s = " << 1.0 / t_two
+            << std::setprecision(3) << "  objective, 2 threads                 " << t_two << " s = " << n / t_two
             << " evaluations/s, " << std::setprecision(2) << t_one / t_two << "x of 1 thread\n";
 }
 
@@ -246,7 +247,7 @@ int run_bench(const BenchArgs& args) {
   }
   time_gait();
   time_sine_fit(args.repeats);
-  if (!args.skip_objective) time_objective(args.objective_job, args.repeats);
+  if (!args.skip_objective) time_objective(args.objective_job, args.repeats, args.batch);
   if (!args.skip_reproduction) time_reproduction();
   return kExitOk;
 }
@@ -269,6 +270,11 @@ Command add_bench_command(CLI::App& app) {
   sub->add_flag("--skip-objective", args->skip_objective, "leave out the timing of the tuning objective");
   sub->add_option("--objective-job", args->objective_job, "the tuning job whose objective is timed")
       ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  sub->add_option("--batch", args->batch,
+                  "evaluations per batch: 1 times one point at a time (NLopt's path); more times whole "
+                  "generations in one run_all call, as the population methods (cmaes, ...) hand them")
+      ->check(CLI::Range(1, 10000))
       ->capture_default_str();
   sub->add_option("--set", args->overrides,
                   "override a config key in the paper and scaling cases, as in 'wormtune simulate' "

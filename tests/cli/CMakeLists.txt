@@ -368,6 +368,11 @@ else()
   add_cli_test(tune_cmaes_not_built ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_cmaes.yaml --quiet --out @WORK_DIR@/out
                EXIT 2 STDERR "algorithm\\.name: cmaes is a pagmo2 algorithm, and this build has no pagmo")
 endif()
+# bench times a robust job's whole-generation batches (a random: scenario) the same way.
+add_cli_test(bench_objective_batch ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction --batch 3
+             --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_random.yaml EXIT 0
+             STDOUT "objective: .*tune_random\\.yaml at its start and 2 more points, 4 runs per evaluation, whole batches of 3 evaluations"
+             "objective, 2 threads .*evaluations/s, .*x of 1 thread")
 # bench times a tuning job's objective on 1 and 2 threads against bare simulate calls.
 add_cli_test(bench_objective ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction
              --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml EXIT 0
