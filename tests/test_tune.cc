@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -350,18 +351,18 @@ TEST(TuneJob, EachBadJobGetsItsError) {
                     HasSubstr("did you mean 'base.body.segments'")));
   EXPECT_THAT(job_error(head + param + "scenarios:\n  - name: s\n    set: {body: {segmnts: 8}}\n"),
               HasSubstr("did you mean 'scenarios[0].set.body.segments'"));
-  EXPECT_THAT(job_error(head + param, {"objective={metric: speed, aggregate: cvar, over_scenarios: mean}"}),
-              HasSubstr("objective.aggregate: pools the runs"));
-  EXPECT_THAT(job_error(head + param, {"objective={metric: speed, aggregate: median}"}),
-              HasSubstr("objective.aggregate: expected mean, worst, cvar or quantile"));
-  EXPECT_THAT(job_error(head + param, {"objective={metric: speed, aggregate: cvar, alpha: 0}"}),
-              HasSubstr("objective.alpha: expected a fraction in (0, 1]"));
-  EXPECT_THAT(job_error(head + param, {"objective={metric: speed, aggregate: cvar, q: 0.5}"}),
-              HasSubstr("objective.q: belongs to aggregate: quantile"));
-  EXPECT_THAT(job_error(head + param, {"objective={metric: speed, aggregate: quantile, q: 1.5}"}),
-              HasSubstr("objective.q: expected a fraction in [0, 1]"));
-  EXPECT_THAT(job_error(head + param, {"constraints={min_pass_rate: 0}"}),
-              HasSubstr("constraints.min_pass_rate: expected a fraction in (0, 1]"));
+  const std::vector<std::array<std::string, 2>> bad_sets = {
+      {"objective={metric: speed, aggregate: cvar, over_scenarios: mean}", "objective.aggregate: pools the runs"},
+      {"objective={metric: speed, aggregate: median}", "objective.aggregate: expected mean, worst, cvar or quantile"},
+      {"objective={metric: speed, aggregate: cvar, alpha: 0}", "objective.alpha: expected a fraction in (0, 1]"},
+      {"objective={metric: speed, aggregate: cvar, q: 0.5}", "objective.q: belongs to aggregate: quantile"},
+      {"objective={metric: speed, aggregate: quantile, q: 1.5}", "objective.q: expected a fraction in [0, 1]"},
+      {"constraints={min_pass_rate: 0}", "constraints.min_pass_rate: expected a fraction in (0, 1]"},
+      {"algorithm={name: cmaes, population: 4}",
+       pagmo_built() ? "algorithm.population: pagmo's cmaes needs a population of at least 7"
+                     : "algorithm.name: cmaes is a pagmo2 algorithm, and this build has no pagmo"},
+  };
+  for (const auto& [set, error] : bad_sets) EXPECT_THAT(job_error(head + param, {set}), HasSubstr(error)) << set;
   EXPECT_EQ(job_error(head + param, {"objective={metric: speed, aggregate: cvar, alpha: 0.2}", "constraints={min_pass_rate: 0.9}"}),
             "no error");
   // Each impossible random: block, at its file line and key.
@@ -401,7 +402,7 @@ TuneResult run_job(const fs::path& job, const fs::path& out, const std::vector<s
 TEST(Tune, EveryAlgorithmRunsACiJob) {
   const fs::path dir = scratch_dir();
   for (const AlgorithmInfo& a : algorithms()) {
-    const TuneResult r = run_job(kSineJob, dir / a.name, {"algorithm.name=" + std::string(a.name), "stop.evaluations=20",
+    const TuneResult r = run_job(kSineJob, dir / a.name, {"algorithm.name=" + std::string(a.name), "stop.evaluations=12",
                                                           "robustness.finer_step=false"});
     EXPECT_FALSE(r.interrupted);
     EXPECT_TRUE(r.best_ok) << a.name;

@@ -82,6 +82,18 @@ class JobReader : YamlReader {
     return x;
   }
 
+  // Seeds none of which is a tuning seed.
+  std::vector<std::uint64_t> new_seeds(const YAML::Node& node, const std::string& key,
+                                       const std::vector<std::uint64_t>& tuning, const std::string& why) const {
+    const std::vector<std::uint64_t> seeds = read_seeds(node, key, TuneJob::max_seeds);
+    for (std::size_t i = 0; i < seeds.size(); ++i) {
+      if (std::find(tuning.begin(), tuning.end(), seeds[i]) != tuning.end()) {
+        fail(node[i], key + "[" + std::to_string(i) + "]", "a tuning seed: " + why);
+      }
+    }
+    return seeds;
+  }
+
   int count(const YAML::Node& map, const std::string& name, const std::string& key, int fallback) const {
     if (!map[name]) return fallback;
     const std::uint64_t n = read_seed(map[name], key);
@@ -414,12 +426,7 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
     check_keys(v, {"seeds", "scenarios", "top"}, "validation.");
     if (!v["seeds"]) fail(v, "validation.seeds", "missing; validation needs seeds other than the tuning seeds");
     ValidationSpec validation;
-    validation.seeds = read_seeds(v["seeds"], "validation.seeds", TuneJob::max_seeds);
-    for (std::size_t i = 0; i < validation.seeds.size(); ++i) {
-      if (std::find(spec.seeds.begin(), spec.seeds.end(), validation.seeds[i]) != spec.seeds.end()) {
-        fail(v["seeds"][i], "validation.seeds[" + std::to_string(i) + "]", "a tuning seed: validation seeds must be disjoint from them");
-      }
-    }
+    validation.seeds = new_seeds(v["seeds"], "validation.seeds", spec.seeds, "validation seeds must be disjoint from them");
     if (v["scenarios"]) {
       validation.scenarios = scenarios(v["scenarios"], "validation.scenarios", base_yaml, base_origin, base_overrides, true);
     }
@@ -430,12 +437,7 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
     if (!r.IsMap()) fail(r, "robustness", "expected a map with seeds, scenarios, finer_step");
     check_keys(r, {"seeds", "scenarios", "finer_step"}, "robustness.");
     if (r["seeds"]) {
-      job.robustness_seeds = read_seeds(r["seeds"], "robustness.seeds", TuneJob::max_seeds);
-      for (std::size_t i = 0; i < job.robustness_seeds.size(); ++i) {
-        if (std::find(spec.seeds.begin(), spec.seeds.end(), job.robustness_seeds[i]) != spec.seeds.end()) {
-          fail(r["seeds"][i], "robustness.seeds[" + std::to_string(i) + "]", "a tuning seed: fresh seeds must be new");
-        }
-      }
+      job.robustness_seeds = new_seeds(r["seeds"], "robustness.seeds", spec.seeds, "fresh seeds must be new");
     }
     if (r["scenarios"]) {
       job.held_out = scenarios(r["scenarios"], "robustness.scenarios", base_yaml, base_origin, base_overrides, false);
