@@ -293,7 +293,7 @@ Command add_bench_command(CLI::App& app) {
       "A faster setting for an optimiser is a longer control period with a step to match:\n"
       "  wormtune bench --set sim.control_dt_s=0.004 --set sim.dt_max_s=0.004 \\\n"
       "                 --set sim.event_dt_s=0.004\n"
-      "(README, \"Measured figures\", has its accuracy).\n\n"
+      "(docs/measured.md has its accuracy).\n\n"
       "Exit codes:\n"
       "  0  every case ran (a case whose run failed says so in its status)\n"
       "  1  another error\n"

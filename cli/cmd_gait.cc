@@ -22,7 +22,7 @@ constexpr const char* kFooter = R"--(
 Finds one period of a travelling-wave gait whose anchors never slip, the fastest (at a
 fixed frequency, or with the frequency free) or the cheapest at a required speed, with
 Ipopt; checks it against the body's equations of motion; and replays its actuator forces
-open loop in the simulator's full contact model (README, "No-slip gaits (gait)").
+open loop in the simulator's full contact model (docs/gait.md).
 
 %JOB%
 

@@ -27,7 +27,7 @@ struct ShcAnalyzeArgs {
 };
 
 constexpr const char* kFooter =
-    R"(Analyses the controller's SHC network (eqs. 7-9, MODEL.md section 4) by itself, without
+    R"(Analyses the controller's SHC network (eqs. 7-9, docs/model.md section 4) by itself, without
 the body, and checks the analysis against a simulation of the network.
 
 The network, from the config (controller.type is ignored):
@@ -61,7 +61,7 @@ What the numbers mean (times in s, rates in 1/s):
 
 The paper (Fig. 7) gives 0.176 s as the time a node is active (a > 0.9). In this
 reconstruction the dwell above the threshold comes out about 15% shorter, while the onset
-interval (cycle / 6) matches 0.176 s (MODEL.md section 4, AMBIGUOUS): both are reported.
+interval (cycle / 6) matches 0.176 s (docs/model.md section 4, AMBIGUOUS): both are reported.
 Euler-Maruyama grows by 1 + alpha dt per step, more slowly than the ODE's exp(alpha dt):
 at alpha dt = 0.2 (dt = 1 ms) its effective rate near a saddle is ln(1.2) / dt = 182 1/s
 instead of 200 1/s, and the simulated times run several per cent (about 9%) longer than

@@ -69,7 +69,7 @@ Exit codes:
 Plots of a run (kymograph, energies and cost of transport, forces; SHC activations):
   /usr/bin/python3 scripts/plot_run.py DIR   -> DIR/plots/
 
-Every config key, its unit and default: see the configuration reference in README.md.)";
+Every config key, its unit and default: see docs/configuration.md, or wormtune config --defaults.)";
 
 // "123.4" with `digits` decimals after scaling, or "n/a" for a metric without a value.
 std::string fixed(std::optional<double> v, int digits, double scale = 1) {

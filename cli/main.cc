@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(
       "Run 'wormtune COMMAND --help' for a command's options, exit codes and files; the\n"
-      "config keys are in README.md. Example:\n"
+      "config keys are in docs/configuration.md. Example:\n"
       "  wormtune simulate my.yaml --set controller.type=shc --out results/shc\n"
       "\n"
       "Exit codes: 0 ok; 1 another error (e.g. a file could not be written); 2 bad\n"

@@ -4,7 +4,7 @@
 #
 #   base:  the config every run starts from (the keys of configs/*.yaml), except pipe:
 #          each entry names its pipes. Keys left out keep their defaults (the paper's values,
-#          and the small default damper of README, "Damping").
+#          and the small default damper of docs/physics.md, "Damping").
 #   seeds: the noise-driven controllers (the SHC ones, B and C) run once per seed.
 #   start_offset_m: the k-th seed's runs (k = 0, 1, ...) start k * start_offset_m further
 #          along the pipe, and every controller runs once per seed, the sine too. The
@@ -51,7 +51,7 @@ runs:
     pipes: [paper_narrowing, straight]
 
   # The paper says A was fit to C's forces (range -80..50 N), yet eq. 6 spans -62.5..50 N
-  # (MODEL.md section 6, AMBIGUOUS). This is eq. 6's waveform mapped onto -80..50 N: clip
+  # (docs/model.md section 6, AMBIGUOUS). This is eq. 6's waveform mapped onto -80..50 N: clip
   # at 50 N, b - A = -80 N, and (clip - b) / A = 42.5 / 70 as in eq. 6, so the same share
   # of each cycle is clipped. The paper's "clip at 70% of A, mean at 10% of A" cannot both
   # hold with this range (here clip/A = 0.62, b/A = 0.01).

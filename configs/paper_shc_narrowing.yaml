@@ -12,7 +12,7 @@ body:
   link_length_m: 0.04          # l0, also every segment's rest length
   spring_K_N: 13.0             # K of the tangent spring S(l)
   torsion_k_Nm_per_rad: 1.0
-  damping_Ns_per_m: 0.1        # a small damper (README, "Damping"); 0 is the paper's undamped body
+  damping_Ns_per_m: 0.1        # a small damper (docs/physics.md, "Damping"); 0 is the paper's undamped body
   initial_length_m: 0.04       # start at rest
   start_m: 0.0                 # tail node position at t = 0
 
@@ -33,7 +33,7 @@ contact:
   new_contact_slide_speed_mps: 0.004
 
 # Controller B: each segment anchors while its SHC node is active, else progresses; the
-# SHC noise is the constant eps. The paper's values and MODEL.md's readings.
+# SHC noise is the constant eps. The paper's values and docs/model.md's readings.
 controller:
   type: shc
   shc:                         # the SHC network, eqs. 7-9
@@ -45,7 +45,7 @@ controller:
     waves: 2                   # waves along the body: 6 segments each (eq. 8)
   anchor:                      # anchor mode, eqs. 10-13
     G_max_N: 20.0              # onset decrement: 0 N at the tail segment, this at the head
-    P_s_N_per_m_s: 5.0e5       # slip gain (the paper: 5e6; README explains the change)
+    P_s_N_per_m_s: 5.0e5       # slip gain (the paper: 5e6; docs/controllers.md explains)
     P_N_per_s: 10.0            # normal-force gain
     eps_slip_m: 1.0e-6         # slip below 0.001 mm counts as none
     N_set_N: 15.0              # normal-force set point

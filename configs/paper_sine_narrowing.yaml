@@ -11,7 +11,7 @@ body:
   link_length_m: 0.04          # l0, also every segment's rest length
   spring_K_N: 13.0             # K of the tangent spring S(l)
   torsion_k_Nm_per_rad: 1.0
-  damping_Ns_per_m: 0.1        # a small damper (README, "Damping"); 0 is the paper's undamped body
+  damping_Ns_per_m: 0.1        # a small damper (docs/physics.md, "Damping"); 0 is the paper's undamped body
   initial_length_m: 0.04       # start at rest
   start_m: 0.0                 # tail node position at t = 0
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Step-size convergence, control-period and damping study for the README.
+"""Step-size convergence, control-period and damping study (docs/measured.md).
 
 Runs `wormtune simulate` on a config at several body steps (control periods, damper
 values) and prints

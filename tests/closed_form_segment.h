@@ -1,4 +1,4 @@
-// Closed-form segment geometry (MODEL.md 1) for the physics tests, written out apart from
+// Closed-form segment geometry (docs/model.md 1) for the physics tests, written out apart from
 // the library's SegmentLaw so that the tests check it against an independent formula.
 #pragma once
 

@@ -225,8 +225,8 @@ TEST(GaitProblem, NodeEquationsMatchTheSimulator) {
   EXPECT_NEAR(coarse / fine, 4.0, 0.5);
 }
 
-// The small problem of the issue: 6 segments, 2 waves of 3, one anchor per wave, 20 knots.
-// Solved once for the tests below.
+// The small problem (as configs/ci/gait_small.yaml): 6 segments, 2 waves of 3, one anchor
+// per wave, 20 knots. Solved once for the tests below.
 struct SmallSolve {
   Model model{small_body()};
   GaitProblem problem{model, small_spec()};

@@ -1,4 +1,4 @@
-// Energy tests (MODEL.md sections 1 and 5): the ledger W = L + dE + D closes on full trials;
+// Energy tests (docs/model.md sections 1 and 5): the ledger W = L + dE + D closes on full trials;
 // the discrete-gradient step conserves the energy of a free body exactly; slip loss and
 // distance converge with the step; the scheme's own dissipation D vanishes with the step;
 // and the contact laws hold at every step of a narrowing-pipe run, checked independently.
@@ -23,7 +23,7 @@
 namespace wormtune {
 namespace {
 
-// Closed-form body energies (MODEL.md 1), written out independently of the library.
+// Closed-form body energies (docs/model.md 1), written out independently of the library.
 constexpr double l0 = 0.040, K = 13.0;
 double height(double l) { return 2.0 * std::sqrt(l0 * l0 - 0.25 * l * l); }
 double spring_energy(double l) {
@@ -471,7 +471,7 @@ TEST(PhysicsEnergy, EndOfStepValuesAreTheLawsAtTheCommittedPositions) {
 }
 
 TEST(PhysicsContactLaws, FreeSegmentsCarryExactlyNoContactForce) {
-  // MODEL.md 2: a free segment has N = T = 0, and consumers test contact as N != 0 (the
+  // docs/model.md 2: a free segment has N = T = 0, and consumers test contact as N != 0 (the
   // metrics' mean nonzero normal force). Before commit 0606e03 the Newton solve left
   // round-off values (|N|, |T| up to ~3e-24 N, either sign) on about half of the free
   // segment-steps, and the paper trial's "mean nonzero normal force" came out 5.5 N instead

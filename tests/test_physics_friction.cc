@@ -1,5 +1,5 @@
 // Physics tests of the contact solver against closed-form statics and rigid-body friction
-// (MODEL.md sections 1-2): segment statics on the wall, the stick/slip threshold under a
+// (docs/model.md sections 1-2): segment statics on the wall, the stick/slip threshold under a
 // payload, and a sliding body decelerating to a stop. Each prediction is derived here from
 // the equations of motion, independently of the library's formulas.
 #include <gtest/gtest.h>

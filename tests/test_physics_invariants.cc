@@ -1,4 +1,4 @@
-// Symmetries and invariants of the worm-in-a-pipe model (MODEL.md sections 1-2) that the
+// Symmetries and invariants of the worm-in-a-pipe model (docs/model.md sections 1-2) that the
 // discrete solver must keep: only friction moves the centre of mass; nothing moves without
 // forces; a constant pipe is translation invariant; the model is mirror symmetric (x -> -x
 // with the segment order reversed); and a run is deterministic bit for bit.
@@ -99,7 +99,7 @@ TEST(PhysicsInvariants, FrictionlessWormUnderTheSineDoesNotMoveItsCentreOfMass) 
 
 TEST(PhysicsInvariants, APipeTooWideToTouchIsNotAnErrorTheWormJustCannotMove) {
   // r = 50 mm > l0: even a fully compressed segment (height 2 l0 = 80 mm) cannot reach the
-  // wall, so nothing pushes on the body and its centre of mass stays put (MODEL.md 3), over
+  // wall, so nothing pushes on the body and its centre of mass stays put (docs/model.md 3), over
   // the whole default trial: the default damper dissipates what the actuators put into the
   // free body (without one it tears, test_run_failures.cc).
   Config c;

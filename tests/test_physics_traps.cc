@@ -1,4 +1,4 @@
-// The traps of MODEL.md section 2, each set up directly on the stepper: adjacent sticking
+// The traps of docs/model.md section 2, each set up directly on the stepper: adjacent sticking
 // segments (statically indeterminate), new contacts that must not stick by default, and
 // sloped walls whose normal force pushes the body axially toward the wider side.
 #include <gtest/gtest.h>

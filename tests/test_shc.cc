@@ -83,7 +83,7 @@ TEST(ShcNetwork, SameSeedGivesIdenticalActivations) {
   EXPECT_TRUE(differs);
 }
 
-// ---- Timing (MODEL.md section 4, Fig. 7) ------------------------------------------------
+// ---- Timing (docs/model.md section 4, Fig. 7) ------------------------------------------------
 
 struct Timing {
   double above, interval, cycle;

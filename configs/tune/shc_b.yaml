@@ -4,7 +4,7 @@
 # ranks below every success) and a mean speed of at least 0.1 m/s.
 #   wormtune tune configs/tune/shc_b.yaml --jobs 2        (results/tune/shc_b/)
 # shc_c.yaml and sine_a.yaml share its scenarios, seeds, objective, constraints, algorithm
-# and budget, so the three tuned controllers compare fairly (README, "Tuning").
+# and budget, so the three tuned controllers compare fairly (docs/tuning.md).
 base:
   controller: {type: shc}            # every other key: the paper's values (config.h)
 parameters:

@@ -4,7 +4,7 @@
 # ranks below every success) and a mean speed of at least 0.1 m/s.
 #   wormtune tune configs/tune/shc_c.yaml --jobs 2        (results/tune/shc_c/)
 # sine_a.yaml and shc_b.yaml share its scenarios, seeds, objective, constraints, algorithm
-# and budget, so the three tuned controllers compare fairly (README, "Tuning").
+# and budget, so the three tuned controllers compare fairly (docs/tuning.md).
 base:
   controller: {type: shc_feedback}   # every other key: the paper's values (config.h)
 parameters:

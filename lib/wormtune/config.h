@@ -17,7 +17,7 @@ struct BodyConfig {
   double link_length_m = 0.040;        // l0: rhombus link length = rest length
   double spring_K_N = 13.0;            // K of S(l) = K tan(pi/2 (l - l0)/l0)
   double torsion_k_Nm_per_rad = 1.0;   // k between adjacent rhombi
-  double damping_Ns_per_m = 0.1;       // c: viscous damper on dl/dt of each segment (README, Damping)
+  double damping_Ns_per_m = 0.1;       // c: viscous damper on dl/dt of each segment (docs/physics.md, "Damping")
   double initial_length_m = 0.040;     // every segment's length at t = 0 (at rest)
   double start_m = 0.0;                // tail node position at t = 0
 };
@@ -44,7 +44,7 @@ struct PipeConfig {
   std::vector<std::array<double, 2>> table;  // [x_m, r_m] piecewise linear; replaces the above
 };
 
-// How contacts are resolved (MODEL.md section 2).
+// How contacts are resolved (docs/model.md section 2).
 struct ContactConfig {
   // "paper": a new contact slides in its direction of motion if its contact point moves
   // faster than new_contact_slide_speed_mps, else sticks. "complementarity": a new contact
@@ -74,7 +74,7 @@ struct ShcConfig {                     // the SHC network, eqs. 7-9
 
 struct AnchorConfig {                  // anchor mode, eqs. 10-13
   double G_max_N = 20.0;               // onset decrement, 0 at the tail rising to this at the head
-  double P_s_N_per_m_s = 5e5;          // slip gain (the paper: 5e6; see README, controllers B and C)
+  double P_s_N_per_m_s = 5e5;          // slip gain (the paper: 5e6; see docs/controllers.md)
   double P_N_per_s = 10.0;             // normal-force gain
   double eps_slip_m = 1e-6;            // slip below this counts as none
   double N_set_N = 15.0;               // normal-force set point

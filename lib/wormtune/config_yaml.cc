@@ -51,7 +51,7 @@ constexpr Range non_negative{.lo = 0};
 constexpr Range unit_open{.lo = 0, .hi = 1, .lo_open = true, .hi_open = true};
 constexpr Range nonzero{.nonzero = true};
 constexpr Range segment_count{.lo = 3, .hi = 10000};
-// Bounds where a physical range exists (README, "Configuration reference"), some 10^3 to
+// Bounds where a physical range exists (docs/configuration.md), some 10^3 to
 // 10^4 times the paper's values: beyond them a run only meets the solver's limits (a
 // force of -1e308 N failed there as a solver_failure), and the user should hear the key.
 constexpr double kMaxForce_N = 1e5;  // the paper's forces stay within 100 N, its K is 13 N

@@ -1,4 +1,4 @@
-// Contact states of a segment against the wall (MODEL.md section 2, the paper's Table 2).
+// Contact states of a segment against the wall (docs/model.md section 2, the paper's Table 2).
 #pragma once
 
 #include <cstdint>

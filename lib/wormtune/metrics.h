@@ -1,4 +1,4 @@
-// The run's metrics (MODEL.md section 5): speeds, energy ledger, frictional cost of
+// The run's metrics (docs/model.md section 5): speeds, energy ledger, frictional cost of
 // transport (eqs. 17-19), contact forces and solver diagnostics, computed once from a
 // Run's per-tick trace. Every field becomes a key of summary.json under the same name.
 #pragma once

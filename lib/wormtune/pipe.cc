@@ -87,7 +87,7 @@ std::vector<std::array<double, 2>> Pipe::narrower_stretches() const {
   return stretches;
 }
 
-// Raised cosine: r = r0 - (r0 - rmin)(1 - cos(2 pi (x - a)/L))/2 on [a, a + L] (MODEL.md 3);
+// Raised cosine: r = r0 - (r0 - rmin)(1 - cos(2 pi (x - a)/L))/2 on [a, a + L] (docs/model.md 3);
 // a table is linear between its rows and constant beyond its ends.
 Jet Pipe::jet(double x) const {
   if (!table_.empty()) {

@@ -1,4 +1,4 @@
-// Geometry and elastic laws of one rhombus segment (MODEL.md section 1), and the secant
+// Geometry and elastic laws of one rhombus segment (docs/model.md section 1), and the secant
 // ("discrete gradient") form of each, which makes the energy ledger close exactly:
 // force x displacement over a step equals the potential's change over that step.
 #pragma once

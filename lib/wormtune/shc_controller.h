@@ -1,4 +1,4 @@
-// Controllers B and C (MODEL.md section 4): an SHC network (eqs. 7-9) times the gait, and
+// Controllers B and C (docs/model.md section 4): an SHC network (eqs. 7-9) times the gait, and
 // each segment's actuator force follows one of two modes. A segment whose SHC node is
 // active anchors (eqs. 10-13): it presses against the wall, harder while it slips, and
 // regulates its normal force when it does not. Every other segment progresses (eqs.

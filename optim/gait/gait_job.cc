@@ -88,7 +88,7 @@ const char* gait_job_reference() {
   name: paper_095Hz            results/gait/<name>/ (unless --out; letters, digits, '_' and
                                '-'); default: the job file's name less .yaml
   model:                       the body, friction, contact rules and the replay's time step,
-    body: {...}                  as config keys of 'wormtune simulate' (README, Configuration
+    body: {...}                  as config keys of 'wormtune simulate' (docs/configuration.md,
     friction: {...}              reference); the pipe is straight, of radius pipe_radius_m
     contact: {...}
     sim: {dt_max_s: 0.001, ...}

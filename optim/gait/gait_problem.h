@@ -7,7 +7,7 @@
 // (K controls per period, c^{k+K} = c^k + stride), the stride, the period, and at each
 // collocation point t_p = p T/(C K) (C = points_per_interval per knot interval; every C-th
 // point is a knot t_k = k T/K) the actuator forces F and the per-wall contact forces N, T of
-// the segments in contact there. The node equations of motion (MODEL.md eq. 3 with the
+// the segments in contact there. The node equations of motion (docs/model.md eq. 3 with the
 // damper, the same force terms as stepper.cc's residual, in continuous time) are equality
 // constraints at every point, with the spline's exact position, velocity and acceleration:
 // exact inverse dynamics of the profile, and the force split that statics leaves open (N against F at an
@@ -29,7 +29,7 @@
 // Friction (two linear inequalities, |T| <= f mu_s N) and N >= normal_min hold at every
 // point. With the knots alone (C = 1) the friction the dynamics need between them, on the
 // replay's 1 ms grid, reached 1.13 mu_s N on the 6-segment gait and 1.22 at 5 Hz: the
-// interior points bound it there too (README, "No-slip gaits").
+// interior points bound it there too (docs/gait.md).
 // Redundancy: adjacent anchored segments share a node, so only one midpoint-continuity
 // equation is written per block of segments anchored at two successive controls (the
 // block's lengths fix the rest); the tail node's first control is fixed at 0 (translation).
@@ -37,7 +37,7 @@
 // Derivatives: the constraint Jacobian is exact and analytic (the segment laws' jets from
 // wormtune/segment.h), its sparsity fixed by the schedule. The Lagrangian's Hessian is exact
 // too (optim/gait/gait_hessian.h, with the laws' third derivatives): L-BFGS took about 3 to 9 times the
-// iterations (README, "No-slip gaits").
+// iterations (docs/gait.md).
 #pragma once
 
 #include <span>

@@ -60,7 +60,7 @@ const std::array<Quantity, 6> kQuantities{{
      "COM at the end minus COM at the start, narrowing-pipe runs", std::nullopt, std::nullopt},
 }};
 
-// The paper's ratios of C to A (MODEL.md section 6).
+// The paper's ratios of C to A (docs/model.md section 6).
 struct Ratio {
   const char* quantity;
   double paper;
@@ -390,7 +390,7 @@ constexpr const char* kDifferencesExplained = R"(## Differences explained
 <!-- Hand-written: this text is kDifferencesExplained in optim/reproduce/reproduce.cc; the tables
      above are generated from the runs. -->
 
-MODEL.md section 6: a reproduction from this reconstruction will not hit the paper's
+docs/model.md section 6: a reproduction from this reconstruction will not hit the paper's
 numbers exactly; it must show the same ordering and similar ratios, and say where and why
 it differs.
 
@@ -408,8 +408,8 @@ half of the narrowing. The feedback does what it is meant to as the head enters 
 narrowing (COM 0.46-0.7 m: 0.8 J of slip against B's 1.2 J), gives it back over the rest
 of the trial (4.2 against 3.8 J), and slows the worm in the narrowing (122 +- 9 against
 B's 144 +- 9 and A's 126 mm/s). These are hand-set gains:
-the slip gain P_s is 5e5 N/(m s) instead of the paper's 5e6 (README, "Controllers B and
-C"), since pressing a slipping anchor harder only adds friction work here (with 5e6, C/A
+the slip gain P_s is 5e5 N/(m s) instead of the paper's 5e6 (docs/controllers.md),
+since pressing a slipping anchor harder only adds friction work here (with 5e6, C/A
 was 0.75 and C 7% slower than A in the straight pipe); tuning them is the optimisers'
 job. C is about as fast as A in the straight pipe (159 against 160 mm/s, C - A = -1.1 +-
 1.0), not faster as in the paper (160 against 100): our A is much better than the
@@ -418,7 +418,7 @@ open-loop sine already anchors almost without slip in a straight pipe.
 
 **A's force range.** The paper says A was fit to C's output forces, so that A and C share
 the force range -80..50 N, yet eq. 6's constants (A = 70 N, b = 7.5 N, clip 50 N) span
--62.5..50 N (MODEL.md section 6, AMBIGUOUS). Both are run: `A` with eq. 6's constants,
+-62.5..50 N (docs/model.md section 6, AMBIGUOUS). Both are run: `A` with eq. 6's constants,
 `A_C_range` with eq. 6's waveform stretched onto -80..50 N (A = 80.9 N, b = 0.9 N,
 clip 50 N). With that range the paper's other two fit results, a clip at 70% of the
 amplitude and a mean at 10% of it, cannot both hold. Pressing harder (C's range) costs A
@@ -431,8 +431,8 @@ least-squares fit of a clipped sine to C's force on segment 6. A_fit does that w
 before it runs: segment 6 of C's 20 narrowing-pipe runs, read from their series.csv
 (10 ms samples), from two periods after the ramp to where the first head leaves the pipe
 (4.0-7.6 s), pooled (shared A, b, clip; a frequency and a phase per seed), the wave count
-from the phases of seed 1's twelve segments (fit_A_fit.json; `wormtune fit-sine`, README
-"Fitting the sine"). It gives A = 53.7 N, b = 7.7 N, clip 41.6 N, 0.97 Hz, 1.93 waves:
+from the phases of seed 1's twelve segments (fit_A_fit.json; `wormtune fit-sine`,
+docs/fit-sine.md). It gives A = 53.7 N, b = 7.7 N, clip 41.6 N, 0.97 Hz, 1.93 waves:
 b/A = 0.14 (seeds 0.14 +- 0.07) against the paper's 0.10 and c/A = 0.77 (seeds 0.78 +-
 0.07) against 0.70. Our C's force is not a clipped sine: it ramps up and down almost
 linearly, holds at the 50 N limit, anchors at -50..-80 N with the servo's dips, and its
@@ -466,7 +466,7 @@ guessing and step halving on a backward-difference step whose numerical damping 
 its energies (Appendix 9.2-9.3). Ours solves the Coulomb complementarity exactly at every
 step with an energy-consistent scheme: the numerical dissipation of every run is
 round-off (`numerical_dissipation_J`), and mean speed and slip loss change by under 2%
-between 1 ms and 62.5 us steps (README, "Convergence with the step"). A backward-Euler
+between 1 ms and 62.5 us steps (docs/measured.md, "Convergence with the step"). A backward-Euler
 step drains actuator work as numerical damping and smears sticking contacts into creep;
 both slow a gait and add apparent slip, which is where we expect most of the difference
 in A's speed and slip loss to come from. Peak normal forces are reported as 1 ms means (a
@@ -480,7 +480,7 @@ figures. The max COT depends on where the worst second falls, so it scatters mos
 seeds.
 
 **Pipe shape and trial length.** The narrowing's profile is not given; ours is a raised
-cosine from 38 to 27 mm over 0.7..1.016 m (MODEL.md section 3, AMBIGUOUS). Every run
+cosine from 38 to 27 mm over 0.7..1.016 m (docs/model.md section 3, AMBIGUOUS). Every run
 ends when the head leaves the 1.6 m pipe (8-9 s here, the paper's trial about 14 s at
 its lower speeds), so "slip loss over the trial" covers the same stretch of pipe for
 every controller.
@@ -608,7 +608,7 @@ nlohmann::json compare(const Plan& plan, const std::vector<PlannedRun>& runs,
   for (const Ratio& ratio : kRatios) ratios.push_back(ratio_json(ratio, plan, quantities));
   json differences = json::array();
   for (const json& q : quantities) differences.push_back(difference_json(plan, q));
-  return {{"paper", "Daltorio et al. 2013, Table 3 and Section 6 (MODEL.md section 6)"},
+  return {{"paper", "Daltorio et al. 2013, Table 3 and Section 6 (docs/model.md section 6)"},
           {"seeds", plan.seeds},
           {"start_offset_m", plan.start_offset_m},
           {"entries", entries_json(plan)},

@@ -1,5 +1,5 @@
 // The reproduction of the paper's controller comparison (Daltorio et al. 2013, Table 3;
-// MODEL.md section 6). A plan names the controllers to compare and the pipes to run them
+// docs/model.md section 6). A plan names the controllers to compare and the pipes to run them
 // in; a stochastic controller (the SHC networks carry noise) runs once per seed.
 // reproduce() runs the plan on the shared runner (optim/run/runner.h), which writes each
 // run's result files, and then writes comparison.json and comparison.md, which put the

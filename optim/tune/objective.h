@@ -38,7 +38,7 @@ constexpr std::size_t kMetricCount = 6;
 // Its name in jobs, CSV columns and tune.json: "slip_loss_per_m", ...
 const char* to_string(Metric m);
 std::optional<Metric> metric_from_string(const std::string& name);
-// What it measures, for --help and the README.
+// What it measures, for --help and docs/tuning.md.
 const char* describe(Metric m);
 
 struct Term {

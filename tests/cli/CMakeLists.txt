@@ -17,7 +17,7 @@ endfunction()
 
 add_cli_test(help ARGS --help EXIT 0 STDOUT "earthworm" "simulate")
 add_cli_test(simulate_help ARGS simulate --help EXIT 0
-             STDOUT "--set" "--out" "--quiet" "Exit codes" "summary\\.json" "README")
+             STDOUT "--set" "--out" "--quiet" "Exit codes" "summary\\.json" "docs/configuration\\.md")
 add_cli_test(bench_help ARGS bench --help EXIT 0 STDOUT "--repeats [^ ]*=3" "--sizes .*=\\[12,24,48,96,150\\]" "Exit codes")
 add_cli_test(no_command EXIT 2 STDERR "subcommand")
 add_cli_test(unknown_option ARGS simulate @CONFIG@ --bogus EXIT 2 STDERR "--bogus")
