@@ -194,6 +194,21 @@ if(EXISTS /usr/bin/python3)
                                               ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_short_sine/out)
     set_tests_properties(plot_run_short_sine PROPERTIES FIXTURES_REQUIRED simulate_short_sine
                          PASS_REGULAR_EXPRESSION "plots in .*: energy_cot.png, force_progress.png, kymograph.png\n")
+    # The README's examples, each at a small scale (tests/readme_commands.py), and that the
+    # check fails on an example that does not run and on one that writes outside results/try/.
+    set(readme_check /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/readme_commands.py
+        --wormtune $<TARGET_FILE:wormtune> --repo ${CMAKE_SOURCE_DIR})
+    add_test(NAME readme_commands COMMAND ${readme_check} --work ${CMAKE_CURRENT_BINARY_DIR}/readme_commands)
+    set_tests_properties(readme_commands PROPERTIES PROCESSORS 2 TIMEOUT 300)
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_bad.md
+         "```sh\nwormtune simulate configs/paper_sine_straight.yaml --out results/try/a\n"
+         "wormtune simulate configs/missing.yaml --out results/try/b\n"
+         "wormtune compare results/reproduce --out results/compare\n```\n")
+    add_test(NAME readme_commands_finds_failure
+             COMMAND ${readme_check} --work ${CMAKE_CURRENT_BINARY_DIR}/readme_bad
+                     --readme ${CMAKE_CURRENT_BINARY_DIR}/readme_bad.md)
+    set_tests_properties(readme_commands_finds_failure PROPERTIES
+                         PASS_REGULAR_EXPRESSION "FAIL \\(exit 2\\): wormtune simulate configs/missing.yaml.*its --out is not under results/try/.*1 of 3 README commands passed")
     # The tuning plots of a CI job's directory.
     add_test(NAME plot_tune COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_tune.py
                                     ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out)
