@@ -20,7 +20,7 @@ struct CompareArgs {
   bool no_plots = false;
 };
 
-constexpr const char* kPlotScript = "scripts/plot_compare.py";
+constexpr const char* kPlotScript = "plot_compare.py";
 
 constexpr const char* kFooter =
     R"(Reads what the other commands wrote and puts it in one table, a row per result:

@@ -153,7 +153,7 @@ int run_fit_sine(const FitSineArgs& args) {
     return kExitRunFailed;
   }
   print_report(outcome.report, args.all_segments);
-  if (!args.no_plots) run_plot_script("scripts/plot_fit.py", job.out.string());
+  if (!args.no_plots) run_plot_script("plot_fit.py", job.out.string());
   if (outcome.skipped_runs > 0)
     std::cout << outcome.skipped_runs << " run(s) done before with the same config, not rerun\n";
   std::cout << "results in " << job.out.string() << " (fit.json, fitted_sine.yaml"

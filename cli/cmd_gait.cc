@@ -66,7 +66,7 @@ int run_gait(const GaitArgs& args) {
   const GaitOutcome outcome = run_gait_job(job, out, [&](const std::string& line) {
     if (!args.quiet) std::cout << line << "\n" << std::flush;
   });
-  if (!args.no_plots) run_plot_script("scripts/plot_gait.py", out);
+  if (!args.no_plots) run_plot_script("plot_gait.py", out);
   if (!args.quiet) std::cout << "results  " << out << "\n";
   for (const std::string& failed : outcome.failed) std::cerr << "error: Ipopt did not succeed: " << failed << "\n";
   if (!outcome.replayed) std::cerr << "error: a replay failed (see replay/summary.json)\n";

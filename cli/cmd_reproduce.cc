@@ -29,7 +29,7 @@ struct ReproduceArgs {
   bool quiet = false;
 };
 
-constexpr const char* kPlotScript = "scripts/plot_reproduce.py";
+constexpr const char* kPlotScript = "plot_reproduce.py";
 
 constexpr const char* kFooter =
     R"(Without PLAN, runs the built-in default plan (the same as configs/paper_reproduce.yaml):
@@ -72,8 +72,9 @@ Files in the output directory (each one complete or absent):
                    the differences
   plots/           Figs. 7/8, 10, 11 and 12 of the paper from our runs, and Table 3
                    over the seeds (table3_spread.png), drawn by
-                   /usr/bin/python3 scripts/plot_reproduce.py DIR (run from the repository
-                   root; without Python or matplotlib a warning, and no plots)
+                   /usr/bin/python3 scripts/plot_reproduce.py DIR (from the install's
+                   share/wormtune/scripts/ or the source tree, wherever wormtune runs;
+                   without Python or matplotlib a warning, and no plots)
 
 Exit codes:
   0  every run finished

@@ -33,7 +33,7 @@ struct TuneArgs {
   bool quiet = false;
 };
 
-constexpr const char* kPlotScript = "scripts/plot_tune.py";
+constexpr const char* kPlotScript = "plot_tune.py";
 
 std::atomic<bool> g_stop{false};
 

@@ -12,19 +12,41 @@ extern char** environ;
 namespace wormtune::cli {
 
 namespace {
+
+namespace fs = std::filesystem;
 constexpr const char* kPython = "/usr/bin/python3";  // Debian's, which has matplotlib
+
+// Where the scripts may be: beside the installed executable, then the source tree.
+std::vector<fs::path> script_dirs() {
+  std::vector<fs::path> dirs;
+  std::error_code error;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", error);
+  if (!error) dirs.push_back(exe.parent_path() / WORMTUNE_SCRIPTS_FROM_BINDIR);
+  dirs.push_back(WORMTUNE_SOURCE_SCRIPTS_DIR);
+  return dirs;
+}
+
 }  // namespace
 
-void run_plot_script(const std::string& script, const std::string& dir) {
-  namespace fs = std::filesystem;
+void run_plot_script(const std::string& name, const std::string& dir) {
   if (!fs::exists(kPython)) {
     std::cerr << "warning: no plots: " << kPython
               << " not found (Debian: apt-get install python3-matplotlib)\n";
     return;
   }
-  if (!fs::exists(script)) {
-    std::cerr << "warning: no plots: " << script
-              << " not found; run wormtune from the repository root, or the script by hand\n";
+  std::string script;
+  std::string looked;
+  for (const fs::path& d : script_dirs()) {
+    const fs::path candidate = (d / name).lexically_normal();
+    if (fs::exists(candidate)) {
+      script = candidate.string();
+      break;
+    }
+    looked += (looked.empty() ? "" : ", ") + candidate.string();
+  }
+  if (script.empty()) {
+    std::cerr << "warning: no plots: " << name << " not found (looked for " << looked
+              << "); the results are complete\n";
     return;
   }
   std::cout.flush();  // the script writes to the same stdout

@@ -24,6 +24,8 @@ list(TRANSFORM optim_folders APPEND /*.cc OUTPUT_VARIABLE optim_globs)
 list(TRANSFORM optim_globs PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 file(GLOB optim_sources CONFIGURE_DEPENDS ${optim_globs})
 add_library(wormtune_optim ${optim_sources})
-target_include_directories(wormtune_optim PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(wormtune_optim PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(wormtune_optim PROPERTIES EXPORT_NAME optim)
 target_link_libraries(wormtune_optim PUBLIC wormtune_core wormtune_io
                       PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial PkgConfig::IPOPT Ceres::ceres NLopt::nlopt)
