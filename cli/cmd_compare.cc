@@ -75,7 +75,7 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("DIR", args->dirs, "result directories written by other wormtune commands")
       ->required()
       ->type_name("DIR...");
-  sub->add_option("--out", args->out, "output directory")->check(kNonEmptyDir)->type_name("DIR")->capture_default_str();
+  add_out_option(sub, args->out, args->out);
   sub->add_flag("--no-plots", args->no_plots, "do not run the plot script");
   sub->footer(kFooter);
   return {sub, [args] { return run_compare(*args); }};

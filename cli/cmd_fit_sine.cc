@@ -1,12 +1,10 @@
 // wormtune fit-sine SOURCE: the clipped sine fitted to a controller's force, and the loop
 // closed with it.
-#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.h"
@@ -30,7 +28,7 @@ struct FitSineArgs {
   bool no_plots = false;
   bool no_loop = false;
   bool quiet = false;
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = default_jobs();
 };
 
 constexpr const char* kFooter =
@@ -187,12 +185,10 @@ Command add_fit_sine_command(CLI::App& app) {
   sub->add_option("--loss", args->loss, "robust loss")->check(CLI::IsMember({"none", "huber", "cauchy"}))->capture_default_str();
   sub->add_option("--loss-scale", args->loss_scale, "the robust loss's scale, N")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--phase-starts", args->phase_starts, "phase starts of the fit")->check(CLI::Range(1, 64))->capture_default_str();
-  sub->add_option("--out", args->out, "output directory (default results/fit-sine/<source name>)")->check(kNonEmptyDir)->type_name("DIR");
+  add_out_option(sub, args->out, "results/fit-sine/<source name>");
   sub->add_flag("--no-plots", args->no_plots, "do not run scripts/plot_fit.py");
   sub->add_flag("--no-loop", args->no_loop, "fit only: do not simulate the fitted sine");
-  sub->add_option("--jobs", args->jobs, "runs at once (threads); the results are the same at any count")
-      ->check(CLI::Range(1, 1024))
-      ->capture_default_str();
+  add_jobs_option(sub, args->jobs, "runs at once (threads); the results are the same at any count");
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   sub->footer(kFooter);
   return {sub, [args] {

@@ -82,7 +82,7 @@ Command add_gait_command(CLI::App& app) {
   sub->add_option("--set", args->sets, "override a job key, its value read as YAML (knots=30); repeatable")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
-  sub->add_option("--out", args->out, "output directory (default results/gait/<name>)")->check(kNonEmptyDir);
+  add_out_option(sub, args->out, "results/gait/<name>");
   sub->add_flag("--no-plots", args->no_plots, "write no plots");
   sub->add_flag("--quiet", args->quiet, "no progress output");
   sub->footer(footer());

@@ -1,5 +1,4 @@
 // wormtune reproduce [PLAN]: the paper's controller comparison (its Table 3) with plots.
-#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iomanip>
@@ -7,7 +6,6 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.h"
@@ -23,7 +21,7 @@ using nlohmann::json;
 struct ReproduceArgs {
   std::string plan;
   std::string out = "results/reproduce";
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = default_jobs();
   int seeds = 0;  // 0: the plan's own
   bool no_plots = false;
   bool quiet = false;
@@ -153,9 +151,8 @@ Command add_reproduce_command(CLI::App& app) {
       "reproduce", "the paper's controller comparison (Table 3) with plots: the main job");
   sub->add_option("PLAN", args->plan, "a plan YAML file; without it, the built-in default plan")
       ->check(CLI::ExistingFile);
-  sub->add_option("--out", args->out, "output directory")->check(kNonEmptyDir)->type_name("DIR")->capture_default_str();
-  sub->add_option("--jobs", args->jobs, "runs at once (default: the number of cores)")
-      ->check(CLI::PositiveNumber);
+  add_out_option(sub, args->out, args->out);
+  add_jobs_option(sub, args->jobs, "runs at once");
   sub->add_option("--seeds", args->seeds,
                   "run each controller once per seed 1..N instead of the plan's seeds (the "
                   "deterministic ones only with a start offset)")

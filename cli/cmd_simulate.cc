@@ -144,9 +144,7 @@ Command add_simulate_command(CLI::App& app) {
                   "override a config key, its value read as YAML (sim.duration_s=5); repeatable")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
-  sub->add_option("--out", args->out, "output directory; overrides output.dir, even a --set one")
-      ->check(kNonEmptyDir)
-      ->type_name("DIR");
+  add_out_option(sub, args->out, "the config's output.dir, results/run unless set; --out overrides even a --set one");
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr (the summary still prints)");
   sub->footer(kFooter);
   return {sub, [args] { return run_simulate(*args); }};

@@ -10,7 +10,6 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.h"
@@ -28,7 +27,7 @@ struct TuneArgs {
   std::string job;
   std::vector<std::string> sets;
   std::string out;  // default: results/tune/<job file's stem>
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = default_jobs();
   bool no_plots = false;
   bool quiet = false;
 };
@@ -42,9 +41,11 @@ extern "C" void request_stop(int) { g_stop.store(true); }
 std::string help_footer() {
   std::ostringstream s;
   s << R"(A JOB is a YAML map (see configs/tune/*.yaml; strict: unknown keys, wrong values and bad
-bounds are errors naming the file, line and key, before anything runs):
-  base:         a config (inline map) or a config file's path (relative to the job)
-  parameters:   - {key: controller.shc.gamma, lower: 1.5, upper: 6, scale: log, start: 3}
+bounds are errors naming the file, line and key, before anything runs). The keys marked
+[required] must be there; every other one has a default:
+  base:         a config (inline map) or a config file's path (relative to the job);
+                default: every key's default (wormtune config --defaults)
+  parameters:   [required] - {key: controller.shc.gamma, lower: 1.5, upper: 6, scale: log, start: 3}
                 any real-valued config key; scale lin (default) or log (bounds > 0); start
                 defaults to the base's value. NLopt searches the unit cube; a log scale
                 maps it geometrically, so decades are searched evenly.
@@ -52,9 +53,9 @@ bounds are errors naming the file, line and key, before anything runs):
                 named config overrides (any keys: pipe, friction, body, ...)
   seeds:        [1, 2, 3, 4, 5]  every scenario runs over them, the same at every point
   start_offset_m: the k-th seed's runs start k * this further along (also gives the sine a spread)
-  objective:    a metric, or {terms: [{metric, weight}], over_scenarios: mean | worst}
+  objective:    [required] a metric, or {terms: [{metric, weight}], over_scenarios: mean | worst}
   constraints:  {min_speed_mps: 0.1, shc_screen: {interval_min_s: 0.05, interval_max_s: 1}}
-  algorithm:    {name: GN_DIRECT_L, local: LN_BOBYQA (GN_MLSL_LDS only), seed: 1,
+  algorithm:    [required] {name: GN_DIRECT_L, local: LN_BOBYQA (GN_MLSL_LDS only), seed: 1,
                  population: N (CRS2, ISRES, ESCH, MLSL; default NLopt's)}
   stop:         {evaluations: 500, time_s: 0, ftol_rel: 0, xtol_rel: 0}   (0: off)
   polish:       {algorithm: LN_BOBYQA, evaluations: 50}   a local search from the best
@@ -204,11 +205,8 @@ Command add_tune_command(CLI::App& app) {
   sub->add_option("JOB", args->job, "a tuning job YAML file (configs/tune/*.yaml)")->required()->check(CLI::ExistingFile);
   sub->add_option("--set", args->sets, "override a job key, e.g. stop.evaluations=50 or base.sim.duration_s=4")
       ->type_name("KEY=VALUE");
-  sub->add_option("--out", args->out, "output directory (default: results/tune/<job name>)")
-      ->check(kNonEmptyDir)
-      ->type_name("DIR");
-  sub->add_option("--jobs", args->jobs, "threads for an evaluation's runs (default: the number of cores)")
-      ->check(CLI::PositiveNumber);
+  add_out_option(sub, args->out, "results/tune/<job name>");
+  add_jobs_option(sub, args->jobs, "threads for an evaluation's runs");
   sub->add_flag("--no-plots", args->no_plots, "do not run the plot script");
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   sub->footer(help_footer());

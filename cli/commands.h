@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -28,6 +29,13 @@ struct Command {
 inline const CLI::Validator kNonEmptyDir(
     [](const std::string& value) { return value.empty() ? std::string("must not be empty") : std::string(); },
     "");
+
+// The options every command spells the same way: "--out DIR  output directory (default:
+// `default_dir`)" and "--jobs N  ... in 1..1024 (default: the number of cores)".
+CLI::Option* add_out_option(CLI::App* sub, std::string& out, const std::string& default_dir);
+CLI::Option* add_jobs_option(CLI::App* sub, int& jobs, const std::string& what);
+// The number of cores, at least 1: --jobs' default.
+int default_jobs();
 
 Command add_simulate_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);

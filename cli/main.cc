@@ -1,7 +1,9 @@
 // wormtune: the command-line tool. It parses arguments and hands over to the chosen
 // subcommand (cmd_<name>.cc); errors become exit codes here, in one place.
+#include <algorithm>
 #include <exception>
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include "commands.h"
@@ -47,6 +49,16 @@ int main(int argc, char** argv) {
                                          add_shc_analyze_command(app), add_reproduce_command(app),
                                          add_gait_command(app), add_compare_command(app),
                                          add_fit_sine_command(app), add_tune_command(app)};
+  // CLI11 would say only "A subcommand is required" for a misspelt command.
+  std::vector<std::string> names;
+  for (const Command& command : commands) names.push_back(command.app->get_name());
+  if (argc > 1 && argv[1][0] != '-' && std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+    std::string list;
+    for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
+    std::cerr << "error: unknown command '" << argv[1] << "'" << wormtune::did_you_mean(argv[1], names)
+              << "; the commands are " << list << " (wormtune --help)\n";
+    return kExitUsage;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -42,7 +42,7 @@ TEST(GaitJobSet, SetOverridesTheJobsKeysAndTheModelsConfigKeys) {
 TEST(GaitJobSet, ErrorsNameTheSet) {
   EXPECT_THAT(error_of({"knots=2"}), HasSubstr("job.yaml, --set knots=2: knots: must be in [3 per_wave, 2000]"));
   EXPECT_THAT(error_of({"knots=many"}), HasSubstr("job.yaml, --set knots=many: knots: wrong type"));
-  EXPECT_THAT(error_of({"knotz=20"}), HasSubstr("job.yaml, --set knotz=20: knotz: unknown key; allowed at the top"));
+  EXPECT_THAT(error_of({"knotz=20"}), HasSubstr("job.yaml, --set knotz=20: knotz: unknown key (did you mean 'knots'?); allowed at the top"));
   EXPECT_THAT(error_of({"knots"}), HasSubstr("job.yaml, --set knots: expected dotted.key=value"));
   EXPECT_THAT(error_of({"frequency.Hz=100"}), HasSubstr("job.yaml, --set frequency.Hz=100: frequency: needs"));
   EXPECT_THAT(error_of({"model.sim.dt_max_s=-1"}),

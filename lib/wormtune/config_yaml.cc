@@ -1072,6 +1072,19 @@ void validate(const Config& config, const std::string& origin) {
   validate_at(config, [&origin](const std::string&) { return origin; });
 }
 
+std::string did_you_mean(const std::string& name, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t best_distance = 3;
+  for (const std::string& k : known) {
+    const std::size_t d = edit_distance(name, k);
+    if (d < best_distance) {
+      best = k;
+      best_distance = d;
+    }
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
 std::string yaml_problem(const YAML::ParserException& e) {
   // yaml-cpp's own message for too deep a nesting is "bad file".
   if (const auto* deep = dynamic_cast<const YAML::DeepRecursion*>(&e)) {

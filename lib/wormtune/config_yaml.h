@@ -7,6 +7,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "wormtune/config.h"
 
@@ -44,6 +45,10 @@ bool is_path_key(const std::string& key);
 std::string to_yaml(const Config& config);
 // Checks ranges and cross-field rules; throws ConfigError naming `origin` and the key.
 void validate(const Config& config, const std::string& origin);
+
+// " (did you mean 'x'?)" for the name among `known` nearest to `name` within two edits, or
+// "" (for the job readers' unknown keys, as the config's own have it).
+std::string did_you_mean(const std::string& name, const std::vector<std::string>& known);
 
 // What a YAML parse error says, in words (for the plan reader too).
 std::string yaml_problem(const YAML::ParserException& e);

@@ -139,6 +139,7 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
     traces.push_back(std::move(dir.trace));
   } else {
     outcome.source = load_config(job.source, job.overrides);
+    check_segment(job.request.segment, outcome.source.body.segments);  // before any run
     if (seeds.empty()) seeds = {outcome.source.seed};
     RanCell ran = std::move(
         run_cells({source_cell(outcome.source, seeds, loop_pipes(outcome.source.pipe).front(), job.out)}, job, outcome)

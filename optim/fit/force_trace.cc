@@ -79,10 +79,14 @@ bool has_column(const fs::path& file, const std::string& name) {
 
 }  // namespace
 
-TraceView ForceTrace::window(int segment, double t0, double t1) const {
-  if (segment < 1 || segment > segments())
+void check_segment(int segment, int segments) {
+  if (segment < 1 || segment > segments)
     throw FitInputError(Kind::bad_option, "segment " + std::to_string(segment) + " is not one of the body's 1.." +
-                                              std::to_string(segments()) + " (numbered from the tail)");
+                                              std::to_string(segments) + " (numbered from the tail)");
+}
+
+TraceView ForceTrace::window(int segment, double t0, double t1) const {
+  check_segment(segment, segments());
   const auto first = std::lower_bound(t.begin(), t.end(), t0);
   const auto last = std::upper_bound(t.begin(), t.end(), t1);
   const auto i0 = static_cast<std::size_t>(first - t.begin());

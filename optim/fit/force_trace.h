@@ -33,6 +33,9 @@ struct ForceTrace {
   TraceView window(int segment, double t0, double t1) const;
 };
 
+// Throws FitInputError (bad_option) unless 1 <= segment <= segments.
+void check_segment(int segment, int segments);
+
 // Every control tick of a run.
 ForceTrace force_trace(const Run& run, const Config& config);
 

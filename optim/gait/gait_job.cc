@@ -45,7 +45,8 @@ void only_keys(const YAML::Node& map, const std::set<std::string>& allowed, cons
     if (!allowed.count(key)) {
       std::string list;
       for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw ConfigError(w.at(kv.first), prefix.empty() ? key : prefix + "." + key, "unknown key (known: " + list + ")");
+      throw ConfigError(w.at(kv.first), prefix.empty() ? key : prefix + "." + key,
+                        "unknown key" + did_you_mean(key, {allowed.begin(), allowed.end()}) + " (known: " + list + ")");
     }
   }
 }

@@ -61,7 +61,8 @@ void apply_set(YAML::Node root, const std::string& text, const std::string& orig
     begin = dot + 1;
   }
   if (std::find(top_keys.begin(), top_keys.end(), parts[0]) == top_keys.end()) {
-    throw ConfigError(where, key, "unknown key; allowed at the top: " + join(top_keys));
+    throw ConfigError(where, key,
+                      "unknown key" + did_you_mean(parts[0], top_keys) + "; allowed at the top: " + join(top_keys));
   }
   std::vector<YAML::Node> path = {root};
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
@@ -113,7 +114,8 @@ void YamlReader::check_keys(const YAML::Node& map, const std::vector<std::string
     const std::string name = entry.first.IsScalar() ? entry.first.Scalar() : "?";
     if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
       const std::string where = prefix.empty() ? "at the top" : "in " + prefix.substr(0, prefix.size() - 1);
-      fail(entry.first, prefix + name, "unknown key; allowed " + where + ": " + join(allowed));
+      fail(entry.first, prefix + name,
+           "unknown key" + did_you_mean(name, allowed) + "; allowed " + where + ": " + join(allowed));
     }
     if (!seen.insert(name).second) fail(entry.first, prefix + name, "duplicate key");
   }

@@ -20,6 +20,20 @@ add_cli_test(simulate_help ARGS simulate --help EXIT 0
              STDOUT "--set" "--out" "--quiet" "Exit codes" "summary\\.json" "docs/configuration\\.md")
 add_cli_test(bench_help ARGS bench --help EXIT 0 STDOUT "--repeats [^ ]*=3" "--sizes .*=\\[12,24,48,96,150\\]" "Exit codes")
 add_cli_test(no_command EXIT 2 STDERR "subcommand")
+# A misspelt command is named, with the nearest one; --jobs 0 says its range plainly.
+add_cli_test(unknown_command ARGS simulte configs/x.yaml EXIT 2
+             STDERR "^error: unknown command 'simulte' \\(did you mean 'simulate'\\?\\); the commands are simulate, ")
+add_cli_test(unknown_command_far ARGS frobnicate EXIT 2 STDERR "^error: unknown command 'frobnicate'; the commands are")
+add_cli_test(reproduce_jobs_zero ARGS reproduce --jobs 0 EXIT 2 STDERR "^--jobs: Value 0 not in range 1 to 1024\n")
+add_cli_test(tune_jobs_zero ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --jobs 0 EXIT 2
+             STDERR "^--jobs: Value 0 not in range 1 to 1024\n")
+# Job keys get did-you-mean as config keys do.
+add_cli_test(tune_job_key_misspelt CONFIG_YAML "paramters: []" ARGS tune @CONFIG@ EXIT 2
+             STDERR "paramters: unknown key \\(did you mean 'parameters'\\?\\); allowed at the top: base, ")
+add_cli_test(tune_set_key_misspelt ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --set polsh.evaluations=3
+             EXIT 2 STDERR "polsh.evaluations: unknown key \\(did you mean 'polish'\\?\\)")
+add_cli_test(gait_job_key_misspelt CONFIG_YAML "knot: 30" ARGS gait @CONFIG@ EXIT 2
+             STDERR "knot: unknown key \\(did you mean 'knots'\\?\\) \\(known: ")
 add_cli_test(unknown_option ARGS simulate @CONFIG@ --bogus EXIT 2 STDERR "--bogus")
 add_cli_test(missing_config ARGS simulate @WORK_DIR@/absent.yaml EXIT 2 STDERR "absent\\.yaml")
 add_cli_test(unknown_key CONFIG_YAML "body: {segmnts: 12}"
@@ -226,7 +240,7 @@ endif()
 # gait: --help, strict jobs, the small CI gait, an Ipopt failure (exit 3, gait.json written).
 add_cli_test(gait_help ARGS gait --help EXIT 0
              STDOUT "Exit codes" "gait\\.json" "schedule:" "min_positive_work" "replay/" "--set KEY=VALUE"
-             "results/gait/<name>")
+             "--out DIR +output directory \\(default: results/gait/<name>\\)")
 add_cli_test(gait_set_bad_value ARGS gait ${CMAKE_SOURCE_DIR}/configs/ci/gait_small.yaml --set knots=2 --out @WORK_DIR@/out
              EXIT 2 STDERR "gait_small\\.yaml, --set knots=2: knots: must be in")
 add_cli_test(gait_unknown_key CONFIG_YAML "knotz: 20" ARGS gait @CONFIG@ --out @WORK_DIR@/out EXIT 2
@@ -322,7 +336,11 @@ add_cli_test(fit_sine_short_window CONFIG_YAML "sim: {duration_s: 6}"
              STDERR "error \\(short_window\\): segment 6, seed 1: the window \\[3, 4\\.5\\] s holds fewer than two periods")
 add_cli_test(fit_sine_bad_segment CONFIG_YAML "sim: {duration_s: 6}"
              ARGS fit-sine @CONFIG@ --no-plots --quiet --segment 13 --out @WORK_DIR@/out EXIT 2
-             STDERR "segment 13 is not one of the body's 1\\.\\.12")
+             STDERR "^error \\(bad_option\\): segment 13 is not one of the body's 1\\.\\.12")
+# ... checked before anything runs: no progress line comes first, even without --quiet.
+add_cli_test(fit_sine_bad_segment_first CONFIG_YAML "sim: {duration_s: 6}"
+             ARGS fit-sine @CONFIG@ --no-plots --segment 13 --out @WORK_DIR@/out EXIT 2
+             STDERR "^error \\(bad_option\\): segment 13 is not one")
 add_cli_test(fit_sine_bad_set CONFIG_YAML "seed: 2"
              ARGS fit-sine @CONFIG@ --no-plots --set controller.sine.clip=3 --out @WORK_DIR@/out EXIT 2
              STDERR "controller\\.sine\\.clip")
@@ -341,7 +359,9 @@ endif()
 # directory, and an interrupted (SIGTERM) and a killed (SIGKILL) job resuming to the same
 # tune.json.
 add_cli_test(tune_help ARGS tune --help EXIT 0
-             STDOUT "parameters:" "slip_loss_per_m" "actuator_positive_work_per_m" "GN_MLSL_LDS" "AUGLAG" "evaluations\\.csv" "130")
+             STDOUT "parameters: +\\[required\\]" "objective: +\\[required\\]" "algorithm: +\\[required\\]"
+                    "slip_loss_per_m" "actuator_positive_work_per_m" "GN_MLSL_LDS" "AUGLAG" "evaluations\\.csv" "130"
+                    "--out DIR +output directory \\(default: results/tune/<job name>\\)")
 add_cli_test(tune_ci ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --quiet --out @WORK_DIR@/out
              --set stop.evaluations=10 EXIT 0
              STDOUT "finished after 11 evaluations" "GN_DIRECT_L inside AUGLAG" "best: ")
