@@ -45,5 +45,6 @@ Command add_gait_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
 Command add_fit_sine_command(CLI::App& app);
 Command add_tune_command(CLI::App& app);
+Command add_config_command(CLI::App& app);
 
 }  // namespace wormtune::cli

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(
       "Run 'wormtune COMMAND --help' for a command's options, exit codes and files; the\n"
-      "config keys are in docs/configuration.md. Example:\n"
+      "config keys are in docs/configuration.md and in 'wormtune config --defaults'. Example:\n"
       "  wormtune simulate my.yaml --set controller.type=shc --out results/shc\n"
       "\n"
       "Exit codes: 0 ok; 1 another error (e.g. a file could not be written); 2 bad\n"
@@ -48,7 +48,8 @@ int main(int argc, char** argv) {
   const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),
                                          add_shc_analyze_command(app), add_reproduce_command(app),
                                          add_gait_command(app), add_compare_command(app),
-                                         add_fit_sine_command(app), add_tune_command(app)};
+                                         add_fit_sine_command(app), add_tune_command(app),
+                                         add_config_command(app)};
   // CLI11 would say only "A subcommand is required" for a misspelt command.
   std::vector<std::string> names;
   for (const Command& command : commands) names.push_back(command.app->get_name());

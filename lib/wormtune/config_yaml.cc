@@ -991,6 +991,33 @@ void validate_at(const Config& config, const Where& where) {
   check_playback(config, where);
 }
 
+
+// The values each key allows, in words, from the rule visit_fields gives it.
+class AllowedValues {
+ public:
+  void operator()(std::string_view key, double, const Range& r) { add(key, "a number " + or_any(describe(r))); }
+  void operator()(std::string_view key, int, const Range& r) { add(key, "an integer " + describe(r)); }
+  void operator()(std::string_view key, const std::string&, const Choices& c) {
+    add(key, c.allowed.empty() ? "any text" : "one of " + join({c.allowed.begin(), c.allowed.end()}));
+  }
+  void operator()(std::string_view key, const std::vector<Narrowing>&) {
+    add(key, "a list of {start_m, length_m > 0, min_radius_m > 0}");
+  }
+  void operator()(std::string_view key, const Table&) {
+    add(key, "none, or >= 2 rows [x_m, r_m], x increasing, r > 0");
+  }
+  void operator()(std::string_view key, const bool&) { add(key, "true or false"); }
+  template <class T>
+  void operator()(std::string_view key, const T&) {
+    add(key, std::is_integral_v<T> ? "an integer >= 0" : "a file path, or \"\" for none");
+  }
+  std::vector<std::pair<std::string, std::string>> entries;
+
+ private:
+  static std::string or_any(const std::string& d) { return d.empty() ? "(any finite)" : d; }
+  void add(std::string_view key, std::string what) { entries.emplace_back(std::string(key), std::move(what)); }
+};
+
 }  // namespace
 
 bool is_path_key(const std::string& key) {
@@ -1070,6 +1097,13 @@ std::string to_yaml(const Config& config) {
 
 void validate(const Config& config, const std::string& origin) {
   validate_at(config, [&origin](const std::string&) { return origin; });
+}
+
+std::vector<std::pair<std::string, std::string>> config_allowed_values() {
+  Config defaults;
+  AllowedValues allowed;
+  visit_fields(defaults, allowed);
+  return allowed.entries;
 }
 
 std::string did_you_mean(const std::string& name, const std::vector<std::string>& known) {

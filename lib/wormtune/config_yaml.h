@@ -7,6 +7,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "wormtune/config.h"
@@ -45,6 +46,10 @@ bool is_path_key(const std::string& key);
 std::string to_yaml(const Config& config);
 // Checks ranges and cross-field rules; throws ConfigError naming `origin` and the key.
 void validate(const Config& config, const std::string& origin);
+
+// Every config key, in the order of to_yaml, with the values it allows in words ("a number
+// > 0", "one of sine, shc, ...").
+std::vector<std::pair<std::string, std::string>> config_allowed_values();
 
 // " (did you mean 'x'?)" for the name among `known` nearest to `name` within two edits, or
 // "" (for the job readers' unknown keys, as the config's own have it).

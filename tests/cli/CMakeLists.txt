@@ -27,6 +27,15 @@ add_cli_test(unknown_command_far ARGS frobnicate EXIT 2 STDERR "^error: unknown 
 add_cli_test(reproduce_jobs_zero ARGS reproduce --jobs 0 EXIT 2 STDERR "^--jobs: Value 0 not in range 1 to 1024\n")
 add_cli_test(tune_jobs_zero ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --jobs 0 EXIT 2
              STDERR "^--jobs: Value 0 not in range 1 to 1024\n")
+# config --defaults: every key with its default and comment; docs/configuration.md holds its table.
+add_cli_test(config_defaults ARGS config --defaults EXIT 0
+             STDOUT "  segments: 12   # n rhombus segments, n \\+ 1 nodes; node 0 is the tail; an integer in \\[3, 10000\\]"
+                    "  type: sine   # sine \\(A\\)" "  every_s: 0.01   # time-series interval")
+add_cli_test(config_needs_defaults ARGS config EXIT 2 STDERR "--defaults is required")
+add_test(NAME cli_config_reference_current
+         COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune> -DDOC=${PROJECT_SOURCE_DIR}/docs/configuration.md
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/config_reference
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_config_reference.cmake)
 # Job keys get did-you-mean as config keys do.
 add_cli_test(tune_job_key_misspelt CONFIG_YAML "paramters: []" ARGS tune @CONFIG@ EXIT 2
              STDERR "paramters: unknown key \\(did you mean 'parameters'\\?\\); allowed at the top: base, ")
