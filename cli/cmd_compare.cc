@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "io/output_lock.h"
 #include "io/results.h"
 #include "optim/compare/result_table.h"
 #include "plot_script.h"
@@ -56,6 +57,7 @@ int run_compare(const CompareArgs& args) {
   for (const std::string& dir : args.dirs) {
     for (ResultRow& row : read_result_rows(dir)) rows.push_back(std::move(row));
   }
+  const OutputLock lock(args.out, "compare");
   prepare_output_dir(args.out);
   json j = {{"wormtune_version", version()}, {"sources", args.dirs}, {"rows", json::array()}};
   for (const ResultRow& row : rows) j["rows"].push_back(to_json(row));

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "io/output_lock.h"
 #include "io/results.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
@@ -119,6 +120,7 @@ int run_simulate(const SimulateArgs& args) {
               << " s is not a whole number of control periods (sim.control_dt_s = "
               << config.sim.control_dt_s << " s): the run lasts up to " << lasts << " s\n";
   }
+  const OutputLock lock(config.output.dir, "simulate");
   prepare_output_dir(config.output.dir);
   const Run run = simulate(config, options);
   const Summary summary = summarize(Model(config), config, run);

@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "io/output_lock.h"
 #include "io/results.h"
 #include "optim/run/runner.h"
 #include "optim/fit/sine_fit_loop.h"
@@ -129,6 +130,7 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
   std::vector<ForceTrace> traces;
   std::vector<std::uint64_t> seeds = job.seeds;
   std::vector<LoopCell> cells;
+  const OutputLock lock(job.out, "fit-sine");
   prepare_output_dir(job.out);
   if (fs::is_directory(job.source)) {
     if (!job.overrides.empty() || !job.seeds.empty())

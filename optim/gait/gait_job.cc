@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
+#include "io/output_lock.h"
 #include "io/results.h"
 #include "optim/gait/gait_solution.h"
 #include "optim/gait/gait_starts.h"
@@ -497,6 +498,7 @@ std::string failure(const OneGait& g, const fs::path& dir) {
 }  // namespace
 
 GaitOutcome run_gait_job(const GaitJob& job, const fs::path& dir, const std::function<void(const std::string&)>& progress) {
+  const OutputLock lock(dir, "gait");
   prepare_output_dir(dir);
   GaitOutcome outcome;
   if (job.sweep_speeds_mps.empty()) {

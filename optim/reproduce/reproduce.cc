@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "io/output_lock.h"
 #include "io/results.h"
 #include "optim/reproduce/plan_fit.h"
 #include "wormtune/pipe.h"
@@ -547,6 +548,7 @@ bool Reproduction::all_ok() const {
 Reproduction reproduce(const Plan& plan, const ReproduceOptions& options) {
   Reproduction r;
   r.runs = expand(plan, options.out);  // an invalid plan leaves no directory behind
+  const OutputLock lock(options.out, "reproduce");
   prepare_output_dir(options.out);
   r.outcomes.resize(r.runs.size());
   std::size_t finished = 0;  // runs of earlier stages, for the progress count

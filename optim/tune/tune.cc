@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "io/output_lock.h"
 #include "io/results.h"
 #include "optim/tune/evaluation_log.h"
 #include "optim/tune/nlopt_adapter.h"
@@ -358,6 +359,7 @@ void check_job(const fs::path& out, const json& job) {
 
 TuneResult tune(const TuneJob& job, const TuneOptions& options) {
   const json job_json = {{"wormtune_version", version()}, {"job", to_json(job)}};
+  const OutputLock lock(options.out, "tune");
   prepare_output_dir(options.out);
   check_job(options.out, job_json);
   ObjectiveSpec spec = job.objective;

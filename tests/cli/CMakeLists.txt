@@ -343,6 +343,11 @@ add_test(NAME cli_tune_interrupted_resumes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_tune_resume.sh $<TARGET_FILE:wormtune>
                  ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_resume)
 set_tests_properties(cli_tune_interrupted_resumes PROPERTIES PASS_REGULAR_EXPRESSION "resumed to the same tune.json")
+# A locked output directory: every job kind refuses it while a tuning runs there.
+add_test(NAME cli_output_dir_locked
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_locked.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/output_dir_locked)
+set_tests_properties(cli_output_dir_locked PROPERTIES PASS_REGULAR_EXPRESSION "every job kind refused")
 # bench times a tuning job's objective on 1 and 2 threads against bare simulate calls.
 add_cli_test(bench_objective ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction
              --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml EXIT 0

@@ -1,0 +1,28 @@
+// An exclusive lock on a job's output directory, so that two jobs never write into one
+// (two tunings into one evaluations.csv would interleave their rows). It is an advisory
+// flock(2) on DIR/.wormtune.lock, which the kernel releases when its holder ends in any
+// way, a kill -9 included: no stale lock to clear by hand. The file names the holder's
+// process id for the message of the one refused.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace wormtune {
+
+class OutputLock {
+ public:
+  // Creates `dir` if it is missing and locks it for `command` ("tune", ...). Throws
+  // ConfigError naming `dir` and the holder's pid if another process holds it, and
+  // std::system_error if the lock file cannot be made. A directory this process holds
+  // already is not locked again (a job's runs write under the job's lock).
+  OutputLock(const std::filesystem::path& dir, const std::string& command);
+
+  static constexpr const char* kFileName = ".wormtune.lock";
+
+ private:
+  std::shared_ptr<const int> fd_;  // shared by the locks of one directory in this process
+};
+
+}  // namespace wormtune
