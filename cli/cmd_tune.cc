@@ -90,8 +90,11 @@ Files in --out (default results/tune/<job name>; each complete or absent):
   job.json          the resolved job (with --set applied)
   evaluations.csv   one row per evaluation, appended and flushed: index, stage, status,
                     objective, the parameters, the constraints, each scenario's value, seed
-                    sd, runs ok, progress and metrics (mean and sd), wall time, reason, the
-                    unit coordinates u.<key> (pandas reads it)
+                    sd, runs ok, progress and metrics (mean and sd), reason, the unit
+                    coordinates u.<key> and the row's checksum (pandas reads it). A resume
+                    checks every row: one that fails its checksum, holds a value that is not
+                    a finite number or repeats an index goes to evaluations.rejected.csv and
+                    its point is computed again; a gap keeps the rows after it (each said)
   tune.json         best and start with per-scenario metrics and seed spread, the stages
                     (algorithm, whether AUGLAG wrapped it, NLopt's result), where each
                     scenario's pipe narrows (narrowings_m, as summary.json has it), the robustness
@@ -180,7 +183,8 @@ int run_tune(const TuneArgs& args) {
       args.out.empty() ? (std::filesystem::path("results/tune") / std::filesystem::path(args.job).stem()).string() : args.out;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  TuneOptions options{.out = out, .jobs = args.jobs, .stop = &g_stop, .progress = {}};
+  TuneOptions options{.out = out, .jobs = args.jobs, .stop = &g_stop, .progress = {},
+                      .note = [](const std::string& note) { std::cerr << "note: " << note << "\n"; }};
   if (!args.quiet) options.progress = [](const TuneProgress& p) { std::cerr << progress_line(p) << "\n"; };
   const TuneResult r = tune(job, options);
   print_summary(r, out);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "io/checksum.h"
 #include "io/results.h"
 #include "optim/tune/nlopt_adapter.h"
 #include "optim/tune/objective.h"
@@ -245,8 +246,11 @@ TEST(TuneJob, EachBadJobGetsItsError) {
 }
 
 TuneResult run_job(const fs::path& job, const fs::path& out, const std::vector<std::string>& sets = {},
-                   const std::atomic<bool>* stop = nullptr, std::function<void(const TuneProgress&)> progress = {}) {
-  return tune(load_tune_job(job, sets), {.out = out, .jobs = 2, .stop = stop, .progress = std::move(progress)});
+                   const std::atomic<bool>* stop = nullptr, std::function<void(const TuneProgress&)> progress = {},
+                   std::vector<std::string>* notes = nullptr) {
+  return tune(load_tune_job(job, sets),
+              {.out = out, .jobs = 2, .stop = stop, .progress = std::move(progress),
+               .note = [notes](const std::string& note) { if (notes) notes->push_back(note); }});
 }
 
 TEST(Tune, EveryAlgorithmRunsACiJob) {
@@ -383,6 +387,51 @@ TEST(Tune, ALargerBudgetResumesToTheLongerRunsTuneJson) {
   EXPECT_GE(timing["from_log"].get<int>(), 6);  // the start and the first five global points
   EXPECT_EQ(timing["from_log"].get<int>() + timing["computed"].get<int>(), whole.summary["evaluations"].get<int>());
   EXPECT_THAT(read_file(dir / "extended" / "job.json"), HasSubstr("\"evaluations\": 9"));
+}
+
+// The log is checked row by row: a row that fails its checksum (an edited value), a
+// non-finite value under a right checksum, and a deleted middle row each cost one point
+// computed again, said, and the rows after them are kept; tune.json ends as an
+// uninterrupted run's.
+TEST(Tune, ACorruptedLogCostsOnlyItsBadRows) {
+  const fs::path dir = scratch_dir();
+  const std::vector<std::string> sets = {"stop.evaluations=5", "robustness.finer_step=false"};
+  run_job(kSineJob, dir / "whole", sets);
+  const std::string whole = read_file(dir / "whole" / "evaluations.csv");
+  std::vector<std::string> lines;
+  for (std::size_t b = 0, e; (e = whole.find('\n', b)) != std::string::npos; b = e + 1) lines.push_back(whole.substr(b, e - b));
+  ASSERT_EQ(lines.size(), 7u);  // the header, the start and five global points
+  // Row 2's objective (its fourth cell) replaced, its checksum kept or made right.
+  const auto with_objective = [&](const std::string& objective, bool reseal) {
+    std::string row = lines[3];
+    std::size_t at = 0;
+    for (int c = 0; c < 3; ++c) at = row.find(',', at) + 1;
+    row.replace(at, row.find(',', at) - at, objective);
+    if (reseal) row = row.substr(0, row.rfind(',')) + "," + checksum(row.substr(0, row.rfind(',')));
+    return row;
+  };
+  const auto resumed = [&](const std::string& name, const std::string& row2, const std::string& said) {
+    std::string log;
+    for (std::size_t l = 0; l < lines.size(); ++l) {
+      if (l != 3) log += lines[l] + "\n";
+      else if (!row2.empty()) log += row2 + "\n";
+    }
+    fs::copy(dir / "whole", dir / name, fs::copy_options::recursive);
+    write_atomic(dir / name / "evaluations.csv", log);
+    std::vector<std::string> notes;
+    run_job(kSineJob, dir / name, sets, nullptr, {}, &notes);
+    EXPECT_EQ(read_file(dir / name / "tune.json"), read_file(dir / "whole" / "tune.json")) << name;
+    const auto timing = nlohmann::json::parse(read_file(dir / name / "timing.json"));
+    EXPECT_EQ(timing["computed"], 1) << name;  // only the bad row's point
+    std::string all;
+    for (const std::string& n : notes) all += n + "\n";
+    EXPECT_THAT(all, HasSubstr(said)) << name;
+  };
+  resumed("edited", with_objective("0.5", false), "evaluations.csv line 4: fails its checksum");
+  resumed("minus_inf", with_objective("-inf", true), "evaluations.csv line 4: a cell that is not a finite number");
+  resumed("nan", with_objective("nan", true), "evaluations.csv line 4: a cell that is not a finite number");
+  resumed("deleted", "", "evaluations.csv: row 2 missing");
+  EXPECT_THAT(read_file(dir / "edited" / "evaluations.rejected.csv"), HasSubstr(with_objective("0.5", false)));
 }
 
 }  // namespace

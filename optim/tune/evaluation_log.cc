@@ -1,9 +1,13 @@
 #include "optim/tune/evaluation_log.h"
 
+#include <sys/stat.h>
 
 #include <charconv>
+#include <cmath>
 #include <system_error>
 
+#include "io/checksum.h"
+#include "io/results.h"
 #include "optim/run/yaml_reader.h"
 #include "wormtune/config_yaml.h"
 
@@ -59,11 +63,31 @@ std::string first_difference(const std::vector<std::string>& found, const std::v
 
 struct BadRow {};
 
+// Every logged number is finite: an objective, a metric or a coordinate that is not (an
+// edited cell, "nan" or "inf") is not an answer to believe.
 double to_double(const std::string& text) {
   double x = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), x);
-  if (text.empty() || error != std::errc() || end != text.data() + text.size()) throw BadRow{};
+  if (text.empty() || error != std::errc() || end != text.data() + text.size() || !std::isfinite(x)) throw BadRow{};
   return x;
+}
+
+// A row's text with its checksum as the last cell, of everything before it: whatever the
+// columns, an edited, truncated or spliced row fails it.
+std::string sealed(const std::string& row) { return row + ',' + checksum(row) + '\n'; }
+
+// The row before its checksum cell, if the checksum is right.
+std::optional<std::string> unsealed(const std::string& line) {
+  const auto comma = line.rfind(',');
+  if (comma == std::string::npos) return std::nullopt;
+  std::string row = line.substr(0, comma);
+  if (line.compare(comma + 1, std::string::npos, checksum(row)) != 0) return std::nullopt;
+  return row;
+}
+
+// "rows 3..5", "row 3"
+std::string rows_named(std::size_t first, std::size_t last) {
+  return first == last ? "row " + std::to_string(first) : "rows " + std::to_string(first) + ".." + std::to_string(last);
 }
 
 std::optional<double> to_optional(const std::string& text) {
@@ -85,9 +109,9 @@ std::string EvaluationLog::header() const {
       h += "," + name + "," + name + "_sd";
     }
   }
-  h += ",wall_time_s,reason";
+  h += ",reason";
   for (const Parameter& p : spec.parameters) h += ",u." + p.key;
-  return h;
+  return h + ",checksum";
 }
 
 std::string EvaluationLog::row_text(const LoggedEvaluation& row) const {
@@ -113,21 +137,21 @@ std::string EvaluationLog::row_text(const LoggedEvaluation& row) const {
       add(cell(m.sd));
     }
   }
-  add(shortest(e.wall_time_s));
   add(quoted(e.reason));
   for (double u : e.u) add(shortest(u));
-  r += '\n';
-  return r;
+  return sealed(r);
 }
 
 LoggedEvaluation EvaluationLog::parse_row(const std::vector<std::string>& cells) const {
   const ObjectiveSpec& spec = objective_.spec();
   const std::size_t n = spec.parameters.size(), nc = objective_.constraint_names().size();
   const std::size_t per_scenario = 5 + 2 * kMetricCount;
-  if (cells.size() != 4 + n + nc + spec.scenarios.size() * per_scenario + 2 + n) throw BadRow{};
+  if (cells.size() != 4 + n + nc + spec.scenarios.size() * per_scenario + 1 + n) throw BadRow{};
   LoggedEvaluation row;
   std::size_t i = 0;
-  row.index = static_cast<std::size_t>(to_double(cells[i++]));
+  const double index = to_double(cells[i++]);
+  if (index < 0 || index > 1e15 || index != std::floor(index)) throw BadRow{};
+  row.index = static_cast<std::size_t>(index);
   row.stage = cells[i++];
   Evaluation& e = row.evaluation;
   e.status = cells[i++];
@@ -150,44 +174,70 @@ LoggedEvaluation EvaluationLog::parse_row(const std::vector<std::string>& cells)
     }
     e.scenarios.push_back(std::move(r));
   }
-  e.wall_time_s = to_double(cells[i++]);
   e.reason = cells[i++];
   for (std::size_t k = 0; k < n; ++k) e.u.push_back(to_double(cells[i++]));
   return row;
 }
 
-EvaluationLog::EvaluationLog(const std::filesystem::path& file, const Objective& objective) : objective_(objective) {
-  std::size_t good = 0;  // bytes of whole, readable rows
-  if (const auto text = read_text(file); text && !text->empty()) {
-    const auto end_of_header = text->find('\n');
-    if (end_of_header == std::string::npos || text->substr(0, end_of_header) != header()) {
-      throw ConfigError(file.string() + ": its columns are not this job's (" +
-                        first_difference(split(text->substr(0, end_of_header)), split(header())) +
-                        "; another job's, or one written by a wormtune with other columns); use another --out");
-    }
-    good = end_of_header + 1;
-    for (std::size_t begin = good; begin < text->size();) {
+EvaluationLog::EvaluationLog(const std::filesystem::path& file, const Objective& objective)
+    : objective_(objective), file_(file) {
+  const std::string name = file.filename().string();
+  std::string kept, rejected;  // whole rows that pass, and those that do not
+  bool torn = false;
+  if (auto text = read_text(file); text && !text->empty()) {
+    std::vector<std::string> lines;
+    for (std::size_t begin = 0; begin < text->size();) {
       const auto end = text->find('\n', begin);
-      if (end == std::string::npos) break;  // torn
-      try {
-        LoggedEvaluation row = parse_row(split(text->substr(begin, end - begin)));
-        if (row.index != rows_.size()) break;
-        rows_.push_back(std::move(row));
-      } catch (const BadRow&) {
+      if (end == std::string::npos) {
+        torn = true;  // a kill mid-write: cut off
         break;
       }
-      begin = good = end + 1;
+      lines.push_back(text->substr(begin, end - begin));
+      if (!lines.back().empty() && lines.back().back() == '\r') lines.back().pop_back();  // a CRLF file
+      begin = end + 1;
     }
-    std::filesystem::resize_file(file, good);
+    if (lines.empty() || lines.front() != header()) {
+      const std::string found = lines.empty() ? std::string() : lines.front();
+      throw ConfigError(file.string() + ": its columns are not this job's (" + first_difference(split(found), split(header())) +
+                        "; another job's, or one written by a wormtune with other columns); use another --out");
+    }
+    for (std::size_t l = 1; l < lines.size(); ++l) {
+      const std::string at = name + " line " + std::to_string(l + 1);
+      const auto row_text = unsealed(lines[l]);
+      std::optional<LoggedEvaluation> row;
+      try {
+        if (row_text) row = parse_row(split(*row_text));
+      } catch (const BadRow&) {
+        notes_.push_back(at + ": a cell that is not a finite number or not of its column; its point is computed again");
+      }
+      if (!row_text) notes_.push_back(at + ": fails its checksum (edited or damaged); its point is computed again");
+      if (row && !rows_.empty() && row->index <= rows_.back().index) {
+        notes_.push_back(at + ": repeats index " + std::to_string(row->index) + "; its point is computed again");
+        row.reset();
+      }
+      if (!row) {
+        rejected += lines[l] + '\n';
+        continue;
+      }
+      const std::size_t expected = rows_.empty() ? 0 : rows_.back().index + 1;
+      if (row->index > expected) {
+        notes_.push_back(name + ": " + rows_named(expected, row->index - 1) +
+                         " missing (deleted?); the rows after are kept, the missing points computed again if asked");
+      }
+      kept += lines[l] + '\n';
+      rows_.push_back(std::move(*row));
+    }
   }
+  // The log holds only rows that pass (rejected ones are kept beside it, for the record).
+  if (!rejected.empty()) {
+    const auto copy = file.parent_path() / (file.stem().string() + ".rejected.csv");
+    write_atomic(copy, read_text(copy).value_or(header() + "\n") + rejected);
+    notes_.push_back(name + ": the rows it refused are in " + copy.filename().string());
+  }
+  if (!rejected.empty() || torn || rows_.empty()) write_atomic(file, header() + "\n" + kept);
   out_ = std::fopen(file.c_str(), "ab");
   if (out_ == nullptr) {
     throw std::system_error(errno, std::generic_category(), "cannot open " + file.string());
-  }
-  if (good == 0) {
-    const std::string h = header() + "\n";
-    std::fwrite(h.data(), 1, h.size(), out_);
-    std::fflush(out_);
   }
 }
 
@@ -195,10 +245,17 @@ EvaluationLog::~EvaluationLog() {
   if (out_ != nullptr) std::fclose(out_);
 }
 
+std::size_t EvaluationLog::next_index() const { return rows_.empty() ? 0 : rows_.back().index + 1; }
+
 void EvaluationLog::append(const LoggedEvaluation& row) {
+  // A log deleted under a running job (its directory removed) would take rows nowhere.
+  struct stat st {};
+  if (::fstat(::fileno(out_), &st) != 0 || st.st_nlink == 0) {
+    throw std::runtime_error(file_.string() + " was deleted while the job ran; its rows since are lost");
+  }
   const std::string text = row_text(row);
   if (std::fwrite(text.data(), 1, text.size(), out_) != text.size() || std::fflush(out_) != 0) {
-    throw std::system_error(errno, std::generic_category(), "cannot append to evaluations.csv");
+    throw std::system_error(errno, std::generic_category(), "cannot append to " + file_.string());
   }
   rows_.push_back(row);
 }

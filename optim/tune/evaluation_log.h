@@ -5,8 +5,10 @@
 //
 // Columns: index, stage, status, objective, the parameters' values by key, the constraint
 // values by name, then per scenario <name>.value, .value_sd, .ok, .runs, .progress and
-// every metric's mean and sd (<name>.<metric>, <name>.<metric>_sd), then wall_time_s,
-// reason, and the unit coordinates u.<key>. An empty cell is a missing value.
+// every metric's mean and sd (<name>.<metric>, <name>.<metric>_sd), then reason, the unit
+// coordinates u.<key>, and the row's checksum (io/checksum.h) of everything before it. An
+// empty cell is a missing value. No wall times: the log is a result, the same in every
+// session (tune's timing.json has the session's).
 #pragma once
 
 #include <cstdio>
@@ -26,15 +28,22 @@ struct LoggedEvaluation {
 
 class EvaluationLog {
  public:
-  // Opens `file` for appending, after reading the rows it holds (a torn last row, from a
-  // kill mid-write, is cut off). Throws ConfigError if its header is not this objective's.
+  // Opens `file` for appending, after reading the rows it holds. A torn last row (a kill
+  // mid-write) is cut off; a row that fails its checksum, holds a value that is not a
+  // finite number or repeats an index is set aside in <stem>.rejected.csv, so that its
+  // point is computed again; a gap in the indices keeps the rows after it. notes() says
+  // each. Throws ConfigError if its header is not this objective's.
   EvaluationLog(const std::filesystem::path& file, const Objective& objective);
   ~EvaluationLog();
   EvaluationLog(const EvaluationLog&) = delete;
   EvaluationLog& operator=(const EvaluationLog&) = delete;
 
   const std::vector<LoggedEvaluation>& rows() const { return rows_; }
-  // Appends a row and flushes it to disk.
+  // What the reading found to say: rows refused and why, gaps.
+  const std::vector<std::string>& notes() const { return notes_; }
+  // The index for the next row: one after the last row's.
+  std::size_t next_index() const;
+  // Appends a row and flushes it to disk; throws if the file was deleted meanwhile.
   void append(const LoggedEvaluation& row);
 
  private:
@@ -43,8 +52,10 @@ class EvaluationLog {
   LoggedEvaluation parse_row(const std::vector<std::string>& cells) const;
 
   const Objective& objective_;
+  std::filesystem::path file_;
   std::FILE* out_ = nullptr;
   std::vector<LoggedEvaluation> rows_;
+  std::vector<std::string> notes_;
 };
 
 }  // namespace wormtune

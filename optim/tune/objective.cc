@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <chrono>
 #include <cmath>
 
 #include "io/results.h"
@@ -151,14 +150,9 @@ const Evaluation& Objective::evaluate(std::span<const double> u) {
 }
 
 Evaluation Objective::compute(std::span<const double> u) const {
-  const auto start = std::chrono::steady_clock::now();
   Evaluation e;
   e.u.assign(u.begin(), u.end());
   e.values = to_values(spec_.parameters, u);
-  const auto finish = [&](Evaluation& done) -> Evaluation {
-    done.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return done;
-  };
   const double no_speed = spec_.min_speed_mps.value_or(0.0);
 
   // The runs: every scenario over its seeds, in order.
@@ -200,7 +194,7 @@ Evaluation Objective::compute(std::span<const double> u) const {
       e.scenarios.push_back({.name = s.name, .runs = 0, .ok = 0, .value = {}, .value_sd = {},
                              .metrics = std::vector<Stat>(kMetricCount), .progress = 0});
     }
-    return finish(e);
+    return e;
   }
 
   const std::vector<RunOutcome> outcomes = run_all(runs, {.jobs = spec_.jobs, .write_files = false, .progress = {}, .simulate = {}});
@@ -266,7 +260,7 @@ Evaluation Objective::compute(std::span<const double> u) const {
   if (spec_.min_speed_mps) {
     e.constraints[0] = *spec_.min_speed_mps - speed_sum / static_cast<double>(runs.size());
   }
-  return finish(e);
+  return e;
 }
 
 }  // namespace wormtune

@@ -98,7 +98,6 @@ struct Evaluation {
   std::string reason;          // for anything but ok: the first failure
   std::vector<double> constraints;  // g <= 0 is feasible, in constraint_names() order
   std::vector<ScenarioResult> scenarios;
-  double wall_time_s = 0;      // not part of the answer: differs between runs
 };
 
 class Objective {

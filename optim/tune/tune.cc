@@ -87,7 +87,7 @@ class Session {
     const bool from_log = objective_.known(u);
     const std::size_t computed_before = objective_.computed();
     const Evaluation& e = objective_.evaluate(u);
-    if (!from_log) log_.append({log_.rows().size(), stage, e});
+    if (!from_log) log_.append({log_.next_index(), stage, e});
     if (objective_.computed() > computed_before) ++computed_;
     seen_.insert(std::move(key));
     order_.push_back({stage, &e});
@@ -366,6 +366,7 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
   spec.jobs = options.jobs;
   Objective objective(std::move(spec));
   EvaluationLog log(options.out / "evaluations.csv", objective);
+  if (options.note) for (const std::string& note : log.notes()) options.note(note);
   Session session(job, options, objective, log);
 
   std::vector<double> u0;

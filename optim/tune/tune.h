@@ -47,6 +47,7 @@ struct TuneOptions {
   int jobs = 1;                                 // threads for an evaluation's runs
   const std::atomic<bool>* stop = nullptr;      // when set: stop after the running evaluation
   std::function<void(const TuneProgress&)> progress;
+  std::function<void(const std::string&)> note;  // what a resume found in the log (refused rows, gaps)
 };
 
 struct TuneResult {
