@@ -31,13 +31,14 @@ frequency.Hz=1.2, 'sweep.speeds_mps=[0.05, 0.1]', model.sim.dt_max_s=5e-4); an e
 the value names the --set.
 
 Files in results/gait/<name>/ (or --out; each one complete or absent):
-  gait.json   Ipopt's status, iterations and time, the objective, every start's status
+  gait.json   Ipopt's status and iterations, the objective, every start's status
               and objective and their spread (starts, start_spread, the start kept),
               speed, stride, period, the geometric stride bound, peak forces, worst slip,
               gap, complementarity and friction use, the equations-of-motion residual (at
               the collocation points and on the fine grid), positive actuator work and
               integral of F^2 per metre, and the replay's speed per period, slip loss and
               deviation from the trajectory
+  timing.json Ipopt's wall time, and each start's (not results: they differ between runs)
   gait.csv    one period on the replay's control grid: lengths, node positions, actuator,
               normal and friction forces and contact flags per segment
   replay/     the replay as 'wormtune simulate' writes a run (summary.json, series.csv,

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "io/results.h"
 #include "plot_script.h"
 #include "optim/reproduce/reproduce.h"
 
@@ -54,8 +55,10 @@ runs' series.csv, sampled at output.every_s) and the fitted entries' runs.
 The runs go in parallel (--jobs); each is a pure function of its config, so the results
 are the same at any thread count. A run whose directory already holds a summary.json
 written by this version of wormtune for the same resolved config (output.dir aside, so a
-moved or renamed --out still counts) is not rerun ("skip"): an interrupted reproduction
-resumes where it stopped. The version is all that is compared of the program: after a
+moved or renamed --out still counts), beside the files it lists with their sizes and
+checksums, is not rerun ("skip"): an interrupted reproduction resumes where it stopped. A
+run whose series.csv or controller_trace.csv changed since is run again ("run again:"
+says what changed). The version is all that is compared of the program: after a
 change to the simulator that keeps it, use a new --out or delete the old one.
 
 Files in the output directory (each one complete or absent):
@@ -106,7 +109,8 @@ std::string progress_line(const PlannedRun& run, const RunOutcome& outcome, std:
   if (outcome.skipped) {
     line << "skip, done before (" << result << ")";
   } else {
-    line << result << ", " << number(s, "wall_time_s", 1, 1) << " s";
+    line << result << ", " << fixed(outcome.wall_time_s, 1) << " s";
+    if (!outcome.redone.empty()) line << " (run again: " << outcome.redone << ")";
   }
   return line.str();
 }

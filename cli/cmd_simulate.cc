@@ -47,7 +47,9 @@ a periodic table of actuator forces played open loop, as 'wormtune gait' replays
 
 Files written to the output directory (each one complete or absent):
   summary.json          the metrics (speeds, energies, cost of transport, forces, solver
-                        statistics) and the run's status; written last, also on failure
+                        statistics), the run's status, and "files": each data file's
+                        size and checksum (a resume reuses the run only while they
+                        match); written last, also on failure
   series.csv            the time series at output.every_s (rounded to whole control
                         periods): time, COM, the stored energies and every ledger term
                         since t = 0, and per node position, per segment length, contact
@@ -58,6 +60,8 @@ Files written to the output directory (each one complete or absent):
   playback_forces.csv,  a playback's table and start state, which config.resolved.yaml
   playback_start.csv    names (copies: the directory reruns wherever it is moved)
   controller_trace.csv  the controller's internal signals per tick (SHC controllers)
+  timing.json           the wall time (not a result: it differs between runs)
+  .wormtune.lock        held while a job writes here (see docs/guarantees.md)
 
 Exit codes:
   0  the run finished

@@ -27,7 +27,10 @@ def run(wormtune, config, overrides):
         for key, value in overrides.items():
             cmd += ["--set", f"{key}={value}"]
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-        return json.loads((Path(out) / "summary.json").read_text())
+        summary = json.loads((Path(out) / "summary.json").read_text())
+        # The wall time is beside the results, in timing.json.
+        summary["wall_time_s"] = json.loads((Path(out) / "timing.json").read_text())["wall_time_s"]
+        return summary
 
 
 def ensemble(wormtune, config, overrides, n):

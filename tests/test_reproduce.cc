@@ -69,10 +69,6 @@ std::vector<std::string> pipe_names(const PlanEntry& entry) {
   return names;
 }
 
-json without_wall_time(json summary) {
-  summary.erase("wall_time_s");
-  return summary;
-}
 
 TEST(Plan, ShippedFileIsTheDefaultPlan) {
   const Plan shipped = load_plan(kSourceDir / "configs" / "paper_reproduce.yaml");
@@ -353,8 +349,7 @@ TEST(Reproduce, ResultsDoNotDependOnTheThreadCount) {
   for (std::size_t r = 0; r < one.runs.size(); ++r) {
     const std::string& name = one.runs[r].name;
     EXPECT_FALSE(one.outcomes[r].skipped || two.outcomes[r].skipped);
-    EXPECT_EQ(without_wall_time(one.outcomes[r].summary),
-              without_wall_time(two.outcomes[r].summary));
+    EXPECT_EQ(one.outcomes[r].summary, two.outcomes[r].summary);
     EXPECT_EQ(read_file(dir / "jobs1" / name / "series.csv"),
               read_file(dir / "jobs2" / name / "series.csv"))
         << name;
@@ -462,7 +457,7 @@ runs:
   ASSERT_EQ(runs.size(), 6u);
   const std::vector<double> speeds = {0.150, 0.152, 0.157, 0.160, 0.161, 0.165};  // a, a, a, c, c, c
   std::vector<RunOutcome> outcomes;
-  for (double v : speeds) outcomes.push_back({{{"status", "ok"}, {"speed_mps", v}}, false});
+  for (double v : speeds) outcomes.push_back({{{"status", "ok"}, {"speed_mps", v}}, false, {}, 0});
   const json c = compare(plan, runs, outcomes);
   const json& d = c["differences"][0];
   EXPECT_EQ(d["quantity"], "speed_straight");
@@ -609,6 +604,31 @@ TEST(Reproduce, AFittedEntryRunsTheSineFittedToItsSourceAndResumes) {
   }
   EXPECT_EQ(fs::last_write_time(dir / "A_fit_straight" / "summary.json"), written);
   EXPECT_EQ(json::parse(read_file(dir / "fit_A_fit.json")), file);
+
+  // A source run whose series.csv was truncated, or edited to the same size, is not
+  // believed: it runs again and says why, and the fit comes out the same.
+  const std::string series = read_file(dir / "C_seed1_narrowing" / "series.csv");
+  std::ofstream(dir / "C_seed1_narrowing" / "series.csv") << series.substr(0, series.size() / 2);
+  std::string edited = read_file(dir / "C_seed2_narrowing" / "series.csv");
+  const auto digit = edited.find_first_of("123456789", edited.size() / 2);
+  edited[digit] = edited[digit] == '1' ? '2' : '1';
+  std::ofstream(dir / "C_seed2_narrowing" / "series.csv") << edited;
+  const Reproduction checked = run_plan(plan, dir, 1);
+  for (std::size_t i = 0; i < checked.runs.size(); ++i) {
+    const std::string& name = checked.runs[i].name;
+    EXPECT_EQ(checked.outcomes[i].skipped, name.starts_with("A_fit")) << name;
+    if (name == "C_seed1_narrowing") {
+      EXPECT_THAT(checked.outcomes[i].redone, HasSubstr("series.csv is " + std::to_string(series.size() / 2) + " bytes"));
+    }
+    if (name == "C_seed2_narrowing") {
+      EXPECT_THAT(checked.outcomes[i].redone, HasSubstr("series.csv does not match the checksum"));
+    }
+  }
+  EXPECT_EQ(read_file(dir / "C_seed1_narrowing" / "series.csv"), series);
+  EXPECT_EQ(json::parse(read_file(dir / "fit_A_fit.json")), file);
+  // Read as a fit's source, a changed run directory is refused.
+  std::ofstream(dir / "C_seed1_narrowing" / "series.csv") << series.substr(0, series.size() / 2);
+  EXPECT_THROW(read_run_directory(dir / "C_seed1_narrowing"), FitInputError);
 }
 
 TEST(Reproduce, AFitWithoutSourceRunsFailsItsEntryByName) {

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "scratch_files.h"
+#include "io/checksum.h"
 #include "io/results.h"
 #include "wormtune/config_yaml.h"
 
@@ -150,7 +151,7 @@ const std::vector<std::string> kSummaryKeys = {
     "actuator_work_J", "actuator_positive_work_J", "stored_energy_change_J", "energy_residual_J", "energy_tolerance_J", "damper_loss_J",
     "cot_steady_J_per_kg_m", "cot_max_J_per_kg_m", "cot_worst_case_estimate",
     "cot_nonanchoring_estimate", "mean_normal_force_N", "max_normal_force_N",
-    "max_impact_impulse_Ns", "passed_narrowing", "narrowings_m", "status", "reason", "steps", "wall_time_s",
+    "max_impact_impulse_Ns", "passed_narrowing", "narrowings_m", "status", "reason", "steps",
     "halvings", "event_refinements", "newton_iterations_mean", "newton_iterations_max",
     "active_set_passes_mean", "active_set_max", "worst_complementarity", "min_dt_s"};
 
@@ -175,6 +176,7 @@ TEST(SummaryJson, HasEveryKeyAndNullsForMissingValues) {
   EXPECT_EQ(j["status"], "solver_failure");
   EXPECT_EQ(j["reason"], "no convergence at t = 3.2 s");
   EXPECT_EQ(j["steps"], 42);
+  EXPECT_FALSE(j.contains("wall_time_s"));  // not a result: timing.json beside it
 }
 
 TEST(WriteResults, WritesEveryFileAndARerunnableConfig) {
@@ -188,12 +190,23 @@ TEST(WriteResults, WritesEveryFileAndARerunnableConfig) {
   run.controller_trace_names = {"a1"};
   Summary summary;
   summary.status = "ok";
-  write_results(dir, config, run, summary);
+  summary.wall_time_s = 1.25;
+  const nlohmann::json written = write_results(dir, config, run, summary);
 
   EXPECT_EQ(entries(dir), (std::vector<std::string>{"config.resolved.yaml", "controller_trace.csv",
-                                                     "series.csv", "summary.json"}));
-  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "summary.json")), to_json(summary));
+                                                     "series.csv", "summary.json", "timing.json"}));
+  nlohmann::json expected_summary = to_json(summary);
+  expected_summary["files"] = {
+      {"series.csv", {{"bytes", series_csv(run).size()}, {"checksum", checksum(series_csv(run))}}},
+      {"controller_trace.csv",
+       {{"bytes", controller_trace_csv(run).size()}, {"checksum", checksum(controller_trace_csv(run))}}}};
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "summary.json")), expected_summary);
+  EXPECT_EQ(written, expected_summary);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "timing.json"))["wall_time_s"], 1.25);
   EXPECT_EQ(read_file(dir / "series.csv"), series_csv(run));
+  EXPECT_EQ(check_result_files(dir, written), std::nullopt);
+  std::ofstream(dir / "controller_trace.csv", std::ios::app) << "1";
+  EXPECT_EQ(check_result_files(dir, written).value_or("").rfind("controller_trace.csv is ", 0), 0u);
 
   // Rerunning the resolved config writes to the same place and changes nothing else.
   const Config reread = load_config(dir / "config.resolved.yaml");
@@ -224,7 +237,7 @@ TEST(WriteResults, RemovesTheTemporaryFilesOfKilledWriters) {
   write_results(dir, Config{}, two_segment_run(), summary);
   std::vector<std::string> left = {".notes.txt.tmp.999999999.0", ".series.csv.tmp." + alive + ".7",
                                    ".series.csv.tmp.-5.0", ".series.csv.tmp.x.0", "config.resolved.yaml",
-                                   "series.csv", "summary.json"};
+                                   "series.csv", "summary.json", "timing.json"};
   std::sort(left.begin(), left.end());
   EXPECT_EQ(entries(dir), left);
 }

@@ -15,6 +15,7 @@
 #include <system_error>
 #include <vector>
 
+#include "io/checksum.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/playback_table.h"
 
@@ -207,7 +208,6 @@ nlohmann::json to_json(const Summary& s) {
       {"status", s.status},
       {"reason", s.reason},
       {"steps", s.steps},
-      {"wall_time_s", s.wall_time_s},
       {"halvings", s.halvings},
       {"event_refinements", s.event_refinements},
       {"newton_iterations_mean", nullable(s.newton_iterations_mean)},
@@ -298,35 +298,58 @@ Config resolved_in(const fs::path& dir, const Config& config) {
   return resolved;
 }
 
-void write_results(const fs::path& dir, const Config& config, const Run& run,
-                   const Summary& summary) {
+nlohmann::json write_results(const fs::path& dir, const Config& config, const Run& run, const Summary& summary) {
   // summary.json goes last: where it exists, the other files are complete and of this run.
   fs::remove(dir / "summary.json");
   const Config resolved = resolved_in(dir, config);
+  // Each data file is listed in the summary by its size and checksum, so that a resume
+  // reuses the run only while its files are the ones written (check_result_files).
+  nlohmann::json files = nlohmann::json::object();
+  const auto write = [&](const char* name, bool written, const std::string& text) {
+    if (!written) {
+      fs::remove(dir / name);  // a stale one from an earlier run
+      remove_stale_temporaries(dir / name);
+      return;
+    }
+    write_atomic(dir / name, text);
+    files[name] = {{"bytes", text.size()}, {"checksum", checksum(text)}};
+  };
   // A playback's table and start state go beside the config, which names them there: the
   // directory reruns wherever it is moved.
   const PlaybackConfig& playback = resolved.controller.playback;
   const bool playing = resolved.controller.type == "playback";
-  const auto beside = [&](const char* name, bool written, const std::string& csv) {
-    if (written) {
-      write_atomic(dir / name, csv);
-    } else {
-      fs::remove(dir / name);  // a stale one from an earlier run
-    }
-  };
-  beside("playback_forces.csv", playing, playing ? playback_forces_csv(playback) : "");
-  beside("playback_start.csv", playing && !playback.start.empty(), playback_start_csv(playback));
+  write("playback_forces.csv", playing, playing ? playback_forces_csv(playback) : "");
+  write("playback_start.csv", playing && !playback.start.empty(), playback_start_csv(playback));
+  // The config is not listed: a moved directory's is rewritten, and a resume compares it
+  // key by key anyway.
   write_atomic(dir / "config.resolved.yaml", to_yaml(resolved));
-  write_atomic(dir / "series.csv", series_csv(run));
-  if (run.controller_trace.empty()) {
-    fs::remove(dir / "controller_trace.csv");  // a stale one from an earlier run
-    remove_stale_temporaries(dir / "controller_trace.csv");
-  } else {
-    write_atomic(dir / "controller_trace.csv", controller_trace_csv(run));
-  }
+  write("series.csv", true, series_csv(run));
+  write("controller_trace.csv", !run.controller_trace.empty(), controller_trace_csv(run));
+  // The wall time differs between runs of the same config: beside the results, not in them.
+  write_atomic(dir / "timing.json", nlohmann::json{{"wall_time_s", summary.wall_time_s}}.dump(2) + "\n");
+  nlohmann::json json = to_json(summary);
+  json["files"] = std::move(files);
   // Invalid UTF-8 in a failure reason must not cost the summary.
-  const auto json = to_json(summary).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-  write_atomic(dir / "summary.json", json + "\n");
+  write_atomic(dir / "summary.json", json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  return json;
+}
+
+std::optional<std::string> check_result_files(const fs::path& dir, const nlohmann::json& summary) {
+  const nlohmann::json files = summary.value("files", nlohmann::json());
+  if (!files.is_object()) return "its summary.json lists no files";
+  for (const auto& [name, written] : files.items()) {
+    std::error_code error;
+    const auto bytes = fs::file_size(dir / name, error);
+    if (error) return name + " is missing";
+    const nlohmann::json said = written.is_object() ? written.value("bytes", nlohmann::json()) : nlohmann::json();
+    if (!said.is_number_unsigned() || said.get<std::uintmax_t>() != bytes) {
+      return name + " is " + std::to_string(bytes) + " bytes, its summary.json says " + said.dump();
+    }
+    if (file_checksum(dir / name) != written.value("checksum", std::string())) {
+      return name + " does not match the checksum in its summary.json (edited since it was written)";
+    }
+  }
+  return std::nullopt;
 }
 
 std::optional<double> json_number(const nlohmann::json& j, const char* key) {

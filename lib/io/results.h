@@ -27,7 +27,8 @@ void prepare_output_dir(const std::filesystem::path& dir);
 // The version of wormtune that writes the results, as in summary.json's wormtune_version.
 const char* version();
 
-// Every Summary field under its own name; std::nullopt becomes null.
+// Every Summary field under its own name but the wall time (see write_results);
+// std::nullopt becomes null.
 nlohmann::json to_json(const Summary& summary);
 
 // Reading a summary.json back: the number under `key`, or none (missing, null or not a number).
@@ -58,9 +59,14 @@ std::string playback_start_csv(const PlaybackConfig& playback);
 // anything, controller_trace.csv into `dir`; for controller.type playback also its force
 // table and start state (playback_forces.csv, playback_start.csv), which the resolved config
 // names. The resolved config names `dir` as its output.dir, so `wormtune simulate
-// dir/config.resolved.yaml` redoes the same run there.
-void write_results(const std::filesystem::path& dir, const Config& config, const Run& run,
-                   const Summary& summary);
+// dir/config.resolved.yaml` redoes the same run there. summary.json, written last, lists
+// the data files under "files" (bytes and checksum); timing.json holds the wall time,
+// which differs between runs of one config. Returns summary.json's content.
+nlohmann::json write_results(const std::filesystem::path& dir, const Config& config, const Run& run,
+                             const Summary& summary);
+// Whether the files a summary.json lists are in `dir` as they were written: none if so,
+// else what differs ("series.csv is 100 bytes, its summary.json says 150578").
+std::optional<std::string> check_result_files(const std::filesystem::path& dir, const nlohmann::json& summary);
 // `config` as write_results writes its config.resolved.yaml into `dir`: output.dir is `dir`,
 // and a playback names the copies of its table and start state there.
 Config resolved_in(const std::filesystem::path& dir, const Config& config);

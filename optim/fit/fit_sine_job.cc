@@ -76,7 +76,8 @@ std::string progress_line(const RunSpec& run, const RunOutcome& outcome, std::si
     line << "FAILED, " << s.value("status", "") << ": " << s.value("reason", "");
   }
   if (outcome.skipped) return line.str() + ")";
-  line << ", " << std::fixed << std::setprecision(1) << s.value("wall_time_s", 0.0) << " s";
+  line << ", " << std::fixed << std::setprecision(1) << outcome.wall_time_s << " s";
+  if (!outcome.redone.empty()) line << " (run again: " << outcome.redone << ")";
   return line.str();
 }
 

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "io/results.h"
+#include "optim/run/yaml_reader.h"
 #include "wormtune/config_yaml.h"
 
 namespace wormtune {
@@ -108,6 +110,13 @@ RunDirectory read_run_directory(const fs::path& dir) {
     throw FitInputError(Kind::not_a_run, "'" + dir.string() +
                                              "' is not a run directory: it has no config.resolved.yaml (give a "
                                              "config file, or a directory 'wormtune simulate' wrote)");
+  // A run's forces are read only as they were written.
+  if (const auto text = read_text(dir / "summary.json")) {
+    const nlohmann::json summary = nlohmann::json::parse(*text, nullptr, false);
+    if (summary.contains("files"))
+      if (const auto changed = check_result_files(dir, summary))
+        throw FitInputError(Kind::not_a_run, "'" + dir.string() + "': " + *changed + "; run it again");
+  }
   RunDirectory out{load_config(resolved), {}};
   const int n = out.config.body.segments;
   const fs::path series = dir / "series.csv", trace = dir / "controller_trace.csv";

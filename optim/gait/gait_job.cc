@@ -345,6 +345,7 @@ struct Solved {
   IpoptResult best;
   json starts, spread;
   std::string chosen;
+  json seconds;  // each start's Ipopt wall time, by its name (timing.json, not gait.json)
 };
 
 Solved solve_from_starts(const GaitJob& job, const GaitProblem& problem, const IpoptResult* warm,
@@ -354,7 +355,7 @@ Solved solve_from_starts(const GaitJob& job, const GaitProblem& problem, const I
   starts.push_back({"kinematic", problem.initial_guess()});
   for (int s = 1; s <= job.perturbed_starts; ++s)
     starts.push_back({"perturbed_" + std::to_string(s), perturbed_start(problem, static_cast<std::uint64_t>(s))});
-  Solved out{{}, json::array(), json::object(), ""};
+  Solved out{{}, json::array(), json::object(), "", json::object()};
   SimulatedStart simulated;
   if (job.controller_start) simulated = simulated_start(problem, job.model);
   if (job.controller_start && simulated.failure.empty()) starts.push_back({"controller_A", simulated.z});
@@ -372,7 +373,8 @@ Solved solve_from_starts(const GaitJob& job, const GaitProblem& problem, const I
     };
     IpoptResult r = solve_with_ipopt(problem, options, z, name == "neighbour" ? warm : nullptr);
     const double stride = r.z[problem.stride_index()], period = r.z[problem.period_index()];
-    out.starts.push_back({{"start", name}, {"status", r.status}, {"iterations", r.iterations}, {"seconds", r.seconds},
+    out.seconds[name] = r.seconds;
+    out.starts.push_back({{"start", name}, {"status", r.status}, {"iterations", r.iterations},
                           {"objective", r.objective}, {"speed_mps", stride / period}, {"stride_m", stride},
                           {"period_s", period}});
     if (r.succeeded) {
@@ -431,7 +433,7 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const IpoptResult* w
   json j;
   j["wormtune_version"] = version();
   j["job"] = job.name;
-  j["ipopt"] = {{"status", r.status}, {"iterations", r.iterations}, {"seconds", r.seconds},
+  j["ipopt"] = {{"status", r.status}, {"iterations", r.iterations},
                 {"hessian", job.ipopt.exact_hessian ? "exact" : "limited-memory (SR1)"}};
   j["objective"] = {{"name", objective_name(spec.objective)}, {"value", r.objective}};
   // Every start's outcome, and the spread of the objective over those that succeeded: a
@@ -479,6 +481,8 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const IpoptResult* w
                  {"dir", "replay"}};
   write_atomic(dir / "gait.csv", gait_csv(grid));
   write_atomic(dir / "gait.json", j.dump(2) + "\n");
+  // Wall times differ between runs of one job: beside the results, not in them.
+  write_atomic(dir / "timing.json", json{{"ipopt_seconds", r.seconds}, {"starts_seconds", solved.seconds}}.dump(2) + "\n");
 
   char line[512];
   std::snprintf(line, sizeof line,

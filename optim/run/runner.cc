@@ -41,23 +41,32 @@ bool same_run(const fs::path& dir, const std::string& resolved, const Config& co
   return to_yaml(earlier) == to_yaml(config);
 }
 
+// What an earlier run in the directory leaves to reuse: its summary, or why not.
+struct Earlier {
+  std::optional<json> summary;  // an earlier run of exactly this config by this version
+  std::string redo;             // else, if it was one but its files changed since: what changed
+};
+
 // The summary of an earlier run of exactly this config by this version, if its directory
-// holds one. write_results writes summary.json last, so with it the other files are
-// complete; the time series must be there too (the published reference results leave it
-// out), since the plots read it. Where the directory has moved since, its resolved config
-// is rewritten to name where it is now.
-std::optional<json> earlier_summary(const Config& config) {
+// holds one and its files are those its summary.json lists (sizes and checksums: a
+// truncated or edited series.csv is run again, not believed). write_results writes
+// summary.json last, so with it the other files were complete; the time series must be
+// there too (the published reference results leave it out), since the plots and the fits
+// read it. Where the directory has moved since, its resolved config is rewritten to name
+// where it is now.
+Earlier earlier_run(const Config& config) {
   const fs::path dir = config.output.dir;
   const auto resolved = read_text(dir / "config.resolved.yaml");
-  if (!resolved || !same_run(dir, *resolved, config) || !fs::exists(dir / "series.csv")) return std::nullopt;
+  if (!resolved || !same_run(dir, *resolved, config)) return {};
   const auto text = read_text(dir / "summary.json");
-  if (!text) return std::nullopt;
+  if (!text) return {};
   json summary = json::parse(*text, nullptr, false);
-  if (summary.is_discarded() || summary.value("wormtune_version", "") != version()) return std::nullopt;
+  if (summary.is_discarded() || summary.value("wormtune_version", "") != version()) return {};
+  if (auto changed = check_result_files(dir, summary)) return {std::nullopt, *changed};
   if (const std::string now = to_yaml(resolved_in(dir, config)); *resolved != now) {
     write_atomic(dir / "config.resolved.yaml", now);
   }
-  return summary;
+  return {std::move(summary), {}};
 }
 
 json error_summary(const Config& config, const std::string& reason) {
@@ -72,7 +81,7 @@ json error_summary(const Config& config, const std::string& reason) {
 // A run that threw leaves only its summary.json, without a config to resume from.
 json record_error(const Config& config, const std::string& reason) {
   const fs::path dir = config.output.dir;
-  for (const char* stale : {"config.resolved.yaml", "series.csv", "controller_trace.csv"}) {
+  for (const char* stale : {"config.resolved.yaml", "series.csv", "controller_trace.csv", "timing.json"}) {
     fs::remove(dir / stale);
   }
   const json j = error_summary(config, reason);
@@ -89,12 +98,14 @@ RunOutcome execute(const RunSpec& spec, const RunnerOptions& options) {
   if (!options.write_files) {
     try {
       const Run run = simulate_run(false);
-      return {to_json(summarize(Model(config), config, run)), false};
+      const Summary summary = summarize(Model(config), config, run);
+      return {.summary = to_json(summary), .skipped = false, .redone = {}, .wall_time_s = summary.wall_time_s};
     } catch (const std::exception& e) {
-      return {error_summary(config, e.what()), false};
+      return {.summary = error_summary(config, e.what()), .skipped = false, .redone = {}, .wall_time_s = 0};
     }
   }
-  if (auto earlier = earlier_summary(config)) return {std::move(*earlier), true};
+  Earlier earlier = earlier_run(config);
+  if (earlier.summary) return {.summary = std::move(*earlier.summary), .skipped = true, .redone = {}, .wall_time_s = 0};
   prepare_output_dir(config.output.dir);
   Run run;
   Summary summary;
@@ -102,10 +113,10 @@ RunOutcome execute(const RunSpec& spec, const RunnerOptions& options) {
     run = simulate_run(true);
     summary = summarize(Model(config), config, run);
   } catch (const std::exception& e) {
-    return {record_error(config, e.what()), false};
+    return {.summary = record_error(config, e.what()), .skipped = false, .redone = earlier.redo, .wall_time_s = 0};
   }
-  write_results(config.output.dir, config, run, summary);
-  return {to_json(summary), false};
+  return {.summary = write_results(config.output.dir, config, run, summary), .skipped = false, .redone = earlier.redo,
+          .wall_time_s = summary.wall_time_s};
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // The shared runner: a list of runs, each a name, a title and a resolved config, executed
 // on a few threads. Every run is a pure function of its config, so the outcomes do not
 // depend on the thread count. A file-writing run leaves its result files (write_results)
-// in its config's output.dir and is not rerun while they stand; an in-memory run (for an
+// in its config's output.dir and is not rerun while they stand as they were written; an in-memory run (for an
 // objective function) records no time series and writes nothing.
 #pragma once
 
@@ -27,6 +27,8 @@ struct RunSpec {
 struct RunOutcome {
   nlohmann::json summary;
   bool skipped = false;  // it had run before with the same resolved config: not rerun
+  std::string redone;    // it had, but its files changed since (what changed): run again
+  double wall_time_s = 0;  // of the simulation, if it ran (not in the summary: see write_results)
   bool ok() const;       // its status is "ok"
 };
 

@@ -1,7 +1,6 @@
 # ctest helper (cmake -P): reruns a run from its config.resolved.yaml and checks that it is
 # the same run, bit for bit: series.csv and controller_trace.csv byte-identical, and
-# summary.json and config.resolved.yaml identical but for the wall time and the output
-# directory. Inputs (-D): WORMTUNE, RUN_DIR (the first run's output), WORK_DIR.
+# summary.json too; config.resolved.yaml identical but for the output directory. Inputs (-D): WORMTUNE, RUN_DIR (the first run's output), WORK_DIR.
 cmake_minimum_required(VERSION 3.25)
 file(REMOVE_RECURSE "${WORK_DIR}")
 execute_process(COMMAND "${WORMTUNE}" simulate "${RUN_DIR}/config.resolved.yaml" --quiet --out "${WORK_DIR}"
@@ -28,5 +27,10 @@ function(expect_same_but file what)
     message(FATAL_ERROR "${file} differs between the run and its rerun (beyond ${what})")
   endif()
 endfunction()
-expect_same_but(summary.json "\"wall_time_s\"")
+# summary.json holds no wall time (timing.json does): the same bytes.
+file(SHA256 "${RUN_DIR}/summary.json" first)
+file(SHA256 "${WORK_DIR}/summary.json" again)
+if(NOT first STREQUAL again)
+  message(FATAL_ERROR "summary.json differs between the run and its rerun")
+endif()
 expect_same_but(config.resolved.yaml "  dir:")
