@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "optim/fit/fit_sine_job.h"
+#include "optim/run/interrupt.h"
 #include "plot_script.h"
 
 namespace wormtune::cli {
@@ -130,6 +131,7 @@ void print_report(const SineFitReport& r, bool all_segments) {
 }
 
 int run_fit_sine(const FitSineArgs& args) {
+  catch_interrupts();
   FitSineJob job;
   job.source = args.source;
   job.overrides = args.overrides;

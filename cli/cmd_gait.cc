@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "optim/gait/gait_job.h"
+#include "optim/run/interrupt.h"
 #include "plot_script.h"
 
 namespace wormtune::cli {
@@ -62,6 +63,7 @@ std::string footer() {
 }
 
 int run_gait(const GaitArgs& args) {
+  catch_interrupts();
   const GaitJob job = load_gait_job(args.job, args.sets);
   const std::string out = args.out.empty() ? "results/gait/" + job.name : args.out;
   const GaitOutcome outcome = run_gait_job(job, out, [&](const std::string& line) {

@@ -14,6 +14,7 @@
 #include "io/results.h"
 #include "plot_script.h"
 #include "optim/reproduce/reproduce.h"
+#include "optim/run/interrupt.h"
 
 namespace wormtune::cli {
 namespace {
@@ -116,6 +117,7 @@ std::string progress_line(const PlannedRun& run, const RunOutcome& outcome, std:
 }
 
 int run_reproduce(const ReproduceArgs& args) {
+  catch_interrupts();
   Plan plan = args.plan.empty() ? default_plan() : load_plan(args.plan);
   if (args.seeds > 0) {
     plan.seeds.clear();

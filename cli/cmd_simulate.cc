@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "io/output_lock.h"
+#include "optim/run/interrupt.h"
 #include "io/results.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
@@ -101,16 +102,15 @@ void print_summary(std::ostream& out, const Summary& s, const std::string& dir) 
 }
 
 int run_simulate(const SimulateArgs& args) {
+  catch_interrupts();
   Config config = load_config(args.config, args.overrides);
   if (!args.out.empty()) config.output.dir = args.out;
 
   SimulateOptions options;
-  if (!args.quiet) {
-    options.progress = [duration = config.sim.duration_s](double t) {
-      std::cerr << std::fixed << std::setprecision(1) << "t = " << t << " s / " << duration
-                << " s\n";
-    };
-  }
+  options.progress = [duration = config.sim.duration_s, quiet = args.quiet](double t) {
+    stop_if_interrupted();  // abandoned, the run writes nothing
+    if (!quiet) std::cerr << std::fixed << std::setprecision(1) << "t = " << t << " s / " << duration << " s\n";
+  };
   const double interval = sample_every_ticks(config) * config.sim.control_dt_s;
   if (std::abs(interval - config.output.every_s) > 1e-9 * interval) {
     std::cerr << "note: output.every_s = " << config.output.every_s

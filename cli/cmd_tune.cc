@@ -1,7 +1,5 @@
 // wormtune tune JOB: NLopt over a tuning job's objective (optim/tune/tune.h), with progress
 // lines, resume, plots and exit codes.
-#include <csignal>
-
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -15,6 +13,7 @@
 
 #include "commands.h"
 #include "io/results.h"
+#include "optim/run/interrupt.h"
 #include "optim/tune/nlopt_adapter.h"
 #include "optim/tune/tune.h"
 #include "plot_script.h"
@@ -34,10 +33,6 @@ struct TuneArgs {
 };
 
 constexpr const char* kPlotScript = "scripts/plot_tune.py";
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void request_stop(int) { g_stop.store(true); }
 
 std::string help_footer() {
   std::ostringstream s;
@@ -105,8 +100,10 @@ Files in --out (default results/tune/<job name>; each complete or absent):
   best_plan.yaml    start against best in every scenario's pipe: wormtune reproduce best_plan.yaml
   convergence.png, parameters.png   by /usr/bin/python3 scripts/plot_tune.py DIR
 
-Interrupting (Ctrl-C, SIGTERM) stops after the running evaluation, writes tune.json with
-the best so far and exits 130. Running the same job into the same --out resumes: NLopt,
+Interrupting (Ctrl-C, SIGTERM), at any stage, stops at once (the running evaluation is not
+logged and is computed again on resume), writes tune.json with the best so far and exits
+130; the robustness stage logs its evaluations in robustness_<check>.csv, so a resume
+keeps them too. Running the same job into the same --out resumes: NLopt,
 seeded, asks the same points again and evaluations.csv answers them, so tune.json ends
 bit-identical to an uninterrupted run's (a time_s limit aside). A kill loses at most the
 running evaluation. A directory holding another job (its job.json differs) is refused,
@@ -174,16 +171,19 @@ void print_summary(const TuneResult& r, const std::string& out) {
                 << start["status"].get<std::string>() << ")\n";
     }
   }
-  std::cout << "results in " << out << " (tune.json, evaluations.csv, best_config.yaml, best_plan.yaml)\n";
+  std::string files;  // those there are: an interrupted tuning writes no best_config.yaml
+  for (const char* file : {"tune.json", "evaluations.csv", "best_config.yaml", "best_plan.yaml"}) {
+    if (std::filesystem::exists(std::filesystem::path(out) / file)) files += (files.empty() ? "" : ", ") + std::string(file);
+  }
+  std::cout << "results in " << out << " (" << files << ")\n";
 }
 
 int run_tune(const TuneArgs& args) {
+  catch_interrupts();
   const TuneJob job = load_tune_job(args.job, args.sets);
   const std::string out =
       args.out.empty() ? (std::filesystem::path("results/tune") / std::filesystem::path(args.job).stem()).string() : args.out;
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
-  TuneOptions options{.out = out, .jobs = args.jobs, .stop = &g_stop, .progress = {},
+  TuneOptions options{.out = out, .jobs = args.jobs, .stop = &interrupt_flag(), .progress = {},
                       .note = [](const std::string& note) { std::cerr << "note: " << note << "\n"; }};
   if (!args.quiet) options.progress = [](const TuneProgress& p) { std::cerr << progress_line(p) << "\n"; };
   const TuneResult r = tune(job, options);

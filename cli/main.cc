@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "optim/run/interrupt.h"
 #include "wormtune/config_yaml.h"
 
 namespace {
@@ -14,6 +15,10 @@ using namespace wormtune::cli;
 int run_command(const Command& command) {
   try {
     return command.run();
+  } catch (const wormtune::Interrupted&) {
+    // The job stopped where its files stay whole (optim/run/interrupt.h).
+    std::cerr << "interrupted: run the same command again to resume\n";
+    return kExitInterrupted;
   } catch (const wormtune::ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;
@@ -41,7 +46,9 @@ int main(int argc, char** argv) {
       "\n"
       "Exit codes: 0 ok; 1 another error (e.g. a file could not be written); 2 bad\n"
       "arguments or an invalid config (the message names the file and the key); 3 a\n"
-      "simulation failed (its summary.json says why).");
+      "simulation failed (its summary.json says why); 130 interrupted (SIGINT or SIGTERM:\n"
+      "simulate, reproduce, tune, fit-sine and gait stop with their files whole; run the\n"
+      "same command again to resume).");
 
   const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),
                                          add_shc_analyze_command(app), add_reproduce_command(app),

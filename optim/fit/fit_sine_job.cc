@@ -6,6 +6,7 @@
 
 #include "io/output_lock.h"
 #include "io/results.h"
+#include "optim/run/interrupt.h"
 #include "optim/run/runner.h"
 #include "optim/fit/sine_fit_loop.h"
 #include "wormtune/config_yaml.h"
@@ -155,6 +156,7 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
     cells.push_back(std::move(ran.cell));
   }
 
+  stop_if_interrupted();
   outcome.report = fit_sine_report(traces, seeds, outcome.source.controller.sine, job.request);
   Config fitted = fitted_sine_run_config(outcome.source, outcome.report);
   fitted.seed = seeds.front();

@@ -15,6 +15,7 @@
 
 #include "io/output_lock.h"
 #include "io/results.h"
+#include "optim/run/interrupt.h"
 #include "optim/gait/gait_solution.h"
 #include "optim/gait/gait_starts.h"
 #include "optim/run/yaml_reader.h"
@@ -372,6 +373,7 @@ Solved solve_from_starts(const GaitJob& job, const GaitProblem& problem, const I
       progress(line);
     };
     IpoptResult r = solve_with_ipopt(problem, options, z, name == "neighbour" ? warm : nullptr);
+    stop_if_interrupted();  // Ipopt stopped at a signal: no gait.json from a cut-short solve
     const double stride = r.z[problem.stride_index()], period = r.z[problem.period_index()];
     out.seconds[name] = r.seconds;
     out.starts.push_back({{"start", name}, {"status", r.status}, {"iterations", r.iterations},

@@ -1,4 +1,5 @@
 #include "optim/gait/ipopt_adapter.h"
+#include "optim/run/interrupt.h"
 
 #include <algorithm>
 #include <chrono>
@@ -136,6 +137,7 @@ class GaitTnlp : public Ipopt::TNLP {
   bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj, Number inf_pr, Number inf_du,
                              Number, Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
+    if (interrupt_flag().load()) return false;  // a signal: Ipopt stops after this iteration
     if (!options_.progress) return true;
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
     if (reported_ && t < next_report_s_) return true;

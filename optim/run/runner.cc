@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "io/results.h"
+#include "optim/run/interrupt.h"
 #include "optim/run/yaml_reader.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
@@ -91,8 +92,11 @@ json record_error(const Config& config, const std::string& reason) {
 
 RunOutcome execute(const RunSpec& spec, const RunnerOptions& options) {
   const Config& config = spec.config;
+  stop_if_interrupted();  // no new run once a signal asked to stop
   const auto simulate_run = [&](bool record_series) {
-    const SimulateOptions simulate_options{.progress = {}, .record_series = record_series};
+    // A running simulation is abandoned too, writing nothing: a resume runs it again.
+    const SimulateOptions simulate_options{.progress = [](double) { stop_if_interrupted(); },
+                                           .record_series = record_series};
     return options.simulate ? options.simulate(config, simulate_options) : simulate(config, simulate_options);
   };
   if (!options.write_files) {
@@ -100,6 +104,8 @@ RunOutcome execute(const RunSpec& spec, const RunnerOptions& options) {
       const Run run = simulate_run(false);
       const Summary summary = summarize(Model(config), config, run);
       return {.summary = to_json(summary), .skipped = false, .redone = {}, .wall_time_s = summary.wall_time_s};
+    } catch (const Interrupted&) {
+      throw;
     } catch (const std::exception& e) {
       return {.summary = error_summary(config, e.what()), .skipped = false, .redone = {}, .wall_time_s = 0};
     }
@@ -112,6 +118,8 @@ RunOutcome execute(const RunSpec& spec, const RunnerOptions& options) {
   try {
     run = simulate_run(true);
     summary = summarize(Model(config), config, run);
+  } catch (const Interrupted&) {
+    throw;
   } catch (const std::exception& e) {
     return {.summary = record_error(config, e.what()), .skipped = false, .redone = earlier.redo, .wall_time_s = 0};
   }

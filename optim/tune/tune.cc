@@ -11,6 +11,7 @@
 #include "io/results.h"
 #include "optim/tune/evaluation_log.h"
 #include "optim/tune/nlopt_adapter.h"
+#include "optim/run/interrupt.h"
 #include "optim/run/plan.h"
 #include "optim/run/runner.h"
 #include "optim/run/yaml_reader.h"
@@ -80,13 +81,13 @@ class Session {
   const Evaluation& ask(std::span<const double> u, const std::string& stage, std::size_t budget) {
     if (options_.stop != nullptr && options_.stop->load()) throw SolverStop("INTERRUPTED");
     auto key = bits_of(u);
-    if (seen_.contains(key)) return objective_.evaluate(u);
+    if (seen_.contains(key)) return evaluate(u);
     if (in_stage_ >= budget) throw SolverStop("MAXEVAL_REACHED");
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     if (job_.time_s > 0 && elapsed > job_.time_s) throw SolverStop("MAXTIME_REACHED");
     const bool from_log = objective_.known(u);
     const std::size_t computed_before = objective_.computed();
-    const Evaluation& e = objective_.evaluate(u);
+    const Evaluation& e = evaluate(u);
     if (!from_log) log_.append({log_.next_index(), stage, e});
     if (objective_.computed() > computed_before) ++computed_;
     seen_.insert(std::move(key));
@@ -127,6 +128,16 @@ class Session {
             {"evaluations", in_stage_}};
   }
 
+  // The objective at u; a signal that abandons its runs (optim/run/interrupt.h) ends the
+  // solve as a stop does, the point unlogged, so that a resume computes it again.
+  const Evaluation& evaluate(std::span<const double> u) {
+    try {
+      return objective_.evaluate(u);
+    } catch (const Interrupted&) {
+      throw SolverStop("INTERRUPTED");
+    }
+  }
+
   void start_point(std::span<const double> u0) {
     in_stage_ = 0;
     try {
@@ -159,27 +170,42 @@ class Session {
   bool interrupted_ = false;
 };
 
-// The best point, and the start beside it, again: on fresh seeds, on the held-out
-// scenarios, at a 4x finer step.
-json robustness(const TuneJob& job, const Evaluation& start, const Evaluation& best, int jobs) {
-  const auto again = [&](ObjectiveSpec spec) -> json {
-    spec.jobs = jobs;
-    Objective objective(std::move(spec));
-    return {{"best", evaluation_json(objective, objective.evaluate(best.u))},
-            {"start", evaluation_json(objective, objective.evaluate(start.u))}};
+// One robustness check: the best point, and the start beside it, under `spec`. Its
+// evaluations are logged in robustness_<name>.csv (as evaluations.csv is), so that a job
+// interrupted here keeps them when it resumes.
+json robustness_check(const TuneOptions& options, const std::string& name, ObjectiveSpec spec, const Evaluation& start,
+                      const Evaluation& best) {
+  spec.jobs = options.jobs;
+  Objective objective(std::move(spec));
+  EvaluationLog log(options.out / ("robustness_" + name + ".csv"), objective);
+  if (options.note) for (const std::string& note : log.notes()) options.note(note);
+  for (const LoggedEvaluation& row : log.rows()) objective.remember(row.evaluation);
+  const auto at = [&](const Evaluation& point, const char* which) {
+    if (options.stop != nullptr && options.stop->load()) throw Interrupted();
+    const bool logged = objective.known(point.u);
+    const Evaluation& e = objective.evaluate(point.u);
+    if (!logged) log.append({log.next_index(), which, e});
+    return evaluation_json(objective, e);
   };
+  json best_json = at(best, "best");
+  return {{"best", std::move(best_json)}, {"start", at(start, "start")}};
+}
+
+// The best point, and the start beside it, again: on fresh seeds, on the held-out
+// scenarios, at a 4x finer step. Throws Interrupted if a signal stops it.
+json robustness(const TuneJob& job, const TuneOptions& options, const Evaluation& start, const Evaluation& best) {
   json r = {{"fresh_seeds", nullptr}, {"held_out", nullptr}, {"finer_step", nullptr}};
   if (!job.robustness_seeds.empty()) {
     ObjectiveSpec spec = job.objective;
     spec.seeds = job.robustness_seeds;
     spec.first_offset_index = job.objective.seeds.size();  // fresh start offsets too
-    r["fresh_seeds"] = again(spec);
+    r["fresh_seeds"] = robustness_check(options, "fresh_seeds", spec, start, best);
     r["fresh_seeds"]["first_offset_index"] = spec.first_offset_index;
   }
   if (!job.held_out.empty()) {
     ObjectiveSpec spec = job.objective;
     spec.scenarios = job.held_out;
-    r["held_out"] = again(spec);
+    r["held_out"] = robustness_check(options, "held_out", spec, start, best);
   }
   if (job.finer_step) {
     ObjectiveSpec spec = job.objective;
@@ -188,7 +214,7 @@ json robustness(const TuneJob& job, const Evaluation& start, const Evaluation& b
       s.overrides.push_back("sim.dt_max_s=" + shortest(c.sim.dt_max_s / 4));
       s.overrides.push_back("sim.event_dt_s=" + shortest(c.sim.event_dt_s / 4));
     }
-    r["finer_step"] = again(spec);
+    r["finer_step"] = robustness_check(options, "finer_step", spec, start, best);
   }
   return r;
 }
@@ -390,12 +416,23 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
                   {"robustness", nullptr},
                   {"job", job_json["job"]}};
   if (best != nullptr && !result.interrupted) {
-    summary["robustness"] = robustness(job, *session.first(), *best, options.jobs);
+    try {
+      summary["robustness"] = robustness(job, options, *session.first(), *best);
+    } catch (const Interrupted&) {
+      result.interrupted = true;
+      summary["status"] = "interrupted";
+    }
+  }
+  if (best != nullptr && !result.interrupted) {
     Config best_config =
         parse_config(job.objective.base_yaml, job.objective.origin, objective.scenario_overrides(best->values, 0));
     best_config.output.dir = (options.out / "best_run").string();
     write_atomic(options.out / "best_config.yaml", to_yaml(best_config));
     write_atomic(options.out / "best_plan.yaml", best_plan(job, objective, *session.first(), *best));
+  } else {
+    // An earlier session's would not be this one's results (issue: a stale best beside a
+    // newer tune.json).
+    for (const char* stale : {"best_config.yaml", "best_plan.yaml"}) fs::remove(options.out / stale);
   }
   write_atomic(options.out / "tune.json", dump(summary));
   const double wall = session.elapsed_s();

@@ -1,0 +1,78 @@
+#!/bin/bash
+# SIGINT and SIGTERM stop every job kind cleanly (exit 130, "run the same command again to
+# resume") at a random-enough moment, and the resume ends as an uninterrupted run did:
+# reproduce and fit-sine in the middle of their runs, tune in its robustness stage (whose
+# evaluations the resume keeps), simulate in its run (which then writes nothing).
+# Usage: expect_interrupts.sh WORMTUNE WORK_DIR
+set -u
+wormtune=$1 work=$2
+rm -rf "$work" && mkdir -p "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+said() { grep -q "interrupted: .*run the same command again to resume" "$1" || fail "$1 does not say so: $(cat "$1")"; }
+
+# interrupt LOG CONDITION SIGNAL COMMAND...: runs COMMAND (a program: the signal goes to
+# its pid), sends SIGNAL once the shell condition holds; returns COMMAND's exit code.
+interrupt() {
+  local log=$1 condition=$2 signal=$3
+  shift 3
+  "$@" > "$log" 2>&1 &
+  local pid=$!
+  for _ in $(seq 1 4000); do
+    eval "$condition" && break
+    kill -0 $pid 2> /dev/null || break
+    sleep 0.005
+  done
+  kill -"$signal" $pid 2> /dev/null
+  wait $pid
+}
+summaries() { find "$1" -name summary.json 2> /dev/null | wc -l; }
+
+# reproduce: 8 runs, one at a time; interrupted after two.
+printf 'base:\n  sim: {duration_s: 5}\nruns:\n  - {name: C, paper: C, controller: {type: shc_feedback}}\n' > "$work/plan.yaml"
+reproduce=("$wormtune" reproduce "$work/plan.yaml" --seeds 4 --jobs 1 --no-plots --out)
+"${reproduce[@]}" "$work/r_whole" > "$work/r_whole.log" 2>&1 || fail "reproduce: $(cat "$work/r_whole.log")"
+interrupt "$work/r_cut.log" '[ $(summaries "$work/r_cut") -ge 2 ]' INT "${reproduce[@]}" "$work/r_cut"; code=$?
+[ $code -eq 130 ] || fail "reproduce: exit $code after SIGINT, expected 130 ($(cat "$work/r_cut.log"))"
+said "$work/r_cut.log"
+[ "$(summaries "$work/r_cut")" -lt 8 ] || fail "reproduce: SIGINT came after the end"
+"${reproduce[@]}" "$work/r_cut" > "$work/r_resume.log" 2>&1 || fail "reproduce resume: $(cat "$work/r_resume.log")"
+grep -q "skip, done before" "$work/r_resume.log" || fail "reproduce resume skipped nothing"
+cmp "$work/r_whole/comparison.json" "$work/r_cut/comparison.json" || fail "reproduce: the resumed comparison differs"
+
+# fit-sine: two source runs, then the loop's six; interrupted after the first.
+printf 'sim: {duration_s: 8}\n' > "$work/source.yaml"
+fit=("$wormtune" fit-sine "$work/source.yaml" --seeds 2 --jobs 1 --no-plots --out)
+"${fit[@]}" "$work/f_whole" > "$work/f_whole.log" 2>&1 || fail "fit-sine: $(cat "$work/f_whole.log")"
+interrupt "$work/f_cut.log" '[ $(summaries "$work/f_cut") -ge 1 ]' INT "${fit[@]}" "$work/f_cut"; code=$?
+[ $code -eq 130 ] || fail "fit-sine: exit $code after SIGINT, expected 130 ($(cat "$work/f_cut.log"))"
+said "$work/f_cut.log"
+[ -f "$work/f_cut/loop.json" ] && fail "fit-sine: SIGINT came after the end"
+"${fit[@]}" "$work/f_cut" > "$work/f_resume.log" 2>&1 || fail "fit-sine resume: $(cat "$work/f_resume.log")"
+for file in fit.json loop.json; do
+  cmp "$work/f_whole/$file" "$work/f_cut/$file" || fail "fit-sine: the resumed $file differs"
+done
+
+# tune: SIGTERM in the robustness stage, once its first check has logged one evaluation.
+job=$(dirname "$0")/../../configs/ci/tune_shc.yaml
+tune=("$wormtune" tune "$job" --jobs 1 --quiet --no-plots --out)
+"${tune[@]}" "$work/t_whole" > "$work/t_whole.log" 2>&1 || fail "tune: $(cat "$work/t_whole.log")"
+interrupt "$work/t_cut.log" '[ "$(wc -l < "$work/t_cut/robustness_fresh_seeds.csv" 2> /dev/null)" -ge 2 ]' TERM \
+  "${tune[@]}" "$work/t_cut"; code=$?
+[ $code -eq 130 ] || fail "tune: exit $code after SIGTERM in the robustness stage, expected 130 ($(cat "$work/t_cut.log"))"
+grep -q '"status": "interrupted"' "$work/t_cut/tune.json" || fail "tune: tune.json does not say interrupted"
+[ -f "$work/t_cut/best_config.yaml" ] && fail "tune: an interrupted tuning wrote best_config.yaml"
+grep "results in" "$work/t_cut.log" | grep -q best_config && fail "tune names a best_config.yaml it did not write"
+logged=$(head -2 "$work/t_cut/robustness_fresh_seeds.csv")
+"${tune[@]}" "$work/t_cut" > "$work/t_resume.log" 2>&1 || fail "tune resume: $(cat "$work/t_resume.log")"
+cmp "$work/t_whole/tune.json" "$work/t_cut/tune.json" || fail "tune: the resumed tune.json differs"
+[ "$(head -2 "$work/t_cut/robustness_fresh_seeds.csv")" = "$logged" ] || fail "tune: the robustness row was not kept"
+[ "$(wc -l < "$work/t_cut/robustness_fresh_seeds.csv")" -eq 3 ] || fail "tune: the robustness log is not the best's and the start's rows"
+
+# simulate: SIGINT in a long run, which then writes no summary.json.
+printf 'sim: {duration_s: 600}\n' > "$work/long.yaml"
+interrupt "$work/s_cut.log" 'grep -q "t = 1.0 s" "$work/s_cut.log"' INT "$wormtune" simulate "$work/long.yaml" --out "$work/s_cut"
+code=$?
+[ $code -eq 130 ] || fail "simulate: exit $code after SIGINT, expected 130 ($(cat "$work/s_cut.log"))"
+said "$work/s_cut.log"
+[ -f "$work/s_cut/summary.json" ] && fail "simulate: an interrupted run wrote summary.json"
+echo "every job kind stopped cleanly at a signal and resumed to the uninterrupted result"
