@@ -295,7 +295,7 @@ TEST(PlaybackConfig, ATuneJobRefusesToResumeWithAChangedTable) {
         "scenarios: [{name: straight}]\n"
         "objective: speed\nalgorithm: {name: GN_DIRECT_L}\nstop: {evaluations: 1}\n"
         "robustness: {scenarios: [], finer_step: false}\n");
-  const auto run = [&] { return tune(load_tune_job(dir / "job.yaml"), {.out = dir / "out", .jobs = 1, .stop = nullptr, .progress = {}}); };
+  const auto run = [&] { return tune(load_tune_job(dir / "job.yaml"), {.out = dir / "out", .jobs = 1, .stop = nullptr, .progress = {}, .note = {}}); };
   run();
   EXPECT_NO_THROW(run());  // the same table resumes
   write(dir / "forces.csv", "t_s,F1_N,F2_N,F3_N\n0,20,-5,0\n0.25,-10,5,2.5\n");

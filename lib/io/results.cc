@@ -161,6 +161,14 @@ void prepare_output_dir(const fs::path& dir) {
   if (error) throw std::system_error(error, "cannot remove a file from " + named);
 }
 
+void remove_earlier_results(const fs::path& dir, std::initializer_list<const char*> names) {
+  for (const char* name : names) {
+    std::error_code error;
+    fs::remove(dir / name, error);
+    if (error) throw std::system_error(error, "cannot remove the earlier " + (dir / name).string());
+  }
+}
+
 const char* version() { return WORMTUNE_VERSION; }
 
 void write_atomic(const fs::path& path, const std::string& contents) {

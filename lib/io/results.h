@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string>
 
@@ -19,6 +20,11 @@ namespace wormtune {
 // over `path`; creates the missing directories. The temporary files of `path` that killed
 // writers left are removed. Throws std::system_error on failure.
 void write_atomic(const std::filesystem::path& path, const std::string& contents);
+
+// Removes the named files of an earlier job from `dir`: a job calls it as it starts, for
+// the files it writes at its end, so that none of an earlier job's stays beside this
+// one's when this one stops early or writes fewer (fit-sine --no-loop, no loop.json).
+void remove_earlier_results(const std::filesystem::path& dir, std::initializer_list<const char*> names);
 
 // Creates `dir` if it is missing and checks that files can be written there, so that a job
 // finds out before it simulates rather than after. Throws std::system_error naming `dir`.

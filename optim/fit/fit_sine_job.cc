@@ -134,6 +134,7 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
   std::vector<LoopCell> cells;
   const OutputLock lock(job.out, "fit-sine");
   prepare_output_dir(job.out);
+  remove_earlier_results(job.out, {"fit.json", "fit_trace.csv", "fitted_sine.yaml", "loop.json", "loop.md", "fit.png"});
   if (fs::is_directory(job.source)) {
     if (!job.overrides.empty() || !job.seeds.empty())
       throw FitInputError(Kind::bad_option, "--set and --seeds need a config source, not a run directory");

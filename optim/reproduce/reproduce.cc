@@ -550,6 +550,7 @@ Reproduction reproduce(const Plan& plan, const ReproduceOptions& options) {
   r.runs = expand(plan, options.out);  // an invalid plan leaves no directory behind
   const OutputLock lock(options.out, "reproduce");
   prepare_output_dir(options.out);
+  remove_earlier_results(options.out, {"comparison.json", "comparison.md"});
   r.outcomes.resize(r.runs.size());
   std::size_t finished = 0;  // runs of earlier stages, for the progress count
   // Runs the runs that `in_stage` picks on the one shared runner.

@@ -388,6 +388,8 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
   const OutputLock lock(options.out, "tune");
   prepare_output_dir(options.out);
   check_job(options.out, job_json);
+  // Written only by a session that ends: an earlier one's is not this one's best.
+  remove_earlier_results(options.out, {"best_config.yaml", "best_plan.yaml"});
   ObjectiveSpec spec = job.objective;
   spec.jobs = options.jobs;
   Objective objective(std::move(spec));
@@ -429,10 +431,6 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
     best_config.output.dir = (options.out / "best_run").string();
     write_atomic(options.out / "best_config.yaml", to_yaml(best_config));
     write_atomic(options.out / "best_plan.yaml", best_plan(job, objective, *session.first(), *best));
-  } else {
-    // An earlier session's would not be this one's results (issue: a stale best beside a
-    // newer tune.json).
-    for (const char* stale : {"best_config.yaml", "best_plan.yaml"}) fs::remove(options.out / stale);
   }
   write_atomic(options.out / "tune.json", dump(summary));
   const double wall = session.elapsed_s();

@@ -2,7 +2,8 @@
 # threads, removes one run's summary.json (as a job stopped during that run leaves it:
 # the runner writes it last), reruns on one thread into the same directory, and checks
 # that the rerun skips every other run, runs that one again, and writes the same fit.json
-# and loop.json, byte for byte. Inputs (-D): WORMTUNE, WORK_DIR.
+# and loop.json, byte for byte; then that a fit without the loop leaves no loop files.
+# Inputs (-D): WORMTUNE, WORK_DIR.
 cmake_minimum_required(VERSION 3.25)
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
@@ -47,3 +48,15 @@ endif()
 if(NOT loop_first STREQUAL loop_again)
   message(FATAL_ERROR "loop.json differs after the resume")
 endif()
+# The same fit without the loop into that directory leaves no loop.json or loop.md of the
+# earlier run beside its fit.json (issue 22, item 4).
+execute_process(COMMAND "${WORMTUNE}" fit-sine "${WORK_DIR}/config.yaml" --seeds 2 --no-plots --no-loop --out "${out}"
+                RESULT_VARIABLE code OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
+if(NOT code STREQUAL "0" OR NOT EXISTS "${out}/fit.json")
+  message(FATAL_ERROR "fit-sine --no-loop exited with ${code}:\n${stdout}\n${stderr}")
+endif()
+foreach(stale loop.json loop.md)
+  if(EXISTS "${out}/${stale}")
+    message(FATAL_ERROR "fit-sine --no-loop left the earlier run's ${stale}")
+  endif()
+endforeach()
