@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "commands.h"
+#include "io/output_lock.h"
+#include "optim/run/interrupt.h"
 #include "io/results.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
@@ -46,7 +48,9 @@ a periodic table of actuator forces played open loop, as 'wormtune gait' replays
 
 Files written to the output directory (each one complete or absent):
   summary.json          the metrics (speeds, energies, cost of transport, forces, solver
-                        statistics) and the run's status; written last, also on failure
+                        statistics), the run's status, and "files": each data file's
+                        size and checksum (a resume reuses the run only while they
+                        match); written last, also on failure
   series.csv            the time series at output.every_s (rounded to whole control
                         periods): time, COM, the stored energies and every ledger term
                         since t = 0, and per node position, per segment length, contact
@@ -57,6 +61,8 @@ Files written to the output directory (each one complete or absent):
   playback_forces.csv,  a playback's table and start state, which config.resolved.yaml
   playback_start.csv    names (copies: the directory reruns wherever it is moved)
   controller_trace.csv  the controller's internal signals per tick (SHC controllers)
+  timing.json           the wall time (not a result: it differs between runs)
+  .wormtune.lock        held while a job writes here (see docs/guarantees.md)
 
 Exit codes:
   0  the run finished
@@ -96,16 +102,15 @@ void print_summary(std::ostream& out, const Summary& s, const std::string& dir) 
 }
 
 int run_simulate(const SimulateArgs& args) {
+  catch_interrupts();
   Config config = load_config(args.config, args.overrides);
   if (!args.out.empty()) config.output.dir = args.out;
 
   SimulateOptions options;
-  if (!args.quiet) {
-    options.progress = [duration = config.sim.duration_s](double t) {
-      std::cerr << std::fixed << std::setprecision(1) << "t = " << t << " s / " << duration
-                << " s\n";
-    };
-  }
+  options.progress = [duration = config.sim.duration_s, quiet = args.quiet](double t) {
+    stop_if_interrupted();  // abandoned, the run writes nothing
+    if (!quiet) std::cerr << std::fixed << std::setprecision(1) << "t = " << t << " s / " << duration << " s\n";
+  };
   const double interval = sample_every_ticks(config) * config.sim.control_dt_s;
   if (std::abs(interval - config.output.every_s) > 1e-9 * interval) {
     std::cerr << "note: output.every_s = " << config.output.every_s
@@ -119,6 +124,7 @@ int run_simulate(const SimulateArgs& args) {
               << " s is not a whole number of control periods (sim.control_dt_s = "
               << config.sim.control_dt_s << " s): the run lasts up to " << lasts << " s\n";
   }
+  const OutputLock lock(config.output.dir, "simulate");
   prepare_output_dir(config.output.dir);
   const Run run = simulate(config, options);
   const Summary summary = summarize(Model(config), config, run);

@@ -1,7 +1,5 @@
 // wormtune tune JOB: NLopt over a tuning job's objective (optim/tune/tune.h), with progress
 // lines, resume, plots and exit codes.
-#include <csignal>
-
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +12,7 @@
 
 #include "commands.h"
 #include "io/results.h"
+#include "optim/run/interrupt.h"
 #include "optim/tune/nlopt_adapter.h"
 #include "optim/tune/tune.h"
 #include "plot_script.h"
@@ -33,10 +32,6 @@ struct TuneArgs {
 };
 
 constexpr const char* kPlotScript = "plot_tune.py";
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void request_stop(int) { g_stop.store(true); }
 
 std::string help_footer() {
   std::ostringstream s;
@@ -91,8 +86,11 @@ Files in --out (default results/tune/<job name>; each complete or absent):
   job.json          the resolved job (with --set applied)
   evaluations.csv   one row per evaluation, appended and flushed: index, stage, status,
                     objective, the parameters, the constraints, each scenario's value, seed
-                    sd, runs ok, progress and metrics (mean and sd), wall time, reason, the
-                    unit coordinates u.<key> (pandas reads it)
+                    sd, runs ok, progress and metrics (mean and sd), reason, the unit
+                    coordinates u.<key> and the row's checksum (pandas reads it). A resume
+                    checks every row: one that fails its checksum, holds a value that is not
+                    a finite number or repeats an index goes to evaluations.rejected.csv and
+                    its point is computed again; a gap keeps the rows after it (each said)
   tune.json         best and start with per-scenario metrics and seed spread, the stages
                     (algorithm, whether AUGLAG wrapped it, NLopt's result), where each
                     scenario's pipe narrows (narrowings_m, as summary.json has it), the robustness
@@ -103,8 +101,10 @@ Files in --out (default results/tune/<job name>; each complete or absent):
   best_plan.yaml    start against best in every scenario's pipe: wormtune reproduce best_plan.yaml
   convergence.png, parameters.png   by /usr/bin/python3 scripts/plot_tune.py DIR
 
-Interrupting (Ctrl-C, SIGTERM) stops after the running evaluation, writes tune.json with
-the best so far and exits 130. Running the same job into the same --out resumes: NLopt,
+Interrupting (Ctrl-C, SIGTERM), at any stage, stops at once (the running evaluation is not
+logged and is computed again on resume), writes tune.json with the best so far and exits
+130; the robustness stage logs its evaluations in robustness_<check>.csv, so a resume
+keeps them too. Running the same job into the same --out resumes: NLopt,
 seeded, asks the same points again and evaluations.csv answers them, so tune.json ends
 bit-identical to an uninterrupted run's (a time_s limit aside). A kill loses at most the
 running evaluation. A directory holding another job (its job.json differs) is refused,
@@ -172,16 +172,20 @@ void print_summary(const TuneResult& r, const std::string& out) {
                 << start["status"].get<std::string>() << ")\n";
     }
   }
-  std::cout << "results in " << out << " (tune.json, evaluations.csv, best_config.yaml, best_plan.yaml)\n";
+  std::string files;  // those there are: an interrupted tuning writes no best_config.yaml
+  for (const char* file : {"tune.json", "evaluations.csv", "best_config.yaml", "best_plan.yaml"}) {
+    if (std::filesystem::exists(std::filesystem::path(out) / file)) files += (files.empty() ? "" : ", ") + std::string(file);
+  }
+  std::cout << "results in " << out << " (" << files << ")\n";
 }
 
 int run_tune(const TuneArgs& args) {
+  catch_interrupts();
   const TuneJob job = load_tune_job(args.job, args.sets);
   const std::string out =
       args.out.empty() ? (std::filesystem::path("results/tune") / std::filesystem::path(args.job).stem()).string() : args.out;
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
-  TuneOptions options{.out = out, .jobs = args.jobs, .stop = &g_stop, .progress = {}};
+  TuneOptions options{.out = out, .jobs = args.jobs, .stop = &interrupt_flag(), .progress = {},
+                      .note = [](const std::string& note) { std::cerr << "note: " << note << "\n"; }};
   if (!args.quiet) options.progress = [](const TuneProgress& p) { std::cerr << progress_line(p) << "\n"; };
   const TuneResult r = tune(job, options);
   print_summary(r, out);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string>
 
@@ -20,6 +21,11 @@ namespace wormtune {
 // writers left are removed. Throws std::system_error on failure.
 void write_atomic(const std::filesystem::path& path, const std::string& contents);
 
+// Removes the named files of an earlier job from `dir`: a job calls it as it starts, for
+// the files it writes at its end, so that none of an earlier job's stays beside this
+// one's when this one stops early or writes fewer (fit-sine --no-loop, no loop.json).
+void remove_earlier_results(const std::filesystem::path& dir, std::initializer_list<const char*> names);
+
 // Creates `dir` if it is missing and checks that files can be written there, so that a job
 // finds out before it simulates rather than after. Throws std::system_error naming `dir`.
 void prepare_output_dir(const std::filesystem::path& dir);
@@ -27,7 +33,8 @@ void prepare_output_dir(const std::filesystem::path& dir);
 // The version of wormtune that writes the results, as in summary.json's wormtune_version.
 const char* version();
 
-// Every Summary field under its own name; std::nullopt becomes null.
+// Every Summary field under its own name but the wall time (see write_results);
+// std::nullopt becomes null.
 nlohmann::json to_json(const Summary& summary);
 
 // Reading a summary.json back: the number under `key`, or none (missing, null or not a number).
@@ -58,9 +65,14 @@ std::string playback_start_csv(const PlaybackConfig& playback);
 // anything, controller_trace.csv into `dir`; for controller.type playback also its force
 // table and start state (playback_forces.csv, playback_start.csv), which the resolved config
 // names. The resolved config names `dir` as its output.dir, so `wormtune simulate
-// dir/config.resolved.yaml` redoes the same run there.
-void write_results(const std::filesystem::path& dir, const Config& config, const Run& run,
-                   const Summary& summary);
+// dir/config.resolved.yaml` redoes the same run there. summary.json, written last, lists
+// the data files under "files" (bytes and checksum); timing.json holds the wall time,
+// which differs between runs of one config. Returns summary.json's content.
+nlohmann::json write_results(const std::filesystem::path& dir, const Config& config, const Run& run,
+                             const Summary& summary);
+// Whether the files a summary.json lists are in `dir` as they were written: none if so,
+// else what differs ("series.csv is 100 bytes, its summary.json says 150578").
+std::optional<std::string> check_result_files(const std::filesystem::path& dir, const nlohmann::json& summary);
 // `config` as write_results writes its config.resolved.yaml into `dir`: output.dir is `dir`,
 // and a playback names the copies of its table and start state there.
 Config resolved_in(const std::filesystem::path& dir, const Config& config);

@@ -4,7 +4,9 @@
 #include <iomanip>
 #include <sstream>
 
+#include "io/output_lock.h"
 #include "io/results.h"
+#include "optim/run/interrupt.h"
 #include "optim/run/runner.h"
 #include "optim/fit/sine_fit_loop.h"
 #include "wormtune/config_yaml.h"
@@ -75,7 +77,8 @@ std::string progress_line(const RunSpec& run, const RunOutcome& outcome, std::si
     line << "FAILED, " << s.value("status", "") << ": " << s.value("reason", "");
   }
   if (outcome.skipped) return line.str() + ")";
-  line << ", " << std::fixed << std::setprecision(1) << s.value("wall_time_s", 0.0) << " s";
+  line << ", " << std::fixed << std::setprecision(1) << outcome.wall_time_s << " s";
+  if (!outcome.redone.empty()) line << " (run again: " << outcome.redone << ")";
   return line.str();
 }
 
@@ -129,7 +132,9 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
   std::vector<ForceTrace> traces;
   std::vector<std::uint64_t> seeds = job.seeds;
   std::vector<LoopCell> cells;
+  const OutputLock lock(job.out, "fit-sine");
   prepare_output_dir(job.out);
+  remove_earlier_results(job.out, {"fit.json", "fit_trace.csv", "fitted_sine.yaml", "loop.json", "loop.md", "fit.png"});
   if (fs::is_directory(job.source)) {
     if (!job.overrides.empty() || !job.seeds.empty())
       throw FitInputError(Kind::bad_option, "--set and --seeds need a config source, not a run directory");
@@ -153,6 +158,7 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
     cells.push_back(std::move(ran.cell));
   }
 
+  stop_if_interrupted();
   outcome.report = fit_sine_report(traces, seeds, outcome.source.controller.sine, job.request);
   Config fitted = fitted_sine_run_config(outcome.source, outcome.report);
   fitted.seed = seeds.front();
