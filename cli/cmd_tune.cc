@@ -133,11 +133,21 @@ std::string duration(double s) {
   return fixed(s / 3600, 1) + " h";
 }
 
+// What a point's status says in a progress line: "ok", "infeasible: mean speed 0.058 m/s <
+// min_speed_mps 0.1", "failed: <reason>" (a long reason cut).
+std::string point_status(const Evaluation& e, const std::string& infeasibility) {
+  std::string why = e.status == "ok" ? infeasibility : e.reason;
+  if (why.size() > 100) why = why.substr(0, 97) + "...";
+  if (e.status == "ok") return why.empty() ? "ok" : "infeasible: " + why;
+  return e.status + (why.empty() ? "" : ": " + why);
+}
+
 // "[12/501] global: 3.214 (ok) best 3.101 | 0.8 eval/s, 15 s elapsed, ~10 min left"
 std::string progress_line(const TuneProgress& p) {
   std::ostringstream line;
   line << "[" << p.done << "/" << p.budget << "] " << p.stage << ": " << general(p.last->objective) << " ("
-       << p.last->status << (p.from_log ? ", from the log" : "") << ")  best " << general(p.best->objective)
+       << point_status(*p.last, p.last_infeasibility) << (p.from_log ? ", from the log" : "") << ")  best "
+       << general(p.best->objective) << (feasible(*p.best) ? "" : " (none feasible yet)")
        << "  | " << fixed(p.computed_per_s, 2) << " eval/s, " << duration(p.elapsed_s) << " elapsed";
   if (p.computed_per_s > 0 && p.budget > p.done) {
     line << ", at most ~" << duration(static_cast<double>(p.budget - p.done) / p.computed_per_s) << " left";

@@ -4,11 +4,16 @@
 Usage: /usr/bin/python3 scripts/plot_tune.py DIR
 
 Reads only what wormtune wrote: DIR/evaluations.csv and DIR/tune.json. Writes into DIR:
-  convergence.png  the objective of every evaluation and the best so far against the
-                   evaluation's index, the start's value marked; failures (which score a
-                   penalty of 1e6 or more) are drawn apart, at the top
-  parameters.png   each parameter against the evaluation's index, coloured by objective
-                   (successes; failures in grey), its bounds as the axis limits
+  convergence.png  the objective of every evaluation against its index: feasible points,
+                   points that ran but miss a constraint, and the best feasible so far
+                   (which ends at tune.json's best); failures, screened and invalid
+                   points (penalties of 1e6 and more) in a strip of their own above
+  parameters.png   each parameter against the evaluation's index, coloured by the
+                   objective of the feasible points (the scale ends at their 90th
+                   percentile, so one bad point does not wash out the rest), the others
+                   grey; the bounds are the axis limits
+  pairs.png        every pair of parameters, coloured the same way, the bounds drawn as
+                   a box and the best point starred
 """
 import csv
 import json
@@ -18,10 +23,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import FuncFormatter, LogLocator, MaxNLocator  # noqa: E402
 
 from plot_reproduce import directory_argument  # noqa: E402
 
-PENALTY = 1e6  # optim/tune/objective.h: kFailurePenalty; successes score below it
+CONSTRAINTS = ("min_speed", "shc_screen")  # optim/tune/objective.cc: constraint_names()
 
 
 def read_rows(path):
@@ -29,75 +35,189 @@ def read_rows(path):
         return list(csv.DictReader(f))
 
 
+def is_feasible(row):
+    """evaluations.csv's feasible column; for a log written before it, the same rule."""
+    if "feasible" in row:
+        return row["feasible"] == "1"
+    return row["status"] == "ok" and all(float(row[c]) <= 0 for c in CONSTRAINTS if c in row)
+
+
+def objective_label(summary):
+    """"slip_loss_per_m (mean over scenarios)": weights shown only where they are not 1."""
+    objective = summary["job"]["objective"]
+    terms = [t["metric"] if t["weight"] == 1 else f"{t['weight']:g} x {t['metric']}" for t in objective["terms"]]
+    return " + ".join(terms) + f" ({objective['over_scenarios']} over scenarios)"
+
+
+def plain_number(v, _=None):
+    return f"{v:g}"
+
+
 def convergence(rows, summary, out):
     index = [int(r["index"]) for r in rows]
     value = [float(r["objective"]) for r in rows]
-    ok = [r["status"] == "ok" for r in rows]
-    fig, ax = plt.subplots(figsize=(7, 4.2))
-    good = [(i, v) for i, v, o in zip(index, value, ok) if o and v < PENALTY]
-    if good:
-        ax.scatter([i for i, _ in good], [v for _, v in good], s=10, color="tab:blue", alpha=0.5,
-                   label="evaluation (ok)")
-        top = max(v for _, v in good)
+    feasible = [is_feasible(r) for r in rows]
+    ran = [r["status"] == "ok" for r in rows]
+    # Points that did not run to a value: a strip of their own above, a row per status.
+    statuses = sorted({r["status"] for r in rows if r["status"] != "ok"})
+    if statuses:
+        fig, (top, ax) = plt.subplots(2, 1, figsize=(8.5, 4.8), sharex=True,
+                                      gridspec_kw={"height_ratios": [1 + len(statuses), 12]})
+        for k, status in enumerate(statuses):
+            xs = [i for i, r in zip(index, rows) if r["status"] == status]
+            top.scatter(xs, [k] * len(xs), marker="x", s=14, color="tab:red")
+        top.set_yticks(range(len(statuses)), [f"{s} ({sum(r['status'] == s for r in rows)})" for s in statuses])
+        top.set_ylim(-0.7, len(statuses) - 0.3)
+        top.set_title("not run to a value (scored 1e6 and more)", fontsize=8)
+        top.tick_params(labelsize=7)
     else:
-        top = 1.0
-    failed = [i for i, o in zip(index, ok) if not o]
-    if failed:
-        ax.scatter(failed, [top] * len(failed), marker="x", s=14, color="tab:red",
-                   label=f"failed or screened ({len(failed)}), drawn at the top")
+        fig, ax = plt.subplots(figsize=(8.5, 4.2))
+
+    good = [(i, v) for i, v, f in zip(index, value, feasible) if f]
+    short = [(i, v) for i, v, f, o in zip(index, value, feasible, ran) if o and not f]
+    if good:
+        ax.scatter(*zip(*good), s=10, color="tab:blue", alpha=0.6, label=f"feasible ({len(good)})")
+    if short:
+        ax.scatter(*zip(*short), s=14, facecolors="none", edgecolors="tab:orange",
+                   label=f"ran, misses a constraint ({len(short)})")
     best, so_far = math.inf, []
-    for i, v, o in zip(index, value, ok):
-        if o:
+    for v, f in zip(value, feasible):
+        if f:
             best = min(best, v)
-        so_far.append(best if math.isfinite(best) else None)
-    ax.step(index, so_far, where="post", color="black", label="best so far")
+        so_far.append(best if math.isfinite(best) else math.nan)
+    ax.step(index, so_far, where="post", color="black", label="best feasible so far")
     start = summary.get("start") or {}
     if start.get("status") == "ok":
         ax.axhline(start["objective"], color="tab:green", ls="--", label="start")
-    terms = summary["job"]["objective"]["terms"]
-    ax.set_ylabel(" + ".join(f"{t['weight']:g} {t['metric']}" for t in terms) +
-                  f" ({summary['job']['objective']['over_scenarios']} over scenarios)")
+    final = summary.get("best") or {}
+    if final.get("feasible"):
+        ax.axhline(final["objective"], color="black", ls=":", lw=0.8, label="tune.json's best")
+    shown = [v for _, v in good + short]
+    if shown and min(shown) > 0 and max(shown) / min(shown) > 30:
+        ax.set_yscale("log")
+    ax.set_ylabel(objective_label(summary), fontsize=8)
     ax.set_xlabel("evaluation")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     stages = ", ".join(f"{s['stage']} {s['algorithm']}{' in AUGLAG' if s['auglag'] else ''}"
                        for s in summary["stages"])
-    ax.set_title(f"convergence: {stages}", fontsize=9)
-    ax.legend(fontsize=8)
+    fig.suptitle(f"convergence: {stages}", fontsize=9)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     fig.tight_layout()
     fig.savefig(out / "convergence.png", dpi=110)
     plt.close(fig)
 
 
+def colour_scale(rows):
+    """vmin, vmax of the feasible objectives: from the best to their 90th percentile."""
+    good = sorted(float(r["objective"]) for r in rows if is_feasible(r))
+    if not good:
+        return 0.0, 1.0
+    return good[0], good[min(len(good) - 1, int(0.9 * (len(good) - 1) + 0.5))] or good[0] + 1
+
+
+def log_ticks(axis, decades):
+    """Ticks at 1, 2 and 5 per decade over a short range, at each decade over a long one,
+    written as plain numbers."""
+    axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0) if decades <= 2 else (1.0,), numticks=12))
+    axis.set_major_formatter(FuncFormatter(plain_number))
+    axis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
+
+
+def parameter_axis(ax, p, which):
+    axis = ax.yaxis if which == "y" else ax.xaxis
+    if p["scale"] == "log":
+        (ax.set_yscale if which == "y" else ax.set_xscale)("log")
+        log_ticks(axis, math.log10(p["upper"] / p["lower"]))
+    (ax.set_ylim if which == "y" else ax.set_xlim)(p["lower"], p["upper"])
+
+
 def parameters(rows, summary, out):
     params = summary["job"]["parameters"]
-    fig, axes = plt.subplots(len(params), 1, figsize=(7, 1.9 * len(params) + 0.6), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(len(params), 1, figsize=(7.5, 1.9 * len(params) + 0.6), sharex=True, squeeze=False)
     index = [int(r["index"]) for r in rows]
-    ok = [r["status"] == "ok" for r in rows]
+    feasible = [is_feasible(r) for r in rows]
     value = [float(r["objective"]) for r in rows]
-    good = [v for v, o in zip(value, ok) if o]
-    lo, hi = (min(good), max(good)) if good else (0, 1)
+    lo, hi = colour_scale(rows)
+    best = (summary.get("best") or {}).get("parameters", {})
     sc = None
     for ax, p in zip(axes[:, 0], params):
         x = [float(r[p["key"]]) for r in rows]
-        bad = [(i, v) for i, v, o in zip(index, x, ok) if not o]
-        if bad:
-            ax.scatter([i for i, _ in bad], [v for _, v in bad], s=8, color="0.75")
-        pts = [(i, v, f) for i, v, f, o in zip(index, x, value, ok) if o]
+        other = [(i, v) for i, v, f in zip(index, x, feasible) if not f]
+        if other:
+            ax.scatter(*zip(*other), s=8, color="0.75")
+        pts = [(i, v, o) for i, v, o, f in zip(index, x, value, feasible) if f]
         if pts:
-            sc = ax.scatter([i for i, _, _ in pts], [v for _, v, _ in pts], c=[f for _, _, f in pts], s=10,
+            sc = ax.scatter([i for i, _, _ in pts], [v for _, v, _ in pts], c=[o for _, _, o in pts], s=10,
                             cmap="viridis_r", vmin=lo, vmax=hi)
-        if p["scale"] == "log":
-            ax.set_yscale("log")
-        ax.set_ylim(p["lower"], p["upper"])
+        parameter_axis(ax, p, "y")
         ax.set_ylabel(p["key"].split(".")[-1], fontsize=8)
-        best = (summary.get("best") or {}).get("parameters", {})
+        ax.tick_params(labelsize=7)
         if p["key"] in best:
             ax.axhline(best[p["key"]], color="black", lw=0.8, ls=":")
     axes[-1, 0].set_xlabel("evaluation")
+    axes[-1, 0].xaxis.set_major_locator(MaxNLocator(integer=True))
     if sc is not None:
-        fig.colorbar(sc, ax=axes[:, 0].tolist(), label="objective (ok evaluations)")
-    fig.suptitle("parameters against evaluation (dotted: the best; grey: failed)", fontsize=9)
+        fig.colorbar(sc, ax=axes[:, 0].tolist(), extend="max", label="objective (feasible points)")
+    fig.suptitle("parameters against evaluation (dotted: the best; grey: infeasible or failed)", fontsize=9)
     fig.savefig(out / "parameters.png", dpi=110)
     plt.close(fig)
+
+
+def pairs(rows, summary, out):
+    params = summary["job"]["parameters"]
+    n = len(params)
+    if n < 2:
+        return False
+    feasible = [is_feasible(r) for r in rows]
+    value = [float(r["objective"]) for r in rows]
+    lo, hi = colour_scale(rows)
+    best = (summary.get("best") or {}).get("parameters", {})
+    size = min(2.2, 15.0 / (n - 1))
+    fig, axes = plt.subplots(n - 1, n - 1, figsize=(size * (n - 1) + 0.8, size * (n - 1) + 0.8), squeeze=False)
+    fig.subplots_adjust(left=0.09, right=0.97, bottom=0.08, top=0.93, wspace=0.08, hspace=0.08)
+    sc = None
+    for row in range(1, n):
+        for col in range(n - 1):
+            ax = axes[row - 1, col]
+            if col >= row:
+                ax.set_visible(False)
+                continue
+            px, py = params[col], params[row]
+            xs = [float(r[px["key"]]) for r in rows]
+            ys = [float(r[py["key"]]) for r in rows]
+            other = [(x, y) for x, y, f in zip(xs, ys, feasible) if not f]
+            if other:
+                ax.scatter(*zip(*other), s=4, color="0.8")
+            pts = sorted(((o, x, y) for x, y, o, f in zip(xs, ys, value, feasible) if f), reverse=True)
+            if pts:  # the best drawn last, on top
+                sc = ax.scatter([x for _, x, _ in pts], [y for _, _, y in pts], c=[o for o, _, _ in pts], s=6,
+                                cmap="viridis_r", vmin=lo, vmax=hi)
+            ax.add_patch(plt.Rectangle((px["lower"], py["lower"]), px["upper"] - px["lower"],
+                                       py["upper"] - py["lower"], fill=False, ec="black", lw=0.8))
+            if px["key"] in best and py["key"] in best:
+                ax.scatter([best[px["key"]]], [best[py["key"]]], marker="*", s=60, color="red", zorder=5)
+            for p, which, lim in ((px, "x", ax.set_xlim), (py, "y", ax.set_ylim)):
+                parameter_axis(ax, p, which)
+                span = (math.log10(p["upper"] / p["lower"]) if p["scale"] == "log" else p["upper"] - p["lower"])
+                pad = 0.04 * span
+                lim(*(p["lower"] / 10 ** pad, p["upper"] * 10 ** pad) if p["scale"] == "log"
+                    else (p["lower"] - pad, p["upper"] + pad))
+            ax.tick_params(labelsize=6)
+            if col == 0:
+                ax.set_ylabel(py["key"].split(".")[-1], fontsize=7)
+            else:
+                ax.set_yticklabels([])
+            if row == n - 1:
+                ax.set_xlabel(px["key"].split(".")[-1], fontsize=7)
+            else:
+                ax.set_xticklabels([])
+    if sc is not None:
+        # In the empty upper triangle.
+        fig.colorbar(sc, cax=fig.add_axes([0.62, 0.6, 0.025, 0.3]), extend="max", label="objective (feasible points)")
+    fig.suptitle("pairs of parameters (box: the bounds; red star: the best; grey: infeasible or failed)", fontsize=9)
+    fig.savefig(out / "pairs.png", dpi=100)
+    plt.close(fig)
+    return True
 
 
 def main():
@@ -110,7 +230,8 @@ def main():
         raise SystemExit("plot_tune.py: no evaluation to plot")
     convergence(rows, summary, out)
     parameters(rows, summary, out)
-    print(f"plots in {out}: convergence.png, parameters.png")
+    drawn = ", pairs.png" if pairs(rows, summary, out) else ""
+    print(f"plots in {out}: convergence.png, parameters.png{drawn}")
 
 
 if __name__ == "__main__":

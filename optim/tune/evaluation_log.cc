@@ -99,7 +99,7 @@ std::optional<double> to_optional(const std::string& text) {
 
 std::string EvaluationLog::header() const {
   const ObjectiveSpec& spec = objective_.spec();
-  std::string h = "index,stage,status,objective";
+  std::string h = "index,stage,status,feasible,objective";
   for (const Parameter& p : spec.parameters) h += "," + p.key;
   for (const std::string& c : objective_.constraint_names()) h += "," + c;
   for (const Scenario& s : spec.scenarios) {
@@ -123,6 +123,7 @@ std::string EvaluationLog::row_text(const LoggedEvaluation& row) const {
   };
   add(row.stage);
   add(e.status);
+  add(feasible(e) ? "1" : "0");  // derived: ok and every constraint met
   add(shortest(e.objective));
   for (double v : e.values) add(shortest(v));
   for (double g : e.constraints) add(shortest(g));
@@ -146,7 +147,7 @@ LoggedEvaluation EvaluationLog::parse_row(const std::vector<std::string>& cells)
   const ObjectiveSpec& spec = objective_.spec();
   const std::size_t n = spec.parameters.size(), nc = objective_.constraint_names().size();
   const std::size_t per_scenario = 5 + 2 * kMetricCount;
-  if (cells.size() != 4 + n + nc + spec.scenarios.size() * per_scenario + 1 + n) throw BadRow{};
+  if (cells.size() != 5 + n + nc + spec.scenarios.size() * per_scenario + 1 + n) throw BadRow{};
   LoggedEvaluation row;
   std::size_t i = 0;
   const double index = to_double(cells[i++]);
@@ -155,6 +156,7 @@ LoggedEvaluation EvaluationLog::parse_row(const std::vector<std::string>& cells)
   row.stage = cells[i++];
   Evaluation& e = row.evaluation;
   e.status = cells[i++];
+  const std::string feasible_cell = cells[i++];  // derived from the others: checked below
   e.objective = to_double(cells[i++]);
   for (std::size_t k = 0; k < n; ++k) e.values.push_back(to_double(cells[i++]));
   for (std::size_t k = 0; k < nc; ++k) e.constraints.push_back(to_double(cells[i++]));
@@ -176,6 +178,7 @@ LoggedEvaluation EvaluationLog::parse_row(const std::vector<std::string>& cells)
   }
   e.reason = cells[i++];
   for (std::size_t k = 0; k < n; ++k) e.u.push_back(to_double(cells[i++]));
+  if (feasible_cell != (feasible(e) ? "1" : "0")) throw BadRow{};
   return row;
 }
 

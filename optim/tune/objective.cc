@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 #include "io/results.h"
 #include "optim/run/plan.h"
@@ -261,6 +263,35 @@ Evaluation Objective::compute(std::span<const double> u) const {
     e.constraints[0] = *spec_.min_speed_mps - speed_sum / static_cast<double>(runs.size());
   }
   return e;
+}
+
+bool feasible(const Evaluation& e) {
+  if (e.status != "ok") return false;
+  for (double g : e.constraints) {
+    if (g > 0) return false;
+  }
+  return true;
+}
+
+std::string Objective::infeasibility(const Evaluation& e) const {
+  if (e.status != "ok") return "";
+  const auto words = [](double x) {  // three digits: this is for reading
+    std::ostringstream s;
+    s << std::setprecision(3) << x;
+    return s.str();
+  };
+  std::string why;
+  const std::vector<std::string> names = constraint_names();
+  for (std::size_t k = 0; k < e.constraints.size(); ++k) {
+    if (!(e.constraints[k] > 0)) continue;
+    if (!why.empty()) why += "; ";
+    if (names[k] == "min_speed" && spec_.min_speed_mps)
+      why += "mean speed " + words(*spec_.min_speed_mps - e.constraints[k]) + " m/s < min_speed_mps " +
+             words(*spec_.min_speed_mps);
+    else
+      why += names[k] + " violated by " + words(e.constraints[k]);
+  }
+  return why;
 }
 
 }  // namespace wormtune

@@ -100,6 +100,9 @@ struct Evaluation {
   std::vector<ScenarioResult> scenarios;
 };
 
+// Whether e succeeded and meets every constraint (g <= 0).
+bool feasible(const Evaluation& e);
+
 class Objective {
  public:
   // Throws ConfigError if the base with a scenario's overrides is invalid.
@@ -109,6 +112,10 @@ class Objective {
   std::size_t dimension() const { return spec_.parameters.size(); }
   // "min_speed", "shc_screen": the constraints the spec has, in order.
   std::vector<std::string> constraint_names() const;
+
+  // Why a point that ran ("ok") misses its constraints, in words ("mean speed 0.058 m/s
+  // < min_speed_mps 0.1"); "" for a feasible point or one that did not run.
+  std::string infeasibility(const Evaluation& e) const;
 
   // The evaluation at u, from the memo if u was evaluated (or remembered) before.
   const Evaluation& evaluate(std::span<const double> u);

@@ -25,14 +25,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-bool feasible(const Evaluation& e) {
-  if (e.status != "ok") return false;
-  for (double g : e.constraints) {
-    if (g > 0) return false;
-  }
-  return true;
-}
-
 // Whether a is better than b: feasible successes first, then the lower objective.
 bool better(const Evaluation& a, const Evaluation& b) {
   if (feasible(a) != feasible(b)) return feasible(a);
@@ -97,7 +89,7 @@ class Session {
     if (options_.progress) {
       const double t = std::chrono::duration<double>(Clock::now() - start_).count();
       options_.progress({.done = order_.size(), .budget = budget_, .stage = stage, .last = &e, .best = best_,
-                         .from_log = from_log, .elapsed_s = t,
+                         .last_infeasibility = objective_.infeasibility(e), .from_log = from_log, .elapsed_s = t,
                          .computed_per_s = t > 0 ? static_cast<double>(computed_) / t : 0.0});
     }
     return e;

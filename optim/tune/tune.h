@@ -37,6 +37,7 @@ struct TuneProgress {
   std::string stage;
   const Evaluation* last = nullptr;
   const Evaluation* best = nullptr;
+  std::string last_infeasibility;  // why `last` ran but misses its constraints; "" if it meets them
   bool from_log = false;     // answered by an earlier session's row
   double elapsed_s = 0;
   double computed_per_s = 0;  // evaluations computed in this session per second

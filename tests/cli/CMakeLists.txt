@@ -243,7 +243,7 @@ if(EXISTS /usr/bin/python3)
     add_test(NAME plot_tune COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_tune.py
                                     ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out)
     set_tests_properties(plot_tune PROPERTIES FIXTURES_REQUIRED tune_ci
-                         PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png")
+                         PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png, pairs.png")
   endif()
 endif()
 # gait: --help, strict jobs, the small CI gait, an Ipopt failure (exit 3, gait.json written).
@@ -367,6 +367,15 @@ endif()
 # tune: help, a CI job's files and plots, a bad job, a changed job against an old
 # directory, and an interrupted (SIGTERM) and a killed (SIGKILL) job resuming to the same
 # tune.json.
+# Progress lines name why a point that ran misses the constraints, and why a failure failed.
+add_cli_test(tune_progress_says_infeasible
+             ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml --no-plots --out @WORK_DIR@/out
+                  --set stop.evaluations=2 --set constraints.min_speed_mps=0.2
+             EXIT 0 STDERR "\\[1/3\\] start: [0-9.]+ \\(infeasible: mean speed 0\\.[0-9]+ m/s < min_speed_mps 0\\.2\\)  best [0-9.]+ \\(none feasible yet\\)")
+add_cli_test(tune_progress_says_why_failed
+             ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml --no-plots --out @WORK_DIR@/out
+                  --set stop.evaluations=1 --set base.sim.duration_s=0.3
+             EXIT 3 STDERR "\\[1/2\\] start: [0-9.e+]+ \\(failed: base seed 1: [a-z]")
 add_cli_test(tune_help ARGS tune --help EXIT 0
              STDOUT "parameters: +\\[required\\]" "objective: +\\[required\\]" "algorithm: +\\[required\\]"
                     "slip_loss_per_m" "actuator_positive_work_per_m" "GN_MLSL_LDS" "AUGLAG" "evaluations\\.csv" "130"
