@@ -199,6 +199,14 @@ if(EXISTS /usr/bin/python3)
              COMMAND ${CMAKE_COMMAND} -E md5sum ${run_out}/plots/kymograph.png ${run_out}/plots/energy_cot.png
                      ${run_out}/plots/force_progress.png ${run_out}/plots/shc.png)
     set_tests_properties(plot_run_pngs PROPERTIES FIXTURES_REQUIRED run_plots)
+    # The animation of the same run: a GIF of a frame per 0.1 s; a directory without a run says so.
+    add_test(NAME animate_run COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/animate_run.py ${run_out}
+                                      --out ${CMAKE_CURRENT_BINARY_DIR}/animate_run/animation.gif)
+    set_tests_properties(animate_run PROPERTIES FIXTURES_REQUIRED simulate_run
+                         PASS_REGULAR_EXPRESSION "animation in .*animation.gif: [1-9][0-9]* frames")
+    add_test(NAME animate_run_not_a_run COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/animate_run.py
+                                                ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(animate_run_not_a_run PROPERTIES PASS_REGULAR_EXPRESSION "not a wormtune run")
     add_test(NAME plot_run_not_a_run COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_run.py
                                              ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(plot_run_not_a_run PROPERTIES PASS_REGULAR_EXPRESSION "not a wormtune simulate output")
