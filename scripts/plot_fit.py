@@ -4,8 +4,10 @@
 Usage: /usr/bin/python3 scripts/plot_fit.py DIR
 
 Reads DIR/fit.json and DIR/fit_trace.csv (the fitted segment's force, the fitted clipped
-sine and the residual over the window, first seed) and writes DIR/fit.png: the first few
-cycles of data and fit above, the residuals over the whole window below.
+sine and the residual over the window, of the first seed) and writes DIR/fit.png: the first
+few cycles of data and fit above, with the paper's clipped sine (fit.json's paper: A 70 N,
+b 7.5 N, clip 50 N) drawn at the fit's frequency and phase for comparison of the shapes,
+and the residuals over the whole window below.
 """
 import csv
 import json
@@ -35,9 +37,21 @@ def main():
     top.plot(t[shown], model[shown], color="C3",
              label=f"fit: A = {p['A_N']['value']:.1f} N, b = {p['b_N']['value']:.1f} N, {clip}, "
                    f"f = {p['f_Hz']['value']:.3f} Hz")
+    paper = fit.get("paper")
+    if paper:  # the first trace's frequency and phase: the fit_trace.csv shown
+        f0, phi0 = p["f_per_trace_Hz"][0]["value"], p["phi_rad"][0]["value"]
+        ts = t[shown]
+        top.plot(ts, np.minimum(paper["c_N"], paper["A_N"] * np.sin(2 * np.pi * f0 * ts + phi0) + paper["b_N"]),
+                 color="C2", ls="--", lw=1,
+                 label=f"the paper's: A = {paper['A_N']:g} N, b = {paper['b_N']:g} N, c = {paper['c_N']:g} N "
+                       "(at the fit's f and phase)")
+    seeds = fit.get("seeds") or []
+    which = f"seed {seeds[0]['seed']}" + (f" (the first of {len(seeds)}; the fit pools them)" if len(seeds) > 1 else "") \
+        if seeds else "the source run"
     top.set_ylabel("actuator force (N)")
-    top.set_title(f"clipped-sine fit, R² = {p['r2']:.3f}, RMSE = {p['rmse_N']:.2f} N")
-    top.legend(loc="lower right", fontsize=8)
+    top.set_title(f"clipped-sine fit of segment {fit['segment']}, {which}: R² = {p['r2']:.3f}, "
+                  f"RMSE = {p['rmse_N']:.2f} N", fontsize=10)
+    top.legend(loc="lower right", fontsize=7)
     bottom.plot(t, residual, lw=0.6, color="C0")
     bottom.axhline(0, color="k", lw=0.5)
     bottom.set_xlabel("t (s)")
