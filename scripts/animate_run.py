@@ -20,6 +20,8 @@ import sys
 
 import yaml
 
+from pipe_profile import radius_profile
+
 try:
     from PIL import Image, ImageDraw
 except ImportError:
@@ -28,31 +30,6 @@ except ImportError:
 STATE_COLOURS = {0: (120, 200, 110), 1: (128, 128, 128), 2: (220, 30, 30), 3: (65, 105, 225), 4: (255, 105, 180)}
 WALL = (70, 70, 70)
 VERTICAL = 3.0  # exaggeration of the radial scale
-
-
-def radius_profile(pipe):
-    """r(x) of the resolved config's pipe: a table, else the base radius with its narrowings."""
-    table = pipe.get("table") or []
-    if table:
-        xs, rs = [row[0] for row in table], [row[1] for row in table]
-
-        def r_table(x):
-            if x <= xs[0]:
-                return rs[0]
-            for (x0, r0), (x1, r1) in zip(zip(xs, rs), zip(xs[1:], rs[1:])):
-                if x <= x1:
-                    return r0 + (r1 - r0) * (x - x0) / (x1 - x0)
-            return rs[-1]
-        return r_table
-
-    def r_narrowed(x):
-        r = pipe["radius_m"]
-        for n in pipe.get("narrowings") or []:
-            a, length = n["start_m"], n["length_m"]
-            if a <= x <= a + length:
-                r += (n["min_radius_m"] - pipe["radius_m"]) * (1 - math.cos(2 * math.pi * (x - a) / length)) / 2
-        return r
-    return r_narrowed
 
 
 def read_series(path, segments):

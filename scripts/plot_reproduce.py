@@ -19,6 +19,9 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import yaml
+
+from pipe_profile import radius_profile
 
 try:
     import matplotlib
@@ -56,6 +59,8 @@ class RunData:
     def __init__(self, out, run, entry):
         self.run, self.entry = run, entry
         d = out / run["name"]
+        config = d / "config.resolved.yaml"
+        self.pipe = yaml.safe_load(config.read_text())["pipe"] if config.exists() else None
         self.summary = json.loads((d / "summary.json").read_text())
         self.series = read_csv(d / "series.csv")
         trace = d / "controller_trace.csv"
@@ -141,7 +146,8 @@ def fig12(r, plots, file=None):
     colours = FREE_CMAP(shade(length * 1e3))
     for code, (_, colour) in STATES.items():
         colours[state == code] = matplotlib.colors.to_rgba(colour)
-    fig, ax = plt.subplots(figsize=(9, 10), constrained_layout=True)
+    fig, (wall, ax) = plt.subplots(2, 1, figsize=(9, 11), sharex=True, constrained_layout=True,
+                                   gridspec_kw={"height_ratios": [1, 9]})
     ax.add_collection(PolyCollection(quads.reshape(-1, 4, 2), facecolors=colours.reshape(-1, 4),
                                      edgecolors="none"))
     ax.plot(nodes, t, color="black", lw=0.4)
@@ -151,14 +157,23 @@ def fig12(r, plots, file=None):
             ax.axvline(edge, color="black", ls="--", lw=1)
     ax.set(xlim=(nodes.min() - 0.02, nodes.max() + 0.02), ylim=(t[0], t[-1]),
            xlabel="position along the pipe (m)", ylabel="time (s)")
+    if r.pipe:  # the wall above the picture: the pipe's radius along it
+        xs = np.linspace(max(0.0, nodes.min() - 0.02), min(r.pipe["length_m"], nodes.max() + 0.02), 400)
+        radius = radius_profile(r.pipe)
+        wall.fill_between(xs, [radius(x) * 1e3 for x in xs], r.pipe["radius_m"] * 1e3 * 1.05, color="0.6")
+        wall.plot(xs, [radius(x) * 1e3 for x in xs], color="black", lw=1)
+        wall.set_ylabel("pipe radius\n(mm)", fontsize=8)
+        wall.tick_params(labelsize=7, labelbottom=False)
+    else:
+        wall.set_visible(False)
     handles = [Patch(color=c, label=name) for name, c in STATES.values()]
     handles += [Patch(color=FREE_CMAP(0.5), label="free (shade: segment length)"),
                 plt.Line2D([], [], color="darkorange", lw=2, label="COM")]
     if r.run["narrowings_m"]:
         handles.append(plt.Line2D([], [], color="black", ls="--", label="narrowing ends"))
     ax.legend(handles=handles, loc="upper left", fontsize=8, framealpha=0.9)
-    bar = fig.colorbar(matplotlib.cm.ScalarMappable(norm=shade, cmap=FREE_CMAP), ax=ax,
-                       fraction=0.04, aspect=40)
+    bar = fig.colorbar(matplotlib.cm.ScalarMappable(norm=shade, cmap=FREE_CMAP), ax=[wall, ax],
+                       fraction=0.04, aspect=40)  # both, so that the wall lines up with the picture
     bar.set_label("free segment length (mm)")
     ax.set_title(f"{r.label}, {r.run['pipe']} pipe\nnode positions (black lines) and "
                  "segments coloured by contact state (after Fig. 12)", fontsize=10)
