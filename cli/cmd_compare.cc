@@ -45,7 +45,8 @@ a run has no such figure (e.g. slip per metre of a worm that did not move).
 Files written to --out (each complete or absent):
   compare.md    the table (also printed)
   compare.json  the same rows, numbers in SI units, null where there is none
-  compare.png   bar charts of the columns (scripts/plot_compare.py)
+  compare.png   speed against slip loss per metre, a point per row coloured by its kind,
+                marked by its pipe, with error bars over the seeds (scripts/plot_compare.py)
 
 Exit codes:
   0  the table was written
@@ -63,7 +64,7 @@ int run_compare(const CompareArgs& args) {
   for (const ResultRow& row : rows) j["rows"].push_back(to_json(row));
   const std::string md = result_table_markdown(rows);
   write_atomic(args.out + "/compare.json", j.dump(2) + "\n");
-  write_atomic(args.out + "/compare.md", "# wormtune compare\n\n" + md);
+  write_atomic(args.out + "/compare.md", "# wormtune compare\n\n" + md + result_table_notes(rows));
   std::cout << md;
   if (!args.no_plots) run_plot_script(kPlotScript, args.out);
   return kExitOk;

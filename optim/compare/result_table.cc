@@ -1,6 +1,7 @@
 #include "optim/compare/result_table.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -26,21 +27,29 @@ json read_json(const fs::path& file) {
 }
 
 
-// Mean of the values that exist; null if none does.
+// Mean of the values that exist, and their sample standard deviation; null if none
+// does (the sd: unless two do).
 class Mean {
  public:
   void add(std::optional<double> v) {
-    if (!v) return;
-    sum_ += *v;
-    ++n_;
+    if (v) values_.push_back(*v);
   }
   std::optional<double> value() const {
-    return n_ > 0 ? std::optional<double>(sum_ / static_cast<double>(n_)) : std::nullopt;
+    if (values_.empty()) return std::nullopt;
+    double sum = 0;
+    for (double v : values_) sum += v;
+    return sum / static_cast<double>(values_.size());
+  }
+  std::optional<double> sd() const {
+    if (values_.size() < 2) return std::nullopt;
+    const double m = *value();
+    double squares = 0;
+    for (double v : values_) squares += (v - m) * (v - m);
+    return std::sqrt(squares / static_cast<double>(values_.size() - 1));
   }
 
  private:
-  double sum_ = 0;
-  std::size_t n_ = 0;
+  std::vector<double> values_;
 };
 
 
@@ -80,6 +89,7 @@ std::vector<ResultRow> tune_rows(const fs::path& dir, const json& tune) {
     for (const json& scenario : tune.value(point, json::object()).value("scenarios", json::array())) {
       const json& metrics = scenario.value("metrics", json::object());
       const auto mean = [&](const char* key) { return json_number(metrics.value(key, json::object()), "mean"); };
+      const auto sd = [&](const char* key) { return json_number(metrics.value(key, json::object()), "sd"); };
       ResultRow row;
       row.name = dir.filename().string() + " " + point + ", " + scenario.value("name", "");
       row.kind = "tune";
@@ -87,7 +97,9 @@ std::vector<ResultRow> tune_rows(const fs::path& dir, const json& tune) {
       row.runs = scenario.value("runs", 0u);
       row.ok_runs = scenario.value("ok", 0u);
       row.speed_mps = mean("speed");
+      row.speed_sd_mps = sd("speed");
       row.slip_per_m_J_per_m = mean("slip_loss_per_m");
+      row.slip_per_m_sd_J_per_m = sd("slip_loss_per_m");
       row.cot_steady_J_per_kg_m = mean("cot_steady");
       row.positive_work_per_m_J_per_m = mean("actuator_positive_work_per_m");  // absent from older tune.json
       if (narrowing_in(tune, scenario.value("name", "")).value_or(false)) {
@@ -171,6 +183,10 @@ std::vector<ResultRow> sweep_rows(const fs::path& dir, const json& pareto) {
 }
 
 std::string cell(std::optional<double> v, double scale, int digits) { return v ? fixed(*v * scale, digits) : "n/a"; }
+// " ± sd" over the runs (seeds), or nothing for one run.
+std::string spread(std::optional<double> sd, double scale, int digits) {
+  return sd ? " ± " + fixed(*sd * scale, digits) : "";
+}
 
 std::string passed_cell(const ResultRow& row) {
   if (!row.in_narrowing_pipe) return "-";
@@ -203,7 +219,9 @@ ResultRow summarize_runs(std::string name, std::string kind, std::string source,
     }
   }
   row.speed_mps = speed.value();
+  row.speed_sd_mps = speed.sd();
   row.slip_per_m_J_per_m = slip.value();
+  row.slip_per_m_sd_J_per_m = slip.sd();
   row.cot_steady_J_per_kg_m = cot.value();
   row.positive_work_per_m_J_per_m = work.value();
   row.peak_normal_N = peak.value();
@@ -234,7 +252,9 @@ json to_json(const ResultRow& row) {
           {"runs", row.runs},
           {"ok_runs", row.ok_runs},
           {"speed_mps", nullable(row.speed_mps)},
+          {"speed_sd_mps", nullable(row.speed_sd_mps)},
           {"slip_per_m_J_per_m", nullable(row.slip_per_m_J_per_m)},
+          {"slip_per_m_sd_J_per_m", nullable(row.slip_per_m_sd_J_per_m)},
           {"cot_steady_J_per_kg_m", nullable(row.cot_steady_J_per_kg_m)},
           {"positive_work_per_m_J_per_m", nullable(row.positive_work_per_m_J_per_m)},
           {"peak_normal_N", nullable(row.peak_normal_N)},
@@ -250,12 +270,34 @@ std::string result_table_markdown(const std::vector<ResultRow>& rows) {
   for (const ResultRow& r : rows) {
     const std::string runs = r.ok_runs == r.runs ? std::to_string(r.runs)
                                                  : std::to_string(r.ok_runs) + " ok of " + std::to_string(r.runs);
-    md += "| " + r.name + " | " + r.kind + " | " + runs + " | " + cell(r.speed_mps, 1e3, 0) + " | " +
-          cell(r.slip_per_m_J_per_m, 1, 2) + " | " + cell(r.cot_steady_J_per_kg_m, 1, 3) + " | " +
+    md += "| " + r.name + " | " + r.kind + " | " + runs + " | " + cell(r.speed_mps, 1e3, 0) + spread(r.speed_sd_mps, 1e3, 0) + " | " +
+          cell(r.slip_per_m_J_per_m, 1, 2) + spread(r.slip_per_m_sd_J_per_m, 1, 2) + " | " + cell(r.cot_steady_J_per_kg_m, 1, 3) + " | " +
           cell(r.positive_work_per_m_J_per_m, 1, 2) + " | " + cell(r.peak_normal_N, 1, 0) + " | " +
           passed_cell(r) + " |\n";
   }
   return md;
+}
+
+std::string result_table_notes(const std::vector<ResultRow>& rows) {
+  static const std::vector<std::pair<std::string, std::string>> notes = {
+      {"simulate", "one run as `wormtune simulate` wrote it: no spread"},
+      {"reproduce", "an entry of `wormtune reproduce` in one pipe: the mean ± sd over its runs (seeds, "
+                    "and start offsets 0.1 um apart for the deterministic sine)"},
+      {"tune", "the start or the best point of a tuning in one of its scenarios: the mean ± sd over the "
+               "job's seeds; a tuning keeps no runs, so no forces (run its best_plan.yaml with reproduce)"},
+      {"fit-sine", "a controller of `wormtune fit-sine`'s loop in one pipe: the source over its seeds, or "
+                   "the fitted sine over its start offsets, mean ± sd"},
+      {"gait", "an optimal no-slip gait (Ipopt): one period of the optimum, no slip by construction"},
+      {"gait replay", "that gait's forces replayed open loop in the simulator: one run"},
+  };
+  std::string md;
+  for (const auto& [kind, note] : notes) {
+    if (std::any_of(rows.begin(), rows.end(), [&](const ResultRow& r) { return r.kind == kind; }))
+      md += "* " + kind + ": " + note + "\n";
+  }
+  return md.empty() ? "" : "\nWhat each row is (the `from` column):\n\n" + md +
+                               "\nn/a: the figure does not exist for that row (e.g. a tuning's forces, or slip per "
+                               "metre of a worm that did not move), which is not 0.\n";
 }
 
 }  // namespace wormtune

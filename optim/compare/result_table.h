@@ -25,7 +25,9 @@ struct ResultRow {
   std::string source;  // the directory it was read from
   std::size_t runs = 0, ok_runs = 0;             // runs it stands for, and those that finished
   std::optional<double> speed_mps;               // summary.json speed_mps
+  std::optional<double> speed_sd_mps;            // its sd over the runs (seeds); null for one run
   std::optional<double> slip_per_m_J_per_m;      // slip_loss_J / distance_m (null without progress)
+  std::optional<double> slip_per_m_sd_J_per_m;   // its sd over the runs
   std::optional<double> cot_steady_J_per_kg_m;   // cot_steady_J_per_kg_m
   std::optional<double> positive_work_per_m_J_per_m;  // actuator_positive_work_J / distance_m
   std::optional<double> peak_normal_N;           // max_normal_force_N
@@ -44,5 +46,7 @@ ResultRow summarize_runs(std::string name, std::string kind, std::string source,
 nlohmann::json to_json(const ResultRow& row);
 // The rows as a Markdown table, one line per row, in the order given.
 std::string result_table_markdown(const std::vector<ResultRow>& rows);
+// What each kind of row in `rows` stands for, and what n/a means: the notes under the table.
+std::string result_table_notes(const std::vector<ResultRow>& rows);
 
 }  // namespace wormtune
