@@ -22,5 +22,5 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/wormtuneConfig.cmake
         DESTINATION ${wormtune_cmake_dir})
 
 install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wormtune/scripts
-        FILES_MATCHING PATTERN "plot_*.py" PATTERN "animate_run.py")
+        FILES_MATCHING PATTERN "plot_*.py" PATTERN "animate_run.py" PATTERN "pipe_profile.py")
 install(DIRECTORY configs DESTINATION ${CMAKE_INSTALL_DATADIR}/wormtune)
