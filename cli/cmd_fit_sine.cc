@@ -28,6 +28,7 @@ struct FitSineArgs {
   std::string out;
   bool no_plots = false;
   bool no_loop = false;
+  bool keep_series = false;
   bool quiet = false;
   int jobs = default_jobs();
 };
@@ -139,6 +140,7 @@ int run_fit_sine(const FitSineArgs& args) {
   job.request.fit = {.loss = args.loss, .loss_scale_N = args.loss_scale, .phase_starts = args.phase_starts};
   job.out = args.out.empty() ? default_fit_out(args.source) : std::filesystem::path(args.out);
   job.close_loop = !args.no_loop;
+  job.keep_series = args.keep_series;
   job.jobs = args.jobs;
   if (!args.quiet) job.progress = [](const std::string& line) { std::cerr << line << "\n"; };
 
@@ -190,6 +192,9 @@ Command add_fit_sine_command(CLI::App& app) {
   add_out_option(sub, args->out, "results/fit-sine/<source name>");
   sub->add_flag("--no-plots", args->no_plots, "do not run scripts/plot_fit.py");
   sub->add_flag("--no-loop", args->no_loop, "fit only: do not simulate the fitted sine");
+  sub->add_flag("--keep-series", args->keep_series,
+                "keep the runs' per-tick series.csv and controller_trace.csv (some 9 MB per run); by "
+                "default they go once fit.json and loop.json are written");
   add_jobs_option(sub, args->jobs, "runs at once (threads); the results are the same at any count");
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   sub->footer(kFooter);

@@ -119,6 +119,15 @@ std::vector<RanCell> run_cells(const std::vector<PlannedCell>& cells, const FitS
   return out;
 }
 
+// What the finished job no longer needs: its runs' per-tick time series (the fit and the
+// loop have read them; summary.json stays, so compare still reads the runs).
+void drop_series(const FitSineJob& job) {
+  if (job.keep_series || !fs::is_directory(job.out / "runs")) return;
+  for (const fs::directory_entry& run : fs::directory_iterator(job.out / "runs")) {
+    for (const char* file : {"series.csv", "controller_trace.csv"}) fs::remove(run.path() / file);
+  }
+}
+
 }  // namespace
 
 fs::path default_fit_out(const fs::path& source) {
@@ -179,7 +188,10 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
   write_atomic(job.out / "fitted_sine.yaml",
                "# Controller A fitted by 'wormtune fit-sine " + job.source.string() + "' (see fit.json).\n" +
                    to_yaml(fitted));
-  if (!job.close_loop) return outcome;
+  if (!job.close_loop) {
+    drop_series(job);
+    return outcome;
+  }
 
   // The loop: the source in the other pipes (a run directory's in all of them: rerun from
   // its config), then the fitted sine in each.
@@ -194,6 +206,7 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
   outcome.loop = loop_comparison(cells, outcome.source.controller.type);
   write_atomic(job.out / "loop.json", outcome.loop.dump(2) + "\n");
   write_atomic(job.out / "loop.md", loop_markdown(outcome.loop));
+  drop_series(job);
   return outcome;
 }
 

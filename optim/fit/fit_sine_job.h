@@ -22,6 +22,9 @@ struct FitSineJob {
   FitSineRequest request;
   std::filesystem::path out;            // results/<name>
   bool close_loop = true;
+  // Keep the runs' per-tick series.csv and controller_trace.csv (about 9 MB per 14 s run);
+  // else they are removed once fit.json (and loop.json) are written: a rerun simulates again.
+  bool keep_series = false;
   int jobs = 1;                         // runs at once (the shared runner's threads)
   std::function<void(const std::string&)> progress;  // a line per run, as it finishes or is skipped
 };

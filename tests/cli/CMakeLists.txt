@@ -323,7 +323,7 @@ add_cli_test(fit_sine_help ARGS fit-sine --help EXIT 0
                     "--window" "--seeds" "--all-segments" "--loss" "--jobs" "not rerun" "fit\\.json" "fitted_sine\\.yaml" "loop\\.md"
                     "Exit codes")
 add_cli_test(fit_sine_sine_run CONFIG_YAML "sim: {duration_s: 8}"
-             ARGS fit-sine @CONFIG@ --no-plots --quiet --all-segments --out @WORK_DIR@/out EXIT 0
+             ARGS fit-sine @CONFIG@ --no-plots --quiet --all-segments --keep-series --out @WORK_DIR@/out EXIT 0
              STDOUT "A +70\\.000 ± 0\\.000 N" "b +7\\.500 ± 0\\.000 N" "c +50\\.000 ± 0\\.000 N"
                     "f +0\\.95000 ± 0\\.00000 Hz" "waves 2\\.000 .*toward the tail" "R\\^2 1\\.00000"
                     "\n +12 +70\\.000 +7\\.500 +50\\.000")

@@ -2,7 +2,9 @@
 # threads, removes one run's summary.json (as a job stopped during that run leaves it:
 # the runner writes it last), reruns on one thread into the same directory, and checks
 # that the rerun skips every other run, runs that one again, and writes the same fit.json
-# and loop.json, byte for byte; then that a fit without the loop leaves no loop files.
+# and loop.json, byte for byte; then that a fit without the loop leaves no loop files, and
+# that without --keep-series a finished job leaves no runs' series.csv (the rerun then
+# simulates again, to the same fit.json).
 # Inputs (-D): WORMTUNE, WORK_DIR.
 cmake_minimum_required(VERSION 3.25)
 file(REMOVE_RECURSE "${WORK_DIR}")
@@ -11,7 +13,7 @@ file(WRITE "${WORK_DIR}/config.yaml" "sim: {duration_s: 8}\n")
 set(out "${WORK_DIR}/out")
 function(fit_sine jobs)
   execute_process(COMMAND "${WORMTUNE}" fit-sine "${WORK_DIR}/config.yaml" --seeds 2 --no-plots --jobs ${jobs}
-                          --out "${out}"
+                          --out "${out}" --keep-series ${ARGN}
                   RESULT_VARIABLE code OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
   if(NOT code STREQUAL "0")
     message(FATAL_ERROR "fit-sine --jobs ${jobs} exited with ${code}:\n${stdout}\n${stderr}")
@@ -60,3 +62,17 @@ foreach(stale loop.json loop.md)
     message(FATAL_ERROR "fit-sine --no-loop left the earlier run's ${stale}")
   endif()
 endforeach()
+
+# Without --keep-series: the series go once the job has read them, and the job reruns them.
+execute_process(COMMAND "${WORMTUNE}" fit-sine "${WORK_DIR}/config.yaml" --seeds 2 --no-plots --out "${out}_lean"
+                RESULT_VARIABLE code OUTPUT_QUIET ERROR_QUIET)
+file(GLOB_RECURSE left "${out}_lean/runs/*/series.csv")
+file(GLOB_RECURSE summaries "${out}_lean/runs/*/summary.json")
+if(NOT code STREQUAL "0" OR left OR NOT summaries)
+  message(FATAL_ERROR "fit-sine without --keep-series (exit ${code}) left series: ${left}")
+endif()
+file(READ "${out}_lean/fit.json" fit_lean)
+string(REPLACE "${out}_lean" "${out}" fit_lean "${fit_lean}")
+if(NOT fit_lean STREQUAL fit_first)
+  message(FATAL_ERROR "fit.json differs without --keep-series")
+endif()
