@@ -3,7 +3,9 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "wormtune/config.h"
@@ -93,15 +95,13 @@ std::string comment(const std::string& key, const std::string& allowed) {
   return it->second + "; " + allowed;
 }
 
-// to_yaml(Config{}) with each key's comment after it (its dotted key from the indentation).
-std::string defaults_yaml() {
-  std::map<std::string, std::string> allowed;
-  for (const auto& [key, what] : config_allowed_values()) allowed[key] = what;
+// The lines of to_yaml(Config{}), each with the dotted key it sets (from the indentation).
+struct YamlLine {
+  std::string key, text, value;
+};
+std::vector<YamlLine> default_lines() {
+  std::vector<YamlLine> lines;
   std::istringstream in(to_yaml(Config{}));
-  std::ostringstream out;
-  out << "# wormtune " << WORMTUNE_VERSION << ": the default config, every key with its default (the paper's\n"
-      << "# values), what it means and the values it allows. A config file holds only the keys it\n"
-      << "# changes; the others keep these values. docs/configuration.md has the same as a table.\n";
   std::vector<std::string> path;
   for (std::string line; std::getline(in, line);) {
     const std::size_t indent = line.find_first_not_of(' ') / 2;
@@ -110,8 +110,22 @@ std::string defaults_yaml() {
     path.push_back(line.substr(indent * 2, colon - indent * 2));
     std::string key;
     for (const std::string& part : path) key += (key.empty() ? "" : ".") + part;
-    const auto a = allowed.find(key);
-    out << line << (a == allowed.end() ? "" : "   # " + comment(key, a->second)) << "\n";
+    lines.push_back({key, line, colon + 1 < line.size() ? line.substr(colon + 2) : ""});
+  }
+  return lines;
+}
+
+// to_yaml(Config{}) with each key's comment after it.
+std::string defaults_yaml() {
+  std::map<std::string, std::string> allowed;
+  for (const auto& [key, what] : config_allowed_values()) allowed[key] = what;
+  std::ostringstream out;
+  out << "# wormtune " << WORMTUNE_VERSION << ": the default config, every key with its default (the paper's\n"
+      << "# values), what it means and the values it allows. A config file holds only the keys it\n"
+      << "# changes; the others keep these values. docs/configuration.md has the same as a table.\n";
+  for (const YamlLine& line : default_lines()) {
+    const auto a = allowed.find(line.key);
+    out << line.text << (a == allowed.end() ? "" : "   # " + comment(line.key, a->second)) << "\n";
   }
   return out.str();
 }
@@ -119,18 +133,7 @@ std::string defaults_yaml() {
 // The reference table of docs/configuration.md: key, default, allowed values, meaning.
 std::string defaults_markdown() {
   std::map<std::string, std::string> value;
-  std::istringstream in(to_yaml(Config{}));
-  std::vector<std::string> path;
-  for (std::string line; std::getline(in, line);) {
-    const std::size_t indent = line.find_first_not_of(' ') / 2;
-    const std::size_t colon = line.find(':');
-    path.resize(indent);
-    path.push_back(line.substr(indent * 2, colon - indent * 2));
-    std::string key;
-    for (const std::string& part : path) key += (key.empty() ? "" : ".") + part;
-    const std::string rest = colon + 1 < line.size() ? line.substr(colon + 2) : "";
-    value[key] = rest.empty() ? "\"\"" : rest;
-  }
+  for (const YamlLine& line : default_lines()) value[line.key] = line.value.empty() ? "\"\"" : line.value;
   std::ostringstream out;
   out << "| key | default | allowed | meaning and unit |\n| --- | --- | --- | --- |\n";
   for (const auto& [key, what] : config_allowed_values()) {
