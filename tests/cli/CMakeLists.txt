@@ -241,12 +241,16 @@ if(EXISTS /usr/bin/python3)
     set_tests_properties(readme_commands_finds_failure PROPERTIES
                          PASS_REGULAR_EXPRESSION "FAIL \\(exit 2\\): wormtune simulate configs/missing.yaml.*its --out is not under results/try/.*1 of 3 README commands passed")
     # cmake --install into a temporary prefix; the installed CLI draws its plots from there,
-    # and examples/custom_metric builds and runs against the installed package.
-    add_test(NAME example_against_install
-             COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
-                     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/example_against_install
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_install_example.cmake)
-    set_tests_properties(example_against_install PROPERTIES TIMEOUT 300)
+    # and examples/custom_metric builds and runs against the installed package. Not in the
+    # sanitizer build: its libraries need the sanitizers' runtime, which a user's plain
+    # build of the example does not link.
+    if(NOT WORMTUNE_SANITIZE)
+      add_test(NAME example_against_install
+               COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/example_against_install
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_install_example.cmake)
+      set_tests_properties(example_against_install PROPERTIES TIMEOUT 300)
+    endif()
     # The tuning plots of a CI job's directory.
     add_test(NAME plot_tune COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_tune.py
                                     ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out)
