@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "io/output_lock.h"
 #include "io/results.h"
 #include "optim/compare/result_table.h"
 #include "plot_script.h"
@@ -20,7 +21,7 @@ struct CompareArgs {
   bool no_plots = false;
 };
 
-constexpr const char* kPlotScript = "scripts/plot_compare.py";
+constexpr const char* kPlotScript = "plot_compare.py";
 
 constexpr const char* kFooter =
     R"(Reads what the other commands wrote and puts it in one table, a row per result:
@@ -44,7 +45,8 @@ a run has no such figure (e.g. slip per metre of a worm that did not move).
 Files written to --out (each complete or absent):
   compare.md    the table (also printed)
   compare.json  the same rows, numbers in SI units, null where there is none
-  compare.png   bar charts of the columns (scripts/plot_compare.py)
+  compare.png   speed against slip loss per metre, a point per row coloured by its kind,
+                marked by its pipe, with error bars over the seeds (scripts/plot_compare.py)
 
 Exit codes:
   0  the table was written
@@ -56,12 +58,13 @@ int run_compare(const CompareArgs& args) {
   for (const std::string& dir : args.dirs) {
     for (ResultRow& row : read_result_rows(dir)) rows.push_back(std::move(row));
   }
+  const OutputLock lock(args.out, "compare");
   prepare_output_dir(args.out);
   json j = {{"wormtune_version", version()}, {"sources", args.dirs}, {"rows", json::array()}};
   for (const ResultRow& row : rows) j["rows"].push_back(to_json(row));
   const std::string md = result_table_markdown(rows);
   write_atomic(args.out + "/compare.json", j.dump(2) + "\n");
-  write_atomic(args.out + "/compare.md", "# wormtune compare\n\n" + md);
+  write_atomic(args.out + "/compare.md", "# wormtune compare\n\n" + md + result_table_notes(rows));
   std::cout << md;
   if (!args.no_plots) run_plot_script(kPlotScript, args.out);
   return kExitOk;
@@ -75,7 +78,7 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("DIR", args->dirs, "result directories written by other wormtune commands")
       ->required()
       ->type_name("DIR...");
-  sub->add_option("--out", args->out, "output directory")->check(kNonEmptyDir)->type_name("DIR")->capture_default_str();
+  add_out_option(sub, args->out, args->out);
   sub->add_flag("--no-plots", args->no_plots, "do not run the plot script");
   sub->footer(kFooter);
   return {sub, [args] { return run_compare(*args); }};

@@ -1,16 +1,15 @@
 // wormtune fit-sine SOURCE: the clipped sine fitted to a controller's force, and the loop
 // closed with it.
-#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.h"
 #include "optim/fit/fit_sine_job.h"
+#include "optim/run/interrupt.h"
 #include "plot_script.h"
 
 namespace wormtune::cli {
@@ -29,8 +28,9 @@ struct FitSineArgs {
   std::string out;
   bool no_plots = false;
   bool no_loop = false;
+  bool keep_series = false;
   bool quiet = false;
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = default_jobs();
 };
 
 constexpr const char* kFooter =
@@ -130,6 +130,7 @@ void print_report(const SineFitReport& r, bool all_segments) {
 }
 
 int run_fit_sine(const FitSineArgs& args) {
+  catch_interrupts();
   FitSineJob job;
   job.source = args.source;
   job.overrides = args.overrides;
@@ -139,6 +140,7 @@ int run_fit_sine(const FitSineArgs& args) {
   job.request.fit = {.loss = args.loss, .loss_scale_N = args.loss_scale, .phase_starts = args.phase_starts};
   job.out = args.out.empty() ? default_fit_out(args.source) : std::filesystem::path(args.out);
   job.close_loop = !args.no_loop;
+  job.keep_series = args.keep_series;
   job.jobs = args.jobs;
   if (!args.quiet) job.progress = [](const std::string& line) { std::cerr << line << "\n"; };
 
@@ -153,7 +155,7 @@ int run_fit_sine(const FitSineArgs& args) {
     return kExitRunFailed;
   }
   print_report(outcome.report, args.all_segments);
-  if (!args.no_plots) run_plot_script("scripts/plot_fit.py", job.out.string());
+  if (!args.no_plots) run_plot_script("plot_fit.py", job.out.string());
   if (outcome.skipped_runs > 0)
     std::cout << outcome.skipped_runs << " run(s) done before with the same config, not rerun\n";
   std::cout << "results in " << job.out.string() << " (fit.json, fitted_sine.yaml"
@@ -187,12 +189,13 @@ Command add_fit_sine_command(CLI::App& app) {
   sub->add_option("--loss", args->loss, "robust loss")->check(CLI::IsMember({"none", "huber", "cauchy"}))->capture_default_str();
   sub->add_option("--loss-scale", args->loss_scale, "the robust loss's scale, N")->check(CLI::PositiveNumber)->capture_default_str();
   sub->add_option("--phase-starts", args->phase_starts, "phase starts of the fit")->check(CLI::Range(1, 64))->capture_default_str();
-  sub->add_option("--out", args->out, "output directory (default results/fit-sine/<source name>)")->check(kNonEmptyDir)->type_name("DIR");
+  add_out_option(sub, args->out, "results/fit-sine/<source name>");
   sub->add_flag("--no-plots", args->no_plots, "do not run scripts/plot_fit.py");
   sub->add_flag("--no-loop", args->no_loop, "fit only: do not simulate the fitted sine");
-  sub->add_option("--jobs", args->jobs, "runs at once (threads); the results are the same at any count")
-      ->check(CLI::Range(1, 1024))
-      ->capture_default_str();
+  sub->add_flag("--keep-series", args->keep_series,
+                "keep the runs' per-tick series.csv and controller_trace.csv (some 9 MB per run); by "
+                "default they go once fit.json and loop.json are written");
+  add_jobs_option(sub, args->jobs, "runs at once (threads); the results are the same at any count");
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   sub->footer(kFooter);
   return {sub, [args] {

@@ -1,5 +1,4 @@
 // wormtune reproduce [PLAN]: the paper's controller comparison (its Table 3) with plots.
-#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iomanip>
@@ -7,12 +6,13 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.h"
+#include "io/results.h"
 #include "plot_script.h"
 #include "optim/reproduce/reproduce.h"
+#include "optim/run/interrupt.h"
 
 namespace wormtune::cli {
 namespace {
@@ -23,13 +23,13 @@ using nlohmann::json;
 struct ReproduceArgs {
   std::string plan;
   std::string out = "results/reproduce";
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = default_jobs();
   int seeds = 0;  // 0: the plan's own
   bool no_plots = false;
   bool quiet = false;
 };
 
-constexpr const char* kPlotScript = "scripts/plot_reproduce.py";
+constexpr const char* kPlotScript = "plot_reproduce.py";
 
 constexpr const char* kFooter =
     R"(Without PLAN, runs the built-in default plan (the same as configs/paper_reproduce.yaml):
@@ -54,8 +54,10 @@ runs' series.csv, sampled at output.every_s) and the fitted entries' runs.
 The runs go in parallel (--jobs); each is a pure function of its config, so the results
 are the same at any thread count. A run whose directory already holds a summary.json
 written by this version of wormtune for the same resolved config (output.dir aside, so a
-moved or renamed --out still counts) is not rerun ("skip"): an interrupted reproduction
-resumes where it stopped. The version is all that is compared of the program: after a
+moved or renamed --out still counts), beside the files it lists with their sizes and
+checksums, is not rerun ("skip"): an interrupted reproduction resumes where it stopped. A
+run whose series.csv or controller_trace.csv changed since is run again ("run again:"
+says what changed). The version is all that is compared of the program: after a
 change to the simulator that keeps it, use a new --out or delete the old one.
 
 Files in the output directory (each one complete or absent):
@@ -72,8 +74,9 @@ Files in the output directory (each one complete or absent):
                    the differences
   plots/           Figs. 7/8, 10, 11 and 12 of the paper from our runs, and Table 3
                    over the seeds (table3_spread.png), drawn by
-                   /usr/bin/python3 scripts/plot_reproduce.py DIR (run from the repository
-                   root; without Python or matplotlib a warning, and no plots)
+                   /usr/bin/python3 scripts/plot_reproduce.py DIR (from the install's
+                   share/wormtune/scripts/ or the source tree, wherever wormtune runs;
+                   without Python or matplotlib a warning, and no plots)
 
 Exit codes:
   0  every run finished
@@ -106,12 +109,14 @@ std::string progress_line(const PlannedRun& run, const RunOutcome& outcome, std:
   if (outcome.skipped) {
     line << "skip, done before (" << result << ")";
   } else {
-    line << result << ", " << number(s, "wall_time_s", 1, 1) << " s";
+    line << result << ", " << fixed(outcome.wall_time_s, 1) << " s";
+    if (!outcome.redone.empty()) line << " (run again: " << outcome.redone << ")";
   }
   return line.str();
 }
 
 int run_reproduce(const ReproduceArgs& args) {
+  catch_interrupts();
   Plan plan = args.plan.empty() ? default_plan() : load_plan(args.plan);
   if (args.seeds > 0) {
     plan.seeds.clear();
@@ -152,9 +157,8 @@ Command add_reproduce_command(CLI::App& app) {
       "reproduce", "the paper's controller comparison (Table 3) with plots: the main job");
   sub->add_option("PLAN", args->plan, "a plan YAML file; without it, the built-in default plan")
       ->check(CLI::ExistingFile);
-  sub->add_option("--out", args->out, "output directory")->check(kNonEmptyDir)->type_name("DIR")->capture_default_str();
-  sub->add_option("--jobs", args->jobs, "runs at once (default: the number of cores)")
-      ->check(CLI::PositiveNumber);
+  add_out_option(sub, args->out, args->out);
+  add_jobs_option(sub, args->jobs, "runs at once");
   sub->add_option("--seeds", args->seeds,
                   "run each controller once per seed 1..N instead of the plan's seeds (the "
                   "deterministic ones only with a start offset)")

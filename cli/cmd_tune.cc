@@ -1,7 +1,5 @@
 // wormtune tune JOB: NLopt over a tuning job's objective (optim/tune/tune.h), with progress
 // lines, resume, plots and exit codes.
-#include <csignal>
-
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -10,11 +8,11 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.h"
 #include "io/results.h"
+#include "optim/run/interrupt.h"
 #include "optim/tune/nlopt_adapter.h"
 #include "optim/tune/pagmo_adapter.h"
 #include "optim/tune/tune.h"
@@ -29,23 +27,21 @@ struct TuneArgs {
   std::string job;
   std::vector<std::string> sets;
   std::string out;  // default: results/tune/<job file's stem>
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = default_jobs();
   bool no_plots = false;
   bool quiet = false;
 };
 
-constexpr const char* kPlotScript = "scripts/plot_tune.py";
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void request_stop(int) { g_stop.store(true); }
+constexpr const char* kPlotScript = "plot_tune.py";
 
 std::string help_footer() {
   std::ostringstream s;
   s << R"(A JOB is a YAML map (see configs/tune/*.yaml; strict: unknown keys, wrong values and bad
-bounds are errors naming the file, line and key, before anything runs):
-  base:         a config (inline map) or a config file's path (relative to the job)
-  parameters:   - {key: controller.shc.gamma, lower: 1.5, upper: 6, scale: log, start: 3}
+bounds are errors naming the file, line and key, before anything runs). The keys marked
+[required] must be there; every other one has a default:
+  base:         a config (inline map) or a config file's path (relative to the job);
+                default: every key's default (wormtune config --defaults)
+  parameters:   [required] - {key: controller.shc.gamma, lower: 1.5, upper: 6, scale: log, start: 3}
                 any real-valued config key; scale lin (default) or log (bounds > 0); start
                 defaults to the base's value. NLopt searches the unit cube; a log scale
                 maps it geometrically, so decades are searched evenly.
@@ -53,14 +49,14 @@ bounds are errors naming the file, line and key, before anything runs):
                 named config overrides (any keys: pipe, friction, body, ...)
   seeds:        [1, 2, 3, 4, 5]  every scenario runs over them, the same at every point
   start_offset_m: the k-th seed's runs start k * this further along (also gives the sine a spread)
-  objective:    a metric, or {terms: [{metric, weight}], over_scenarios: mean | worst}, or
+  objective:    [required] a metric, or {terms: [{metric, weight}], over_scenarios: mean | worst}, or
                 {metric, aggregate: mean | worst | cvar (alpha: 0.1) | quantile (q: 0.9)} over
                 every run of every scenario
   draw_seed:    1: the draws of scenarios with a random: block (pipes, friction, body per
                 seed; docs/robust-tuning.md)
   constraints:  {min_speed_mps: 0.1, shc_screen: {interval_min_s: 0.05, interval_max_s: 1},
                  min_pass_rate: 0.99}
-  algorithm:    {name: GN_DIRECT_L, local: LN_BOBYQA (GN_MLSL_LDS only), seed: 1,
+  algorithm:    [required] {name: GN_DIRECT_L, local: LN_BOBYQA (GN_MLSL_LDS only), seed: 1,
                  population: N (CRS2, ISRES, ESCH, MLSL; default NLopt's)}
   stop:         {evaluations: 500, time_s: 0, ftol_rel: 0, xtol_rel: 0}   (0: off)
   polish:       {algorithm: LN_BOBYQA, evaluations: 50}   a local search from the best
@@ -101,8 +97,11 @@ Files in --out (default results/tune/<job name>; each complete or absent):
   job.json          the resolved job (with --set applied)
   evaluations.csv   one row per evaluation, appended and flushed: index, stage, status,
                     objective, the parameters, the constraints, each scenario's value, seed
-                    sd, runs ok, progress and metrics (mean and sd), wall time, reason, the
-                    unit coordinates u.<key> (pandas reads it)
+                    sd, runs ok, progress and metrics (mean and sd), reason, the unit
+                    coordinates u.<key> and the row's checksum (pandas reads it). A resume
+                    checks every row: one that fails its checksum, holds a value that is not
+                    a finite number or repeats an index goes to evaluations.rejected.csv and
+                    its point is computed again; a gap keeps the rows after it (each said)
   tune.json         best and start with per-scenario metrics and seed spread, the stages
                     (algorithm, whether AUGLAG wrapped it, NLopt's result), where each
                     scenario's pipe narrows (narrowings_m, as summary.json has it), the robustness
@@ -113,8 +112,10 @@ Files in --out (default results/tune/<job name>; each complete or absent):
   best_plan.yaml    start against best in every scenario's pipe: wormtune reproduce best_plan.yaml
   convergence.png, parameters.png   by /usr/bin/python3 scripts/plot_tune.py DIR
 
-Interrupting (Ctrl-C, SIGTERM) stops after the running evaluation, writes tune.json with
-the best so far and exits 130. Running the same job into the same --out resumes: NLopt,
+Interrupting (Ctrl-C, SIGTERM), at any stage, stops at once (the running evaluation is not
+logged and is computed again on resume), writes tune.json with the best so far and exits
+130; the robustness stage logs its evaluations in robustness_<check>.csv, so a resume
+keeps them too. Running the same job into the same --out resumes: NLopt,
 seeded, asks the same points again and evaluations.csv answers them, so tune.json ends
 bit-identical to an uninterrupted run's (a time_s limit aside). A kill loses at most the
 running evaluation. A directory holding another job (its job.json differs) is refused,
@@ -143,11 +144,21 @@ std::string duration(double s) {
   return fixed(s / 3600, 1) + " h";
 }
 
+// What a point's status says in a progress line: "ok", "infeasible: mean speed 0.058 m/s <
+// min_speed_mps 0.1", "failed: <reason>" (a long reason cut).
+std::string point_status(const Evaluation& e, const std::string& infeasibility) {
+  std::string why = e.status == "ok" ? infeasibility : e.reason;
+  if (why.size() > 100) why = why.substr(0, 97) + "...";
+  if (e.status == "ok") return why.empty() ? "ok" : "infeasible: " + why;
+  return e.status + (why.empty() ? "" : ": " + why);
+}
+
 // "[12/501] global: 3.214 (ok) best 3.101 | 0.8 eval/s, 15 s elapsed, ~10 min left"
 std::string progress_line(const TuneProgress& p) {
   std::ostringstream line;
   line << "[" << p.done << "/" << p.budget << "] " << p.stage << ": " << general(p.last->objective) << " ("
-       << p.last->status << (p.from_log ? ", from the log" : "") << ")  best " << general(p.best->objective)
+       << point_status(*p.last, p.last_infeasibility) << (p.from_log ? ", from the log" : "") << ")  best "
+       << general(p.best->objective) << (feasible(*p.best) ? "" : " (none feasible yet)")
        << "  | " << fixed(p.computed_per_s, 2) << " eval/s, " << duration(p.elapsed_s) << " elapsed";
   if (p.computed_per_s > 0 && p.budget > p.done) {
     line << ", at most ~" << duration(static_cast<double>(p.budget - p.done) / p.computed_per_s) << " left";
@@ -192,16 +203,20 @@ void print_summary(const TuneResult& r, const std::string& out) {
                 << start["status"].get<std::string>() << ")\n";
     }
   }
-  std::cout << "results in " << out << " (tune.json, evaluations.csv, best_config.yaml, best_plan.yaml)\n";
+  std::string files;  // those there are: an interrupted tuning writes no best_config.yaml
+  for (const char* file : {"tune.json", "evaluations.csv", "best_config.yaml", "best_plan.yaml"}) {
+    if (std::filesystem::exists(std::filesystem::path(out) / file)) files += (files.empty() ? "" : ", ") + std::string(file);
+  }
+  std::cout << "results in " << out << " (" << files << ")\n";
 }
 
 int run_tune(const TuneArgs& args) {
+  catch_interrupts();
   const TuneJob job = load_tune_job(args.job, args.sets);
   const std::string out =
       args.out.empty() ? (std::filesystem::path("results/tune") / std::filesystem::path(args.job).stem()).string() : args.out;
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
-  TuneOptions options{.out = out, .jobs = args.jobs, .stop = &g_stop, .progress = {}};
+  TuneOptions options{.out = out, .jobs = args.jobs, .stop = &interrupt_flag(), .progress = {},
+                      .note = [](const std::string& note) { std::cerr << "note: " << note << "\n"; }};
   if (!args.quiet) options.progress = [](const TuneProgress& p) { std::cerr << progress_line(p) << "\n"; };
   const TuneResult r = tune(job, options);
   print_summary(r, out);
@@ -225,11 +240,8 @@ Command add_tune_command(CLI::App& app) {
   sub->add_option("JOB", args->job, "a tuning job YAML file (configs/tune/*.yaml)")->required()->check(CLI::ExistingFile);
   sub->add_option("--set", args->sets, "override a job key, e.g. stop.evaluations=50 or base.sim.duration_s=4")
       ->type_name("KEY=VALUE");
-  sub->add_option("--out", args->out, "output directory (default: results/tune/<job name>)")
-      ->check(kNonEmptyDir)
-      ->type_name("DIR");
-  sub->add_option("--jobs", args->jobs, "threads for an evaluation's runs (default: the number of cores)")
-      ->check(CLI::PositiveNumber);
+  add_out_option(sub, args->out, "results/tune/<job name>");
+  add_jobs_option(sub, args->jobs, "threads for an evaluation's runs");
   sub->add_flag("--no-plots", args->no_plots, "do not run the plot script");
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   sub->footer(help_footer());

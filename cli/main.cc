@@ -1,10 +1,13 @@
 // wormtune: the command-line tool. It parses arguments and hands over to the chosen
 // subcommand (cmd_<name>.cc); errors become exit codes here, in one place.
+#include <algorithm>
 #include <exception>
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include "commands.h"
+#include "optim/run/interrupt.h"
 #include "wormtune/config_yaml.h"
 
 namespace {
@@ -14,6 +17,10 @@ using namespace wormtune::cli;
 int run_command(const Command& command) {
   try {
     return command.run();
+  } catch (const wormtune::Interrupted&) {
+    // The job stopped where its files stay whole (optim/run/interrupt.h).
+    std::cerr << "interrupted: run the same command again to resume\n";
+    return kExitInterrupted;
   } catch (const wormtune::ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;
@@ -36,17 +43,30 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(
       "Run 'wormtune COMMAND --help' for a command's options, exit codes and files; the\n"
-      "config keys are in README.md. Example:\n"
+      "config keys are in docs/configuration.md and in 'wormtune config --defaults'. Example:\n"
       "  wormtune simulate my.yaml --set controller.type=shc --out results/shc\n"
       "\n"
       "Exit codes: 0 ok; 1 another error (e.g. a file could not be written); 2 bad\n"
       "arguments or an invalid config (the message names the file and the key); 3 a\n"
-      "simulation failed (its summary.json says why).");
+      "simulation failed (its summary.json says why); 130 interrupted (SIGINT or SIGTERM:\n"
+      "simulate, reproduce, tune, fit-sine and gait stop with their files whole; run the\n"
+      "same command again to resume).");
 
   const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),
                                          add_shc_analyze_command(app), add_reproduce_command(app),
                                          add_gait_command(app), add_compare_command(app),
-                                         add_fit_sine_command(app), add_tune_command(app)};
+                                         add_fit_sine_command(app), add_tune_command(app),
+                                         add_config_command(app)};
+  // CLI11 would say only "A subcommand is required" for a misspelt command.
+  std::vector<std::string> names;
+  for (const Command& command : commands) names.push_back(command.app->get_name());
+  if (argc > 1 && argv[1][0] != '-' && std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+    std::string list;
+    for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
+    std::cerr << "error: unknown command '" << argv[1] << "'" << wormtune::did_you_mean(argv[1], names)
+              << "; the commands are " << list << " (wormtune --help)\n";
+    return kExitUsage;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Step-size convergence, control-period and damping study for the README.
+"""Step-size convergence, control-period and damping study (docs/measured.md).
 
 Runs `wormtune simulate` on a config at several body steps (control periods, damper
 values) and prints
@@ -27,7 +27,10 @@ def run(wormtune, config, overrides):
         for key, value in overrides.items():
             cmd += ["--set", f"{key}={value}"]
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-        return json.loads((Path(out) / "summary.json").read_text())
+        summary = json.loads((Path(out) / "summary.json").read_text())
+        # The wall time is beside the results, in timing.json.
+        summary["wall_time_s"] = json.loads((Path(out) / "timing.json").read_text())["wall_time_s"]
+        return summary
 
 
 def ensemble(wormtune, config, overrides, n):

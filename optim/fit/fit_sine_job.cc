@@ -4,7 +4,9 @@
 #include <iomanip>
 #include <sstream>
 
+#include "io/output_lock.h"
 #include "io/results.h"
+#include "optim/run/interrupt.h"
 #include "optim/run/runner.h"
 #include "optim/fit/sine_fit_loop.h"
 #include "wormtune/config_yaml.h"
@@ -75,7 +77,8 @@ std::string progress_line(const RunSpec& run, const RunOutcome& outcome, std::si
     line << "FAILED, " << s.value("status", "") << ": " << s.value("reason", "");
   }
   if (outcome.skipped) return line.str() + ")";
-  line << ", " << std::fixed << std::setprecision(1) << s.value("wall_time_s", 0.0) << " s";
+  line << ", " << std::fixed << std::setprecision(1) << outcome.wall_time_s << " s";
+  if (!outcome.redone.empty()) line << " (run again: " << outcome.redone << ")";
   return line.str();
 }
 
@@ -116,6 +119,15 @@ std::vector<RanCell> run_cells(const std::vector<PlannedCell>& cells, const FitS
   return out;
 }
 
+// What the finished job no longer needs: its runs' per-tick time series (the fit and the
+// loop have read them; summary.json stays, so compare still reads the runs).
+void drop_series(const FitSineJob& job) {
+  if (job.keep_series || !fs::is_directory(job.out / "runs")) return;
+  for (const fs::directory_entry& run : fs::directory_iterator(job.out / "runs")) {
+    for (const char* file : {"series.csv", "controller_trace.csv"}) fs::remove(run.path() / file);
+  }
+}
+
 }  // namespace
 
 fs::path default_fit_out(const fs::path& source) {
@@ -129,7 +141,9 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
   std::vector<ForceTrace> traces;
   std::vector<std::uint64_t> seeds = job.seeds;
   std::vector<LoopCell> cells;
+  const OutputLock lock(job.out, "fit-sine");
   prepare_output_dir(job.out);
+  remove_earlier_results(job.out, {"fit.json", "fit_trace.csv", "fitted_sine.yaml", "loop.json", "loop.md", "fit.png"});
   if (fs::is_directory(job.source)) {
     if (!job.overrides.empty() || !job.seeds.empty())
       throw FitInputError(Kind::bad_option, "--set and --seeds need a config source, not a run directory");
@@ -139,6 +153,7 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
     traces.push_back(std::move(dir.trace));
   } else {
     outcome.source = load_config(job.source, job.overrides);
+    check_segment(job.request.segment, outcome.source.body.segments);  // before any run
     if (seeds.empty()) seeds = {outcome.source.seed};
     RanCell ran = std::move(
         run_cells({source_cell(outcome.source, seeds, loop_pipes(outcome.source.pipe).front(), job.out)}, job, outcome)
@@ -152,6 +167,7 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
     cells.push_back(std::move(ran.cell));
   }
 
+  stop_if_interrupted();
   outcome.report = fit_sine_report(traces, seeds, outcome.source.controller.sine, job.request);
   Config fitted = fitted_sine_run_config(outcome.source, outcome.report);
   fitted.seed = seeds.front();
@@ -172,7 +188,10 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
   write_atomic(job.out / "fitted_sine.yaml",
                "# Controller A fitted by 'wormtune fit-sine " + job.source.string() + "' (see fit.json).\n" +
                    to_yaml(fitted));
-  if (!job.close_loop) return outcome;
+  if (!job.close_loop) {
+    drop_series(job);
+    return outcome;
+  }
 
   // The loop: the source in the other pipes (a run directory's in all of them: rerun from
   // its config), then the fitted sine in each.
@@ -187,6 +206,7 @@ FitSineOutcome run_fit_sine(const FitSineJob& job) {
   outcome.loop = loop_comparison(cells, outcome.source.controller.type);
   write_atomic(job.out / "loop.json", outcome.loop.dump(2) + "\n");
   write_atomic(job.out / "loop.md", loop_markdown(outcome.loop));
+  drop_series(job);
   return outcome;
 }
 

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "io/results.h"
+#include "optim/run/yaml_reader.h"
 #include "wormtune/config_yaml.h"
 
 namespace wormtune {
@@ -79,10 +81,14 @@ bool has_column(const fs::path& file, const std::string& name) {
 
 }  // namespace
 
-TraceView ForceTrace::window(int segment, double t0, double t1) const {
-  if (segment < 1 || segment > segments())
+void check_segment(int segment, int segments) {
+  if (segment < 1 || segment > segments)
     throw FitInputError(Kind::bad_option, "segment " + std::to_string(segment) + " is not one of the body's 1.." +
-                                              std::to_string(segments()) + " (numbered from the tail)");
+                                              std::to_string(segments) + " (numbered from the tail)");
+}
+
+TraceView ForceTrace::window(int segment, double t0, double t1) const {
+  check_segment(segment, segments());
   const auto first = std::lower_bound(t.begin(), t.end(), t0);
   const auto last = std::upper_bound(t.begin(), t.end(), t1);
   const auto i0 = static_cast<std::size_t>(first - t.begin());
@@ -108,6 +114,13 @@ RunDirectory read_run_directory(const fs::path& dir) {
     throw FitInputError(Kind::not_a_run, "'" + dir.string() +
                                              "' is not a run directory: it has no config.resolved.yaml (give a "
                                              "config file, or a directory 'wormtune simulate' wrote)");
+  // A run's forces are read only as they were written.
+  if (const auto text = read_text(dir / "summary.json")) {
+    const nlohmann::json summary = nlohmann::json::parse(*text, nullptr, false);
+    if (summary.contains("files"))
+      if (const auto changed = check_result_files(dir, summary))
+        throw FitInputError(Kind::not_a_run, "'" + dir.string() + "': " + *changed + "; run it again");
+  }
   RunDirectory out{load_config(resolved), {}};
   const int n = out.config.body.segments;
   const fs::path series = dir / "series.csv", trace = dir / "controller_trace.csv";

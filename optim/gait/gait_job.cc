@@ -13,7 +13,9 @@
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
+#include "io/output_lock.h"
 #include "io/results.h"
+#include "optim/run/interrupt.h"
 #include "optim/gait/gait_solution.h"
 #include "optim/gait/gait_starts.h"
 #include "optim/run/yaml_reader.h"
@@ -45,7 +47,8 @@ void only_keys(const YAML::Node& map, const std::set<std::string>& allowed, cons
     if (!allowed.count(key)) {
       std::string list;
       for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw ConfigError(w.at(kv.first), prefix.empty() ? key : prefix + "." + key, "unknown key (known: " + list + ")");
+      throw ConfigError(w.at(kv.first), prefix.empty() ? key : prefix + "." + key,
+                        "unknown key" + did_you_mean(key, {allowed.begin(), allowed.end()}) + " (known: " + list + ")");
     }
   }
 }
@@ -88,7 +91,7 @@ const char* gait_job_reference() {
   name: paper_095Hz            results/gait/<name>/ (unless --out; letters, digits, '_' and
                                '-'); default: the job file's name less .yaml
   model:                       the body, friction, contact rules and the replay's time step,
-    body: {...}                  as config keys of 'wormtune simulate' (README, Configuration
+    body: {...}                  as config keys of 'wormtune simulate' (docs/configuration.md,
     friction: {...}              reference); the pipe is straight, of radius pipe_radius_m
     contact: {...}
     sim: {dt_max_s: 0.001, ...}
@@ -344,6 +347,7 @@ struct Solved {
   IpoptResult best;
   json starts, spread;
   std::string chosen;
+  json seconds;  // each start's Ipopt wall time, by its name (timing.json, not gait.json)
 };
 
 Solved solve_from_starts(const GaitJob& job, const GaitProblem& problem, const IpoptResult* warm,
@@ -353,7 +357,7 @@ Solved solve_from_starts(const GaitJob& job, const GaitProblem& problem, const I
   starts.push_back({"kinematic", problem.initial_guess()});
   for (int s = 1; s <= job.perturbed_starts; ++s)
     starts.push_back({"perturbed_" + std::to_string(s), perturbed_start(problem, static_cast<std::uint64_t>(s))});
-  Solved out{{}, json::array(), json::object(), ""};
+  Solved out{{}, json::array(), json::object(), "", json::object()};
   SimulatedStart simulated;
   if (job.controller_start) simulated = simulated_start(problem, job.model);
   if (job.controller_start && simulated.failure.empty()) starts.push_back({"controller_A", simulated.z});
@@ -370,8 +374,10 @@ Solved solve_from_starts(const GaitJob& job, const GaitProblem& problem, const I
       progress(line);
     };
     IpoptResult r = solve_with_ipopt(problem, options, z, name == "neighbour" ? warm : nullptr);
+    stop_if_interrupted();  // Ipopt stopped at a signal: no gait.json from a cut-short solve
     const double stride = r.z[problem.stride_index()], period = r.z[problem.period_index()];
-    out.starts.push_back({{"start", name}, {"status", r.status}, {"iterations", r.iterations}, {"seconds", r.seconds},
+    out.seconds[name] = r.seconds;
+    out.starts.push_back({{"start", name}, {"status", r.status}, {"iterations", r.iterations},
                           {"objective", r.objective}, {"speed_mps", stride / period}, {"stride_m", stride},
                           {"period_s", period}});
     if (r.succeeded) {
@@ -430,7 +436,7 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const IpoptResult* w
   json j;
   j["wormtune_version"] = version();
   j["job"] = job.name;
-  j["ipopt"] = {{"status", r.status}, {"iterations", r.iterations}, {"seconds", r.seconds},
+  j["ipopt"] = {{"status", r.status}, {"iterations", r.iterations},
                 {"hessian", job.ipopt.exact_hessian ? "exact" : "limited-memory (SR1)"}};
   j["objective"] = {{"name", objective_name(spec.objective)}, {"value", r.objective}};
   // Every start's outcome, and the spread of the objective over those that succeeded: a
@@ -478,6 +484,8 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const IpoptResult* w
                  {"dir", "replay"}};
   write_atomic(dir / "gait.csv", gait_csv(grid));
   write_atomic(dir / "gait.json", j.dump(2) + "\n");
+  // Wall times differ between runs of one job: beside the results, not in them.
+  write_atomic(dir / "timing.json", json{{"ipopt_seconds", r.seconds}, {"starts_seconds", solved.seconds}}.dump(2) + "\n");
 
   char line[512];
   std::snprintf(line, sizeof line,
@@ -497,6 +505,7 @@ std::string failure(const OneGait& g, const fs::path& dir) {
 }  // namespace
 
 GaitOutcome run_gait_job(const GaitJob& job, const fs::path& dir, const std::function<void(const std::string&)>& progress) {
+  const OutputLock lock(dir, "gait");
   prepare_output_dir(dir);
   GaitOutcome outcome;
   if (job.sweep_speeds_mps.empty()) {

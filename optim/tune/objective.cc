@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <bit>
-#include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <set>
+#include <sstream>
 
 #include "io/results.h"
 #include "optim/run/plan.h"
@@ -317,7 +318,6 @@ void Objective::reduce(Pending& p, std::span<const RunOutcome> outcomes) const {
 }
 
 std::vector<const Evaluation*> Objective::evaluate_batch(const std::vector<std::vector<double>>& points) {
-  const auto start = std::chrono::steady_clock::now();
   std::vector<Pending> pending;
   std::set<std::vector<std::uint64_t>> queued;
   for (const std::vector<double>& u : points) {
@@ -336,15 +336,42 @@ std::vector<const Evaluation*> Objective::evaluate_batch(const std::vector<std::
     reduce(p, std::span(outcomes).subspan(offset, p.runs.runs.size()));
     offset += p.runs.runs.size();
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (Pending& p : pending) {
-    p.evaluation.wall_time_s = wall / static_cast<double>(pending.size());  // the batch's share
     memo_.emplace(bits_of(p.evaluation.u), std::move(p.evaluation));
     ++computed_;
   }
   std::vector<const Evaluation*> out;
   for (const std::vector<double>& u : points) out.push_back(&memo_.at(bits_of(u)));
   return out;
+}
+
+bool feasible(const Evaluation& e) {
+  if (e.status != "ok") return false;
+  for (double g : e.constraints) {
+    if (g > 0) return false;
+  }
+  return true;
+}
+
+std::string Objective::infeasibility(const Evaluation& e) const {
+  if (e.status != "ok") return "";
+  const auto words = [](double x) {  // three digits: this is for reading
+    std::ostringstream s;
+    s << std::setprecision(3) << x;
+    return s.str();
+  };
+  std::string why;
+  const std::vector<std::string> names = constraint_names();
+  for (std::size_t k = 0; k < e.constraints.size(); ++k) {
+    if (!(e.constraints[k] > 0)) continue;
+    if (!why.empty()) why += "; ";
+    if (names[k] == "min_speed" && spec_.min_speed_mps)
+      why += "mean speed " + words(*spec_.min_speed_mps - e.constraints[k]) + " m/s < min_speed_mps " +
+             words(*spec_.min_speed_mps);
+    else
+      why += names[k] + " violated by " + words(e.constraints[k]);
+  }
+  return why;
 }
 
 }  // namespace wormtune

@@ -43,7 +43,7 @@ constexpr std::size_t kMetricCount = 6;
 // Its name in jobs, CSV columns and tune.json: "slip_loss_per_m", ...
 const char* to_string(Metric m);
 std::optional<Metric> metric_from_string(const std::string& name);
-// What it measures, for --help and the README.
+// What it measures, for --help and docs/tuning.md.
 const char* describe(Metric m);
 
 struct Term {
@@ -108,8 +108,10 @@ struct Evaluation {
   std::string reason;          // for anything but ok: the first failure
   std::vector<double> constraints;  // g <= 0 is feasible, in constraint_names() order
   std::vector<ScenarioResult> scenarios;
-  double wall_time_s = 0;      // not part of the answer: differs between runs
 };
+
+// Whether e succeeded and meets every constraint (g <= 0).
+bool feasible(const Evaluation& e);
 
 class Objective {
  public:
@@ -120,6 +122,10 @@ class Objective {
   std::size_t dimension() const { return spec_.parameters.size(); }
   // "min_speed", "shc_screen", "pass_rate": the constraints the spec has, in order.
   std::vector<std::string> constraint_names() const;
+
+  // Why a point that ran ("ok") misses its constraints, in words ("mean speed 0.058 m/s
+  // < min_speed_mps 0.1"); "" for a feasible point or one that did not run.
+  std::string infeasibility(const Evaluation& e) const;
 
   // The evaluation at u, from the memo if u was evaluated (or remembered) before.
   const Evaluation& evaluate(std::span<const double> u);

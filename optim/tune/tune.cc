@@ -7,11 +7,13 @@
 #include <set>
 #include <sstream>
 
+#include "io/output_lock.h"
 #include "io/results.h"
 #include "optim/tune/evaluation_log.h"
 #include "optim/tune/nlopt_adapter.h"
 #include "optim/tune/pagmo_adapter.h"
 #include "optim/tune/validation.h"
+#include "optim/run/interrupt.h"
 #include "optim/run/plan.h"
 #include "optim/run/runner.h"
 #include "optim/run/yaml_reader.h"
@@ -33,6 +35,12 @@ double penalised(const Evaluation& e) {
   double v = 0;
   for (double g : e.constraints) v += std::max(g, 0.0);
   return 0.999 * kFailurePenalty + 1e3 * std::min(v, 1.0);
+}
+
+// Whether a is better than b: feasible successes first, then the lower objective.
+bool better(const Evaluation& a, const Evaluation& b) {
+  if (feasible(a) != feasible(b)) return feasible(a);
+  return a.objective < b.objective;
 }
 
 json optional_json(const std::optional<double>& x) { return x ? json(*x) : json(); }
@@ -80,14 +88,14 @@ class Session {
     if (seen_.contains(key)) {
       // A memo answer is free, but an algorithm that only repeats itself has converged.
       if (++repeats_ > kMaxRepeats) throw SolverStop("REPEATS_ONLY");
-      return objective_.evaluate(u);
+      return evaluate(u);
     }
     repeats_ = 0;
     if (in_stage_ >= budget) throw SolverStop("MAXEVAL_REACHED");
     check_time();
     const bool from_log = objective_.known(u);
     const std::size_t computed_before = objective_.computed();
-    const Evaluation& e = objective_.evaluate(u);
+    const Evaluation& e = evaluate(u);
     computed_ += objective_.computed() - computed_before;
     record(stage, e, from_log);
     return e;
@@ -117,7 +125,12 @@ class Session {
     std::vector<bool> from_log;
     for (const std::vector<double>& u : fresh) from_log.push_back(objective_.known(u));
     const std::size_t computed_before = objective_.computed();
-    const std::vector<const Evaluation*> evaluations = objective_.evaluate_batch(fresh);
+    std::vector<const Evaluation*> evaluations;
+    try {
+      evaluations = objective_.evaluate_batch(fresh);
+    } catch (const Interrupted&) {
+      throw SolverStop("INTERRUPTED");  // the batch unlogged: a resume computes it again
+    }
     computed_ += objective_.computed() - computed_before;
     for (std::size_t i = 0; i < fresh.size(); ++i) record(stage, *evaluations[i], from_log[i]);
     if (over) throw SolverStop("MAXEVAL_REACHED");
@@ -191,6 +204,16 @@ class Session {
             {"evaluations", in_stage_}};
   }
 
+  // The objective at u; a signal that abandons its runs (optim/run/interrupt.h) ends the
+  // solve as a stop does, the point unlogged, so that a resume computes it again.
+  const Evaluation& evaluate(std::span<const double> u) {
+    try {
+      return objective_.evaluate(u);
+    } catch (const Interrupted&) {
+      throw SolverStop("INTERRUPTED");
+    }
+  }
+
   void start_point(std::span<const double> u0) {
     in_stage_ = 0;
     repeats_ = 0;
@@ -212,7 +235,7 @@ class Session {
 
   // A distinct point of the stage, in the order asked: logged unless the log holds it.
   void record(const std::string& stage, const Evaluation& e, bool from_log) {
-    if (!from_log) log_.append({log_.rows().size(), stage, e});
+    if (!from_log) log_.append({log_.next_index(), stage, e});
     seen_.insert(bits_of(e.u));
     order_.push_back({stage, &e});
     ++in_stage_;
@@ -220,7 +243,7 @@ class Session {
     if (options_.progress) {
       const double t = std::chrono::duration<double>(Clock::now() - start_).count();
       options_.progress({.done = order_.size(), .budget = budget_, .stage = stage, .last = &e, .best = best_,
-                         .from_log = from_log, .elapsed_s = t,
+                         .last_infeasibility = objective_.infeasibility(e), .from_log = from_log, .elapsed_s = t,
                          .computed_per_s = t > 0 ? static_cast<double>(computed_) / t : 0.0});
     }
   }
@@ -255,27 +278,42 @@ class Session {
   bool interrupted_ = false;
 };
 
-// The best point, and the start beside it, again: on fresh seeds, on the held-out
-// scenarios, at a 4x finer step.
-json robustness(const TuneJob& job, const Evaluation& start, const Evaluation& best, int jobs) {
-  const auto again = [&](ObjectiveSpec spec) -> json {
-    spec.jobs = jobs;
-    Objective objective(std::move(spec));
-    return {{"best", evaluation_json(objective, objective.evaluate(best.u))},
-            {"start", evaluation_json(objective, objective.evaluate(start.u))}};
+// One robustness check: the best point, and the start beside it, under `spec`. Its
+// evaluations are logged in robustness_<name>.csv (as evaluations.csv is), so that a job
+// interrupted here keeps them when it resumes.
+json robustness_check(const TuneOptions& options, const std::string& name, ObjectiveSpec spec, const Evaluation& start,
+                      const Evaluation& best) {
+  spec.jobs = options.jobs;
+  Objective objective(std::move(spec));
+  EvaluationLog log(options.out / ("robustness_" + name + ".csv"), objective);
+  if (options.note) for (const std::string& note : log.notes()) options.note(note);
+  for (const LoggedEvaluation& row : log.rows()) objective.remember(row.evaluation);
+  const auto at = [&](const Evaluation& point, const char* which) {
+    if (options.stop != nullptr && options.stop->load()) throw Interrupted();
+    const bool logged = objective.known(point.u);
+    const Evaluation& e = objective.evaluate(point.u);
+    if (!logged) log.append({log.next_index(), which, e});
+    return evaluation_json(objective, e);
   };
+  json best_json = at(best, "best");
+  return {{"best", std::move(best_json)}, {"start", at(start, "start")}};
+}
+
+// The best point, and the start beside it, again: on fresh seeds, on the held-out
+// scenarios, at a 4x finer step. Throws Interrupted if a signal stops it.
+json robustness(const TuneJob& job, const TuneOptions& options, const Evaluation& start, const Evaluation& best) {
   json r = {{"fresh_seeds", nullptr}, {"held_out", nullptr}, {"finer_step", nullptr}};
   if (!job.robustness_seeds.empty()) {
     ObjectiveSpec spec = job.objective;
     spec.seeds = job.robustness_seeds;
     spec.first_offset_index = job.objective.seeds.size();  // fresh start offsets too
-    r["fresh_seeds"] = again(spec);
+    r["fresh_seeds"] = robustness_check(options, "fresh_seeds", spec, start, best);
     r["fresh_seeds"]["first_offset_index"] = spec.first_offset_index;
   }
   if (!job.held_out.empty()) {
     ObjectiveSpec spec = job.objective;
     spec.scenarios = job.held_out;
-    r["held_out"] = again(spec);
+    r["held_out"] = robustness_check(options, "held_out", spec, start, best);
   }
   if (job.finer_step) {
     ObjectiveSpec spec = job.objective;
@@ -284,7 +322,7 @@ json robustness(const TuneJob& job, const Evaluation& start, const Evaluation& b
       s.overrides.push_back("sim.dt_max_s=" + shortest(c.sim.dt_max_s / 4));
       s.overrides.push_back("sim.event_dt_s=" + shortest(c.sim.event_dt_s / 4));
     }
-    r["finer_step"] = again(spec);
+    r["finer_step"] = robustness_check(options, "finer_step", spec, start, best);
   }
   return r;
 }
@@ -506,12 +544,16 @@ void check_job(const fs::path& out, const json& job) {
 
 TuneResult tune(const TuneJob& job, const TuneOptions& options) {
   const json job_json = {{"wormtune_version", version()}, {"job", to_json(job)}};
+  const OutputLock lock(options.out, "tune");
   prepare_output_dir(options.out);
   check_job(options.out, job_json);
+  // Written only by a session that ends: an earlier one's is not this one's best.
+  remove_earlier_results(options.out, {"best_config.yaml", "best_plan.yaml"});
   ObjectiveSpec spec = job.objective;
   spec.jobs = options.jobs;
   Objective objective(std::move(spec));
   EvaluationLog log(options.out / "evaluations.csv", objective);
+  if (options.note) for (const std::string& note : log.notes()) options.note(note);
   Session session(job, options, objective, log);
 
   std::vector<double> u0, start_values;
@@ -530,7 +572,11 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
   const Evaluation* best = session.best();
   json validation;
   if (job.validation && best != nullptr && !result.interrupted) {
-    validation = validation_stage(job, session.points(), objective, options.jobs, best);
+    try {
+      validation = validation_stage(job, session.points(), objective, options.jobs, best);
+    } catch (const Interrupted&) {
+      result.interrupted = true;  // its runs are not logged: a resume validates again
+    }
   }
   json summary = {{"wormtune_version", version()},
                   {"status", result.interrupted ? "interrupted" : "finished"},
@@ -544,7 +590,14 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
                   {"job", job_json["job"]}};
   if (job.validation) summary["validation"] = validation;  // only then: other jobs' tune.json stays as it was
   if (best != nullptr && !result.interrupted) {
-    summary["robustness"] = robustness(job, *session.first(), *best, options.jobs);
+    try {
+      summary["robustness"] = robustness(job, options, *session.first(), *best);
+    } catch (const Interrupted&) {
+      result.interrupted = true;
+      summary["status"] = "interrupted";
+    }
+  }
+  if (best != nullptr && !result.interrupted) {
     Config best_config =
         parse_config(job.objective.base_yaml, job.objective.origin, objective.scenario_overrides(best->values, 0));
     best_config.output.dir = (options.out / "best_run").string();

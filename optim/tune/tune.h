@@ -38,6 +38,7 @@ struct TuneProgress {
   std::string stage;
   const Evaluation* last = nullptr;
   const Evaluation* best = nullptr;
+  std::string last_infeasibility;  // why `last` ran but misses its constraints; "" if it meets them
   bool from_log = false;     // answered by an earlier session's row
   double elapsed_s = 0;
   double computed_per_s = 0;  // evaluations computed in this session per second
@@ -48,6 +49,7 @@ struct TuneOptions {
   int jobs = 1;                                 // threads for an evaluation's runs
   const std::atomic<bool>* stop = nullptr;      // when set: stop after the running evaluation
   std::function<void(const TuneProgress&)> progress;
+  std::function<void(const std::string&)> note;  // what a resume found in the log (refused rows, gaps)
 };
 
 struct TuneResult {

@@ -17,9 +17,32 @@ endfunction()
 
 add_cli_test(help ARGS --help EXIT 0 STDOUT "earthworm" "simulate")
 add_cli_test(simulate_help ARGS simulate --help EXIT 0
-             STDOUT "--set" "--out" "--quiet" "Exit codes" "summary\\.json" "README")
+             STDOUT "--set" "--out" "--quiet" "Exit codes" "summary\\.json" "docs/configuration\\.md")
 add_cli_test(bench_help ARGS bench --help EXIT 0 STDOUT "--repeats [^ ]*=3" "--sizes .*=\\[12,24,48,96,150\\]" "Exit codes")
 add_cli_test(no_command EXIT 2 STDERR "subcommand")
+# A misspelt command is named, with the nearest one; --jobs 0 says its range plainly.
+add_cli_test(unknown_command ARGS simulte configs/x.yaml EXIT 2
+             STDERR "^error: unknown command 'simulte' \\(did you mean 'simulate'\\?\\); the commands are simulate, ")
+add_cli_test(unknown_command_far ARGS frobnicate EXIT 2 STDERR "^error: unknown command 'frobnicate'; the commands are")
+add_cli_test(reproduce_jobs_zero ARGS reproduce --jobs 0 EXIT 2 STDERR "^--jobs: Value 0 not in range 1 to 1024\n")
+add_cli_test(tune_jobs_zero ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --jobs 0 EXIT 2
+             STDERR "^--jobs: Value 0 not in range 1 to 1024\n")
+# config --defaults: every key with its default and comment; docs/configuration.md holds its table.
+add_cli_test(config_defaults ARGS config --defaults EXIT 0
+             STDOUT "  segments: 12   # n rhombus segments, n \\+ 1 nodes; node 0 is the tail; an integer in \\[3, 10000\\]"
+                    "  type: sine   # sine \\(A\\)" "  every_s: 0.01   # time-series interval")
+add_cli_test(config_needs_defaults ARGS config EXIT 2 STDERR "--defaults is required")
+add_test(NAME cli_config_reference_current
+         COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune> -DDOC=${PROJECT_SOURCE_DIR}/docs/configuration.md
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/config_reference
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_config_reference.cmake)
+# Job keys get did-you-mean as config keys do.
+add_cli_test(tune_job_key_misspelt CONFIG_YAML "paramters: []" ARGS tune @CONFIG@ EXIT 2
+             STDERR "paramters: unknown key \\(did you mean 'parameters'\\?\\); allowed at the top: base, ")
+add_cli_test(tune_set_key_misspelt ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --set polsh.evaluations=3
+             EXIT 2 STDERR "polsh.evaluations: unknown key \\(did you mean 'polish'\\?\\)")
+add_cli_test(gait_job_key_misspelt CONFIG_YAML "knot: 30" ARGS gait @CONFIG@ EXIT 2
+             STDERR "knot: unknown key \\(did you mean 'knots'\\?\\) \\(known: ")
 add_cli_test(unknown_option ARGS simulate @CONFIG@ --bogus EXIT 2 STDERR "--bogus")
 add_cli_test(missing_config ARGS simulate @WORK_DIR@/absent.yaml EXIT 2 STDERR "absent\\.yaml")
 add_cli_test(unknown_key CONFIG_YAML "body: {segmnts: 12}"
@@ -176,6 +199,14 @@ if(EXISTS /usr/bin/python3)
              COMMAND ${CMAKE_COMMAND} -E md5sum ${run_out}/plots/kymograph.png ${run_out}/plots/energy_cot.png
                      ${run_out}/plots/force_progress.png ${run_out}/plots/shc.png)
     set_tests_properties(plot_run_pngs PROPERTIES FIXTURES_REQUIRED run_plots)
+    # The animation of the same run: a GIF of a frame per 0.1 s; a directory without a run says so.
+    add_test(NAME animate_run COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/animate_run.py ${run_out}
+                                      --out ${CMAKE_CURRENT_BINARY_DIR}/animate_run/animation.gif)
+    set_tests_properties(animate_run PROPERTIES FIXTURES_REQUIRED simulate_run
+                         PASS_REGULAR_EXPRESSION "animation in .*animation.gif: [1-9][0-9]* frames")
+    add_test(NAME animate_run_not_a_run COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/animate_run.py
+                                                ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(animate_run_not_a_run PROPERTIES PASS_REGULAR_EXPRESSION "not a wormtune run")
     add_test(NAME plot_run_not_a_run COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_run.py
                                              ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(plot_run_not_a_run PROPERTIES PASS_REGULAR_EXPRESSION "not a wormtune simulate output")
@@ -194,21 +225,47 @@ if(EXISTS /usr/bin/python3)
                                               ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_short_sine/out)
     set_tests_properties(plot_run_short_sine PROPERTIES FIXTURES_REQUIRED simulate_short_sine
                          PASS_REGULAR_EXPRESSION "plots in .*: energy_cot.png, force_progress.png, kymograph.png\n")
+    # The README's examples, each at a small scale (tests/readme_commands.py), and that the
+    # check fails on an example that does not run and on one that writes outside results/try/.
+    set(readme_check /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/readme_commands.py
+        --wormtune $<TARGET_FILE:wormtune> --repo ${CMAKE_SOURCE_DIR})
+    add_test(NAME readme_commands COMMAND ${readme_check} --work ${CMAKE_CURRENT_BINARY_DIR}/readme_commands)
+    set_tests_properties(readme_commands PROPERTIES PROCESSORS 2 TIMEOUT 300)
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_bad.md
+         "```sh\nwormtune simulate configs/paper_sine_straight.yaml --out results/try/a\n"
+         "wormtune simulate configs/missing.yaml --out results/try/b\n"
+         "wormtune compare results/reproduce --out results/compare\n```\n")
+    add_test(NAME readme_commands_finds_failure
+             COMMAND ${readme_check} --work ${CMAKE_CURRENT_BINARY_DIR}/readme_bad
+                     --readme ${CMAKE_CURRENT_BINARY_DIR}/readme_bad.md)
+    set_tests_properties(readme_commands_finds_failure PROPERTIES
+                         PASS_REGULAR_EXPRESSION "FAIL \\(exit 2\\): wormtune simulate configs/missing.yaml.*its --out is not under results/try/.*1 of 3 README commands passed")
+    # cmake --install into a temporary prefix; the installed CLI draws its plots from there,
+    # and examples/custom_metric builds and runs against the installed package. Not in the
+    # sanitizer build: its libraries need the sanitizers' runtime, which a user's plain
+    # build of the example does not link.
+    if(NOT WORMTUNE_SANITIZE)
+      add_test(NAME example_against_install
+               COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/example_against_install
+                       -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_install_example.cmake)
+      set_tests_properties(example_against_install PROPERTIES TIMEOUT 300)
+    endif()
     # The tuning plots of a CI job's directory.
     add_test(NAME plot_tune COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_tune.py
                                     ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out)
     set_tests_properties(plot_tune PROPERTIES FIXTURES_REQUIRED tune_ci
-                         PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png")
+                         PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png, pairs.png")
     add_test(NAME plot_tune_draws COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_tune.py
                                           ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out)
     set_tests_properties(plot_tune_draws PROPERTIES FIXTURES_REQUIRED tune_random
-                         PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png, draws.png")
+                         PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png, pairs.png, draws.png")
   endif()
 endif()
 # gait: --help, strict jobs, the small CI gait, an Ipopt failure (exit 3, gait.json written).
 add_cli_test(gait_help ARGS gait --help EXIT 0
              STDOUT "Exit codes" "gait\\.json" "schedule:" "min_positive_work" "replay/" "--set KEY=VALUE"
-             "results/gait/<name>")
+             "--out DIR +output directory \\(default: results/gait/<name>\\)")
 add_cli_test(gait_set_bad_value ARGS gait ${CMAKE_SOURCE_DIR}/configs/ci/gait_small.yaml --set knots=2 --out @WORK_DIR@/out
              EXIT 2 STDERR "gait_small\\.yaml, --set knots=2: knots: must be in")
 add_cli_test(gait_unknown_key CONFIG_YAML "knotz: 20" ARGS gait @CONFIG@ --out @WORK_DIR@/out EXIT 2
@@ -274,7 +331,7 @@ add_cli_test(fit_sine_help ARGS fit-sine --help EXIT 0
                     "--window" "--seeds" "--all-segments" "--loss" "--jobs" "not rerun" "fit\\.json" "fitted_sine\\.yaml" "loop\\.md"
                     "Exit codes")
 add_cli_test(fit_sine_sine_run CONFIG_YAML "sim: {duration_s: 8}"
-             ARGS fit-sine @CONFIG@ --no-plots --quiet --all-segments --out @WORK_DIR@/out EXIT 0
+             ARGS fit-sine @CONFIG@ --no-plots --quiet --all-segments --keep-series --out @WORK_DIR@/out EXIT 0
              STDOUT "A +70\\.000 ± 0\\.000 N" "b +7\\.500 ± 0\\.000 N" "c +50\\.000 ± 0\\.000 N"
                     "f +0\\.95000 ± 0\\.00000 Hz" "waves 2\\.000 .*toward the tail" "R\\^2 1\\.00000"
                     "\n +12 +70\\.000 +7\\.500 +50\\.000")
@@ -304,7 +361,11 @@ add_cli_test(fit_sine_short_window CONFIG_YAML "sim: {duration_s: 6}"
              STDERR "error \\(short_window\\): segment 6, seed 1: the window \\[3, 4\\.5\\] s holds fewer than two periods")
 add_cli_test(fit_sine_bad_segment CONFIG_YAML "sim: {duration_s: 6}"
              ARGS fit-sine @CONFIG@ --no-plots --quiet --segment 13 --out @WORK_DIR@/out EXIT 2
-             STDERR "segment 13 is not one of the body's 1\\.\\.12")
+             STDERR "^error \\(bad_option\\): segment 13 is not one of the body's 1\\.\\.12")
+# ... checked before anything runs: no progress line comes first, even without --quiet.
+add_cli_test(fit_sine_bad_segment_first CONFIG_YAML "sim: {duration_s: 6}"
+             ARGS fit-sine @CONFIG@ --no-plots --segment 13 --out @WORK_DIR@/out EXIT 2
+             STDERR "^error \\(bad_option\\): segment 13 is not one")
 add_cli_test(fit_sine_bad_set CONFIG_YAML "seed: 2"
              ARGS fit-sine @CONFIG@ --no-plots --set controller.sine.clip=3 --out @WORK_DIR@/out EXIT 2
              STDERR "controller\\.sine\\.clip")
@@ -322,8 +383,19 @@ endif()
 # tune: help, a CI job's files and plots, a bad job, a changed job against an old
 # directory, and an interrupted (SIGTERM) and a killed (SIGKILL) job resuming to the same
 # tune.json.
+# Progress lines name why a point that ran misses the constraints, and why a failure failed.
+add_cli_test(tune_progress_says_infeasible
+             ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml --no-plots --out @WORK_DIR@/out
+                  --set stop.evaluations=2 --set constraints.min_speed_mps=0.2
+             EXIT 0 STDERR "\\[1/3\\] start: [0-9.]+ \\(infeasible: mean speed 0\\.[0-9]+ m/s < min_speed_mps 0\\.2\\)  best [0-9.]+ \\(none feasible yet\\)")
+add_cli_test(tune_progress_says_why_failed
+             ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml --no-plots --out @WORK_DIR@/out
+                  --set stop.evaluations=1 --set base.sim.duration_s=0.3
+             EXIT 3 STDERR "\\[1/2\\] start: [0-9.e+]+ \\(failed: base seed 1: [a-z]")
 add_cli_test(tune_help ARGS tune --help EXIT 0
-             STDOUT "parameters:" "slip_loss_per_m" "actuator_positive_work_per_m" "GN_MLSL_LDS" "AUGLAG" "evaluations\\.csv" "130")
+             STDOUT "parameters: +\\[required\\]" "objective: +\\[required\\]" "algorithm: +\\[required\\]"
+                    "slip_loss_per_m" "actuator_positive_work_per_m" "GN_MLSL_LDS" "AUGLAG" "evaluations\\.csv" "130"
+                    "--out DIR +output directory \\(default: results/tune/<job name>\\)")
 add_cli_test(tune_ci ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --quiet --out @WORK_DIR@/out
              --set stop.evaluations=10 EXIT 0
              STDOUT "finished after 11 evaluations" "GN_DIRECT_L inside AUGLAG" "best: ")
@@ -373,6 +445,16 @@ add_cli_test(bench_objective_batch ARGS bench --repeats 1 --sizes 6 --duration 0
              --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_random.yaml EXIT 0
              STDOUT "objective: .*tune_random\\.yaml at its start and 2 more points, 4 runs per evaluation, whole batches of 3 evaluations"
              "objective, 2 threads .*evaluations/s, .*x of 1 thread")
+# SIGINT and SIGTERM: every job kind stops cleanly and resumes to the uninterrupted result.
+add_test(NAME cli_interrupted_jobs_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_interrupts.sh $<TARGET_FILE:wormtune>
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/interrupted_jobs)
+set_tests_properties(cli_interrupted_jobs_resume PROPERTIES PASS_REGULAR_EXPRESSION "every job kind stopped cleanly")
+# A locked output directory: every job kind refuses it while a tuning runs there.
+add_test(NAME cli_output_dir_locked
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_locked.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/output_dir_locked)
+set_tests_properties(cli_output_dir_locked PROPERTIES PASS_REGULAR_EXPRESSION "every job kind refused")
 # bench times a tuning job's objective on 1 and 2 threads against bare simulate calls.
 add_cli_test(bench_objective ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction
              --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml EXIT 0
