@@ -12,6 +12,11 @@ install(DIRECTORY lib/wormtune lib/io DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h")
 install(DIRECTORY optim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(EXPORT wormtuneTargets NAMESPACE wormtune:: DESTINATION ${wormtune_cmake_dir})
+if(WORMTUNE_PAGMO_BUILT)
+  set(WORMTUNE_PAGMO_BUILT_CONFIG TRUE)
+else()
+  set(WORMTUNE_PAGMO_BUILT_CONFIG FALSE)
+endif()
 configure_package_config_file(cmake/wormtuneConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/wormtuneConfig.cmake
                               INSTALL_DESTINATION ${wormtune_cmake_dir})

@@ -345,14 +345,6 @@ std::vector<const Evaluation*> Objective::evaluate_batch(const std::vector<std::
   return out;
 }
 
-bool feasible(const Evaluation& e) {
-  if (e.status != "ok") return false;
-  for (double g : e.constraints) {
-    if (g > 0) return false;
-  }
-  return true;
-}
-
 std::string Objective::infeasibility(const Evaluation& e) const {
   if (e.status != "ok") return "";
   const auto words = [](double x) {  // three digits: this is for reading

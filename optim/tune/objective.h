@@ -110,9 +110,6 @@ struct Evaluation {
   std::vector<ScenarioResult> scenarios;
 };
 
-// Whether e succeeded and meets every constraint (g <= 0).
-bool feasible(const Evaluation& e);
-
 class Objective {
  public:
   // Throws ConfigError if the base with a scenario's overrides is invalid.

@@ -37,11 +37,6 @@ double penalised(const Evaluation& e) {
   return 0.999 * kFailurePenalty + 1e3 * std::min(v, 1.0);
 }
 
-// Whether a is better than b: feasible successes first, then the lower objective.
-bool better(const Evaluation& a, const Evaluation& b) {
-  if (feasible(a) != feasible(b)) return feasible(a);
-  return a.objective < b.objective;
-}
 
 json optional_json(const std::optional<double>& x) { return x ? json(*x) : json(); }
 
