@@ -94,6 +94,27 @@ TEST(ForceTrace, BadDirectoriesGetTheirNamedErrors) {
   const std::size_t last = nan.rfind(',', end) + 1;
   nan.replace(last, end - last, "nan");
   EXPECT_EQ(kind_of(with_series("nan", nan)), FitInputError::Kind::non_finite);
+  // Time must increase: two rows swapped, or one repeated, is not a trace to fit.
+  std::vector<std::string> rows;
+  for (std::size_t b = 0, e; (e = series.find('\n', b)) != std::string::npos; b = e + 1) rows.push_back(series.substr(b, e - b + 1));
+  ASSERT_GT(rows.size(), 20u);
+  const auto joined = [](const std::vector<std::string>& r) {
+    std::string text;
+    for (const std::string& row : r) text += row;
+    return text;
+  };
+  std::vector<std::string> swapped = rows, repeated = rows;
+  std::swap(swapped[10], swapped[15]);
+  repeated.insert(repeated.begin() + 12, repeated[12]);
+  EXPECT_EQ(kind_of(with_series("swapped", joined(swapped))), FitInputError::Kind::bad_time);
+  EXPECT_EQ(kind_of(with_series("repeated", joined(repeated))), FitInputError::Kind::bad_time);
+  // A CRLF file reads as its LF original.
+  std::string crlf;
+  for (const std::string& row : rows) crlf += row.substr(0, row.size() - 1) + "\r\n";
+  const ForceTrace from_crlf = read_run_directory(with_series("crlf", crlf)).trace;
+  const ForceTrace from_lf = read_run_directory(run).trace;
+  EXPECT_EQ(from_crlf.t, from_lf.t);
+  EXPECT_EQ(from_crlf.F, from_lf.F);
   std::filesystem::remove(area / "nan" / "series.csv");
   EXPECT_EQ(kind_of(area / "nan"), FitInputError::Kind::not_a_run);  // no forces at all
 }

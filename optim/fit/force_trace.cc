@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string_view>
 
@@ -37,6 +38,7 @@ ForceTrace read_csv(const fs::path& file, int segments, double control_dt) {
   std::istringstream lines(text);
   std::string header;
   std::getline(lines, header);
+  if (!header.empty() && header.back() == '\r') header.pop_back();  // a CRLF file
   const std::vector<std::string_view> names = split(header);
   std::vector<std::string> wanted = {"t_s"};
   for (int i = 1; i <= segments; ++i) wanted.push_back("F" + std::to_string(i) + "_N");
@@ -53,7 +55,9 @@ ForceTrace read_csv(const fs::path& file, int segments, double control_dt) {
   trace.origin = file.string();
   trace.F.resize(segments);
   std::string line;
+  double last_t = -std::numeric_limits<double>::infinity();
   for (long row = 2; std::getline(lines, line); ++row) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     const std::vector<std::string_view> cells = split(line);
     std::vector<double> v(column.size());
@@ -64,6 +68,11 @@ ForceTrace read_csv(const fs::path& file, int segments, double control_dt) {
         throw FitInputError(Kind::non_finite, file.string() + ": line " + std::to_string(row) + ", column " +
                                                   wanted[c] + ": '" + std::string(cell) + "' is not a finite number");
     }
+    // Swapped blocks or a repeated row would give a fit of another signal.
+    if (!(v[0] > last_t))
+      throw FitInputError(Kind::bad_time, file.string() + ": line " + std::to_string(row) + ": t_s = " +
+                                              std::string(cells[column[0]]) + " s does not increase on the line before's");
+    last_t = v[0];
     if (v[0] < control_dt * (1 - 1e-9)) continue;  // before the first tick: no force set yet
     trace.t.push_back(v[0] - control_dt);
     for (int i = 0; i < segments; ++i) trace.F[i].push_back(v[i + 1]);
@@ -75,6 +84,7 @@ bool has_column(const fs::path& file, const std::string& name) {
   std::ifstream in(file);
   std::string header;
   std::getline(in, header);
+  if (!header.empty() && header.back() == '\r') header.pop_back();
   const auto names = split(header);
   return std::find(names.begin(), names.end(), name) != names.end();
 }

@@ -44,7 +44,8 @@ struct RunDirectory {
 };
 // Throws FitInputError: not_a_run (no such directory, no config.resolved.yaml, neither CSV
 // file), missing_column (naming the file and the column), non_finite (a NaN or an
-// unreadable number, naming the file, the row and the column).
+// unreadable number, naming the file, the row and the column), bad_time (a time that does
+// not increase, naming the line). CRLF line ends are read as LF.
 RunDirectory read_run_directory(const std::filesystem::path& dir);
 
 // The default window: from two periods after the ramp (controller.sine.ramp_s) to the end.

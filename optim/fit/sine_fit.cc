@@ -364,6 +364,7 @@ const char* to_string(FitInputError::Kind kind) {
     case FitInputError::Kind::missing_column: return "missing_column";
     case FitInputError::Kind::not_a_run: return "not_a_run";
     case FitInputError::Kind::bad_option: return "bad_option";
+    case FitInputError::Kind::bad_time: return "bad_time";
   }
   return "unknown";
 }

@@ -35,7 +35,7 @@ namespace wormtune {
 // A bad force trace: a named error (the CLI gives it exit 2).
 class FitInputError : public std::runtime_error {
  public:
-  enum class Kind { short_window, constant_force, non_finite, missing_column, not_a_run, bad_option };
+  enum class Kind { short_window, constant_force, non_finite, missing_column, not_a_run, bad_option, bad_time };
   FitInputError(Kind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
   Kind kind() const { return kind_; }
 
