@@ -87,6 +87,17 @@ TEST(GaitJob, ValidatesTheNewKeys) {
   EXPECT_EQ(job.spec.points_per_interval, 3);
   EXPECT_EQ(job.perturbed_starts, 4);
   EXPECT_FALSE(job.controller_start);
+  EXPECT_THROW(parse_gait_job("objective: min_positive_work\nsweep: {speeds_mps: [0.03, 0.03]}", "test"), ConfigError);
+}
+
+// A sweep's speeds each get a directory of their own, named as before where 3 decimals do.
+TEST(GaitJob, SweepDirectoriesAreDistinctForDistinctSpeeds) {
+  using Names = std::vector<std::string>;
+  EXPECT_EQ(sweep_dir_names({0.05, 0.1, 0.15}), (Names{"v0.050", "v0.100", "v0.150"}));
+  EXPECT_EQ(sweep_dir_names({0.03, 0.0304}), (Names{"v0.0300", "v0.0304"}));
+  EXPECT_EQ(sweep_dir_names({1e-300, 2e-300}), (Names{"v1e-300", "v2e-300"}));
+  const Names close = sweep_dir_names({0.1, std::nextafter(0.1, 1.0)});
+  EXPECT_NE(close[0], close[1]);
 }
 
 }  // namespace

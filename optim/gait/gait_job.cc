@@ -21,6 +21,7 @@
 #include "optim/run/yaml_reader.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
+#include "wormtune/number_text.h"
 #include "wormtune/simulate.h"
 
 namespace wormtune {
@@ -229,6 +230,8 @@ GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& 
     read(sw, "speeds_mps", "sweep", w, job.sweep_speeds_mps);
     require(!job.sweep_speeds_mps.empty(), sw, "sweep.speeds_mps", w, "must list at least one speed");
     for (double v : job.sweep_speeds_mps) require(v > 0 && v <= 10, sw, "sweep.speeds_mps", w, "speeds must be in (0, 10] m/s");
+    const std::set<double> distinct(job.sweep_speeds_mps.begin(), job.sweep_speeds_mps.end());
+    require(distinct.size() == job.sweep_speeds_mps.size(), sw, "sweep.speeds_mps", w, "speeds must be distinct");
     require(s.objective != GaitObjective::max_speed, root["objective"], "objective", w,
             "a sweep needs min_positive_work or min_force_squared");
   }
@@ -503,6 +506,21 @@ std::string failure(const OneGait& g, const fs::path& dir) {
 
 }  // namespace
 
+std::vector<std::string> sweep_dir_names(const std::vector<double>& speeds_mps) {
+  for (int digits = 3; digits <= 17; ++digits) {
+    std::vector<std::string> names;
+    for (double v : speeds_mps) {
+      char name[64];
+      std::snprintf(name, sizeof name, "v%.*f", digits, v);
+      names.push_back(name);
+    }
+    if (std::set<std::string>(names.begin(), names.end()).size() == names.size()) return names;
+  }
+  std::vector<std::string> names;
+  for (double v : speeds_mps) names.push_back(std::string("v").append(shortest(v)));
+  return names;
+}
+
 GaitOutcome run_gait_job(const GaitJob& job, const fs::path& dir, const std::function<void(const std::string&)>& progress) {
   const OutputLock lock(dir, "gait");
   prepare_output_dir(dir);
@@ -516,11 +534,12 @@ GaitOutcome run_gait_job(const GaitJob& job, const fs::path& dir, const std::fun
   }
   json front = json::array();
   IpoptResult last;  // each speed starts also from the last one's solution, if it succeeded
-  for (double v : job.sweep_speeds_mps) {
+  const std::vector<std::string> names = sweep_dir_names(job.sweep_speeds_mps);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const double v = job.sweep_speeds_mps[k];
+    const std::string& name = names[k];
     GaitSpec spec = job.spec;
     spec.speed_required_mps = v;
-    char name[32];
-    std::snprintf(name, sizeof name, "v%.3f", v);
     OneGait g = solve_one(job, spec, last.succeeded ? &last : nullptr, dir / name, progress);
     if (g.solved) last = std::move(g.result);
     outcome.solved = outcome.solved && g.solved;

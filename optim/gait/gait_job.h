@@ -44,6 +44,11 @@ struct GaitOutcome {
   std::vector<std::string> failed;  // per unsolved gait: Ipopt's status and its gait.json
 };
 
+// A sweep's directory names, one per speed: v0.030 with the fewest decimals (at least 3)
+// that keep distinct speeds apart (0.03 and 0.0304: v0.0300, v0.0304), else the
+// shortest exact form; distinct for distinct speeds.
+std::vector<std::string> sweep_dir_names(const std::vector<double>& speeds_mps);
+
 // Runs the job into `dir`: one gait, or one per sweep speed in dir/v<speed>/ and the Pareto
 // front in dir/pareto.json. `progress` gets a line per solve, and Ipopt's progress every
 // ipopt.progress_every_s of a solve.
