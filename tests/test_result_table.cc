@@ -137,6 +137,20 @@ TEST(ResultTable, ADirectoryWithoutResultsOrWithABrokenFileIsANamedError) {
   expect_error(dir / "empty", "empty: not a result directory");
   write_atomic(dir / "broken" / "summary.json", "{\"status\": ");
   expect_error(dir / "broken", "summary.json: cannot read it as a JSON object");
+  // A file of another shape names its directory (a tune.json whose scenarios are a number).
+  write_atomic(dir / "odd" / "tune.json", R"({"start": {"scenarios": 5}})");
+  expect_error(dir / "odd", "odd: a result file of an unexpected shape");
+}
+
+// A tuning interrupted before its first evaluation has no best yet: a row says so.
+TEST(ResultTable, ATuningWithoutABestYetIsARowSayingSo) {
+  const auto dir = scratch_dir("result_table") / "early";
+  write_atomic(dir / "tune.json", R"({"status": "interrupted", "start": null, "best": null, "scenarios": []})");
+  const std::vector<ResultRow> rows = read_result_rows(dir);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].name, "early best: none yet (interrupted)");
+  EXPECT_EQ(rows[1].runs, 0u);
+  EXPECT_FALSE(rows[1].speed_mps.has_value());
 }
 
 }  // namespace

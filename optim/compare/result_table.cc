@@ -77,7 +77,16 @@ std::optional<bool> narrowing_in(const json& tune, const std::string& scenario) 
 std::vector<ResultRow> tune_rows(const fs::path& dir, const json& tune) {
   std::vector<ResultRow> rows;
   for (const char* point : {"start", "best"}) {
-    for (const json& scenario : tune.value(point, json::object()).value("scenarios", json::array())) {
+    const json& entry = tune.value(point, json());
+    if (!entry.is_object()) {  // interrupted before its first evaluation
+      ResultRow row;
+      row.name = dir.filename().string() + " " + point + ": none yet (" + tune.value("status", "unfinished") + ")";
+      row.kind = "tune";
+      row.source = dir.string();
+      rows.push_back(std::move(row));
+      continue;
+    }
+    for (const json& scenario : entry.value("scenarios", json::array())) {
       const json& metrics = scenario.value("metrics", json::object());
       const auto mean = [&](const char* key) { return json_number(metrics.value(key, json::object()), "mean"); };
       ResultRow row;
@@ -210,7 +219,10 @@ ResultRow summarize_runs(std::string name, std::string kind, std::string source,
   return row;
 }
 
-std::vector<ResultRow> read_result_rows(const fs::path& dir) {
+namespace {
+
+// read_result_rows, by the file that says what wrote `dir`.
+std::vector<ResultRow> result_rows(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw ConfigError(dir.string() + ": not a directory");
   if (fs::exists(dir / "comparison.json")) return reproduce_rows(dir, read_json(dir / "comparison.json"));
   if (fs::exists(dir / "tune.json")) return tune_rows(dir, read_json(dir / "tune.json"));
@@ -224,6 +236,16 @@ std::vector<ResultRow> read_result_rows(const fs::path& dir) {
                     ": not a result directory: it holds none of summary.json (a run), "
                     "comparison.json (reproduce), tune.json (tune), fit.json (fit-sine), gait.json "
                     "or pareto.json (gait)");
+}
+
+}  // namespace
+
+std::vector<ResultRow> read_result_rows(const fs::path& dir) {
+  try {
+    return result_rows(dir);
+  } catch (const json::exception& e) {  // a result file of another shape than this version writes
+    throw ConfigError(dir.string() + ": a result file of an unexpected shape (" + e.what() + ")");
+  }
 }
 
 json to_json(const ResultRow& row) {
