@@ -246,14 +246,15 @@ Command add_shc_analyze_command(CLI::App& app) {
       ->type_name("FILE.json");
   const double transient = ShcParams{}.transient;
   sub->add_option("--sim-time", args->sim_time_s,
-                  "length of the simulated (SDE) run, s; must exceed the 2 s transient")
+                  "length of the simulated (SDE) run, s; must exceed the 2 s transient, at most 1e6")
       ->type_name("S")
       ->capture_default_str()
       ->check(CLI::Validator(
           [transient](std::string& value) -> std::string {
             double s = 0.0;
-            if (!CLI::detail::lexical_cast(value, s) || !(s > transient) || !std::isfinite(s)) {
-              return "must be a number of seconds > " + general(transient) + ", got " + value;
+            // Beyond 1e6 s the step count overflows (1e16 s gave means over no intervals).
+            if (!CLI::detail::lexical_cast(value, s) || !(s > transient) || !(s <= 1e6)) {
+              return "must be a number of seconds in (" + general(transient) + ", 1e6], got " + value;
             }
             return {};
           },

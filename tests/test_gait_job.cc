@@ -80,7 +80,8 @@ TEST(GaitJob, FailuresAreNamed) {
 
 TEST(GaitJob, ValidatesTheNewKeys) {
   for (const char* bad : {"starts: {perturbed: -1}", "starts: {perturbed: 1, seeds: 2}", "points_per_interval: 0",
-                          "points_per_interval: 9", "ipopt: {progress_s: -1}", "starts: {controller_A: 3}"}) {
+                          "points_per_interval: 9", "ipopt: {progress_s: -1}", "starts: {controller_A: 3}",
+                          "ipopt: {linear_solver: ma57}"}) {
     EXPECT_THROW(parse_gait_job(bad, "test"), ConfigError) << bad;
   }
   const GaitJob job = parse_gait_job("points_per_interval: 3\nstarts: {perturbed: 4}", "test");

@@ -40,6 +40,10 @@ TEST(ResultTable, AWormThatDidNotMoveHasNoRatePerMetreAndAStraightPipeNoNarrowin
   EXPECT_FALSE(row.slip_per_m_J_per_m);
   EXPECT_FALSE(row.positive_work_per_m_J_per_m);
   EXPECT_FALSE(row.in_narrowing_pipe);
+  // A distance too small to divide by gives no rate either, not inf.
+  const ResultRow tiny = summarize_runs("tiny", "simulate", "dir", {summary("ok", 1e-320, 3.0, 5.0)});
+  EXPECT_FALSE(tiny.slip_per_m_J_per_m);
+  EXPECT_EQ(result_table_markdown({tiny}).find("inf"), std::string::npos) << result_table_markdown({tiny});
   EXPECT_NE(result_table_markdown({row}).find("| stuck | simulate | 1 | 0 | n/a | 0.500 | n/a | 200 | - |"),
             std::string::npos)
       << result_table_markdown({row});

@@ -234,6 +234,9 @@ TEST(TuneJob, EachBadJobGetsItsError) {
   EXPECT_THAT(job_error(head + param, {"robustness={seeds: [1, x]}"}),
               HasSubstr("job.yaml, --set robustness={seeds: [1, x]}: robustness.seeds"));
   EXPECT_THAT(job_error(head + param, {"base.sim.duration_s=-1"}), HasSubstr("sim.duration_s"));
+  // A weight that overflows the objective's sum (1e308 logged inf).
+  EXPECT_THAT(job_error(head + param, {"objective={terms: [{metric: speed, weight: 1e308}]}"}),
+              HasSubstr("objective.terms[0].weight: a weight in [-1e6, 1e6]"));
   // A misspelt base key's hint keeps the job's prefix.
   EXPECT_THAT(job_error("base:\n  body: {segmnts: 8}\n" + head + param),
               AllOf(HasSubstr("job.yaml:2: base.body.segmnts"), HasSubstr("did you mean 'base.body.segments'")));

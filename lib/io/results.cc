@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <iomanip>
 #include <optional>
 #include <sstream>
@@ -367,7 +368,9 @@ std::optional<double> json_number(const nlohmann::json& j, const char* key) {
 
 std::optional<double> per_metre(std::optional<double> value, std::optional<double> distance_m) {
   if (!value || !distance_m || !(*distance_m > 0)) return std::nullopt;
-  return *value / *distance_m;
+  const double rate = *value / *distance_m;
+  if (!std::isfinite(rate)) return std::nullopt;  // a distance too small to divide by
+  return rate;
 }
 
 std::string fixed(double v, int digits) {

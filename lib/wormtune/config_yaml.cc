@@ -70,6 +70,8 @@ constexpr Range control_period{.lo = 0, .hi = 1, .lo_open = true};  // s: the ga
 // s: t / period_s stays finite over any run (a denormal period made the forces NaN).
 constexpr Range playback_period{.lo = 1e-6, .hi = 1e9};
 constexpr Range feedback_gain{.lo = 0, .hi = 1};        // eta = eps + kappa N^p; the paper's 3e-6
+// The SHC's baseline noise: activations live in [0, 1] (1e300 overflowed the integrator).
+constexpr Range shc_noise{.lo = 0, .hi = 1};
 constexpr Range feedback_power{.lo = 0, .hi = 10, .lo_open = true};  // the paper's 1.5
 constexpr Range wave_count{.lo = 1};
 
@@ -133,7 +135,7 @@ void visit_fields(C& c, V& v) {
   v("controller.shc.alpha_per_s", ctrl.shc.alpha_per_s, shc_gain);
   v("controller.shc.gamma", ctrl.shc.gamma, shc_gain);
   v("controller.shc.zeta", ctrl.shc.zeta, shc_coupling);
-  v("controller.shc.eps", ctrl.shc.eps, non_negative);
+  v("controller.shc.eps", ctrl.shc.eps, shc_noise);
   v("controller.shc.threshold", ctrl.shc.threshold, unit_open);
   v("controller.shc.waves", ctrl.shc.waves, wave_count);
   v("controller.anchor.G_max_N", ctrl.anchor.G_max_N, force_size);

@@ -268,6 +268,9 @@ GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& 
     read(ip, "tolerance", "ipopt", w, job.ipopt.tolerance);
     read(ip, "max_iterations", "ipopt", w, job.ipopt.max_iterations);
     read(ip, "linear_solver", "ipopt", w, job.ipopt.linear_solver);
+    require(job.ipopt.linear_solver == "mumps", ip["linear_solver"], "ipopt.linear_solver", w,
+            "must be mumps, the linear solver Debian's Ipopt has (ma27, ma57 and the other HSL solvers need "
+            "the HSL library)");
     read(ip, "print_level", "ipopt", w, job.ipopt.print_level);
   }
   require(job.ipopt.tolerance > 0 && job.ipopt.max_iterations >= 0 && job.ipopt.print_level >= 0 &&

@@ -1,6 +1,7 @@
 #include "optim/tune/tune_job.h"
 
 #include <algorithm>
+#include <cmath>
 #include <charconv>
 #include <iterator>
 #include <map>
@@ -239,8 +240,10 @@ class JobReader : YamlReader {
         if (!terms[i].IsMap()) fail(terms[i], key, "expected a map with metric and weight");
         check_keys(terms[i], {"metric", "weight"}, key + ".");
         if (!terms[i]["metric"]) fail(terms[i], key + ".metric", "missing");
-        spec.terms.push_back({metric(terms[i]["metric"], key + ".metric"),
-                              terms[i]["weight"] ? read_number(terms[i]["weight"], key + ".weight", "a number") : 1.0});
+        const double weight = terms[i]["weight"] ? read_number(terms[i]["weight"], key + ".weight", "a number") : 1.0;
+        // Larger weights overflow the sum over runs (1e308 logged inf).
+        if (!(std::abs(weight) <= 1e6)) fail(terms[i]["weight"], key + ".weight", "a weight in [-1e6, 1e6]");
+        spec.terms.push_back({metric(terms[i]["metric"], key + ".metric"), weight});
       }
     }
     if (spec.terms.empty()) fail(node, "objective", "needs a metric or terms");

@@ -102,6 +102,9 @@ set_tests_properties(cli_shc_analyze_paper_json PROPERTIES
                      PASS_REGULAR_EXPRESSION "\"predicted\": {[^}]*\"dwell_above_threshold_s\": 0\\.[0-9]+")
 add_cli_test(shc_analyze_help ARGS shc-analyze --help EXIT 0
              STDOUT "Stone-Holmes" "saddle" "AMBIGUOUS" "controller\\.shc\\.waves" "Exit codes")
+# A simulated time whose step count overflows is refused, not reported over no intervals.
+add_cli_test(shc_analyze_huge_sim_time ARGS shc-analyze ${CMAKE_SOURCE_DIR}/configs/paper_shc_narrowing.yaml --sim-time 1e16
+             EXIT 2 STDERR "--sim-time: must be a number of seconds in \\(2, 1e6\\], got 1e16")
 # The wave count is controller.shc.waves, whatever the sine controller's.
 add_cli_test(shc_analyze_shc_waves
              CONFIG_YAML "body: {segments: 12}\ncontroller: {sine: {waves: 1}, shc: {waves: 3}}"
