@@ -89,6 +89,13 @@ TEST(GaitJob, ValidatesTheNewKeys) {
   EXPECT_EQ(job.perturbed_starts, 4);
   EXPECT_FALSE(job.controller_start);
   EXPECT_THROW(parse_gait_job("objective: min_positive_work\nsweep: {speeds_mps: [0.03, 0.03]}", "test"), ConfigError);
+  // A narrow pipe against the default bounds blames the radius, the key the job set.
+  try {
+    parse_gait_job("pipe_radius_m: 0.02", "test");
+    ADD_FAILURE() << "a 20 mm pipe passed";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "pipe_radius_m") << e.what();
+  }
 }
 
 // A sweep's speeds each get a directory of their own, named as before where 3 decimals do.

@@ -299,6 +299,7 @@ TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
       {"runs: [{name: a}, {name: a}]\n", "plan.yaml:1", "runs[1].name", "duplicate"},
       {"runs: [{name: a, paper: B}]\n", "plan.yaml:1", "runs[0].paper", "A or C"},
       {"runs: [{label: x}]\n", "plan.yaml:1", "runs[0].name", "missing"},
+      {"runs: [{name: a, label: \"x\\n| y\"}]\n", "plan.yaml:1", "runs[0].label", "must be one line"},
       {"seeds: [1]\n", "plan.yaml", "runs", "non-empty list"},
   };
   for (const Case& c : cases) {
@@ -323,6 +324,19 @@ TEST(Plan, ARunThatStartsInTheWallNamesItselfAndItsOffset) {
     EXPECT_EQ(e.key(), "base.body.start_m");
     EXPECT_THAT(e.what(), AllOf(HasSubstr("plan.yaml (run a seed 300 narrowing, started 299 start_offset_m further"),
                                 HasSubstr("inside the pipe wall")));
+  }
+}
+
+// Two entries or pipes that make one run name are named, with the plan's file and key.
+TEST(Plan, RunsOfOneNameNameTheirEntriesAndPipes) {
+  const Plan plan = parse_plan("runs:\n  - {name: a, pipes: [paper_narrowing, {name: narrowing, radius_m: 0.04}]}\n",
+                               "plan.yaml");
+  try {
+    expand(plan, "out");
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("plan.yaml: runs[0].name: runs[0] (a) in pipe paper_narrowing and runs[0] (a) "
+                                          "in pipe narrowing both make a run named a_narrowing")));
   }
 }
 

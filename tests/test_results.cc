@@ -222,6 +222,14 @@ TEST(WriteResults, WritesEveryFileAndARerunnableConfig) {
   EXPECT_FALSE(fs::exists(dir / "controller_trace.csv"));
 }
 
+// A file name of 255 bytes, the most a file system takes, still gets a temporary file.
+TEST(WriteAtomic, WritesAFileOfTheLongestName) {
+  const fs::path file = scratch_dir() / std::string(255, 'n');
+  write_atomic(file, "whole");
+  EXPECT_EQ(read_file(file), "whole");
+  EXPECT_EQ(entries(file.parent_path()), std::vector<std::string>{std::string(255, 'n')});
+}
+
 TEST(WriteResults, RemovesTheTemporaryFilesOfKilledWriters) {
   const fs::path dir = scratch_dir() / "run";
   fs::create_directories(dir);

@@ -435,6 +435,14 @@ TEST(Tune, ACorruptedLogCostsOnlyItsBadRows) {
   resumed("nan", with_objective("nan", true), "evaluations.csv line 4: a cell that is not a finite number");
   resumed("deleted", "", "evaluations.csv: row 2 missing");
   EXPECT_THAT(read_file(dir / "edited" / "evaluations.rejected.csv"), HasSubstr(with_objective("0.5", false)));
+  // A log saved with CRLF line ends (an editor's) is the same log.
+  fs::copy(dir / "whole", dir / "crlf", fs::copy_options::recursive);
+  std::string crlf;
+  for (const std::string& line : lines) crlf += line + "\r\n";
+  write_atomic(dir / "crlf" / "evaluations.csv", crlf);
+  run_job(kSineJob, dir / "crlf", sets);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "crlf" / "timing.json"))["computed"], 0);
+  EXPECT_EQ(read_file(dir / "crlf" / "tune.json"), read_file(dir / "whole" / "tune.json"));
 }
 
 }  // namespace

@@ -25,18 +25,26 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// What the temporary files of `target` are named after: the name itself, or where that
+// would not leave room in a file name (255 bytes) for the rest, its start and a checksum.
+std::string temp_stem(const std::string& target) {
+  constexpr std::size_t kRoom = 255 - 40;  // '.', ".tmp.", a pid and a counter
+  if (target.size() <= kRoom) return target;
+  return target.substr(0, kRoom - 17) + "~" + checksum(target);
+}
+
 // A name in the target's own directory (rename is atomic only within a file system),
 // hidden, and unique across the processes and threads that may write there at once.
 fs::path temp_path(const fs::path& path) {
   static std::atomic<unsigned> counter{0};
-  const std::string name = path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
+  const std::string name = temp_stem(path.filename().string()) + ".tmp." + std::to_string(::getpid()) + "." +
                            std::to_string(counter++);
   return path.parent_path() / ('.' + name);
 }
 
 // The process id in a temporary name of temp_path(), if `name` is one for `target`.
 std::optional<pid_t> writer_of(const std::string& name, const std::string& target) {
-  const std::string prefix = '.' + target + ".tmp.";
+  const std::string prefix = '.' + temp_stem(target) + ".tmp.";
   if (!name.starts_with(prefix)) return std::nullopt;
   pid_t pid = 0;
   const char* first = name.data() + prefix.size();

@@ -186,6 +186,12 @@ GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& 
     read(b, "force_max_N", "bounds", w, s.force_max_N);
   }
   const double lc = contact_length(l0, s.radius_m);
+  // A narrow pipe against the default bounds is the radius's fault, not a key never set.
+  if (!(root["bounds"] && root["bounds"]["length_max_m"]))
+    require(s.length_max_m > lc, root["pipe_radius_m"], "pipe_radius_m", w,
+            "in this pipe a segment touches the wall at lc = " + std::to_string(lc) +
+                " m, beyond the default bounds.length_max_m = " + std::to_string(s.length_max_m) +
+                " m: set bounds.length_max_m in (lc, 2 l0), or a wider pipe");
   require(s.length_min_m > 0 && s.length_min_m <= lc, root["bounds"], "bounds.length_min_m", w,
           "must be in (0, lc], lc = " + std::to_string(lc) + " m, the length at which a segment touches the wall");
   require(s.length_max_m > lc && s.length_max_m < 2 * l0, root["bounds"], "bounds.length_max_m", w,

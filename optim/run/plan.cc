@@ -93,6 +93,9 @@ class PlanReader : YamlReader {
     if (!node["name"]) fail(node, key + ".name", "missing; every entry needs a name");
     entry.name = read_name(node["name"], key + ".name");
     if (node["label"]) entry.label = read_string(node["label"], key + ".label");
+    // A label is one line of a table (a newline would end the Markdown table row).
+    if (entry.label.find_first_of("\n\r|") != std::string::npos)
+      fail(node["label"], key + ".label", "must be one line without '|' (it is a cell of comparison.md's tables)");
     if (node["paper"]) {
       entry.paper = read_string(node["paper"], key + ".paper");
       if (entry.paper != "A" && entry.paper != "C") {
@@ -241,7 +244,7 @@ bool runs_per_seed(const Plan& plan, const PlanEntry& entry) {
 
 std::vector<PlannedRun> expand(const Plan& plan, const std::filesystem::path& out) {
   std::vector<PlannedRun> runs;
-  std::set<std::string> names;
+  std::map<std::string, std::string> named;  // run name -> the entry and pipe that made it
   for (std::size_t e = 0; e < plan.entries.size(); ++e) {
     const PlanEntry& entry = plan.entries[e];
     std::vector<std::optional<std::uint64_t>> seeds = {std::nullopt};
@@ -267,7 +270,11 @@ std::vector<PlannedRun> expand(const Plan& plan, const std::filesystem::path& ou
         run.config.body.start_m += static_cast<double>(k) * plan.start_offset_m;
         run.config.output.dir = (out / run.name).string();
         validate_run(run, k, plan);
-        if (!names.insert(run.name).second) throw ConfigError("plan: two runs named " + run.name);
+        const std::string made = "runs[" + std::to_string(e) + "] (" + entry.name + ") in pipe " + pipe.name;
+        if (const auto [it, fresh] = named.emplace(run.name, made); !fresh) {
+          throw ConfigError(plan.origin + ": runs[" + std::to_string(e) + "].name: " + it->second + " and " + made +
+                            " both make a run named " + run.name + ": rename an entry or a pipe");
+        }
         runs.push_back(std::move(run));
       }
     }
