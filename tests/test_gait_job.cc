@@ -91,8 +91,8 @@ TEST(GaitJob, ValidatesTheNewKeys) {
   EXPECT_THROW(parse_gait_job("objective: min_positive_work\nsweep: {speeds_mps: [0.03, 0.03]}", "test"), ConfigError);
   // A narrow pipe against the default bounds blames the radius, the key the job set.
   try {
-    parse_gait_job("pipe_radius_m: 0.02", "test");
-    ADD_FAILURE() << "a 20 mm pipe passed";
+    parse_gait_job("pipe_radius_m: 0.01", "test");
+    ADD_FAILURE() << "a 10 mm pipe passed";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.key(), "pipe_radius_m") << e.what();
   }

@@ -999,12 +999,18 @@ bool is_path_key(const std::string& key) {
   return key == "controller.playback.file" || key == "controller.playback.start_file";
 }
 
-Config load_config(const std::filesystem::path& file, std::span<const std::string> overrides) {
+std::string input_problem(const std::filesystem::path& file) {
+  constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{256} << 20;
   std::error_code error;
-  if (!std::filesystem::is_regular_file(file, error)) {
-    throw ConfigError(
-        file.string() + ": cannot read config file: " +
-        (std::filesystem::exists(file, error) ? "not a regular file" : "no such file"));
+  if (!std::filesystem::exists(file, error)) return "no such file";
+  if (!std::filesystem::is_regular_file(file, error)) return "not a regular file";
+  if (std::filesystem::file_size(file, error) > kMaxInputBytes || error) return "larger than 256 MiB";
+  return "";
+}
+
+Config load_config(const std::filesystem::path& file, std::span<const std::string> overrides) {
+  if (const std::string problem = input_problem(file); !problem.empty()) {
+    throw ConfigError(file.string() + ": cannot read config file: " + problem);
   }
   std::ifstream in(file);
   std::ostringstream text;

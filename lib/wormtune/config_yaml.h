@@ -34,6 +34,11 @@ class ConfigError : public std::runtime_error {
 // Loads `file`, then applies each override "dotted.key=value" (value parsed as YAML),
 // then validates. Keys absent from the file keep their defaults.
 Config load_config(const std::filesystem::path& file, std::span<const std::string> overrides = {});
+
+// Why `file` cannot be an input file: "no such file", "not a regular file" (a directory,
+// a FIFO or a device would block or read forever), "larger than 256 MiB"; "" if it can be.
+// Checked before the file is opened.
+std::string input_problem(const std::filesystem::path& file);
 // The same from YAML text; `origin` names it in error messages.
 Config parse_config(const std::string& yaml, const std::string& origin,
                     std::span<const std::string> overrides = {});

@@ -42,12 +42,11 @@ struct Csv {
 template <class CheckHeader>
 Csv read_csv(const fs::path& path, const std::string& named_at, const std::string& key, CheckHeader check_header) {
   const std::string file = path.string(), named = named_by(key, named_at);
-  std::error_code error;
-  std::ifstream in(path, std::ios::binary);
-  if (!fs::is_regular_file(path, error) || !in) {
-    const char* why = !fs::exists(path, error) ? "no such file" : in ? "not a regular file" : "not readable";
-    throw ConfigError(named_at, key, "cannot read '" + file + "': " + why);
+  if (const std::string problem = input_problem(path); !problem.empty()) {
+    throw ConfigError(named_at, key, "cannot read '" + file + "': " + problem);  // before it is opened: a FIFO blocks
   }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(named_at, key, "cannot read '" + file + "': not readable");
   Csv csv;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {

@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -312,11 +311,7 @@ GaitJob parse_gait_job(const std::string& yaml, const std::string& origin, const
 }
 
 GaitJob load_gait_job(const fs::path& file, const std::vector<std::string>& sets) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError("cannot read the job file '" + file.string() + "'");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_gait_job(text.str(), file.string(), sets, file.stem().string());
+  return parse_gait_job(read_input(file, "job file"), file.string(), sets, file.stem().string());
 }
 
 namespace {

@@ -225,9 +225,7 @@ PlanPipe preset_pipe(const std::string& preset) {
 std::vector<PlanPipe> default_pipes() { return {preset_pipe("paper_narrowing"), preset_pipe("straight")}; }
 
 Plan load_plan(const std::filesystem::path& file) {
-  const auto text = read_text(file);
-  if (!text) throw ConfigError(file.string() + ": cannot read plan file");
-  return parse_plan(*text, file.string());
+  return parse_plan(read_input(file, "plan file"), file.string());
 }
 
 Plan parse_plan(const std::string& yaml, const std::string& origin) {

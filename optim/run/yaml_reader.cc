@@ -13,11 +13,21 @@
 namespace wormtune {
 
 std::optional<std::string> read_text(const std::filesystem::path& file) {
+  if (!input_problem(file).empty()) return std::nullopt;
   std::ifstream in(file, std::ios::binary);
   if (!in) return std::nullopt;
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+std::string read_input(const std::filesystem::path& file, const std::string& what) {
+  if (const std::string problem = input_problem(file); !problem.empty()) {
+    throw ConfigError(file.string() + ": cannot read " + what + ": " + problem);
+  }
+  const auto text = read_text(file);
+  if (!text) throw ConfigError(file.string() + ": cannot read " + what);
+  return *text;
 }
 
 std::string join(const std::vector<std::string>& items) {

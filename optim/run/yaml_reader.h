@@ -17,8 +17,11 @@
 
 namespace wormtune {
 
-// The contents of `file`, or nothing if it cannot be read.
+// The contents of `file`, or nothing if it cannot be read or is no input (input_problem).
 std::optional<std::string> read_text(const std::filesystem::path& file);
+// The contents of an input file the user named (`what`: "job file"); else ConfigError
+// saying why ("results/x: cannot read job file: not a regular file").
+std::string read_input(const std::filesystem::path& file, const std::string& what);
 
 // "a, b, c"
 std::string join(const std::vector<std::string>& items);

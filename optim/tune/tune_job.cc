@@ -109,6 +109,8 @@ class JobReader : YamlReader {
     if (b.IsScalar()) {
       std::filesystem::path file = read_string(b, "base");
       if (file.is_relative()) file = dir_ / file;
+      if (const std::string problem = input_problem(file); !problem.empty())
+        fail(b, "base", "cannot read the config file " + file.string() + ": " + problem);
       const auto text = read_text(file);
       if (!text) fail(b, "base", "cannot read the config file " + file.string());
       return {*text, file.string()};
@@ -394,9 +396,7 @@ json scenarios_json(const std::vector<Scenario>& scenarios) {
 }  // namespace
 
 TuneJob load_tune_job(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
-  const auto text = read_text(file);
-  if (!text) throw ConfigError(file.string() + ": cannot read job file");
-  return parse_tune_job(*text, file.string(), overrides, file.parent_path().empty() ? "." : file.parent_path());
+  return parse_tune_job(read_input(file, "job file"), file.string(), overrides, file.parent_path().empty() ? "." : file.parent_path());
 }
 
 TuneJob parse_tune_job(const std::string& yaml, const std::string& origin, const std::vector<std::string>& overrides,

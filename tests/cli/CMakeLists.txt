@@ -351,6 +351,11 @@ add_test(NAME cli_interrupted_jobs_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_interrupts.sh $<TARGET_FILE:wormtune>
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/interrupted_jobs)
 set_tests_properties(cli_interrupted_jobs_resume PROPERTIES PASS_REGULAR_EXPRESSION "every job kind stopped cleanly")
+# Inputs that are not regular files (directories, FIFOs, devices) are refused at once.
+add_test(NAME cli_inputs_not_regular_files
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_not_regular.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/inputs_not_regular)
+set_tests_properties(cli_inputs_not_regular_files PROPERTIES PASS_REGULAR_EXPRESSION "every input that is not a regular file")
 # A locked output directory: every job kind refuses it while a tuning runs there.
 add_test(NAME cli_output_dir_locked
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_locked.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
