@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <new>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -17,6 +18,7 @@
 #include "scratch_files.h"
 #include "optim/fit/force_trace.h"
 #include "optim/reproduce/reproduce.h"
+#include "optim/run/runner.h"
 #include "optim/fit/sine_fit_report.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/controller.h"
@@ -544,6 +546,20 @@ runs:
   EXPECT_FALSE(again.outcomes[0].skipped);
   EXPECT_TRUE(again.outcomes[0].ok()) << again.outcomes[0].summary["reason"];
   EXPECT_TRUE(run_plan(plan, dir, 1).outcomes[0].skipped);
+}
+
+// In memory (an objective's runs), running out of memory is not a failed run to score: it
+// stops the job, naming the run, so that a resume computes the point again.
+TEST(Runner, AnInMemoryRunOutOfMemoryStopsTheJob) {
+  RunSpec spec{.name = "r", .title = "narrowing seed 1", .config = Config{}};
+  spec.config.sim.duration_s = 0.01;
+  const auto no_memory = [](const Config&, const SimulateOptions&) -> wormtune::Run { throw std::bad_alloc(); };
+  try {
+    run_all({spec}, {.jobs = 1, .write_files = false, .progress = {}, .simulate = no_memory});
+    ADD_FAILURE() << "scored as a failed run";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("narrowing seed 1: out of memory"), HasSubstr("to resume")));
+  }
 }
 
 // The whole default reproduction: every run finishes and every controller gets every

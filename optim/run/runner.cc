@@ -5,6 +5,8 @@
 #include <exception>
 #include <filesystem>
 #include <mutex>
+#include <new>
+#include <stdexcept>
 #include <optional>
 #include <thread>
 
@@ -106,6 +108,11 @@ RunOutcome execute(const RunSpec& spec, const RunnerOptions& options) {
       return {.summary = to_json(summary), .skipped = false, .redone = {}, .wall_time_s = summary.wall_time_s};
     } catch (const Interrupted&) {
       throw;
+    } catch (const std::bad_alloc&) {
+      // The machine's limit, not a fact about the run (it depends on --jobs): an objective
+      // must not score it as a failed point. The job stops; run again, resumed, it recomputes.
+      throw std::runtime_error(spec.title + ": out of memory (a property of this machine and --jobs, not of the point); "
+                               "run again, with fewer --jobs, to resume");
     } catch (const std::exception& e) {
       return {.summary = error_summary(config, e.what()), .skipped = false, .redone = {}, .wall_time_s = 0};
     }

@@ -44,9 +44,11 @@ struct RunnerOptions {
   std::function<Run(const Config&, const SimulateOptions&)> simulate;
 };
 
-// Runs every run and returns their outcomes in the list's order. A run that throws (e.g.
-// out of memory) gets the status "error" and the reason (and, writing files, a
-// summary.json saying so). Throws on a result file that cannot be written.
+// Runs every run and returns their outcomes in the list's order. A run that throws gets
+// the status "error" and the reason (and, writing files, a summary.json saying so), but
+// an in-memory run out of memory (std::bad_alloc) throws: for an objective it is the
+// machine's limit, not the point's. Throws on a result file that cannot be written, and
+// Interrupted once a signal asked to stop (optim/run/interrupt.h).
 std::vector<RunOutcome> run_all(const std::vector<RunSpec>& runs, const RunnerOptions& options);
 
 // Calls work(i) for every i in [0, count), on up to `jobs` threads (this one included).
