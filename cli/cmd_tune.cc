@@ -95,7 +95,9 @@ Files in --out (default results/tune/<job name>; each complete or absent):
                     scenario's pipe narrows (narrowings_m, as summary.json has it), the robustness
                     re-evaluation of best and start (fresh seeds, held-out scenarios, 4x finer
                     step), the job and the version; no wall times (see timing.json)
-  timing.json       this session's wall time and evaluations per second
+  robustness_<check>.csv  the robustness stage's evaluations (fresh_seeds, held_out,
+                    finer_step), logged as evaluations.csv is, so that a resume keeps them
+  timing.json       this session's wall time and evaluations per second (git-ignored)
   best_config.yaml  the best in the first scenario: wormtune simulate best_config.yaml
   best_plan.yaml    start against best in every scenario's pipe: wormtune reproduce best_plan.yaml
   convergence.png, parameters.png   by /usr/bin/python3 scripts/plot_tune.py DIR

@@ -8,7 +8,9 @@
 // Files in the output directory (each written atomically, or appended and flushed):
 //   job.json           the resolved job; a directory holding another job's is refused,
 //                      naming what changed, unless only the budgets did (see check_job)
-//   evaluations.csv    one row per evaluation (optim/tune/evaluation_log.h)
+//   evaluations.csv    one row per evaluation (optim/tune/evaluation_log.h); rows a resume
+//                      refused go to evaluations.rejected.csv
+//   robustness_<check>.csv  the robustness stage's evaluations, logged the same way
 //   tune.json          best and start (parameters, objective, constraints, per-scenario
 //                      metrics with their seed spread), the stages with NLopt's results,
 //                      where each scenario's pipe narrows,
