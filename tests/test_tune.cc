@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -13,8 +14,10 @@
 
 #include "io/checksum.h"
 #include "io/results.h"
+#include "optim/tune/aggregate.h"
 #include "optim/tune/nlopt_adapter.h"
 #include "optim/tune/objective.h"
+#include "optim/tune/pagmo_adapter.h"
 #include "optim/tune/parameters.h"
 #include "optim/run/runner.h"
 #include "optim/tune/tune.h"
@@ -27,6 +30,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::AllOf;
+using nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -54,7 +58,7 @@ TEST(Parameters, LogScaleMapsTheUnitIntervalGeometrically) {
 // A one-scenario objective on the CI sine job's base, with `overrides`.
 ObjectiveSpec sine_spec(const std::vector<std::string>& overrides, int jobs = 1) {
   ObjectiveSpec spec = load_tune_job(kSineJob).objective;
-  spec.scenarios = {{"s", overrides}};
+  spec.scenarios = {{"s", overrides, {}}};
   spec.jobs = jobs;
   return spec;
 }
@@ -126,6 +130,112 @@ TEST(Objective, FailuresRankBelowEverySuccessByHowFarTheWormGot) {
   EXPECT_LT(stuck.objective, stalled.objective);
   EXPECT_LT(stuck.objective, backward.objective);
   EXPECT_LT(stuck.objective, failed.objective);
+}
+
+TEST(Aggregate, CvarAndQuantileOnKnownValues) {
+  const std::vector<double> v = {3, 10, 1, 8, 5, 2, 9, 4, 7, 6};  // 1..10, shuffled
+  EXPECT_EQ(cvar(v, 0.25), (10 + 9 + 0.5 * 8) / 2.5);              // two and a half of ten
+  EXPECT_EQ(cvar(v, 0.3), (10 + 9 + 8) / 3.0);
+  EXPECT_EQ(cvar(v, 0.1), 10);                                     // the worst one
+  EXPECT_EQ(cvar(v, 0.01), 10);                                    // less than one run: still the worst
+  EXPECT_EQ(cvar(v, 1.0), 5.5);                                    // all: the mean
+  EXPECT_EQ(quantile(v, 0.5), 5.5);
+  EXPECT_DOUBLE_EQ(quantile(v, 0.9), 9.1);                         // position 8.1 of 0..9
+  EXPECT_EQ(quantile(v, 0.0), 1);
+  EXPECT_EQ(quantile(v, 1.0), 10);
+  EXPECT_EQ(aggregate(v, {.kind = AggregateKind::worst}), 10);
+  EXPECT_EQ(aggregate(v, {.kind = AggregateKind::mean}), 5.5);
+  EXPECT_EQ(aggregate(std::vector<double>{4.0}, {.kind = AggregateKind::quantile, .q = 0.3}), 4.0);
+}
+
+// Two scenarios of the deterministic sine (one run each), one of them blocked by a
+// narrowing no worm passes: without min_pass_rate the point fails; with 0.5 it scores its
+// passing run and meets the pass rate; with 0.6 it fails and violates it by 0.1.
+TEST(Objective, MinPassRateScoresAPointThatFailsSomeRunsByTheOthers) {
+  const std::vector<double> u = {0.5, 0.5};
+  ObjectiveSpec spec = sine_spec({});
+  spec.scenarios = {{"open", {}, {}}, {"blocked", {"pipe.narrowings=[{start_m: 0.3, length_m: 0.15, min_radius_m: 0.02}]"}, {}}};
+  const Evaluation all = Objective(spec).evaluate(u);
+  EXPECT_EQ(all.status, "failed");
+  spec.min_pass_rate = 0.5;
+  const Evaluation half = Objective(spec).evaluate(u);
+  ASSERT_EQ(half.status, "ok") << half.reason;
+  ASSERT_TRUE(half.scenarios[0].value.has_value());
+  EXPECT_EQ(half.objective, *half.scenarios[0].value);
+  EXPECT_EQ(half.scenarios[1].ok, 0);
+  EXPECT_EQ(half.constraints.back(), 0.0);
+  EXPECT_EQ(Objective(spec).constraint_names().back(), "pass_rate");
+  spec.min_pass_rate = 0.6;
+  const Evaluation most = Objective(spec).evaluate(u);
+  EXPECT_EQ(most.status, "failed");
+  EXPECT_DOUBLE_EQ(most.constraints.back(), 0.1);
+  EXPECT_EQ(most.objective, all.objective);  // today's failure ranking
+}
+
+// Pooled over the runs of both scenarios (two seeds, start offsets: four runs): the worst
+// run, not the worst scenario mean; the mean of four runs equals the mean of the two means.
+TEST(Objective, AnAggregatePoolsTheRunsOfEveryScenario) {
+  const std::vector<double> u = {0.5, 0.5};
+  ObjectiveSpec spec = load_tune_job(kSineJob).objective;
+  spec.seeds = {1, 2};
+  spec.start_offset_m = 1e-4;
+  const Evaluation two_level = Objective(spec).evaluate(u);
+  ASSERT_EQ(two_level.status, "ok") << two_level.reason;
+  spec.over_runs = Aggregate{.kind = AggregateKind::worst};
+  const Evaluation worst = Objective(spec).evaluate(u);
+  spec.over_runs = Aggregate{.kind = AggregateKind::mean};
+  const Evaluation mean = Objective(spec).evaluate(u);
+  spec.over_runs = Aggregate{.kind = AggregateKind::cvar, .alpha = 0.5};
+  const Evaluation cvar_half = Objective(spec).evaluate(u);
+  double worst_mean = 0;
+  for (const ScenarioResult& s : two_level.scenarios) worst_mean = std::max(worst_mean, *s.value);
+  EXPECT_GT(worst.objective, worst_mean);  // its seeds differ: the worst run is above its scenario's mean
+  EXPECT_NEAR(mean.objective, two_level.objective, 1e-12 * two_level.objective);
+  EXPECT_LT(cvar_half.objective, worst.objective);
+  EXPECT_GT(cvar_half.objective, mean.objective);
+}
+
+const fs::path kRandomJob = kSourceDir / "configs/ci/tune_random.yaml";
+
+// The draw is a pure function of (draw_seed, scenario name, seed) on the portable Rng:
+// these exact overrides on every platform and compiler.
+TEST(Distribution, GoldenDraw) {
+  const TuneJob job = load_tune_job(kRandomJob);
+  const Scenario& s = job.objective.scenarios[0];
+  ASSERT_TRUE(s.random.has_value());
+  const Config config = parse_config(job.objective.base_yaml, job.objective.origin, s.overrides);
+  EXPECT_THAT(draw(*s.random, config, 1, "drawn", 1), ::testing::ElementsAre(
+                  "pipe.length_m=0.8833708013846636",
+                  "pipe.narrowings=[{start_m: 0.5520470459812072, length_m: 0.07898768557389946, min_radius_m: 0.03375035294177108}]",
+                  "friction.mu_static=0.13120211086714048", "friction.mu_kinetic=0.10984882787218986",
+                  "body.node_mass_kg=0.09421343539452025", "body.spring_K_N=13.989742063728766"));
+  // Another seed, name or draw_seed: another pipe.
+  const auto first = draw(*s.random, config, 1, "drawn", 1);
+  EXPECT_NE(draw(*s.random, config, 1, "drawn", 2), first);
+  EXPECT_NE(draw(*s.random, config, 1, "other", 1), first);
+  EXPECT_NE(draw(*s.random, config, 2, "drawn", 1), first);
+}
+
+// Common random numbers: every point runs the same drawn pipes, friction and bodies (only
+// the parameters differ), and each seed its own; a second objective draws them again.
+TEST(Distribution, TheSameDrawsAtEveryEvaluation) {
+  const TuneJob job = load_tune_job(kRandomJob);
+  const Objective a(job.objective), b(job.objective);
+  const auto at = a.runs(std::vector<double>{40, 0.5});
+  const auto elsewhere = a.runs(std::vector<double>{100, 1.8});
+  const auto again = b.runs(std::vector<double>{40, 0.5});
+  ASSERT_EQ(at.runs.size(), 4u);
+  for (std::size_t r = 0; r < at.runs.size(); ++r) {
+    const Config& c = at.runs[r].config;
+    Config other = elsewhere.runs[r].config;
+    EXPECT_NE(other.controller.sine.amplitude_N, c.controller.sine.amplitude_N);
+    other.controller = c.controller;
+    EXPECT_EQ(to_yaml(other), to_yaml(c)) << r;  // all but the parameters
+    EXPECT_EQ(to_yaml(again.runs[r].config), to_yaml(c)) << r;
+    if (r > 0) {
+      EXPECT_NE(at.runs[r - 1].config.pipe.length_m, c.pipe.length_m);  // each seed its own pipe
+    }
+  }
 }
 
 // The sine draws no noise: only the start offsets tell its seeds apart. Seeds 3 and 4 with
@@ -245,6 +355,46 @@ TEST(TuneJob, EachBadJobGetsItsError) {
                     HasSubstr("did you mean 'base.body.segments'")));
   EXPECT_THAT(job_error(head + param + "scenarios:\n  - name: s\n    set: {body: {segmnts: 8}}\n"),
               HasSubstr("did you mean 'scenarios[0].set.body.segments'"));
+  const std::vector<std::array<std::string, 2>> bad_sets = {
+      {"objective={metric: speed, aggregate: cvar, over_scenarios: mean}", "objective.aggregate: pools the runs"},
+      {"objective={metric: speed, aggregate: median}", "objective.aggregate: expected mean, worst, cvar or quantile"},
+      {"objective={metric: speed, aggregate: cvar, alpha: 0}", "objective.alpha: expected a fraction in (0, 1]"},
+      {"objective={metric: speed, aggregate: cvar, q: 0.5}", "objective.q: belongs to aggregate: quantile"},
+      {"objective={metric: speed, aggregate: quantile, q: 1.5}", "objective.q: expected a fraction in [0, 1]"},
+      {"constraints={min_pass_rate: 0}", "constraints.min_pass_rate: expected a fraction in (0, 1]"},
+      {"algorithm={name: cmaes, population: 4}",
+       pagmo_built() ? "algorithm.population: pagmo's cmaes needs a population of at least 7"
+                     : "algorithm.name: cmaes is a pagmo2 algorithm, and this build has no pagmo"},
+  };
+  for (const auto& [set, error] : bad_sets) EXPECT_THAT(job_error(head + param, {set}), HasSubstr(error)) << set;
+  EXPECT_EQ(job_error(head + param, {"objective={metric: speed, aggregate: cvar, alpha: 0.2}", "constraints={min_pass_rate: 0.9}"}),
+            "no error");
+  // Each impossible random: block, at its file line and key.
+  const std::string drawn = head + param + "scenarios:\n  - name: d\n    random:\n";
+  const std::vector<std::array<std::string, 2>> bad_blocks = {
+      {"      length_m: [2.0, 1.6]\n", "job.yaml:8: scenarios[0].random.length_m: an inverted range"},
+      {"      narrowings: {count: [-1, 2], radius_m: [0.02, 0.03]}\n", "job.yaml:8: scenarios[0].random.narrowings.count: a count below 0"},
+      {"      narrowings: {count: [3, 1], radius_m: [0.02, 0.03]}\n", "job.yaml:8: scenarios[0].random.narrowings.count: an inverted range"},
+      {"      narrowings: {count: [0, 2], radius_m: [0, 0.03]}\n", "job.yaml:8: scenarios[0].random.narrowings.radius_m: a narrowing's radius must be > 0"},
+      {"      narrowings: {count: [0, 2], radius_m: [0.03, 0.04]}\n",
+       "job.yaml:8: scenarios[0].random.narrowings.radius_m: a narrowing's radius must be below the entrance radius"},
+      {"      widenings: {count: [0, 2], radius_m: [0.03, 0.04]}\n",
+       "job.yaml:8: scenarios[0].random.widenings.radius_m: a widening's radius must be above the entrance radius"},
+      {"      mu_static: [0.08, 0.1]\n      mu_kinetic: [0.09, 0.1]\n",
+       "job.yaml:9: scenarios[0].random.mu_kinetic: mu_kinetic (from 0.09) could exceed mu_static (from 0.08)"},
+      {"      mu_static: [0.05, 0.1]\n", "job.yaml:8: scenarios[0].random.mu_static: mu_kinetic (from 0.1) could exceed"},
+      {"      narrowings: {count: [0, 9], length_m: [0.2, 0.3], radius_m: [0.02, 0.03]}\n",
+       "job.yaml:8: scenarios[0].random: 9 features of at least 0.2 m do not fit"},
+      {"      spring_K: 1.5\n", "job.yaml:8: scenarios[0].random.spring_K: expected a fraction in [0, 1)"},
+      {"      lenght_m: [1, 2]\n", "job.yaml:8: scenarios[0].random.lenght_m"},
+  };
+  for (const auto& [block, error] : bad_blocks) EXPECT_THAT(job_error(drawn + block), HasSubstr(error)) << block;
+  EXPECT_EQ(job_error(drawn + "      length_m: [1.6, 2.4]\n      narrowings: {count: [0, 3], radius_m: [0.024, 0.034]}\n"),
+            "no error");
+  EXPECT_THAT(job_error(head + param + "seeds: [1, 2]\nvalidation: {seeds: [3, 2]}\n"),
+              HasSubstr("job.yaml:6: validation.seeds[1]: a tuning seed"));
+  EXPECT_THAT(job_error(head + param + "validation: {top: 3}\n"), HasSubstr("validation.seeds: missing"));
+  EXPECT_THAT(job_error(head + param + "validation: {seeds: [5], top: 0}\n"), HasSubstr("validation.top"));
   EXPECT_EQ(job_error(head + param), "no error");
 }
 
@@ -268,6 +418,68 @@ TEST(Tune, EveryAlgorithmRunsACiJob) {
     EXPECT_EQ(stage["auglag"], !a.constraints) << a.name;  // the job has a speed constraint
     EXPECT_GE(r.summary["evaluations"].get<int>(), 4) << a.name;
     EXPECT_LE(r.summary["evaluations"].get<int>(), 13) << a.name;
+  }
+}
+
+// GN_CRS2_LM inside AUGLAG converges onto the CI job's lower corner after 94 distinct
+// points and then asks the same ones again and again: the memo answers them for free, the
+// stage restarts from the best with the next seed, and the budget of distinct points is
+// spent (NLopt's own count, repeats included, stopped it at 94 or fewer of 100).
+TEST(Tune, TheBudgetCountsDistinctPointsWhenTheAlgorithmRepeats) {
+  const TuneResult r = run_job(kShcJob, scratch_dir(), {"stop.evaluations=100", "robustness.finer_step=false"});
+  const auto& stage = r.summary["stages"][0];
+  EXPECT_EQ(stage["algorithm"], "GN_CRS2_LM");
+  EXPECT_EQ(stage["result"], "MAXEVAL_REACHED");
+  EXPECT_EQ(stage["evaluations"], 100);
+  EXPECT_GE(stage["restarts"], 1);
+  EXPECT_EQ(r.summary["evaluations"], 101);  // the start and 100 distinct points
+}
+
+// The CI sine's best points on a tighter narrowing than it was tuned on: the search's best
+// (rank 0) is not the best there, and the answer is the one that is, as a fresh
+// evaluation of each on the validation runs shows; tune.json's best is that point.
+TEST(Tune, ValidationChoosesThePointThatIsBetterOnTheValidationRuns) {
+  const std::vector<std::string> sets = {
+      "stop.evaluations=20", "robustness.finer_step=false",
+      "validation={seeds: [21], top: 5, scenarios: [{name: tight, set: {pipe: {narrowings: "
+      "[{start_m: 0.25, length_m: 0.15, min_radius_m: 0.031}]}}}]}"};
+  const TuneResult r = run_job(kSineJob, scratch_dir(), sets);
+  const json& v = r.summary["validation"];
+  ASSERT_EQ(v["top"].size(), 5u);
+  const TuneJob job = load_tune_job(kSineJob, sets);
+  ObjectiveSpec spec = job.objective;
+  spec.seeds = job.validation->seeds;
+  spec.scenarios = job.validation->scenarios;
+  Objective validation(spec);
+  std::vector<double> fresh;
+  for (const json& p : v["top"]) fresh.push_back(validation.evaluate(p["tuning"]["u"].get<std::vector<double>>()).objective);
+  const auto winner = static_cast<std::size_t>(std::min_element(fresh.begin(), fresh.end()) - fresh.begin());
+  EXPECT_NE(winner, 0u);  // the search's best is not the best on validation
+  EXPECT_EQ(v["chosen"], winner);
+  EXPECT_EQ(v["top"][winner]["validation"]["objective"], fresh[winner]);
+  EXPECT_EQ(r.summary["best"]["u"], v["top"][winner]["tuning"]["u"]);
+  EXPECT_LT(v["top"][0]["tuning"]["objective"].get<double>(), r.summary["best"]["objective"].get<double>());
+}
+
+// pagmo's four population methods on the robust CI job: whole generations, every point of
+// the second pass answered from its batch, the budget of distinct points spent exactly,
+// and tune.json the same to the bit at 1 and 2 threads.
+TEST(Tune, PopulationMethodsRunWholeGenerationsTheSameAtOneAndTwoThreads) {
+  if (!pagmo_built()) GTEST_SKIP() << "built without pagmo";
+  const fs::path dir = scratch_dir();
+  for (const AlgorithmInfo& a : pagmo_algorithms()) {
+    const std::vector<std::string> sets = {"algorithm.name=" + std::string(a.name), "stop.evaluations=20",
+                                           "seeds=[1]", "robustness.seeds=[11]"};
+    const TuneJob job = load_tune_job(kSourceDir / "configs/ci/tune_cmaes.yaml", sets);
+    const TuneResult one = tune(job, {.out = dir / a.name / "1", .jobs = 1, .stop = nullptr, .progress = {}, .note = {}});
+    const TuneResult two = tune(job, {.out = dir / a.name / "2", .jobs = 2, .stop = nullptr, .progress = {}, .note = {}});
+    const json& stage = one.summary["stages"][0];
+    EXPECT_EQ(stage["result"], "MAXEVAL_REACHED") << a.name;
+    EXPECT_EQ(stage["evaluations"], 20) << a.name;  // the first 7 (the start among them) and two of 7
+    EXPECT_EQ(stage["outside_batches"], 0) << a.name;
+    EXPECT_EQ(stage["generations"], 2) << a.name;
+    EXPECT_LT(one.summary["best"]["objective"].get<double>(), one.summary["start"]["objective"].get<double>()) << a.name;
+    EXPECT_EQ(read_file(dir / a.name / "1" / "tune.json"), read_file(dir / a.name / "2" / "tune.json")) << a.name;
   }
 }
 

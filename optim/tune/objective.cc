@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <set>
 
 #include "io/results.h"
 #include "optim/run/plan.h"
@@ -111,6 +112,19 @@ std::optional<Metric> metric_from_string(const std::string& name) {
   return std::nullopt;
 }
 
+bool feasible(const Evaluation& e) {
+  if (e.status != "ok") return false;
+  for (double g : e.constraints) {
+    if (g > 0) return false;
+  }
+  return true;
+}
+
+bool better(const Evaluation& a, const Evaluation& b) {
+  if (feasible(a) != feasible(b)) return feasible(a);
+  return a.objective < b.objective;
+}
+
 std::vector<std::uint64_t> bits_of(std::span<const double> u) {
   std::vector<std::uint64_t> bits;
   for (double x : u) bits.push_back(std::bit_cast<std::uint64_t>(x));
@@ -118,13 +132,29 @@ std::vector<std::uint64_t> bits_of(std::span<const double> u) {
 }
 
 Objective::Objective(ObjectiveSpec spec) : spec_(std::move(spec)) {
-  for (const Scenario& s : spec_.scenarios) parse_config(spec_.base_yaml, spec_.origin, s.overrides);
+  for (const Scenario& s : spec_.scenarios) {
+    const Config config = parse_config(spec_.base_yaml, spec_.origin, s.overrides);
+    auto& draws = draws_.emplace_back();
+    if (!s.random) continue;
+    for (const std::uint64_t seed : spec_.seeds) {
+      draws.push_back(draw(*s.random, config, spec_.draw_seed, s.name, seed));
+      std::vector<std::string> overrides = s.overrides;
+      overrides.insert(overrides.end(), draws.back().begin(), draws.back().end());
+      try {
+        parse_config(spec_.base_yaml, spec_.origin, overrides);
+      } catch (const ConfigError& e) {
+        throw ConfigError(spec_.origin + ": scenario " + s.name + "'s random: block draws an invalid config for seed " +
+                          std::to_string(seed) + " (" + e.what() + "); narrow its ranges");
+      }
+    }
+  }
 }
 
 std::vector<std::string> Objective::constraint_names() const {
   std::vector<std::string> names;
   if (spec_.min_speed_mps) names.push_back("min_speed");
   if (spec_.screen) names.push_back("shc_screen");
+  if (spec_.min_pass_rate) names.push_back("pass_rate");
   return names;
 }
 
@@ -132,6 +162,37 @@ std::vector<std::string> Objective::scenario_overrides(std::span<const double> v
   std::vector<std::string> overrides = spec_.scenarios[scenario].overrides;
   for (std::string& o : to_overrides(spec_.parameters, values)) overrides.push_back(std::move(o));
   return overrides;
+}
+
+Objective::Runs Objective::runs(std::span<const double> values) const {
+  Runs out;
+  for (std::size_t s = 0; s < spec_.scenarios.size(); ++s) {
+    const Scenario& scenario = spec_.scenarios[s];
+    const std::vector<std::string> overrides = scenario_overrides(values, s);
+    const Config config = parse_config(spec_.base_yaml, spec_.origin, overrides);
+    const bool per_seed = scenario.random || is_stochastic(config.controller) || spec_.start_offset_m > 0;
+    const std::size_t seeds = per_seed ? spec_.seeds.size() : 1;
+    for (std::size_t k = 0; k < seeds; ++k) {
+      RunSpec run{.name = scenario.name, .title = scenario.name, .config = config};
+      if (scenario.random) {  // the draw goes before the parameters, like the scenario's set
+        std::vector<std::string> drawn = scenario.overrides;
+        drawn.insert(drawn.end(), draws_[s][k].begin(), draws_[s][k].end());
+        for (std::string& o : to_overrides(spec_.parameters, values)) drawn.push_back(std::move(o));
+        run.config = parse_config(spec_.base_yaml, spec_.origin, drawn);
+      }
+      if (per_seed) {
+        run.config.seed = spec_.seeds[k];
+        run.config.body.start_m += static_cast<double>(spec_.first_offset_index + k) * spec_.start_offset_m;
+        run.title += " seed " + std::to_string(spec_.seeds[k]);
+        run.name += "_seed" + std::to_string(spec_.seeds[k]);
+        validate(run.config, spec_.origin + ", scenario " + run.title);
+      }
+      out.runs.push_back(std::move(run));
+      out.scenario.push_back(s);
+      out.seed.push_back(per_seed ? spec_.seeds[k] : 0);
+    }
+  }
+  return out;
 }
 
 bool Objective::known(std::span<const double> u) const { return memo_.contains(bits_of(u)); }
@@ -142,68 +203,53 @@ void Objective::remember(Evaluation evaluation) {
 }
 
 const Evaluation& Objective::evaluate(std::span<const double> u) {
-  auto key = bits_of(u);
-  if (const auto it = memo_.find(key); it != memo_.end()) return it->second;
-  Evaluation e = compute(u);
-  ++computed_;
-  return memo_.emplace(std::move(key), std::move(e)).first->second;
+  if (const auto it = memo_.find(bits_of(u)); it != memo_.end()) return it->second;
+  return *evaluate_batch({std::vector<double>(u.begin(), u.end())}).front();
 }
 
-Evaluation Objective::compute(std::span<const double> u) const {
-  Evaluation e;
+Objective::Pending Objective::prepare(std::span<const double> u) const {
+  Pending p;
+  Evaluation& e = p.evaluation;
   e.u.assign(u.begin(), u.end());
   e.values = to_values(spec_.parameters, u);
   const double no_speed = spec_.min_speed_mps.value_or(0.0);
-
-  // The runs: every scenario over its seeds, in order.
-  std::vector<RunSpec> runs;
-  std::vector<std::size_t> scenario_of;
   double violation = 0;
   try {
-    for (std::size_t s = 0; s < spec_.scenarios.size(); ++s) {
-      const Scenario& scenario = spec_.scenarios[s];
-      const Config config = parse_config(spec_.base_yaml, spec_.origin, scenario_overrides(e.values, s));
-      if (s == 0 && spec_.screen) violation = screen_violation(*spec_.screen, config);
-      const bool per_seed = is_stochastic(config.controller) || spec_.start_offset_m > 0;
-      const std::size_t seeds = per_seed ? spec_.seeds.size() : 1;
-      for (std::size_t k = 0; k < seeds; ++k) {
-        RunSpec run{.name = scenario.name, .title = scenario.name, .config = config};
-        if (per_seed) {
-          run.config.seed = spec_.seeds[k];
-          run.config.body.start_m += static_cast<double>(spec_.first_offset_index + k) * spec_.start_offset_m;
-          run.title += " seed " + std::to_string(spec_.seeds[k]);
-          validate(run.config, spec_.origin + ", scenario " + run.title);
-        }
-        runs.push_back(std::move(run));
-        scenario_of.push_back(s);
-      }
-    }
+    p.runs = runs(e.values);
+    if (spec_.screen) violation = screen_violation(*spec_.screen, p.runs.runs.front().config);
   } catch (const ConfigError& error) {
     e.status = "invalid";
     e.reason = error.what();
   }
   if (spec_.min_speed_mps) e.constraints.push_back(no_speed);
   if (spec_.screen) e.constraints.push_back(violation);
+  if (spec_.min_pass_rate) e.constraints.push_back(*spec_.min_pass_rate);  // nothing passed
   if (e.status.empty() && violation > 0) {
     e.status = "screened";
     e.reason = "the SHC screen rejects the network (violation " + shortest(violation) + ")";
   }
   if (!e.status.empty()) {
+    p.runs = {};
     e.objective = kNoSimulation;
     for (const Scenario& s : spec_.scenarios) {
       e.scenarios.push_back({.name = s.name, .runs = 0, .ok = 0, .value = {}, .value_sd = {},
                              .metrics = std::vector<Stat>(kMetricCount), .progress = 0});
     }
-    return e;
   }
+  return p;
+}
 
-  const std::vector<RunOutcome> outcomes = run_all(runs, {.jobs = spec_.jobs, .write_files = false, .progress = {}, .simulate = {}});
+void Objective::reduce(Pending& p, std::span<const RunOutcome> outcomes) const {
+  Evaluation& e = p.evaluation;
+  const std::vector<RunSpec>& runs = p.runs.runs;
+  const std::vector<std::size_t>& scenario_of = p.runs.scenario;
 
   // Reduce in the runs' order: the same bits at any thread count.
   std::vector<std::vector<double>> f(spec_.scenarios.size());
   std::vector<std::vector<std::vector<double>>> m(spec_.scenarios.size(), std::vector<std::vector<double>>(kMetricCount));
   std::vector<double> progress(spec_.scenarios.size(), 0.0);
   std::vector<int> count(spec_.scenarios.size(), 0), ok(spec_.scenarios.size(), 0);
+  std::vector<double> pooled;  // f of every successful run, in the runs' order
   double speed_sum = 0, progress_sum = 0;
   for (std::size_t r = 0; r < runs.size(); ++r) {
     const std::size_t s = scenario_of[r];
@@ -226,30 +272,36 @@ Evaluation Objective::compute(std::span<const double> u) const {
       value += t.weight * (t.metric == Metric::speed ? -x : x);
     }
     f[s].push_back(value);
+    pooled.push_back(value);
     for (std::size_t i = 0; i < kMetricCount; ++i) {
       if (metrics[i]) m[s][i].push_back(*metrics[i]);
     }
   }
 
-  bool all_ok = true;
+  // Without min_pass_rate every run must succeed; with it, the scenarios' values are over
+  // their successful runs, and a scenario without one leaves the two-level aggregate.
+  const double pass_rate = static_cast<double>(pooled.size()) / static_cast<double>(runs.size());
+  const bool passed = spec_.min_pass_rate ? !pooled.empty() && pass_rate >= *spec_.min_pass_rate
+                                          : pooled.size() == runs.size();
   double aggregate = spec_.worst_case ? -HUGE_VAL : 0.0;
+  int counted = 0;
   for (std::size_t s = 0; s < spec_.scenarios.size(); ++s) {
     ScenarioResult result{.name = spec_.scenarios[s].name, .runs = count[s], .ok = ok[s], .value = {},
                           .value_sd = {}, .metrics = {}, .progress = progress[s] / count[s]};
     for (std::size_t i = 0; i < kMetricCount; ++i) result.metrics.push_back(stat(m[s][i]));
-    if (ok[s] == count[s]) {
+    if (ok[s] == count[s] || (spec_.min_pass_rate && ok[s] > 0)) {
       const Stat v = stat(f[s]);
       result.value = v.mean;
       result.value_sd = v.sd;
       aggregate = spec_.worst_case ? std::max(aggregate, *v.mean) : aggregate + *v.mean;
-    } else {
-      all_ok = false;
+      ++counted;
     }
     e.scenarios.push_back(std::move(result));
   }
-  if (!spec_.worst_case) aggregate /= static_cast<double>(spec_.scenarios.size());
+  if (!spec_.worst_case) aggregate /= static_cast<double>(counted);
+  if (spec_.over_runs && passed) aggregate = wormtune::aggregate(pooled, *spec_.over_runs);
   const double mean_progress = progress_sum / static_cast<double>(runs.size());
-  if (all_ok && std::isfinite(aggregate)) {
+  if (passed && std::isfinite(aggregate)) {
     e.status = "ok";
     e.objective = std::min(aggregate, kSuccessCap);
   } else {
@@ -260,7 +312,35 @@ Evaluation Objective::compute(std::span<const double> u) const {
   if (spec_.min_speed_mps) {
     e.constraints[0] = *spec_.min_speed_mps - speed_sum / static_cast<double>(runs.size());
   }
-  return e;
+  if (spec_.min_pass_rate) e.constraints.back() = *spec_.min_pass_rate - pass_rate;
+}
+
+std::vector<const Evaluation*> Objective::evaluate_batch(const std::vector<std::vector<double>>& points) {
+  std::vector<Pending> pending;
+  std::set<std::vector<std::uint64_t>> queued;
+  for (const std::vector<double>& u : points) {
+    auto key = bits_of(u);
+    if (!memo_.contains(key) && queued.insert(std::move(key)).second) pending.push_back(prepare(u));
+  }
+  std::vector<RunSpec> all;
+  for (const Pending& p : pending) all.insert(all.end(), p.runs.runs.begin(), p.runs.runs.end());
+  const std::vector<RunOutcome> outcomes =
+      all.empty() ? std::vector<RunOutcome>{}
+                  : run_all(all, {.jobs = spec_.jobs, .write_files = false, .progress = {}, .simulate = {}});
+  // Reduced point by point in the batch's order: the same bits as one at a time.
+  std::size_t offset = 0;
+  for (Pending& p : pending) {
+    if (!p.evaluation.status.empty()) continue;
+    reduce(p, std::span(outcomes).subspan(offset, p.runs.runs.size()));
+    offset += p.runs.runs.size();
+  }
+  for (Pending& p : pending) {
+    memo_.emplace(bits_of(p.evaluation.u), std::move(p.evaluation));
+    ++computed_;
+  }
+  std::vector<const Evaluation*> out;
+  for (const std::vector<double>& u : points) out.push_back(&memo_.at(bits_of(u)));
+  return out;
 }
 
 }  // namespace wormtune

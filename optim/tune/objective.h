@@ -6,13 +6,15 @@
 //   run value     f = sum_i w_i m_i over the job's terms (speed enters as -speed)
 //   scenario      mean of f over its seeds (common random numbers: the same seeds at
 //                 every point), with the sample sd over the seeds
-//   objective     mean (or the worst) over the scenarios
+//   objective     mean (or the worst) over the scenarios; or, with an aggregate, the mean,
+//                 worst, CVaR or quantile of f over every run of every scenario, pooled
 //
 // A run fails if its status is not ok, if the COM moved less than 1 cm forward (a stall
 // or a backward crawl), if it did not get past its pipe's last narrowing, or if a metric
 // the objective needs is null. A point with a failed run scores
 //   kFailurePenalty * (2 - g),  g = mean over all its runs of clamp(distance / pipe length, 0, 1)
-// in [1e6, 2e6]: below every success (whose values are capped just under 1e6) and, among
+// in [1e6, 2e6] (with min_pass_rate: a point whose share of successful runs is below it;
+// one at or above it scores its successful runs, and the share is a constraint): below every success (whose values are capped just under 1e6) and, among
 // failures, better the farther the worms got. A point the SHC screen rejects, or whose
 // values the config rejects, scores 2e6 without a simulation. No value is NaN or infinite.
 // Evaluations are memoised by the exact bits of u.
@@ -25,7 +27,10 @@
 #include <string>
 #include <vector>
 
+#include "optim/tune/aggregate.h"
+#include "optim/tune/distribution.h"
 #include "optim/tune/parameters.h"
+#include "optim/run/runner.h"
 
 namespace wormtune {
 
@@ -46,10 +51,12 @@ struct Term {
   double weight = 1.0;
 };
 
-// A named set of config overrides ("dotted.key=value"), run over the job's seeds.
+// A named set of config overrides ("dotted.key=value"), run over the job's seeds; with a
+// distribution, each seed's run draws its own pipe, friction and body on top of them.
 struct Scenario {
   std::string name;
   std::vector<std::string> overrides;
+  std::optional<Distribution> random;
 };
 
 // The SHC screen: the network's saddle must have an unstable and a stable direction and
@@ -65,12 +72,15 @@ struct ObjectiveSpec {
   std::vector<Parameter> parameters;
   std::vector<Scenario> scenarios;
   std::vector<std::uint64_t> seeds;
+  std::uint64_t draw_seed = 1;  // the random scenarios' draws: (draw_seed, name, seed)
   double start_offset_m = 0;  // the k-th seed's runs start (first_offset_index + k) * this further along
   // 0 for the tuning seeds (Plan's convention); the robustness stage's fresh seeds continue
   // after them, so that a deterministic controller's fresh runs are new runs, not the tuning's.
   std::size_t first_offset_index = 0;
   std::vector<Term> terms;
   bool worst_case = false;               // over scenarios: the worst instead of the mean
+  std::optional<Aggregate> over_runs;    // instead: pooled over every run of every scenario
+  std::optional<double> min_pass_rate;   // constraint: successful runs / runs >= this, in (0, 1]
   std::optional<double> min_speed_mps;   // constraint: mean speed over all runs >= this
   std::optional<ShcScreen> screen;       // constraint, checked before anything simulates
   int jobs = 1;                          // threads for an evaluation's runs
@@ -107,11 +117,15 @@ class Objective {
 
   const ObjectiveSpec& spec() const { return spec_; }
   std::size_t dimension() const { return spec_.parameters.size(); }
-  // "min_speed", "shc_screen": the constraints the spec has, in order.
+  // "min_speed", "shc_screen", "pass_rate": the constraints the spec has, in order.
   std::vector<std::string> constraint_names() const;
 
   // The evaluation at u, from the memo if u was evaluated (or remembered) before.
   const Evaluation& evaluate(std::span<const double> u);
+  // The evaluations at every point, in order: what the memo lacks is computed with all its
+  // runs in one run_all call (a whole generation on every thread), reduced point by point
+  // in order, so each is the same to the bit as evaluate's.
+  std::vector<const Evaluation*> evaluate_batch(const std::vector<std::vector<double>>& points);
   // Puts an evaluation (e.g. read back from a log) into the memo.
   void remember(Evaluation evaluation);
   // Whether u is in the memo.
@@ -123,13 +137,33 @@ class Objective {
   // writes. Throws ConfigError if the config rejects the values.
   std::vector<std::string> scenario_overrides(std::span<const double> values, std::size_t scenario) const;
 
+  struct Runs {
+    std::vector<RunSpec> runs;           // every scenario over its seeds, in order
+    std::vector<std::size_t> scenario;   // each run's scenario
+    std::vector<std::uint64_t> seed;     // each run's seed (0 where a scenario runs once)
+  };
+  // The runs of a point with these parameter values. Throws ConfigError if a config
+  // rejects them.
+  Runs runs(std::span<const double> values) const;
+
  private:
-  Evaluation compute(std::span<const double> u) const;
+  struct Pending {
+    Evaluation evaluation;  // its status set already if nothing is to simulate
+    Runs runs;
+  };
+  Pending prepare(std::span<const double> u) const;
+  void reduce(Pending& p, std::span<const RunOutcome> outcomes) const;
 
   ObjectiveSpec spec_;
+  std::vector<std::vector<std::vector<std::string>>> draws_;  // [scenario][seed]: its draw
   std::map<std::vector<std::uint64_t>, Evaluation> memo_;
   std::size_t computed_ = 0;
 };
+
+// Whether e succeeded and meets every constraint.
+bool feasible(const Evaluation& e);
+// Whether a is better than b: feasible successes first, then the lower objective.
+bool better(const Evaluation& a, const Evaluation& b);
 
 // The memo key: the bits of each coordinate.
 std::vector<std::uint64_t> bits_of(std::span<const double> u);

@@ -12,6 +12,8 @@
 #include "optim/tune/evaluation_log.h"
 #include "optim/tune/nlopt_adapter.h"
 #include "optim/run/interrupt.h"
+#include "optim/tune/pagmo_adapter.h"
+#include "optim/tune/validation.h"
 #include "optim/run/plan.h"
 #include "optim/run/runner.h"
 #include "optim/run/yaml_reader.h"
@@ -25,18 +27,14 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-bool feasible(const Evaluation& e) {
-  if (e.status != "ok") return false;
-  for (double g : e.constraints) {
-    if (g > 0) return false;
-  }
-  return true;
-}
-
-// Whether a is better than b: feasible successes first, then the lower objective.
-bool better(const Evaluation& a, const Evaluation& b) {
-  if (feasible(a) != feasible(b)) return feasible(a);
-  return a.objective < b.objective;
+// A population method's fitness, with the constraints folded in: a feasible success
+// scores its objective (below 0.999e6), an infeasible success 0.999e6 + 1e3 v (v the sum
+// of the violations, at most 1), a failure its penalty (1e6 and above), in that order.
+double penalised(const Evaluation& e) {
+  if (e.status != "ok" || feasible(e)) return e.objective;
+  double v = 0;
+  for (double g : e.constraints) v += std::max(g, 0.0);
+  return 0.999 * kFailurePenalty + 1e3 * std::min(v, 1.0);
 }
 
 json optional_json(const std::optional<double>& x) { return x ? json(*x) : json(); }
@@ -81,31 +79,65 @@ class Session {
   const Evaluation& ask(std::span<const double> u, const std::string& stage, std::size_t budget) {
     if (options_.stop != nullptr && options_.stop->load()) throw SolverStop("INTERRUPTED");
     auto key = bits_of(u);
-    if (seen_.contains(key)) return evaluate(u);
+    if (seen_.contains(key)) {
+      // A memo answer is free, but an algorithm that only repeats itself has converged.
+      if (++repeats_ > kMaxRepeats) throw SolverStop("REPEATS_ONLY");
+      return evaluate(u);
+    }
+    repeats_ = 0;
     if (in_stage_ >= budget) throw SolverStop("MAXEVAL_REACHED");
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    if (job_.time_s > 0 && elapsed > job_.time_s) throw SolverStop("MAXTIME_REACHED");
+    check_time();
     const bool from_log = objective_.known(u);
     const std::size_t computed_before = objective_.computed();
     const Evaluation& e = evaluate(u);
-    if (!from_log) log_.append({log_.next_index(), stage, e});
-    if (objective_.computed() > computed_before) ++computed_;
-    seen_.insert(std::move(key));
-    order_.push_back({stage, &e});
-    ++in_stage_;
-    if (best_ == nullptr || better(e, *best_)) best_ = &e;
-    if (options_.progress) {
-      const double t = std::chrono::duration<double>(Clock::now() - start_).count();
-      options_.progress({.done = order_.size(), .budget = budget_, .stage = stage, .last = &e, .best = best_,
-                         .from_log = from_log, .elapsed_s = t,
-                         .computed_per_s = t > 0 ? static_cast<double>(computed_) / t : 0.0});
-    }
+    computed_ += objective_.computed() - computed_before;
+    record(stage, e, from_log);
     return e;
+  }
+
+  // Answers a population method's generation: its new distinct points, up to the budget,
+  // computed as one batch and logged in order; then MAXEVAL_REACHED if the budget ended it.
+  std::vector<const Evaluation*> ask_batch(const std::vector<std::vector<double>>& us, const std::string& stage,
+                                           std::size_t budget) {
+    if (options_.stop != nullptr && options_.stop->load()) throw SolverStop("INTERRUPTED");
+    std::vector<std::vector<double>> fresh;
+    std::set<std::vector<std::uint64_t>> queued;
+    bool over = false;
+    for (const std::vector<double>& u : us) {
+      auto key = bits_of(u);
+      if (seen_.contains(key) || queued.contains(key)) continue;
+      if (in_stage_ + fresh.size() >= budget) {
+        over = true;
+        break;
+      }
+      queued.insert(std::move(key));
+      fresh.push_back(u);
+    }
+    repeats_ = fresh.empty() ? repeats_ + us.size() : 0;
+    if (repeats_ > kMaxRepeats) throw SolverStop("REPEATS_ONLY");
+    if (!fresh.empty()) check_time();
+    std::vector<bool> from_log;
+    for (const std::vector<double>& u : fresh) from_log.push_back(objective_.known(u));
+    const std::size_t computed_before = objective_.computed();
+    std::vector<const Evaluation*> evaluations;
+    try {
+      evaluations = objective_.evaluate_batch(fresh);
+    } catch (const Interrupted&) {  // as in evaluate()
+      throw SolverStop("INTERRUPTED");
+    }
+    computed_ += objective_.computed() - computed_before;
+    for (std::size_t i = 0; i < fresh.size(); ++i) record(stage, *evaluations[i], from_log[i]);
+    if (over) throw SolverStop("MAXEVAL_REACHED");
+    std::vector<const Evaluation*> out;
+    for (const std::vector<double>& u : us) out.push_back(&objective_.evaluate(u));  // all in the memo now
+    return out;
   }
 
   // Runs one stage; returns its entry of tune.json's stages.
   json stage(const std::string& name, const TuneStage& stage, std::span<const double> start) {
+    if (is_pagmo_name(stage.algorithm)) return population_stage(name, stage, start);
     in_stage_ = 0;
+    repeats_ = 0;
     SolverProblem problem{.start = {start.begin(), start.end()},
                           .constraints = objective_.constraint_names().size(),
                           .evaluate = [&](std::span<const double> u, std::span<double> g) {
@@ -113,18 +145,56 @@ class Session {
                             std::copy(e.constraints.begin(), e.constraints.end(), g.begin());
                             return e.objective;
                           }};
-    // NLopt's own count includes repeated points, which the memo answers for free.
-    const SolverSettings settings{.algorithm = stage.algorithm, .local = stage.local, .seed = job_.algorithm_seed,
-                                  .ftol_rel = job_.ftol_rel, .xtol_rel = job_.xtol_rel,
-                                  .max_evaluations = 10 * stage.evaluations + 100,
-                                  .population = stage.population};
-    const SolverResult r = solve(problem, settings);
+    // No NLopt maxeval: its count includes repeated points, which the memo answers for
+    // free, so the budget of distinct points (ask) ends the stage.
+    SolverSettings settings{.algorithm = stage.algorithm, .local = stage.local, .seed = job_.algorithm_seed,
+                            .ftol_rel = job_.ftol_rel, .xtol_rel = job_.xtol_rel,
+                            .max_evaluations = 0, .population = stage.population};
+    SolverResult r = solve(problem, settings);
+    // One that has converged onto its own points before the budget is spent restarts from
+    // the best with the next seed, as long as a restart finds new points.
+    int restarts = 0;
+    for (std::size_t before = 0; r.result == "REPEATS_ONLY" && in_stage_ > before; ++restarts) {
+      before = in_stage_;
+      repeats_ = 0;
+      problem.start = best_->u;
+      settings.seed = job_.algorithm_seed + static_cast<std::uint64_t>(restarts) + 1;
+      r = solve(problem, settings);
+    }
     if (r.result == "INTERRUPTED") interrupted_ = true;
     return {{"stage", name},
             {"algorithm", stage.algorithm},
             {"local", find_algorithm(stage.algorithm)->needs_local ? json(stage.local) : json()},
             {"auglag", r.auglag},
             {"result", r.result},
+            {"restarts", restarts},
+            {"evaluations", in_stage_}};
+  }
+
+  // A pagmo population method's stage (optim/tune/pagmo_adapter.h): whole generations.
+  json population_stage(const std::string& name, const TuneStage& stage, std::span<const double> start) {
+    in_stage_ = 0;
+    repeats_ = 0;
+    const BatchProblem problem{.start = {start.begin(), start.end()},
+                               .evaluate = [&](const std::vector<std::vector<double>>& us) {
+                                 std::vector<double> f;
+                                 for (const Evaluation* e : ask_batch(us, name, static_cast<std::size_t>(stage.evaluations))) {
+                                   f.push_back(penalised(*e));
+                                 }
+                                 return f;
+                               }};
+    const PopulationResult r = solve_population(problem, {.algorithm = stage.algorithm, .seed = job_.algorithm_seed,
+                                                          .population = stage.population, .ftol_rel = job_.ftol_rel,
+                                                          .xtol_rel = job_.xtol_rel});
+    if (r.result == "INTERRUPTED") interrupted_ = true;
+    return {{"stage", name},
+            {"algorithm", stage.algorithm},
+            {"local", nullptr},
+            {"auglag", false},
+            {"constraints", "penalty"},
+            {"result", r.result},
+            {"generations", r.generations},
+            {"outside_batches", r.outside_batches},
             {"evaluations", in_stage_}};
   }
 
@@ -140,6 +210,7 @@ class Session {
 
   void start_point(std::span<const double> u0) {
     in_stage_ = 0;
+    repeats_ = 0;
     try {
       ask(u0, "start", 1);
     } catch (const SolverStop&) {
@@ -149,7 +220,35 @@ class Session {
 
   bool interrupted() const { return interrupted_; }
   const Evaluation* best() const { return best_; }
+
+ private:
+  void check_time() const {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (job_.time_s > 0 && elapsed > job_.time_s) throw SolverStop("MAXTIME_REACHED");
+  }
+
+  // A distinct point of the stage, in the order asked: logged unless the log holds it.
+  void record(const std::string& stage, const Evaluation& e, bool from_log) {
+    if (!from_log) log_.append({log_.next_index(), stage, e});
+    seen_.insert(bits_of(e.u));
+    order_.push_back({stage, &e});
+    ++in_stage_;
+    if (best_ == nullptr || better(e, *best_)) best_ = &e;
+    if (options_.progress) {
+      const double t = std::chrono::duration<double>(Clock::now() - start_).count();
+      options_.progress({.done = order_.size(), .budget = budget_, .stage = stage, .last = &e, .best = best_,
+                         .from_log = from_log, .elapsed_s = t,
+                         .computed_per_s = t > 0 ? static_cast<double>(computed_) / t : 0.0});
+    }
+  }
+
+ public:
   const Evaluation* first() const { return order_.empty() ? nullptr : order_.front().second; }
+  std::vector<const Evaluation*> points() const {
+    std::vector<const Evaluation*> list;
+    for (const auto& o : order_) list.push_back(o.second);
+    return list;
+  }
   std::size_t count() const { return order_.size(); }
   std::size_t computed() const { return computed_; }
   std::size_t failed() const {
@@ -166,7 +265,10 @@ class Session {
   std::set<std::vector<std::uint64_t>> seen_;
   std::vector<std::pair<std::string, const Evaluation*>> order_;  // memo entries never move
   const Evaluation* best_ = nullptr;
-  std::size_t in_stage_ = 0, computed_ = 0, budget_ = 0;
+  // Consecutive memo answers after which a stage ends: an algorithm stuck on a few points
+  // (a corner it clips to, a converged simplex) would otherwise ask them forever.
+  static constexpr std::size_t kMaxRepeats = 10000;
+  std::size_t in_stage_ = 0, computed_ = 0, budget_ = 0, repeats_ = 0;
   bool interrupted_ = false;
 };
 
@@ -217,6 +319,33 @@ json robustness(const TuneJob& job, const TuneOptions& options, const Evaluation
     r["finer_step"] = robustness_check(options, "finer_step", spec, start, best);
   }
   return r;
+}
+
+// The validation stage: the search's best K points on the validation runs, and which one
+// won there (tune.json's "validation"); `best` becomes that one.
+json validation_stage(const TuneJob& job, const std::vector<const Evaluation*>& points, const Objective& tuning,
+                      int jobs, const Evaluation*& best) {
+  const ValidationSpec& v = *job.validation;
+  ObjectiveSpec spec = job.objective;
+  spec.seeds = v.seeds;
+  if (!v.scenarios.empty()) spec.scenarios = v.scenarios;
+  // After the tuning and the fresh seeds' start offsets: a deterministic controller's
+  // validation runs are new runs too.
+  spec.first_offset_index = job.objective.seeds.size() + job.robustness_seeds.size();
+  spec.jobs = jobs;
+  Objective objective(std::move(spec));
+  const Validated validated = validate(points, static_cast<std::size_t>(v.top), objective);
+  json top = json::array();
+  for (const ValidatedPoint& p : validated.top) {
+    top.push_back({{"point", p.point},
+                   {"tuning", evaluation_json(tuning, *p.tuning)},
+                   {"validation", evaluation_json(objective, *p.validation)}});
+  }
+  best = validated.top[validated.chosen].tuning;
+  return {{"seeds", v.seeds},
+          {"first_offset_index", objective.spec().first_offset_index},
+          {"chosen", validated.chosen},
+          {"top", top}};
 }
 
 // A config section of `config` as a YAML node.
@@ -356,6 +485,30 @@ json scenario_pipes(const ObjectiveSpec& spec, const Objective& objective) {
   return list;
 }
 
+// draws/<scenario>_seed<k>.yaml: every drawn run of the random scenarios at the start, a
+// plain config that `wormtune simulate` runs; and draws/profiles.csv, their radius
+// profiles every 5 mm, which plot_tune.py draws as draws.png.
+void write_draws(const fs::path& out, const Objective& objective, std::span<const double> start) {
+  const Objective::Runs all = objective.runs(start);
+  std::string profiles = "draw,x_m,radius_m\n";
+  for (std::size_t r = 0; r < all.runs.size(); ++r) {
+    if (!objective.spec().scenarios[all.scenario[r]].random) continue;
+    Config config = all.runs[r].config;
+    const std::string& name = all.runs[r].name;
+    config.output.dir = (out / "draws" / name).string();
+    fs::create_directories(out / "draws");
+    write_atomic(out / "draws" / (name + ".yaml"),
+                 "# Drawn by `wormtune tune` (scenario " + objective.spec().scenarios[all.scenario[r]].name +
+                     ", seed " + std::to_string(all.seed[r]) + ") at the job's start: wormtune simulate runs it\n" +
+                     to_yaml(config));
+    const Pipe pipe(config.pipe);
+    for (int i = 0; i * 0.005 <= pipe.length(); ++i) {
+      profiles += name + "," + shortest(i * 0.005) + "," + shortest(pipe.radius(i * 0.005)) + "\n";
+    }
+  }
+  if (profiles.find('\n') + 1 < profiles.size()) write_atomic(out / "draws" / "profiles.csv", profiles);
+}
+
 void check_job(const fs::path& out, const json& job) {
   const fs::path file = out / "job.json";
   if (const auto text = read_text(file)) {
@@ -397,8 +550,12 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
   if (options.note) for (const std::string& note : log.notes()) options.note(note);
   Session session(job, options, objective, log);
 
-  std::vector<double> u0;
-  for (const Parameter& p : job.objective.parameters) u0.push_back(to_unit(p, p.start));
+  std::vector<double> u0, start_values;
+  for (const Parameter& p : job.objective.parameters) {
+    u0.push_back(to_unit(p, p.start));
+    start_values.push_back(p.start);
+  }
+  write_draws(options.out, objective, start_values);
   session.start_point(u0);
   json stages = json::array();
   if (!session.interrupted()) stages.push_back(session.stage("global", job.global, u0));
@@ -407,6 +564,10 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
   TuneResult result;
   result.interrupted = session.interrupted();
   const Evaluation* best = session.best();
+  json validation;
+  if (job.validation && best != nullptr && !result.interrupted) {
+    validation = validation_stage(job, session.points(), objective, options.jobs, best);
+  }
   json summary = {{"wormtune_version", version()},
                   {"status", result.interrupted ? "interrupted" : "finished"},
                   {"evaluations", session.count()},
@@ -417,6 +578,7 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
                   {"best", best ? evaluation_json(objective, *best) : json()},
                   {"robustness", nullptr},
                   {"job", job_json["job"]}};
+  if (job.validation) summary["validation"] = validation;  // only then: other jobs' tune.json stays as it was
   if (best != nullptr && !result.interrupted) {
     try {
       summary["robustness"] = robustness(job, options, *session.first(), *best);

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "optim/tune/nlopt_adapter.h"
+#include "optim/tune/pagmo_adapter.h"
 #include "optim/run/yaml_reader.h"
 #include "wormtune/config_yaml.h"
 #include "io/results.h"
@@ -17,8 +18,8 @@ namespace {
 using nlohmann::json;
 
 const std::vector<std::string> kTopKeys = {"base",        "parameters", "scenarios", "seeds",
-                                           "start_offset_m", "objective", "constraints", "algorithm",
-                                           "stop",        "polish",     "robustness"};
+                                           "draw_seed",   "start_offset_m", "objective", "constraints",
+                                           "algorithm",   "stop",        "polish",     "validation", "robustness"};
 
 // A config's error at a config key of the job's `owner` ("base", "scenarios[0].set"):
 // the key and the keys the problem suggests, as the job names them.
@@ -82,6 +83,18 @@ class JobReader : YamlReader {
     return x;
   }
 
+  // Seeds none of which is a tuning seed.
+  std::vector<std::uint64_t> new_seeds(const YAML::Node& node, const std::string& key,
+                                       const std::vector<std::uint64_t>& tuning, const std::string& why) const {
+    const std::vector<std::uint64_t> seeds = read_seeds(node, key, TuneJob::max_seeds);
+    for (std::size_t i = 0; i < seeds.size(); ++i) {
+      if (std::find(tuning.begin(), tuning.end(), seeds[i]) != tuning.end()) {
+        fail(node[i], key + "[" + std::to_string(i) + "]", "a tuning seed: " + why);
+      }
+    }
+    return seeds;
+  }
+
   int count(const YAML::Node& map, const std::string& name, const std::string& key, int fallback) const {
     if (!map[name]) return fallback;
     const std::uint64_t n = read_seed(map[name], key);
@@ -91,10 +104,19 @@ class JobReader : YamlReader {
 
   std::string algorithm(const YAML::Node& node, const std::string& key, bool local_only) const {
     const std::string name = read_string(node, key);
+    if (!local_only && is_pagmo_name(name) && !pagmo_built()) {
+      fail(node, key, name + " is a pagmo2 algorithm, and this build has no pagmo (install libpagmo-dev and rebuild)");
+    }
     const AlgorithmInfo* info = find_algorithm(name);
     std::vector<std::string> names;
     for (const AlgorithmInfo& a : algorithms()) {
       if (!local_only || !a.global) names.push_back(a.name);
+    }
+    if (!local_only) {
+      for (const AlgorithmInfo& a : pagmo_algorithms()) {
+        names.push_back(a.name);
+        if (name == a.name) info = &a;
+      }
     }
     if (info == nullptr || (local_only && info->global)) {
       fail(node, key, "expected one of " + join(names) + ", got '" + name + "'");
@@ -122,10 +144,10 @@ class JobReader : YamlReader {
 
   Scenario scenario(const YAML::Node& node, const std::string& key, const std::string& base_yaml,
                     const std::string& base_origin, const std::vector<std::string>& base_overrides) const {
-    if (!node.IsMap()) fail(node, key, "expected a map with name and set");
-    check_keys(node, {"name", "set"}, key + ".");
+    if (!node.IsMap()) fail(node, key, "expected a map with name, set and random");
+    check_keys(node, {"name", "set", "random"}, key + ".");
     if (!node["name"]) fail(node, key + ".name", "missing; every scenario needs a name");
-    Scenario s{.name = read_name(node["name"], key + ".name"), .overrides = base_overrides};
+    Scenario s{.name = read_name(node["name"], key + ".name"), .overrides = base_overrides, .random = {}};
     if (const YAML::Node set = node["set"]; set && !set.IsNull()) {
       if (!set.IsMap()) fail(set, key + ".set", "expected a map of config keys");
       std::vector<std::string> overrides;
@@ -140,6 +162,9 @@ class JobReader : YamlReader {
         }
         throw;
       }
+    }
+    if (const YAML::Node random = node["random"]; random && !random.IsNull()) {
+      s.random = read_distribution(*this, random, key + ".random", parse_config(base_yaml, base_origin, s.overrides));
     }
     return s;
   }
@@ -231,8 +256,10 @@ class JobReader : YamlReader {
       spec.terms = {{metric(node, "objective"), 1.0}};
       return;
     }
-    if (!node.IsMap()) fail(node, "objective", "expected a metric's name or a map with metric or terms, over_scenarios");
-    check_keys(node, {"metric", "terms", "over_scenarios"}, "objective.");
+    if (!node.IsMap()) {
+      fail(node, "objective", "expected a metric's name or a map with metric or terms, over_scenarios or aggregate");
+    }
+    check_keys(node, {"metric", "terms", "over_scenarios", "aggregate", "alpha", "q"}, "objective.");
     if (node["metric"] && node["terms"]) fail(node["terms"], "objective.terms", "give metric or terms, not both");
     if (node["metric"]) spec.terms = {{metric(node["metric"], "objective.metric"), 1.0}};
     if (const YAML::Node terms = node["terms"]) {
@@ -254,11 +281,37 @@ class JobReader : YamlReader {
       if (over != "mean" && over != "worst") fail(node["over_scenarios"], "objective.over_scenarios", "expected mean or worst");
       spec.worst_case = over == "worst";
     }
+    if (node["aggregate"]) {
+      if (node["over_scenarios"]) {
+        fail(node["aggregate"], "objective.aggregate", "pools the runs of every scenario: give it or over_scenarios, not both");
+      }
+      const auto kind = aggregate_from_string(read_string(node["aggregate"], "objective.aggregate"));
+      if (!kind) fail(node["aggregate"], "objective.aggregate", "expected mean, worst, cvar or quantile");
+      spec.over_runs = Aggregate{.kind = *kind};
+    }
+    const auto fraction = [&](const char* name, AggregateKind needs, double low, bool low_open) {
+      const std::string key = std::string("objective.") + name;
+      if (!node[name]) return;
+      if (!spec.over_runs || spec.over_runs->kind != needs) {
+        fail(node[name], key, std::string("belongs to aggregate: ") + to_string(needs));
+      }
+      const std::string range = low_open ? "a fraction in (0, 1]" : "a fraction in [0, 1]";
+      const double x = read_number(node[name], key, range);
+      if (!(low_open ? x > low : x >= low) || !(x <= 1)) fail(node[name], key, "expected " + range + ", got " + shortest(x));
+      (needs == AggregateKind::cvar ? spec.over_runs->alpha : spec.over_runs->q) = x;
+    };
+    fraction("alpha", AggregateKind::cvar, 0, true);
+    fraction("q", AggregateKind::quantile, 0, false);
   }
 
   void constraints(const YAML::Node& node, ObjectiveSpec& spec, const Config& base) const {
-    if (!node.IsMap()) fail(node, "constraints", "expected a map with min_speed_mps, shc_screen");
-    check_keys(node, {"min_speed_mps", "shc_screen"}, "constraints.");
+    if (!node.IsMap()) fail(node, "constraints", "expected a map with min_speed_mps, shc_screen, min_pass_rate");
+    check_keys(node, {"min_speed_mps", "shc_screen", "min_pass_rate"}, "constraints.");
+    if (const YAML::Node p = node["min_pass_rate"]) {
+      const double x = read_number(p, "constraints.min_pass_rate", "a fraction in (0, 1]");
+      if (!(x > 0 && x <= 1)) fail(p, "constraints.min_pass_rate", "expected a fraction in (0, 1], got " + shortest(x));
+      spec.min_pass_rate = x;
+    }
     if (node["min_speed_mps"]) {
       spec.min_speed_mps = number(node, "min_speed_mps", "constraints.min_speed_mps", 0, 0, "a speed >= 0 in m/s");
     }
@@ -320,7 +373,7 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
   if (const YAML::Node s = root["scenarios"]) {
     spec.scenarios = scenarios(s, "scenarios", base_yaml, base_origin, base_overrides, true);
   } else {
-    spec.scenarios = {{"base", base_overrides}};
+    spec.scenarios = {{"base", base_overrides, {}}};
   }
   const YAML::Node params = read_list(root, "parameters", "a non-empty list of {key, lower, upper, scale, start}");
   for (std::size_t i = 0; i < params.size(); ++i) {
@@ -332,6 +385,7 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
     spec.parameters.push_back(std::move(p));
   }
   spec.seeds = root["seeds"] ? read_seeds(root["seeds"], "seeds", TuneJob::max_seeds) : std::vector<std::uint64_t>{1};
+  if (root["draw_seed"]) spec.draw_seed = read_seed(root["draw_seed"], "draw_seed");
   spec.start_offset_m = number(root, "start_offset_m", "start_offset_m", 0, 0, "a number of metres in [0, 0.001]");
   if (spec.start_offset_m > 1e-3) fail(root["start_offset_m"], "start_offset_m", "expected a number of metres in [0, 0.001]");
   if (!root["objective"]) throw ConfigError(origin(), "objective", "missing; e.g. objective: slip_loss_per_m");
@@ -347,11 +401,15 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
   if (!alg["name"]) fail(alg, "algorithm.name", "missing");
   job.global.algorithm = algorithm(alg["name"], "algorithm.name", false);
   job.global.local = alg["local"] ? algorithm(alg["local"], "algorithm.local", true) : "LN_BOBYQA";
-  if (alg["local"] && !find_algorithm(job.global.algorithm)->needs_local) {
+  if (alg["local"] && (is_pagmo_name(job.global.algorithm) || !find_algorithm(job.global.algorithm)->needs_local)) {
     fail(alg["local"], "algorithm.local", "only GN_MLSL_LDS runs a local algorithm");
   }
   if (alg["seed"]) job.algorithm_seed = read_seed(alg["seed"], "algorithm.seed");
   job.global.population = count(alg, "population", "algorithm.population", 0);
+  if (is_pagmo_name(job.global.algorithm) && job.global.population > 0 && job.global.population < kPagmoMinPopulation) {
+    fail(alg["population"], "algorithm.population",
+         "pagmo's " + job.global.algorithm + " needs a population of at least " + std::to_string(kPagmoMinPopulation));
+  }
 
   const YAML::Node stop = root["stop"] ? root["stop"] : YAML::Node(YAML::NodeType::Map);
   if (!stop.IsMap()) fail(stop, "stop", "expected a map with evaluations, time_s, ftol_rel, xtol_rel");
@@ -368,16 +426,23 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
     job.polish = TuneStage{.algorithm = algorithm(polish["algorithm"], "polish.algorithm", true), .local = "", .population = 0,
                            .evaluations = count(polish, "evaluations", "polish.evaluations", 50)};
   }
+  if (const YAML::Node v = root["validation"]; v && !v.IsNull()) {
+    if (!v.IsMap()) fail(v, "validation", "expected a map with seeds, scenarios, top");
+    check_keys(v, {"seeds", "scenarios", "top"}, "validation.");
+    if (!v["seeds"]) fail(v, "validation.seeds", "missing; validation needs seeds other than the tuning seeds");
+    ValidationSpec validation;
+    validation.seeds = new_seeds(v["seeds"], "validation.seeds", spec.seeds, "validation seeds must be disjoint from them");
+    if (v["scenarios"]) {
+      validation.scenarios = scenarios(v["scenarios"], "validation.scenarios", base_yaml, base_origin, base_overrides, true);
+    }
+    validation.top = count(v, "top", "validation.top", 5);
+    job.validation = std::move(validation);
+  }
   if (const YAML::Node r = root["robustness"]; r && !r.IsNull()) {
     if (!r.IsMap()) fail(r, "robustness", "expected a map with seeds, scenarios, finer_step");
     check_keys(r, {"seeds", "scenarios", "finer_step"}, "robustness.");
     if (r["seeds"]) {
-      job.robustness_seeds = read_seeds(r["seeds"], "robustness.seeds", TuneJob::max_seeds);
-      for (std::size_t i = 0; i < job.robustness_seeds.size(); ++i) {
-        if (std::find(spec.seeds.begin(), spec.seeds.end(), job.robustness_seeds[i]) != spec.seeds.end()) {
-          fail(r["seeds"][i], "robustness.seeds[" + std::to_string(i) + "]", "a tuning seed: fresh seeds must be new");
-        }
-      }
+      job.robustness_seeds = new_seeds(r["seeds"], "robustness.seeds", spec.seeds, "fresh seeds must be new");
     }
     if (r["scenarios"]) {
       job.held_out = scenarios(r["scenarios"], "robustness.scenarios", base_yaml, base_origin, base_overrides, false);
@@ -389,7 +454,10 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
 
 json scenarios_json(const std::vector<Scenario>& scenarios) {
   json list = json::array();
-  for (const Scenario& s : scenarios) list.push_back({{"name", s.name}, {"overrides", s.overrides}});
+  for (const Scenario& s : scenarios) {
+    list.push_back({{"name", s.name}, {"overrides", s.overrides}});
+    if (s.random) list.back()["random"] = to_json(*s.random);  // only then: older jobs' job.json stays
+  }
   return list;
 }
 
@@ -415,6 +483,7 @@ json to_json(const TuneJob& job) {
   for (const Term& t : s.terms) terms.push_back({{"metric", to_string(t.metric)}, {"weight", t.weight}});
   json constraints = json::object();
   if (s.min_speed_mps) constraints["min_speed_mps"] = *s.min_speed_mps;
+  if (s.min_pass_rate) constraints["min_pass_rate"] = *s.min_pass_rate;
   if (s.screen) {
     constraints["shc_screen"] = {{"interval_min_s", s.screen->interval_min_s},
                                  {"interval_max_s", s.screen->interval_max_s}};
@@ -436,6 +505,20 @@ json to_json(const TuneJob& job) {
           {"polish", job.polish ? stage(*job.polish) : json()},
           {"robustness",
            {{"seeds", job.robustness_seeds}, {"scenarios", scenarios_json(job.held_out)}, {"finer_step", job.finer_step}}}};
+  const auto drawn = [](const std::vector<Scenario>& list) {
+    return std::any_of(list.begin(), list.end(), [](const Scenario& x) { return x.random.has_value(); });
+  };
+  const bool validation_drawn = job.validation && drawn(job.validation->scenarios);
+  if (drawn(s.scenarios) || drawn(job.held_out) || validation_drawn) out["draw_seed"] = s.draw_seed;
+  if (const auto& v = job.validation) {
+    out["validation"] = {{"seeds", v->seeds}, {"scenarios", scenarios_json(v->scenarios)}, {"top", v->top}};
+  }
+  if (const auto& a = s.over_runs) {  // only when given: older jobs' job.json stays as it was
+    out["objective"].erase("over_scenarios");
+    out["objective"]["aggregate"] = to_string(a->kind);
+    if (a->kind == AggregateKind::cvar) out["objective"]["alpha"] = a->alpha;
+    if (a->kind == AggregateKind::quantile) out["objective"]["q"] = a->q;
+  }
   // The base's text names a playback's files only: their content too, so that a changed
   // table refuses to resume the old evaluations.
   if (const PlaybackConfig& p = job.base.controller.playback; job.base.controller.type == "playback") {

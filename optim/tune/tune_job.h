@@ -5,18 +5,22 @@
 //                file (relative to the job file); scenarios and parameters override it
 //   parameters:  a list of {key, lower, upper, scale (lin or log, default lin), start
 //                (default: the base's value)}; key: any numeric config key
-//   scenarios:   a list of {name, set}: set is a map of config keys overriding the base
+//   scenarios:   a list of {name, set, random}: set is a map of config keys overriding the base
 //                (pipe, friction, body, ...); default: one scenario "base" without overrides
 //   seeds:       the seeds every scenario runs over, the same at every point (default [1])
+//   draw_seed:   with a scenario's random: block (optim/tune/distribution.h), the draws' seed (default 1)
 //   start_offset_m: the k-th seed's runs start k * this further along, in [0, 0.001]
-//   objective:   {terms: [{metric, weight}], over_scenarios: mean | worst}, or a metric's
+//   objective:   {terms: [{metric, weight}], over_scenarios: mean | worst, or aggregate: mean |
+//                worst | cvar (alpha) | quantile (q) over every run; docs/robust-tuning.md}, or a metric's
 //                name alone; metrics: slip_loss_per_m, cot_steady, cot_max, speed
 //                (maximised), actuator_work_per_m (net), actuator_positive_work_per_m
-//   constraints: {min_speed_mps: v, shc_screen: {interval_min_s, interval_max_s}}
+//   constraints: {min_speed_mps: v, shc_screen: {interval_min_s, interval_max_s}, min_pass_rate}
 //   algorithm:   {name, local (for GN_MLSL_LDS; default LN_BOBYQA), seed (default 1),
 //                population (of the stochastic global algorithms; default NLopt's)}
 //   stop:        {evaluations (default 100), time_s, ftol_rel, xtol_rel (0: off)}
 //   polish:      {algorithm (a local one), evaluations}: a local search from the best
+//   validation:  {seeds, scenarios, top (default 5)}: the best `top` points again on these
+//                seeds (not tuning seeds), the answer chosen there; docs/robust-tuning.md
 //   robustness:  {seeds: fresh seeds, scenarios: held-out {name, set}, finer_step: true};
 //                the fresh seeds' start offsets continue after the tuning seeds' (k = 5, 6,
 //                ... after five), so a deterministic controller's fresh runs are new ones
@@ -45,6 +49,15 @@ struct TuneStage {
   int evaluations = 0;     // budget of distinct points
 };
 
+// The selection on validation runs: the best `top` distinct points of the search again,
+// on seeds disjoint from the tuning seeds (and optionally other scenarios); the answer is
+// the best of them there.
+struct ValidationSpec {
+  std::vector<std::uint64_t> seeds;
+  std::vector<Scenario> scenarios;  // empty: the tuning scenarios
+  int top = 5;
+};
+
 struct TuneJob {
   static constexpr std::size_t max_seeds = 1000;
   Config base;                        // the resolved base (with --set base.* applied)
@@ -57,6 +70,7 @@ struct TuneJob {
   std::vector<std::uint64_t> robustness_seeds;     // fresh seeds; empty: none
   std::vector<Scenario> held_out;                  // held-out scenarios
   bool finer_step = true;                          // re-evaluate the best at dt_max_s / 4
+  std::optional<ValidationSpec> validation;
 };
 
 // Reads a job; `overrides` are --set "dotted.key=value" on the job's keys (base.* reach

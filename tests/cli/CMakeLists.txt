@@ -202,6 +202,10 @@ if(EXISTS /usr/bin/python3)
                                     ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out)
     set_tests_properties(plot_tune PROPERTIES FIXTURES_REQUIRED tune_ci
                          PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png")
+    add_test(NAME plot_tune_draws COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/plot_tune.py
+                                          ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out)
+    set_tests_properties(plot_tune_draws PROPERTIES FIXTURES_REQUIRED tune_random
+                         PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png, draws.png")
   endif()
 endif()
 # gait: --help, strict jobs, the small CI gait, an Ipopt failure (exit 3, gait.json written).
@@ -335,6 +339,16 @@ add_test(NAME cli_tune_ci_best_plan_runs
          COMMAND wormtune reproduce ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/out/best_plan.yaml --quiet --no-plots
                  --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_ci/best_plan)
 set_tests_properties(cli_tune_ci_best_plan_runs PROPERTIES FIXTURES_REQUIRED tune_ci PASS_REGULAR_EXPRESSION "runs in")
+# A robust CI job: a random: scenario (its draws written as configs simulate runs), CVaR over
+# the runs and a pass rate.
+add_cli_test(tune_random ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_random.yaml --quiet --no-plots
+             --out @WORK_DIR@/out EXIT 0
+             STDOUT "finished after 17 evaluations" "best: .*\\(ok\\)" "fresh_seeds: best")
+set_tests_properties(cli_tune_random PROPERTIES FIXTURES_SETUP tune_random)
+add_test(NAME cli_tune_random_draw_runs
+         COMMAND wormtune simulate ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out/draws/drawn_seed3.yaml --quiet
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/draw_run)
+set_tests_properties(cli_tune_random_draw_runs PROPERTIES FIXTURES_REQUIRED tune_random PASS_REGULAR_EXPRESSION "status +ok")
 add_cli_test(tune_bad_parameter CONFIG_YAML "objective: speed\nalgorithm: {name: LN_SBPLX}\nparameters:\n  - {key: controller.sine.amplitud_N, lower: 1, upper: 2}"
              ARGS tune @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
              STDERR "config\\.yaml:4: parameters\\[0\\]\\.key" "amplitud_N")
@@ -361,6 +375,22 @@ add_test(NAME cli_output_dir_locked
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_locked.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/output_dir_locked)
 set_tests_properties(cli_output_dir_locked PROPERTIES PASS_REGULAR_EXPRESSION "every job kind refused")
+# pagmo2 CMA-ES over a random: scenario in whole generations, stopped and resumed (run on
+# 1 thread, resumed on 2: the same tune.json); without pagmo its name says so (exit 2).
+if(WORMTUNE_PAGMO_BUILT)
+  add_test(NAME cli_tune_cmaes_resumes
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_tune_resume.sh $<TARGET_FILE:wormtune>
+                   ${PROJECT_SOURCE_DIR}/configs/ci/tune_cmaes.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_cmaes_resume)
+  set_tests_properties(cli_tune_cmaes_resumes PROPERTIES PASS_REGULAR_EXPRESSION "resumed to the same tune.json")
+else()
+  add_cli_test(tune_cmaes_not_built ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_cmaes.yaml --quiet --out @WORK_DIR@/out
+               EXIT 2 STDERR "algorithm\\.name: cmaes is a pagmo2 algorithm, and this build has no pagmo")
+endif()
+# bench times a robust job's whole-generation batches (a random: scenario) the same way.
+add_cli_test(bench_objective_batch ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction --batch 3
+             --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_random.yaml EXIT 0
+             STDOUT "objective: .*tune_random\\.yaml at its start and 2 more points, 4 runs per evaluation, whole batches of 3 evaluations"
+             "objective, 2 threads .*evaluations/s, .*x of 1 thread")
 # bench times a tuning job's objective on 1 and 2 threads against bare simulate calls.
 add_cli_test(bench_objective ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction
              --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml EXIT 0
