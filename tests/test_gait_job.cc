@@ -80,13 +80,32 @@ TEST(GaitJob, FailuresAreNamed) {
 
 TEST(GaitJob, ValidatesTheNewKeys) {
   for (const char* bad : {"starts: {perturbed: -1}", "starts: {perturbed: 1, seeds: 2}", "points_per_interval: 0",
-                          "points_per_interval: 9", "ipopt: {progress_s: -1}", "starts: {controller_A: 3}"}) {
+                          "points_per_interval: 9", "ipopt: {progress_s: -1}", "starts: {controller_A: 3}",
+                          "ipopt: {linear_solver: ma57}"}) {
     EXPECT_THROW(parse_gait_job(bad, "test"), ConfigError) << bad;
   }
   const GaitJob job = parse_gait_job("points_per_interval: 3\nstarts: {perturbed: 4}", "test");
   EXPECT_EQ(job.spec.points_per_interval, 3);
   EXPECT_EQ(job.perturbed_starts, 4);
   EXPECT_FALSE(job.controller_start);
+  EXPECT_THROW(parse_gait_job("objective: min_positive_work\nsweep: {speeds_mps: [0.03, 0.03]}", "test"), ConfigError);
+  // A narrow pipe against the default bounds blames the radius, the key the job set.
+  try {
+    parse_gait_job("pipe_radius_m: 0.01", "test");
+    ADD_FAILURE() << "a 10 mm pipe passed";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "pipe_radius_m") << e.what();
+  }
+}
+
+// A sweep's speeds each get a directory of their own, named as before where 3 decimals do.
+TEST(GaitJob, SweepDirectoriesAreDistinctForDistinctSpeeds) {
+  using Names = std::vector<std::string>;
+  EXPECT_EQ(sweep_dir_names({0.05, 0.1, 0.15}), (Names{"v0.050", "v0.100", "v0.150"}));
+  EXPECT_EQ(sweep_dir_names({0.03, 0.0304}), (Names{"v0.0300", "v0.0304"}));
+  EXPECT_EQ(sweep_dir_names({1e-300, 2e-300}), (Names{"v1e-300", "v2e-300"}));
+  const Names close = sweep_dir_names({0.1, std::nextafter(0.1, 1.0)});
+  EXPECT_NE(close[0], close[1]);
 }
 
 }  // namespace

@@ -344,6 +344,9 @@ TEST(TuneJob, EachBadJobGetsItsError) {
   EXPECT_THAT(job_error(head + param, {"robustness={seeds: [1, x]}"}),
               HasSubstr("job.yaml, --set robustness={seeds: [1, x]}: robustness.seeds"));
   EXPECT_THAT(job_error(head + param, {"base.sim.duration_s=-1"}), HasSubstr("sim.duration_s"));
+  // A weight that overflows the objective's sum (1e308 logged inf).
+  EXPECT_THAT(job_error(head + param, {"objective={terms: [{metric: speed, weight: 1e308}]}"}),
+              HasSubstr("objective.terms[0].weight: a weight in [-1e6, 1e6]"));
   // A misspelt base key's hint keeps the job's prefix.
   EXPECT_THAT(job_error("base:\n  body: {segmnts: 8}\n" + head + param),
               AllOf(HasSubstr("job.yaml:2: base.body.segmnts"), HasSubstr("did you mean 'base.body.segments'")));
@@ -468,8 +471,8 @@ TEST(Tune, PopulationMethodsRunWholeGenerationsTheSameAtOneAndTwoThreads) {
     const std::vector<std::string> sets = {"algorithm.name=" + std::string(a.name), "stop.evaluations=20",
                                            "seeds=[1]", "robustness.seeds=[11]"};
     const TuneJob job = load_tune_job(kSourceDir / "configs/ci/tune_cmaes.yaml", sets);
-    const TuneResult one = tune(job, {.out = dir / a.name / "1", .jobs = 1, .stop = nullptr, .progress = {}});
-    const TuneResult two = tune(job, {.out = dir / a.name / "2", .jobs = 2, .stop = nullptr, .progress = {}});
+    const TuneResult one = tune(job, {.out = dir / a.name / "1", .jobs = 1, .stop = nullptr, .progress = {}, .note = {}});
+    const TuneResult two = tune(job, {.out = dir / a.name / "2", .jobs = 2, .stop = nullptr, .progress = {}, .note = {}});
     const json& stage = one.summary["stages"][0];
     EXPECT_EQ(stage["result"], "MAXEVAL_REACHED") << a.name;
     EXPECT_EQ(stage["evaluations"], 20) << a.name;  // the first 7 (the start among them) and two of 7
@@ -644,6 +647,14 @@ TEST(Tune, ACorruptedLogCostsOnlyItsBadRows) {
   resumed("nan", with_objective("nan", true), "evaluations.csv line 4: a cell that is not a finite number");
   resumed("deleted", "", "evaluations.csv: row 2 missing");
   EXPECT_THAT(read_file(dir / "edited" / "evaluations.rejected.csv"), HasSubstr(with_objective("0.5", false)));
+  // A log saved with CRLF line ends (an editor's) is the same log.
+  fs::copy(dir / "whole", dir / "crlf", fs::copy_options::recursive);
+  std::string crlf;
+  for (const std::string& line : lines) crlf += line + "\r\n";
+  write_atomic(dir / "crlf" / "evaluations.csv", crlf);
+  run_job(kSineJob, dir / "crlf", sets);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "crlf" / "timing.json"))["computed"], 0);
+  EXPECT_EQ(read_file(dir / "crlf" / "tune.json"), read_file(dir / "whole" / "tune.json"));
 }
 
 }  // namespace

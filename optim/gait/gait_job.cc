@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -21,6 +20,7 @@
 #include "optim/run/yaml_reader.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
+#include "wormtune/number_text.h"
 #include "wormtune/simulate.h"
 
 namespace wormtune {
@@ -186,6 +186,12 @@ GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& 
     read(b, "force_max_N", "bounds", w, s.force_max_N);
   }
   const double lc = contact_length(l0, s.radius_m);
+  // A narrow pipe against the default bounds is the radius's fault, not a key never set.
+  if (!(root["bounds"] && root["bounds"]["length_max_m"]))
+    require(s.length_max_m > lc, root["pipe_radius_m"], "pipe_radius_m", w,
+            "in this pipe a segment touches the wall at lc = " + std::to_string(lc) +
+                " m, beyond the default bounds.length_max_m = " + std::to_string(s.length_max_m) +
+                " m: set bounds.length_max_m in (lc, 2 l0), or a wider pipe");
   require(s.length_min_m > 0 && s.length_min_m <= lc, root["bounds"], "bounds.length_min_m", w,
           "must be in (0, lc], lc = " + std::to_string(lc) + " m, the length at which a segment touches the wall");
   require(s.length_max_m > lc && s.length_max_m < 2 * l0, root["bounds"], "bounds.length_max_m", w,
@@ -230,6 +236,8 @@ GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& 
     read(sw, "speeds_mps", "sweep", w, job.sweep_speeds_mps);
     require(!job.sweep_speeds_mps.empty(), sw, "sweep.speeds_mps", w, "must list at least one speed");
     for (double v : job.sweep_speeds_mps) require(v > 0 && v <= 10, sw, "sweep.speeds_mps", w, "speeds must be in (0, 10] m/s");
+    const std::set<double> distinct(job.sweep_speeds_mps.begin(), job.sweep_speeds_mps.end());
+    require(distinct.size() == job.sweep_speeds_mps.size(), sw, "sweep.speeds_mps", w, "speeds must be distinct");
     require(s.objective != GaitObjective::max_speed, root["objective"], "objective", w,
             "a sweep needs min_positive_work or min_force_squared");
   }
@@ -266,6 +274,9 @@ GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& 
     read(ip, "tolerance", "ipopt", w, job.ipopt.tolerance);
     read(ip, "max_iterations", "ipopt", w, job.ipopt.max_iterations);
     read(ip, "linear_solver", "ipopt", w, job.ipopt.linear_solver);
+    require(job.ipopt.linear_solver == "mumps", ip["linear_solver"], "ipopt.linear_solver", w,
+            "must be mumps, the linear solver Debian's Ipopt has (ma27, ma57 and the other HSL solvers need "
+            "the HSL library)");
     read(ip, "print_level", "ipopt", w, job.ipopt.print_level);
   }
   require(job.ipopt.tolerance > 0 && job.ipopt.max_iterations >= 0 && job.ipopt.print_level >= 0 &&
@@ -301,11 +312,7 @@ GaitJob parse_gait_job(const std::string& yaml, const std::string& origin, const
 }
 
 GaitJob load_gait_job(const fs::path& file, const std::vector<std::string>& sets) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError("cannot read the job file '" + file.string() + "'");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_gait_job(text.str(), file.string(), sets, file.stem().string());
+  return parse_gait_job(read_input(file, "job file"), file.string(), sets, file.stem().string());
 }
 
 namespace {
@@ -504,6 +511,21 @@ std::string failure(const OneGait& g, const fs::path& dir) {
 
 }  // namespace
 
+std::vector<std::string> sweep_dir_names(const std::vector<double>& speeds_mps) {
+  for (int digits = 3; digits <= 17; ++digits) {
+    std::vector<std::string> names;
+    for (double v : speeds_mps) {
+      char name[64];
+      std::snprintf(name, sizeof name, "v%.*f", digits, v);
+      names.push_back(name);
+    }
+    if (std::set<std::string>(names.begin(), names.end()).size() == names.size()) return names;
+  }
+  std::vector<std::string> names;
+  for (double v : speeds_mps) names.push_back(std::string("v").append(shortest(v)));
+  return names;
+}
+
 GaitOutcome run_gait_job(const GaitJob& job, const fs::path& dir, const std::function<void(const std::string&)>& progress) {
   const OutputLock lock(dir, "gait");
   prepare_output_dir(dir);
@@ -517,11 +539,12 @@ GaitOutcome run_gait_job(const GaitJob& job, const fs::path& dir, const std::fun
   }
   json front = json::array();
   IpoptResult last;  // each speed starts also from the last one's solution, if it succeeded
-  for (double v : job.sweep_speeds_mps) {
+  const std::vector<std::string> names = sweep_dir_names(job.sweep_speeds_mps);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const double v = job.sweep_speeds_mps[k];
+    const std::string& name = names[k];
     GaitSpec spec = job.spec;
     spec.speed_required_mps = v;
-    char name[32];
-    std::snprintf(name, sizeof name, "v%.3f", v);
     OneGait g = solve_one(job, spec, last.succeeded ? &last : nullptr, dir / name, progress);
     if (g.solved) last = std::move(g.result);
     outcome.solved = outcome.solved && g.solved;

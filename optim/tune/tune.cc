@@ -11,9 +11,9 @@
 #include "io/results.h"
 #include "optim/tune/evaluation_log.h"
 #include "optim/tune/nlopt_adapter.h"
+#include "optim/run/interrupt.h"
 #include "optim/tune/pagmo_adapter.h"
 #include "optim/tune/validation.h"
-#include "optim/run/interrupt.h"
 #include "optim/run/plan.h"
 #include "optim/run/runner.h"
 #include "optim/run/yaml_reader.h"
@@ -123,8 +123,8 @@ class Session {
     std::vector<const Evaluation*> evaluations;
     try {
       evaluations = objective_.evaluate_batch(fresh);
-    } catch (const Interrupted&) {
-      throw SolverStop("INTERRUPTED");  // the batch unlogged: a resume computes it again
+    } catch (const Interrupted&) {  // as in evaluate()
+      throw SolverStop("INTERRUPTED");
     }
     computed_ += objective_.computed() - computed_before;
     for (std::size_t i = 0; i < fresh.size(); ++i) record(stage, *evaluations[i], from_log[i]);

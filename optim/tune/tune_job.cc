@@ -1,6 +1,7 @@
 #include "optim/tune/tune_job.h"
 
 #include <algorithm>
+#include <cmath>
 #include <charconv>
 #include <iterator>
 #include <map>
@@ -130,6 +131,8 @@ class JobReader : YamlReader {
     if (b.IsScalar()) {
       std::filesystem::path file = read_string(b, "base");
       if (file.is_relative()) file = dir_ / file;
+      if (const std::string problem = input_problem(file); !problem.empty())
+        fail(b, "base", "cannot read the config file " + file.string() + ": " + problem);
       const auto text = read_text(file);
       if (!text) fail(b, "base", "cannot read the config file " + file.string());
       return {*text, file.string()};
@@ -266,8 +269,10 @@ class JobReader : YamlReader {
         if (!terms[i].IsMap()) fail(terms[i], key, "expected a map with metric and weight");
         check_keys(terms[i], {"metric", "weight"}, key + ".");
         if (!terms[i]["metric"]) fail(terms[i], key + ".metric", "missing");
-        spec.terms.push_back({metric(terms[i]["metric"], key + ".metric"),
-                              terms[i]["weight"] ? read_number(terms[i]["weight"], key + ".weight", "a number") : 1.0});
+        const double weight = terms[i]["weight"] ? read_number(terms[i]["weight"], key + ".weight", "a number") : 1.0;
+        // Larger weights overflow the sum over runs (1e308 logged inf).
+        if (!(std::abs(weight) <= 1e6)) fail(terms[i]["weight"], key + ".weight", "a weight in [-1e6, 1e6]");
+        spec.terms.push_back({metric(terms[i]["metric"], key + ".metric"), weight});
       }
     }
     if (spec.terms.empty()) fail(node, "objective", "needs a metric or terms");
@@ -459,9 +464,7 @@ json scenarios_json(const std::vector<Scenario>& scenarios) {
 }  // namespace
 
 TuneJob load_tune_job(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
-  const auto text = read_text(file);
-  if (!text) throw ConfigError(file.string() + ": cannot read job file");
-  return parse_tune_job(*text, file.string(), overrides, file.parent_path().empty() ? "." : file.parent_path());
+  return parse_tune_job(read_input(file, "job file"), file.string(), overrides, file.parent_path().empty() ? "." : file.parent_path());
 }
 
 TuneJob parse_tune_job(const std::string& yaml, const std::string& origin, const std::vector<std::string>& overrides,

@@ -125,6 +125,9 @@ set_tests_properties(cli_shc_analyze_paper_json PROPERTIES
                      PASS_REGULAR_EXPRESSION "\"predicted\": {[^}]*\"dwell_above_threshold_s\": 0\\.[0-9]+")
 add_cli_test(shc_analyze_help ARGS shc-analyze --help EXIT 0
              STDOUT "Stone-Holmes" "saddle" "AMBIGUOUS" "controller\\.shc\\.waves" "Exit codes")
+# A simulated time whose step count overflows is refused, not reported over no intervals.
+add_cli_test(shc_analyze_huge_sim_time ARGS shc-analyze ${CMAKE_SOURCE_DIR}/configs/paper_shc_narrowing.yaml --sim-time 1e16
+             EXIT 2 STDERR "--sim-time: must be a number of seconds in \\(2, 1e6\\], got 1e16")
 # The wave count is controller.shc.waves, whatever the sine controller's.
 add_cli_test(shc_analyze_shc_waves
              CONFIG_YAML "body: {segments: 12}\ncontroller: {sine: {waves: 1}, shc: {waves: 3}}"
@@ -429,6 +432,21 @@ add_test(NAME cli_tune_interrupted_resumes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_tune_resume.sh $<TARGET_FILE:wormtune>
                  ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_resume)
 set_tests_properties(cli_tune_interrupted_resumes PROPERTIES PASS_REGULAR_EXPRESSION "resumed to the same tune.json")
+# SIGINT and SIGTERM: every job kind stops cleanly and resumes to the uninterrupted result.
+add_test(NAME cli_interrupted_jobs_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_interrupts.sh $<TARGET_FILE:wormtune>
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/interrupted_jobs)
+set_tests_properties(cli_interrupted_jobs_resume PROPERTIES PASS_REGULAR_EXPRESSION "every job kind stopped cleanly")
+# Inputs that are not regular files (directories, FIFOs, devices) are refused at once.
+add_test(NAME cli_inputs_not_regular_files
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_not_regular.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/inputs_not_regular)
+set_tests_properties(cli_inputs_not_regular_files PROPERTIES PASS_REGULAR_EXPRESSION "every input that is not a regular file")
+# A locked output directory: every job kind refuses it while a tuning runs there.
+add_test(NAME cli_output_dir_locked
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_locked.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/output_dir_locked)
+set_tests_properties(cli_output_dir_locked PROPERTIES PASS_REGULAR_EXPRESSION "every job kind refused")
 # pagmo2 CMA-ES over a random: scenario in whole generations, stopped and resumed (run on
 # 1 thread, resumed on 2: the same tune.json); without pagmo its name says so (exit 2).
 if(WORMTUNE_PAGMO_BUILT)
@@ -445,16 +463,6 @@ add_cli_test(bench_objective_batch ARGS bench --repeats 1 --sizes 6 --duration 0
              --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_random.yaml EXIT 0
              STDOUT "objective: .*tune_random\\.yaml at its start and 2 more points, 4 runs per evaluation, whole batches of 3 evaluations"
              "objective, 2 threads .*evaluations/s, .*x of 1 thread")
-# SIGINT and SIGTERM: every job kind stops cleanly and resumes to the uninterrupted result.
-add_test(NAME cli_interrupted_jobs_resume
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_interrupts.sh $<TARGET_FILE:wormtune>
-                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/interrupted_jobs)
-set_tests_properties(cli_interrupted_jobs_resume PROPERTIES PASS_REGULAR_EXPRESSION "every job kind stopped cleanly")
-# A locked output directory: every job kind refuses it while a tuning runs there.
-add_test(NAME cli_output_dir_locked
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_locked.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/output_dir_locked)
-set_tests_properties(cli_output_dir_locked PROPERTIES PASS_REGULAR_EXPRESSION "every job kind refused")
 # bench times a tuning job's objective on 1 and 2 threads against bare simulate calls.
 add_cli_test(bench_objective ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction
              --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml EXIT 0

@@ -10,7 +10,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 out=$work/out
 job=$src/configs/ci/tune_shc.yaml
 
-"$wormtune" tune "$job" --out "$out" --jobs 1 --quiet --no-plots > "$work/holder.log" 2>&1 &
+"$wormtune" tune "$job" --out "$out" --jobs 1 --quiet --no-plots --set stop.evaluations=100000 > "$work/holder.log" 2>&1 &  # outlives the checks
 holder=$!
 for _ in $(seq 1 1000); do
   grep -q "pid $holder" "$out/.wormtune.lock" 2> /dev/null && break
@@ -24,7 +24,7 @@ refused() {  # refused NAME ARGS...: the command exits 2 naming the holder
   [ $code -eq 2 ] || fail "$1: exit $code, expected 2 ($(cat "$work/$1.log"))"
   grep -q "in use by wormtune tune (pid $holder)" "$work/$1.log" || fail "$1 does not name the holder: $(cat "$work/$1.log")"
 }
-refused tune tune "$job" --out "$out" --jobs 1 --quiet --no-plots
+refused tune tune "$job" --out "$out" --jobs 1 --quiet --no-plots --set stop.evaluations=100000
 refused simulate simulate "$src/configs/paper_sine_straight.yaml" --quiet --out "$out"
 refused reproduce reproduce "$src/configs/paper_reproduce.yaml" --seeds 1 --quiet --no-plots --out "$out"
 refused fit_sine fit-sine "$src/configs/paper_sine_straight.yaml" --quiet --no-plots --out "$out"
