@@ -1,115 +1,25 @@
 #include "wormtune/playback_table.h"
 
-#include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "wormtune/config_yaml.h"
+#include "wormtune/csv_read.h"
 #include "wormtune/number_text.h"
 
 namespace wormtune {
 
-namespace {
-
 namespace fs = std::filesystem;
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::size_t begin = 0;
-  for (auto comma = line.find(','); comma != std::string::npos; comma = line.find(',', begin)) {
-    cells.push_back(line.substr(begin, comma - begin));
-    begin = comma + 1;
-  }
-  cells.push_back(line.substr(begin));
-  return cells;
-}
-
-// What an error in a playback file adds: which key named it, where.
-std::string named_by(const std::string& key, const std::string& named_at) {
-  return " (the file " + key + " names at " + named_at + ")";
-}
-
-// A CSV of numbers under a header row, with each row's line in the file.
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  std::vector<int> lines;
-};
-
-// Reads `path` strictly: a header, then rows of as many finite numbers (blank lines and a
-// trailing '\r' aside). `check_header` rejects a header it does not expect.
-template <class CheckHeader>
-Csv read_csv(const fs::path& path, const std::string& named_at, const std::string& key, CheckHeader check_header) {
-  const std::string file = path.string(), named = named_by(key, named_at);
-  std::error_code error;
-  std::ifstream in(path, std::ios::binary);
-  if (!fs::is_regular_file(path, error) || !in) {
-    const char* why = !fs::exists(path, error) ? "no such file" : in ? "not a regular file" : "not readable";
-    throw ConfigError(named_at, key, "cannot read '" + file + "': " + why);
-  }
-  Csv csv;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    const auto fail = [&](const std::string& problem) {
-      throw ConfigError(file + ":" + std::to_string(number), key, problem + named);
-    };
-    std::vector<std::string> cells = split(line);
-    if (csv.header.empty()) {
-      csv.header = std::move(cells);
-      if (const std::string problem = check_header(csv.header); !problem.empty()) fail(problem);
-      continue;
-    }
-    if (cells.size() != csv.header.size()) {
-      fail("a row of " + std::to_string(cells.size()) + " values under a header of " +
-           std::to_string(csv.header.size()) + " columns");
-    }
-    std::vector<double> row(cells.size());
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      const std::string& text = cells[c];
-      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), row[c]);
-      if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
-        fail(csv.header[c] + ": '" + text + "' is not a number");
-      }
-      if (!std::isfinite(row[c])) fail(csv.header[c] + ": '" + text + "' is not a finite number");
-    }
-    csv.rows.push_back(std::move(row));
-    csv.lines.push_back(number);
-  }
-  if (csv.header.empty()) throw ConfigError(file + ":1", key, "empty: expected a header row" + named);
-  return csv;
-}
-
-// "F1_N", ..., "Fn_N" style names, `first` the first index.
-std::vector<std::string> names(const std::string& prefix, int first, int last, const std::string& unit) {
-  std::vector<std::string> out;
-  for (int i = first; i <= last; ++i) out.push_back(prefix + std::to_string(i) + unit);
-  return out;
-}
-
-std::string joined(const std::vector<std::string>& cells) {
-  std::string s;
-  for (const std::string& c : cells) {
-    if (!s.empty()) s += ',';
-    s += c;
-  }
-  return s;
-}
-
-}  // namespace
-
 std::vector<std::string> playback_force_columns(int n) {
-  std::vector<std::string> columns = names("F", 1, n, "_N");
+  std::vector<std::string> columns = csv_names("F", 1, n, "_N");
   columns.insert(columns.begin(), "t_s");
   return columns;
 }
 
 std::vector<std::string> playback_start_columns(int n) {
   std::vector<std::string> columns;
-  for (auto part : {names("x", 0, n, "_m"), names("v", 0, n, "_mps"), names("mode", 1, n, ""),
-                    names("anchor", 1, n, "_m"), names("N", 1, n, "_N"), names("T", 1, n, "_N")}) {
+  for (auto part : {csv_names("x", 0, n, "_m"), csv_names("v", 0, n, "_mps"), csv_names("mode", 1, n, ""),
+                    csv_names("anchor", 1, n, "_m"), csv_names("N", 1, n, "_N"), csv_names("T", 1, n, "_N")}) {
     columns.insert(columns.end(), part.begin(), part.end());
   }
   return columns;
@@ -119,7 +29,7 @@ std::vector<std::vector<double>> read_playback_forces(const fs::path& path, doub
                                                       const std::string& named_at, const std::string& key) {
   const auto header_problem = [](const std::vector<std::string>& h) -> std::string {
     if (h.size() >= 2 && h == playback_force_columns(static_cast<int>(h.size()) - 1)) return "";
-    return "the header must be t_s,F1_N,...,Fn_N (one force per segment), got '" + joined(h) + "'";
+    return "the header must be t_s,F1_N,...,Fn_N (one force per segment), got '" + csv_joined(h) + "'";
   };
   Csv csv = read_csv(path, named_at, key, header_problem);
   const std::string named = named_by(key, named_at);
@@ -153,7 +63,7 @@ std::vector<double> read_playback_start(const fs::path& path, const std::string&
     const int n = (static_cast<int>(h.size()) - 2) / 6;
     if (n >= 1 && h == playback_start_columns(n)) return "";
     return "the header must be x0_m..xn_m,v0_mps..vn_mps,mode1..moden,anchor1_m..anchorn_m,N1_N..Nn_N,T1_N..Tn_N "
-           "for a body of n segments, got '" + joined(h) + "'";
+           "for a body of n segments, got '" + csv_joined(h) + "'";
   };
   Csv csv = read_csv(path, named_at, key, header_problem);
   const std::string named = named_by(key, named_at);
