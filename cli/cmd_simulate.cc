@@ -43,6 +43,9 @@ a periodic table of actuator forces played open loop, as 'wormtune gait' replays
               T1_N..Tn_N (mode as in series.csv)
   Relative paths are relative to the config file's directory (to the current directory
   in a --set); a bad file is an error naming its line.
+and gait_follower (D): a gait of 'wormtune gait' followed closed loop, starting on it
+(docs/follower.md; configs/paper_gait_follower_narrowing.yaml):
+  controller: {type: gait_follower, gait_follower: {file: results/gait/paper_095Hz/gait.csv}}
 
 Files written to the output directory (each one complete or absent):
   summary.json          the metrics (speeds, energies, cost of transport, forces, solver

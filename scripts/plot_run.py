@@ -35,7 +35,7 @@ def run_data(out):
            "total_mass_kg": (config["body"]["segments"] + 1) * config["body"]["node_mass_kg"]}
     entry = {"name": out.name, "label": controller, "stochastic": controller != "sine",
              "activation_threshold": config["controller"]["shc"]["threshold"]
-             if controller != "sine" else None}
+             if controller in ("shc", "shc_feedback") else None}
     return figures.RunData(out.parent, run, entry)
 
 

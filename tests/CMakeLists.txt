@@ -52,3 +52,6 @@ endif()
 
 # The command-line tool, run as a user runs it.
 add_subdirectory(cli)
+
+# Controller D's tests read the committed paper gait (results/gait/paper_095Hz).
+target_compile_definitions(test_gait_follower PRIVATE WORMTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

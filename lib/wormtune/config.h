@@ -114,8 +114,38 @@ struct PlaybackConfig {
   std::vector<double> start;           // from `start_file`: x[n+1], v[n+1], mode[n], anchor[n], N[n], T[n]
 };
 
+// A gait that `wormtune gait` wrote (gait.csv), as controller D's reference: one period on a
+// uniform grid, read by gait_table.h. Rows are samples at t = r period_s / rows.
+struct GaitReference {
+  double period_s = 0;
+  std::vector<std::vector<double>> length_m, force_N, normal_N, tangential_N;  // [row][segment]
+  std::vector<std::vector<char>> contact;                                       // [row][segment]
+  std::vector<double> start;           // the state at row 0, laid out as PlaybackConfig::start
+};
+
+// Controller D (gait_follower.h): the gait's lengths tracked with its forces as feedforward,
+// anchors started by sensed contact and mapped to the sensed contact length, their normal
+// force regulated to the traction they carry, and the wave held together by one clock.
+struct GaitFollowerConfig {
+  std::string file;                    // gait.csv (or the gait.json beside it); relative: to the config
+  double length_gain_N_per_m = 500.0;  // free segments: force per metre of length error
+  double rate_gain_N_s_per_m = 10.0;   // free segments: force per m/s of length-rate error
+  double normal_gain_per_s = 50.0;     // anchors: dF/dt per newton of normal-force error
+  double slip_gain_N_per_m = 0.0;      // anchors: force per metre of slip in a control period
+  double friction_margin = 0.7;        // anchors press so that |T| <= margin mu N
+  double mu_static_estimate = 0.12;    // the friction coefficient the controller assumes
+  double touch_normal_N = 0.5;         // a mean normal force above this is a touch-down
+  double search_speed_mps = 0.15;      // a late segment shortens at this rate to find the wall
+  double search_floor_m = 0.012;       // ... down to this length
+  double max_wait_s = 0.15;            // the wave waits at most this long for a late touch-down
+  bool closure = false;                // free lengths between two anchors sum to their distance
+  double max_rate_scale = 1.0;         // the clock may run up to this much faster in narrow pipes
+  GaitReference gait;                  // from `file`
+};
+
 struct ControllerConfig {
-  std::string type = "sine";           // "sine" (A), "shc" (B), "shc_feedback" (C), "playback"
+  std::string type = "sine";           // "sine" (A), "shc" (B), "shc_feedback" (C), "playback",
+                                       // "gait_follower" (D)
   SineConfig sine;
   ShcConfig shc;
   AnchorConfig anchor;
@@ -123,6 +153,7 @@ struct ControllerConfig {
   ProgressConfig progress;
   FeedbackConfig feedback;
   PlaybackConfig playback;
+  GaitFollowerConfig gait_follower;
 };
 
 struct SimConfig {

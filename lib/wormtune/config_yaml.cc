@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "wormtune/contact_state.h"
+#include "wormtune/gait_table.h"
 #include "wormtune/pipe.h"
 #include "wormtune/playback_table.h"
 #include "wormtune/segment.h"
@@ -72,6 +73,17 @@ constexpr Range playback_period{.lo = 1e-6, .hi = 1e9};
 constexpr Range feedback_gain{.lo = 0, .hi = 1};        // eta = eps + kappa N^p; the paper's 3e-6
 constexpr Range feedback_power{.lo = 0, .hi = 10, .lo_open = true};  // the paper's 1.5
 constexpr Range wave_count{.lo = 1};
+// Controller D's gains and thresholds (README of docs/follower.md gives their physics).
+constexpr Range stiffness_gain{.lo = 0, .hi = 1e6};          // N/m; the segment springs are 500..5000 N/m
+constexpr Range rate_gain{.lo = 0, .hi = 1e4};               // N s/m; a node's mass is 0.1 kg
+constexpr Range normal_gain{.lo = 0, .hi = 1e4};             // 1/s; must stay below 1/control period
+constexpr Range slip_gain{.lo = 0, .hi = 1e8};               // N/m of slip per control period
+constexpr Range friction_margin{.lo = 0, .hi = 1, .lo_open = true};
+constexpr Range friction_estimate{.lo = 0, .hi = 2, .lo_open = true};
+constexpr Range touch_force{.lo = 0, .hi = 1e3, .lo_open = true};  // N
+constexpr Range search_speed{.lo = 0, .hi = 1, .lo_open = true};   // m/s
+constexpr Range wait_time{.lo = 0, .hi = 10};                      // s
+constexpr Range rate_scale{.lo = 1, .hi = 10};
 
 // The allowed values of a string; none listed means any non-empty string.
 struct Choices {
@@ -80,7 +92,7 @@ struct Choices {
 
 constexpr std::array<std::string_view, 2> pipe_presets{"straight", "paper_narrowing"};
 constexpr std::array<std::string_view, 2> contact_rules{"paper", "complementarity"};
-constexpr std::array<std::string_view, 4> controller_types{"sine", "shc", "shc_feedback", "playback"};
+constexpr std::array<std::string_view, 5> controller_types{"sine", "shc", "shc_feedback", "playback", "gait_follower"};
 constexpr std::array<std::string_view, 2> fbar_kinds{"dwell", "cycle"};
 constexpr Choices any_text{};
 
@@ -158,6 +170,20 @@ void visit_fields(C& c, V& v) {
   v("controller.playback.file", ctrl.playback.file);  // checked as it is read (read_playback_files)
   v("controller.playback.period_s", ctrl.playback.period_s, playback_period);
   v("controller.playback.start_file", ctrl.playback.start_file);
+  auto& d = ctrl.gait_follower;
+  v("controller.gait_follower.file", d.file);  // checked as it is read (read_gait_follower_file)
+  v("controller.gait_follower.length_gain_N_per_m", d.length_gain_N_per_m, stiffness_gain);
+  v("controller.gait_follower.rate_gain_N_s_per_m", d.rate_gain_N_s_per_m, rate_gain);
+  v("controller.gait_follower.normal_gain_per_s", d.normal_gain_per_s, normal_gain);
+  v("controller.gait_follower.slip_gain_N_per_m", d.slip_gain_N_per_m, slip_gain);
+  v("controller.gait_follower.friction_margin", d.friction_margin, friction_margin);
+  v("controller.gait_follower.mu_static_estimate", d.mu_static_estimate, friction_estimate);
+  v("controller.gait_follower.touch_normal_N", d.touch_normal_N, touch_force);
+  v("controller.gait_follower.search_speed_mps", d.search_speed_mps, search_speed);
+  v("controller.gait_follower.search_floor_m", d.search_floor_m, positive);
+  v("controller.gait_follower.max_wait_s", d.max_wait_s, wait_time);
+  v("controller.gait_follower.closure", d.closure);
+  v("controller.gait_follower.max_rate_scale", d.max_rate_scale, rate_scale);
 
   auto& sim = c.sim;
   v("sim.duration_s", sim.duration_s, positive);
@@ -896,13 +922,16 @@ void check_relations(const Config& c, const Where& where) {
 // Reads controller.playback's files into the config. A path from the file is relative to its
 // directory `dir`, one from a --set to the current directory; both are kept absolute, so
 // that to_yaml's text finds them from anywhere.
+std::filesystem::path resolve_path(std::string& file, const std::string& key, const std::filesystem::path& dir,
+                                   const Locations& where) {
+  std::filesystem::path path = file;
+  if (path.is_relative() && where(key).find(kSetMarker) == std::string::npos) path = dir / path;
+  file = std::filesystem::absolute(path).lexically_normal().string();
+  return std::filesystem::path(file);
+}
+
 void read_playback_files(PlaybackConfig& p, const std::filesystem::path& dir, const Locations& where) {
-  const auto resolve = [&](std::string& file, const std::string& key) {
-    std::filesystem::path path = file;
-    if (path.is_relative() && where(key).find(kSetMarker) == std::string::npos) path = dir / path;
-    file = std::filesystem::absolute(path).lexically_normal().string();
-    return std::filesystem::path(file);
-  };
+  const auto resolve = [&](std::string& file, const std::string& key) { return resolve_path(file, key, dir, where); };
   const std::string table = "controller.playback.file", start = "controller.playback.start_file";
   if (!p.file.empty()) {
     // An invalid period is its own key's error (validate_at), not a t_s grid's.
@@ -914,9 +943,72 @@ void read_playback_files(PlaybackConfig& p, const std::filesystem::path& dir, co
   }
 }
 
+// Reads controller.gait_follower.file into the config, its path resolved as a playback's.
+void read_gait_follower_file(Config& c, const std::filesystem::path& dir, const Locations& where) {
+  GaitFollowerConfig& d = c.controller.gait_follower;
+  const std::string key = "controller.gait_follower.file";
+  if (d.file.empty()) return;
+  const double l0 = allows(positive, c.body.link_length_m) ? c.body.link_length_m : inf;
+  d.gait = read_gait_reference(resolve_path(d.file, key, dir, where), l0, kMaxForce_N, where(key), key);
+}
+
 // How far a start state's segment on the wall may be clear of it, m: above a gait's
 // round-off (the 12 replay starts under results/gait pass), far below any real gap.
 constexpr double kContactGap_m = 1e-9;
+
+// A start state (laid out as PlaybackConfig::start, from `file`, which `key` names) against
+// the body and the pipe.
+void check_start_state(const Config& c, const std::vector<double>& values, const std::string& start,
+                       const std::string& file, const Where& where) {
+  const BodyConfig& b = c.body;
+  const auto complain = [&](const std::string& key, const std::string& what) { fail(where(key), key, what); };
+  const std::size_t n = (values.size() - 2) / 6;
+  if (n != static_cast<std::size_t>(b.segments)) {
+    complain(start, "is the state of " + std::to_string(n) + " segments, but body.segments = " +
+                        std::to_string(b.segments) + " (" + file + ")");
+  }
+  // Every segment in (0, 2 l0) and clear of the wall (an anchor touches it: gap 0 to round-off).
+  const SegmentLaw law{b.link_length_m, b.spring_K_N};
+  const Pipe pipe(c.pipe);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double l = values[k + 1] - values[k], xbar = 0.5 * (values[k] + values[k + 1]);
+    const std::string segment = "segment " + std::to_string(k + 1);
+    if (!(l > 0 && l < 2 * b.link_length_m)) {
+      complain(start, "gives " + segment + " the length " + format_number(l) +
+                          " m, outside (0, 2 body.link_length_m) (" + file + ")");
+    }
+    if (law.height(l) > 2.0 * pipe.radius(xbar) * (1.0 + 1e-6)) {
+      complain(start, "puts " + segment + " inside the pipe wall at x = " + format_number(xbar) + " m (" +
+                          file + ")");
+    }
+    // The contact columns must agree with the geometry, or the stepper starts from a state
+    // it could never reach: a segment on the wall touches it (gap within kContactGap_m, the
+    // round-off of a gait's solution), holds its contact point within a segment length of
+    // its middle, and is pressed (N >= 0); a free one carries no force.
+    const std::size_t mode_at = 2 * (n + 1), anchor_at = mode_at + n, N_at = anchor_at + n, T_at = N_at + n;
+    const auto mode = static_cast<ContactState>(static_cast<int>(values[mode_at + k]));
+    const double gap = 2.0 * pipe.radius(xbar) - law.height(l), N = values[N_at + k], T = values[T_at + k];
+    const std::string i = std::to_string(k + 1), in_file = " (" + file + ")";
+    if (!(N >= 0)) complain(start, "gives N" + i + "_N = " + format_number(N) + " N < 0: a wall only pushes" + in_file);
+    if (!on_wall(mode)) {
+      if (N != 0 || T != 0) {
+        complain(start, "gives the free " + segment + " (mode" + i + " = 0) N" + i + "_N = " + format_number(N) +
+                            " N and T" + i + "_N = " + format_number(T) + " N: a free segment carries none" + in_file);
+      }
+      continue;
+    }
+    if (!(gap <= kContactGap_m)) {
+      complain(start, "puts " + segment + " on the wall (mode" + i + " = " + std::to_string(static_cast<int>(mode)) +
+                          ") " + format_number(gap) + " m clear of it (at most " + format_number(kContactGap_m) +
+                          " m)" + in_file);
+    }
+    if (sticking(mode) && !(std::abs(values[anchor_at + k] - xbar) <= b.link_length_m)) {
+      complain(start, "holds " + segment + "'s anchor" + i + "_m = " + format_number(values[anchor_at + k]) +
+                          " m more than body.link_length_m from its middle at x = " + format_number(xbar) + " m" +
+                          in_file);
+    }
+  }
+}
 
 // A playback's table and start state against the body (once the body's keys are valid).
 void check_playback(const Config& c, const Where& where) {
@@ -935,53 +1027,36 @@ void check_playback(const Config& c, const Where& where) {
     complain(table, "holds " + std::to_string(columns) + " force columns, but body.segments = " +
                         std::to_string(b.segments) + " (" + p.file + ")");
   }
-  if (p.start.empty()) return;
-  const std::size_t n = (p.start.size() - 2) / 6;
-  if (n != static_cast<std::size_t>(b.segments)) {
-    complain(start, "is the state of " + std::to_string(n) + " segments, but body.segments = " +
-                        std::to_string(b.segments) + " (" + p.start_file + ")");
+  if (!p.start.empty()) check_start_state(c, p.start, start, p.start_file, where);
+}
+
+// Controller D's gait against the body; its start state as a playback's.
+void check_gait_follower(const Config& c, const Where& where) {
+  const GaitFollowerConfig& d = c.controller.gait_follower;
+  const std::string key = "controller.gait_follower.file";
+  if (c.controller.type != "gait_follower") {
+    if (!d.file.empty()) fail(where(key), key, "is read by controller.type gait_follower only, not " + c.controller.type);
+    return;
   }
-  // Every segment in (0, 2 l0) and clear of the wall (an anchor touches it: gap 0 to round-off).
-  const SegmentLaw law{b.link_length_m, b.spring_K_N};
-  const Pipe pipe(c.pipe);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double l = p.start[k + 1] - p.start[k], xbar = 0.5 * (p.start[k] + p.start[k + 1]);
-    const std::string segment = "segment " + std::to_string(k + 1);
-    if (!(l > 0 && l < 2 * b.link_length_m)) {
-      complain(start, "gives " + segment + " the length " + format_number(l) +
-                          " m, outside (0, 2 body.link_length_m) (" + p.start_file + ")");
-    }
-    if (law.height(l) > 2.0 * pipe.radius(xbar) * (1.0 + 1e-6)) {
-      complain(start, "puts " + segment + " inside the pipe wall at x = " + format_number(xbar) + " m (" +
-                          p.start_file + ")");
-    }
-    // The contact columns must agree with the geometry, or the stepper starts from a state
-    // it could never reach: a segment on the wall touches it (gap within kContactGap_m, the
-    // round-off of a gait's solution), holds its contact point within a segment length of
-    // its middle, and is pressed (N >= 0); a free one carries no force.
-    const std::size_t mode_at = 2 * (n + 1), anchor_at = mode_at + n, N_at = anchor_at + n, T_at = N_at + n;
-    const auto mode = static_cast<ContactState>(static_cast<int>(p.start[mode_at + k]));
-    const double gap = 2.0 * pipe.radius(xbar) - law.height(l), N = p.start[N_at + k], T = p.start[T_at + k];
-    const std::string i = std::to_string(k + 1), in_file = " (" + p.start_file + ")";
-    if (!(N >= 0)) complain(start, "gives N" + i + "_N = " + format_number(N) + " N < 0: a wall only pushes" + in_file);
-    if (!on_wall(mode)) {
-      if (N != 0 || T != 0) {
-        complain(start, "gives the free " + segment + " (mode" + i + " = 0) N" + i + "_N = " + format_number(N) +
-                            " N and T" + i + "_N = " + format_number(T) + " N: a free segment carries none" + in_file);
-      }
-      continue;
-    }
-    if (!(gap <= kContactGap_m)) {
-      complain(start, "puts " + segment + " on the wall (mode" + i + " = " + std::to_string(static_cast<int>(mode)) +
-                          ") " + format_number(gap) + " m clear of it (at most " + format_number(kContactGap_m) +
-                          " m)" + in_file);
-    }
-    if (sticking(mode) && !(std::abs(p.start[anchor_at + k] - xbar) <= b.link_length_m)) {
-      complain(start, "holds " + segment + "'s anchor" + i + "_m = " + format_number(p.start[anchor_at + k]) +
-                          " m more than body.link_length_m from its middle at x = " + format_number(xbar) + " m" +
-                          in_file);
-    }
+  if (d.gait.length_m.empty()) {
+    fail(where(key), key, "must name a gait (the gait.csv or gait.json of wormtune gait) for controller.type gait_follower");
   }
+  if (const std::size_t n = d.gait.length_m.front().size(); n != static_cast<std::size_t>(c.body.segments)) {
+    fail(where(key), key, "is a gait of " + std::to_string(n) + " segments, but body.segments = " +
+                              std::to_string(c.body.segments) + " (" + d.file + ")");
+  }
+  if (!(d.search_floor_m < 2 * c.body.link_length_m)) {
+    const std::string floor = "controller.gait_follower.search_floor_m";
+    fail(where(floor), floor, "must be < 2 body.link_length_m = " + format_number(2 * c.body.link_length_m) +
+                                  ", got " + format_number(d.search_floor_m));
+  }
+  if (!(d.normal_gain_per_s * c.sim.control_dt_s < 1)) {
+    const std::string gain = "controller.gait_follower.normal_gain_per_s";
+    fail(where(gain), gain, "must be < 1 / sim.control_dt_s = " + format_number(1 / c.sim.control_dt_s) +
+                                " (a larger gain overshoots within one control period), got " +
+                                format_number(d.normal_gain_per_s));
+  }
+  check_start_state(c, gait_follower_start(c), key, d.file, where);
 }
 
 void validate_at(const Config& config, const Where& where) {
@@ -989,12 +1064,14 @@ void validate_at(const Config& config, const Where& where) {
   visit_fields(config, check);
   check_relations(config, where);
   check_playback(config, where);
+  check_gait_follower(config, where);
 }
 
 }  // namespace
 
 bool is_path_key(const std::string& key) {
-  return key == "controller.playback.file" || key == "controller.playback.start_file";
+  return key == "controller.playback.file" || key == "controller.playback.start_file" ||
+         key == "controller.gait_follower.file";
 }
 
 Config load_config(const std::filesystem::path& file, std::span<const std::string> overrides) {
@@ -1054,6 +1131,7 @@ Config parse_config(const std::string& yaml, const std::string& origin,
     config.sim.event_dt_s = config.sim.dt_max_s;
   }
   read_playback_files(config.controller.playback, std::filesystem::path(origin).parent_path(), locations);
+  read_gait_follower_file(config, std::filesystem::path(origin).parent_path(), locations);
   validate_at(config, std::cref(locations));
   return config;
 }

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "wormtune/gait_follower.h"
 #include "wormtune/playback_controller.h"
 #include "wormtune/shc_controller.h"
 #include "wormtune/sine_controller.h"
@@ -14,7 +15,9 @@ std::unique_ptr<Controller> make_controller(const Config& config) {
   if (c.type == "shc") return std::make_unique<ShcController>(config, NoiseFeedback::none);
   if (c.type == "shc_feedback") return std::make_unique<ShcController>(config, NoiseFeedback::normal_force);
   if (c.type == "playback") return std::make_unique<PlaybackController>(c.playback.period_s, c.playback.forces);
-  throw std::invalid_argument("controller.type '" + c.type + "' is not one of sine, shc, shc_feedback, playback");
+  if (c.type == "gait_follower") return std::make_unique<GaitFollower>(config);
+  throw std::invalid_argument("controller.type '" + c.type +
+                              "' is not one of sine, shc, shc_feedback, playback, gait_follower");
 }
 
 }  // namespace wormtune

@@ -7,6 +7,7 @@
 #include <string>
 #include <utility>
 
+#include "wormtune/gait_table.h"
 #include "wormtune/playback_table.h"
 #include "wormtune/segment.h"
 #include "wormtune/stepper.h"
@@ -306,9 +307,12 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
 Run simulate(const Config& config, const SimulateOptions& options) {
   Model model(config);
   auto controller = make_controller(config);
-  const PlaybackConfig& playback = config.controller.playback;
-  if (config.controller.type == "playback" && !playback.start.empty() && options.initial_state == nullptr) {
-    const BodyState start = playback_start_state(playback);
+  // A playback with a start state, and a gait follower (from its gait's row 0), start there.
+  PlaybackConfig started;
+  if (config.controller.type == "playback") started.start = config.controller.playback.start;
+  if (config.controller.type == "gait_follower") started.start = gait_follower_start(config);
+  if (!started.start.empty() && options.initial_state == nullptr) {
+    const BodyState start = playback_start_state(started);
     SimulateOptions from_start = options;
     from_start.initial_state = &start;
     return simulate(model, config, *controller, from_start);

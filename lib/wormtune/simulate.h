@@ -36,8 +36,9 @@ long sample_every_ticks(const Config& config);
 
 Run simulate(const Model& model, const Config& config, Controller& controller,
              const SimulateOptions& options = {});
-// The controller config.controller.type names; a playback with a start state starts there
-// (unless options.initial_state says otherwise).
+// The controller config.controller.type names; a playback with a start state, and a gait
+// follower (on its gait, at body.start_m), start there (unless options.initial_state says
+// otherwise).
 Run simulate(const Config& config, const SimulateOptions& options = {});
 
 }  // namespace wormtune

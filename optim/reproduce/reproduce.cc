@@ -171,7 +171,7 @@ json difference_json(const Plan& plan, const json& quantity) {
 json entries_json(const Plan& plan) {
   json entries = json::array();
   for (const PlanEntry& e : plan.entries) {
-    const bool shc = e.controller.type != "sine";
+    const bool shc = e.controller.type == "shc" || e.controller.type == "shc_feedback";
     entries.push_back({{"name", e.name},
                        {"label", e.label},
                        {"paper", e.paper.empty() ? json() : json(e.paper)},

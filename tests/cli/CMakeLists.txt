@@ -348,3 +348,14 @@ add_cli_test(bench_objective ARGS bench --repeats 1 --sizes 6 --duration 0.05 --
              --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml EXIT 0
              STDOUT "objective: .*tune_shc\\.yaml at its start, 2 runs per evaluation"
              "objective, 1 thread .* evaluations/s .cpu [0-9.]+ s., layer overhead -?[0-9.]+% wall, -?[0-9.]+% cpu" "objective, 2 threads .*x of 1 thread")
+
+# Controller D: a bad gain or a gait of another segment count is exit 2, naming the key.
+set(paper_gait ${PROJECT_SOURCE_DIR}/results/gait/paper_095Hz/gait.csv)
+add_cli_test(simulate_gait_follower_bad_gain
+             CONFIG_YAML "controller:\n  type: gait_follower\n  gait_follower: {file: ${paper_gait}, friction_margin: 1.5}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:3: controller\\.gait_follower\\.friction_margin: .*in \\(0, 1\\]")
+add_cli_test(simulate_gait_follower_other_segment_count
+             CONFIG_YAML "body: {segments: 6}\ncontroller:\n  type: gait_follower\n  gait_follower: {file: ${paper_gait}}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
+             STDERR "controller\\.gait_follower\\.file: is a gait of 12 segments, but body\\.segments = 6")

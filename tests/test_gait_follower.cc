@@ -1,0 +1,168 @@
+// Controller D (gait_follower): it follows a gait of `wormtune gait` as its replay does where
+// the gait was computed, lands its anchors at the contact length a changed pipe has, is
+// deterministic, and its config is validated (a bad gait or gain names its key).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "wormtune/config_yaml.h"
+#include "wormtune/gait_follower.h"
+#include "wormtune/gait_table.h"
+#include "wormtune/metrics.h"
+#include "wormtune/model.h"
+#include "wormtune/playback_table.h"
+#include "wormtune/simulate.h"
+
+namespace wormtune {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kGait = fs::path(WORMTUNE_SOURCE_DIR) / "results/gait/paper_095Hz";
+
+// The committed paper gait at 0.95 Hz followed by D, `extra` YAML appended.
+Config follower(const std::string& extra, int periods) {
+  std::ostringstream yaml;
+  yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (kGait / "gait.csv").string() << "}\n"
+       << "sim: {duration_s: " << periods * 1.0526315789473684 << ", stop_at_pipe_end: false}\n"
+       << "output: {every_s: 0.01}\n" << extra;
+  return parse_config(yaml.str(), "follower.yaml");
+}
+
+struct Measured {
+  double speed_mps, slip_per_m_J;
+};
+
+Measured measure(const wormtune::Run& run) {
+  EXPECT_EQ(run.status, RunStatus::ok) << run.reason;
+  const double distance = run.ticks.com.back() - run.ticks.com.front();
+  return {distance / (run.ticks.t.back() - run.ticks.t.front()), run.ledger.slip_loss_J / distance};
+}
+
+// Where the gait was computed (the straight 38 mm pipe), D is its replay with feedback
+// that has nothing to correct: the speed within 1%, the slip within 0.01 J/m.
+TEST(GaitFollower, StraightPipeKeepsTheReplaysSpeedAndSlip) {
+  Config replay = load_config(kGait / "replay/config.resolved.yaml");
+  const Measured open_loop = measure(simulate(replay));
+  const Measured closed = measure(simulate(follower("pipe: {length_m: 1.0e+6}\n", 5)));
+  EXPECT_NEAR(closed.speed_mps, open_loop.speed_mps, 0.01 * open_loop.speed_mps);
+  EXPECT_NEAR(closed.slip_per_m_J, open_loop.slip_per_m_J, 0.01);
+  EXPECT_GT(open_loop.speed_mps, 0.165);  // the gait's 171 mm/s, so the comparison means something
+}
+
+// A step of the radius from 38 to 30 mm, a 0.3 m ramp ahead of the body (the slope 0.027,
+// well inside the friction cone).
+Config radius_step() {
+  return follower("pipe: {length_m: 1.0e+6, table: [[0, 0.038], [0.70, 0.038], [1.0, 0.030], [100, 0.030]]}\n", 14);
+}
+
+// Runs D itself, to ask it afterwards what it sensed.
+wormtune::Run run_follower(const Config& c, GaitFollower& d) {
+  PlaybackConfig p;
+  p.start = gait_follower_start(c);
+  const BodyState start = playback_start_state(p);
+  SimulateOptions options;
+  options.initial_state = &start;
+  return simulate(Model(c), c, d, options);
+}
+
+// Once the whole body has passed the step, every anchor has landed at the new contact
+// length 2 sqrt(l0^2 - r^2) = 52.9 mm, sensed at touch-down, not at the gait's 25 mm.
+TEST(GaitFollower, AnchorsLandAtTheContactLengthOfANarrowerPipe) {
+  const Config c = radius_step();
+  GaitFollower d(c);
+  const wormtune::Run run = run_follower(c, d);
+  ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
+  ASSERT_GT(run.series.back().x.front(), 1.0) << "the tail must have passed the step";
+  const double lc = 2 * std::sqrt(0.04 * 0.04 - 0.030 * 0.030);
+  for (int k = 0; k < c.body.segments; ++k) EXPECT_NEAR(d.contact_length(k), lc, 1e-3) << "segment " << k + 1;
+}
+
+// The goal, not met yet (docs/follower.md, "What limits it"): the step costs no more slip
+// than each segment crossing it once with its anchor sliding by half the change of the
+// contact length under the largest per-wall normal force D's forces allow (|F| <= 80 N):
+// 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Measured: 7.2 J, most of it
+// after the step, in the uniform 30 mm pipe, where the mapped gait's two waves drift apart.
+TEST(GaitFollower, DISABLED_RadiusStepSlipsLessThanTheDerivedBound) {
+  const Config c = radius_step();
+  GaitFollower d(c);
+  const wormtune::Run run = run_follower(c, d);
+  const double lc = 2 * std::sqrt(0.04 * 0.04 - 0.030 * 0.030);
+  EXPECT_LT(run.ledger.slip_loss_J, c.body.segments * 2 * c.friction.mu_kinetic * 80.0 * (lc - 0.02498) / 2);
+}
+
+// The same config gives the same run, bit for bit, on one thread or on four at once.
+TEST(GaitFollower, DeterministicAtAnyThreadCount) {
+  const Config c = follower("pipe: {preset: paper_narrowing}\n", 3);
+  const wormtune::Run one = simulate(c);
+  std::vector<wormtune::Run> runs(4);
+  std::vector<std::thread> threads;
+  for (wormtune::Run& r : runs) threads.emplace_back([&c, &r] { r = simulate(c); });
+  for (std::thread& t : threads) t.join();
+  for (const wormtune::Run& r : runs) {
+    EXPECT_EQ(r.ticks.com, one.ticks.com);
+    EXPECT_EQ(r.ticks.force, one.ticks.force);
+    EXPECT_EQ(r.controller_trace, one.controller_trace);
+  }
+}
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_config(yaml, "bad.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string with_gait(const std::string& file, const std::string& more = "") {
+  return "controller:\n  type: gait_follower\n  gait_follower: {file: " + file + more + "}\n";
+}
+
+TEST(GaitFollower, ConfigErrorsNameTheirKey) {
+  const std::string gait = (kGait / "gait.csv").string();
+  EXPECT_TRUE(error_of(with_gait(gait)).empty());
+  EXPECT_TRUE(error_of(with_gait((kGait / "gait.json").string())).empty());
+  // Another segment count.
+
+  EXPECT_NE(error_of("body: {segments: 6}\n" + with_gait(gait)).find("controller.gait_follower.file: is a gait of 12 "
+                                                                      "segments, but body.segments = 6"),
+            std::string::npos);
+  // Missing.
+  EXPECT_NE(error_of(with_gait("/nonexistent/gait.csv")).find("controller.gait_follower.file: cannot read"),
+            std::string::npos);
+  EXPECT_NE(error_of("controller: {type: gait_follower}\n").find("controller.gait_follower.file: must name a gait"),
+            std::string::npos);
+  // Not periodic: a period less its last 100 of 1053 rows.
+  const fs::path broken = fs::path(testing::TempDir()) / "gait_not_periodic.csv";
+  {
+    std::ifstream in(gait);
+    std::ofstream out(broken);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    for (std::size_t r = 0; r + 100 < lines.size(); ++r) out << lines[r] << "\n";
+  }
+  EXPECT_NE(error_of(with_gait(broken.string())).find("controller.gait_follower.file: is not periodic"),
+            std::string::npos)
+      << error_of(with_gait(broken.string()));
+  // Bad gains and thresholds, each named.
+  for (const std::string key : {"length_gain_N_per_m: -1", "rate_gain_N_s_per_m: -1", "normal_gain_per_s: 2000",
+                                "friction_margin: 0", "friction_margin: 1.5", "touch_normal_N: 0",
+                                "mu_static_estimate: 0", "max_rate_scale: 0.5", "search_floor_m: 0.09"}) {
+    const std::string name = key.substr(0, key.find(':'));
+    EXPECT_NE(error_of(with_gait(gait, ", " + key)).find("controller.gait_follower." + name), std::string::npos) << key;
+  }
+  // A gait file is read only for controller D.
+  EXPECT_NE(error_of("controller:\n  type: sine\n  gait_follower: {file: " + gait + "}\n")
+                .find("is read by controller.type gait_follower only"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace wormtune
