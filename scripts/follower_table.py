@@ -1,0 +1,116 @@
+#!/usr/bin/python3
+"""The table and plots of controller D's held-out evaluation (docs/follower.md): reads the
+reproduce outputs of configs/follower_heldout*.yaml and writes OUT/table.md, table.json and
+OUT/plots/ (bars per controller; D against tuned C per pipe).
+
+Usage: /usr/bin/python3 scripts/follower_table.py OUT REPRODUCE_DIR...
+
+A run passes if it ended ok with the head out of the pipe's far end within the trial
+(sim.duration_s); speeds and per-metre figures are means over the runs that ended ok.
+"""
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import yaml
+
+ORDER = ["A", "B", "C", "C_tuned", "replay", "D"]
+GOAL_STRAIGHT, GOAL_MEAN = 0.162, 0.8 * 0.171
+
+
+def runs(dirs):
+    for d in dirs:
+        for run in sorted(Path(d).iterdir()):
+            summary = run / "summary.json"
+            if not summary.is_file():
+                continue
+            s = json.loads(summary.read_text())
+            config = yaml.safe_load((run / "config.resolved.yaml").read_text())
+            entry, rest = run.name.split("_seed", 1)
+            seed, pipe = rest.split("_", 1)
+            ok = s["status"] == "ok"
+            distance = s.get("distance_m") or 0.0
+            yield {"entry": entry, "seed": int(seed), "pipe": f"{Path(d).name}/{pipe}", "ok": ok,
+                   "passed": ok and s["sim_time_s"] < config["sim"]["duration_s"] - 1e-9,
+                   "speed": s.get("speed_mps"), "straight": s.get("speed_straight_mps"),
+                   "slip_per_m": s["slip_loss_J"] / distance if ok and distance > 0 else None,
+                   "work_per_m": s["actuator_positive_work_J"] / distance if ok and distance > 0 else None}
+
+
+def mean(values):
+    values = [v for v in values if v is not None]
+    return sum(values) / len(values) if values else None
+
+
+def main():
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    out = Path(sys.argv[1])
+    rows = list(runs(sys.argv[2:]))
+    table = {}
+    for e in ORDER:
+        mine = [r for r in rows if r["entry"] == e]
+        if not mine:
+            continue
+        table[e] = {"runs": len(mine), "pass_rate": sum(r["passed"] for r in mine) / len(mine),
+                    "speed_mps": mean(r["speed"] for r in mine if r["ok"]),
+                    "speed_straight_mps": mean(r["straight"] for r in mine if r["ok"]),
+                    "slip_loss_per_m_J": mean(r["slip_per_m"] for r in mine),
+                    "positive_work_per_m_J": mean(r["work_per_m"] for r in mine)}
+    pipes = sorted({r["pipe"] for r in rows})
+    per_pipe = {p: {e: mean(r["slip_per_m"] for r in rows if r["entry"] == e and r["pipe"] == p)
+                    for e in ("C_tuned", "D")} for p in pipes}
+    d, c = table.get("D"), table.get("C_tuned")
+    goal = None
+    if d and c:
+        goal = {"passes_every_pipe": d["pass_rate"] == 1.0,
+                "straight_speed_at_least_162": (d["speed_straight_mps"] or 0) >= GOAL_STRAIGHT,
+                "mean_speed_at_least_137": (d["speed_mps"] or 0) >= GOAL_MEAN,
+                "slip_at_most_quarter_of_tuned_C": d["slip_loss_per_m_J"] <= 0.25 * c["slip_loss_per_m_J"]}
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "table.json").write_text(json.dumps({"controllers": table, "per_pipe_slip_per_m": per_pipe,
+                                                "goal": goal, "pipes": len(pipes)}, indent=1) + "\n")
+    fmt = lambda v, k=1: "n/a" if v is None else f"{v:.{k}f}"
+    lines = [f"Held-out evaluation of controller D: {len(pipes)} pipes x 2 seeds (301, 302), "
+             "configs/follower_heldout*.yaml (scripts/follower_table.py)", "",
+             "| controller | runs | pass rate | speed mm/s | straight-part speed mm/s | slip loss J/m | positive actuator work J/m |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    for e, t in table.items():
+        lines.append(f"| {e} | {t['runs']} | {t['pass_rate']:.2f} | {fmt(t['speed_mps'] and 1e3 * t['speed_mps'])} | "
+                     f"{fmt(t['speed_straight_mps'] and 1e3 * t['speed_straight_mps'])} | {fmt(t['slip_loss_per_m_J'], 2)} | "
+                     f"{fmt(t['positive_work_per_m_J'])} |")
+    if goal:
+        lines += ["", "Goal: " + ", ".join(f"{k} {'yes' if v else 'NO'}" for k, v in goal.items())]
+    lines += ["", "| pipe | tuned C slip J/m | D slip J/m |", "| --- | --- | --- |"]
+    lines += [f"| {p} | {fmt(v['C_tuned'], 2)} | {fmt(v['D'], 2)} |" for p, v in per_pipe.items()]
+    (out / "table.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+    plots = out / "plots"
+    plots.mkdir(exist_ok=True)
+    names = list(table)
+    fig, axes = plt.subplots(1, 4, figsize=(16, 4), constrained_layout=True)
+    for ax, (key, label, scale) in zip(axes, [("speed_mps", "speed (mm/s)", 1e3), ("slip_loss_per_m_J", "slip loss (J/m)", 1),
+                                              ("positive_work_per_m_J", "positive actuator work (J/m)", 1),
+                                              ("pass_rate", "pass rate", 1)]):
+        ax.bar(names, [(table[n][key] or 0) * scale for n in names], color=[f"C{i}" for i in range(len(names))])
+        ax.set_title(label)
+    fig.suptitle("Held-out pipes: the paper's controllers, tuned C, the open-loop replay and D")
+    fig.savefig(plots / "controllers.png", dpi=110)
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(12, 4), constrained_layout=True)
+    x = range(len(pipes))
+    ax.bar([i - 0.2 for i in x], [per_pipe[p]["C_tuned"] or 0 for p in pipes], 0.4, label="tuned C")
+    ax.bar([i + 0.2 for i in x], [per_pipe[p]["D"] or 0 for p in pipes], 0.4, label="D")
+    ax.set_xticks(list(x), [p.split("/")[-1] for p in pipes], rotation=90)
+    ax.set_ylabel("slip loss (J/m)")
+    ax.legend()
+    fig.savefig(plots / "slip_per_pipe.png", dpi=110)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main()
