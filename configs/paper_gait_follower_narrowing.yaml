@@ -22,6 +22,7 @@ controller:
     slip_gain_N_per_m: 0.0           # anchors: force per metre of slip in one control period
     friction_margin: 0.7             # anchors press so that |T| <= 0.7 mu N
     mu_static_estimate: 0.12         # the friction coefficient the controller assumes
+    steep_slope: 0.3                 # an anchor on a wall steeper than 0.3 mu only keeps contact
     touch_normal_N: 0.5              # a mean normal force above this is a touch-down
     search_speed_mps: 0.15           # a late segment shortens at this rate to find the wall
     search_floor_m: 0.012            # ... down to this length

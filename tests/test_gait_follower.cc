@@ -87,7 +87,7 @@ TEST(GaitFollower, AnchorsLandAtTheContactLengthOfANarrowerPipe) {
 // The goal, not met yet (docs/follower.md, "What limits it"): the step costs no more slip
 // than each segment crossing it once with its anchor sliding by half the change of the
 // contact length under the largest per-wall normal force D's forces allow (|F| <= 80 N):
-// 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Measured: 7.2 J, most of it
+// 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Measured: 7.1 J, most of it
 // after the step, in the uniform 30 mm pipe, where the mapped gait's two waves drift apart.
 TEST(GaitFollower, DISABLED_RadiusStepSlipsLessThanTheDerivedBound) {
   const Config c = radius_step();
@@ -154,7 +154,7 @@ TEST(GaitFollower, ConfigErrorsNameTheirKey) {
   // Bad gains and thresholds, each named.
   for (const std::string key : {"length_gain_N_per_m: -1", "rate_gain_N_s_per_m: -1", "normal_gain_per_s: 2000",
                                 "friction_margin: 0", "friction_margin: 1.5", "touch_normal_N: 0",
-                                "mu_static_estimate: 0", "max_rate_scale: 0.5", "search_floor_m: 0.09"}) {
+                                "mu_static_estimate: 0", "steep_slope: -1", "max_rate_scale: 0.5", "search_floor_m: 0.09"}) {
     const std::string name = key.substr(0, key.find(':'));
     EXPECT_NE(error_of(with_gait(gait, ", " + key)).find("controller.gait_follower." + name), std::string::npos) << key;
   }

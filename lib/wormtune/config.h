@@ -134,6 +134,7 @@ struct GaitFollowerConfig {
   double slip_gain_N_per_m = 0.0;      // anchors: force per metre of slip in a control period
   double friction_margin = 0.7;        // anchors press so that |T| <= margin mu N
   double mu_static_estimate = 0.12;    // the friction coefficient the controller assumes
+  double steep_slope = 0.3;            // an anchor on a wall steeper than this x mu only keeps contact
   double touch_normal_N = 0.5;         // a mean normal force above this is a touch-down
   double search_speed_mps = 0.15;      // a late segment shortens at this rate to find the wall
   double search_floor_m = 0.012;       // ... down to this length

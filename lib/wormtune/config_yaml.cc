@@ -80,6 +80,7 @@ constexpr Range normal_gain{.lo = 0, .hi = 1e4};             // 1/s; must stay b
 constexpr Range slip_gain{.lo = 0, .hi = 1e8};               // N/m of slip per control period
 constexpr Range friction_margin{.lo = 0, .hi = 1, .lo_open = true};
 constexpr Range friction_estimate{.lo = 0, .hi = 2, .lo_open = true};
+constexpr Range steep_slope{.lo = 0};                            // x mu; large: never steep
 constexpr Range touch_force{.lo = 0, .hi = 1e3, .lo_open = true};  // N
 constexpr Range search_speed{.lo = 0, .hi = 1, .lo_open = true};   // m/s
 constexpr Range wait_time{.lo = 0, .hi = 10};                      // s
@@ -178,6 +179,7 @@ void visit_fields(C& c, V& v) {
   v("controller.gait_follower.slip_gain_N_per_m", d.slip_gain_N_per_m, slip_gain);
   v("controller.gait_follower.friction_margin", d.friction_margin, friction_margin);
   v("controller.gait_follower.mu_static_estimate", d.mu_static_estimate, friction_estimate);
+  v("controller.gait_follower.steep_slope", d.steep_slope, steep_slope);
   v("controller.gait_follower.touch_normal_N", d.touch_normal_N, touch_force);
   v("controller.gait_follower.search_speed_mps", d.search_speed_mps, search_speed);
   v("controller.gait_follower.search_floor_m", d.search_floor_m, positive);

@@ -49,6 +49,8 @@ GaitFollower::GaitFollower(const Config& config)
   gave_up_.assign(n, 0);
   sensed_lc_ = lc_;
   search_m_.assign(n, 0);
+  touch_x_.assign(n, 0);
+  touch_t_.assign(n, -1e300);
   expected_m_.assign(n, 0);
   waited_s_.assign(n, 0);
   correction_N_.assign(n, 0);
@@ -88,6 +90,25 @@ double GaitFollower::static_force(double l) const {
   return law_.K * std::tan(arg) * law_.height(l) / l;
 }
 
+// Segment k touched the wall: its contact length, and where (for the wall's slope).
+void GaitFollower::touch_down(int k, const ControlInput& in) {
+  const auto i = static_cast<std::size_t>(k);
+  sensed_lc_[i] = in.length[i];
+  touch_x_[i] = 0.5 * (in.x[i] + in.x[i + 1]);
+  touch_t_[i] = in.t;
+}
+
+// The wall's slope dr/dx where segment k touched, from its touch-down and its anterior
+// neighbour's (radius from the contact length: r = sqrt(l0^2 - lc^2/4)); 0 if unknown.
+double GaitFollower::wall_slope(int k) const {
+  const auto i = static_cast<std::size_t>(k);
+  if (k + 1 >= n_ || !(touch_t_[i + 1] > touch_t_[i] - c_.gait.period_s)) return 0.0;
+  const auto radius = [&](double lc) { return std::sqrt(law_.l0 * law_.l0 - 0.25 * lc * lc); };
+  const double dx = touch_x_[i + 1] - touch_x_[i];
+  if (!(std::abs(dx) > 1e-3 * law_.l0)) return 0.0;
+  return (radius(sensed_lc_[i + 1]) - radius(sensed_lc_[i])) / dx;
+}
+
 // Touch-downs, lift-offs and searches at the current phase, from what the segments sense.
 void GaitFollower::sense(const ControlInput& in) {
   for (int k = 0; k < n_; ++k) {
@@ -103,7 +124,7 @@ void GaitFollower::sense(const ControlInput& in) {
         search_m_[i] = std::max(c_.search_floor_m, search_m_[i] - c_.search_speed_mps * in.dt);
         if (touching) {
           mode_[i] = Mode::anchored;
-          sensed_lc_[i] = in.length[i];
+          touch_down(k, in);
           correction_N_[i] = 0;
         } else if (waited_s_[i] >= c_.max_wait_s || rises) {
           mode_[i] = Mode::free;  // no wall within reach: go on without this anchor
@@ -118,7 +139,7 @@ void GaitFollower::sense(const ControlInput& in) {
           if (touching && in.mean_normal_N[i] > c_.touch_normal_N) sensed_lc_[i] = std::max(sensed_lc_[i], in.length[i]);
         } else if (touching && !gave_up_[i]) {
           mode_[i] = Mode::anchored;  // early (approaching) or on time
-          sensed_lc_[i] = in.length[i];
+          touch_down(k, in);
           correction_N_[i] = 0;  // the gait's force is continuous at its landing
         } else if (due && !gave_up_[i]) {
           mode_[i] = Mode::searching;  // late: the wall is further out than predicted
@@ -218,9 +239,12 @@ void GaitFollower::tick(const ControlInput& in, std::span<double> force_N) {
       // N), not what is sensed: on a converging wall a harder press pushes the body back
       // by N r' and calls for more traction still.
       const double traction = std::abs(column(c_.gait.tangential_N, k, p));
-      const double wanted = early ? 0.0
-                                  : std::max(column(c_.gait.normal_N, k, p),
-                                             traction / (c_.friction_margin * c_.mu_static_estimate));
+      // On a wall as steep as the friction cone the wall's own axial push N r' uses it up:
+      // such an anchor only keeps contact, and the anchors on flatter wall carry the body.
+      const bool steep = std::abs(wall_slope(k)) > c_.steep_slope * c_.mu_static_estimate;
+      const double wanted = early || steep ? 0.0
+                                           : std::max(column(c_.gait.normal_N, k, p),
+                                                      traction / (c_.friction_margin * c_.mu_static_estimate));
       correction_N_[i] += in.dt * c_.normal_gain_per_s * (in.mean_normal_N[i] - wanted) -
                           c_.slip_gain_N_per_m * std::abs(in.contact_shift_m[i]);
       F = std::clamp(feedforward + correction_N_[i], limits_.min_N, limits_.max_N);

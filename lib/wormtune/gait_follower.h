@@ -10,7 +10,9 @@
 //     touch-down (on the way down: its anterior neighbours', who landed just ahead) and the
 //     gait's longest length, so the stride shrinks or grows with the pipe;
 //   * anchored, its normal force is regulated to what the gait's traction needs with a
-//     friction margin (never below the gait's own), and slip presses it harder;
+//     friction margin (never below the gait's own), and slip presses it harder; an anchor
+//     on a wall whose slope (from its and its neighbour's touch-downs) is steep against the
+//     friction cone only keeps contact;
 //   * the free lengths between two anchors are corrected to sum to the anchors' distance
 //     (closure), so that no reference pulls on an anchor it cannot move.
 #pragma once
@@ -47,7 +49,9 @@ class GaitFollower : public Controller {
   double column(const std::vector<std::vector<double>>& table, int k, double p) const;  // linear in p
   double slope(int k, double p) const;  // dL/dphase of the gait's length
   double static_force(double l) const;
-  double predicted_contact(int k) const;  // the force that holds a free segment at l: S h / l
+  double predicted_contact(int k) const;
+  void touch_down(int k, const ControlInput& in);
+  double wall_slope(int k) const;  // dr/dx where segment k last touched down  // the force that holds a free segment at l: S h / l
   void sense(const ControlInput& in);
   void references(const ControlInput& in, double rate);
   void close_chains(std::span<const double> length);
@@ -64,6 +68,7 @@ class GaitFollower : public Controller {
   std::vector<Mode> mode_;
   std::vector<char> gave_up_;      // searched this landing in vain: free until lift-off
   std::vector<double> sensed_lc_;  // contact length sensed at the last touch-down
+  std::vector<double> touch_x_, touch_t_;  // where and when
   std::vector<double> search_m_, expected_m_, waited_s_;  // a late segment's search
   std::vector<double> correction_N_;  // an anchor's force beyond its feedforward
   std::vector<double> ref_, ref_rate_, floor_;
