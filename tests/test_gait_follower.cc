@@ -26,10 +26,12 @@ namespace fs = std::filesystem;
 
 const fs::path kGait = fs::path(WORMTUNE_SOURCE_DIR) / "results/gait/paper_095Hz";
 
-// The committed paper gait at 0.95 Hz followed by D, `extra` YAML appended.
-Config follower(const std::string& extra, int periods) {
+// The committed paper gait at 0.95 Hz followed by D for `periods` of it, `extra` YAML
+// appended and `keys` added to controller.gait_follower.
+Config follower(const std::string& extra, int periods, const std::string& keys = "") {
   std::ostringstream yaml;
-  yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (kGait / "gait.csv").string() << "}\n"
+  yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (kGait / "gait.csv").string() << keys
+       << "}\n"
        << "sim: {duration_s: " << periods * 1.0526315789473684 << ", stop_at_pipe_end: false}\n"
        << "output: {every_s: 0.01}\n" << extra;
   return parse_config(yaml.str(), "follower.yaml");
@@ -54,6 +56,19 @@ TEST(GaitFollower, StraightPipeKeepsTheReplaysSpeedAndSlip) {
   EXPECT_NEAR(closed.speed_mps, open_loop.speed_mps, 0.01 * open_loop.speed_mps);
   EXPECT_NEAR(closed.slip_per_m_J, open_loop.slip_per_m_J, 0.01);
   EXPECT_GT(open_loop.speed_mps, 0.165);  // the gait's 171 mm/s, so the comparison means something
+}
+
+// The feedback does the work where the gait is off: on a body softer than the one it was
+// computed for (K = 11 N, not 13) the replayed forces overstretch it and its anchors slip
+// (2.5 J/m measured); D's length and rate feedback holds it near the gait (0.1 J/m), and
+// without that feedback D slips like the replay.
+TEST(GaitFollower, FeedbackKeepsASofterBodyFromSlipping) {
+  const std::string softer = "body: {spring_K_N: 11}\npipe: {length_m: 1.0e+6}\n";
+  const Measured closed = measure(simulate(follower(softer, 5)));
+  const Measured open =
+      measure(simulate(follower(softer, 5, ", length_gain_N_per_m: 0, rate_gain_N_s_per_m: 0")));
+  EXPECT_LT(closed.slip_per_m_J, 0.2);
+  EXPECT_GT(open.slip_per_m_J, 1.0);
 }
 
 // A step of the radius from 38 to 30 mm, a 0.3 m ramp ahead of the body (the slope 0.027,
