@@ -25,6 +25,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# Optional: MPI (Debian's libopenmpi-dev) for the runner's MPI backend; without it the
+# runner keeps its threads, `wormtune --version` says so and the MPI tests are left out.
+find_package(MPI COMPONENTS CXX)
 
 enable_testing()
 add_subdirectory(lib)

@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "plot_script.h"
 #include "optim/reproduce/reproduce.h"
+#include "optim/run/shard.h"
 
 namespace wormtune::cli {
 namespace {
@@ -25,6 +26,7 @@ struct ReproduceArgs {
   std::string out = "results/reproduce";
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int seeds = 0;  // 0: the plan's own
+  std::string shard;  // "i/n", or "" for the whole plan
   bool no_plots = false;
   bool quiet = false;
 };
@@ -117,7 +119,8 @@ int run_reproduce(const ReproduceArgs& args) {
     plan.seeds.clear();
     for (int s = 1; s <= args.seeds; ++s) plan.seeds.push_back(static_cast<std::uint64_t>(s));
   }
-  ReproduceOptions options{.out = args.out, .jobs = args.jobs, .progress = {}, .simulate = {}};
+  ReproduceOptions options{.out = args.out, .jobs = args.jobs, .progress = {}, .simulate = {},
+                           .shard = args.shard.empty() ? std::nullopt : parse_shard(args.shard)};
   if (!args.quiet) {
     options.progress = [](const PlannedRun& run, const RunOutcome& outcome, std::size_t done,
                           std::size_t total) {
@@ -127,6 +130,13 @@ int run_reproduce(const ReproduceArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const Reproduction r = reproduce(plan, options);
   const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
+  const auto failed = std::count_if(r.ran.begin(), r.ran.end(), [&](std::size_t i) { return !r.outcomes[i].ok(); });
+  if (options.shard) {
+    std::cout << "shard " << args.shard << ": " << r.ran.size() << " of " << r.runs.size() << " runs (" << failed
+              << " failed) in " << std::fixed << std::setprecision(1) << wall.count() << " s; results in " << args.out
+              << "\nonce every shard is done, the same command without --shard assembles the comparison\n";
+    return failed > 0 ? kExitRunFailed : kExitOk;
+  }
 
   std::cout << comparison_tables(r.comparison) << "\n"
             << r.runs.size() << " runs in " << std::fixed << std::setprecision(1) << wall.count()
@@ -134,8 +144,6 @@ int run_reproduce(const ReproduceArgs& args) {
             << " (comparison.md, comparison.json, one directory per run)\n";
   if (!args.no_plots) run_plot_script(kPlotScript, args.out);
 
-  const auto failed = std::count_if(r.outcomes.begin(), r.outcomes.end(),
-                                    [](const RunOutcome& o) { return !o.ok(); });
   if (failed > 0) {
     std::cerr << failed << " of " << r.runs.size()
               << " runs failed; their summary.json says why (see comparison.md)\n";
@@ -160,6 +168,13 @@ Command add_reproduce_command(CLI::App& app) {
                   "deterministic ones only with a start offset)")
       ->type_name("N")
       ->check(CLI::Range(1, static_cast<int>(Plan::max_seeds)));
+  sub->add_option("--shard", args->shard,
+                  "run only the I-th of N parts of the runs (every N-th run; the fitted entries "
+                  "wait for the whole), e.g. a Slurm array task: --shard $SLURM_ARRAY_TASK_ID/N "
+                  "into one --out; then the same command without --shard assembles the rest")
+      ->type_name("I/N")
+      ->check(CLI::Validator(
+          [](const std::string& v) { return parse_shard(v) ? std::string() : "must be I/N with 1 <= I <= N"; }, ""));
   sub->add_flag("--no-plots", args->no_plots, "do not run the plot script");
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr (the tables still print)");
   sub->footer(kFooter);

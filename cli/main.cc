@@ -2,10 +2,14 @@
 // subcommand (cmd_<name>.cc); errors become exit codes here, in one place.
 #include <exception>
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include "commands.h"
 #include "wormtune/config_yaml.h"
+#ifdef WORMTUNE_MPI
+#include "optim/run/mpi_pool.h"
+#endif
 
 namespace {
 
@@ -23,17 +27,36 @@ int run_command(const Command& command) {
   }
 }
 
+#ifdef WORMTUNE_MPI
+const std::string kVersion = std::string(WORMTUNE_VERSION) + " (with " + wormtune::mpi_library_version() + ")";
+#else
+const std::string kVersion = std::string(WORMTUNE_VERSION) + " (without MPI)";
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef WORMTUNE_MPI
+  // Under mpirun or srun, the ranks but 0 only simulate what rank 0 hands them.
+  wormtune::MpiSession mpi(argc, argv);
+  if (mpi.worker()) return mpi.serve();
+#endif
   CLI::App app{
       "wormtune simulates soft, earthworm-like robots crawling through pipes (after\n"
       "Daltorio et al. 2013): a chain of rhombus segments driven by a clipped-sine or a\n"
       "stable-heteroclinic-channel controller, in Coulomb contact with the pipe wall. It\n"
       "reports the paper's metrics: speed, slip loss, cost of transport, contact forces.",
       "wormtune"};
-  app.set_version_flag("--version", WORMTUNE_VERSION);
+  app.set_version_flag("--version", kVersion);
   app.require_subcommand(1);
+  app.fallthrough();  // the options below may follow the command too
+  double run_time_limit_s = 600;
+  app.add_option("--run-time-limit", run_time_limit_s,
+                 "under MPI: the seconds one run may take before its rank counts as dead or hung "
+                 "and the job ends (its finished runs kept; rerun to resume)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("S")
+      ->capture_default_str();
   app.footer(
       "Run 'wormtune COMMAND --help' for a command's options, exit codes and files; the\n"
       "config keys are in README.md. Example:\n"
@@ -41,7 +64,11 @@ int main(int argc, char** argv) {
       "\n"
       "Exit codes: 0 ok; 1 another error (e.g. a file could not be written); 2 bad\n"
       "arguments or an invalid config (the message names the file and the key); 3 a\n"
-      "simulation failed (its summary.json says why).");
+      "simulation failed (its summary.json says why).\n"
+      "\n"
+      "On a cluster: mpirun -np N wormtune reproduce|tune|fit-sine|gait ... runs the\n"
+      "simulations on N ranks (--jobs threads each), rank 0 writing every file; the\n"
+      "outputs are bit-identical to one process's. See docs/cluster.md.");
 
   const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),
                                          add_shc_analyze_command(app), add_reproduce_command(app),
@@ -53,6 +80,9 @@ int main(int argc, char** argv) {
     // Help and --version exit 0; every other parse error is a usage error.
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
+#ifdef WORMTUNE_MPI
+  mpi.set_run_time_limit(run_time_limit_s);
+#endif
   for (const Command& command : commands) {
     if (command.app->parsed()) return run_command(command);
   }

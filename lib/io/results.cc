@@ -298,35 +298,43 @@ Config resolved_in(const fs::path& dir, const Config& config) {
   return resolved;
 }
 
-void write_results(const fs::path& dir, const Config& config, const Run& run,
-                   const Summary& summary) {
-  // summary.json goes last: where it exists, the other files are complete and of this run.
-  fs::remove(dir / "summary.json");
+ResultFiles result_files(const fs::path& dir, const Config& config, const Run& run, const Summary& summary) {
   const Config resolved = resolved_in(dir, config);
   // A playback's table and start state go beside the config, which names them there: the
   // directory reruns wherever it is moved.
   const PlaybackConfig& playback = resolved.controller.playback;
   const bool playing = resolved.controller.type == "playback";
-  const auto beside = [&](const char* name, bool written, const std::string& csv) {
-    if (written) {
-      write_atomic(dir / name, csv);
+  using Contents = std::optional<std::string>;
+  ResultFiles files;
+  files.emplace_back("playback_forces.csv", playing ? Contents(playback_forces_csv(playback)) : std::nullopt);
+  files.emplace_back("playback_start.csv",
+                     playing && !playback.start.empty() ? Contents(playback_start_csv(playback)) : std::nullopt);
+  files.emplace_back("config.resolved.yaml", to_yaml(resolved));
+  files.emplace_back("series.csv", series_csv(run));
+  files.emplace_back("controller_trace.csv",
+                     run.controller_trace.empty() ? std::nullopt : Contents(controller_trace_csv(run)));
+  // Invalid UTF-8 in a failure reason must not cost the summary.
+  files.emplace_back("summary.json",
+                     to_json(summary).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  return files;
+}
+
+void write_result_files(const fs::path& dir, const ResultFiles& files) {
+  // summary.json goes last: where it exists, the other files are complete and of this run.
+  fs::remove(dir / "summary.json");
+  for (const auto& [name, contents] : files) {
+    if (contents) {
+      write_atomic(dir / name, *contents);
     } else {
       fs::remove(dir / name);  // a stale one from an earlier run
+      remove_stale_temporaries(dir / name);
     }
-  };
-  beside("playback_forces.csv", playing, playing ? playback_forces_csv(playback) : "");
-  beside("playback_start.csv", playing && !playback.start.empty(), playback_start_csv(playback));
-  write_atomic(dir / "config.resolved.yaml", to_yaml(resolved));
-  write_atomic(dir / "series.csv", series_csv(run));
-  if (run.controller_trace.empty()) {
-    fs::remove(dir / "controller_trace.csv");  // a stale one from an earlier run
-    remove_stale_temporaries(dir / "controller_trace.csv");
-  } else {
-    write_atomic(dir / "controller_trace.csv", controller_trace_csv(run));
   }
-  // Invalid UTF-8 in a failure reason must not cost the summary.
-  const auto json = to_json(summary).dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-  write_atomic(dir / "summary.json", json + "\n");
+}
+
+void write_results(const fs::path& dir, const Config& config, const Run& run,
+                   const Summary& summary) {
+  write_result_files(dir, result_files(dir, config, run, summary));
 }
 
 std::optional<double> json_number(const nlohmann::json& j, const char* key) {

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -61,6 +63,13 @@ std::string playback_start_csv(const PlaybackConfig& playback);
 // dir/config.resolved.yaml` redoes the same run there.
 void write_results(const std::filesystem::path& dir, const Config& config, const Run& run,
                    const Summary& summary);
+// What write_results writes, by file name in the order it writes them (summary.json last);
+// no contents: a stale file of that name is removed. The runner renders these where a run
+// is simulated (another process, with MPI) and writes them where the job runs.
+using ResultFiles = std::vector<std::pair<std::string, std::optional<std::string>>>;
+ResultFiles result_files(const std::filesystem::path& dir, const Config& config, const Run& run,
+                         const Summary& summary);
+void write_result_files(const std::filesystem::path& dir, const ResultFiles& files);
 // `config` as write_results writes its config.resolved.yaml into `dir`: output.dir is `dir`,
 // and a playback names the copies of its table and start state there.
 Config resolved_in(const std::filesystem::path& dir, const Config& config);

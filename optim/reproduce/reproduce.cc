@@ -553,15 +553,16 @@ Reproduction reproduce(const Plan& plan, const ReproduceOptions& options) {
   // Runs the runs that `in_stage` picks on the one shared runner.
   const auto run_stage = [&](const auto& in_stage) {
     std::vector<std::size_t> picked;
-    for (std::size_t i = 0; i < r.runs.size(); ++i) {
-      if (in_stage(r.runs[i])) picked.push_back(i);
+    for (std::size_t i = 0, k = 0; i < r.runs.size(); ++i) {
+      if (in_stage(r.runs[i]) && (!options.shard || options.shard->holds(k++))) picked.push_back(i);
     }
+    r.ran.insert(r.ran.end(), picked.begin(), picked.end());
     std::vector<RunSpec> specs;
     for (std::size_t i : picked) specs.push_back(r.runs[i]);
     RunnerOptions runner{.jobs = options.jobs, .write_files = true, .progress = {}, .simulate = options.simulate};
     if (options.progress) {
       runner.progress = [&](std::size_t i, const RunOutcome& outcome, std::size_t done, std::size_t) {
-        options.progress(r.runs[picked[i]], outcome, finished + done, r.runs.size());
+        options.progress(r.runs[picked[i]], outcome, finished + done, options.shard ? picked.size() : r.runs.size());
       };
     }
     const std::vector<RunOutcome> outcomes = run_all(specs, runner);
@@ -571,6 +572,7 @@ Reproduction reproduce(const Plan& plan, const ReproduceOptions& options) {
 
   // Stage one: every entry but the fitted ones. Then the fits, and the fitted sines' runs.
   run_stage([&](const PlannedRun& run) { return !plan.entries[run.entry].fit; });
+  if (options.shard) return r;
   Plan fitted = plan;
   json fits = json::array();
   std::vector<bool> fit_ok(plan.entries.size(), false);

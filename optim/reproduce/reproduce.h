@@ -8,12 +8,14 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "optim/run/plan.h"
 #include "optim/run/runner.h"
+#include "optim/run/shard.h"
 
 namespace wormtune {
 
@@ -33,17 +35,21 @@ struct ReproduceOptions {
       progress;
   // One run's simulation (RunnerOptions::simulate); empty: wormtune::simulate.
   std::function<Run(const Config&, const SimulateOptions&)> simulate;
+  // Set: run only this shard's part of the first stage's runs and write nothing else; the
+  // unsharded reproduction then finds them done, runs the fits and writes the comparison.
+  std::optional<Shard> shard;
 };
 
 struct Reproduction {
   std::vector<PlannedRun> runs;
   std::vector<RunOutcome> outcomes;  // one per run, in the same order
+  std::vector<std::size_t> ran;      // the runs run (or skipped): all, or a shard's
   nlohmann::json comparison;         // comparison.json
   bool all_ok() const;
 };
 
 // Runs the plan (each run is a pure function of its config, so the results do not depend
-// on options.jobs), writes out/<run>/ with write_results for each run, then
+// on options.jobs; with a shard, only its part of the first stage, and returns), writes out/<run>/ with write_results for each run, then
 // out/comparison.json and out/comparison.md. In two stages on the one runner: first every
 // entry without a fit; then each fitted entry's fit (optim/reproduce/plan_fit.h), written to
 // out/fit_<entry>.json, and the fitted sines' runs (a fit that fails gives its runs the

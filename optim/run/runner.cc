@@ -80,35 +80,37 @@ json record_error(const Config& config, const std::string& reason) {
   return j;
 }
 
-RunOutcome execute(const RunSpec& spec, const RunnerOptions& options) {
-  const Config& config = spec.config;
-  const auto simulate_run = [&](bool record_series) {
-    const SimulateOptions simulate_options{.progress = {}, .record_series = record_series};
-    return options.simulate ? options.simulate(config, simulate_options) : simulate(config, simulate_options);
-  };
-  if (!options.write_files) {
-    try {
-      const Run run = simulate_run(false);
-      return {to_json(summarize(Model(config), config, run)), false};
-    } catch (const std::exception& e) {
-      return {error_summary(config, e.what()), false};
-    }
+// What a computed run leaves: written files, writing them, and its outcome.
+RunOutcome finish(const RunSpec& spec, ComputedRun computed, bool write_files) {
+  if (write_files) {
+    if (computed.error) return {record_error(spec.config, *computed.error), false};
+    write_result_files(spec.config.output.dir, computed.files);
   }
-  if (auto earlier = earlier_summary(config)) return {std::move(*earlier), true};
-  prepare_output_dir(config.output.dir);
+  return {std::move(computed.summary), false};
+}
+
+RunPool* g_pool = nullptr;
+
+}  // namespace
+
+ComputedRun compute_run(const RunSpec& spec, bool write_files,
+                        const std::function<Run(const Config&, const SimulateOptions&)>& simulate_hook) {
+  const Config& config = spec.config;
+  const SimulateOptions simulate_options{.progress = {}, .record_series = write_files};
   Run run;
   Summary summary;
   try {
-    run = simulate_run(true);
+    run = simulate_hook ? simulate_hook(config, simulate_options) : simulate(config, simulate_options);
     summary = summarize(Model(config), config, run);
   } catch (const std::exception& e) {
-    return {record_error(config, e.what()), false};
+    return {error_summary(config, e.what()), e.what(), {}};
   }
-  write_results(config.output.dir, config, run, summary);
-  return {to_json(summary), false};
+  ComputedRun computed{to_json(summary), std::nullopt, {}};
+  if (write_files) computed.files = result_files(config.output.dir, config, run, summary);
+  return computed;
 }
 
-}  // namespace
+void set_run_pool(RunPool* pool) { g_pool = pool; }
 
 bool RunOutcome::ok() const { return summary.value("status", "") == "ok"; }
 
@@ -133,16 +135,51 @@ std::vector<RunOutcome> run_all(const std::vector<RunSpec>& runs, const RunnerOp
   std::vector<std::exception_ptr> errors(runs.size());
   std::mutex progress_mutex;
   std::size_t done = 0;
-  parallel_for(runs.size(), options.jobs, [&](std::size_t i) {
+  // Records run i's outcome, or what it threw (rethrown below, once every run is done).
+  const auto record = [&](std::size_t i, const std::function<RunOutcome()>& outcome) {
     try {
-      outcomes[i] = execute(runs[i], options);
+      outcomes[i] = outcome();
       const std::lock_guard lock(progress_mutex);
       ++done;
       if (options.progress) options.progress(i, outcomes[i], done, runs.size());
     } catch (...) {
-      errors[i] = std::current_exception();  // rethrown below, once every thread is done
+      errors[i] = std::current_exception();
     }
-  });
+  };
+  // A file-writing run that stands from before is not rerun; the others find out whether
+  // their directory can be written before they simulate.
+  const auto earlier = [&](std::size_t i) {
+    std::optional<json> summary;
+    if (options.write_files) {
+      summary = earlier_summary(runs[i].config);
+      if (!summary) prepare_output_dir(runs[i].config.output.dir);
+    }
+    return summary;
+  };
+  if (g_pool == nullptr || options.simulate) {
+    parallel_for(runs.size(), options.jobs, [&](std::size_t i) {
+      record(i, [&] {
+        if (auto summary = earlier(i)) return RunOutcome{std::move(*summary), true};
+        return finish(runs[i], compute_run(runs[i], options.write_files, options.simulate), options.write_files);
+      });
+    });
+  } else {
+    std::vector<std::size_t> todo;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      try {
+        if (auto summary = earlier(i)) {
+          record(i, [&] { return RunOutcome{std::move(*summary), true}; });
+        } else {
+          todo.push_back(i);
+        }
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+    g_pool->compute(runs, todo, options.jobs, options.write_files, [&](std::size_t i, ComputedRun computed) {
+      record(i, [&] { return finish(runs[i], std::move(computed), options.write_files); });
+    });
+  }
   for (const auto& error : errors) {
     if (error) std::rethrow_exception(error);
   }

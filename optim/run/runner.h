@@ -7,10 +7,12 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "io/results.h"
 #include "wormtune/config.h"
 #include "wormtune/run.h"
 #include "wormtune/simulate.h"
@@ -41,6 +43,34 @@ struct RunnerOptions {
   // a run that cannot get its memory would, to see it recorded and retried.
   std::function<Run(const Config&, const SimulateOptions&)> simulate;
 };
+
+// A run as simulated, before anything is written: what the process that simulates it
+// (this one, or an MPI rank) hands back to the one that writes the files.
+struct ComputedRun {
+  nlohmann::json summary;            // the summary's JSON (an error's, if it threw)
+  std::optional<std::string> error;  // it threw: why
+  ResultFiles files;                 // writing files and no error: its result files
+};
+
+// Simulates `spec` (recording the series and rendering its files if write_files) with
+// `simulate` (empty: wormtune::simulate). Pure: reads and writes no file.
+ComputedRun compute_run(const RunSpec& spec, bool write_files,
+                        const std::function<Run(const Config&, const SimulateOptions&)>& simulate = {});
+
+// Where run_all's simulations go when it is set: a pool of processes (the MPI backend,
+// optim/run/mpi_pool.h), which computes the runs and hands them back. run_all keeps the
+// resume, the file writing and the order; a pool changes no output, only where the runs
+// are simulated. Runs with a RunnerOptions::simulate of their own stay on the threads.
+class RunPool {
+ public:
+  virtual ~RunPool() = default;
+  // Computes runs[i] for every i in `todo` with compute_run, using `jobs` threads per
+  // process, and calls done(i, result) for each as it comes back, one call at a time.
+  virtual void compute(const std::vector<RunSpec>& runs, const std::vector<std::size_t>& todo, int jobs,
+                       bool write_files, const std::function<void(std::size_t, ComputedRun)>& done) = 0;
+};
+// The process's pool, chosen once by the CLI (nullptr: this process's threads).
+void set_run_pool(RunPool* pool);
 
 // Runs every run and returns their outcomes in the list's order. A run that throws (e.g.
 // out of memory) gets the status "error" and the reason (and, writing files, a

@@ -348,3 +348,40 @@ add_cli_test(bench_objective ARGS bench --repeats 1 --sizes 6 --duration 0.05 --
              --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml EXIT 0
              STDOUT "objective: .*tune_shc\\.yaml at its start, 2 runs per evaluation"
              "objective, 1 thread .* evaluations/s .cpu [0-9.]+ s., layer overhead -?[0-9.]+% wall, -?[0-9.]+% cpu" "objective, 2 threads .*x of 1 thread")
+# Shards: a small plan (6 runs) in two shards, then the unsharded command, is the whole plan.
+set(small_plan ${CMAKE_CURRENT_BINARY_DIR}/small_plan.yaml)
+file(WRITE ${small_plan}
+     "base:\n  body: {segments: 8, start_m: 0.1}\n  sim: {duration_s: 1.5}\nseeds: [1, 2, 3]\nstart_offset_m: 1e-7\n\
+runs:\n  - {name: A, paper: A, pipes: &short [{name: short, preset: straight, length_m: 0.6}]}\n\
+  - {name: C, paper: C, controller: {type: shc_feedback}, pipes: *short}\n")
+add_test(NAME cli_reproduce_shards_merge
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_shards_merge.sh $<TARGET_FILE:wormtune>
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/shards ${small_plan})
+set_tests_properties(cli_reproduce_shards_merge PROPERTIES
+                     PASS_REGULAR_EXPRESSION "two shards and the merge: the whole plan's outputs \\(6 runs\\)")
+add_cli_test(reproduce_bad_shard ARGS reproduce --shard 3/2 --out @WORK_DIR@/out EXIT 2 STDERR "--shard" "I/N")
+
+# MPI: mpirun -np 2 and -np 3 give the one process's outputs, bit for bit, for a small plan
+# (reproduce) and a tuning job (NLopt); a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
+# the box may have fewer cores than ranks.
+if(MPI_CXX_FOUND)
+  set(mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+  add_test(NAME cli_mpi_reproduce_same
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_reproduce reproduce ${small_plan}
+                   --quiet --no-plots)
+  add_test(NAME cli_mpi_tune_same
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_tune tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml
+                   --set stop.evaluations=6 --quiet --no-plots)
+  set_tests_properties(cli_mpi_reproduce_same cli_mpi_tune_same PROPERTIES
+                       ENVIRONMENT "${mpi_env}" PROCESSORS 2
+                       PASS_REGULAR_EXPRESSION "mpirun -np 2 and -np 3: the one process's outputs")
+  # A worker killed mid-job: rank 0 names it and its run, and the rerun resumes.
+  add_test(NAME cli_mpi_killed_worker_resumes
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_fault.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_fault
+                   --set stop.evaluations=30 --set base.sim.duration_s=2)
+  set_tests_properties(cli_mpi_killed_worker_resumes PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
+                       PASS_REGULAR_EXPRESSION "the killed worker's job resumed to the same tune.json")
+endif()

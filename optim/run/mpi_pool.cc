@@ -1,0 +1,374 @@
+#include "optim/run/mpi_pool.h"
+
+#include <mpi.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <exception>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "optim/run/runner.h"
+#include "wormtune/config_yaml.h"
+
+namespace wormtune {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+enum Tag : int { kHello = 1, kBatch, kResult, kStop };
+
+// What mpirun (Open MPI), srun (PMIx or PMI-2) and MPICH's launchers put in a rank's environment.
+bool started_by_mpi() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
+    if (std::getenv(name) != nullptr) return true;
+  }
+  return false;
+}
+
+void check(int code, const char* what) {
+  if (code == MPI_SUCCESS) return;
+  char text[MPI_MAX_ERROR_STRING];
+  int length = 0;
+  MPI_Error_string(code, text, &length);
+  throw std::runtime_error(std::string("MPI ") + what + ": " + std::string(text, static_cast<std::size_t>(length)));
+}
+
+// Messages are CBOR: numbers keep their exact bits, strings their bytes.
+void send(int to, int tag, const json& message) {
+  const std::vector<std::uint8_t> bytes = json::to_cbor(message);
+  if (bytes.size() > static_cast<std::size_t>(INT_MAX)) throw std::runtime_error("MPI message over 2 GiB");
+  check(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD), "send");
+}
+
+json receive(const MPI_Status& probed) {
+  int count = 0;
+  check(MPI_Get_count(&probed, MPI_BYTE, &count), "receive");
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(count));
+  check(MPI_Recv(bytes.data(), count, MPI_BYTE, probed.MPI_SOURCE, probed.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+        "receive");
+  return json::from_cbor(bytes);
+}
+
+// Whether a message waits. Ranks poll, sleeping between looks, rather than block: Open
+// MPI's blocking calls spin, and an idle rank should leave its core to the simulations.
+bool waiting(int source, int tag, MPI_Status& status) {
+  int flag = 0;
+  check(MPI_Iprobe(source, tag, MPI_COMM_WORLD, &flag, &status), "probe");
+  return flag != 0;
+}
+
+// Sleeps from 50 us up to 2 ms while nothing happens: a reply is seen within 2 ms of a
+// run of 25 ms or more.
+class Backoff {
+ public:
+  void wait() {
+    std::this_thread::sleep_for(pause_);
+    pause_ = std::min(pause_ * 2, std::chrono::microseconds(2000));
+  }
+  void reset() { pause_ = std::chrono::microseconds(50); }
+
+ private:
+  std::chrono::microseconds pause_{50};
+};
+
+json encode(std::size_t index, const RunSpec& spec) {
+  const PlaybackConfig& playback = spec.config.controller.playback;
+  return {{"i", index},        {"name", spec.name},           {"title", spec.title},
+          {"yaml", to_yaml(spec.config)}, {"forces", playback.forces}, {"start", playback.start}};
+}
+
+// The run rank 0 sent. A playback's table and start state are read again from the shared
+// file system (the config names them by absolute paths) and then replaced by rank 0's own,
+// bit for bit; the text must give the same config back, or the outputs would differ.
+RunSpec decode_spec(const json& m) {
+  RunSpec spec{.name = m.at("name"), .title = m.at("title"), .config = {}};
+  const std::string yaml = m.at("yaml");
+  spec.config = parse_config(yaml, "rank 0's run " + spec.name);
+  spec.config.controller.playback.forces = m.at("forces").get<std::vector<std::vector<double>>>();
+  spec.config.controller.playback.start = m.at("start").get<std::vector<double>>();
+  if (to_yaml(spec.config) != yaml) throw std::runtime_error("run " + spec.name + ": its config does not round-trip");
+  return spec;
+}
+
+json encode(std::size_t index, const ComputedRun& run) {
+  json files = json::array();
+  for (const auto& [name, contents] : run.files) files.push_back({name, contents ? json(*contents) : json()});
+  return {{"i", index}, {"summary", run.summary}, {"error", run.error ? json(*run.error) : json()}, {"files", files}};
+}
+
+ComputedRun decode_run(const json& m) {
+  ComputedRun run{.summary = m.at("summary"), .error = std::nullopt, .files = {}};
+  if (const json& error = m.at("error"); !error.is_null()) run.error = error.get<std::string>();
+  for (const json& file : m.at("files")) {
+    const json& contents = file.at(1);
+    run.files.emplace_back(file.at(0).get<std::string>(),
+                           contents.is_null() ? std::nullopt : std::optional<std::string>(contents.get<std::string>()));
+  }
+  return run;
+}
+
+std::string host_name() {
+  char name[256] = {};
+  return ::gethostname(name, sizeof name - 1) == 0 ? std::string(name) : std::string("?");
+}
+
+}  // namespace
+
+class MpiSession::State : public RunPool {
+ public:
+  bool started = false;  // MPI_Init ran
+  std::vector<int> dead_ranks, hung_ranks;  // faults: ranks that will never answer again
+  int rank = 0, size = 1;
+  double run_time_limit_s = 600;  // the CLI sets --run-time-limit
+  struct Peer {
+    long pid = 0;
+    std::string host;
+  };
+  std::vector<Peer> peers;  // by rank
+
+  void compute(const std::vector<RunSpec>& runs, const std::vector<std::size_t>& todo, int jobs, bool write_files,
+               const std::function<void(std::size_t, ComputedRun)>& done) override;
+
+ private:
+  std::string describe(int r) const {
+    return "rank " + std::to_string(r) + " (pid " + std::to_string(peers[static_cast<std::size_t>(r)].pid) + " on " +
+           peers[static_cast<std::size_t>(r)].host + ")";
+  }
+  // Whether rank r is known dead: it ran on this host and its process is gone or a zombie.
+  // Seen at once, rank 0 says which run was lost before mpirun tears the job down.
+  bool dead(int r) const {
+    const Peer& p = peers[static_cast<std::size_t>(r)];
+    if (p.host != peers[0].host) return false;
+    std::ifstream stat("/proc/" + std::to_string(p.pid) + "/stat");
+    std::string pid, name, state;
+    if (!(stat >> pid >> name >> state)) return ::kill(static_cast<pid_t>(p.pid), 0) != 0 && errno == ESRCH;
+    return state == "Z" || state == "X";
+  }
+};
+
+void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vector<std::size_t>& todo, int jobs,
+                                bool write_files, const std::function<void(std::size_t, ComputedRun)>& done) {
+  jobs = std::max(jobs, 1);
+  std::mutex mutex;  // guards next, finished, local_error and the calls of done
+  std::size_t next = 0, finished = 0;
+  std::exception_ptr local_error;
+  // The next runs of the list, up to `count` of them.
+  const auto take = [&](std::size_t count) {
+    const std::lock_guard lock(mutex);
+    std::vector<std::size_t> chunk;
+    for (; next < todo.size() && chunk.size() < count; ++next) chunk.push_back(todo[next]);
+    return chunk;
+  };
+  const auto deliver = [&](std::size_t i, ComputedRun run) {
+    const std::lock_guard lock(mutex);
+    done(i, std::move(run));
+    ++finished;
+  };
+  // Guided self-scheduling: a rank takes half its share of what is left, at least a run a
+  // thread and at most 64; the last runs go out one by one, so that no rank waits long.
+  const auto chunk_size = [&] {
+    const std::size_t left = todo.size() - std::min(next, todo.size());
+    const std::size_t share = (left + 2 * static_cast<std::size_t>(size) - 1) / (2 * static_cast<std::size_t>(size));
+    return std::clamp<std::size_t>(share, static_cast<std::size_t>(jobs), 64 * static_cast<std::size_t>(jobs));
+  };
+  struct InFlight {
+    std::vector<std::size_t> runs;
+    Clock::time_point sent, deadline;
+  };
+  std::map<int, InFlight> in_flight;
+  const auto titles = [&](const std::vector<std::size_t>& chunk) {
+    std::string list;
+    for (const std::size_t i : chunk) list += (list.empty() ? "" : ", ") + std::string("'") + runs[i].title + "'";
+    return list;
+  };
+  // Rank 0's own threads take a run at a time. Declared last: on a fault they finish the
+  // run they hold (stopping at the next) before the error leaves.
+  std::vector<std::jthread> local;
+  // Ends the job; `lost`, if any, records rank r as one that will never answer.
+  const auto fail = [&](std::vector<int>* lost, int r, const std::string& message) {
+    if (lost != nullptr) lost->push_back(r);
+    {
+      const std::lock_guard lock(mutex);
+      next = todo.size();
+    }
+    for (std::jthread& thread : local) thread.join();
+    throw std::runtime_error(message + "; every finished run is kept: run the same command again to resume");
+  };
+  for (int t = 0; t < jobs; ++t) {
+    local.emplace_back([&] {
+      for (auto chunk = take(1); !chunk.empty(); chunk = take(1)) {
+        try {
+          deliver(chunk.front(), compute_run(runs[chunk.front()], write_files));
+        } catch (...) {
+          const std::lock_guard lock(mutex);
+          if (!local_error) local_error = std::current_exception();
+          next = todo.size();
+        }
+      }
+    });
+  }
+
+  Backoff backoff;
+  for (;;) {
+    {
+      const std::lock_guard lock(mutex);
+      if (local_error || finished == todo.size()) break;
+    }
+    bool busy = false;
+    for (int r = 1; r < size; ++r) {
+      if (in_flight.contains(r)) continue;
+      std::vector<std::size_t> chunk = take(chunk_size());
+      if (chunk.empty()) break;
+      json batch = {{"jobs", jobs}, {"write", write_files}, {"runs", json::array()}};
+      for (const std::size_t i : chunk) batch["runs"].push_back(encode(i, runs[i]));
+      send(r, kBatch, batch);
+      const auto now = Clock::now();
+      const double rounds = std::ceil(static_cast<double>(chunk.size()) / jobs);
+      const auto allowed = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(rounds * run_time_limit_s));
+      in_flight[r] = {std::move(chunk), now, now + allowed};
+      busy = true;
+    }
+    MPI_Status status;
+    if (waiting(MPI_ANY_SOURCE, kResult, status)) {
+      const int r = status.MPI_SOURCE;
+      const json reply = receive(status);
+      const std::vector<std::size_t> chunk = std::move(in_flight[r].runs);
+      in_flight.erase(r);
+      if (reply.contains("fatal")) {
+        fail(nullptr, r, describe(r) + " could not simulate " + titles(chunk) + ": " + reply["fatal"].get<std::string>());
+      }
+      for (const json& run : reply.at("runs")) deliver(run.at("i").get<std::size_t>(), decode_run(run));
+      busy = true;
+    }
+    const auto now = Clock::now();
+    for (const auto& [r, batch] : in_flight) {
+      if (dead(r)) fail(&dead_ranks, r, describe(r) + " died while simulating " + titles(batch.runs));
+      if (now > batch.deadline) {
+        const std::chrono::duration<double> waited = now - batch.sent;
+        fail(&hung_ranks, r, describe(r) + " returned none of " + titles(batch.runs) + " within " +
+             std::to_string(static_cast<long>(waited.count())) + " s (--run-time-limit " +
+             std::to_string(static_cast<long>(run_time_limit_s)) + " s a run): it died, hung or lost its node");
+      }
+    }
+    if (busy) {
+      backoff.reset();
+    } else {
+      backoff.wait();
+    }
+  }
+  for (std::jthread& thread : local) thread.join();
+  if (local_error) std::rethrow_exception(local_error);
+}
+
+MpiSession::MpiSession(int& argc, char**& argv) : state_(std::make_unique<State>()) {
+  State& s = *state_;
+  if (!started_by_mpi()) return;
+  int provided = 0;
+  // Only the main thread calls MPI; the simulations run on other threads.
+  if (MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) {
+    throw std::runtime_error("MPI_Init_thread failed");
+  }
+  s.started = true;
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  // PMPI_ names where Ipopt's sequential MUMPS (libmpiseq) defines MPI_ stubs that would
+  // otherwise win the symbol lookup: MPI_Comm_rank, MPI_Init, MPI_Finalize, MPI_Wtime.
+  PMPI_Comm_rank(MPI_COMM_WORLD, &s.rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &s.size);
+  const json hello = {{"pid", static_cast<long>(::getpid())}, {"host", host_name()}};
+  if (s.rank > 0) {
+    send(0, kHello, hello);
+    return;
+  }
+  s.peers.resize(static_cast<std::size_t>(s.size));
+  s.peers[0] = {hello["pid"], hello["host"]};
+  for (int r = 1; r < s.size; ++r) {
+    MPI_Status status;
+    check(MPI_Probe(r, kHello, MPI_COMM_WORLD, &status), "probe");
+    const json peer = receive(status);
+    s.peers[static_cast<std::size_t>(r)] = {peer["pid"], peer["host"]};
+  }
+  if (s.size > 1) set_run_pool(&s);
+}
+
+MpiSession::~MpiSession() {
+  State& s = *state_;
+  if (!s.started) return;
+  if (s.rank == 0) {
+    set_run_pool(nullptr);
+    // A hung rank would never stop: only an abort ends it. A dead one is left out.
+    if (!s.hung_ranks.empty()) MPI_Abort(MPI_COMM_WORLD, 1);
+    try {
+      for (int r = 1; r < s.size; ++r) {
+        if (std::find(s.dead_ranks.begin(), s.dead_ranks.end(), r) == s.dead_ranks.end()) send(r, kStop, json::object());
+      }
+    } catch (const std::exception&) {
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+  }
+  PMPI_Finalize();
+}
+
+int MpiSession::rank() const { return state_->rank; }
+int MpiSession::size() const { return state_->size; }
+void MpiSession::set_run_time_limit(double seconds) { state_->run_time_limit_s = seconds; }
+
+int MpiSession::serve() {
+  Backoff backoff;
+  for (;;) {
+    MPI_Status status;
+    if (!waiting(0, MPI_ANY_TAG, status)) {
+      backoff.wait();
+      continue;
+    }
+    backoff.reset();
+    const json message = receive(status);
+    if (status.MPI_TAG == kStop) return 0;
+    json reply;
+    try {
+      const bool write_files = message.at("write");
+      const json& batch = message.at("runs");
+      std::vector<json> results(batch.size());
+      std::vector<std::exception_ptr> errors(batch.size());
+      parallel_for(batch.size(), message.at("jobs").get<int>(), [&](std::size_t k) {
+        try {
+          results[k] = encode(batch[k].at("i").get<std::size_t>(), compute_run(decode_spec(batch[k]), write_files));
+        } catch (...) {
+          errors[k] = std::current_exception();
+        }
+      });
+      for (const auto& error : errors) {
+        if (error) std::rethrow_exception(error);
+      }
+      reply = {{"runs", results}};
+    } catch (const std::exception& e) {
+      reply = {{"fatal", e.what()}};
+    }
+    send(0, kResult, reply);
+  }
+}
+
+std::string mpi_library_version() {
+  char text[MPI_MAX_LIBRARY_VERSION_STRING];
+  int length = 0;
+  MPI_Get_library_version(text, &length);
+  std::string version(text, static_cast<std::size_t>(length));
+  if (const auto comma = version.find(','); comma != std::string::npos) version.resize(comma);
+  return "MPI (" + version + ")";
+}
+
+}  // namespace wormtune
