@@ -37,5 +37,6 @@ Command add_gait_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
 Command add_fit_sine_command(CLI::App& app);
 Command add_tune_command(CLI::App& app);
+Command add_sweep_command(CLI::App& app);
 
 }  // namespace wormtune::cli

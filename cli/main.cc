@@ -66,14 +66,15 @@ int main(int argc, char** argv) {
       "arguments or an invalid config (the message names the file and the key); 3 a\n"
       "simulation failed (its summary.json says why).\n"
       "\n"
-      "On a cluster: mpirun -np N wormtune reproduce|tune|fit-sine|gait ... runs the\n"
+      "On a cluster: mpirun -np N wormtune reproduce|tune|fit-sine|gait|sweep ... runs the\n"
       "simulations on N ranks (--jobs threads each), rank 0 writing every file; the\n"
       "outputs are bit-identical to one process's. See docs/cluster.md.");
 
   const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),
                                          add_shc_analyze_command(app), add_reproduce_command(app),
                                          add_gait_command(app), add_compare_command(app),
-                                         add_fit_sine_command(app), add_tune_command(app)};
+                                         add_fit_sine_command(app), add_tune_command(app),
+                                         add_sweep_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

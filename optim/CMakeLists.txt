@@ -5,6 +5,7 @@
 #   fit/        the sine fit (Ceres), its loop and the fit-sine job -> run
 #   reproduce/  the paper reproduction and a plan's fitted entries  -> run, fit
 #   tune/       objectives, parameters, the evaluation log, tune (NLopt) -> run, analysis
+#   sweep/      designs (grid, LHS, Sobol) and sweep jobs on the tuning objective -> tune
 #   gait/       no-slip gaits: problem, Hessian, starts, solution, job (Ipopt) -> run
 #   compare/    compare's table of whatever the other commands wrote -> core
 # Result files are written through wormtune_io.
@@ -19,7 +20,7 @@ find_package(Ceres 2.1 REQUIRED)
 # which only the nlopt_cxx build has, is not used).
 find_package(NLopt 2.7 REQUIRED)
 
-set(optim_folders run analysis fit reproduce tune gait compare)
+set(optim_folders run analysis fit reproduce tune sweep gait compare)
 list(TRANSFORM optim_folders APPEND /*.cc OUTPUT_VARIABLE optim_globs)
 list(TRANSFORM optim_globs PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 file(GLOB optim_sources CONFIGURE_DEPENDS ${optim_globs})

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
@@ -131,6 +132,12 @@ class Objective {
   std::map<std::vector<std::uint64_t>, Evaluation> memo_;
   std::size_t computed_ = 0;
 };
+
+// Whether e succeeded and meets every constraint (g <= 0).
+bool feasible(const Evaluation& e);
+// An evaluation as tune.json and sweep.json hold it: status, reason, objective, feasible,
+// the parameters by key, u, the constraints by name, every scenario's value and metrics.
+nlohmann::json evaluation_json(const Objective& objective, const Evaluation& e);
 
 // The memo key: the bits of each coordinate.
 std::vector<std::uint64_t> bits_of(std::span<const double> u);

@@ -23,45 +23,10 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-bool feasible(const Evaluation& e) {
-  if (e.status != "ok") return false;
-  for (double g : e.constraints) {
-    if (g > 0) return false;
-  }
-  return true;
-}
-
 // Whether a is better than b: feasible successes first, then the lower objective.
 bool better(const Evaluation& a, const Evaluation& b) {
   if (feasible(a) != feasible(b)) return feasible(a);
   return a.objective < b.objective;
-}
-
-json optional_json(const std::optional<double>& x) { return x ? json(*x) : json(); }
-
-json evaluation_json(const Objective& objective, const Evaluation& e) {
-  const ObjectiveSpec& spec = objective.spec();
-  json parameters = json::object(), constraints = json::object(), scenarios = json::array();
-  for (std::size_t i = 0; i < spec.parameters.size(); ++i) parameters[spec.parameters[i].key] = e.values[i];
-  const auto names = objective.constraint_names();
-  for (std::size_t i = 0; i < names.size(); ++i) constraints[names[i]] = e.constraints[i];
-  for (const ScenarioResult& s : e.scenarios) {
-    json metrics = json::object();
-    for (std::size_t m = 0; m < kMetricCount; ++m) {
-      metrics[to_string(static_cast<Metric>(m))] = {{"mean", optional_json(s.metrics[m].mean)},
-                                                    {"sd", optional_json(s.metrics[m].sd)}};
-    }
-    scenarios.push_back({{"name", s.name},
-                         {"value", optional_json(s.value)},
-                         {"value_sd", optional_json(s.value_sd)},
-                         {"ok", s.ok},
-                         {"runs", s.runs},
-                         {"progress", s.progress},
-                         {"metrics", metrics}});
-  }
-  return {{"status", e.status},     {"reason", e.reason},          {"objective", e.objective},
-          {"feasible", feasible(e)}, {"parameters", parameters},    {"u", e.u},
-          {"constraints", constraints}, {"scenarios", scenarios}};
 }
 
 // The session: the distinct points in the order NLopt asked them, answered from the memo

@@ -361,8 +361,26 @@ set_tests_properties(cli_reproduce_shards_merge PROPERTIES
                      PASS_REGULAR_EXPRESSION "two shards and the merge: the whole plan's outputs \\(6 runs\\)")
 add_cli_test(reproduce_bad_shard ARGS reproduce --shard 3/2 --out @WORK_DIR@/out EXIT 2 STDERR "--shard" "I/N")
 
+# sweep: help, a bad design, a search key, two shards and the merge against the whole sweep.
+set(sweep_ci ${PROJECT_SOURCE_DIR}/configs/ci/sweep_small.yaml)
+add_cli_test(sweep_help ARGS sweep --help EXIT 0 STDOUT "lhs" "sobol" "--shard" "sweep\\.csv" "Exit codes")
+add_cli_test(sweep_bad_design CONFIG_YAML "objective: speed\nparameters:\n  - {key: controller.sine.amplitude_N, lower: 40, upper: 100}\n\
+design: {kind: grid, levels: [3, 2]}"
+             ARGS sweep @CONFIG@ --out @WORK_DIR@/out EXIT 2 STDERR "config\\.yaml:4: design\\.levels" "one count per parameter")
+add_cli_test(sweep_search_key CONFIG_YAML "parameters:\n  - {key: controller.sine.amplitude_N, lower: 40, upper: 100}\n\
+design: {kind: lhs, points: 4}\nstop: {evaluations: 5}"
+             ARGS sweep @CONFIG@ --out @WORK_DIR@/out EXIT 2 STDERR "config\\.yaml:4: stop" "tuning job's key")
+add_cli_test(sweep_bad_kind CONFIG_YAML "objective: speed\nparameters:\n  - {key: controller.sine.amplitude_N, lower: 40, upper: 100}\n\
+design: {kind: halton, points: 4}"
+             ARGS sweep @CONFIG@ --out @WORK_DIR@/out EXIT 2 STDERR "config\\.yaml:4: design\\.kind" "grid, lhs or sobol")
+add_test(NAME cli_sweep_shards_merge
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_sweep_shards.sh $<TARGET_FILE:wormtune>
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/sweep_shards ${sweep_ci})
+set_tests_properties(cli_sweep_shards_merge PROPERTIES
+                     PASS_REGULAR_EXPRESSION "two shards and the merge: the whole sweep's outputs \\(6 points\\)")
+
 # MPI: mpirun -np 2 and -np 3 give the one process's outputs, bit for bit, for a small plan
-# (reproduce) and a tuning job (NLopt); a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
+# (reproduce), a tuning job (NLopt) and a sweep; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
 # the box may have fewer cores than ranks.
 if(MPI_CXX_FOUND)
   set(mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
@@ -374,7 +392,10 @@ if(MPI_CXX_FOUND)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_tune tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml
                    --set stop.evaluations=6 --quiet --no-plots)
-  set_tests_properties(cli_mpi_reproduce_same cli_mpi_tune_same PROPERTIES
+  add_test(NAME cli_mpi_sweep_same
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_sweep sweep ${sweep_ci} --quiet --no-plots)
+  set_tests_properties(cli_mpi_reproduce_same cli_mpi_tune_same cli_mpi_sweep_same PROPERTIES
                        ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "mpirun -np 2 and -np 3: the one process's outputs")
   # A worker killed mid-job: rank 0 names it and its run, and the rerun resumes.

@@ -5,14 +5,15 @@
 
 Every file must be in both and byte-identical, but for what a run's wall clock and its
 directory's name change: the wall times (summary.json's wall_time_s, the wall_time_s
-column of evaluations.csv, timing.json), the output directory (config.resolved.yaml's
-output.dir, DIR_A's path anywhere in a file) and plots/. Prints the first difference and
+column of evaluations.csv and sweep.csv, timing.json), a sweep's shard files, the output directory (config.resolved.yaml's
+output.dir, the directory's absolute path anywhere in a file) and plots/. Prints the first difference and
 exits 1, or prints "same outputs: N files" and exits 0.
 """
 import csv
 import io
 import json
 import os
+import re
 import sys
 
 SKIPPED = {"timing.json"}
@@ -23,14 +24,14 @@ def files(root):
     for dirpath, dirnames, filenames in os.walk(root):
         dirnames[:] = [d for d in dirnames if d != "plots"]
         for name in filenames:
-            if name not in SKIPPED and not name.startswith("."):
+            if name not in SKIPPED and not name.startswith(".") and not re.fullmatch(r"(timing|sweep)\.shard\d+of\d+\.(json|csv)", name):
                 found.add(os.path.relpath(os.path.join(dirpath, name), root))
     return found
 
 
 def normalised(path, root):
     with open(path, encoding="utf-8", errors="surrogateescape") as f:
-        text = f.read().replace(os.path.abspath(root), "OUT").replace(root, "OUT")
+        text = f.read().replace(os.path.abspath(root), "OUT")
     name = os.path.basename(path)
     if name == "summary.json":
         data = json.loads(text)
@@ -38,7 +39,7 @@ def normalised(path, root):
         return json.dumps(data, sort_keys=True)
     if name == "config.resolved.yaml":
         return "\n".join(line for line in text.splitlines() if not line.startswith("  dir:"))
-    if name == "evaluations.csv":
+    if name in ("evaluations.csv", "sweep.csv"):
         rows = list(csv.reader(io.StringIO(text)))
         if rows and "wall_time_s" in rows[0]:
             k = rows[0].index("wall_time_s")
