@@ -104,6 +104,26 @@ def short_tune(doc):
             r["finer_step"] = False
 
 
+def short_sweep(doc):
+    """A sweep job: a tuning job's base and scenarios short, at most two seeds, and a design
+    of at most two levels per key or three points."""
+    if not isinstance(doc, dict):
+        return
+    short_plan(doc)
+    for scenario in doc.get("scenarios", []) if isinstance(doc.get("scenarios"), list) else []:
+        if isinstance(scenario, dict) and isinstance(scenario.get("set"), dict):
+            short_config(scenario["set"])
+    design = doc.get("design")
+    if isinstance(design, dict):
+        if "points" in design:
+            clamp(design, "points", 3)
+        levels = design.get("levels")
+        if isinstance(levels, list):
+            design["levels"] = [min(v, 2) if isinstance(v, int) and not isinstance(v, bool) else v for v in levels]
+        elif "levels" in design:
+            clamp(design, "levels", 2)
+
+
 def short_gait(doc):
     """A gait job: a few Ipopt iterations, one replayed period, at most two sweep speeds."""
     if not isinstance(doc, dict):
@@ -144,6 +164,8 @@ def keys_within(*allowed):
 KINDS = [
     Kind("tune", ["tune", "{job}", "--no-plots", "--quiet", "--jobs", "1", "--out", "{out}"], named("tune"),
          short_tune, "tune.json"),
+    Kind("sweep", ["sweep", "{job}", "--no-plots", "--quiet", "--jobs", "1", "--out", "{out}"], named("sweep"),
+         short_sweep, "sweep.json"),
     Kind("gait", ["gait", "{job}", "--no-plots", "--quiet", "--out", "{out}"], named("gait"), short_gait,
          ("gait.json", "pareto.json")),
     Kind("reproduce", ["reproduce", "{job}", "--no-plots", "--quiet", "--jobs", "1", "--out", "{out}"],
