@@ -81,16 +81,21 @@ def clamp(doc, key, most):
         doc[key] = most
 
 
+def short_objective(doc):
+    """A tuning or sweep job's objective: its base and scenarios' configs short, at most two seeds."""
+    short_plan(doc)
+    for scenario in doc.get("scenarios", []) if isinstance(doc.get("scenarios"), list) else []:
+        if isinstance(scenario, dict) and isinstance(scenario.get("set"), dict):
+            short_config(scenario["set"])
+
+
 def short_tune(doc):
     """A tuning job: its base and scenarios' configs short, at most two seeds, two
     evaluations, a one-evaluation polish and a robustness stage of one fresh seed and no
     finer step (a run of 0.05 s fails as stalled: the job then exits 3, no point succeeded)."""
     if not isinstance(doc, dict):
         return
-    short_plan(doc)
-    for scenario in doc.get("scenarios", []) if isinstance(doc.get("scenarios"), list) else []:
-        if isinstance(scenario, dict) and isinstance(scenario.get("set"), dict):
-            short_config(scenario["set"])
+    short_objective(doc)
     if isinstance(doc.setdefault("stop", {}), dict):
         clamp(doc["stop"], "evaluations", 2)
         doc["stop"].pop("time_s", None)
@@ -109,10 +114,7 @@ def short_sweep(doc):
     of at most two levels per key or three points."""
     if not isinstance(doc, dict):
         return
-    short_plan(doc)
-    for scenario in doc.get("scenarios", []) if isinstance(doc.get("scenarios"), list) else []:
-        if isinstance(scenario, dict) and isinstance(scenario.get("set"), dict):
-            short_config(scenario["set"])
+    short_objective(doc)
     design = doc.get("design")
     if isinstance(design, dict):
         if "points" in design:

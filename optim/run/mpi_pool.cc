@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <exception>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -132,7 +133,9 @@ std::string host_name() {
 class MpiSession::State : public RunPool {
  public:
   bool started = false;  // MPI_Init ran
-  std::vector<int> dead_ranks, hung_ranks;  // faults: ranks that will never answer again
+  // Whether every batch sent came back: after a fault (or an error) a rank may still be
+  // simulating, or never answer again, and only an abort ends the job.
+  bool clean = true;
   int rank = 0, size = 1;
   double run_time_limit_s = 600;  // the CLI sets --run-time-limit
   struct Peer {
@@ -164,7 +167,9 @@ class MpiSession::State : public RunPool {
 void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vector<std::size_t>& todo, int jobs,
                                 bool write_files, const std::function<void(std::size_t, ComputedRun)>& done) {
   jobs = std::max(jobs, 1);
-  std::mutex mutex;  // guards next, finished, local_error and the calls of done
+  clean = false;     // until every batch is back
+  std::mutex mutex;  // guards next and local_error
+  std::mutex done_mutex;  // guards finished and the calls of done (which may write files)
   std::size_t next = 0, finished = 0;
   std::exception_ptr local_error;
   // The next runs of the list, up to `count` of them.
@@ -175,7 +180,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
     return chunk;
   };
   const auto deliver = [&](std::size_t i, ComputedRun run) {
-    const std::lock_guard lock(mutex);
+    const std::lock_guard lock(done_mutex);
     done(i, std::move(run));
     ++finished;
   };
@@ -199,9 +204,8 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
   // Rank 0's own threads take a run at a time. Declared last: on a fault they finish the
   // run they hold (stopping at the next) before the error leaves.
   std::vector<std::jthread> local;
-  // Ends the job; `lost`, if any, records rank r as one that will never answer.
-  const auto fail = [&](std::vector<int>* lost, int r, const std::string& message) {
-    if (lost != nullptr) lost->push_back(r);
+  // Ends the job (the session aborts it: other ranks may hold runs).
+  const auto fail = [&](const std::string& message) {
     {
       const std::lock_guard lock(mutex);
       next = todo.size();
@@ -226,7 +230,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
   Backoff backoff;
   for (;;) {
     {
-      const std::lock_guard lock(mutex);
+      const std::lock_guard lock(mutex), done_lock(done_mutex);
       if (local_error || finished == todo.size()) break;
     }
     bool busy = false;
@@ -250,17 +254,17 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
       const std::vector<std::size_t> chunk = std::move(in_flight[r].runs);
       in_flight.erase(r);
       if (reply.contains("fatal")) {
-        fail(nullptr, r, describe(r) + " could not simulate " + titles(chunk) + ": " + reply["fatal"].get<std::string>());
+        fail(describe(r) + " could not simulate " + titles(chunk) + ": " + reply["fatal"].get<std::string>());
       }
       for (const json& run : reply.at("runs")) deliver(run.at("i").get<std::size_t>(), decode_run(run));
       busy = true;
     }
     const auto now = Clock::now();
     for (const auto& [r, batch] : in_flight) {
-      if (dead(r)) fail(&dead_ranks, r, describe(r) + " died while simulating " + titles(batch.runs));
+      if (dead(r)) fail(describe(r) + " died while simulating " + titles(batch.runs));
       if (now > batch.deadline) {
         const std::chrono::duration<double> waited = now - batch.sent;
-        fail(&hung_ranks, r, describe(r) + " returned none of " + titles(batch.runs) + " within " +
+        fail(describe(r) + " returned none of " + titles(batch.runs) + " within " +
              std::to_string(static_cast<long>(waited.count())) + " s (--run-time-limit " +
              std::to_string(static_cast<long>(run_time_limit_s)) + " s a run): it died, hung or lost its node");
       }
@@ -273,6 +277,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
   }
   for (std::jthread& thread : local) thread.join();
   if (local_error) std::rethrow_exception(local_error);
+  clean = in_flight.empty();
 }
 
 MpiSession::MpiSession(int& argc, char**& argv) : state_(std::make_unique<State>()) {
@@ -310,12 +315,10 @@ MpiSession::~MpiSession() {
   if (!s.started) return;
   if (s.rank == 0) {
     set_run_pool(nullptr);
-    // A hung rank would never stop: only an abort ends it. A dead one is left out.
-    if (!s.hung_ranks.empty()) MPI_Abort(MPI_COMM_WORLD, 1);
+    std::cerr.flush();
+    if (!s.clean) MPI_Abort(MPI_COMM_WORLD, 1);
     try {
-      for (int r = 1; r < s.size; ++r) {
-        if (std::find(s.dead_ranks.begin(), s.dead_ranks.end(), r) == s.dead_ranks.end()) send(r, kStop, json::object());
-      }
+      for (int r = 1; r < s.size; ++r) send(r, kStop, json::object());
     } catch (const std::exception&) {
       MPI_Abort(MPI_COMM_WORLD, 1);
     }

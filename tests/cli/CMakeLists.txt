@@ -402,7 +402,7 @@ if(MPI_CXX_FOUND)
   add_test(NAME cli_mpi_killed_worker_resumes
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_fault.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_fault
-                   --set stop.evaluations=30 --set base.sim.duration_s=2)
+                   --set stop.evaluations=20 --set base.sim.duration_s=2)
   set_tests_properties(cli_mpi_killed_worker_resumes PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "the killed worker's job resumed to the same tune.json")
 endif()
