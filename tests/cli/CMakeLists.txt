@@ -384,6 +384,11 @@ set_tests_properties(cli_sweep_shards_merge PROPERTIES
 # the box may have fewer cores than ranks.
 if(MPI_CXX_FOUND)
   set(mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+  if(WORMTUNE_SANITIZE)
+    # Open MPI 4.1 keeps memory until exit, in plugins whose stacks LeakSanitizer cannot
+    # unwind; the runner's code these tests run is leak-checked by the threaded tests.
+    list(APPEND mpi_env ASAN_OPTIONS=detect_leaks=0:check_initialization_order=1:strict_init_order=1)
+  endif()
   add_test(NAME cli_mpi_reproduce_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_reproduce reproduce ${small_plan}
