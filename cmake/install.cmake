@@ -17,6 +17,11 @@ if(WORMTUNE_PAGMO_BUILT)
 else()
   set(WORMTUNE_PAGMO_BUILT_CONFIG FALSE)
 endif()
+if(MPI_CXX_FOUND)
+  set(WORMTUNE_MPI_BUILT_CONFIG TRUE)
+else()
+  set(WORMTUNE_MPI_BUILT_CONFIG FALSE)
+endif()
 configure_package_config_file(cmake/wormtuneConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/wormtuneConfig.cmake
                               INSTALL_DESTINATION ${wormtune_cmake_dir})

@@ -5,6 +5,7 @@
 #   fit/        the sine fit (Ceres), its loop and the fit-sine job -> run
 #   reproduce/  the paper reproduction and a plan's fitted entries  -> run, fit
 #   tune/       objectives, parameters, the evaluation log, tune (NLopt) -> run, analysis
+#   sweep/      designs (grid, LHS, Sobol) and sweep jobs on the tuning objective -> tune
 #   gait/       no-slip gaits: problem, Hessian, starts, solution, job (Ipopt) -> run
 #   compare/    compare's table of whatever the other commands wrote -> core
 # Result files are written through wormtune_io.
@@ -27,16 +28,24 @@ if(WORMTUNE_WITH_PAGMO)
   find_package(pagmo CONFIG QUIET)
 endif()
 
-set(optim_folders run analysis fit reproduce tune gait compare)
+set(optim_folders run analysis fit reproduce tune sweep gait compare)
 list(TRANSFORM optim_folders APPEND /*.cc OUTPUT_VARIABLE optim_globs)
 list(TRANSFORM optim_globs PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 file(GLOB optim_sources CONFIGURE_DEPENDS ${optim_globs})
+# MPI (found at the top) for the runner's MPI backend, run/mpi_pool.cc.
+if(NOT MPI_CXX_FOUND)
+  list(FILTER optim_sources EXCLUDE REGEX "/run/mpi_pool\\.cc$")
+endif()
 add_library(wormtune_optim ${optim_sources})
 target_include_directories(wormtune_optim PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(wormtune_optim PROPERTIES EXPORT_NAME optim)
 target_link_libraries(wormtune_optim PUBLIC wormtune_core wormtune_io
                       PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial PkgConfig::IPOPT Ceres::ceres NLopt::nlopt)
+if(MPI_CXX_FOUND)
+  target_link_libraries(wormtune_optim PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(wormtune_optim PUBLIC WORMTUNE_MPI)
+endif()
 if(WORMTUNE_WITH_PAGMO AND pagmo_FOUND)
   target_link_libraries(wormtune_optim PRIVATE Pagmo::pagmo)
   target_compile_definitions(wormtune_optim PRIVATE WORMTUNE_HAVE_PAGMO)

@@ -81,16 +81,21 @@ def clamp(doc, key, most):
         doc[key] = most
 
 
+def short_objective(doc):
+    """A tuning or sweep job's objective: its base and scenarios' configs short, at most two seeds."""
+    short_plan(doc)
+    for scenario in doc.get("scenarios", []) if isinstance(doc.get("scenarios"), list) else []:
+        if isinstance(scenario, dict) and isinstance(scenario.get("set"), dict):
+            short_config(scenario["set"])
+
+
 def short_tune(doc):
     """A tuning job: its base and scenarios' configs short, at most two seeds, two
     evaluations, a one-evaluation polish and a robustness stage of one fresh seed and no
     finer step (a run of 0.05 s fails as stalled: the job then exits 3, no point succeeded)."""
     if not isinstance(doc, dict):
         return
-    short_plan(doc)
-    for scenario in doc.get("scenarios", []) if isinstance(doc.get("scenarios"), list) else []:
-        if isinstance(scenario, dict) and isinstance(scenario.get("set"), dict):
-            short_config(scenario["set"])
+    short_objective(doc)
     if isinstance(doc.setdefault("stop", {}), dict):
         clamp(doc["stop"], "evaluations", 2)
         doc["stop"].pop("time_s", None)
@@ -102,6 +107,23 @@ def short_tune(doc):
             r["seeds"] = r["seeds"][:1]
         if r.get("finer_step") is True:
             r["finer_step"] = False
+
+
+def short_sweep(doc):
+    """A sweep job: a tuning job's base and scenarios short, at most two seeds, and a design
+    of at most two levels per key or three points."""
+    if not isinstance(doc, dict):
+        return
+    short_objective(doc)
+    design = doc.get("design")
+    if isinstance(design, dict):
+        if "points" in design:
+            clamp(design, "points", 3)
+        levels = design.get("levels")
+        if isinstance(levels, list):
+            design["levels"] = [min(v, 2) if isinstance(v, int) and not isinstance(v, bool) else v for v in levels]
+        elif "levels" in design:
+            clamp(design, "levels", 2)
 
 
 def short_gait(doc):
@@ -144,6 +166,8 @@ def keys_within(*allowed):
 KINDS = [
     Kind("tune", ["tune", "{job}", "--no-plots", "--quiet", "--jobs", "1", "--out", "{out}"], named("tune"),
          short_tune, "tune.json"),
+    Kind("sweep", ["sweep", "{job}", "--no-plots", "--quiet", "--jobs", "1", "--out", "{out}"], named("sweep"),
+         short_sweep, "sweep.json"),
     Kind("gait", ["gait", "{job}", "--no-plots", "--quiet", "--out", "{out}"], named("gait"), short_gait,
          ("gait.json", "pareto.json")),
     Kind("reproduce", ["reproduce", "{job}", "--no-plots", "--quiet", "--jobs", "1", "--out", "{out}"],

@@ -315,40 +315,55 @@ Config resolved_in(const fs::path& dir, const Config& config) {
   return resolved;
 }
 
-nlohmann::json write_results(const fs::path& dir, const Config& config, const Run& run, const Summary& summary) {
-  // summary.json goes last: where it exists, the other files are complete and of this run.
-  fs::remove(dir / "summary.json");
+ResultFiles result_files(const fs::path& dir, const Config& config, const Run& run, const Summary& summary) {
   const Config resolved = resolved_in(dir, config);
+  using Contents = std::optional<std::string>;
+  ResultFiles files;
   // Each data file is listed in the summary by its size and checksum, so that a resume
   // reuses the run only while its files are the ones written (check_result_files).
-  nlohmann::json files = nlohmann::json::object();
-  const auto write = [&](const char* name, bool written, const std::string& text) {
-    if (!written) {
-      fs::remove(dir / name);  // a stale one from an earlier run
-      remove_stale_temporaries(dir / name);
-      return;
-    }
-    write_atomic(dir / name, text);
-    files[name] = {{"bytes", text.size()}, {"checksum", checksum(text)}};
+  nlohmann::json listed = nlohmann::json::object();
+  const auto add = [&](const char* name, Contents text, bool list) {
+    if (text && list) listed[name] = {{"bytes", text->size()}, {"checksum", checksum(*text)}};
+    files.emplace_back(name, std::move(text));
   };
   // A playback's table and start state go beside the config, which names them there: the
   // directory reruns wherever it is moved.
   const PlaybackConfig& playback = resolved.controller.playback;
   const bool playing = resolved.controller.type == "playback";
-  write("playback_forces.csv", playing, playing ? playback_forces_csv(playback) : "");
-  write("playback_start.csv", playing && !playback.start.empty(), playback_start_csv(playback));
+  add("playback_forces.csv", playing ? Contents(playback_forces_csv(playback)) : std::nullopt, true);
+  add("playback_start.csv", playing && !playback.start.empty() ? Contents(playback_start_csv(playback)) : std::nullopt,
+      true);
   // The config is not listed: a moved directory's is rewritten, and a resume compares it
   // key by key anyway.
-  write_atomic(dir / "config.resolved.yaml", to_yaml(resolved));
-  write("series.csv", true, series_csv(run));
-  write("controller_trace.csv", !run.controller_trace.empty(), controller_trace_csv(run));
+  add("config.resolved.yaml", to_yaml(resolved), false);
+  add("series.csv", series_csv(run), true);
+  add("controller_trace.csv", run.controller_trace.empty() ? std::nullopt : Contents(controller_trace_csv(run)), true);
   // The wall time differs between runs of the same config: beside the results, not in them.
-  write_atomic(dir / "timing.json", nlohmann::json{{"wall_time_s", summary.wall_time_s}}.dump(2) + "\n");
+  add("timing.json", nlohmann::json{{"wall_time_s", summary.wall_time_s}}.dump(2) + "\n", false);
   nlohmann::json json = to_json(summary);
-  json["files"] = std::move(files);
+  json["files"] = std::move(listed);
   // Invalid UTF-8 in a failure reason must not cost the summary.
-  write_atomic(dir / "summary.json", json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-  return json;
+  files.emplace_back("summary.json", json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  return files;
+}
+
+void write_result_files(const fs::path& dir, const ResultFiles& files) {
+  // summary.json goes last: where it exists, the other files are complete and of this run.
+  fs::remove(dir / "summary.json");
+  for (const auto& [name, contents] : files) {
+    if (contents) {
+      write_atomic(dir / name, *contents);
+    } else {
+      fs::remove(dir / name);  // a stale one from an earlier run
+      remove_stale_temporaries(dir / name);
+    }
+  }
+}
+
+nlohmann::json write_results(const fs::path& dir, const Config& config, const Run& run, const Summary& summary) {
+  const ResultFiles files = result_files(dir, config, run, summary);
+  write_result_files(dir, files);
+  return nlohmann::json::parse(*files.back().second);
 }
 
 std::optional<std::string> check_result_files(const fs::path& dir, const nlohmann::json& summary) {

@@ -7,6 +7,8 @@
 #include <initializer_list>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -70,6 +72,13 @@ std::string playback_start_csv(const PlaybackConfig& playback);
 // which differs between runs of one config. Returns summary.json's content.
 nlohmann::json write_results(const std::filesystem::path& dir, const Config& config, const Run& run,
                              const Summary& summary);
+// What write_results writes, by file name in the order it writes them (summary.json last);
+// no contents: a stale file of that name is removed. The runner renders these where a run
+// is simulated (another process, with MPI) and writes them where the job runs.
+using ResultFiles = std::vector<std::pair<std::string, std::optional<std::string>>>;
+ResultFiles result_files(const std::filesystem::path& dir, const Config& config, const Run& run,
+                         const Summary& summary);
+void write_result_files(const std::filesystem::path& dir, const ResultFiles& files);
 // Whether the files a summary.json lists are in `dir` as they were written: none if so,
 // else what differs ("series.csv is 100 bytes, its summary.json says 150578").
 std::optional<std::string> check_result_files(const std::filesystem::path& dir, const nlohmann::json& summary);

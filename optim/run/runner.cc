@@ -92,49 +92,53 @@ json record_error(const Config& config, const std::string& reason) {
   return j;
 }
 
-RunOutcome execute(const RunSpec& spec, const RunnerOptions& options) {
-  const Config& config = spec.config;
-  stop_if_interrupted();  // no new run once a signal asked to stop
-  const auto simulate_run = [&](bool record_series) {
-    // A running simulation is abandoned too, writing nothing: a resume runs it again.
-    const SimulateOptions simulate_options{.progress = [](double) { stop_if_interrupted(); },
-                                           .record_series = record_series};
-    return options.simulate ? options.simulate(config, simulate_options) : simulate(config, simulate_options);
-  };
-  if (!options.write_files) {
-    try {
-      const Run run = simulate_run(false);
-      const Summary summary = summarize(Model(config), config, run);
-      return {.summary = to_json(summary), .skipped = false, .redone = {}, .wall_time_s = summary.wall_time_s};
-    } catch (const Interrupted&) {
-      throw;
-    } catch (const std::bad_alloc&) {
-      // The machine's limit, not a fact about the run (it depends on --jobs): an objective
-      // must not score it as a failed point. The job stops; run again, resumed, it recomputes.
-      throw std::runtime_error(spec.title + ": out of memory (a property of this machine and --jobs, not of the point); "
-                               "run again, with fewer --jobs, to resume");
-    } catch (const std::exception& e) {
-      return {.summary = error_summary(config, e.what()), .skipped = false, .redone = {}, .wall_time_s = 0};
+// What a computed run leaves: written files, writing them, and its outcome.
+RunOutcome finish(const RunSpec& spec, ComputedRun computed, bool write_files, std::string redone) {
+  if (write_files) {
+    if (computed.error) {
+      return {.summary = record_error(spec.config, *computed.error), .skipped = false, .redone = std::move(redone),
+              .wall_time_s = 0};
     }
+    write_result_files(spec.config.output.dir, computed.files);
+    computed.summary = json::parse(*computed.files.back().second);  // summary.json, with its "files"
   }
-  Earlier earlier = earlier_run(config);
-  if (earlier.summary) return {.summary = std::move(*earlier.summary), .skipped = true, .redone = {}, .wall_time_s = 0};
-  prepare_output_dir(config.output.dir);
+  return {.summary = std::move(computed.summary), .skipped = false, .redone = std::move(redone),
+          .wall_time_s = computed.wall_time_s};
+}
+
+RunPool* g_pool = nullptr;
+
+}  // namespace
+
+ComputedRun compute_run(const RunSpec& spec, bool write_files,
+                        const std::function<Run(const Config&, const SimulateOptions&)>& simulate_hook) {
+  const Config& config = spec.config;
+  // A running simulation is abandoned once a signal asks to stop, writing nothing: a
+  // resume runs it again.
+  const SimulateOptions simulate_options{.progress = [](double) { stop_if_interrupted(); },
+                                         .record_series = write_files};
   Run run;
   Summary summary;
   try {
-    run = simulate_run(true);
+    run = simulate_hook ? simulate_hook(config, simulate_options) : simulate(config, simulate_options);
     summary = summarize(Model(config), config, run);
   } catch (const Interrupted&) {
     throw;
+  } catch (const std::bad_alloc&) {
+    if (write_files) return {error_summary(config, "out of memory"), "out of memory", {}, 0};
+    // The machine's limit, not a fact about the run (it depends on --jobs): an objective
+    // must not score it as a failed point. The job stops; run again, resumed, it recomputes.
+    throw std::runtime_error(spec.title + ": out of memory (a property of this machine and --jobs, not of the point); "
+                             "run again, with fewer --jobs, to resume");
   } catch (const std::exception& e) {
-    return {.summary = record_error(config, e.what()), .skipped = false, .redone = earlier.redo, .wall_time_s = 0};
+    return {error_summary(config, e.what()), e.what(), {}, 0};
   }
-  return {.summary = write_results(config.output.dir, config, run, summary), .skipped = false, .redone = earlier.redo,
-          .wall_time_s = summary.wall_time_s};
+  ComputedRun computed{to_json(summary), std::nullopt, {}, summary.wall_time_s};
+  if (write_files) computed.files = result_files(config.output.dir, config, run, summary);
+  return computed;
 }
 
-}  // namespace
+void set_run_pool(RunPool* pool) { g_pool = pool; }
 
 bool RunOutcome::ok() const { return summary.value("status", "") == "ok"; }
 
@@ -159,16 +163,57 @@ std::vector<RunOutcome> run_all(const std::vector<RunSpec>& runs, const RunnerOp
   std::vector<std::exception_ptr> errors(runs.size());
   std::mutex progress_mutex;
   std::size_t done = 0;
-  parallel_for(runs.size(), options.jobs, [&](std::size_t i) {
+  // Records run i's outcome, or what it threw (rethrown below, once every run is done).
+  const auto record = [&](std::size_t i, const std::function<RunOutcome()>& outcome) {
     try {
-      outcomes[i] = execute(runs[i], options);
+      outcomes[i] = outcome();
       const std::lock_guard lock(progress_mutex);
       ++done;
       if (options.progress) options.progress(i, outcomes[i], done, runs.size());
     } catch (...) {
-      errors[i] = std::current_exception();  // rethrown below, once every thread is done
+      errors[i] = std::current_exception();
     }
-  });
+  };
+  // A file-writing run that stands from before is not rerun; the others find out whether
+  // their directory can be written before they simulate.
+  const auto earlier = [&](std::size_t i) {
+    stop_if_interrupted();  // no new run once a signal asked to stop
+    Earlier found;
+    if (options.write_files) {
+      found = earlier_run(runs[i].config);
+      if (!found.summary) prepare_output_dir(runs[i].config.output.dir);
+    }
+    return found;
+  };
+  if (g_pool == nullptr || options.simulate) {
+    parallel_for(runs.size(), options.jobs, [&](std::size_t i) {
+      record(i, [&] {
+        Earlier found = earlier(i);
+        if (found.summary) return RunOutcome{.summary = std::move(*found.summary), .skipped = true, .redone = {}, .wall_time_s = 0};
+        return finish(runs[i], compute_run(runs[i], options.write_files, options.simulate), options.write_files,
+                      std::move(found.redo));
+      });
+    });
+  } else {
+    std::vector<std::size_t> todo;
+    std::vector<std::string> redo(runs.size());
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      try {
+        Earlier found = earlier(i);
+        if (found.summary) {
+          record(i, [&] { return RunOutcome{.summary = std::move(*found.summary), .skipped = true, .redone = {}, .wall_time_s = 0}; });
+        } else {
+          redo[i] = std::move(found.redo);
+          todo.push_back(i);
+        }
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+    g_pool->compute(runs, todo, options.jobs, options.write_files, [&](std::size_t i, ComputedRun computed) {
+      record(i, [&] { return finish(runs[i], std::move(computed), options.write_files, std::move(redo[i])); });
+    });
+  }
   for (const auto& error : errors) {
     if (error) std::rethrow_exception(error);
   }

@@ -22,6 +22,7 @@
 
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <span>
 #include <string>
@@ -168,6 +169,9 @@ class Objective {
 bool feasible(const Evaluation& e);
 // Whether a is better than b: feasible successes first, then the lower objective.
 bool better(const Evaluation& a, const Evaluation& b);
+// An evaluation as tune.json and sweep.json hold it: status, reason, objective, feasible,
+// the parameters by key, u, the constraints by name, every scenario's value and metrics.
+nlohmann::json evaluation_json(const Objective& objective, const Evaluation& e);
 
 // The memo key: the bits of each coordinate.
 std::vector<std::uint64_t> bits_of(std::span<const double> u);
