@@ -99,17 +99,21 @@ TEST(GaitFollower, AnchorsLandAtTheContactLengthOfANarrowerPipe) {
   for (int k = 0; k < c.body.segments; ++k) EXPECT_NEAR(d.contact_length(k), lc, 1e-3) << "segment " << k + 1;
 }
 
-// The goal, not met yet (docs/follower.md, "What limits it"): the step costs no more slip
-// than each segment crossing it once with its anchor sliding by half the change of the
-// contact length under the largest per-wall normal force D's forces allow (|F| <= 80 N):
-// 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Measured: 7.1 J, most of it
-// after the step, in the uniform 30 mm pipe, where the mapped gait's two waves drift apart.
-TEST(GaitFollower, DISABLED_RadiusStepSlipsLessThanTheDerivedBound) {
+// The goal (docs/follower.md, "What limits it"): the step costs no more slip than each
+// segment crossing it once with its anchor sliding by half the change of the contact length
+// under the largest per-wall normal force D's forces allow (|F| <= 80 N):
+// 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Not met: D slips 7.1 J, most of
+// it after the step, in the uniform 30 mm pipe, where the mapped gait's two waves drift
+// apart. Until it is, this guards what D does: the measured 7.1 J with 13% to spare, and
+// never below the derived bound without this test being tightened to it.
+TEST(GaitFollower, RadiusStepSlipsNoMoreThanMeasured) {
   const Config c = radius_step();
   GaitFollower d(c);
   const wormtune::Run run = run_follower(c, d);
   const double lc = 2 * std::sqrt(0.04 * 0.04 - 0.030 * 0.030);
-  EXPECT_LT(run.ledger.slip_loss_J, c.body.segments * 2 * c.friction.mu_kinetic * 80.0 * (lc - 0.02498) / 2);
+  const double derived_J = c.body.segments * 2 * c.friction.mu_kinetic * 80.0 * (lc - 0.02498) / 2;
+  EXPECT_LT(run.ledger.slip_loss_J, 8.0);
+  EXPECT_GT(run.ledger.slip_loss_J, derived_J) << "the derived bound is met: make it this test's bound";
 }
 
 // The same config gives the same run, bit for bit, on one thread or on four at once.
