@@ -32,12 +32,13 @@ SCALE = {
     "gait": ["--set", "knots=30", "--set", "starts.perturbed=0",
              "--set", "starts.controller_A=false", "--quiet"],
     "compare": [],
+    "sweep": ["--no-plots", "--quiet"],
     "shc-analyze": ["--sim-time", "3"],
     "config": [],
     "bench": ["--repeats", "1", "--sizes", "12", "--duration", "0.3", "--skip-objective"],
 }
 # Subcommands that write result directories: their examples must name a scratch --out.
-WRITES = {"simulate", "reproduce", "tune", "fit-sine", "gait", "compare"}
+WRITES = {"simulate", "reproduce", "tune", "fit-sine", "gait", "compare", "sweep"}
 
 
 def readme_commands(path):
