@@ -1,7 +1,5 @@
 // wormtune sweep JOB: a design over config keys on the tuning objective (optim/sweep/), with
 // progress lines, resume, shards, plots and exit codes.
-#include <csignal>
-
 #include <atomic>
 #include <iomanip>
 #include <iostream>
@@ -13,6 +11,7 @@
 
 #include "commands.h"
 #include "io/results.h"
+#include "optim/run/interrupt.h"
 #include "optim/sweep/sweep.h"
 #include "plot_script.h"
 
@@ -31,10 +30,6 @@ struct SweepArgs {
 
 constexpr const char* kPlotScript = "scripts/plot_sweep.py";
 
-std::atomic<bool> g_stop{false};
-
-extern "C" void request_sweep_stop(int) { g_stop.store(true); }
-
 constexpr const char* kFooter = R"(A JOB is a tuning job's YAML (see 'wormtune tune --help': base, parameters, scenarios,
 seeds, start_offset_m, objective, constraints) with a design instead of algorithm, stop,
 polish and robustness; see configs/sweep/*.yaml and docs/sweep.md:
@@ -50,7 +45,7 @@ Files in --out (default results/sweep/<job name>; each complete or absent):
   job.json     the resolved job (a directory holding another sweep is refused)
   sweep.csv    a row per point in the design's order: index, status, objective, the keys'
                values, constraints, per scenario value, seed sd, metrics (mean and sd),
-               wall time, reason, u.<key> (pandas reads it)
+               reason, u.<key>, the row's checksum (pandas reads it)
   sweep.json   the design, the keys and every point with its metrics and, for an SHC
                controller, shc-analyze's predicted onset interval (no wall times)
   timing.json  this session's wall time and points per second
@@ -95,11 +90,10 @@ int run_sweep(const SweepArgs& args) {
   const SweepJob job = load_sweep_job(args.job, args.sets);
   const std::string out =
       args.out.empty() ? (std::filesystem::path("results/sweep") / std::filesystem::path(args.job).stem()).string() : args.out;
-  std::signal(SIGINT, request_sweep_stop);
-  std::signal(SIGTERM, request_sweep_stop);
+  catch_interrupts();
   SweepOptions options{.out = out, .jobs = args.jobs,
                        .shard = args.shard.empty() ? std::nullopt : parse_shard(args.shard),
-                       .stop = &g_stop, .progress = {}};
+                       .stop = &interrupt_flag(), .progress = {}};
   std::vector<std::string> keys;
   for (const Parameter& p : job.job.objective.parameters) keys.push_back(p.key);
   if (!args.quiet) options.progress = [&keys](const SweepProgress& p) { std::cerr << progress_line(p, keys) << "\n"; };
@@ -126,15 +120,12 @@ Command add_sweep_command(CLI::App& app) {
   sub->add_option("JOB", args->job, "a sweep job YAML file (configs/sweep/*.yaml)")->required()->check(CLI::ExistingFile);
   sub->add_option("--set", args->sets, "override a job key, e.g. design.levels=5 or base.sim.duration_s=4")
       ->type_name("KEY=VALUE");
-  sub->add_option("--out", args->out, "output directory (default: results/sweep/<job name>)")
-      ->check(kNonEmptyDir)
-      ->type_name("DIR");
+  add_out_option(sub, args->out, "results/sweep/<job name>");
   sub->add_option("--shard", args->shard, "evaluate only every N-th point from the I-th (a Slurm array task)")
       ->type_name("I/N")
       ->check(CLI::Validator(
           [](const std::string& v) { return parse_shard(v) ? std::string() : "must be I/N with 1 <= I <= N"; }, ""));
-  sub->add_option("--jobs", args->jobs, "threads for a point's runs (default: the number of cores)")
-      ->check(CLI::PositiveNumber);
+  add_jobs_option(sub, args->jobs, "threads for a point's runs");
   sub->add_flag("--no-plots", args->no_plots, "do not run the plot script");
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   sub->footer(kFooter);

@@ -78,7 +78,8 @@ narrowing, or lacks a metric the objective needs; a point with a failed run scor
 1e6 * (2 - g), g the mean share of the pipe its runs covered: it ranks below every
 success (which scores under 1e6), and the farther the worms got the better. The SHC screen (shc-analyze's prediction, no body
 simulated) and invalid values score 2e6. Constraints are g(x) <= 0: min_speed_mps
-(mean speed over all runs) and shc_screen (the predicted onset interval in the band).
+(mean speed over all runs), shc_screen (the predicted onset interval in the band) and
+min_pass_rate (the share of runs that pass).
 
 Algorithms (NLopt's names; the stochastic ones are seeded with algorithm.seed):
 )";
@@ -91,12 +92,13 @@ Algorithms (NLopt's names; the stochastic ones are seeded with algorithm.seed):
   for (const AlgorithmInfo& a : pagmo_algorithms()) s << "  " << std::left << std::setw(15) << a.name << a.description << "\n";
   s << R"(
 Every distinct point is evaluated once (memoised by its exact bits). The start is
-evaluated first, then the global stage, then the polish. Progress lines go to stderr.
+evaluated first, then the global stage, then the polish, then (with validation:) the best
+points on the validation runs, then the robustness stage. Progress lines go to stderr.
 
 Files in --out (default results/tune/<job name>; each complete or absent):
   job.json          the resolved job (with --set applied)
   evaluations.csv   one row per evaluation, appended and flushed: index, stage, status,
-                    objective, the parameters, the constraints, each scenario's value, seed
+                    feasible, objective, the parameters, the constraints, each scenario's value, seed
                     sd, runs ok, progress and metrics (mean and sd), reason, the unit
                     coordinates u.<key> and the row's checksum (pandas reads it). A resume
                     checks every row: one that fails its checksum, holds a value that is not
@@ -112,7 +114,8 @@ Files in --out (default results/tune/<job name>; each complete or absent):
   timing.json       this session's wall time and evaluations per second (git-ignored)
   best_config.yaml  the best in the first scenario: wormtune simulate best_config.yaml
   best_plan.yaml    start against best in every scenario's pipe: wormtune reproduce best_plan.yaml
-  convergence.png, parameters.png   by /usr/bin/python3 scripts/plot_tune.py DIR
+  draws/            with random: scenarios, each drawn run as a config (simulate runs it)
+  convergence.png, parameters.png, pairs.png (and draws.png)   by scripts/plot_tune.py DIR
 
 Interrupting (Ctrl-C, SIGTERM), at any stage, stops at once (the running evaluation is not
 logged and is computed again on resume), writes tune.json with the best so far and exits
@@ -238,7 +241,7 @@ int run_tune(const TuneArgs& args) {
 
 Command add_tune_command(CLI::App& app) {
   auto args = std::make_shared<TuneArgs>();
-  CLI::App* sub = app.add_subcommand("tune", "tune a controller with NLopt over scenarios and seeds (resumable)");
+  CLI::App* sub = app.add_subcommand("tune", "tune a controller with NLopt or pagmo2 over scenarios and seeds (resumable)");
   sub->add_option("JOB", args->job, "a tuning job YAML file (configs/tune/*.yaml)")->required()->check(CLI::ExistingFile);
   sub->add_option("--set", args->sets, "override a job key, e.g. stop.evaluations=50 or base.sim.duration_s=4")
       ->type_name("KEY=VALUE");

@@ -49,9 +49,10 @@ int main(int argc, char** argv) {
 #endif
   CLI::App app{
       "wormtune simulates soft, earthworm-like robots crawling through pipes (after\n"
-      "Daltorio et al. 2013): a chain of rhombus segments driven by a clipped-sine or a\n"
-      "stable-heteroclinic-channel controller, in Coulomb contact with the pipe wall. It\n"
-      "reports the paper's metrics: speed, slip loss, cost of transport, contact forces.",
+      "Daltorio et al. 2013): a chain of rhombus segments driven by a clipped sine (A), a\n"
+      "stable heteroclinic channel (B, C with contact feedback), a force table (playback)\n"
+      "or a closed-loop follower of a no-slip gait (D), in Coulomb contact with the pipe\n"
+      "wall. It reports speed, slip loss, cost of transport, contact forces, energies.",
       "wormtune"};
   app.set_version_flag("--version", kVersion);
   app.require_subcommand(1);
@@ -71,8 +72,8 @@ int main(int argc, char** argv) {
       "Exit codes: 0 ok; 1 another error (e.g. a file could not be written); 2 bad\n"
       "arguments or an invalid config (the message names the file and the key); 3 a\n"
       "simulation failed (its summary.json says why); 130 interrupted (SIGINT or SIGTERM:\n"
-      "simulate, reproduce, tune, fit-sine and gait stop with their files whole; run the\n"
-      "same command again to resume).\n"
+      "simulate, reproduce, tune, fit-sine, gait and sweep stop with their files whole; run\n"
+      "the same command again to resume; under mpirun a signal ends the job as a fault does).\n"
       "\n"
       "On a cluster: mpirun -np N wormtune reproduce|tune|fit-sine|gait|sweep ... runs the\n"
       "simulations on N ranks (--jobs threads each), rank 0 writing every file; the\n"

@@ -32,7 +32,11 @@ std::string holder(int fd) {
 
 }  // namespace
 
-OutputLock::OutputLock(const fs::path& dir, const std::string& command) {
+std::string OutputLock::shard_lock_name(std::size_t index, std::size_t count) {
+  return ".wormtune.shard" + std::to_string(index) + "of" + std::to_string(count) + ".lock";
+}
+
+OutputLock::OutputLock(const fs::path& dir, const std::string& command, const std::string& name) {
   std::error_code error;
   fs::create_directories(dir, error);
   if (error) throw std::system_error(error, "cannot create the output directory '" + dir.string() + "'");
@@ -40,13 +44,13 @@ OutputLock::OutputLock(const fs::path& dir, const std::string& command) {
   // named two ways is one).
   static std::mutex mutex;
   static std::map<fs::path, std::weak_ptr<const int>> held;
-  const fs::path key = fs::weakly_canonical(dir, error);
+  const fs::path key = fs::weakly_canonical(dir, error) / name;
   const std::lock_guard guard(mutex);
   if (auto fd = held[key].lock()) {
     fd_ = std::move(fd);
     return;
   }
-  const fs::path file = dir / kFileName;
+  const fs::path file = dir / name;
   const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
   if (fd < 0) throw std::system_error(errno, std::generic_category(), "cannot create the lock file " + file.string());
   auto owned = std::shared_ptr<const int>(new int(fd), close_fd);
@@ -54,7 +58,7 @@ OutputLock::OutputLock(const fs::path& dir, const std::string& command) {
     if (errno == EINTR) continue;
     if (errno == EWOULDBLOCK) {
       throw ConfigError(dir.string() + ": in use by " + holder(fd) +
-                        ", which holds its lock file " + kFileName +
+                        ", which holds its lock file " + name +
                         "; two jobs must not write into one directory: wait for it to end, or use another --out");
     }
     throw std::system_error(errno, std::generic_category(), "cannot lock " + file.string());

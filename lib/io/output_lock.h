@@ -5,6 +5,7 @@
 // process id for the message of the one refused.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -16,10 +17,14 @@ class OutputLock {
   // Creates `dir` if it is missing and locks it for `command` ("tune", ...). Throws
   // ConfigError naming `dir` and the holder's pid if another process holds it, and
   // std::system_error if the lock file cannot be made. A directory this process holds
-  // already is not locked again (a job's runs write under the job's lock).
-  OutputLock(const std::filesystem::path& dir, const std::string& command);
+  // already is not locked again (a job's runs write under the job's lock). `file` is the
+  // lock file's name: the shards of one job, which write into one directory at once (each
+  // its own runs), each take a lock of their own (shard_lock_name).
+  OutputLock(const std::filesystem::path& dir, const std::string& command, const std::string& file = kFileName);
 
   static constexpr const char* kFileName = ".wormtune.lock";
+  // ".wormtune.shard2of8.lock": shard i of n's lock file.
+  static std::string shard_lock_name(std::size_t index, std::size_t count);
 
  private:
   std::shared_ptr<const int> fd_;  // shared by the locks of one directory in this process

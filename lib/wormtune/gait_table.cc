@@ -32,6 +32,9 @@ struct GaitJson {
 
 GaitJson read_gait_json(const fs::path& path, const std::string& named_at, const std::string& key) {
   const std::string named = named_by(key, named_at);
+  if (const std::string problem = input_problem(path); !problem.empty()) {
+    throw ConfigError(named_at, key, "cannot read '" + path.string() + "': " + problem);  // before it is opened: a FIFO blocks
+  }
   try {
     const YAML::Node json = YAML::LoadFile(path.string());  // JSON is YAML's flow style
     return {json["period_s"].as<double>(), json["schedule"]["segments"].as<int>()};

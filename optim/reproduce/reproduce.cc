@@ -548,7 +548,10 @@ bool Reproduction::all_ok() const {
 Reproduction reproduce(const Plan& plan, const ReproduceOptions& options) {
   Reproduction r;
   r.runs = expand(plan, options.out);  // an invalid plan leaves no directory behind
-  const OutputLock lock(options.out, "reproduce");
+  // Shards run at once into one directory, each its own runs: each takes its own lock.
+  const OutputLock lock(options.out, "reproduce",
+                        options.shard ? OutputLock::shard_lock_name(options.shard->index, options.shard->count)
+                                      : OutputLock::kFileName);
   prepare_output_dir(options.out);
   remove_earlier_results(options.out, {"comparison.json", "comparison.md"});
   r.outcomes.resize(r.runs.size());

@@ -210,6 +210,7 @@ std::vector<RunOutcome> run_all(const std::vector<RunSpec>& runs, const RunnerOp
         errors[i] = std::current_exception();
       }
     }
+    stop_if_interrupted();  // a signal while the earlier runs were checked: hand out none
     g_pool->compute(runs, todo, options.jobs, options.write_files, [&](std::size_t i, ComputedRun computed) {
       record(i, [&] { return finish(runs[i], std::move(computed), options.write_files, std::move(redo[i])); });
     });

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <memory>
 
+#include "io/output_lock.h"
 #include "io/results.h"
 #include "optim/analysis/shc_analysis.h"
+#include "optim/run/interrupt.h"
 #include "optim/run/runner.h"
 #include "optim/run/yaml_reader.h"
 #include "optim/tune/evaluation_log.h"
@@ -63,6 +65,10 @@ json predicted_interval(const Objective& objective, const Evaluation& e) {
 
 SweepResult sweep(const SweepJob& job, const SweepOptions& options) {
   const json job_json = {{"wormtune_version", version()}, {"job", to_json(job)}};
+  // Shards run at once into one directory, each its own rows: each takes its own lock.
+  const OutputLock lock(options.out, "sweep",
+                        options.shard ? OutputLock::shard_lock_name(options.shard->index, options.shard->count)
+                                      : OutputLock::kFileName);
   prepare_output_dir(options.out);
   check_job(options.out, job_json);
   ObjectiveSpec spec = job.job.objective;
@@ -99,7 +105,14 @@ SweepResult sweep(const SweepJob& job, const SweepOptions& options) {
     }
     const bool from_log = objective.known(points[k]);
     const std::size_t before = objective.computed();
-    const Evaluation& e = objective.evaluate(points[k]);
+    const Evaluation* evaluation = nullptr;
+    try {
+      evaluation = &objective.evaluate(points[k]);
+    } catch (const Interrupted&) {  // its runs abandoned, the point unlogged: a resume computes it
+      result.interrupted = true;
+      break;
+    }
+    const Evaluation& e = *evaluation;
     computed += objective.computed() - before;
     if (result.points >= logged) log.append({.index = result.points, .stage = "sweep", .evaluation = e});
     evaluated[k] = &e;
