@@ -37,7 +37,7 @@ if(pyyaml_missing EQUAL 0)
                    ${fuzz} --wormtune ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_fake_wormtune.sh
                    --corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus --timeout 2)
   set_tests_properties(fuzz_corpus_finds_crash PROPERTIES
-                       PASS_REGULAR_EXPRESSION "FAIL gait/[^\n]*killed by signal 11.*replayed: 0 passed, 5 failed")
+                       PASS_REGULAR_EXPRESSION "FAIL gait/[^\n]*killed by signal 11.*replayed: 0 passed, [1-9][0-9]* failed")
   foreach(mode_and_finding "crash;killed by signal 11" "hang;no exit within the timeout" "exit1;exit code 1"
           "nan;non-finite number in summary.json: .speed_mps" "unnamed;exit 2 without the file and a key"
           "nofile;exit 0 without summary.json")

@@ -373,6 +373,7 @@ TEST(TuneJob, EachBadJobGetsItsError) {
   const std::string drawn = head + param + "scenarios:\n  - name: d\n    random:\n";
   const std::vector<std::array<std::string, 2>> bad_blocks = {
       {"      length_m: [2.0, 1.6]\n", "job.yaml:8: scenarios[0].random.length_m: an inverted range"},
+      {"      length_m: [1.6, 9.2e18]\n", "job.yaml:8: scenarios[0].random.length_m: expected values <= 1000"},
       {"      narrowings: {count: [-1, 2], radius_m: [0.02, 0.03]}\n", "job.yaml:8: scenarios[0].random.narrowings.count: a count below 0"},
       {"      narrowings: {count: [3, 1], radius_m: [0.02, 0.03]}\n", "job.yaml:8: scenarios[0].random.narrowings.count: an inverted range"},
       {"      narrowings: {count: [0, 2], radius_m: [0, 0.03]}\n", "job.yaml:8: scenarios[0].random.narrowings.radius_m: a narrowing's radius must be > 0"},

@@ -26,6 +26,8 @@ std::uint64_t draw_seed_of(std::uint64_t draw_seed, const std::string& name, std
   return splitmix64(splitmix64(splitmix64(draw_seed) ^ h) ^ seed);
 }
 
+constexpr double kMaxRange = 1000;
+
 class BlockReader {
  public:
   BlockReader(const YamlReader& r, std::string key) : r_(r), key_(std::move(key)) {}
@@ -40,6 +42,9 @@ class BlockReader {
     const Range x = {r_.read_number(n[0], k, "a number"), r_.read_number(n[1], k, "a number")};
     if (x[0] > x[1]) r_.fail(n, k, "an inverted range: " + shortest(x[0]) + " > " + shortest(x[1]));
     if (x[0] < min) r_.fail(n, k, "expected values >= " + shortest(min) + ", got " + shortest(x[0]));
+    // Every range is of lengths (m), radii (m) or friction coefficients: none beyond 1 km (a
+    // drawn pipe of 1e18 m hung the draw).
+    if (x[1] > kMaxRange) r_.fail(n, k, "expected values <= " + shortest(kMaxRange) + ", got " + shortest(x[1]));
     return x;
   }
 
