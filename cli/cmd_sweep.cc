@@ -28,7 +28,7 @@ struct SweepArgs {
   bool quiet = false;
 };
 
-constexpr const char* kPlotScript = "scripts/plot_sweep.py";
+constexpr const char* kPlotScript = "plot_sweep.py";
 
 constexpr const char* kFooter = R"(A JOB is a tuning job's YAML (see 'wormtune tune --help': base, parameters, scenarios,
 seeds, start_offset_m, objective, constraints) with a design instead of algorithm, stop,

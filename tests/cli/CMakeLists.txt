@@ -504,6 +504,10 @@ design: {kind: lhs, points: 4}\nstop: {evaluations: 5}"
 add_cli_test(sweep_bad_kind CONFIG_YAML "objective: speed\nparameters:\n  - {key: controller.sine.amplitude_N, lower: 40, upper: 100}\n\
 design: {kind: halton, points: 4}"
              ARGS sweep @CONFIG@ --out @WORK_DIR@/out EXIT 2 STDERR "config\\.yaml:4: design\\.kind" "grid, lhs or sobol")
+# The sweep draws its plots itself (the plot script found beside the build or the install).
+if(DEFINED matplotlib_missing AND matplotlib_missing EQUAL 0)
+  add_cli_test(sweep_plots ARGS sweep ${sweep_ci} --quiet --jobs 2 --out @WORK_DIR@/out EXIT 0 STDOUT "plots in .*out/plots")
+endif()
 add_test(NAME cli_sweep_shards_merge
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_sweep_shards.sh $<TARGET_FILE:wormtune>
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/sweep_shards ${sweep_ci})
