@@ -7,7 +7,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libnlopt-cxx-dev coinor-libipopt-dev libceres-dev libsundials-dev
   libgtest-dev libbenchmark-dev libpcg-cpp-dev
-  libopenmpi-dev openmpi-bin
+  libopenmpi-dev openmpi-bin libpagmo-dev
   python3 python3-matplotlib python3-numpy python3-yaml python3-pil
 )
 missing=()
