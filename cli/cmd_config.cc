@@ -171,7 +171,7 @@ Command add_config_command(CLI::App& app) {
   sub->add_flag("--markdown", *markdown, "the same as a Markdown table (docs/configuration.md holds it)");
   sub->footer("Example: wormtune config --defaults > my.yaml, then edit the keys to change and\n"
               "delete the rest.\n\nExit codes: 0 printed; 2 bad arguments.");
-  return {sub, [markdown] {
+  return {sub, [markdown, defaults] {  // both alive while CLI11 parses into them
             std::cout << (*markdown ? defaults_markdown() : defaults_yaml());
             return static_cast<int>(kExitOk);
           }};

@@ -7,7 +7,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWORMTUNE_SANITIZE=ON -DWORMTUNE_FUZZ_COUNT=300 >/dev/null
+# Without pagmo: its inline Eigen members, built here with ASan's aligned allocation, are
+# freed by the uninstrumented libpagmo (a false "free of a pointer not malloc-ed" in
+# cmaes::evolve); the Release suite runs the population methods.
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWORMTUNE_SANITIZE=ON -DWORMTUNE_FUZZ_COUNT=300 \
+      -DWORMTUNE_WITH_PAGMO=OFF >/dev/null
 cmake --build build-asan -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:strict_init_order=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
