@@ -464,9 +464,22 @@ TEST(Tune, ValidationChoosesThePointThatIsBetterOnTheValidationRuns) {
 
 // pagmo's four population methods on the robust CI job: whole generations, every point of
 // the second pass answered from its batch, the budget of distinct points spent exactly,
-// and tune.json the same to the bit at 1 and 2 threads.
+// and tune.json the same to the bit at 1 and 2 threads. A build without pagmo (the
+// sanitizer suite's) refuses each of them by name instead.
 TEST(Tune, PopulationMethodsRunWholeGenerationsTheSameAtOneAndTwoThreads) {
-  if (!pagmo_built()) GTEST_SKIP() << "built without pagmo";
+  if (!pagmo_built()) {
+    for (const std::string name : {"cmaes", "xnes", "pso", "sade"}) {
+      std::string error;
+      try {
+        load_tune_job(kSourceDir / "configs/ci/tune_cmaes.yaml", {"algorithm.name=" + name});
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+      EXPECT_NE(error.find("algorithm.name: " + name + " is a pagmo2 algorithm, and this build has no pagmo"),
+                std::string::npos) << error;
+    }
+    return;
+  }
   const fs::path dir = scratch_dir();
   for (const AlgorithmInfo& a : pagmo_algorithms()) {
     const std::vector<std::string> sets = {"algorithm.name=" + std::string(a.name), "stop.evaluations=20",
