@@ -27,7 +27,8 @@ SCALE = {
     "reproduce": ["--no-plots", "--quiet"],
     "tune": ["--set", "stop.evaluations=2", "--set", "polish.evaluations=1",
              "--set", "seeds=[1]", "--set", "robustness.seeds=[101]",
-             "--set", "robustness.finer_step=false", "--no-plots", "--quiet"],
+             "--set", "robustness.finer_step=false", "--set", "validation.seeds=[201]",
+             "--set", "validation.top=2", "--no-plots", "--quiet"],
     "fit-sine": ["--set", "sim.duration_s=7", "--quiet"],
     "gait": ["--set", "knots=30", "--set", "starts.perturbed=0",
              "--set", "starts.controller_A=false", "--quiet"],
@@ -71,6 +72,8 @@ def main():
     parser.add_argument("--repo", required=True)
     parser.add_argument("--work", required=True)
     parser.add_argument("--readme", help="the file to read the commands from (default: the repo's README.md)")
+    parser.add_argument("--no-pagmo", action="store_true",
+                        help="a build without pagmo2: tune examples run GN_ISRES in place of their population method")
     args = parser.parse_args()
     repo = os.path.abspath(args.repo)
     commands = readme_commands(args.readme or os.path.join(repo, "README.md"))
@@ -96,6 +99,8 @@ def main():
                 failures += 1
                 continue
             argv = [os.path.abspath(args.wormtune)] + argv[1:] + SCALE[sub]
+            if sub == "tune" and args.no_pagmo:
+                argv += ["--set", "algorithm={name: GN_ISRES, seed: 1}"]
         else:
             argv = ["/usr/bin/python3"] + argv[1:]
         done = subprocess.run(argv, cwd=args.work, capture_output=True, text=True)

@@ -39,9 +39,14 @@ constraints:
   # interval (shc-analyze: passage + transit, 0.163 s at the paper's gamma and zeta) outside
   # 0.03..0.6 s.
   shc_screen: {interval_min_s: 0.03, interval_max_s: 0.6}
-algorithm: {name: GN_ISRES, population: 40, seed: 1}   # takes the constraints itself (no AUGLAG)
-stop: {evaluations: 500}
+# CMA-ES (pagmo2, its own lambda): on this objective it ended 10% below GN_ISRES at the
+# same 300 points (docs/robust-tuning.md, "Choosing the default algorithm").
+algorithm: {name: cmaes, seed: 1}
+stop: {evaluations: 300}
 polish: {algorithm: LN_COBYLA, evaluations: 60}
+# The answer: the best of the search's 5 best points on 5 other seeds, so that the tuning
+# seeds' luck does not choose it.
+validation: {seeds: [201, 202, 203, 204, 205], top: 5}
 robustness:
   seeds: [101, 102, 103, 104, 105]
   scenarios:

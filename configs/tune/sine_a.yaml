@@ -31,9 +31,14 @@ objective:
   over_scenarios: mean
 constraints:
   min_speed_mps: 0.1
-algorithm: {name: GN_ISRES, population: 40, seed: 1}   # takes the constraints itself (no AUGLAG)
-stop: {evaluations: 500}
+# CMA-ES (pagmo2, its own lambda): on shc_c.yaml's objective it ended 10% below GN_ISRES at the
+# same 300 points (docs/robust-tuning.md, "Choosing the default algorithm").
+algorithm: {name: cmaes, seed: 1}
+stop: {evaluations: 300}
 polish: {algorithm: LN_COBYLA, evaluations: 60}
+# The answer: the best of the search's 5 best points on 5 other seeds, so that the tuning
+# seeds' luck does not choose it.
+validation: {seeds: [201, 202, 203, 204, 205], top: 5}
 robustness:
   seeds: [101, 102, 103, 104, 105]
   scenarios:

@@ -232,6 +232,9 @@ if(EXISTS /usr/bin/python3)
     # check fails on an example that does not run and on one that writes outside results/try/.
     set(readme_check /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/readme_commands.py
         --wormtune $<TARGET_FILE:wormtune> --repo ${CMAKE_SOURCE_DIR})
+    if(NOT WORMTUNE_PAGMO_BUILT)  # the shipped tune jobs name cmaes
+      list(APPEND readme_check --no-pagmo)
+    endif()
     add_test(NAME readme_commands COMMAND ${readme_check} --work ${CMAKE_CURRENT_BINARY_DIR}/readme_commands)
     set_tests_properties(readme_commands PROPERTIES PROCESSORS 2 TIMEOUT 300)
     file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_bad.md
