@@ -15,7 +15,10 @@ Reads only what wormtune wrote: DIR/evaluations.csv and DIR/tune.json. Writes in
   pairs.png        every pair of parameters, coloured the same way, the bounds drawn as
                    a box and the best point starred
   draws.png        with random scenarios: the radius profiles of their drawn pipes
-                   (DIR/draws/profiles.csv)
+                   (DIR/draws/profiles.csv), a panel per set (tuning, validation, the
+                   robustness stage's fresh seeds and held-out scenarios), each coloured
+                   by its narrowest radius, and beside it each draw's narrowest narrowing,
+                   radius against length (DIR/draws/draws.csv)
 """
 import csv
 import json
@@ -168,22 +171,55 @@ def parameters(rows, summary, out):
     plt.close(fig)
 
 
+SET_TITLES = {"tuning": "tuning runs", "validation": "validation runs",
+              "fresh_seeds": "robustness: fresh seeds (held-out draws)", "held_out": "robustness: held-out scenarios"}
+
+
 def draws(path, out):
-    """draws.png: the radius profile of every drawn pipe (draws/profiles.csv)."""
-    profiles = {}
+    """draws.png: the radius profile of every drawn pipe (draws/profiles.csv), a row per
+    set of runs, each profile coloured by its narrowest radius so that the deep ones stand
+    out among a hundred; beside it (draws/draws.csv) each draw's narrowest narrowing, its
+    radius against its length."""
+    sets = {}
     for r in read_rows(path):
+        profiles = sets.setdefault(r.get("set", "tuning"), {})  # a file of 0.10.0: the tuning draws only
         x, radius = profiles.setdefault(r["draw"], ([], []))
         x.append(float(r["x_m"]))
         radius.append(1000 * float(r["radius_m"]))
-    fig, ax = plt.subplots(figsize=(7, 3.6))
-    for name, (x, radius) in profiles.items():
-        ax.plot(x, radius, lw=0.9, alpha=0.8, label=name if len(profiles) <= 10 else None)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("pipe radius (mm)")
-    ax.set_title(f"the {len(profiles)} drawn pipes of the random scenarios (at the tuning seeds)", fontsize=9)
-    if len(profiles) <= 10:
-        ax.legend(fontsize=7)
+    table = path.parent / "draws.csv"
+    narrowest_of = {}
+    if table.is_file():
+        for r in read_rows(table):
+            if r["narrowest_radius_m"]:
+                narrowest_of.setdefault(r["set"], []).append((float(r["narrowest_length_m"]),
+                                                              1000 * float(r["narrowest_radius_m"])))
+    narrowest = [min(radius) for profiles in sets.values() for _, radius in profiles.values()]
+    norm = matplotlib.colors.Normalize(vmin=min(narrowest), vmax=max(max(narrowest), min(narrowest) + 1e-9))
+    cmap = plt.get_cmap("viridis")
+    names = sorted(sets, key=lambda n: list(SET_TITLES).index(n) if n in SET_TITLES else len(SET_TITLES))
+    fig, axes = plt.subplots(len(names), 2, figsize=(10, 1.2 + 2.2 * len(names)), sharey=True, squeeze=False,
+                             gridspec_kw={"width_ratios": [3, 1]})
+    for (ax, side), name in zip(axes, names):
+        profiles = sets[name]
+        alpha = 0.9 if len(profiles) <= 20 else max(0.25, 20 / len(profiles))
+        # The narrowest last, on top.
+        for draw, (x, radius) in sorted(profiles.items(), key=lambda kv: -min(kv[1][1])):
+            ax.plot(x, radius, lw=0.8, alpha=alpha, color=cmap(norm(min(radius))),
+                    label=draw if len(profiles) <= 10 else None)
+        ax.set_title(f"{SET_TITLES.get(name, name)}: {len(profiles)} drawn pipes", fontsize=9)
+        ax.set_ylabel("radius (mm)")
+        if len(profiles) <= 10:
+            ax.legend(fontsize=6, ncol=2)
+        points = narrowest_of.get(name, [])
+        if points:
+            side.scatter([p[0] for p in points], [p[1] for p in points], s=10, c=[p[1] for p in points], cmap=cmap,
+                         norm=norm)
+        side.set_title(f"narrowest narrowing of each ({len(points)} with one)", fontsize=8)
+    axes[-1, 0].set_xlabel("x (m)")
+    axes[-1, 1].set_xlabel("its length (m)")
     fig.tight_layout()
+    fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap), ax=axes.ravel().tolist(), shrink=0.8,
+                 label="narrowest radius (mm)")
     fig.savefig(out / "draws.png", dpi=110)
     plt.close(fig)
 

@@ -9,12 +9,16 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "io/checksum.h"
 #include "io/results.h"
 #include "optim/tune/aggregate.h"
+#include "optim/tune/distribution.h"
 #include "optim/tune/nlopt_adapter.h"
 #include "optim/tune/objective.h"
 #include "optim/tune/pagmo_adapter.h"
@@ -335,7 +339,8 @@ TEST(TuneJob, EachBadJobGetsItsError) {
   EXPECT_THAT(job_error(head + param + "stop: {evaluatons: 5}\n"), HasSubstr("job.yaml:5: stop.evaluatons: unknown key"));
   EXPECT_THAT(job_error(head + param + "constraints: {shc_screen: {interval_min_s: 0.1, interval_max_s: 1}}\n"),
               HasSubstr("controller.type is sine"));
-  EXPECT_THAT(job_error(head + param, {"stop.evaluations=0"}), HasSubstr("stop.evaluations"));
+  EXPECT_THAT(job_error(head + param, {"stop.evaluations=1000001"}), HasSubstr("stop.evaluations: expected an integer in [0, 1000000]"));
+  EXPECT_THAT(job_error(head + param, {"validation={seeds: [7], top: 0}"}), HasSubstr("validation.top: expected an integer in [1, 1000000]"));
   // A --set's error names the --set, not the job file's first line.
   EXPECT_THAT(job_error(head + param, {"stop.evaluations=abc"}),
               AllOf(HasSubstr("job.yaml, --set stop.evaluations=abc: stop.evaluations"), Not(HasSubstr("job.yaml:1"))));
@@ -669,6 +674,129 @@ TEST(Tune, ACorruptedLogCostsOnlyItsBadRows) {
   run_job(kSineJob, dir / "crlf", sets);
   EXPECT_EQ(nlohmann::json::parse(read_file(dir / "crlf" / "timing.json"))["computed"], 0);
   EXPECT_EQ(read_file(dir / "crlf" / "tune.json"), read_file(dir / "whole" / "tune.json"));
+}
+
+// The rows of a CSV that wormtune wrote, by column name; a quoted cell only last (the
+// runs files' failure), its quotes dropped.
+std::vector<std::map<std::string, std::string>> csv_rows(const fs::path& file) {
+  std::istringstream in(read_file(file));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::size_t b = 0, e = 0; e != std::string::npos; b = e + 1) header.push_back(line.substr(b, (e = line.find(',', b)) - b));
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    auto& row = rows.emplace_back();
+    std::size_t b = 0;
+    for (std::size_t c = 0; c < header.size(); ++c) {
+      const bool quoted_cell = line[b] == '"';
+      const std::size_t e = quoted_cell ? line.size() : std::min(line.find(',', b), line.size());
+      row[header[c]] = quoted_cell ? line.substr(b + 1, e - b - 2) : line.substr(b, e - b);
+      b = e + 1;
+    }
+  }
+  return rows;
+}
+
+// Every drawn run is a file: the validation and the held-out (fresh seeds') draws beside the
+// tuning draws, each the config its run simulates (a held-out draw simulated on its own gives
+// the start's run in the runs file, to the bit), none the pipe of another; and
+// stop.evaluations = 0 evaluates the start alone, so its robustness runs are the start's.
+TEST(Draws, TheValidationAndHeldOutDrawsAreFilesOfTheirRuns) {
+  const fs::path dir = scratch_dir();
+  const TuneResult r = run_job(kRandomJob, dir, {"stop.evaluations=0", "validation={seeds: [21, 22], top: 2}"});
+  EXPECT_EQ(r.summary["evaluations"], 1);
+  EXPECT_TRUE(r.summary["stages"].empty());
+  EXPECT_EQ(r.summary["best"]["u"], r.summary["start"]["u"]);
+  const auto draws = csv_rows(dir / "draws" / "draws.csv");
+  ASSERT_EQ(draws.size(), 10u);  // 4 tuning, 2 validation, 4 fresh seeds
+  std::map<std::string, int> per_set;
+  std::set<std::string> pipes;
+  for (const auto& d : draws) {
+    ++per_set[d.at("set")];
+    pipes.insert(d.at("length_m") + " " + d.at("features"));
+    EXPECT_TRUE(fs::is_regular_file(dir / "draws" / d.at("file"))) << d.at("file");
+  }
+  EXPECT_EQ(per_set, (std::map<std::string, int>{{"fresh_seeds", 4}, {"tuning", 4}, {"validation", 2}}));
+  EXPECT_EQ(pipes.size(), 10u);  // no held-out or validation pipe is a tuning pipe
+  EXPECT_EQ(draws[9].at("file"), "fresh_seeds/drawn_seed14.yaml");
+  EXPECT_EQ(draws[9].at("narrowings"), "2");
+  const Config drawn = load_config(dir / "draws" / "fresh_seeds" / "drawn_seed14.yaml");
+  const auto outcome = run_all({{.name = "drawn", .title = "drawn", .config = drawn}}, {.jobs = 1, .write_files = false,
+                                                                                         .progress = {}, .simulate = {}});
+  const auto runs = csv_rows(dir / "robustness_fresh_seeds_runs.csv");
+  ASSERT_EQ(runs.size(), 8u);  // the start's four runs as best and as start
+  const auto& start14 = runs[7];
+  ASSERT_EQ(start14.at("point") + " " + start14.at("run"), "start drawn_seed14");
+  EXPECT_EQ(start14.at("distance_m"), shortest(outcome[0].summary["distance_m"].get<double>()));
+  EXPECT_EQ(std::stod(start14.at("slip_loss_per_m")),
+            outcome[0].summary["slip_loss_J"].get<double>() / outcome[0].summary["distance_m"].get<double>());
+  std::set<std::string> sets_profiled;
+  for (const auto& p : csv_rows(dir / "draws" / "profiles.csv")) sets_profiled.insert(p.at("set"));
+  EXPECT_EQ(sets_profiled, (std::set<std::string>{"fresh_seeds", "tuning", "validation"}));
+}
+
+// The robustness stage's runs file holds every run of the best and the start: its
+// successes are tune.json's, their mean slip loss its mean, the first failure its reason.
+// Without the file (a job of wormtune 0.10.0) a resume computes the runs again, adds no
+// row to the check's log, and ends with the same tune.json.
+TEST(Tune, TheRobustnessRunsFileHoldsEveryRunAndIsComputedAgainWhenMissing) {
+  const fs::path dir = scratch_dir();
+  const std::vector<std::string> sets = {"stop.evaluations=4"};
+  run_job(kRandomJob, dir, sets);
+  const json summary = json::parse(read_file(dir / "tune.json"));
+  const json& check = summary["robustness"]["fresh_seeds"];
+  EXPECT_EQ(check["runs"], "robustness_fresh_seeds_runs.csv");
+  const auto runs = csv_rows(dir / "robustness_fresh_seeds_runs.csv");
+  ASSERT_EQ(runs.size(), 8u);
+  for (const char* point : {"best", "start"}) {
+    int ok = 0;
+    double slip = 0;
+    std::string first_failure;
+    for (const auto& run : runs) {
+      if (run.at("point") != point) continue;
+      if (run.at("success") == "1") {
+        ++ok;
+        slip += std::stod(run.at("slip_loss_per_m"));
+      } else if (first_failure.empty()) {
+        first_failure = run.at("failure");
+      }
+    }
+    const json& s = check[point]["scenarios"][0];
+    EXPECT_EQ(ok, s["ok"].get<int>()) << point;
+    EXPECT_NEAR(slip / ok, s["metrics"]["slip_loss_per_m"]["mean"].get<double>(), 1e-12) << point;
+    EXPECT_EQ(first_failure, check[point]["reason"].get<std::string>()) << point;
+  }
+  EXPECT_NE(check["start"]["scenarios"][0]["ok"], 4);  // the start fails one of the four: a failure to compare
+  const std::string log = read_file(dir / "robustness_fresh_seeds.csv");
+  const std::string file = read_file(dir / "robustness_fresh_seeds_runs.csv");
+  fs::remove(dir / "robustness_fresh_seeds_runs.csv");
+  run_job(kRandomJob, dir, sets);
+  EXPECT_EQ(read_file(dir / "robustness_fresh_seeds_runs.csv"), file);
+  EXPECT_EQ(read_file(dir / "robustness_fresh_seeds.csv"), log);
+  EXPECT_EQ(json::parse(read_file(dir / "tune.json")), summary);
+}
+
+// The shipped robust jobs draw their 100 held-out pipes (robustness.seeds) apart from their
+// 16 tuning and 16 validation pipes, and the three jobs draw the same ones: A, B and C are
+// tuned, chosen and checked on the same pipes.
+TEST(Distribution, TheShippedRobustJobsHeldOutDrawsAreNewAndTheSameForEachController) {
+  std::vector<std::vector<std::vector<std::string>>> per_job;
+  for (const char* name : {"robust_sine_a", "robust_shc_b", "robust_shc_c"}) {
+    const TuneJob job = load_tune_job(kSourceDir / "configs/tune" / (std::string(name) + ".yaml"), {"algorithm.name=GN_ISRES"});
+    const Scenario& s = job.objective.scenarios.at(0);
+    ASSERT_TRUE(s.random.has_value()) << name;
+    const Config config = parse_config(job.objective.base_yaml, job.objective.origin, s.overrides);
+    auto& draws = per_job.emplace_back();
+    for (const auto* seeds : {&job.objective.seeds, &job.validation->seeds, &job.robustness_seeds}) {
+      for (const std::uint64_t seed : *seeds) draws.push_back(draw(*s.random, config, job.objective.draw_seed, s.name, seed));
+    }
+    EXPECT_EQ(job.robustness_seeds.size(), 100u) << name;
+    const std::set<std::vector<std::string>> distinct(draws.begin(), draws.end());
+    EXPECT_EQ(distinct.size(), draws.size()) << name;  // 132 pipes, none twice
+  }
+  EXPECT_EQ(per_job[0], per_job[2]);
+  EXPECT_EQ(per_job[1], per_job[2]);
 }
 
 }  // namespace

@@ -16,15 +16,6 @@ namespace {
 
 std::string cell(const std::optional<double>& x) { return x ? shortest(*x) : ""; }
 
-std::string quoted(const std::string& text) {
-  std::string q = "\"";
-  for (char c : text) {
-    if (c == '"') q += "\"\"";
-    else q += (c == '\n' || c == '\r') ? ' ' : c;
-  }
-  return q + "\"";
-}
-
 // The cells of one CSV line (quotes as quoted() writes them).
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> cells(1);
@@ -96,6 +87,15 @@ std::optional<double> to_optional(const std::string& text) {
 }
 
 }  // namespace
+
+std::string quoted(const std::string& text) {
+  std::string q = "\"";
+  for (char c : text) {
+    if (c == '"') q += "\"\"";
+    else q += (c == '\n' || c == '\r') ? ' ' : c;
+  }
+  return q + "\"";
+}
 
 std::string EvaluationLog::header() const {
   const ObjectiveSpec& spec = objective_.spec();

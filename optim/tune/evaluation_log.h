@@ -20,6 +20,9 @@
 
 namespace wormtune {
 
+// A CSV cell holding any text: in quotes, a quote doubled, a line break a space.
+std::string quoted(const std::string& text);
+
 struct LoggedEvaluation {
   std::size_t index = 0;
   std::string stage;  // "start", "global", "polish"

@@ -265,6 +265,9 @@ void Objective::reduce(Pending& p, std::span<const RunOutcome> outcomes) const {
     speed_sum += json_number(summary, "speed_mps").value_or(0.0);
     ++count[s];
     const std::string failure = failure_of(runs[r], summary, metrics, spec_.terms);
+    e.runs.push_back({.run = runs[r].name, .scenario = s, .seed = p.runs.seed[r], .status = summary.value("status", ""),
+                      .failure = failure, .distance_m = json_number(summary, "distance_m"), .progress = got,
+                      .metrics = metrics});
     if (!failure.empty()) {
       if (e.reason.empty()) e.reason = failure;
       continue;

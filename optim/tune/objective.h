@@ -101,6 +101,18 @@ struct ScenarioResult {
   double progress = 0;                      // mean clamp(distance / pipe length, 0, 1)
 };
 
+// One run of an evaluation, as the robustness stage's runs files keep it.
+struct RunRecord {
+  std::string run;             // its name: <scenario>, or <scenario>_seed<k>
+  std::size_t scenario = 0;    // its scenario's index
+  std::uint64_t seed = 0;      // 0 where the scenario runs once
+  std::string status;          // summary.json's
+  std::string failure;         // why it is not a success (as Evaluation::reason says); "" if it is
+  std::optional<double> distance_m;
+  double progress = 0;         // clamp(distance / pipe length, 0, 1)
+  std::vector<std::optional<double>> metrics;  // one per Metric
+};
+
 struct Evaluation {
   std::vector<double> u;       // the point
   std::vector<double> values;  // the parameters' values there
@@ -109,6 +121,9 @@ struct Evaluation {
   std::string reason;          // for anything but ok: the first failure
   std::vector<double> constraints;  // g <= 0 is feasible, in constraint_names() order
   std::vector<ScenarioResult> scenarios;
+  // Every run, in the runs' order, when computed in this session (a log's rows do not
+  // hold them); none for a point that did not simulate.
+  std::vector<RunRecord> runs;
 };
 
 class Objective {

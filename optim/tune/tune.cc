@@ -4,15 +4,18 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include "io/output_lock.h"
 #include "io/results.h"
+#include "optim/tune/draws.h"
 #include "optim/tune/evaluation_log.h"
 #include "optim/tune/nlopt_adapter.h"
 #include "optim/run/interrupt.h"
 #include "optim/tune/pagmo_adapter.h"
+#include "optim/tune/robustness_runs.h"
 #include "optim/tune/validation.h"
 #include "optim/run/plan.h"
 #include "optim/run/runner.h"
@@ -247,40 +250,48 @@ class Session {
 
 // One robustness check: the best point, and the start beside it, under `spec`. Its
 // evaluations are logged in robustness_<name>.csv (as evaluations.csv is), so that a job
-// interrupted here keeps them when it resumes.
+// interrupted here keeps them when it resumes, and their runs in robustness_<name>_runs.csv
+// (optim/tune/robustness_runs.h); a logged evaluation without its runs there is computed
+// again for them.
 json robustness_check(const TuneOptions& options, const std::string& name, ObjectiveSpec spec, const Evaluation& start,
                       const Evaluation& best) {
   spec.jobs = options.jobs;
   Objective objective(std::move(spec));
   EvaluationLog log(options.out / ("robustness_" + name + ".csv"), objective);
   if (options.note) for (const std::string& note : log.notes()) options.note(note);
-  for (const LoggedEvaluation& row : log.rows()) objective.remember(row.evaluation);
+  const std::string runs_file = "robustness_" + name + "_runs.csv";
+  RobustnessRuns runs(options.out / runs_file);
+  std::map<std::vector<std::uint64_t>, std::size_t> logged;  // a point's row in the log
+  for (const LoggedEvaluation& row : log.rows()) {
+    logged[bits_of(row.evaluation.u)] = row.index;
+    if (runs.holds(row.index, row.evaluation)) objective.remember(row.evaluation);
+  }
   const auto at = [&](const Evaluation& point, const char* which) {
     if (options.stop != nullptr && options.stop->load()) throw Interrupted();
-    const bool logged = objective.known(point.u);
     const Evaluation& e = objective.evaluate(point.u);
-    if (!logged) log.append({log.next_index(), which, e});
+    auto [row, fresh] = logged.try_emplace(bits_of(point.u), log.next_index());
+    if (fresh) log.append({row->second, which, e});
+    runs.set(which, row->second, objective, e);
     return evaluation_json(objective, e);
   };
   json best_json = at(best, "best");
-  return {{"best", std::move(best_json)}, {"start", at(start, "start")}};
+  return {{"best", std::move(best_json)}, {"start", at(start, "start")}, {"runs", runs_file}};
 }
 
-// The best point, and the start beside it, again: on fresh seeds, on the held-out
-// scenarios, at a 4x finer step. Throws Interrupted if a signal stops it.
-json robustness(const TuneJob& job, const TuneOptions& options, const Evaluation& start, const Evaluation& best) {
-  json r = {{"fresh_seeds", nullptr}, {"held_out", nullptr}, {"finer_step", nullptr}};
+// The robustness checks' objectives, by their names in tune.json: fresh seeds (their start
+// offsets continuing after the tuning seeds'), the held-out scenarios, a 4x finer step.
+std::vector<std::pair<std::string, ObjectiveSpec>> robustness_specs(const TuneJob& job) {
+  std::vector<std::pair<std::string, ObjectiveSpec>> checks;
   if (!job.robustness_seeds.empty()) {
     ObjectiveSpec spec = job.objective;
     spec.seeds = job.robustness_seeds;
     spec.first_offset_index = job.objective.seeds.size();  // fresh start offsets too
-    r["fresh_seeds"] = robustness_check(options, "fresh_seeds", spec, start, best);
-    r["fresh_seeds"]["first_offset_index"] = spec.first_offset_index;
+    checks.emplace_back("fresh_seeds", std::move(spec));
   }
   if (!job.held_out.empty()) {
     ObjectiveSpec spec = job.objective;
     spec.scenarios = job.held_out;
-    r["held_out"] = robustness_check(options, "held_out", spec, start, best);
+    checks.emplace_back("held_out", std::move(spec));
   }
   if (job.finer_step) {
     ObjectiveSpec spec = job.objective;
@@ -289,9 +300,51 @@ json robustness(const TuneJob& job, const TuneOptions& options, const Evaluation
       s.overrides.push_back("sim.dt_max_s=" + shortest(c.sim.dt_max_s / 4));
       s.overrides.push_back("sim.event_dt_s=" + shortest(c.sim.event_dt_s / 4));
     }
-    r["finer_step"] = robustness_check(options, "finer_step", spec, start, best);
+    checks.emplace_back("finer_step", std::move(spec));
+  }
+  return checks;
+}
+
+// The validation runs' objective: after the tuning and the fresh seeds' start offsets, so
+// that a deterministic controller's validation runs are new runs too.
+ObjectiveSpec validation_spec(const TuneJob& job) {
+  const ValidationSpec& v = *job.validation;
+  ObjectiveSpec spec = job.objective;
+  spec.seeds = v.seeds;
+  if (!v.scenarios.empty()) spec.scenarios = v.scenarios;
+  spec.first_offset_index = job.objective.seeds.size() + job.robustness_seeds.size();
+  return spec;
+}
+
+// The best point, and the start beside it, again: on fresh seeds, on the held-out
+// scenarios, at a 4x finer step. Throws Interrupted if a signal stops it.
+json robustness(const TuneJob& job, const TuneOptions& options, const Evaluation& start, const Evaluation& best) {
+  json r = {{"fresh_seeds", nullptr}, {"held_out", nullptr}, {"finer_step", nullptr}};
+  for (auto& [name, spec] : robustness_specs(job)) {
+    const std::size_t first_offset_index = spec.first_offset_index;
+    r[name] = robustness_check(options, name, std::move(spec), start, best);
+    if (name == "fresh_seeds") r[name]["first_offset_index"] = first_offset_index;
   }
   return r;
+}
+
+// Every drawn run of the job at its start (optim/tune/draws.h): the tuning runs, the
+// validation runs and the robustness checks' (the finer step's are the tuning draws).
+void write_job_draws(const TuneJob& job, const fs::path& out, const Objective& tuning, std::span<const double> start) {
+  std::vector<Objective> others;
+  std::vector<std::string> names;
+  if (job.validation) {
+    others.emplace_back(validation_spec(job));
+    names.push_back("validation");
+  }
+  for (auto& [name, spec] : robustness_specs(job)) {
+    if (name == "finer_step") continue;
+    others.emplace_back(std::move(spec));
+    names.push_back(name);
+  }
+  std::vector<DrawnSet> sets = {{"tuning", &tuning}};
+  for (std::size_t i = 0; i < others.size(); ++i) sets.push_back({names[i], &others[i]});
+  write_draws(out, sets, start);
 }
 
 // The validation stage: the search's best K points on the validation runs, and which one
@@ -299,12 +352,7 @@ json robustness(const TuneJob& job, const TuneOptions& options, const Evaluation
 json validation_stage(const TuneJob& job, const std::vector<const Evaluation*>& points, const Objective& tuning,
                       int jobs, const Evaluation*& best) {
   const ValidationSpec& v = *job.validation;
-  ObjectiveSpec spec = job.objective;
-  spec.seeds = v.seeds;
-  if (!v.scenarios.empty()) spec.scenarios = v.scenarios;
-  // After the tuning and the fresh seeds' start offsets: a deterministic controller's
-  // validation runs are new runs too.
-  spec.first_offset_index = job.objective.seeds.size() + job.robustness_seeds.size();
+  ObjectiveSpec spec = validation_spec(job);
   spec.jobs = jobs;
   Objective objective(std::move(spec));
   const Validated validated = validate(points, static_cast<std::size_t>(v.top), objective);
@@ -458,30 +506,6 @@ json scenario_pipes(const ObjectiveSpec& spec, const Objective& objective) {
   return list;
 }
 
-// draws/<scenario>_seed<k>.yaml: every drawn run of the random scenarios at the start, a
-// plain config that `wormtune simulate` runs; and draws/profiles.csv, their radius
-// profiles every 5 mm, which plot_tune.py draws as draws.png.
-void write_draws(const fs::path& out, const Objective& objective, std::span<const double> start) {
-  const Objective::Runs all = objective.runs(start);
-  std::string profiles = "draw,x_m,radius_m\n";
-  for (std::size_t r = 0; r < all.runs.size(); ++r) {
-    if (!objective.spec().scenarios[all.scenario[r]].random) continue;
-    Config config = all.runs[r].config;
-    const std::string& name = all.runs[r].name;
-    config.output.dir = (out / "draws" / name).string();
-    fs::create_directories(out / "draws");
-    write_atomic(out / "draws" / (name + ".yaml"),
-                 "# Drawn by `wormtune tune` (scenario " + objective.spec().scenarios[all.scenario[r]].name +
-                     ", seed " + std::to_string(all.seed[r]) + ") at the job's start: wormtune simulate runs it\n" +
-                     to_yaml(config));
-    const Pipe pipe(config.pipe);
-    for (int i = 0; i * 0.005 <= pipe.length(); ++i) {
-      profiles += name + "," + shortest(i * 0.005) + "," + shortest(pipe.radius(i * 0.005)) + "\n";
-    }
-  }
-  if (profiles.find('\n') + 1 < profiles.size()) write_atomic(out / "draws" / "profiles.csv", profiles);
-}
-
 void check_job(const fs::path& out, const json& job) {
   const fs::path file = out / "job.json";
   if (const auto text = read_text(file)) {
@@ -528,10 +552,10 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
     u0.push_back(to_unit(p, p.start));
     start_values.push_back(p.start);
   }
-  write_draws(options.out, objective, start_values);
+  write_job_draws(job, options.out, objective, start_values);
   session.start_point(u0);
   json stages = json::array();
-  if (!session.interrupted()) stages.push_back(session.stage("global", job.global, u0));
+  if (!session.interrupted() && job.global.evaluations > 0) stages.push_back(session.stage("global", job.global, u0));
   if (job.polish && !session.interrupted()) stages.push_back(session.stage("polish", *job.polish, session.best()->u));
 
   TuneResult result;

@@ -95,10 +95,12 @@ class JobReader : YamlReader {
     return seeds;
   }
 
-  int count(const YAML::Node& map, const std::string& name, const std::string& key, int fallback) const {
+  int count(const YAML::Node& map, const std::string& name, const std::string& key, int fallback, int least = 1) const {
     if (!map[name]) return fallback;
     const std::uint64_t n = read_seed(map[name], key);
-    if (n < 1 || n > 1000000) fail(map[name], key, "expected an integer in [1, 1000000]");
+    if (n < static_cast<std::uint64_t>(least) || n > 1000000) {
+      fail(map[name], key, "expected an integer in [" + std::to_string(least) + ", 1000000]");
+    }
     return static_cast<int>(n);
   }
 
@@ -414,7 +416,7 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
   const YAML::Node stop = root["stop"] ? root["stop"] : YAML::Node(YAML::NodeType::Map);
   if (!stop.IsMap()) fail(stop, "stop", "expected a map with evaluations, time_s, ftol_rel, xtol_rel");
   check_keys(stop, {"evaluations", "time_s", "ftol_rel", "xtol_rel"}, "stop.");
-  job.global.evaluations = count(stop, "evaluations", "stop.evaluations", 100);
+  job.global.evaluations = count(stop, "evaluations", "stop.evaluations", 100, 0);  // 0: the start only
   job.time_s = number(stop, "time_s", "stop.time_s", 0, 0, "a time >= 0 in s (0: none)");
   job.ftol_rel = number(stop, "ftol_rel", "stop.ftol_rel", 0, 0, "a tolerance >= 0 (0: off)");
   job.xtol_rel = number(stop, "xtol_rel", "stop.xtol_rel", 0, 0, "a tolerance >= 0 (0: off)");

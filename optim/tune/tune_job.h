@@ -17,7 +17,9 @@
 //   constraints: {min_speed_mps: v, shc_screen: {interval_min_s, interval_max_s}, min_pass_rate}
 //   algorithm:   {name, local (for GN_MLSL_LDS; default LN_BOBYQA), seed (default 1),
 //                population (of the stochastic global algorithms; default NLopt's)}
-//   stop:        {evaluations (default 100), time_s, ftol_rel, xtol_rel (0: off)}
+//   stop:        {evaluations (default 100; 0: no global search, the start alone, e.g. to run
+//                a given controller through a job's validation and robustness runs), time_s,
+//                ftol_rel, xtol_rel (0: off)}
 //   polish:      {algorithm (a local one), evaluations}: a local search from the best
 //   validation:  {seeds, scenarios, top (default 5)}: the best `top` points again on these
 //                seeds (not tuning seeds), the answer chosen there; docs/robust-tuning.md
