@@ -263,6 +263,17 @@ if(EXISTS /usr/bin/python3)
                                           ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out)
     set_tests_properties(plot_tune_draws PROPERTIES FIXTURES_REQUIRED tune_random
                          PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png, pairs.png, draws.png")
+    # The robust-tuning scripts: robust_claim.py and algorithm_table.py on hand-made
+    # directories of known numbers, then heldout.py (the CI job's answer run again on its
+    # held-out draws gives its runs to the bit) and both on the CI job's files.
+    add_test(NAME robust_scripts_synthetic COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/robust_scripts.py synthetic
+                                                   ${CMAKE_CURRENT_BINARY_DIR}/robust_scripts_synthetic)
+    set_tests_properties(robust_scripts_synthetic PROPERTIES PASS_REGULAR_EXPRESSION "synthetic .* passed")
+    add_test(NAME robust_scripts_ci COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/robust_scripts.py ci
+                                            ${CMAKE_CURRENT_BINARY_DIR}/robust_scripts_ci --wormtune $<TARGET_FILE:wormtune>
+                                            --fixture ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out)
+    set_tests_properties(robust_scripts_ci PROPERTIES FIXTURES_REQUIRED tune_random
+                         PASS_REGULAR_EXPRESSION "on the CI job passed")
   endif()
 endif()
 # gait: --help, strict jobs, the small CI gait, an Ipopt failure (exit 3, gait.json written).
