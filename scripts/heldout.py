@@ -68,6 +68,14 @@ def parameters(job, config):
     return out
 
 
+def differences(wanted, ran, prefix):
+    """The keys of `wanted` whose value `ran` does not hold (`ran` may have more: the
+    sections of controllers newer than the config)."""
+    if isinstance(wanted, dict) and isinstance(ran, dict):
+        return [d for k, v in wanted.items() for d in differences(v, ran.get(k), f"{prefix}.{k}")]
+    return [] if wanted == ran else [prefix]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("job", type=Path)
@@ -104,9 +112,8 @@ def main():
     if summary["status"] != "finished":
         sys.exit(f"heldout.py: {out} is {summary['status']}; run it again to resume")
     ran = yaml.safe_load(summary["job"]["base"])["controller"]
-    if controller is not None and ran != controller:
-        differ = sorted(k for k in set(ran) | set(controller) if ran.get(k) != controller.get(k))
-        sys.exit(f"heldout.py: the controller tune ran is not {args.config}'s (sections {', '.join(differ)} differ)")
+    if controller is not None and (differ := differences(controller, ran, "controller")):
+        sys.exit(f"heldout.py: the controller tune ran is not {args.config}'s ({', '.join(differ)} differ)")
     (out / "heldout.json").write_text(json.dumps(
         {"job": str(args.job), "config": str(args.config) if args.config else None, "command": command[1:]},
         indent=2) + "\n")
