@@ -12,6 +12,8 @@
 //   evaluations.csv    one row per evaluation (optim/tune/evaluation_log.h); rows a resume
 //                      refused go to evaluations.rejected.csv
 //   robustness_<check>.csv  the robustness stage's evaluations, logged the same way
+//   robustness_<check>_runs.csv  every run of them (optim/tune/robustness_runs.h)
+//   draws/             every drawn run of the job as a config (optim/tune/draws.h)
 //   tune.json          best (with validation: the chosen) and start (parameters, objective, constraints, per-scenario
 //                      metrics with their seed spread), the stages with NLopt's results,
 //                      where each scenario's pipe narrows,
