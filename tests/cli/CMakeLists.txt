@@ -432,6 +432,10 @@ add_test(NAME cli_tune_random_draw_runs
          COMMAND wormtune simulate ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out/draws/drawn_seed3.yaml --quiet
                  --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/draw_run)
 set_tests_properties(cli_tune_random_draw_runs PROPERTIES FIXTURES_REQUIRED tune_random PASS_REGULAR_EXPRESSION "status +ok")
+add_test(NAME cli_tune_random_heldout_draw_runs
+         COMMAND wormtune simulate ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out/draws/fresh_seeds/drawn_seed12.yaml
+                 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/heldout_draw_run)
+set_tests_properties(cli_tune_random_heldout_draw_runs PROPERTIES FIXTURES_REQUIRED tune_random PASS_REGULAR_EXPRESSION "status +ok")
 add_cli_test(tune_bad_parameter CONFIG_YAML "objective: speed\nalgorithm: {name: LN_SBPLX}\nparameters:\n  - {key: controller.sine.amplitud_N, lower: 1, upper: 2}"
              ARGS tune @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
              STDERR "config\\.yaml:4: parameters\\[0\\]\\.key" "amplitud_N")
