@@ -1,5 +1,6 @@
 #include "optim/tune/robustness_runs.h"
 
+#include <algorithm>
 #include <charconv>
 #include <numeric>
 #include <set>
@@ -34,11 +35,12 @@ RobustnessRuns::RobustnessRuns(std::filesystem::path file) : file_(std::move(fil
   std::set<std::size_t> done;  // a point that is both best and start: its runs once
   std::string last_key;
   for (std::string line; std::getline(in, line);) {
-    const auto comma = line.find(','), second = line.find(',', comma + 1);
+    const auto comma = line.find(',');
+    const auto second = comma == std::string::npos ? comma : line.find(',', comma + 1);
     std::size_t index = 0;
-    const auto [end, error] = std::from_chars(line.data(), line.data() + comma, index);
-    if (comma == std::string::npos || second == std::string::npos || error != std::errc() || end != line.data() + comma) {
-      held_.clear();  // not this file's: computed again
+    const auto [end, error] = std::from_chars(line.data(), line.data() + std::min(comma, line.size()), index);
+    if (second == std::string::npos || error != std::errc() || end != line.data() + comma) {
+      held_.clear();  // not a file this class wrote: every run is computed again
       return;
     }
     const std::string key = line.substr(0, second);
