@@ -60,11 +60,20 @@ void RobustnessRuns::set(const std::string& point, std::size_t index, const Obje
     std::vector<std::string>& rows = held_[index];
     rows.clear();
     for (const RunRecord& r : e.runs) {
-      std::string row = r.run + "," + objective.spec().scenarios[r.scenario].name + "," + std::to_string(r.seed) + "," +
-                        (r.failure.empty() ? "1" : "0") + "," + r.status + "," + cell(r.distance_m) + "," +
-                        shortest(r.progress);
-      for (const std::optional<double>& m : r.metrics) row += "," + cell(m);
-      rows.push_back(row + "," + quoted(r.failure));
+      std::string row = r.run;
+      for (const std::string& c : {objective.spec().scenarios[r.scenario].name, std::to_string(r.seed),
+                                   std::string(r.failure.empty() ? "1" : "0"), r.status, cell(r.distance_m),
+                                   shortest(r.progress)}) {
+        row += ',';
+        row += c;
+      }
+      for (const std::optional<double>& m : r.metrics) {
+        row += ',';
+        row += cell(m);
+      }
+      row += ',';
+      row += quoted(r.failure);
+      rows.push_back(std::move(row));
     }
   }
   std::erase_if(points_, [&](const auto& p) { return p.first == point; });
