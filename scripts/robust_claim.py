@@ -112,7 +112,7 @@ def pass_by_depth(sources, first):
     bins = [label for _, label in DEPTHS]
     count = {b: sum(depth_of(d) == b for d in first.draws.values()) for b in bins}
     out = ["### Passed, by the draw's narrowest narrowing", "",
-           "| controller | gains | " + " | ".join(f"{b} ({count[b]} draws)" for b in bins) + " |",
+           "| controller | gains | " + " | ".join(f"{b} ({count[b]} draw{'' if count[b] == 1 else 's'})" for b in bins) + " |",
            "| --- | --- | " + " | ".join("---" for _ in bins) + " |"]
     for x, label in CONTROLLERS.items():
         for key, gains in GAINS:
