@@ -16,7 +16,8 @@ the median and range over its seeds of
                       the first) a run took until a feasible row reached GN_ISRES's final value:
                       the median over GN_ISRES's seeds of their best (tuning); "> N" for a run
                       that never did in its N points
-then every run on its own row. It reads only what wormtune wrote.
+then every run on its own row. A directory without a finished tune.json with a validation
+block (a run still going) is left out, said on stderr. It reads only what wormtune wrote.
 """
 import csv
 import json
@@ -33,13 +34,8 @@ def read_rows(path):
 
 
 class Run:
-    def __init__(self, directory):
-        summary = json.loads((directory / "tune.json").read_text())
-        if summary["status"] != "finished":
-            sys.exit(f"algorithm_table.py: {directory} is {summary['status']}; run it to the end first")
-        v = summary.get("validation")
-        if not v:
-            sys.exit(f"algorithm_table.py: {directory}/tune.json has no validation block")
+    def __init__(self, directory, summary):
+        v = summary["validation"]
         self.name = directory.name
         self.algorithm = summary["job"]["algorithm"]["algorithm"]
         self.seed = summary["job"]["algorithm_seed"]
@@ -72,7 +68,14 @@ def points_spread(counts):
 
 def main():
     root = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("results/tune/algorithms")
-    runs = [Run(d) for d in sorted(root.iterdir()) if (d / "tune.json").is_file()] if root.is_dir() else []
+    runs = []
+    for d in sorted(root.iterdir()) if root.is_dir() else []:
+        summary = json.loads((d / "tune.json").read_text()) if (d / "tune.json").is_file() else None
+        if summary is None or summary["status"] != "finished" or not summary.get("validation"):
+            why = "no tune.json yet" if summary is None else f"{summary['status']}, validation: {bool(summary.get('validation'))}"
+            print(f"algorithm_table.py: note: {d.name} left out ({why})", file=sys.stderr)
+            continue
+        runs.append(Run(d, summary))
     if not runs:
         sys.exit(f"algorithm_table.py: no <algorithm>_seed<k>/tune.json under {root}")
     by_algorithm = {}
