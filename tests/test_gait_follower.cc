@@ -6,11 +6,17 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "io/results.h"
+#include "optim/run/runner.h"
+#include "optim/tune/tune.h"
+#include "optim/tune/tune_job.h"
+#include "scratch_files.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/gait_follower.h"
 #include "wormtune/gait_table.h"
@@ -181,6 +187,83 @@ TEST(GaitFollower, ConfigErrorsNameTheirKey) {
   EXPECT_NE(error_of("controller:\n  type: sine\n  gait_follower: {file: " + gait + "}\n")
                 .find("is read by controller.type gait_follower only"),
             std::string::npos);
+}
+
+// A copy of the paper gait, or one with F1_N of its second row 0.1 N larger (still a valid,
+// periodic gait).
+void write_gait(const fs::path& path, bool changed) {
+  std::string text = testing_support::read_file(kGait / "gait.csv");
+  if (changed) {
+    std::size_t at = text.find('\n', text.find('\n') + 1) + 1;  // the second data row
+    for (int column = 0; column < 1 + 12 + 13; ++column) at = text.find(',', at) + 1;  // t, l, x
+    const std::size_t end = text.find(',', at);
+    std::ostringstream F;
+    F << std::setprecision(17) << std::stod(text.substr(at, end - at)) + 0.1;
+    text.replace(at, end - at, F.str());
+  }
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+// A D run keeps its gait beside its config.resolved.yaml and names that copy: the directory,
+// moved, reruns bit for bit; a resume compares what the gait holds, not its path (from any
+// current directory an unchanged gait skips the run, a changed one at the same path runs
+// it again and replaces the copy).
+TEST(GaitFollower, ARunKeepsItsGaitAndAResumeComparesWhatItHolds) {
+  const fs::path dir = testing_support::scratch_dir("gait_follower");
+  write_gait(dir / "gait.csv", false);
+  std::ofstream(dir / "config.yaml") << "controller: {type: gait_follower, gait_follower: {file: gait.csv}}\n"
+                                        "sim: {duration_s: 0.5}\n";
+  const auto run_once = [&] {
+    Config c = load_config(dir / "config.yaml");
+    c.output.dir = (dir / "run").string();
+    return run_all({RunSpec{.name = "run", .title = "run", .config = c}}, RunnerOptions{}).front();
+  };
+  ASSERT_FALSE(run_once().skipped);
+  const std::string resolved = testing_support::read_file(dir / "run" / "config.resolved.yaml");
+  EXPECT_NE(resolved.find("file: gait.csv"), std::string::npos) << resolved;
+  EXPECT_EQ(load_config(dir / "run" / "config.resolved.yaml").controller.gait_follower.gait,
+            load_config(dir / "config.yaml").controller.gait_follower.gait);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(testing_support::scratch_dir("gait_follower_cwd"));
+  EXPECT_TRUE(run_once().skipped);
+  fs::current_path(cwd);
+  // Moved, the directory reruns from its own copy.
+  const std::string series = testing_support::read_file(dir / "run" / "series.csv");
+  fs::rename(dir / "run", dir / "moved");
+  EXPECT_EQ(series_csv(simulate(load_config(dir / "moved" / "config.resolved.yaml"))), series);
+  fs::rename(dir / "moved", dir / "run");
+  write_gait(dir / "gait.csv", true);
+  EXPECT_FALSE(run_once().skipped);  // another gait at the same path is another run
+  EXPECT_EQ(load_config(dir / "run" / "config.resolved.yaml").controller.gait_follower.gait,
+            load_config(dir / "config.yaml").controller.gait_follower.gait);
+  EXPECT_NE(testing_support::read_file(dir / "run" / "series.csv"), series);
+}
+
+// A tune job's job.json holds its base gait's checksum: a changed gait at the same path
+// refuses to resume the evaluations of the old one, naming the key.
+TEST(GaitFollower, ATuneJobRefusesToResumeWithAChangedGait) {
+  const fs::path dir = testing_support::scratch_dir("gait_follower_tune");
+  write_gait(dir / "gait.csv", false);
+  std::ofstream(dir / "job.yaml") << "base: {sim: {duration_s: 0.2}, controller: {type: gait_follower, "
+                                     "gait_follower: {file: gait.csv}}}\n"
+                                     "parameters: [{key: controller.gait_follower.length_gain_N_per_m, lower: 100, "
+                                     "upper: 900}]\n"
+                                     "scenarios: [{name: straight}]\n"
+                                     "objective: speed\nalgorithm: {name: GN_DIRECT_L}\nstop: {evaluations: 1}\n"
+                                     "robustness: {scenarios: [], finer_step: false}\n";
+  const auto run = [&] {
+    return tune(load_tune_job(dir / "job.yaml"), {.out = dir / "out", .jobs = 1, .stop = nullptr, .progress = {}, .note = {}});
+  };
+  run();
+  EXPECT_NO_THROW(run());  // the same gait resumes
+  write_gait(dir / "gait.csv", true);
+  try {
+    run();
+    ADD_FAILURE() << "resumed the evaluations of another gait";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("changed: base.controller.gait_follower.file_checksum"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

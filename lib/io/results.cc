@@ -18,6 +18,7 @@
 
 #include "io/checksum.h"
 #include "wormtune/config_yaml.h"
+#include "wormtune/gait_table.h"
 #include "wormtune/playback_table.h"
 
 namespace wormtune {
@@ -280,6 +281,20 @@ std::string playback_start_csv(const PlaybackConfig& p) {
   return csv.str();
 }
 
+std::string gait_csv(const GaitReference& g) {
+  Csv csv;
+  const int n = g.length_m.empty() ? 0 : static_cast<int>(g.length_m.front().size());
+  for (const std::string& column : gait_columns(n)) csv << column;
+  csv.end_row();
+  for (std::size_t r = 0; r < g.t_s.size(); ++r) {
+    csv << g.t_s[r];
+    csv.values(g.length_m[r]).values(g.x_m[r]).values(g.force_N[r]).values(g.normal_N[r]).values(g.tangential_N[r]);
+    for (const char c : g.contact[r]) csv << static_cast<int>(c);
+    csv.end_row();
+  }
+  return csv.str();
+}
+
 std::string controller_trace_csv(const Run& run) {
   const auto& trace = run.controller_trace;
   const std::size_t width = trace.empty() ? 0 : trace.front().size();
@@ -312,6 +327,7 @@ Config resolved_in(const fs::path& dir, const Config& config) {
     playback.file = "playback_forces.csv";
     if (!playback.start.empty()) playback.start_file = "playback_start.csv";
   }
+  if (resolved.controller.type == "gait_follower") resolved.controller.gait_follower.file = "gait.csv";
   return resolved;
 }
 
@@ -326,13 +342,15 @@ ResultFiles result_files(const fs::path& dir, const Config& config, const Run& r
     if (text && list) listed[name] = {{"bytes", text->size()}, {"checksum", checksum(*text)}};
     files.emplace_back(name, std::move(text));
   };
-  // A playback's table and start state go beside the config, which names them there: the
-  // directory reruns wherever it is moved.
+  // A playback's table and start state, and controller D's gait, go beside the config, which
+  // names them there: the directory reruns wherever it is moved.
   const PlaybackConfig& playback = resolved.controller.playback;
   const bool playing = resolved.controller.type == "playback";
   add("playback_forces.csv", playing ? Contents(playback_forces_csv(playback)) : std::nullopt, true);
   add("playback_start.csv", playing && !playback.start.empty() ? Contents(playback_start_csv(playback)) : std::nullopt,
       true);
+  const bool following = resolved.controller.type == "gait_follower";
+  add("gait.csv", following ? Contents(gait_csv(resolved.controller.gait_follower.gait)) : std::nullopt, true);
   // The config is not listed: a moved directory's is rewritten, and a resume compares it
   // key by key anyway.
   add("config.resolved.yaml", to_yaml(resolved), false);

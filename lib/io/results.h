@@ -62,11 +62,13 @@ std::string controller_trace_csv(const Run& run);
 // them, shortest-exact; the start state is "" without one.
 std::string playback_forces_csv(const PlaybackConfig& playback);
 std::string playback_start_csv(const PlaybackConfig& playback);
+// controller.gait_follower's gait as wormtune/gait_table.h reads it (gait.csv), shortest-exact.
+std::string gait_csv(const GaitReference& gait);
 
 // Writes summary.json, series.csv, config.resolved.yaml and, if the controller traced
 // anything, controller_trace.csv into `dir`; for controller.type playback also its force
-// table and start state (playback_forces.csv, playback_start.csv), which the resolved config
-// names. The resolved config names `dir` as its output.dir, so `wormtune simulate
+// table and start state (playback_forces.csv, playback_start.csv), for gait_follower its gait
+// (gait.csv), which the resolved config names. The resolved config names `dir` as its output.dir, so `wormtune simulate
 // dir/config.resolved.yaml` redoes the same run there. summary.json, written last, lists
 // the data files under "files" (bytes and checksum); timing.json holds the wall time,
 // which differs between runs of one config. Returns summary.json's content.

@@ -118,9 +118,12 @@ struct PlaybackConfig {
 // uniform grid, read by gait_table.h. Rows are samples at t = r period_s / rows.
 struct GaitReference {
   double period_s = 0;
+  std::vector<double> t_s;                                                      // [row], as read
   std::vector<std::vector<double>> length_m, force_N, normal_N, tangential_N;  // [row][segment]
+  std::vector<std::vector<double>> x_m;                                         // [row][node]
   std::vector<std::vector<char>> contact;                                       // [row][segment]
   std::vector<double> start;           // the state at row 0, laid out as PlaybackConfig::start
+  bool operator==(const GaitReference&) const = default;
 };
 
 // Controller D (gait_follower.h): the gait's lengths tracked with its forces as feedforward,

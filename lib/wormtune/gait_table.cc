@@ -93,7 +93,9 @@ GaitReference read_gait_reference(const fs::path& given, double l0, double max_f
       if (c != 0 && c != 1) throw ConfigError(at(r), key, "contact" + i + " = " + shortest(c) + " is not 0 or 1" + named);
     }
     const auto part = [&](std::size_t begin) { return std::vector<double>(row.begin() + begin, row.begin() + begin + n); };
+    g.t_s.push_back(row[0]);
     g.length_m.push_back(part(l_at));
+    g.x_m.emplace_back(row.begin() + x_at, row.begin() + x_at + n + 1);
     g.force_N.push_back(part(F_at));
     g.normal_N.push_back(part(N_at));
     g.tangential_N.push_back(part(T_at));

@@ -26,8 +26,8 @@ using nlohmann::json;
 
 // Whether the resolved config an earlier run wrote into `dir` is `config`, wherever its
 // output went (the same directory may be named another way, or have been moved). A
-// playback's table and start state count by what they hold: the earlier run's are the
-// copies beside its config, which names them relative to `dir`.
+// playback's table and start state, and controller D's gait, count by what they hold: the
+// earlier run's are the copies beside its config, which names them relative to `dir`.
 bool same_run(const fs::path& dir, const std::string& resolved, const Config& config) {
   Config earlier;
   try {
@@ -41,6 +41,9 @@ bool same_run(const fs::path& dir, const std::string& resolved, const Config& co
   if (played.forces != playing.forces || played.start != playing.start) return false;
   played.file = playing.file;
   played.start_file = playing.start_file;
+  GaitFollowerConfig& followed = earlier.controller.gait_follower;
+  if (followed.gait != config.controller.gait_follower.gait) return false;
+  followed.file = config.controller.gait_follower.file;
   return to_yaml(earlier) == to_yaml(config);
 }
 

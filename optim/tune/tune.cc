@@ -437,7 +437,8 @@ std::string as_job_key(std::string change) {
   for (const auto& [stored, key] : {std::pair{"algorithm.algorithm", "algorithm.name"},
                                     {"algorithm.evaluations", "stop.evaluations"},
                                     {"algorithm_seed", "algorithm.seed"},
-                                    {"base_playback", "base.controller.playback"}}) {
+                                    {"base_playback", "base.controller.playback"},
+                                    {"base_gait", "base.controller.gait_follower"}}) {
     if (change.starts_with(std::string(stored) + " ") || change.starts_with(std::string(stored) + ".")) {
       return key + change.substr(std::string(stored).size());
     }

@@ -10,6 +10,7 @@
 #include "optim/tune/pagmo_adapter.h"
 #include "optim/run/yaml_reader.h"
 #include "wormtune/config_yaml.h"
+#include "io/checksum.h"
 #include "io/results.h"
 
 namespace wormtune {
@@ -523,6 +524,10 @@ json to_json(const TuneJob& job) {
   // table refuses to resume the old evaluations.
   if (const PlaybackConfig& p = job.base.controller.playback; job.base.controller.type == "playback") {
     out["base_playback"] = {{"file", playback_forces_csv(p)}, {"start_file", playback_start_csv(p)}};
+  }
+  // ... and controller D's gait, by its checksum (a gait is a megabyte of text).
+  if (job.base.controller.type == "gait_follower") {
+    out["base_gait"] = {{"file_checksum", checksum(gait_csv(job.base.controller.gait_follower.gait))}};
   }
   return out;
 }

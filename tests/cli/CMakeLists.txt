@@ -479,6 +479,18 @@ add_cli_test(simulate_gait_follower_other_segment_count
              CONFIG_YAML "body: {segments: 6}\ncontroller:\n  type: gait_follower\n  gait_follower: {file: ${paper_gait}}"
              ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
              STDERR "controller\\.gait_follower\\.file: is a gait of 12 segments, but body\\.segments = 6")
+# A D run keeps its gait beside its config: 'wormtune simulate out/config.resolved.yaml' from
+# another directory is the same run, bit for bit, from that copy.
+add_cli_test(simulate_gait_follower_run
+             CONFIG_YAML "controller:\n  type: gait_follower\n  gait_follower: {file: ${paper_gait}}\nsim: {duration_s: 0.5}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0 STDOUT "status +ok")
+set_tests_properties(cli_simulate_gait_follower_run PROPERTIES FIXTURES_SETUP gait_follower_run)
+add_test(NAME cli_gait_follower_rerun_is_the_same_run
+         COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune>
+                 -DRUN_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_gait_follower_run/out
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_follower_rerun
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_run.cmake)
+set_tests_properties(cli_gait_follower_rerun_is_the_same_run PROPERTIES FIXTURES_REQUIRED gait_follower_run)
 # Shards: a small plan (6 runs) in two shards, then the unsharded command, is the whole plan.
 set(small_plan ${CMAKE_CURRENT_BINARY_DIR}/small_plan.yaml)
 file(WRITE ${small_plan}

@@ -8,7 +8,7 @@ execute_process(COMMAND "${WORMTUNE}" simulate "${RUN_DIR}/config.resolved.yaml"
 if(NOT code STREQUAL "0")
   message(FATAL_ERROR "rerun exited with ${code}: ${stderr}")
 endif()
-foreach(file series.csv controller_trace.csv)
+foreach(file series.csv controller_trace.csv gait.csv)
   if(EXISTS "${RUN_DIR}/${file}" OR EXISTS "${WORK_DIR}/${file}")
     file(SHA256 "${RUN_DIR}/${file}" first)
     file(SHA256 "${WORK_DIR}/${file}" again)
