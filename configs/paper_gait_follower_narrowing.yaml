@@ -24,11 +24,11 @@ controller:
     mu_static_estimate: 0.12         # the friction coefficient the controller assumes
     steep_slope: 0.3                 # an anchor on a wall steeper than 0.3 mu only keeps contact
     touch_normal_N: 0.5              # a mean normal force above this is a touch-down
-    search_speed_mps: 0.15           # a late segment shortens at this rate to find the wall
+    search_speed_mps: 0.4            # a late segment shortens at this rate to find the wall (default 0.15)
     search_floor_m: 0.012            # ... down to this length
     max_wait_s: 0.15                 # the wave waits at most this long for a late touch-down
     closure: false                   # free lengths between two anchors sum to their distance
-    max_rate_scale: 1.0              # the clock may run this much faster where the stride shrinks
+    max_rate_scale: 1.2              # the clock may run this much faster where the stride shrinks (default 1)
   limits:                            # D's forces stay within these (the gait's own bounds)
     max_N: 50.0
     min_N: -80.0

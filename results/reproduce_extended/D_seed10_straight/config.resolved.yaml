@@ -75,11 +75,11 @@ controller:
     mu_static_estimate: 0.12
     steep_slope: 0.3
     touch_normal_N: 0.5
-    search_speed_mps: 0.15
+    search_speed_mps: 0.4
     search_floor_m: 0.012
     max_wait_s: 0.15
     closure: false
-    max_rate_scale: 1
+    max_rate_scale: 1.2
 sim:
   duration_s: 14
   dt_max_s: 0.001
