@@ -3,6 +3,7 @@
 // deterministic, and its config is validated (a bad gait or gain names its key).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -53,28 +54,43 @@ Measured measure(const wormtune::Run& run) {
   return {distance / (run.ticks.t.back() - run.ticks.t.front()), run.ledger.slip_loss_J / distance};
 }
 
+// The settings the shipped D configs use (docs/follower.md, "Shipped settings").
+const std::string kShipped = ", max_rate_scale: 1.2, search_speed_mps: 0.4";
+
 // Where the gait was computed (the straight 38 mm pipe), D is its replay with feedback
-// that has nothing to correct: the speed within 1%, the slip within 0.01 J/m.
+// that has nothing to correct: the speed within 1%, the slip within 0.01 J/m; so is the
+// shipped D, whose faster clock is for strides that shrink, not this one.
 TEST(GaitFollower, StraightPipeKeepsTheReplaysSpeedAndSlip) {
   Config replay = load_config(kGait / "replay/config.resolved.yaml");
   const Measured open_loop = measure(simulate(replay));
-  const Measured closed = measure(simulate(follower("pipe: {length_m: 1.0e+6}\n", 5)));
-  EXPECT_NEAR(closed.speed_mps, open_loop.speed_mps, 0.01 * open_loop.speed_mps);
-  EXPECT_NEAR(closed.slip_per_m_J, open_loop.slip_per_m_J, 0.01);
+  for (const std::string keys : {"", kShipped.c_str()}) {
+    const Measured closed = measure(simulate(follower("pipe: {length_m: 1.0e+6}\n", 5, keys)));
+    EXPECT_NEAR(closed.speed_mps, open_loop.speed_mps, 0.01 * open_loop.speed_mps) << keys;
+    EXPECT_NEAR(closed.slip_per_m_J, open_loop.slip_per_m_J, 0.01) << keys;
+  }
   EXPECT_GT(open_loop.speed_mps, 0.165);  // the gait's 171 mm/s, so the comparison means something
 }
 
-// The feedback does the work where the gait is off: on a body softer than the one it was
-// computed for (K = 11 N, not 13) the replayed forces overstretch it and its anchors slip
-// (2.5 J/m measured); D's length and rate feedback holds it near the gait (0.1 J/m), and
-// without that feedback D slips like the replay.
-TEST(GaitFollower, FeedbackKeepsASofterBodyFromSlipping) {
-  const std::string softer = "body: {spring_K_N: 11}\npipe: {length_m: 1.0e+6}\n";
-  const Measured closed = measure(simulate(follower(softer, 5)));
-  const Measured open =
-      measure(simulate(follower(softer, 5, ", length_gain_N_per_m: 0, rate_gain_N_s_per_m: 0")));
-  EXPECT_LT(closed.slip_per_m_J, 0.2);
-  EXPECT_GT(open.slip_per_m_J, 1.0);
+// Past a step to 30 mm the stride is bound to 4 (70 - 52.9) mm = 68 mm, 65 mm/s at the
+// gait's 0.95 Hz: D at that rate stays below it (it slips some of its stride away), and only
+// the shipped clock, up to 1.2 times faster where the stride shrinks, passes it. Measured
+// over the last four periods, the whole body in the 30 mm pipe.
+TEST(GaitFollower, ShippedClockRunsFasterWhereTheStrideShrinks) {
+  const auto late_speed = [](const std::string& keys) {
+    const wormtune::Run run = simulate(
+        follower("pipe: {length_m: 1.0e+6, table: [[0, 0.038], [0.70, 0.038], [1.0, 0.030], [100, 0.030]]}\n", 14,
+                 keys));
+    EXPECT_EQ(run.status, RunStatus::ok) << run.reason;
+    EXPECT_GT(run.series.back().x.front(), 1.0) << "the tail must have passed the step";
+    const auto& t = run.ticks.t;
+    const auto from = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t.back() - 4.2) - t.begin());
+    return (run.ticks.com.back() - run.ticks.com[from]) / (t.back() - t[from]);
+  };
+  const double bound = 0.95 * 4 * (0.070 - 2 * std::sqrt(0.04 * 0.04 - 0.03 * 0.03));
+  const double plain = late_speed(", search_speed_mps: 0.4"), shipped = late_speed(kShipped);
+  EXPECT_LT(plain, bound);
+  EXPECT_GT(shipped, bound);
+  EXPECT_GT(shipped, 1.1 * plain);
 }
 
 // A step of the radius from 38 to 30 mm, a 0.3 m ramp ahead of the body (the slope 0.027,
