@@ -54,8 +54,13 @@ Measured measure(const wormtune::Run& run) {
   return {distance / (run.ticks.t.back() - run.ticks.t.front()), run.ledger.slip_loss_J / distance};
 }
 
+// A step of the radius from 38 to 30 mm, a 0.3 m ramp ahead of the body (the slope 0.027,
+// well inside the friction cone).
+const std::string kStep = "pipe: {length_m: 1.0e+6, table: [[0, 0.038], [0.70, 0.038], [1.0, 0.030], [100, 0.030]]}\n";
+
 // The settings the shipped D configs use (docs/follower.md, "Shipped settings").
-const std::string kShipped = ", max_rate_scale: 1.2, search_speed_mps: 0.4";
+const std::string kShipped =
+    ", max_rate_scale: 1.2, search_speed_mps: 0.4, length_gain_N_per_m: 200, rate_gain_N_s_per_m: 20, steep_slope: 0.1";
 
 // Where the gait was computed (the straight 38 mm pipe), D is its replay with feedback
 // that has nothing to correct: the speed within 1%, the slip within 0.01 J/m; so is the
@@ -71,32 +76,41 @@ TEST(GaitFollower, StraightPipeKeepsTheReplaysSpeedAndSlip) {
   EXPECT_GT(open_loop.speed_mps, 0.165);  // the gait's 171 mm/s, so the comparison means something
 }
 
-// Past a step to 30 mm the stride is bound to 4 (70 - 52.9) mm = 68 mm, 65 mm/s at the
-// gait's 0.95 Hz: D at that rate stays below it (it slips some of its stride away), and only
-// the shipped clock, up to 1.2 times faster where the stride shrinks, passes it. Measured
-// over the last four periods, the whole body in the 30 mm pipe.
+// Past a step to 30 mm the stride shrinks to 4 (70 - 52.9) mm = 68 mm; there the shipped
+// clock runs up to 1.2 times faster, and so does the body (measured 86 against 69 mm/s
+// with the same keys at max_rate_scale 1), over the last four periods, the whole body in
+// the 30 mm pipe.
 TEST(GaitFollower, ShippedClockRunsFasterWhereTheStrideShrinks) {
   const auto late_speed = [](const std::string& keys) {
     const wormtune::Run run = simulate(
-        follower("pipe: {length_m: 1.0e+6, table: [[0, 0.038], [0.70, 0.038], [1.0, 0.030], [100, 0.030]]}\n", 14,
-                 keys));
+        follower(kStep, 14, keys));
     EXPECT_EQ(run.status, RunStatus::ok) << run.reason;
     EXPECT_GT(run.series.back().x.front(), 1.0) << "the tail must have passed the step";
     const auto& t = run.ticks.t;
     const auto from = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t.back() - 4.2) - t.begin());
     return (run.ticks.com.back() - run.ticks.com[from]) / (t.back() - t[from]);
   };
-  const double bound = 0.95 * 4 * (0.070 - 2 * std::sqrt(0.04 * 0.04 - 0.03 * 0.03));
-  const double plain = late_speed(", search_speed_mps: 0.4"), shipped = late_speed(kShipped);
-  EXPECT_LT(plain, bound);
-  EXPECT_GT(shipped, bound);
-  EXPECT_GT(shipped, 1.1 * plain);
+  std::string plain = kShipped;
+  plain.replace(plain.find("max_rate_scale: 1.2"), 19, "max_rate_scale: 1.0");
+  EXPECT_NEAR(late_speed(kShipped) / late_speed(plain), 1.2, 0.1);
 }
 
-// A step of the radius from 38 to 30 mm, a 0.3 m ramp ahead of the body (the slope 0.027,
-// well inside the friction cone).
-Config radius_step() {
-  return follower("pipe: {length_m: 1.0e+6, table: [[0, 0.038], [0.70, 0.038], [1.0, 0.030], [100, 0.030]]}\n", 14);
+// The feedback does the work where the gait is off: on a body softer than the one it was
+// computed for (K = 11 N, not 13) the replayed forces overstretch it and its anchors slip
+// (2.5 J/m measured); D's length and rate feedback holds it near the gait (0.1 J/m), and
+// without that feedback D slips like the replay.
+TEST(GaitFollower, FeedbackKeepsASofterBodyFromSlipping) {
+  const std::string softer = "body: {spring_K_N: 11}\npipe: {length_m: 1.0e+6}\n";
+  const Measured closed = measure(simulate(follower(softer, 5)));
+  const Measured open =
+      measure(simulate(follower(softer, 5, ", length_gain_N_per_m: 0, rate_gain_N_s_per_m: 0")));
+  EXPECT_LT(closed.slip_per_m_J, 0.2);
+  EXPECT_GT(open.slip_per_m_J, 1.0);
+}
+
+// D past kStep.
+Config radius_step(const std::string& keys = "") {
+  return follower(kStep, 14, keys);
 }
 
 // Runs D itself, to ask it afterwards what it sensed.
@@ -124,18 +138,22 @@ TEST(GaitFollower, AnchorsLandAtTheContactLengthOfANarrowerPipe) {
 // The goal (docs/follower.md, "What limits it"): the step costs no more slip than each
 // segment crossing it once with its anchor sliding by half the change of the contact length
 // under the largest per-wall normal force D's forces allow (|F| <= 80 N):
-// 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Not met: D slips 7.1 J, most of
-// it after the step, in the uniform 30 mm pipe, where the mapped gait's two waves drift
-// apart. Until it is, this guards what D does: the measured 7.1 J with 13% to spare, and
-// never below the derived bound without this test being tightened to it.
+// 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Not met: with the keys' defaults
+// D slips 7.1 J, most of it after the step, in the uniform 30 mm pipe, where the two waves'
+// anchors stay about 14 mm out of the gait's spacing; the shipped D, whose softer length
+// feedback lets the free segments take up more of that, 3.3 J (over a longer way, its clock
+// being faster). Until the bound is met, this guards what D does, with 10..13% to spare,
+// and never below the derived bound without this test being tightened to it.
 TEST(GaitFollower, RadiusStepSlipsNoMoreThanMeasured) {
-  const Config c = radius_step();
-  GaitFollower d(c);
-  const wormtune::Run run = run_follower(c, d);
   const double lc = 2 * std::sqrt(0.04 * 0.04 - 0.030 * 0.030);
-  const double derived_J = c.body.segments * 2 * c.friction.mu_kinetic * 80.0 * (lc - 0.02498) / 2;
-  EXPECT_LT(run.ledger.slip_loss_J, 8.0);
-  EXPECT_GT(run.ledger.slip_loss_J, derived_J) << "the derived bound is met: make it this test's bound";
+  for (const auto& [keys, measured_J] : {std::pair{std::string(), 7.1}, std::pair{kShipped, 3.3}}) {
+    const Config c = radius_step(keys);
+    GaitFollower d(c);
+    const wormtune::Run run = run_follower(c, d);
+    const double derived_J = c.body.segments * 2 * c.friction.mu_kinetic * 80.0 * (lc - 0.02498) / 2;
+    EXPECT_LT(run.ledger.slip_loss_J, 1.12 * measured_J) << keys;
+    EXPECT_GT(run.ledger.slip_loss_J, derived_J) << "the derived bound is met: make it this test's bound" << keys;
+  }
 }
 
 // The same config gives the same run, bit for bit, on one thread or on four at once.
