@@ -67,13 +67,13 @@ controller:
     start_file: ""
   gait_follower:
     file: gait.csv
-    length_gain_N_per_m: 500
-    rate_gain_N_s_per_m: 10
+    length_gain_N_per_m: 200
+    rate_gain_N_s_per_m: 20
     normal_gain_per_s: 50
     slip_gain_N_per_m: 0
     friction_margin: 0.7
     mu_static_estimate: 0.12
-    steep_slope: 0.3
+    steep_slope: 0.1
     touch_normal_N: 0.5
     search_speed_mps: 0.4
     search_floor_m: 0.012
