@@ -3,14 +3,21 @@
 // deterministic, and its config is validated (a bad gait or gain names its key).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "io/results.h"
+#include "optim/run/runner.h"
+#include "optim/tune/tune.h"
+#include "optim/tune/tune_job.h"
+#include "scratch_files.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/gait_follower.h"
 #include "wormtune/gait_table.h"
@@ -47,15 +54,45 @@ Measured measure(const wormtune::Run& run) {
   return {distance / (run.ticks.t.back() - run.ticks.t.front()), run.ledger.slip_loss_J / distance};
 }
 
+// A step of the radius from 38 to 30 mm, a 0.3 m ramp ahead of the body (the slope 0.027,
+// well inside the friction cone).
+const std::string kStep = "pipe: {length_m: 1.0e+6, table: [[0, 0.038], [0.70, 0.038], [1.0, 0.030], [100, 0.030]]}\n";
+
+// The settings the shipped D configs use (docs/follower.md, "Shipped settings").
+const std::string kShipped =
+    ", max_rate_scale: 1.2, search_speed_mps: 0.4, length_gain_N_per_m: 200, rate_gain_N_s_per_m: 20, steep_slope: 0.1";
+
 // Where the gait was computed (the straight 38 mm pipe), D is its replay with feedback
-// that has nothing to correct: the speed within 1%, the slip within 0.01 J/m.
+// that has nothing to correct: the speed within 1%, the slip within 0.01 J/m; so is the
+// shipped D, whose faster clock is for strides that shrink, not this one.
 TEST(GaitFollower, StraightPipeKeepsTheReplaysSpeedAndSlip) {
   Config replay = load_config(kGait / "replay/config.resolved.yaml");
   const Measured open_loop = measure(simulate(replay));
-  const Measured closed = measure(simulate(follower("pipe: {length_m: 1.0e+6}\n", 5)));
-  EXPECT_NEAR(closed.speed_mps, open_loop.speed_mps, 0.01 * open_loop.speed_mps);
-  EXPECT_NEAR(closed.slip_per_m_J, open_loop.slip_per_m_J, 0.01);
+  for (const std::string keys : {"", kShipped.c_str()}) {
+    const Measured closed = measure(simulate(follower("pipe: {length_m: 1.0e+6}\n", 5, keys)));
+    EXPECT_NEAR(closed.speed_mps, open_loop.speed_mps, 0.01 * open_loop.speed_mps) << keys;
+    EXPECT_NEAR(closed.slip_per_m_J, open_loop.slip_per_m_J, 0.01) << keys;
+  }
   EXPECT_GT(open_loop.speed_mps, 0.165);  // the gait's 171 mm/s, so the comparison means something
+}
+
+// Past a step to 30 mm the stride shrinks to 4 (70 - 52.9) mm = 68 mm; there the shipped
+// clock runs up to 1.2 times faster, and so does the body (measured 86 against 69 mm/s
+// with the same keys at max_rate_scale 1), over the last four periods, the whole body in
+// the 30 mm pipe.
+TEST(GaitFollower, ShippedClockRunsFasterWhereTheStrideShrinks) {
+  const auto late_speed = [](const std::string& keys) {
+    const wormtune::Run run = simulate(
+        follower(kStep, 14, keys));
+    EXPECT_EQ(run.status, RunStatus::ok) << run.reason;
+    EXPECT_GT(run.series.back().x.front(), 1.0) << "the tail must have passed the step";
+    const auto& t = run.ticks.t;
+    const auto from = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t.back() - 4.2) - t.begin());
+    return (run.ticks.com.back() - run.ticks.com[from]) / (t.back() - t[from]);
+  };
+  std::string plain = kShipped;
+  plain.replace(plain.find("max_rate_scale: 1.2"), 19, "max_rate_scale: 1.0");
+  EXPECT_NEAR(late_speed(kShipped) / late_speed(plain), 1.2, 0.1);
 }
 
 // The feedback does the work where the gait is off: on a body softer than the one it was
@@ -71,10 +108,9 @@ TEST(GaitFollower, FeedbackKeepsASofterBodyFromSlipping) {
   EXPECT_GT(open.slip_per_m_J, 1.0);
 }
 
-// A step of the radius from 38 to 30 mm, a 0.3 m ramp ahead of the body (the slope 0.027,
-// well inside the friction cone).
-Config radius_step() {
-  return follower("pipe: {length_m: 1.0e+6, table: [[0, 0.038], [0.70, 0.038], [1.0, 0.030], [100, 0.030]]}\n", 14);
+// D past kStep.
+Config radius_step(const std::string& keys = "") {
+  return follower(kStep, 14, keys);
 }
 
 // Runs D itself, to ask it afterwards what it sensed.
@@ -102,18 +138,22 @@ TEST(GaitFollower, AnchorsLandAtTheContactLengthOfANarrowerPipe) {
 // The goal (docs/follower.md, "What limits it"): the step costs no more slip than each
 // segment crossing it once with its anchor sliding by half the change of the contact length
 // under the largest per-wall normal force D's forces allow (|F| <= 80 N):
-// 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Not met: D slips 7.1 J, most of
-// it after the step, in the uniform 30 mm pipe, where the mapped gait's two waves drift
-// apart. Until it is, this guards what D does: the measured 7.1 J with 13% to spare, and
-// never below the derived bound without this test being tightened to it.
+// 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Not met: with the keys' defaults
+// D slips 7.1 J, most of it after the step, in the uniform 30 mm pipe, where the two waves'
+// anchors stay about 14 mm out of the gait's spacing; the shipped D, whose softer length
+// feedback lets the free segments take up more of that, 3.3 J (over a longer way, its clock
+// being faster). Until the bound is met, this guards what D does, with 10..13% to spare,
+// and never below the derived bound without this test being tightened to it.
 TEST(GaitFollower, RadiusStepSlipsNoMoreThanMeasured) {
-  const Config c = radius_step();
-  GaitFollower d(c);
-  const wormtune::Run run = run_follower(c, d);
   const double lc = 2 * std::sqrt(0.04 * 0.04 - 0.030 * 0.030);
-  const double derived_J = c.body.segments * 2 * c.friction.mu_kinetic * 80.0 * (lc - 0.02498) / 2;
-  EXPECT_LT(run.ledger.slip_loss_J, 8.0);
-  EXPECT_GT(run.ledger.slip_loss_J, derived_J) << "the derived bound is met: make it this test's bound";
+  for (const auto& [keys, measured_J] : {std::pair{std::string(), 7.1}, std::pair{kShipped, 3.3}}) {
+    const Config c = radius_step(keys);
+    GaitFollower d(c);
+    const wormtune::Run run = run_follower(c, d);
+    const double derived_J = c.body.segments * 2 * c.friction.mu_kinetic * 80.0 * (lc - 0.02498) / 2;
+    EXPECT_LT(run.ledger.slip_loss_J, 1.12 * measured_J) << keys;
+    EXPECT_GT(run.ledger.slip_loss_J, derived_J) << "the derived bound is met: make it this test's bound" << keys;
+  }
 }
 
 // The same config gives the same run, bit for bit, on one thread or on four at once.
@@ -181,6 +221,83 @@ TEST(GaitFollower, ConfigErrorsNameTheirKey) {
   EXPECT_NE(error_of("controller:\n  type: sine\n  gait_follower: {file: " + gait + "}\n")
                 .find("is read by controller.type gait_follower only"),
             std::string::npos);
+}
+
+// A copy of the paper gait, or one with F1_N of its second row 0.1 N larger (still a valid,
+// periodic gait).
+void write_gait(const fs::path& path, bool changed) {
+  std::string text = testing_support::read_file(kGait / "gait.csv");
+  if (changed) {
+    std::size_t at = text.find('\n', text.find('\n') + 1) + 1;  // the second data row
+    for (int column = 0; column < 1 + 12 + 13; ++column) at = text.find(',', at) + 1;  // t, l, x
+    const std::size_t end = text.find(',', at);
+    std::ostringstream F;
+    F << std::setprecision(17) << std::stod(text.substr(at, end - at)) + 0.1;
+    text.replace(at, end - at, F.str());
+  }
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+// A D run keeps its gait beside its config.resolved.yaml and names that copy: the directory,
+// moved, reruns bit for bit; a resume compares what the gait holds, not its path (from any
+// current directory an unchanged gait skips the run, a changed one at the same path runs
+// it again and replaces the copy).
+TEST(GaitFollower, ARunKeepsItsGaitAndAResumeComparesWhatItHolds) {
+  const fs::path dir = testing_support::scratch_dir("gait_follower");
+  write_gait(dir / "gait.csv", false);
+  std::ofstream(dir / "config.yaml") << "controller: {type: gait_follower, gait_follower: {file: gait.csv}}\n"
+                                        "sim: {duration_s: 0.5}\n";
+  const auto run_once = [&] {
+    Config c = load_config(dir / "config.yaml");
+    c.output.dir = (dir / "run").string();
+    return run_all({RunSpec{.name = "run", .title = "run", .config = c}}, RunnerOptions{}).front();
+  };
+  ASSERT_FALSE(run_once().skipped);
+  const std::string resolved = testing_support::read_file(dir / "run" / "config.resolved.yaml");
+  EXPECT_NE(resolved.find("file: gait.csv"), std::string::npos) << resolved;
+  EXPECT_EQ(load_config(dir / "run" / "config.resolved.yaml").controller.gait_follower.gait,
+            load_config(dir / "config.yaml").controller.gait_follower.gait);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(testing_support::scratch_dir("gait_follower_cwd"));
+  EXPECT_TRUE(run_once().skipped);
+  fs::current_path(cwd);
+  // Moved, the directory reruns from its own copy.
+  const std::string series = testing_support::read_file(dir / "run" / "series.csv");
+  fs::rename(dir / "run", dir / "moved");
+  EXPECT_EQ(series_csv(simulate(load_config(dir / "moved" / "config.resolved.yaml"))), series);
+  fs::rename(dir / "moved", dir / "run");
+  write_gait(dir / "gait.csv", true);
+  EXPECT_FALSE(run_once().skipped);  // another gait at the same path is another run
+  EXPECT_EQ(load_config(dir / "run" / "config.resolved.yaml").controller.gait_follower.gait,
+            load_config(dir / "config.yaml").controller.gait_follower.gait);
+  EXPECT_NE(testing_support::read_file(dir / "run" / "series.csv"), series);
+}
+
+// A tune job's job.json holds its base gait's checksum: a changed gait at the same path
+// refuses to resume the evaluations of the old one, naming the key.
+TEST(GaitFollower, ATuneJobRefusesToResumeWithAChangedGait) {
+  const fs::path dir = testing_support::scratch_dir("gait_follower_tune");
+  write_gait(dir / "gait.csv", false);
+  std::ofstream(dir / "job.yaml") << "base: {sim: {duration_s: 0.2}, controller: {type: gait_follower, "
+                                     "gait_follower: {file: gait.csv}}}\n"
+                                     "parameters: [{key: controller.gait_follower.length_gain_N_per_m, lower: 100, "
+                                     "upper: 900}]\n"
+                                     "scenarios: [{name: straight}]\n"
+                                     "objective: speed\nalgorithm: {name: GN_DIRECT_L}\nstop: {evaluations: 1}\n"
+                                     "robustness: {scenarios: [], finer_step: false}\n";
+  const auto run = [&] {
+    return tune(load_tune_job(dir / "job.yaml"), {.out = dir / "out", .jobs = 1, .stop = nullptr, .progress = {}, .note = {}});
+  };
+  run();
+  EXPECT_NO_THROW(run());  // the same gait resumes
+  write_gait(dir / "gait.csv", true);
+  try {
+    run();
+    ADD_FAILURE() << "resumed the evaluations of another gait";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("changed: base.controller.gait_follower.file_checksum"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
