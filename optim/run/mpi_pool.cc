@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <climits>
@@ -13,6 +14,7 @@
 #include <cstdlib>
 #include <exception>
 #include <fstream>
+#include <future>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -22,6 +24,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "optim/run/interrupt.h"
 #include "optim/run/runner.h"
 #include "wormtune/config_yaml.h"
 
@@ -31,7 +34,9 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-enum Tag : int { kHello = 1, kBatch, kResult, kStop };
+// kAbandon: a signal asked rank 0 to stop; the rank abandons its batch's running runs (as
+// rank 0's threads do) and sends back the finished ones.
+enum Tag : int { kHello = 1, kBatch, kResult, kStop, kAbandon };
 
 // What mpirun (Open MPI), srun (PMIx or PMI-2) and MPICH's launchers put in a rank's environment.
 bool started_by_mpi() {
@@ -125,6 +130,38 @@ ComputedRun decode_run(const json& m) {
   return run;
 }
 
+// A worker's answer to a batch: the runs it finished ("interrupted" if a signal abandoned
+// the others), or why it could not simulate them ("fatal").
+json simulate_batch(const json& message) {
+  try {
+    const bool write_files = message.at("write");
+    const json& batch = message.at("runs");
+    std::vector<json> results(batch.size());
+    std::vector<std::exception_ptr> errors(batch.size());
+    std::atomic<bool> abandoned{false};
+    parallel_for(batch.size(), message.at("jobs").get<int>(), [&](std::size_t k) {
+      try {
+        stop_if_interrupted();  // none of the batch's runs starts after a signal
+        results[k] = encode(batch[k].at("i").get<std::size_t>(), compute_run(decode_spec(batch[k]), write_files));
+      } catch (const Interrupted&) {
+        abandoned = true;
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    });
+    for (const auto& error : errors) {
+      if (error) std::rethrow_exception(error);
+    }
+    json finished = json::array();
+    for (json& run : results) {
+      if (!run.is_null()) finished.push_back(std::move(run));
+    }
+    return {{"runs", std::move(finished)}, {"interrupted", abandoned.load()}};
+  } catch (const std::exception& e) {
+    return {{"fatal", e.what()}};
+  }
+}
+
 std::string host_name() {
   char name[256] = {};
   return ::gethostname(name, sizeof name - 1) == 0 ? std::string(name) : std::string("?");
@@ -196,6 +233,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
   struct InFlight {
     std::vector<std::size_t> runs;
     Clock::time_point sent, deadline;
+    bool abandoned = false;  // told to abandon its running runs (a signal)
   };
   std::map<int, InFlight> in_flight;
   const auto titles = [&](const std::vector<std::size_t>& chunk) {
@@ -220,6 +258,8 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
       for (auto chunk = take(1); !chunk.empty(); chunk = take(1)) {
         try {
           deliver(chunk.front(), compute_run(runs[chunk.front()], write_files));
+        } catch (const Interrupted&) {
+          return;  // abandoned: the loop below collects the other ranks' finished runs
         } catch (...) {
           const std::lock_guard lock(mutex);
           if (!local_error) local_error = std::current_exception();
@@ -231,9 +271,20 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
 
   Backoff backoff;
   for (;;) {
+    // A signal (here, or on a rank that says so): no new batch, every rank abandons its
+    // running runs and sends back its finished ones, so the job ends cleanly with every
+    // finished run kept, as the threads end it.
+    const bool stopping = interrupt_flag().load();
     {
       const std::lock_guard lock(mutex), done_lock(done_mutex);
-      if (local_error || finished == todo.size()) break;
+      if (local_error || finished == todo.size() || (stopping && in_flight.empty())) break;
+      if (stopping) next = todo.size();
+    }
+    for (auto& [r, batch] : in_flight) {
+      if (stopping && !batch.abandoned) {
+        send(r, kAbandon, json::object());
+        batch.abandoned = true;
+      }
     }
     bool busy = false;
     for (int r = 1; r < size; ++r) {
@@ -259,6 +310,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
         fail(describe(r) + " could not simulate " + titles(chunk) + ": " + reply["fatal"].get<std::string>());
       }
       for (const json& run : reply.at("runs")) deliver(run.at("i").get<std::size_t>(), decode_run(run));
+      if (reply.value("interrupted", false)) interrupt_flag() = true;  // that rank's own signal stops the job
       busy = true;
     }
     const auto now = Clock::now();
@@ -280,6 +332,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
   for (std::jthread& thread : local) thread.join();
   if (local_error) std::rethrow_exception(local_error);
   clean = in_flight.empty();
+  if (finished < todo.size()) throw Interrupted();  // the runs abandoned: a resume runs them
 }
 
 MpiSession::MpiSession(int& argc, char**& argv) : state_(std::make_unique<State>()) {
@@ -333,6 +386,9 @@ int MpiSession::size() const { return state_->size; }
 void MpiSession::set_run_time_limit(double seconds) { state_->run_time_limit_s = seconds; }
 
 int MpiSession::serve() {
+  // A signal (mpirun passes its SIGINT or SIGTERM on to every rank as SIGTERM; Slurm signals
+  // every task) abandons the running runs, as on rank 0, instead of killing the rank.
+  catch_interrupts();
   Backoff backoff;
   for (;;) {
     MPI_Status status;
@@ -343,27 +399,17 @@ int MpiSession::serve() {
     backoff.reset();
     const json message = receive(status);
     if (status.MPI_TAG == kStop) return 0;
-    json reply;
-    try {
-      const bool write_files = message.at("write");
-      const json& batch = message.at("runs");
-      std::vector<json> results(batch.size());
-      std::vector<std::exception_ptr> errors(batch.size());
-      parallel_for(batch.size(), message.at("jobs").get<int>(), [&](std::size_t k) {
-        try {
-          results[k] = encode(batch[k].at("i").get<std::size_t>(), compute_run(decode_spec(batch[k]), write_files));
-        } catch (...) {
-          errors[k] = std::current_exception();
-        }
-      });
-      for (const auto& error : errors) {
-        if (error) std::rethrow_exception(error);
+    if (status.MPI_TAG == kAbandon) continue;  // it came after the batch went back
+    // The batch runs on other threads while this one (the only one that calls MPI) listens
+    // for rank 0's kAbandon.
+    auto reply = std::async(std::launch::async, [&message] { return simulate_batch(message); });
+    while (reply.wait_for(std::chrono::milliseconds(2)) != std::future_status::ready) {
+      if (waiting(0, kAbandon, status)) {
+        receive(status);
+        interrupt_flag() = true;
       }
-      reply = {{"runs", results}};
-    } catch (const std::exception& e) {
-      reply = {{"fatal", e.what()}};
     }
-    send(0, kResult, reply);
+    send(0, kResult, reply.get());
   }
 }
 

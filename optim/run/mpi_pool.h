@@ -9,6 +9,11 @@
 // Faults: a batch that does not come back within its runs' time limit (a rank died, hung
 // or lost its node) ends the job with an error naming the rank and the runs; rank 0 has
 // written every finished run, so the same command resumes.
+//
+// Signals (optim/run/interrupt.h): a SIGINT or SIGTERM on any rank stops the job as on the
+// threads: no new batch goes out, every rank abandons its running runs and sends back its
+// finished ones, and compute throws Interrupted once every batch is back; the session then
+// ends cleanly (rank 0 exits 130), and the same command resumes.
 #pragma once
 
 #include <memory>
@@ -32,7 +37,8 @@ class MpiSession {
   int size() const;  // 1 without MPI
   // A rank other than 0: it serves rank 0 (serve()) instead of running the command.
   bool worker() const { return rank() > 0; }
-  // A worker's loop: simulates what rank 0 sends until it says stop; the exit code.
+  // A worker's loop: simulates what rank 0 sends until it says stop; the exit code. It
+  // catches SIGINT and SIGTERM (mpirun and Slurm signal every rank).
   int serve();
   // How long a run may take before its rank counts as dead or hung (--run-time-limit).
   void set_run_time_limit(double seconds);

@@ -545,4 +545,11 @@ if(MPI_CXX_FOUND)
                    --set stop.evaluations=20 --set base.sim.duration_s=2)
   set_tests_properties(cli_mpi_killed_worker_resumes PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "the killed worker's job resumed to the same tune.json")
+  # SIGINT to mpirun, SIGTERM to every rank, SIGTERM to rank 0: each ends the job as a
+  # threaded one ends (the message, exit 130, finished results kept) and the rerun resumes.
+  add_test(NAME cli_mpi_interrupted_jobs_resume
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_interrupts.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_interrupts)
+  set_tests_properties(cli_mpi_interrupted_jobs_resume PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
+                       PASS_REGULAR_EXPRESSION "mpirun jobs stopped cleanly at a signal")
 endif()

@@ -1,0 +1,82 @@
+#!/bin/bash
+# Under mpirun, a signal ends the job as it ends a threaded one: every rank abandons its
+# running runs, rank 0 keeps every finished result, says "interrupted: ... run the same
+# command again to resume", ends the session cleanly (no MPI_Abort, no "error:") and
+# exits 130; the same command (under mpirun, or, for the sweep and the plan, without it)
+# then resumes to the one-process run's result, bit for bit.
+#   tune:      SIGINT to mpirun, which passes it on to every rank as SIGTERM a second later (mpirun
+#              itself then exits 1, whatever its ranks return: Open MPI's rule);
+#   sweep:     SIGTERM to every rank at once, as Slurm's scancel and time limit send it;
+#   reproduce: SIGTERM to rank 0 alone, which tells rank 1 to abandon its batch.
+#   expect_mpi_interrupts.sh WORMTUNE MPIEXEC SOURCE_DIR WORK_DIR
+set -u
+wormtune=$1 mpiexec=$2 source=$3 work=$4
+here=$(dirname "$0")
+rm -rf "$work" && mkdir -p "$work"
+fail() { echo "FAIL: $*"; exit 1; }
+rows() { [ -f "$1" ] && echo $(($(wc -l < "$1") - 1)) || echo 0; }
+summaries() { find "$1" -name summary.json 2> /dev/null | wc -l; }
+# The pid of rank R among mpirun M's children.
+rank_pid() {
+  for pid in $(pgrep -P "$1"); do
+    tr '\0' '\n' < /proc/$pid/environ 2> /dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$2" && echo "$pid"
+  done
+}
+# interrupt NAME CONDITION TARGET SIGNAL COMMAND...: runs COMMAND under mpirun -np 2 into
+# $work/NAME, logging to $work/NAME.log, and once the shell CONDITION holds sends SIGNAL to
+# TARGET (mpirun, rank0 or ranks); returns mpirun's exit code.
+interrupt() {
+  local name=$1 condition=$2 target=$3 signal=$4
+  shift 4
+  "$mpiexec" -np 2 "$@" --out "$work/$name" > "$work/$name.log" 2>&1 &
+  local mpirun=$!
+  for _ in $(seq 1 3000); do
+    eval "$condition" && break
+    kill -0 $mpirun 2> /dev/null || break
+    sleep 0.01
+  done
+  case $target in
+    mpirun) kill -"$signal" $mpirun ;;
+    rank0) kill -"$signal" $(rank_pid $mpirun 0) ;;
+    ranks) kill -"$signal" $(rank_pid $mpirun 0) $(rank_pid $mpirun 1) ;;
+  esac
+  wait $mpirun
+}
+# check NAME EXPECTED_EXIT CODE: the exit code, the message, and no fault.
+check() {
+  [ "$3" -eq "$2" ] || fail "$1: mpirun exited $3, expected $2 ($(tail -5 "$work/$1.log"))"
+  grep -q "interrupted: .*run the same command again to resume" "$work/$1.log" || fail "$1: no message: $(cat "$work/$1.log")"
+  grep -q "error:\|MPI_ABORT" "$work/$1.log" && fail "$1 ended as a fault: $(cat "$work/$1.log")"
+  return 0
+}
+
+tune=("$wormtune" tune "$source/configs/ci/tune_shc.yaml" --set stop.evaluations=60 --set base.sim.duration_s=2 --jobs 1 --quiet --no-plots)
+"${tune[@]}" --out "$work/t_whole" > /dev/null 2>&1 || fail "tune, one process"
+total=$(rows "$work/t_whole/evaluations.csv")
+interrupt t_cut '[ $(rows "$work/t_cut/evaluations.csv") -ge 3 ]' mpirun INT "${tune[@]}"
+check t_cut 1 $?
+kept=$(rows "$work/t_cut/evaluations.csv")
+[ "$kept" -ge 3 ] && [ "$kept" -lt "$total" ] || fail "tune: $kept of $total evaluations kept"
+grep -q '"status": "interrupted"' "$work/t_cut/tune.json" || fail "tune: tune.json does not say interrupted"
+"$mpiexec" -np 2 "${tune[@]}" --out "$work/t_cut" > "$work/t_resume.log" 2>&1 || fail "tune resume: $(tail -5 "$work/t_resume.log")"
+cmp "$work/t_whole/tune.json" "$work/t_cut/tune.json" || fail "tune: the resumed tune.json differs"
+
+sweep=("$wormtune" sweep "$source/configs/ci/sweep_small.yaml" --set "design.levels=[4, 3]" --set base.sim.duration_s=5 --jobs 1 --quiet --no-plots)
+"${sweep[@]}" --out "$work/s_whole" > /dev/null 2>&1 || fail "sweep, one process"
+interrupt s_cut '[ $(rows "$work/s_cut/sweep.csv") -ge 1 ]' ranks TERM "${sweep[@]}"
+check s_cut 130 $?
+kept=$(rows "$work/s_cut/sweep.csv")
+[ "$kept" -ge 1 ] && [ "$kept" -lt 12 ] || fail "sweep: $kept of 12 points kept"
+"${sweep[@]}" --out "$work/s_cut" > "$work/s_resume.log" 2>&1 || fail "sweep resume: $(tail -5 "$work/s_resume.log")"
+/usr/bin/python3 "$here/same_outputs.py" "$work/s_whole" "$work/s_cut" > /dev/null || fail "sweep: the resumed outputs differ"
+
+printf 'base:\n  sim: {duration_s: 5}\nruns:\n  - {name: C, paper: C, controller: {type: shc_feedback}}\n' > "$work/plan.yaml"
+reproduce=("$wormtune" reproduce "$work/plan.yaml" --seeds 3 --jobs 1 --quiet --no-plots)
+"${reproduce[@]}" --out "$work/r_whole" > /dev/null 2>&1 || fail "reproduce, one process"
+interrupt r_cut '[ $(summaries "$work/r_cut") -ge 1 ]' rank0 TERM "${reproduce[@]}"
+check r_cut 130 $?
+kept=$(summaries "$work/r_cut")
+[ "$kept" -ge 1 ] && [ "$kept" -lt 6 ] || fail "reproduce: $kept of 6 runs kept"
+"${reproduce[@]}" --out "$work/r_cut" > "$work/r_resume.log" 2>&1 || fail "reproduce resume"
+cmp "$work/r_whole/comparison.json" "$work/r_cut/comparison.json" || fail "reproduce: the resumed comparison differs"
+echo "mpirun jobs stopped cleanly at a signal and resumed to the one process's result"
