@@ -56,14 +56,16 @@ Resume: the same command into the same --out answers the points sweep.csv holds 
 on. Shards (Slurm job arrays): --shard I/N evaluates every N-th point from the I-th into
 sweep.shardIofN.csv; the command without --shard into the same --out then reads every
 shard's rows, reruns none of them and writes sweep.csv and sweep.json, identical to an
-unsharded sweep's. Under mpirun, every point's runs go to the ranks (docs/cluster.md).
+unsharded sweep's. The points go to the runner in batches (the runs of a batch fill the
+threads, and under mpirun the ranks, 8 times over; docs/cluster.md), a progress line a point.
 
 Exit codes:
   0    finished (failed points are rows with their status and reason)
   1    another error, e.g. a file could not be written
   2    bad arguments, an invalid job or config, or --out holding another sweep
   3    finished, but no point succeeded
-  130  interrupted (SIGINT or SIGTERM) after the running point; rerun to resume)";
+  130  interrupted (SIGINT or SIGTERM): the finished batches' points are kept, the running
+       batch's runs abandoned; rerun to resume)";
 
 std::string general(double v) {
   std::ostringstream s;

@@ -185,6 +185,7 @@ class MpiSession::State : public RunPool {
 
   void compute(const std::vector<RunSpec>& runs, const std::vector<std::size_t>& todo, int jobs, bool write_files,
                const std::function<void(std::size_t, ComputedRun)>& done) override;
+  int processes() const override { return size; }
 
  private:
   std::string describe(int r) const {

@@ -71,9 +71,14 @@ class RunPool {
   // process, and calls done(i, result) for each as it comes back, one call at a time.
   virtual void compute(const std::vector<RunSpec>& runs, const std::vector<std::size_t>& todo, int jobs,
                        bool write_files, const std::function<void(std::size_t, ComputedRun)>& done) = 0;
+  // The processes that simulate (this one included), each on `jobs` threads.
+  virtual int processes() const = 0;
 };
 // The process's pool, chosen once by the CLI (nullptr: this process's threads).
 void set_run_pool(RunPool* pool);
+// How many runs run_all simulates at once with `jobs` threads a process (times the pool's
+// processes): what a caller fills when it batches its runs.
+std::size_t run_slots(int jobs);
 
 // Runs every run and returns their outcomes in the list's order. A run that throws gets
 // the status "error" and the reason (and, writing files, a summary.json saying so), but

@@ -1,5 +1,6 @@
 #include "optim/sweep/sweep.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -38,6 +39,20 @@ void check_job(const fs::path& out, const json& job) {
                       "); use another --out, or delete it to start again");
   }
   write_atomic(file, dump(job));
+}
+
+// How many times over a batch of points fills the runner's slots with runs.
+constexpr std::size_t kBatchRounds = 8;
+
+// The runs a point takes (scenarios x seeds, or one run a scenario for a deterministic
+// controller without start offsets), as the point u has them.
+std::size_t runs_per_point(const Objective& objective, std::span<const double> u) {
+  const ObjectiveSpec& spec = objective.spec();
+  try {
+    return std::max<std::size_t>(1, objective.runs(to_values(spec.parameters, u)).runs.size());
+  } catch (const ConfigError&) {  // the config rejects this point: the most a point can take
+    return std::max<std::size_t>(1, spec.scenarios.size() * spec.seeds.size());
+  }
 }
 
 // "shard2of8": a shard's files are sweep.shard2of8.csv and timing.shard2of8.json.
@@ -93,36 +108,55 @@ SweepResult sweep(const SweepJob& job, const SweepOptions& options) {
   const std::size_t logged = log.rows().size();
 
   SweepResult result;
-  std::size_t total = 0, computed = 0;
-  for (std::size_t k = 0; k < points.size(); ++k) total += !options.shard || options.shard->holds(k);
+  std::vector<std::size_t> mine;  // this shard's points, in the design's order
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (!options.shard || options.shard->holds(k)) mine.push_back(k);
+  }
+  // Points go to the objective in batches whose runs fill the runner's slots (threads,
+  // times the ranks under MPI) kBatchRounds times over: one run_all call each, so the
+  // ranks stay busy, while an interrupt abandons at most one batch's runs.
+  const std::size_t batch_points =
+      mine.empty() ? 1 : std::max<std::size_t>(1, kBatchRounds * run_slots(options.jobs) / runs_per_point(objective, points[mine.front()]));
+  std::size_t computed = 0;
   const auto start = Clock::now();
   std::vector<const Evaluation*> evaluated(points.size(), nullptr);
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    if (options.shard && !options.shard->holds(k)) continue;
+  for (std::size_t first = 0; first < mine.size();) {
     if (options.stop != nullptr && options.stop->load()) {
       result.interrupted = true;
       break;
     }
-    const bool from_log = objective.known(points[k]);
+    // The next points up to batch_points of them to compute; those the logs answer ride along.
+    std::vector<std::vector<double>> batch;
+    std::vector<bool> from_log;
+    std::size_t fresh = 0, end = first;
+    for (; end < mine.size() && (fresh < batch_points || objective.known(points[mine[end]])); ++end) {
+      batch.push_back(points[mine[end]]);
+      from_log.push_back(objective.known(batch.back()));
+      fresh += !from_log.back();
+    }
     const std::size_t before = objective.computed();
-    const Evaluation* evaluation = nullptr;
+    std::vector<const Evaluation*> evaluations;
     try {
-      evaluation = &objective.evaluate(points[k]);
-    } catch (const Interrupted&) {  // its runs abandoned, the point unlogged: a resume computes it
+      evaluations = objective.evaluate_batch(batch);
+    } catch (const Interrupted&) {  // its runs abandoned, its points unlogged: a resume computes them
       result.interrupted = true;
       break;
     }
-    const Evaluation& e = *evaluation;
     computed += objective.computed() - before;
-    if (result.points >= logged) log.append({.index = result.points, .stage = "sweep", .evaluation = e});
-    evaluated[k] = &e;
-    ++result.points;
-    result.failed += e.status != "ok";
-    if (options.progress) {
-      const double t = std::chrono::duration<double>(Clock::now() - start).count();
-      options.progress({.index = k, .done = result.points, .total = total, .last = &e, .from_log = from_log,
-                        .elapsed_s = t, .computed_per_s = t > 0 ? static_cast<double>(computed) / t : 0.0});
+    const double t = std::chrono::duration<double>(Clock::now() - start).count();
+    for (std::size_t j = 0; j < batch.size(); ++j) {
+      const std::size_t k = mine[first + j];
+      const Evaluation& e = *evaluations[j];
+      if (result.points >= logged) log.append({.index = result.points, .stage = "sweep", .evaluation = e});
+      evaluated[k] = &e;
+      ++result.points;
+      result.failed += e.status != "ok";
+      if (options.progress) {
+        options.progress({.index = k, .done = result.points, .total = mine.size(), .last = &e, .from_log = from_log[j],
+                          .elapsed_s = t, .computed_per_s = t > 0 ? static_cast<double>(computed) / t : 0.0});
+      }
     }
+    first = end;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   write_atomic(options.out / (options.shard ? "timing." + shard_tag(*options.shard) + ".json" : "timing.json"),

@@ -1,6 +1,8 @@
 // `wormtune sweep`: every point of a sweep job's design (optim/sweep/sweep_job.h) evaluated
 // by the tuning objective (optim/tune/objective.h: the same scenarios, seeds, failure
-// rules and reduction), in the design's order, on the shared runner (threads or MPI).
+// rules and reduction), in the design's order, on the shared runner (threads or MPI), in
+// batches of points whose runs fill the runner's slots (Objective::evaluate_batch: each
+// point the same to the bit as alone).
 //
 // Files in the output directory (each written atomically, or appended and flushed):
 //   job.json     the resolved job; a directory holding another sweep's is refused
@@ -44,7 +46,7 @@ struct SweepOptions {
   std::filesystem::path out;
   int jobs = 1;                             // threads per process for a point's runs
   std::optional<Shard> shard;               // set: only this shard's points
-  const std::atomic<bool>* stop = nullptr;  // when set: stop after the running point
+  const std::atomic<bool>* stop = nullptr;  // when set: stop after the running batch
   std::function<void(const SweepProgress&)> progress;
 };
 

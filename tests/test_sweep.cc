@@ -1,0 +1,98 @@
+// wormtune sweep (optim/sweep/sweep.h): its points go to the runner in batches that fill
+// the runner's slots (the ranks under MPI), and the rows are the same to the byte as
+// without a pool, resumed or not.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "optim/run/runner.h"
+#include "optim/sweep/sweep.h"
+#include "scratch_files.h"
+
+namespace wormtune {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_support::read_file;
+using testing_support::scratch_dir;
+
+// 6 points x 2 seeds of short runs.
+constexpr const char* kJob = R"(base:
+  body: {segments: 6}
+  pipe: {length_m: 0.6}
+  controller:
+    type: sine
+    sine: {ramp_s: 0.5}
+  sim: {duration_s: 1.5}
+parameters:
+  - {key: controller.sine.amplitude_N, lower: 40, upper: 100}
+  - {key: controller.sine.frequency_Hz, lower: 0.6, upper: 1.5, scale: log}
+seeds: [1, 2]
+start_offset_m: 1.0e-7
+objective: slip_loss_per_m
+design: {kind: grid, levels: [3, 2]}
+)";
+
+// A pool that stands for `processes` processes: it simulates here, and records how many
+// runs each call hands it.
+class CountingPool : public RunPool {
+ public:
+  explicit CountingPool(int processes) : processes_(processes) { set_run_pool(this); }
+  ~CountingPool() override { set_run_pool(nullptr); }
+  void compute(const std::vector<RunSpec>& runs, const std::vector<std::size_t>& todo, int, bool write_files,
+               const std::function<void(std::size_t, ComputedRun)>& done) override {
+    calls.push_back(todo.size());
+    for (const std::size_t i : todo) done(i, compute_run(runs[i], write_files));
+  }
+  int processes() const override { return processes_; }
+  std::vector<std::size_t> calls;
+
+ private:
+  int processes_;
+};
+
+SweepResult run(const fs::path& out) {
+  return sweep(parse_sweep_job(kJob, "sweep.yaml"), {.out = out, .jobs = 1, .shard = {}, .stop = nullptr, .progress = {}});
+}
+
+TEST(Sweep, PointsGoToTheRunnerInBatchesThatFillItsSlotsWithTheSameRows) {
+  const fs::path dir = scratch_dir("sweep");
+  ASSERT_EQ(run(dir / "alone").points, 6u);
+  const std::string rows = read_file(dir / "alone" / "sweep.csv");
+  {
+    // One process of one thread: 8 runs (4 points) a batch.
+    CountingPool one(1);
+    run(dir / "one");
+    EXPECT_EQ(one.calls, std::vector<std::size_t>({8, 4}));
+  }
+  EXPECT_EQ(read_file(dir / "one" / "sweep.csv"), rows);
+  {
+    // Four processes of one thread: 8 rounds of 4 slots hold every point's runs at once.
+    CountingPool four(4);
+    run(dir / "four");
+    EXPECT_EQ(four.calls, std::vector<std::size_t>({12}));
+  }
+  EXPECT_EQ(read_file(dir / "four" / "sweep.csv"), rows);
+  EXPECT_EQ(read_file(dir / "four" / "sweep.json"), read_file(dir / "alone" / "sweep.json"));
+
+  // Stopped after two points: the resume computes the other four, four points (8 runs) a
+  // batch on one slot, and ends with the same rows.
+  const fs::path log = dir / "four" / "sweep.csv";
+  std::string kept;
+  {
+    std::ifstream in(log);
+    std::string line;
+    for (int n = 0; n < 3 && std::getline(in, line); ++n) kept += line + "\n";
+  }
+  std::ofstream(log, std::ios::trunc) << kept;
+  CountingPool one(1);
+  EXPECT_EQ(run(dir / "four").points, 6u);
+  EXPECT_EQ(one.calls, std::vector<std::size_t>({8}));
+  EXPECT_EQ(read_file(log), rows);
+}
+
+}  // namespace
+}  // namespace wormtune
