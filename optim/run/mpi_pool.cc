@@ -24,6 +24,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/checksum.h"
 #include "optim/run/interrupt.h"
 #include "optim/run/runner.h"
 #include "wormtune/config_yaml.h"
@@ -92,15 +93,35 @@ class Backoff {
   std::chrono::microseconds pause_{50};
 };
 
+// The checksum of the gait controller D follows (every number it read from its file, bit
+// for bit). The config's YAML names the file only, and the gait is up to a megabyte: a
+// rank checks that its own copy holds rank 0's gait rather than receive it.
+std::string gait_checksum(const GaitReference& gait) {
+  std::string bytes;
+  const auto add = [&bytes](const auto& values) {
+    bytes.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof values[0]);
+  };
+  add(std::vector<double>{gait.period_s});
+  for (const auto* table : {&gait.length_m, &gait.force_N, &gait.normal_N, &gait.tangential_N}) {
+    for (const std::vector<double>& row : *table) add(row);
+  }
+  for (const std::vector<char>& row : gait.contact) add(row);
+  add(gait.start);
+  return checksum(bytes);
+}
+
 json encode(std::size_t index, const RunSpec& spec) {
-  const PlaybackConfig& playback = spec.config.controller.playback;
-  return {{"i", index},        {"name", spec.name},           {"title", spec.title},
-          {"yaml", to_yaml(spec.config)}, {"forces", playback.forces}, {"start", playback.start}};
+  const ControllerConfig& controller = spec.config.controller;
+  json m = {{"i", index},        {"name", spec.name},           {"title", spec.title},
+            {"yaml", to_yaml(spec.config)}, {"forces", controller.playback.forces}, {"start", controller.playback.start}};
+  if (!controller.gait_follower.file.empty()) m["gait"] = gait_checksum(controller.gait_follower.gait);
+  return m;
 }
 
 // The run rank 0 sent. A playback's table and start state are read again from the shared
 // file system (the config names them by absolute paths) and then replaced by rank 0's own,
-// bit for bit; the text must give the same config back, or the outputs would differ.
+// bit for bit; a gait must be the one rank 0 read (its checksum); the text must give the
+// same config back, or the outputs would differ.
 RunSpec decode_spec(const json& m) {
   RunSpec spec{.name = m.at("name"), .title = m.at("title"), .config = {}};
   const std::string yaml = m.at("yaml");
@@ -108,6 +129,13 @@ RunSpec decode_spec(const json& m) {
   spec.config.controller.playback.forces = m.at("forces").get<std::vector<std::vector<double>>>();
   spec.config.controller.playback.start = m.at("start").get<std::vector<double>>();
   if (to_yaml(spec.config) != yaml) throw std::runtime_error("run " + spec.name + ": its config does not round-trip");
+  if (const GaitFollowerConfig& d = spec.config.controller.gait_follower; m.contains("gait")) {
+    const std::string here = gait_checksum(d.gait), there = m["gait"];
+    if (here != there) {
+      throw std::runtime_error("its controller.gait_follower.file " + d.file + " holds another gait here than on rank 0 (checksum " +
+                               here + ", rank 0's " + there + "): every rank must read the same gait file");
+    }
+  }
   return spec;
 }
 
