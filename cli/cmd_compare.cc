@@ -18,6 +18,7 @@ using nlohmann::json;
 struct CompareArgs {
   std::vector<std::string> dirs;
   std::string out = "results/compare";
+  std::size_t sweep_best = 3;
   bool no_plots = false;
 };
 
@@ -35,6 +36,12 @@ constexpr const char* kFooter =
   a fit-sine output (fit.json, runs/)       a row per controller and pipe of its runs
   a gait output (gait.json, replay/)        the optimum, and its open-loop replay
   a gait sweep (pareto.json)                each point's optimum and replay
+  a sweep (sweep.json)                      its best points (--sweep-best, default 3:
+                                            successes that meet the constraints first,
+                                            then the lower objective; 0: every point in
+                                            the design's order), a row per scenario, means
+                                            over its seeds (no runs kept: no forces); the
+                                            map itself: scripts/plot_sweep.py DIR
 Columns: speed (summary.json speed_mps, after the ramp), slip loss per metre of COM travel,
 steady cost of transport (eq. 17), positive actuator work per metre (what a motor that
 cannot recover energy supplies), peak per-wall normal force (a control-period mean), and
@@ -56,7 +63,7 @@ Exit codes:
 int run_compare(const CompareArgs& args) {
   std::vector<ResultRow> rows;
   for (const std::string& dir : args.dirs) {
-    for (ResultRow& row : read_result_rows(dir)) rows.push_back(std::move(row));
+    for (ResultRow& row : read_result_rows(dir, args.sweep_best)) rows.push_back(std::move(row));
   }
   const OutputLock lock(args.out, "compare");
   prepare_output_dir(args.out);
@@ -74,11 +81,14 @@ int run_compare(const CompareArgs& args) {
 
 Command add_compare_command(CLI::App& app) {
   auto args = std::make_shared<CompareArgs>();
-  CLI::App* sub = app.add_subcommand("compare", "a side-by-side table of any results: runs, reproductions, tunings, fits, gaits");
+  CLI::App* sub = app.add_subcommand("compare", "a side-by-side table of any results: runs, reproductions, tunings, fits, gaits, sweeps");
   sub->add_option("DIR", args->dirs, "result directories written by other wormtune commands")
       ->required()
       ->type_name("DIR...");
   add_out_option(sub, args->out, args->out);
+  sub->add_option("--sweep-best", args->sweep_best, "rows of a sweep directory: its K best points (0: every point)")
+      ->type_name("K")
+      ->capture_default_str();
   sub->add_flag("--no-plots", args->no_plots, "do not run the plot script");
   sub->footer(kFooter);
   return {sub, [args] { return run_compare(*args); }};

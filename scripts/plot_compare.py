@@ -18,9 +18,9 @@ import sys
 from plot_reproduce import directory_argument, plt
 
 KIND_COLOURS = {"simulate": "tab:gray", "reproduce": "tab:blue", "tune": "tab:orange", "fit-sine": "tab:purple",
-                "gait": "tab:green", "gait replay": "tab:red"}
+                "gait": "tab:green", "gait replay": "tab:red", "sweep": "tab:brown"}
 KIND_LABELS = {"simulate": "run", "reproduce": "reproduction", "tune": "tuning", "fit-sine": "fit (its loop)",
-               "gait": "no-slip gait", "gait replay": "gait replay"}
+               "gait": "no-slip gait", "gait replay": "gait replay", "sweep": "design-map point"}
 
 
 def pipe_of(row):

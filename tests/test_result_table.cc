@@ -146,6 +146,36 @@ TEST(ResultTable, ADirectoryWithoutResultsOrWithABrokenFileIsANamedError) {
   expect_error(dir / "odd", "odd: a result file of an unexpected shape");
 }
 
+// A sweep's rows: its best points (successes that meet the constraints first, then the
+// lower objective), a row per scenario named by the point's index and values; 0: all.
+TEST(ResultTable, ASweepListsItsBestPointsOrEveryPoint) {
+  const auto dir = scratch_dir("result_table") / "map";
+  const auto point = [](int index, double gamma, const char* status, bool feasible, double objective) {
+    return json{{"index", index}, {"status", status}, {"feasible", feasible}, {"objective", objective},
+                {"parameters", {{"controller.shc.gamma", gamma}}},
+                {"scenarios", {{{"name", "narrowing"}, {"runs", 3}, {"ok", status == std::string("ok") ? 3 : 1},
+                                {"metrics", {{"slip_loss_per_m", {{"mean", objective}, {"sd", 0.1}}}}}}}}};
+  };
+  write_atomic(dir / "sweep.json",
+               json{{"scenarios", {{{"name", "narrowing"}, {"narrowings_m", {{0.7, 1.016}}}}}},
+                    {"points", {point(0, 1.5, "ok", true, 5.0), point(1, 3, "failed", false, 1.5e6),
+                                point(2, 4.5, "ok", false, 1.0), point(3, 6, "ok", true, 4.0)}}}
+                   .dump());
+  const std::vector<ResultRow> best = read_result_rows(dir, 2);
+  ASSERT_EQ(best.size(), 2u);
+  EXPECT_EQ(best[0].name, "map point 3 (gamma=6), narrowing");
+  EXPECT_EQ(best[0].kind, "sweep");
+  EXPECT_DOUBLE_EQ(*best[0].slip_per_m_J_per_m, 4.0);
+  EXPECT_DOUBLE_EQ(*best[0].slip_per_m_sd_J_per_m, 0.1);
+  EXPECT_EQ(best[0].passed, 3u);
+  EXPECT_EQ(best[1].name, "map point 0 (gamma=1.5), narrowing");
+  const std::vector<ResultRow> all = read_result_rows(dir, 0);
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_EQ(all[1].name, "map point 1 (gamma=3), narrowing");
+  EXPECT_EQ(all[1].passed, 1u);
+  EXPECT_EQ(all[2].name, "map point 2 (gamma=4.5), narrowing");
+}
+
 // A tuning interrupted before its first evaluation has no best yet: a row says so.
 TEST(ResultTable, ATuningWithoutABestYetIsARowSayingSo) {
   const auto dir = scratch_dir("result_table") / "early";

@@ -79,44 +79,82 @@ std::optional<bool> narrowing_in(const json& tune, const std::string& scenario) 
   return std::nullopt;
 }
 
-// A tune.json point's rows: its mean metrics per scenario (a tuning keeps no run files,
-// so the forces are not there: run best_plan.yaml for them). In a
-// narrowing, a run that succeeded passed it; a failed one counts as not passed (tune.json
-// keeps why only for the point's first failure).
+// An evaluated point's rows (evaluation_json, as tune.json and sweep.json hold it): its
+// mean metrics per scenario (a tuning or a sweep keeps no run files, so the forces are not
+// there: run best_plan.yaml for them). `pipes` is the file with the scenarios' narrowings.
+// In a narrowing, a run that succeeded passed it; a failed one counts as not passed (the
+// point keeps why only for its first failure).
+void point_rows(const std::string& name, const std::string& kind, const fs::path& dir, const json& point,
+                const json& pipes, std::vector<ResultRow>& rows) {
+  for (const json& scenario : point.value("scenarios", json::array())) {
+    const json& metrics = scenario.value("metrics", json::object());
+    const auto mean = [&](const char* key) { return json_number(metrics.value(key, json::object()), "mean"); };
+    const auto sd = [&](const char* key) { return json_number(metrics.value(key, json::object()), "sd"); };
+    ResultRow row;
+    row.name = name + ", " + scenario.value("name", "");
+    row.kind = kind;
+    row.source = dir.string();
+    row.runs = scenario.value("runs", 0u);
+    row.ok_runs = scenario.value("ok", 0u);
+    row.speed_mps = mean("speed");
+    row.speed_sd_mps = sd("speed");
+    row.slip_per_m_J_per_m = mean("slip_loss_per_m");
+    row.slip_per_m_sd_J_per_m = sd("slip_loss_per_m");
+    row.cot_steady_J_per_kg_m = mean("cot_steady");
+    row.positive_work_per_m_J_per_m = mean("actuator_positive_work_per_m");  // absent from older tune.json
+    if (narrowing_in(pipes, scenario.value("name", "")).value_or(false)) {
+      row.in_narrowing_pipe = row.runs;
+      row.passed = row.ok_runs;
+    }
+    rows.push_back(std::move(row));
+  }
+}
+
+// A tune.json's start and best points.
 std::vector<ResultRow> tune_rows(const fs::path& dir, const json& tune) {
   std::vector<ResultRow> rows;
   for (const char* point : {"start", "best"}) {
     const json& entry = tune.value(point, json());
-    if (!entry.is_object()) {  // interrupted before its first evaluation
-      ResultRow row;
-      row.name = dir.filename().string() + " " + point + ": none yet (" + tune.value("status", "unfinished") + ")";
-      row.kind = "tune";
-      row.source = dir.string();
-      rows.push_back(std::move(row));
+    const std::string name = dir.filename().string() + " " + point;
+    if (entry.is_object()) {
+      point_rows(name, "tune", dir, entry, tune, rows);
       continue;
     }
-    for (const json& scenario : entry.value("scenarios", json::array())) {
-      const json& metrics = scenario.value("metrics", json::object());
-      const auto mean = [&](const char* key) { return json_number(metrics.value(key, json::object()), "mean"); };
-      const auto sd = [&](const char* key) { return json_number(metrics.value(key, json::object()), "sd"); };
-      ResultRow row;
-      row.name = dir.filename().string() + " " + point + ", " + scenario.value("name", "");
-      row.kind = "tune";
-      row.source = dir.string();
-      row.runs = scenario.value("runs", 0u);
-      row.ok_runs = scenario.value("ok", 0u);
-      row.speed_mps = mean("speed");
-      row.speed_sd_mps = sd("speed");
-      row.slip_per_m_J_per_m = mean("slip_loss_per_m");
-      row.slip_per_m_sd_J_per_m = sd("slip_loss_per_m");
-      row.cot_steady_J_per_kg_m = mean("cot_steady");
-      row.positive_work_per_m_J_per_m = mean("actuator_positive_work_per_m");  // absent from older tune.json
-      if (narrowing_in(tune, scenario.value("name", "")).value_or(false)) {
-        row.in_narrowing_pipe = row.runs;
-        row.passed = row.ok_runs;
-      }
-      rows.push_back(std::move(row));
+    ResultRow row;  // interrupted before its first evaluation
+    row.name = name + ": none yet (" + tune.value("status", "unfinished") + ")";
+    row.kind = "tune";
+    row.source = dir.string();
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// A sweep.json's points: the `best` best (feasible successes first, then the lower
+// objective, as a tuning ranks them), best first; or, with best 0, every point in the
+// design's order. A point is named by its index and values: "map point 40 (gamma=3,
+// zeta=0.02)".
+std::vector<ResultRow> design_rows(const fs::path& dir, const json& sweep, std::size_t best) {
+  std::vector<json> points;
+  for (const json& p : sweep.value("points", json::array())) points.push_back(p);
+  const auto rank = [](const json& p) {
+    const bool good = p.value("status", "") == "ok" && p.value("feasible", false);
+    return std::make_pair(!good, p.value("objective", HUGE_VAL));
+  };
+  if (best > 0) {
+    std::stable_sort(points.begin(), points.end(), [&](const json& a, const json& b) { return rank(a) < rank(b); });
+    if (points.size() > best) points.resize(best);
+  }
+  std::vector<ResultRow> rows;
+  for (const json& p : points) {
+    std::string values;
+    const json parameters = p.value("parameters", json::object());
+    for (const auto& [key, value] : parameters.items()) {
+      std::ostringstream v;
+      v << std::setprecision(5) << (value.is_number() ? value.get<double>() : 0.0);
+      values += (values.empty() ? "" : ", ") + key.substr(key.rfind('.') + 1) + "=" + v.str();
     }
+    const std::string name = dir.filename().string() + " point " + std::to_string(p.value("index", 0u)) + " (" + values + ")";
+    point_rows(name, "sweep", dir, p, sweep, rows);
   }
   return rows;
 }
@@ -240,27 +278,28 @@ ResultRow summarize_runs(std::string name, std::string kind, std::string source,
 namespace {
 
 // read_result_rows, by the file that says what wrote `dir`.
-std::vector<ResultRow> result_rows(const fs::path& dir) {
+std::vector<ResultRow> result_rows(const fs::path& dir, std::size_t sweep_best) {
   if (!fs::is_directory(dir)) throw ConfigError(dir.string() + ": not a directory");
   if (fs::exists(dir / "comparison.json")) return reproduce_rows(dir, read_json(dir / "comparison.json"));
   if (fs::exists(dir / "tune.json")) return tune_rows(dir, read_json(dir / "tune.json"));
   if (fs::exists(dir / "fit.json")) return fit_rows(dir);
   if (fs::exists(dir / "gait.json")) return gait_rows(dir, dir.filename().string());
   if (fs::exists(dir / "pareto.json")) return sweep_rows(dir, read_json(dir / "pareto.json"));
+  if (fs::exists(dir / "sweep.json")) return design_rows(dir, read_json(dir / "sweep.json"), sweep_best);
   if (fs::exists(dir / "summary.json")) {
     return {summarize_runs(dir.filename().string(), "simulate", dir.string(), {read_json(dir / "summary.json")})};
   }
   throw ConfigError(dir.string() +
                     ": not a result directory: it holds none of summary.json (a run), "
                     "comparison.json (reproduce), tune.json (tune), fit.json (fit-sine), gait.json "
-                    "or pareto.json (gait)");
+                    "or pareto.json (gait), sweep.json (sweep)");
 }
 
 }  // namespace
 
-std::vector<ResultRow> read_result_rows(const fs::path& dir) {
+std::vector<ResultRow> read_result_rows(const fs::path& dir, std::size_t sweep_best) {
   try {
-    return result_rows(dir);
+    return result_rows(dir, sweep_best);
   } catch (const json::exception& e) {  // a result file of another shape than this version writes
     throw ConfigError(dir.string() + ": a result file of an unexpected shape (" + e.what() + ")");
   }
@@ -309,6 +348,8 @@ std::string result_table_notes(const std::vector<ResultRow>& rows) {
                "job's seeds; a tuning keeps no runs, so no forces (run its best_plan.yaml with reproduce)"},
       {"fit-sine", "a controller of `wormtune fit-sine`'s loop in one pipe: the source over its seeds, or "
                    "the fitted sine over its start offsets, mean ± sd"},
+      {"sweep", "a point of a design map (`wormtune sweep`) in one of its scenarios: the mean ± sd over the "
+                "job's seeds; the best few points (compare --sweep-best), or all; a sweep keeps no runs, so no forces"},
       {"gait", "an optimal no-slip gait (Ipopt): one period of the optimum, no slip by construction"},
       {"gait replay", "that gait's forces replayed open loop in the simulator: one run"},
   };

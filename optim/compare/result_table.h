@@ -6,6 +6,7 @@
 //   fit.json         a `fit-sine` output: its runs (runs/), a row per controller and pipe
 //   gait.json        a `gait` output: the optimum, and its open-loop replay (replay/)
 //   pareto.json      a `gait` sweep: each point's optimum and replay
+//   sweep.json       a `sweep` (design map): its best few points (or all), a row per scenario
 // Each row's figures are means over the runs that finished (status ok).
 #pragma once
 
@@ -35,9 +36,10 @@ struct ResultRow {
   std::optional<std::size_t> passed, in_narrowing_pipe;
 };
 
-// The rows `dir` stands for. Throws ConfigError naming `dir` when it holds none of the
-// files above or one of them cannot be read.
-std::vector<ResultRow> read_result_rows(const std::filesystem::path& dir);
+// The rows `dir` stands for; of a sweep, its `sweep_best` best points (0: every point, in
+// the design's order). Throws ConfigError naming `dir` when it holds none of the files
+// above or one of them cannot be read.
+std::vector<ResultRow> read_result_rows(const std::filesystem::path& dir, std::size_t sweep_best = 3);
 
 // A row from run summaries (summary.json contents), means over the ok ones.
 ResultRow summarize_runs(std::string name, std::string kind, std::string source,

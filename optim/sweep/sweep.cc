@@ -180,6 +180,7 @@ SweepResult sweep(const SweepJob& job, const SweepOptions& options) {
                     {"status", result.interrupted ? "interrupted" : "finished"},
                     {"design", job_json["job"]["design"]},
                     {"keys", keys},
+                    {"scenarios", scenario_pipes(objective)},
                     {"points", rows},
                     {"evaluated", result.points},
                     {"failed", result.failed},

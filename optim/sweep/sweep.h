@@ -10,10 +10,10 @@
 //                evaluations.csv, optim/tune/evaluation_log.h; stage "sweep", index the
 //                point's); a rerun answers the points it holds, so an interrupted sweep
 //                resumes
-//   sweep.json   the design, the keys, every point (parameters, u, status, objective,
-//                constraints, every scenario's metrics with their seed sd and, for an SHC
-//                controller, shc-analyze's predicted onset interval) and the job; no
-//                wall times
+//   sweep.json   the design, the keys, where each scenario's pipe narrows, every point
+//                (parameters, u, status, objective, constraints, every scenario's
+//                metrics with their seed sd and, for an SHC controller, shc-analyze's
+//                predicted onset interval) and the job; no wall times
 //   timing.json  this session's wall time and points per second
 // With a shard i/n, only every n-th point from the i-th is evaluated, into
 // sweep.shard<i>of<n>.csv (its rows numbered within the shard; and timing.shard<i>of<n>.json),

@@ -12,6 +12,7 @@
 #include "optim/run/runner.h"
 #include "optim/analysis/shc_analysis.h"
 #include "wormtune/config_yaml.h"
+#include "wormtune/pipe.h"
 
 namespace wormtune {
 namespace {
@@ -391,6 +392,18 @@ nlohmann::json evaluation_json(const Objective& objective, const Evaluation& e) 
   return {{"status", e.status},     {"reason", e.reason},          {"objective", e.objective},
           {"feasible", feasible(e)}, {"parameters", parameters},    {"u", e.u},
           {"constraints", constraints}, {"scenarios", scenarios}};
+}
+
+json scenario_pipes(const Objective& objective) {
+  const ObjectiveSpec& spec = objective.spec();
+  std::vector<double> start;
+  for (const Parameter& p : spec.parameters) start.push_back(p.start);
+  json list = json::array();
+  for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
+    const Config c = parse_config(spec.base_yaml, spec.origin, objective.scenario_overrides(start, s));
+    list.push_back({{"name", spec.scenarios[s].name}, {"narrowings_m", Pipe(c.pipe).features()}});
+  }
+  return list;
 }
 
 }  // namespace wormtune

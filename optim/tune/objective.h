@@ -172,6 +172,10 @@ bool better(const Evaluation& a, const Evaluation& b);
 // An evaluation as tune.json and sweep.json hold it: status, reason, objective, feasible,
 // the parameters by key, u, the constraints by name, every scenario's value and metrics.
 nlohmann::json evaluation_json(const Objective& objective, const Evaluation& e);
+// Where each scenario's pipe narrows (summary.json's narrowings_m), at the parameters'
+// starts: what a reader of tune.json or sweep.json (compare) needs to know which scenarios
+// have a narrowing to pass. [{name, narrowings_m}, ...]
+nlohmann::json scenario_pipes(const Objective& objective);
 
 // The memo key: the bits of each coordinate.
 std::vector<std::uint64_t> bits_of(std::span<const double> u);

@@ -445,19 +445,6 @@ std::string as_job_key(std::string change) {
   return change;
 }
 
-// Where each tuning scenario's pipe narrows (summary.json's narrowings_m): what a reader
-// of tune.json needs to know which scenarios have a narrowing to pass.
-json scenario_pipes(const ObjectiveSpec& spec, const Objective& objective) {
-  std::vector<double> start;
-  for (const Parameter& p : spec.parameters) start.push_back(p.start);
-  json list = json::array();
-  for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
-    const Config c = parse_config(spec.base_yaml, spec.origin, objective.scenario_overrides(start, s));
-    list.push_back({{"name", spec.scenarios[s].name}, {"narrowings_m", Pipe(c.pipe).features()}});
-  }
-  return list;
-}
-
 // draws/<scenario>_seed<k>.yaml: every drawn run of the random scenarios at the start, a
 // plain config that `wormtune simulate` runs; and draws/profiles.csv, their radius
 // profiles every 5 mm, which plot_tune.py draws as draws.png.
@@ -550,7 +537,7 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
                   {"evaluations", session.count()},
                   {"failed", session.failed()},
                   {"stages", stages},
-                  {"scenarios", scenario_pipes(objective.spec(), objective)},
+                  {"scenarios", scenario_pipes(objective)},
                   {"start", session.first() ? evaluation_json(objective, *session.first()) : json()},
                   {"best", best ? evaluation_json(objective, *best) : json()},
                   {"robustness", nullptr},

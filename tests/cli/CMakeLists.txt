@@ -513,6 +513,13 @@ add_test(NAME cli_sweep_shards_merge
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/sweep_shards ${sweep_ci})
 set_tests_properties(cli_sweep_shards_merge PROPERTIES
                      PASS_REGULAR_EXPRESSION "two shards and the merge: the whole sweep's outputs \\(6 points\\)")
+# compare lists a sweep's best points (--sweep-best), a row per scenario.
+add_cli_test(compare_sweep
+             ARGS compare ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/sweep_shards/whole --sweep-best 2 --out @WORK_DIR@/out
+                  --no-plots
+             EXIT 0 STDOUT "\\| whole point [0-9] \\(amplitude_N=[0-9.]+, frequency_Hz=[0-9.]+\\), base \\| sweep \\| 2 \\|")
+set_tests_properties(cli_sweep_shards_merge PROPERTIES FIXTURES_SETUP sweep_shards)
+set_tests_properties(cli_compare_sweep PROPERTIES FIXTURES_REQUIRED sweep_shards)
 
 # MPI: mpirun -np 2 and -np 3 give the one process's outputs, bit for bit, for a small plan
 # (reproduce), a tuning job (NLopt) and a sweep; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
