@@ -31,8 +31,8 @@ struct SweepArgs {
 constexpr const char* kPlotScript = "plot_sweep.py";
 
 constexpr const char* kFooter = R"(A JOB is a tuning job's YAML (see 'wormtune tune --help': base, parameters, scenarios,
-seeds, start_offset_m, objective, constraints) with a design instead of algorithm, stop,
-polish and robustness; see configs/sweep/*.yaml and docs/sweep.md:
+seeds, start_offset_m, objective, constraints, run_time_limit_s) with a design instead of
+algorithm, stop, polish and robustness; see configs/sweep/*.yaml and docs/sweep.md:
   parameters: the swept keys: - {key: controller.shc.gamma, lower: 1.5, upper: 6, scale: log}
   design:     {kind: grid, levels: 9}   9 values of each key, bounds included ([9, 5]: per key)
               {kind: lhs, points: 200, seed: 1}     a Latin hypercube
@@ -90,6 +90,7 @@ std::string progress_line(const SweepProgress& p, const std::vector<std::string>
 
 int run_sweep(const SweepArgs& args) {
   const SweepJob job = load_sweep_job(args.job, args.sets);
+  use_run_time_limit(job.job.run_time_limit_s);
   const std::string out =
       args.out.empty() ? (std::filesystem::path("results/sweep") / std::filesystem::path(args.job).stem()).string() : args.out;
   catch_interrupts();

@@ -65,6 +65,9 @@ bounds are errors naming the file, line and key, before anything runs). The keys
   robustness:   {seeds: [fresh ones], scenarios: [held-out {name, set}], finer_step: true}
                 the fresh seeds' start offsets continue after the tuning seeds' (the sixth
                 offset after five seeds), so even a deterministic sine runs new runs on them
+  run_time_limit_s: 600  under mpirun, the seconds a run may take on another rank before
+                the job ends with that rank counted dead or hung (--run-time-limit overrides
+                it; it changes no result, and a job resumes under another limit)
 
 Metrics (per run; a scenario's value is the mean over its seeds, with their sd):
 )";
@@ -218,6 +221,7 @@ void print_summary(const TuneResult& r, const std::string& out) {
 int run_tune(const TuneArgs& args) {
   catch_interrupts();
   const TuneJob job = load_tune_job(args.job, args.sets);
+  use_run_time_limit(job.run_time_limit_s);
   const std::string out =
       args.out.empty() ? (std::filesystem::path("results/tune") / std::filesystem::path(args.job).stem()).string() : args.out;
   TuneOptions options{.out = out, .jobs = args.jobs, .stop = &interrupt_flag(), .progress = {},

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -36,6 +37,13 @@ CLI::Option* add_out_option(CLI::App* sub, std::string& out, const std::string& 
 CLI::Option* add_jobs_option(CLI::App* sub, int& jobs, const std::string& what);
 // The number of cores, at least 1: --jobs' default.
 int default_jobs();
+
+// The per-run time limit under MPI: --run-time-limit if given (main sets it here), else a
+// job's run_time_limit_s, else this default.
+constexpr double kDefaultRunTimeLimit_s = 600;
+std::optional<double>& run_time_limit_option();
+// Sets the runner's limit from them; a tune or sweep command passes its job's key.
+void use_run_time_limit(std::optional<double> job_limit_s);
 
 Command add_simulate_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);

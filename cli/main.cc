@@ -57,10 +57,11 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", kVersion);
   app.require_subcommand(1);
   app.fallthrough();  // the options below may follow the command too
-  double run_time_limit_s = 600;
-  app.add_option("--run-time-limit", run_time_limit_s,
+  double run_time_limit_s = kDefaultRunTimeLimit_s;
+  CLI::Option* run_time_limit = app.add_option("--run-time-limit", run_time_limit_s,
                  "under MPI: the seconds one run may take before its rank counts as dead or hung "
-                 "and the job ends (its finished runs kept; rerun to resume)")
+                 "and the job ends (its finished runs kept; rerun to resume); overrides a job's "
+                 "run_time_limit_s")
       ->check(CLI::PositiveNumber)
       ->type_name("S")
       ->capture_default_str();
@@ -102,9 +103,8 @@ int main(int argc, char** argv) {
     // Help and --version exit 0; every other parse error is a usage error.
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
-#ifdef WORMTUNE_MPI
-  mpi.set_run_time_limit(run_time_limit_s);
-#endif
+  if (run_time_limit->count() > 0) run_time_limit_option() = run_time_limit_s;
+  use_run_time_limit(std::nullopt);
   for (const Command& command : commands) {
     if (command.app->parsed()) return run_command(command);
   }

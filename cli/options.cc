@@ -2,6 +2,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "optim/run/runner.h"
 
 namespace wormtune::cli {
 
@@ -19,5 +20,14 @@ CLI::Option* add_jobs_option(CLI::App* sub, int& jobs, const std::string& what) 
 }
 
 int default_jobs() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+std::optional<double>& run_time_limit_option() {
+  static std::optional<double> given;
+  return given;
+}
+
+void use_run_time_limit(std::optional<double> job_limit_s) {
+  set_run_time_limit(run_time_limit_option().value_or(job_limit_s.value_or(kDefaultRunTimeLimit_s)));
+}
 
 }  // namespace wormtune::cli

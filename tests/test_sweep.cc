@@ -1,6 +1,7 @@
 // wormtune sweep (optim/sweep/sweep.h): its points go to the runner in batches that fill
 // the runner's slots (the ranks under MPI), and the rows are the same to the byte as
 // without a pool, resumed or not.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -18,6 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 using testing_support::read_file;
 using testing_support::scratch_dir;
+using ::testing::HasSubstr;
+using ::testing::Not;
 
 // 6 points x 2 seeds of short runs.
 constexpr const char* kJob = R"(base:
@@ -54,8 +57,9 @@ class CountingPool : public RunPool {
   int processes_;
 };
 
-SweepResult run(const fs::path& out) {
-  return sweep(parse_sweep_job(kJob, "sweep.yaml"), {.out = out, .jobs = 1, .shard = {}, .stop = nullptr, .progress = {}});
+SweepResult run(const fs::path& out, const std::vector<std::string>& sets = {}) {
+  return sweep(parse_sweep_job(kJob, "sweep.yaml", sets),
+               {.out = out, .jobs = 1, .shard = {}, .stop = nullptr, .progress = {}});
 }
 
 TEST(Sweep, PointsGoToTheRunnerInBatchesThatFillItsSlotsWithTheSameRows) {
@@ -92,6 +96,20 @@ TEST(Sweep, PointsGoToTheRunnerInBatchesThatFillItsSlotsWithTheSameRows) {
   EXPECT_EQ(run(dir / "four").points, 6u);
   EXPECT_EQ(one.calls, std::vector<std::size_t>({8}));
   EXPECT_EQ(read_file(log), rows);
+}
+
+// run_time_limit_s changes no point: a sweep resumes under another limit (job.json then
+// holds the new one) and computes nothing again.
+TEST(Sweep, ResumesUnderAnotherRunTimeLimit) {
+  const fs::path dir = scratch_dir("sweep");
+  run(dir);
+  const std::string rows = read_file(dir / "sweep.csv");
+  EXPECT_THAT(read_file(dir / "job.json"), Not(HasSubstr("run_time_limit_s")));
+  CountingPool pool(1);
+  EXPECT_EQ(run(dir, {"run_time_limit_s=30"}).points, 6u);
+  EXPECT_TRUE(pool.calls.empty());
+  EXPECT_THAT(read_file(dir / "job.json"), HasSubstr("\"run_time_limit_s\": 30"));
+  EXPECT_EQ(read_file(dir / "sweep.csv"), rows);
 }
 
 }  // namespace

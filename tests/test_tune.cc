@@ -576,6 +576,27 @@ TEST(Tune, AChangedJobRefusesTheOldDirectory) {
               HasSubstr("changed: algorithm.seed (1 -> 7)"));
 }
 
+// run_time_limit_s (under MPI, how long a run may take on another rank) is in job.json
+// only when given, so an older job's stays as it was, and a job resumes under another
+// limit, or none: it changes no run.
+TEST(Tune, TheRunTimeLimitIsAJobKeyUnderWhichAJobResumes) {
+  EXPECT_FALSE(to_json(load_tune_job(kSineJob)).contains("run_time_limit_s"));
+  EXPECT_EQ(to_json(load_tune_job(kSineJob, {"run_time_limit_s=30"})).value("run_time_limit_s", 0.0), 30.0);
+  const std::string job = "objective: speed\nalgorithm: {name: GN_DIRECT_L}\nparameters:\n"
+                          "  - {key: controller.sine.amplitude_N, lower: 10, upper: 90}\nrun_time_limit_s: 0\n";
+  EXPECT_THAT(job_error(job), AllOf(HasSubstr("job.yaml:5: run_time_limit_s"), HasSubstr("(0, 1e9]")));
+  const fs::path dir = scratch_dir();
+  const std::vector<std::string> small = {"stop.evaluations=5", "robustness.finer_step=false"};
+  run_job(kSineJob, dir, small);
+  const std::string answer = testing_support::read_file(dir / "tune.json");
+  std::vector<std::string> limited = small;
+  limited.push_back("run_time_limit_s=30");
+  EXPECT_FALSE(run_job(kSineJob, dir, limited).interrupted);
+  EXPECT_THAT(testing_support::read_file(dir / "job.json"), HasSubstr("\"run_time_limit_s\": 30"));
+  run_job(kSineJob, dir, small);
+  EXPECT_EQ(testing_support::read_file(dir / "tune.json"), answer);
+}
+
 // A log whose columns are not the job's (another job's, or another wormtune's) is refused,
 // naming the first column that differs.
 TEST(Tune, ALogWithOtherColumnsIsRefusedNamingTheColumn) {

@@ -18,6 +18,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -204,7 +205,7 @@ class MpiSession::State : public RunPool {
   // simulating, or never answer again, and only an abort ends the job.
   bool clean = true;
   int rank = 0, size = 1;
-  double run_time_limit_s = 600;  // the CLI sets --run-time-limit
+  double run_time_limit_s = 600;  // set_run_time_limit: --run-time-limit, a job's run_time_limit_s
   struct Peer {
     long pid = 0;
     std::string host;
@@ -214,6 +215,7 @@ class MpiSession::State : public RunPool {
   void compute(const std::vector<RunSpec>& runs, const std::vector<std::size_t>& todo, int jobs, bool write_files,
                const std::function<void(std::size_t, ComputedRun)>& done) override;
   int processes() const override { return size; }
+  void set_run_time_limit(double seconds) override { run_time_limit_s = seconds; }
 
  private:
   std::string describe(int r) const {
@@ -347,9 +349,11 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
       if (dead(r)) fail(describe(r) + " died while simulating " + titles(batch.runs));
       if (now > batch.deadline) {
         const std::chrono::duration<double> waited = now - batch.sent;
+        std::ostringstream limit;
+        limit << run_time_limit_s;
         fail(describe(r) + " returned none of " + titles(batch.runs) + " within " +
-             std::to_string(static_cast<long>(waited.count())) + " s (--run-time-limit " +
-             std::to_string(static_cast<long>(run_time_limit_s)) + " s a run): it died, hung or lost its node");
+             std::to_string(static_cast<long>(waited.count())) + " s (a run may take " + limit.str() +
+             " s: --run-time-limit, or the job's run_time_limit_s): it died, hung or lost its node");
       }
     }
     if (busy) {
@@ -412,7 +416,6 @@ MpiSession::~MpiSession() {
 
 int MpiSession::rank() const { return state_->rank; }
 int MpiSession::size() const { return state_->size; }
-void MpiSession::set_run_time_limit(double seconds) { state_->run_time_limit_s = seconds; }
 
 int MpiSession::serve() {
   // A signal (mpirun passes its SIGINT or SIGTERM on to every rank as SIGTERM; Slurm signals

@@ -40,8 +40,6 @@ class MpiSession {
   // A worker's loop: simulates what rank 0 sends until it says stop; the exit code. It
   // catches SIGINT and SIGTERM (mpirun and Slurm signal every rank).
   int serve();
-  // How long a run may take before its rank counts as dead or hung (--run-time-limit).
-  void set_run_time_limit(double seconds);
 
   class State;
 

@@ -140,6 +140,10 @@ ComputedRun compute_run(const RunSpec& spec, bool write_files,
 
 void set_run_pool(RunPool* pool) { g_pool = pool; }
 
+void set_run_time_limit(double seconds) {
+  if (g_pool != nullptr) g_pool->set_run_time_limit(seconds);
+}
+
 std::size_t run_slots(int jobs) {
   return static_cast<std::size_t>(std::max(jobs, 1)) * static_cast<std::size_t>(g_pool ? g_pool->processes() : 1);
 }

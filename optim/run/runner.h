@@ -73,12 +73,17 @@ class RunPool {
                        bool write_files, const std::function<void(std::size_t, ComputedRun)>& done) = 0;
   // The processes that simulate (this one included), each on `jobs` threads.
   virtual int processes() const = 0;
+  // How long a run may take on another process before the pool counts it lost.
+  virtual void set_run_time_limit(double /*seconds*/) {}
 };
 // The process's pool, chosen once by the CLI (nullptr: this process's threads).
 void set_run_pool(RunPool* pool);
 // How many runs run_all simulates at once with `jobs` threads a process (times the pool's
 // processes): what a caller fills when it batches its runs.
 std::size_t run_slots(int jobs);
+// The pool's per-run time limit (--run-time-limit, a job's run_time_limit_s); without a
+// pool, nothing: a thread's run cannot be lost.
+void set_run_time_limit(double seconds);
 
 // Runs every run and returns their outcomes in the list's order. A run that throws gets
 // the status "error" and the reason (and, writing files, a summary.json saying so), but

@@ -22,12 +22,21 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-// A directory holds one sweep: its job.json must be this one's.
+// A directory holds one sweep: its job.json must be this one's, but for the per-run time
+// limit (which changes no point: the new one is written).
 void check_job(const fs::path& out, const json& job) {
   const fs::path file = out / "job.json";
   if (const auto text = read_text(file)) {
     const json earlier = json::parse(*text, nullptr, false);
     if (earlier == job) return;
+    const auto without_limit = [](json j) {
+      if (j.is_object() && j.contains("job") && j["job"].is_object()) j["job"].erase("run_time_limit_s");
+      return j;
+    };
+    if (without_limit(earlier) == without_limit(job)) {
+      write_atomic(file, dump(job));
+      return;
+    }
     std::string changed;
     if (earlier.is_object() && earlier.contains("job")) {
       for (const auto& [key, value] : job["job"].items()) {

@@ -423,10 +423,12 @@ void differences(const json& was, const json& now, const std::string& path, std:
 // objective is the job without its budgets), and a session counts a point the log answers
 // as one it computes, so a session with new budgets asks NLopt's points in the order an
 // uninterrupted run with them asks them, and ends with its tune.json. Rows of the old
-// budgets' points that the new run never asks stay in the log.
-bool budget_only(const std::vector<std::string>& changes) {
+// budgets' points that the new run never asks stay in the log. So may the per-run time
+// limit, which changes no run.
+bool may_resume(const std::vector<std::string>& changes) {
   return std::all_of(changes.begin(), changes.end(), [](const std::string& c) {
-    return c.starts_with("stop.evaluations ") || c.starts_with("polish.evaluations ");
+    return c.starts_with("stop.evaluations ") || c.starts_with("polish.evaluations ") ||
+           c.starts_with("run_time_limit_s ");
   });
 }
 
@@ -477,7 +479,7 @@ void check_job(const fs::path& out, const json& job) {
     std::vector<std::string> changes;
     if (earlier.is_object()) differences(earlier, job, "", changes);
     for (std::string& c : changes) c = as_job_key(c.substr(1));  // less the leading dot
-    if (!changes.empty() && budget_only(changes)) {
+    if (!changes.empty() && may_resume(changes)) {
       write_atomic(file, dump(job));
       return;
     }
@@ -485,8 +487,8 @@ void check_job(const fs::path& out, const json& job) {
     for (std::size_t i = 1; i < std::min<std::size_t>(changes.size(), 3); ++i) changed += ", " + changes[i];
     if (changes.size() > 3) changed += " and " + std::to_string(changes.size() - 3) + " more";
     throw ConfigError(out.string() + ": holds a tuning of another job (changed: " + changed +
-                      "); it resumes only the same job (its budgets, stop.evaluations and polish.evaluations, may "
-                      "change): use another --out, or delete it to start again");
+                      "); it resumes only the same job (its budgets, stop.evaluations and polish.evaluations, and "
+                      "run_time_limit_s may change): use another --out, or delete it to start again");
   }
   if (fs::exists(out / "evaluations.csv")) {
     throw ConfigError(out.string() + ": has an evaluations.csv without job.json; use another --out");

@@ -19,7 +19,8 @@ using nlohmann::json;
 
 const std::vector<std::string> kTopKeys = {"base",        "parameters", "scenarios", "seeds",
                                            "draw_seed",   "start_offset_m", "objective", "constraints",
-                                           "algorithm",   "stop",        "polish",     "validation", "robustness"};
+                                           "algorithm",   "stop",        "polish",     "validation", "robustness",
+                                           "run_time_limit_s"};
 
 // A config's error at a config key of the job's `owner` ("base", "scenarios[0].set"):
 // the key and the keys the problem suggests, as the job names them.
@@ -438,6 +439,12 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
     validation.top = count(v, "top", "validation.top", 5);
     job.validation = std::move(validation);
   }
+  if (root["run_time_limit_s"]) {
+    job.run_time_limit_s = read_number(root["run_time_limit_s"], "run_time_limit_s", "a time > 0 in s");
+    if (!(*job.run_time_limit_s > 0 && *job.run_time_limit_s <= 1e9)) {
+      fail(root["run_time_limit_s"], "run_time_limit_s", "expected a time in (0, 1e9] s");
+    }
+  }
   if (const YAML::Node r = root["robustness"]; r && !r.IsNull()) {
     if (!r.IsMap()) fail(r, "robustness", "expected a map with seeds, scenarios, finer_step");
     check_keys(r, {"seeds", "scenarios", "finer_step"}, "robustness.");
@@ -513,6 +520,7 @@ json to_json(const TuneJob& job) {
   if (const auto& v = job.validation) {
     out["validation"] = {{"seeds", v->seeds}, {"scenarios", scenarios_json(v->scenarios)}, {"top", v->top}};
   }
+  if (job.run_time_limit_s) out["run_time_limit_s"] = *job.run_time_limit_s;  // only when given, as below
   if (const auto& a = s.over_runs) {  // only when given: older jobs' job.json stays as it was
     out["objective"].erase("over_scenarios");
     out["objective"]["aggregate"] = to_string(a->kind);

@@ -24,6 +24,10 @@
 //   robustness:  {seeds: fresh seeds, scenarios: held-out {name, set}, finer_step: true};
 //                the fresh seeds' start offsets continue after the tuning seeds' (k = 5, 6,
 //                ... after five), so a deterministic controller's fresh runs are new ones
+//   run_time_limit_s: under MPI, the seconds a run may take on another rank before the job
+//                ends with that rank counted dead or hung (default: --run-time-limit's 600);
+//                --run-time-limit overrides it. It changes no result: a job resumes under
+//                another limit
 //
 // Strict: an unknown key, a wrong value, a key that is not a numeric config key, empty
 // bounds, a log scale with a bound <= 0 or a start outside the bounds throw ConfigError
@@ -71,6 +75,7 @@ struct TuneJob {
   std::vector<Scenario> held_out;                  // held-out scenarios
   bool finer_step = true;                          // re-evaluate the best at dt_max_s / 4
   std::optional<ValidationSpec> validation;
+  std::optional<double> run_time_limit_s;          // given: job.json holds it (older jobs' stays as it was)
 };
 
 // Reads a job; `overrides` are --set "dotted.key=value" on the job's keys (base.* reach

@@ -1,6 +1,6 @@
 #!/bin/bash
-# Under mpirun, a run past --run-time-limit ends the job with rank 0's error naming the rank
-# and the run; a worker killed mid-job ends it too (rank 0's error names the rank and the
+# Under mpirun, a run past its time limit (the job's run_time_limit_s, or --run-time-limit,
+# which overrides it) ends the job with rank 0's error naming the rank and the run; a worker killed mid-job ends it too (rank 0's error names the rank and the
 # run it held, or, when Open MPI's mpirun tears the job down before rank 0 is heard,
 # mpirun's names the rank). Either way the finished evaluations are kept, and the same
 # command resumes to the tune.json of an uninterrupted one-process run, bit for bit.
@@ -15,10 +15,13 @@ rows() { [ -f "$1/evaluations.csv" ] && echo $(($(wc -l < "$1/evaluations.csv") 
 "$wormtune" tune "$job" "$@" --out "$work/whole" --jobs 1 --quiet --no-plots > /dev/null || fail "the one-process run failed"
 total=$(rows "$work/whole")
 
-"$mpiexec" -np 2 "$wormtune" tune "$job" "$@" --out "$work/late" --jobs 1 --quiet --no-plots --run-time-limit 0.001 \
-  > "$work/late.log" 2>&1 && fail "a run past its time limit did not end the job"
-grep -q "error: rank 1 (pid [0-9]* on [^)]*) returned none of '[^']*'.* within .*--run-time-limit" "$work/late.log" ||
-  fail "no error naming rank 1 and its run: $(cat "$work/late.log")"
+for limit in "--set run_time_limit_s=0.001" "--set run_time_limit_s=1e9 --run-time-limit 0.001"; do
+  rm -rf "$work/late"
+  "$mpiexec" -np 2 "$wormtune" tune "$job" "$@" --out "$work/late" --jobs 1 --quiet --no-plots $limit \
+    > "$work/late.log" 2>&1 && fail "a run past its time limit ($limit) did not end the job"
+  grep -q "error: rank 1 (pid [0-9]* on [^)]*) returned none of '[^']*'.* within .*a run may take 0.001 s" "$work/late.log" ||
+    fail "no error naming rank 1 and its run ($limit): $(cat "$work/late.log")"
+done
 
 "$mpiexec" -np 2 "$wormtune" tune "$job" "$@" --out "$work/killed" --jobs 1 --quiet --no-plots > "$work/killed.log" 2>&1 &
 mpirun_pid=$!
