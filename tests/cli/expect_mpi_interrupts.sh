@@ -50,23 +50,28 @@ check() {
   return 0
 }
 
-tune=("$wormtune" tune "$source/configs/ci/tune_shc.yaml" --set stop.evaluations=60 --set base.sim.duration_s=2 --jobs 1 --quiet --no-plots)
-"${tune[@]}" --out "$work/t_whole" > /dev/null 2>&1 || fail "tune, one process"
-total=$(rows "$work/t_whole/evaluations.csv")
-interrupt t_cut '[ $(rows "$work/t_cut/evaluations.csv") -ge 3 ]' mpirun INT "${tune[@]}"
+# A budget the job cannot reach before mpirun's SIGTERM comes (a second after the SIGINT);
+# the resume then asks for a few evaluations more than were kept (a budget may change on
+# resume) and ends as a one-process run of that budget does.
+tune=("$wormtune" tune "$source/configs/ci/tune_shc.yaml" --set base.sim.duration_s=2 --jobs 1 --quiet --no-plots)
+interrupt t_cut '[ $(rows "$work/t_cut/evaluations.csv") -ge 3 ]' mpirun INT "${tune[@]}" --set stop.evaluations=5000
 check t_cut 1 $?
 kept=$(rows "$work/t_cut/evaluations.csv")
-[ "$kept" -ge 3 ] && [ "$kept" -lt "$total" ] || fail "tune: $kept of $total evaluations kept"
+[ "$kept" -ge 3 ] && [ "$kept" -lt 5000 ] || fail "tune: $kept evaluations kept"
 grep -q '"status": "interrupted"' "$work/t_cut/tune.json" || fail "tune: tune.json does not say interrupted"
-"$mpiexec" -np 2 "${tune[@]}" --out "$work/t_cut" > "$work/t_resume.log" 2>&1 || fail "tune resume: $(tail -5 "$work/t_resume.log")"
+budget=(--set stop.evaluations=$((kept + 3)))
+"${tune[@]}" "${budget[@]}" --out "$work/t_whole" > /dev/null 2>&1 || fail "tune, one process"
+"$mpiexec" -np 2 "${tune[@]}" "${budget[@]}" --out "$work/t_cut" > "$work/t_resume.log" 2>&1 ||
+  fail "tune resume: $(tail -5 "$work/t_resume.log")"
 cmp "$work/t_whole/tune.json" "$work/t_cut/tune.json" || fail "tune: the resumed tune.json differs"
 
-sweep=("$wormtune" sweep "$source/configs/ci/sweep_small.yaml" --set "design.levels=[4, 3]" --set base.sim.duration_s=5 --jobs 1 --quiet --no-plots)
+sweep=("$wormtune" sweep "$source/configs/ci/sweep_small.yaml" --set "design.levels=[8, 4]" --set base.sim.duration_s=8
+       --set base.pipe.length_m=2 --jobs 1 --quiet --no-plots)
 "${sweep[@]}" --out "$work/s_whole" > /dev/null 2>&1 || fail "sweep, one process"
 interrupt s_cut '[ $(rows "$work/s_cut/sweep.csv") -ge 1 ]' ranks TERM "${sweep[@]}"
 check s_cut 130 $?
 kept=$(rows "$work/s_cut/sweep.csv")
-[ "$kept" -ge 1 ] && [ "$kept" -lt 12 ] || fail "sweep: $kept of 12 points kept"
+[ "$kept" -ge 1 ] && [ "$kept" -lt 32 ] || fail "sweep: $kept of 32 points kept"
 "${sweep[@]}" --out "$work/s_cut" > "$work/s_resume.log" 2>&1 || fail "sweep resume: $(tail -5 "$work/s_resume.log")"
 /usr/bin/python3 "$here/same_outputs.py" "$work/s_whole" "$work/s_cut" > /dev/null || fail "sweep: the resumed outputs differ"
 
