@@ -232,6 +232,9 @@ if(EXISTS /usr/bin/python3)
     # check fails on an example that does not run and on one that writes outside results/try/.
     set(readme_check /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/readme_commands.py
         --wormtune $<TARGET_FILE:wormtune> --repo ${CMAKE_SOURCE_DIR})
+    if(NOT WORMTUNE_PAGMO_BUILT)  # the shipped tune jobs name cmaes
+      list(APPEND readme_check --no-pagmo)
+    endif()
     add_test(NAME readme_commands COMMAND ${readme_check} --work ${CMAKE_CURRENT_BINARY_DIR}/readme_commands)
     set_tests_properties(readme_commands PROPERTIES PROCESSORS 2 TIMEOUT 300)
     file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_bad.md
@@ -263,6 +266,17 @@ if(EXISTS /usr/bin/python3)
                                           ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out)
     set_tests_properties(plot_tune_draws PROPERTIES FIXTURES_REQUIRED tune_random
                          PASS_REGULAR_EXPRESSION "plots in .*: convergence.png, parameters.png, pairs.png, draws.png")
+    # The robust-tuning scripts: robust_claim.py and algorithm_table.py on hand-made
+    # directories of known numbers, then heldout.py (the CI job's answer run again on its
+    # held-out draws gives its runs to the bit) and both on the CI job's files.
+    add_test(NAME robust_scripts_synthetic COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/robust_scripts.py synthetic
+                                                   ${CMAKE_CURRENT_BINARY_DIR}/robust_scripts_synthetic)
+    set_tests_properties(robust_scripts_synthetic PROPERTIES PASS_REGULAR_EXPRESSION "synthetic .* passed")
+    add_test(NAME robust_scripts_ci COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/robust_scripts.py ci
+                                            ${CMAKE_CURRENT_BINARY_DIR}/robust_scripts_ci --wormtune $<TARGET_FILE:wormtune>
+                                            --fixture ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out)
+    set_tests_properties(robust_scripts_ci PROPERTIES FIXTURES_REQUIRED tune_random
+                         PASS_REGULAR_EXPRESSION "on the CI job passed")
   endif()
 endif()
 # gait: --help, strict jobs, the small CI gait, an Ipopt failure (exit 3, gait.json written).
@@ -421,6 +435,10 @@ add_test(NAME cli_tune_random_draw_runs
          COMMAND wormtune simulate ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out/draws/drawn_seed3.yaml --quiet
                  --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/draw_run)
 set_tests_properties(cli_tune_random_draw_runs PROPERTIES FIXTURES_REQUIRED tune_random PASS_REGULAR_EXPRESSION "status +ok")
+add_test(NAME cli_tune_random_heldout_draw_runs
+         COMMAND wormtune simulate ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out/draws/fresh_seeds/drawn_seed12.yaml
+                 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/heldout_draw_run)
+set_tests_properties(cli_tune_random_heldout_draw_runs PROPERTIES FIXTURES_REQUIRED tune_random PASS_REGULAR_EXPRESSION "status +ok")
 add_cli_test(tune_bad_parameter CONFIG_YAML "objective: speed\nalgorithm: {name: LN_SBPLX}\nparameters:\n  - {key: controller.sine.amplitud_N, lower: 1, upper: 2}"
              ARGS tune @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
              STDERR "config\\.yaml:4: parameters\\[0\\]\\.key" "amplitud_N")
