@@ -31,8 +31,8 @@ struct SweepArgs {
 constexpr const char* kPlotScript = "plot_sweep.py";
 
 constexpr const char* kFooter = R"(A JOB is a tuning job's YAML (see 'wormtune tune --help': base, parameters, scenarios,
-seeds, start_offset_m, objective, constraints) with a design instead of algorithm, stop,
-polish and robustness; see configs/sweep/*.yaml and docs/sweep.md:
+seeds, start_offset_m, objective, constraints, run_time_limit_s) with a design instead of
+algorithm, stop, polish and robustness; see configs/sweep/*.yaml and docs/sweep.md:
   parameters: the swept keys: - {key: controller.shc.gamma, lower: 1.5, upper: 6, scale: log}
   design:     {kind: grid, levels: 9}   9 values of each key, bounds included ([9, 5]: per key)
               {kind: lhs, points: 200, seed: 1}     a Latin hypercube
@@ -56,14 +56,16 @@ Resume: the same command into the same --out answers the points sweep.csv holds 
 on. Shards (Slurm job arrays): --shard I/N evaluates every N-th point from the I-th into
 sweep.shardIofN.csv; the command without --shard into the same --out then reads every
 shard's rows, reruns none of them and writes sweep.csv and sweep.json, identical to an
-unsharded sweep's. Under mpirun, every point's runs go to the ranks (docs/cluster.md).
+unsharded sweep's. The points go to the runner in batches (the runs of a batch fill the
+threads, and under mpirun the ranks, 8 times over; docs/cluster.md), a progress line a point.
 
 Exit codes:
   0    finished (failed points are rows with their status and reason)
   1    another error, e.g. a file could not be written
   2    bad arguments, an invalid job or config, or --out holding another sweep
   3    finished, but no point succeeded
-  130  interrupted (SIGINT or SIGTERM) after the running point; rerun to resume)";
+  130  interrupted (SIGINT or SIGTERM): the finished batches' points are kept, the running
+       batch's runs abandoned; rerun to resume)";
 
 std::string general(double v) {
   std::ostringstream s;
@@ -88,6 +90,7 @@ std::string progress_line(const SweepProgress& p, const std::vector<std::string>
 
 int run_sweep(const SweepArgs& args) {
   const SweepJob job = load_sweep_job(args.job, args.sets);
+  use_run_time_limit(job.job.run_time_limit_s);
   const std::string out =
       args.out.empty() ? (std::filesystem::path("results/sweep") / std::filesystem::path(args.job).stem()).string() : args.out;
   catch_interrupts();

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <climits>
@@ -13,15 +14,19 @@
 #include <cstdlib>
 #include <exception>
 #include <fstream>
+#include <future>
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "io/checksum.h"
+#include "optim/run/interrupt.h"
 #include "optim/run/runner.h"
 #include "wormtune/config_yaml.h"
 
@@ -31,7 +36,9 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-enum Tag : int { kHello = 1, kBatch, kResult, kStop };
+// kAbandon: a signal asked rank 0 to stop; the rank abandons its batch's running runs (as
+// rank 0's threads do) and sends back the finished ones.
+enum Tag : int { kHello = 1, kBatch, kResult, kStop, kAbandon };
 
 // What mpirun (Open MPI), srun (PMIx or PMI-2) and MPICH's launchers put in a rank's environment.
 bool started_by_mpi() {
@@ -87,15 +94,35 @@ class Backoff {
   std::chrono::microseconds pause_{50};
 };
 
+// The checksum of the gait controller D follows (every number it read from its file, bit
+// for bit). The config's YAML names the file only, and the gait is up to a megabyte: a
+// rank checks that its own copy holds rank 0's gait rather than receive it.
+std::string gait_checksum(const GaitReference& gait) {
+  std::string bytes;
+  const auto add = [&bytes](const auto& values) {
+    bytes.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof values[0]);
+  };
+  add(std::vector<double>{gait.period_s});
+  for (const auto* table : {&gait.length_m, &gait.force_N, &gait.normal_N, &gait.tangential_N}) {
+    for (const std::vector<double>& row : *table) add(row);
+  }
+  for (const std::vector<char>& row : gait.contact) add(row);
+  add(gait.start);
+  return checksum(bytes);
+}
+
 json encode(std::size_t index, const RunSpec& spec) {
-  const PlaybackConfig& playback = spec.config.controller.playback;
-  return {{"i", index},        {"name", spec.name},           {"title", spec.title},
-          {"yaml", to_yaml(spec.config)}, {"forces", playback.forces}, {"start", playback.start}};
+  const ControllerConfig& controller = spec.config.controller;
+  json m = {{"i", index},        {"name", spec.name},           {"title", spec.title},
+            {"yaml", to_yaml(spec.config)}, {"forces", controller.playback.forces}, {"start", controller.playback.start}};
+  if (!controller.gait_follower.file.empty()) m["gait"] = gait_checksum(controller.gait_follower.gait);
+  return m;
 }
 
 // The run rank 0 sent. A playback's table and start state are read again from the shared
 // file system (the config names them by absolute paths) and then replaced by rank 0's own,
-// bit for bit; the text must give the same config back, or the outputs would differ.
+// bit for bit; a gait must be the one rank 0 read (its checksum); the text must give the
+// same config back, or the outputs would differ.
 RunSpec decode_spec(const json& m) {
   RunSpec spec{.name = m.at("name"), .title = m.at("title"), .config = {}};
   const std::string yaml = m.at("yaml");
@@ -103,6 +130,13 @@ RunSpec decode_spec(const json& m) {
   spec.config.controller.playback.forces = m.at("forces").get<std::vector<std::vector<double>>>();
   spec.config.controller.playback.start = m.at("start").get<std::vector<double>>();
   if (to_yaml(spec.config) != yaml) throw std::runtime_error("run " + spec.name + ": its config does not round-trip");
+  if (const GaitFollowerConfig& d = spec.config.controller.gait_follower; m.contains("gait")) {
+    const std::string here = gait_checksum(d.gait), there = m["gait"];
+    if (here != there) {
+      throw std::runtime_error("its controller.gait_follower.file " + d.file + " holds another gait here than on rank 0 (checksum " +
+                               here + ", rank 0's " + there + "): every rank must read the same gait file");
+    }
+  }
   return spec;
 }
 
@@ -125,6 +159,38 @@ ComputedRun decode_run(const json& m) {
   return run;
 }
 
+// A worker's answer to a batch: the runs it finished ("interrupted" if a signal abandoned
+// the others), or why it could not simulate them ("fatal").
+json simulate_batch(const json& message) {
+  try {
+    const bool write_files = message.at("write");
+    const json& batch = message.at("runs");
+    std::vector<json> results(batch.size());
+    std::vector<std::exception_ptr> errors(batch.size());
+    std::atomic<bool> abandoned{false};
+    parallel_for(batch.size(), message.at("jobs").get<int>(), [&](std::size_t k) {
+      try {
+        stop_if_interrupted();  // none of the batch's runs starts after a signal
+        results[k] = encode(batch[k].at("i").get<std::size_t>(), compute_run(decode_spec(batch[k]), write_files));
+      } catch (const Interrupted&) {
+        abandoned = true;
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    });
+    for (const auto& error : errors) {
+      if (error) std::rethrow_exception(error);
+    }
+    json finished = json::array();
+    for (json& run : results) {
+      if (!run.is_null()) finished.push_back(std::move(run));
+    }
+    return {{"runs", std::move(finished)}, {"interrupted", abandoned.load()}};
+  } catch (const std::exception& e) {
+    return {{"fatal", e.what()}};
+  }
+}
+
 std::string host_name() {
   char name[256] = {};
   return ::gethostname(name, sizeof name - 1) == 0 ? std::string(name) : std::string("?");
@@ -139,7 +205,7 @@ class MpiSession::State : public RunPool {
   // simulating, or never answer again, and only an abort ends the job.
   bool clean = true;
   int rank = 0, size = 1;
-  double run_time_limit_s = 600;  // the CLI sets --run-time-limit
+  double run_time_limit_s = 600;  // set_run_time_limit: --run-time-limit, a job's run_time_limit_s
   struct Peer {
     long pid = 0;
     std::string host;
@@ -148,6 +214,8 @@ class MpiSession::State : public RunPool {
 
   void compute(const std::vector<RunSpec>& runs, const std::vector<std::size_t>& todo, int jobs, bool write_files,
                const std::function<void(std::size_t, ComputedRun)>& done) override;
+  int processes() const override { return size; }
+  void set_run_time_limit(double seconds) override { run_time_limit_s = seconds; }
 
  private:
   std::string describe(int r) const {
@@ -196,6 +264,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
   struct InFlight {
     std::vector<std::size_t> runs;
     Clock::time_point sent, deadline;
+    bool abandoned = false;  // told to abandon its running runs (a signal)
   };
   std::map<int, InFlight> in_flight;
   const auto titles = [&](const std::vector<std::size_t>& chunk) {
@@ -220,6 +289,8 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
       for (auto chunk = take(1); !chunk.empty(); chunk = take(1)) {
         try {
           deliver(chunk.front(), compute_run(runs[chunk.front()], write_files));
+        } catch (const Interrupted&) {
+          return;  // abandoned: the loop below collects the other ranks' finished runs
         } catch (...) {
           const std::lock_guard lock(mutex);
           if (!local_error) local_error = std::current_exception();
@@ -231,9 +302,20 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
 
   Backoff backoff;
   for (;;) {
+    // A signal (here, or on a rank that says so): no new batch, every rank abandons its
+    // running runs and sends back its finished ones, so the job ends cleanly with every
+    // finished run kept, as the threads end it.
+    const bool stopping = interrupt_flag().load();
     {
       const std::lock_guard lock(mutex), done_lock(done_mutex);
-      if (local_error || finished == todo.size()) break;
+      if (local_error || finished == todo.size() || (stopping && in_flight.empty())) break;
+      if (stopping) next = todo.size();
+    }
+    for (auto& [r, batch] : in_flight) {
+      if (stopping && !batch.abandoned) {
+        send(r, kAbandon, json::object());
+        batch.abandoned = true;
+      }
     }
     bool busy = false;
     for (int r = 1; r < size; ++r) {
@@ -259,6 +341,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
         fail(describe(r) + " could not simulate " + titles(chunk) + ": " + reply["fatal"].get<std::string>());
       }
       for (const json& run : reply.at("runs")) deliver(run.at("i").get<std::size_t>(), decode_run(run));
+      if (reply.value("interrupted", false)) interrupt_flag() = true;  // that rank's own signal stops the job
       busy = true;
     }
     const auto now = Clock::now();
@@ -266,9 +349,11 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
       if (dead(r)) fail(describe(r) + " died while simulating " + titles(batch.runs));
       if (now > batch.deadline) {
         const std::chrono::duration<double> waited = now - batch.sent;
+        std::ostringstream limit;
+        limit << run_time_limit_s;
         fail(describe(r) + " returned none of " + titles(batch.runs) + " within " +
-             std::to_string(static_cast<long>(waited.count())) + " s (--run-time-limit " +
-             std::to_string(static_cast<long>(run_time_limit_s)) + " s a run): it died, hung or lost its node");
+             std::to_string(static_cast<long>(waited.count())) + " s (a run may take " + limit.str() +
+             " s: --run-time-limit, or the job's run_time_limit_s): it died, hung or lost its node");
       }
     }
     if (busy) {
@@ -280,6 +365,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
   for (std::jthread& thread : local) thread.join();
   if (local_error) std::rethrow_exception(local_error);
   clean = in_flight.empty();
+  if (finished < todo.size()) throw Interrupted();  // the runs abandoned: a resume runs them
 }
 
 MpiSession::MpiSession(int& argc, char**& argv) : state_(std::make_unique<State>()) {
@@ -330,9 +416,11 @@ MpiSession::~MpiSession() {
 
 int MpiSession::rank() const { return state_->rank; }
 int MpiSession::size() const { return state_->size; }
-void MpiSession::set_run_time_limit(double seconds) { state_->run_time_limit_s = seconds; }
 
 int MpiSession::serve() {
+  // A signal (mpirun passes its SIGINT or SIGTERM on to every rank as SIGTERM; Slurm signals
+  // every task) abandons the running runs, as on rank 0, instead of killing the rank.
+  catch_interrupts();
   Backoff backoff;
   for (;;) {
     MPI_Status status;
@@ -343,27 +431,17 @@ int MpiSession::serve() {
     backoff.reset();
     const json message = receive(status);
     if (status.MPI_TAG == kStop) return 0;
-    json reply;
-    try {
-      const bool write_files = message.at("write");
-      const json& batch = message.at("runs");
-      std::vector<json> results(batch.size());
-      std::vector<std::exception_ptr> errors(batch.size());
-      parallel_for(batch.size(), message.at("jobs").get<int>(), [&](std::size_t k) {
-        try {
-          results[k] = encode(batch[k].at("i").get<std::size_t>(), compute_run(decode_spec(batch[k]), write_files));
-        } catch (...) {
-          errors[k] = std::current_exception();
-        }
-      });
-      for (const auto& error : errors) {
-        if (error) std::rethrow_exception(error);
+    if (status.MPI_TAG == kAbandon) continue;  // it came after the batch went back
+    // The batch runs on other threads while this one (the only one that calls MPI) listens
+    // for rank 0's kAbandon.
+    auto reply = std::async(std::launch::async, [&message] { return simulate_batch(message); });
+    while (reply.wait_for(std::chrono::milliseconds(2)) != std::future_status::ready) {
+      if (waiting(0, kAbandon, status)) {
+        receive(status);
+        interrupt_flag() = true;
       }
-      reply = {{"runs", results}};
-    } catch (const std::exception& e) {
-      reply = {{"fatal", e.what()}};
     }
-    send(0, kResult, reply);
+    send(0, kResult, reply.get());
   }
 }
 

@@ -1,6 +1,8 @@
 // `wormtune sweep`: every point of a sweep job's design (optim/sweep/sweep_job.h) evaluated
 // by the tuning objective (optim/tune/objective.h: the same scenarios, seeds, failure
-// rules and reduction), in the design's order, on the shared runner (threads or MPI).
+// rules and reduction), in the design's order, on the shared runner (threads or MPI), in
+// batches of points whose runs fill the runner's slots (Objective::evaluate_batch: each
+// point the same to the bit as alone).
 //
 // Files in the output directory (each written atomically, or appended and flushed):
 //   job.json     the resolved job; a directory holding another sweep's is refused
@@ -8,10 +10,10 @@
 //                evaluations.csv, optim/tune/evaluation_log.h; stage "sweep", index the
 //                point's); a rerun answers the points it holds, so an interrupted sweep
 //                resumes
-//   sweep.json   the design, the keys, every point (parameters, u, status, objective,
-//                constraints, every scenario's metrics with their seed sd and, for an SHC
-//                controller, shc-analyze's predicted onset interval) and the job; no
-//                wall times
+//   sweep.json   the design, the keys, where each scenario's pipe narrows, every point
+//                (parameters, u, status, objective, constraints, every scenario's
+//                metrics with their seed sd and, for an SHC controller, shc-analyze's
+//                predicted onset interval) and the job; no wall times
 //   timing.json  this session's wall time and points per second
 // With a shard i/n, only every n-th point from the i-th is evaluated, into
 // sweep.shard<i>of<n>.csv (its rows numbered within the shard; and timing.shard<i>of<n>.json),
@@ -44,7 +46,7 @@ struct SweepOptions {
   std::filesystem::path out;
   int jobs = 1;                             // threads per process for a point's runs
   std::optional<Shard> shard;               // set: only this shard's points
-  const std::atomic<bool>* stop = nullptr;  // when set: stop after the running point
+  const std::atomic<bool>* stop = nullptr;  // when set: stop after the running batch
   std::function<void(const SweepProgress&)> progress;
 };
 

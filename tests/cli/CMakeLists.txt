@@ -543,6 +543,13 @@ add_test(NAME cli_sweep_shards_merge
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/sweep_shards ${sweep_ci})
 set_tests_properties(cli_sweep_shards_merge PROPERTIES
                      PASS_REGULAR_EXPRESSION "two shards and the merge: the whole sweep's outputs \\(6 points\\)")
+# compare lists a sweep's best points (--sweep-best), a row per scenario.
+add_cli_test(compare_sweep
+             ARGS compare ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/sweep_shards/whole --sweep-best 2 --out @WORK_DIR@/out
+                  --no-plots
+             EXIT 0 STDOUT "\\| whole point [0-9] \\(amplitude_N=[0-9.]+, frequency_Hz=[0-9.]+\\), base \\| sweep \\| 2 \\|")
+set_tests_properties(cli_sweep_shards_merge PROPERTIES FIXTURES_SETUP sweep_shards)
+set_tests_properties(cli_compare_sweep PROPERTIES FIXTURES_REQUIRED sweep_shards)
 
 # MPI: mpirun -np 2 and -np 3 give the one process's outputs, bit for bit, for a small plan
 # (reproduce), a tuning job (NLopt) and a sweep; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
@@ -575,4 +582,17 @@ if(MPI_CXX_FOUND)
                    --set stop.evaluations=20 --set base.sim.duration_s=2)
   set_tests_properties(cli_mpi_killed_worker_resumes PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "the killed worker's job resumed to the same tune.json")
+  # SIGINT to mpirun, SIGTERM to every rank, SIGTERM to rank 0: each ends the job as a
+  # threaded one ends (the message, exit 130, finished results kept) and the rerun resumes.
+  add_test(NAME cli_mpi_interrupted_jobs_resume
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_interrupts.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_interrupts)
+  set_tests_properties(cli_mpi_interrupted_jobs_resume PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
+                       PASS_REGULAR_EXPRESSION "mpirun jobs stopped cleanly at a signal")
+  # Controller D's gait file read on each rank: one that holds another gait is refused.
+  add_test(NAME cli_mpi_gait_checked
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_gait.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_gait)
+  set_tests_properties(cli_mpi_gait_checked PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
+                       PASS_REGULAR_EXPRESSION "a rank with another gait file was refused")
 endif()
