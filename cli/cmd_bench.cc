@@ -35,6 +35,7 @@ struct BenchArgs {
   bool skip_reproduction = false;
   bool skip_objective = false;
   std::string objective_job = "configs/tune/shc_c.yaml";
+  std::vector<int> narrowings = {1000, 3000, 10000};
   int batch = 1;
   std::vector<std::string> overrides;  // config keys set in every case
 };
@@ -220,6 +221,29 @@ void time_objective(const std::string& job_file, int repeats, int batch) {
             << " evaluations/s, " << std::setprecision(2) << t_one / t_two << "x of 1 thread\n";
 }
 
+// A config whose pipe has `count` narrowings and widenings at random places, many of them
+// overlapping, validated as `wormtune simulate` validates it (reading the YAML included):
+// the cost should grow as n log n in their number.
+void time_pipe_validation(const std::vector<int>& counts) {
+  std::cout << "\npipe validation: a config with n raised cosines (a third widenings, some 2-3 overlapping), read "
+               "and validated\n         n   wall s   us per narrowing\n";
+  for (int count : counts) {
+    Config c;
+    Rng rng(1, 1);
+    c.pipe.length_m = 1.0 + 0.05 * count;
+    for (int i = 0; i < count; ++i) {
+      const double depth = 0.002 * rng.uniform() * (rng.uniform() < 1.0 / 3 ? -1.0 : 1.0);
+      c.pipe.narrowings.push_back({1.0 + 0.05 * count * rng.uniform(), 0.02 + 0.18 * rng.uniform(), c.pipe.radius_m - depth});
+    }
+    const std::string yaml = to_yaml(c);
+    const auto start = std::chrono::steady_clock::now();
+    parse_config(yaml, "bench");
+    const double wall = seconds_since(start);
+    std::cout << std::setw(10) << count << std::setw(9) << std::setprecision(2) << wall << std::setw(19)
+              << std::setprecision(1) << wall / count * 1e6 << "\n";
+  }
+}
+
 int run_bench(const BenchArgs& args) {
   std::cout << std::fixed;
   const Config paper = scaled_setup(12, 14.0, args.overrides);  // a bad --set stops here
@@ -245,6 +269,7 @@ int run_bench(const BenchArgs& args) {
               << std::setprecision(3) << per_step / n << std::setw(14) << std::setprecision(2) << s.newton_per_step
               << std::setw(13) << s.passes_per_step << "  " << s.status << "\n";
   }
+  time_pipe_validation(args.narrowings);
   time_gait();
   time_sine_fit(args.repeats);
   if (!args.skip_objective) time_objective(args.objective_job, args.repeats, args.batch);
@@ -265,6 +290,10 @@ Command add_bench_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--sizes", args->sizes, "segment counts of the scaling table")
       ->check(CLI::Range(3, 10000))
+      ->capture_default_str();
+  sub->add_option("--narrowings", args->narrowings,
+                  "narrowing counts of the pipe-validation table")
+      ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
   sub->add_flag("--skip-reproduction", args->skip_reproduction, "leave out the timing of the whole reproduction");
   sub->add_flag("--skip-objective", args->skip_objective, "leave out the timing of the tuning objective");
@@ -288,7 +317,9 @@ Command add_bench_command(CLI::App& app) {
       "stretch that pipe with the body. Cost per step should grow linearly with the number\n"
       "of segments: us/step/segment should stay flat. Newton iterations and active-set\n"
       "passes per step are the same on every run: where the speed of the machine drifts,\n"
-      "compare them. Then the max-speed no-slip gait of the paper worm (wormtune gait, 60\n"
+      "compare them. Then a config whose pipe has 1000, 3000 and 10000 narrowings\n"
+      "(--narrowings), read and validated: the time per narrowing should grow only as\n"
+      "log n. Then the max-speed no-slip gait of the paper worm (wormtune gait, 60\n"
       "knots, Ipopt; goal under 2 s); the sine fit of fit-sine on a 10 s trace at 1 ms (goal\n"
       "< 20 ms);\n"
       "the objective of a tuning job (--objective-job) at its start: evaluations per second\n"

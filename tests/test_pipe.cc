@@ -3,9 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
 #include <vector>
 
 #include "wormtune/pipe.h"
+#include "wormtune/rng.h"
 
 namespace wormtune {
 namespace {
@@ -108,6 +114,63 @@ TEST(Pipe, ThePaperPipeHasItsOneNarrowing) {
   const Pipe pipe(paper_narrowing_pipe());
   EXPECT_EQ(pipe.features(), (Stretches{{0.7, 0.7 + 0.316}}));
   EXPECT_NEAR(pipe.narrowest()[1], 0.027, 1e-15);
+}
+
+// The definition of a raised-cosine pipe's jet: the sum over every narrowing in the
+// config's order, as Pipe::jet computed it before its index.
+Jet jet_over_every_narrowing(const PipeConfig& p, double x) {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  Jet r{p.radius_m, 0.0, 0.0};
+  for (const Narrowing& nw : p.narrowings) {
+    const double depth = 0.5 * (p.radius_m - nw.min_radius_m), w = two_pi / nw.length_m;
+    const double u = (x - nw.start_m) / nw.length_m;
+    if (u <= 0.0 || u >= 1.0) continue;
+    const double c = std::cos(two_pi * u);
+    r.value -= depth * (1.0 - c);
+    r.d1 -= depth * w * std::sin(two_pi * u);
+    r.d2 -= depth * w * w * c;
+  }
+  return r;
+}
+
+std::array<std::uint64_t, 3> bits(const Jet& j) {
+  return {std::bit_cast<std::uint64_t>(j.value), std::bit_cast<std::uint64_t>(j.d1),
+          std::bit_cast<std::uint64_t>(j.d2)};
+}
+
+TEST(Pipe, TheIndexedJetIsTheSumOverEveryNarrowingToTheBit) {
+  // Random pipes of up to 40 narrowings and widenings, piled up to a dozen deep (the sums'
+  // order shows in their last bits), some starting together or nested; queried at random
+  // places, at every edge and one ulp either side of it, and at 0, -0, infinities and NaN.
+  // narrowest() and features() only call jet, so they are what they were too.
+  Rng rng(7, 1);
+  int overlapped = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    PipeConfig p = straight_pipe(0.038);
+    const int count = 1 + static_cast<int>(rng.uniform() * 40);
+    for (int i = 0; i < count; ++i) {
+      const double start = i > 0 && rng.uniform() < 0.1 ? p.narrowings.back().start_m : -0.2 + 2.0 * rng.uniform();
+      const double length = rng.uniform() < 0.1 ? 1e-9 : 0.01 + (trial % 2 ? 1.0 : 0.2) * rng.uniform();
+      p.narrowings.push_back({start, length, 0.038 + 0.004 * (rng.uniform() - 0.6)});
+    }
+    std::vector<double> xs = {0.0, -0.0, std::numeric_limits<double>::infinity(),
+                              -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()};
+    for (const Narrowing& nw : p.narrowings) {
+      for (const double edge : {nw.start_m, nw.start_m + nw.length_m, nw.start_m + 0.5 * nw.length_m}) {
+        xs.insert(xs.end(), {edge, std::nextafter(edge, -1.0), std::nextafter(edge, 3.0)});
+      }
+    }
+    for (int i = 0; i < 200; ++i) xs.push_back(-0.5 + 3.0 * rng.uniform());
+    const Pipe pipe(p);
+    for (const double x : xs) {
+      const Jet want = jet_over_every_narrowing(p, x);
+      ASSERT_EQ(bits(pipe.jet(x)), bits(want)) << "trial " << trial << ", x = " << x;
+      int holding = 0;
+      for (const Narrowing& nw : p.narrowings) holding += x > nw.start_m && x < nw.start_m + nw.length_m;
+      overlapped = std::max(overlapped, holding);
+    }
+  }
+  EXPECT_GT(overlapped, 8) << "no place was inside more narrowings than a query holds on the stack";
 }
 
 }  // namespace

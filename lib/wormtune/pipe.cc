@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <span>
 
 namespace wormtune {
 
@@ -10,7 +12,32 @@ namespace {
 constexpr double two_pi = 2.0 * std::numbers::pi;
 // Samples this fine come within 1e-5 of a raised cosine's depth of its extreme.
 constexpr int kSamplesPerPiece = 512;
-}
+
+// The indices of the narrowings a query found, in the config's order: the first few on the
+// stack, for the simulator calls jet for every segment in every step.
+class Found {
+ public:
+  void push_back(std::uint32_t i) {
+    if (count_ < few_.size()) {
+      few_[count_] = i;
+    } else {
+      if (count_ == few_.size()) many_.assign(few_.begin(), few_.end());
+      many_.push_back(i);
+    }
+    ++count_;
+  }
+  std::span<std::uint32_t> sorted() {
+    const std::span<std::uint32_t> all = count_ <= few_.size() ? std::span(few_.data(), count_) : std::span(many_);
+    std::sort(all.begin(), all.end());
+    return all;
+  }
+
+ private:
+  std::array<std::uint32_t, 8> few_;
+  std::vector<std::uint32_t> many_;
+  std::size_t count_ = 0;
+};
+}  // namespace
 
 PipeConfig paper_narrowing_pipe() {
   PipeConfig p;
@@ -28,8 +55,36 @@ Pipe::Pipe(const PipeConfig& config)
   for (const Narrowing& nw : config.narrowings) {
     const double depth = 0.5 * (base_radius_ - nw.min_radius_m), w = two_pi / nw.length_m;
     narrowings_.push_back({nw, depth, depth * w, depth * w * w});
+    // jet's test 0 < (x - start)/length < 1 holds only where start <= x <= start + length
+    // as rounded (rounding is monotonic), whatever the length's sign.
+    const double a = nw.start_m, b = nw.start_m + nw.length_m;
+    spans_.push_back({std::min(a, b), std::max(a, b), 0.0, static_cast<std::uint32_t>(spans_.size())});
   }
+  std::sort(spans_.begin(), spans_.end(), [](const Span& p, const Span& q) { return p.lo < q.lo; });
+  index_spans(0, spans_.size());
   features_ = narrower_stretches();
+}
+
+// Sets the reach of [begin, end)'s middle span and of those of its halves; returns it.
+double Pipe::index_spans(std::size_t begin, std::size_t end) {
+  if (begin >= end) return -std::numeric_limits<double>::infinity();
+  const std::size_t mid = begin + (end - begin) / 2;
+  spans_[mid].reach = std::max({spans_[mid].hi, index_spans(begin, mid), index_spans(mid + 1, end)});
+  return spans_[mid].reach;
+}
+
+// Adds to `found` every narrowing of spans_[begin, end) whose span holds x. The tests are
+// written so that a NaN x holds in every span: jet's sum over all of them is NaN, as it was.
+template <class Out>
+void Pipe::overlapping(std::size_t begin, std::size_t end, double x, Out& found) const {
+  if (begin >= end) return;
+  const std::size_t mid = begin + (end - begin) / 2;
+  const Span& span = spans_[mid];
+  if (span.reach < x) return;  // all of them end before x
+  overlapping(begin, mid, x, found);
+  if (span.lo > x) return;  // it and those after it begin beyond x
+  if (!(span.hi < x)) found.push_back(span.index);
+  overlapping(mid + 1, end, x, found);
 }
 
 // The profile's breakpoints within [lo, hi], both ends included: between two of them r(x)
@@ -99,8 +154,13 @@ Jet Pipe::jet(double x) const {
     const double slope = ((*hi)[1] - (*lo)[1]) / ((*hi)[0] - (*lo)[0]);
     return {(*lo)[1] + slope * (x - (*lo)[0]), slope, 0.0};
   }
+  // The narrowings that overlap x, in the config's order: the sum adds the same terms in
+  // the same order as one over all of them, skipping only terms it would skip.
+  Found found;
+  overlapping(0, spans_.size(), x, found);
   Jet r{base_radius_, 0.0, 0.0};
-  for (const Shape& sh : narrowings_) {
+  for (const std::uint32_t i : found.sorted()) {
+    const Shape& sh = narrowings_[i];
     const double u = (x - sh.nw.start_m) / sh.nw.length_m;
     if (u <= 0.0 || u >= 1.0) continue;
     const double c = std::cos(two_pi * u);

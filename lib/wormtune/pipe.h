@@ -2,6 +2,8 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "wormtune/config.h"
@@ -35,7 +37,18 @@ class Pipe {
     Narrowing nw;
     double depth, depth_w, depth_w2;
   };
-  std::vector<Shape> narrowings_;
+  std::vector<Shape> narrowings_;  // in the config's order: jet adds their terms in it
+  // The narrowings as an implicit interval tree: sorted by where they begin, the middle
+  // element of every subrange holding the furthest end in it, so that jet visits only the
+  // narrowings that may overlap x (O(log n) each) instead of all of them.
+  struct Span {
+    double lo, hi, reach;  // the narrowing's [lo, hi]; reach: the largest hi of its subrange
+    std::uint32_t index;   // into narrowings_
+  };
+  std::vector<Span> spans_;
+  double index_spans(std::size_t begin, std::size_t end);
+  template <class Out>
+  void overlapping(std::size_t begin, std::size_t end, double x, Out& found) const;
   std::vector<std::array<double, 2>> table_;  // piecewise-linear profile if not empty
   std::vector<std::array<double, 2>> features_;
   std::vector<double> pieces(double lo, double hi) const;
