@@ -114,9 +114,7 @@ SweepJob parse_sweep_job(const std::string& yaml, const std::string& origin, con
 }
 
 SweepJob load_sweep_job(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
-  const auto text = read_text(file);
-  if (!text) throw ConfigError(file.string() + ": cannot read job file");
-  return parse_sweep_job(*text, file.string(), overrides, file.parent_path().empty() ? "." : file.parent_path());
+  return parse_sweep_job(read_input(file, "job file"), file.string(), overrides, file.parent_path().empty() ? "." : file.parent_path());
 }
 
 json to_json(const SweepJob& sweep) {

@@ -2,7 +2,8 @@
 # SIGINT and SIGTERM stop every job kind cleanly (exit 130, "run the same command again to
 # resume") at a random-enough moment, and the resume ends as an uninterrupted run did:
 # reproduce and fit-sine in the middle of their runs, tune in its robustness stage (whose
-# evaluations the resume keeps), simulate in its run (which then writes nothing).
+# evaluations the resume keeps), sweep between its points, simulate in its run (which then
+# writes nothing).
 # Usage: expect_interrupts.sh WORMTUNE WORK_DIR
 set -u
 wormtune=$1 work=$2
@@ -56,7 +57,7 @@ done
 job=$(dirname "$0")/../../configs/ci/tune_shc.yaml
 tune=("$wormtune" tune "$job" --jobs 1 --quiet --no-plots --out)
 "${tune[@]}" "$work/t_whole" > "$work/t_whole.log" 2>&1 || fail "tune: $(cat "$work/t_whole.log")"
-interrupt "$work/t_cut.log" '[ "$(wc -l < "$work/t_cut/robustness_fresh_seeds.csv" 2> /dev/null)" -ge 2 ]' TERM \
+interrupt "$work/t_cut.log" '[ "$(cat "$work/t_cut/robustness_fresh_seeds.csv" 2> /dev/null | wc -l)" -ge 2 ]' TERM \
   "${tune[@]}" "$work/t_cut"; code=$?
 [ $code -eq 130 ] || fail "tune: exit $code after SIGTERM in the robustness stage, expected 130 ($(cat "$work/t_cut.log"))"
 grep -q '"status": "interrupted"' "$work/t_cut/tune.json" || fail "tune: tune.json does not say interrupted"
@@ -67,6 +68,20 @@ logged=$(head -2 "$work/t_cut/robustness_fresh_seeds.csv")
 cmp "$work/t_whole/tune.json" "$work/t_cut/tune.json" || fail "tune: the resumed tune.json differs"
 [ "$(head -2 "$work/t_cut/robustness_fresh_seeds.csv")" = "$logged" ] || fail "tune: the robustness row was not kept"
 [ "$(wc -l < "$work/t_cut/robustness_fresh_seeds.csv")" -eq 3 ] || fail "tune: the robustness log is not the best's and the start's rows"
+
+# sweep: 24 points, one at a time; SIGINT once two are in sweep.csv.
+sweep=("$wormtune" sweep "$(dirname "$0")/../../configs/ci/sweep_small.yaml" --set "design.levels=[6, 4]" --jobs 1
+       --quiet --no-plots --out)
+"${sweep[@]}" "$work/w_whole" > "$work/w_whole.log" 2>&1 || fail "sweep: $(cat "$work/w_whole.log")"
+interrupt "$work/w_cut.log" '[ "$(cat "$work/w_cut/sweep.csv" 2> /dev/null | wc -l)" -ge 3 ]' INT "${sweep[@]}" "$work/w_cut"
+code=$?
+[ $code -eq 130 ] || fail "sweep: exit $code after SIGINT, expected 130 ($(cat "$work/w_cut.log"))"
+said "$work/w_cut.log"
+grep -q '"status": "interrupted"' "$work/w_cut/sweep.json" || fail "sweep: SIGINT came after the end"
+"${sweep[@]}" "$work/w_cut" > "$work/w_resume.log" 2>&1 || fail "sweep resume: $(cat "$work/w_resume.log")"
+for file in sweep.csv sweep.json; do
+  cmp "$work/w_whole/$file" "$work/w_cut/$file" || fail "sweep: the resumed $file differs"
+done
 
 # simulate: SIGINT in a long run, which then writes no summary.json.
 printf 'sim: {duration_s: 600}\n' > "$work/long.yaml"

@@ -29,6 +29,7 @@ refused simulate simulate "$src/configs/paper_sine_straight.yaml" --quiet --out 
 refused reproduce reproduce "$src/configs/paper_reproduce.yaml" --seeds 1 --quiet --no-plots --out "$out"
 refused fit_sine fit-sine "$src/configs/paper_sine_straight.yaml" --quiet --no-plots --out "$out"
 refused gait gait "$src/configs/ci/gait_small.yaml" --quiet --no-plots --out "$out"
+refused sweep sweep "$src/configs/ci/sweep_small.yaml" --quiet --no-plots --out "$out"
 refused compare compare "$src/results/reproduce" --no-plots --out "$out"
 kill -0 $holder 2> /dev/null || fail "the tuning ended before the others were refused"
 

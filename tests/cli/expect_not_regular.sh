@@ -1,7 +1,7 @@
 #!/bin/bash
 # Inputs that are not regular files are refused at once, naming the file (exit 2): a job
 # whose base: is a directory (it ran on the default config) or a FIFO (it blocked), and
-# /dev/zero as a job or plan (read for gigabytes).
+# /dev/zero as a job or plan (read for gigabytes), a FIFO as a sweep's job.
 # Usage: expect_not_regular.sh WORMTUNE SOURCE_DIR WORK_DIR
 set -u
 wormtune=$1 src=$2 work=$3
@@ -23,4 +23,6 @@ refused base_fifo "fifo: not a regular file" tune "$work/job_fifo.yaml" --quiet 
 refused tune_zero "/dev/zero: cannot read job file: not a regular file" tune /dev/zero --quiet --no-plots --out "$work/o1"
 refused reproduce_zero "/dev/zero: cannot read plan file: not a regular file" reproduce /dev/zero --no-plots --out "$work/o2"
 refused gait_zero "/dev/zero: cannot read job file: not a regular file" gait /dev/zero --no-plots --out "$work/o3"
+refused sweep_zero "/dev/zero: cannot read job file: not a regular file" sweep /dev/zero --no-plots --out "$work/o4"
+refused sweep_fifo "fifo: cannot read job file: not a regular file" sweep "$work/fifo" --no-plots --out "$work/o5"
 echo "every input that is not a regular file was refused"
