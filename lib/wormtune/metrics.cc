@@ -164,10 +164,12 @@ void summarize_speed_and_cot(const Model& model, const Config& config, const Run
   const std::size_t ticks = tr.t.size();
   const double mass = (model.n + 1) * model.m;
   const auto& features = model.pipe.features();
+  // The stretches are in order and apart: only the last one starting at or before the COM
+  // can hold it.
   auto in_narrowing = [&](std::size_t k) {
-    return std::any_of(features.begin(), features.end(), [&](const auto& f) {
-      return tr.com[k] >= f[0] && tr.com[k] <= f[1];
-    });
+    const auto after = std::upper_bound(features.begin(), features.end(), tr.com[k],
+                                        [](double x, const auto& f) { return x < f[0]; });
+    return after != features.begin() && tr.com[k] >= (after - 1)->at(0) && tr.com[k] <= (after - 1)->at(1);
   };
 
   // The ramp is a start-up transient (sine.ramp_s serves every controller for now); a run

@@ -12,6 +12,8 @@ namespace {
 constexpr double two_pi = 2.0 * std::numbers::pi;
 // Samples this fine come within 1e-5 of a raised cosine's depth of its extreme.
 constexpr int kSamplesPerPiece = 512;
+// Up to this many narrowings jet goes through them all rather than through their index.
+constexpr std::size_t kScanned = 8;
 
 // The indices of the narrowings a query found, in the config's order: the first few on the
 // stack, for the simulator calls jet for every segment in every step.
@@ -154,20 +156,25 @@ Jet Pipe::jet(double x) const {
     const double slope = ((*hi)[1] - (*lo)[1]) / ((*hi)[0] - (*lo)[0]);
     return {(*lo)[1] + slope * (x - (*lo)[0]), slope, 0.0};
   }
-  // The narrowings that overlap x, in the config's order: the sum adds the same terms in
-  // the same order as one over all of them, skipping only terms it would skip.
-  Found found;
-  overlapping(0, spans_.size(), x, found);
   Jet r{base_radius_, 0.0, 0.0};
-  for (const std::uint32_t i : found.sorted()) {
-    const Shape& sh = narrowings_[i];
+  const auto add = [&](const Shape& sh) {
     const double u = (x - sh.nw.start_m) / sh.nw.length_m;
-    if (u <= 0.0 || u >= 1.0) continue;
+    if (u <= 0.0 || u >= 1.0) return;
     const double c = std::cos(two_pi * u);
     r.value -= sh.depth * (1.0 - c);
     r.d1 -= sh.depth_w * std::sin(two_pi * u);
     r.d2 -= sh.depth_w2 * c;
+  };
+  // A few narrowings are quicker to go through than to look up (the paper's pipe has one).
+  if (narrowings_.size() <= kScanned) {
+    for (const Shape& sh : narrowings_) add(sh);
+    return r;
   }
+  // Else only those that overlap x, in the config's order: the sum adds the same terms in
+  // the same order as one over all of them, skipping only terms it would skip.
+  Found found;
+  overlapping(0, spans_.size(), x, found);
+  for (const std::uint32_t i : found.sorted()) add(narrowings_[i]);
   return r;
 }
 
