@@ -39,13 +39,27 @@ const std::string kVersion = std::string(WORMTUNE_VERSION) + " (with " + wormtun
 const std::string kVersion = std::string(WORMTUNE_VERSION) + " (without MPI)";
 #endif
 
+// The commands that stop cleanly at SIGINT and SIGTERM (optim/run/interrupt.h).
+bool stops_cleanly(const std::string& name) {
+  for (const char* job : {"simulate", "reproduce", "tune", "fit-sine", "gait", "sweep"})
+    if (name == job) return true;
+  return false;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Caught from the first moment (MPI's start takes a while): a signal until the command is
+  // known is kept for a command that stops cleanly and delivered to any other that runs
+  // (one that ends at once, as --help, just ends).
+  wormtune::catch_interrupts();
 #ifdef WORMTUNE_MPI
   // Under mpirun or srun, the ranks but 0 only simulate what rank 0 hands them.
   wormtune::MpiSession mpi(argc, argv);
-  if (mpi.worker()) return mpi.serve();
+  if (mpi.worker()) {
+    wormtune::release_interrupts();
+    return mpi.serve();
+  }
 #endif
   CLI::App app{
       "wormtune simulates soft, earthworm-like robots crawling through pipes (after\n"
@@ -105,7 +119,9 @@ int main(int argc, char** argv) {
   mpi.set_run_time_limit(run_time_limit_s);
 #endif
   for (const Command& command : commands) {
-    if (command.app->parsed()) return run_command(command);
+    if (!command.app->parsed()) continue;
+    if (!stops_cleanly(command.app->get_name())) wormtune::release_interrupts();
+    return run_command(command);
   }
   return kExitUsage;  // unreachable: parsing requires one subcommand
 }

@@ -69,6 +69,34 @@ cmp "$work/t_whole/tune.json" "$work/t_cut/tune.json" || fail "tune: the resumed
 [ "$(head -2 "$work/t_cut/robustness_fresh_seeds.csv")" = "$logged" ] || fail "tune: the robustness row was not kept"
 [ "$(wc -l < "$work/t_cut/robustness_fresh_seeds.csv")" -eq 3 ] || fail "tune: the robustness log is not the best's and the start's rows"
 
+# tune in its first moments (loading its ~50 libraries, MPI's start, the job, the lock, the
+# first evaluations): SIGTERM 0 to 300 ms after the start. Before main installs the
+# handlers (the dynamic loader takes 30-200 ms) the default action ends it (143) before it
+# has written anything; after, it stops as above (130), or it has finished (0). Every
+# visible file is whole, and the resume ends as the uninterrupted tuning did.
+early=("$wormtune" tune "$job" --jobs 1 --quiet --no-plots --set stop.evaluations=3 --out)
+"${early[@]}" "$work/e_whole" > "$work/e_whole.log" 2>&1 || fail "tune: $(cat "$work/e_whole.log")"
+codes=""
+for delay in 0 0.02 0.05 0.1 0.15 0.2 0.3; do
+  cut=$work/e_cut_$delay
+  "${early[@]}" "$cut" > "$cut.log" 2>&1 &
+  pid=$!
+  sleep $delay
+  kill -TERM $pid 2> /dev/null
+  wait $pid
+  code=$?
+  [ $code -eq 130 ] || [ $code -eq 143 ] || [ $code -eq 0 ] || fail "tune: exit $code after SIGTERM at $delay s ($(cat "$cut.log"))"
+  [ $code -eq 130 ] && said "$cut.log"
+  for file in job.json tune.json; do
+    [ -f "$cut/$file" ] && ! python3 -m json.tool "$cut/$file" > /dev/null && fail "tune: $file torn by SIGTERM at $delay s"
+  done
+  [ $code -ne 0 ] && [ -f "$cut/best_config.yaml" ] && fail "tune: SIGTERM at $delay s left a best_config.yaml"
+  "${early[@]}" "$cut" > "$cut.resume.log" 2>&1 || fail "tune resume after SIGTERM at $delay s: $(cat "$cut.resume.log")"
+  cmp "$work/e_whole/tune.json" "$cut/tune.json" || fail "tune: resumed after SIGTERM at $delay s, tune.json differs"
+  codes="$codes $code"
+done
+echo "early SIGTERMs to tune ended with exit codes$codes"
+
 # sweep: 24 points, one at a time; SIGINT once two are in sweep.csv.
 sweep=("$wormtune" sweep "$(dirname "$0")/../../configs/ci/sweep_small.yaml" --set "design.levels=[6, 4]" --jobs 1
        --quiet --no-plots --out)
