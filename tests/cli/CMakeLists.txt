@@ -437,6 +437,11 @@ add_test(NAME cli_interrupted_jobs_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_interrupts.sh $<TARGET_FILE:wormtune>
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/interrupted_jobs)
 set_tests_properties(cli_interrupted_jobs_resume PROPERTIES PASS_REGULAR_EXPRESSION "every job kind stopped cleanly")
+# A tuning whose evaluations.csv, or whose whole --out, is deleted while it runs stops naming it.
+add_test(NAME cli_tune_deleted_log
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_deleted_log.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_deleted_log)
+set_tests_properties(cli_tune_deleted_log PROPERTIES PASS_REGULAR_EXPRESSION "stopped naming it")
 # Inputs that are not regular files (directories, FIFOs, devices) are refused at once.
 add_test(NAME cli_inputs_not_regular_files
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_not_regular.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}

@@ -97,6 +97,16 @@ for delay in 0 0.02 0.05 0.1 0.15 0.2 0.3; do
 done
 echo "early SIGTERMs to tune ended with exit codes$codes"
 
+# A command that does not stop cleanly keeps the default action, though main caught the
+# signals until it knew the command: bench ends at SIGTERM (143).
+"$wormtune" bench --skip-reproduction --skip-objective > "$work/bench.log" 2>&1 &
+pid=$!
+sleep 0.3
+kill -TERM $pid
+wait $pid
+code=$?
+[ $code -eq 143 ] || fail "bench: exit $code after SIGTERM, expected 143 (the default action)"
+
 # sweep: 24 points, one at a time; SIGINT once two are in sweep.csv.
 sweep=("$wormtune" sweep "$(dirname "$0")/../../configs/ci/sweep_small.yaml" --set "design.levels=[6, 4]" --jobs 1
        --quiet --no-plots --out)
