@@ -20,8 +20,15 @@ A mutant FAILS when wormtune
   * exits 2 with a message that does not name the mutant's file and a key or a line;
   * exits 0 or 3 without its result file, or writes NaN or an infinity into a result
     file (summary.json, comparison.json, the CSVs).
-Failing mutants are written to --keep with the command that runs them. Exit status: 0 if
-every mutant passed, 1 if one failed.
+Failing mutants are written to --keep with the command that runs them.
+
+Then --resumes resume mutants (default COUNT/250, at least 4) of the shipped tuning jobs,
+each run whole first (short, with runs of RESUME_S): a tuning killed at a random moment
+(SIGKILL or SIGTERM), or its finished evaluations.csv with one random byte below the
+header changed, then resumed. One FAILS unless the resume exits 0 or 3 with the
+uninterrupted run's tune.json, to the byte.
+
+Exit status: 0 if every mutant passed, 1 if one failed.
 
 --corpus DIR replays the mutants kept under DIR instead (tests/fuzz_corpus/: every mutant
 that once failed, in a folder named as its kind's files are, e.g. gait/), each as it is,
@@ -39,6 +46,7 @@ import math
 import pathlib
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -51,8 +59,8 @@ SHORT_S = 0.05  # simulated seconds a mutant runs at most
 
 # ---- Keeping mutants short ---------------------------------------------------------------
 
-def short_config(doc):
-    """Clamps sim.duration_s to SHORT_S (adding it where absent); other values are left as
+def short_config(doc, most=SHORT_S):
+    """Clamps sim.duration_s to `most` (adding it where absent); other values are left as
     the mutation made them, so that NaN, infinities and strings still reach validation."""
     if not isinstance(doc, dict):
         return
@@ -60,16 +68,16 @@ def short_config(doc):
     if isinstance(sim, dict):
         d = sim.get("duration_s", math.inf)
         if d is math.inf or (isinstance(d, (int, float)) and not isinstance(d, bool)
-                             and math.isfinite(d) and d > SHORT_S):
-            sim["duration_s"] = SHORT_S
+                             and math.isfinite(d) and d > most):
+            sim["duration_s"] = most
 
 
-def short_plan(doc):
+def short_plan(doc, most=SHORT_S):
     """A plan: its base as a config, and at most two seeds."""
     if not isinstance(doc, dict):
         return
     if isinstance(doc.get("base", {}), dict):
-        short_config(doc.setdefault("base", {}))
+        short_config(doc.setdefault("base", {}), most)
     if isinstance(doc.get("seeds"), list):
         doc["seeds"] = doc["seeds"][:2]
 
@@ -81,23 +89,23 @@ def clamp(doc, key, most):
         doc[key] = most
 
 
-def short_objective(doc):
+def short_objective(doc, most=SHORT_S):
     """A tuning or sweep job's objective: its base and scenarios' configs short, at most two seeds."""
-    short_plan(doc)
+    short_plan(doc, most)
     for scenario in doc.get("scenarios", []) if isinstance(doc.get("scenarios"), list) else []:
         if isinstance(scenario, dict) and isinstance(scenario.get("set"), dict):
-            short_config(scenario["set"])
+            short_config(scenario["set"], most)
 
 
-def short_tune(doc):
+def short_tune(doc, most=SHORT_S, evaluations=2):
     """A tuning job: its base and scenarios' configs short, at most two seeds, two
     evaluations, a one-evaluation polish and a robustness stage of one fresh seed and no
     finer step (a run of 0.05 s fails as stalled: the job then exits 3, no point succeeded)."""
     if not isinstance(doc, dict):
         return
-    short_objective(doc)
+    short_objective(doc, most)
     if isinstance(doc.setdefault("stop", {}), dict):
-        clamp(doc["stop"], "evaluations", 2)
+        clamp(doc["stop"], "evaluations", evaluations)
         doc["stop"].pop("time_s", None)
     if isinstance(doc.get("polish"), dict):
         clamp(doc["polish"], "evaluations", 1)
@@ -441,6 +449,121 @@ def replay_corpus(wormtune, root, timeout):
     return 1 if failed else 0
 
 
+# ---- Kill-and-resume and corrupted-log mutants -------------------------------------------
+
+RESUME_S = 1.0  # simulated seconds of a resume mutant's runs: long enough for points to count
+
+
+def tune_args(wormtune, job, out):
+    return [wormtune, "tune", str(job), "--no-plots", "--quiet", "--jobs", "1", "--out", str(out)]
+
+
+def run_reference(wormtune, doc, work, timeout):
+    """A shipped tuning job (as short_tune makes it, with runs of RESUME_S and six
+    evaluations) run whole into work/out: {job, out, seconds, tune (tune.json's bytes)}, or
+    the reason it cannot serve (e.g. a population method in a build without pagmo)."""
+    work.mkdir(parents=True)
+    job = work / "job.yaml"
+    doc = copy.deepcopy(doc)
+    short_tune(doc, RESUME_S, 6)
+    job.write_text(dump(doc))
+    started = time.monotonic()
+    try:
+        proc = subprocess.run(tune_args(wormtune, job, work / "out"), capture_output=True, text=True,
+                              errors="replace", timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return "no exit within the timeout"
+    if proc.returncode not in (0, 3) or not (work / "out" / "tune.json").exists():
+        return f"exit {proc.returncode}: {proc.stderr.strip()[-200:]}"
+    return {"job": job, "out": work / "out", "seconds": time.monotonic() - started,
+            "tune": (work / "out" / "tune.json").read_bytes()}
+
+
+def corrupt_log(path, r):
+    """Changes one random byte below the header of a log (evaluations.csv); returns what."""
+    data = bytearray(path.read_bytes())
+    first = data.index(b"\n") + 1
+    i = first + r.below(len(data) - first)
+    new = r.pick(b"0123456789-+.,eEnaif x\n\r\"\x00")
+    if new == data[i]:
+        new = ord("7") if data[i] != ord("7") else ord("3")
+    what = f"byte {i} of evaluations.csv {bytes([data[i]])!r} -> {bytes([new])!r}"
+    data[i] = new
+    path.write_bytes(bytes(data))
+    return what
+
+
+def run_resume_mutant(wormtune, ref, seed, index, work, timeout):
+    """Resume mutant `index` of a reference: the job killed at a random moment of its run
+    (SIGKILL or SIGTERM; even indices) or its finished log with a random byte changed (odd),
+    then run again into the same directory. It FAILS unless the kill ended it as a kill
+    does and the resume exits 0 or 3 with the uninterrupted run's tune.json, to the byte.
+    Returns (what was done, problem or None, the resume's stderr). A kill's moment depends
+    on the machine's speed, so a failure is replayed by what it says, not by its index."""
+    r = Rng(seed * 0x100000001B3 + index + (1 << 40))
+    work.mkdir(parents=True)
+    out = work / "out"
+    try:
+        if index % 2 == 0:
+            sig = r.pick([signal.SIGKILL, signal.SIGTERM])
+            delay = ref["seconds"] * r.below(1000) / 1000
+            what = f"{sig.name} {delay:.3f} s after the start"
+            proc = subprocess.Popen(tune_args(wormtune, ref["job"], out), stdout=subprocess.DEVNULL,
+                                    stderr=subprocess.DEVNULL)
+            time.sleep(delay)
+            proc.send_signal(sig)
+            code = proc.wait(timeout)
+            if code not in (0, 3, 130, -sig):
+                return what, f"the killed tuning exited {code}", ""
+        else:
+            shutil.copytree(ref["out"], out)
+            what = corrupt_log(out / "evaluations.csv", r)
+        proc = subprocess.run(tune_args(wormtune, ref["job"], out), capture_output=True, text=True,
+                              errors="replace", timeout=timeout)
+        if "Sanitizer" in proc.stderr or "runtime error:" in proc.stderr:
+            return what, "sanitizer report", proc.stderr
+        if proc.returncode not in (0, 3):
+            return what, f"the resume exited {proc.returncode}", proc.stderr
+        if not (out / "tune.json").exists() or (out / "tune.json").read_bytes() != ref["tune"]:
+            return what, "the resumed tune.json differs from the uninterrupted run's", proc.stderr
+        return what, None, proc.stderr
+    except subprocess.TimeoutExpired as e:
+        return what, "no exit within the timeout (a hang?)", str(e.stderr or "")
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+def resume_mutants(wormtune, sources, count, seed, jobs, timeout, scratch):
+    """`count` resume mutants over the tuning jobs among `sources` (as many of them as there
+    are mutants, each run whole once first); returns how many failed."""
+    started = time.monotonic()
+    tunings = [(n, rel, doc) for n, (rel, doc, kind) in enumerate(sources) if kind.name == "tune"][:count]
+    refs = []
+    with concurrent.futures.ThreadPoolExecutor(jobs) as pool:
+        runs = pool.map(lambda t: run_reference(wormtune, t[2], scratch / ("reference" + str(t[0])), timeout), tunings)
+        for (n, rel, doc), ref in zip(tunings, runs):
+            if isinstance(ref, str):
+                print(f"note: no resume mutants of {rel}: its run {ref}")
+            else:
+                refs.append((rel, ref))
+    if not refs:
+        print("note: no tuning job to make resume mutants of")
+        return 0
+    failed = 0
+    with concurrent.futures.ThreadPoolExecutor(jobs) as pool:
+        def one(i):
+            rel, ref = refs[i % len(refs)]
+            return (i, rel) + run_resume_mutant(wormtune, ref, seed, i, scratch / ("resume" + str(i)), timeout)
+
+        for i, rel, what, bad, stderr in pool.map(one, range(count)):
+            if bad:
+                failed += 1
+                print(f"FAIL resume mutant {i} of {rel} ({what}): {bad}\n  stderr: {stderr.strip()[-600:]}", flush=True)
+    print(f"{count} resume mutants (kills and corrupted logs) of {len(refs)} tuning jobs in "
+          f"{time.monotonic() - started:.0f} s: {failed} failed")
+    return failed
+
+
 # ---- Main --------------------------------------------------------------------------------
 
 def main():
@@ -453,6 +576,8 @@ def main():
     ap.add_argument("--jobs", type=int, default=2, help="mutants run at once (default 2)")
     ap.add_argument("--timeout", type=float, default=60.0, help="seconds a mutant may run (default 60)")
     ap.add_argument("--only", type=int, help="run only mutant ONLY (print it and its output)")
+    ap.add_argument("--resumes", type=int, help="kill-and-resume and corrupted-log mutants of the tuning jobs, "
+                    "run after the others (default: COUNT/250, at least 4)")
     ap.add_argument("--keep", default="fuzz_failures", help="where failing mutants go (default ./fuzz_failures; once its bug is fixed, add a mutant to tests/fuzz_corpus/<kind>/)")
     ap.add_argument("--corpus", help="replay the kept mutants under CORPUS (e.g. tests/fuzz_corpus) instead")
     args = ap.parse_args()
@@ -503,12 +628,15 @@ def main():
                 rate = n / (time.monotonic() - started)
                 print(f"[{n}/{len(indices)}] {rate:.0f} mutants/s, {len(failures)} failed", flush=True)
 
-    elapsed = time.monotonic() - started
-    codes = ", ".join(f"exit {c}: {k}" if c is not None else f"timeout: {k}" for c, k in sorted(
-        tally.items(), key=lambda item: -1 if item[0] is None else item[0]))
-    print(f"{len(indices)} mutants of {len(sources)} files (seed {args.seed}) in {elapsed:.0f} s "
-          f"({len(indices) / elapsed:.0f}/s): {codes}; {len(failures)} failed")
-    sys.exit(1 if failures else 0)
+        elapsed = time.monotonic() - started
+        codes = ", ".join(f"exit {c}: {k}" if c is not None else f"timeout: {k}" for c, k in sorted(
+            tally.items(), key=lambda item: -1 if item[0] is None else item[0]))
+        print(f"{len(indices)} mutants of {len(sources)} files (seed {args.seed}) in {elapsed:.0f} s "
+              f"({len(indices) / max(elapsed, 1e-9):.0f}/s): {codes}; {len(failures)} failed")
+        resumes = max(4, args.count // 250) if args.resumes is None else args.resumes
+        failed_resumes = resume_mutants(args.wormtune, sources, resumes, args.seed, args.jobs, args.timeout,
+                                        pathlib.Path(scratch)) if args.only is None and resumes > 0 else 0
+    sys.exit(1 if failures or failed_resumes else 0)
 
 
 if __name__ == "__main__":
