@@ -6,8 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 
+#include "io/results.h"
 #include "wormtune/config.h"
 #include "wormtune/metrics.h"
 #include "wormtune/model.h"
@@ -86,8 +90,9 @@ TEST(RunFailures, ARunReportedOkHasItsLedgerClosed) {
 }
 
 TEST(RunFailures, ARunWhoseRecordOutgrowsItsBudgetStopsAndSaysWhy) {
-  // The per-tick trace, 232 bytes a tick for 12 segments, plus the series: 1 MiB lasts some
-  // 3.5 s. The budget is checked every 1024 ticks.
+  // The per-tick trace, 232 bytes a tick for 12 segments, plus the series and its text
+  // (1824 bytes a sample, every 10 ticks): 1 MiB lasts some 2 s. The budget is checked
+  // every 1024 ticks.
   Config c;
   SimulateOptions options;
   options.max_record_bytes = std::size_t{1} << 20;
@@ -95,13 +100,39 @@ TEST(RunFailures, ARunWhoseRecordOutgrowsItsBudgetStopsAndSaysWhy) {
   ASSERT_EQ(run.status, RunStatus::memory_limit) << run.reason;
   EXPECT_EQ(std::string(to_string(run.status)), "memory_limit");
   EXPECT_THAT(run.reason, HasSubstr("beyond its 0.000977 GiB budget: shorten sim.duration_s"));
-  EXPECT_GT(run.record_bytes(), options.max_record_bytes);
-  EXPECT_GT(run.t_end, 2.0);
-  EXPECT_LT(run.t_end, 6.0);
+  const std::size_t bytes = run.record_bytes() + run.series_text_bytes() + run.trace_text_bytes();
+  EXPECT_GT(bytes, options.max_record_bytes);
+  EXPECT_GT(run.t_end, 1.0);
+  EXPECT_LT(run.t_end, 4.0);
   EXPECT_NEAR(std::remainder(run.t_end, 1.024), 0.0, 1e-9);
   const auto per_tick = (5 + 2 * 12) * sizeof(double);
-  EXPECT_LT(run.record_bytes(), options.max_record_bytes + 1024 * (per_tick + 128));  // one check late at most
+  EXPECT_LT(bytes, options.max_record_bytes + 1024 * (per_tick + 300));  // one check late at most
   EXPECT_EQ(summarize(Model(c), c, run).status, "memory_limit");
+}
+
+TEST(RunFailures, ARunStoppedByItsBudgetIsWrittenWithinIt) {
+  // A sample every tick, so that the time series and its text dominate, as with many
+  // segments sampled at 1 ms. The record and the text of series.csv (rendered whole before
+  // it is written, in memory beside the record) stay within the budget, but for the 1024
+  // ticks before the check that stopped the run; then the run writes its results, with a
+  // summary.json saying memory_limit.
+  Config c;
+  c.output.every_s = c.sim.control_dt_s;
+  SimulateOptions options;
+  options.max_record_bytes = std::size_t{2} << 20;
+  const wormtune::Run run = simulate(c, options);
+  ASSERT_EQ(run.status, RunStatus::memory_limit) << run.reason;
+  const std::string series = series_csv(run);
+  EXPECT_LE(series.size(), run.series_text_bytes());
+  EXPECT_LE(series.capacity(), run.series_text_bytes() + 16) << "more than one allocation of the bound";
+  const std::size_t per_tick = (run.record_bytes() + run.series_text_bytes()) / run.ticks.t.size();
+  EXPECT_LE(run.record_bytes() + series.capacity(), options.max_record_bytes + 1024 * per_tick);
+  const auto dir = std::filesystem::path(testing::TempDir()) / "budget_run";
+  std::filesystem::remove_all(dir);
+  write_results(dir, c, run, summarize(Model(c), c, run));
+  std::ifstream summary(dir / "summary.json");
+  EXPECT_EQ(nlohmann::json::parse(summary).value("status", ""), "memory_limit");
+  EXPECT_EQ(std::filesystem::file_size(dir / "series.csv"), series.size());
 }
 
 TEST(LedgerTolerance, RelativeToTheWorkOrTheStartingEnergyPlusRoundOff) {

@@ -90,6 +90,8 @@ void write_synced(const fs::path& file, const std::string& contents) {
 // Builds CSV text field by field.
 class Csv {
  public:
+  // `reserve`: the text's size, or more (one allocation instead of the doublings).
+  explicit Csv(std::size_t reserve = 0) { out_.reserve(reserve); }
   Csv& operator<<(std::string_view text) {
     separate();
     out_ += text;
@@ -118,7 +120,7 @@ class Csv {
     out_ += '\n';
     row_start_ = true;
   }
-  const std::string& str() const { return out_; }
+  std::string take() { return std::move(out_); }  // a copy would double the memory
 
  private:
   void separate() {
@@ -238,7 +240,7 @@ nlohmann::json to_json(const Summary& s) {
 
 std::string series_csv(const Run& run) {
   const int n = run.ticks.segments;
-  Csv csv;
+  Csv csv(run.series_text_bytes());
   csv << "t_s" << "com_m" << "kinetic_J" << "spring_J" << "torsion_J" << "actuator_work_J"
       << "external_work_J" << "slip_loss_J" << "impact_loss_J" << "damper_loss_J"
       << "numerical_dissipation_J";
@@ -255,7 +257,7 @@ std::string series_csv(const Run& run) {
     csv.values(s.normal).values(s.tangential).values(s.force);
     csv.end_row();
   }
-  return csv.str();
+  return csv.take();
 }
 
 std::string playback_forces_csv(const PlaybackConfig& p) {
@@ -268,7 +270,7 @@ std::string playback_forces_csv(const PlaybackConfig& p) {
     csv << r * p.period_s / rows;
     csv.values(p.forces[r]).end_row();
   }
-  return csv.str();
+  return csv.take();
 }
 
 std::string playback_start_csv(const PlaybackConfig& p) {
@@ -277,7 +279,7 @@ std::string playback_start_csv(const PlaybackConfig& p) {
   for (const std::string& column : playback_start_columns((static_cast<int>(p.start.size()) - 2) / 6)) csv << column;
   csv.end_row();
   csv.values(p.start).end_row();
-  return csv.str();
+  return csv.take();
 }
 
 std::string controller_trace_csv(const Run& run) {
@@ -289,7 +291,7 @@ std::string controller_trace_csv(const Run& run) {
   if (!trace.empty() && run.controller_trace_names.size() != width) {
     throw std::invalid_argument("controller_trace_csv: not one name per trace value");
   }
-  Csv csv;
+  Csv csv(run.trace_text_bytes());
   csv << "t_s";
   for (const std::string& name : run.controller_trace_names) csv << name;
   csv.end_row();
@@ -301,7 +303,7 @@ std::string controller_trace_csv(const Run& run) {
     csv.values(trace[k]);
     csv.end_row();
   }
-  return csv.str();
+  return csv.take();
 }
 
 Config resolved_in(const fs::path& dir, const Config& config) {

@@ -28,6 +28,25 @@ std::size_t Run::record_bytes() const {
   return ticks.t.size() * per_tick + series.size() * per_sample;
 }
 
+namespace {
+// The most a number takes in a result CSV: its shortest form that parses back (at most 24
+// characters, as -2.2250738585072014e-308) and a separator.
+constexpr std::size_t kNumberText = 25;
+}  // namespace
+
+std::size_t Run::series_text_bytes() const {
+  // A row: 12 + 5n numbers and n one-digit contact states; the header is no longer.
+  const auto n = static_cast<std::size_t>(ticks.segments);
+  return (series.size() + 1) * ((12 + 5 * n) * kNumberText + 2 * n);
+}
+
+std::size_t Run::trace_text_bytes() const {
+  if (controller_trace.empty()) return 0;
+  std::size_t header = 4;  // "t_s" and its separator
+  for (const std::string& name : controller_trace_names) header += name.size() + 1;
+  return header + controller_trace.size() * (1 + controller_trace.front().size()) * kNumberText;
+}
+
 double ledger_tolerance_J(double work_J, double stored_at_start_J, double springs_scale_J, long steps) {
   const double roundoff = 16.0 * std::numeric_limits<double>::epsilon() * springs_scale_J *
                           std::sqrt(static_cast<double>(std::max(steps, 1L)));

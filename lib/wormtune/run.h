@@ -109,6 +109,10 @@ struct Run {
 
   // About how many bytes the record above holds: it grows with the simulated time.
   std::size_t record_bytes() const;
+  // At most how many bytes series.csv and controller_trace.csv take as text: lib/io renders
+  // each whole before it writes it, so the memory guard counts them with the record.
+  std::size_t series_text_bytes() const;
+  std::size_t trace_text_bytes() const;
 };
 
 }  // namespace wormtune

@@ -127,11 +127,11 @@ std::string describe_open_ledger(double residual, double tolerance, const Model&
 }
 
 std::string describe_memory_limit(std::size_t bytes, std::size_t budget, double t) {
-  char text[320];
+  char text[360];
   constexpr double gib = 1024.0 * 1024.0 * 1024.0;
   std::snprintf(text, sizeof text,
                 "the run's record (the per-tick trace the metrics need, the time series, the controller's "
-                "trace) reached %.3g GiB at t = %.3f s, beyond its %.3g GiB budget: shorten sim.duration_s or "
+                "trace) and the text it is written as reached %.3g GiB at t = %.3f s, beyond its %.3g GiB budget: shorten sim.duration_s or "
                 "sample less often (output.every_s)",
                 static_cast<double>(bytes) / gib, t, static_cast<double>(budget) / gib);
   return text;
@@ -226,10 +226,14 @@ Run simulate(const Model& model, const Config& config, Controller& controller,
       if (!trace.empty()) run.controller_trace.emplace_back(trace.begin(), trace.end());
     }
     run.t_end = t;
-    if (tick % 1024 == 0 && run.record_bytes() > options.max_record_bytes) {
-      run.status = RunStatus::memory_limit;
-      run.reason = describe_memory_limit(run.record_bytes(), options.max_record_bytes, t);
-      return finish();
+    if (tick % 1024 == 0) {
+      // The record and the text it is written as: writing the results must fit too.
+      const std::size_t bytes = run.record_bytes() + run.series_text_bytes() + run.trace_text_bytes();
+      if (bytes > options.max_record_bytes) {
+        run.status = RunStatus::memory_limit;
+        run.reason = describe_memory_limit(bytes, options.max_record_bytes, t);
+        return finish();
+      }
     }
     // Out through the far end (the head leaves), or backward out of the entrance whole (the
     // head back before it, once it has been in: a body may start before the pipe).

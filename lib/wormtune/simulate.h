@@ -20,9 +20,10 @@ struct SimulateOptions {
   // Where the body starts; null: at rest, every segment at body.initial_length_m (e.g. a
   // replayed gait starts on its trajectory, its anchors sticking).
   const BodyState* initial_state = nullptr;
-  // A run whose record (Run::record_bytes) outgrows this stops with memory_limit, rather
-  // than the machine running out of memory: 4 GiB is some 4 simulated hours of the paper
-  // body at 1 ms.
+  // A run whose record (Run::record_bytes) and the text it is written as (series.csv,
+  // controller_trace.csv: Run::series_text_bytes, trace_text_bytes) outgrow this stops with
+  // memory_limit, rather than the machine running out of memory while it runs or while its
+  // results are written: 4 GiB is some 2.4 simulated hours of the paper body at 1 ms.
   std::size_t max_record_bytes = std::size_t{4} << 30;
 };
 
