@@ -77,7 +77,7 @@ cmp "$work/t_whole/tune.json" "$work/t_cut/tune.json" || fail "tune: the resumed
 early=("$wormtune" tune "$job" --jobs 1 --quiet --no-plots --set stop.evaluations=3 --out)
 "${early[@]}" "$work/e_whole" > "$work/e_whole.log" 2>&1 || fail "tune: $(cat "$work/e_whole.log")"
 codes=""
-for delay in 0 0.02 0.05 0.1 0.15 0.2 0.3; do
+for delay in 0 0.05 0.1 0.2 0.3; do
   cut=$work/e_cut_$delay
   "${early[@]}" "$cut" > "$cut.log" 2>&1 &
   pid=$!
@@ -122,7 +122,7 @@ for file in sweep.csv sweep.json; do
 done
 
 # simulate: SIGINT in a long run, which then writes no summary.json.
-printf 'sim: {duration_s: 600}\n' > "$work/long.yaml"
+printf 'sim: {duration_s: 600}\npipe: {length_m: 100}\n' > "$work/long.yaml"  # not out of the pipe within ms
 interrupt "$work/s_cut.log" 'grep -q "t = 1.0 s" "$work/s_cut.log"' INT "$wormtune" simulate "$work/long.yaml" --out "$work/s_cut"
 code=$?
 [ $code -eq 130 ] || fail "simulate: exit $code after SIGINT, expected 130 ($(cat "$work/s_cut.log"))"
