@@ -2,7 +2,8 @@
 # SIGINT and SIGTERM stop every job kind cleanly (exit 130, "run the same command again to
 # resume") at a random-enough moment, and the resume ends as an uninterrupted run did:
 # reproduce and fit-sine in the middle of their runs, tune in its robustness stage (whose
-# evaluations the resume keeps), simulate in its run (which then writes nothing).
+# evaluations the resume keeps), sweep between its points, simulate in its run (which then
+# writes nothing).
 # Usage: expect_interrupts.sh WORMTUNE WORK_DIR
 set -u
 wormtune=$1 work=$2
@@ -56,7 +57,7 @@ done
 job=$(dirname "$0")/../../configs/ci/tune_shc.yaml
 tune=("$wormtune" tune "$job" --jobs 1 --quiet --no-plots --out)
 "${tune[@]}" "$work/t_whole" > "$work/t_whole.log" 2>&1 || fail "tune: $(cat "$work/t_whole.log")"
-interrupt "$work/t_cut.log" '[ "$(wc -l < "$work/t_cut/robustness_fresh_seeds.csv" 2> /dev/null)" -ge 2 ]' TERM \
+interrupt "$work/t_cut.log" '[ "$(cat "$work/t_cut/robustness_fresh_seeds.csv" 2> /dev/null | wc -l)" -ge 2 ]' TERM \
   "${tune[@]}" "$work/t_cut"; code=$?
 [ $code -eq 130 ] || fail "tune: exit $code after SIGTERM in the robustness stage, expected 130 ($(cat "$work/t_cut.log"))"
 grep -q '"status": "interrupted"' "$work/t_cut/tune.json" || fail "tune: tune.json does not say interrupted"
@@ -68,8 +69,60 @@ cmp "$work/t_whole/tune.json" "$work/t_cut/tune.json" || fail "tune: the resumed
 [ "$(head -2 "$work/t_cut/robustness_fresh_seeds.csv")" = "$logged" ] || fail "tune: the robustness row was not kept"
 [ "$(wc -l < "$work/t_cut/robustness_fresh_seeds.csv")" -eq 3 ] || fail "tune: the robustness log is not the best's and the start's rows"
 
+# tune in its first moments (loading its ~50 libraries, MPI's start, the job, the lock, the
+# first evaluations): SIGTERM 0 to 300 ms after the start. Before main installs the
+# handlers (the dynamic loader takes 30-200 ms) the default action ends it (143) before it
+# has written anything; after, it stops as above (130), or it has finished (0). Every
+# visible file is whole, and the resume ends as the uninterrupted tuning did.
+early=("$wormtune" tune "$job" --jobs 1 --quiet --no-plots --set stop.evaluations=3 --out)
+"${early[@]}" "$work/e_whole" > "$work/e_whole.log" 2>&1 || fail "tune: $(cat "$work/e_whole.log")"
+codes=""
+for delay in 0 0.05 0.1 0.2 0.3; do
+  cut=$work/e_cut_$delay
+  "${early[@]}" "$cut" > "$cut.log" 2>&1 &
+  pid=$!
+  sleep $delay
+  kill -TERM $pid 2> /dev/null
+  wait $pid
+  code=$?
+  [ $code -eq 130 ] || [ $code -eq 143 ] || [ $code -eq 0 ] || fail "tune: exit $code after SIGTERM at $delay s ($(cat "$cut.log"))"
+  [ $code -eq 130 ] && said "$cut.log"
+  for file in job.json tune.json; do
+    [ -f "$cut/$file" ] && ! python3 -m json.tool "$cut/$file" > /dev/null && fail "tune: $file torn by SIGTERM at $delay s"
+  done
+  [ $code -ne 0 ] && [ -f "$cut/best_config.yaml" ] && fail "tune: SIGTERM at $delay s left a best_config.yaml"
+  "${early[@]}" "$cut" > "$cut.resume.log" 2>&1 || fail "tune resume after SIGTERM at $delay s: $(cat "$cut.resume.log")"
+  cmp "$work/e_whole/tune.json" "$cut/tune.json" || fail "tune: resumed after SIGTERM at $delay s, tune.json differs"
+  codes="$codes $code"
+done
+echo "early SIGTERMs to tune ended with exit codes$codes"
+
+# A command that does not stop cleanly keeps the default action, though main caught the
+# signals until it knew the command: bench ends at SIGTERM (143).
+"$wormtune" bench --skip-reproduction --skip-objective > "$work/bench.log" 2>&1 &
+pid=$!
+sleep 0.3
+kill -TERM $pid
+wait $pid
+code=$?
+[ $code -eq 143 ] || fail "bench: exit $code after SIGTERM, expected 143 (the default action)"
+
+# sweep: 24 points, one at a time; SIGINT once two are in sweep.csv.
+sweep=("$wormtune" sweep "$(dirname "$0")/../../configs/ci/sweep_small.yaml" --set "design.levels=[6, 4]" --jobs 1
+       --quiet --no-plots --out)
+"${sweep[@]}" "$work/w_whole" > "$work/w_whole.log" 2>&1 || fail "sweep: $(cat "$work/w_whole.log")"
+interrupt "$work/w_cut.log" '[ "$(cat "$work/w_cut/sweep.csv" 2> /dev/null | wc -l)" -ge 3 ]' INT "${sweep[@]}" "$work/w_cut"
+code=$?
+[ $code -eq 130 ] || fail "sweep: exit $code after SIGINT, expected 130 ($(cat "$work/w_cut.log"))"
+said "$work/w_cut.log"
+grep -q '"status": "interrupted"' "$work/w_cut/sweep.json" || fail "sweep: SIGINT came after the end"
+"${sweep[@]}" "$work/w_cut" > "$work/w_resume.log" 2>&1 || fail "sweep resume: $(cat "$work/w_resume.log")"
+for file in sweep.csv sweep.json; do
+  cmp "$work/w_whole/$file" "$work/w_cut/$file" || fail "sweep: the resumed $file differs"
+done
+
 # simulate: SIGINT in a long run, which then writes no summary.json.
-printf 'sim: {duration_s: 600}\n' > "$work/long.yaml"
+printf 'sim: {duration_s: 600}\npipe: {length_m: 100}\n' > "$work/long.yaml"  # not out of the pipe within ms
 interrupt "$work/s_cut.log" 'grep -q "t = 1.0 s" "$work/s_cut.log"' INT "$wormtune" simulate "$work/long.yaml" --out "$work/s_cut"
 code=$?
 [ $code -eq 130 ] || fail "simulate: exit $code after SIGINT, expected 130 ($(cat "$work/s_cut.log"))"
