@@ -294,7 +294,7 @@ std::string gait_csv(const GaitReference& g) {
     for (const char c : g.contact[r]) csv << static_cast<int>(c);
     csv.end_row();
   }
-  return csv.str();
+  return csv.take();
 }
 
 std::string controller_trace_csv(const Run& run) {

@@ -58,6 +58,25 @@ base:
     feedback:
       kappa: 3.0e-06
       p: 1.5
+    playback:
+      file: ""
+      period_s: 1
+      start_file: ""
+    gait_follower:
+      file: ""
+      length_gain_N_per_m: 500
+      rate_gain_N_s_per_m: 10
+      normal_gain_per_s: 50
+      slip_gain_N_per_m: 0
+      friction_margin: 0.7
+      mu_static_estimate: 0.12
+      steep_slope: 0.3
+      touch_normal_N: 0.5
+      search_speed_mps: 0.15
+      search_floor_m: 0.012
+      max_wait_s: 0.15
+      closure: false
+      max_rate_scale: 1
   sim:
     duration_s: 14
     dt_max_s: 0.001
@@ -112,6 +131,25 @@ runs:
       feedback:
         kappa: 3.0e-06
         p: 1.5
+      playback:
+        file: ""
+        period_s: 1
+        start_file: ""
+      gait_follower:
+        file: ""
+        length_gain_N_per_m: 500
+        rate_gain_N_s_per_m: 10
+        normal_gain_per_s: 50
+        slip_gain_N_per_m: 0
+        friction_margin: 0.7
+        mu_static_estimate: 0.12
+        steep_slope: 0.3
+        touch_normal_N: 0.5
+        search_speed_mps: 0.15
+        search_floor_m: 0.012
+        max_wait_s: 0.15
+        closure: false
+        max_rate_scale: 1
     pipes:
       - paper_narrowing
       - straight
@@ -141,17 +179,17 @@ runs:
         ramp_offset: true
       shc:
         alpha_per_s: 200
-        gamma: 2.082512081979472
-        zeta: 0.15939701622907315
+        gamma: 2.9894577259944715
+        zeta: 0.06773080761881926
         eps: 1.0e-12
         threshold: 0.9
         waves: 2
       anchor:
-        G_max_N: 6.025987553313083
-        P_s_N_per_m_s: 16400.524426564283
-        P_N_per_s: 78.87838804965524
+        G_max_N: 10.534467160299101
+        P_s_N_per_m_s: 116537.5454721576
+        P_N_per_s: 92.33083827224185
         eps_slip_m: 1.0e-06
-        N_set_N: 6.3479552310068375
+        N_set_N: 6.236451654020032
         onset_after_decrement: true
         limit_jumps: false
       limits:
@@ -169,6 +207,25 @@ runs:
       feedback:
         kappa: 3.0e-06
         p: 1.5
+      playback:
+        file: ""
+        period_s: 1
+        start_file: ""
+      gait_follower:
+        file: ""
+        length_gain_N_per_m: 500
+        rate_gain_N_s_per_m: 10
+        normal_gain_per_s: 50
+        slip_gain_N_per_m: 0
+        friction_margin: 0.7
+        mu_static_estimate: 0.12
+        steep_slope: 0.3
+        touch_normal_N: 0.5
+        search_speed_mps: 0.15
+        search_floor_m: 0.012
+        max_wait_s: 0.15
+        closure: false
+        max_rate_scale: 1
     pipes:
       - paper_narrowing
       - straight

@@ -58,6 +58,25 @@ base:
     feedback:
       kappa: 3.0e-06
       p: 1.5
+    playback:
+      file: ""
+      period_s: 1
+      start_file: ""
+    gait_follower:
+      file: ""
+      length_gain_N_per_m: 500
+      rate_gain_N_s_per_m: 10
+      normal_gain_per_s: 50
+      slip_gain_N_per_m: 0
+      friction_margin: 0.7
+      mu_static_estimate: 0.12
+      steep_slope: 0.3
+      touch_normal_N: 0.5
+      search_speed_mps: 0.15
+      search_floor_m: 0.012
+      max_wait_s: 0.15
+      closure: false
+      max_rate_scale: 1
   sim:
     duration_s: 14
     dt_max_s: 0.001
@@ -112,6 +131,25 @@ runs:
       feedback:
         kappa: 3.0e-06
         p: 1.5
+      playback:
+        file: ""
+        period_s: 1
+        start_file: ""
+      gait_follower:
+        file: ""
+        length_gain_N_per_m: 500
+        rate_gain_N_s_per_m: 10
+        normal_gain_per_s: 50
+        slip_gain_N_per_m: 0
+        friction_margin: 0.7
+        mu_static_estimate: 0.12
+        steep_slope: 0.3
+        touch_normal_N: 0.5
+        search_speed_mps: 0.15
+        search_floor_m: 0.012
+        max_wait_s: 0.15
+        closure: false
+        max_rate_scale: 1
     pipes:
       - paper_narrowing
       - straight
@@ -141,17 +179,17 @@ runs:
         ramp_offset: true
       shc:
         alpha_per_s: 200
-        gamma: 2.5563730272911744
-        zeta: 0.058610030590227354
+        gamma: 2.368362183362913
+        zeta: 0.027196296158642195
         eps: 1.0e-12
         threshold: 0.9
         waves: 2
       anchor:
-        G_max_N: 2.827022402151891
-        P_s_N_per_m_s: 663178.7972611834
-        P_N_per_s: 98.81266464999587
+        G_max_N: 6.336992863568194
+        P_s_N_per_m_s: 23466.383637061637
+        P_N_per_s: 78.12155358751838
         eps_slip_m: 1.0e-06
-        N_set_N: 4.2852252540903795
+        N_set_N: 7.793179715147625
         onset_after_decrement: true
         limit_jumps: false
       limits:
@@ -167,8 +205,27 @@ runs:
         fbar_scale: 1
         jacobian_ratio: false
       feedback:
-        kappa: 1.0511119918686845e-08
-        p: 1.4989207976055874
+        kappa: 2.3704637179325676e-08
+        p: 0.7937360577611592
+      playback:
+        file: ""
+        period_s: 1
+        start_file: ""
+      gait_follower:
+        file: ""
+        length_gain_N_per_m: 500
+        rate_gain_N_s_per_m: 10
+        normal_gain_per_s: 50
+        slip_gain_N_per_m: 0
+        friction_margin: 0.7
+        mu_static_estimate: 0.12
+        steep_slope: 0.3
+        touch_normal_N: 0.5
+        search_speed_mps: 0.15
+        search_floor_m: 0.012
+        max_wait_s: 0.15
+        closure: false
+        max_rate_scale: 1
     pipes:
       - paper_narrowing
       - straight

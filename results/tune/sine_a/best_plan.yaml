@@ -58,6 +58,25 @@ base:
     feedback:
       kappa: 3.0e-06
       p: 1.5
+    playback:
+      file: ""
+      period_s: 1
+      start_file: ""
+    gait_follower:
+      file: ""
+      length_gain_N_per_m: 500
+      rate_gain_N_s_per_m: 10
+      normal_gain_per_s: 50
+      slip_gain_N_per_m: 0
+      friction_margin: 0.7
+      mu_static_estimate: 0.12
+      steep_slope: 0.3
+      touch_normal_N: 0.5
+      search_speed_mps: 0.15
+      search_floor_m: 0.012
+      max_wait_s: 0.15
+      closure: false
+      max_rate_scale: 1
   sim:
     duration_s: 14
     dt_max_s: 0.001
@@ -112,6 +131,25 @@ runs:
       feedback:
         kappa: 3.0e-06
         p: 1.5
+      playback:
+        file: ""
+        period_s: 1
+        start_file: ""
+      gait_follower:
+        file: ""
+        length_gain_N_per_m: 500
+        rate_gain_N_s_per_m: 10
+        normal_gain_per_s: 50
+        slip_gain_N_per_m: 0
+        friction_margin: 0.7
+        mu_static_estimate: 0.12
+        steep_slope: 0.3
+        touch_normal_N: 0.5
+        search_speed_mps: 0.15
+        search_floor_m: 0.012
+        max_wait_s: 0.15
+        closure: false
+        max_rate_scale: 1
     pipes:
       - paper_narrowing
       - straight
@@ -132,10 +170,10 @@ runs:
     controller:
       type: sine
       sine:
-        amplitude_N: 27.788800188751885
-        offset_N: 26.059719242221277
-        clip_N: 77.71944558840693
-        frequency_Hz: 2.464538219344173
+        amplitude_N: 36.58409787321279
+        offset_N: 29.752671928314477
+        clip_N: 45.956875738287714
+        frequency_Hz: 2.45299987760414
         waves: 2
         ramp_s: 2
         ramp_offset: true
@@ -169,6 +207,25 @@ runs:
       feedback:
         kappa: 3.0e-06
         p: 1.5
+      playback:
+        file: ""
+        period_s: 1
+        start_file: ""
+      gait_follower:
+        file: ""
+        length_gain_N_per_m: 500
+        rate_gain_N_s_per_m: 10
+        normal_gain_per_s: 50
+        slip_gain_N_per_m: 0
+        friction_margin: 0.7
+        mu_static_estimate: 0.12
+        steep_slope: 0.3
+        touch_normal_N: 0.5
+        search_speed_mps: 0.15
+        search_floor_m: 0.012
+        max_wait_s: 0.15
+        closure: false
+        max_rate_scale: 1
     pipes:
       - paper_narrowing
       - straight
