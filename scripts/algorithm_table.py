@@ -3,7 +3,7 @@
 of scripts/compare_algorithms.sh (each algorithm with several optimiser seeds at the same
 budget of distinct points, its best 5 points validated on other seeds).
 
-Usage: /usr/bin/python3 scripts/algorithm_table.py [DIR]   (DIR default: results/tune/algorithms)
+Usage: /usr/bin/python3 scripts/algorithm_table.py [DIR]   (DIR default: results/tune/algorithms/shc_c)
 
 Reads DIR/*/tune.json and evaluations.csv (a directory per algorithm and seed; the algorithm
 and seed are read from tune.json's job, not from the name) and prints Markdown: per algorithm,
@@ -67,7 +67,7 @@ def points_spread(counts):
 
 
 def main():
-    root = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("results/tune/algorithms")
+    root = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("results/tune/algorithms/shc_c")
     runs = []
     for d in sorted(root.iterdir()) if root.is_dir() else []:
         summary = json.loads((d / "tune.json").read_text()) if (d / "tune.json").is_file() else None

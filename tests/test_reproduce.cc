@@ -62,7 +62,7 @@ runs:
 )";
 
 Reproduction run_plan(const Plan& plan, const fs::path& out, int jobs) {
-  return reproduce(plan, {.out = out, .jobs = jobs, .progress = {}, .simulate = {}});
+  return reproduce(plan, {.out = out, .jobs = jobs, .progress = {}, .simulate = {}, .shard = {}});
 }
 
 std::vector<std::string> pipe_names(const PlanEntry& entry) {
@@ -528,7 +528,7 @@ runs:
 )",
                                "plan.yaml");
   const auto out_of_memory = [](const Config&, const SimulateOptions&) -> wormtune::Run { throw std::runtime_error("no memory for the run"); };
-  const Reproduction r = reproduce(plan, {.out = dir, .jobs = 1, .progress = {}, .simulate = out_of_memory});
+  const Reproduction r = reproduce(plan, {.out = dir, .jobs = 1, .progress = {}, .simulate = out_of_memory, .shard = {}});
   EXPECT_FALSE(r.all_ok());
   EXPECT_EQ(r.outcomes[0].summary["status"], "error");
   EXPECT_EQ(r.outcomes[0].summary["reason"], "no memory for the run");
@@ -663,7 +663,7 @@ TEST(Reproduce, AFittedEntryRunsTheSineFittedToItsSourceAndResumes) {
 
 TEST(Reproduce, AFitWithoutSourceRunsFailsItsEntryByName) {
   const fs::path dir = scratch_dir();
-  ReproduceOptions options{.out = dir, .jobs = 1, .progress = {}, .simulate = {}};
+  ReproduceOptions options{.out = dir, .jobs = 1, .progress = {}, .simulate = {}, .shard = {}};
   options.simulate = [](const Config& config, const SimulateOptions& o) -> wormtune::Run {
     if (config.controller.type != "sine") throw std::runtime_error("out of memory");
     return simulate(config, o);
