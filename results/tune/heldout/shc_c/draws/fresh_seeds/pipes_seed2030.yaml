@@ -1,0 +1,93 @@
+# Drawn by `wormtune tune` (scenario pipes, seed 2030, the fresh_seeds runs) at the job's start: wormtune simulate runs it
+seed: 2030
+body:
+  segments: 12
+  node_mass_kg: 0.1
+  link_length_m: 0.04
+  spring_K_N: 13
+  torsion_k_Nm_per_rad: 1
+  damping_Ns_per_m: 0.1
+  initial_length_m: 0.04
+  start_m: 0
+friction:
+  mu_static: 0.111343138669
+  mu_kinetic: 0.08358230215149316
+  mu_kinetic_backward: -1
+pipe:
+  preset: straight
+  length_m: 1.8165986816853612
+  radius_m: 0.038
+  narrowings: [{start_m: 0.6418158997464932, length_m: 0.15038007410852183, min_radius_m: 0.02413697526654606}, {start_m: 0.8563095614740877, length_m: 0.180284374027589, min_radius_m: 0.041101788904005634}, {start_m: 1.1194262079827944, length_m: 0.15603979236833393, min_radius_m: 0.02768904799706447}, {start_m: 1.3003796555340592, length_m: 0.2142358868069542, min_radius_m: 0.04165316270853748}]
+  table: []
+contact:
+  new_contact_rule: paper
+  new_contact_slide_speed_mps: 0.004
+controller:
+  type: shc_feedback
+  sine:
+    amplitude_N: 70
+    offset_N: 7.5
+    clip_N: 50
+    frequency_Hz: 0.95
+    waves: 2
+    ramp_s: 2
+    ramp_offset: true
+  shc:
+    alpha_per_s: 200
+    gamma: 2.368362183362913
+    zeta: 0.027196296158642195
+    eps: 1.0e-12
+    threshold: 0.9
+    waves: 2
+  anchor:
+    G_max_N: 6.336992863568194
+    P_s_N_per_m_s: 23466.383637061637
+    P_N_per_s: 78.12155358751838
+    eps_slip_m: 1.0e-06
+    N_set_N: 7.793179715147625
+    onset_after_decrement: true
+    limit_jumps: false
+  limits:
+    max_N: 50
+    min_N: -80
+    max_rise_N: 10
+    max_drop_N: 5
+  progress:
+    R_N: 100
+    c1: 0.6
+    c2: 0.4
+    fbar: dwell
+    fbar_scale: 1
+    jacobian_ratio: false
+  feedback:
+    kappa: 2.3704637179325676e-08
+    p: 0.7937360577611592
+  playback:
+    file: ""
+    period_s: 1
+    start_file: ""
+  gait_follower:
+    file: ""
+    length_gain_N_per_m: 500
+    rate_gain_N_s_per_m: 10
+    normal_gain_per_s: 50
+    slip_gain_N_per_m: 0
+    friction_margin: 0.7
+    mu_static_estimate: 0.12
+    steep_slope: 0.3
+    touch_normal_N: 0.5
+    search_speed_mps: 0.15
+    search_floor_m: 0.012
+    max_wait_s: 0.15
+    closure: false
+    max_rate_scale: 1
+sim:
+  duration_s: 24
+  dt_max_s: 0.001
+  dt_min_s: 1.0e-07
+  control_dt_s: 0.001
+  event_dt_s: 0.001
+  stop_at_pipe_end: true
+output:
+  dir: /work/main/results/tune/heldout/shc_c/draws/fresh_seeds/pipes_seed2030
+  every_s: 0.01

@@ -1,0 +1,93 @@
+# Drawn by `wormtune tune` (scenario pipes, seed 2037, the fresh_seeds runs) at the job's start: wormtune simulate runs it
+seed: 2037
+body:
+  segments: 12
+  node_mass_kg: 0.1
+  link_length_m: 0.04
+  spring_K_N: 13
+  torsion_k_Nm_per_rad: 1
+  damping_Ns_per_m: 0.1
+  initial_length_m: 0.04
+  start_m: 0
+friction:
+  mu_static: 0.14286818581328348
+  mu_kinetic: 0.08867608318842098
+  mu_kinetic_backward: -1
+pipe:
+  preset: straight
+  length_m: 1.6186326638790172
+  radius_m: 0.038
+  narrowings: [{start_m: 0.6165726701783082, length_m: 0.10458758709375392, min_radius_m: 0.0419644538933363}, {start_m: 0.7610813362158875, length_m: 0.10302578044339611, min_radius_m: 0.031147613911880086}, {start_m: 0.8913551925808253, length_m: 0.12832293560401412, min_radius_m: 0.032768472320142364}, {start_m: 1.0332919739678177, length_m: 0.1372139597686693, min_radius_m: 0.029084188809401945}, {start_m: 1.177150902183334, length_m: 0.13306554654529068, min_radius_m: 0.0408023894708732}]
+  table: []
+contact:
+  new_contact_rule: paper
+  new_contact_slide_speed_mps: 0.004
+controller:
+  type: shc_feedback
+  sine:
+    amplitude_N: 70
+    offset_N: 7.5
+    clip_N: 50
+    frequency_Hz: 0.95
+    waves: 2
+    ramp_s: 2
+    ramp_offset: true
+  shc:
+    alpha_per_s: 200
+    gamma: 2.368362183362913
+    zeta: 0.027196296158642195
+    eps: 1.0e-12
+    threshold: 0.9
+    waves: 2
+  anchor:
+    G_max_N: 6.336992863568194
+    P_s_N_per_m_s: 23466.383637061637
+    P_N_per_s: 78.12155358751838
+    eps_slip_m: 1.0e-06
+    N_set_N: 7.793179715147625
+    onset_after_decrement: true
+    limit_jumps: false
+  limits:
+    max_N: 50
+    min_N: -80
+    max_rise_N: 10
+    max_drop_N: 5
+  progress:
+    R_N: 100
+    c1: 0.6
+    c2: 0.4
+    fbar: dwell
+    fbar_scale: 1
+    jacobian_ratio: false
+  feedback:
+    kappa: 2.3704637179325676e-08
+    p: 0.7937360577611592
+  playback:
+    file: ""
+    period_s: 1
+    start_file: ""
+  gait_follower:
+    file: ""
+    length_gain_N_per_m: 500
+    rate_gain_N_s_per_m: 10
+    normal_gain_per_s: 50
+    slip_gain_N_per_m: 0
+    friction_margin: 0.7
+    mu_static_estimate: 0.12
+    steep_slope: 0.3
+    touch_normal_N: 0.5
+    search_speed_mps: 0.15
+    search_floor_m: 0.012
+    max_wait_s: 0.15
+    closure: false
+    max_rate_scale: 1
+sim:
+  duration_s: 24
+  dt_max_s: 0.001
+  dt_min_s: 1.0e-07
+  control_dt_s: 0.001
+  event_dt_s: 0.001
+  stop_at_pipe_end: true
+output:
+  dir: /work/main/results/tune/heldout/shc_c/draws/fresh_seeds/pipes_seed2037
+  every_s: 0.01
