@@ -87,6 +87,7 @@ Command add_compare_command(CLI::App& app) {
       ->type_name("DIR...");
   add_out_option(sub, args->out, args->out);
   sub->add_option("--sweep-best", args->sweep_best, "rows of a sweep directory: its K best points (0: every point)")
+      ->check(CLI::Range(0, 1000000))
       ->type_name("K")
       ->capture_default_str();
   sub->add_flag("--no-plots", args->no_plots, "do not run the plot script");

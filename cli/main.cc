@@ -56,10 +56,7 @@ int main(int argc, char** argv) {
 #ifdef WORMTUNE_MPI
   // Under mpirun or srun, the ranks but 0 only simulate what rank 0 hands them.
   wormtune::MpiSession mpi(argc, argv);
-  if (mpi.worker()) {
-    wormtune::release_interrupts();
-    return mpi.serve();
-  }
+  if (mpi.worker()) return mpi.serve();  // keeps them caught: a signal abandons its runs
 #endif
   CLI::App app{
       "wormtune simulates soft, earthworm-like robots crawling through pipes (after\n"
@@ -76,7 +73,13 @@ int main(int argc, char** argv) {
                  "under MPI: the seconds one run may take before its rank counts as dead or hung "
                  "and the job ends (its finished runs kept; rerun to resume); overrides a job's "
                  "run_time_limit_s")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            double v = 0;  // stays 0 for a text that is no number, NaN fails the test too
+            try { v = std::stod(text); } catch (const std::exception&) {}
+            return v > 0 && v <= 1e9 ? std::string() : "must be a number of seconds in (0, 1e9]";
+          },
+          "(0, 1e9]"))
       ->type_name("S")
       ->capture_default_str();
   app.footer(
@@ -91,9 +94,10 @@ int main(int argc, char** argv) {
       "the same command again to resume; under mpirun too, though mpirun itself exits 1 when\n"
       "it is the one signalled: docs/cluster.md).\n"
       "\n"
-      "On a cluster: mpirun -np N wormtune reproduce|tune|fit-sine|gait|sweep ... runs the\n"
+      "On a cluster: mpirun -np N wormtune reproduce|tune|fit-sine|sweep ... runs the\n"
       "simulations on N ranks (--jobs threads each), rank 0 writing every file; the\n"
-      "outputs are bit-identical to one process's. See docs/cluster.md.");
+      "outputs are bit-identical to one process's (gait runs on rank 0 alone). See\n"
+      "docs/cluster.md.");
 
   const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),
                                          add_shc_analyze_command(app), add_reproduce_command(app),

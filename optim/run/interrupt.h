@@ -18,8 +18,8 @@ struct Interrupted : std::runtime_error {
 // Installs the handlers of SIGINT and SIGTERM (again: no change).
 void catch_interrupts();
 // Gives SIGINT and SIGTERM their default action back and, if one came while they were
-// caught, delivers it now: for a process that turns out not to stop cleanly (an MPI
-// worker; compare, bench) after main caught them from its first moment.
+// caught, delivers it now: for a command that turns out not to stop cleanly (compare,
+// bench) after main caught them from its first moment. (An MPI worker keeps them caught.)
 void release_interrupts();
 // Set by the handlers; a test may set and clear it.
 std::atomic<bool>& interrupt_flag();

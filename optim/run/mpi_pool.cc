@@ -327,7 +327,11 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
       send(r, kBatch, batch);
       const auto now = Clock::now();
       const double rounds = std::ceil(static_cast<double>(chunk.size()) / jobs);
-      const auto allowed = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(rounds * run_time_limit_s));
+      // At most 1e12 s: rounds x a limit near its 1e9 s maximum overflowed the clock's int64
+      // nanoseconds and put the deadline in the past.
+      const double seconds = std::min(rounds * run_time_limit_s, 1e12);
+      const auto allowed = std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(seconds));
       in_flight[r] = {std::move(chunk), now, now + allowed};
       busy = true;
     }

@@ -580,6 +580,15 @@ if(MPI_CXX_FOUND)
   set_tests_properties(cli_mpi_reproduce_same cli_mpi_tune_same cli_mpi_sweep_same PROPERTIES
                        ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "mpirun -np 2 and -np 3: the one process's outputs")
+  # The longest run time limit (1e9 s) on a worker's chunk of 13 runs: rounds x limit once
+  # overflowed the clock and ended the job at once ("returned none ... within 0 s").
+  set(tiny_plan ${CMAKE_CURRENT_BINARY_DIR}/tiny_plan.yaml)
+  file(WRITE ${tiny_plan} "base:\n  sim: {duration_s: 0.2}\nruns:\n  - {name: C, paper: C, controller: {type: shc_feedback}}\n")
+  add_test(NAME cli_mpi_longest_run_time_limit
+           COMMAND ${MPIEXEC_EXECUTABLE} -np 2 $<TARGET_FILE:wormtune> --run-time-limit 1e9 reproduce ${tiny_plan}
+                   --seeds 25 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_longest_limit --no-plots)
+  set_tests_properties(cli_mpi_longest_run_time_limit PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
+                       PASS_REGULAR_EXPRESSION "50 runs in")
   # A worker killed mid-job: rank 0 names it and its run, and the rerun resumes.
   add_test(NAME cli_mpi_killed_worker_resumes
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_fault.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
@@ -601,3 +610,8 @@ if(MPI_CXX_FOUND)
   set_tests_properties(cli_mpi_gait_checked PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "a rank with another gait file was refused")
 endif()
+# The run time limit and compare's --sweep-best keep to their ranges (NaN and -1 once passed).
+add_cli_test(run_time_limit_nan ARGS --run-time-limit nan simulate ${PROJECT_SOURCE_DIR}/configs/paper_sine_straight.yaml
+             --out @WORK_DIR@/out EXIT 2 STDERR "--run-time-limit: must be a number of seconds in \\(0, 1e9\\]")
+add_cli_test(compare_sweep_best_negative ARGS compare ${PROJECT_SOURCE_DIR}/results/sweep/shc_gamma_zeta --sweep-best -1
+             --out @WORK_DIR@/out EXIT 2 STDERR "--sweep-best: Value -1 not in range")
