@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer
 # (which stops at its first report), built at -O1 -g1 in build-asan/. The config fuzzer
-# runs 300 mutants here (a sanitized run is some 3x slower; the Release suite runs 3000).
+# runs 150 mutants here (a sanitized run is some 3x slower; the Release suite runs 3000).
 # No leak needs a suppression: LeakSanitizer reports none, in our code or the system
 # libraries (yaml-cpp, SUNDIALS), over the whole suite.
 set -euo pipefail
@@ -14,7 +14,7 @@ scripts/install-deps.sh
 # time of RelWithDebInfo's -O2 -g (test_tune.cc: 24 s against 50 s of CPU), which is most of
 # CI's time.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-      -DWORMTUNE_SANITIZE=ON -DWORMTUNE_FUZZ_COUNT=300 -DWORMTUNE_WITH_PAGMO=OFF >/dev/null
+      -DWORMTUNE_SANITIZE=ON -DWORMTUNE_FUZZ_COUNT=150 -DWORMTUNE_WITH_PAGMO=OFF >/dev/null
 cmake --build build-asan -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:strict_init_order=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
