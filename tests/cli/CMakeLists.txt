@@ -455,21 +455,20 @@ add_test(NAME cli_interrupted_jobs_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_interrupts.sh $<TARGET_FILE:wormtune>
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/interrupted_jobs)
 set_tests_properties(cli_interrupted_jobs_resume PROPERTIES PASS_REGULAR_EXPRESSION "every job kind stopped cleanly")
+# A test script run as SCRIPT WORMTUNE SOURCE_DIR WORK_DIR that passes when it prints PASS.
+function(add_script_test name script work pass)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/${work})
+  set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${pass}")
+endfunction()
 # A tuning whose evaluations.csv, or whose whole --out, is deleted while it runs stops naming it.
-add_test(NAME cli_tune_deleted_log
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_deleted_log.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_deleted_log)
-set_tests_properties(cli_tune_deleted_log PROPERTIES PASS_REGULAR_EXPRESSION "stopped naming it")
+add_script_test(cli_tune_deleted_log expect_deleted_log.sh tune_deleted_log "stopped naming it")
 # Inputs that are not regular files (directories, FIFOs, devices) are refused at once.
-add_test(NAME cli_inputs_not_regular_files
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_not_regular.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/inputs_not_regular)
-set_tests_properties(cli_inputs_not_regular_files PROPERTIES PASS_REGULAR_EXPRESSION "every input that is not a regular file")
+add_script_test(cli_inputs_not_regular_files expect_not_regular.sh inputs_not_regular
+                "every input that is not a regular file")
 # A locked output directory: every job kind refuses it while a tuning runs there.
-add_test(NAME cli_output_dir_locked
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_locked.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/output_dir_locked)
-set_tests_properties(cli_output_dir_locked PROPERTIES PASS_REGULAR_EXPRESSION "every job kind refused")
+add_script_test(cli_output_dir_locked expect_locked.sh output_dir_locked "every job kind refused")
 # pagmo2 CMA-ES over a random: scenario in whole generations, stopped and resumed (run on
 # 1 thread, resumed on 2: the same tune.json); without pagmo its name says so (exit 2).
 if(WORMTUNE_PAGMO_BUILT)
