@@ -60,12 +60,17 @@ add_cli_test(simulate_run CONFIG_YAML "controller: {type: shc_feedback}\nsim: {d
              ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0
              STDOUT "status +ok" "results +.*out")
 set_tests_properties(cli_simulate_run PROPERTIES FIXTURES_SETUP simulate_run)
-add_test(NAME cli_simulate_rerun_is_the_same_run
-         COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune>
-                 -DRUN_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_run/out
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_rerun
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_run.cmake)
-set_tests_properties(cli_simulate_rerun_is_the_same_run PROPERTIES FIXTURES_REQUIRED simulate_run)
+# 'wormtune simulate RUN/config.resolved.yaml' from another directory (WORK) is the run of
+# the fixture that wrote RUN (under cli_tests/), bit for bit (expect_same_run.cmake).
+function(add_rerun_test name fixture run work)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune>
+                   -DRUN_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/${run}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/${work}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_run.cmake)
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED ${fixture})
+endfunction()
+add_rerun_test(cli_simulate_rerun_is_the_same_run simulate_run simulate_run/out simulate_rerun)
 # A run that fails exits with 3, says why, and still writes its summary with the reason.
 add_cli_test(simulate_failure
              CONFIG_YAML "controller: {sine: {amplitude_N: 1000, clip_N: 1000, ramp_s: 0}}"
@@ -298,12 +303,7 @@ add_cli_test(gait_small ARGS gait ${CMAKE_SOURCE_DIR}/configs/ci/gait_small.yaml
 set_tests_properties(cli_gait_small PROPERTIES FIXTURES_SETUP gait_small)
 # Its replay is a playback run: 'wormtune simulate replay/config.resolved.yaml' redoes it bit
 # for bit (summary.json, series.csv), from the table and start state written beside it.
-add_test(NAME cli_gait_replay_reruns
-         COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune>
-                 -DRUN_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_small/out/replay
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_replay_rerun
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_run.cmake)
-set_tests_properties(cli_gait_replay_reruns PROPERTIES FIXTURES_REQUIRED gait_small)
+add_rerun_test(cli_gait_replay_reruns gait_small gait_small/out/replay gait_replay_rerun)
 add_cli_test(simulate_playback_without_table CONFIG_YAML "controller:\n  type: playback\n  playback: {file: absent.csv}"
              ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 2
              STDERR "config\\.yaml:3: controller\\.playback\\.file: cannot read '.*absent\\.csv': no such file")
@@ -507,12 +507,7 @@ add_cli_test(simulate_gait_follower_run
              CONFIG_YAML "controller:\n  type: gait_follower\n  gait_follower: {file: ${paper_gait}}\nsim: {duration_s: 0.5}"
              ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0 STDOUT "status +ok")
 set_tests_properties(cli_simulate_gait_follower_run PROPERTIES FIXTURES_SETUP gait_follower_run)
-add_test(NAME cli_gait_follower_rerun_is_the_same_run
-         COMMAND ${CMAKE_COMMAND} -DWORMTUNE=$<TARGET_FILE:wormtune>
-                 -DRUN_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_gait_follower_run/out
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_tests/gait_follower_rerun
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_same_run.cmake)
-set_tests_properties(cli_gait_follower_rerun_is_the_same_run PROPERTIES FIXTURES_REQUIRED gait_follower_run)
+add_rerun_test(cli_gait_follower_rerun_is_the_same_run gait_follower_run simulate_gait_follower_run/out gait_follower_rerun)
 # Shards: a small plan (6 runs) in two shards, then the unsharded command, is the whole plan.
 set(small_plan ${CMAKE_CURRENT_BINARY_DIR}/small_plan.yaml)
 file(WRITE ${small_plan}
