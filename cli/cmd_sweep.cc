@@ -57,7 +57,7 @@ on. Shards (Slurm job arrays): --shard I/N evaluates every N-th point from the I
 sweep.shardIofN.csv; the command without --shard into the same --out then reads every
 shard's rows, reruns none of them and writes sweep.csv and sweep.json, identical to an
 unsharded sweep's. The points go to the runner in batches (the runs of a batch fill the
-threads, and under mpirun the ranks, 8 times over; docs/cluster.md), a progress line a point.
+threads, and under mpirun the ranks, 32 times over; docs/cluster.md), a progress line a point.
 
 Exit codes:
   0    finished (failed points are rows with their status and reason)

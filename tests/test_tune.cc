@@ -220,6 +220,32 @@ TEST(Distribution, GoldenDraw) {
   EXPECT_NE(draw(*s.random, config, 2, "drawn", 1), first);
 }
 
+// A run passes when its COM has left the last feature and ends when the head leaves the
+// pipe, so by default the features end the body's segments x link length (the farthest the
+// COM can be behind the head) before the pipe's end: in every held-out draw of the robust
+// jobs, and for another body its own distance.
+TEST(Distribution, FeaturesEndWhereTheCOMCanClearThem) {
+  const fs::path robust = kSourceDir / "configs/tune/robust_shc_c.yaml";
+  for (const auto& [segments, clearance] : {std::pair{12, 0.48}, {8, 0.32}}) {
+    const TuneJob job = load_tune_job(robust, {"base.body.segments=" + std::to_string(segments)});
+    const Scenario& s = job.objective.scenarios[0];
+    ASSERT_TRUE(s.random.has_value());
+    EXPECT_DOUBLE_EQ(s.random->features_before_end_m, clearance);
+    const Config config = parse_config(job.objective.base_yaml, job.objective.origin, s.overrides);
+    int with_features = 0;
+    for (std::uint64_t seed = 2001; seed <= 2100; ++seed) {
+      std::vector<std::string> overrides = s.overrides;
+      for (std::string& o : draw(*s.random, config, job.objective.draw_seed, s.name, seed)) overrides.push_back(std::move(o));
+      const Config drawn = parse_config(job.objective.base_yaml, job.objective.origin, overrides);
+      for (const Narrowing& n : drawn.pipe.narrowings) {
+        EXPECT_LE(n.start_m + n.length_m, drawn.pipe.length_m - clearance + 1e-12) << seed;
+      }
+      with_features += !drawn.pipe.narrowings.empty();
+    }
+    EXPECT_GT(with_features, 80);
+  }
+}
+
 // Common random numbers: every point runs the same drawn pipes, friction and bodies (only
 // the parameters differ), and each seed its own; a second objective draws them again.
 TEST(Distribution, TheSameDrawsAtEveryEvaluation) {

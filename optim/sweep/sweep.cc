@@ -51,7 +51,7 @@ void check_job(const fs::path& out, const json& job) {
 }
 
 // How many times over a batch of points fills the runner's slots with runs.
-constexpr std::size_t kBatchRounds = 8;
+constexpr std::size_t kBatchRounds = 32;
 
 // The runs a point takes (scenarios x seeds, or one run a scenario for a deterministic
 // controller without start offsets), as the point u has them.

@@ -117,6 +117,7 @@ Distribution read_distribution(const YamlReader& reader, const YAML::Node& node,
   d.length_m = b.optional_range(node, "length_m", 1e-3);
   d.narrowings = b.features(node, "narrowings", scenario.pipe.radius_m, false);
   d.widenings = b.features(node, "widenings", scenario.pipe.radius_m, true);
+  d.features_before_end_m = scenario.body.segments * scenario.body.link_length_m;
   for (auto [name, value] : {std::pair{"features_from_m", &d.features_from_m}, {"features_before_end_m", &d.features_before_end_m}}) {
     if (node[name]) {
       *value = reader.read_number(node[name], b.key(name), "a distance >= 0 in m");
