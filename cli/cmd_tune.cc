@@ -114,10 +114,16 @@ Files in --out (default results/tune/<job name>; each complete or absent):
                     step), the job and the version; no wall times (see timing.json)
   robustness_<check>.csv  the robustness stage's evaluations (fresh_seeds, held_out,
                     finer_step), logged as evaluations.csv is, so that a resume keeps them
+  robustness_<check>_runs.csv  every run of those evaluations of best and start: scenario,
+                    seed, success, status, distance, each metric and why a run failed (the
+                    pass rates and CVaRs over the held-out draws; scripts/robust_claim.py)
   timing.json       this session's wall time and evaluations per second (git-ignored)
   best_config.yaml  the best in the first scenario: wormtune simulate best_config.yaml
   best_plan.yaml    start against best in every scenario's pipe: wormtune reproduce best_plan.yaml
-  draws/            with random: scenarios, each drawn run as a config (simulate runs it)
+  draws/            with random: scenarios, each drawn run as a config (simulate runs it):
+                    <scenario>_seed<k>.yaml the tuning draws, validation/ and fresh_seeds/
+                    (the held-out draws) and held_out/ theirs, draws.csv a row per draw (its
+                    pipe, friction, body), profiles.csv the radius profiles draws.png shows
   convergence.png, parameters.png, pairs.png (and draws.png)   by scripts/plot_tune.py DIR
 
 Interrupting (Ctrl-C, SIGTERM), at any stage, stops at once (the running evaluation is not

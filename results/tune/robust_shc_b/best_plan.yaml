@@ -166,17 +166,17 @@ runs:
         ramp_offset: true
       shc:
         alpha_per_s: 200
-        gamma: 2.125897984323365
-        zeta: 0.035509859348336906
+        gamma: 5.230613107850089
+        zeta: 0.010398886271213742
         eps: 1.0e-12
         threshold: 0.9
         waves: 2
       anchor:
-        G_max_N: 5.905678924014322
-        P_s_N_per_m_s: 60026.05006746198
-        P_N_per_s: 0.9948118940035179
+        G_max_N: 0.4116073138357823
+        P_s_N_per_m_s: 19360.582684424568
+        P_N_per_s: 93.8715563633604
         eps_slip_m: 1.0e-06
-        N_set_N: 33.569473596543745
+        N_set_N: 4.079943048332879
         onset_after_decrement: true
         limit_jumps: false
       limits:

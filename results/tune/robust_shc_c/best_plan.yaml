@@ -166,17 +166,17 @@ runs:
         ramp_offset: true
       shc:
         alpha_per_s: 200
-        gamma: 5.168807261488737
-        zeta: 0.008294240985323453
+        gamma: 4.3130629242375
+        zeta: 0.1488197782660219
         eps: 1.0e-12
         threshold: 0.9
         waves: 2
       anchor:
-        G_max_N: 5.346664013784337
-        P_s_N_per_m_s: 56879.76273449705
-        P_N_per_s: 8.508261956502245
+        G_max_N: 8.608426185312833
+        P_s_N_per_m_s: 78195.77812152724
+        P_N_per_s: 82.39659040318095
         eps_slip_m: 1.0e-06
-        N_set_N: 11.96970318969237
+        N_set_N: 3.0551022160090975
         onset_after_decrement: true
         limit_jumps: false
       limits:
@@ -192,8 +192,8 @@ runs:
         fbar_scale: 1
         jacobian_ratio: false
       feedback:
-        kappa: 2.3154432069954863e-05
-        p: 1.9350283986051628
+        kappa: 1.300419728329746e-07
+        p: 0.5913736986166591
       playback:
         file: ""
         period_s: 1

@@ -24,10 +24,10 @@ contact:
 controller:
   type: sine
   sine:
-    amplitude_N: 35.584673524910336
-    offset_N: -2.6126247206980295
-    clip_N: 62.48095994865629
-    frequency_Hz: 1.5212258712820128
+    amplitude_N: 54.166020714609466
+    offset_N: 14.261477489941988
+    clip_N: 70.60580163813938
+    frequency_Hz: 1.0590115093697072
     waves: 2
     ramp_s: 2
     ramp_offset: true

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.273677060264434
   radius_m: 0.038
-  narrowings: [{start_m: 0.7742513997528933, length_m: 0.2278943493449097, min_radius_m: 0.0404379741923108}, {start_m: 1.1203149476650847, length_m: 0.2732780532031524, min_radius_m: 0.026374539056542294}, {start_m: 1.5553380869913525, length_m: 0.336919872881827, min_radius_m: 0.041144298864384116}]
+  narrowings: [{start_m: 0.728794118385821, length_m: 0.2278943493449097, min_radius_m: 0.0404379741923108}, {start_m: 1.0400274853710634, length_m: 0.2732780532031524, min_radius_m: 0.026374539056542294}, {start_m: 1.4157203789116548, length_m: 0.336919872881827, min_radius_m: 0.041144298864384116}]
   table: []
 contact:
   new_contact_rule: paper

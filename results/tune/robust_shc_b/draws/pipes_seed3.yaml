@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.6357347552044468
   radius_m: 0.038
-  narrowings: [{start_m: 0.6088459356011398, length_m: 0.1702790117323718, min_radius_m: 0.04085029463687642}, {start_m: 0.9927942236238311, length_m: 0.12730983981061786, min_radius_m: 0.04194978638820685}]
+  narrowings: [{start_m: 0.6057244991518014, length_m: 0.15000137406925146, min_radius_m: 0.04085029463687642}, {start_m: 0.8942848268390565, length_m: 0.11943011835940559, min_radius_m: 0.04194978638820685}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.9216496312288112
   radius_m: 0.038
-  narrowings: [{start_m: 0.7253687085285155, length_m: 0.26349082313153216, min_radius_m: 0.029732856160724457}]
+  narrowings: [{start_m: 0.6956040110876631, length_m: 0.26349082313153216, min_radius_m: 0.029732856160724457}]
   table: []
 contact:
   new_contact_rule: paper

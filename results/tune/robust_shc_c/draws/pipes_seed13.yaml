@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.393019742731551
   radius_m: 0.038
-  narrowings: [{start_m: 0.6163630391922578, length_m: 0.2578782008164817, min_radius_m: 0.031123488636999822}, {start_m: 1.6416383797420593, length_m: 0.19708676016202875, min_radius_m: 0.02800122730850642}]
+  narrowings: [{start_m: 0.613349166747912, length_m: 0.2578782008164817, min_radius_m: 0.031123488636999822}, {start_m: 1.5032939158630807, length_m: 0.19708676016202875, min_radius_m: 0.02800122730850642}]
   table: []
 contact:
   new_contact_rule: paper

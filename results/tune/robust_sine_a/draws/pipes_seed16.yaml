@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.984082678269921
   radius_m: 0.038
-  narrowings: [{start_m: 0.6088133327818583, length_m: 0.1716489240997245, min_radius_m: 0.04156453785596022}, {start_m: 1.210649292670348, length_m: 0.10791910738171917, min_radius_m: 0.040690188289972395}]
+  narrowings: [{start_m: 0.6066718203799595, length_m: 0.1716489240997245, min_radius_m: 0.04156453785596022}, {start_m: 1.1064258427602902, length_m: 0.10791910738171917, min_radius_m: 0.040690188289972395}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.981259861527452
   radius_m: 0.038
-  narrowings: [{start_m: 0.633594284816252, length_m: 0.21559904914920136, min_radius_m: 0.040463477735547024}]
+  narrowings: [{start_m: 0.6266089030356995, length_m: 0.21559904914920136, min_radius_m: 0.040463477735547024}]
   table: []
 contact:
   new_contact_rule: paper

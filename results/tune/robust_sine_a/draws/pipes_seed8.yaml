@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.8409827276065502
   radius_m: 0.038
-  narrowings: [{start_m: 0.6143689812610618, length_m: 0.1624923537399207, min_radius_m: 0.024831596311997745}, {start_m: 1.0729449609470487, length_m: 0.2872077059416891, min_radius_m: 0.04034350987330121}]
+  narrowings: [{start_m: 0.6101702394753997, length_m: 0.1624923537399207, min_radius_m: 0.024831596311997745}, {start_m: 0.981740141349295, length_m: 0.2872077059416891, min_radius_m: 0.04034350987330121}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.090201942932845
   radius_m: 0.038
-  narrowings: [{start_m: 0.8830981951078312, length_m: 0.30079051895736536, min_radius_m: 0.026865028277900663}, {start_m: 1.2265077868577434, length_m: 0.18376854570428308, min_radius_m: 0.04154510594741862}]
+  narrowings: [{start_m: 0.7965268982256021, length_m: 0.30079051895736536, min_radius_m: 0.026865028277900663}, {start_m: 1.1296359401270084, length_m: 0.18376854570428308, min_radius_m: 0.04154510594741862}]
   table: []
 contact:
   new_contact_rule: paper

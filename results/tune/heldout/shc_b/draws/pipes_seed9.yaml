@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.787997410828034
   radius_m: 0.038
-  narrowings: [{start_m: 0.7462324191400473, length_m: 0.12629731500841226, min_radius_m: 0.0246647795187506}, {start_m: 1.17825618267154, length_m: 0.2178039143221221, min_radius_m: 0.03346810142036237}]
+  narrowings: [{start_m: 0.704806985950089, length_m: 0.12629731500841226, min_radius_m: 0.0246647795187506}, {start_m: 1.0348368581378107, length_m: 0.2178039143221221, min_radius_m: 0.03346810142036237}]
   table: []
 contact:
   new_contact_rule: paper

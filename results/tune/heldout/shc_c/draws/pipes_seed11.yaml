@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.9225919110564034
   radius_m: 0.038
-  narrowings: [{start_m: 1.0527079784747506, length_m: 0.23801853384901486, min_radius_m: 0.029671467390830996}]
+  narrowings: [{start_m: 0.9488458815788534, length_m: 0.23801853384901486, min_radius_m: 0.029671467390830996}]
   table: []
 contact:
   new_contact_rule: paper

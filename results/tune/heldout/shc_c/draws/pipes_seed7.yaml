@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.8290138045507767
   radius_m: 0.038
-  narrowings: [{start_m: 0.8125997968092502, length_m: 0.15483659255033816, min_radius_m: 0.031993811695157574}, {start_m: 1.1492753015401453, length_m: 0.16786260912779644, min_radius_m: 0.026345497170916797}]
+  narrowings: [{start_m: 0.7508115623161818, length_m: 0.15483659255033816, min_radius_m: 0.031993811695157574}, {start_m: 1.0335571060108206, length_m: 0.16786260912779644, min_radius_m: 0.026345497170916797}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.0546733631299197
   radius_m: 0.038
-  narrowings: [{start_m: 1.4841346319258846, length_m: 0.2167825521574565, min_radius_m: 0.040879234424051634}]
+  narrowings: [{start_m: 1.3144515175539158, length_m: 0.2167825521574565, min_radius_m: 0.040879234424051634}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.2721795991078464
   radius_m: 0.038
-  narrowings: [{start_m: 0.8947900788667231, length_m: 0.11915740287245491, min_radius_m: 0.04074381345384481}, {start_m: 1.6481002555748032, length_m: 0.2483183352599989, min_radius_m: 0.03294546026196778}]
+  narrowings: [{start_m: 0.847992423179194, length_m: 0.11915740287245491, min_radius_m: 0.04074381345384481}, {start_m: 1.4836757128640796, length_m: 0.2483183352599989, min_radius_m: 0.03294546026196778}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.9526275166445004
   radius_m: 0.038
-  narrowings: [{start_m: 0.7109099553250606, length_m: 0.21502884925445426, min_radius_m: 0.028383665452272278}]
+  narrowings: [{start_m: 0.6870753997846155, length_m: 0.21502884925445426, min_radius_m: 0.028383665452272278}]
   table: []
 contact:
   new_contact_rule: paper

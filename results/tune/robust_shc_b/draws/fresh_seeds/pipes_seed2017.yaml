@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.0862245846831198
   radius_m: 0.038
-  narrowings: [{start_m: 0.8372712132462808, length_m: 0.30660565490540137, min_radius_m: 0.03238571311779627}, {start_m: 1.2277028774345524, length_m: 0.20526535024883658, min_radius_m: 0.040868946471611906}]
+  narrowings: [{start_m: 0.7627374803343387, length_m: 0.30660565490540137, min_radius_m: 0.03238571311779627}, {start_m: 1.1296761217211475, length_m: 0.20526535024883658, min_radius_m: 0.040868946471611906}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.946191352953874
   radius_m: 0.038
-  narrowings: [{start_m: 0.6611413406029112, length_m: 0.21975580150687107, min_radius_m: 0.04158060983713305}, {start_m: 1.4457069934812683, length_m: 0.15229184385491418, min_radius_m: 0.024040803159899846}]
+  narrowings: [{start_m: 0.6430008944950428, length_m: 0.21975580150687107, min_radius_m: 0.04158060983713305}, {start_m: 1.2774040851076474, length_m: 0.15229184385491418, min_radius_m: 0.024040803159899846}]
   table: []
 contact:
   new_contact_rule: paper

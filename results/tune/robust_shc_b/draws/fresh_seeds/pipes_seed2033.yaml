@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.1509752081244855
   radius_m: 0.038
-  narrowings: [{start_m: 0.8553907374416986, length_m: 0.28526852918964263, min_radius_m: 0.02953561296564896}, {start_m: 1.3791440013113352, length_m: 0.30902572644481446, min_radius_m: 0.026887690912620294}]
+  narrowings: [{start_m: 0.7878308383432722, length_m: 0.28526852918964263, min_radius_m: 0.02953561296564896}, {start_m: 1.2454449755186099, length_m: 0.30902572644481446, min_radius_m: 0.026887690912620294}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.3424305780316805
   radius_m: 0.038
-  narrowings: [{start_m: 0.7124947698735244, length_m: 0.22472252776175045, min_radius_m: 0.040488721383405236}, {start_m: 1.582170924686045, length_m: 0.24779104227413346, min_radius_m: 0.029455565713271997}]
+  narrowings: [{start_m: 0.692102671380399, length_m: 0.22472252776175045, min_radius_m: 0.040488721383405236}, {start_m: 1.4425621279842318, length_m: 0.24779104227413346, min_radius_m: 0.029455565713271997}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.7450587448091524
   radius_m: 0.038
-  narrowings: [{start_m: 0.7675834467326488, length_m: 0.25020609892498935, min_radius_m: 0.04088273066620643}]
+  narrowings: [{start_m: 0.7168733748844505, length_m: 0.25020609892498935, min_radius_m: 0.04088273066620643}]
   table: []
 contact:
   new_contact_rule: paper

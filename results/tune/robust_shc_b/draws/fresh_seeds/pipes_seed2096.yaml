@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.9937684989936209
   radius_m: 0.038
-  narrowings: [{start_m: 1.4681953807872214, length_m: 0.11166769929967663, min_radius_m: 0.0414520919139014}]
+  narrowings: [{start_m: 1.3090720315440474, length_m: 0.11166769929967663, min_radius_m: 0.0414520919139014}]
   table: []
 contact:
   new_contact_rule: paper

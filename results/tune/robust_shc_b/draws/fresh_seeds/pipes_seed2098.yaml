@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.211757485936561
   radius_m: 0.038
-  narrowings: [{start_m: 1.5047371576042594, length_m: 0.21267196430395985, min_radius_m: 0.0415389858284385}]
+  narrowings: [{start_m: 1.3565660779535489, length_m: 0.21267196430395985, min_radius_m: 0.0415389858284385}]
   table: []
 contact:
   new_contact_rule: paper

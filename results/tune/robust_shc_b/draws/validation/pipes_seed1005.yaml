@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.9392115593542696
   radius_m: 0.038
-  narrowings: [{start_m: 0.6860226824849601, length_m: 0.1936480674088748, min_radius_m: 0.030980554572373045}, {start_m: 1.297835191693486, length_m: 0.23511779856955517, min_radius_m: 0.04038924742507055}]
+  narrowings: [{start_m: 0.6622710081657013, length_m: 0.1936480674088748, min_radius_m: 0.030980554572373045}, {start_m: 1.1514509218940328, length_m: 0.23511779856955517, min_radius_m: 0.04038924742507055}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.9430635656033297
   radius_m: 0.038
-  narrowings: [{start_m: 0.8107018941044319, length_m: 0.12917480992141822, min_radius_m: 0.033140156454364716}]
+  narrowings: [{start_m: 0.7692019405236502, length_m: 0.12917480992141822, min_radius_m: 0.033140156454364716}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.0385254414284213
   radius_m: 0.038
-  narrowings: [{start_m: 0.6950150609032089, length_m: 0.25461087532387816, min_radius_m: 0.04034683581339334}, {start_m: 1.4670910257802565, length_m: 0.2582777072167761, min_radius_m: 0.04038779662975525}]
+  narrowings: [{start_m: 0.6678378629729673, length_m: 0.25461087532387816, min_radius_m: 0.04034683581339334}, {start_m: 1.290898616845524, length_m: 0.2582777072167761, min_radius_m: 0.04038779662975525}]
   table: []
 contact:
   new_contact_rule: paper

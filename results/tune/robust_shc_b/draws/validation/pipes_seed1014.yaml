@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.2563200414102487
   radius_m: 0.038
-  narrowings: [{start_m: 0.7324526268965719, length_m: 0.16718330820414695, min_radius_m: 0.028282318461452186}, {start_m: 1.4557136623813958, length_m: 0.33033014654472215, min_radius_m: 0.03324436399653234}]
+  narrowings: [{start_m: 0.7091233124110928, length_m: 0.16718330820414695, min_radius_m: 0.028282318461452186}, {start_m: 1.319772157818463, length_m: 0.33033014654472215, min_radius_m: 0.03324436399653234}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.3021618474104484
   radius_m: 0.038
-  narrowings: [{start_m: 1.0584628568152206, length_m: 0.21223462854837494, min_radius_m: 0.03077383065407096}]
+  narrowings: [{start_m: 0.9891112923509193, length_m: 0.21223462854837494, min_radius_m: 0.03077383065407096}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.6644276537503877
   radius_m: 0.038
-  narrowings: [{start_m: 0.8186803688218862, length_m: 0.34996006355680404, min_radius_m: 0.02785163015710484}]
+  narrowings: [{start_m: 0.7237092122845207, length_m: 0.34996006355680404, min_radius_m: 0.02785163015710484}]
   table: []
 contact:
   new_contact_rule: paper

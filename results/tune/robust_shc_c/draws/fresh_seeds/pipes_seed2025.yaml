@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.857958042152695
   radius_m: 0.038
-  narrowings: [{start_m: 0.9160210922554761, length_m: 0.15152732790393383, min_radius_m: 0.040249782044647686}, {start_m: 1.204228589184579, length_m: 0.138801311629212, min_radius_m: 0.040627434221204614}]
+  narrowings: [{start_m: 0.8291627895011298, length_m: 0.15152732790393383, min_radius_m: 0.040249782044647686}, {start_m: 1.081091611608767, length_m: 0.138801311629212, min_radius_m: 0.040627434221204614}]
   table: []
 contact:
   new_contact_rule: paper

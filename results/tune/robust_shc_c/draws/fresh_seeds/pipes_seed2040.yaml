@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.8513350926150156
   radius_m: 0.038
-  narrowings: [{start_m: 0.686222798393765, length_m: 0.2771579158673641, min_radius_m: 0.04195143736407085}, {start_m: 1.2765324399594626, length_m: 0.2277620399018888, min_radius_m: 0.0409724842055215}]
+  narrowings: [{start_m: 0.6471312347339419, length_m: 0.2771579158673641, min_radius_m: 0.04195143736407085}, {start_m: 1.113610137059513, length_m: 0.2277620399018888, min_radius_m: 0.0409724842055215}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.3654366413939876
   radius_m: 0.038
-  narrowings: [{start_m: 0.8976090600237137, length_m: 0.34148126518234345, min_radius_m: 0.040140220559718415}]
+  narrowings: [{start_m: 0.8499473539292706, length_m: 0.34148126518234345, min_radius_m: 0.040140220559718415}]
   table: []
 contact:
   new_contact_rule: paper

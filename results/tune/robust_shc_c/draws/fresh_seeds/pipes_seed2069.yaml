@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.8927321613564931
   radius_m: 0.038
-  narrowings: [{start_m: 0.8517899216914699, length_m: 0.1052151314779553, min_radius_m: 0.04002734794124598}, {start_m: 1.1349890015397104, length_m: 0.2698719316960676, min_radius_m: 0.04117554408922676}]
+  narrowings: [{start_m: 0.7938555283362628, length_m: 0.1052151314779553, min_radius_m: 0.04002734794124598}, {start_m: 1.0296417491133123, length_m: 0.2698719316960676, min_radius_m: 0.04117554408922676}]
   table: []
 contact:
   new_contact_rule: paper

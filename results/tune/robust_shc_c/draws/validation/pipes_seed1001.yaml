@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.6352400934597628
   radius_m: 0.038
-  narrowings: [{start_m: 1.150756409782346, length_m: 0.10000869361294032, min_radius_m: 0.040175989367959554}]
+  narrowings: [{start_m: 0.9946933534146545, length_m: 0.10000869361294032, min_radius_m: 0.040175989367959554}]
   table: []
 contact:
   new_contact_rule: paper

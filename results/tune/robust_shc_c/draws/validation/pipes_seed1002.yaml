@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.387823551848616
   radius_m: 0.038
-  narrowings: [{start_m: 1.6426408897266178, length_m: 0.1574099838587419, min_radius_m: 0.04108371060434769}]
+  narrowings: [{start_m: 1.5015754611513887, length_m: 0.1574099838587419, min_radius_m: 0.04108371060434769}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.234576113294149
   radius_m: 0.038
-  narrowings: [{start_m: 0.8387663618140929, length_m: 0.1704116828744776, min_radius_m: 0.04144170762702809}, {start_m: 1.6215579538842464, length_m: 0.13500171290169394, min_radius_m: 0.04126113116803336}]
+  narrowings: [{start_m: 0.7955182347193981, length_m: 0.1704116828744776, min_radius_m: 0.04144170762702809}, {start_m: 1.471657317458005, length_m: 0.13500171290169394, min_radius_m: 0.04126113116803336}]
   table: []
 contact:
   new_contact_rule: paper

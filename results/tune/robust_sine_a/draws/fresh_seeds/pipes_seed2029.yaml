@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.6295249470257296
   radius_m: 0.038
-  narrowings: [{start_m: 0.6451214990084113, length_m: 0.27264328579104635, min_radius_m: 0.031450269156179204}]
+  narrowings: [{start_m: 0.6273447517439985, length_m: 0.27264328579104635, min_radius_m: 0.031450269156179204}]
   table: []
 contact:
   new_contact_rule: paper

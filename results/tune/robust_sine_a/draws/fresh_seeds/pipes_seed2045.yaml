@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.38382868835977
   radius_m: 0.038
-  narrowings: [{start_m: 1.4116525970208378, length_m: 0.2601780871083336, min_radius_m: 0.028461843771956093}]
+  narrowings: [{start_m: 1.2922578389793382, length_m: 0.2601780871083336, min_radius_m: 0.028461843771956093}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.1061461345216537
   radius_m: 0.038
-  narrowings: [{start_m: 0.6934630608723139, length_m: 0.3324350558212535, min_radius_m: 0.04061714868525054}, {start_m: 1.520219052991141, length_m: 0.27119073597855486, min_radius_m: 0.03022284159726891}]
+  narrowings: [{start_m: 0.6623821516025296, length_m: 0.3324350558212535, min_radius_m: 0.04061714868525054}, {start_m: 1.344215261811755, length_m: 0.27119073597855486, min_radius_m: 0.03022284159726891}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.2393242319500786
   radius_m: 0.038
-  narrowings: [{start_m: 1.200335178730358, length_m: 0.33086215689186504, min_radius_m: 0.03249400574229696}]
+  narrowings: [{start_m: 1.0931815882840077, length_m: 0.33086215689186504, min_radius_m: 0.03249400574229696}]
   table: []
 contact:
   new_contact_rule: paper

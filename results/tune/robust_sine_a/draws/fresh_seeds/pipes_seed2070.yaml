@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.000787430484508
   radius_m: 0.038
-  narrowings: [{start_m: 0.6476485757038583, length_m: 0.1576081636006699, min_radius_m: 0.04070405756822294}, {start_m: 1.2404953099406129, length_m: 0.29004235523058003, min_radius_m: 0.04067847592105531}]
+  narrowings: [{start_m: 0.6367307305962042, length_m: 0.1576081636006699, min_radius_m: 0.04070405756822294}, {start_m: 1.1193483878638903, length_m: 0.29004235523058003, min_radius_m: 0.04067847592105531}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.2897189838209444
   radius_m: 0.038
-  narrowings: [{start_m: 0.6766697061952672, length_m: 0.3466807751785282, min_radius_m: 0.0328642603294919}, {start_m: 1.3205740387829117, length_m: 0.24621596814532298, min_radius_m: 0.040123575179290334}]
+  narrowings: [{start_m: 0.6568515116130681, length_m: 0.3466807751785282, min_radius_m: 0.0328642603294919}, {start_m: 1.225415579792805, length_m: 0.24621596814532298, min_radius_m: 0.040123575179290334}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.219369752784565
   radius_m: 0.038
-  narrowings: [{start_m: 0.6859286846097986, length_m: 0.1258978606356406, min_radius_m: 0.04033083433087263}, {start_m: 1.39986611341344, length_m: 0.1251249438582655, min_radius_m: 0.04152773428302026}]
+  narrowings: [{start_m: 0.6714405434849727, length_m: 0.1258978606356406, min_radius_m: 0.04033083433087263}, {start_m: 1.2862648096791738, length_m: 0.1251249438582655, min_radius_m: 0.04152773428302026}]
   table: []
 contact:
   new_contact_rule: paper

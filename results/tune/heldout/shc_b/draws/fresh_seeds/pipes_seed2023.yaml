@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.2182069079054654
   radius_m: 0.038
-  narrowings: [{start_m: 0.7316144625649775, length_m: 0.21094800036253014, min_radius_m: 0.02797843213634295}, {start_m: 1.3688753746029099, length_m: 0.13666383722764663, min_radius_m: 0.033505533149010946}]
+  narrowings: [{start_m: 0.7051832286349774, length_m: 0.21094800036253014, min_radius_m: 0.02797843213634295}, {start_m: 1.2599651071916338, length_m: 0.13666383722764663, min_radius_m: 0.033505533149010946}]
   table: []
 contact:
   new_contact_rule: paper

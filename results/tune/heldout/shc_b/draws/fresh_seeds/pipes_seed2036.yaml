@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.2037416265041383
   radius_m: 0.038
-  narrowings: [{start_m: 0.8471906348575388, length_m: 0.2617165976981295, min_radius_m: 0.032189384338788055}, {start_m: 1.5458029529386574, length_m: 0.21927122511328068, min_radius_m: 0.029240085979073648}]
+  narrowings: [{start_m: 0.7901691898743235, length_m: 0.2617165976981295, min_radius_m: 0.032189384338788055}, {start_m: 1.3946519641325705, length_m: 0.21927122511328068, min_radius_m: 0.029240085979073648}]
   table: []
 contact:
   new_contact_rule: paper

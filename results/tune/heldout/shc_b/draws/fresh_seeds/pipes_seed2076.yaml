@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.807898416207505
   radius_m: 0.038
-  narrowings: [{start_m: 0.6463542786354146, length_m: 0.14237605922211163, min_radius_m: 0.04155574759482371}]
+  narrowings: [{start_m: 0.6354548319004659, length_m: 0.14237605922211163, min_radius_m: 0.04155574759482371}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.0213252988984203
   radius_m: 0.038
-  narrowings: [{start_m: 1.3752201957412997, length_m: 0.28382266897386943, min_radius_m: 0.0401302946589217}]
+  narrowings: [{start_m: 1.2086062291129145, length_m: 0.28382266897386943, min_radius_m: 0.0401302946589217}]
   table: []
 contact:
   new_contact_rule: paper

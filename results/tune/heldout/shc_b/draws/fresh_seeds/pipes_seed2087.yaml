@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.9956783246980532
   radius_m: 0.038
-  narrowings: [{start_m: 0.8532077431363243, length_m: 0.20229902088478757, min_radius_m: 0.04016047081787457}]
+  narrowings: [{start_m: 0.802190897805346, length_m: 0.20229902088478757, min_radius_m: 0.04016047081787457}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.621493730753432
   radius_m: 0.038
-  narrowings: [{start_m: 0.770737157909502, length_m: 0.2107189696130209, min_radius_m: 0.04098736471261902}]
+  narrowings: [{start_m: 0.7105683892822245, length_m: 0.2107189696130209, min_radius_m: 0.04098736471261902}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.7144331059598201
   radius_m: 0.038
-  narrowings: [{start_m: 0.6500301230862351, length_m: 0.10213113854445519, min_radius_m: 0.02437123702558597}, {start_m: 1.0880641998888843, length_m: 0.23370427818568462, min_radius_m: 0.025869666042371876}]
+  narrowings: [{start_m: 0.6353170977053657, length_m: 0.10185167427419671, min_radius_m: 0.02437123702558597}, {start_m: 0.9642984364513514, length_m: 0.21617112970464558, min_radius_m: 0.025869666042371876}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.028542055110917
   radius_m: 0.038
-  narrowings: [{start_m: 0.7101432367601184, length_m: 0.25094864054441146, min_radius_m: 0.03183939941685844}]
+  narrowings: [{start_m: 0.6875521572377015, length_m: 0.25094864054441146, min_radius_m: 0.03183939941685844}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.210911013985798
   radius_m: 0.038
-  narrowings: [{start_m: 0.9522045706497837, length_m: 0.14890299712815225, min_radius_m: 0.03092468871321328}]
+  narrowings: [{start_m: 0.8976465798293748, length_m: 0.14890299712815225, min_radius_m: 0.03092468871321328}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.7641193750828672
   radius_m: 0.038
-  narrowings: [{start_m: 1.2051969819804182, length_m: 0.1669664929590683, min_radius_m: 0.04120921411519356}]
+  narrowings: [{start_m: 1.0489393524851267, length_m: 0.1669664929590683, min_radius_m: 0.04120921411519356}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.0843126974826567
   radius_m: 0.038
-  narrowings: [{start_m: 0.7004640861048795, length_m: 0.11517908396945262, min_radius_m: 0.027748268948614756}, {start_m: 1.4172978570324675, length_m: 0.15380853053059154, min_radius_m: 0.025033428339264262}]
+  narrowings: [{start_m: 0.6815076946429856, length_m: 0.11517908396945262, min_radius_m: 0.027748268948614756}, {start_m: 1.2810726109963135, length_m: 0.15380853053059154, min_radius_m: 0.025033428339264262}]
   table: []
 contact:
   new_contact_rule: paper

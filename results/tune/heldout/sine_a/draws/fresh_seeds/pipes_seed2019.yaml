@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.9684804378044254
   radius_m: 0.038
-  narrowings: [{start_m: 1.3459776505281458, length_m: 0.29193691982870323, min_radius_m: 0.04129550768884204}]
+  narrowings: [{start_m: 1.173062708883801, length_m: 0.29193691982870323, min_radius_m: 0.04129550768884204}]
   table: []
 contact:
   new_contact_rule: paper

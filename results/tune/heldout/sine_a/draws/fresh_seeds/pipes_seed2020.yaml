@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.2945414799669495
   radius_m: 0.038
-  narrowings: [{start_m: 1.0524820834012094, length_m: 0.1980748723568247, min_radius_m: 0.031765032407471284}, {start_m: 1.435725419101162, length_m: 0.20932571769805686, min_radius_m: 0.025416735922478152}]
+  narrowings: [{start_m: 0.9709041094093134, length_m: 0.1980748723568247, min_radius_m: 0.031765032407471284}, {start_m: 1.320187867632294, length_m: 0.20932571769805686, min_radius_m: 0.025416735922478152}]
   table: []
 contact:
   new_contact_rule: paper

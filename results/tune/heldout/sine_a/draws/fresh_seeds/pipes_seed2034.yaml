@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.1299404416798504
   radius_m: 0.038
-  narrowings: [{start_m: 0.7684854635386593, length_m: 0.15824883330220924, min_radius_m: 0.03289669179349108}]
+  narrowings: [{start_m: 0.7401868530056636, length_m: 0.15824883330220924, min_radius_m: 0.03289669179349108}]
   table: []
 contact:
   new_contact_rule: paper

@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.3086779265918453
   radius_m: 0.038
-  narrowings: [{start_m: 0.6198963885961258, length_m: 0.331721117913854, min_radius_m: 0.03235667191604236}]
+  narrowings: [{start_m: 0.6165709535197657, length_m: 0.331721117913854, min_radius_m: 0.03235667191604236}]
   table: []
 contact:
   new_contact_rule: paper

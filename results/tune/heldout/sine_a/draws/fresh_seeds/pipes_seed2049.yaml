@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 1.9229386638851707
   radius_m: 0.038
-  narrowings: [{start_m: 0.6370089872735043, length_m: 0.22812793544733798, min_radius_m: 0.03006873481311441}, {start_m: 1.131877194649258, length_m: 0.24450282601318168, min_radius_m: 0.041192516092878995}]
+  narrowings: [{start_m: 0.6252535258555281, length_m: 0.22812793544733798, min_radius_m: 0.03006873481311441}, {start_m: 1.0349972767464246, length_m: 0.24450282601318168, min_radius_m: 0.041192516092878995}]
   table: []
 contact:
   new_contact_rule: paper

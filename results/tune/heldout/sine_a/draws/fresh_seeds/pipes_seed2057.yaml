@@ -17,7 +17,7 @@ pipe:
   preset: straight
   length_m: 2.0118726545435344
   radius_m: 0.038
-  narrowings: [{start_m: 0.6385172586927459, length_m: 0.26364879759152726, min_radius_m: 0.030648438464083144}, {start_m: 1.26393846649997, length_m: 0.11743290422029498, min_radius_m: 0.0407359089763019}]
+  narrowings: [{start_m: 0.6266571793861142, length_m: 0.26364879759152726, min_radius_m: 0.030648438464083144}, {start_m: 1.151771723848574, length_m: 0.11743290422029498, min_radius_m: 0.0407359089763019}]
   table: []
 contact:
   new_contact_rule: paper
