@@ -58,7 +58,8 @@ bounds are errors naming the file, line and key, before anything runs). The keys
                  min_pass_rate: 0.99}
   algorithm:    [required] {name: GN_DIRECT_L, local: LN_BOBYQA (GN_MLSL_LDS only), seed: 1,
                  population: N (CRS2, ISRES, ESCH, MLSL; default NLopt's)}
-  stop:         {evaluations: 500, time_s: 0, ftol_rel: 0, xtol_rel: 0}   (0: off)
+  stop:         {evaluations: 100, time_s: 0, ftol_rel: 0, xtol_rel: 0}   (0: off); evaluations
+                counts distinct points (0: the start alone)
   polish:       {algorithm: LN_BOBYQA, evaluations: 50}   a local search from the best
   validation:   {seeds: [not tuning seeds], scenarios: [...], top: 5}  the best 5 points again on
                 these runs; the answer (best) is the best there (docs/robust-tuning.md)
@@ -75,11 +76,14 @@ Metrics (per run; a scenario's value is the mean over its seeds, with their sd):
     s << "  " << to_string(static_cast<Metric>(m)) << "\n      " << describe(static_cast<Metric>(m)) << "\n";
   }
   s << R"(The objective is minimised: the weighted sum of the terms per run, averaged over the seeds,
-then the mean (or the worst) over the scenarios. A run fails if its status is not ok, it
-moved less than 1 cm forward (stalled or went backward), did not pass its pipe's
-narrowing, or lacks a metric the objective needs; a point with a failed run scores
+then the mean (or the worst) over the scenarios; with aggregate:, the mean, worst, CVaR or
+quantile over every run. A run fails if its status is not ok, it moved less than 1 cm
+forward (stalled or went backward), did not pass its pipe's last narrowing, or lacks a
+metric the objective needs. Without min_pass_rate a point with a failed run scores
 1e6 * (2 - g), g the mean share of the pipe its runs covered: it ranks below every
-success (which scores under 1e6), and the farther the worms got the better. The SHC screen (shc-analyze's prediction, no body
+success (which scores under 1e6), and the farther the worms got the better; with it, a
+point whose pass rate reaches min_pass_rate scores its passing runs and one below keeps
+that penalty. The SHC screen (shc-analyze's prediction, no body
 simulated) and invalid values score 2e6. Constraints are g(x) <= 0: min_speed_mps
 (mean speed over all runs), shc_screen (the predicted onset interval in the band) and
 min_pass_rate (the share of runs that pass).
@@ -132,7 +136,8 @@ logged and is computed again on resume), writes tune.json with the best so far a
 keeps them too. Running the same job into the same --out resumes: NLopt,
 seeded, asks the same points again and evaluations.csv answers them, so tune.json ends
 bit-identical to an uninterrupted run's (a time_s limit aside). A kill loses at most the
-running evaluation. A directory holding another job (its job.json differs) is refused,
+running evaluation. A directory holding another job (its job.json differs, or another
+wormtune version wrote it: results may differ between versions) is refused,
 naming the keys that changed; only the budgets (stop.evaluations, polish.evaluations) may
 change: the log answers the points it holds, so a larger budget extends the run and ends
 with the tune.json of an uninterrupted run with it (evaluations.csv keeps every row).

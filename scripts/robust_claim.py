@@ -4,7 +4,8 @@ pipes and tuned robustly, on the same held-out draws (issue 19).
 
 Usage: /usr/bin/python3 scripts/robust_claim.py [DIR]   (DIR default: results/tune)
 
-Reads, for each controller X of sine_a (A), shc_b (B), shc_c (C), whichever exist:
+Reads, for each controller X of sine_a (A), shc_b (B), shc_c (C), whichever exist
+(and DIR/robust_seeds/X_seed<k>/, the robust job at other optimiser seeds, if present):
   DIR/robust_X/                   the robust job (configs/tune/robust_X.yaml): its answer
                                   ("tuned robustly", the robustness stage's point best) and its
                                   start (the paper's gains: the job's base is the paper's config)
@@ -61,8 +62,10 @@ class Source:
             sys.exit(f"robust_claim.py: {directory}/tune.json has no robustness runs file (fresh seeds); "
                      "rerun the job with this wormtune to write it")
         self.runs = [r for r in read_rows(directory / check["runs"]) if r["point"] == point]
-        self.draws = {r["run"]: r for r in read_rows(directory / "draws" / "draws.csv") if r["set"] == "fresh_seeds"}
+        draws = directory / "draws" / "draws.csv"  # an optimiser-seed directory may go without
+        self.draws = {r["run"]: r for r in read_rows(draws) if r["set"] == "fresh_seeds"} if draws.is_file() else None
         self.parameters = check[point]["parameters"]
+        self.algorithm_seed = summary.get("job", {}).get("algorithm_seed")
 
     def passing(self):
         return [r for r in self.runs if r["success"] == "1"]
@@ -126,6 +129,26 @@ def pass_by_depth(sources, first):
     return out + [""]
 
 
+def optimiser_seeds(root, sources, first):
+    """The robust answers of other optimiser seeds (DIR/robust_seeds/<job>_seed<k>/, the
+    robust job run with --set algorithm.seed=k) beside seed 1's: how much the optimiser's luck
+    decides. Empty when there are none."""
+    out = ["### Tuned robustly, by optimiser seed", "",
+           "| controller | optimiser seed | passed | pass rate | slip loss per m, mean (J/m) | CVaR 10% (J/m) | speed (mm/s) |",
+           "| --- | --- | --- | --- | --- | --- | --- |"]
+    rows = 0
+    for x, label in CONTROLLERS.items():
+        others = sorted((root / "robust_seeds").glob(f"{x}_seed*/tune.json"), key=lambda p: p.parent.name)
+        if not others or (x, "robust") not in sources:
+            continue
+        for s in [sources[(x, "robust")]] + [Source(p.parent, "best") for p in others]:
+            if [r["run"] for r in s.runs] != [r["run"] for r in first.runs]:
+                sys.exit(f"robust_claim.py: {s.directory} ran other held-out draws than {first.directory}")
+            out.append(s.row(label, str(s.algorithm_seed)))
+            rows += 1
+    return out + ["", "Each the job's answer (its validation's choice) on the same held-out draws.", ""] if rows else []
+
+
 def main():
     root = Path(sys.argv[1]) if len(sys.argv) > 1 else Path("results/tune")
     sources = {}
@@ -152,6 +175,7 @@ def main():
             else:
                 out.append(f"| {label} | {gains} | not run | | | | |")
     out += ["", "Slip loss and speed over the passing runs; CVaR 10%: the mean of the worst 10% of them.", ""]
+    out += optimiser_seeds(root, sources, first)
     out += pass_by_depth(sources, first)
     failing = {}
     for (x, key), s in sources.items():

@@ -10,6 +10,9 @@
       on the CI job configs/ci/tune_random.yaml, whose finished run is DIR: heldout.py with
       DIR/best_config.yaml gives every held-out run of DIR's answer again, to the bit;
       robust_claim.py reads the two; algorithm_table.py reads two small runs with validation.
+  robust_scripts.py committed WORK
+      the tables of the committed results/tune/robust_claim.md are robust_claim.py's output
+      on the committed results/tune (WORK unused).
 Prints "robust scripts: ... passed" or fails with what differed.
 """
 import argparse
@@ -53,9 +56,10 @@ DRAWS_HEADER = ["set", "run", "file", "scenario", "seed", "length_m", "radius_m"
                 "torsion_k_Nm_per_rad", "start_m"]
 
 
-def robust_dir(path, best_fails):
+def robust_dir(path, best_fails, seed=1, with_draws=True):
     """A robust job's files: 20 held-out draws whose slip loss is 1..20 J/m at 0.1 m/s; the
-    start passes all, the best fails the draws in best_fails; draw 20 narrows to 24.5 mm."""
+    start passes all, the best fails the draws in best_fails; draw 20 narrows to 24.5 mm.
+    seed: the job's algorithm seed; with_draws: whether draws/ is there."""
     runs = []
     for index, point, fails in ((0, "best", best_fails), (1, "start", ())):
         for k in range(1, 21):
@@ -66,9 +70,10 @@ def robust_dir(path, best_fails):
     draws = [["fresh_seeds", f"d{k}", f"fresh_seeds/d{k}.yaml", "pipes", k, 2.0, 0.038,
               1 if k == 20 else 0, 0.0245 if k == 20 else "", 0.3 if k == 20 else "", 0,
               "1+0.3@0.0245" if k == 20 else "", 0.12, 0.1, 0.1, 13, 1, 0] for k in range(1, 21)]
-    write_csv(path / "draws" / "draws.csv", DRAWS_HEADER, draws)
+    if with_draws:
+        write_csv(path / "draws" / "draws.csv", DRAWS_HEADER, draws)
     check = {"runs": "robustness_fresh_seeds_runs.csv", "best": {"parameters": {}}, "start": {"parameters": {}}}
-    (path / "tune.json").write_text(json.dumps({"robustness": {"fresh_seeds": check}}))
+    (path / "tune.json").write_text(json.dumps({"robustness": {"fresh_seeds": check}, "job": {"algorithm_seed": seed}}))
 
 
 def algorithm_dir(path, algorithm, seed, objectives, best, validation):
@@ -86,6 +91,7 @@ def synthetic(work):
     shutil.rmtree(work, ignore_errors=True)
     robust_dir(work / "robust_sine_a", best_fails=(20,))
     robust_dir(work / "heldout" / "sine_a", best_fails=())
+    robust_dir(work / "robust_seeds" / "sine_a_seed2", best_fails=(19, 20), seed=2, with_draws=False)
     text = script("robust_claim.py", work)
     expect(text, "| A (sine) | paper's gains | 20/20 | 1.00 | 10.50 | 19.50 | 100 |",  # CVaR: (20 + 19) / 2
            "| A (sine) | tuned on the four pipes | 20/20 | 1.00 | 10.50 | 19.50 | 100 |",
@@ -93,7 +99,9 @@ def synthetic(work):
            "| B (SHC) | paper's gains | not run | | | | |",
            "### The held-out draws some controller fails (1 of 20)",
            "| d20 | 2.00 m; 24.5 mm x 0.30 m at 1.00 m | 0.120, 0.100 | A robust: did not pass the narrowing |",
-           "| A (sine) | tuned robustly | 19/19 | 0/0 | 0/0 | 0/0 | 0/1 |")
+           "| A (sine) | tuned robustly | 19/19 | 0/0 | 0/0 | 0/0 | 0/1 |",
+           "| A (sine) | 1 | 19/20 | 0.95 | 10.00 | 18.53 | 100 |",  # the optimiser seeds' table
+           "| A (sine) | 2 | 18/20 | 0.90 | 9.50 | 17.56 | 100 |")  # (18 + 0.8 x 17) / 1.8
     # Other draws in one directory: refused.
     rows = (work / "heldout" / "sine_a" / "draws" / "draws.csv").read_text().replace("1+0.3@0.0245", "1+0.3@0.025")
     (work / "heldout" / "sine_a" / "draws" / "draws.csv").write_text(rows)
@@ -136,15 +144,30 @@ def ci(work, wormtune, fixture):
     print("robust scripts: heldout.py, robust_claim.py and algorithm_table.py on the CI job passed")
 
 
+def committed():
+    """Every table row robust_claim.py prints from the committed results/tune is in the
+    committed results/tune/robust_claim.md: the claim's tables are the files' (its prose is
+    hand-written)."""
+    claim = (ROOT / "results/tune/robust_claim.md").read_text()
+    rows = [line for line in script("robust_claim.py", ROOT / "results/tune").splitlines() if line.startswith("|")]
+    missing = [line for line in rows if line not in claim]
+    if not rows or missing:
+        sys.exit("FAIL: results/tune/robust_claim.md lacks these rows of robust_claim.py's output "
+                 "(regenerate its tables):\n" + "\n".join(missing))
+    print(f"robust scripts: robust_claim.md holds all {len(rows)} rows of the committed results' tables")
+
+
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("mode", choices=("synthetic", "ci"))
+    parser.add_argument("mode", choices=("synthetic", "ci", "committed"))
     parser.add_argument("work", type=Path)
     parser.add_argument("--wormtune", type=Path)
     parser.add_argument("--fixture", type=Path)
     args = parser.parse_args()
     if args.mode == "synthetic":
         synthetic(args.work)
+    elif args.mode == "committed":
+        committed()
     else:
         ci(args.work, args.wormtune, args.fixture)
 

@@ -210,7 +210,7 @@ TEST(Distribution, GoldenDraw) {
   const Config config = parse_config(job.objective.base_yaml, job.objective.origin, s.overrides);
   EXPECT_THAT(draw(*s.random, config, 1, "drawn", 1), ::testing::ElementsAre(
                   "pipe.length_m=0.8833708013846636",
-                  "pipe.narrowings=[{start_m: 0.5520470459812072, length_m: 0.07898768557389946, min_radius_m: 0.03375035294177108}]",
+                  "pipe.narrowings=[{start_m: 0.4848230866331374, length_m: 0.07898768557389946, min_radius_m: 0.03375035294177108}]",
                   "friction.mu_static=0.13120211086714048", "friction.mu_kinetic=0.10984882787218986",
                   "body.node_mass_kg=0.09421343539452025", "body.spring_K_N=13.989742063728766"));
   // Another seed, name or draw_seed: another pipe.
@@ -789,7 +789,8 @@ TEST(Draws, TheValidationAndHeldOutDrawsAreFilesOfTheirRuns) {
 // row to the check's log, and ends with the same tune.json.
 TEST(Tune, TheRobustnessRunsFileHoldsEveryRunAndIsComputedAgainWhenMissing) {
   const fs::path dir = scratch_dir();
-  const std::vector<std::string> sets = {"stop.evaluations=4"};
+  // Held-out seed 17 is a draw the start fails (it does not get through its narrowing).
+  const std::vector<std::string> sets = {"stop.evaluations=4", "robustness.seeds=[11, 12, 13, 17]"};
   run_job(kRandomJob, dir, sets);
   const json summary = json::parse(read_file(dir / "tune.json"));
   const json& check = summary["robustness"]["fresh_seeds"];

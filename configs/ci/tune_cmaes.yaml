@@ -20,7 +20,6 @@ scenarios:
       narrowings: {count: [0, 2], length_m: [0.06, 0.1], radius_m: [0.033, 0.036]}
       widenings: {count: [0, 1], length_m: [0.06, 0.1], radius_m: [0.040, 0.042]}
       features_from_m: 0.25
-      features_before_end_m: 0.15
       mu_static: [0.096, 0.144]
       mu_kinetic: [0.08, 0.12]
       node_mass: 0.1

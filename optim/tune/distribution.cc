@@ -117,7 +117,12 @@ Distribution read_distribution(const YamlReader& reader, const YAML::Node& node,
   d.length_m = b.optional_range(node, "length_m", 1e-3);
   d.narrowings = b.features(node, "narrowings", scenario.pipe.radius_m, false);
   d.widenings = b.features(node, "widenings", scenario.pipe.radius_m, true);
-  d.features_before_end_m = scenario.body.segments * scenario.body.link_length_m;
+  // The defaults come from the scenario's body (before the parameters): the features begin
+  // 0.12 m past the head at rest and end the farthest the COM can lag the head before the end.
+  const BodyConfig& body = scenario.body;
+  d.features_from_m = body.start_m + body.segments * body.initial_length_m + 0.12;
+  d.features_before_end_m = body.segments * body.link_length_m;
+  const std::string from_default = "the head at rest + 0.12 m", end_default = "body.segments x body.link_length_m";
   for (auto [name, value] : {std::pair{"features_from_m", &d.features_from_m}, {"features_before_end_m", &d.features_before_end_m}}) {
     if (node[name]) {
       *value = reader.read_number(node[name], b.key(name), "a distance >= 0 in m");
@@ -130,9 +135,14 @@ Distribution read_distribution(const YamlReader& reader, const YAML::Node& node,
     const double needs = std::max(d.narrowings.count[1] > 0 ? d.narrowings.length_m[0] : 0.0,
                                   d.widenings.count[1] > 0 ? d.widenings.length_m[0] : 0.0);
     if (!(slot >= needs)) {
+      const auto which = [&](const char* name, const std::string& by_default) {
+        return node[name] ? std::string(name) : std::string(name) + ", by default " + by_default;
+      };
       reader.fail(node, key, std::to_string(most) + " features of at least " + shortest(needs) + " m do not fit between " +
-                                 shortest(d.features_from_m) + " m and " + shortest(d.features_before_end_m) +
-                                 " m before the end of the shortest pipe (" + shortest(shortest_pipe) + " m)");
+                                 shortest(d.features_from_m) + " m (" + which("features_from_m", from_default) + ") and " +
+                                 shortest(d.features_before_end_m) + " m before the end (" +
+                                 which("features_before_end_m", end_default) + ") of the shortest pipe (" +
+                                 shortest(shortest_pipe) + " m): fewer or shorter features, a longer pipe, or set those keys");
     }
   }
   d.mu_static = b.optional_range(node, "mu_static", 0);

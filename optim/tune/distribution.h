@@ -8,13 +8,15 @@
 //   length_m:   [lo, hi]  the pipe's length (default: the scenario's)
 //   narrowings: {count: [lo, hi], length_m: [lo, hi] (default [0.1, 0.3]), radius_m: [lo, hi]}
 //   widenings:  {count: [lo, hi], length_m: [lo, hi], radius_m: [lo, hi]}   (as narrowings)
-//   features_from_m: where the first may begin (default 0.6: past the paper worm at rest)
+//   features_from_m: where the first may begin (default: 0.12 m past the body's head at rest,
+//               body.start_m + segments x initial_length_m; 0.6 m for the paper worm)
 //   features_before_end_m: how far before the pipe's end the last must end (default: the
 //               body's segments x link_length_m, 0.48 m for the paper worm, the farthest its
 //               COM can be behind the head: a segment is shorter than 2 link lengths. A run
 //               passes when its COM has left the last feature, and it ends when the head
 //               leaves the pipe, so a feature nearer the end would fail a run for the draw's
-//               sake, not the controller's)
+//               sake, not the controller's). Both defaults are the scenario's base body's:
+//               a job that tunes the body keeps them.
 //   mu_static, mu_kinetic: [lo, hi]; mu_kinetic is drawn in [lo, min(hi, mu_static)]
 //   node_mass, spring_K, torsion_k: f, the body's value times a factor uniform in [1-f, 1+f]
 //   start_m:    [lo, hi]  added to the body's start (the start offset)
@@ -47,7 +49,7 @@ struct FeatureDistribution {
 struct Distribution {
   std::optional<Range> length_m;
   FeatureDistribution narrowings, widenings;
-  double features_from_m = 0.6, features_before_end_m = 0;  // the latter: the body's, when not given
+  double features_from_m = 0, features_before_end_m = 0;  // when not given: from the body
   std::optional<Range> mu_static, mu_kinetic;
   double node_mass = 0, spring_K = 0, torsion_k = 0;  // +- fractions
   std::optional<Range> start_m;

@@ -277,6 +277,9 @@ if(EXISTS /usr/bin/python3)
     add_test(NAME robust_scripts_synthetic COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/robust_scripts.py synthetic
                                                    ${CMAKE_CURRENT_BINARY_DIR}/robust_scripts_synthetic)
     set_tests_properties(robust_scripts_synthetic PROPERTIES PASS_REGULAR_EXPRESSION "synthetic .* passed")
+    add_test(NAME robust_claim_committed COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/robust_scripts.py committed
+                                                 ${CMAKE_CURRENT_BINARY_DIR}/robust_claim_committed)
+    set_tests_properties(robust_claim_committed PROPERTIES PASS_REGULAR_EXPRESSION "holds all [0-9]+ rows")
     add_test(NAME robust_scripts_ci COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/robust_scripts.py ci
                                             ${CMAKE_CURRENT_BINARY_DIR}/robust_scripts_ci --wormtune $<TARGET_FILE:wormtune>
                                             --fixture ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out)
