@@ -187,5 +187,19 @@ TEST(ResultTable, ATuningWithoutABestYetIsARowSayingSo) {
   EXPECT_FALSE(rows[1].speed_mps.has_value());
 }
 
+// So has a sweep interrupted before its first point (sweep.json without points).
+TEST(ResultTable, ASweepWithoutAPointYetIsARowSayingSo) {
+  const auto dir = scratch_dir("result_table") / "cut";
+  write_atomic(dir / "sweep.json", R"({"status": "interrupted", "points": [], "scenarios": []})");
+  for (const std::size_t best : {0u, 3u}) {
+    const std::vector<ResultRow> rows = read_result_rows(dir, best);
+    ASSERT_EQ(rows.size(), 1u);
+    EXPECT_EQ(rows[0].name, "cut points: none yet (interrupted)");
+    EXPECT_EQ(rows[0].kind, "sweep");
+    EXPECT_EQ(rows[0].runs, 0u);
+    EXPECT_FALSE(rows[0].speed_mps.has_value());
+  }
+}
+
 }  // namespace
 }  // namespace wormtune

@@ -110,6 +110,15 @@ void point_rows(const std::string& name, const std::string& kind, const fs::path
   }
 }
 
+// The row of a tuning or a sweep interrupted before its first evaluation: it has none yet.
+ResultRow none_yet(const std::string& name, const std::string& kind, const fs::path& dir, const json& result) {
+  ResultRow row;
+  row.name = name + ": none yet (" + result.value("status", "unfinished") + ")";
+  row.kind = kind;
+  row.source = dir.string();
+  return row;
+}
+
 // A tune.json's start and best points.
 std::vector<ResultRow> tune_rows(const fs::path& dir, const json& tune) {
   std::vector<ResultRow> rows;
@@ -118,13 +127,9 @@ std::vector<ResultRow> tune_rows(const fs::path& dir, const json& tune) {
     const std::string name = dir.filename().string() + " " + point;
     if (entry.is_object()) {
       point_rows(name, "tune", dir, entry, tune, rows);
-      continue;
+    } else {
+      rows.push_back(none_yet(name, "tune", dir, tune));
     }
-    ResultRow row;  // interrupted before its first evaluation
-    row.name = name + ": none yet (" + tune.value("status", "unfinished") + ")";
-    row.kind = "tune";
-    row.source = dir.string();
-    rows.push_back(std::move(row));
   }
   return rows;
 }
@@ -132,7 +137,7 @@ std::vector<ResultRow> tune_rows(const fs::path& dir, const json& tune) {
 // A sweep.json's points: the `best` best (feasible successes first, then the lower
 // objective, as a tuning ranks them), best first; or, with best 0, every point in the
 // design's order. A point is named by its index and values: "map point 40 (gamma=3,
-// zeta=0.02)".
+// zeta=0.02)". A sweep interrupted before its first point has a row saying so.
 std::vector<ResultRow> design_rows(const fs::path& dir, const json& sweep, std::size_t best) {
   std::vector<json> points;
   for (const json& p : sweep.value("points", json::array())) points.push_back(p);
@@ -156,6 +161,7 @@ std::vector<ResultRow> design_rows(const fs::path& dir, const json& sweep, std::
     const std::string name = dir.filename().string() + " point " + std::to_string(p.value("index", 0u)) + " (" + values + ")";
     point_rows(name, "sweep", dir, p, sweep, rows);
   }
+  if (points.empty()) rows.push_back(none_yet(dir.filename().string() + " points", "sweep", dir, sweep));
   return rows;
 }
 
