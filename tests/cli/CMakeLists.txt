@@ -571,7 +571,17 @@ if(MPI_CXX_FOUND)
   add_test(NAME cli_mpi_sweep_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_sweep sweep ${sweep_ci} --quiet --no-plots)
-  set_tests_properties(cli_mpi_reproduce_same cli_mpi_tune_same cli_mpi_sweep_same PROPERTIES
+  set(mpi_same cli_mpi_reproduce_same cli_mpi_tune_same cli_mpi_sweep_same)
+  # The population path: pagmo2 CMA-ES hands whole generations (7 points x 4 runs) and the
+  # robustness check's batch to the pool.
+  if(WORMTUNE_PAGMO_BUILT)
+    add_test(NAME cli_mpi_tune_cmaes_same
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                     ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_tune_cmaes tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_cmaes.yaml
+                     --set stop.evaluations=21 --quiet --no-plots)
+    list(APPEND mpi_same cli_mpi_tune_cmaes_same)
+  endif()
+  set_tests_properties(${mpi_same} PROPERTIES
                        ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "mpirun -np 2 and -np 3: the one process's outputs")
   # The longest run time limit (1e9 s) on a worker's chunk of 13 runs: rounds x limit once
@@ -597,7 +607,7 @@ if(MPI_CXX_FOUND)
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_interrupts)
   set_tests_properties(cli_mpi_interrupted_jobs_resume PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "mpirun jobs stopped cleanly at a signal")
-  # Controller D's gait file read on each rank: one that holds another gait is refused.
+  # Controller D's gait file read on each rank: one that holds another gait, or none, is refused.
   add_test(NAME cli_mpi_gait_checked
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_gait.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_gait)

@@ -7,7 +7,8 @@
 #   tune:      SIGINT to mpirun, which passes it on to every rank as SIGTERM a second later (mpirun
 #              itself then exits 1, whatever its ranks return: Open MPI's rule);
 #   sweep:     SIGTERM to every rank at once, as Slurm's scancel and time limit send it;
-#   reproduce: SIGTERM to rank 0 alone, which tells rank 1 to abandon its batch.
+#   reproduce: SIGTERM to rank 0 alone, which tells rank 1 to abandon its batch; then
+#              SIGTERM to rank 1 alone, which abandons its batch and says so with it.
 #   expect_mpi_interrupts.sh WORMTUNE MPIEXEC SOURCE_DIR WORK_DIR
 set -u
 wormtune=$1 mpiexec=$2 source=$3 work=$4
@@ -24,7 +25,7 @@ rank_pid() {
 }
 # interrupt NAME CONDITION TARGET SIGNAL COMMAND...: runs COMMAND under mpirun -np 2 into
 # $work/NAME, logging to $work/NAME.log, and once the shell CONDITION holds sends SIGNAL to
-# TARGET (mpirun, rank0 or ranks); returns mpirun's exit code.
+# TARGET (mpirun, rank0, rank1 or ranks); returns mpirun's exit code.
 interrupt() {
   local name=$1 condition=$2 target=$3 signal=$4
   shift 4
@@ -38,6 +39,7 @@ interrupt() {
   case $target in
     mpirun) kill -"$signal" $mpirun ;;
     rank0) kill -"$signal" $(rank_pid $mpirun 0) ;;
+    rank1) kill -"$signal" $(rank_pid $mpirun 1) ;;
     ranks) kill -"$signal" $(rank_pid $mpirun 0) $(rank_pid $mpirun 1) ;;
   esac
   wait $mpirun
@@ -65,13 +67,15 @@ budget=(--set stop.evaluations=$((kept + 3)))
   fail "tune resume: $(tail -5 "$work/t_resume.log")"
 cmp "$work/t_whole/tune.json" "$work/t_cut/tune.json" || fail "tune: the resumed tune.json differs"
 
-sweep=("$wormtune" sweep "$source/configs/ci/sweep_small.yaml" --set "design.levels=[8, 4]" --set base.sim.duration_s=8
+# 64 points: two batches at -np 2 (a batch's runs fill the 2 slots 32 times over), so the
+# signal comes while the second runs, after the first's rows are logged.
+sweep=("$wormtune" sweep "$source/configs/ci/sweep_small.yaml" --set "design.levels=[8, 8]" --set base.sim.duration_s=8
        --set base.pipe.length_m=2 --jobs 1 --quiet --no-plots)
 "${sweep[@]}" --out "$work/s_whole" > /dev/null 2>&1 || fail "sweep, one process"
 interrupt s_cut '[ $(rows "$work/s_cut/sweep.csv") -ge 1 ]' ranks TERM "${sweep[@]}"
 check s_cut 130 $?
 kept=$(rows "$work/s_cut/sweep.csv")
-[ "$kept" -ge 1 ] && [ "$kept" -lt 32 ] || fail "sweep: $kept of 32 points kept"
+[ "$kept" -ge 1 ] && [ "$kept" -lt 64 ] || fail "sweep: $kept of 64 points kept"
 "${sweep[@]}" --out "$work/s_cut" > "$work/s_resume.log" 2>&1 || fail "sweep resume: $(tail -5 "$work/s_resume.log")"
 /usr/bin/python3 "$here/same_outputs.py" "$work/s_whole" "$work/s_cut" > /dev/null || fail "sweep: the resumed outputs differ"
 
@@ -84,4 +88,14 @@ kept=$(summaries "$work/r_cut")
 [ "$kept" -ge 1 ] && [ "$kept" -lt 6 ] || fail "reproduce: $kept of 6 runs kept"
 "${reproduce[@]}" --out "$work/r_cut" > "$work/r_resume.log" 2>&1 || fail "reproduce resume"
 cmp "$work/r_whole/comparison.json" "$work/r_cut/comparison.json" || fail "reproduce: the resumed comparison differs"
+# Rank 1 is signalled once rank 0 has made every run's directory, as it hands out the
+# first batches: a worker takes up to a few hundred ms to answer (its running run's files
+# are rendered and sent first), longer than the rest of this plan once under way.
+interrupt r1_cut '[ $(ls -d "$work/r1_cut"/C_seed* 2> /dev/null | wc -l) -ge 6 ]' rank1 TERM "${reproduce[@]}"
+check r1_cut 130 $?
+kept=$(summaries "$work/r1_cut")
+[ "$kept" -lt 6 ] || fail "reproduce, rank 1 signalled: $kept of 6 runs kept"
+"${reproduce[@]}" --out "$work/r1_cut" > "$work/r1_resume.log" 2>&1 || fail "reproduce resume, rank 1 signalled"
+cmp "$work/r_whole/comparison.json" "$work/r1_cut/comparison.json" ||
+  fail "reproduce, rank 1 signalled: the resumed comparison differs"
 echo "mpirun jobs stopped cleanly at a signal and resumed to the one process's result"
