@@ -549,9 +549,16 @@ add_cli_test(compare_sweep
              EXIT 0 STDOUT "\\| whole point [0-9] \\(amplitude_N=[0-9.]+, frequency_Hz=[0-9.]+\\), base \\| sweep \\| 2 \\|")
 set_tests_properties(cli_sweep_shards_merge PROPERTIES FIXTURES_SETUP sweep_shards)
 set_tests_properties(cli_compare_sweep PROPERTIES FIXTURES_REQUIRED sweep_shards)
+# scripts/slurm/sweep_shards.sbatch as a job array of two tasks, then the merge it names.
+add_test(NAME cli_slurm_sweep_shards
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_slurm_sweep.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/slurm_sweep ${sweep_ci}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/sweep_shards/whole)
+set_tests_properties(cli_slurm_sweep_shards PROPERTIES FIXTURES_REQUIRED sweep_shards
+                     PASS_REGULAR_EXPRESSION "the Slurm array's two shards and its merge: the whole sweep's outputs")
 
 # MPI: mpirun -np 2 and -np 3 give the one process's outputs, bit for bit, for a small plan
-# (reproduce), a tuning job (NLopt) and a sweep; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
+# (reproduce), a tuning job (NLopt, and CMA-ES where pagmo is built) and a sweep; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
 # the box may have fewer cores than ranks.
 if(MPI_CXX_FOUND)
   set(mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
