@@ -64,25 +64,26 @@ SweepResult run(const fs::path& out, const std::vector<std::string>& sets = {}) 
 
 TEST(Sweep, PointsGoToTheRunnerInBatchesThatFillItsSlotsWithTheSameRows) {
   const fs::path dir = scratch_dir("sweep");
-  ASSERT_EQ(run(dir / "alone").points, 6u);
+  const std::vector<std::string> map = {"design.levels=[4, 5]"};  // 20 points, 40 runs
+  ASSERT_EQ(run(dir / "alone", map).points, 20u);
   const std::string rows = read_file(dir / "alone" / "sweep.csv");
   {
-    // One process of one thread: 8 runs (4 points) a batch.
+    // One process of one thread: 32 runs (16 points) a batch.
     CountingPool one(1);
-    run(dir / "one");
-    EXPECT_EQ(one.calls, std::vector<std::size_t>({8, 4}));
+    run(dir / "one", map);
+    EXPECT_EQ(one.calls, std::vector<std::size_t>({32, 8}));
   }
   EXPECT_EQ(read_file(dir / "one" / "sweep.csv"), rows);
   {
-    // Four processes of one thread: 8 rounds of 4 slots hold every point's runs at once.
+    // Four processes of one thread: 32 rounds of 4 slots hold every point's runs at once.
     CountingPool four(4);
-    run(dir / "four");
-    EXPECT_EQ(four.calls, std::vector<std::size_t>({12}));
+    run(dir / "four", map);
+    EXPECT_EQ(four.calls, std::vector<std::size_t>({40}));
   }
   EXPECT_EQ(read_file(dir / "four" / "sweep.csv"), rows);
   EXPECT_EQ(read_file(dir / "four" / "sweep.json"), read_file(dir / "alone" / "sweep.json"));
 
-  // Stopped after two points: the resume computes the other four, four points (8 runs) a
+  // Stopped after two points: the resume computes the other 18, 16 points (32 runs) a
   // batch on one slot, and ends with the same rows.
   const fs::path log = dir / "four" / "sweep.csv";
   std::string kept;
@@ -93,8 +94,8 @@ TEST(Sweep, PointsGoToTheRunnerInBatchesThatFillItsSlotsWithTheSameRows) {
   }
   std::ofstream(log, std::ios::trunc) << kept;
   CountingPool one(1);
-  EXPECT_EQ(run(dir / "four").points, 6u);
-  EXPECT_EQ(one.calls, std::vector<std::size_t>({8}));
+  EXPECT_EQ(run(dir / "four", map).points, 20u);
+  EXPECT_EQ(one.calls, std::vector<std::size_t>({32, 4}));
   EXPECT_EQ(read_file(log), rows);
 }
 
