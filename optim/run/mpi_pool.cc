@@ -27,6 +27,7 @@
 
 #include "io/checksum.h"
 #include "optim/run/interrupt.h"
+#include "optim/run/run_record.h"
 #include "optim/run/runner.h"
 #include "wormtune/config_yaml.h"
 
@@ -114,7 +115,8 @@ std::string gait_checksum(const GaitReference& gait) {
 json encode(std::size_t index, const RunSpec& spec) {
   const ControllerConfig& controller = spec.config.controller;
   json m = {{"i", index},        {"name", spec.name},           {"title", spec.title},
-            {"yaml", to_yaml(spec.config)}, {"forces", controller.playback.forces}, {"start", controller.playback.start}};
+            {"yaml", to_yaml(spec.config)}, {"forces", controller.playback.forces}, {"start", controller.playback.start},
+            {"keep", spec.keep_run}};
   if (!controller.gait_follower.file.empty()) m["gait"] = gait_checksum(controller.gait_follower.gait);
   return m;
 }
@@ -124,7 +126,7 @@ json encode(std::size_t index, const RunSpec& spec) {
 // bit for bit; a gait must be the one rank 0 read (its checksum); the text must give the
 // same config back, or the outputs would differ.
 RunSpec decode_spec(const json& m) {
-  RunSpec spec{.name = m.at("name"), .title = m.at("title"), .config = {}};
+  RunSpec spec{.name = m.at("name"), .title = m.at("title"), .config = {}, .keep_run = m.at("keep")};
   const std::string yaml = m.at("yaml");
   spec.config = parse_config(yaml, "rank 0's run " + spec.name);
   spec.config.controller.playback.forces = m.at("forces").get<std::vector<std::vector<double>>>();
@@ -144,13 +146,14 @@ json encode(std::size_t index, const ComputedRun& run) {
   json files = json::array();
   for (const auto& [name, contents] : run.files) files.push_back({name, contents ? json(*contents) : json()});
   return {{"i", index}, {"summary", run.summary}, {"error", run.error ? json(*run.error) : json()}, {"files", files},
-          {"wall_time_s", run.wall_time_s}};
+          {"wall_time_s", run.wall_time_s}, {"run", run.run ? run_to_json(*run.run) : json()}};
 }
 
 ComputedRun decode_run(const json& m) {
   ComputedRun run{.summary = m.at("summary"), .error = std::nullopt, .files = {},
-                  .wall_time_s = m.at("wall_time_s").get<double>()};
+                  .wall_time_s = m.at("wall_time_s").get<double>(), .run = nullptr};
   if (const json& error = m.at("error"); !error.is_null()) run.error = error.get<std::string>();
+  if (const json& record = m.at("run"); !record.is_null()) run.run = std::make_shared<const Run>(run_from_json(record));
   for (const json& file : m.at("files")) {
     const json& contents = file.at(1);
     run.files.emplace_back(file.at(0).get<std::string>(),

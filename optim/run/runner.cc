@@ -100,13 +100,13 @@ RunOutcome finish(const RunSpec& spec, ComputedRun computed, bool write_files, s
   if (write_files) {
     if (computed.error) {
       return {.summary = record_error(spec.config, *computed.error), .skipped = false, .redone = std::move(redone),
-              .wall_time_s = 0};
+              .wall_time_s = 0, .run = nullptr};
     }
     write_result_files(spec.config.output.dir, computed.files);
     computed.summary = json::parse(*computed.files.back().second);  // summary.json, with its "files"
   }
   return {.summary = std::move(computed.summary), .skipped = false, .redone = std::move(redone),
-          .wall_time_s = computed.wall_time_s};
+          .wall_time_s = computed.wall_time_s, .run = std::move(computed.run)};
 }
 
 RunPool* g_pool = nullptr;
@@ -119,7 +119,7 @@ ComputedRun compute_run(const RunSpec& spec, bool write_files,
   // A running simulation is abandoned once a signal asks to stop, writing nothing: a
   // resume runs it again.
   const SimulateOptions simulate_options{.progress = [](double) { stop_if_interrupted(); },
-                                         .record_series = write_files};
+                                         .record_series = write_files || spec.keep_run};
   Run run;
   Summary summary;
   try {
@@ -138,6 +138,7 @@ ComputedRun compute_run(const RunSpec& spec, bool write_files,
   }
   ComputedRun computed{to_json(summary), std::nullopt, {}, summary.wall_time_s};
   if (write_files) computed.files = result_files(config.output.dir, config, run, summary);
+  if (spec.keep_run) computed.run = std::make_shared<const Run>(std::move(run));
   return computed;
 }
 

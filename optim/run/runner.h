@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -23,6 +24,9 @@ struct RunSpec {
   std::string name;   // its directory under the job's output: "C_seed2_narrowing"
   std::string title;  // for progress lines: "C seed 2 narrowing"
   Config config;      // resolved; output.dir is where a file-writing run writes
+  // In memory: hand back the run's whole record, its series recorded (RunOutcome::run),
+  // for a job that reads the Run itself (gait's replays and its controller-A start).
+  bool keep_run = false;
 };
 
 // What a run left: the content of its summary.json.
@@ -31,6 +35,7 @@ struct RunOutcome {
   bool skipped = false;  // it had run before with the same resolved config: not rerun
   std::string redone;    // it had, but its files changed since (what changed): run again
   double wall_time_s = 0;  // of the simulation, if it ran (not in the summary: see write_results)
+  std::shared_ptr<const Run> run = nullptr;  // its record, if it ran and its RunSpec says keep_run
   bool ok() const;       // its status is "ok"
 };
 
@@ -53,9 +58,11 @@ struct ComputedRun {
   std::optional<std::string> error;  // it threw: why
   ResultFiles files;                 // writing files and no error: its result files
   double wall_time_s = 0;            // of the simulation (not in the summary: see write_results)
+  std::shared_ptr<const Run> run = nullptr;  // RunSpec::keep_run and no error: the whole record
 };
 
-// Simulates `spec` (recording the series and rendering its files if write_files) with
+// Simulates `spec` (recording the series if write_files or keep_run, rendering its files
+// if write_files, keeping the record if keep_run) with
 // `simulate` (empty: wormtune::simulate). Pure: reads and writes no file.
 ComputedRun compute_run(const RunSpec& spec, bool write_files,
                         const std::function<Run(const Config&, const SimulateOptions&)>& simulate = {});
