@@ -94,10 +94,10 @@ int main(int argc, char** argv) {
       "the same command again to resume; under mpirun too, though mpirun itself exits 1 when\n"
       "it is the one signalled: docs/cluster.md).\n"
       "\n"
-      "On a cluster: mpirun -np N wormtune reproduce|tune|fit-sine|sweep ... runs the\n"
+      "On a cluster: mpirun -np N wormtune reproduce|tune|fit-sine|sweep|gait ... runs the\n"
       "simulations on N ranks (--jobs threads each), rank 0 writing every file; the\n"
-      "outputs are bit-identical to one process's (gait runs on rank 0 alone). See\n"
-      "docs/cluster.md.");
+      "outputs are bit-identical to one process's (gait's Ipopt solves stay on rank 0).\n"
+      "See docs/cluster.md.");
 
   const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),
                                          add_shc_analyze_command(app), add_reproduce_command(app),

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
@@ -15,13 +16,13 @@
 #include "io/output_lock.h"
 #include "io/results.h"
 #include "optim/run/interrupt.h"
+#include "optim/run/runner.h"
 #include "optim/gait/gait_solution.h"
 #include "optim/gait/gait_starts.h"
 #include "optim/run/yaml_reader.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/metrics.h"
 #include "wormtune/number_text.h"
-#include "wormtune/simulate.h"
 
 namespace wormtune {
 
@@ -347,6 +348,17 @@ std::string gait_csv(const std::vector<GaitSample>& samples) {
 
 using Progress = std::function<void(const std::string&)>;
 
+// A simulation of the job (a replay, controller A's cycle) through the shared runner: under
+// mpirun another rank may simulate it and hand back its whole record, bit for bit, so
+// every file is the one process's. The Ipopt solves stay here (docs/cluster.md).
+Run simulate_on_runner(const Config& config, const std::string& title) {
+  const RunOutcome outcome =
+      run_all({{.name = title, .title = title, .config = config, .keep_run = true}}, {.jobs = 1, .write_files = false, .progress = {}, .simulate = {}})
+          .front();
+  if (!outcome.run) throw std::runtime_error(title + ": " + outcome.summary.value("reason", "did not run"));
+  return *outcome.run;
+}
+
 // The problem solved from every start the job names (and first from `warm`, a neighbour's
 // solution, with its multipliers): the best solution (the least objective of those that
 // succeeded, else the first start's), every start's record and their spread.
@@ -366,7 +378,10 @@ Solved solve_from_starts(const GaitJob& job, const GaitProblem& problem, const I
     starts.push_back({"perturbed_" + std::to_string(s), perturbed_start(problem, static_cast<std::uint64_t>(s))});
   Solved out{{}, json::array(), json::object(), "", json::object()};
   SimulatedStart simulated;
-  if (job.controller_start) simulated = simulated_start(problem, job.model);
+  if (job.controller_start) {
+    simulated = simulated_start(problem, job.model,
+                                [&](const Config& c) { return simulate_on_runner(c, label + " controller A start"); });
+  }
   if (job.controller_start && simulated.failure.empty()) starts.push_back({"controller_A", simulated.z});
   bool have = false;
   double lo = 0, hi = 0;
@@ -433,8 +448,13 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const IpoptResult* w
 
   Config base = job.model;
   base.output.dir = (dir / "replay").string();
-  const Config written = replay_config(problem, grid, base, job.replay_periods);
-  const Run run = simulate(written);
+  Config written = replay_config(problem, grid, base, job.replay_periods);
+  // The force table in its file first, named by its absolute path: under mpirun the rank
+  // that replays it parses the config as every playback's, reading the table from the
+  // shared file system (then taking rank 0's numbers). The run writes the same file again.
+  written.controller.playback.file = fs::absolute(dir / "replay" / "playback_forces.csv").string();
+  write_atomic(written.controller.playback.file, playback_forces_csv(written.controller.playback));
+  const Run run = simulate_on_runner(written, dir.filename().string() + " replay");
   const Summary summary = summarize(model, written, run);
   write_results(dir / "replay", written, run, summary);
   const std::vector<double> speeds = speed_per_period(run, period);

@@ -38,7 +38,7 @@ std::vector<double> perturbed_start(const GaitProblem& p, std::uint64_t seed) {
   return z;
 }
 
-SimulatedStart simulated_start(const GaitProblem& p, Config config) {
+SimulatedStart simulated_start(const GaitProblem& p, Config config, const std::function<Run(const Config&)>& simulate_hook) {
   const GaitSpec& spec = p.spec();
   const ContactSchedule& cs = spec.schedule;
   const int n = p.model().n, K = cs.knots, P = p.points();
@@ -50,7 +50,7 @@ SimulatedStart simulated_start(const GaitProblem& p, Config config) {
   config.sim.duration_s = config.controller.sine.ramp_s + 6.0 * T;
   config.sim.stop_at_pipe_end = false;
   config.output.every_s = config.sim.control_dt_s;
-  const Run run = simulate(config);
+  const Run run = simulate_hook ? simulate_hook(config) : simulate(config);
   // Its last two periods are the window searched below: a failed or short run has none.
   if (run.status != RunStatus::ok) {
     return {{}, "start_failed: controller A's run: " + std::string(to_string(run.status)) + ": " + run.reason};

@@ -4,11 +4,13 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "optim/gait/gait_problem.h"
 #include "wormtune/config.h"
+#include "wormtune/run.h"
 
 namespace wormtune {
 
@@ -23,11 +25,13 @@ std::vector<double> perturbed_start(const GaitProblem& p, std::uint64_t seed);
 // the stride of its last full period, its phase shifted to agree best with the schedule's
 // contacts. A's anchors slip and do not follow the schedule: the start is infeasible, but
 // it is the body's own motion. A failed run, or one short of its last two periods, gives
-// no start: `failure` says why ("start_failed: ...").
+// no start: `failure` says why ("start_failed: ..."). The cycle is simulated by `simulate`
+// (empty: wormtune::simulate; the gait job's goes through the shared runner).
 struct SimulatedStart {
   std::vector<double> z;
   std::string failure;  // "" if z is a start
 };
-SimulatedStart simulated_start(const GaitProblem& p, Config config);
+SimulatedStart simulated_start(const GaitProblem& p, Config config,
+                               const std::function<Run(const Config&)>& simulate = {});
 
 }  // namespace wormtune

@@ -558,7 +558,7 @@ set_tests_properties(cli_slurm_sweep_shards PROPERTIES FIXTURES_REQUIRED sweep_s
                      PASS_REGULAR_EXPRESSION "the Slurm array's two shards and its merge: the whole sweep's outputs")
 
 # MPI: mpirun -np 2 and -np 3 give the one process's outputs, bit for bit, for a small plan
-# (reproduce), a tuning job (NLopt, and CMA-ES where pagmo is built) and a sweep; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
+# (reproduce), a tuning job (NLopt, and CMA-ES where pagmo is built), a sweep and a gait; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
 # the box may have fewer cores than ranks.
 if(MPI_CXX_FOUND)
   set(mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
@@ -570,22 +570,27 @@ if(MPI_CXX_FOUND)
   add_test(NAME cli_mpi_reproduce_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_reproduce reproduce ${small_plan}
-                   --quiet --no-plots)
+                   --jobs 1 --quiet --no-plots)
   add_test(NAME cli_mpi_tune_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_tune tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml
-                   --set stop.evaluations=6 --quiet --no-plots)
+                   --set stop.evaluations=6 --jobs 1 --quiet --no-plots)
   add_test(NAME cli_mpi_sweep_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
-                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_sweep sweep ${sweep_ci} --quiet --no-plots)
-  set(mpi_same cli_mpi_reproduce_same cli_mpi_tune_same cli_mpi_sweep_same)
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_sweep sweep ${sweep_ci} --jobs 1 --quiet --no-plots)
+  # gait: its replay and controller A's cycle go to the pool, the Ipopt solve stays on rank 0.
+  add_test(NAME cli_mpi_gait_same
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_gait_same gait ${PROJECT_SOURCE_DIR}/configs/ci/gait_small.yaml
+                   --quiet --no-plots)
+  set(mpi_same cli_mpi_reproduce_same cli_mpi_tune_same cli_mpi_sweep_same cli_mpi_gait_same)
   # The population path: pagmo2 CMA-ES hands whole generations (7 points x 4 runs) and the
   # robustness check's batch to the pool.
   if(WORMTUNE_PAGMO_BUILT)
     add_test(NAME cli_mpi_tune_cmaes_same
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                      ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_tune_cmaes tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_cmaes.yaml
-                     --set stop.evaluations=21 --quiet --no-plots)
+                     --set stop.evaluations=21 --jobs 1 --quiet --no-plots)
     list(APPEND mpi_same cli_mpi_tune_cmaes_same)
   endif()
   set_tests_properties(${mpi_same} PROPERTIES
