@@ -552,9 +552,16 @@ add_cli_test(compare_sweep
              EXIT 0 STDOUT "\\| whole point [0-9] \\(amplitude_N=[0-9.]+, frequency_Hz=[0-9.]+\\), base \\| sweep \\| 2 \\|")
 set_tests_properties(cli_sweep_shards_merge PROPERTIES FIXTURES_SETUP sweep_shards)
 set_tests_properties(cli_compare_sweep PROPERTIES FIXTURES_REQUIRED sweep_shards)
+# scripts/slurm/sweep_shards.sbatch as a job array of two tasks, then the merge it names.
+add_test(NAME cli_slurm_sweep_shards
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_slurm_sweep.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/slurm_sweep ${sweep_ci}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/sweep_shards/whole)
+set_tests_properties(cli_slurm_sweep_shards PROPERTIES FIXTURES_REQUIRED sweep_shards
+                     PASS_REGULAR_EXPRESSION "the Slurm array's two shards and its merge: the whole sweep's outputs")
 
 # MPI: mpirun -np 2 and -np 3 give the one process's outputs, bit for bit, for a small plan
-# (reproduce), a tuning job (NLopt) and a sweep; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
+# (reproduce), a tuning job (NLopt, and CMA-ES where pagmo is built), a sweep and a gait; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
 # the box may have fewer cores than ranks.
 if(MPI_CXX_FOUND)
   set(mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
@@ -566,15 +573,30 @@ if(MPI_CXX_FOUND)
   add_test(NAME cli_mpi_reproduce_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_reproduce reproduce ${small_plan}
-                   --quiet --no-plots)
+                   --jobs 1 --quiet --no-plots)
   add_test(NAME cli_mpi_tune_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_tune tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml
-                   --set stop.evaluations=6 --quiet --no-plots)
+                   --set stop.evaluations=6 --jobs 1 --quiet --no-plots)
   add_test(NAME cli_mpi_sweep_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
-                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_sweep sweep ${sweep_ci} --quiet --no-plots)
-  set_tests_properties(cli_mpi_reproduce_same cli_mpi_tune_same cli_mpi_sweep_same PROPERTIES
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_sweep sweep ${sweep_ci} --jobs 1 --quiet --no-plots)
+  # gait: its replay and controller A's cycle go to the pool, the Ipopt solve stays on rank 0.
+  add_test(NAME cli_mpi_gait_same
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_gait_same gait ${PROJECT_SOURCE_DIR}/configs/ci/gait_small.yaml
+                   --quiet --no-plots)
+  set(mpi_same cli_mpi_reproduce_same cli_mpi_tune_same cli_mpi_sweep_same cli_mpi_gait_same)
+  # The population path: pagmo2 CMA-ES hands whole generations (7 points x 4 runs) and the
+  # robustness check's batch to the pool.
+  if(WORMTUNE_PAGMO_BUILT)
+    add_test(NAME cli_mpi_tune_cmaes_same
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                     ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_tune_cmaes tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_cmaes.yaml
+                     --set stop.evaluations=21 --jobs 1 --quiet --no-plots)
+    list(APPEND mpi_same cli_mpi_tune_cmaes_same)
+  endif()
+  set_tests_properties(${mpi_same} PROPERTIES
                        ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "mpirun -np 2 and -np 3: the one process's outputs")
   # The longest run time limit (1e9 s) on a worker's chunk of 13 runs: rounds x limit once
@@ -600,7 +622,7 @@ if(MPI_CXX_FOUND)
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_interrupts)
   set_tests_properties(cli_mpi_interrupted_jobs_resume PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "mpirun jobs stopped cleanly at a signal")
-  # Controller D's gait file read on each rank: one that holds another gait is refused.
+  # Controller D's gait file read on each rank: one that holds another gait, or none, is refused.
   add_test(NAME cli_mpi_gait_checked
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_gait.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_gait)
