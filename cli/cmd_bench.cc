@@ -221,26 +221,39 @@ void time_objective(const std::string& job_file, int repeats, int batch) {
             << " evaluations/s, " << std::setprecision(2) << t_one / t_two << "x of 1 thread\n";
 }
 
-// A config whose pipe has `count` narrowings and widenings at random places, many of them
-// overlapping, validated as `wormtune simulate` validates it (reading the YAML included):
-// the cost should grow as n log n in their number.
-void time_pipe_validation(const std::vector<int>& counts) {
-  std::cout << "\npipe validation: a config with n raised cosines (a third widenings, some 2-3 overlapping), read "
-               "and validated\n         n   wall s   us per narrowing\n";
-  for (int count : counts) {
-    Config c;
-    Rng rng(1, 1);
-    c.pipe.length_m = 1.0 + 0.05 * count;
-    for (int i = 0; i < count; ++i) {
-      const double depth = 0.002 * rng.uniform() * (rng.uniform() < 1.0 / 3 ? -1.0 : 1.0);
+// A config whose pipe has `count` narrowings and widenings (a third) at random places, many
+// of them overlapping, or all piled on one place (all of them cover [1.1, 1.2] m), validated
+// as `wormtune simulate` validates it (reading the YAML included): the cost should grow as
+// n log n in their number either way.
+double pipe_validation_s(int count, bool piled) {
+  Config c;
+  Rng rng(1, 1);
+  c.pipe.length_m = piled ? 2.0 : 1.0 + 0.05 * count;
+  for (int i = 0; i < count; ++i) {
+    const double sign = rng.uniform() < 1.0 / 3 ? -1.0 : 1.0;
+    if (piled) {
+      const double depth = 0.5 * c.pipe.radius_m / count * rng.uniform() * sign;  // the sum stays open
+      c.pipe.narrowings.push_back({1.0 + 0.1 * rng.uniform(), 0.2 + 0.2 * rng.uniform(), c.pipe.radius_m - depth});
+    } else {
+      const double depth = 0.002 * rng.uniform() * sign;
       c.pipe.narrowings.push_back({1.0 + 0.05 * count * rng.uniform(), 0.02 + 0.18 * rng.uniform(), c.pipe.radius_m - depth});
     }
-    const std::string yaml = to_yaml(c);
-    const auto start = std::chrono::steady_clock::now();
-    parse_config(yaml, "bench");
-    const double wall = seconds_since(start);
-    std::cout << std::setw(10) << count << std::setw(9) << std::setprecision(2) << wall << std::setw(19)
-              << std::setprecision(1) << wall / count * 1e6 << "\n";
+  }
+  const std::string yaml = to_yaml(c);
+  const auto start = std::chrono::steady_clock::now();
+  parse_config(yaml, "bench");
+  return seconds_since(start);
+}
+
+void time_pipe_validation(const std::vector<int>& counts) {
+  std::cout << "\npipe validation: a config with n raised cosines (a third widenings), read and validated; spread: "
+               "at random places, some 2-3 overlapping; piled: all overlapping one place\n"
+               "         n   spread s   us per narrowing   piled s   us per narrowing\n";
+  for (int count : counts) {
+    const double spread = pipe_validation_s(count, false), piled = pipe_validation_s(count, true);
+    std::cout << std::setw(10) << count << std::setw(11) << std::setprecision(2) << spread << std::setw(19)
+              << std::setprecision(1) << spread / count * 1e6 << std::setw(10) << std::setprecision(2) << piled
+              << std::setw(19) << std::setprecision(1) << piled / count * 1e6 << "\n";
   }
 }
 
@@ -318,10 +331,10 @@ Command add_bench_command(CLI::App& app) {
       "of segments: us/step/segment should stay flat. Newton iterations and active-set\n"
       "passes per step are the same on every run: where the speed of the machine drifts,\n"
       "compare them. Then a config whose pipe has 1000, 3000 and 10000 narrowings\n"
-      "(--narrowings), read and validated: the time per narrowing should grow only as\n"
-      "log n. Then the max-speed no-slip gait of the paper worm (wormtune gait, 60\n"
-      "knots, Ipopt; goal under 2 s); the sine fit of fit-sine on a 10 s trace at 1 ms (goal\n"
-      "< 20 ms);\n"
+      "(--narrowings), spread along it or all piled on one place, read and validated: the\n"
+      "time per narrowing should grow only as log n. Then the max-speed no-slip gait of\n"
+      "the paper worm (wormtune gait, 60 knots, Ipopt; goal under 2 s); the sine fit of\n"
+      "fit-sine on a 10 s trace at 1 ms (goal < 20 ms);\n"
       "the objective of a tuning job (--objective-job) at its start: evaluations per second\n"
       "on 1 and 2 threads, and the time the objective layer adds over bare simulate calls\n"
       "on the same runs (goals: under 3%, and 2 threads at least 1.8x of 1). Last, the whole\n"

@@ -110,6 +110,61 @@ TEST(Pipe, TheNarrowestPlaceIsSoughtBeyondThePipeEndToo) {
   EXPECT_NEAR(r, 0.038 - 2 * 0.033, 1e-15);
 }
 
+// What validating a pipe costs: its samples (pieces()), and the terms the jets at them
+// add (each sample sums the raised cosines that cover it), counted as the definition counts.
+struct Cost {
+  long samples = 0, terms = 0;
+};
+Cost sampling_cost(const PipeConfig& p) {
+  Cost cost;
+  for (const Pipe::Piece& piece : Pipe(p).pieces(0.0, p.length_m)) {
+    for (int i = 1; i <= piece.samples; ++i) {
+      const double x = piece.lo + (piece.hi - piece.lo) * i / piece.samples;
+      ++cost.samples;
+      for (const Narrowing& nw : p.narrowings) cost.terms += x > nw.start_m && x < nw.start_m + nw.length_m;
+    }
+  }
+  return cost;
+}
+
+TEST(Pipe, NarrowingsPiledOnOnePlaceCostNoMoreSamplesThanOne) {
+  // Apart, each narrowing is sampled 512 times (as ever: the same places, the same
+  // results), the straight pipe between them once.
+  PipeConfig p = straight_pipe(0.038);
+  p.length_m = 3.0;
+  p.narrowings = {{0.5, 0.2, 0.030}, {1.0, 0.3, 0.045}, {2.0, 0.25, 0.030}};
+  std::vector<Pipe::Piece> pieces = Pipe(p).pieces(0.0, p.length_m);
+  ASSERT_EQ(pieces.size(), 7u);
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_EQ(pieces[i].samples, i % 2 ? 512 : 1) << i;
+    EXPECT_EQ(pieces[i].only, i % 2 ? i / 2 : -1) << i;
+  }
+  // 1000 piled on one place (each covers [1.1, 1.2]): their ~2000 pieces, most of them
+  // shorter than a 512th of a narrowing, cost about the samples of the stretch they make
+  // (0.5 m at 0.2 m / 512: 1300), each summing the ~500 that cover it. Sampled 512 times
+  // per piece, it was a million samples.
+  Rng rng(5, 0);
+  p.length_m = 2.0;
+  p.narrowings.clear();
+  for (int i = 0; i < 1000; ++i)
+    p.narrowings.push_back({1.0 + 0.1 * rng.uniform(), 0.2 + 0.2 * rng.uniform(), 0.038 - 1e-5 * rng.uniform()});
+  const Cost piled = sampling_cost(p);
+  EXPECT_LT(piled.samples, 2000);
+  EXPECT_LT(piled.terms, 2000L * 1000);
+  // The piled narrowings' narrowest place is still found to within 1e-5 of their depth: the
+  // sum's minimum lies between their starts' last and their ends' first, where all 1000
+  // cover it, and a fine scan there finds no narrower place.
+  const Pipe pipe(p);
+  const auto [x, r] = pipe.narrowest();
+  EXPECT_GT(x, 1.1);
+  EXPECT_LT(x, 1.2);
+  double finest = r, depth = 0.0;
+  for (const Narrowing& nw : p.narrowings) depth += 0.038 - nw.min_radius_m;
+  for (int i = 0; i <= 2000; ++i) finest = std::min(finest, pipe.radius(1.1 + 0.1 * i / 2000));
+  EXPECT_LE(r - finest, 1e-5 * depth);
+  EXPECT_EQ(pipe.features().size(), 1u);
+}
+
 TEST(Pipe, ThePaperPipeHasItsOneNarrowing) {
   const Pipe pipe(paper_narrowing_pipe());
   EXPECT_EQ(pipe.features(), (Stretches{{0.7, 0.7 + 0.316}}));

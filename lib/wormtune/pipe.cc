@@ -4,13 +4,15 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <queue>
 #include <span>
 
 namespace wormtune {
 
 namespace {
 constexpr double two_pi = 2.0 * std::numbers::pi;
-// Samples this fine come within 1e-5 of a raised cosine's depth of its extreme.
+// Samples this fine come within 1e-5 of a raised cosine's depth of its extreme (and of
+// a sum's, spaced by its shortest raised cosine's length / 512: h^2 r''/8 < 1e-5 depth).
 constexpr int kSamplesPerPiece = 512;
 // Up to this many narrowings jet goes through them all rather than through their index.
 constexpr std::size_t kScanned = 8;
@@ -89,23 +91,65 @@ void Pipe::overlapping(std::size_t begin, std::size_t end, double x, Out& found)
   overlapping(mid + 1, end, x, found);
 }
 
-// The profile's breakpoints within [lo, hi], both ends included: between two of them r(x)
-// is linear (a table) or a sum of at most one period of each raised cosine.
-std::vector<double> Pipe::pieces(double lo, double hi) const {
+std::vector<Pipe::Piece> Pipe::pieces(double lo, double hi) const {
   std::vector<double> xs{lo, hi};
   for (const auto& row : table_) xs.push_back(row[0]);
-  for (const Shape& sh : narrowings_) {
-    xs.push_back(sh.nw.start_m);
-    xs.push_back(sh.nw.start_m + sh.nw.length_m);
+  for (const Span& span : spans_) {
+    xs.push_back(span.lo);
+    xs.push_back(span.hi);
   }
   std::erase_if(xs, [&](double x) { return x < lo || x > hi; });
   std::sort(xs.begin(), xs.end());
   xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
-  return xs;
+  // No breakpoint lies inside a piece, so the narrowings that cover it are those begun by
+  // its start and not ended before its end: a sweep over the spans sorted by start keeps
+  // them in a heap by length, dropping the ended ones once they come to its top, and counts
+  // them by the ends passed.
+  struct Active {
+    double length, end;
+    std::uint32_t index;
+    bool operator>(const Active& o) const { return length > o.length; }
+  };
+  std::priority_queue<Active, std::vector<Active>, std::greater<>> covering;
+  std::vector<double> ends;
+  for (const Span& span : spans_) ends.push_back(span.hi);
+  std::sort(ends.begin(), ends.end());
+  std::size_t next = 0;
+  // A piece is sampled at most its shortest covering raised cosine's length / 512 apart;
+  // one shorter than that is sampled together with its neighbours, once at the end of the
+  // group, which stays within each member's spacing: piled narrowings' many short pieces
+  // cost no more samples than the stretch they make.
+  std::vector<Piece> out;
+  double group_spacing = 0.0;  // > 0 while out.back() is such a group
+  for (std::size_t p = 0; p + 1 < xs.size(); ++p) {
+    const double a = xs[p], b = xs[p + 1];
+    for (; next < spans_.size() && spans_[next].lo <= a; ++next)
+      covering.push({spans_[next].hi - spans_[next].lo, spans_[next].hi, spans_[next].index});
+    const auto ended = std::lower_bound(ends.begin(), ends.end(), b) - ends.begin();
+    while (!covering.empty() && covering.top().end < b) covering.pop();
+    if (!table_.empty() || covering.empty()) {  // a table's linear piece, or the base radius
+      out.push_back({a, b, table_.empty() ? 1 : kSamplesPerPiece, -1});
+      group_spacing = 0.0;
+      continue;
+    }
+    const double spacing = covering.top().length / kSamplesPerPiece;
+    if (b - a >= spacing) {
+      out.push_back({a, b, static_cast<int>(std::min(std::ceil((b - a) / spacing), double{kSamplesPerPiece})),
+                     next - ended == 1 ? static_cast<int>(covering.top().index) : -1});
+      group_spacing = 0.0;
+    } else if (group_spacing > 0.0 && b - out.back().lo <= std::min(group_spacing, spacing)) {
+      out.back().hi = b;
+      group_spacing = std::min(group_spacing, spacing);
+    } else {
+      out.push_back({a, b, 1, -1});
+      group_spacing = spacing;
+    }
+  }
+  return out;
 }
 
-// Samples each piece finely enough for a raised cosine (a piece holds at most one period of
-// each) and places every crossing of the entrance radius by bisection, to round-off.
+// Samples each piece (pieces()) and places every crossing of the entrance radius by
+// bisection, to round-off.
 std::vector<std::array<double, 2>> Pipe::narrower_stretches() const {
   // Narrower by more than round-off: a narrowing and a widening that cancel make none.
   const double entrance = radius(0.0), below = entrance * (1.0 - 1e-12);
@@ -120,19 +164,18 @@ std::vector<std::array<double, 2>> Pipe::narrower_stretches() const {
     return b;
   };
   std::vector<std::array<double, 2>> stretches;
-  const std::vector<double> xs = pieces(0.0, length_);
   bool inside = narrower(0.0);
   double begin = 0.0, previous = 0.0;
-  for (std::size_t p = 0; p + 1 < xs.size(); ++p) {
-    for (int i = 1; i <= kSamplesPerPiece; ++i) {
-      const double x = xs[p] + (xs[p + 1] - xs[p]) * i / kSamplesPerPiece;
+  for (const Piece& piece : pieces(0.0, length_)) {
+    for (int i = 1; i <= piece.samples; ++i) {
+      const double x = piece.lo + (piece.hi - piece.lo) * i / piece.samples;
       if (narrower(x) != inside) {
         // A crossing at a breakpoint (a narrowing's edge) is that breakpoint: a raised cosine
         // leaves its base radius tangentially, so r(x) stays within the 1e-12 for ~1e-6 of
         // its length inside the edge, and the bisection stops there.
         double at = crossing(previous, x);
-        for (const double edge : {xs[p], xs[p + 1]})
-          if (std::abs(at - edge) <= 1e-4 * (xs[p + 1] - xs[p])) at = edge;
+        for (const double edge : {piece.lo, piece.hi})
+          if (std::abs(at - edge) <= 1e-4 * (piece.hi - piece.lo)) at = edge;
         if (inside) stretches.push_back({begin, at});
         begin = at;
         inside = !inside;
@@ -189,10 +232,19 @@ std::array<double, 2> Pipe::narrowest() const {
     const double r = radius(x);
     if (r < best[1]) best = {x, r};
   };
-  for (const Shape& sh : narrowings_) consider(sh.nw.start_m + 0.5 * sh.nw.length_m);
-  const std::vector<double> xs = pieces(lo, hi);
-  for (std::size_t p = 0; p + 1 < xs.size(); ++p)
-    for (int i = 0; i <= kSamplesPerPiece; ++i) consider(xs[p] + (xs[p + 1] - xs[p]) * i / kSamplesPerPiece);
+  // A narrowing's centre, where it alone covers it, is its narrowest place exactly.
+  const std::vector<Piece> sampled = pieces(lo, hi);
+  std::vector<bool> alone(narrowings_.size(), false);
+  for (const Piece& piece : sampled) {
+    if (piece.only < 0) continue;
+    const Narrowing& nw = narrowings_[piece.only].nw;
+    const double centre = nw.start_m + 0.5 * nw.length_m;
+    if (centre >= piece.lo && centre <= piece.hi) alone[piece.only] = true;
+  }
+  for (std::size_t i = 0; i < narrowings_.size(); ++i)
+    if (alone[i]) consider(narrowings_[i].nw.start_m + 0.5 * narrowings_[i].nw.length_m);
+  for (const Piece& piece : sampled)
+    for (int i = 0; i <= piece.samples; ++i) consider(piece.lo + (piece.hi - piece.lo) * i / piece.samples);
   return best;
 }
 

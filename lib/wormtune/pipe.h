@@ -27,6 +27,18 @@ class Pipe {
   // entrance r(0), in order: the narrowings of either kind of profile, not the widenings
   // (a narrowing inside a wider widening is none). Empty for a pipe nowhere narrower.
   const std::vector<std::array<double, 2>>& features() const { return features_; }
+  // The pieces narrowest() and features() sample over [lo, hi], in order, each `samples`
+  // times evenly (its end included): between two breakpoints r(x) is linear (a table's
+  // piece, sampled 512 times) or a sum of at most one period of each raised cosine covering
+  // it, sampled at most the shortest one's length / 512 apart (a piece of none, at the base
+  // radius, once); pieces shorter than that are grouped into one, sampled once. So their
+  // number does not grow with how many narrowings overlap one place.
+  struct Piece {
+    double lo, hi;
+    int samples;
+    int only;  // the narrowing (its index in the config) that alone covers the piece, or -1
+  };
+  std::vector<Piece> pieces(double lo, double hi) const;
 
  private:
   double base_radius_;
@@ -51,7 +63,6 @@ class Pipe {
   void overlapping(std::size_t begin, std::size_t end, double x, Out& found) const;
   std::vector<std::array<double, 2>> table_;  // piecewise-linear profile if not empty
   std::vector<std::array<double, 2>> features_;
-  std::vector<double> pieces(double lo, double hi) const;
   std::vector<std::array<double, 2>> narrower_stretches() const;
 };
 
