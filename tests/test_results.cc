@@ -16,6 +16,7 @@
 
 #include "scratch_files.h"
 #include "io/checksum.h"
+#include "io/output_lock.h"
 #include "io/results.h"
 #include "wormtune/config_yaml.h"
 
@@ -63,6 +64,40 @@ TEST(WriteAtomic, FailureLeavesNoTemporaryFile) {
   fs::create_directory(dir / "taken");  // a directory cannot be renamed over
   EXPECT_THROW(write_atomic(dir / "taken", "x"), std::system_error);
   EXPECT_EQ(entries(dir), std::vector<std::string>{"taken"});
+}
+
+// What a write under a held lock threw, or "" if it wrote.
+template <class Write>
+std::string refusal(Write write) {
+  try {
+    write();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(WriteAtomic, DoesNotCreateALockedOutputDirectoryAgainOnceItIsDeleted) {
+  const fs::path root = scratch_dir(), dir = root / "out";
+  {
+    const OutputLock lock(dir, "test");
+    write_atomic(dir / "runs" / "a.json", "{}\n");
+    prepare_output_dir(dir / "runs" / "b");
+    fs::remove_all(dir);  // as a user's rm -r during the job
+    const std::string said = "the output directory " + fs::weakly_canonical(dir).string() +
+                             " was deleted while the job ran: not creating it again to write ";
+    EXPECT_EQ(refusal([&] { write_atomic(dir / "tune.json", "{}\n"); }), said + "tune.json");
+    EXPECT_EQ(refusal([&] { write_atomic(dir / "draws" / "draws.csv", "x\n"); }), said + "draws.csv");
+    EXPECT_EQ(refusal([&] { prepare_output_dir(dir / "runs" / "c"); }), said + "c");
+    EXPECT_FALSE(fs::exists(dir));
+    write_atomic(root / "beside" / "x.txt", "x");  // a directory it does not lock is written
+    // Its lock file alone deleted: another job may lock the directory now, so nothing is
+    // written into it either.
+    fs::create_directories(dir);
+    EXPECT_NE(refusal([&] { write_atomic(dir / "tune.json", "{}\n"); }).find(".wormtune.lock was deleted while the job ran"),
+              std::string::npos);
+  }
+  write_atomic(dir / "tune.json", "{}\n");  // once the job has ended, anyone may
 }
 
 // Values whose shortest decimal forms are long or extreme.

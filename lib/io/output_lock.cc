@@ -2,11 +2,14 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <system_error>
 
 #include "wormtune/config_yaml.h"
@@ -30,7 +33,35 @@ std::string holder(int fd) {
   return who.empty() ? "another wormtune (its pid not written yet)" : who;
 }
 
+// The lock files this process holds, by their canonical path, each kept open once however
+// many locks of this process share it.
+std::mutex g_mutex;
+std::map<fs::path, std::weak_ptr<const int>> g_held;
+
+bool within(const fs::path& path, const fs::path& dir) {
+  return std::mismatch(dir.begin(), dir.end(), path.begin(), path.end()).first == dir.end();
+}
+
 }  // namespace
+
+void check_output_dir_kept(const fs::path& path) {
+  const std::lock_guard guard(g_mutex);
+  if (g_held.empty()) return;
+  std::error_code error;
+  fs::path target = fs::weakly_canonical(path, error);
+  if (error) target = fs::absolute(path, error);
+  for (const auto& [file, weak] : g_held) {
+    const std::shared_ptr<const int> fd = weak.lock();
+    struct stat st {};
+    if (!fd || !within(target, file.parent_path()) || (::fstat(*fd, &st) == 0 && st.st_nlink > 0)) continue;
+    const fs::path dir = file.parent_path();
+    throw std::runtime_error(fs::exists(dir, error) ? file.string() + " was deleted while the job ran: not writing " +
+                                                          path.filename().string() + " into a directory it no longer locks"
+                                                    : "the output directory " + dir.string() +
+                                                          " was deleted while the job ran: not creating it again to write " +
+                                                          path.filename().string());
+  }
+}
 
 std::string OutputLock::shard_lock_name(std::size_t index, std::size_t count) {
   return ".wormtune.shard" + std::to_string(index) + "of" + std::to_string(count) + ".lock";
@@ -42,11 +73,9 @@ OutputLock::OutputLock(const fs::path& dir, const std::string& command, const st
   if (error) throw std::system_error(error, "cannot create the output directory '" + dir.string() + "'");
   // One entry per locked directory of this process, by its file identity (a directory
   // named two ways is one).
-  static std::mutex mutex;
-  static std::map<fs::path, std::weak_ptr<const int>> held;
   const fs::path key = fs::weakly_canonical(dir, error) / name;
-  const std::lock_guard guard(mutex);
-  if (auto fd = held[key].lock()) {
+  const std::lock_guard guard(g_mutex);
+  if (auto fd = g_held[key].lock()) {
     fd_ = std::move(fd);
     return;
   }
@@ -67,7 +96,7 @@ OutputLock::OutputLock(const fs::path& dir, const std::string& command, const st
   if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, who.data(), who.size(), 0) != static_cast<ssize_t>(who.size())) {
     throw std::system_error(errno, std::generic_category(), "cannot write " + file.string());
   }
-  held[key] = owned;
+  g_held[key] = owned;
   fd_ = std::move(owned);
 }
 

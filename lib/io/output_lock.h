@@ -12,6 +12,11 @@
 
 namespace wormtune {
 
+// Throws std::runtime_error if `path` lies in a directory this process holds locked and that
+// directory was deleted since (its lock file with it): a job does not create a removed
+// --out again at its next write (write_atomic and prepare_output_dir ask before each).
+void check_output_dir_kept(const std::filesystem::path& path);
+
 class OutputLock {
  public:
   // Creates `dir` if it is missing and locks it for `command` ("tune", ...). Throws

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "io/checksum.h"
+#include "io/output_lock.h"
 #include "wormtune/config_yaml.h"
 #include "wormtune/gait_table.h"
 #include "wormtune/playback_table.h"
@@ -157,6 +158,7 @@ nlohmann::json nullable(const std::optional<T>& v) {
 
 void prepare_output_dir(const fs::path& dir) {
   const std::string named = "the output directory '" + dir.string() + "'";
+  check_output_dir_kept(dir);
   std::error_code error;
   fs::create_directories(dir, error);
   if (error) throw std::system_error(error, "cannot create " + named);
@@ -184,6 +186,7 @@ void remove_earlier_results(const fs::path& dir, std::initializer_list<const cha
 const char* version() { return WORMTUNE_VERSION; }
 
 void write_atomic(const fs::path& path, const std::string& contents) {
+  check_output_dir_kept(path);
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   remove_stale_temporaries(path);
   const fs::path temp = temp_path(path);

@@ -97,7 +97,6 @@ void write_draws(const fs::path& out, std::span<const DrawnSet> sets, std::span<
       const std::string& name = all.runs[r].name;
       const std::string file = folder + name + ".yaml";
       config.output.dir = (out / "draws" / folder / name).string();
-      fs::create_directories(out / "draws" / folder);
       write_atomic(out / "draws" / file, "# Drawn by `wormtune tune` (scenario " + scenario.name + ", seed " +
                                              std::to_string(all.seed[r]) + ", the " + set.name +
                                              " runs) at the job's start: wormtune simulate runs it\n" + to_yaml(config));

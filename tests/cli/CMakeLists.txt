@@ -462,7 +462,8 @@ function(add_script_test name script work pass)
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/${work})
   set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${pass}")
 endfunction()
-# A tuning whose evaluations.csv, or whose whole --out, is deleted while it runs stops naming it.
+# A tuning whose evaluations.csv, robustness log or whole --out, or a reproduce whose --out, is
+# deleted while it runs stops naming it.
 add_script_test(cli_tune_deleted_log expect_deleted_log.sh tune_deleted_log "stopped naming it")
 # Inputs that are not regular files (directories, FIFOs, devices) are refused at once.
 add_script_test(cli_inputs_not_regular_files expect_not_regular.sh inputs_not_regular
