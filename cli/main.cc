@@ -46,12 +46,20 @@ bool stops_cleanly(const std::string& name) {
   return false;
 }
 
+#if defined(__linux__) && defined(__GLIBC__)
+// Caught before main too: glibc runs the executable's .preinit_array before the shared
+// libraries' static constructors (some 70 ms, libpagmo's the longest), in which a signal
+// would otherwise end the process with its default action (143, nothing written).
+void catch_before_constructors(int, char**, char**) { wormtune::catch_interrupts(); }
+[[gnu::section(".preinit_array"), gnu::used]] void (*preinit)(int, char**, char**) = catch_before_constructors;
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Caught from the first moment (MPI's start takes a while): a signal until the command is
-  // known is kept for a command that stops cleanly and delivered to any other that runs
-  // (one that ends at once, as --help, just ends).
+  // Caught from the first moment (before main on glibc, above; MPI's start takes a while):
+  // a signal until the command is known is kept for a command that stops cleanly and
+  // delivered to any other that runs (one that ends at once, as --help, just ends).
   wormtune::catch_interrupts();
 #ifdef WORMTUNE_MPI
   // Under mpirun or srun, the ranks but 0 only simulate what rank 0 hands them.

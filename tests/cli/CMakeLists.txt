@@ -450,10 +450,15 @@ add_test(NAME cli_tune_interrupted_resumes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_tune_resume.sh $<TARGET_FILE:wormtune>
                  ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_resume)
 set_tests_properties(cli_tune_interrupted_resumes PROPERTIES PASS_REGULAR_EXPRESSION "resumed to the same tune.json")
-# SIGINT and SIGTERM: every job kind stops cleanly and resumes to the uninterrupted result.
+# SIGINT and SIGTERM: every job kind stops cleanly and resumes to the uninterrupted result;
+# on glibc, a SIGTERM from a shared library's constructor too (before main).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_library(raise_sigterm MODULE raise_sigterm.cc)
+  set(raise_sigterm_lib $<TARGET_FILE:raise_sigterm>)
+endif()
 add_test(NAME cli_interrupted_jobs_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_interrupts.sh $<TARGET_FILE:wormtune>
-                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/interrupted_jobs)
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/interrupted_jobs ${raise_sigterm_lib})
 set_tests_properties(cli_interrupted_jobs_resume PROPERTIES PASS_REGULAR_EXPRESSION "every job kind stopped cleanly")
 # A test script run as SCRIPT WORMTUNE SOURCE_DIR WORK_DIR that passes when it prints PASS.
 function(add_script_test name script work pass)

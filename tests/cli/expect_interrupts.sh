@@ -4,9 +4,9 @@
 # reproduce and fit-sine in the middle of their runs, tune in its robustness stage (whose
 # evaluations the resume keeps), sweep between its points, simulate in its run (which then
 # writes nothing).
-# Usage: expect_interrupts.sh WORMTUNE WORK_DIR
+# Usage: expect_interrupts.sh WORMTUNE WORK_DIR [RAISE_LIB]
 set -u
-wormtune=$1 work=$2
+wormtune=$1 work=$2 raise_lib=${3:-}
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 said() { grep -q "interrupted: .*run the same command again to resume" "$1" || fail "$1 does not say so: $(cat "$1")"; }
@@ -69,33 +69,36 @@ cmp "$work/t_whole/tune.json" "$work/t_cut/tune.json" || fail "tune: the resumed
 [ "$(head -2 "$work/t_cut/robustness_fresh_seeds.csv")" = "$logged" ] || fail "tune: the robustness row was not kept"
 [ "$(wc -l < "$work/t_cut/robustness_fresh_seeds.csv")" -eq 3 ] || fail "tune: the robustness log is not the best's and the start's rows"
 
-# tune in its first moments (loading its ~50 libraries, MPI's start, the job, the lock, the
-# first evaluations): SIGTERM 0 to 300 ms after the start. Before main installs the
-# handlers (the dynamic loader takes 30-200 ms) the default action ends it (143) before it
-# has written anything; after, it stops as above (130), or it has finished (0). Every
-# visible file is whole, and the resume ends as the uninterrupted tuning did.
+# tune in its first moments. A signal before main, while the shared libraries' static
+# constructors run (some 70 ms, libpagmo's the longest; the loader's own 2-4 ms before them
+# keep the default action, 143), is caught from the executable's .preinit_array, which runs
+# first: RAISE_LIB raises SIGTERM from such a constructor (preloaded), and the tuning stops
+# (130) as at any later moment. Then SIGTERM once job.json is written (the lock, the job,
+# the first evaluations): it stops (130) or has finished (0). Every file is whole either
+# way, and the resume ends as the uninterrupted tuning did.
 early=("$wormtune" tune "$job" --jobs 1 --quiet --no-plots --set stop.evaluations=3 --out)
 "${early[@]}" "$work/e_whole" > "$work/e_whole.log" 2>&1 || fail "tune: $(cat "$work/e_whole.log")"
-codes=""
-for delay in 0 0.05 0.1 0.2 0.3; do
-  cut=$work/e_cut_$delay
-  "${early[@]}" "$cut" > "$cut.log" 2>&1 &
-  pid=$!
-  sleep $delay
-  kill -TERM $pid 2> /dev/null
-  wait $pid
-  code=$?
-  [ $code -eq 130 ] || [ $code -eq 143 ] || [ $code -eq 0 ] || fail "tune: exit $code after SIGTERM at $delay s ($(cat "$cut.log"))"
+# early_end NAME CODE: the checks on a tuning WORK/NAME that ended with CODE after an early SIGTERM.
+early_end() {
+  local cut=$work/$1 code=$2
   [ $code -eq 130 ] && said "$cut.log"
   for file in job.json tune.json; do
-    [ -f "$cut/$file" ] && ! python3 -m json.tool "$cut/$file" > /dev/null && fail "tune: $file torn by SIGTERM at $delay s"
+    [ -f "$cut/$file" ] && ! python3 -m json.tool "$cut/$file" > /dev/null && fail "tune: $file torn by SIGTERM ($1)"
   done
-  [ $code -ne 0 ] && [ -f "$cut/best_config.yaml" ] && fail "tune: SIGTERM at $delay s left a best_config.yaml"
-  "${early[@]}" "$cut" > "$cut.resume.log" 2>&1 || fail "tune resume after SIGTERM at $delay s: $(cat "$cut.resume.log")"
-  cmp "$work/e_whole/tune.json" "$cut/tune.json" || fail "tune: resumed after SIGTERM at $delay s, tune.json differs"
-  codes="$codes $code"
-done
-echo "early SIGTERMs to tune ended with exit codes$codes"
+  [ $code -ne 0 ] && [ -f "$cut/best_config.yaml" ] && fail "tune: SIGTERM ($1) left a best_config.yaml"
+  "${early[@]}" "$cut" > "$cut.resume.log" 2>&1 || fail "tune resume after SIGTERM ($1): $(cat "$cut.resume.log")"
+  cmp "$work/e_whole/tune.json" "$cut/tune.json" || fail "tune: resumed after SIGTERM ($1), tune.json differs"
+}
+if [ -n "$raise_lib" ]; then
+  LD_PRELOAD=$raise_lib ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}verify_asan_link_order=0 \
+    "${early[@]}" "$work/e_preinit" > "$work/e_preinit.log" 2>&1; code=$?
+  [ $code -eq 130 ] || fail "tune: exit $code after SIGTERM from a library's constructor, expected 130 ($(cat "$work/e_preinit.log"))"
+  early_end e_preinit $code
+fi
+interrupt "$work/e_started.log" '[ -f "$work/e_started/job.json" ]' TERM "${early[@]}" "$work/e_started"; code=$?
+[ $code -eq 130 ] || [ $code -eq 0 ] || fail "tune: exit $code after SIGTERM once job.json was written, expected 130 or 0 ($(cat "$work/e_started.log"))"
+early_end e_started $code
+echo "early SIGTERMs to tune: before main ${raise_lib:+130, }after job.json $code"
 
 # A command that does not stop cleanly keeps the default action, though main caught the
 # signals until it knew the command: bench ends at SIGTERM (143).
