@@ -112,5 +112,22 @@ TEST(Sweep, ResumesUnderAnotherRunTimeLimit) {
   EXPECT_EQ(read_file(dir / "sweep.csv"), rows);
 }
 
+// A damaged middle row (set aside as it fails its checksum) costs only its point: the rows
+// after it answer theirs from the log and are written again after it, so that the log ends
+// as the uninterrupted one, in the design's order, each point once.
+TEST(Sweep, ADamagedMiddleRowIsComputedAgainAndTheRowsStayInOrder) {
+  const fs::path dir = scratch_dir("sweep");
+  run(dir);
+  const std::string rows = read_file(dir / "sweep.csv");
+  std::string damaged = rows;
+  const std::size_t second_row = damaged.find('\n', damaged.find('\n') + 1) + 1;
+  damaged[damaged.find(',', second_row) + 1] = 'x';  // its stage
+  std::ofstream(dir / "sweep.csv", std::ios::trunc) << damaged;
+  CountingPool pool(1);
+  EXPECT_EQ(run(dir).points, 6u);
+  EXPECT_EQ(pool.calls, std::vector<std::size_t>({2}));  // one point, two seeds
+  EXPECT_EQ(read_file(dir / "sweep.csv"), rows);
+}
+
 }  // namespace
 }  // namespace wormtune

@@ -113,8 +113,9 @@ SweepResult sweep(const SweepJob& job, const SweepOptions& options) {
   EvaluationLog log(options.out / (options.shard ? "sweep." + shard_tag(*options.shard) + ".csv" : "sweep.csv"), objective);
   // A log's rows are numbered 0, 1, ... (EvaluationLog): a point's place among this run's
   // points, which for the unsharded sweep is its index in the design.
+  // Rows after a gap (a row refused) answer their points but are logged again after it.
   for (const LoggedEvaluation& row : log.rows()) objective.remember(row.evaluation);
-  const std::size_t logged = log.rows().size();
+  const std::size_t logged = log.keep_until_gap();
 
   SweepResult result;
   std::vector<std::size_t> mine;  // this shard's points, in the design's order

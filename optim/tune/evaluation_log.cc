@@ -250,6 +250,21 @@ EvaluationLog::~EvaluationLog() {
 
 std::size_t EvaluationLog::next_index() const { return rows_.empty() ? 0 : rows_.back().index + 1; }
 
+std::size_t EvaluationLog::keep_until_gap() {
+  std::size_t n = 0;
+  while (n < rows_.size() && rows_[n].index == n) ++n;
+  if (n == rows_.size()) return n;
+  rows_.resize(n);
+  std::string text = header() + "\n";
+  for (const LoggedEvaluation& row : rows_) text += row_text(row);
+  std::fclose(out_);
+  out_ = nullptr;
+  write_atomic(file_, text);
+  out_ = std::fopen(file_.c_str(), "ab");
+  if (out_ == nullptr) throw std::system_error(errno, std::generic_category(), "cannot open " + file_.string());
+  return n;
+}
+
 void EvaluationLog::append(const LoggedEvaluation& row) {
   // A log deleted under a running job (its directory removed) would take rows nowhere.
   struct stat st {};

@@ -48,6 +48,11 @@ class EvaluationLog {
   std::size_t next_index() const;
   // Appends a row and flushes it to disk; throws if the file was deleted meanwhile.
   void append(const LoggedEvaluation& row);
+  // Cuts the log to its rows before the first gap in their indices (rewritten whole) and
+  // returns how many it keeps: for a log whose indices are places in a fixed order (a
+  // sweep's points), whose rows after a gap are then appended again in their place, so
+  // that the file stays in that order.
+  std::size_t keep_until_gap();
 
  private:
   std::string header() const;
