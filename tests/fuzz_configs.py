@@ -22,11 +22,13 @@ A mutant FAILS when wormtune
     file (summary.json, comparison.json, the CSVs).
 Failing mutants are written to --keep with the command that runs them.
 
-Then --resumes resume mutants (default COUNT/250, at least 4) of the shipped tuning jobs,
-each run whole first (short, with runs of RESUME_S): a tuning killed at a random moment
-(SIGKILL or SIGTERM), or its finished evaluations.csv with one random byte below the
-header changed, then resumed. One FAILS unless the resume exits 0 or 3 with the
-uninterrupted run's tune.json, to the byte.
+Then --resumes resume mutants (default COUNT/250, at least 4) of the shipped tuning, plan
+(reproduce) and sweep jobs, the kinds in turn, each run whole first (short, with runs of
+RESUME_S): a job killed at a random moment (SIGKILL or SIGTERM), or its finished log
+(evaluations.csv, sweep.csv, a plan run's series.csv or controller_trace.csv) with one
+random byte below the header changed, then resumed. One FAILS unless the resume exits 0
+or 3 with the uninterrupted run's result files (tune.json; comparison.json; sweep.json
+and sweep.csv), to the byte.
 
 Exit status: 0 if every mutant passed, 1 if one failed.
 
@@ -41,6 +43,7 @@ import argparse
 import concurrent.futures
 import copy
 import csv
+import itertools
 import json
 import math
 import pathlib
@@ -117,12 +120,12 @@ def short_tune(doc, most=SHORT_S, evaluations=2):
             r["finer_step"] = False
 
 
-def short_sweep(doc):
+def short_sweep(doc, most=SHORT_S):
     """A sweep job: a tuning job's base and scenarios short, at most two seeds, and a design
     of at most two levels per key or three points."""
     if not isinstance(doc, dict):
         return
-    short_objective(doc)
+    short_objective(doc, most)
     design = doc.get("design")
     if isinstance(design, dict):
         if "points" in design:
@@ -454,40 +457,62 @@ def replay_corpus(wormtune, root, timeout):
 RESUME_S = 1.0  # simulated seconds of a resume mutant's runs: long enough for points to count
 
 
-def tune_args(wormtune, job, out):
-    return [wormtune, "tune", str(job), "--no-plots", "--quiet", "--jobs", "1", "--out", str(out)]
+class Resumable:
+    def __init__(self, shorten, results, corrupted):
+        self.shorten = shorten      # edits a job to run briefly, its runs RESUME_S long
+        self.results = results      # the files a resume must leave as the uninterrupted run did
+        self.corrupted = corrupted  # out -> the files a corrupted-log mutant may change a byte of
 
 
-def run_reference(wormtune, doc, work, timeout):
-    """A shipped tuning job (as short_tune makes it, with runs of RESUME_S and six
-    evaluations) run whole into work/out: {job, out, seconds, tune (tune.json's bytes)}, or
-    the reason it cannot serve (e.g. a population method in a build without pagmo)."""
+def run_logs(out):
+    """A plan's run files that its runs' summary.json checksum (a resume redoes a run whose
+    files do not match)."""
+    return sorted(p for p in out.glob("*/*.csv") if p.name in ("series.csv", "controller_trace.csv"))
+
+
+RESUMABLE = {
+    "tune": Resumable(lambda doc: short_tune(doc, RESUME_S, 6), ("tune.json",), lambda out: [out / "evaluations.csv"]),
+    "reproduce": Resumable(lambda doc: short_plan(doc, RESUME_S), ("comparison.json",), run_logs),
+    "sweep": Resumable(lambda doc: short_sweep(doc, RESUME_S), ("sweep.json", "sweep.csv"), lambda out: [out / "sweep.csv"]),
+}
+
+
+def job_args(wormtune, kind, job, out):
+    return [wormtune] + [a.format(job=job, out=out) for a in kind.args]
+
+
+def run_reference(wormtune, kind, doc, work, timeout):
+    """A shipped job (tune, reproduce or sweep, shortened as RESUMABLE says) run whole into
+    work/out: {kind, job, out, seconds, results (each result file's bytes)}, or the reason
+    it cannot serve (e.g. a population method in a build without pagmo)."""
     work.mkdir(parents=True)
     job = work / "job.yaml"
     doc = copy.deepcopy(doc)
-    short_tune(doc, RESUME_S, 6)
+    RESUMABLE[kind.name].shorten(doc)
     job.write_text(dump(doc))
     started = time.monotonic()
     try:
-        proc = subprocess.run(tune_args(wormtune, job, work / "out"), capture_output=True, text=True,
+        proc = subprocess.run(job_args(wormtune, kind, job, work / "out"), capture_output=True, text=True,
                               errors="replace", timeout=timeout)
     except subprocess.TimeoutExpired:
         return "no exit within the timeout"
-    if proc.returncode not in (0, 3) or not (work / "out" / "tune.json").exists():
+    results = RESUMABLE[kind.name].results
+    if proc.returncode not in (0, 3) or not all((work / "out" / f).exists() for f in results):
         return f"exit {proc.returncode}: {proc.stderr.strip()[-200:]}"
-    return {"job": job, "out": work / "out", "seconds": time.monotonic() - started,
-            "tune": (work / "out" / "tune.json").read_bytes()}
+    return {"kind": kind, "job": job, "out": work / "out", "seconds": time.monotonic() - started,
+            "results": {f: (work / "out" / f).read_bytes() for f in results}}
 
 
 def corrupt_log(path, r):
-    """Changes one random byte below the header of a log (evaluations.csv); returns what."""
+    """Changes one random byte below the header of a log or a run's CSV; returns what."""
     data = bytearray(path.read_bytes())
     first = data.index(b"\n") + 1
     i = first + r.below(len(data) - first)
     new = r.pick(b"0123456789-+.,eEnaif x\n\r\"\x00")
     if new == data[i]:
         new = ord("7") if data[i] != ord("7") else ord("3")
-    what = f"byte {i} of evaluations.csv {bytes([data[i]])!r} -> {bytes([new])!r}"
+    what = f"byte {i} of {path.parent.name + '/' if path.name != 'evaluations.csv' else ''}{path.name} " \
+           f"{bytes([data[i]])!r} -> {bytes([new])!r}"
     data[i] = new
     path.write_bytes(bytes(data))
     return what
@@ -495,37 +520,41 @@ def corrupt_log(path, r):
 
 def run_resume_mutant(wormtune, ref, seed, index, work, timeout):
     """Resume mutant `index` of a reference: the job killed at a random moment of its run
-    (SIGKILL or SIGTERM; even indices) or its finished log with a random byte changed (odd),
-    then run again into the same directory. It FAILS unless the kill ended it as a kill
-    does and the resume exits 0 or 3 with the uninterrupted run's tune.json, to the byte.
-    Returns (what was done, problem or None, the resume's stderr). A kill's moment depends
-    on the machine's speed, so a failure is replayed by what it says, not by its index."""
+    (SIGKILL or SIGTERM; even indices) or, finished, a random byte of its log (a tuning's
+    evaluations.csv, a sweep's sweep.csv, a plan run's series) changed (odd), then run again
+    into the same directory. It FAILS unless the kill ended it as a kill does and the
+    resume exits 0 or 3 with the uninterrupted run's result files, to the byte. Returns
+    (what was done, problem or None, the resume's stderr). A kill's moment depends on the
+    machine's speed, so a failure is replayed by what it says, not by its index."""
     r = Rng(seed * 0x100000001B3 + index + (1 << 40))
     work.mkdir(parents=True)
     out = work / "out"
+    args = job_args(wormtune, ref["kind"], ref["job"], out)
     try:
         if index % 2 == 0:
             sig = r.pick([signal.SIGKILL, signal.SIGTERM])
             delay = ref["seconds"] * r.below(1000) / 1000
             what = f"{sig.name} {delay:.3f} s after the start"
-            proc = subprocess.Popen(tune_args(wormtune, ref["job"], out), stdout=subprocess.DEVNULL,
-                                    stderr=subprocess.DEVNULL)
+            proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             time.sleep(delay)
             proc.send_signal(sig)
             code = proc.wait(timeout)
             if code not in (0, 3, 130, -sig):
-                return what, f"the killed tuning exited {code}", ""
+                return what, f"the killed {ref['kind'].name} exited {code}", ""
         else:
             shutil.copytree(ref["out"], out)
-            what = corrupt_log(out / "evaluations.csv", r)
-        proc = subprocess.run(tune_args(wormtune, ref["job"], out), capture_output=True, text=True,
-                              errors="replace", timeout=timeout)
+            logs = RESUMABLE[ref["kind"].name].corrupted(out)
+            if not logs:
+                return "no log to change a byte of", None, ""
+            what = corrupt_log(r.pick(logs), r)
+        proc = subprocess.run(args, capture_output=True, text=True, errors="replace", timeout=timeout)
         if "Sanitizer" in proc.stderr or "runtime error:" in proc.stderr:
             return what, "sanitizer report", proc.stderr
         if proc.returncode not in (0, 3):
             return what, f"the resume exited {proc.returncode}", proc.stderr
-        if not (out / "tune.json").exists() or (out / "tune.json").read_bytes() != ref["tune"]:
-            return what, "the resumed tune.json differs from the uninterrupted run's", proc.stderr
+        for name, want in ref["results"].items():
+            if not (out / name).exists() or (out / name).read_bytes() != want:
+                return what, f"the resumed {name} differs from the uninterrupted run's", proc.stderr
         return what, None, proc.stderr
     except subprocess.TimeoutExpired as e:
         return what, "no exit within the timeout (a hang?)", str(e.stderr or "")
@@ -534,20 +563,32 @@ def run_resume_mutant(wormtune, ref, seed, index, work, timeout):
 
 
 def resume_mutants(wormtune, sources, count, seed, jobs, timeout, scratch):
-    """`count` resume mutants over the tuning jobs among `sources` (as many of them as there
-    are mutants, each run whole once first); returns how many failed."""
+    """`count` resume mutants over the tuning, plan and sweep jobs among `sources` (as many
+    of them as there are mutants, the kinds taken in turn, each run whole once first);
+    returns how many failed."""
     started = time.monotonic()
-    tunings = [(n, rel, doc) for n, (rel, doc, kind) in enumerate(sources) if kind.name == "tune"][:count]
+    # Each kind's small CI jobs first, and last those naming other files (file: a gait, a
+    # force table) by a relative path, which does not resolve from the scratch directory.
+    by_kind = [sorted(((n, rel, doc, kind) for n, (rel, doc, kind) in enumerate(sources) if kind.name == name),
+                      key=lambda t: (re.search(r"\bfile: ", dump(t[2])) is not None, t[1].parts[0] != "ci"))
+               for name in RESUMABLE]
+    in_turn = [job for turn in itertools.zip_longest(*by_kind) for job in turn if job is not None]
     refs = []
     with concurrent.futures.ThreadPoolExecutor(jobs) as pool:
-        runs = pool.map(lambda t: run_reference(wormtune, t[2], scratch / ("reference" + str(t[0])), timeout), tunings)
-        for (n, rel, doc), ref in zip(tunings, runs):
-            if isinstance(ref, str):
-                print(f"note: no resume mutants of {rel}: its run {ref}")
-            else:
-                refs.append((rel, ref))
+        # As many as there are mutants, those that cannot serve passed over, `jobs` at a time.
+        for first in range(0, len(in_turn), jobs):
+            if len(refs) >= count:
+                break
+            chunk = in_turn[first:first + jobs]
+            runs = pool.map(lambda t: run_reference(wormtune, t[3], t[2], scratch / ("reference" + str(t[0])), timeout),
+                            chunk)
+            for (n, rel, doc, kind), ref in zip(chunk, runs):
+                if isinstance(ref, str):
+                    print(f"note: no resume mutants of {rel}: its run {ref}")
+                elif len(refs) < count:
+                    refs.append((rel, ref))
     if not refs:
-        print("note: no tuning job to make resume mutants of")
+        print("note: no tuning, plan or sweep job to make resume mutants of")
         return 0
     failed = 0
     with concurrent.futures.ThreadPoolExecutor(jobs) as pool:
@@ -559,7 +600,8 @@ def resume_mutants(wormtune, sources, count, seed, jobs, timeout, scratch):
             if bad:
                 failed += 1
                 print(f"FAIL resume mutant {i} of {rel} ({what}): {bad}\n  stderr: {stderr.strip()[-600:]}", flush=True)
-    print(f"{count} resume mutants (kills and corrupted logs) of {len(refs)} tuning jobs in "
+    kinds = sorted({ref["kind"].name for _, ref in refs})
+    print(f"{count} resume mutants (kills and corrupted logs) of {len(refs)} jobs ({', '.join(kinds)}) in "
           f"{time.monotonic() - started:.0f} s: {failed} failed")
     return failed
 
@@ -576,7 +618,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=2, help="mutants run at once (default 2)")
     ap.add_argument("--timeout", type=float, default=60.0, help="seconds a mutant may run (default 60)")
     ap.add_argument("--only", type=int, help="run only mutant ONLY (print it and its output)")
-    ap.add_argument("--resumes", type=int, help="kill-and-resume and corrupted-log mutants of the tuning jobs, "
+    ap.add_argument("--resumes", type=int, help="kill-and-resume and corrupted-log mutants of the tuning, plan and sweep jobs, "
                     "run after the others (default: COUNT/250, at least 4)")
     ap.add_argument("--keep", default="fuzz_failures", help="where failing mutants go (default ./fuzz_failures; once its bug is fixed, add a mutant to tests/fuzz_corpus/<kind>/)")
     ap.add_argument("--corpus", help="replay the kept mutants under CORPUS (e.g. tests/fuzz_corpus) instead")
