@@ -196,6 +196,7 @@ void write_atomic(const fs::path& path, const std::string& contents) {
   } catch (...) {
     std::error_code ignored;
     fs::remove(temp, ignored);
+    check_output_dir_kept(path);  // a deletion while it wrote is said as one
     throw;
   }
 }
