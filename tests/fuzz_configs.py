@@ -567,10 +567,10 @@ def resume_mutants(wormtune, sources, count, seed, jobs, timeout, scratch):
     of them as there are mutants, the kinds taken in turn, each run whole once first);
     returns how many failed."""
     started = time.monotonic()
-    # Each kind's small CI jobs first, and last those naming other files (file: a gait, a
-    # force table) by a relative path, which does not resolve from the scratch directory.
+    # Each kind's small CI jobs first. A job that cannot serve (e.g. one whose gait or force
+    # table, named by a relative path, is not found from the scratch directory) is passed over.
     by_kind = [sorted(((n, rel, doc, kind) for n, (rel, doc, kind) in enumerate(sources) if kind.name == name),
-                      key=lambda t: (re.search(r"\bfile: ", dump(t[2])) is not None, t[1].parts[0] != "ci"))
+                      key=lambda t: t[1].parts[0] != "ci")
                for name in RESUMABLE]
     in_turn = [job for turn in itertools.zip_longest(*by_kind) for job in turn if job is not None]
     refs = []
