@@ -2,7 +2,8 @@
 # ctest helper: scripts/slurm/sweep_shards.sbatch run as Slurm runs a job array (both
 # tasks at once, SLURM_ARRAY_TASK_ID 1 and 2, wormtune on the PATH), then the merge its
 # header gives (the --wrap command, JOB and OUT filled in), gives the whole sweep's
-# sweep.csv and sweep.json (same_outputs.py) without computing a point again.
+# sweep.csv and sweep.json (same_outputs.py) without computing a point again; a task
+# without an array id, or with a 0-based one, stops with exit 2 and names --array=1-N.
 #   expect_slurm_sweep.sh WORMTUNE SOURCE_DIR WORK_DIR JOB WHOLE_DIR
 set -u
 wormtune=$1 source=$2 work=$3 job=$4 whole=$5
@@ -11,6 +12,14 @@ script=$source/scripts/slurm/sweep_shards.sbatch
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 export PATH=$(dirname "$wormtune"):$PATH SLURM_CPUS_PER_TASK=1
+for id in unset 0; do
+  if [ $id = unset ]; then (unset SLURM_ARRAY_TASK_ID; "$script" "$job" "$work/bad" 2); else
+    SLURM_ARRAY_TASK_ID=$id "$script" "$job" "$work/bad" 2; fi > "$work/bad.log" 2>&1
+  code=$?
+  [ $code -eq 2 ] && grep -q -- "--array=1-2 (SLURM_ARRAY_TASK_ID is '$id')" "$work/bad.log" ||
+    fail "array task id $id: exit $code (want 2 and --array=1-2): $(cat "$work/bad.log")"
+  [ -e "$work/bad" ] && fail "array task id $id wrote $work/bad"
+done
 for i in 1 2; do
   SLURM_ARRAY_TASK_ID=$i "$script" "$job" "$work/out" 2 > "$work/task$i.log" 2>&1 &
   pids[$i]=$!
