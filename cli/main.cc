@@ -103,8 +103,9 @@ int main(int argc, char** argv) {
       "it is the one signalled: docs/cluster.md).\n"
       "\n"
       "On a cluster: mpirun -np N wormtune reproduce|tune|fit-sine|sweep|gait ... runs the\n"
-      "simulations on N ranks (--jobs threads each), rank 0 writing every file; the\n"
-      "outputs are bit-identical to one process's (gait's Ipopt solves stay on rank 0).\n"
+      "simulations on N ranks (--jobs threads each; gait, which has no --jobs, one),\n"
+      "rank 0 writing every file; the outputs are bit-identical to one process's (gait's\n"
+      "Ipopt solves stay on rank 0).\n"
       "See docs/cluster.md.");
 
   const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),

@@ -129,10 +129,10 @@ ComputedRun compute_run(const RunSpec& spec, bool write_files,
     throw;
   } catch (const std::bad_alloc&) {
     if (write_files) return {error_summary(config, "out of memory"), "out of memory", {}, 0};
-    // The machine's limit, not a fact about the run (it depends on --jobs): an objective
-    // must not score it as a failed point. The job stops; run again, resumed, it recomputes.
-    throw std::runtime_error(spec.title + ": out of memory (a property of this machine and --jobs, not of the point); "
-                             "run again, with fewer --jobs, to resume");
+    // The machine's limit, not a fact about the run (it depends on the runs sharing it): an
+    // objective must not score it as a failed point. The job stops; run again, resumed, it recomputes.
+    throw std::runtime_error(spec.title + ": out of memory (a property of this machine and of the runs sharing it, "
+                             "not of the point); run again, with fewer threads (--jobs) or ranks per node, to resume");
   } catch (const std::exception& e) {
     return {error_summary(config, e.what()), e.what(), {}, 0};
   }
