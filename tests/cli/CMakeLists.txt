@@ -567,7 +567,7 @@ set_tests_properties(cli_slurm_sweep_shards PROPERTIES FIXTURES_REQUIRED sweep_s
                      PASS_REGULAR_EXPRESSION "the Slurm array's two shards and its merge: the whole sweep's outputs")
 
 # MPI: mpirun -np 2 and -np 3 give the one process's outputs, bit for bit, for a small plan
-# (reproduce), a tuning job (NLopt, and CMA-ES where pagmo is built), a sweep and a gait; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
+# (reproduce), a tuning job (NLopt, and CMA-ES where pagmo is built), a sweep, a gait and a sine fit; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
 # the box may have fewer cores than ranks.
 if(MPI_CXX_FOUND)
   set(mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
@@ -592,7 +592,16 @@ if(MPI_CXX_FOUND)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_gait_same gait ${PROJECT_SOURCE_DIR}/configs/ci/gait_small.yaml
                    --quiet --no-plots)
-  set(mpi_same cli_mpi_reproduce_same cli_mpi_tune_same cli_mpi_sweep_same cli_mpi_gait_same)
+  # fit-sine: controller C's source runs over two seeds and the fitted sine's loop go to the
+  # pool (file-writing runs: the fit reads their series.csv), the fit stays on rank 0; the
+  # fit must succeed (exit 0), not fail alike everywhere.
+  set(fit_sine_small ${CMAKE_CURRENT_BINARY_DIR}/fit_sine_small.yaml)
+  file(WRITE ${fit_sine_small} "controller: {type: shc_feedback}\nsim: {duration_s: 10}\n")
+  add_test(NAME cli_mpi_fit_sine_same
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_fit_sine_same fit-sine ${fit_sine_small}
+                   --seeds 2 --jobs 1 --quiet --no-plots)
+  set(mpi_same cli_mpi_reproduce_same cli_mpi_tune_same cli_mpi_sweep_same cli_mpi_gait_same cli_mpi_fit_sine_same)
   # The population path: pagmo2 CMA-ES hands whole generations (7 points x 4 runs) and the
   # robustness check's batch to the pool.
   if(WORMTUNE_PAGMO_BUILT)
@@ -605,6 +614,8 @@ if(MPI_CXX_FOUND)
   set_tests_properties(${mpi_same} PROPERTIES
                        ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "mpirun -np 2 and -np 3: the one process's outputs")
+  set_tests_properties(cli_mpi_fit_sine_same PROPERTIES
+                       PASS_REGULAR_EXPRESSION "mpirun -np 2 and -np 3: the one process's outputs \\(exit 0\\)")
   # The longest run time limit (1e9 s) on a worker's chunk of 13 runs: rounds x limit once
   # overflowed the clock and ended the job at once ("returned none ... within 0 s").
   set(tiny_plan ${CMAKE_CURRENT_BINARY_DIR}/tiny_plan.yaml)

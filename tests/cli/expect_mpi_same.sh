@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # ctest helper: a job run by one process and by `mpirun -np 2` and `-np 3` gives the same
-# exit code and the same outputs (same_outputs.py: bit-identical but for wall times).
+# exit code and the same outputs (same_outputs.py: bit-identical but for wall times); the
+# last line names the exit code.
 #   expect_mpi_same.sh WORMTUNE MPIEXEC WORK_DIR COMMAND [ARGS...]   (no --out)
 set -u
 wormtune=$1 mpiexec=$2 work=$3
@@ -17,4 +18,4 @@ for np in 2 3; do
   fi
   /usr/bin/python3 "$here/same_outputs.py" "$work/one" "$work/np$np" || exit 1
 done
-echo "mpirun -np 2 and -np 3: the one process's outputs"
+echo "mpirun -np 2 and -np 3: the one process's outputs (exit $expected)"
