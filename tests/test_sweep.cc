@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -124,6 +125,15 @@ TEST(Sweep, ADamagedMiddleRowIsComputedAgainAndTheRowsStayInOrder) {
   const std::size_t second_row = damaged.find('\n', damaged.find('\n') + 1) + 1;
   damaged[damaged.find(',', second_row) + 1] = 'x';  // its stage
   std::ofstream(dir / "sweep.csv", std::ios::trunc) << damaged;
+  // A resume stopped before it computes the damaged row's point keeps every good row on
+  // disk (none is dropped to be written again later).
+  const std::atomic<bool> stop{true};
+  const SweepResult stopped = sweep(parse_sweep_job(kJob, "sweep.yaml", {}), {.out = dir, .jobs = 1, .shard = {}, .stop = &stop, .progress = {}});
+  EXPECT_TRUE(stopped.interrupted);
+  std::string without = rows;
+  const std::size_t third_row = without.find('\n', second_row) + 1;
+  without.erase(second_row, third_row - second_row);
+  EXPECT_EQ(read_file(dir / "sweep.csv"), without);
   CountingPool pool(1);
   EXPECT_EQ(run(dir).points, 6u);
   EXPECT_EQ(pool.calls, std::vector<std::size_t>({2}));  // one point, two seeds

@@ -113,9 +113,9 @@ SweepResult sweep(const SweepJob& job, const SweepOptions& options) {
   EvaluationLog log(options.out / (options.shard ? "sweep." + shard_tag(*options.shard) + ".csv" : "sweep.csv"), objective);
   // A log's rows are numbered 0, 1, ... (EvaluationLog): a point's place among this run's
   // points, which for the unsharded sweep is its index in the design.
-  // Rows after a gap (a row refused) answer their points but are logged again after it.
+  // Every logged row answers its point; a refused row's point is computed again and its
+  // row put back in its place (EvaluationLog::append).
   for (const LoggedEvaluation& row : log.rows()) objective.remember(row.evaluation);
-  const std::size_t logged = log.keep_until_gap();
 
   SweepResult result;
   std::vector<std::size_t> mine;  // this shard's points, in the design's order
@@ -157,7 +157,7 @@ SweepResult sweep(const SweepJob& job, const SweepOptions& options) {
     for (std::size_t j = 0; j < batch.size(); ++j) {
       const std::size_t k = mine[first + j];
       const Evaluation& e = *evaluations[j];
-      if (result.points >= logged) log.append({.index = result.points, .stage = "sweep", .evaluation = e});
+      log.append({.index = result.points, .stage = "sweep", .evaluation = e});
       evaluated[k] = &e;
       ++result.points;
       result.failed += e.status != "ok";

@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <system_error>
@@ -250,26 +251,27 @@ EvaluationLog::~EvaluationLog() {
 
 std::size_t EvaluationLog::next_index() const { return rows_.empty() ? 0 : rows_.back().index + 1; }
 
-std::size_t EvaluationLog::keep_until_gap() {
-  std::size_t n = 0;
-  while (n < rows_.size() && rows_[n].index == n) ++n;
-  if (n == rows_.size()) return n;
-  rows_.resize(n);
-  std::string text = header() + "\n";
-  for (const LoggedEvaluation& row : rows_) text += row_text(row);
-  std::fclose(out_);
-  out_ = nullptr;
-  write_atomic(file_, text);
-  out_ = std::fopen(file_.c_str(), "ab");
-  if (out_ == nullptr) throw std::system_error(errno, std::generic_category(), "cannot open " + file_.string());
-  return n;
-}
-
 void EvaluationLog::append(const LoggedEvaluation& row) {
   // A log deleted under a running job (its directory removed) would take rows nowhere.
   struct stat st {};
   if (::fstat(::fileno(out_), &st) != 0 || st.st_nlink == 0) {
     throw std::runtime_error(file_.string() + " was deleted while the job ran; its rows since are lost");
+  }
+  const auto at = std::lower_bound(rows_.begin(), rows_.end(), row.index,
+                                   [](const LoggedEvaluation& r, std::size_t index) { return r.index < index; });
+  if (at != rows_.end() && at->index == row.index) return;  // on disk already (a resumed log's row)
+  if (at != rows_.end()) {
+    // It fills a gap: the whole log again, in index order, in one atomic write, so that no
+    // row on disk is ever dropped, even for a moment.
+    rows_.insert(at, row);
+    std::string text = header() + "\n";
+    for (const LoggedEvaluation& r : rows_) text += row_text(r);
+    std::fclose(out_);
+    out_ = nullptr;
+    write_atomic(file_, text);
+    out_ = std::fopen(file_.c_str(), "ab");
+    if (out_ == nullptr) throw std::system_error(errno, std::generic_category(), "cannot open " + file_.string());
+    return;
   }
   const std::string text = row_text(row);
   if (std::fwrite(text.data(), 1, text.size(), out_) != text.size() || std::fflush(out_) != 0) {

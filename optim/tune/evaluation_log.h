@@ -46,13 +46,11 @@ class EvaluationLog {
   const std::vector<std::string>& notes() const { return notes_; }
   // The index for the next row: one after the last row's.
   std::size_t next_index() const;
-  // Appends a row and flushes it to disk; throws if the file was deleted meanwhile.
+  // Logs a row, flushed to disk; throws if the file was deleted meanwhile. A row whose
+  // index the log holds already is on disk and not written again; one that fills a gap in
+  // the indices (a row refused on reading) rewrites the log whole, in index order, at once:
+  // a log whose indices are places in a fixed order (a sweep's points) stays in that order.
   void append(const LoggedEvaluation& row);
-  // Cuts the log to its rows before the first gap in their indices (rewritten whole) and
-  // returns how many it keeps: for a log whose indices are places in a fixed order (a
-  // sweep's points), whose rows after a gap are then appended again in their place, so
-  // that the file stays in that order.
-  std::size_t keep_until_gap();
 
  private:
   std::string header() const;
