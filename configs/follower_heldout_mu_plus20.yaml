@@ -39,7 +39,7 @@ runs:
       - {name: p05, preset: straight, narrowings: [{start_m: 0.703, length_m: 0.182, min_radius_m: 0.0418}]}
   - name: C_tuned
     label: "C tuned (results/tune/shc_c/best_config.yaml)"
-    controller: {type: shc_feedback, shc: {gamma: 2.5563730272911744, zeta: 0.058610030590227354}, anchor: {G_max_N: 2.827022402151891, P_s_N_per_m_s: 663178.7972611834, P_N_per_s: 98.81266464999587, N_set_N: 4.2852252540903795}, feedback: {kappa: 1.0511119918686845e-08, p: 1.4989207976055874}}
+    controller: {type: shc_feedback, shc: {alpha_per_s: 200, gamma: 2.368362183362913, zeta: 0.027196296158642195, eps: 1e-12, threshold: 0.9, waves: 2}, anchor: {G_max_N: 6.336992863568194, P_s_N_per_m_s: 23466.383637061637, P_N_per_s: 78.12155358751838, eps_slip_m: 1e-06, N_set_N: 7.793179715147625, onset_after_decrement: true, limit_jumps: false}, feedback: {kappa: 2.3704637179325676e-08, p: 0.7937360577611592}}
     pipes:
       - paper_narrowing
       - {name: p01, preset: straight, narrowings: [{start_m: 0.744, length_m: 0.393, min_radius_m: 0.0271}]}
@@ -59,7 +59,7 @@ runs:
       - {name: p05, preset: straight, narrowings: [{start_m: 0.703, length_m: 0.182, min_radius_m: 0.0418}]}
   - name: D
     label: "gait follower, controller D"
-    controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv, max_rate_scale: 1.2, search_speed_mps: 0.4, length_gain_N_per_m: 200, rate_gain_N_s_per_m: 20, steep_slope: 0.1}}
+    controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv}}
     pipes:
       - paper_narrowing
       - {name: p01, preset: straight, narrowings: [{start_m: 0.744, length_m: 0.393, min_radius_m: 0.0271}]}

@@ -10,7 +10,8 @@ reproduce: 1-20).
 
 With --dev DIR it writes instead the development plans on which D's shipped settings were
 chosen (docs/follower.md, "Shipped settings"): 22 other pipes (seed 777; 16 at the paper's
-friction, 3 at -20%, 3 at +20%), noise seed 7, D with the keys' defaults and as shipped:
+friction, 3 at -20%, 3 at +20%), noise seed 7, D with 0.10.0's defaults and with today's
+(the shipped settings, the defaults since 0.10.1):
 
     python3 scripts/make_follower_heldout.py --dev /tmp/dev   # then: wormtune reproduce /tmp/dev/follower_dev.yaml
 """
@@ -21,7 +22,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 SEED = 2112  # the draw's seed: change it and the pipes change
 DEV_SEED = 777  # the development pipes' draw
-SHIPPED = "max_rate_scale: 1.2, search_speed_mps: 0.4, length_gain_N_per_m: 200, rate_gain_N_s_per_m: 20, steep_slope: 0.1"
+# D's keys as they were before the shipped settings became the defaults (0.10.0)
+OLD_DEFAULTS = "max_rate_scale: 1, search_speed_mps: 0.15, length_gain_N_per_m: 500, rate_gain_N_s_per_m: 10, steep_slope: 0.3"
+TUNED_C = ROOT / "results/tune/shc_c/best_config.yaml"
 
 
 def draw_pipes(rng, count):
@@ -41,28 +44,37 @@ def draw_pipes(rng, count):
     return pipes
 
 
+def flow(block):
+    """A YAML mapping in flow style, numbers as Python writes them (shortest exact)."""
+    text = lambda v: ("true" if v else "false") if isinstance(v, bool) else repr(v)
+    return "{" + ", ".join(f"{k}: {text(v)}" for k, v in block.items()) + "}"
+
+
+def tuned_c():
+    """Tuned C's controller as the tuning wrote it: its SHC, anchor and feedback blocks."""
+    import yaml
+    c = yaml.safe_load(TUNED_C.read_text())["controller"]
+    return "{type: shc_feedback, %s}" % ", ".join(f"{b}: {flow(c[b])}" for b in ("shc", "anchor", "feedback"))
+
+
 def controllers():
     return {
         "A": ('clipped sine, eq. 6', "{type: sine}"),
         "B": ("SHC, no feedback", "{type: shc}"),
         "C": ("SHC with contact-force feedback", "{type: shc_feedback}"),
-        "C_tuned": ("C tuned (results/tune/shc_c/best_config.yaml)",
-                    "{type: shc_feedback, shc: {gamma: 2.5563730272911744, zeta: 0.058610030590227354}, "
-                    "anchor: {G_max_N: 2.827022402151891, P_s_N_per_m_s: 663178.7972611834, "
-                    "P_N_per_s: 98.81266464999587, N_set_N: 4.2852252540903795}, "
-                    "feedback: {kappa: KAPPA, p: PEXP}}"),
+        "C_tuned": ("C tuned (results/tune/shc_c/best_config.yaml)", tuned_c()),
         "replay": ("open-loop replay of results/gait/paper_095Hz",
                    "{type: playback, playback: {file: ../results/gait/paper_095Hz/replay/playback_forces.csv, "
                    "period_s: 1.0526315789473684, start_file: ../results/gait/paper_095Hz/replay/playback_start.csv}}"),
         "D": ("gait follower, controller D",
-              "{type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv, %s}}" % SHIPPED),
+              "{type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv}}"),
     }
 
 
 def dev_controllers():
     gait = ROOT / "results/gait/paper_095Hz/gait.csv"
-    return {"D_defaults": ("D, the keys' defaults", "{type: gait_follower, gait_follower: {file: %s}}" % gait),
-            "D": ("D as shipped", "{type: gait_follower, gait_follower: {file: %s, %s}}" % (gait, SHIPPED))}
+    return {"D_0_10_0": ("D, 0.10.0's defaults", "{type: gait_follower, gait_follower: {file: %s, %s}}" % (gait, OLD_DEFAULTS)),
+            "D": ("D as shipped (the defaults)", "{type: gait_follower, gait_follower: {file: %s}}" % gait)}
 
 
 def plan(pipes, friction, title, entries, seeds="[301, 302]", paper=True):
@@ -96,10 +108,6 @@ def main():
         return
     if len(sys.argv) != 1:
         sys.exit(__doc__)
-    tuned = (ROOT / "results/tune/shc_c/best_config.yaml").read_text()
-    feedback = tuned[tuned.index("  feedback:"):]
-    kappa = feedback.split("kappa:")[1].split()[0]
-    p = feedback.split(" p:")[1].split()[0]
     rng = random.Random(SEED)
     nominal = draw_pipes(rng, 20)
     low, high = draw_pipes(rng, 5), draw_pipes(rng, 5)
@@ -107,7 +115,7 @@ def main():
         ("", nominal, None, "Controller D's held-out pipes at the paper's friction (mu_s 0.12, mu_k 0.10)."),
         ("_mu_minus20", low, (0.096, 0.08), "Held-out pipes with 20% less friction."),
         ("_mu_plus20", high, (0.144, 0.12), "Held-out pipes with 20% more friction.")]:
-        text = plan(pipes, friction, title, controllers()).replace("KAPPA", kappa).replace("PEXP", p)
+        text = plan(pipes, friction, title, controllers())
         (ROOT / f"configs/follower_heldout{suffix}.yaml").write_text(text)
 
 
