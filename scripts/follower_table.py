@@ -34,6 +34,7 @@ def runs(dirs):
             ok = s["status"] == "ok"
             distance = s.get("distance_m") or 0.0
             yield {"entry": entry, "seed": int(seed), "pipe": f"{Path(d).name}/{pipe}", "ok": ok,
+                   "version": s["wormtune_version"],
                    "passed": ok and s["sim_time_s"] < config["sim"]["duration_s"] - 1e-9,
                    "speed": s.get("speed_mps"), "straight": s.get("speed_straight_mps"),
                    "slip_per_m": s["slip_loss_J"] / distance if ok and distance > 0 else None,
@@ -50,6 +51,9 @@ def main():
         sys.exit(__doc__)
     out = Path(sys.argv[1])
     rows = list(runs(sys.argv[2:]))
+    versions = sorted({r["version"] for r in rows})
+    if len(versions) != 1:
+        sys.exit(f"follower_table.py: the runs were made by wormtune {', '.join(versions) or 'none'}: one version per table")
     table = {}
     for e in ORDER:
         mine = [r for r in rows if r["entry"] == e]
@@ -71,11 +75,11 @@ def main():
                 "mean_speed_at_least_137": (d["speed_mps"] or 0) >= GOAL_MEAN,
                 "slip_at_most_quarter_of_tuned_C": d["slip_loss_per_m_J"] <= 0.25 * c["slip_loss_per_m_J"]}
     out.mkdir(parents=True, exist_ok=True)
-    (out / "table.json").write_text(json.dumps({"controllers": table, "per_pipe_slip_per_m": per_pipe,
+    (out / "table.json").write_text(json.dumps({"wormtune_version": versions[0], "controllers": table, "per_pipe_slip_per_m": per_pipe,
                                                 "goal": goal, "pipes": len(pipes)}, indent=1) + "\n")
     fmt = lambda v, k=1: "n/a" if v is None else f"{v:.{k}f}"
     lines = [f"Held-out evaluation of controller D: {len(pipes)} pipes x 2 seeds (301, 302), "
-             "configs/follower_heldout*.yaml (scripts/follower_table.py)", "",
+             f"configs/follower_heldout*.yaml (scripts/follower_table.py), wormtune {versions[0]}", "",
              "| controller | runs | pass rate | speed mm/s | straight-part speed mm/s | slip loss J/m | positive actuator work J/m |",
              "| --- | --- | --- | --- | --- | --- | --- |"]
     for e, t in table.items():
