@@ -46,12 +46,20 @@ bool stops_cleanly(const std::string& name) {
   return false;
 }
 
+#if defined(__linux__) && defined(__GLIBC__)
+// Caught before main too: glibc runs the executable's .preinit_array before the shared
+// libraries' static constructors (some 70 ms, libpagmo's the longest), in which a signal
+// would otherwise end the process with its default action (143, nothing written).
+void catch_before_constructors(int, char**, char**) { wormtune::catch_interrupts(); }
+[[gnu::section(".preinit_array"), gnu::used]] void (*preinit)(int, char**, char**) = catch_before_constructors;
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Caught from the first moment (MPI's start takes a while): a signal until the command is
-  // known is kept for a command that stops cleanly and delivered to any other that runs
-  // (one that ends at once, as --help, just ends).
+  // Caught from the first moment (before main on glibc, above; MPI's start takes a while):
+  // a signal until the command is known is kept for a command that stops cleanly and
+  // delivered to any other that runs (one that ends at once, as --help, just ends).
   wormtune::catch_interrupts();
 #ifdef WORMTUNE_MPI
   // Under mpirun or srun, the ranks but 0 only simulate what rank 0 hands them.
@@ -94,10 +102,10 @@ int main(int argc, char** argv) {
       "the same command again to resume; under mpirun too, though mpirun itself exits 1 when\n"
       "it is the one signalled: docs/cluster.md).\n"
       "\n"
-      "On a cluster: mpirun -np N wormtune reproduce|tune|fit-sine|sweep ... runs the\n"
+      "On a cluster: mpirun -np N wormtune reproduce|tune|fit-sine|sweep|gait ... runs the\n"
       "simulations on N ranks (--jobs threads each), rank 0 writing every file; the\n"
-      "outputs are bit-identical to one process's (gait runs on rank 0 alone). See\n"
-      "docs/cluster.md.");
+      "outputs are bit-identical to one process's (gait's Ipopt solves stay on rank 0).\n"
+      "See docs/cluster.md.");
 
   const std::vector<Command> commands = {add_simulate_command(app), add_bench_command(app),
                                          add_shc_analyze_command(app), add_reproduce_command(app),

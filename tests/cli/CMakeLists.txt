@@ -277,6 +277,9 @@ if(EXISTS /usr/bin/python3)
     add_test(NAME robust_scripts_synthetic COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/robust_scripts.py synthetic
                                                    ${CMAKE_CURRENT_BINARY_DIR}/robust_scripts_synthetic)
     set_tests_properties(robust_scripts_synthetic PROPERTIES PASS_REGULAR_EXPRESSION "synthetic .* passed")
+    add_test(NAME robust_claim_committed COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/robust_scripts.py committed
+                                                 ${CMAKE_CURRENT_BINARY_DIR}/robust_claim_committed)
+    set_tests_properties(robust_claim_committed PROPERTIES PASS_REGULAR_EXPRESSION "holds all [0-9]+ rows")
     add_test(NAME robust_scripts_ci COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/robust_scripts.py ci
                                             ${CMAKE_CURRENT_BINARY_DIR}/robust_scripts_ci --wormtune $<TARGET_FILE:wormtune>
                                             --fixture ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_random/out)
@@ -450,10 +453,15 @@ add_test(NAME cli_tune_interrupted_resumes
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_tune_resume.sh $<TARGET_FILE:wormtune>
                  ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_resume)
 set_tests_properties(cli_tune_interrupted_resumes PROPERTIES PASS_REGULAR_EXPRESSION "resumed to the same tune.json")
-# SIGINT and SIGTERM: every job kind stops cleanly and resumes to the uninterrupted result.
+# SIGINT and SIGTERM: every job kind stops cleanly and resumes to the uninterrupted result;
+# on glibc, a SIGTERM from a shared library's constructor too (before main).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_library(raise_sigterm MODULE raise_sigterm.cc)
+  set(raise_sigterm_lib $<TARGET_FILE:raise_sigterm>)
+endif()
 add_test(NAME cli_interrupted_jobs_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_interrupts.sh $<TARGET_FILE:wormtune>
-                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/interrupted_jobs)
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/interrupted_jobs ${raise_sigterm_lib})
 set_tests_properties(cli_interrupted_jobs_resume PROPERTIES PASS_REGULAR_EXPRESSION "every job kind stopped cleanly")
 # A test script run as SCRIPT WORMTUNE SOURCE_DIR WORK_DIR that passes when it prints PASS.
 function(add_script_test name script work pass)
@@ -462,7 +470,8 @@ function(add_script_test name script work pass)
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/${work})
   set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${pass}")
 endfunction()
-# A tuning whose evaluations.csv, or whose whole --out, is deleted while it runs stops naming it.
+# A tuning whose evaluations.csv, robustness log or whole --out, or a reproduce whose --out, is
+# deleted while it runs stops naming it.
 add_script_test(cli_tune_deleted_log expect_deleted_log.sh tune_deleted_log "stopped naming it")
 # Inputs that are not regular files (directories, FIFOs, devices) are refused at once.
 add_script_test(cli_inputs_not_regular_files expect_not_regular.sh inputs_not_regular
@@ -549,9 +558,16 @@ add_cli_test(compare_sweep
              EXIT 0 STDOUT "\\| whole point [0-9] \\(amplitude_N=[0-9.]+, frequency_Hz=[0-9.]+\\), base \\| sweep \\| 2 \\|")
 set_tests_properties(cli_sweep_shards_merge PROPERTIES FIXTURES_SETUP sweep_shards)
 set_tests_properties(cli_compare_sweep PROPERTIES FIXTURES_REQUIRED sweep_shards)
+# scripts/slurm/sweep_shards.sbatch as a job array of two tasks, then the merge it names.
+add_test(NAME cli_slurm_sweep_shards
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_slurm_sweep.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/slurm_sweep ${sweep_ci}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/sweep_shards/whole)
+set_tests_properties(cli_slurm_sweep_shards PROPERTIES FIXTURES_REQUIRED sweep_shards
+                     PASS_REGULAR_EXPRESSION "the Slurm array's two shards and its merge: the whole sweep's outputs")
 
 # MPI: mpirun -np 2 and -np 3 give the one process's outputs, bit for bit, for a small plan
-# (reproduce), a tuning job (NLopt) and a sweep; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
+# (reproduce), a tuning job (NLopt, and CMA-ES where pagmo is built), a sweep and a gait; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
 # the box may have fewer cores than ranks.
 if(MPI_CXX_FOUND)
   set(mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
@@ -563,15 +579,30 @@ if(MPI_CXX_FOUND)
   add_test(NAME cli_mpi_reproduce_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_reproduce reproduce ${small_plan}
-                   --quiet --no-plots)
+                   --jobs 1 --quiet --no-plots)
   add_test(NAME cli_mpi_tune_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_tune tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml
-                   --set stop.evaluations=6 --quiet --no-plots)
+                   --set stop.evaluations=6 --jobs 1 --quiet --no-plots)
   add_test(NAME cli_mpi_sweep_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
-                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_sweep sweep ${sweep_ci} --quiet --no-plots)
-  set_tests_properties(cli_mpi_reproduce_same cli_mpi_tune_same cli_mpi_sweep_same PROPERTIES
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_sweep sweep ${sweep_ci} --jobs 1 --quiet --no-plots)
+  # gait: its replay and controller A's cycle go to the pool, the Ipopt solve stays on rank 0.
+  add_test(NAME cli_mpi_gait_same
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_gait_same gait ${PROJECT_SOURCE_DIR}/configs/ci/gait_small.yaml
+                   --quiet --no-plots)
+  set(mpi_same cli_mpi_reproduce_same cli_mpi_tune_same cli_mpi_sweep_same cli_mpi_gait_same)
+  # The population path: pagmo2 CMA-ES hands whole generations (7 points x 4 runs) and the
+  # robustness check's batch to the pool.
+  if(WORMTUNE_PAGMO_BUILT)
+    add_test(NAME cli_mpi_tune_cmaes_same
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                     ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_tune_cmaes tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_cmaes.yaml
+                     --set stop.evaluations=21 --jobs 1 --quiet --no-plots)
+    list(APPEND mpi_same cli_mpi_tune_cmaes_same)
+  endif()
+  set_tests_properties(${mpi_same} PROPERTIES
                        ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "mpirun -np 2 and -np 3: the one process's outputs")
   # The longest run time limit (1e9 s) on a worker's chunk of 13 runs: rounds x limit once
@@ -597,7 +628,7 @@ if(MPI_CXX_FOUND)
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_interrupts)
   set_tests_properties(cli_mpi_interrupted_jobs_resume PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "mpirun jobs stopped cleanly at a signal")
-  # Controller D's gait file read on each rank: one that holds another gait is refused.
+  # Controller D's gait file read on each rank: one that holds another gait, or none, is refused.
   add_test(NAME cli_mpi_gait_checked
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_gait.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_gait)
