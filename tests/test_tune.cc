@@ -227,7 +227,7 @@ TEST(Distribution, GoldenDraw) {
 TEST(Distribution, FeaturesEndWhereTheCOMCanClearThem) {
   const fs::path robust = kSourceDir / "configs/tune/robust_shc_c.yaml";
   for (const auto& [segments, clearance] : {std::pair{12, 0.48}, {8, 0.32}}) {
-    const TuneJob job = load_tune_job(robust, {"base.body.segments=" + std::to_string(segments)});
+    const TuneJob job = load_tune_job(robust, {"base.body.segments=" + std::to_string(segments), "algorithm.name=GN_ISRES"});
     const Scenario& s = job.objective.scenarios[0];
     ASSERT_TRUE(s.random.has_value());
     EXPECT_DOUBLE_EQ(s.random->features_before_end_m, clearance);
