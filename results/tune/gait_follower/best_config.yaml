@@ -66,7 +66,7 @@ controller:
     period_s: 1
     start_file: ""
   gait_follower:
-    file: /work/wt/follower3/results/gait/paper_095Hz/gait.csv
+    file: /work/main/results/gait/paper_095Hz/gait.csv
     length_gain_N_per_m: 307.8804663451594
     rate_gain_N_s_per_m: 20.24927946123782
     normal_gain_per_s: 82.30628509142231
