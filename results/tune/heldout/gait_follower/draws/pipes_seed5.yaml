@@ -1,0 +1,93 @@
+# Drawn by `wormtune tune` (scenario pipes, seed 5, the tuning runs) at the job's start: wormtune simulate runs it
+seed: 5
+body:
+  segments: 12
+  node_mass_kg: 0.1
+  link_length_m: 0.04
+  spring_K_N: 13
+  torsion_k_Nm_per_rad: 1
+  damping_Ns_per_m: 0.1
+  initial_length_m: 0.04
+  start_m: 0
+friction:
+  mu_static: 0.10503214536815209
+  mu_kinetic: 0.08265057141492252
+  mu_kinetic_backward: -1
+pipe:
+  preset: straight
+  length_m: 1.728889918195579
+  radius_m: 0.038
+  narrowings: [{start_m: 0.6201656829071186, length_m: 0.17031923219348855, min_radius_m: 0.04151944128156886}, {start_m: 0.8203512088080139, length_m: 0.2039443131716353, min_radius_m: 0.030958722686569254}, {start_m: 1.0379509662154212, length_m: 0.20549642023929254, min_radius_m: 0.02993975279240162}]
+  table: []
+contact:
+  new_contact_rule: paper
+  new_contact_slide_speed_mps: 0.004
+controller:
+  type: gait_follower
+  sine:
+    amplitude_N: 70
+    offset_N: 7.5
+    clip_N: 50
+    frequency_Hz: 0.95
+    waves: 2
+    ramp_s: 2
+    ramp_offset: true
+  shc:
+    alpha_per_s: 200
+    gamma: 3
+    zeta: 0.025
+    eps: 1.0e-12
+    threshold: 0.9
+    waves: 2
+  anchor:
+    G_max_N: 20
+    P_s_N_per_m_s: 5.0e+05
+    P_N_per_s: 10
+    eps_slip_m: 1.0e-06
+    N_set_N: 15
+    onset_after_decrement: true
+    limit_jumps: false
+  limits:
+    max_N: 50
+    min_N: -80
+    max_rise_N: 10
+    max_drop_N: 5
+  progress:
+    R_N: 100
+    c1: 0.6
+    c2: 0.4
+    fbar: dwell
+    fbar_scale: 1
+    jacobian_ratio: false
+  feedback:
+    kappa: 3.0e-06
+    p: 1.5
+  playback:
+    file: ""
+    period_s: 1
+    start_file: ""
+  gait_follower:
+    file: /work/main/results/gait/paper_095Hz/gait.csv
+    length_gain_N_per_m: 307.8804663451594
+    rate_gain_N_s_per_m: 20.24927946123782
+    normal_gain_per_s: 82.30628509142231
+    slip_gain_N_per_m: 230.5531706096678
+    friction_margin: 0.9033694252413738
+    mu_static_estimate: 0.12
+    steep_slope: 0.09047951638710632
+    touch_normal_N: 1.591088901129025
+    search_speed_mps: 0.4735934765996057
+    search_floor_m: 0.012
+    max_wait_s: 0.15
+    closure: false
+    max_rate_scale: 1.2
+sim:
+  duration_s: 24
+  dt_max_s: 0.001
+  dt_min_s: 1.0e-07
+  control_dt_s: 0.001
+  event_dt_s: 0.001
+  stop_at_pipe_end: true
+output:
+  dir: /work/main/results/tune/heldout/gait_follower/draws/pipes_seed5
+  every_s: 0.01
