@@ -88,5 +88,5 @@ sim:
   event_dt_s: 0.001
   stop_at_pipe_end: true
 output:
-  dir: results/tune/algorithms/GN_ISRES_seed1/best_run
+  dir: results/tune/algorithms/shc_c/GN_ISRES_seed1/best_run
   every_s: 0.01

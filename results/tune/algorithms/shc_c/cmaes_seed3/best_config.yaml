@@ -88,5 +88,5 @@ sim:
   event_dt_s: 0.001
   stop_at_pipe_end: true
 output:
-  dir: results/tune/algorithms/cmaes_seed3/best_run
+  dir: results/tune/algorithms/shc_c/cmaes_seed3/best_run
   every_s: 0.01
