@@ -47,7 +47,7 @@ grep -q "results in" "$work/out.log" && fail "deleted --out: the closing message
 
 # The robustness stage's log, after its first row of two (the best's and the start's);
 # should the second have come before the stop, again.
-for _ in 1 2 3 4 5; do
+for _ in 1 2 3 4 5 6 7 8 9 10; do
   deleted robust robustness_fresh_seeds.csv '[ $(lines "$out/robustness_fresh_seeds.csv") -ge 2 ]' "${tune[@]}"; code=$?
   [ "$(cat "$work/robust.lines")" -eq 2 ] && break
 done
@@ -57,11 +57,11 @@ grep -q "robust/robustness_fresh_seeds.csv was deleted while the job ran" "$work
   fail "deleted robustness log: not said: $(cat "$work/robust.log")"
 [ -f "$work/robust/robustness_fresh_seeds.csv" ] && fail "deleted robustness log: it was written again"
 
-# reproduce writes each run's directory under --out: deleted after two runs, it is not
-# made again for the third.
+# reproduce writes each run's directory under --out: deleted after two of eight runs (the rest
+# leave room for a late stop on a loaded machine), it is not made again for the third.
 printf 'base:\n  sim: {duration_s: 20}\nruns:\n  - {name: C, paper: C, controller: {type: shc_feedback}}\n' > "$work/plan.yaml"
 deleted plan_out "" '[ $(find "$out" -name summary.json 2> /dev/null | wc -l) -ge 2 ]' \
-  "$wormtune" reproduce "$work/plan.yaml" --seeds 4 --jobs 1 --no-plots --out; code=$?
+  "$wormtune" reproduce "$work/plan.yaml" --seeds 8 --jobs 1 --no-plots --out; code=$?
 [ $code -eq 1 ] || fail "deleted reproduce --out: exit $code, expected 1 ($(cat "$work/plan_out.log"))"
 grep -q "the output directory .*plan_out was deleted while the job ran: not creating it again" "$work/plan_out.log" ||
   fail "deleted reproduce --out: not said: $(cat "$work/plan_out.log")"
