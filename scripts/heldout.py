@@ -27,6 +27,7 @@ controller does).
 """
 import argparse
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -36,13 +37,17 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def flattened(section, prefix):
-    """`key=value` for every scalar of a config section, in the config's own spelling."""
+def flattened(section, prefix, files_from, job_dir):
+    """`key=value` for every scalar of a config section, in the config's own spelling; a
+    file key's relative path (it counts from the config, `files_from`) made to count from the
+    job's directory, as tune reads the job's base."""
     out = []
     for key, value in section.items():
         name = f"{prefix}.{key}"
         if isinstance(value, dict):
-            out += flattened(value, name)
+            out += flattened(value, name, files_from, job_dir)
+        elif key in ("file", "start_file") and value and not os.path.isabs(value):
+            out.append(f"{name}={os.path.relpath(files_from / value, job_dir)}")
         elif isinstance(value, bool):
             out.append(f"{name}={'true' if value else 'false'}")
         elif isinstance(value, float):
@@ -82,7 +87,8 @@ def main():
     parser.add_argument("name")
     parser.add_argument("--config", type=Path)
     parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--out", type=Path, default=ROOT / "results/tune/heldout")
+    # Relative, so that the configs tune writes there name no absolute path.
+    parser.add_argument("--out", type=Path, default=Path(os.path.relpath(ROOT / "results/tune/heldout")))
     parser.add_argument("--wormtune", type=Path, default=ROOT / "build/cli/wormtune")
     parser.add_argument("--set", dest="sets", action="append", default=[])
     parser.add_argument("--no-plots", action="store_true", help="no plots (tune's --no-plots)")
@@ -100,7 +106,7 @@ def main():
                "--set", "stop.evaluations=0", "--set", "validation=null"] + (["--no-plots"] if args.no_plots else [])
     sets = []
     if controller:
-        sets = flattened(controller, "base.controller") + [f"parameters={json.dumps(parameters(args.job, config))}"]
+        sets = flattened(controller, "base.controller", args.config.parent, args.job.parent) + [f"parameters={json.dumps(parameters(args.job, config))}"]
     for s in sets + args.sets:
         command += ["--set", s]
     print("heldout.py: " + " ".join(command), file=sys.stderr)

@@ -325,16 +325,42 @@ std::string controller_trace_csv(const Run& run) {
   return csv.take();
 }
 
-Config resolved_in(const fs::path& dir, const Config& config) {
-  Config resolved = config;
-  resolved.output.dir = dir.string();
-  PlaybackConfig& playback = resolved.controller.playback;
-  if (resolved.controller.type == "playback") {
-    playback.file = "playback_forces.csv";
-    if (!playback.start.empty()) playback.start_file = "playback_start.csv";
+Config naming_copies(const Config& config, const fs::path& dir) {
+  Config named = config;
+  PlaybackConfig& playback = named.controller.playback;
+  if (named.controller.type == "playback") {
+    playback.file = (dir / "playback_forces.csv").string();
+    if (!playback.start.empty()) playback.start_file = (dir / "playback_start.csv").string();
   }
-  if (resolved.controller.type == "gait_follower") resolved.controller.gait_follower.file = "gait.csv";
+  if (named.controller.type == "gait_follower") named.controller.gait_follower.file = (dir / "gait.csv").string();
+  return named;
+}
+
+Config naming_copies_of(const Config& config, const Config& base, const fs::path& dir) {
+  const ControllerConfig& c = config.controller;
+  const ControllerConfig& b = base.controller;
+  const bool same = c.type == b.type && c.playback.file == b.playback.file &&
+                    c.playback.start_file == b.playback.start_file && c.gait_follower.file == b.gait_follower.file;
+  return same ? naming_copies(config, dir) : config;
+}
+
+Config resolved_in(const fs::path& dir, const Config& config) {
+  Config resolved = naming_copies(config, "");
+  resolved.output.dir = dir.string();
   return resolved;
+}
+
+ResultFiles companion_files(const Config& config) {
+  using Contents = std::optional<std::string>;
+  const PlaybackConfig& playback = config.controller.playback;
+  const bool playing = config.controller.type == "playback";
+  const bool following = config.controller.type == "gait_follower";
+  ResultFiles files;
+  files.emplace_back("playback_forces.csv", playing ? Contents(playback_forces_csv(playback)) : std::nullopt);
+  files.emplace_back("playback_start.csv",
+                     playing && !playback.start.empty() ? Contents(playback_start_csv(playback)) : std::nullopt);
+  files.emplace_back("gait.csv", following ? Contents(gait_csv(config.controller.gait_follower.gait)) : std::nullopt);
+  return files;
 }
 
 ResultFiles result_files(const fs::path& dir, const Config& config, const Run& run, const Summary& summary) {
@@ -350,13 +376,7 @@ ResultFiles result_files(const fs::path& dir, const Config& config, const Run& r
   };
   // A playback's table and start state, and controller D's gait, go beside the config, which
   // names them there: the directory reruns wherever it is moved.
-  const PlaybackConfig& playback = resolved.controller.playback;
-  const bool playing = resolved.controller.type == "playback";
-  add("playback_forces.csv", playing ? Contents(playback_forces_csv(playback)) : std::nullopt, true);
-  add("playback_start.csv", playing && !playback.start.empty() ? Contents(playback_start_csv(playback)) : std::nullopt,
-      true);
-  const bool following = resolved.controller.type == "gait_follower";
-  add("gait.csv", following ? Contents(gait_csv(resolved.controller.gait_follower.gait)) : std::nullopt, true);
+  for (auto& [name, text] : companion_files(resolved)) add(name.c_str(), std::move(text), true);
   // The config is not listed: a moved directory's is rewritten, and a resume compares it
   // key by key anyway.
   add("config.resolved.yaml", to_yaml(resolved), false);
@@ -369,6 +389,12 @@ ResultFiles result_files(const fs::path& dir, const Config& config, const Run& r
   // Invalid UTF-8 in a failure reason must not cost the summary.
   files.emplace_back("summary.json", json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   return files;
+}
+
+void write_present(const fs::path& dir, const ResultFiles& files) {
+  for (const auto& [name, contents] : files) {
+    if (contents) write_atomic(dir / name, *contents);
+  }
 }
 
 void write_result_files(const fs::path& dir, const ResultFiles& files) {

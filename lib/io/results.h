@@ -85,7 +85,17 @@ void write_result_files(const std::filesystem::path& dir, const ResultFiles& fil
 // else what differs ("series.csv is 100 bytes, its summary.json says 150578").
 std::optional<std::string> check_result_files(const std::filesystem::path& dir, const nlohmann::json& summary);
 // `config` as write_results writes its config.resolved.yaml into `dir`: output.dir is `dir`,
-// and a playback names the copies of its table and start state there.
+// and a playback names the copies of its table and start state there, D its gait's.
 Config resolved_in(const std::filesystem::path& dir, const Config& config);
+// The copies of the files `config` names, which a directory keeps beside the configs it
+// writes so that they run wherever it moves: a playback's table and start state, D's gait
+// (playback_forces.csv, playback_start.csv, gait.csv); no contents for those it names none of.
+ResultFiles companion_files(const Config& config);
+// `config` naming those copies in `dir` (relative paths count from the file that names them).
+Config naming_copies(const Config& config, const std::filesystem::path& dir);
+// ... but only where it names the files `base` names: one that names others keeps their paths.
+Config naming_copies_of(const Config& config, const Config& base, const std::filesystem::path& dir);
+// Writes the files with contents (write_atomic); leaves the names without.
+void write_present(const std::filesystem::path& dir, const ResultFiles& files);
 
 }  // namespace wormtune

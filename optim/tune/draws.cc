@@ -79,7 +79,8 @@ std::string row(const std::string& set, const RunSpec& run, const std::string& f
 
 }  // namespace
 
-void write_draws(const fs::path& out, std::span<const DrawnSet> sets, std::span<const double> start) {
+void write_draws(const fs::path& out, std::span<const DrawnSet> sets, std::span<const double> start,
+                 const Config& base) {
   std::string table =
       "set,run,file,scenario,seed,length_m,radius_m,narrowings,narrowest_radius_m,narrowest_length_m,widenings,"
       "features,mu_static,mu_kinetic,node_mass_kg,spring_K_N,torsion_k_Nm_per_rad,start_m\n";
@@ -93,7 +94,8 @@ void write_draws(const fs::path& out, std::span<const DrawnSet> sets, std::span<
       const Scenario& scenario = spec.scenarios[all.scenario[r]];
       if (!scenario.random) continue;
       any = true;
-      Config config = all.runs[r].config;
+      const fs::path up = folder.empty() ? ".." : "../..";
+      Config config = naming_copies_of(all.runs[r].config, base, up);
       const std::string& name = all.runs[r].name;
       const std::string file = folder + name + ".yaml";
       config.output.dir = (out / "draws" / folder / name).string();

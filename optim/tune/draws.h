@@ -30,7 +30,9 @@ struct DrawnSet {
 };
 
 // Writes the files above for the sets' random scenarios at the parameters' values `start`;
-// nothing if no set has a random scenario.
-void write_draws(const std::filesystem::path& out, std::span<const DrawnSet> sets, std::span<const double> start);
+// nothing if no set has a random scenario. A draw that names the `base`'s gait or playback
+// tables names the copies in `out` (lib/io/results.h companion_files).
+void write_draws(const std::filesystem::path& out, std::span<const DrawnSet> sets, std::span<const double> start,
+                 const Config& base);
 
 }  // namespace wormtune

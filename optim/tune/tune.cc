@@ -344,7 +344,7 @@ void write_job_draws(const TuneJob& job, const fs::path& out, const Objective& t
   }
   std::vector<DrawnSet> sets = {{"tuning", &tuning}};
   for (std::size_t i = 0; i < others.size(); ++i) sets.push_back({names[i], &others[i]});
-  write_draws(out, sets, start);
+  write_draws(out, sets, start, job.base);
 }
 
 // The validation stage: the search's best K points on the validation runs, and which one
@@ -376,7 +376,7 @@ YAML::Node section(const Config& config, const char* name) { return YAML::Load(t
 // preset by its name where the scenario's pipe is one).
 std::string best_plan(const TuneJob& job, const Objective& objective, const Evaluation& start, const Evaluation& best) {
   const ObjectiveSpec& spec = objective.spec();
-  YAML::Node base = YAML::Load(to_yaml(job.base));
+  YAML::Node base = YAML::Load(to_yaml(naming_copies(job.base, "")));
   base.remove("pipe");
   base["output"].remove("dir");
   YAML::Node pipes(YAML::NodeType::Sequence);
@@ -408,7 +408,8 @@ std::string best_plan(const TuneJob& job, const Objective& objective, const Eval
   out << YAML::Key << "start_offset_m" << YAML::Value << spec.start_offset_m;
   out << YAML::Key << "runs" << YAML::Value << YAML::BeginSeq;
   for (const auto& [name, e] : {std::pair{"start", &start}, std::pair{"best", &best}}) {
-    const Config c = parse_config(spec.base_yaml, spec.origin, objective.scenario_overrides(e->values, 0));
+    const Config c = naming_copies_of(
+        parse_config(spec.base_yaml, spec.origin, objective.scenario_overrides(e->values, 0)), job.base, "");
     out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << name << YAML::Key << "label" << YAML::Value
         << std::string("the tuning job's ") + name << YAML::Key << "controller" << YAML::Value
         << section(c, "controller") << YAML::Key << "pipes" << YAML::Value << pipes << YAML::EndMap;
@@ -542,6 +543,8 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
     u0.push_back(to_unit(p, p.start));
     start_values.push_back(p.start);
   }
+  // The base's gait or playback tables beside the configs this job writes, which name them there.
+  write_present(options.out, companion_files(job.base));
   write_job_draws(job, options.out, objective, start_values);
   session.start_point(u0);
   json stages = json::array();
@@ -579,8 +582,9 @@ TuneResult tune(const TuneJob& job, const TuneOptions& options) {
     }
   }
   if (best != nullptr && !result.interrupted) {
-    Config best_config =
-        parse_config(job.objective.base_yaml, job.objective.origin, objective.scenario_overrides(best->values, 0));
+    Config best_config = naming_copies_of(
+        parse_config(job.objective.base_yaml, job.objective.origin, objective.scenario_overrides(best->values, 0)),
+        job.base, "");
     best_config.output.dir = (options.out / "best_run").string();
     write_atomic(options.out / "best_config.yaml", to_yaml(best_config));
     write_atomic(options.out / "best_plan.yaml", best_plan(job, objective, *session.first(), *best));

@@ -502,7 +502,7 @@ json to_json(const TuneJob& job) {
     return json{{"algorithm", t.algorithm}, {"local", t.local}, {"population", t.population},
                 {"evaluations", t.evaluations}};
   };
-  json out = {{"base", to_yaml(job.base)},
+  json out = {{"base", to_yaml(naming_copies(job.base, ""))},  // a path would tie the job to one checkout
           {"parameters", parameters},
           {"scenarios", scenarios_json(s.scenarios)},
           {"seeds", s.seeds},
