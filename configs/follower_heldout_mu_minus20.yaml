@@ -59,7 +59,7 @@ runs:
       - {name: p05, preset: straight, narrowings: [{start_m: 0.581, length_m: 0.309, min_radius_m: 0.033}]}
   - name: D
     label: "gait follower, controller D"
-    controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv, max_rate_scale: 1.2, search_speed_mps: 0.4, length_gain_N_per_m: 200, rate_gain_N_s_per_m: 20, steep_slope: 0.1}}
+    controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv}}
     pipes:
       - paper_narrowing
       - {name: p01, preset: straight, narrowings: [{start_m: 0.694, length_m: 0.22, min_radius_m: 0.0281}, {start_m: 1.11, length_m: 0.18, min_radius_m: 0.0306}]}

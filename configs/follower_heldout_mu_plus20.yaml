@@ -59,7 +59,7 @@ runs:
       - {name: p05, preset: straight, narrowings: [{start_m: 0.703, length_m: 0.182, min_radius_m: 0.0418}]}
   - name: D
     label: "gait follower, controller D"
-    controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv, max_rate_scale: 1.2, search_speed_mps: 0.4, length_gain_N_per_m: 200, rate_gain_N_s_per_m: 20, steep_slope: 0.1}}
+    controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv}}
     pipes:
       - paper_narrowing
       - {name: p01, preset: straight, narrowings: [{start_m: 0.744, length_m: 0.393, min_radius_m: 0.0271}]}

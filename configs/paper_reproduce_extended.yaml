@@ -96,5 +96,5 @@ runs:
     label: "gait follower (0.95 Hz no-slip gait, closed loop)"
     controller:
       type: gait_follower
-      gait_follower: {file: ../results/gait/paper_095Hz/gait.csv, max_rate_scale: 1.2, search_speed_mps: 0.4, length_gain_N_per_m: 200, rate_gain_N_s_per_m: 20, steep_slope: 0.1}
+      gait_follower: {file: ../results/gait/paper_095Hz/gait.csv}
     pipes: [paper_narrowing, straight]

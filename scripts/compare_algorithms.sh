@@ -8,26 +8,29 @@
 # results/tune/algorithms/<job>/<algorithm>_seed<k>/; scripts/algorithm_table.py
 # results/tune/algorithms/<job> prints the table. About 3 min a run on the idle 2-core
 # machine.
-#   scripts/compare_algorithms.sh [--job shc_c] [--jobs N] [--seeds "1 2 3"]
+#   scripts/compare_algorithms.sh [--job shc_c] [--jobs N] [--seeds "1 2 3"] [--wormtune PATH]
+# (without --wormtune it builds build/cli/wormtune and runs that)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 job=shc_c
 jobs=(--jobs "$(nproc)")
 seeds="1 2 3"
+W=
 while [ $# -gt 0 ]; do
   case "$1" in
     --job) job="$2"; shift 2 ;;
     --jobs) jobs=(--jobs "$2"); shift 2 ;;
     --seeds) seeds="$2"; shift 2 ;;
-    *) echo "usage: scripts/compare_algorithms.sh [--job shc_c] [--jobs N] [--seeds \"1 2 3\"]" >&2; exit 2 ;;
+    --wormtune) W="$2"; shift 2 ;;
+    *) echo "usage: scripts/compare_algorithms.sh [--job shc_c] [--jobs N] [--seeds \"1 2 3\"] [--wormtune PATH]" >&2; exit 2 ;;
   esac
 done
-scripts/build.sh wormtune >/dev/null
+[ -n "$W" ] || { scripts/build.sh wormtune >/dev/null; W=build/cli/wormtune; }
 for algorithm in cmaes GN_ISRES GN_CRS2_LM; do
   for seed in $seeds; do
     echo "== $job: $algorithm, seed $seed" >&2
     population=$([ "$algorithm" = cmaes ] || echo ', population: 40')
-    build/cli/wormtune tune "configs/tune/$job.yaml" "${jobs[@]}" --no-plots --quiet \
+    "$W" tune "configs/tune/$job.yaml" "${jobs[@]}" --no-plots --quiet \
       --out "results/tune/algorithms/$job/${algorithm}_seed${seed}" \
       --set "algorithm={name: $algorithm, seed: $seed$population}" \
       --set stop.evaluations=300 --set polish=null --set robustness=null \

@@ -10,7 +10,8 @@ reproduce: 1-20).
 
 With --dev DIR it writes instead the development plans on which D's shipped settings were
 chosen (docs/follower.md, "Shipped settings"): 22 other pipes (seed 777; 16 at the paper's
-friction, 3 at -20%, 3 at +20%), noise seed 7, D with the keys' defaults and as shipped:
+friction, 3 at -20%, 3 at +20%), noise seed 7, D with 0.10.0's defaults and with today's
+(the shipped settings, the defaults since 0.11.0):
 
     python3 scripts/make_follower_heldout.py --dev /tmp/dev   # then: wormtune reproduce /tmp/dev/follower_dev.yaml
 """
@@ -21,9 +22,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 SEED = 2112  # the draw's seed: change it and the pipes change
 DEV_SEED = 777  # the development pipes' draw
-# D's shipped settings (docs/follower.md): not yet the keys' defaults, which every committed
-# result lists (they become the defaults at the next full regeneration)
-SHIPPED = "max_rate_scale: 1.2, search_speed_mps: 0.4, length_gain_N_per_m: 200, rate_gain_N_s_per_m: 20, steep_slope: 0.1"
+# D's keys as they were before the shipped settings became the defaults (0.10.0)
+OLD_DEFAULTS = "max_rate_scale: 1, search_speed_mps: 0.15, length_gain_N_per_m: 500, rate_gain_N_s_per_m: 10, steep_slope: 0.3"
 TUNED_C = ROOT / "results/tune/shc_c/best_config.yaml"
 
 
@@ -67,14 +67,14 @@ def controllers():
                    "{type: playback, playback: {file: ../results/gait/paper_095Hz/replay/playback_forces.csv, "
                    "period_s: 1.0526315789473684, start_file: ../results/gait/paper_095Hz/replay/playback_start.csv}}"),
         "D": ("gait follower, controller D",
-              "{type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv, %s}}" % SHIPPED),
+              "{type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv}}"),
     }
 
 
 def dev_controllers():
     gait = ROOT / "results/gait/paper_095Hz/gait.csv"
-    return {"D_defaults": ("D, the keys' defaults", "{type: gait_follower, gait_follower: {file: %s}}" % gait),
-            "D": ("D as shipped", "{type: gait_follower, gait_follower: {file: %s, %s}}" % (gait, SHIPPED))}
+    return {"D_0_10_0": ("D, 0.10.0's defaults", "{type: gait_follower, gait_follower: {file: %s, %s}}" % (gait, OLD_DEFAULTS)),
+            "D": ("D as shipped (the defaults)", "{type: gait_follower, gait_follower: {file: %s}}" % gait)}
 
 
 def plan(pipes, friction, title, entries, seeds="[301, 302]", paper=True):

@@ -58,17 +58,19 @@ Measured measure(const wormtune::Run& run) {
 // well inside the friction cone).
 const std::string kStep = "pipe: {length_m: 1.0e+6, table: [[0, 0.038], [0.70, 0.038], [1.0, 0.030], [100, 0.030]]}\n";
 
-// The settings the shipped D configs use (docs/follower.md, "Shipped settings").
-const std::string kShipped =
-    ", max_rate_scale: 1.2, search_speed_mps: 0.4, length_gain_N_per_m: 200, rate_gain_N_s_per_m: 20, steep_slope: 0.1";
+// The keys' defaults before the shipped settings became the defaults (0.10.0; docs/follower.md,
+// "Shipped settings").
+const std::string kOldDefaults =
+    ", max_rate_scale: 1, search_speed_mps: 0.15, length_gain_N_per_m: 500, rate_gain_N_s_per_m: 10, steep_slope: 0.3";
 
 // Where the gait was computed (the straight 38 mm pipe), D is its replay with feedback
-// that has nothing to correct: the speed within 1%, the slip within 0.01 J/m; so is the
-// shipped D, whose faster clock is for strides that shrink, not this one.
+// that has nothing to correct: the speed within 1%, the slip within 0.01 J/m; so it was with
+// 0.10.0's defaults, and so it is with today's, whose faster clock is for strides that
+// shrink, not this one.
 TEST(GaitFollower, StraightPipeKeepsTheReplaysSpeedAndSlip) {
   Config replay = load_config(kGait / "replay/config.resolved.yaml");
   const Measured open_loop = measure(simulate(replay));
-  for (const std::string keys : {"", kShipped.c_str()}) {
+  for (const std::string keys : {"", kOldDefaults.c_str()}) {
     const Measured closed = measure(simulate(follower("pipe: {length_m: 1.0e+6}\n", 5, keys)));
     EXPECT_NEAR(closed.speed_mps, open_loop.speed_mps, 0.01 * open_loop.speed_mps) << keys;
     EXPECT_NEAR(closed.slip_per_m_J, open_loop.slip_per_m_J, 0.01) << keys;
@@ -76,11 +78,11 @@ TEST(GaitFollower, StraightPipeKeepsTheReplaysSpeedAndSlip) {
   EXPECT_GT(open_loop.speed_mps, 0.165);  // the gait's 171 mm/s, so the comparison means something
 }
 
-// Past a step to 30 mm the stride shrinks to 4 (70 - 52.9) mm = 68 mm; there the shipped
-// clock runs up to 1.2 times faster, and so does the body (measured 86 against 69 mm/s
-// with the same keys at max_rate_scale 1), over the last four periods, the whole body in
-// the 30 mm pipe.
-TEST(GaitFollower, ShippedClockRunsFasterWhereTheStrideShrinks) {
+// Past a step to 30 mm the stride shrinks to 4 (70 - 52.9) mm = 68 mm; there the clock runs
+// up to max_rate_scale = 1.2 times faster (the default), and so does the body (measured 86
+// against 69 mm/s at max_rate_scale 1), over the last four periods, the whole body in the
+// 30 mm pipe.
+TEST(GaitFollower, ClockRunsFasterWhereTheStrideShrinks) {
   const auto late_speed = [](const std::string& keys) {
     const wormtune::Run run = simulate(
         follower(kStep, 14, keys));
@@ -90,9 +92,7 @@ TEST(GaitFollower, ShippedClockRunsFasterWhereTheStrideShrinks) {
     const auto from = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t.back() - 4.2) - t.begin());
     return (run.ticks.com.back() - run.ticks.com[from]) / (t.back() - t[from]);
   };
-  std::string plain = kShipped;
-  plain.replace(plain.find("max_rate_scale: 1.2"), 19, "max_rate_scale: 1.0");
-  EXPECT_NEAR(late_speed(kShipped) / late_speed(plain), 1.2, 0.1);
+  EXPECT_NEAR(late_speed("") / late_speed(", max_rate_scale: 1.0"), 1.2, 0.1);
 }
 
 // The feedback does the work where the gait is off: on a body softer than the one it was
@@ -138,15 +138,15 @@ TEST(GaitFollower, AnchorsLandAtTheContactLengthOfANarrowerPipe) {
 // The goal (docs/follower.md, "What limits it"): the step costs no more slip than each
 // segment crossing it once with its anchor sliding by half the change of the contact length
 // under the largest per-wall normal force D's forces allow (|F| <= 80 N):
-// 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Not met: with the keys' defaults
-// D slips 7.1 J, most of it after the step, in the uniform 30 mm pipe, where the two waves'
-// anchors stay about 14 mm out of the gait's spacing; the shipped D, whose softer length
-// feedback lets the free segments take up more of that, 3.3 J (over a longer way, its clock
-// being faster). Until the bound is met, this guards what D does, with 10..13% to spare,
+// 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Not met: with 0.10.0's defaults
+// D slipped 7.1 J, most of it after the step, in the uniform 30 mm pipe, where the two waves'
+// anchors stay about 14 mm out of the gait's spacing; with today's (the shipped settings),
+// whose softer length feedback lets the free segments take up more of that, 3.3 J (over a
+// longer way, its clock being faster). Until the bound is met, this guards what D does, with 10..13% to spare,
 // and never below the derived bound without this test being tightened to it.
 TEST(GaitFollower, RadiusStepSlipsNoMoreThanMeasured) {
   const double lc = 2 * std::sqrt(0.04 * 0.04 - 0.030 * 0.030);
-  for (const auto& [keys, measured_J] : {std::pair{std::string(), 7.1}, std::pair{kShipped, 3.3}}) {
+  for (const auto& [keys, measured_J] : {std::pair{kOldDefaults, 7.1}, std::pair{std::string(), 3.3}}) {
     const Config c = radius_step(keys);
     GaitFollower d(c);
     const wormtune::Run run = run_follower(c, d);
@@ -298,6 +298,40 @@ TEST(GaitFollower, ATuneJobRefusesToResumeWithAChangedGait) {
     EXPECT_NE(std::string(e.what()).find("changed: base.controller.gait_follower.file_checksum"), std::string::npos)
         << e.what();
   }
+}
+
+// A tune directory keeps its base gait as a run directory does: best_config.yaml,
+// best_plan.yaml and job.json name the copy beside them, not the gait's path in the
+// checkout, so the directory runs, and its job resumes, from another checkout.
+TEST(GaitFollower, ATuneDirectoryKeepsItsGaitAndNamesNoPathOfTheCheckout) {
+  const fs::path root = testing_support::scratch_dir("gait_follower_tune_moved");
+  const fs::path checkout = root / "checkout";
+  fs::create_directories(checkout / "gaits");
+  write_gait(checkout / "gaits" / "gait.csv", false);
+  std::ofstream(checkout / "job.yaml")
+      << "base: {sim: {duration_s: 0.2}, controller: {type: gait_follower, gait_follower: {file: gaits/gait.csv}}}\n"
+         "parameters: [{key: controller.gait_follower.length_gain_N_per_m, lower: 100, upper: 900}]\n"
+         "scenarios: [{name: straight}]\n"
+         "objective: speed\nalgorithm: {name: GN_DIRECT_L}\nstop: {evaluations: 1}\n"
+         "robustness: {scenarios: [], finer_step: false}\n";
+  const auto run = [](const fs::path& from) {
+    tune(load_tune_job(from / "job.yaml"), {.out = from / "out", .jobs = 1, .stop = nullptr, .progress = {}, .note = {}});
+  };
+  run(checkout);
+  const Config base = load_config(checkout / "out" / "best_config.yaml");  // reads out/gait.csv
+  for (const char* name : {"best_config.yaml", "best_plan.yaml", "job.json", "tune.json"}) {
+    const std::string text = testing_support::read_file(checkout / "out" / name);
+    EXPECT_EQ(text.find("gaits"), std::string::npos) << name << " names the checkout's gait";
+    EXPECT_NE(text.find("file: gait.csv"), std::string::npos) << name;
+  }
+  fs::rename(checkout, root / "elsewhere");
+  const fs::path moved = root / "elsewhere";
+  EXPECT_EQ(load_config(moved / "out" / "best_config.yaml").controller.gait_follower.gait,
+            base.controller.gait_follower.gait);
+  EXPECT_NO_THROW(run(moved));  // the job resumes from the moved checkout
+  fs::remove_all(moved / "gaits");
+  EXPECT_EQ(load_config(moved / "out" / "best_config.yaml").controller.gait_follower.gait,
+            base.controller.gait_follower.gait);  // the copy, not the gait it came from
 }
 
 }  // namespace

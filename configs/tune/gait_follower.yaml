@@ -8,9 +8,7 @@
 base:
   controller:
     type: gait_follower
-    gait_follower: {file: ../../results/gait/paper_095Hz/gait.csv,   # relative to this file
-                    max_rate_scale: 1.2, search_speed_mps: 0.4, length_gain_N_per_m: 200,
-                    rate_gain_N_s_per_m: 20, steep_slope: 0.1}   # as configs/follower_heldout*.yaml run D
+    gait_follower: {file: ../../results/gait/paper_095Hz/gait.csv}   # relative to this file; the other keys' defaults
 parameters:
   - {key: controller.gait_follower.length_gain_N_per_m, lower: 50, upper: 5000, scale: log}
   - {key: controller.gait_follower.rate_gain_N_s_per_m, lower: 0.5, upper: 50, scale: log}
