@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 #include <string>
@@ -154,6 +155,61 @@ TEST(GaitFollower, RadiusStepSlipsNoMoreThanMeasured) {
     EXPECT_LT(run.ledger.slip_loss_J, 1.12 * measured_J) << keys;
     EXPECT_GT(run.ledger.slip_loss_J, derived_J) << "the derived bound is met: make it this test's bound" << keys;
   }
+}
+
+// Ticks D and, after each tick, asks it what it estimates.
+struct Probe : Controller {
+  GaitFollower& d;
+  std::function<void(const ControlInput&)> look;
+  Probe(GaitFollower& follower, std::function<void(const ControlInput&)> f) : d(follower), look(std::move(f)) {}
+  void tick(const ControlInput& in, std::span<double> force_N) override {
+    d.tick(in, force_N);
+    look(in);
+  }
+};
+
+wormtune::Run run_probed(const Config& c, GaitFollower& d, std::function<void(const ControlInput&)> look) {
+  PlaybackConfig p;
+  p.start = gait_follower_start(c);
+  const BodyState start = playback_start_state(p);
+  SimulateOptions options;
+  options.initial_state = &start;
+  Probe probe(d, std::move(look));
+  return simulate(Model(c), c, probe, options);
+}
+
+// kStep's ramp: r falls by 8 mm over 0.3 m toward the head.
+constexpr double kRampSlope = -0.008 / 0.3;
+
+// The head has no anterior neighbour to take the wall's slope from; it takes it from its own
+// touch-downs a cycle apart. Without that it saw every wall as level and pressed on a
+// converging wall as steep as the friction cone, whose axial push N r' then sent both its
+// anchor and the one behind sliding back (dev pipe p09: 1.23 J/m; with it 0.89). On the
+// ramp its estimate lies between the ramp's slope and 0 (a secant of r(x)) and is steep
+// (beyond steep_slope x mu_static_estimate, 0.1 x 0.12) while the head crosses it.
+TEST(GaitFollower, TheHeadTakesTheWallsSlopeFromItsOwnTouchDowns) {
+  const Config c = radius_step(kShipped);
+  GaitFollower d(c);
+  const int head = c.body.segments - 1;
+  double steepest = 0;
+  const wormtune::Run run = run_probed(c, d, [&](const ControlInput&) { steepest = std::min(steepest, d.wall_slope(head)); });
+  ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
+  EXPECT_LT(steepest, -0.1 * 0.12);
+  EXPECT_GT(steepest, 1.1 * kRampSlope);
+}
+
+// The head's estimate at work, in development pipe p09 (docs/follower.md: a 216 mm
+// narrowing to 29.9 mm, its converging half as steep as 0.12), run as the development plan
+// runs it: D slipped 1.23 J/m while its head pressed on that wall, 0.89 with the estimate;
+// this guards that.
+TEST(GaitFollower, AHeadOnASteepConvergingWallNoLongerPushesTheBodyBack) {
+  std::ostringstream yaml;
+  yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (kGait / "gait.csv").string() << kShipped
+       << "}\nsim: {duration_s: 14.0, dt_max_s: 0.001, control_dt_s: 0.001}\noutput: {every_s: 0.01}\nseed: 7\n"
+       << "pipe: {preset: straight, narrowings: [{start_m: 0.666, length_m: 0.216, min_radius_m: 0.0299}]}\n";
+  const wormtune::Run run = simulate(parse_config(yaml.str(), "p09.yaml"));
+  ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
+  EXPECT_LT(run.ledger.slip_loss_J / (run.ticks.com.back() - run.ticks.com.front()), 1.08);
 }
 
 // The same config gives the same run, bit for bit, on one thread or on four at once.

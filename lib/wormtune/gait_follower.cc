@@ -51,6 +51,9 @@ GaitFollower::GaitFollower(const Config& config)
   search_m_.assign(n, 0);
   touch_x_.assign(n, 0);
   touch_t_.assign(n, -1e300);
+  previous_x_.assign(n, 0);
+  previous_t_.assign(n, -1e300);
+  previous_lc_ = lc_;
   expected_m_.assign(n, 0);
   waited_s_.assign(n, 0);
   correction_N_.assign(n, 0);
@@ -90,23 +93,39 @@ double GaitFollower::static_force(double l) const {
   return law_.K * std::tan(arg) * law_.height(l) / l;
 }
 
-// Segment k touched the wall: its contact length, and where (for the wall's slope).
+double GaitFollower::radius(double lc) const { return std::sqrt(law_.l0 * law_.l0 - 0.25 * lc * lc); }
+
+// Segment k touched the wall: its contact length, and where (for the wall's slope); the
+// touch-down before is kept for the head, which has no anterior neighbour to compare with.
 void GaitFollower::touch_down(int k, const ControlInput& in) {
   const auto i = static_cast<std::size_t>(k);
+  previous_x_[i] = touch_x_[i];
+  previous_t_[i] = touch_t_[i];
+  previous_lc_[i] = sensed_lc_[i];
   sensed_lc_[i] = in.length[i];
   touch_x_[i] = 0.5 * (in.x[i] + in.x[i + 1]);
   touch_t_[i] = in.t;
 }
 
-// The wall's slope dr/dx where segment k touched, from its touch-down and its anterior
-// neighbour's (radius from the contact length: r = sqrt(l0^2 - lc^2/4)); 0 if unknown.
+// The wall's slope dr/dx between two touch-downs (where, and the contact length); 0 if they
+// are too close together to tell.
+double GaitFollower::slope_between(double x0, double lc0, double x1, double lc1) const {
+  const double dx = x1 - x0;
+  if (!(std::abs(dx) > 1e-3 * law_.l0)) return 0.0;
+  return (radius(lc1) - radius(lc0)) / dx;
+}
+
+// The wall's slope where segment k touched, from its touch-down and its anterior neighbour's
+// (within a period); the head has none and compares with its own touch-down of the cycle
+// before (within 1.5 periods: the clock may have waited), a stride behind. 0 if unknown.
 double GaitFollower::wall_slope(int k) const {
   const auto i = static_cast<std::size_t>(k);
-  if (k + 1 >= n_ || !(touch_t_[i + 1] > touch_t_[i] - c_.gait.period_s)) return 0.0;
-  const auto radius = [&](double lc) { return std::sqrt(law_.l0 * law_.l0 - 0.25 * lc * lc); };
-  const double dx = touch_x_[i + 1] - touch_x_[i];
-  if (!(std::abs(dx) > 1e-3 * law_.l0)) return 0.0;
-  return (radius(sensed_lc_[i + 1]) - radius(sensed_lc_[i])) / dx;
+  if (k + 1 >= n_) {
+    if (!(previous_t_[i] > touch_t_[i] - 1.5 * c_.gait.period_s)) return 0.0;
+    return slope_between(touch_x_[i], sensed_lc_[i], previous_x_[i], previous_lc_[i]);
+  }
+  if (!(touch_t_[i + 1] > touch_t_[i] - c_.gait.period_s)) return 0.0;
+  return slope_between(touch_x_[i], sensed_lc_[i], touch_x_[i + 1], sensed_lc_[i + 1]);
 }
 
 // Touch-downs, lift-offs and searches at the current phase, from what the segments sense.

@@ -40,6 +40,7 @@ class GaitFollower : public Controller {
   Mode mode(int k) const { return mode_[static_cast<std::size_t>(k)]; }
   double phase() const { return phase_; }
   double contact_length(int k) const { return sensed_lc_[static_cast<std::size_t>(k)]; }
+  double wall_slope(int k) const;  // dr/dx where segment k last touched down, as D estimates it
 
  private:
   // Where segment k is in its cycle at phase p: [lift-off, peak) rising, [peak, landing)
@@ -48,10 +49,11 @@ class GaitFollower : public Controller {
   bool approaching(int k, double p) const;
   double column(const std::vector<std::vector<double>>& table, int k, double p) const;  // linear in p
   double slope(int k, double p) const;  // dL/dphase of the gait's length
-  double static_force(double l) const;
+  double static_force(double l) const;  // the force that holds a free segment at l: S h / l
   double predicted_contact(int k) const;
   void touch_down(int k, const ControlInput& in);
-  double wall_slope(int k) const;  // dr/dx where segment k last touched down  // the force that holds a free segment at l: S h / l
+  double radius(double lc) const;  // the pipe's radius where a segment touches at length lc
+  double slope_between(double x0, double lc0, double x1, double lc1) const;
   void sense(const ControlInput& in);
   void references(const ControlInput& in, double rate);
   void close_chains(std::span<const double> length);
@@ -69,6 +71,7 @@ class GaitFollower : public Controller {
   std::vector<char> gave_up_;      // searched this landing in vain: free until lift-off
   std::vector<double> sensed_lc_;  // contact length sensed at the last touch-down
   std::vector<double> touch_x_, touch_t_;  // where and when
+  std::vector<double> previous_x_, previous_t_, previous_lc_;  // the touch-down before
   std::vector<double> search_m_, expected_m_, waited_s_;  // a late segment's search
   std::vector<double> correction_N_;  // an anchor's force beyond its feedforward
   std::vector<double> ref_, ref_rate_, floor_;
