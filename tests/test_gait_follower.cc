@@ -179,7 +179,8 @@ wormtune::Run run_probed(const Config& c, GaitFollower& d, std::function<void(co
 }
 
 // kStep's ramp: r falls by 8 mm over 0.3 m toward the head.
-constexpr double kRampSlope = -0.008 / 0.3;
+constexpr double kRampFrom = 0.70, kRampTo = 1.0, kRampSlope = -0.008 / 0.3;
+double step_radius(double x) { return 0.038 + kRampSlope * std::clamp(x - kRampFrom, 0.0, kRampTo - kRampFrom); }
 
 // The head has no anterior neighbour to take the wall's slope from; it takes it from its own
 // touch-downs a cycle apart. Without that it saw every wall as level and pressed on a
@@ -200,8 +201,8 @@ TEST(GaitFollower, TheHeadTakesTheWallsSlopeFromItsOwnTouchDowns) {
 
 // The head's estimate at work, in development pipe p09 (docs/follower.md: a 216 mm
 // narrowing to 29.9 mm, its converging half as steep as 0.12), run as the development plan
-// runs it: D slipped 1.23 J/m while its head pressed on that wall, 0.89 with the estimate;
-// this guards that.
+// runs it: D slipped 1.23 J/m while its head pressed on that wall, 0.89 with the estimate
+// alone, 0.93 with the landing prediction below as well; this guards that.
 TEST(GaitFollower, AHeadOnASteepConvergingWallNoLongerPushesTheBodyBack) {
   std::ostringstream yaml;
   yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (kGait / "gait.csv").string() << kShipped
@@ -210,6 +211,36 @@ TEST(GaitFollower, AHeadOnASteepConvergingWallNoLongerPushesTheBodyBack) {
   const wormtune::Run run = simulate(parse_config(yaml.str(), "p09.yaml"));
   ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
   EXPECT_LT(run.ledger.slip_loss_J / (run.ticks.com.back() - run.ticks.com.front()), 1.08);
+}
+
+// A segment coming down to the wall expects it where the wall through its two anterior
+// neighbours' touch-downs is at its own place (on the ramp: the contact length of r there,
+// 2 sqrt(l0^2 - r^2)), not one neighbour further along. Measured: 0.24 mm off on average
+// while the three are on the ramp, where the neighbour's own contact length is 4.5 mm off
+// and the former rule (that length less the change between the two neighbours)
+// 1.1 mm.
+TEST(GaitFollower, ALandingIsPredictedWhereTheSegmentIs) {
+  const Config c = radius_step(kShipped);
+  GaitFollower d(c);
+  const double l0 = c.body.link_length_m;
+  double error = 0, neighbour_error = 0;
+  int ticks = 0;
+  const wormtune::Run run = run_probed(c, d, [&](const ControlInput& in) {
+    for (int k = 0; k + 2 < c.body.segments; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      const auto mid = [&](std::size_t j) { return 0.5 * (in.x[j] + in.x[j + 1]); };
+      const bool on_ramp = mid(i) > kRampFrom + 0.02 && mid(i + 2) < kRampTo - 0.02;
+      if (!on_ramp || d.mode(k) != GaitFollower::Mode::free || d.mode(k + 1) != GaitFollower::Mode::anchored) continue;
+      const double r = step_radius(mid(i));
+      const double truth = 2 * std::sqrt(l0 * l0 - r * r);
+      error += std::abs(d.predicted_contact(k, in.x) - truth);
+      neighbour_error += std::abs(d.contact_length(k + 1) - truth);
+      ++ticks;
+    }
+  });
+  ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
+  ASSERT_GT(ticks, 100);
+  EXPECT_LT(error / ticks, 0.5e-3) << "the neighbour's own contact length is " << neighbour_error / ticks << " m off";
 }
 
 // The same config gives the same run, bit for bit, on one thread or on four at once.

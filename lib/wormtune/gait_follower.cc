@@ -171,16 +171,23 @@ void GaitFollower::sense(const ControlInput& in) {
   }
 }
 
-// Where segment k will land, from what its anterior neighbours found just ahead: the
-// neighbour's contact length, or less where the two ahead say the wall widens backward
-// (a narrowing's entry). A shorter guess only makes the landing early, which costs
-// nothing; a longer one makes the wave wait.
-double GaitFollower::predicted_contact(int k) const {
+// Where segment k will land, from what its anterior neighbours found just ahead: the wall
+// through their two touch-downs (within a period of each other), extrapolated to where k
+// is now, but no longer than the neighbour's contact length (a longer guess makes the wave
+// wait); without a slope, the neighbour's contact length. Extrapolating by where the
+// touch-downs were, not by the neighbours' count, took the development pipes' slip from
+// 1.20 to 1.11 J/m, or with the head's slope from 1.11 to 1.07 (docs/follower.md).
+double GaitFollower::predicted_contact(int k, std::span<const double> x) const {
   const auto i = static_cast<std::size_t>(k);
   if (k + 1 >= n_) return sensed_lc_[i];
   const double next = sensed_lc_[i + 1];
-  const double trend = k + 2 < n_ ? next - sensed_lc_[i + 2] : 0.0;
-  return std::max(c_.search_floor_m, next + std::min(trend, 0.0));
+  const double slope = k + 2 < n_ && touch_t_[i + 2] > touch_t_[i + 1] - c_.gait.period_s
+                           ? slope_between(touch_x_[i + 2], sensed_lc_[i + 2], touch_x_[i + 1], next)
+                           : 0.0;
+  if (slope == 0.0) return std::max(c_.search_floor_m, next);
+  const double r = radius(next) + (0.5 * (x[i] + x[i + 1]) - touch_x_[i + 1]) * slope;
+  const double lc = 2 * std::sqrt(std::max(0.0, law_.l0 * law_.l0 - r * r));
+  return std::clamp(std::min(lc, next), c_.search_floor_m, lmax_[i]);
 }
 
 // The reference length and rate of every segment that is not anchored, at the phase.
@@ -194,7 +201,7 @@ void GaitFollower::references(const ControlInput& in, double rate) {
       floor_[i] = search_m_[i];
       continue;
     }
-    const double floor = approaching(k, phase_) ? predicted_contact(k) : sensed_lc_[i];
+    const double floor = approaching(k, phase_) ? predicted_contact(k, in.x) : sensed_lc_[i];
     const double scale = (lmax_[i] - floor) / (lmax_[i] - lc_[i]);
     ref_[i] = lmax_[i] - (lmax_[i] - column(c_.gait.length_m, k, phase_)) * scale;
     ref_rate_[i] = slope(k, phase_) * phase_rate * scale;

@@ -41,6 +41,8 @@ class GaitFollower : public Controller {
   double phase() const { return phase_; }
   double contact_length(int k) const { return sensed_lc_[static_cast<std::size_t>(k)]; }
   double wall_slope(int k) const;  // dr/dx where segment k last touched down, as D estimates it
+  // The contact length segment k is expected to land at, the body's nodes at x.
+  double predicted_contact(int k, std::span<const double> x) const;
 
  private:
   // Where segment k is in its cycle at phase p: [lift-off, peak) rising, [peak, landing)
@@ -50,7 +52,6 @@ class GaitFollower : public Controller {
   double column(const std::vector<std::vector<double>>& table, int k, double p) const;  // linear in p
   double slope(int k, double p) const;  // dL/dphase of the gait's length
   double static_force(double l) const;  // the force that holds a free segment at l: S h / l
-  double predicted_contact(int k) const;
   void touch_down(int k, const ControlInput& in);
   double radius(double lc) const;  // the pipe's radius where a segment touches at length lc
   double slope_between(double x0, double lc0, double x1, double lc1) const;
