@@ -114,14 +114,27 @@ Config radius_step(const std::string& keys = "") {
   return follower(kStep, 14, keys);
 }
 
-// Runs D itself, to ask it afterwards what it sensed.
-wormtune::Run run_follower(const Config& c, GaitFollower& d) {
+// Ticks D and, after each tick, asks it what it estimates.
+struct Probe : Controller {
+  GaitFollower& d;
+  std::function<void(const ControlInput&)> look;
+  Probe(GaitFollower& follower, std::function<void(const ControlInput&)> f) : d(follower), look(std::move(f)) {}
+  void tick(const ControlInput& in, std::span<double> force_N) override {
+    d.tick(in, force_N);
+    look(in);
+  }
+};
+
+// Runs D itself, to ask it during the run (look, after each tick) or afterwards what it sensed.
+wormtune::Run run_follower(const Config& c, GaitFollower& d,
+                           std::function<void(const ControlInput&)> look = [](const ControlInput&) {}) {
   PlaybackConfig p;
   p.start = gait_follower_start(c);
   const BodyState start = playback_start_state(p);
   SimulateOptions options;
   options.initial_state = &start;
-  return simulate(Model(c), c, d, options);
+  Probe probe(d, std::move(look));
+  return simulate(Model(c), c, probe, options);
 }
 
 // Once the whole body has passed the step, every anchor has landed at the new contact
@@ -157,27 +170,6 @@ TEST(GaitFollower, RadiusStepSlipsNoMoreThanMeasured) {
   }
 }
 
-// Ticks D and, after each tick, asks it what it estimates.
-struct Probe : Controller {
-  GaitFollower& d;
-  std::function<void(const ControlInput&)> look;
-  Probe(GaitFollower& follower, std::function<void(const ControlInput&)> f) : d(follower), look(std::move(f)) {}
-  void tick(const ControlInput& in, std::span<double> force_N) override {
-    d.tick(in, force_N);
-    look(in);
-  }
-};
-
-wormtune::Run run_probed(const Config& c, GaitFollower& d, std::function<void(const ControlInput&)> look) {
-  PlaybackConfig p;
-  p.start = gait_follower_start(c);
-  const BodyState start = playback_start_state(p);
-  SimulateOptions options;
-  options.initial_state = &start;
-  Probe probe(d, std::move(look));
-  return simulate(Model(c), c, probe, options);
-}
-
 // kStep's ramp: r falls by 8 mm over 0.3 m toward the head.
 constexpr double kRampFrom = 0.70, kRampTo = 1.0, kRampSlope = -0.008 / 0.3;
 double step_radius(double x) { return 0.038 + kRampSlope * std::clamp(x - kRampFrom, 0.0, kRampTo - kRampFrom); }
@@ -193,7 +185,8 @@ TEST(GaitFollower, TheHeadTakesTheWallsSlopeFromItsOwnTouchDowns) {
   GaitFollower d(c);
   const int head = c.body.segments - 1;
   double steepest = 0;
-  const wormtune::Run run = run_probed(c, d, [&](const ControlInput&) { steepest = std::min(steepest, d.wall_slope(head)); });
+  const wormtune::Run run =
+      run_follower(c, d, [&](const ControlInput&) { steepest = std::min(steepest, d.wall_slope(head)); });
   ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
   EXPECT_LT(steepest, -0.1 * 0.12);
   EXPECT_GT(steepest, 1.1 * kRampSlope);
@@ -225,7 +218,7 @@ TEST(GaitFollower, ALandingIsPredictedWhereTheSegmentIs) {
   const double l0 = c.body.link_length_m;
   double error = 0, neighbour_error = 0;
   int ticks = 0;
-  const wormtune::Run run = run_probed(c, d, [&](const ControlInput& in) {
+  const wormtune::Run run = run_follower(c, d, [&](const ControlInput& in) {
     for (int k = 0; k + 2 < c.body.segments; ++k) {
       const auto i = static_cast<std::size_t>(k);
       const auto mid = [&](std::size_t j) { return 0.5 * (in.x[j] + in.x[j + 1]); };
