@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 #include <string>
@@ -113,14 +114,27 @@ Config radius_step(const std::string& keys = "") {
   return follower(kStep, 14, keys);
 }
 
-// Runs D itself, to ask it afterwards what it sensed.
-wormtune::Run run_follower(const Config& c, GaitFollower& d) {
+// Ticks D and, after each tick, asks it what it estimates.
+struct Probe : Controller {
+  GaitFollower& d;
+  std::function<void(const ControlInput&)> look;
+  Probe(GaitFollower& follower, std::function<void(const ControlInput&)> f) : d(follower), look(std::move(f)) {}
+  void tick(const ControlInput& in, std::span<double> force_N) override {
+    d.tick(in, force_N);
+    look(in);
+  }
+};
+
+// Runs D itself, to ask it during the run (look, after each tick) or afterwards what it sensed.
+wormtune::Run run_follower(const Config& c, GaitFollower& d,
+                           std::function<void(const ControlInput&)> look = [](const ControlInput&) {}) {
   PlaybackConfig p;
   p.start = gait_follower_start(c);
   const BodyState start = playback_start_state(p);
   SimulateOptions options;
   options.initial_state = &start;
-  return simulate(Model(c), c, d, options);
+  Probe probe(d, std::move(look));
+  return simulate(Model(c), c, probe, options);
 }
 
 // Once the whole body has passed the step, every anchor has landed at the new contact
@@ -154,6 +168,72 @@ TEST(GaitFollower, RadiusStepSlipsNoMoreThanMeasured) {
     EXPECT_LT(run.ledger.slip_loss_J, 1.12 * measured_J) << keys;
     EXPECT_GT(run.ledger.slip_loss_J, derived_J) << "the derived bound is met: make it this test's bound" << keys;
   }
+}
+
+// kStep's ramp: r falls by 8 mm over 0.3 m toward the head.
+constexpr double kRampFrom = 0.70, kRampTo = 1.0, kRampSlope = -0.008 / 0.3;
+double step_radius(double x) { return 0.038 + kRampSlope * std::clamp(x - kRampFrom, 0.0, kRampTo - kRampFrom); }
+
+// The head has no anterior neighbour to take the wall's slope from; it takes it from its own
+// touch-downs a cycle apart. Without that it saw every wall as level and pressed on a
+// converging wall as steep as the friction cone, whose axial push N r' then sent both its
+// anchor and the one behind sliding back (dev pipe p09: 1.23 J/m; with it 0.89). On the
+// ramp its estimate lies between the ramp's slope and 0 (a secant of r(x)) and is steep
+// (beyond steep_slope x mu_static_estimate, 0.1 x 0.12) while the head crosses it.
+TEST(GaitFollower, TheHeadTakesTheWallsSlopeFromItsOwnTouchDowns) {
+  const Config c = radius_step(kShipped);
+  GaitFollower d(c);
+  const int head = c.body.segments - 1;
+  double steepest = 0;
+  const wormtune::Run run =
+      run_follower(c, d, [&](const ControlInput&) { steepest = std::min(steepest, d.wall_slope(head)); });
+  ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
+  EXPECT_LT(steepest, -0.1 * 0.12);
+  EXPECT_GT(steepest, 1.1 * kRampSlope);
+}
+
+// The head's estimate at work, in development pipe p09 (docs/follower.md: a 216 mm
+// narrowing to 29.9 mm, its converging half as steep as 0.12), run as the development plan
+// runs it: D slipped 1.23 J/m while its head pressed on that wall, 0.89 with the estimate
+// alone, 0.93 with the landing prediction below as well; this guards that.
+TEST(GaitFollower, AHeadOnASteepConvergingWallNoLongerPushesTheBodyBack) {
+  std::ostringstream yaml;
+  yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (kGait / "gait.csv").string() << kShipped
+       << "}\nsim: {duration_s: 14.0, dt_max_s: 0.001, control_dt_s: 0.001}\noutput: {every_s: 0.01}\nseed: 7\n"
+       << "pipe: {preset: straight, narrowings: [{start_m: 0.666, length_m: 0.216, min_radius_m: 0.0299}]}\n";
+  const wormtune::Run run = simulate(parse_config(yaml.str(), "p09.yaml"));
+  ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
+  EXPECT_LT(run.ledger.slip_loss_J / (run.ticks.com.back() - run.ticks.com.front()), 1.08);
+}
+
+// A segment coming down to the wall expects it where the wall through its two anterior
+// neighbours' touch-downs is at its own place (on the ramp: the contact length of r there,
+// 2 sqrt(l0^2 - r^2)), not one neighbour further along. Measured: 0.24 mm off on average
+// while the three are on the ramp, where the neighbour's own contact length is 4.5 mm off
+// and the former rule (that length less the change between the two neighbours)
+// 1.1 mm.
+TEST(GaitFollower, ALandingIsPredictedWhereTheSegmentIs) {
+  const Config c = radius_step(kShipped);
+  GaitFollower d(c);
+  const double l0 = c.body.link_length_m;
+  double error = 0, neighbour_error = 0;
+  int ticks = 0;
+  const wormtune::Run run = run_follower(c, d, [&](const ControlInput& in) {
+    for (int k = 0; k + 2 < c.body.segments; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      const auto mid = [&](std::size_t j) { return 0.5 * (in.x[j] + in.x[j + 1]); };
+      const bool on_ramp = mid(i) > kRampFrom + 0.02 && mid(i + 2) < kRampTo - 0.02;
+      if (!on_ramp || d.mode(k) != GaitFollower::Mode::free || d.mode(k + 1) != GaitFollower::Mode::anchored) continue;
+      const double r = step_radius(mid(i));
+      const double truth = 2 * std::sqrt(l0 * l0 - r * r);
+      error += std::abs(d.predicted_contact(k, in.x) - truth);
+      neighbour_error += std::abs(d.contact_length(k + 1) - truth);
+      ++ticks;
+    }
+  });
+  ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
+  ASSERT_GT(ticks, 100);
+  EXPECT_LT(error / ticks, 0.5e-3) << "the neighbour's own contact length is " << neighbour_error / ticks << " m off";
 }
 
 // The same config gives the same run, bit for bit, on one thread or on four at once.

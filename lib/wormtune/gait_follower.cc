@@ -51,6 +51,9 @@ GaitFollower::GaitFollower(const Config& config)
   search_m_.assign(n, 0);
   touch_x_.assign(n, 0);
   touch_t_.assign(n, -1e300);
+  previous_x_.assign(n, 0);
+  previous_t_.assign(n, -1e300);
+  previous_lc_ = lc_;
   expected_m_.assign(n, 0);
   waited_s_.assign(n, 0);
   correction_N_.assign(n, 0);
@@ -90,23 +93,39 @@ double GaitFollower::static_force(double l) const {
   return law_.K * std::tan(arg) * law_.height(l) / l;
 }
 
-// Segment k touched the wall: its contact length, and where (for the wall's slope).
+double GaitFollower::radius(double lc) const { return std::sqrt(law_.l0 * law_.l0 - 0.25 * lc * lc); }
+
+// Segment k touched the wall: its contact length, and where (for the wall's slope); the
+// touch-down before is kept for the head, which has no anterior neighbour to compare with.
 void GaitFollower::touch_down(int k, const ControlInput& in) {
   const auto i = static_cast<std::size_t>(k);
+  previous_x_[i] = touch_x_[i];
+  previous_t_[i] = touch_t_[i];
+  previous_lc_[i] = sensed_lc_[i];
   sensed_lc_[i] = in.length[i];
   touch_x_[i] = 0.5 * (in.x[i] + in.x[i + 1]);
   touch_t_[i] = in.t;
 }
 
-// The wall's slope dr/dx where segment k touched, from its touch-down and its anterior
-// neighbour's (radius from the contact length: r = sqrt(l0^2 - lc^2/4)); 0 if unknown.
+// The wall's slope dr/dx between two touch-downs (where, and the contact length); 0 if they
+// are too close together to tell.
+double GaitFollower::slope_between(double x0, double lc0, double x1, double lc1) const {
+  const double dx = x1 - x0;
+  if (!(std::abs(dx) > 1e-3 * law_.l0)) return 0.0;
+  return (radius(lc1) - radius(lc0)) / dx;
+}
+
+// The wall's slope where segment k touched, from its touch-down and its anterior neighbour's
+// (within a period); the head has none and compares with its own touch-down of the cycle
+// before (within 1.5 periods: the clock may have waited), a stride behind. 0 if unknown.
 double GaitFollower::wall_slope(int k) const {
   const auto i = static_cast<std::size_t>(k);
-  if (k + 1 >= n_ || !(touch_t_[i + 1] > touch_t_[i] - c_.gait.period_s)) return 0.0;
-  const auto radius = [&](double lc) { return std::sqrt(law_.l0 * law_.l0 - 0.25 * lc * lc); };
-  const double dx = touch_x_[i + 1] - touch_x_[i];
-  if (!(std::abs(dx) > 1e-3 * law_.l0)) return 0.0;
-  return (radius(sensed_lc_[i + 1]) - radius(sensed_lc_[i])) / dx;
+  if (k + 1 >= n_) {
+    if (!(previous_t_[i] > touch_t_[i] - 1.5 * c_.gait.period_s)) return 0.0;
+    return slope_between(touch_x_[i], sensed_lc_[i], previous_x_[i], previous_lc_[i]);
+  }
+  if (!(touch_t_[i + 1] > touch_t_[i] - c_.gait.period_s)) return 0.0;
+  return slope_between(touch_x_[i], sensed_lc_[i], touch_x_[i + 1], sensed_lc_[i + 1]);
 }
 
 // Touch-downs, lift-offs and searches at the current phase, from what the segments sense.
@@ -152,16 +171,23 @@ void GaitFollower::sense(const ControlInput& in) {
   }
 }
 
-// Where segment k will land, from what its anterior neighbours found just ahead: the
-// neighbour's contact length, or less where the two ahead say the wall widens backward
-// (a narrowing's entry). A shorter guess only makes the landing early, which costs
-// nothing; a longer one makes the wave wait.
-double GaitFollower::predicted_contact(int k) const {
+// Where segment k will land, from what its anterior neighbours found just ahead: the wall
+// through their two touch-downs (within a period of each other), extrapolated to where k
+// is now, but no longer than the neighbour's contact length (a longer guess makes the wave
+// wait); without a slope, the neighbour's contact length. Extrapolating by where the
+// touch-downs were, not by the neighbours' count, took the development pipes' slip from
+// 1.20 to 1.11 J/m, or with the head's slope from 1.11 to 1.07 (docs/follower.md).
+double GaitFollower::predicted_contact(int k, std::span<const double> x) const {
   const auto i = static_cast<std::size_t>(k);
   if (k + 1 >= n_) return sensed_lc_[i];
   const double next = sensed_lc_[i + 1];
-  const double trend = k + 2 < n_ ? next - sensed_lc_[i + 2] : 0.0;
-  return std::max(c_.search_floor_m, next + std::min(trend, 0.0));
+  const double slope = k + 2 < n_ && touch_t_[i + 2] > touch_t_[i + 1] - c_.gait.period_s
+                           ? slope_between(touch_x_[i + 2], sensed_lc_[i + 2], touch_x_[i + 1], next)
+                           : 0.0;
+  if (slope == 0.0) return std::max(c_.search_floor_m, next);
+  const double r = radius(next) + (0.5 * (x[i] + x[i + 1]) - touch_x_[i + 1]) * slope;
+  const double lc = 2 * std::sqrt(std::max(0.0, law_.l0 * law_.l0 - r * r));
+  return std::clamp(std::min(lc, next), c_.search_floor_m, lmax_[i]);
 }
 
 // The reference length and rate of every segment that is not anchored, at the phase.
@@ -175,7 +201,7 @@ void GaitFollower::references(const ControlInput& in, double rate) {
       floor_[i] = search_m_[i];
       continue;
     }
-    const double floor = approaching(k, phase_) ? predicted_contact(k) : sensed_lc_[i];
+    const double floor = approaching(k, phase_) ? predicted_contact(k, in.x) : sensed_lc_[i];
     const double scale = (lmax_[i] - floor) / (lmax_[i] - lc_[i]);
     ref_[i] = lmax_[i] - (lmax_[i] - column(c_.gait.length_m, k, phase_)) * scale;
     ref_rate_[i] = slope(k, phase_) * phase_rate * scale;
