@@ -181,7 +181,7 @@ double step_radius(double x) { return 0.038 + kRampSlope * std::clamp(x - kRampF
 // ramp its estimate lies between the ramp's slope and 0 (a secant of r(x)) and is steep
 // (beyond steep_slope x mu_static_estimate, 0.1 x 0.12) while the head crosses it.
 TEST(GaitFollower, TheHeadTakesTheWallsSlopeFromItsOwnTouchDowns) {
-  const Config c = radius_step(kShipped);
+  const Config c = radius_step("");
   GaitFollower d(c);
   const int head = c.body.segments - 1;
   double steepest = 0;
@@ -198,7 +198,7 @@ TEST(GaitFollower, TheHeadTakesTheWallsSlopeFromItsOwnTouchDowns) {
 // alone, 0.93 with the landing prediction below as well; this guards that.
 TEST(GaitFollower, AHeadOnASteepConvergingWallNoLongerPushesTheBodyBack) {
   std::ostringstream yaml;
-  yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (kGait / "gait.csv").string() << kShipped
+  yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (kGait / "gait.csv").string()
        << "}\nsim: {duration_s: 14.0, dt_max_s: 0.001, control_dt_s: 0.001}\noutput: {every_s: 0.01}\nseed: 7\n"
        << "pipe: {preset: straight, narrowings: [{start_m: 0.666, length_m: 0.216, min_radius_m: 0.0299}]}\n";
   const wormtune::Run run = simulate(parse_config(yaml.str(), "p09.yaml"));
@@ -213,7 +213,7 @@ TEST(GaitFollower, AHeadOnASteepConvergingWallNoLongerPushesTheBodyBack) {
 // and the former rule (that length less the change between the two neighbours)
 // 1.1 mm.
 TEST(GaitFollower, ALandingIsPredictedWhereTheSegmentIs) {
-  const Config c = radius_step(kShipped);
+  const Config c = radius_step("");
   GaitFollower d(c);
   const double l0 = c.body.link_length_m;
   double error = 0, neighbour_error = 0;
