@@ -65,6 +65,7 @@ std::string footer() {
 int run_gait(const GaitArgs& args) {
   catch_interrupts();
   const GaitJob job = load_gait_job(args.job, args.sets);
+  use_run_time_limit(job.run_time_limit_s);
   const std::string out = args.out.empty() ? "results/gait/" + job.name : args.out;
   const GaitOutcome outcome = run_gait_job(job, out, [&](const std::string& line) {
     if (!args.quiet) std::cout << line << "\n" << std::flush;

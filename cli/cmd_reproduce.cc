@@ -47,8 +47,10 @@ pipe, 12 segments, each once per seed (1-20). B and C are noise-driven; every co
 k-th run (k = 0..19) starts k x 0.1 um further along the pipe, which gives the sines a
 spread too: the stick/slip decisions amplify round-off, so each start is another
 realisation of the same gait. A PLAN file has the keys base (a config), seeds,
-start_offset_m and runs; an entry with fit: {entry: C, segment: 6, pipe: paper_narrowing}
-is a sine fitted to that entry's runs before it runs. See configs/paper_reproduce.yaml.
+start_offset_m, runs and run_time_limit_s (under mpirun, the seconds a run may take before
+its rank counts as dead or hung: default 600, --run-time-limit overrides it); an entry with
+fit: {entry: C, segment: 6, pipe: paper_narrowing} is a sine fitted to that entry's runs
+before it runs. See configs/paper_reproduce.yaml.
 
 Two stages on one runner: first every entry without a fit, then the fits (from the source
 runs' series.csv, sampled at output.every_s) and the fitted entries' runs.
@@ -120,6 +122,7 @@ std::string progress_line(const PlannedRun& run, const RunOutcome& outcome, std:
 int run_reproduce(const ReproduceArgs& args) {
   catch_interrupts();
   Plan plan = args.plan.empty() ? default_plan() : load_plan(args.plan);
+  use_run_time_limit(plan.run_time_limit_s);
   if (args.seeds > 0) {
     plan.seeds.clear();
     for (int s = 1; s <= args.seeds; ++s) plan.seeds.push_back(static_cast<std::uint64_t>(s));

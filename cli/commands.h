@@ -42,7 +42,8 @@ int default_jobs();
 // job's run_time_limit_s, else this default.
 constexpr double kDefaultRunTimeLimit_s = 600;
 std::optional<double>& run_time_limit_option();
-// Sets the runner's limit from them; a tune or sweep command passes its job's key.
+// Sets the runner's limit from them; a command with a job file (a plan, a tuning, sweep
+// or gait job) passes its key.
 void use_run_time_limit(std::optional<double> job_limit_s);
 
 Command add_simulate_command(CLI::App& app);

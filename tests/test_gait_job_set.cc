@@ -39,6 +39,20 @@ TEST(GaitJobSet, SetOverridesTheJobsKeysAndTheModelsConfigKeys) {
   EXPECT_EQ(parse_gait_job(kJob, "job.yaml", {"knots=30", "knots=40"}).spec.schedule.knots, 40);  // the last wins
 }
 
+// run_time_limit_s (under MPI, how long a run may take): a key of the file, or a --set; none
+// by default (--run-time-limit's 600 s then).
+TEST(GaitJobSet, TheRunTimeLimitIsAKey) {
+  EXPECT_FALSE(parse_gait_job(kJob, "job.yaml").run_time_limit_s.has_value());
+  EXPECT_EQ(parse_gait_job(kJob + "run_time_limit_s: 30\n", "job.yaml").run_time_limit_s, 30.0);
+  EXPECT_EQ(parse_gait_job(kJob, "job.yaml", {"run_time_limit_s=2.5"}).run_time_limit_s, 2.5);
+  try {
+    parse_gait_job(kJob + "run_time_limit_s: -1\n", "job.yaml");
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("job.yaml:5: run_time_limit_s: expected a time in (0, 1e9] s, got '-1'"));
+  }
+}
+
 TEST(GaitJobSet, ErrorsNameTheSet) {
   EXPECT_THAT(error_of({"knots=2"}), HasSubstr("job.yaml, --set knots=2: knots: must be in [3 per_wave, 2000]"));
   EXPECT_THAT(error_of({"knots=many"}), HasSubstr("job.yaml, --set knots=many: knots: wrong type"));
@@ -50,6 +64,8 @@ TEST(GaitJobSet, ErrorsNameTheSet) {
   EXPECT_THAT(error_of({"model.controller.type=shc"}), HasSubstr("--set model.controller.type=shc: model.controller: unknown key"));
   EXPECT_THAT(error_of({"schedule={per_wave: 2}"}), HasSubstr("--set schedule={per_wave: 2}: schedule.per_wave"));
   EXPECT_THAT(error_of({"knots=30", "replay.periods=0"}), HasSubstr("--set replay.periods=0: replay.periods"));
+  EXPECT_THAT(error_of({"run_time_limit_s=0"}),
+              HasSubstr("job.yaml, --set run_time_limit_s=0: run_time_limit_s: expected a time in (0, 1e9] s"));
   // A --set objective that needs a speed the file does not give names itself.
   EXPECT_THAT(error_of({"objective=min_positive_work"}),
               HasSubstr("job.yaml, --set objective=min_positive_work: objective: a min_* objective needs speed_mps"));

@@ -30,6 +30,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const fs::path kSourceDir = fs::path(__FILE__).parent_path().parent_path();
 
@@ -296,6 +297,10 @@ TEST(Plan, ErrorsNameTheFileTheLineAndTheKey) {
       {"start_offset_m: 0.01\nruns: [{name: a}]\n", "plan.yaml:1", "start_offset_m", "[0, 0.001]"},
       {"start_offset_m: .nan\nruns: [{name: a}]\n", "plan.yaml:1", "start_offset_m", "[0, 0.001]"},
       {"start_offset_m: \"1e-7\"\nruns: [{name: a}]\n", "plan.yaml:1", "start_offset_m", "got"},
+      {"runs: [{name: a}]\nrun_time_limit_s: 0\n", "plan.yaml:2", "run_time_limit_s", "(0, 1e9] s, got '0'"},
+      {"runs: [{name: a}]\nrun_time_limit_s: 2e9\n", "plan.yaml:2", "run_time_limit_s", "(0, 1e9] s"},
+      {"runs: [{name: a}]\nrun_time_limit_s: .inf\n", "plan.yaml:2", "run_time_limit_s", "(0, 1e9] s"},
+      {"runs: [{name: a}]\nrun_time_limit_s: soon\n", "plan.yaml:2", "run_time_limit_s", "got 'soon'"},
       {"runs: [{name: a, pipes: [bent]}]\n", "plan.yaml:1", "runs[0].pipes[0]", "paper_narrowing"},
       {"runs: [{name: a b}]\n", "plan.yaml:1", "runs[0].name", "letters"},
       {"runs: [{name: a}, {name: a}]\n", "plan.yaml:1", "runs[1].name", "duplicate"},
@@ -373,6 +378,30 @@ TEST(Reproduce, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(read_file(dir / "jobs1" / "comparison.json"),
             read_file(dir / "jobs2" / "comparison.json"));
   EXPECT_EQ(read_file(dir / "jobs1" / "comparison.md"), read_file(dir / "jobs2" / "comparison.md"));
+}
+
+// run_time_limit_s (under MPI, how long a run may take) is read, and no result holds it:
+// the files of a plan with it are those of the plan without it, byte for byte.
+TEST(Reproduce, ThePlansRunTimeLimitIsInNoResult) {
+  const std::string plan = "base:\n  sim: {duration_s: 0.1}\nruns: [{name: a, pipes: [straight]}]\n";
+  EXPECT_FALSE(parse_plan(plan, "plan.yaml").run_time_limit_s.has_value());
+  const Plan limited = parse_plan(plan + "run_time_limit_s: 30\n", "plan.yaml");
+  EXPECT_EQ(limited.run_time_limit_s, 30.0);
+  const fs::path dir = scratch_dir();
+  ASSERT_TRUE(run_plan(limited, dir / "limited", 1).all_ok());
+  ASSERT_TRUE(run_plan(parse_plan(plan, "plan.yaml"), dir / "plain", 1).all_ok());
+  std::size_t files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(dir / "limited")) {
+    const std::string file = entry.path().filename().string();
+    if (!entry.is_regular_file() || file == ".wormtune.lock" || file == "timing.json") continue;  // wall times
+    const fs::path name = fs::relative(entry.path(), dir / "limited");
+    std::string text = read_file(entry.path());  // a run's output.dir aside
+    for (auto at = text.find("/limited/"); at != std::string::npos; at = text.find("/limited/")) text.replace(at, 9, "/plain/");
+    EXPECT_EQ(text, read_file(dir / "plain" / name)) << name;
+    EXPECT_THAT(text, Not(HasSubstr("run_time_limit"))) << name;
+    ++files;
+  }
+  EXPECT_EQ(files, 5u);  // comparison.json, comparison.md, the run's summary, config, series
 }
 
 TEST(Reproduce, ResumeSkipsRunsFinishedWithTheSameConfig) {

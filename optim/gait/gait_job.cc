@@ -128,14 +128,18 @@ const char* gait_job_reference() {
                                progress_s: a progress line (iteration, objective, primal and
                                dual infeasibility, time) at most this often (0: every iteration);
                                hessian: exact (optim/gait/gait_hessian.h) or limited-memory (L-BFGS
-                               with SR1 updates: about 3 to 9 times the iterations))";
+                               with SR1 updates: about 3 to 9 times the iterations)
+  run_time_limit_s: 600        under mpirun, the seconds a replay or controller A's cycle may
+                               take before its rank counts as dead or hung and the job ends
+                               (--run-time-limit overrides it; docs/cluster.md))";
 }
 
 namespace {
 
 const std::vector<std::string> kJobKeys = {"name",      "model",     "pipe_radius_m", "schedule", "knots",
                                            "points_per_interval", "bounds", "margins", "frequency", "objective",
-                                           "speed_mps", "sweep",     "starts",        "replay",   "ipopt"};
+                                           "speed_mps", "sweep",     "starts",        "replay",   "ipopt",
+                                           "run_time_limit_s"};
 
 // `root` is not const: a missing key's node must still give its (null) mark.
 GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& name) {
@@ -284,6 +288,7 @@ GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& 
               job.ipopt.print_level <= 12 && job.ipopt.progress_every_s >= 0,
           root["ipopt"], "ipopt", w,
           "needs tolerance > 0, max_iterations >= 0, print_level in [0, 12], progress_s >= 0");
+  if (root["run_time_limit_s"]) job.run_time_limit_s = YamlReader("", origin).read_run_time_limit(root["run_time_limit_s"]);
   // The replay's pipe: straight, of the gait's radius, long enough never to end.
   job.model.pipe = PipeConfig{};
   job.model.pipe.radius_m = s.radius_m;

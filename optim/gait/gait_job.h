@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct GaitJob {
   int perturbed_starts = 0;
   bool controller_start = false;
   IpoptOptions ipopt;
+  // Under MPI, the seconds a run (a replay, controller A's cycle) may take before its rank
+  // counts as dead or hung (given: it replaces --run-time-limit's default; the option
+  // overrides it). No result holds it.
+  std::optional<double> run_time_limit_s;
 };
 
 // Reads and validates a job, after the overrides `sets` ("dotted.key=value", the value read

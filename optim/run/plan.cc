@@ -164,13 +164,13 @@ Plan PlanReader::read() const {
   // An empty plan is at its first line.
   const std::string top = root.Mark().is_null() ? origin() + ":1" : at(root);
   if (!root.IsMap()) {
-    throw ConfigError(top + ": the plan must be a map of the keys base, seeds, start_offset_m, runs");
+    throw ConfigError(top + ": the plan must be a map of the keys base, seeds, start_offset_m, runs, run_time_limit_s");
   }
   // section_text cuts the base out line by line: that needs one top-level key per line.
   if (root.Style() == YAML::EmitterStyle::Flow) {
     throw ConfigError(top + ": write the plan in block style, one top-level key per line");
   }
-  check_keys(root, {"base", "seeds", "start_offset_m", "runs"}, "");
+  check_keys(root, {"base", "seeds", "start_offset_m", "runs", "run_time_limit_s"}, "");
 
   Plan plan;
   std::string base;
@@ -190,6 +190,7 @@ Plan PlanReader::read() const {
   plan.base = in_base([&] { return parse_config(base, origin()); });
   plan.seeds = root["seeds"] ? read_seeds(root["seeds"], "seeds", Plan::max_seeds) : std::vector<std::uint64_t>{1};
   if (root["start_offset_m"]) plan.start_offset_m = read_start_offset(root["start_offset_m"]);
+  if (root["run_time_limit_s"]) plan.run_time_limit_s = read_run_time_limit(root["run_time_limit_s"]);
 
   const YAML::Node runs = read_list(root, "runs", "a non-empty list of entries");
   for (std::size_t i = 0; i < runs.size(); ++i) {

@@ -58,6 +58,9 @@ struct Plan {
   // gait; the spread over them shows how far one run's figures can be trusted. 0: none.
   double start_offset_m = 0.0;
   std::vector<PlanEntry> entries;
+  // Under MPI, the seconds a run may take before its rank counts as dead or hung (given:
+  // it replaces --run-time-limit's default; the option overrides it). No result holds it.
+  std::optional<double> run_time_limit_s;
   std::string origin = "the built-in plan";  // its file, for the messages of expand()
 };
 
@@ -75,6 +78,7 @@ struct Plan {
 //          {entry: C, segment: 6, pipe: paper_narrowing} (PlanFit; segment and pipe
 //          default to these): the entry's controller must be a sine, `entry` another
 //          entry with an SHC controller (not itself fitted) that runs in that pipe
+//   run_time_limit_s: Plan::run_time_limit_s, in (0, 1e9] s (default: --run-time-limit's 600)
 // Strict like load_config: an unknown key or a wrong value throws ConfigError naming the
 // file, the line and the key.
 Plan load_plan(const std::filesystem::path& file);

@@ -196,6 +196,14 @@ double YamlReader::read_number(const YAML::Node& node, const std::string& key,
   return x;
 }
 
+double YamlReader::read_run_time_limit(const YAML::Node& node) const {
+  const double seconds = read_number(node, "run_time_limit_s", "a time in (0, 1e9] s");
+  if (!(seconds > 0 && seconds <= 1e9)) {
+    fail(node, "run_time_limit_s", "expected a time in (0, 1e9] s, got '" + YAML::Dump(node) + "'");
+  }
+  return seconds;
+}
+
 bool YamlReader::read_bool(const YAML::Node& node, const std::string& key) const {
   const std::string text = node.IsScalar() && node.Tag() != "!" ? node.Scalar() : "";
   if (text != "true" && text != "false") {

@@ -442,12 +442,7 @@ TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
     validation.top = count(v, "top", "validation.top", 5);
     job.validation = std::move(validation);
   }
-  if (root["run_time_limit_s"]) {
-    job.run_time_limit_s = read_number(root["run_time_limit_s"], "run_time_limit_s", "a time > 0 in s");
-    if (!(*job.run_time_limit_s > 0 && *job.run_time_limit_s <= 1e9)) {
-      fail(root["run_time_limit_s"], "run_time_limit_s", "expected a time in (0, 1e9] s");
-    }
-  }
+  if (root["run_time_limit_s"]) job.run_time_limit_s = read_run_time_limit(root["run_time_limit_s"]);
   if (const YAML::Node r = root["robustness"]; r && !r.IsNull()) {
     if (!r.IsMap()) fail(r, "robustness", "expected a map with seeds, scenarios, finer_step");
     check_keys(r, {"seeds", "scenarios", "finer_step"}, "robustness.");

@@ -151,6 +151,9 @@ add_cli_test(reproduce_help ARGS reproduce --help EXIT 0
                     "paper_reproduce\\.yaml" "Exit codes")
 add_cli_test(reproduce_unknown_key CONFIG_YAML "seeds: [1]\nrunz: [{name: a}]"
              ARGS reproduce @CONFIG@ --out @WORK_DIR@/out EXIT 2 STDERR "config\\.yaml:2: runz")
+add_cli_test(reproduce_bad_run_time_limit CONFIG_YAML "runs: [{name: a}]\nrun_time_limit_s: 0"
+             ARGS reproduce @CONFIG@ --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:2: run_time_limit_s: expected a time in \\(0, 1e9\\] s, got '0'")
 add_cli_test(reproduce_shc_partial_wave
              CONFIG_YAML "base:\n  body: {segments: 7}\nruns:\n  - {name: B, controller: {type: shc}}"
              ARGS reproduce @CONFIG@ --out @WORK_DIR@/out --no-plots EXIT 2
@@ -293,6 +296,8 @@ add_cli_test(gait_help ARGS gait --help EXIT 0
              "--out DIR +output directory \\(default: results/gait/<name>\\)")
 add_cli_test(gait_set_bad_value ARGS gait ${CMAKE_SOURCE_DIR}/configs/ci/gait_small.yaml --set knots=2 --out @WORK_DIR@/out
              EXIT 2 STDERR "gait_small\\.yaml, --set knots=2: knots: must be in")
+add_cli_test(gait_bad_run_time_limit CONFIG_YAML "run_time_limit_s: soon" ARGS gait @CONFIG@ --out @WORK_DIR@/out
+             EXIT 2 STDERR "config\\.yaml:1: run_time_limit_s: expected a time in \\(0, 1e9\\] s, got 'soon'")
 add_cli_test(gait_unknown_key CONFIG_YAML "knotz: 20" ARGS gait @CONFIG@ --out @WORK_DIR@/out EXIT 2
              STDERR "config\\.yaml:1: knotz: unknown key")
 add_cli_test(gait_bad_model CONFIG_YAML "model: {body: {segmnts: 6}}" ARGS gait @CONFIG@ --out @WORK_DIR@/out
