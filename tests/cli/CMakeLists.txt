@@ -571,6 +571,12 @@ add_test(NAME cli_slurm_sweep_shards
 set_tests_properties(cli_slurm_sweep_shards PROPERTIES FIXTURES_REQUIRED sweep_shards
                      PASS_REGULAR_EXPRESSION "the Slurm array's two shards and its merge: the whole sweep's outputs")
 
+# scripts/slurm/tune_seeds.sbatch as two array tasks: runs/tune/NAME_seedK by default.
+add_test(NAME cli_slurm_tune_seeds
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_slurm_tune_seeds.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/slurm_tune_seeds)
+set_tests_properties(cli_slurm_tune_seeds PROPERTIES PASS_REGULAR_EXPRESSION "the Slurm array's seed tasks")
+
 # MPI: mpirun -np 2 and -np 3 give the one process's outputs, bit for bit, for a small plan
 # (reproduce), a tuning job (NLopt, and CMA-ES where pagmo is built), a sweep, a gait and a sine fit; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
 # the box may have fewer cores than ranks.
