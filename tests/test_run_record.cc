@@ -1,6 +1,7 @@
 // A run's whole record as JSON (optim/run/run_record.h), what an MPI rank sends back of a
 // run whose record a job reads (gait's replays): through CBOR, as the ranks send it, it is
-// the run simulated, every number to the bit; and run_all keeps the record when asked.
+// the run simulated, every number to the bit; and run_all keeps the record when asked. A
+// worker's reply in messages of at most 2 GiB (optim/run/pool_reply.h), at a small limit.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/results.h"
+#include "optim/run/pool_reply.h"
 #include "optim/run/run_record.h"
 #include "optim/run/runner.h"
 #include "wormtune/config.h"
@@ -88,6 +90,52 @@ TEST(RunRecord, RunAllKeepsTheWholeRecordOfARunThatAsksForIt) {
   wormtune::Run record = *kept.run;
   record.wall_time_s = alone.wall_time_s;
   expect_same(alone, record, c);
+}
+
+// A batch of three runs of 1000 bytes of files each, as a worker replies, and its titles.
+json reply_of_three(bool interrupted) {
+  json runs = json::array();
+  for (std::size_t i : {4u, 7u, 9u}) runs.push_back({{"i", i}, {"files", json::array({json::array({"series.csv", std::string(1000, 'x')})})}});
+  return {{"runs", runs}, {"interrupted", interrupted}};
+}
+const json kBatchOfThree = {{"runs", {{{"i", 4}, {"title", "A seed 1"}}, {{"i", 7}, {"title", "A seed 2"}}, {{"i", 9}, {"title", "B seed 1"}}}}};
+
+// Within the limit a reply is one message, as it was; over it, parts of whole runs each
+// within it, in order, only the last without "more" and with the batch's "interrupted";
+// a run larger than a message alone is a fatal reply naming it and its size.
+TEST(PoolReply, AReplyOverTheMessageLimitGoesInPartsOrNamesTheRunTooLarge) {
+  const json reply = reply_of_three(true);
+  const auto one = reply_messages(reply, kBatchOfThree);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(json::from_cbor(one[0]), reply);
+
+  const std::size_t limit = 2500;  // two runs' 2 x ~1020 bytes and a frame fit, not three
+  const auto parts = reply_messages(reply, kBatchOfThree, limit);
+  ASSERT_EQ(parts.size(), 2u);
+  std::vector<std::size_t> indices;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    EXPECT_LE(parts[k].size(), limit);
+    const json part = json::from_cbor(parts[k]);
+    EXPECT_EQ(part.value("more", false), k == 0) << part.dump().substr(0, 80);
+    EXPECT_EQ(part.contains("interrupted"), k == 1);
+    for (const json& run : part.at("runs")) {
+      EXPECT_EQ(run.at("files"), reply["runs"][indices.size()].at("files"));
+      indices.push_back(run.at("i"));
+    }
+  }
+  EXPECT_EQ(indices, (std::vector<std::size_t>{4, 7, 9}));
+  EXPECT_TRUE(json::from_cbor(parts.back()).at("interrupted").get<bool>());
+
+  json big = reply_of_three(false);
+  big["runs"][1]["files"][0][1] = std::string(3000, 'y');
+  const auto fatal = reply_messages(big, kBatchOfThree, limit);
+  ASSERT_EQ(fatal.size(), 1u);
+  const std::string why = json::from_cbor(fatal[0]).at("fatal");
+  EXPECT_NE(why.find("its result for 'A seed 2' is 30"), std::string::npos) << why;
+  EXPECT_NE(why.find("more than an MPI message holds (2500 bytes"), std::string::npos) << why;
+  // A fatal reply stays as it is.
+  const json error = {{"fatal", "cannot read the gait"}};
+  EXPECT_EQ(json::from_cbor(reply_messages(error, kBatchOfThree, 10).at(0)), error);
 }
 
 }  // namespace

@@ -8,7 +8,6 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
-#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -18,6 +17,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -27,6 +27,7 @@
 
 #include "io/checksum.h"
 #include "optim/run/interrupt.h"
+#include "optim/run/pool_reply.h"
 #include "optim/run/run_record.h"
 #include "optim/run/runner.h"
 #include "wormtune/config_yaml.h"
@@ -58,11 +59,12 @@ void check(int code, const char* what) {
 }
 
 // Messages are CBOR: numbers keep their exact bits, strings their bytes.
-void send(int to, int tag, const json& message) {
-  const std::vector<std::uint8_t> bytes = json::to_cbor(message);
-  if (bytes.size() > static_cast<std::size_t>(INT_MAX)) throw std::runtime_error("MPI message over 2 GiB");
+void send(int to, int tag, const std::vector<std::uint8_t>& bytes) {
+  if (bytes.size() > kMaxMessageBytes) throw std::runtime_error("MPI message over 2 GiB");
   check(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD), "send");
 }
+
+void send(int to, int tag, const json& message) { send(to, tag, json::to_cbor(message)); }
 
 json receive(const MPI_Status& probed) {
   int count = 0;
@@ -275,8 +277,31 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
     for (const std::size_t i : chunk) list += (list.empty() ? "" : ", ") + std::string("'") + runs[i].title + "'";
     return list;
   };
-  // Rank 0's own threads take a run at a time. Declared last: on a fault they finish the
-  // run they hold (stopping at the next) before the error leaves.
+  // The time a batch of `rounds` runs a thread may take; at most 1e12 s: rounds x a limit
+  // near its 1e9 s maximum overflowed the clock's int64 nanoseconds and put the deadline in
+  // the past.
+  const auto allowed = [&](double rounds) {
+    return std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(std::min(rounds * run_time_limit_s, 1e12)));
+  };
+  const auto limit_text = [&] {
+    std::ostringstream limit;
+    limit << run_time_limit_s;
+    return "(a run may take " + limit.str() + " s: --run-time-limit, or the job's run_time_limit_s)";
+  };
+  // What each of rank 0's own threads simulates (guarded by mutex), since when, and whether
+  // it ran past the limit: then it is abandoned at its next simulated second, as a signal
+  // abandons it, and the job ends as for a late rank.
+  struct LocalRun {
+    std::optional<std::size_t> run;
+    Clock::time_point started;
+    std::atomic<bool> late{false};
+  };
+  std::vector<LocalRun> running(static_cast<std::size_t>(jobs));
+  // Rank 0's own threads take a run at a time, once every other rank has its first batch
+  // (so a job of fewer runs than ranks, as gait's one at a time, leaves rank 0). Declared
+  // last: on a fault they finish the run they hold (stopping at the next) before the error
+  // leaves.
   std::vector<std::jthread> local;
   // Ends the job (the session aborts it: other ranks may hold runs).
   const auto fail = [&](const std::string& message) {
@@ -287,21 +312,42 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
     for (std::jthread& thread : local) thread.join();
     throw std::runtime_error(message + "; every finished run is kept: run the same command again to resume");
   };
-  for (int t = 0; t < jobs; ++t) {
-    local.emplace_back([&] {
-      for (auto chunk = take(1); !chunk.empty(); chunk = take(1)) {
-        try {
-          deliver(chunk.front(), compute_run(runs[chunk.front()], write_files));
-        } catch (const Interrupted&) {
-          return;  // abandoned: the loop below collects the other ranks' finished runs
-        } catch (...) {
-          const std::lock_guard lock(mutex);
-          if (!local_error) local_error = std::current_exception();
-          next = todo.size();
+  const auto start_local = [&] {
+    for (std::size_t t = 0; t < running.size(); ++t) {
+      local.emplace_back([&, t] {
+        LocalRun& here = running[t];
+        const auto simulate_here = [&here](const Config& config, const SimulateOptions& options) {
+          SimulateOptions limited = options;
+          limited.progress = [&here, progress = options.progress](double time) {
+            if (progress) progress(time);
+            if (here.late) throw Interrupted();
+          };
+          return simulate(config, limited);
+        };
+        for (auto chunk = take(1); !chunk.empty(); chunk = take(1)) {
+          try {
+            {
+              const std::lock_guard lock(mutex);
+              here.run = chunk.front();
+              here.started = Clock::now();
+            }
+            ComputedRun computed = compute_run(runs[chunk.front()], write_files, simulate_here);
+            {
+              const std::lock_guard lock(mutex);
+              here.run.reset();
+            }
+            deliver(chunk.front(), std::move(computed));
+          } catch (const Interrupted&) {
+            return;  // abandoned: the loop below collects the other ranks' finished runs
+          } catch (...) {
+            const std::lock_guard lock(mutex);
+            if (!local_error) local_error = std::current_exception();
+            next = todo.size();
+          }
         }
-      }
-    });
-  }
+      });
+    }
+  };
 
   Backoff backoff;
   for (;;) {
@@ -330,25 +376,24 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
       send(r, kBatch, batch);
       const auto now = Clock::now();
       const double rounds = std::ceil(static_cast<double>(chunk.size()) / jobs);
-      // At most 1e12 s: rounds x a limit near its 1e9 s maximum overflowed the clock's int64
-      // nanoseconds and put the deadline in the past.
-      const double seconds = std::min(rounds * run_time_limit_s, 1e12);
-      const auto allowed = std::chrono::duration_cast<Clock::duration>(
-          std::chrono::duration<double>(seconds));
-      in_flight[r] = {std::move(chunk), now, now + allowed};
+      in_flight[r] = {std::move(chunk), now, now + allowed(rounds)};
       busy = true;
     }
+    if (local.empty()) start_local();
     MPI_Status status;
     if (waiting(MPI_ANY_SOURCE, kResult, status)) {
       const int r = status.MPI_SOURCE;
       const json reply = receive(status);
-      const std::vector<std::size_t> chunk = std::move(in_flight[r].runs);
-      in_flight.erase(r);
       if (reply.contains("fatal")) {
+        const std::vector<std::size_t> chunk = std::move(in_flight[r].runs);
+        in_flight.erase(r);
         fail(describe(r) + " could not simulate " + titles(chunk) + ": " + reply["fatal"].get<std::string>());
       }
       for (const json& run : reply.at("runs")) deliver(run.at("i").get<std::size_t>(), decode_run(run));
-      if (reply.value("interrupted", false)) interrupt_flag() = true;  // that rank's own signal stops the job
+      if (!reply.value("more", false)) {  // the batch's last part (pool_reply.h)
+        in_flight.erase(r);
+        if (reply.value("interrupted", false)) interrupt_flag() = true;  // that rank's own signal stops the job
+      }
       busy = true;
     }
     const auto now = Clock::now();
@@ -356,12 +401,26 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
       if (dead(r)) fail(describe(r) + " died while simulating " + titles(batch.runs));
       if (now > batch.deadline) {
         const std::chrono::duration<double> waited = now - batch.sent;
-        std::ostringstream limit;
-        limit << run_time_limit_s;
         fail(describe(r) + " returned none of " + titles(batch.runs) + " within " +
-             std::to_string(static_cast<long>(waited.count())) + " s (a run may take " + limit.str() +
-             " s: --run-time-limit, or the job's run_time_limit_s): it died, hung or lost its node");
+             std::to_string(static_cast<long>(waited.count())) + " s " + limit_text() +
+             ": it died, hung or lost its node");
       }
+    }
+    // Checked after the other ranks: a run here started after their first batches went out.
+    std::string late;
+    {
+      const std::lock_guard lock(mutex);
+      for (LocalRun& here : running) {
+        if (here.run && now > here.started + allowed(1)) {
+          here.late = true;
+          late = "'" + runs[*here.run].title + "'";
+          break;
+        }
+      }
+    }
+    if (!late.empty()) {
+      fail(describe(0) + " did not finish " + late + " on its own thread " + limit_text() +
+           ": the run is abandoned");
     }
     if (busy) {
       backoff.reset();
@@ -448,7 +507,7 @@ int MpiSession::serve() {
         interrupt_flag() = true;
       }
     }
-    send(0, kResult, reply.get());
+    for (const std::vector<std::uint8_t>& part : reply_messages(reply.get(), message)) send(0, kResult, part);
   }
 }
 

@@ -2,13 +2,16 @@
 // srun, rank 0 runs the command as it runs alone and writes every file; the other ranks
 // only simulate: they take batches of runs from rank 0 (handed out as ranks fall idle,
 // several short runs per message), simulate each with compute_run on --jobs threads and
-// send back its summary and, for a file-writing run, its result files' contents. Rank 0
-// simulates on its own --jobs threads too, and run_all places every result by its index,
-// so every output is bit-identical to the one-process run at any rank count.
+// send back its summary and, for a file-writing run, its result files' contents (in
+// several messages if they outgrow one: optim/run/pool_reply.h). Rank 0 simulates on its
+// own --jobs threads too, once every other rank has its first batch, and run_all places
+// every result by its index, so every output is bit-identical to the one-process run at
+// any rank count.
 //
 // Faults: a batch that does not come back within its runs' time limit (a rank died, hung
-// or lost its node) ends the job with an error naming the rank and the runs; rank 0 has
-// written every finished run, so the same command resumes.
+// or lost its node), or a run on rank 0's own thread past the limit (abandoned), ends the
+// job with an error naming the rank and the runs; rank 0 has written every finished run,
+// so the same command resumes.
 //
 // Signals (optim/run/interrupt.h): a SIGINT or SIGTERM on any rank stops the job as on the
 // threads: no new batch goes out, every rank abandons its running runs and sends back its

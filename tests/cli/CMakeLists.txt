@@ -598,7 +598,9 @@ if(MPI_CXX_FOUND)
   add_test(NAME cli_mpi_sweep_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_sweep sweep ${sweep_ci} --jobs 1 --quiet --no-plots)
-  # gait: its replay and controller A's cycle go to the pool, the Ipopt solve stays on rank 0.
+  # gait: its replay and controller A's cycle go to the pool, one at a time, so to rank 1
+  # (rank 0's threads start once every other rank has a batch), whose records cross MPI;
+  # the Ipopt solve stays on rank 0.
   add_test(NAME cli_mpi_gait_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_gait_same gait ${PROJECT_SOURCE_DIR}/configs/ci/gait_small.yaml
@@ -636,6 +638,13 @@ if(MPI_CXX_FOUND)
                    --seeds 25 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_longest_limit --no-plots)
   set_tests_properties(cli_mpi_longest_run_time_limit PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "50 runs in")
+  # The run time limit of a plan and of a gait job, --run-time-limit over them, and a run on
+  # rank 0's own thread past it.
+  add_test(NAME cli_mpi_job_run_time_limits
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_job_limits.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_job_limits)
+  set_tests_properties(cli_mpi_job_run_time_limits PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
+                       PASS_REGULAR_EXPRESSION "plan and gait run time limits: honoured")
   # A worker killed mid-job: rank 0 names it and its run, and the rerun resumes.
   add_test(NAME cli_mpi_killed_worker_resumes
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_fault.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
