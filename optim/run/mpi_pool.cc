@@ -389,7 +389,12 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
         in_flight.erase(r);
         fail(describe(r) + " could not simulate " + titles(chunk) + ": " + reply["fatal"].get<std::string>());
       }
-      for (const json& run : reply.at("runs")) deliver(run.at("i").get<std::size_t>(), decode_run(run));
+      std::vector<std::size_t>& held = in_flight[r].runs;
+      for (const json& run : reply.at("runs")) {
+        const std::size_t i = run.at("i").get<std::size_t>();
+        deliver(i, decode_run(run));
+        held.erase(std::remove(held.begin(), held.end(), i), held.end());  // a fault names the others
+      }
       if (!reply.value("more", false)) {  // the batch's last part (pool_reply.h)
         in_flight.erase(r);
         if (reply.value("interrupted", false)) interrupt_flag() = true;  // that rank's own signal stops the job
