@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -356,12 +357,12 @@ using Progress = std::function<void(const std::string&)>;
 // A simulation of the job (a replay, controller A's cycle) through the shared runner: under
 // mpirun another rank may simulate it and hand back its whole record, bit for bit, so
 // every file is the one process's. The Ipopt solves stay here (docs/cluster.md).
-Run simulate_on_runner(const Config& config, const std::string& title) {
+std::shared_ptr<const Run> simulate_on_runner(const Config& config, const std::string& title) {
   const RunOutcome outcome =
       run_all({{.name = title, .title = title, .config = config, .keep_run = true}}, {.jobs = 1, .write_files = false, .progress = {}, .simulate = {}})
           .front();
   if (!outcome.run) throw std::runtime_error(title + ": " + outcome.summary.value("reason", "did not run"));
-  return *outcome.run;
+  return outcome.run;  // shared: the record is not copied
 }
 
 // The problem solved from every start the job names (and first from `warm`, a neighbour's
@@ -385,7 +386,7 @@ Solved solve_from_starts(const GaitJob& job, const GaitProblem& problem, const I
   SimulatedStart simulated;
   if (job.controller_start) {
     simulated = simulated_start(problem, job.model,
-                                [&](const Config& c) { return simulate_on_runner(c, label + " controller A start"); });
+                                [&](const Config& c) { return *simulate_on_runner(c, label + " controller A start"); });
   }
   if (job.controller_start && simulated.failure.empty()) starts.push_back({"controller_A", simulated.z});
   bool have = false;
@@ -459,7 +460,8 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const IpoptResult* w
   // shared file system (then taking rank 0's numbers). The run writes the same file again.
   written.controller.playback.file = fs::absolute(dir / "replay" / "playback_forces.csv").string();
   write_atomic(written.controller.playback.file, playback_forces_csv(written.controller.playback));
-  const Run run = simulate_on_runner(written, dir.filename().string() + " replay");
+  const std::shared_ptr<const Run> record = simulate_on_runner(written, dir.filename().string() + " replay");
+  const Run& run = *record;
   const Summary summary = summarize(model, written, run);
   write_results(dir / "replay", written, run, summary);
   const std::vector<double> speeds = speed_per_period(run, period);
