@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -128,14 +129,18 @@ const char* gait_job_reference() {
                                progress_s: a progress line (iteration, objective, primal and
                                dual infeasibility, time) at most this often (0: every iteration);
                                hessian: exact (optim/gait/gait_hessian.h) or limited-memory (L-BFGS
-                               with SR1 updates: about 3 to 9 times the iterations))";
+                               with SR1 updates: about 3 to 9 times the iterations)
+  run_time_limit_s: 600        under mpirun, the seconds a replay or controller A's cycle may
+                               take before its rank counts as dead or hung and the job ends
+                               (--run-time-limit overrides it; docs/cluster.md))";
 }
 
 namespace {
 
 const std::vector<std::string> kJobKeys = {"name",      "model",     "pipe_radius_m", "schedule", "knots",
                                            "points_per_interval", "bounds", "margins", "frequency", "objective",
-                                           "speed_mps", "sweep",     "starts",        "replay",   "ipopt"};
+                                           "speed_mps", "sweep",     "starts",        "replay",   "ipopt",
+                                           "run_time_limit_s"};
 
 // `root` is not const: a missing key's node must still give its (null) mark.
 GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& name) {
@@ -284,6 +289,7 @@ GaitJob read_job(YAML::Node root, const std::string& origin, const std::string& 
               job.ipopt.print_level <= 12 && job.ipopt.progress_every_s >= 0,
           root["ipopt"], "ipopt", w,
           "needs tolerance > 0, max_iterations >= 0, print_level in [0, 12], progress_s >= 0");
+  if (root["run_time_limit_s"]) job.run_time_limit_s = YamlReader("", origin).read_run_time_limit(root["run_time_limit_s"]);
   // The replay's pipe: straight, of the gait's radius, long enough never to end.
   job.model.pipe = PipeConfig{};
   job.model.pipe.radius_m = s.radius_m;
@@ -351,12 +357,12 @@ using Progress = std::function<void(const std::string&)>;
 // A simulation of the job (a replay, controller A's cycle) through the shared runner: under
 // mpirun another rank may simulate it and hand back its whole record, bit for bit, so
 // every file is the one process's. The Ipopt solves stay here (docs/cluster.md).
-Run simulate_on_runner(const Config& config, const std::string& title) {
+std::shared_ptr<const Run> simulate_on_runner(const Config& config, const std::string& title) {
   const RunOutcome outcome =
       run_all({{.name = title, .title = title, .config = config, .keep_run = true}}, {.jobs = 1, .write_files = false, .progress = {}, .simulate = {}})
           .front();
   if (!outcome.run) throw std::runtime_error(title + ": " + outcome.summary.value("reason", "did not run"));
-  return *outcome.run;
+  return outcome.run;  // shared: the record is not copied
 }
 
 // The problem solved from every start the job names (and first from `warm`, a neighbour's
@@ -380,7 +386,7 @@ Solved solve_from_starts(const GaitJob& job, const GaitProblem& problem, const I
   SimulatedStart simulated;
   if (job.controller_start) {
     simulated = simulated_start(problem, job.model,
-                                [&](const Config& c) { return simulate_on_runner(c, label + " controller A start"); });
+                                [&](const Config& c) { return *simulate_on_runner(c, label + " controller A start"); });
   }
   if (job.controller_start && simulated.failure.empty()) starts.push_back({"controller_A", simulated.z});
   bool have = false;
@@ -454,7 +460,8 @@ OneGait solve_one(const GaitJob& job, const GaitSpec& spec, const IpoptResult* w
   // shared file system (then taking rank 0's numbers). The run writes the same file again.
   written.controller.playback.file = fs::absolute(dir / "replay" / "playback_forces.csv").string();
   write_atomic(written.controller.playback.file, playback_forces_csv(written.controller.playback));
-  const Run run = simulate_on_runner(written, dir.filename().string() + " replay");
+  const std::shared_ptr<const Run> record = simulate_on_runner(written, dir.filename().string() + " replay");
+  const Run& run = *record;
   const Summary summary = summarize(model, written, run);
   write_results(dir / "replay", written, run, summary);
   const std::vector<double> speeds = speed_per_period(run, period);

@@ -151,6 +151,9 @@ add_cli_test(reproduce_help ARGS reproduce --help EXIT 0
                     "paper_reproduce\\.yaml" "Exit codes")
 add_cli_test(reproduce_unknown_key CONFIG_YAML "seeds: [1]\nrunz: [{name: a}]"
              ARGS reproduce @CONFIG@ --out @WORK_DIR@/out EXIT 2 STDERR "config\\.yaml:2: runz")
+add_cli_test(reproduce_bad_run_time_limit CONFIG_YAML "runs: [{name: a}]\nrun_time_limit_s: 0"
+             ARGS reproduce @CONFIG@ --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:2: run_time_limit_s: expected a time in \\(0, 1e9\\] s, got '0'")
 add_cli_test(reproduce_shc_partial_wave
              CONFIG_YAML "base:\n  body: {segments: 7}\nruns:\n  - {name: B, controller: {type: shc}}"
              ARGS reproduce @CONFIG@ --out @WORK_DIR@/out --no-plots EXIT 2
@@ -293,6 +296,8 @@ add_cli_test(gait_help ARGS gait --help EXIT 0
              "--out DIR +output directory \\(default: results/gait/<name>\\)")
 add_cli_test(gait_set_bad_value ARGS gait ${CMAKE_SOURCE_DIR}/configs/ci/gait_small.yaml --set knots=2 --out @WORK_DIR@/out
              EXIT 2 STDERR "gait_small\\.yaml, --set knots=2: knots: must be in")
+add_cli_test(gait_bad_run_time_limit CONFIG_YAML "run_time_limit_s: soon" ARGS gait @CONFIG@ --out @WORK_DIR@/out
+             EXIT 2 STDERR "config\\.yaml:1: run_time_limit_s: expected a time in \\(0, 1e9\\] s, got 'soon'")
 add_cli_test(gait_unknown_key CONFIG_YAML "knotz: 20" ARGS gait @CONFIG@ --out @WORK_DIR@/out EXIT 2
              STDERR "config\\.yaml:1: knotz: unknown key")
 add_cli_test(gait_bad_model CONFIG_YAML "model: {body: {segmnts: 6}}" ARGS gait @CONFIG@ --out @WORK_DIR@/out
@@ -566,6 +571,12 @@ add_test(NAME cli_slurm_sweep_shards
 set_tests_properties(cli_slurm_sweep_shards PROPERTIES FIXTURES_REQUIRED sweep_shards
                      PASS_REGULAR_EXPRESSION "the Slurm array's two shards and its merge: the whole sweep's outputs")
 
+# scripts/slurm/tune_seeds.sbatch as two array tasks: runs/tune/NAME_seedK by default.
+add_test(NAME cli_slurm_tune_seeds
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_slurm_tune_seeds.sh $<TARGET_FILE:wormtune> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/slurm_tune_seeds)
+set_tests_properties(cli_slurm_tune_seeds PROPERTIES PASS_REGULAR_EXPRESSION "the Slurm array's seed tasks")
+
 # MPI: mpirun -np 2 and -np 3 give the one process's outputs, bit for bit, for a small plan
 # (reproduce), a tuning job (NLopt, and CMA-ES where pagmo is built), a sweep, a gait and a sine fit; a killed worker's job resumes. CI runs as root, which Open MPI refuses unless told;
 # the box may have fewer cores than ranks.
@@ -587,7 +598,9 @@ if(MPI_CXX_FOUND)
   add_test(NAME cli_mpi_sweep_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_sweep sweep ${sweep_ci} --jobs 1 --quiet --no-plots)
-  # gait: its replay and controller A's cycle go to the pool, the Ipopt solve stays on rank 0.
+  # gait: its replay and controller A's cycle go to the pool, one at a time, so to rank 1
+  # (rank 0's threads start once every other rank has a batch), whose records cross MPI;
+  # the Ipopt solve stays on rank 0.
   add_test(NAME cli_mpi_gait_same
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_same.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_gait_same gait ${PROJECT_SOURCE_DIR}/configs/ci/gait_small.yaml
@@ -625,6 +638,13 @@ if(MPI_CXX_FOUND)
                    --seeds 25 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_longest_limit --no-plots)
   set_tests_properties(cli_mpi_longest_run_time_limit PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "50 runs in")
+  # The run time limit of a plan and of a gait job, --run-time-limit over them, and a run on
+  # rank 0's own thread past it.
+  add_test(NAME cli_mpi_job_run_time_limits
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_job_limits.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_job_limits)
+  set_tests_properties(cli_mpi_job_run_time_limits PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
+                       PASS_REGULAR_EXPRESSION "plan and gait run time limits: honoured")
   # A worker killed mid-job: rank 0 names it and its run, and the rerun resumes.
   add_test(NAME cli_mpi_killed_worker_resumes
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_mpi_fault.sh $<TARGET_FILE:wormtune> ${MPIEXEC_EXECUTABLE}
