@@ -100,6 +100,29 @@ TEST(WriteAtomic, DoesNotCreateALockedOutputDirectoryAgainOnceItIsDeleted) {
   write_atomic(dir / "tune.json", "{}\n");  // once the job has ended, anyone may
 }
 
+TEST(WriteAtomic, DoesNotCreateALockedOutputDirectoryAgainOnceItIsMoved) {
+  const fs::path root = scratch_dir(), dir = root / "out";
+  {
+    const OutputLock lock(dir, "test");
+    write_atomic(dir / "runs" / "a.json", "{}\n");
+    const fs::path old_name = fs::weakly_canonical(dir);
+    fs::rename(dir, root / "moved");  // as a user's mv during the job: its lock file moves with it
+    const std::string now = fs::weakly_canonical(root / "moved").string();
+    const std::string said = "the output directory " + old_name.string() + " was moved to " + now +
+                             " while the job ran: not writing ";
+    const std::string resume = " under its old name (to go on, resume the job with --out " + now + ")";
+    EXPECT_EQ(refusal([&] { write_atomic(dir / "tune.json", "{}\n"); }), said + "tune.json" + resume);
+    EXPECT_EQ(refusal([&] { prepare_output_dir(dir / "runs" / "b"); }), said + "b" + resume);
+    EXPECT_FALSE(fs::exists(dir));
+    // Another directory made at its name is not the one it locked either.
+    fs::create_directories(dir);
+    EXPECT_EQ(refusal([&] { write_atomic(dir / "tune.json", "{}\n"); }), said + "tune.json" + resume);
+    EXPECT_EQ(entries(dir), std::vector<std::string>{});
+    EXPECT_EQ(entries(root / "moved"), (std::vector<std::string>{".wormtune.lock", "runs"}));
+  }
+  write_atomic(dir / "tune.json", "{}\n");  // once the job has ended, anyone may
+}
+
 // Values whose shortest decimal forms are long or extreme.
 const std::vector<double> kAwkward = {0.1, 1.0 / 3, std::numbers::pi, -2.5e17, 1e-300,
                                       5e-324, -0.0, 123456789.123456789};

@@ -38,6 +38,14 @@ std::string holder(int fd) {
 std::mutex g_mutex;
 std::map<fs::path, std::weak_ptr<const int>> g_held;
 
+// The directory the lock file `fd` (once `file`) is in now, as Linux's /proc names it; empty
+// if that cannot be told.
+fs::path moved_to(int fd, const fs::path& file) {
+  std::error_code error;
+  const fs::path now = fs::read_symlink("/proc/self/fd/" + std::to_string(fd), error);
+  return error || now.filename() != file.filename() ? fs::path() : now.parent_path();
+}
+
 bool within(const fs::path& path, const fs::path& dir) {
   return std::mismatch(dir.begin(), dir.end(), path.begin(), path.end()).first == dir.end();
 }
@@ -52,14 +60,24 @@ void check_output_dir_kept(const fs::path& path) {
   if (error) target = fs::absolute(path, error);
   for (const auto& [file, weak] : g_held) {
     const std::shared_ptr<const int> fd = weak.lock();
-    struct stat st {};
-    if (!fd || !within(target, file.parent_path()) || (::fstat(*fd, &st) == 0 && st.st_nlink > 0)) continue;
+    struct stat held {}, named {};
+    if (!fd || !within(target, file.parent_path()) || ::fstat(*fd, &held) != 0) continue;
     const fs::path dir = file.parent_path();
-    throw std::runtime_error(fs::exists(dir, error) ? file.string() + " was deleted while the job ran: not writing " +
-                                                          path.filename().string() + " into a directory it no longer locks"
-                                                    : "the output directory " + dir.string() +
-                                                          " was deleted while the job ran: not creating it again to write " +
-                                                          path.filename().string());
+    const std::string name = path.filename().string();
+    if (held.st_nlink == 0) {
+      throw std::runtime_error(fs::exists(dir, error) ? file.string() + " was deleted while the job ran: not writing " +
+                                                            name + " into a directory it no longer locks"
+                                                      : "the output directory " + dir.string() +
+                                                            " was deleted while the job ran: not creating it again to write " + name);
+    }
+    // Kept, but no longer at its name: the directory was moved (mv), or another put in its place.
+    if (::stat(file.c_str(), &named) != 0 || named.st_dev != held.st_dev || named.st_ino != held.st_ino) {
+      const fs::path now = moved_to(*fd, file);
+      throw std::runtime_error("the output directory " + dir.string() + " was moved" +
+                               (now.empty() ? "" : " to " + now.string()) + " while the job ran: not writing " + name +
+                               " under its old name (to go on, resume the job with --out " +
+                               (now.empty() ? "where it is now" : now.string()) + ")");
+    }
   }
 }
 

@@ -13,8 +13,9 @@
 namespace wormtune {
 
 // Throws std::runtime_error if `path` lies in a directory this process holds locked and that
-// directory was deleted since (its lock file with it): a job does not create a removed
-// --out again at its next write (write_atomic and prepare_output_dir ask before each).
+// directory was deleted since (its lock file with it) or moved (its lock file no longer at
+// its name): a job does not create a removed or renamed --out again at its next write
+// (write_atomic, prepare_output_dir and the evaluation logs ask before each).
 void check_output_dir_kept(const std::filesystem::path& path);
 
 class OutputLock {

@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "io/checksum.h"
+#include "io/output_lock.h"
 #include "io/results.h"
 #include "optim/run/yaml_reader.h"
 #include "wormtune/config_yaml.h"
@@ -252,11 +253,13 @@ EvaluationLog::~EvaluationLog() {
 std::size_t EvaluationLog::next_index() const { return rows_.empty() ? 0 : rows_.back().index + 1; }
 
 void EvaluationLog::append(const LoggedEvaluation& row) {
-  // A log deleted under a running job (its directory removed) would take rows nowhere.
+  // A log deleted under a running job (its directory removed) would take rows nowhere; one
+  // whose directory was moved, away from the job's other results.
   struct stat st {};
   if (::fstat(::fileno(out_), &st) != 0 || st.st_nlink == 0) {
     throw std::runtime_error(file_.string() + " was deleted while the job ran; its rows since are lost");
   }
+  check_output_dir_kept(file_);
   const auto at = std::lower_bound(rows_.begin(), rows_.end(), row.index,
                                    [](const LoggedEvaluation& r, std::size_t index) { return r.index < index; });
   if (at != rows_.end() && at->index == row.index) return;  // on disk already (a resumed log's row)
