@@ -26,6 +26,8 @@ std::string hex(std::uint64_t h) {
 std::string checksum(std::string_view bytes) { return hex(fnv1a(kOffset, bytes)); }
 
 std::optional<std::string> file_checksum(const std::filesystem::path& file) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(file, error)) return std::nullopt;  // a FIFO would block
   std::ifstream in(file, std::ios::binary);
   if (!in) return std::nullopt;
   std::uint64_t h = kOffset;

@@ -11,7 +11,7 @@
 namespace wormtune {
 
 std::string checksum(std::string_view bytes);
-// The checksum of a file's bytes; none if it cannot be read.
+// The checksum of a file's bytes; none if it cannot be read or is not a regular file.
 std::optional<std::string> file_checksum(const std::filesystem::path& file);
 
 }  // namespace wormtune

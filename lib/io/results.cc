@@ -396,7 +396,7 @@ std::optional<std::string> check_result_files(const fs::path& dir, const nlohman
   for (const auto& [name, written] : files.items()) {
     std::error_code error;
     const auto bytes = fs::file_size(dir / name, error);
-    if (error) return name + " is missing";
+    if (error) return name + (fs::exists(dir / name, error) ? " is not a regular file" : " is missing");
     const nlohmann::json said = written.is_object() ? written.value("bytes", nlohmann::json()) : nlohmann::json();
     if (!said.is_number_unsigned() || said.get<std::uintmax_t>() != bytes) {
       return name + " is " + std::to_string(bytes) + " bytes, its summary.json says " + said.dump();

@@ -1105,12 +1105,13 @@ bool is_path_key(const std::string& key) {
          key == "controller.gait_follower.file";
 }
 
-std::string input_problem(const std::filesystem::path& file) {
-  constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{256} << 20;
+std::string input_problem(const std::filesystem::path& file, std::uintmax_t max_bytes) {
   std::error_code error;
   if (!std::filesystem::exists(file, error)) return "no such file";
   if (!std::filesystem::is_regular_file(file, error)) return "not a regular file";
-  if (std::filesystem::file_size(file, error) > kMaxInputBytes || error) return "larger than 256 MiB";
+  const std::uintmax_t bytes = std::filesystem::file_size(file, error);
+  if (error) return "of a size that cannot be read";
+  if (bytes > max_bytes) return "larger than " + std::to_string(max_bytes >> 20) + " MiB";
   return "";
 }
 

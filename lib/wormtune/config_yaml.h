@@ -3,7 +3,9 @@
 // message names the file and the dotted key.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -39,8 +41,11 @@ Config load_config(const std::filesystem::path& file, std::span<const std::strin
 
 // Why `file` cannot be an input file: "no such file", "not a regular file" (a directory,
 // a FIFO or a device would block or read forever), "larger than 256 MiB"; "" if it can be.
-// Checked before the file is opened.
-std::string input_problem(const std::filesystem::path& file);
+// Checked before the file is opened. A result file the program wrote itself (a run's
+// series.csv) may be of any size: max_bytes = kAnySize.
+inline constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{256} << 20;
+inline constexpr std::uintmax_t kAnySize = std::numeric_limits<std::uintmax_t>::max();
+std::string input_problem(const std::filesystem::path& file, std::uintmax_t max_bytes = kMaxInputBytes);
 // The same from YAML text; `origin` names it in error messages.
 Config parse_config(const std::string& yaml, const std::string& origin,
                     std::span<const std::string> overrides = {});

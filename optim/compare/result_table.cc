@@ -18,6 +18,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 json read_json(const fs::path& file) {
+  if (const std::string problem = input_problem(file); !problem.empty()) {
+    throw ConfigError(file.string() + ": cannot read result file: " + problem);  // before it is opened: a FIFO blocks
+  }
   std::ifstream in(file, std::ios::binary);
   const json j = json::parse(in, nullptr, false);
   if (!in || j.is_discarded() || !j.is_object()) {

@@ -29,8 +29,16 @@ std::vector<std::string_view> split(std::string_view line) {
   }
 }
 
+// A run directory's file, before it is opened (a FIFO would block the read): a regular file
+// of any size (the run wrote it).
+void check_regular(const fs::path& file) {
+  if (const std::string problem = input_problem(file, kAnySize); !problem.empty())
+    throw FitInputError(Kind::not_a_run, file.string() + ": cannot read it: " + problem);
+}
+
 // t_s and F1_N..F{n}_N of a CSV file with a header row; rows before the first tick dropped.
 ForceTrace read_csv(const fs::path& file, int segments, double control_dt) {
+  check_regular(file);
   std::ifstream in(file);
   std::stringstream buffer;
   buffer << in.rdbuf();
@@ -81,6 +89,7 @@ ForceTrace read_csv(const fs::path& file, int segments, double control_dt) {
 }
 
 bool has_column(const fs::path& file, const std::string& name) {
+  check_regular(file);
   std::ifstream in(file);
   std::string header;
   std::getline(in, header);
@@ -125,6 +134,7 @@ RunDirectory read_run_directory(const fs::path& dir) {
                                              "' is not a run directory: it has no config.resolved.yaml (give a "
                                              "config file, or a directory 'wormtune simulate' wrote)");
   // A run's forces are read only as they were written.
+  if (fs::exists(dir / "summary.json")) check_regular(dir / "summary.json");
   if (const auto text = read_text(dir / "summary.json")) {
     const nlohmann::json summary = nlohmann::json::parse(*text, nullptr, false);
     if (summary.contains("files"))

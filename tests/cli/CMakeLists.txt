@@ -480,6 +480,7 @@ set_tests_properties(cli_moved_out PROPERTIES TIMEOUT 60)
 # Inputs that are not regular files (directories, FIFOs, devices) are refused at once.
 add_script_test(cli_inputs_not_regular_files expect_not_regular.sh inputs_not_regular
                 "every input that is not a regular file")
+set_tests_properties(cli_inputs_not_regular_files PROPERTIES TIMEOUT 60)  # a FIFO read blocks
 # A locked output directory: every job kind refuses it while a tuning runs there.
 add_script_test(cli_output_dir_locked expect_locked.sh output_dir_locked "every job kind refused")
 # pagmo2 CMA-ES over a random: scenario in whole generations, stopped and resumed (run on
