@@ -454,8 +454,11 @@ add_test(NAME cli_tune_interrupted_resumes
                  ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_resume)
 set_tests_properties(cli_tune_interrupted_resumes PROPERTIES PASS_REGULAR_EXPRESSION "resumed to the same tune.json")
 # SIGINT and SIGTERM: every job kind stops cleanly and resumes to the uninterrupted result;
-# on glibc, a SIGTERM from a shared library's constructor too (before main).
-if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+# on glibc, a SIGTERM from a shared library's constructor too (before main: cli/main.cc
+# catches it from .preinit_array under the same test, which another C library does not run).
+include(CheckCXXSymbolExists)
+check_cxx_symbol_exists(__GLIBC__ "cstdlib" WORMTUNE_GLIBC)
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND WORMTUNE_GLIBC)
   add_library(raise_sigterm MODULE raise_sigterm.cc)
   set(raise_sigterm_lib $<TARGET_FILE:raise_sigterm>)
 endif()

@@ -5,6 +5,8 @@
 # evaluations the resume keeps), sweep between its points, simulate in its run (which then
 # writes nothing).
 # Usage: expect_interrupts.sh WORMTUNE WORK_DIR [RAISE_LIB]
+# RAISE_LIB is given only where the build catches signals before main (glibc: CMake's
+# WORMTUNE_GLIBC); without it the case of a signal before main is left out.
 set -u
 wormtune=$1 work=$2 raise_lib=${3:-}
 rm -rf "$work" && mkdir -p "$work"
