@@ -1,5 +1,7 @@
 // wormtune simulate CONFIG: one run, its metrics and its result files.
+#include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -104,12 +106,26 @@ void print_summary(std::ostream& out, const Summary& s, const std::string& dir) 
       << "results    " << dir << "\n";
 }
 
+// The run's memory budget: 4 GiB, or for the test suite (which cannot fill 4 GiB on a CI
+// machine) WORMTUNE_TEST_MAX_RECORD_BYTES bytes (docs/guarantees.md). Not a config key: a
+// result never depends on it, only whether the run ends with memory_limit.
+std::size_t record_budget() {
+  const char* text = std::getenv("WORMTUNE_TEST_MAX_RECORD_BYTES");
+  if (text == nullptr) return SimulateOptions{}.max_record_bytes;
+  std::size_t bytes = 0;
+  const char* end = text + std::char_traits<char>::length(text);
+  if (const auto [at, error] = std::from_chars(text, end, bytes); error != std::errc() || at != end || bytes == 0)
+    throw ConfigError(std::string("WORMTUNE_TEST_MAX_RECORD_BYTES: expected a number of bytes > 0, got '") + text + "'");
+  return bytes;
+}
+
 int run_simulate(const SimulateArgs& args) {
   catch_interrupts();
   Config config = load_config(args.config, args.overrides);
   if (!args.out.empty()) config.output.dir = args.out;
 
   SimulateOptions options;
+  options.max_record_bytes = record_budget();
   options.progress = [duration = config.sim.duration_s, quiet = args.quiet](double t) {
     stop_if_interrupted();  // abandoned, the run writes nothing
     if (!quiet) std::cerr << std::fixed << std::setprecision(1) << "t = " << t << " s / " << duration << " s\n";

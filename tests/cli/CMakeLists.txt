@@ -82,6 +82,18 @@ add_test(NAME cli_simulate_failure_summary
 set_tests_properties(cli_simulate_failure_summary PROPERTIES
                      FIXTURES_REQUIRED simulate_failure
                      PASS_REGULAR_EXPRESSION "\"status\": \"length_limit\"")
+# A run whose record outgrows its memory budget (lowered from 4 GiB to 1 MB for the test by
+# WORMTUNE_TEST_MAX_RECORD_BYTES) stops with memory_limit, exit 3, and writes its summary.
+add_cli_test(simulate_memory_limit
+             CONFIG_YAML "sim: {duration_s: 20}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 3
+             STDOUT "status +memory_limit" STDERR "simulation failed \\(memory_limit\\): .* beyond its 0\\.000931 GiB budget")
+set_tests_properties(cli_simulate_memory_limit PROPERTIES ENVIRONMENT WORMTUNE_TEST_MAX_RECORD_BYTES=1000000
+                     FIXTURES_SETUP simulate_memory_limit)
+add_test(NAME cli_simulate_memory_limit_summary
+         COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_memory_limit/out/summary.json)
+set_tests_properties(cli_simulate_memory_limit_summary PROPERTIES FIXTURES_REQUIRED simulate_memory_limit
+                     PASS_REGULAR_EXPRESSION "\"status\": \"memory_limit\"")
 # Samples are taken at control ticks: an interval that is not a whole number of periods is
 # rounded, and simulate says so.
 add_cli_test(simulate_every_s_rounded
