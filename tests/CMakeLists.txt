@@ -48,12 +48,13 @@ if(pyyaml_missing EQUAL 0)
                      ${fuzz} --wormtune ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_fake_wormtune.sh --count 5 --timeout 2)
     set_tests_properties(fuzz_configs_finds_${mode} PROPERTIES PASS_REGULAR_EXPRESSION "FAIL mutant .*${finding}")
   endforeach()
-  # The resume mutants: a tuning whose resume does not end as the uninterrupted run did.
+  # The resume mutants: a tuning whose resume does not end as the uninterrupted run did, and
+  # a plan whose resume leaves a run's summary.json other than it was (comparison.json the same).
   add_test(NAME fuzz_configs_finds_forgetful
            COMMAND ${CMAKE_COMMAND} -E env FAKE_WORMTUNE=forgetful
                    ${fuzz} --wormtune ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_fake_wormtune.sh --count 0 --resumes 2 --timeout 5)
   set_tests_properties(fuzz_configs_finds_forgetful PROPERTIES PASS_REGULAR_EXPRESSION
-                       "FAIL resume mutant 0 .*SIG.*the resumed tune.json differs.*FAIL resume mutant 1 .*byte")
+                       "FAIL resume mutant 0 .*SIG.*the resumed tune.json differs.*FAIL resume mutant 1 .*byte.*the resumed C_seed1/summary.json differs")
 endif()
 
 # The command-line tool, run as a user runs it.

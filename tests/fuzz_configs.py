@@ -27,8 +27,8 @@ Then --resumes resume mutants (default COUNT/250, at least 4) of the shipped tun
 RESUME_S): a job killed at a random moment (SIGKILL or SIGTERM), or its finished log
 (evaluations.csv, sweep.csv, a plan run's series.csv or controller_trace.csv) with one
 random byte below the header changed, then resumed. One FAILS unless the resume exits 0
-or 3 with the uninterrupted run's result files (tune.json; comparison.json; sweep.json
-and sweep.csv), to the byte.
+or 3 with the uninterrupted run's result files (tune.json; comparison.json and every
+run's summary.json; sweep.json and sweep.csv), to the byte.
 
 Exit status: 0 if every mutant passed, 1 if one failed.
 
@@ -460,7 +460,7 @@ RESUME_S = 1.0  # simulated seconds of a resume mutant's runs: long enough for p
 class Resumable:
     def __init__(self, shorten, results, corrupted):
         self.shorten = shorten      # edits a job to run briefly, its runs RESUME_S long
-        self.results = results      # the files a resume must leave as the uninterrupted run did
+        self.results = results      # out -> the files (under it) a resume must leave as the uninterrupted run did
         self.corrupted = corrupted  # out -> the files a corrupted-log mutant may change a byte of
 
 
@@ -470,10 +470,18 @@ def run_logs(out):
     return sorted(p for p in out.glob("*/*.csv") if p.name in ("series.csv", "controller_trace.csv"))
 
 
+def plan_results(out):
+    """A plan's comparison and its runs' summaries: a run reused wrongly (its series edited,
+    its fit's input changed) shows in its summary even where the comparison's means hide it."""
+    return ["comparison.json"] + sorted(str(p.relative_to(out)) for p in out.glob("*/summary.json"))
+
+
 RESUMABLE = {
-    "tune": Resumable(lambda doc: short_tune(doc, RESUME_S, 6), ("tune.json",), lambda out: [out / "evaluations.csv"]),
-    "reproduce": Resumable(lambda doc: short_plan(doc, RESUME_S), ("comparison.json",), run_logs),
-    "sweep": Resumable(lambda doc: short_sweep(doc, RESUME_S), ("sweep.json", "sweep.csv"), lambda out: [out / "sweep.csv"]),
+    "tune": Resumable(lambda doc: short_tune(doc, RESUME_S, 6), lambda out: ["tune.json"],
+                      lambda out: [out / "evaluations.csv"]),
+    "reproduce": Resumable(lambda doc: short_plan(doc, RESUME_S), plan_results, run_logs),
+    "sweep": Resumable(lambda doc: short_sweep(doc, RESUME_S), lambda out: ["sweep.json", "sweep.csv"],
+                       lambda out: [out / "sweep.csv"]),
 }
 
 
@@ -496,7 +504,7 @@ def run_reference(wormtune, kind, doc, work, timeout):
                               errors="replace", timeout=timeout)
     except subprocess.TimeoutExpired:
         return "no exit within the timeout"
-    results = RESUMABLE[kind.name].results
+    results = RESUMABLE[kind.name].results(work / "out")
     if proc.returncode not in (0, 3) or not all((work / "out" / f).exists() for f in results):
         return f"exit {proc.returncode}: {proc.stderr.strip()[-200:]}"
     return {"kind": kind, "job": job, "out": work / "out", "seconds": time.monotonic() - started,
