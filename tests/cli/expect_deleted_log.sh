@@ -7,6 +7,7 @@
 # Usage: expect_deleted_log.sh WORMTUNE SOURCE_DIR WORK_DIR
 set -u
 wormtune=$1 src=$2 work=$3
+. "$(dirname "$0")/while_stopped.sh"
 lines() { cat "$1" 2> /dev/null | wc -l; }
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
@@ -18,20 +19,9 @@ long=("$wormtune" tune "$src/configs/ci/tune_shc.yaml" --jobs 1 --quiet --no-plo
 # WORK/NAME itself; its line count then goes to WORK/NAME.lines) and lets it go on; returns
 # the command's exit code. Stopped, it makes no file while the deletion runs.
 deleted() {
-  local name=$1 out=$work/$1 target=$2 condition=$3
+  local name=$1 out=$work/$1 path=$work/$1${2:+/$2} condition=$3
   shift 3
-  "$@" "$out" > "$work/$name.log" 2>&1 &
-  local pid=$!
-  for _ in $(seq 1 4000); do
-    eval "$condition" && break
-    kill -0 $pid 2> /dev/null || break
-    sleep 0.005
-  done
-  kill -STOP $pid 2> /dev/null
-  lines "$out${target:+/$target}" > "$work/$name.lines"
-  rm -rf "$out${target:+/$target}"
-  kill -CONT $pid 2> /dev/null
-  wait $pid
+  while_stopped "$work/$name.log" "$condition" 'lines "$path" > "$work/$name.lines"; rm -rf "$path"' "$@" "$out"
 }
 
 deleted log evaluations.csv '[ $(lines "$out/evaluations.csv") -ge 3 ]' "${long[@]}"; code=$?

@@ -6,6 +6,7 @@
 # Usage: expect_moved_out.sh WORMTUNE SOURCE_DIR WORK_DIR
 set -u
 wormtune=$1 src=$2 work=$3
+. "$(dirname "$0")/while_stopped.sh"
 lines() { cat "$1" 2> /dev/null | wc -l; }
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
@@ -17,18 +18,8 @@ long=("$wormtune" tune "$src/configs/ci/tune_shc.yaml" --jobs 1 --quiet --no-plo
 moved() {
   local name=$1 out=$work/$1 condition=$2
   shift 2
-  "$@" "$out" > "$work/$name.log" 2>&1 &
-  local pid=$!
-  for _ in $(seq 1 4000); do
-    eval "$condition" && break
-    kill -0 $pid 2> /dev/null || break
-    sleep 0.005
-  done
-  kill -STOP $pid 2> /dev/null
-  lines "$out/evaluations.csv" > "$work/$name.lines"
-  mv "$out" "$out.moved"
-  kill -CONT $pid 2> /dev/null
-  wait $pid
+  while_stopped "$work/$name.log" "$condition" 'lines "$out/evaluations.csv" > "$work/$name.lines"; mv "$out" "$out.moved"' \
+    "$@" "$out"
 }
 
 moved tune '[ $(lines "$out/evaluations.csv") -ge 3 ]' "${long[@]}"; code=$?
