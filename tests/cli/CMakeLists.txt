@@ -489,9 +489,9 @@ endfunction()
 # deleted while it runs stops naming it.
 add_script_test(cli_tune_deleted_log expect_deleted_log.sh tune_deleted_log "stopped naming it")
 # A tuning's or a reproduce's --out moved (mv) while it runs stops naming where it went; the
-# tuning resumes there. (Without the check the tuning ran on: the timeout fails it.)
+# tuning resumes there. (Without the check the tuning ran on for minutes: the timeout fails it.)
 add_script_test(cli_moved_out expect_moved_out.sh moved_out "stopped naming where it went")
-set_tests_properties(cli_moved_out PROPERTIES TIMEOUT 60)
+set_tests_properties(cli_moved_out PROPERTIES TIMEOUT 120)  # 30 s under ASan on a busy machine
 # Inputs that are not regular files (directories, FIFOs, devices) are refused at once.
 add_script_test(cli_inputs_not_regular_files expect_not_regular.sh inputs_not_regular
                 "every input that is not a regular file")
