@@ -82,6 +82,18 @@ add_test(NAME cli_simulate_failure_summary
 set_tests_properties(cli_simulate_failure_summary PROPERTIES
                      FIXTURES_REQUIRED simulate_failure
                      PASS_REGULAR_EXPRESSION "\"status\": \"length_limit\"")
+# A run whose record outgrows its memory budget (lowered from 4 GiB to 1 MB for the test by
+# WORMTUNE_TEST_MAX_RECORD_BYTES) stops with memory_limit, exit 3, and writes its summary.
+add_cli_test(simulate_memory_limit
+             CONFIG_YAML "sim: {duration_s: 20}"
+             ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 3
+             STDOUT "status +memory_limit" STDERR "simulation failed \\(memory_limit\\): .* beyond its 0\\.000931 GiB budget")
+set_tests_properties(cli_simulate_memory_limit PROPERTIES ENVIRONMENT WORMTUNE_TEST_MAX_RECORD_BYTES=1000000
+                     FIXTURES_SETUP simulate_memory_limit)
+add_test(NAME cli_simulate_memory_limit_summary
+         COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/simulate_memory_limit/out/summary.json)
+set_tests_properties(cli_simulate_memory_limit_summary PROPERTIES FIXTURES_REQUIRED simulate_memory_limit
+                     PASS_REGULAR_EXPRESSION "\"status\": \"memory_limit\"")
 # Samples are taken at control ticks: an interval that is not a whole number of periods is
 # rounded, and simulate says so.
 add_cli_test(simulate_every_s_rounded
@@ -459,8 +471,11 @@ add_test(NAME cli_tune_interrupted_resumes
                  ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/tune_resume)
 set_tests_properties(cli_tune_interrupted_resumes PROPERTIES PASS_REGULAR_EXPRESSION "resumed to the same tune.json")
 # SIGINT and SIGTERM: every job kind stops cleanly and resumes to the uninterrupted result;
-# on glibc, a SIGTERM from a shared library's constructor too (before main).
-if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+# on glibc, a SIGTERM from a shared library's constructor too (before main: cli/main.cc
+# catches it from .preinit_array under the same test, which another C library does not run).
+include(CheckCXXSymbolExists)
+check_cxx_symbol_exists(__GLIBC__ "cstdlib" WORMTUNE_GLIBC)
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND WORMTUNE_GLIBC)
   add_library(raise_sigterm MODULE raise_sigterm.cc)
   set(raise_sigterm_lib $<TARGET_FILE:raise_sigterm>)
 endif()
@@ -478,9 +493,14 @@ endfunction()
 # A tuning whose evaluations.csv, robustness log or whole --out, or a reproduce whose --out, is
 # deleted while it runs stops naming it.
 add_script_test(cli_tune_deleted_log expect_deleted_log.sh tune_deleted_log "stopped naming it")
+# A tuning's or a reproduce's --out moved (mv) while it runs stops naming where it went; the
+# tuning resumes there. (Without the check the tuning ran on for minutes: the timeout fails it.)
+add_script_test(cli_moved_out expect_moved_out.sh moved_out "stopped naming where it went")
+set_tests_properties(cli_moved_out PROPERTIES TIMEOUT 120)  # 30 s under ASan on a busy machine
 # Inputs that are not regular files (directories, FIFOs, devices) are refused at once.
 add_script_test(cli_inputs_not_regular_files expect_not_regular.sh inputs_not_regular
                 "every input that is not a regular file")
+set_tests_properties(cli_inputs_not_regular_files PROPERTIES TIMEOUT 60)  # a FIFO read blocks
 # A locked output directory: every job kind refuses it while a tuning runs there.
 add_script_test(cli_output_dir_locked expect_locked.sh output_dir_locked "every job kind refused")
 # pagmo2 CMA-ES over a random: scenario in whole generations, stopped and resumed (run on
