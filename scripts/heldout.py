@@ -37,17 +37,17 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def flattened(section, prefix, files_from, job_dir):
+def flattened(section, prefix, files_from):
     """`key=value` for every scalar of a config section, in the config's own spelling; a
-    file key's relative path (it counts from the config, `files_from`) made to count from the
-    job's directory, as tune reads the job's base."""
+    file key's relative path (it counts from the config's directory, `files_from`) made to
+    count from the current directory, as tune reads a --set value."""
     out = []
     for key, value in section.items():
         name = f"{prefix}.{key}"
         if isinstance(value, dict):
-            out += flattened(value, name, files_from, job_dir)
+            out += flattened(value, name, files_from)
         elif key in ("file", "start_file") and value and not os.path.isabs(value):
-            out.append(f"{name}={os.path.relpath(files_from / value, job_dir)}")
+            out.append(f"{name}={os.path.relpath(files_from / value)}")
         elif isinstance(value, bool):
             out.append(f"{name}={'true' if value else 'false'}")
         elif isinstance(value, float):
@@ -106,7 +106,7 @@ def main():
                "--set", "stop.evaluations=0", "--set", "validation=null"] + (["--no-plots"] if args.no_plots else [])
     sets = []
     if controller:
-        sets = flattened(controller, "base.controller", args.config.parent, args.job.parent) + [f"parameters={json.dumps(parameters(args.job, config))}"]
+        sets = flattened(controller, "base.controller", args.config.parent) + [f"parameters={json.dumps(parameters(args.job, config))}"]
     for s in sets + args.sets:
         command += ["--set", s]
     print("heldout.py: " + " ".join(command), file=sys.stderr)
