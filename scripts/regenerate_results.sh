@@ -78,6 +78,10 @@ follower() {  # docs/follower.md: D against A, B, C, tuned C and the replay on 3
   done
   fresh results/follower
   $PY scripts/follower_table.py results/follower "$tmp"/follower_heldout*
+  for c in D replay; do  # the kymographs of the paper's pipe (seed 301)
+    $PY scripts/plot_run.py "$tmp/follower_heldout/${c}_seed301_narrowing" >/dev/null
+    cp "$tmp/follower_heldout/${c}_seed301_narrowing/plots/kymograph.png" "results/follower/plots/kymograph_${c}_paper_narrowing.png"
+  done
   rm -rf "$tmp"
 }
 algorithms() {
