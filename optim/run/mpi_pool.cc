@@ -15,6 +15,7 @@
 #include <fstream>
 #include <future>
 #include <iostream>
+#include <list>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -42,6 +43,10 @@ using Clock = std::chrono::steady_clock;
 // rank 0's threads do) and sends back the finished ones.
 enum Tag : int { kHello = 1, kBatch, kResult, kStop, kAbandon };
 
+// How long rank 0 waits for each rank's first message after MPI_Init (which every rank has
+// passed through by then): long enough for a loaded node, short beside a job.
+constexpr std::chrono::seconds kHelloWait{60};
+
 // What mpirun (Open MPI), srun (PMIx or PMI-2) and MPICH's launchers put in a rank's environment.
 bool started_by_mpi() {
   for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
@@ -58,9 +63,13 @@ void check(int code, const char* what) {
   throw std::runtime_error(std::string("MPI ") + what + ": " + std::string(text, static_cast<std::size_t>(length)));
 }
 
+void check_size(const std::vector<std::uint8_t>& bytes) {
+  if (bytes.size() > kMaxMessageBytes) throw std::runtime_error("MPI message over 2 GiB");
+}
+
 // Messages are CBOR: numbers keep their exact bits, strings their bytes.
 void send(int to, int tag, const std::vector<std::uint8_t>& bytes) {
-  if (bytes.size() > kMaxMessageBytes) throw std::runtime_error("MPI message over 2 GiB");
+  check_size(bytes);
   check(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD), "send");
 }
 
@@ -216,6 +225,30 @@ class MpiSession::State : public RunPool {
     std::string host;
   };
   std::vector<Peer> peers;  // by rank
+  // Rank 0's sends under way, each with its bytes (kept until it completes, or MPI ends): a
+  // rank that died or froze never takes a batch beyond MPI's eager size, and a blocking send
+  // would never come back to the checks that name it.
+  struct Sending {
+    std::vector<std::uint8_t> bytes;
+    MPI_Request request = MPI_REQUEST_NULL;
+  };
+  std::list<Sending> sending;
+  void post(int to, int tag, const json& message) {
+    std::vector<std::uint8_t> bytes = json::to_cbor(message);
+    check_size(bytes);
+    Sending& out = sending.emplace_back(Sending{std::move(bytes)});
+    check(MPI_Isend(out.bytes.data(), static_cast<int>(out.bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD,
+                    &out.request),
+          "send");
+  }
+  // Lets the sends under way go on (MPI_Test) and forgets the finished ones.
+  void progress() {
+    std::erase_if(sending, [](Sending& out) {
+      int flag = 0;
+      check(MPI_Test(&out.request, &flag, MPI_STATUS_IGNORE), "send");
+      return flag != 0;
+    });
+  }
 
   void compute(const std::vector<RunSpec>& runs, const std::vector<std::size_t>& todo, int jobs, bool write_files,
                const std::function<void(std::size_t, ComputedRun)>& done) override;
@@ -362,7 +395,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
     }
     for (auto& [r, batch] : in_flight) {
       if (stopping && !batch.abandoned) {
-        send(r, kAbandon, json::object());
+        post(r, kAbandon, json::object());
         batch.abandoned = true;
       }
     }
@@ -373,13 +406,14 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
       if (chunk.empty()) break;
       json batch = {{"jobs", jobs}, {"write", write_files}, {"runs", json::array()}};
       for (const std::size_t i : chunk) batch["runs"].push_back(encode(i, runs[i]));
-      send(r, kBatch, batch);
+      post(r, kBatch, batch);
       const auto now = Clock::now();
       const double rounds = std::ceil(static_cast<double>(chunk.size()) / jobs);
       in_flight[r] = {std::move(chunk), now, now + allowed(rounds)};
       busy = true;
     }
     if (local.empty()) start_local();
+    progress();
     MPI_Status status;
     if (waiting(MPI_ANY_SOURCE, kResult, status)) {
       const int r = status.MPI_SOURCE;
@@ -460,11 +494,24 @@ MpiSession::MpiSession(int& argc, char**& argv) : state_(std::make_unique<State>
   }
   s.peers.resize(static_cast<std::size_t>(s.size));
   s.peers[0] = {hello["pid"], hello["host"]};
-  for (int r = 1; r < s.size; ++r) {
+  // Polled, not probed: a rank that froze or died right after MPI_Init ends the job with
+  // rank 0's error instead of a spin that never ends (there is nothing to keep yet).
+  const auto until = Clock::now() + kHelloWait;
+  Backoff backoff;
+  for (int r = 1; r < s.size;) {
     MPI_Status status;
-    check(MPI_Probe(r, kHello, MPI_COMM_WORLD, &status), "probe");
-    const json peer = receive(status);
-    s.peers[static_cast<std::size_t>(r)] = {peer["pid"], peer["host"]};
+    if (waiting(r, kHello, status)) {
+      const json peer = receive(status);
+      s.peers[static_cast<std::size_t>(r)] = {peer["pid"], peer["host"]};
+      ++r;
+    } else if (Clock::now() > until) {
+      std::cerr << "error: rank " << r << " of " << s.size << " did not report within "
+                << std::chrono::duration_cast<std::chrono::seconds>(kHelloWait).count()
+                << " s of MPI's start: it died, hung or lost its node" << std::endl;
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    } else {
+      backoff.wait();
+    }
   }
   if (s.size > 1) set_run_pool(&s);
 }
@@ -477,6 +524,7 @@ MpiSession::~MpiSession() {
     std::cerr.flush();
     if (!s.clean) MPI_Abort(MPI_COMM_WORLD, 1);
     try {
+      for (State::Sending& out : s.sending) check(MPI_Wait(&out.request, MPI_STATUS_IGNORE), "send");
       for (int r = 1; r < s.size; ++r) send(r, kStop, json::object());
     } catch (const std::exception&) {
       MPI_Abort(MPI_COMM_WORLD, 1);

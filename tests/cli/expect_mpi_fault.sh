@@ -1,9 +1,12 @@
 #!/bin/bash
 # Under mpirun, a run past its time limit (the job's run_time_limit_s, or --run-time-limit,
-# which overrides it) ends the job with rank 0's error naming the rank and the run; a worker killed mid-job ends it too (rank 0's error names the rank and the
-# run it held, or, when Open MPI's mpirun tears the job down before rank 0 is heard,
-# mpirun's names the rank). Either way the finished evaluations are kept, and the same
-# command resumes to the tune.json of an uninterrupted one-process run, bit for bit.
+# which overrides it) ends the job with rank 0's error naming the rank and the run; a worker
+# killed mid-job ends it too, with rank 0's error naming the rank and the run it held (Open
+# MPI's mpirun runs with --enable-recovery, or it tears the job down as soon as a rank dies,
+# before rank 0 is heard; then it may exit 0 after rank 0's MPI_Abort, so the message is
+# what counts). The finished evaluations are kept, and the same command resumes to the
+# tune.json of an uninterrupted one-process run, bit for bit. A frozen worker (SIGSTOP)
+# ends the job with rank 0's error too, at the time limit.
 #   expect_mpi_fault.sh WORMTUNE MPIEXEC JOB WORK_DIR [--set ...]
 set -u
 wormtune=$1 mpiexec=$2 job=$3 work=$4
@@ -23,24 +26,41 @@ for limit in "--set run_time_limit_s=0.001" "--set run_time_limit_s=1e9 --run-ti
     fail "no error naming rank 1 and its run ($limit): $(cat "$work/late.log")"
 done
 
-"$mpiexec" -np 2 "$wormtune" tune "$job" "$@" --out "$work/killed" --jobs 1 --quiet --no-plots > "$work/killed.log" 2>&1 &
-mpirun_pid=$!
-worker=""
-for _ in $(seq 1 3000); do
-  if [ "$(rows "$work/killed")" -ge 5 ]; then
-    for pid in $(pgrep -P $mpirun_pid); do
-      tr '\0' '\n' < /proc/$pid/environ 2> /dev/null | grep -qx OMPI_COMM_WORLD_RANK=1 && worker=$pid
-    done
-    break
-  fi
-  kill -0 $mpirun_pid 2> /dev/null || break
-  sleep 0.01
-done
-[ -n "$worker" ] || fail "no rank 1 to kill ($(tail -5 "$work/killed.log"))"
-kill -KILL "$worker"
-wait $mpirun_pid && fail "the job went on after its worker was killed"
-grep -Eq "error: rank 1 \(pid $worker on [^)]*\) died while simulating '|process rank 1 with PID .* signal 9" \
-  "$work/killed.log" || fail "no error naming rank 1: $(cat "$work/killed.log")"
+recovery=""
+"$mpiexec" --version 2>&1 | grep -q "Open MPI" && recovery=--enable-recovery
+# signal_worker SIGNAL NAME [option...]: runs the job into $work/NAME, sends SIGNAL to rank 1
+# once 5 evaluations are written, and waits for the job's end; sets $worker.
+signal_worker() {
+  local signal=$1 name=$2
+  shift 2
+  "$mpiexec" $recovery -np 2 "$wormtune" tune "$job" "${args[@]}" --out "$work/$name" --quiet --no-plots "$@" \
+    > "$work/$name.log" 2>&1 &
+  local mpirun_pid=$!
+  worker=""
+  for _ in $(seq 1 3000); do
+    if [ "$(rows "$work/$name")" -ge 5 ]; then
+      for pid in $(pgrep -P $mpirun_pid); do
+        tr '\0' '\n' < /proc/$pid/environ 2> /dev/null | grep -qx OMPI_COMM_WORLD_RANK=1 && worker=$pid
+      done
+      break
+    fi
+    kill -0 $mpirun_pid 2> /dev/null || break
+    sleep 0.01
+  done
+  [ -n "$worker" ] || fail "no rank 1 to signal ($(tail -5 "$work/$name.log"))"
+  kill -$signal "$worker"
+  wait $mpirun_pid
+}
+args=("$@")
+
+# A frozen worker (its batch never taken, or never answered): rank 0 names it at the limit.
+signal_worker STOP frozen --run-time-limit 2 --jobs 8
+grep -q "error: rank 1 (pid $worker on [^)]*) returned none of '[^']*'.* within .*a run may take 2 s" "$work/frozen.log" ||
+  fail "no error of rank 0's naming the frozen rank 1: $(cat "$work/frozen.log")"
+
+signal_worker KILL killed --jobs 1
+grep -q "error: rank 1 (pid $worker on [^)]*) died while simulating '" "$work/killed.log" ||
+  fail "no error of rank 0's naming rank 1: $(cat "$work/killed.log")"
 kept=$(rows "$work/killed")
 [ "$kept" -ge 5 ] && [ "$kept" -lt "$total" ] || fail "$kept of $total evaluations kept"
 
