@@ -27,6 +27,10 @@ int run_command(const Command& command) {
   } catch (const wormtune::ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitUsage;
+#ifdef WORMTUNE_MPI
+  } catch (const wormtune::MpiFault&) {
+    return kExitError;  // rank 0 printed the error as the fault came
+#endif
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitError;

@@ -218,6 +218,9 @@ class MpiSession::State : public RunPool {
   // Whether every batch sent came back: after a fault (or an error) a rank may still be
   // simulating, or never answer again, and only an abort ends the job.
   bool clean = true;
+  // The fault that ended the job: a solver that goes on after an error (NLopt's stages) gets
+  // it again at once, without another batch or another error line.
+  std::optional<std::string> fault;
   int rank = 0, size = 1;
   double run_time_limit_s = 600;  // set_run_time_limit: --run-time-limit, a job's run_time_limit_s
   struct Peer {
@@ -274,6 +277,7 @@ class MpiSession::State : public RunPool {
 
 void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vector<std::size_t>& todo, int jobs,
                                 bool write_files, const std::function<void(std::size_t, ComputedRun)>& done) {
+  if (fault) throw MpiFault(*fault);
   jobs = std::max(jobs, 1);
   clean = false;     // until every batch is back
   std::mutex mutex;  // guards next and local_error
@@ -336,14 +340,20 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
   // last: on a fault they finish the run they hold (stopping at the next) before the error
   // leaves.
   std::vector<std::jthread> local;
-  // Ends the job (the session aborts it: other ranks may hold runs).
+  // Ends the job (the session aborts it: other ranks may hold runs). The error comes out
+  // first, whatever rank 0's own threads do; they abandon their runs at the next simulated
+  // second, as a signal abandons them.
   const auto fail = [&](const std::string& message) {
+    std::cerr << "error: " << message << "; every finished run is kept: run the same command again to resume"
+              << std::endl;
     {
       const std::lock_guard lock(mutex);
       next = todo.size();
+      for (LocalRun& here : running) here.late = true;
     }
     for (std::jthread& thread : local) thread.join();
-    throw std::runtime_error(message + "; every finished run is kept: run the same command again to resume");
+    fault = message;
+    throw MpiFault(message);
   };
   const auto start_local = [&] {
     for (std::size_t t = 0; t < running.size(); ++t) {

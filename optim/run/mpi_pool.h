@@ -20,6 +20,7 @@
 #pragma once
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 namespace wormtune {
@@ -48,6 +49,12 @@ class MpiSession {
 
  private:
   std::unique_ptr<State> state_;
+};
+
+// A fault that ended an MPI job (compute's faults above); rank 0 has already printed its
+// error, so the CLI only exits 1.
+struct MpiFault : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 // "MPI (Open MPI v4.1.4)", as `wormtune --version` reports it.

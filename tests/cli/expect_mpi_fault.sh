@@ -50,6 +50,8 @@ signal_worker() {
   [ -n "$worker" ] || fail "no rank 1 to signal ($(tail -5 "$work/$name.log"))"
   kill -$signal "$worker"
   wait $mpirun_pid
+  # One error: a fault ends the job at once, though the solver goes on after an error.
+  [ "$(grep -c "^error: " "$work/$name.log")" -eq 1 ] || fail "not one error line: $(cat "$work/$name.log")"
 }
 args=("$@")
 
