@@ -18,6 +18,9 @@ job=${1:-configs/tune/shc_c.yaml}
 # OUT defaults to runs/tune/NAME under the submit directory, outside the clone's committed
 # results/ (OUT=results/tune/NAME rewrites the committed files).
 out=${2:-${SLURM_SUBMIT_DIR:-$PWD}/runs/tune/$(basename "$job" .yaml)}
-# Run from the repository root (the plot script is found from there).
-srun --mpi=pmix wormtune tune "$job" --out "$out" --jobs "$SLURM_CPUS_PER_TASK" --run-time-limit 600
+# From Slurm 22.05 srun does not inherit --cpus-per-task: each rank gets its --jobs cores.
+export SRUN_CPUS_PER_TASK=$SLURM_CPUS_PER_TASK
+# Run from the repository root (the plot script is found from there). A run's time limit is
+# the job's run_time_limit_s (default 600 s); --run-time-limit S here would override it.
+srun --mpi=pmix wormtune tune "$job" --out "$out" --jobs "$SLURM_CPUS_PER_TASK"
 # Where srun lacks PMIx: mpirun -np "$SLURM_NTASKS" wormtune tune ... (Open MPI reads the allocation).
