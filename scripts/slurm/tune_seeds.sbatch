@@ -1,6 +1,6 @@
 #!/bin/bash
 # Independent optimiser seeds: a job array, one tuning job per algorithm.seed (the task id),
-# each into its own OUT/NAME_seedK (compare them with `wormtune compare OUT`); options after
+# each into its own OUT/NAME_seedK (compare them with `wormtune compare OUT/*`); options after
 # OUT go to wormtune tune. Resubmitting a task (--array=K) resumes its seed.
 #   sbatch --array=1-10 scripts/slurm/tune_seeds.sbatch [JOB.yaml] [OUT] [OPTIONS...]
 # OUT defaults to runs/tune under the submit directory, outside the clone's committed

@@ -2,7 +2,8 @@
 # ctest helper: scripts/slurm/tune_seeds.sbatch run as a Slurm array task runs (in its submit
 # directory, SLURM_ARRAY_TASK_ID the seed, wormtune on the PATH) tunes with that
 # algorithm.seed into runs/tune/NAME_seedK under the submit directory, not into the clone's
-# results/, or into OUT/NAME_seedK given one; a task without an array id stops with exit 2.
+# results/, or into OUT/NAME_seedK given one, and `wormtune compare OUT/*` compares them; a
+# task without an array id stops with exit 2.
 #   expect_slurm_tune_seeds.sh WORMTUNE SOURCE_DIR WORK_DIR
 set -u
 wormtune=$1 source=$2 work=$3
@@ -21,4 +22,8 @@ grep -q '"algorithm_seed": 3,' runs/tune/tune_sine_seed3/job.json || fail "no ru
 [ -e "$source/results/tune/tune_sine_seed3" ] && fail "array task 3 wrote into the clone's results/"
 SLURM_ARRAY_TASK_ID=4 "$script" "$job" "$work/mine" "${small[@]}" > task4.log 2>&1 || fail "array task 4: $(cat task4.log)"
 grep -q '"algorithm_seed": 4,' mine/tune_sine_seed4/job.json || fail "no OUT/tune_sine_seed4 of seed 4"
+# The comparison the script's comment gives (compare OUT/*: OUT holds one directory a seed).
+SLURM_ARRAY_TASK_ID=5 "$script" "$job" "" "${small[@]}" > task5.log 2>&1 || fail "array task 5: $(cat task5.log)"
+"$wormtune" compare runs/tune/* --out compared --no-plots > compare.log 2>&1 || fail "compare OUT/*: $(cat compare.log)"
+grep -q "tune_sine_seed3" compared/* && grep -q "tune_sine_seed5" compared/* || fail "compare OUT/* lacks a seed: $(ls compared)"
 echo "the Slurm array's seed tasks: runs/tune/NAME_seedK, or OUT/NAME_seedK"
