@@ -19,6 +19,12 @@ add_cli_test(help ARGS --help EXIT 0 STDOUT "earthworm" "simulate")
 add_cli_test(simulate_help ARGS simulate --help EXIT 0
              STDOUT "--set" "--out" "--quiet" "Exit codes" "summary\\.json" "docs/configuration\\.md")
 add_cli_test(bench_help ARGS bench --help EXIT 0 STDOUT "--repeats [^ ]*=3" "--sizes .*=\\[12,24,48,96,150\\]" "Exit codes")
+# --jobs defaults to the cores the process may run on (taskset, Slurm's or mpirun's binding).
+find_program(TASKSET taskset)
+if(TASKSET)
+  add_test(NAME cli_jobs_default_affinity COMMAND ${TASKSET} -c 0 $<TARGET_FILE:wormtune> reproduce --help)
+  set_tests_properties(cli_jobs_default_affinity PROPERTIES PASS_REGULAR_EXPRESSION "the cores it may run on, 1 here")
+endif()
 add_cli_test(no_command EXIT 2 STDERR "subcommand")
 # A misspelt command is named, with the nearest one; --jobs 0 says its range plainly.
 add_cli_test(unknown_command ARGS simulte configs/x.yaml EXIT 2
