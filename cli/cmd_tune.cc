@@ -136,8 +136,9 @@ logged and is computed again on resume), writes tune.json with the best so far a
 keeps them too. Running the same job into the same --out resumes: NLopt,
 seeded, asks the same points again and evaluations.csv answers them, so tune.json ends
 bit-identical to an uninterrupted run's (a time_s limit aside). A kill loses at most the
-running evaluation. A directory holding another job (its job.json differs, or another
-wormtune version wrote it: results may differ between versions) is refused,
+running evaluation (with cmaes, the running generation). A directory holding another job
+(its job.json differs, or another wormtune version wrote it: results may differ between
+versions) is refused,
 naming the keys that changed; only the budgets (stop.evaluations, polish.evaluations) may
 change: the log answers the points it holds, so a larger budget extends the run and ends
 with the tune.json of an uninterrupted run with it (evaluations.csv keeps every row).
