@@ -82,9 +82,10 @@ int main(int argc, char** argv) {
   app.fallthrough();  // the options below may follow the command too
   double run_time_limit_s = kDefaultRunTimeLimit_s;
   CLI::Option* run_time_limit = app.add_option("--run-time-limit", run_time_limit_s,
-                 "under MPI: the seconds one run may take before its rank counts as dead or hung "
-                 "and the job ends (its finished runs kept; rerun to resume); overrides a job's "
-                 "run_time_limit_s")
+                 "under MPI: the seconds one run may take on any rank; a run past it is abandoned "
+                 "and the job ends, as it does when a rank returns nothing within its batch's runs' "
+                 "limits (dead or hung); finished runs are kept (rerun to resume); overrides a "
+                 "job's run_time_limit_s")
       ->check(CLI::Validator(
           [](const std::string& text) {
             double v = 0;  // stays 0 for a text that is no number, NaN fails the test too

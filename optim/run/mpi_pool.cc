@@ -46,6 +46,9 @@ enum Tag : int { kHello = 1, kBatch, kResult, kStop, kAbandon };
 // How long rank 0 waits for each rank's first message after MPI_Init (which every rank has
 // passed through by then): long enough for a loaded node, short beside a job.
 constexpr std::chrono::seconds kHelloWait{60};
+// What rank 0 adds to a batch's time limit before it gives up on the rank: the rank's own
+// report of a late run comes at the run's next simulated second.
+constexpr std::chrono::seconds kReportGrace{5};
 
 // What mpirun (Open MPI), srun (PMIx or PMI-2) and MPICH's launchers put in a rank's environment.
 bool started_by_mpi() {
@@ -173,21 +176,55 @@ ComputedRun decode_run(const json& m) {
   return run;
 }
 
+// The time `rounds` runs one after another may take; at most 1e12 s: rounds x a limit near
+// its 1e9 s maximum overflowed the clock's int64 nanoseconds and put the deadline in the past.
+Clock::duration allowed(double rounds, double run_time_limit_s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::min(rounds * run_time_limit_s, 1e12)));
+}
+
+// compute_run's simulate, abandoning the run (Interrupted) at its next simulated second once
+// abandon() says so: how a run past its time limit stops, on rank 0's threads and on a worker's.
+template <class Abandon>
+auto simulate_unless(Abandon abandon) {
+  return [abandon](const Config& config, const SimulateOptions& options) {
+    SimulateOptions limited = options;
+    limited.progress = [abandon, progress = options.progress](double time) {
+      if (progress) progress(time);
+      if (abandon()) throw Interrupted();
+    };
+    return simulate(config, limited);
+  };
+}
+
 // A worker's answer to a batch: the runs it finished ("interrupted" if a signal abandoned
-// the others), or why it could not simulate them ("fatal").
+// the others; "late": the title of a run past the batch's per-run time limit, which ended
+// the others too), or why it could not simulate them ("fatal").
 json simulate_batch(const json& message) {
   try {
     const bool write_files = message.at("write");
+    const double limit_s = message.at("limit");
     const json& batch = message.at("runs");
     std::vector<json> results(batch.size());
     std::vector<std::exception_ptr> errors(batch.size());
-    std::atomic<bool> abandoned{false};
+    std::atomic<bool> abandoned{false}, late{false};
+    std::mutex late_mutex;
+    std::string late_title;
     parallel_for(batch.size(), message.at("jobs").get<int>(), [&](std::size_t k) {
       try {
         stop_if_interrupted();  // none of the batch's runs starts after a signal
-        results[k] = encode(batch[k].at("i").get<std::size_t>(), compute_run(decode_spec(batch[k]), write_files));
+        if (late) return;
+        const RunSpec spec = decode_spec(batch[k]);
+        const auto deadline = Clock::now() + allowed(1, limit_s);
+        const auto past_limit = [&, deadline] {
+          if (!late && Clock::now() > deadline && !late.exchange(true)) {
+            const std::lock_guard lock(late_mutex);
+            late_title = spec.title;
+          }
+          return late.load();
+        };
+        results[k] = encode(batch[k].at("i").get<std::size_t>(), compute_run(spec, write_files, simulate_unless(past_limit)));
       } catch (const Interrupted&) {
-        abandoned = true;
+        if (!late) abandoned = true;
       } catch (...) {
         errors[k] = std::current_exception();
       }
@@ -199,7 +236,9 @@ json simulate_batch(const json& message) {
     for (json& run : results) {
       if (!run.is_null()) finished.push_back(std::move(run));
     }
-    return {{"runs", std::move(finished)}, {"interrupted", abandoned.load()}};
+    json reply = {{"runs", std::move(finished)}, {"interrupted", abandoned.load()}};
+    if (late) reply["late"] = late_title;
+    return reply;
   } catch (const std::exception& e) {
     return {{"fatal", e.what()}};
   }
@@ -314,13 +353,6 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
     for (const std::size_t i : chunk) list += (list.empty() ? "" : ", ") + std::string("'") + runs[i].title + "'";
     return list;
   };
-  // The time a batch of `rounds` runs a thread may take; at most 1e12 s: rounds x a limit
-  // near its 1e9 s maximum overflowed the clock's int64 nanoseconds and put the deadline in
-  // the past.
-  const auto allowed = [&](double rounds) {
-    return std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(std::min(rounds * run_time_limit_s, 1e12)));
-  };
   const auto limit_text = [&] {
     std::ostringstream limit;
     limit << run_time_limit_s;
@@ -359,14 +391,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
     for (std::size_t t = 0; t < running.size(); ++t) {
       local.emplace_back([&, t] {
         LocalRun& here = running[t];
-        const auto simulate_here = [&here](const Config& config, const SimulateOptions& options) {
-          SimulateOptions limited = options;
-          limited.progress = [&here, progress = options.progress](double time) {
-            if (progress) progress(time);
-            if (here.late) throw Interrupted();
-          };
-          return simulate(config, limited);
-        };
+        const auto simulate_here = simulate_unless([&here] { return here.late.load(); });
         for (auto chunk = take(1); !chunk.empty(); chunk = take(1)) {
           try {
             {
@@ -414,12 +439,14 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
       if (in_flight.contains(r)) continue;
       std::vector<std::size_t> chunk = take(chunk_size());
       if (chunk.empty()) break;
-      json batch = {{"jobs", jobs}, {"write", write_files}, {"runs", json::array()}};
+      json batch = {{"jobs", jobs}, {"write", write_files}, {"limit", run_time_limit_s}, {"runs", json::array()}};
       for (const std::size_t i : chunk) batch["runs"].push_back(encode(i, runs[i]));
       post(r, kBatch, batch);
       const auto now = Clock::now();
+      // The rank enforces the limit per run itself; this deadline is for a rank that died,
+      // hung or lost its node, and leaves it time to report a late run.
       const double rounds = std::ceil(static_cast<double>(chunk.size()) / jobs);
-      in_flight[r] = {std::move(chunk), now, now + allowed(rounds)};
+      in_flight[r] = {std::move(chunk), now, now + allowed(rounds, run_time_limit_s) + kReportGrace};
       busy = true;
     }
     if (local.empty()) start_local();
@@ -441,6 +468,10 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
       }
       if (!reply.value("more", false)) {  // the batch's last part (pool_reply.h)
         in_flight.erase(r);
+        if (reply.contains("late")) {
+          fail(describe(r) + " did not finish '" + reply["late"].get<std::string>() + "' " + limit_text() +
+               ": the run is abandoned");
+        }
         if (reply.value("interrupted", false)) interrupt_flag() = true;  // that rank's own signal stops the job
       }
       busy = true;
@@ -460,7 +491,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
     {
       const std::lock_guard lock(mutex);
       for (LocalRun& here : running) {
-        if (here.run && now > here.started + allowed(1)) {
+        if (here.run && now > here.started + allowed(1, run_time_limit_s)) {
           here.late = true;
           late = "'" + runs[*here.run].title + "'";
           break;

@@ -8,10 +8,10 @@
 // every result by its index, so every output is bit-identical to the one-process run at
 // any rank count.
 //
-// Faults: a batch that does not come back within its runs' time limit (a rank died, hung
-// or lost its node), or a run on rank 0's own thread past the limit (abandoned), ends the
-// job with an error naming the rank and the runs; rank 0 has written every finished run,
-// so the same command resumes.
+// Faults: a run past the time limit on any rank (abandoned: every rank keeps the limit per
+// run), or a batch that does not come back within its runs' limits and a few seconds (a
+// rank died, hung or lost its node), ends the job with an error naming the rank and the
+// runs; rank 0 has written every finished run, so the same command resumes.
 //
 // Signals (optim/run/interrupt.h): a SIGINT or SIGTERM on any rank stops the job as on the
 // threads: no new batch goes out, every rank abandons its running runs and sends back its

@@ -55,6 +55,7 @@ std::vector<std::vector<std::uint8_t>> reply_messages(json reply, const json& ba
       part["more"] = true;
     } else {
       part["interrupted"] = reply.value("interrupted", false);
+      if (reply.contains("late")) part["late"] = reply["late"];
     }
     messages.push_back(json::to_cbor(part));
   }

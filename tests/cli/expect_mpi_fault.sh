@@ -1,6 +1,6 @@
 #!/bin/bash
 # Under mpirun, a run past its time limit (the job's run_time_limit_s, or --run-time-limit,
-# which overrides it) ends the job with rank 0's error naming the rank and the run; a worker
+# which overrides it) ends the job with rank 0's error naming a rank and the run; a worker
 # killed mid-job ends it too, with rank 0's error naming the rank and the run it held (Open
 # MPI's mpirun runs with --enable-recovery, or it tears the job down as soon as a rank dies,
 # before rank 0 is heard; then it may exit 0 after rank 0's MPI_Abort, so the message is
@@ -22,8 +22,8 @@ for limit in "--set run_time_limit_s=0.001" "--set run_time_limit_s=1e9 --run-ti
   rm -rf "$work/late"
   "$mpiexec" -np 2 "$wormtune" tune "$job" "$@" --out "$work/late" --jobs 1 --quiet --no-plots $limit \
     > "$work/late.log" 2>&1 && fail "a run past its time limit ($limit) did not end the job"
-  grep -q "error: rank 1 (pid [0-9]* on [^)]*) returned none of '[^']*'.* within .*a run may take 0.001 s" "$work/late.log" ||
-    fail "no error naming rank 1 and its run ($limit): $(cat "$work/late.log")"
+  grep -q "error: rank [01] (pid [0-9]* on [^)]*) did not finish '[^']*'.*(a run may take 0.001 s" "$work/late.log" ||
+    fail "no error naming a rank and its run ($limit): $(cat "$work/late.log")"
 done
 
 recovery=""
