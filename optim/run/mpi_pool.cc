@@ -15,6 +15,7 @@
 #include <fstream>
 #include <future>
 #include <iostream>
+#include <list>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -42,6 +43,13 @@ using Clock = std::chrono::steady_clock;
 // rank 0's threads do) and sends back the finished ones.
 enum Tag : int { kHello = 1, kBatch, kResult, kStop, kAbandon };
 
+// How long rank 0 waits for each rank's first message after MPI_Init (which every rank has
+// passed through by then): long enough for a loaded node, short beside a job.
+constexpr std::chrono::seconds kHelloWait{60};
+// What rank 0 adds to a batch's time limit before it gives up on the rank: the rank's own
+// report of a late run comes at the run's next simulated second.
+constexpr std::chrono::seconds kReportGrace{5};
+
 // What mpirun (Open MPI), srun (PMIx or PMI-2) and MPICH's launchers put in a rank's environment.
 bool started_by_mpi() {
   for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
@@ -58,9 +66,13 @@ void check(int code, const char* what) {
   throw std::runtime_error(std::string("MPI ") + what + ": " + std::string(text, static_cast<std::size_t>(length)));
 }
 
+void check_size(const std::vector<std::uint8_t>& bytes) {
+  if (bytes.size() > kMaxMessageBytes) throw std::runtime_error("MPI message over 2 GiB");
+}
+
 // Messages are CBOR: numbers keep their exact bits, strings their bytes.
 void send(int to, int tag, const std::vector<std::uint8_t>& bytes) {
-  if (bytes.size() > kMaxMessageBytes) throw std::runtime_error("MPI message over 2 GiB");
+  check_size(bytes);
   check(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD), "send");
 }
 
@@ -164,21 +176,55 @@ ComputedRun decode_run(const json& m) {
   return run;
 }
 
+// The time `rounds` runs one after another may take; at most 1e12 s: rounds x a limit near
+// its 1e9 s maximum overflowed the clock's int64 nanoseconds and put the deadline in the past.
+Clock::duration allowed(double rounds, double run_time_limit_s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::min(rounds * run_time_limit_s, 1e12)));
+}
+
+// compute_run's simulate, abandoning the run (Interrupted) at its next simulated second once
+// abandon() says so: how a run past its time limit stops, on rank 0's threads and on a worker's.
+template <class Abandon>
+auto simulate_unless(Abandon abandon) {
+  return [abandon](const Config& config, const SimulateOptions& options) {
+    SimulateOptions limited = options;
+    limited.progress = [abandon, progress = options.progress](double time) {
+      if (progress) progress(time);
+      if (abandon()) throw Interrupted();
+    };
+    return simulate(config, limited);
+  };
+}
+
 // A worker's answer to a batch: the runs it finished ("interrupted" if a signal abandoned
-// the others), or why it could not simulate them ("fatal").
+// the others; "late": the title of a run past the batch's per-run time limit, which ended
+// the others too), or why it could not simulate them ("fatal").
 json simulate_batch(const json& message) {
   try {
     const bool write_files = message.at("write");
+    const double limit_s = message.at("limit");
     const json& batch = message.at("runs");
     std::vector<json> results(batch.size());
     std::vector<std::exception_ptr> errors(batch.size());
-    std::atomic<bool> abandoned{false};
+    std::atomic<bool> abandoned{false}, late{false};
+    std::mutex late_mutex;
+    std::string late_title;
     parallel_for(batch.size(), message.at("jobs").get<int>(), [&](std::size_t k) {
       try {
         stop_if_interrupted();  // none of the batch's runs starts after a signal
-        results[k] = encode(batch[k].at("i").get<std::size_t>(), compute_run(decode_spec(batch[k]), write_files));
+        if (late) return;
+        const RunSpec spec = decode_spec(batch[k]);
+        const auto deadline = Clock::now() + allowed(1, limit_s);
+        const auto past_limit = [&, deadline] {
+          if (!late && Clock::now() > deadline && !late.exchange(true)) {
+            const std::lock_guard lock(late_mutex);
+            late_title = spec.title;
+          }
+          return late.load();
+        };
+        results[k] = encode(batch[k].at("i").get<std::size_t>(), compute_run(spec, write_files, simulate_unless(past_limit)));
       } catch (const Interrupted&) {
-        abandoned = true;
+        if (!late) abandoned = true;
       } catch (...) {
         errors[k] = std::current_exception();
       }
@@ -190,7 +236,9 @@ json simulate_batch(const json& message) {
     for (json& run : results) {
       if (!run.is_null()) finished.push_back(std::move(run));
     }
-    return {{"runs", std::move(finished)}, {"interrupted", abandoned.load()}};
+    json reply = {{"runs", std::move(finished)}, {"interrupted", abandoned.load()}};
+    if (late) reply["late"] = late_title;
+    return reply;
   } catch (const std::exception& e) {
     return {{"fatal", e.what()}};
   }
@@ -209,6 +257,9 @@ class MpiSession::State : public RunPool {
   // Whether every batch sent came back: after a fault (or an error) a rank may still be
   // simulating, or never answer again, and only an abort ends the job.
   bool clean = true;
+  // The fault that ended the job: a solver that goes on after an error (NLopt's stages) gets
+  // it again at once, without another batch or another error line.
+  std::optional<std::string> fault;
   int rank = 0, size = 1;
   double run_time_limit_s = 600;  // set_run_time_limit: --run-time-limit, a job's run_time_limit_s
   struct Peer {
@@ -216,6 +267,30 @@ class MpiSession::State : public RunPool {
     std::string host;
   };
   std::vector<Peer> peers;  // by rank
+  // Rank 0's sends under way, each with its bytes (kept until it completes, or MPI ends): a
+  // rank that died or froze never takes a batch beyond MPI's eager size, and a blocking send
+  // would never come back to the checks that name it.
+  struct Sending {
+    std::vector<std::uint8_t> bytes;
+    MPI_Request request = MPI_REQUEST_NULL;
+  };
+  std::list<Sending> sending;
+  void post(int to, int tag, const json& message) {
+    std::vector<std::uint8_t> bytes = json::to_cbor(message);
+    check_size(bytes);
+    Sending& out = sending.emplace_back(Sending{std::move(bytes)});
+    check(MPI_Isend(out.bytes.data(), static_cast<int>(out.bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD,
+                    &out.request),
+          "send");
+  }
+  // Lets the sends under way go on (MPI_Test) and forgets the finished ones.
+  void progress() {
+    std::erase_if(sending, [](Sending& out) {
+      int flag = 0;
+      check(MPI_Test(&out.request, &flag, MPI_STATUS_IGNORE), "send");
+      return flag != 0;
+    });
+  }
 
   void compute(const std::vector<RunSpec>& runs, const std::vector<std::size_t>& todo, int jobs, bool write_files,
                const std::function<void(std::size_t, ComputedRun)>& done) override;
@@ -241,6 +316,7 @@ class MpiSession::State : public RunPool {
 
 void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vector<std::size_t>& todo, int jobs,
                                 bool write_files, const std::function<void(std::size_t, ComputedRun)>& done) {
+  if (fault) throw MpiFault(*fault);
   jobs = std::max(jobs, 1);
   clean = false;     // until every batch is back
   std::mutex mutex;  // guards next and local_error
@@ -277,13 +353,6 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
     for (const std::size_t i : chunk) list += (list.empty() ? "" : ", ") + std::string("'") + runs[i].title + "'";
     return list;
   };
-  // The time a batch of `rounds` runs a thread may take; at most 1e12 s: rounds x a limit
-  // near its 1e9 s maximum overflowed the clock's int64 nanoseconds and put the deadline in
-  // the past.
-  const auto allowed = [&](double rounds) {
-    return std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(std::min(rounds * run_time_limit_s, 1e12)));
-  };
   const auto limit_text = [&] {
     std::ostringstream limit;
     limit << run_time_limit_s;
@@ -303,27 +372,26 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
   // last: on a fault they finish the run they hold (stopping at the next) before the error
   // leaves.
   std::vector<std::jthread> local;
-  // Ends the job (the session aborts it: other ranks may hold runs).
+  // Ends the job (the session aborts it: other ranks may hold runs). The error comes out
+  // first, whatever rank 0's own threads do; they abandon their runs at the next simulated
+  // second, as a signal abandons them.
   const auto fail = [&](const std::string& message) {
+    std::cerr << "error: " << message << "; every finished run is kept: run the same command again to resume"
+              << std::endl;
     {
       const std::lock_guard lock(mutex);
       next = todo.size();
+      for (LocalRun& here : running) here.late = true;
     }
     for (std::jthread& thread : local) thread.join();
-    throw std::runtime_error(message + "; every finished run is kept: run the same command again to resume");
+    fault = message;
+    throw MpiFault(message);
   };
   const auto start_local = [&] {
     for (std::size_t t = 0; t < running.size(); ++t) {
       local.emplace_back([&, t] {
         LocalRun& here = running[t];
-        const auto simulate_here = [&here](const Config& config, const SimulateOptions& options) {
-          SimulateOptions limited = options;
-          limited.progress = [&here, progress = options.progress](double time) {
-            if (progress) progress(time);
-            if (here.late) throw Interrupted();
-          };
-          return simulate(config, limited);
-        };
+        const auto simulate_here = simulate_unless([&here] { return here.late.load(); });
         for (auto chunk = take(1); !chunk.empty(); chunk = take(1)) {
           try {
             {
@@ -362,7 +430,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
     }
     for (auto& [r, batch] : in_flight) {
       if (stopping && !batch.abandoned) {
-        send(r, kAbandon, json::object());
+        post(r, kAbandon, json::object());
         batch.abandoned = true;
       }
     }
@@ -371,15 +439,18 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
       if (in_flight.contains(r)) continue;
       std::vector<std::size_t> chunk = take(chunk_size());
       if (chunk.empty()) break;
-      json batch = {{"jobs", jobs}, {"write", write_files}, {"runs", json::array()}};
+      json batch = {{"jobs", jobs}, {"write", write_files}, {"limit", run_time_limit_s}, {"runs", json::array()}};
       for (const std::size_t i : chunk) batch["runs"].push_back(encode(i, runs[i]));
-      send(r, kBatch, batch);
+      post(r, kBatch, batch);
       const auto now = Clock::now();
+      // The rank enforces the limit per run itself; this deadline is for a rank that died,
+      // hung or lost its node, and leaves it time to report a late run.
       const double rounds = std::ceil(static_cast<double>(chunk.size()) / jobs);
-      in_flight[r] = {std::move(chunk), now, now + allowed(rounds)};
+      in_flight[r] = {std::move(chunk), now, now + allowed(rounds, run_time_limit_s) + kReportGrace};
       busy = true;
     }
     if (local.empty()) start_local();
+    progress();
     MPI_Status status;
     if (waiting(MPI_ANY_SOURCE, kResult, status)) {
       const int r = status.MPI_SOURCE;
@@ -397,6 +468,10 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
       }
       if (!reply.value("more", false)) {  // the batch's last part (pool_reply.h)
         in_flight.erase(r);
+        if (reply.contains("late")) {
+          fail(describe(r) + " did not finish '" + reply["late"].get<std::string>() + "' " + limit_text() +
+               ": the run is abandoned");
+        }
         if (reply.value("interrupted", false)) interrupt_flag() = true;  // that rank's own signal stops the job
       }
       busy = true;
@@ -416,7 +491,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
     {
       const std::lock_guard lock(mutex);
       for (LocalRun& here : running) {
-        if (here.run && now > here.started + allowed(1)) {
+        if (here.run && now > here.started + allowed(1, run_time_limit_s)) {
           here.late = true;
           late = "'" + runs[*here.run].title + "'";
           break;
@@ -460,11 +535,24 @@ MpiSession::MpiSession(int& argc, char**& argv) : state_(std::make_unique<State>
   }
   s.peers.resize(static_cast<std::size_t>(s.size));
   s.peers[0] = {hello["pid"], hello["host"]};
-  for (int r = 1; r < s.size; ++r) {
+  // Polled, not probed: a rank that froze or died right after MPI_Init ends the job with
+  // rank 0's error instead of a spin that never ends (there is nothing to keep yet).
+  const auto until = Clock::now() + kHelloWait;
+  Backoff backoff;
+  for (int r = 1; r < s.size;) {
     MPI_Status status;
-    check(MPI_Probe(r, kHello, MPI_COMM_WORLD, &status), "probe");
-    const json peer = receive(status);
-    s.peers[static_cast<std::size_t>(r)] = {peer["pid"], peer["host"]};
+    if (waiting(r, kHello, status)) {
+      const json peer = receive(status);
+      s.peers[static_cast<std::size_t>(r)] = {peer["pid"], peer["host"]};
+      ++r;
+    } else if (Clock::now() > until) {
+      std::cerr << "error: rank " << r << " of " << s.size << " did not report within "
+                << std::chrono::duration_cast<std::chrono::seconds>(kHelloWait).count()
+                << " s of MPI's start: it died, hung or lost its node" << std::endl;
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    } else {
+      backoff.wait();
+    }
   }
   if (s.size > 1) set_run_pool(&s);
 }
@@ -477,6 +565,7 @@ MpiSession::~MpiSession() {
     std::cerr.flush();
     if (!s.clean) MPI_Abort(MPI_COMM_WORLD, 1);
     try {
+      for (State::Sending& out : s.sending) check(MPI_Wait(&out.request, MPI_STATUS_IGNORE), "send");
       for (int r = 1; r < s.size; ++r) send(r, kStop, json::object());
     } catch (const std::exception&) {
       MPI_Abort(MPI_COMM_WORLD, 1);

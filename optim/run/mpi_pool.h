@@ -8,10 +8,10 @@
 // every result by its index, so every output is bit-identical to the one-process run at
 // any rank count.
 //
-// Faults: a batch that does not come back within its runs' time limit (a rank died, hung
-// or lost its node), or a run on rank 0's own thread past the limit (abandoned), ends the
-// job with an error naming the rank and the runs; rank 0 has written every finished run,
-// so the same command resumes.
+// Faults: a run past the time limit on any rank (abandoned: every rank keeps the limit per
+// run), or a batch that does not come back within its runs' limits and a few seconds (a
+// rank died, hung or lost its node), ends the job with an error naming the rank and the
+// runs; rank 0 has written every finished run, so the same command resumes.
 //
 // Signals (optim/run/interrupt.h): a SIGINT or SIGTERM on any rank stops the job as on the
 // threads: no new batch goes out, every rank abandons its running runs and sends back its
@@ -20,6 +20,7 @@
 #pragma once
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 namespace wormtune {
@@ -48,6 +49,12 @@ class MpiSession {
 
  private:
   std::unique_ptr<State> state_;
+};
+
+// A fault that ended an MPI job (compute's faults above); rank 0 has already printed its
+// error, so the CLI only exits 1.
+struct MpiFault : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 // "MPI (Open MPI v4.1.4)", as `wormtune --version` reports it.
