@@ -68,19 +68,19 @@ controller:
     start_file: ""
   gait_follower:
     file: ""
-    length_gain_N_per_m: 500
-    rate_gain_N_s_per_m: 10
+    length_gain_N_per_m: 200
+    rate_gain_N_s_per_m: 20
     normal_gain_per_s: 50
     slip_gain_N_per_m: 0
     friction_margin: 0.7
     mu_static_estimate: 0.12
-    steep_slope: 0.3
+    steep_slope: 0.1
     touch_normal_N: 0.5
-    search_speed_mps: 0.15
+    search_speed_mps: 0.4
     search_floor_m: 0.012
     max_wait_s: 0.15
     closure: false
-    max_rate_scale: 1
+    max_rate_scale: 1.2
 sim:
   duration_s: 24
   dt_max_s: 0.001

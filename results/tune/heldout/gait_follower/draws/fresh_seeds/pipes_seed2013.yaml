@@ -67,16 +67,16 @@ controller:
     period_s: 1
     start_file: ""
   gait_follower:
-    file: /work/main/results/gait/paper_095Hz/gait.csv
-    length_gain_N_per_m: 307.8804663451594
-    rate_gain_N_s_per_m: 20.24927946123782
-    normal_gain_per_s: 82.30628509142231
-    slip_gain_N_per_m: 230.5531706096678
-    friction_margin: 0.9033694252413738
+    file: ../../gait.csv
+    length_gain_N_per_m: 176.3661725390658
+    rate_gain_N_s_per_m: 19.834476806974642
+    normal_gain_per_s: 71.0519637858299
+    slip_gain_N_per_m: 0
+    friction_margin: 0.7073473387646091
     mu_static_estimate: 0.12
-    steep_slope: 0.09047951638710632
-    touch_normal_N: 1.591088901129025
-    search_speed_mps: 0.4735934765996057
+    steep_slope: 0.09735212154752085
+    touch_normal_N: 0.4945912197813817
+    search_speed_mps: 0.3993590158137784
     search_floor_m: 0.012
     max_wait_s: 0.15
     closure: false
@@ -89,5 +89,5 @@ sim:
   event_dt_s: 0.001
   stop_at_pipe_end: true
 output:
-  dir: /work/main/results/tune/heldout/gait_follower/draws/fresh_seeds/pipes_seed2013
+  dir: results/tune/heldout/gait_follower/draws/fresh_seeds/pipes_seed2013
   every_s: 0.01
