@@ -6,7 +6,6 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.h"
@@ -23,7 +22,7 @@ struct SweepArgs {
   std::vector<std::string> sets;
   std::string out;  // default: results/sweep/<job file's stem>
   std::string shard;
-  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int jobs = default_jobs();
   bool no_plots = false;
   bool quiet = false;
 };

@@ -176,10 +176,11 @@ ComputedRun decode_run(const json& m) {
   return run;
 }
 
-// The time `rounds` runs one after another may take; at most 1e12 s: rounds x a limit near
-// its 1e9 s maximum overflowed the clock's int64 nanoseconds and put the deadline in the past.
+// The time `rounds` runs one after another may take; at most 1e9 s (31 years): rounds x a
+// limit near its 1e9 s maximum overflows the clock's int64 nanoseconds (9.2e9 s) and puts the
+// deadline in the past.
 Clock::duration allowed(double rounds, double run_time_limit_s) {
-  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::min(rounds * run_time_limit_s, 1e12)));
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::min(rounds * run_time_limit_s, 1e9)));
 }
 
 // compute_run's simulate, abandoning the run (Interrupted) at its next simulated second once

@@ -659,8 +659,10 @@ if(MPI_CXX_FOUND)
   # overflowed the clock and ended the job at once ("returned none ... within 0 s").
   set(tiny_plan ${CMAKE_CURRENT_BINARY_DIR}/tiny_plan.yaml)
   file(WRITE ${tiny_plan} "base:\n  sim: {duration_s: 0.2}\nruns:\n  - {name: C, paper: C, controller: {type: shc_feedback}}\n")
+  # (its --out emptied first: runs done before would be skipped and test nothing)
   add_test(NAME cli_mpi_longest_run_time_limit
-           COMMAND ${MPIEXEC_EXECUTABLE} -np 2 $<TARGET_FILE:wormtune> --run-time-limit 1e9 reproduce ${tiny_plan}
+           COMMAND sh -c "rm -rf \"$1\" && shift && exec \"$@\"" sh ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_longest_limit
+                   ${MPIEXEC_EXECUTABLE} -np 2 $<TARGET_FILE:wormtune> --run-time-limit 1e9 reproduce ${tiny_plan}
                    --seeds 25 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/mpi_longest_limit --no-plots)
   set_tests_properties(cli_mpi_longest_run_time_limit PROPERTIES ENVIRONMENT "${mpi_env}" PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "50 runs in")
