@@ -13,21 +13,7 @@ rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 said() { grep -q "interrupted: .*run the same command again to resume" "$1" || fail "$1 does not say so: $(cat "$1")"; }
 
-# interrupt LOG CONDITION SIGNAL COMMAND...: runs COMMAND (a program: the signal goes to
-# its pid), sends SIGNAL once the shell condition holds; returns COMMAND's exit code.
-interrupt() {
-  local log=$1 condition=$2 signal=$3
-  shift 3
-  "$@" > "$log" 2>&1 &
-  local pid=$!
-  for _ in $(seq 1 4000); do
-    eval "$condition" && break
-    kill -0 $pid 2> /dev/null || break
-    sleep 0.005
-  done
-  kill -"$signal" $pid 2> /dev/null
-  wait $pid
-}
+. "$(dirname "$0")/while_stopped.sh"  # interrupt LOG CONDITION SIGNAL COMMAND...
 summaries() { find "$1" -name summary.json 2> /dev/null | wc -l; }
 
 # reproduce: 8 runs, one at a time; interrupted after two.
