@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
@@ -58,7 +59,7 @@ bool started_by_mpi() {
   return false;
 }
 
-void check(int code, const char* what) {
+void check(int code, const std::string& what) {
   if (code == MPI_SUCCESS) return;
   char text[MPI_MAX_ERROR_STRING];
   int length = 0;
@@ -79,12 +80,17 @@ void send(int to, int tag, const std::vector<std::uint8_t>& bytes) {
 void send(int to, int tag, const json& message) { send(to, tag, json::to_cbor(message)); }
 
 json receive(const MPI_Status& probed) {
+  const std::string what = "receive from rank " + std::to_string(probed.MPI_SOURCE);
   int count = 0;
-  check(MPI_Get_count(&probed, MPI_BYTE, &count), "receive");
+  check(MPI_Get_count(&probed, MPI_BYTE, &count), what);
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(count));
   check(MPI_Recv(bytes.data(), count, MPI_BYTE, probed.MPI_SOURCE, probed.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE),
-        "receive");
-  return json::from_cbor(bytes);
+        what);
+  try {
+    return json::from_cbor(bytes);
+  } catch (const json::exception& e) {
+    throw std::runtime_error("MPI " + what + ": a message that is not whole (" + e.what() + ")");
+  }
 }
 
 // Whether a message waits. Ranks poll, sleeping between looks, rather than block: Open
@@ -245,6 +251,25 @@ json simulate_batch(const json& message) {
   }
 }
 
+// For tests only (docs/cluster.md): WORMTUNE_TEST_WORKER_FAULT=freeze:N or garble:N makes
+// a worker that has answered N batches stop itself (SIGSTOP: rank 0's next batch goes to a
+// frozen rank, a freeze between batches that a signal from outside rarely hits), or cut its
+// next answer short (a message rank 0 cannot read). Unset: neither.
+struct TestFault {
+  bool freeze = false, garble = false;
+  long after = -1;
+};
+TestFault test_fault() {
+  const char* text = std::getenv("WORMTUNE_TEST_WORKER_FAULT");
+  char kind[8] = {};
+  TestFault fault;
+  if (text != nullptr && std::sscanf(text, "%7[a-z]:%ld", kind, &fault.after) == 2) {
+    fault.freeze = std::string(kind) == "freeze";
+    fault.garble = std::string(kind) == "garble";
+  }
+  return fault;
+}
+
 std::string host_name() {
   char name[256] = {};
   return ::gethostname(name, sizeof name - 1) == 0 ? std::string(name) : std::string("?");
@@ -272,6 +297,7 @@ class MpiSession::State : public RunPool {
   // rank that died or froze never takes a batch beyond MPI's eager size, and a blocking send
   // would never come back to the checks that name it.
   struct Sending {
+    int to;
     std::vector<std::uint8_t> bytes;
     MPI_Request request = MPI_REQUEST_NULL;
   };
@@ -279,16 +305,16 @@ class MpiSession::State : public RunPool {
   void post(int to, int tag, const json& message) {
     std::vector<std::uint8_t> bytes = json::to_cbor(message);
     check_size(bytes);
-    Sending& out = sending.emplace_back(Sending{std::move(bytes)});
+    Sending& out = sending.emplace_back(Sending{to, std::move(bytes)});
     check(MPI_Isend(out.bytes.data(), static_cast<int>(out.bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD,
                     &out.request),
-          "send");
+          "send to rank " + std::to_string(to));
   }
   // Lets the sends under way go on (MPI_Test) and forgets the finished ones.
   void progress() {
     std::erase_if(sending, [](Sending& out) {
       int flag = 0;
-      check(MPI_Test(&out.request, &flag, MPI_STATUS_IGNORE), "send");
+      check(MPI_Test(&out.request, &flag, MPI_STATUS_IGNORE), "send to rank " + std::to_string(out.to));
       return flag != 0;
     });
   }
@@ -349,9 +375,14 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
     bool abandoned = false;  // told to abandon its running runs (a signal)
   };
   std::map<int, InFlight> in_flight;
+  // A batch's runs by title: the first few of a long one (a batch holds up to 64 a thread).
   const auto titles = [&](const std::vector<std::size_t>& chunk) {
+    constexpr std::size_t kNamed = 5;
     std::string list;
-    for (const std::size_t i : chunk) list += (list.empty() ? "" : ", ") + std::string("'") + runs[i].title + "'";
+    for (std::size_t k = 0; k < std::min(chunk.size(), kNamed); ++k) {
+      list += (k == 0 ? "'" : ", '") + runs[chunk[k]].title + "'";
+    }
+    if (chunk.size() > kNamed) list += " and " + std::to_string(chunk.size() - kNamed) + " more";
     return list;
   };
   const auto limit_text = [&] {
@@ -419,95 +450,106 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
   };
 
   Backoff backoff;
-  for (;;) {
-    // A signal (here, or on a rank that says so): no new batch, every rank abandons its
-    // running runs and sends back its finished ones, so the job ends cleanly with every
-    // finished run kept, as the threads end it.
-    const bool stopping = interrupt_flag().load();
-    {
-      const std::lock_guard lock(mutex), done_lock(done_mutex);
-      if (local_error || finished == todo.size() || (stopping && in_flight.empty())) break;
-      if (stopping) next = todo.size();
-    }
-    for (auto& [r, batch] : in_flight) {
-      if (stopping && !batch.abandoned) {
-        post(r, kAbandon, json::object());
-        batch.abandoned = true;
+  try {
+    for (;;) {
+      // A signal (here, or on a rank that says so): no new batch, every rank abandons its
+      // running runs and sends back its finished ones, so the job ends cleanly with every
+      // finished run kept, as the threads end it.
+      const bool stopping = interrupt_flag().load();
+      {
+        const std::lock_guard lock(mutex), done_lock(done_mutex);
+        if (local_error || finished == todo.size() || (stopping && in_flight.empty())) break;
+        if (stopping) next = todo.size();
       }
-    }
-    bool busy = false;
-    for (int r = 1; r < size; ++r) {
-      if (in_flight.contains(r)) continue;
-      std::vector<std::size_t> chunk = take(chunk_size());
-      if (chunk.empty()) break;
-      json batch = {{"jobs", jobs}, {"write", write_files}, {"limit", run_time_limit_s}, {"runs", json::array()}};
-      for (const std::size_t i : chunk) batch["runs"].push_back(encode(i, runs[i]));
-      post(r, kBatch, batch);
+      for (auto& [r, batch] : in_flight) {
+        if (stopping && !batch.abandoned) {
+          post(r, kAbandon, json::object());
+          batch.abandoned = true;
+        }
+      }
+      bool busy = false;
+      for (int r = 1; r < size; ++r) {
+        if (in_flight.contains(r)) continue;
+        std::vector<std::size_t> chunk = take(chunk_size());
+        if (chunk.empty()) break;
+        json batch = {{"jobs", jobs}, {"write", write_files}, {"limit", run_time_limit_s}, {"runs", json::array()}};
+        for (const std::size_t i : chunk) batch["runs"].push_back(encode(i, runs[i]));
+        post(r, kBatch, batch);
+        const auto now = Clock::now();
+        // The rank enforces the limit per run itself; this deadline is for a rank that died,
+        // hung or lost its node, and leaves it time to report a late run.
+        const double rounds = std::ceil(static_cast<double>(chunk.size()) / jobs);
+        in_flight[r] = {std::move(chunk), now, now + allowed(rounds, run_time_limit_s) + kReportGrace};
+        busy = true;
+      }
+      if (local.empty()) start_local();
+      progress();
+      MPI_Status status;
+      if (waiting(MPI_ANY_SOURCE, kResult, status)) {
+        const int r = status.MPI_SOURCE;
+        const json reply = receive(status);
+        if (reply.contains("fatal")) {
+          const std::vector<std::size_t> chunk = std::move(in_flight[r].runs);
+          in_flight.erase(r);
+          fail(describe(r) + " could not simulate " + titles(chunk) + ": " + reply["fatal"].get<std::string>());
+        }
+        std::vector<std::size_t>& held = in_flight[r].runs;
+        for (const json& run : reply.at("runs")) {
+          const std::size_t i = run.at("i").get<std::size_t>();
+          deliver(i, decode_run(run));
+          held.erase(std::remove(held.begin(), held.end(), i), held.end());  // a fault names the others
+        }
+        if (!reply.value("more", false)) {  // the batch's last part (pool_reply.h)
+          in_flight.erase(r);
+          if (reply.contains("late")) {
+            fail(describe(r) + " did not finish '" + reply["late"].get<std::string>() + "' " + limit_text() +
+                 ": the run is abandoned");
+          }
+          if (reply.value("interrupted", false)) interrupt_flag() = true;  // that rank's own signal stops the job
+        }
+        busy = true;
+      }
       const auto now = Clock::now();
-      // The rank enforces the limit per run itself; this deadline is for a rank that died,
-      // hung or lost its node, and leaves it time to report a late run.
-      const double rounds = std::ceil(static_cast<double>(chunk.size()) / jobs);
-      in_flight[r] = {std::move(chunk), now, now + allowed(rounds, run_time_limit_s) + kReportGrace};
-      busy = true;
-    }
-    if (local.empty()) start_local();
-    progress();
-    MPI_Status status;
-    if (waiting(MPI_ANY_SOURCE, kResult, status)) {
-      const int r = status.MPI_SOURCE;
-      const json reply = receive(status);
-      if (reply.contains("fatal")) {
-        const std::vector<std::size_t> chunk = std::move(in_flight[r].runs);
-        in_flight.erase(r);
-        fail(describe(r) + " could not simulate " + titles(chunk) + ": " + reply["fatal"].get<std::string>());
-      }
-      std::vector<std::size_t>& held = in_flight[r].runs;
-      for (const json& run : reply.at("runs")) {
-        const std::size_t i = run.at("i").get<std::size_t>();
-        deliver(i, decode_run(run));
-        held.erase(std::remove(held.begin(), held.end(), i), held.end());  // a fault names the others
-      }
-      if (!reply.value("more", false)) {  // the batch's last part (pool_reply.h)
-        in_flight.erase(r);
-        if (reply.contains("late")) {
-          fail(describe(r) + " did not finish '" + reply["late"].get<std::string>() + "' " + limit_text() +
-               ": the run is abandoned");
-        }
-        if (reply.value("interrupted", false)) interrupt_flag() = true;  // that rank's own signal stops the job
-      }
-      busy = true;
-    }
-    const auto now = Clock::now();
-    for (const auto& [r, batch] : in_flight) {
-      if (dead(r)) fail(describe(r) + " died while simulating " + titles(batch.runs));
-      if (now > batch.deadline) {
-        const std::chrono::duration<double> waited = now - batch.sent;
-        fail(describe(r) + " returned none of " + titles(batch.runs) + " within " +
-             std::to_string(static_cast<long>(waited.count())) + " s " + limit_text() +
-             ": it died, hung or lost its node");
-      }
-    }
-    // Checked after the other ranks: a run here started after their first batches went out.
-    std::string late;
-    {
-      const std::lock_guard lock(mutex);
-      for (LocalRun& here : running) {
-        if (here.run && now > here.started + allowed(1, run_time_limit_s)) {
-          here.late = true;
-          late = "'" + runs[*here.run].title + "'";
-          break;
+      for (const auto& [r, batch] : in_flight) {
+        if (dead(r)) fail(describe(r) + " died while simulating " + titles(batch.runs));
+        if (now > batch.deadline) {
+          const std::chrono::duration<double> waited = now - batch.sent;
+          fail(describe(r) + " returned none of " + titles(batch.runs) + " within " +
+               std::to_string(static_cast<long>(waited.count())) + " s " + limit_text() +
+               ": it died, hung or lost its node");
         }
       }
+      // Checked after the other ranks: a run here started after their first batches went out.
+      std::string late;
+      {
+        const std::lock_guard lock(mutex);
+        for (LocalRun& here : running) {
+          if (here.run && now > here.started + allowed(1, run_time_limit_s)) {
+            here.late = true;
+            late = "'" + runs[*here.run].title + "'";
+            break;
+          }
+        }
+      }
+      if (!late.empty()) {
+        fail(describe(0) + " did not finish " + late + " on its own thread " + limit_text() +
+             ": the run is abandoned");
+      }
+      if (busy) {
+        backoff.reset();
+      } else {
+        backoff.wait();
+      }
     }
-    if (!late.empty()) {
-      fail(describe(0) + " did not finish " + late + " on its own thread " + limit_text() +
-           ": the run is abandoned");
-    }
-    if (busy) {
-      backoff.reset();
-    } else {
-      backoff.wait();
-    }
+  } catch (const MpiFault&) {
+    throw;
+  } catch (const std::exception& e) {
+    // An MPI call failed (a rank died under mpirun --enable-recovery; a message cut short) or
+    // rank 0 could not keep a finished run (done: a full disk). The job ends now, as at a
+    // fault, not once rank 0's own threads have gone through the rest of the list.
+    std::string held;
+    for (const auto& [r, batch] : in_flight) held += "; " + describe(r) + " held " + titles(batch.runs);
+    fail(e.what() + held);
   }
   for (std::jthread& thread : local) thread.join();
   if (local_error) std::rethrow_exception(local_error);
@@ -582,6 +624,8 @@ int MpiSession::serve() {
   // A signal (mpirun passes its SIGINT or SIGTERM on to every rank as SIGTERM; Slurm signals
   // every task) abandons the running runs, as on rank 0, instead of killing the rank.
   catch_interrupts();
+  const TestFault fault = test_fault();
+  long answered = 0;
   Backoff backoff;
   for (;;) {
     MPI_Status status;
@@ -602,7 +646,10 @@ int MpiSession::serve() {
         interrupt_flag() = true;
       }
     }
-    for (const std::vector<std::uint8_t>& part : reply_messages(reply.get(), message)) send(0, kResult, part);
+    std::vector<std::vector<std::uint8_t>> parts = reply_messages(reply.get(), message);
+    if (fault.garble && answered == fault.after) parts.front().resize(parts.front().size() / 2);
+    for (const std::vector<std::uint8_t>& part : parts) send(0, kResult, part);
+    if (++answered == fault.after && fault.freeze) ::raise(SIGSTOP);
   }
 }
 

@@ -5,8 +5,11 @@
 # MPI's mpirun runs with --enable-recovery, or it tears the job down as soon as a rank dies,
 # before rank 0 is heard; then it may exit 0 after rank 0's MPI_Abort, so the message is
 # what counts). The finished evaluations are kept, and the same command resumes to the
-# tune.json of an uninterrupted one-process run, bit for bit. A frozen worker (SIGSTOP)
-# ends the job with rank 0's error too, at the time limit.
+# tune.json of an uninterrupted one-process run, bit for bit. A worker frozen between two
+# batches (it stops itself: WORMTUNE_TEST_WORKER_FAULT) ends the job with rank 0's error too,
+# at the time limit, rather than leave rank 0 blocked in its send. A message rank 0 cannot
+# read ends a plan at once with rank 0's error naming the rank and the runs it holds, not
+# once rank 0's own thread has gone through the rest of the list; the plan then resumes.
 #   expect_mpi_fault.sh WORMTUNE MPIEXEC JOB WORK_DIR [--set ...]
 set -u
 wormtune=$1 mpiexec=$2 job=$3 work=$4
@@ -55,10 +58,16 @@ signal_worker() {
 }
 args=("$@")
 
-# A frozen worker (its batch never taken, or never answered): rank 0 names it at the limit.
+# A worker frozen mid-batch, then one frozen once it has answered 3 batches (rank 0's 4th
+# batch never taken): rank 0 names it at the limit.
 signal_worker STOP frozen --run-time-limit 2 --jobs 8
 grep -q "error: rank 1 (pid $worker on [^)]*) returned none of '[^']*'.* within .*a run may take 2 s" "$work/frozen.log" ||
   fail "no error of rank 0's naming the frozen rank 1: $(cat "$work/frozen.log")"
+WORMTUNE_TEST_WORKER_FAULT=freeze:3 timeout 60 "$mpiexec" $recovery -np 2 "$wormtune" tune "$job" "$@" \
+  --out "$work/frozen_between" --jobs 1 --quiet --no-plots --run-time-limit 2 > "$work/frozen_between.log" 2>&1
+grep -q "^error: rank 1 (pid [0-9]* on [^)]*) returned none of '[^']*'.* within [0-9]* s (a run may take 2 s" \
+  "$work/frozen_between.log" || fail "no error of rank 0's naming rank 1, frozen between batches: $(cat "$work/frozen_between.log")"
+[ "$(rows "$work/frozen_between")" -eq 3 ] || fail "not the 3 evaluations before the freeze kept"
 
 signal_worker KILL killed --jobs 1
 grep -q "error: rank 1 (pid $worker on [^)]*) died while simulating '" "$work/killed.log" ||
@@ -69,4 +78,23 @@ kept=$(rows "$work/killed")
 "$mpiexec" -np 2 "$wormtune" tune "$job" "$@" --out "$work/killed" --jobs 1 --quiet --no-plots > "$work/resumed.log" 2>&1 ||
   fail "the resume failed: $(tail -5 "$work/resumed.log")"
 cmp "$work/whole/tune.json" "$work/killed/tune.json" || fail "the resumed tune.json differs"
-echo "the killed worker's job resumed to the same tune.json ($kept of $total evaluations kept)"
+
+# A reply cut short: rank 1's first of a plan's 12 runs (rank 1 takes 3, rank 0's thread the
+# others, one at a time, so without the fault's stop it would write 9).
+printf 'base:\n  body: {segments: 12}\n  sim: {duration_s: 20}\nseeds: [%s]\nruns:\n%s\n' "$(seq -s ', ' 1 12)" \
+  "  - {name: C, controller: {type: shc_feedback}, pipes: [{name: long, preset: straight, length_m: 20}]}" > "$work/plan.yaml"
+"$wormtune" reproduce "$work/plan.yaml" --out "$work/plan_whole" --jobs 2 --no-plots > /dev/null 2>&1 || fail "the plan failed"
+WORMTUNE_TEST_WORKER_FAULT=garble:0 "$mpiexec" $recovery -np 2 "$wormtune" reproduce "$work/plan.yaml" \
+  --out "$work/plan" --jobs 1 --no-plots > "$work/plan.log" 2>&1
+grep -q "^error: MPI receive from rank 1: a message that is not whole (.*); rank 1 (pid [0-9]* on [^)]*) held 'C seed 1 long', 'C seed 2 long', 'C seed 3 long'; every finished run is kept" \
+  "$work/plan.log" || fail "no error of rank 0's naming the message, rank 1 and its runs: $(cat "$work/plan.log")"
+[ "$(grep -c "^error: " "$work/plan.log")" -eq 1 ] || fail "not one error line: $(cat "$work/plan.log")"
+written=$(ls "$work"/plan/*/summary.json 2> /dev/null | wc -l)
+[ "$written" -lt 9 ] || fail "rank 0's thread went on through the list after the fault ($written runs written)"
+"$mpiexec" -np 2 "$wormtune" reproduce "$work/plan.yaml" --out "$work/plan" --jobs 1 --no-plots > "$work/plan.log" 2>&1 ||
+  fail "the plan's resume failed: $(tail -5 "$work/plan.log")"
+for run in "$work"/plan_whole/*/; do
+  cmp "$run/summary.json" "$work/plan/$(basename "$run")/summary.json" || fail "the resumed plan's $(basename "$run") differs"
+done
+echo "the killed worker's job resumed to the same tune.json ($kept of $total evaluations kept);" \
+  "a frozen rank and a cut message were named; the plan resumed ($written of 12 runs kept)"
