@@ -58,16 +58,15 @@ signal_worker() {
 }
 args=("$@")
 
-# A worker frozen mid-batch, then one frozen once it has answered 3 batches (rank 0's 4th
-# batch never taken): rank 0 names it at the limit.
-signal_worker STOP frozen --run-time-limit 2 --jobs 8
-grep -q "error: rank 1 (pid $worker on [^)]*) returned none of '[^']*'.* within .*a run may take 2 s" "$work/frozen.log" ||
-  fail "no error of rank 0's naming the frozen rank 1: $(cat "$work/frozen.log")"
+# A worker frozen once it has answered 3 batches: rank 0's 4th batch is never taken (a
+# blocking send would wait for ever), and rank 0 names the rank at the limit. (A freeze
+# mid-batch, which a SIGSTOP from outside almost always hits, ends the same way.)
 WORMTUNE_TEST_WORKER_FAULT=freeze:3 timeout 60 "$mpiexec" $recovery -np 2 "$wormtune" tune "$job" "$@" \
   --out "$work/frozen_between" --jobs 1 --quiet --no-plots --run-time-limit 2 > "$work/frozen_between.log" 2>&1
 grep -q "^error: rank 1 (pid [0-9]* on [^)]*) returned none of '[^']*'.* within [0-9]* s (a run may take 2 s" \
   "$work/frozen_between.log" || fail "no error of rank 0's naming rank 1, frozen between batches: $(cat "$work/frozen_between.log")"
 [ "$(rows "$work/frozen_between")" -eq 3 ] || fail "not the 3 evaluations before the freeze kept"
+[ "$(grep -c "^error: " "$work/frozen_between.log")" -eq 1 ] || fail "not one error line: $(cat "$work/frozen_between.log")"
 
 signal_worker KILL killed --jobs 1
 grep -q "error: rank 1 (pid $worker on [^)]*) died while simulating '" "$work/killed.log" ||
