@@ -354,12 +354,14 @@ if(matplotlib_missing EQUAL 0)
 endif()
 # bench: the table columns that stay meaningful when the machine's speed drifts (the
 # paper case always runs its whole trial, about a tenth of a second).
-add_cli_test(bench_small ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction --skip-objective EXIT 0
-             STDOUT "paper setup: 12 segments" "Newton iterations and [0-9.]+ active-set passes per step"
+# (Its pipe-validation table at 30 and 60 narrowings: the default 1000-10000 take seconds.)
+add_cli_test(bench_small ARGS bench --repeats 1 --sizes 6 --duration 0.05 --narrowings 30 60 --skip-reproduction
+             --skip-objective EXIT 0
+             STDOUT "paper setup: 12 segments" "\n +30 +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+\n +60 " "Newton iterations and [0-9.]+ active-set passes per step"
              "newton/step +passes/step" " 6 +50 " "sine fit .*10000 samples.*ms wall, [0-9.]+ ms CPU .*A = 70\\.[01]")
 # --set reaches every case: a 4 ms period takes a quarter of the paper trial's 1 ms steps
 # (9.5 s until the head leaves the pipe), and the scaling case 0.05 s / 4 ms = 13 steps.
-add_cli_test(bench_set ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction --skip-objective
+add_cli_test(bench_set ARGS bench --repeats 1 --sizes 6 --duration 0.05 --narrowings 10 --skip-reproduction --skip-objective
              --set sim.control_dt_s=0.004 --set sim.dt_max_s=0.004 --set sim.event_dt_s=0.004 EXIT 0
              STDOUT "every case with --set sim\\.control_dt_s=0\\.004" " 2[2-4][0-9][0-9] steps"
              " 6 +13 ")
@@ -521,12 +523,12 @@ else()
                EXIT 2 STDERR "algorithm\\.name: cmaes is a pagmo2 algorithm, and this build has no pagmo")
 endif()
 # bench times a robust job's whole-generation batches (a random: scenario) the same way.
-add_cli_test(bench_objective_batch ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction --batch 3
+add_cli_test(bench_objective_batch ARGS bench --repeats 1 --sizes 6 --duration 0.05 --narrowings 10 --skip-reproduction --batch 3
              --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_random.yaml EXIT 0
              STDOUT "objective: .*tune_random\\.yaml at its start and 2 more points, 4 runs per evaluation, whole batches of 3 evaluations"
              "objective, 2 threads .*evaluations/s, .*x of 1 thread")
 # bench times a tuning job's objective on 1 and 2 threads against bare simulate calls.
-add_cli_test(bench_objective ARGS bench --repeats 1 --sizes 6 --duration 0.05 --skip-reproduction
+add_cli_test(bench_objective ARGS bench --repeats 1 --sizes 6 --duration 0.05 --narrowings 10 --skip-reproduction
              --objective-job ${PROJECT_SOURCE_DIR}/configs/ci/tune_shc.yaml EXIT 0
              STDOUT "objective: .*tune_shc\\.yaml at its start, 2 runs per evaluation"
              "objective, 1 thread .* evaluations/s .cpu [0-9.]+ s., layer overhead -?[0-9.]+% wall, -?[0-9.]+% cpu" "objective, 2 threads .*x of 1 thread")
