@@ -36,7 +36,7 @@ SCALE = {
     "sweep": ["--no-plots", "--quiet"],
     "shc-analyze": ["--sim-time", "3"],
     "config": [],
-    "bench": ["--repeats", "1", "--sizes", "12", "--duration", "0.3", "--skip-objective"],
+    "bench": ["--repeats", "1", "--sizes", "12", "--duration", "0.3", "--narrowings", "10", "--skip-objective"],
 }
 # Subcommands that write result directories: their examples must name a scratch --out.
 WRITES = {"simulate", "reproduce", "tune", "fit-sine", "gait", "compare", "sweep"}

@@ -710,14 +710,16 @@ TEST(Reproduce, AFitWithoutSourceRunsFailsItsEntryByName) {
 
 TEST(Reproduce, DefaultPlanGivesEveryQuantityForEveryController) {
   const fs::path dir = scratch_dir();
-  const Reproduction r = run_plan(default_plan(), dir, 2);
+  Plan plan = default_plan();
+  plan.seeds.resize(2);  // of its 20, so that each entry has a spread (all 20: cli_reproduce_matches_committed)
+  const Reproduction r = run_plan(plan, dir, 2);
   for (std::size_t i = 0; i < r.runs.size(); ++i) {
     EXPECT_TRUE(r.outcomes[i].ok()) << r.runs[i].name << ": " << r.outcomes[i].summary["reason"];
   }
   for (const json& q : r.comparison["quantities"]) {
     for (const auto& [entry, ours] : q["ours"].items()) {
       EXPECT_EQ(ours["n"], ours["runs"]) << q["key"] << " " << entry;
-      EXPECT_TRUE(ours["sd"].is_number()) << q["key"] << " " << entry;  // every entry: 20 runs
+      EXPECT_TRUE(ours["sd"].is_number()) << q["key"] << " " << entry;
     }
   }
   ASSERT_EQ(r.comparison["fits"].size(), 1u);

@@ -550,6 +550,17 @@ add_cli_test(simulate_gait_follower_run
              ARGS simulate @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0 STDOUT "status +ok")
 set_tests_properties(cli_simulate_gait_follower_run PROPERTIES FIXTURES_SETUP gait_follower_run)
 add_rerun_test(cli_gait_follower_rerun_is_the_same_run gait_follower_run simulate_gait_follower_run/out gait_follower_rerun)
+# The default reproduction (the paper's plan, 20 seeds) gives the committed comparison, bit
+# for bit. Not under the sanitizers (the whole plan takes a minute there);
+# Reproduce.DefaultPlanGivesEveryQuantityForEveryController runs 2 of its seeds in both.
+if(NOT WORMTUNE_SANITIZE)
+  add_test(NAME cli_reproduce_matches_committed
+           COMMAND sh -c "rm -rf \"$2\" && \"$1\" reproduce --out \"$2\" --no-plots --quiet > /dev/null && cmp \"$2/comparison.json\" \"$3\" && echo the committed comparison, bit for bit"
+                   sh $<TARGET_FILE:wormtune> ${CMAKE_CURRENT_BINARY_DIR}/cli_tests/reproduce_committed
+                   ${PROJECT_SOURCE_DIR}/results/reproduce/comparison.json)
+  set_tests_properties(cli_reproduce_matches_committed PROPERTIES PROCESSORS 2
+                       PASS_REGULAR_EXPRESSION "the committed comparison, bit for bit")
+endif()
 # Shards: a small plan (6 runs) in two shards, then the unsharded command, is the whole plan.
 set(small_plan ${CMAKE_CURRENT_BINARY_DIR}/small_plan.yaml)
 file(WRITE ${small_plan}
