@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer
 # (which stops at its first report), built at -O1 -g1 in build-asan/. The config fuzzer
-# runs 150 mutants here (a sanitized run is some 3x slower; the Release suite runs 3000).
+# runs 150 mutants here (a sanitized run is some 3x slower; the Release suite runs 2000).
 # No leak needs a suppression: LeakSanitizer reports none, in our code or the system
 # libraries (yaml-cpp, SUNDIALS), over the whole suite.
 set -euo pipefail

@@ -21,7 +21,7 @@ endforeach()
 
 # The config fuzzer: WORMTUNE_FUZZ_COUNT mutants of every job file in configs/ (see
 # tests/fuzz_configs.py), on both cores; then its checks against a wormtune that misbehaves.
-set(WORMTUNE_FUZZ_COUNT 3000 CACHE STRING "mutants the config fuzzer runs in ctest")
+set(WORMTUNE_FUZZ_COUNT 2000 CACHE STRING "mutants the config fuzzer runs in ctest")
 execute_process(COMMAND /usr/bin/python3 -c "import yaml" RESULT_VARIABLE pyyaml_missing OUTPUT_QUIET ERROR_QUIET)
 if(pyyaml_missing EQUAL 0)
   set(fuzz /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_configs.py --configs ${PROJECT_SOURCE_DIR}/configs

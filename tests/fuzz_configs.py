@@ -506,7 +506,8 @@ def run_reference(wormtune, kind, doc, work, timeout):
         return "no exit within the timeout"
     results = RESUMABLE[kind.name].results(work / "out")
     if proc.returncode not in (0, 3) or not all((work / "out" / f).exists() for f in results):
-        return f"exit {proc.returncode}: {proc.stderr.strip()[-200:]}"
+        last = proc.stderr.strip().splitlines()[-1:] or [""]
+        return f"exit {proc.returncode}: {last[0][:300]}"
     return {"kind": kind, "job": job, "out": work / "out", "seconds": time.monotonic() - started,
             "results": {f: (work / "out" / f).read_bytes() for f in results}}
 
