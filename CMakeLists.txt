@@ -25,9 +25,13 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-# Optional: MPI (Debian's libopenmpi-dev) for the runner's MPI backend; without it the
-# runner keeps its threads, `wormtune --version` says so and the MPI tests are left out.
-find_package(MPI COMPONENTS CXX)
+# Optional: MPI (Debian's libopenmpi-dev) for the runner's MPI backend; without it (or with
+# -DWORMTUNE_WITH_MPI=OFF) the runner keeps its threads, `wormtune --version` says so and
+# the MPI tests are left out.
+option(WORMTUNE_WITH_MPI "build the MPI backend where MPI is found" ON)
+if(WORMTUNE_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
 
 include(GNUInstallDirs)
 enable_testing()

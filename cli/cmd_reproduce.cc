@@ -1,4 +1,5 @@
 // wormtune reproduce [PLAN]: the paper's controller comparison (its Table 3) with plots.
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iomanip>
@@ -13,6 +14,7 @@
 #include "plot_script.h"
 #include "optim/reproduce/reproduce.h"
 #include "optim/run/interrupt.h"
+#include "optim/run/runner.h"
 #include "optim/run/shard.h"
 
 namespace wormtune::cli {
@@ -47,8 +49,8 @@ pipe, 12 segments, each once per seed (1-20). B and C are noise-driven; every co
 k-th run (k = 0..19) starts k x 0.1 um further along the pipe, which gives the sines a
 spread too: the stick/slip decisions amplify round-off, so each start is another
 realisation of the same gait. A PLAN file has the keys base (a config), seeds,
-start_offset_m, runs and run_time_limit_s (under mpirun, the seconds a run may take before
-its rank counts as dead or hung: default 600, --run-time-limit overrides it); an entry with
+start_offset_m, runs and run_time_limit_s (under mpirun, the seconds a run may take: a run
+past it is abandoned and the job ends; default 600, --run-time-limit overrides it); an entry with
 fit: {entry: C, segment: 6, pipe: paper_narrowing} is a sine fitted to that entry's runs
 before it runs. See configs/paper_reproduce.yaml.
 
@@ -91,6 +93,13 @@ Exit codes:
      summary.json is still written, and so are the comparison files; a fit that cannot
      be made (no finished source run, bad data) gives its entry's runs the status
      fit_failed and its reason in fit_<entry>.json)";
+
+// "2 threads", or under mpirun "3 ranks x 2 threads".
+std::string threads_text(int jobs) {
+  const std::size_t ranks = run_slots(jobs) / static_cast<std::size_t>(std::max(jobs, 1));
+  const std::string threads = std::to_string(jobs) + (jobs == 1 ? " thread" : " threads");
+  return ranks > 1 ? std::to_string(ranks) + " ranks x " + threads : threads;
+}
 
 std::string number(const json& summary, const char* key, double scale, int digits) {
   const json& v = summary.value(key, json());
@@ -148,7 +157,7 @@ int run_reproduce(const ReproduceArgs& args) {
 
   std::cout << comparison_tables(r.comparison) << "\n"
             << r.runs.size() << " runs in " << std::fixed << std::setprecision(1) << wall.count()
-            << " s on " << args.jobs << " threads; results in " << args.out
+            << " s on " << threads_text(args.jobs) << "; results in " << args.out
             << " (comparison.md, comparison.json, one directory per run)\n";
   if (!args.no_plots) run_plot_script(kPlotScript, args.out);
 

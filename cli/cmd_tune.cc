@@ -66,8 +66,8 @@ bounds are errors naming the file, line and key, before anything runs). The keys
   robustness:   {seeds: [fresh ones], scenarios: [held-out {name, set}], finer_step: true}
                 the fresh seeds' start offsets continue after the tuning seeds' (the sixth
                 offset after five seeds), so even a deterministic sine runs new runs on them
-  run_time_limit_s: 600  under mpirun, the seconds a run may take before the job ends
-                with its rank counted dead or hung (--run-time-limit overrides
+  run_time_limit_s: 600  under mpirun, the seconds a run may take: a run past it is
+                abandoned and the job ends (--run-time-limit overrides
                 it; it changes no result, and a job resumes under another limit)
 
 Metrics (per run; a scenario's value is the mean over its seeds, with their sd):

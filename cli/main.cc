@@ -125,7 +125,11 @@ int main(int argc, char** argv) {
   if (argc > 1 && argv[1][0] != '-' && std::find(names.begin(), names.end(), argv[1]) == names.end()) {
     std::string list;
     for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
-    std::cerr << "error: unknown command '" << argv[1] << "'" << wormtune::did_you_mean(argv[1], names)
+    // Shards merge by the unsharded command itself (docs/cluster.md), which a user may look for.
+    const std::string merge = std::string(argv[1]) == "merge"
+                                  ? "; to merge the shards of a plan or a sweep, run the same command without --shard"
+                                  : "";
+    std::cerr << "error: unknown command '" << argv[1] << "'" << wormtune::did_you_mean(argv[1], names) << merge
               << "; the commands are " << list << " (wormtune --help)\n";
     return kExitUsage;
   }

@@ -578,16 +578,16 @@ runs:
 }
 
 // In memory (an objective's runs), running out of memory is not a failed run to score: it
-// stops the job, naming the run, so that a resume computes the point again.
+// stops the job, naming the run and its point, so that a resume computes the point again.
 TEST(Runner, AnInMemoryRunOutOfMemoryStopsTheJob) {
-  RunSpec spec{.name = "r", .title = "narrowing seed 1", .config = Config{}};
+  RunSpec spec{.name = "r", .title = "narrowing seed 1", .config = Config{}, .context = "controller.shc.gamma=2"};
   spec.config.sim.duration_s = 0.01;
   const auto no_memory = [](const Config&, const SimulateOptions&) -> wormtune::Run { throw std::bad_alloc(); };
   try {
     run_all({spec}, {.jobs = 1, .write_files = false, .progress = {}, .simulate = no_memory});
     ADD_FAILURE() << "scored as a failed run";
   } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), AllOf(HasSubstr("narrowing seed 1: out of memory"), HasSubstr("to resume")));
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("'narrowing seed 1' (at controller.shc.gamma=2): out of memory"), HasSubstr("to resume")));
   }
 }
 

@@ -131,7 +131,7 @@ const char* gait_job_reference() {
                                hessian: exact (optim/gait/gait_hessian.h) or limited-memory (L-BFGS
                                with SR1 updates: about 3 to 9 times the iterations)
   run_time_limit_s: 600        under mpirun, the seconds a replay or controller A's cycle may
-                               take before its rank counts as dead or hung and the job ends
+                               take: one past it is abandoned and the job ends
                                (--run-time-limit overrides it; docs/cluster.md))";
 }
 

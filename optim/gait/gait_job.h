@@ -25,8 +25,8 @@ struct GaitJob {
   int perturbed_starts = 0;
   bool controller_start = false;
   IpoptOptions ipopt;
-  // Under MPI, the seconds a run (a replay, controller A's cycle) may take before its rank
-  // counts as dead or hung (given: it replaces --run-time-limit's default; the option
+  // Under MPI, the seconds a run (a replay, controller A's cycle) may take before it is
+  // abandoned and the job ends (given: it replaces --run-time-limit's default; the option
   // overrides it). No result holds it.
   std::optional<double> run_time_limit_s;
 };

@@ -136,7 +136,7 @@ json encode(std::size_t index, const RunSpec& spec) {
   const ControllerConfig& controller = spec.config.controller;
   json m = {{"i", index},        {"name", spec.name},           {"title", spec.title},
             {"yaml", to_yaml(spec.config)}, {"forces", controller.playback.forces}, {"start", controller.playback.start},
-            {"keep", spec.keep_run}};
+            {"keep", spec.keep_run}, {"context", spec.context}};
   if (!controller.gait_follower.file.empty()) m["gait"] = gait_checksum(controller.gait_follower.gait);
   return m;
 }
@@ -146,7 +146,7 @@ json encode(std::size_t index, const RunSpec& spec) {
 // bit for bit; a gait must be the one rank 0 read (its checksum); the text must give the
 // same config back, or the outputs would differ.
 RunSpec decode_spec(const json& m) {
-  RunSpec spec{.name = m.at("name"), .title = m.at("title"), .config = {}, .keep_run = m.at("keep")};
+  RunSpec spec{.name = m.at("name"), .title = m.at("title"), .config = {}, .keep_run = m.at("keep"), .context = m.at("context")};
   const std::string yaml = m.at("yaml");
   spec.config = parse_config(yaml, "rank 0's run " + spec.name);
   spec.config.controller.playback.forces = m.at("forces").get<std::vector<std::vector<double>>>();
@@ -204,7 +204,7 @@ auto simulate_unless(Abandon abandon) {
 }
 
 // A worker's answer to a batch: the runs it finished ("interrupted" if a signal abandoned
-// the others; "late": the title of a run past the batch's per-run time limit, which ended
+// the others; "late": the index of a run past the batch's per-run time limit, which ended
 // the others too), or why it could not simulate them ("fatal").
 json simulate_batch(const json& message) {
   try {
@@ -215,7 +215,7 @@ json simulate_batch(const json& message) {
     std::vector<std::exception_ptr> errors(batch.size());
     std::atomic<bool> abandoned{false}, late{false};
     std::mutex late_mutex;
-    std::string late_title;
+    std::size_t late_run = 0;
     parallel_for(batch.size(), message.at("jobs").get<int>(), [&](std::size_t k) {
       try {
         stop_if_interrupted();  // none of the batch's runs starts after a signal
@@ -225,7 +225,7 @@ json simulate_batch(const json& message) {
         const auto past_limit = [&, deadline] {
           if (!late && Clock::now() > deadline && !late.exchange(true)) {
             const std::lock_guard lock(late_mutex);
-            late_title = spec.title;
+            late_run = batch[k].at("i").get<std::size_t>();
           }
           return late.load();
         };
@@ -244,7 +244,7 @@ json simulate_batch(const json& message) {
       if (!run.is_null()) finished.push_back(std::move(run));
     }
     json reply = {{"runs", std::move(finished)}, {"interrupted", abandoned.load()}};
-    if (late) reply["late"] = late_title;
+    if (late) reply["late"] = late_run;
     return reply;
   } catch (const std::exception& e) {
     return {{"fatal", e.what()}};
@@ -253,19 +253,26 @@ json simulate_batch(const json& message) {
 
 // For tests only (docs/cluster.md): WORMTUNE_TEST_WORKER_FAULT=freeze:N or garble:N makes
 // a worker that has answered N batches stop itself (SIGSTOP: rank 0's next batch goes to a
-// frozen rank, a freeze between batches that a signal from outside rarely hits), or cut its
-// next answer short (a message rank 0 cannot read). Unset: neither.
+// frozen rank, a freeze between batches that a signal from outside rarely hits), or answer
+// the next batch at once with a message cut short (which rank 0 cannot read). Unset:
+// neither; anything else: an error.
 struct TestFault {
   bool freeze = false, garble = false;
   long after = -1;
 };
 TestFault test_fault() {
   const char* text = std::getenv("WORMTUNE_TEST_WORKER_FAULT");
-  char kind[8] = {};
   TestFault fault;
-  if (text != nullptr && std::sscanf(text, "%7[a-z]:%ld", kind, &fault.after) == 2) {
+  if (text == nullptr) return fault;
+  char kind[8] = {};
+  char rest = 0;
+  if (std::sscanf(text, "%7[a-z]:%ld%c", kind, &fault.after, &rest) == 2 && fault.after >= 0) {
     fault.freeze = std::string(kind) == "freeze";
     fault.garble = std::string(kind) == "garble";
+  }
+  if (!fault.freeze && !fault.garble) {
+    throw std::invalid_argument(std::string("WORMTUNE_TEST_WORKER_FAULT: expected freeze:N or garble:N (N >= 0), got '") +
+                                text + "'");
   }
   return fault;
 }
@@ -375,13 +382,12 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
     bool abandoned = false;  // told to abandon its running runs (a signal)
   };
   std::map<int, InFlight> in_flight;
-  // A batch's runs by title: the first few of a long one (a batch holds up to 64 a thread).
+  const auto run_text = [&](std::size_t i) { return run_label(runs[i]); };
+  // A batch's runs: the first few of a long one (a batch holds up to 64 a thread).
   const auto titles = [&](const std::vector<std::size_t>& chunk) {
     constexpr std::size_t kNamed = 5;
     std::string list;
-    for (std::size_t k = 0; k < std::min(chunk.size(), kNamed); ++k) {
-      list += (k == 0 ? "'" : ", '") + runs[chunk[k]].title + "'";
-    }
+    for (std::size_t k = 0; k < std::min(chunk.size(), kNamed); ++k) list += (k == 0 ? "" : ", ") + run_text(chunk[k]);
     if (chunk.size() > kNamed) list += " and " + std::to_string(chunk.size() - kNamed) + " more";
     return list;
   };
@@ -408,8 +414,11 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
   // first, whatever rank 0's own threads do; they abandon their runs at the next simulated
   // second, as a signal abandons them.
   const auto fail = [&](const std::string& message) {
-    std::cerr << "error: " << message << "; every finished run is kept: run the same command again to resume"
-              << std::endl;
+    {
+      const std::lock_guard lock(done_mutex);  // not inside a progress line of rank 0's threads
+      std::cerr << "error: " + message + "; every finished result is kept: run the same command again to resume\n"
+                << std::flush;
+    }
     {
       const std::lock_guard lock(mutex);
       next = todo.size();
@@ -502,7 +511,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
         if (!reply.value("more", false)) {  // the batch's last part (pool_reply.h)
           in_flight.erase(r);
           if (reply.contains("late")) {
-            fail(describe(r) + " did not finish '" + reply["late"].get<std::string>() + "' " + limit_text() +
+            fail(describe(r) + " did not finish " + run_text(reply["late"].get<std::size_t>()) + " " + limit_text() +
                  ": the run is abandoned");
           }
           if (reply.value("interrupted", false)) interrupt_flag() = true;  // that rank's own signal stops the job
@@ -526,7 +535,7 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
         for (LocalRun& here : running) {
           if (here.run && now > here.started + allowed(1, run_time_limit_s)) {
             here.late = true;
-            late = "'" + runs[*here.run].title + "'";
+            late = run_text(*here.run);
             break;
           }
         }
@@ -544,9 +553,9 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
   } catch (const MpiFault&) {
     throw;
   } catch (const std::exception& e) {
-    // An MPI call failed (a rank died under mpirun --enable-recovery; a message cut short) or
-    // rank 0 could not keep a finished run (done: a full disk). The job ends now, as at a
-    // fault, not once rank 0's own threads have gone through the rest of the list.
+    // An MPI call failed (a rank died under mpirun --enable-recovery), a reply cannot be read
+    // (cut short), or rank 0 has no memory left: the job ends now, as at a fault, not once
+    // rank 0's own threads have gone through the rest of the list.
     std::string held;
     for (const auto& [r, batch] : in_flight) held += "; " + describe(r) + " held " + titles(batch.runs);
     fail(e.what() + held);
@@ -624,7 +633,13 @@ int MpiSession::serve() {
   // A signal (mpirun passes its SIGINT or SIGTERM on to every rank as SIGTERM; Slurm signals
   // every task) abandons the running runs, as on rank 0, instead of killing the rank.
   catch_interrupts();
-  const TestFault fault = test_fault();
+  TestFault fault;
+  try {
+    fault = test_fault();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    return 2;
+  }
   long answered = 0;
   Backoff backoff;
   for (;;) {
@@ -637,6 +652,12 @@ int MpiSession::serve() {
     const json message = receive(status);
     if (status.MPI_TAG == kStop) return 0;
     if (status.MPI_TAG == kAbandon) continue;  // it came after the batch went back
+    if (fault.garble && answered++ == fault.after) {  // at once: rank 0 has done little meanwhile
+      std::vector<std::uint8_t> cut = json::to_cbor(message);
+      cut.resize(cut.size() / 2);
+      send(0, kResult, cut);
+      continue;
+    }
     // The batch runs on other threads while this one (the only one that calls MPI) listens
     // for rank 0's kAbandon.
     auto reply = std::async(std::launch::async, [&message] { return simulate_batch(message); });
@@ -646,10 +667,8 @@ int MpiSession::serve() {
         interrupt_flag() = true;
       }
     }
-    std::vector<std::vector<std::uint8_t>> parts = reply_messages(reply.get(), message);
-    if (fault.garble && answered == fault.after) parts.front().resize(parts.front().size() / 2);
-    for (const std::vector<std::uint8_t>& part : parts) send(0, kResult, part);
-    if (++answered == fault.after && fault.freeze) ::raise(SIGSTOP);
+    for (const std::vector<std::uint8_t>& part : reply_messages(reply.get(), message)) send(0, kResult, part);
+    if (fault.freeze && ++answered == fault.after) ::raise(SIGSTOP);
   }
 }
 

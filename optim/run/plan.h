@@ -58,7 +58,7 @@ struct Plan {
   // gait; the spread over them shows how far one run's figures can be trusted. 0: none.
   double start_offset_m = 0.0;
   std::vector<PlanEntry> entries;
-  // Under MPI, the seconds a run may take before its rank counts as dead or hung (given:
+  // Under MPI, the seconds a run may take before it is abandoned and the job ends (given:
   // it replaces --run-time-limit's default; the option overrides it). No result holds it.
   std::optional<double> run_time_limit_s;
   std::string origin = "the built-in plan";  // its file, for the messages of expand()

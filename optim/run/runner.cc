@@ -131,7 +131,7 @@ ComputedRun compute_run(const RunSpec& spec, bool write_files,
     if (write_files) return {error_summary(config, "out of memory"), "out of memory", {}, 0};
     // The machine's limit, not a fact about the run (it depends on the runs sharing it): an
     // objective must not score it as a failed point. The job stops; run again, resumed, it recomputes.
-    throw std::runtime_error(spec.title + ": out of memory (a property of this machine and of the runs sharing it, "
+    throw std::runtime_error(run_label(spec) + ": out of memory (a property of this machine and of the runs sharing it, "
                              "not of the point); run again, with fewer threads (--jobs) or ranks per node, to resume");
   } catch (const std::exception& e) {
     return {error_summary(config, e.what()), e.what(), {}, 0};
@@ -150,6 +150,10 @@ void set_run_time_limit(double seconds) {
 
 std::size_t run_slots(int jobs) {
   return static_cast<std::size_t>(std::max(jobs, 1)) * static_cast<std::size_t>(g_pool ? g_pool->processes() : 1);
+}
+
+std::string run_label(const RunSpec& run) {
+  return "'" + run.title + "'" + (run.context.empty() ? "" : " (at " + run.context + ")");
 }
 
 bool RunOutcome::ok() const { return summary.value("status", "") == "ok"; }

@@ -27,7 +27,14 @@ struct RunSpec {
   // In memory: hand back the run's whole record, its series recorded (RunOutcome::run),
   // for a job that reads the Run itself (gait's replays and its controller-A start).
   bool keep_run = false;
+  // Where the run comes from, where titles repeat (a tuning's or a sweep's point, whose runs
+  // are titled by scenario and seed), for an error that names it: "controller.shc.gamma=2.3,
+  // controller.shc.zeta=0.02". In no output.
+  std::string context = {};
 };
+
+// A run as an error names it: "'base seed 2' (at controller.shc.gamma=2.3, ...)".
+std::string run_label(const RunSpec& run);
 
 // What a run left: the content of its summary.json.
 struct RunOutcome {

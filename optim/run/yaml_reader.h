@@ -68,7 +68,7 @@ class YamlReader {
   double read_number(const YAML::Node& node, const std::string& key, const std::string& expected) const;
   bool read_bool(const YAML::Node& node, const std::string& key) const;
   // A job's top-level run_time_limit_s (every job kind's: under MPI, the seconds a run may
-  // take before its rank counts as dead or hung; docs/cluster.md): a time in (0, 1e9] s.
+  // take before it is abandoned and the job ends; docs/cluster.md): a time in (0, 1e9] s.
   double read_run_time_limit(const YAML::Node& node) const;
 
   // The value of the top-level key `section` as a config document of its own, at the same

@@ -175,14 +175,17 @@ Objective::Runs Objective::runs(std::span<const double> values) const {
     const Scenario& scenario = spec_.scenarios[s];
     const std::vector<std::string> overrides = scenario_overrides(values, s);
     const Config config = parse_config(spec_.base_yaml, spec_.origin, overrides);
+    const std::vector<std::string> point = to_overrides(spec_.parameters, values);
+    std::string context;
+    for (const std::string& o : point) context += (context.empty() ? "" : ", ") + o;
     const bool per_seed = scenario.random || is_stochastic(config.controller) || spec_.start_offset_m > 0;
     const std::size_t seeds = per_seed ? spec_.seeds.size() : 1;
     for (std::size_t k = 0; k < seeds; ++k) {
-      RunSpec run{.name = scenario.name, .title = scenario.name, .config = config};
+      RunSpec run{.name = scenario.name, .title = scenario.name, .config = config, .context = context};
       if (scenario.random) {  // the draw goes before the parameters, like the scenario's set
         std::vector<std::string> drawn = scenario.overrides;
         drawn.insert(drawn.end(), draws_[s][k].begin(), draws_[s][k].end());
-        for (std::string& o : to_overrides(spec_.parameters, values)) drawn.push_back(std::move(o));
+        drawn.insert(drawn.end(), point.begin(), point.end());
         run.config = parse_config(spec_.base_yaml, spec_.origin, drawn);
       }
       if (per_seed) {

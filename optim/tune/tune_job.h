@@ -26,8 +26,8 @@
 //   robustness:  {seeds: fresh seeds, scenarios: held-out {name, set}, finer_step: true};
 //                the fresh seeds' start offsets continue after the tuning seeds' (k = 5, 6,
 //                ... after five), so a deterministic controller's fresh runs are new ones
-//   run_time_limit_s: under MPI, the seconds a run may take before the job ends with its
-//                rank counted dead or hung (default: --run-time-limit's 600);
+//   run_time_limit_s: under MPI, the seconds a run may take before it is abandoned and
+//                the job ends (default: --run-time-limit's 600);
 //                --run-time-limit overrides it. It changes no result: a job resumes under
 //                another limit
 //

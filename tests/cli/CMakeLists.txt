@@ -30,6 +30,14 @@ add_cli_test(no_command EXIT 2 STDERR "subcommand")
 add_cli_test(unknown_command ARGS simulte configs/x.yaml EXIT 2
              STDERR "^error: unknown command 'simulte' \\(did you mean 'simulate'\\?\\); the commands are simulate, ")
 add_cli_test(unknown_command_far ARGS frobnicate EXIT 2 STDERR "^error: unknown command 'frobnicate'; the commands are")
+add_cli_test(unknown_command_merge ARGS merge results/sweep EXIT 2
+             STDERR "^error: unknown command 'merge'; to merge the shards of a plan or a sweep, run the same command without --shard;")
+# --version says whether this build has the MPI backend.
+if(MPI_CXX_FOUND)
+  add_cli_test(version ARGS --version EXIT 0 STDOUT "^[0-9]+\\.[0-9]+\\.[0-9]+ \\(with MPI \\(Open MPI v[0-9.]+\\)\\)\n$")
+else()
+  add_cli_test(version ARGS --version EXIT 0 STDOUT "^[0-9]+\\.[0-9]+\\.[0-9]+ \\(without MPI\\)\n$")
+endif()
 add_cli_test(reproduce_jobs_zero ARGS reproduce --jobs 0 EXIT 2 STDERR "^--jobs: Value 0 not in range 1 to 1024\n")
 add_cli_test(tune_jobs_zero ARGS tune ${PROJECT_SOURCE_DIR}/configs/ci/tune_sine.yaml --jobs 0 EXIT 2
              STDERR "^--jobs: Value 0 not in range 1 to 1024\n")

@@ -16,6 +16,8 @@ wormtune=$1 mpiexec=$2 job=$3 work=$4
 shift 4
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
+# A tuning's runs are named by the point they belong to (their titles repeat at every point).
+point="(at controller.shc.gamma=[-0-9.e+]*, controller.anchor.G_max_N=[-0-9.e+]*, controller.feedback.kappa=[-0-9.e+]*)"
 rows() { [ -f "$1/evaluations.csv" ] && echo $(($(wc -l < "$1/evaluations.csv") - 1)) || echo 0; }
 
 "$wormtune" tune "$job" "$@" --out "$work/whole" --jobs 1 --quiet --no-plots > /dev/null || fail "the one-process run failed"
@@ -25,7 +27,7 @@ for limit in "--set run_time_limit_s=0.001" "--set run_time_limit_s=1e9 --run-ti
   rm -rf "$work/late"
   "$mpiexec" -np 2 "$wormtune" tune "$job" "$@" --out "$work/late" --jobs 1 --quiet --no-plots $limit \
     > "$work/late.log" 2>&1 && fail "a run past its time limit ($limit) did not end the job"
-  grep -q "error: rank [01] (pid [0-9]* on [^)]*) did not finish '[^']*'.*(a run may take 0.001 s" "$work/late.log" ||
+  grep -q "error: rank [01] (pid [0-9]* on [^)]*) did not finish 'base seed [0-9]*' $point.*(a run may take 0.001 s" "$work/late.log" ||
     fail "no error naming a rank and its run ($limit): $(cat "$work/late.log")"
 done
 
@@ -63,13 +65,13 @@ args=("$@")
 # mid-batch, which a SIGSTOP from outside almost always hits, ends the same way.)
 WORMTUNE_TEST_WORKER_FAULT=freeze:3 timeout 60 "$mpiexec" $recovery -np 2 "$wormtune" tune "$job" "$@" \
   --out "$work/frozen_between" --jobs 1 --quiet --no-plots --run-time-limit 2 > "$work/frozen_between.log" 2>&1
-grep -q "^error: rank 1 (pid [0-9]* on [^)]*) returned none of '[^']*'.* within [0-9]* s (a run may take 2 s" \
+grep -q "^error: rank 1 (pid [0-9]* on [^)]*) returned none of 'base seed [0-9]*' $point within [0-9]* s (a run may take 2 s" \
   "$work/frozen_between.log" || fail "no error of rank 0's naming rank 1, frozen between batches: $(cat "$work/frozen_between.log")"
 [ "$(rows "$work/frozen_between")" -eq 3 ] || fail "not the 3 evaluations before the freeze kept"
 [ "$(grep -c "^error: " "$work/frozen_between.log")" -eq 1 ] || fail "not one error line: $(cat "$work/frozen_between.log")"
 
 signal_worker KILL killed --jobs 1
-grep -q "error: rank 1 (pid $worker on [^)]*) died while simulating '" "$work/killed.log" ||
+grep -q "error: rank 1 (pid $worker on [^)]*) died while simulating 'base seed [0-9]*' $point" "$work/killed.log" ||
   fail "no error of rank 0's naming rank 1: $(cat "$work/killed.log")"
 kept=$(rows "$work/killed")
 [ "$kept" -ge 5 ] && [ "$kept" -lt "$total" ] || fail "$kept of $total evaluations kept"
@@ -78,14 +80,15 @@ kept=$(rows "$work/killed")
   fail "the resume failed: $(tail -5 "$work/resumed.log")"
 cmp "$work/whole/tune.json" "$work/killed/tune.json" || fail "the resumed tune.json differs"
 
-# A reply cut short: rank 1's first of a plan's 12 runs (rank 1 takes 3, rank 0's thread the
-# others, one at a time, so without the fault's stop it would write 9).
-printf 'base:\n  body: {segments: 12}\n  sim: {duration_s: 20}\nseeds: [%s]\nruns:\n%s\n' "$(seq -s ', ' 1 12)" \
+# A reply cut short, at once, to rank 1's first batch of a plan's 12 runs (rank 1 takes 3,
+# rank 0's thread the others, one at a time, so without the fault's stop it would write 9).
+printf 'base:\n  body: {segments: 12}\n  sim: {duration_s: 20}\n  output: {every_s: 0.5}\nseeds: [%s]\nruns:\n%s\n' \
+  "$(seq -s ', ' 1 12)" \
   "  - {name: C, controller: {type: shc_feedback}, pipes: [{name: long, preset: straight, length_m: 20}]}" > "$work/plan.yaml"
 "$wormtune" reproduce "$work/plan.yaml" --out "$work/plan_whole" --jobs 2 --no-plots > /dev/null 2>&1 || fail "the plan failed"
 WORMTUNE_TEST_WORKER_FAULT=garble:0 "$mpiexec" $recovery -np 2 "$wormtune" reproduce "$work/plan.yaml" \
   --out "$work/plan" --jobs 1 --no-plots > "$work/plan.log" 2>&1
-grep -q "^error: MPI receive from rank 1: a message that is not whole (.*); rank 1 (pid [0-9]* on [^)]*) held 'C seed 1 long', 'C seed 2 long', 'C seed 3 long'; every finished run is kept" \
+grep -q "^error: MPI receive from rank 1: a message that is not whole (.*); rank 1 (pid [0-9]* on [^)]*) held 'C seed 1 long', 'C seed 2 long', 'C seed 3 long'; every finished result is kept" \
   "$work/plan.log" || fail "no error of rank 0's naming the message, rank 1 and its runs: $(cat "$work/plan.log")"
 [ "$(grep -c "^error: " "$work/plan.log")" -eq 1 ] || fail "not one error line: $(cat "$work/plan.log")"
 written=$(ls "$work"/plan/*/summary.json 2> /dev/null | wc -l)
