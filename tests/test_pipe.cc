@@ -2,15 +2,18 @@
 // narrowing"), and its narrowest place (the config's radius > 0 check).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <iostream>
 #include <limits>
 #include <numbers>
 #include <vector>
 
 #include "wormtune/pipe.h"
+#include "wormtune/pipe_sum_tree.h"
 #include "wormtune/rng.h"
 
 namespace wormtune {
@@ -226,6 +229,118 @@ TEST(Pipe, TheIndexedJetIsTheSumOverEveryNarrowingToTheBit) {
     }
   }
   EXPECT_GT(overlapped, 8) << "no place was inside more narrowings than a query holds on the stack";
+}
+
+// n long narrowings and widenings piled up (each covers [1.1, 1.2]), n short ones side by side
+// inside [1.1, 1.2], where the long ones all cover them: the layout whose exact sampling
+// was quadratic (1000 + 1000: 514,140 samples, each summing the ~1000 long ones).
+PipeConfig nested_pipe(int n, Rng& rng) {
+  PipeConfig p = straight_pipe(0.038);
+  p.length_m = 2.0;
+  const auto min_radius = [&] { return 0.038 - (rng.uniform() < 1.0 / 3 ? -1e-5 : 1e-5) * rng.uniform(); };
+  for (int i = 0; i < n; ++i) p.narrowings.push_back({1.0 + 0.1 * rng.uniform(), 0.2 + 0.2 * rng.uniform(), min_radius()});
+  for (int i = 0; i < n; ++i) p.narrowings.push_back({1.1 + 0.1 * (i + 0.25) / n, 0.05 / n, min_radius()});
+  return p;
+}
+
+std::vector<PipeSumTree::Term> raised_cosines(const PipeConfig& p) {
+  std::vector<PipeSumTree::Term> terms;
+  for (const Narrowing& nw : p.narrowings) terms.push_back({nw.start_m, nw.length_m, 0.5 * (p.radius_m - nw.min_radius_m)});
+  return terms;
+}
+
+TEST(Pipe, ShortNarrowingsInsideLongOnesCostNLogNTerms) {
+  // The terms validation adds: at a sample that at most 8 narrowings cover, theirs (jet);
+  // at one that more cover, the degree + 1 of the polynomial of their sum there; and the
+  // raised cosines evaluated to build the polynomials. Doubling n about doubles them.
+  Rng rng(22, 8);
+  std::array<long, 2> terms{};
+  for (const int k : {0, 1}) {
+    const PipeConfig p = nested_pipe(1000 << k, rng);
+    const PipeSumTree tree(raised_cosines(p), 8);
+    terms[k] = static_cast<long>(tree.evaluations());
+    long samples = 0;
+    for (const Pipe::Piece& piece : Pipe(p).pieces(0.0, p.length_m)) {
+      for (int i = 1; i <= piece.samples; ++i, ++samples) {
+        const double x = piece.lo + (piece.hi - piece.lo) * i / piece.samples;
+        if (tree.sum(x)) {
+          terms[k] += PipeSumTree::kDegree + 1;
+        } else {
+          for (const Narrowing& nw : p.narrowings) terms[k] += x > nw.start_m && x < nw.start_m + nw.length_m;
+        }
+      }
+    }
+    EXPECT_GT(samples, 512L * (1000 << k)) << "the short ones are sampled 512 times each";
+  }
+  EXPECT_LT(terms[0], 15'000'000L) << "summed exactly it was 514 million";
+  EXPECT_LT(static_cast<double>(terms[1]), 2.5 * static_cast<double>(terms[0]));
+  std::cout << "terms: " << terms[0] << " for 1000 + 1000, " << terms[1] << " for 2000 + 2000\n";
+}
+
+TEST(Pipe, ValidationSumsUpTo8NarrowingsExactlyAndMoreWithin1e12OfTheirDepths) {
+  // Random pipes of narrowings and widenings, long ones piled up to 40 deep with short ones
+  // (1e-6 to 0.05 m) inside them. Where at most 8 cover x, validation's radius is jet's to
+  // the bit (as before: every pipe of fewer overlaps validates as it did); where more do,
+  // within 1e-12 of their depths. narrowest() is exact at its place, the narrowest of the
+  // samples to within twice that; features() has the stretches the exact samples have.
+  Rng rng(22, 9);
+  long approximated = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    PipeConfig p = straight_pipe(0.038);
+    const auto min_radius = [&] { return 0.038 - (rng.uniform() < 1.0 / 3 ? -1e-3 : 1e-3) * rng.uniform(); };
+    const int piled = 1 + static_cast<int>(rng.uniform() * 40), inside = static_cast<int>(rng.uniform() * 20);
+    for (int i = 0; i < piled; ++i) p.narrowings.push_back({0.5 + 0.3 * rng.uniform(), 0.3 + 0.5 * rng.uniform(), min_radius()});
+    for (int i = 0; i < inside; ++i)
+      p.narrowings.push_back({0.8 + 0.2 * rng.uniform(), std::pow(10.0, -6.0 + 4.7 * rng.uniform()), min_radius()});
+    const Pipe pipe(p);
+    double depths = 0.0;
+    std::vector<double> edges, xs;
+    for (const Narrowing& nw : p.narrowings) {
+      depths += std::abs(0.5 * (0.038 - nw.min_radius_m));
+      edges.insert(edges.end(), {nw.start_m, nw.start_m + nw.length_m});
+    }
+    for (const double edge : edges) xs.insert(xs.end(), {edge, std::nextafter(edge, -1.0), std::nextafter(edge, 3.0)});
+    for (int i = 0; i < 1000; ++i) xs.push_back(-0.1 + 1.8 * rng.uniform());
+    for (const double x : xs) {
+      int covering = 0;
+      for (const Narrowing& nw : p.narrowings) covering += x > nw.start_m && x < nw.start_m + nw.length_m;
+      const double sampled = pipe.sampled_radius(x), exact = jet_over_every_narrowing(p, x).value;
+      if (covering <= 8 && std::find(edges.begin(), edges.end(), x) == edges.end()) {
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(sampled), std::bit_cast<std::uint64_t>(exact)) << trial << ", x = " << x;
+      }
+      ASSERT_LE(std::abs(sampled - exact), 1e-12 * depths) << trial << ", x = " << x;
+      approximated += sampled != exact;
+    }
+    // The narrowest of the samples narrowest() takes (and of the centres of the narrowings
+    // that alone cover theirs), and the stretches the samples show, exactly.
+    double lo = 0.0, hi = p.length_m, least = jet_over_every_narrowing(p, 0.0).value;
+    for (const Narrowing& nw : p.narrowings) {
+      lo = std::min(lo, nw.start_m);
+      hi = std::max(hi, nw.start_m + nw.length_m);
+    }
+    for (const Pipe::Piece& piece : pipe.pieces(lo, hi)) {
+      std::vector<double> at;
+      for (int i = 0; i <= piece.samples; ++i) at.push_back(piece.lo + (piece.hi - piece.lo) * i / piece.samples);
+      if (piece.only >= 0) at.push_back(p.narrowings[piece.only].start_m + 0.5 * p.narrowings[piece.only].length_m);
+      for (const double x : at) least = std::min(least, jet_over_every_narrowing(p, x).value);
+    }
+    const auto [x, r] = pipe.narrowest();
+    EXPECT_EQ(r, jet_over_every_narrowing(p, x).value) << trial;
+    EXPECT_GE(r, least) << trial;
+    EXPECT_LE(r, least + 2e-12 * depths) << trial;
+    const double below = 0.038 * (1.0 - 1e-12);
+    bool inside_before = jet_over_every_narrowing(p, 0.0).value < below;
+    std::size_t stretches = inside_before;
+    for (const Pipe::Piece& piece : pipe.pieces(0.0, p.length_m)) {
+      for (int i = 1; i <= piece.samples; ++i) {
+        const bool now = jet_over_every_narrowing(p, piece.lo + (piece.hi - piece.lo) * i / piece.samples).value < below;
+        stretches += now && !inside_before;
+        inside_before = now;
+      }
+    }
+    EXPECT_EQ(pipe.features().size(), stretches) << trial;
+  }
+  EXPECT_GT(approximated, 1000) << "validation hardly took the polynomials";
 }
 
 }  // namespace

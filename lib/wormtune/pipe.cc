@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <queue>
 #include <span>
 
@@ -16,6 +17,9 @@ constexpr double two_pi = 2.0 * std::numbers::pi;
 constexpr int kSamplesPerPiece = 512;
 // Up to this many narrowings jet goes through them all rather than through their index.
 constexpr std::size_t kScanned = 8;
+// Where up to this many narrowings cover x, validation sums them exactly (jet); where more
+// do, it takes their sum from PipeSumTree's polynomials.
+constexpr int kSummedExactly = 8;
 
 // The indices of the narrowings a query found, in the config's order: the first few on the
 // stack, for the simulator calls jet for every segment in every step.
@@ -56,9 +60,11 @@ Pipe::Pipe(const PipeConfig& config)
     : base_radius_(config.radius_m),
       length_(config.length_m),
       table_(config.table) {
+  std::vector<PipeSumTree::Term> terms;
   for (const Narrowing& nw : config.narrowings) {
     const double depth = 0.5 * (base_radius_ - nw.min_radius_m), w = two_pi / nw.length_m;
     narrowings_.push_back({nw, depth, depth * w, depth * w * w});
+    terms.push_back({nw.start_m, nw.length_m, depth});
     // jet's test 0 < (x - start)/length < 1 holds only where start <= x <= start + length
     // as rounded (rounding is monotonic), whatever the length's sign.
     const double a = nw.start_m, b = nw.start_m + nw.length_m;
@@ -66,6 +72,7 @@ Pipe::Pipe(const PipeConfig& config)
   }
   std::sort(spans_.begin(), spans_.end(), [](const Span& p, const Span& q) { return p.lo < q.lo; });
   index_spans(0, spans_.size());
+  if (table_.empty()) sums_ = PipeSumTree(terms, kSummedExactly);  // a table's jet has no narrowings
   features_ = narrower_stretches();
 }
 
@@ -153,7 +160,7 @@ std::vector<Pipe::Piece> Pipe::pieces(double lo, double hi) const {
 std::vector<std::array<double, 2>> Pipe::narrower_stretches() const {
   // Narrower by more than round-off: a narrowing and a widening that cancel make none.
   const double entrance = radius(0.0), below = entrance * (1.0 - 1e-12);
-  const auto narrower = [&](double x) { return radius(x) < below; };
+  const auto narrower = [&](double x) { return sampled_radius(x) < below; };
   const auto crossing = [&](double a, double b) {  // narrower(a) != narrower(b)
     const bool at_a = narrower(a);
     for (int i = 0; i < 200 && a < b; ++i) {
@@ -221,15 +228,20 @@ Jet Pipe::jet(double x) const {
   return r;
 }
 
+double Pipe::sampled_radius(double x) const {
+  if (const std::optional<double> sum = sums_.sum(x)) return base_radius_ - *sum;
+  return radius(x);
+}
+
 std::array<double, 2> Pipe::narrowest() const {
   double lo = 0.0, hi = length_;
   for (const Shape& sh : narrowings_) {
     lo = std::min(lo, sh.nw.start_m);
     hi = std::max(hi, sh.nw.start_m + sh.nw.length_m);
   }
-  std::array<double, 2> best{0.0, radius(0.0)};
+  std::array<double, 2> best{0.0, sampled_radius(0.0)};
   auto consider = [&](double x) {
-    const double r = radius(x);
+    const double r = sampled_radius(x);
     if (r < best[1]) best = {x, r};
   };
   // A narrowing's centre, where it alone covers it, is its narrowest place exactly.
@@ -245,7 +257,7 @@ std::array<double, 2> Pipe::narrowest() const {
     if (alone[i]) consider(narrowings_[i].nw.start_m + 0.5 * narrowings_[i].nw.length_m);
   for (const Piece& piece : sampled)
     for (int i = 0; i <= piece.samples; ++i) consider(piece.lo + (piece.hi - piece.lo) * i / piece.samples);
-  return best;
+  return {best[0], radius(best[0])};
 }
 
 }  // namespace wormtune

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "wormtune/config.h"
+#include "wormtune/pipe_sum_tree.h"
 #include "wormtune/segment.h"
 
 namespace wormtune {
@@ -20,13 +21,18 @@ class Pipe {
   double slope(double x) const { return jet(x).d1; }
   double length() const { return length_; }
   // The narrowest place of the profile, over [0, length] and any narrowing beyond it:
-  // {x, r(x)}. Exact for a table and a single narrowing; where narrowings overlap, their
-  // sum's minimum to within 1e-5 of their depth.
+  // {x, r(x)}, r(x) = radius(x). Exact for a table and a single narrowing; where narrowings
+  // overlap, their sum's minimum to within 1e-5 of their depth (sampled by sampled_radius).
   std::array<double, 2> narrowest() const;
   // [start, end] of every stretch of [0, length] where the pipe is narrower than at its
   // entrance r(0), in order: the narrowings of either kind of profile, not the widenings
   // (a narrowing inside a wider widening is none). Empty for a pipe nowhere narrower.
+  // Where more than 8 narrowings overlap, the ends are those of sampled_radius.
   const std::vector<std::array<double, 2>>& features() const { return features_; }
+  // r(x) as narrowest() and features() sample it: radius(x) where at most 8 narrowings
+  // cover x (every shipped pipe: none overlap); where more do, their sum from a polynomial
+  // (PipeSumTree), off radius(x) by at most 1e-12 of the sum of their |depth|.
+  double sampled_radius(double x) const;
   // The pieces narrowest() and features() sample over [lo, hi], in order, each `samples`
   // times evenly (its end included): between two breakpoints r(x) is linear (a table's
   // piece, sampled 512 times) or a sum of at most one period of each raised cosine covering
@@ -50,6 +56,7 @@ class Pipe {
     double depth, depth_w, depth_w2;
   };
   std::vector<Shape> narrowings_;  // in the config's order: jet adds their terms in it
+  PipeSumTree sums_;               // their sum where more than 8 overlap, for validation
   // The narrowings as an implicit interval tree: sorted by where they begin, the middle
   // element of every subrange holding the furthest end in it, so that jet visits only the
   // narrowings that may overlap x (O(log n) each) instead of all of them.
