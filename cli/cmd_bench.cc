@@ -222,21 +222,29 @@ void time_objective(const std::string& job_file, int repeats, int batch) {
 }
 
 // A config whose pipe has `count` narrowings and widenings (a third) at random places, many
-// of them overlapping, or all piled on one place (all of them cover [1.1, 1.2] m), validated
-// as `wormtune simulate` validates it (reading the YAML included): the cost should grow as
-// n log n in their number either way.
-double pipe_validation_s(int count, bool piled) {
+// of them overlapping; or all piled on one place (all of them cover [1.1, 1.2] m); or nested:
+// half of them piled so, the other half short, side by side inside [1.1, 1.2] (each inside
+// all the long ones). Validated as `wormtune simulate` validates it (reading the YAML
+// included): the cost should grow as n log n in their number in each layout.
+enum class Layout { spread, piled, nested };
+double pipe_validation_s(int count, Layout layout) {
   Config c;
   Rng rng(1, 1);
-  c.pipe.length_m = piled ? 2.0 : 1.0 + 0.05 * count;
+  c.pipe.length_m = layout == Layout::spread ? 1.0 + 0.05 * count : 2.0;
+  const int piled = layout == Layout::nested ? count / 2 : count;
   for (int i = 0; i < count; ++i) {
     const double sign = rng.uniform() < 1.0 / 3 ? -1.0 : 1.0;
-    if (piled) {
-      const double depth = 0.5 * c.pipe.radius_m / count * rng.uniform() * sign;  // the sum stays open
-      c.pipe.narrowings.push_back({1.0 + 0.1 * rng.uniform(), 0.2 + 0.2 * rng.uniform(), c.pipe.radius_m - depth});
-    } else {
+    if (layout == Layout::spread) {
       const double depth = 0.002 * rng.uniform() * sign;
       c.pipe.narrowings.push_back({1.0 + 0.05 * count * rng.uniform(), 0.02 + 0.18 * rng.uniform(), c.pipe.radius_m - depth});
+      continue;
+    }
+    const double depth = 0.5 * c.pipe.radius_m / count * rng.uniform() * sign;  // the sum stays open
+    if (i < piled) {
+      c.pipe.narrowings.push_back({1.0 + 0.1 * rng.uniform(), 0.2 + 0.2 * rng.uniform(), c.pipe.radius_m - depth});
+    } else {
+      const int short_ones = count - piled;
+      c.pipe.narrowings.push_back({1.1 + 0.1 * (i - piled + 0.25) / short_ones, 0.05 / short_ones, c.pipe.radius_m - depth});
     }
   }
   const std::string yaml = to_yaml(c);
@@ -247,13 +255,17 @@ double pipe_validation_s(int count, bool piled) {
 
 void time_pipe_validation(const std::vector<int>& counts) {
   std::cout << "\npipe validation: a config with n raised cosines (a third widenings), read and validated; spread: "
-               "at random places, some 2-3 overlapping; piled: all overlapping one place\n"
-               "         n   spread s   us per narrowing   piled s   us per narrowing\n";
+               "at random places, some 2-3 overlapping; piled: all overlapping one place; nested: n/2 short ones "
+               "side by side inside n/2 piled long ones\n"
+               "         n   spread s   us per narrowing   piled s   us per narrowing   nested s   us per narrowing\n";
   for (int count : counts) {
-    const double spread = pipe_validation_s(count, false), piled = pipe_validation_s(count, true);
-    std::cout << std::setw(10) << count << std::setw(11) << std::setprecision(2) << spread << std::setw(19)
-              << std::setprecision(1) << spread / count * 1e6 << std::setw(10) << std::setprecision(2) << piled
-              << std::setw(19) << std::setprecision(1) << piled / count * 1e6 << "\n";
+    std::cout << std::setw(10) << count;
+    for (const Layout layout : {Layout::spread, Layout::piled, Layout::nested}) {
+      const double s = pipe_validation_s(count, layout);
+      std::cout << std::setw(layout == Layout::piled ? 10 : 11) << std::setprecision(2) << s << std::setw(19)
+                << std::setprecision(1) << s / count * 1e6;
+    }
+    std::cout << "\n";
   }
 }
 
@@ -331,8 +343,9 @@ Command add_bench_command(CLI::App& app) {
       "of segments: us/step/segment should stay flat. Newton iterations and active-set\n"
       "passes per step are the same on every run: where the speed of the machine drifts,\n"
       "compare them. Then a config whose pipe has 1000, 3000 and 10000 narrowings\n"
-      "(--narrowings), spread along it or all piled on one place, read and validated: the\n"
-      "time per narrowing should grow only as log n. Then the max-speed no-slip gait of\n"
+      "(--narrowings), spread along it, all piled on one place, or half of them short ones\n"
+      "nested inside the other half piled, read and validated: the time per narrowing\n"
+      "should grow only as log n. Then the max-speed no-slip gait of\n"
       "the paper worm (wormtune gait, 60 knots, Ipopt; goal under 2 s); the sine fit of\n"
       "fit-sine on a 10 s trace at 1 ms (goal < 20 ms);\n"
       "the objective of a tuning job (--objective-job) at its start: evaluations per second\n"
