@@ -10,6 +10,7 @@
 #include <iostream>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "wormtune/pipe.h"
@@ -251,19 +252,22 @@ std::vector<PipeSumTree::Term> raised_cosines(const PipeConfig& p) {
 
 TEST(Pipe, ShortNarrowingsInsideLongOnesCostNLogNTerms) {
   // The terms validation adds: at a sample that at most 8 narrowings cover, theirs (jet);
-  // at one that more cover, the degree + 1 of the polynomial of their sum there; and the
-  // raised cosines evaluated to build the polynomials. Doubling n about doubles them.
+  // at one that more cover, the degree + 1 of the polynomial of their sum there (the pipe's
+  // sample is that polynomial's, to the bit); and the raised cosines evaluated to build the
+  // polynomials. Doubling n about doubles them.
   Rng rng(22, 8);
   std::array<long, 2> terms{};
   for (const int k : {0, 1}) {
     const PipeConfig p = nested_pipe(1000 << k, rng);
     const PipeSumTree tree(raised_cosines(p), 8);
     terms[k] = static_cast<long>(tree.evaluations());
+    const Pipe pipe(p);
     long samples = 0;
-    for (const Pipe::Piece& piece : Pipe(p).pieces(0.0, p.length_m)) {
+    for (const Pipe::Piece& piece : pipe.pieces(0.0, p.length_m)) {
       for (int i = 1; i <= piece.samples; ++i, ++samples) {
         const double x = piece.lo + (piece.hi - piece.lo) * i / piece.samples;
-        if (tree.sum(x)) {
+        if (const std::optional<double> sum = tree.sum(x)) {
+          ASSERT_EQ(pipe.sampled_radius(x), p.radius_m - *sum) << "the pipe's sample is not the one counted";
           terms[k] += PipeSumTree::kDegree + 1;
         } else {
           for (const Narrowing& nw : p.narrowings) terms[k] += x > nw.start_m && x < nw.start_m + nw.length_m;
