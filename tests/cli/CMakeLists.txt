@@ -365,7 +365,7 @@ endif()
 # (Its pipe-validation table at 30 and 60 narrowings: the default 1000-10000 take seconds.)
 add_cli_test(bench_small ARGS bench --repeats 1 --sizes 6 --duration 0.05 --narrowings 30 60 --skip-reproduction
              --skip-objective EXIT 0
-             STDOUT "paper setup: 12 segments" "\n +30 +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+\n +60 " "Newton iterations and [0-9.]+ active-set passes per step"
+             STDOUT "paper setup: 12 segments" "\n +30 +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+\n +60 +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+\n" "Newton iterations and [0-9.]+ active-set passes per step"
              "newton/step +passes/step" " 6 +50 " "sine fit .*10000 samples.*ms wall, [0-9.]+ ms CPU .*A = 70\\.[01]")
 # --set reaches every case: a 4 ms period takes a quarter of the paper trial's 1 ms steps
 # (9.5 s until the head leaves the pipe), and the scaling case 0.05 s / 4 ms = 13 steps.
