@@ -33,6 +33,7 @@ constexpr const char* kFooter = R"(A JOB is a tuning job's YAML (see 'wormtune t
 seeds, start_offset_m, objective, constraints, run_time_limit_s) with a design instead of
 algorithm, stop, polish and robustness; see configs/sweep/*.yaml and docs/sweep.md:
   parameters: the swept keys: - {key: controller.shc.gamma, lower: 1.5, upper: 6, scale: log}
+              an integer key (body.segments) in a grid only, its levels on integers
   design:     {kind: grid, levels: 9}   9 values of each key, bounds included ([9, 5]: per key)
               {kind: lhs, points: 200, seed: 1}     a Latin hypercube
               {kind: sobol, points: 256, seed: 1}   Sobol points, seeded digital shift (0: none)

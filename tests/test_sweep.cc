@@ -1,18 +1,21 @@
 // wormtune sweep (optim/sweep/sweep.h): its points go to the runner in batches that fill
 // the runner's slots (the ranks under MPI), and the rows are the same to the byte as
-// without a pool, resumed or not.
+// without a pool, resumed or not; an integer key is swept in a grid of integers.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "optim/run/runner.h"
 #include "optim/sweep/sweep.h"
 #include "scratch_files.h"
+#include "wormtune/config_yaml.h"
 
 namespace wormtune {
 namespace {
@@ -138,6 +141,82 @@ TEST(Sweep, ADamagedMiddleRowIsComputedAgainAndTheRowsStayInOrder) {
   EXPECT_EQ(run(dir).points, 6u);
   EXPECT_EQ(pool.calls, std::vector<std::size_t>({2}));  // one point, two seeds
   EXPECT_EQ(read_file(dir / "sweep.csv"), rows);
+}
+
+std::string sweep_error(const std::string& yaml, const std::vector<std::string>& sets) {
+  try {
+    parse_sweep_job(yaml, "sweep.yaml", sets);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// kJob with another design line.
+std::string with_design(const std::string& design) {
+  std::string yaml = kJob;
+  const std::string grid = "design: {kind: grid, levels: [3, 2]}";
+  return yaml.replace(yaml.find(grid), grid.size(), design);
+}
+
+// An integer key (the worm's segments) is swept in a grid of integers, written as integers
+// in sweep.csv and sweep.json, the same to the byte at any thread count. Levels between
+// integers, a design that cannot keep them integers and a bound that is none are refused,
+// naming the key.
+TEST(Sweep, AnIntegerKeyIsSweptInAGridOfIntegers) {
+  const std::string keys =
+      "parameters=[{key: body.segments, lower: 4, upper: 8}, {key: controller.sine.amplitude_N, lower: 40, upper: 100}]";
+  const SweepJob job = parse_sweep_job(kJob, "sweep.yaml", {keys, "seeds=[1]"});  // levels [3, 2]: 6 runs
+  ASSERT_TRUE(job.job.objective.parameters[0].integer);
+  EXPECT_FALSE(job.job.objective.parameters[1].integer);
+  const fs::path dir = scratch_dir("sweep");
+  for (const int jobs : {1, 2}) {
+    sweep(job, {.out = dir / std::to_string(jobs), .jobs = jobs, .shard = {}, .stop = nullptr, .progress = {}});
+  }
+  const std::string rows = read_file(dir / "1" / "sweep.csv");
+  EXPECT_EQ(read_file(dir / "2" / "sweep.csv"), rows);
+  EXPECT_EQ(read_file(dir / "2" / "sweep.json"), read_file(dir / "1" / "sweep.json"));
+  std::istringstream in(rows);
+  std::vector<std::string> segments;
+  for (std::string line; std::getline(in, line);) {  // the sixth column (before any quoted reason)
+    std::size_t at = 0;
+    for (int c = 0; c < 5; ++c) at = line.find(',', at) + 1;
+    segments.push_back(line.substr(at, line.find(',', at) - at));
+  }
+  EXPECT_EQ(segments, std::vector<std::string>({"body.segments", "4", "4", "6", "6", "8", "8"}));
+  const nlohmann::json summary = nlohmann::json::parse(read_file(dir / "1" / "sweep.json"));
+  ASSERT_EQ(summary["points"].size(), 6u);
+  for (std::size_t k = 0; k < 6; ++k) {
+    const nlohmann::json& value = summary["points"][k]["parameters"]["body.segments"];
+    EXPECT_TRUE(value.is_number_integer()) << value;
+    EXPECT_EQ(value, 4 + 2 * static_cast<int>(k / 2));
+  }
+  EXPECT_EQ(summary["job"]["parameters"][0]["integer"], true);
+  EXPECT_FALSE(summary["job"]["parameters"][1].contains("integer"));  // a real key's entry as before
+
+  const std::vector<std::array<std::string, 2>> bad = {
+      {"design.levels=[4, 2]",
+       "design.levels: body.segments is an integer: 4 levels over [4, 8] put level 2 at 5.333; give a count n of "
+       "levels with n - 1 dividing 4: 2, 3, 5"},
+      {"design.levels=[9, 2]", "put level 2 at 4.5 (more levels than integers)"},
+      {"design.levels=[1, 2]", ""},  // the middle, 6
+  };
+  for (const auto& [set, error] : bad) {
+    EXPECT_THAT(sweep_error(kJob, {keys, set}), error.empty() ? HasSubstr("no error") : HasSubstr(error)) << set;
+  }
+  EXPECT_THAT(sweep_error(with_design("design: {kind: lhs, points: 5}"), {keys}),
+              HasSubstr("sweep.yaml:14: design.kind: a Latin hypercube needs real-valued keys; body.segments is an "
+                        "integer: sweep it in a grid"));
+  EXPECT_THAT(sweep_error(with_design("design: {kind: sobol, points: 4}"), {keys}),
+              HasSubstr("a Sobol sequence needs real-valued keys; body.segments is an integer"));
+  EXPECT_THAT(sweep_error(kJob, {"parameters=[{key: body.segments, lower: 4, upper: 8.5}]"}),
+              HasSubstr("parameters[0].upper: expected an integer (body.segments is one), got 8.5"));
+  // A log scale's levels must fall on integers too: 8, 16, 32 do, 8, 11.3, 16 do not.
+  const std::string log = "parameters=[{key: body.segments, lower: 8, upper: 32, scale: log}, "
+                          "{key: controller.sine.amplitude_N, lower: 40, upper: 100}]";
+  EXPECT_EQ(sweep_error(kJob, {log, "base.body.segments=16", "base.pipe.length_m=2"}), "no error");
+  EXPECT_THAT(sweep_error(kJob, {log, "base.body.segments=16", "base.pipe.length_m=2", "design.levels=[4, 2]"}),
+              HasSubstr("its log scale's levels must fall on integers, or give it scale lin"));
 }
 
 }  // namespace

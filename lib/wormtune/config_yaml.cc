@@ -1098,6 +1098,14 @@ class AllowedValues {
   void add(std::string_view key, std::string what) { entries.emplace_back(std::string(key), std::move(what)); }
 };
 
+// The keys of the integer fields with a range (AllowedValues' "an integer in ...").
+struct IntegerKeys {
+  void operator()(std::string_view key, int, const Range&) { keys.emplace_back(key); }
+  template <class T, class... Rule>
+  void operator()(std::string_view, const T&, const Rule&...) {}
+  std::vector<std::string> keys;
+};
+
 }  // namespace
 
 bool is_path_key(const std::string& key) {
@@ -1193,6 +1201,13 @@ std::vector<std::pair<std::string, std::string>> config_allowed_values() {
   AllowedValues allowed;
   visit_fields(defaults, allowed);
   return allowed.entries;
+}
+
+bool is_integer_key(const std::string& key) {
+  IntegerKeys integers;
+  Config defaults;
+  visit_fields(defaults, integers);
+  return std::find(integers.keys.begin(), integers.keys.end(), key) != integers.keys.end();
 }
 
 std::string did_you_mean(const std::string& name, const std::vector<std::string>& known) {

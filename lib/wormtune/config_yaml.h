@@ -60,6 +60,9 @@ void validate(const Config& config, const std::string& origin);
 // Every config key, in the order of to_yaml, with the values it allows in words ("a number
 // > 0", "one of sine, shc, ...").
 std::vector<std::pair<std::string, std::string>> config_allowed_values();
+// Whether a config key is an integer count with a range (body.segments,
+// controller.shc.waves); not seed, the one other integer, which each run is given.
+bool is_integer_key(const std::string& key);
 
 // " (did you mean 'x'?)" for the name among `known` nearest to `name` within two edits, or
 // "" (for the job readers' unknown keys, as the config's own have it).

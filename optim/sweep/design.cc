@@ -19,7 +19,7 @@ std::vector<std::vector<double>> grid(const std::vector<int>& levels) {
     for (const auto& p : points) {
       for (int j = 0; j < n; ++j) {
         auto q = p;
-        q.push_back(n == 1 ? 0.5 : static_cast<double>(j) / (n - 1));
+        q.push_back(grid_level(j, n));
         next.push_back(std::move(q));
       }
     }
@@ -96,6 +96,8 @@ std::vector<std::vector<double>> sobol(std::size_t n, std::size_t dimension, std
 }
 
 }  // namespace
+
+double grid_level(int j, int n) { return n == 1 ? 0.5 : static_cast<double>(j) / (n - 1); }
 
 std::size_t design_size(const Design& design) {
   if (design.kind != "grid") return design.points;

@@ -33,5 +33,7 @@ inline constexpr std::size_t kMaxDesignPoints = 1000000;
 std::vector<std::vector<double>> design_points(const Design& design, std::size_t dimension);
 // How many points the design has.
 std::size_t design_size(const Design& design);
+// The unit coordinate of a grid's level j of n: j / (n - 1), or the middle for one level.
+double grid_level(int j, int n);
 
 }  // namespace wormtune

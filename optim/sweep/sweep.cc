@@ -182,6 +182,9 @@ SweepResult sweep(const SweepJob& job, const SweepOptions& options) {
   for (std::size_t k = 0; k < points.size(); ++k) {
     if (evaluated[k] == nullptr) continue;
     json row = evaluation_json(objective, *evaluated[k]);
+    for (const Parameter& p : objective.spec().parameters) {  // an integer key's values as integers
+      if (p.integer) row["parameters"][p.key] = std::llround(row["parameters"][p.key].get<double>());
+    }
     row["index"] = k;
     row["shc_predicted_interval_s"] = predicted_interval(objective, *evaluated[k]);
     rows.push_back(std::move(row));

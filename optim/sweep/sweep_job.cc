@@ -1,9 +1,11 @@
 #include "optim/sweep/sweep_job.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "io/results.h"
 #include "optim/run/yaml_reader.h"
+#include "optim/tune/parameters.h"
 #include "wormtune/config_yaml.h"
 
 namespace wormtune {
@@ -19,7 +21,8 @@ class SweepReader : YamlReader {
   SweepReader(const std::string& text, std::string origin) : YamlReader(text, std::move(origin)) {}
 
   // The design, from the file's `design` map with the design.* --sets applied.
-  Design design(const YAML::Node& root, const std::vector<std::string>& sets, std::size_t dimension) const {
+  Design design(const YAML::Node& root, const std::vector<std::string>& sets, const std::vector<Parameter>& parameters) const {
+    const std::size_t dimension = parameters.size();
     YAML::Node node = root["design"];
     if (!node) fail(root, "design", "missing: {kind: grid, levels: N}, {kind: lhs, points: N} or {kind: sobol, points: N}");
     if (!node.IsMap()) fail(node, "design", "expected a map with kind and levels (grid) or points (lhs, sobol)");
@@ -43,6 +46,7 @@ class SweepReader : YamlReader {
         const std::uint64_t n = read_seed(l, "design.levels");
         if (n < 1 || n > 100000) fail(l, "design.levels", "expected an integer in [1, 100000]");
         d.levels.push_back(static_cast<int>(n));
+        if (parameters[k].integer) integer_levels(l, parameters[k], d.levels.back());
       }
     } else if (d.kind == "lhs" || d.kind == "sobol") {
       check_keys(node, {"kind", "points", "seed"}, "design.");
@@ -50,6 +54,13 @@ class SweepReader : YamlReader {
       d.points = read_seed(node["points"], "design.points");
       if (d.points < 1) fail(node["points"], "design.points", "expected an integer >= 1");
       if (node["seed"]) d.seed = read_seed(node["seed"], "design.seed");
+      for (const Parameter& p : parameters) {
+        if (p.integer) {
+          fail(node["kind"] ? node["kind"] : node, "design.kind",
+               std::string(d.kind == "lhs" ? "a Latin hypercube" : "a Sobol sequence") + " needs real-valued keys; " + p.key +
+                   " is an integer: sweep it in a grid");
+        }
+      }
       if (d.kind == "sobol" && dimension > kSobolMaxDimension) {
         fail(node, "design.kind", "sobol takes at most " + std::to_string(kSobolMaxDimension) + " parameters, got " +
                                       std::to_string(dimension));
@@ -61,6 +72,29 @@ class SweepReader : YamlReader {
       fail(node, "design", std::to_string(design_size(d)) + " points; at most " + std::to_string(kMaxDesignPoints));
     }
     return d;
+  }
+
+  // An integer key's n levels must fall on integers: its values are rounded, so levels
+  // between integers would space them unevenly or repeat one.
+  void integer_levels(const YAML::Node& at, const Parameter& p, int n) const {
+    Parameter real = p;
+    real.integer = false;
+    for (int j = 0; j < n; ++j) {
+      const double v = to_value(real, grid_level(j, n));
+      if (std::abs(v - std::round(v)) <= 1e-9 * std::max(1.0, std::abs(v))) continue;
+      const double span = p.upper - p.lower;
+      std::string hint = "give a count n of levels with n - 1 dividing " + shortest(span) + ": 2";
+      for (int m = 3, listed = 1; m <= span + 1 && m <= 100000; ++m) {
+        if (std::fmod(span, m - 1) != 0) continue;
+        hint += ++listed > 8 ? ", ..." : ", " + std::to_string(m);
+        if (listed > 8) break;
+      }
+      fail(at, "design.levels",
+           p.key + " is an integer: " + std::to_string(n) + (n == 1 ? " level" : " levels") + " over [" + shortest(p.lower) + ", " + shortest(p.upper) +
+               "] put level " + std::to_string(j + 1) + " at " + shortest(std::round(v * 1000) / 1000) +
+               (n - 1 > span ? " (more levels than integers)" : "") + "; " +
+               (p.log ? "its log scale's levels must fall on integers, or give it scale lin" : hint));
+    }
   }
 
   // The file for the tuning job's reader: the design's lines blanked (the line numbers stay),
@@ -108,8 +142,8 @@ SweepJob parse_sweep_job(const std::string& yaml, const std::string& origin, con
   std::vector<std::string> design_sets, job_sets;
   for (const std::string& o : overrides) (o.starts_with("design.") ? design_sets : job_sets).push_back(o);
   SweepJob sweep;
-  sweep.job = parse_tune_job(reader.without_design(yaml, root), origin, job_sets, dir);
-  sweep.design = reader.design(root, design_sets, sweep.job.objective.parameters.size());
+  sweep.job = parse_tune_job(reader.without_design(yaml, root), origin, job_sets, dir, true);
+  sweep.design = reader.design(root, design_sets, sweep.job.objective.parameters);
   return sweep;
 }
 

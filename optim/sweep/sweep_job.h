@@ -8,6 +8,10 @@
 //   design: {kind: lhs, points: 200, seed: 1}
 //   design: {kind: sobol, points: 256, seed: 1}   (seed 0: the unshifted sequence)
 //
+// A parameter may be an integer config key (body.segments) in a grid whose levels all fall
+// on integers (n - 1 dividing upper - lower on a linear scale); a Latin hypercube or Sobol
+// design over one is refused.
+//
 // Strict like every job: an unknown key or a wrong value throws ConfigError naming the
 // file, the line and the key, before anything runs.
 #pragma once

@@ -12,7 +12,7 @@ double to_value(const Parameter& p, double u) {
   if (u == 1.0) return p.upper;
   const double v = p.log ? std::exp(std::log(p.lower) + u * (std::log(p.upper) - std::log(p.lower)))
                          : p.lower + u * (p.upper - p.lower);
-  return std::clamp(v, p.lower, p.upper);  // round-off must not leave the bounds
+  return std::clamp(p.integer ? std::round(v) : v, p.lower, p.upper);  // round-off must not leave the bounds
 }
 
 double to_unit(const Parameter& p, double value) {

@@ -20,10 +20,11 @@ struct Parameter {
   double upper = 0;
   bool log = false;    // log scale: lower > 0
   double start = 0;    // in [lower, upper]
+  bool integer = false;  // an integer key (a sweep's grid): integer bounds, values rounded
 };
 
 // The value at unit coordinate u (clamped to [0, 1]); exactly lower at 0, upper at 1 and
-// the start at to_unit(start).
+// the start at to_unit(start); an integer key's rounded to the nearest integer.
 double to_value(const Parameter& p, double u);
 // The unit coordinate of a value in [lower, upper].
 double to_unit(const Parameter& p, double value);

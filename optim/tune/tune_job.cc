@@ -59,8 +59,8 @@ std::optional<double> number_in(const YAML::Node& scalar) {
 
 class JobReader : YamlReader {
  public:
-  JobReader(const std::string& text, std::string origin, std::filesystem::path dir)
-      : YamlReader(text, std::move(origin)), dir_(std::move(dir)) {}
+  JobReader(const std::string& text, std::string origin, std::filesystem::path dir, bool integer_keys)
+      : YamlReader(text, std::move(origin)), dir_(std::move(dir)), integer_keys_(integer_keys) {}
 
   // The job; an error at a key a --set gave (or inside it) names the --set, not a line.
   TuneJob read(const std::vector<std::string>& overrides) const {
@@ -189,8 +189,9 @@ class JobReader : YamlReader {
     return list;
   }
 
-  // A parameter: its key must be a numeric (real-valued) config key; its values at the
-  // bounds and the start must be valid configs.
+  // A parameter: its key must be a numeric (real-valued) config key, or for a sweep an
+  // integer one with integer bounds; its values at the bounds and the start must be valid
+  // configs.
   Parameter parameter(const YAML::Node& node, const std::string& key, const std::string& base_yaml,
                       const std::string& base_origin, const std::vector<std::string>& base_overrides) const {
     if (!node.IsMap()) fail(node, key, "expected a map with key, lower, upper, scale, start");
@@ -210,18 +211,27 @@ class JobReader : YamlReader {
       }
     };
     // A real-valued key holds a number in the base (a choice or a string does not) and
-    // takes 0.5 (an integer or a bool does not).
+    // takes 0.5 (a bool does not); the config says which keys hold integers.
     const YAML::Node held = scalar_at(parse_config(base_yaml, base_origin, base_overrides), p.key);
     const std::optional<double> base_value = number_in(held);
     const std::string not_real = "a parameter needs a real-valued config key";
     if (held.IsScalar() && !base_value) {
       fail(node["key"], key + ".key", "'" + p.key + "' is not numeric (it holds '" + held.Scalar() + "'): " + not_real);
     }
-    probe(node["key"], key + ".key", "0.5");
+    p.integer = is_integer_key(p.key);
+    if (p.integer && !integer_keys_) {
+      fail(node["key"], key + ".key",
+           "a tuning parameter must be real-valued; " + p.key + " is an integer (a sweep's grid takes it: docs/sweep.md)");
+    }
+    if (!p.integer) probe(node["key"], key + ".key", "0.5");
     if (!base_value) fail(node["key"], key + ".key", "'" + p.key + "' holds no number in the base: " + not_real);
-    const std::string bound = "a finite number";
-    p.lower = read_number(node["lower"], key + ".lower", bound);
-    p.upper = read_number(node["upper"], key + ".upper", bound);
+    const std::string bound = p.integer ? "an integer (" + p.key + " is one)" : "a finite number";
+    for (const auto& [name, x] : {std::pair<const char*, double*>{"lower", &p.lower}, {"upper", &p.upper}}) {
+      *x = read_number(node[name], key + "." + name, bound);
+      if (p.integer && std::round(*x) != *x) {
+        fail(node[name], key + "." + name, "expected " + bound + ", got " + shortest(*x));
+      }
+    }
     if (!(p.lower < p.upper)) fail(node["upper"], key + ".upper", "must be > lower = " + shortest(p.lower));
     if (node["scale"]) {
       const std::string scale = read_string(node["scale"], key + ".scale");
@@ -336,6 +346,7 @@ class JobReader : YamlReader {
   }
 
   std::filesystem::path dir_;
+  bool integer_keys_;
 };
 
 TuneJob JobReader::read_job(const std::vector<std::string>& overrides) const {
@@ -473,8 +484,8 @@ TuneJob load_tune_job(const std::filesystem::path& file, const std::vector<std::
 }
 
 TuneJob parse_tune_job(const std::string& yaml, const std::string& origin, const std::vector<std::string>& overrides,
-                       const std::filesystem::path& dir) {
-  return JobReader(yaml, origin, dir).read(overrides);
+                       const std::filesystem::path& dir, bool integer_keys) {
+  return JobReader(yaml, origin, dir, integer_keys).read(overrides);
 }
 
 json to_json(const TuneJob& job) {
@@ -483,6 +494,7 @@ json to_json(const TuneJob& job) {
   for (const Parameter& p : s.parameters) {
     parameters.push_back({{"key", p.key}, {"lower", p.lower}, {"upper", p.upper}, {"scale", p.log ? "log" : "lin"},
                           {"start", p.start}});
+    if (p.integer) parameters.back()["integer"] = true;  // only then: real-valued jobs' job.json stays
   }
   json terms = json::array();
   for (const Term& t : s.terms) terms.push_back({{"metric", to_string(t.metric)}, {"weight", t.weight}});

@@ -4,7 +4,8 @@
 //   base:        a config (inline map, the keys of configs/*.yaml) or the path of a config
 //                file (relative to the job file); scenarios and parameters override it
 //   parameters:  a list of {key, lower, upper, scale (lin or log, default lin), start
-//                (default: the base's value)}; key: any numeric config key
+//                (default: the base's value)}; key: any real-valued config key (an
+//                integer key, e.g. body.segments, is refused: a sweep's grid takes it)
 //   scenarios:   a list of {name, set, random}: set is a map of config keys overriding the base
 //                (pipe, friction, body, ...); default: one scenario "base" without overrides
 //   seeds:       the seeds every scenario runs over, the same at every point (default [1])
@@ -31,7 +32,7 @@
 //                --run-time-limit overrides it. It changes no result: a job resumes under
 //                another limit
 //
-// Strict: an unknown key, a wrong value, a key that is not a numeric config key, empty
+// Strict: an unknown key, a wrong value, a key that is not a real-valued config key, empty
 // bounds, a log scale with a bound <= 0 or a start outside the bounds throw ConfigError
 // naming the job file, the line and the key, before anything runs.
 #pragma once
@@ -83,9 +84,11 @@ struct TuneJob {
 // Reads a job; `overrides` are --set "dotted.key=value" on the job's keys (base.* reach
 // the base config).
 TuneJob load_tune_job(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+// integer_keys: the parameters may be integer config keys (a sweep's grid, which keeps their
+// values integers); a tuning job's must be real-valued.
 TuneJob parse_tune_job(const std::string& yaml, const std::string& origin,
                        const std::vector<std::string>& overrides = {},
-                       const std::filesystem::path& dir = ".");
+                       const std::filesystem::path& dir = ".", bool integer_keys = false);
 
 // Everything the job resolved to (defaults included): tune.json's "job", and what a
 // resumed directory must match.
