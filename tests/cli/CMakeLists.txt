@@ -588,7 +588,21 @@ design: {kind: halton, points: 4}"
              ARGS sweep @CONFIG@ --out @WORK_DIR@/out EXIT 2 STDERR "config\\.yaml:4: design\\.kind" "grid, lhs or sobol")
 # The sweep draws its plots itself (the plot script found beside the build or the install).
 if(DEFINED matplotlib_missing AND matplotlib_missing EQUAL 0)
-  add_cli_test(sweep_plots ARGS sweep ${sweep_ci} --quiet --jobs 2 --out @WORK_DIR@/out EXIT 0 STDOUT "plots in .*out/plots")
+  add_cli_test(sweep_plots ARGS sweep ${sweep_ci} --quiet --jobs 2 --out @WORK_DIR@/out EXIT 0
+               STDOUT "plots in .*out/plots: map_objective\\.png, " "2 of 6 points marked x")
+  # One key (an integer one): curves.png, the 4-segment worm's stall marked x; three keys:
+  # scatter_matrix.png, every failed point marked x.
+  set(sweep_worm "base:\n  body: {segments: 6}\n  pipe: {length_m: 0.6}\n  controller: {type: sine, sine: {ramp_s: 0.5}}\n\
+  sim: {duration_s: 2.0}\nobjective: slip_loss_per_m\nparameters:\n")
+  add_cli_test(sweep_plots_curves CONFIG_YAML "${sweep_worm}  - {key: body.segments, lower: 4, upper: 8}\n\
+design: {kind: grid, levels: 3}"
+               ARGS sweep @CONFIG@ --quiet --out @WORK_DIR@/out EXIT 0
+               STDOUT "plots in .*out/plots: curves\\.png. 1 of 3 points marked x \\(failed\\)")
+  add_cli_test(sweep_plots_scatter_matrix CONFIG_YAML "${sweep_worm}  - {key: controller.sine.amplitude_N, lower: 40, upper: 100}\n\
+  - {key: controller.sine.frequency_Hz, lower: 0.6, upper: 1.5, scale: log}\n  - {key: body.segments, lower: 4, upper: 8}\n\
+design: {kind: grid, levels: 2}"
+               ARGS sweep @CONFIG@ --quiet --jobs 2 --out @WORK_DIR@/out EXIT 0
+               STDOUT "plots in .*out/plots: scatter_matrix\\.png. 6 of 8 points marked x \\(failed\\)")
 endif()
 add_test(NAME cli_sweep_shards_merge
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_sweep_shards.sh $<TARGET_FILE:wormtune>
