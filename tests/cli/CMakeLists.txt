@@ -586,6 +586,20 @@ design: {kind: lhs, points: 4}\nstop: {evaluations: 5}"
 add_cli_test(sweep_bad_kind CONFIG_YAML "objective: speed\nparameters:\n  - {key: controller.sine.amplitude_N, lower: 40, upper: 100}\n\
 design: {kind: halton, points: 4}"
              ARGS sweep @CONFIG@ --out @WORK_DIR@/out EXIT 2 STDERR "config\\.yaml:4: design\\.kind" "grid, lhs or sobol")
+# An integer key: a grid's levels must fall on integers, a Latin hypercube is refused, and a
+# tuning job says its parameters are real-valued (all exit 2, naming the key).
+add_cli_test(sweep_integer_levels CONFIG_YAML "objective: speed\nparameters:\n  - {key: body.segments, lower: 6, upper: 12}\n\
+design: {kind: grid, levels: 5}"
+             ARGS sweep @CONFIG@ --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:4: design\\.levels: body\\.segments is an integer: 5 levels over \\[6, 12\\] put level 2 at 7\\.5" "dividing 6: 2, 3, 4, 7")
+add_cli_test(sweep_integer_lhs CONFIG_YAML "objective: speed\nparameters:\n  - {key: body.segments, lower: 6, upper: 12}\n\
+design: {kind: lhs, points: 4}"
+             ARGS sweep @CONFIG@ --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:4: design\\.kind: a Latin hypercube needs real-valued keys. body\\.segments is an integer")
+add_cli_test(tune_integer_key CONFIG_YAML "objective: speed\nalgorithm: {name: LN_BOBYQA}\nparameters:\n\
+  - {key: controller.shc.waves, lower: 1, upper: 3}"
+             ARGS tune @CONFIG@ --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml:4: parameters\\[0\\]\\.key: a tuning parameter must be real-valued. controller\\.shc\\.waves is an integer")
 # The sweep draws its plots itself (the plot script found beside the build or the install).
 if(DEFINED matplotlib_missing AND matplotlib_missing EQUAL 0)
   add_cli_test(sweep_plots ARGS sweep ${sweep_ci} --quiet --jobs 2 --out @WORK_DIR@/out EXIT 0
