@@ -344,6 +344,7 @@ TEST(TuneJob, EachBadJobGetsItsError) {
        "'controller.type' is not numeric (it holds 'sine')"},
       {"  - {key: body.segments, lower: 6, upper: 12}\n", "job.yaml:4", "parameters[0].key",
        "a tuning parameter must be real-valued; body.segments is an integer"},
+      {"  - {key: seed, lower: 1, upper: 3}\n", "job.yaml:4", "parameters[0].key", "a parameter cannot be the seed"},
       {"  - {key: output.dir, lower: 1, upper: 2}\n", "job.yaml:4", "parameters[0].key", "is not numeric"},
       {"  - {key: controller.sine.amplitude_N, lower: 80, upper: 60}\n", "job.yaml:4", "parameters[0].upper", "must be > lower"},
       {"  - {key: controller.sine.offset_N, lower: 0, upper: 10, scale: log}\n", "job.yaml:4", "parameters[0].lower", "log scale"},

@@ -218,6 +218,9 @@ class JobReader : YamlReader {
     if (held.IsScalar() && !base_value) {
       fail(node["key"], key + ".key", "'" + p.key + "' is not numeric (it holds '" + held.Scalar() + "'): " + not_real);
     }
+    if (p.key == "seed") {
+      fail(node["key"], key + ".key", "a parameter cannot be the seed: each run's comes from the job's seeds (seeds: [1, 2, 3])");
+    }
     p.integer = is_integer_key(p.key);
     if (p.integer && !integer_keys_) {
       fail(node["key"], key + ".key",
