@@ -14,7 +14,10 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "io/results.h"
+#include "optim/gait/gait_job.h"
 #include "optim/run/runner.h"
 #include "optim/tune/tune.h"
 #include "optim/tune/tune_job.h"
@@ -234,6 +237,46 @@ TEST(GaitFollower, ALandingIsPredictedWhereTheSegmentIs) {
   ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
   ASSERT_GT(ticks, 100);
   EXPECT_LT(error / ticks, 0.5e-3) << "the neighbour's own contact length is " << neighbour_error / ticks << " m off";
+}
+
+// D's reference gait, configs/gait/paper_095Hz_follower.yaml (docs/follower.md, "The
+// reference gait's margins"): anchors that use at most 40% of mu_s N and press with at least
+// 10 N cost no speed at 0.95 Hz, where the stride bound sets it, and D following that gait
+// keeps the replay's straight-pipe speed and slip as it does with the paper gait. In two
+// development pipes (p06, a 169 mm narrowing to 29.8 mm, and p08, a 290 mm widening to
+// 40.2 mm, run as the development plan runs them) D slipped 0.48 and 0.20 J/m with it,
+// against 1.05 and 0.59 with the paper gait: 0.42 of the sum; this guards half of the gain.
+TEST(GaitFollower, AGaitWithWideMarginsIsAsFastAndSlipsLessWhereThePipeChanges) {
+  const fs::path dir = testing_support::scratch_dir("gait_follower");
+  // The kinematic start alone finds the job's gait (its other starts tie with it).
+  const GaitJob job = load_gait_job(fs::path(WORMTUNE_SOURCE_DIR) / "configs/gait/paper_095Hz_follower.yaml",
+                                    {"starts={perturbed: 0, controller_A: false}", "replay={periods: 5}"});
+  const GaitOutcome outcome = run_gait_job(job, dir, [](const std::string&) {});
+  ASSERT_TRUE(outcome.solved && outcome.replayed);
+  const auto speed = [](const fs::path& gait) {
+    return nlohmann::json::parse(testing_support::read_file(gait / "gait.json")).at("speed_mps").get<double>();
+  };
+  EXPECT_NEAR(speed(dir), speed(kGait), 1e-6 * speed(kGait));
+
+  const Measured open_loop = measure(simulate(load_config(dir / "replay/config.resolved.yaml")));
+  const auto run = [&](const fs::path& gait, const std::string& pipe, double duration_s) {
+    std::ostringstream yaml;
+    yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (gait / "gait.csv").string()
+         << "}\nsim: {duration_s: " << duration_s << ", dt_max_s: 0.001, control_dt_s: 0.001}\n"
+         << "output: {every_s: 0.01}\nseed: 7\npipe: " << pipe << "\n";
+    return measure(simulate(parse_config(yaml.str(), "follower.yaml")));
+  };
+  const Measured straight = run(dir, "{length_m: 1.0e+6}", 5 * 1.0526315789473684);
+  EXPECT_NEAR(straight.speed_mps, open_loop.speed_mps, 0.01 * open_loop.speed_mps);
+  EXPECT_NEAR(straight.slip_per_m_J, open_loop.slip_per_m_J, 0.01);
+
+  double paper = 0, margins = 0;
+  for (const std::string pipe : {"{preset: straight, narrowings: [{start_m: 0.711, length_m: 0.169, min_radius_m: 0.0298}]}",
+                                 "{preset: straight, narrowings: [{start_m: 0.74, length_m: 0.29, min_radius_m: 0.0402}]}"}) {
+    paper += run(kGait, pipe, 14.0).slip_per_m_J;
+    margins += run(dir, pipe, 14.0).slip_per_m_J;
+  }
+  EXPECT_LT(margins, 0.71 * paper) << "paper gait " << paper << " J/m, margins " << margins << " J/m";
 }
 
 // The same config gives the same run, bit for bit, on one thread or on four at once.
