@@ -37,11 +37,11 @@ namespace fs = std::filesystem;
 
 const fs::path kGait = fs::path(WORMTUNE_SOURCE_DIR) / "results/gait/paper_095Hz";
 
-// The committed paper gait at 0.95 Hz followed by D for `periods` of it, `extra` YAML
-// appended and `keys` added to controller.gait_follower.
-Config follower(const std::string& extra, int periods, const std::string& keys = "") {
+// The committed paper gait at 0.95 Hz (or the one in `gait`) followed by D for `periods` of
+// it, `extra` YAML appended and `keys` added to controller.gait_follower.
+Config follower(const std::string& extra, int periods, const std::string& keys = "", const fs::path& gait = kGait) {
   std::ostringstream yaml;
-  yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (kGait / "gait.csv").string() << keys
+  yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (gait / "gait.csv").string() << keys
        << "}\n"
        << "sim: {duration_s: " << periods * 1.0526315789473684 << ", stop_at_pipe_end: false}\n"
        << "output: {every_s: 0.01}\n" << extra;
@@ -246,6 +246,8 @@ TEST(GaitFollower, ALandingIsPredictedWhereTheSegmentIs) {
 // development pipes (p06, a 169 mm narrowing to 29.8 mm, and p08, a 290 mm widening to
 // 40.2 mm, run as the development plan runs them) D slipped 0.48 and 0.20 J/m with it,
 // against 1.05 and 0.59 with the paper gait: 0.42 of the sum; this guards half of the gain.
+// Over the radius step it slips 2.0 J, under the bound RadiusStepSlipsNoMoreThanMeasured
+// derives (2.7 J), which D following the paper gait misses (3.3 J).
 TEST(GaitFollower, AGaitWithWideMarginsIsAsFastAndSlipsLessWhereThePipeChanges) {
   const fs::path dir = testing_support::scratch_dir("gait_follower");
   // The kinematic start alone finds the job's gait (its other starts tie with it).
@@ -277,6 +279,13 @@ TEST(GaitFollower, AGaitWithWideMarginsIsAsFastAndSlipsLessWhereThePipeChanges) 
     margins += run(dir, pipe, 14.0).slip_per_m_J;
   }
   EXPECT_LT(margins, 0.71 * paper) << "paper gait " << paper << " J/m, margins " << margins << " J/m";
+
+  const Config step = follower(kStep, 14, "", dir);
+  const wormtune::Run over_step = simulate(step);
+  ASSERT_EQ(over_step.status, RunStatus::ok) << over_step.reason;
+  ASSERT_GT(over_step.series.back().x.front(), 1.0) << "the tail must have passed the step";
+  const double lc = 2 * std::sqrt(0.04 * 0.04 - 0.030 * 0.030);
+  EXPECT_LT(over_step.ledger.slip_loss_J, step.body.segments * 2 * step.friction.mu_kinetic * 80.0 * (lc - 0.02498) / 2);
 }
 
 // The same config gives the same run, bit for bit, on one thread or on four at once.
