@@ -16,19 +16,19 @@ controller:
   type: gait_follower
   gait_follower:
     file: ../results/gait/paper_095Hz/gait.csv   # relative to this file; a gait.json names the gait.csv beside it
-    length_gain_N_per_m: 200.0       # free segments: force per metre of length error
-    rate_gain_N_s_per_m: 20.0        # ... and per m/s of length-rate error
-    normal_gain_per_s: 50.0          # anchors: dF/dt per newton of normal-force error
+    length_gain_N_per_m: 50.0        # free segments: force per metre of length error
+    rate_gain_N_s_per_m: 25.0        # ... and per m/s of length-rate error
+    normal_gain_per_s: 80.0          # anchors: dF/dt per newton of normal-force error
     slip_gain_N_per_m: 0.0           # anchors: force per metre of slip in one control period
     friction_margin: 0.7             # anchors press so that |T| <= 0.7 mu N
     mu_static_estimate: 0.12         # the friction coefficient the controller assumes
-    steep_slope: 0.1                 # an anchor on a wall steeper than 0.1 mu only keeps contact
+    steep_slope: 0.05                # an anchor on a wall steeper than 0.05 mu only keeps contact
     touch_normal_N: 0.5              # a mean normal force above this is a touch-down
     search_speed_mps: 0.4            # a late segment shortens at this rate to find the wall
     search_floor_m: 0.012            # ... down to this length
     max_wait_s: 0.15                 # the wave waits at most this long for a late touch-down
     closure: false                   # free lengths between two anchors sum to their distance
-    max_rate_scale: 1.2              # the clock may run this much faster where the stride shrinks
+    max_rate_scale: 1.1              # the clock may run this much faster where the stride shrinks
   limits:                            # D's forces stay within these (the gait's own bounds)
     max_N: 50.0
     min_N: -80.0

@@ -83,9 +83,9 @@ TEST(GaitFollower, StraightPipeKeepsTheReplaysSpeedAndSlip) {
 }
 
 // Past a step to 30 mm the stride shrinks to 4 (70 - 52.9) mm = 68 mm; there the clock runs
-// up to max_rate_scale = 1.2 times faster (the default), and so does the body (measured 86
-// against 69 mm/s at max_rate_scale 1), over the last four periods, the whole body in the
-// 30 mm pipe.
+// up to max_rate_scale = 1.1 times faster (the default), and so does the body, a little more
+// (measured 82 against 69 mm/s at max_rate_scale 1, 1.18; 0.11.0's default 1.2 gave 86 with
+// its gains), over the last four periods, the whole body in the 30 mm pipe.
 TEST(GaitFollower, ClockRunsFasterWhereTheStrideShrinks) {
   const auto late_speed = [](const std::string& keys) {
     const wormtune::Run run = simulate(
@@ -96,7 +96,7 @@ TEST(GaitFollower, ClockRunsFasterWhereTheStrideShrinks) {
     const auto from = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t.back() - 4.2) - t.begin());
     return (run.ticks.com.back() - run.ticks.com[from]) / (t.back() - t[from]);
   };
-  EXPECT_NEAR(late_speed("") / late_speed(", max_rate_scale: 1.0"), 1.2, 0.1);
+  EXPECT_NEAR(late_speed("") / late_speed(", max_rate_scale: 1.0"), 1.1, 0.1);
 }
 
 // The feedback does the work where the gait is off: on a body softer than the one it was
@@ -157,13 +157,16 @@ TEST(GaitFollower, AnchorsLandAtTheContactLengthOfANarrowerPipe) {
 // under the largest per-wall normal force D's forces allow (|F| <= 80 N):
 // 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Not met: with 0.10.0's defaults
 // D slipped 7.1 J, most of it after the step, in the uniform 30 mm pipe, where the two waves'
-// anchors stay about 14 mm out of the gait's spacing; with today's (the shipped settings),
+// anchors stay about 14 mm out of the gait's spacing; with 0.11.0's defaults,
 // whose softer length feedback lets the free segments take up more of that, 3.3 J (over a
-// longer way, its clock being faster). Until the bound is met, this guards what D does, with 10..13% to spare,
-// and never below the derived bound without this test being tightened to it.
+// longer way, its clock being faster); with today's (softer still, a slower clock, a quicker
+// normal-force loop), 2.8 J. D following the reference gait of wide margins meets the bound
+// (AGaitWithWideMarginsIsAsFastAndSlipsLessWhereThePipeChanges). Until D on the paper gait
+// meets it too, this guards what it does, with 10..13% to spare, and never below the derived
+// bound without this test being tightened to it.
 TEST(GaitFollower, RadiusStepSlipsNoMoreThanMeasured) {
   const double lc = 2 * std::sqrt(0.04 * 0.04 - 0.030 * 0.030);
-  for (const auto& [keys, measured_J] : {std::pair{kOldDefaults, 7.1}, std::pair{std::string(), 3.3}}) {
+  for (const auto& [keys, measured_J] : {std::pair{kOldDefaults, 7.1}, std::pair{std::string(), 2.8}}) {
     const Config c = radius_step(keys);
     GaitFollower d(c);
     const wormtune::Run run = run_follower(c, d);
@@ -244,10 +247,11 @@ TEST(GaitFollower, ALandingIsPredictedWhereTheSegmentIs) {
 // 10 N cost no speed at 0.95 Hz, where the stride bound sets it, and D following that gait
 // keeps the replay's straight-pipe speed and slip as it does with the paper gait. In two
 // development pipes (p06, a 169 mm narrowing to 29.8 mm, and p08, a 290 mm widening to
-// 40.2 mm, run as the development plan runs them) D slipped 0.48 and 0.20 J/m with it,
-// against 1.05 and 0.59 with the paper gait: 0.42 of the sum; this guards half of the gain.
-// Over the radius step it slips 2.0 J, under the bound RadiusStepSlipsNoMoreThanMeasured
-// derives (2.7 J), which D following the paper gait misses (3.3 J).
+// 40.2 mm, run as the development plan runs them) D slipped 0.38 and 0.21 J/m with it,
+// against 0.91 and 0.54 with the paper gait: 0.41 of the sum (0.11.0's defaults: 0.42); this
+// guards half of the gain. Over the radius step it slips 1.6 J, under the bound
+// RadiusStepSlipsNoMoreThanMeasured derives (2.7 J), which D following the paper gait misses
+// (2.8 J).
 TEST(GaitFollower, AGaitWithWideMarginsIsAsFastAndSlipsLessWhereThePipeChanges) {
   const fs::path dir = testing_support::scratch_dir("gait_follower");
   // The kinematic start alone finds the job's gait (its other starts tie with it).
@@ -278,7 +282,7 @@ TEST(GaitFollower, AGaitWithWideMarginsIsAsFastAndSlipsLessWhereThePipeChanges) 
     paper += run(kGait, pipe, 14.0).slip_per_m_J;
     margins += run(dir, pipe, 14.0).slip_per_m_J;
   }
-  EXPECT_LT(margins, 0.71 * paper) << "paper gait " << paper << " J/m, margins " << margins << " J/m";
+  EXPECT_LT(margins, 0.70 * paper) << "paper gait " << paper << " J/m, margins " << margins << " J/m";
 
   const Config step = follower(kStep, 14, "", dir);
   const wormtune::Run over_step = simulate(step);
@@ -412,7 +416,7 @@ TEST(GaitFollower, ATuneJobRefusesToResumeWithAChangedGait) {
   write_gait(dir / "gait.csv", false);
   std::ofstream(dir / "job.yaml") << "base: {sim: {duration_s: 0.2}, controller: {type: gait_follower, "
                                      "gait_follower: {file: gait.csv}}}\n"
-                                     "parameters: [{key: controller.gait_follower.length_gain_N_per_m, lower: 100, "
+                                     "parameters: [{key: controller.gait_follower.length_gain_N_per_m, lower: 20, "
                                      "upper: 900}]\n"
                                      "scenarios: [{name: straight}]\n"
                                      "objective: speed\nalgorithm: {name: GN_DIRECT_L}\nstop: {evaluations: 1}\n"
@@ -442,7 +446,7 @@ TEST(GaitFollower, ATuneDirectoryKeepsItsGaitAndNamesNoPathOfTheCheckout) {
   write_gait(checkout / "gaits" / "gait.csv", false);
   std::ofstream(checkout / "job.yaml")
       << "base: {sim: {duration_s: 0.2}, controller: {type: gait_follower, gait_follower: {file: gaits/gait.csv}}}\n"
-         "parameters: [{key: controller.gait_follower.length_gain_N_per_m, lower: 100, upper: 900}]\n"
+         "parameters: [{key: controller.gait_follower.length_gain_N_per_m, lower: 20, upper: 900}]\n"
          "scenarios: [{name: straight}]\n"
          "objective: speed\nalgorithm: {name: GN_DIRECT_L}\nstop: {evaluations: 1}\n"
          "robustness: {scenarios: [], finer_step: false}\n";

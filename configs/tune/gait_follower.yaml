@@ -10,12 +10,12 @@ base:
     type: gait_follower
     gait_follower: {file: ../../results/gait/paper_095Hz/gait.csv}   # relative to this file; the other keys' defaults
 parameters:
-  - {key: controller.gait_follower.length_gain_N_per_m, lower: 50, upper: 5000, scale: log}
+  - {key: controller.gait_follower.length_gain_N_per_m, lower: 10, upper: 5000, scale: log}
   - {key: controller.gait_follower.rate_gain_N_s_per_m, lower: 0.5, upper: 50, scale: log}
   - {key: controller.gait_follower.normal_gain_per_s, lower: 1, upper: 500, scale: log}
   - {key: controller.gait_follower.slip_gain_N_per_m, lower: 0, upper: 1.0e+5}
   - {key: controller.gait_follower.friction_margin, lower: 0.3, upper: 1.0}
-  - {key: controller.gait_follower.steep_slope, lower: 0.05, upper: 1.5, scale: log}
+  - {key: controller.gait_follower.steep_slope, lower: 0.02, upper: 1.5, scale: log}
   - {key: controller.gait_follower.touch_normal_N, lower: 0.1, upper: 10, scale: log}
   - {key: controller.gait_follower.search_speed_mps, lower: 0.02, upper: 0.5, scale: log}
   - {key: controller.gait_follower.max_wait_s, lower: 0, upper: 0.3}

@@ -131,19 +131,19 @@ struct GaitReference {
 // force regulated to the traction they carry, and the wave held together by one clock.
 struct GaitFollowerConfig {
   std::string file;                    // gait.csv (or the gait.json beside it); relative: to the config
-  double length_gain_N_per_m = 200.0;  // free segments: force per metre of length error
-  double rate_gain_N_s_per_m = 20.0;   // free segments: force per m/s of length-rate error
-  double normal_gain_per_s = 50.0;     // anchors: dF/dt per newton of normal-force error
+  double length_gain_N_per_m = 50.0;   // free segments: force per metre of length error
+  double rate_gain_N_s_per_m = 25.0;   // free segments: force per m/s of length-rate error
+  double normal_gain_per_s = 80.0;     // anchors: dF/dt per newton of normal-force error
   double slip_gain_N_per_m = 0.0;      // anchors: force per metre of slip in a control period
   double friction_margin = 0.7;        // anchors press so that |T| <= margin mu N
   double mu_static_estimate = 0.12;    // the friction coefficient the controller assumes
-  double steep_slope = 0.1;            // an anchor on a wall steeper than this x mu only keeps contact
+  double steep_slope = 0.05;           // an anchor on a wall steeper than this x mu only keeps contact
   double touch_normal_N = 0.5;         // a mean normal force above this is a touch-down
   double search_speed_mps = 0.4;       // a late segment shortens at this rate to find the wall
   double search_floor_m = 0.012;       // ... down to this length
   double max_wait_s = 0.15;            // the wave waits at most this long for a late touch-down
   bool closure = false;                // free lengths between two anchors sum to their distance
-  double max_rate_scale = 1.2;         // the clock may run up to this much faster in narrow pipes
+  double max_rate_scale = 1.1;         // the clock may run up to this much faster in narrow pipes
   GaitReference gait;                  // from `file`
 };
 
