@@ -14,7 +14,10 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "io/results.h"
+#include "optim/gait/gait_job.h"
 #include "optim/run/runner.h"
 #include "optim/tune/tune.h"
 #include "optim/tune/tune_job.h"
@@ -34,11 +37,11 @@ namespace fs = std::filesystem;
 
 const fs::path kGait = fs::path(WORMTUNE_SOURCE_DIR) / "results/gait/paper_095Hz";
 
-// The committed paper gait at 0.95 Hz followed by D for `periods` of it, `extra` YAML
-// appended and `keys` added to controller.gait_follower.
-Config follower(const std::string& extra, int periods, const std::string& keys = "") {
+// The committed paper gait at 0.95 Hz (or the one in `gait`) followed by D for `periods` of
+// it, `extra` YAML appended and `keys` added to controller.gait_follower.
+Config follower(const std::string& extra, int periods, const std::string& keys = "", const fs::path& gait = kGait) {
   std::ostringstream yaml;
-  yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (kGait / "gait.csv").string() << keys
+  yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (gait / "gait.csv").string() << keys
        << "}\n"
        << "sim: {duration_s: " << periods * 1.0526315789473684 << ", stop_at_pipe_end: false}\n"
        << "output: {every_s: 0.01}\n" << extra;
@@ -80,9 +83,9 @@ TEST(GaitFollower, StraightPipeKeepsTheReplaysSpeedAndSlip) {
 }
 
 // Past a step to 30 mm the stride shrinks to 4 (70 - 52.9) mm = 68 mm; there the clock runs
-// up to max_rate_scale = 1.2 times faster (the default), and so does the body (measured 86
-// against 69 mm/s at max_rate_scale 1), over the last four periods, the whole body in the
-// 30 mm pipe.
+// up to max_rate_scale = 1.1 times faster (the default), and so does the body, a little more
+// (measured 82 against 69 mm/s at max_rate_scale 1, 1.18; 0.11.0's default 1.2 gave 86 with
+// its gains), over the last four periods, the whole body in the 30 mm pipe.
 TEST(GaitFollower, ClockRunsFasterWhereTheStrideShrinks) {
   const auto late_speed = [](const std::string& keys) {
     const wormtune::Run run = simulate(
@@ -93,7 +96,7 @@ TEST(GaitFollower, ClockRunsFasterWhereTheStrideShrinks) {
     const auto from = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t.back() - 4.2) - t.begin());
     return (run.ticks.com.back() - run.ticks.com[from]) / (t.back() - t[from]);
   };
-  EXPECT_NEAR(late_speed("") / late_speed(", max_rate_scale: 1.0"), 1.2, 0.1);
+  EXPECT_NEAR(late_speed("") / late_speed(", max_rate_scale: 1.0"), 1.1, 0.1);
 }
 
 // The feedback does the work where the gait is off: on a body softer than the one it was
@@ -154,13 +157,16 @@ TEST(GaitFollower, AnchorsLandAtTheContactLengthOfANarrowerPipe) {
 // under the largest per-wall normal force D's forces allow (|F| <= 80 N):
 // 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Not met: with 0.10.0's defaults
 // D slipped 7.1 J, most of it after the step, in the uniform 30 mm pipe, where the two waves'
-// anchors stay about 14 mm out of the gait's spacing; with today's (the shipped settings),
+// anchors stay about 14 mm out of the gait's spacing; with 0.11.0's defaults,
 // whose softer length feedback lets the free segments take up more of that, 3.3 J (over a
-// longer way, its clock being faster). Until the bound is met, this guards what D does, with 10..13% to spare,
-// and never below the derived bound without this test being tightened to it.
+// longer way, its clock being faster); with today's (softer still, a slower clock, a quicker
+// normal-force loop), 2.8 J. D following the reference gait of wide margins meets the bound
+// (AGaitWithWideMarginsIsAsFastAndSlipsLessWhereThePipeChanges). Until D on the paper gait
+// meets it too, this guards what it does, with 10..13% to spare, and never below the derived
+// bound without this test being tightened to it.
 TEST(GaitFollower, RadiusStepSlipsNoMoreThanMeasured) {
   const double lc = 2 * std::sqrt(0.04 * 0.04 - 0.030 * 0.030);
-  for (const auto& [keys, measured_J] : {std::pair{kOldDefaults, 7.1}, std::pair{std::string(), 3.3}}) {
+  for (const auto& [keys, measured_J] : {std::pair{kOldDefaults, 7.1}, std::pair{std::string(), 2.8}}) {
     const Config c = radius_step(keys);
     GaitFollower d(c);
     const wormtune::Run run = run_follower(c, d);
@@ -234,6 +240,56 @@ TEST(GaitFollower, ALandingIsPredictedWhereTheSegmentIs) {
   ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
   ASSERT_GT(ticks, 100);
   EXPECT_LT(error / ticks, 0.5e-3) << "the neighbour's own contact length is " << neighbour_error / ticks << " m off";
+}
+
+// D's reference gait, configs/gait/paper_095Hz_follower.yaml (docs/follower.md, "The
+// reference gait's margins"): anchors that use at most 40% of mu_s N and press with at least
+// 10 N cost no speed at 0.95 Hz, where the stride bound sets it, and D following that gait
+// keeps the replay's straight-pipe speed and slip as it does with the paper gait. In two
+// development pipes (p06, a 169 mm narrowing to 29.8 mm, and p08, a 290 mm widening to
+// 40.2 mm, run as the development plan runs them) D slipped 0.38 and 0.21 J/m with it,
+// against 0.91 and 0.54 with the paper gait: 0.41 of the sum (0.11.0's defaults: 0.42); this
+// guards half of the gain. Over the radius step it slips 1.6 J, under the bound
+// RadiusStepSlipsNoMoreThanMeasured derives (2.7 J), which D following the paper gait misses
+// (2.8 J).
+TEST(GaitFollower, AGaitWithWideMarginsIsAsFastAndSlipsLessWhereThePipeChanges) {
+  const fs::path dir = testing_support::scratch_dir("gait_follower");
+  // The kinematic start alone finds the job's gait (its other starts tie with it).
+  const GaitJob job = load_gait_job(fs::path(WORMTUNE_SOURCE_DIR) / "configs/gait/paper_095Hz_follower.yaml",
+                                    {"starts={perturbed: 0, controller_A: false}", "replay={periods: 5}"});
+  const GaitOutcome outcome = run_gait_job(job, dir, [](const std::string&) {});
+  ASSERT_TRUE(outcome.solved && outcome.replayed);
+  const auto speed = [](const fs::path& gait) {
+    return nlohmann::json::parse(testing_support::read_file(gait / "gait.json")).at("speed_mps").get<double>();
+  };
+  EXPECT_NEAR(speed(dir), speed(kGait), 1e-6 * speed(kGait));
+
+  const Measured open_loop = measure(simulate(load_config(dir / "replay/config.resolved.yaml")));
+  const auto run = [&](const fs::path& gait, const std::string& pipe, double duration_s) {
+    std::ostringstream yaml;
+    yaml << "controller:\n  type: gait_follower\n  gait_follower: {file: " << (gait / "gait.csv").string()
+         << "}\nsim: {duration_s: " << duration_s << ", dt_max_s: 0.001, control_dt_s: 0.001}\n"
+         << "output: {every_s: 0.01}\nseed: 7\npipe: " << pipe << "\n";
+    return measure(simulate(parse_config(yaml.str(), "follower.yaml")));
+  };
+  const Measured straight = run(dir, "{length_m: 1.0e+6}", 5 * 1.0526315789473684);
+  EXPECT_NEAR(straight.speed_mps, open_loop.speed_mps, 0.01 * open_loop.speed_mps);
+  EXPECT_NEAR(straight.slip_per_m_J, open_loop.slip_per_m_J, 0.01);
+
+  double paper = 0, margins = 0;
+  for (const std::string pipe : {"{preset: straight, narrowings: [{start_m: 0.711, length_m: 0.169, min_radius_m: 0.0298}]}",
+                                 "{preset: straight, narrowings: [{start_m: 0.74, length_m: 0.29, min_radius_m: 0.0402}]}"}) {
+    paper += run(kGait, pipe, 14.0).slip_per_m_J;
+    margins += run(dir, pipe, 14.0).slip_per_m_J;
+  }
+  EXPECT_LT(margins, 0.70 * paper) << "paper gait " << paper << " J/m, margins " << margins << " J/m";
+
+  const Config step = follower(kStep, 14, "", dir);
+  const wormtune::Run over_step = simulate(step);
+  ASSERT_EQ(over_step.status, RunStatus::ok) << over_step.reason;
+  ASSERT_GT(over_step.series.back().x.front(), 1.0) << "the tail must have passed the step";
+  const double lc = 2 * std::sqrt(0.04 * 0.04 - 0.030 * 0.030);
+  EXPECT_LT(over_step.ledger.slip_loss_J, step.body.segments * 2 * step.friction.mu_kinetic * 80.0 * (lc - 0.02498) / 2);
 }
 
 // The same config gives the same run, bit for bit, on one thread or on four at once.
@@ -360,7 +416,7 @@ TEST(GaitFollower, ATuneJobRefusesToResumeWithAChangedGait) {
   write_gait(dir / "gait.csv", false);
   std::ofstream(dir / "job.yaml") << "base: {sim: {duration_s: 0.2}, controller: {type: gait_follower, "
                                      "gait_follower: {file: gait.csv}}}\n"
-                                     "parameters: [{key: controller.gait_follower.length_gain_N_per_m, lower: 100, "
+                                     "parameters: [{key: controller.gait_follower.length_gain_N_per_m, lower: 20, "
                                      "upper: 900}]\n"
                                      "scenarios: [{name: straight}]\n"
                                      "objective: speed\nalgorithm: {name: GN_DIRECT_L}\nstop: {evaluations: 1}\n"
@@ -390,7 +446,7 @@ TEST(GaitFollower, ATuneDirectoryKeepsItsGaitAndNamesNoPathOfTheCheckout) {
   write_gait(checkout / "gaits" / "gait.csv", false);
   std::ofstream(checkout / "job.yaml")
       << "base: {sim: {duration_s: 0.2}, controller: {type: gait_follower, gait_follower: {file: gaits/gait.csv}}}\n"
-         "parameters: [{key: controller.gait_follower.length_gain_N_per_m, lower: 100, upper: 900}]\n"
+         "parameters: [{key: controller.gait_follower.length_gain_N_per_m, lower: 20, upper: 900}]\n"
          "scenarios: [{name: straight}]\n"
          "objective: speed\nalgorithm: {name: GN_DIRECT_L}\nstop: {evaluations: 1}\n"
          "robustness: {scenarios: [], finer_step: false}\n";
