@@ -133,7 +133,7 @@ runs:
       - {name: p20, preset: straight, narrowings: [{start_m: 0.611, length_m: 0.188, min_radius_m: 0.0411}, {start_m: 0.89, length_m: 0.22, min_radius_m: 0.0315}]}
   - name: D
     label: "gait follower, controller D"
-    controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv}}
+    controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz_follower/gait.csv}}
     pipes:
       - paper_narrowing
       - {name: p01, preset: straight, narrowings: [{start_m: 0.569, length_m: 0.303, min_radius_m: 0.0398}]}

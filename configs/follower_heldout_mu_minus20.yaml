@@ -59,7 +59,7 @@ runs:
       - {name: p05, preset: straight, narrowings: [{start_m: 0.581, length_m: 0.309, min_radius_m: 0.033}]}
   - name: D
     label: "gait follower, controller D"
-    controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv}}
+    controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz_follower/gait.csv}}
     pipes:
       - paper_narrowing
       - {name: p01, preset: straight, narrowings: [{start_m: 0.694, length_m: 0.22, min_radius_m: 0.0281}, {start_m: 1.11, length_m: 0.18, min_radius_m: 0.0306}]}

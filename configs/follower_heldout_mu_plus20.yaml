@@ -59,7 +59,7 @@ runs:
       - {name: p05, preset: straight, narrowings: [{start_m: 0.703, length_m: 0.182, min_radius_m: 0.0418}]}
   - name: D
     label: "gait follower, controller D"
-    controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv}}
+    controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz_follower/gait.csv}}
     pipes:
       - paper_narrowing
       - {name: p01, preset: straight, narrowings: [{start_m: 0.744, length_m: 0.393, min_radius_m: 0.0271}]}

@@ -1,6 +1,6 @@
 # Controller D (gait_follower, docs/follower.md) through the paper's narrowing pipe: the
-# fastest no-slip gait at 0.95 Hz that `wormtune gait configs/gait/paper_095Hz.yaml` wrote,
-# followed closed loop. SI units throughout; each key's unit is in its name. Keys left out
+# fastest no-slip gait at 0.95 Hz with wide friction margins, which `wormtune gait
+# configs/gait/paper_095Hz_follower.yaml` wrote, followed closed loop. SI units throughout; each key's unit is in its name. Keys left out
 # keep their defaults (lib/wormtune/config.h); `wormtune` rejects unknown keys.
 #   wormtune simulate configs/paper_gait_follower_narrowing.yaml
 
@@ -15,7 +15,7 @@ pipe:
 controller:
   type: gait_follower
   gait_follower:
-    file: ../results/gait/paper_095Hz/gait.csv   # relative to this file; a gait.json names the gait.csv beside it
+    file: ../results/gait/paper_095Hz_follower/gait.csv   # relative to this file; a gait.json names the gait.csv beside it
     length_gain_N_per_m: 50.0        # free segments: force per metre of length error
     rate_gain_N_s_per_m: 25.0        # ... and per m/s of length-rate error
     normal_gain_per_s: 80.0          # anchors: dF/dt per newton of normal-force error

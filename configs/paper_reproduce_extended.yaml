@@ -1,6 +1,6 @@
 # The paper's controller comparison extended by controller D (gait_follower, docs/follower.md):
 # configs/paper_reproduce.yaml's plan, its entries and numbers unchanged, plus D following the
-# 0.95 Hz no-slip gait of results/gait/paper_095Hz. D starts on the gait's trajectory (its
+# 0.95 Hz no-slip gait of results/gait/paper_095Hz_follower (wide margins). D starts on the gait's trajectory (its
 # anchors on the wall, at body.start_m) rather than at rest.
 #   wormtune reproduce configs/paper_reproduce_extended.yaml --out results/reproduce_extended
 #
@@ -91,10 +91,10 @@ runs:
     fit: {entry: C, segment: 6, pipe: paper_narrowing}
     pipes: [paper_narrowing, straight]
 
-  # D: the no-slip gait of `wormtune gait` (results/gait/paper_095Hz), followed closed loop.
+  # D: the no-slip gait of `wormtune gait` (results/gait/paper_095Hz_follower), followed closed loop.
   - name: D
     label: "gait follower (0.95 Hz no-slip gait, closed loop)"
     controller:
       type: gait_follower
-      gait_follower: {file: ../results/gait/paper_095Hz/gait.csv}
+      gait_follower: {file: ../results/gait/paper_095Hz_follower/gait.csv}
     pipes: [paper_narrowing, straight]

@@ -67,14 +67,14 @@ def controllers():
                    "{type: playback, playback: {file: ../results/gait/paper_095Hz/replay/playback_forces.csv, "
                    "period_s: 1.0526315789473684, start_file: ../results/gait/paper_095Hz/replay/playback_start.csv}}"),
         "D": ("gait follower, controller D",
-              "{type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz/gait.csv}}"),
+              "{type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz_follower/gait.csv}}"),
     }
 
 
 def dev_controllers():
-    gait = ROOT / "results/gait/paper_095Hz/gait.csv"
-    return {"D_0_10_0": ("D, 0.10.0's defaults", "{type: gait_follower, gait_follower: {file: %s, %s}}" % (gait, OLD_DEFAULTS)),
-            "D": ("D as shipped (the defaults)", "{type: gait_follower, gait_follower: {file: %s}}" % gait)}
+    paper, gait = ROOT / "results/gait/paper_095Hz/gait.csv", ROOT / "results/gait/paper_095Hz_follower/gait.csv"
+    return {"D_0_10_0": ("D, 0.10.0's defaults", "{type: gait_follower, gait_follower: {file: %s, %s}}" % (paper, OLD_DEFAULTS)),
+            "D": ("D as shipped (the defaults, its reference gait)", "{type: gait_follower, gait_follower: {file: %s}}" % gait)}
 
 
 def plan(pipes, friction, title, entries, seeds="[301, 302]", paper=True):

@@ -8,7 +8,7 @@
 base:
   controller:
     type: gait_follower
-    gait_follower: {file: ../../results/gait/paper_095Hz/gait.csv}   # relative to this file; the other keys' defaults
+    gait_follower: {file: ../../results/gait/paper_095Hz_follower/gait.csv}   # relative to this file; the other keys' defaults
 parameters:
   - {key: controller.gait_follower.length_gain_N_per_m, lower: 10, upper: 5000, scale: log}
   - {key: controller.gait_follower.rate_gain_N_s_per_m, lower: 0.5, upper: 50, scale: log}
