@@ -110,13 +110,13 @@ std::string comment(const std::string& key, const std::string& allowed) {
   return it->second + "; " + allowed;
 }
 
-// The lines of to_yaml(Config{}), each with the dotted key it sets (from the indentation).
+// The lines of every section of Config{}, each with the dotted key it sets (from the indentation).
 struct YamlLine {
   std::string key, text, value;
 };
 std::vector<YamlLine> default_lines() {
   std::vector<YamlLine> lines;
-  std::istringstream in(to_yaml(Config{}));
+  std::istringstream in(to_yaml_every_section(Config{}));
   std::vector<std::string> path;
   for (std::string line; std::getline(in, line);) {
     const std::size_t indent = line.find_first_not_of(' ') / 2;
@@ -130,7 +130,7 @@ std::vector<YamlLine> default_lines() {
   return lines;
 }
 
-// to_yaml(Config{}) with each key's comment after it.
+// Every section of Config{} with each key's comment after it.
 std::string defaults_yaml() {
   std::map<std::string, std::string> allowed;
   for (const auto& [key, what] : config_allowed_values()) allowed[key] = what;

@@ -61,6 +61,7 @@ struct SineConfig {                    // controller A, eq. 6
   double waves = 2.0;                  // waves per body; negative reverses the wave
   double ramp_s = 2.0;                 // amplitude (and offset) rise linearly over this time
   bool ramp_offset = true;             // whether the offset ramps with the amplitude
+  bool operator==(const SineConfig&) const = default;
 };
 
 struct ShcConfig {                     // the SHC network, eqs. 7-9
@@ -70,6 +71,7 @@ struct ShcConfig {                     // the SHC network, eqs. 7-9
   double eps = 1e-12;                  // baseline noise magnitude
   double threshold = 0.9;              // a node is active above this
   int waves = 2;                       // waves along the body; >= 4 segments per wave
+  bool operator==(const ShcConfig&) const = default;
 };
 
 struct AnchorConfig {                  // anchor mode, eqs. 10-13
@@ -80,6 +82,7 @@ struct AnchorConfig {                  // anchor mode, eqs. 10-13
   double N_set_N = 15.0;               // normal-force set point
   bool onset_after_decrement = true;   // eq. 13's "F at onset" is taken after the decrement
   bool limit_jumps = false;            // whether the per-step change limits cap the G jumps
+  bool operator==(const AnchorConfig&) const = default;
 };
 
 struct ForceLimitConfig {              // bounds on the SHC controllers' forces
@@ -87,6 +90,7 @@ struct ForceLimitConfig {              // bounds on the SHC controllers' forces
   double min_N = -80.0;
   double max_rise_N = 10.0;            // largest increase per control step
   double max_drop_N = 5.0;             // largest decrease per control step
+  bool operator==(const ForceLimitConfig&) const = default;
 };
 
 struct ProgressConfig {                // progress mode, eq. 14
@@ -96,11 +100,13 @@ struct ProgressConfig {                // progress mode, eq. 14
   std::string fbar = "dwell";          // "dwell": 1/(mean dwell of one node); "cycle": 1/cycle
   double fbar_scale = 1.0;             // multiplies fbar
   bool jacobian_ratio = false;         // use the J ratios of eq. 14 instead of 1
+  bool operator==(const ProgressConfig&) const = default;
 };
 
 struct FeedbackConfig {                // controller C, eq. 16: eta = eps + kappa N^p
   double kappa = 3e-6;
   double p = 1.5;
+  bool operator==(const FeedbackConfig&) const = default;
 };
 
 // Open-loop playback of a periodic force table (the replays of `wormtune gait`). The files
@@ -112,6 +118,7 @@ struct PlaybackConfig {
   std::string start_file;              // the body's state at t = 0; "": at rest, as body.* place it
   std::vector<std::vector<double>> forces;  // from `file`: n forces per row, interpolated linearly
   std::vector<double> start;           // from `start_file`: x[n+1], v[n+1], mode[n], anchor[n], N[n], T[n]
+  bool operator==(const PlaybackConfig&) const = default;
 };
 
 // A gait that `wormtune gait` wrote (gait.csv), as controller D's reference: one period on a
@@ -145,6 +152,7 @@ struct GaitFollowerConfig {
   bool closure = false;                // free lengths between two anchors sum to their distance
   double max_rate_scale = 1.1;         // the clock may run up to this much faster in narrow pipes
   GaitReference gait;                  // from `file`
+  bool operator==(const GaitFollowerConfig&) const = default;
 };
 
 struct ControllerConfig {

@@ -677,10 +677,14 @@ class Loader {
 // Emits each field under its key, opening and closing the nested maps the dotted keys name.
 class Writer {
  public:
-  explicit Writer(YAML::Emitter& out) : out_(out) {}
+  // Leaves out the keys under the `skipped` sections ("controller.shc.").
+  Writer(YAML::Emitter& out, std::vector<std::string> skipped) : out_(out), skipped_(std::move(skipped)) {}
 
   template <class T, class... Rule>
   void operator()(std::string_view key, const T& x, const Rule&...) {
+    for (const std::string& section : skipped_) {
+      if (key.starts_with(section)) return;
+    }
     std::vector<std::string> sections;
     std::size_t begin = 0;
     for (auto dot = key.find('.'); dot != std::string_view::npos; dot = key.find('.', begin)) {
@@ -1182,15 +1186,42 @@ Config parse_config(const std::string& yaml, const std::string& origin,
   return config;
 }
 
-std::string to_yaml(const Config& config) {
+namespace {
+
+std::string yaml_without(const Config& config, std::vector<std::string> skipped) {
   YAML::Emitter out;
   out << YAML::BeginMap;
-  Writer writer(out);
+  Writer writer(out, std::move(skipped));
   visit_fields(config, writer);
   writer.close();
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
+
+// The controller sections that `c`'s type does not read and that hold their defaults.
+std::vector<std::string> unused_default_sections(const ControllerConfig& c) {
+  const ControllerConfig d;
+  const bool shc = c.type == "shc" || c.type == "shc_feedback";
+  std::vector<std::string> skipped;
+  const auto unless = [&](bool read, bool is_default, const char* section) {
+    if (!read && is_default) skipped.push_back(std::string("controller.") + section + ".");
+  };
+  unless(c.type == "sine", c.sine == d.sine, "sine");
+  unless(shc, c.shc == d.shc, "shc");
+  unless(shc, c.anchor == d.anchor, "anchor");
+  unless(shc || c.type == "gait_follower", c.limits == d.limits, "limits");
+  unless(shc, c.progress == d.progress, "progress");
+  unless(c.type == "shc_feedback", c.feedback == d.feedback, "feedback");
+  unless(c.type == "playback", c.playback == d.playback, "playback");
+  unless(c.type == "gait_follower", c.gait_follower == d.gait_follower, "gait_follower");
+  return skipped;
+}
+
+}  // namespace
+
+std::string to_yaml(const Config& config) { return yaml_without(config, unused_default_sections(config.controller)); }
+
+std::string to_yaml_every_section(const Config& config) { return yaml_without(config, {}); }
 
 void validate(const Config& config, const std::string& origin) {
   validate_at(config, [&origin](const std::string&) { return origin; });

@@ -52,8 +52,13 @@ Config parse_config(const std::string& yaml, const std::string& origin,
 // Whether a config key holds a file path (controller.playback.file, .start_file): relative
 // to the file that holds it, or to the current directory when given by a --set.
 bool is_path_key(const std::string& key);
-// Every key with its value (defaults included): load_config of this text gives `config` back.
+// Every key with its value (defaults included) but the sections of the controllers it does
+// not run where they hold their defaults: a run reads none of them (they change no result),
+// and a new key or default of one controller then leaves the others' resolved configs as
+// they were. load_config of this text gives `config` back.
 std::string to_yaml(const Config& config);
+// Every key of every section (`wormtune config --defaults`).
+std::string to_yaml_every_section(const Config& config);
 // Checks ranges and cross-field rules; throws ConfigError naming `origin` and the key.
 void validate(const Config& config, const std::string& origin);
 

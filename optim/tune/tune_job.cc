@@ -37,7 +37,7 @@ ConfigError in_job(const ConfigError& e, const std::string& where, const std::st
 
 // The scalar at a dotted key of a config; undefined if there is none.
 YAML::Node scalar_at(const Config& config, const std::string& key) {
-  YAML::Node value = YAML::Load(to_yaml(config));
+  YAML::Node value = YAML::Load(to_yaml_every_section(config));  // a key of any section
   for (std::size_t begin = 0;;) {
     const auto dot = key.find('.', begin);
     if (!value.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
