@@ -254,8 +254,8 @@ json simulate_batch(const json& message) {
 // For tests only (docs/cluster.md): WORMTUNE_TEST_WORKER_FAULT=freeze:N or garble:N makes
 // a worker that has answered N batches stop itself (SIGSTOP: rank 0's next batch goes to a
 // frozen rank, a freeze between batches that a signal from outside rarely hits), or answer
-// the next batch at once with a message cut short (which rank 0 cannot read). Unset:
-// neither; anything else: an error.
+// the next one at once with a message cut short (which rank 0 cannot read).
+// Unset: neither; anything else: an error at MPI's start.
 struct TestFault {
   bool freeze = false, garble = false;
   long after = -1;
@@ -383,11 +383,17 @@ void MpiSession::State::compute(const std::vector<RunSpec>& runs, const std::vec
   };
   std::map<int, InFlight> in_flight;
   const auto run_text = [&](std::size_t i) { return run_label(runs[i]); };
-  // A batch's runs: the first few of a long one (a batch holds up to 64 a thread).
+  // A batch's runs: the first few of a long one (a batch holds up to 64 a thread), a point's
+  // runs together: "'base seed 1', 'base seed 2' (at controller.shc.gamma=2.3)".
   const auto titles = [&](const std::vector<std::size_t>& chunk) {
     constexpr std::size_t kNamed = 5;
+    const std::size_t named = std::min(chunk.size(), kNamed);
     std::string list;
-    for (std::size_t k = 0; k < std::min(chunk.size(), kNamed); ++k) list += (k == 0 ? "" : ", ") + run_text(chunk[k]);
+    for (std::size_t k = 0; k < named; ++k) {
+      const RunSpec& run = runs[chunk[k]];
+      const bool point_goes_on = k + 1 < named && runs[chunk[k + 1]].context == run.context;
+      list += (k == 0 ? "" : ", ") + (point_goes_on ? "'" + run.title + "'" : run_label(run));
+    }
     if (chunk.size() > kNamed) list += " and " + std::to_string(chunk.size() - kNamed) + " more";
     return list;
   };
@@ -576,6 +582,12 @@ MpiSession::MpiSession(int& argc, char**& argv) : state_(std::make_unique<State>
   }
   s.started = true;
   MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  try {
+    test_fault();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    MPI_Abort(MPI_COMM_WORLD, 2);
+  }
   // PMPI_ names where Ipopt's sequential MUMPS (libmpiseq) defines MPI_ stubs that would
   // otherwise win the symbol lookup: MPI_Comm_rank, MPI_Init, MPI_Finalize, MPI_Wtime.
   PMPI_Comm_rank(MPI_COMM_WORLD, &s.rank);
@@ -633,16 +645,11 @@ int MpiSession::serve() {
   // A signal (mpirun passes its SIGINT or SIGTERM on to every rank as SIGTERM; Slurm signals
   // every task) abandons the running runs, as on rank 0, instead of killing the rank.
   catch_interrupts();
-  TestFault fault;
-  try {
-    fault = test_fault();
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << std::endl;
-    return 2;
-  }
+  const TestFault fault = test_fault();  // checked at MPI's start
   long answered = 0;
   Backoff backoff;
   for (;;) {
+    if (fault.freeze && answered == fault.after) ::raise(SIGSTOP);  // before it takes the next batch
     MPI_Status status;
     if (!waiting(0, MPI_ANY_TAG, status)) {
       backoff.wait();
@@ -668,7 +675,7 @@ int MpiSession::serve() {
       }
     }
     for (const std::vector<std::uint8_t>& part : reply_messages(reply.get(), message)) send(0, kResult, part);
-    if (fault.freeze && ++answered == fault.after) ::raise(SIGSTOP);
+    if (fault.freeze) ++answered;
   }
 }
 

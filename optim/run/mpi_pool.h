@@ -11,7 +11,8 @@
 // Faults: a run past the time limit on any rank (abandoned: every rank keeps the limit per
 // run), or a batch that does not come back within its runs' limits and a few seconds (a
 // rank died, hung or lost its node), ends the job with an error naming the rank and the
-// runs; rank 0 has written every finished run, so the same command resumes.
+// runs (by their point, where a tuning's or a sweep's titles repeat); rank 0 has kept every
+// finished result (a plan's runs, a tuning's or a sweep's points), so the same command resumes.
 //
 // Signals (optim/run/interrupt.h): a SIGINT or SIGTERM on any rank stops the job as on the
 // threads: no new batch goes out, every rank abandons its running runs and sends back its

@@ -82,9 +82,9 @@ cmp "$work/whole/tune.json" "$work/killed/tune.json" || fail "the resumed tune.j
 
 # A reply cut short, at once, to rank 1's first batch of a plan's 12 runs (rank 1 takes 3,
 # rank 0's thread the others, one at a time, so without the fault's stop it would write 9).
-printf 'base:\n  body: {segments: 12}\n  sim: {duration_s: 20}\n  output: {every_s: 0.5}\nseeds: [%s]\nruns:\n%s\n' \
+printf 'base:\n  body: {segments: 12}\n  sim: {duration_s: 3}\n  output: {every_s: 0.5}\nseeds: [%s]\nruns:\n%s\n' \
   "$(seq -s ', ' 1 12)" \
-  "  - {name: C, controller: {type: shc_feedback}, pipes: [{name: long, preset: straight, length_m: 20}]}" > "$work/plan.yaml"
+  "  - {name: C, controller: {type: shc_feedback}, pipes: [{name: long, preset: straight, length_m: 5}]}" > "$work/plan.yaml"
 "$wormtune" reproduce "$work/plan.yaml" --out "$work/plan_whole" --jobs 2 --no-plots > /dev/null 2>&1 || fail "the plan failed"
 WORMTUNE_TEST_WORKER_FAULT=garble:0 "$mpiexec" $recovery -np 2 "$wormtune" reproduce "$work/plan.yaml" \
   --out "$work/plan" --jobs 1 --no-plots > "$work/plan.log" 2>&1
@@ -98,5 +98,6 @@ written=$(ls "$work"/plan/*/summary.json 2> /dev/null | wc -l)
 for run in "$work"/plan_whole/*/; do
   cmp "$run/summary.json" "$work/plan/$(basename "$run")/summary.json" || fail "the resumed plan's $(basename "$run") differs"
 done
+rm -rf "$work/plan" "$work/plan_whole"  # 2 x 12 runs' files
 echo "the killed worker's job resumed to the same tune.json ($kept of $total evaluations kept);" \
   "a frozen rank and a cut message were named; the plan resumed ($written of 12 runs kept)"
