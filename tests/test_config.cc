@@ -339,7 +339,12 @@ TEST(Config, PipeRanges) {
       {"pipe: {preset: bent}", "pipe.preset",
        "must be one of straight, paper_narrowing, got 'bent'"},
       {"pipe: {narrowings: [{start_m: 0.1, length_m: 0, min_radius_m: 0.03}]}",
-       "pipe.narrowings[0].length_m", "> 0"},
+       "pipe.narrowings[0].length_m", "in (0, 1.0e+09]"},
+      // Far beyond any pipe, where sampling the pieces would overflow (1e307 once passed).
+      {"pipe: {narrowings: [{start_m: 1e307, length_m: 1, min_radius_m: 0.001}]}",
+       "pipe.narrowings[0].start_m", "in [-1.0e+09, 1.0e+09], got 1.0e+307"},
+      {"pipe: {narrowings: [{start_m: 0, length_m: 1e10, min_radius_m: 0.001}]}",
+       "pipe.narrowings[0].length_m", "in (0, 1.0e+09], got 1.0e+10"},
       {"pipe: {narrowings: [{start_m: 0.1, length_m: 0.1, min_radius_m: 0.03},\n"
        "                    {start_m: 0.5, length_m: 0.1, min_radius_m: -0.01}]}",
        "pipe.narrowings[1].min_radius_m", "> 0"},

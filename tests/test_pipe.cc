@@ -288,7 +288,7 @@ TEST(Pipe, ValidationSumsUpTo8NarrowingsExactlyAndMoreWithin1e12OfTheirDepths) {
   // within 1e-12 of their depths. narrowest() is exact at its place, the narrowest of the
   // samples to within twice that; features() has the stretches the exact samples have.
   Rng rng(22, 9);
-  long approximated = 0;
+  long approximated = 0, searched_approximations = 0;
   for (int trial = 0; trial < 30; ++trial) {
     PipeConfig p = straight_pipe(0.038);
     const auto min_radius = [&] { return 0.038 - (rng.uniform() < 1.0 / 3 ? -1e-3 : 1e-3) * rng.uniform(); };
@@ -318,6 +318,7 @@ TEST(Pipe, ValidationSumsUpTo8NarrowingsExactlyAndMoreWithin1e12OfTheirDepths) {
     // The narrowest of the samples narrowest() takes (and of the centres of the narrowings
     // that alone cover theirs), and the stretches the samples show, exactly.
     double lo = 0.0, hi = p.length_m, least = jet_over_every_narrowing(p, 0.0).value;
+    double least_sampled = pipe.sampled_radius(0.0);
     for (const Narrowing& nw : p.narrowings) {
       lo = std::min(lo, nw.start_m);
       hi = std::max(hi, nw.start_m + nw.length_m);
@@ -326,9 +327,15 @@ TEST(Pipe, ValidationSumsUpTo8NarrowingsExactlyAndMoreWithin1e12OfTheirDepths) {
       std::vector<double> at;
       for (int i = 0; i <= piece.samples; ++i) at.push_back(piece.lo + (piece.hi - piece.lo) * i / piece.samples);
       if (piece.only >= 0) at.push_back(p.narrowings[piece.only].start_m + 0.5 * p.narrowings[piece.only].length_m);
-      for (const double x : at) least = std::min(least, jet_over_every_narrowing(p, x).value);
+      for (const double x : at) {
+        least = std::min(least, jet_over_every_narrowing(p, x).value);
+        least_sampled = std::min(least_sampled, pipe.sampled_radius(x));
+      }
     }
     const auto [x, r] = pipe.narrowest();
+    // Its place is the least of validation's samples (sampled_radius).
+    EXPECT_EQ(pipe.sampled_radius(x), least_sampled) << trial;
+    searched_approximations += least_sampled != least;
     EXPECT_EQ(r, jet_over_every_narrowing(p, x).value) << trial;
     EXPECT_GE(r, least) << trial;
     EXPECT_LE(r, least + 2e-12 * depths) << trial;
@@ -345,6 +352,7 @@ TEST(Pipe, ValidationSumsUpTo8NarrowingsExactlyAndMoreWithin1e12OfTheirDepths) {
     EXPECT_EQ(pipe.features().size(), stretches) << trial;
   }
   EXPECT_GT(approximated, 1000) << "validation hardly took the polynomials";
+  EXPECT_GT(searched_approximations, 0) << "no trial's least sample is an approximation";
 }
 
 }  // namespace

@@ -64,6 +64,10 @@ constexpr Range damping{.lo = 0, .hi = 1e4};            // N s/m; the default is
 // Positions within 10 km of the entrance (a body started 10 km before it ran as usual; one
 // at -1e30 m, where a position's round-off dwarfs a step's motion, failed in the solver).
 constexpr Range position{.lo = -1e4, .hi = 1e4};
+// A narrowing's place and length, m: any pipe's, and far from where sampling its pieces
+// (their length times a count) would overflow.
+constexpr Range narrowing_start{.lo = -1e9, .hi = 1e9};
+constexpr Range narrowing_length{.lo = 0, .hi = 1e9, .lo_open = true};
 // The SHC's alpha (1/s: a time constant of 1 us or more), gamma and zeta; the paper's 200, 3, 0.025.
 constexpr Range shc_gain{.lo = 0, .hi = 1e6, .lo_open = true};
 constexpr Range shc_coupling{.lo = 0, .hi = 1e6};
@@ -205,8 +209,8 @@ void visit_fields(C& c, V& v) {
 template <class N, class V>
 requires std::same_as<std::remove_const_t<N>, Narrowing>
 void visit_fields(N& n, V& v) {
-  v("start_m", n.start_m, any_finite);
-  v("length_m", n.length_m, positive);
+  v("start_m", n.start_m, narrowing_start);
+  v("length_m", n.length_m, narrowing_length);
   v("min_radius_m", n.min_radius_m, positive);
 }
 
@@ -1081,7 +1085,7 @@ class AllowedValues {
     add(key, c.allowed.empty() ? "any text" : "one of " + join({c.allowed.begin(), c.allowed.end()}));
   }
   void operator()(std::string_view key, const std::vector<Narrowing>&) {
-    add(key, "a list of {start_m, length_m > 0, min_radius_m > 0}");
+    add(key, "a list of {start_m in [-1e9, 1e9], length_m in (0, 1e9], min_radius_m > 0}");
   }
   void operator()(std::string_view key, const Table&) {
     add(key, "none, or >= 2 rows [x_m, r_m], x increasing, r > 0");

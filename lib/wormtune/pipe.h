@@ -29,9 +29,10 @@ class Pipe {
   // (a narrowing inside a wider widening is none). Empty for a pipe nowhere narrower.
   // Where more than 8 narrowings overlap, the ends are those of sampled_radius.
   const std::vector<std::array<double, 2>>& features() const { return features_; }
-  // r(x) as narrowest() and features() sample it: radius(x) where at most 8 narrowings
-  // cover x (every shipped pipe: none overlap); where more do, their sum from a polynomial
-  // (PipeSumTree), off radius(x) by at most 1e-12 of the sum of their |depth|.
+  // r(x) as narrowest() and features() sample it: radius(x) on a piece that at most 8
+  // narrowings cover (every shipped pipe: none overlap); where more do, their sum from a
+  // polynomial (PipeSumTree), off radius(x) by at most 1e-12 of the sum of their |depth|
+  // (for narrowings long beside the doubles' spacing at x: docs/guarantees.md).
   double sampled_radius(double x) const;
   // The pieces narrowest() and features() sample over [lo, hi], in order, each `samples`
   // times evenly (its end included): between two breakpoints r(x) is linear (a table's

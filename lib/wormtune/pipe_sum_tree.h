@@ -29,8 +29,9 @@ class PipeSumTree {
   PipeSumTree(const std::vector<Term>& terms, int fewest);
   PipeSumTree() = default;  // of no terms: sum() has none
 
-  // The sum of the terms at x, to within 1e-12 of the sum of their |depth| (see
-  // docs/guarantees.md), if more than `fewest` cover the piece of x; else none (sum them).
+  // The sum of the terms at x, to within 1e-12 of the sum of their |depth| for terms long
+  // beside the doubles' spacing at x (docs/guarantees.md), if more than `fewest` cover the
+  // piece of x; else none (sum them).
   std::optional<double> sum(double x) const;
 
   // The raised cosines evaluated to build it: at most (kDegree + 1) x 2 log2(pieces) a term.
