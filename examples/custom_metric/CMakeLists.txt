@@ -6,6 +6,6 @@ project(custom_metric LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(wormtune 0.11 CONFIG REQUIRED)
+find_package(wormtune 0.12 CONFIG REQUIRED)
 add_executable(custom_metric custom_metric.cc)
 target_link_libraries(custom_metric PRIVATE wormtune::optim)  # the runner; wormtune::core comes with it

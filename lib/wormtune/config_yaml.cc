@@ -725,7 +725,7 @@ class Writer {
     out_ << YAML::Flow << YAML::BeginSeq;
     for (const auto& n : list) {
       out_ << YAML::Flow << YAML::BeginMap;
-      Writer entry(out_);
+      Writer entry(out_, {});
       visit_fields(n, entry);
       out_ << YAML::EndMap;
     }
@@ -741,6 +741,7 @@ class Writer {
   }
 
   YAML::Emitter& out_;
+  std::vector<std::string> skipped_;
   std::vector<std::string> open_;
 };
 
