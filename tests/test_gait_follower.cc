@@ -36,6 +36,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const fs::path kGait = fs::path(WORMTUNE_SOURCE_DIR) / "results/gait/paper_095Hz";
+// D's shipped reference (configs/gait/paper_095Hz_follower.yaml).
+const fs::path kFollowerGait = fs::path(WORMTUNE_SOURCE_DIR) / "results/gait/paper_095Hz_follower";
 
 // The committed paper gait at 0.95 Hz (or the one in `gait`) followed by D for `periods` of
 // it, `extra` YAML appended and `keys` added to controller.gait_follower.
@@ -155,25 +157,25 @@ TEST(GaitFollower, AnchorsLandAtTheContactLengthOfANarrowerPipe) {
 // The goal (docs/follower.md, "What limits it"): the step costs no more slip than each
 // segment crossing it once with its anchor sliding by half the change of the contact length
 // under the largest per-wall normal force D's forces allow (|F| <= 80 N):
-// 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J. Not met: with 0.10.0's defaults
-// D slipped 7.1 J, most of it after the step, in the uniform 30 mm pipe, where the two waves'
-// anchors stay about 14 mm out of the gait's spacing; with 0.11.0's defaults,
-// whose softer length feedback lets the free segments take up more of that, 3.3 J (over a
-// longer way, its clock being faster); with today's (softer still, a slower clock, a quicker
-// normal-force loop), 2.8 J. D following the reference gait of wide margins meets the bound
-// (AGaitWithWideMarginsIsAsFastAndSlipsLessWhereThePipeChanges). Until D on the paper gait
-// meets it too, this guards what it does, with 10..13% to spare, and never below the derived
-// bound without this test being tightened to it.
-TEST(GaitFollower, RadiusStepSlipsNoMoreThanMeasured) {
+// 12 x 2 walls x mu_k 80 N x (52.9 - 25.0) mm / 2 = 2.7 J.
+double derived_step_bound_J(const Config& c) {
   const double lc = 2 * std::sqrt(0.04 * 0.04 - 0.030 * 0.030);
-  for (const auto& [keys, measured_J] : {std::pair{kOldDefaults, 7.1}, std::pair{std::string(), 2.8}}) {
-    const Config c = radius_step(keys);
-    GaitFollower d(c);
-    const wormtune::Run run = run_follower(c, d);
-    const double derived_J = c.body.segments * 2 * c.friction.mu_kinetic * 80.0 * (lc - 0.02498) / 2;
-    EXPECT_LT(run.ledger.slip_loss_J, 1.12 * measured_J) << keys;
-    EXPECT_GT(run.ledger.slip_loss_J, derived_J) << "the derived bound is met: make it this test's bound" << keys;
-  }
+  return c.body.segments * 2 * c.friction.mu_kinetic * 80.0 * (lc - 0.02498) / 2;
+}
+
+// D following its shipped reference, the gait of wide margins (configs/gait/
+// paper_095Hz_follower.yaml), meets the derived bound: 1.6 J measured. Following the paper
+// gait it does not (2.8 J; with 0.10.0's defaults 7.1 J, most of it in the uniform 30 mm
+// pipe after the step, where the two waves' anchors stay about 14 mm out of the gait's
+// spacing): the bound is met by the reference's margins, and this checks both sides.
+TEST(GaitFollower, RadiusStepSlipsLessThanTheDerivedBound) {
+  const Config c = follower(kStep, 14, "", kFollowerGait);
+  const wormtune::Run run = simulate(c);
+  ASSERT_EQ(run.status, RunStatus::ok) << run.reason;
+  ASSERT_GT(run.series.back().x.front(), 1.0) << "the tail must have passed the step";
+  EXPECT_LT(run.ledger.slip_loss_J, derived_step_bound_J(c));
+  EXPECT_GT(simulate(radius_step()).ledger.slip_loss_J, derived_step_bound_J(c))
+      << "D on the paper gait meets the bound too: say so here and in docs/follower.md";
 }
 
 // kStep's ramp: r falls by 8 mm over 0.3 m toward the head.
@@ -249,9 +251,8 @@ TEST(GaitFollower, ALandingIsPredictedWhereTheSegmentIs) {
 // development pipes (p06, a 169 mm narrowing to 29.8 mm, and p08, a 290 mm widening to
 // 40.2 mm, run as the development plan runs them) D slipped 0.38 and 0.21 J/m with it,
 // against 0.91 and 0.54 with the paper gait: 0.41 of the sum (0.11.0's defaults: 0.42); this
-// guards half of the gain. Over the radius step it slips 1.6 J, under the bound
-// RadiusStepSlipsNoMoreThanMeasured derives (2.7 J), which D following the paper gait misses
-// (2.8 J).
+// guards half of the gain (RadiusStepSlipsLessThanTheDerivedBound checks the committed gait
+// over the radius step).
 TEST(GaitFollower, AGaitWithWideMarginsIsAsFastAndSlipsLessWhereThePipeChanges) {
   const fs::path dir = testing_support::scratch_dir("gait_follower");
   // The kinematic start alone finds the job's gait (its other starts tie with it).
@@ -283,13 +284,6 @@ TEST(GaitFollower, AGaitWithWideMarginsIsAsFastAndSlipsLessWhereThePipeChanges) 
     margins += run(dir, pipe, 14.0).slip_per_m_J;
   }
   EXPECT_LT(margins, 0.70 * paper) << "paper gait " << paper << " J/m, margins " << margins << " J/m";
-
-  const Config step = follower(kStep, 14, "", dir);
-  const wormtune::Run over_step = simulate(step);
-  ASSERT_EQ(over_step.status, RunStatus::ok) << over_step.reason;
-  ASSERT_GT(over_step.series.back().x.front(), 1.0) << "the tail must have passed the step";
-  const double lc = 2 * std::sqrt(0.04 * 0.04 - 0.030 * 0.030);
-  EXPECT_LT(over_step.ledger.slip_loss_J, step.body.segments * 2 * step.friction.mu_kinetic * 80.0 * (lc - 0.02498) / 2);
 }
 
 // The same config gives the same run, bit for bit, on one thread or on four at once.
