@@ -24,63 +24,26 @@ contact:
   new_contact_slide_speed_mps: 0.004
 controller:
   type: gait_follower
-  sine:
-    amplitude_N: 70
-    offset_N: 7.5
-    clip_N: 50
-    frequency_Hz: 0.95
-    waves: 2
-    ramp_s: 2
-    ramp_offset: true
-  shc:
-    alpha_per_s: 200
-    gamma: 3
-    zeta: 0.025
-    eps: 1.0e-12
-    threshold: 0.9
-    waves: 2
-  anchor:
-    G_max_N: 20
-    P_s_N_per_m_s: 5.0e+05
-    P_N_per_s: 10
-    eps_slip_m: 1.0e-06
-    N_set_N: 15
-    onset_after_decrement: true
-    limit_jumps: false
   limits:
     max_N: 50
     min_N: -80
     max_rise_N: 10
     max_drop_N: 5
-  progress:
-    R_N: 100
-    c1: 0.6
-    c2: 0.4
-    fbar: dwell
-    fbar_scale: 1
-    jacobian_ratio: false
-  feedback:
-    kappa: 3.0e-06
-    p: 1.5
-  playback:
-    file: ""
-    period_s: 1
-    start_file: ""
   gait_follower:
     file: ../../gait.csv
-    length_gain_N_per_m: 176.3661725390658
-    rate_gain_N_s_per_m: 19.834476806974642
-    normal_gain_per_s: 71.0519637858299
-    slip_gain_N_per_m: 0
-    friction_margin: 0.7073473387646091
+    length_gain_N_per_m: 52.65287051233128
+    rate_gain_N_s_per_m: 25.10263927078744
+    normal_gain_per_s: 79.7008917875011
+    slip_gain_N_per_m: 5.8058004432173114e-30
+    friction_margin: 0.7
     mu_static_estimate: 0.12
-    steep_slope: 0.09735212154752085
-    touch_normal_N: 0.4945912197813817
-    search_speed_mps: 0.3993590158137784
+    steep_slope: 0.053342490077286336
+    touch_normal_N: 1.5909503037428705
+    search_speed_mps: 0.39901842754885564
     search_floor_m: 0.012
-    max_wait_s: 0.15
+    max_wait_s: 0.15023010632691816
     closure: false
-    max_rate_scale: 1.2
+    max_rate_scale: 1.1
 sim:
   duration_s: 24
   dt_max_s: 0.001
