@@ -8,7 +8,6 @@
 set -u
 wormtune=$1 src=$2 work=$3
 . "$(dirname "$0")/while_stopped.sh"
-lines() { cat "$1" 2> /dev/null | wc -l; }
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 tune=("$wormtune" tune "$src/configs/ci/tune_shc.yaml" --jobs 1 --quiet --no-plots --out)

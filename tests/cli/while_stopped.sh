@@ -1,4 +1,8 @@
 # Sourced by the CLI test scripts that act on a job while it runs.
+
+# lines FILE: its line count, 0 if a job has not made it yet or it was deleted.
+lines() { cat "$1" 2> /dev/null | wc -l; }
+
 # when_ready LOG CONDITION COMMAND...: starts COMMAND (a program; its output to LOG) and
 # returns once the shell CONDITION holds or COMMAND has ended; its pid is in $pid.
 when_ready() {
