@@ -21,12 +21,13 @@ class SweepReader : YamlReader {
   SweepReader(const std::string& text, std::string origin) : YamlReader(text, std::move(origin)) {}
 
   // The design, from the file's `design` map with the design.* --sets applied.
-  Design design(const YAML::Node& root, const std::vector<std::string>& sets, const std::vector<Parameter>& parameters) const {
+  Design design(YAML::Node root, const std::vector<std::string>& sets, const std::vector<Parameter>& parameters) const {
     const std::size_t dimension = parameters.size();
     YAML::Node node = root["design"];
     if (!node) fail(root, "design", "missing: {kind: grid, levels: N}, {kind: lhs, points: N} or {kind: sobol, points: N}");
     if (!node.IsMap()) fail(node, "design", "expected a map with kind and levels (grid) or points (lhs, sobol)");
-    if (!sets.empty()) node = YAML::Clone(node);  // a --set's error then names the design
+    // The --sets go into the file's own design map, whose other keys keep their lines; an
+    // error at a key a --set gave names the --set (parse_sweep_job).
     for (const std::string& set : sets) {
       const auto eq = set.find('=');
       if (eq == std::string::npos) throw ConfigError("--set " + set + ": expected KEY=VALUE");
@@ -143,7 +144,11 @@ SweepJob parse_sweep_job(const std::string& yaml, const std::string& origin, con
   for (const std::string& o : overrides) (o.starts_with("design.") ? design_sets : job_sets).push_back(o);
   SweepJob sweep;
   sweep.job = parse_tune_job(reader.without_design(yaml, root), origin, job_sets, dir, true);
-  sweep.design = reader.design(root, design_sets, sweep.job.objective.parameters);
+  try {
+    sweep.design = reader.design(root, design_sets, sweep.job.objective.parameters);
+  } catch (const ConfigError& e) {
+    throw blame_set(e, design_sets, origin);  // a --set's value has no line in the file
+  }
   return sweep;
 }
 

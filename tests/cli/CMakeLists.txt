@@ -600,6 +600,11 @@ add_cli_test(sweep_integer_levels CONFIG_YAML "objective: speed\nparameters:\n  
 design: {kind: grid, levels: 5}"
              ARGS sweep @CONFIG@ --out @WORK_DIR@/out EXIT 2
              STDERR "config\\.yaml:4: design\\.levels: body\\.segments is an integer: 5 levels over \\[6, 12\\] put level 2 at 7\\.5" "dividing 6: 2, 3, 4, 7")
+# The same error from a --set names the --set, not the file's line of the value it replaced.
+add_cli_test(sweep_integer_levels_set CONFIG_YAML "objective: speed\nparameters:\n  - {key: body.segments, lower: 6, upper: 12}\n\
+design: {kind: grid, levels: 3}"
+             ARGS sweep @CONFIG@ --set design.levels=5 --out @WORK_DIR@/out EXIT 2
+             STDERR "config\\.yaml, --set design\\.levels=5: design\\.levels: body\\.segments is an integer: 5 levels")
 add_cli_test(sweep_integer_lhs CONFIG_YAML "objective: speed\nparameters:\n  - {key: body.segments, lower: 6, upper: 12}\n\
 design: {kind: lhs, points: 4}"
              ARGS sweep @CONFIG@ --out @WORK_DIR@/out EXIT 2
