@@ -678,16 +678,20 @@ class Loader {
 
 // ---- Writing ----------------------------------------------------------------------------
 
+// The one key of a controller's section that every run reads, whatever its controller: the
+// start of the metrics' post-ramp window (metrics.cc) and of fit-sine's default window.
+constexpr std::string_view kReadByEveryRun = "controller.sine.ramp_s";
+
 // Emits each field under its key, opening and closing the nested maps the dotted keys name.
 class Writer {
  public:
-  // Leaves out the keys under the `skipped` sections ("controller.shc.").
+  // Leaves out the keys under the `skipped` sections ("controller.shc.") but kReadByEveryRun.
   Writer(YAML::Emitter& out, std::vector<std::string> skipped) : out_(out), skipped_(std::move(skipped)) {}
 
   template <class T, class... Rule>
   void operator()(std::string_view key, const T& x, const Rule&...) {
     for (const std::string& section : skipped_) {
-      if (key.starts_with(section)) return;
+      if (key.starts_with(section) && key != kReadByEveryRun) return;
     }
     std::vector<std::string> sections;
     std::size_t begin = 0;
@@ -1211,7 +1215,9 @@ std::vector<std::string> unused_default_sections(const ControllerConfig& c) {
   const auto unless = [&](bool read, bool is_default, const char* section) {
     if (!read && is_default) skipped.push_back(std::string("controller.") + section + ".");
   };
-  unless(c.type == "sine", c.sine == d.sine, "sine");
+  SineConfig sine = c.sine;
+  sine.ramp_s = d.sine.ramp_s;  // written whatever the controller (kReadByEveryRun)
+  unless(c.type == "sine", sine == d.sine, "sine");
   unless(shc, c.shc == d.shc, "shc");
   unless(shc, c.anchor == d.anchor, "anchor");
   unless(shc || c.type == "gait_follower", c.limits == d.limits, "limits");

@@ -55,7 +55,8 @@ bool is_path_key(const std::string& key);
 // Every key with its value (defaults included) but the sections of the controllers it does
 // not run where they hold their defaults: a run reads none of them (they change no result),
 // and a new key or default of one controller then leaves the others' resolved configs as
-// they were. load_config of this text gives `config` back.
+// they were. controller.sine.ramp_s stays whatever the controller: the metrics' post-ramp
+// window (and fit-sine's) reads it for every run. load_config of this text gives `config` back.
 std::string to_yaml(const Config& config);
 // Every key of every section (`wormtune config --defaults`).
 std::string to_yaml_every_section(const Config& config);
