@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The table and plots of controller D's held-out evaluation (docs/follower.md): reads the
 reproduce outputs of configs/follower_heldout*.yaml and writes OUT/table.md, table.json and
-OUT/plots/ (bars per controller; D against tuned C per pipe).
+OUT/plots/ (bars per controller with the goal's lines; D against tuned C per pipe).
 
 Usage: /usr/bin/python3 scripts/follower_table.py OUT REPRODUCE_DIR...
 
@@ -41,6 +41,12 @@ def runs(dirs):
                    "work_per_m": s["actuator_positive_work_J"] / distance if ok and distance > 0 else None}
 
 
+def pipe_label(pipe):
+    """"follower_heldout_mu_minus20/p01" -> "mu -20% p01": the three plans' pipes share names."""
+    plan, name = pipe.split("/")
+    return {"follower_heldout_mu_minus20": "mu -20% ", "follower_heldout_mu_plus20": "mu +20% "}.get(plan, "") + name
+
+
 def mean(values):
     values = [v for v in values if v is not None]
     return sum(values) / len(values) if values else None
@@ -67,6 +73,11 @@ def main():
     pipes = sorted({r["pipe"] for r in rows})
     per_pipe = {p: {e: mean(r["slip_per_m"] for r in rows if r["entry"] == e and r["pipe"] == p)
                     for e in ("C_tuned", "D")} for p in pipes}
+    d_straight = {p: mean(r["straight"] for r in rows if r["entry"] == "D" and r["pipe"] == p and r["ok"]) for p in pipes}
+    # The goal's straight-part speed is the runs' mean; this is how it spreads over the runs.
+    by_run = sorted(r["straight"] for r in rows if r["entry"] == "D" and r["ok"] and r["straight"] is not None)
+    spread = {"runs": len(by_run), "below_162": sum(v < GOAL_STRAIGHT for v in by_run),
+              "lowest_mps": by_run[0], "median_mps": (by_run[(len(by_run) - 1) // 2] + by_run[len(by_run) // 2]) / 2} if by_run else None
     d, c = table.get("D"), table.get("C_tuned")
     goal = None
     if d and c:
@@ -76,6 +87,7 @@ def main():
                 "slip_at_most_quarter_of_tuned_C": d["slip_loss_per_m_J"] <= 0.25 * c["slip_loss_per_m_J"]}
     out.mkdir(parents=True, exist_ok=True)
     (out / "table.json").write_text(json.dumps({"wormtune_version": versions[0], "controllers": table, "per_pipe_slip_per_m": per_pipe,
+                                                "per_pipe_D_straight_speed_mps": d_straight, "D_straight_speed_by_run": spread,
                                                 "goal": goal, "pipes": len(pipes)}, indent=1) + "\n")
     fmt = lambda v, k=1: "n/a" if v is None else f"{v:.{k}f}"
     lines = [f"Held-out evaluation of controller D: {len(pipes)} pipes x 2 seeds (301, 302), "
@@ -88,19 +100,30 @@ def main():
                      f"{fmt(t['positive_work_per_m_J'])} |")
     if goal:
         lines += ["", "Goal: " + ", ".join(f"{k} {'yes' if v else 'NO'}" for k, v in goal.items())]
-    lines += ["", "| pipe | tuned C slip J/m | D slip J/m |", "| --- | --- | --- |"]
-    lines += [f"| {p} | {fmt(v['C_tuned'], 2)} | {fmt(v['D'], 2)} |" for p, v in per_pipe.items()]
+    if spread:
+        lines += ["", f"D's straight-part speed by run (the goal takes the mean): median {1e3 * spread['median_mps']:.1f} mm/s, "
+                      f"lowest {1e3 * spread['lowest_mps']:.1f}; {spread['below_162']} of {spread['runs']} runs below 162"]
+    lines += ["", "| pipe | tuned C slip J/m | D slip J/m | D straight-part speed mm/s |", "| --- | --- | --- | --- |"]
+    lines += [f"| {p} | {fmt(v['C_tuned'], 2)} | {fmt(v['D'], 2)} | {fmt(d_straight[p] and 1e3 * d_straight[p])} |"
+              for p, v in per_pipe.items()]
     (out / "table.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
     plots = out / "plots"
     plots.mkdir(exist_ok=True)
     names = list(table)
-    fig, axes = plt.subplots(1, 4, figsize=(16, 4), constrained_layout=True)
-    for ax, (key, label, scale) in zip(axes, [("speed_mps", "speed (mm/s)", 1e3), ("slip_loss_per_m_J", "slip loss (J/m)", 1),
-                                              ("positive_work_per_m_J", "positive actuator work (J/m)", 1),
-                                              ("pass_rate", "pass rate", 1)]):
+    quarter = 0.25 * c["slip_loss_per_m_J"] if c else None
+    fig, axes = plt.subplots(1, 5, figsize=(20, 4), constrained_layout=True)
+    for ax, (key, label, scale, line) in zip(axes, [
+            ("speed_mps", "speed (mm/s)", 1e3, (GOAL_MEAN * 1e3, "goal: 137")),
+            ("speed_straight_mps", "straight-part speed (mm/s)", 1e3, (GOAL_STRAIGHT * 1e3, "goal: 162")),
+            ("slip_loss_per_m_J", "slip loss (J/m)", 1, quarter and (quarter, "goal: a quarter of tuned C's")),
+            ("positive_work_per_m_J", "positive actuator work (J/m)", 1, None),
+            ("pass_rate", "pass rate", 1, (1.0, "goal: every pipe"))]):
         ax.bar(names, [(table[n][key] or 0) * scale for n in names], color=[f"C{i}" for i in range(len(names))])
+        if line:
+            ax.axhline(line[0], color="k", linestyle="--", linewidth=1, label=line[1])
+            ax.legend(loc="lower right", fontsize=8)
         ax.set_title(label)
     fig.suptitle("Held-out pipes: the paper's controllers, tuned C, the open-loop replay and D")
     fig.savefig(plots / "controllers.png", dpi=110)
@@ -109,7 +132,7 @@ def main():
     x = range(len(pipes))
     ax.bar([i - 0.2 for i in x], [per_pipe[p]["C_tuned"] or 0 for p in pipes], 0.4, label="tuned C")
     ax.bar([i + 0.2 for i in x], [per_pipe[p]["D"] or 0 for p in pipes], 0.4, label="D")
-    ax.set_xticks(list(x), [p.split("/")[-1] for p in pipes], rotation=90)
+    ax.set_xticks(list(x), [pipe_label(p) for p in pipes], rotation=90)
     ax.set_ylabel("slip loss (J/m)")
     ax.legend()
     fig.savefig(plots / "slip_per_pipe.png", dpi=110)
