@@ -48,7 +48,7 @@ follower_tune() {
   "$W" tune configs/tune/gait_follower.yaml --jobs "$jobs" --quiet
 }
 robust() {
-  for x in shc_c shc_b sine_a; do
+  for x in shc_c shc_b sine_a gait_follower; do
     say "tune robust_$x"; fresh "results/tune/robust_$x"; "$W" tune "configs/tune/robust_$x.yaml" --jobs "$jobs" --quiet
   done
 }

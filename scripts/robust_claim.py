@@ -1,10 +1,10 @@
 #!/usr/bin/python3
-"""Tables for results/tune/robust_claim.md: A, B and C at the paper's gains, tuned on the four
-pipes and tuned robustly, on the same held-out draws (issue 19).
+"""Tables for results/tune/robust_claim.md: A, B, C and D at the paper's gains (D: its
+defaults), tuned on the four pipes and tuned robustly, on the same held-out draws (issue 19).
 
 Usage: /usr/bin/python3 scripts/robust_claim.py [DIR]   (DIR default: results/tune)
 
-Reads, for each controller X of sine_a (A), shc_b (B), shc_c (C), whichever exist
+Reads, for each controller X of sine_a (A), shc_b (B), shc_c (C), gait_follower (D), whichever exist
 (and DIR/robust_seeds/X_seed<k>/, the robust job at other optimiser seeds, if present):
   DIR/robust_X/                   the robust job (configs/tune/robust_X.yaml): its answer
                                   ("tuned robustly", the robustness stage's point best) and its
@@ -29,8 +29,15 @@ import math
 import sys
 from pathlib import Path
 
-CONTROLLERS = {"sine_a": "A (sine)", "shc_b": "B (SHC)", "shc_c": "C (SHC + contact feedback)"}
+CONTROLLERS = {"sine_a": "A (sine)", "shc_b": "B (SHC)", "shc_c": "C (SHC + contact feedback)",
+               "gait_follower": "D (gait follower)"}
+SHORT = {"sine_a": "A", "shc_b": "B", "shc_c": "C", "gait_follower": "D"}
 GAINS = (("paper", "paper's gains"), ("four_pipes", "tuned on the four pipes"), ("robust", "tuned robustly"))
+
+
+def gains_label(x, key, label):
+    """D is not the paper's: its robust job starts from its defaults."""
+    return "its defaults" if (x, key) == ("gait_follower", "paper") else label
 ALPHA = 0.1
 
 
@@ -125,7 +132,7 @@ def pass_by_depth(sources, first):
             ok = {b: 0 for b in bins}
             for r in s.passing():
                 ok[depth_of(s.draws[r["run"]])] += 1
-            out.append(f"| {label} | {gains} | " + " | ".join(f"{ok[b]}/{count[b]}" for b in bins) + " |")
+            out.append(f"| {label} | {gains_label(x, key, gains)} | " + " | ".join(f"{ok[b]}/{count[b]}" for b in bins) + " |")
     return out + [""]
 
 
@@ -171,9 +178,9 @@ def main():
     for x, label in CONTROLLERS.items():
         for key, gains in GAINS:
             if (x, key) in sources:
-                out.append(sources[(x, key)].row(label, gains))
+                out.append(sources[(x, key)].row(label, gains_label(x, key, gains)))
             else:
-                out.append(f"| {label} | {gains} | not run | | | | |")
+                out.append(f"| {label} | {gains_label(x, key, gains)} | not run | | | | |")
     out += ["", "Slip loss and speed over the passing runs; CVaR 10%: the mean of the worst 10% of them.", ""]
     out += optimiser_seeds(root, sources, first)
     out += pass_by_depth(sources, first)
@@ -181,7 +188,7 @@ def main():
     for (x, key), s in sources.items():
         for r in s.runs:
             if r["success"] != "1":
-                failing.setdefault(r["run"], []).append(f"{x.split('_')[1].upper()} {key.replace('_', ' ')}: {why(r)}")
+                failing.setdefault(r["run"], []).append(f"{SHORT[x]} {gains_label(x, key, key.replace('_', ' '))}: {why(r)}")
     out += [f"### The held-out draws some controller fails ({len(failing)} of {n})", ""]
     if failing:
         out += ["| draw | pipe: length; narrowings (narrowest radius x length at start) | mu_s, mu_k | who fails it, and why |",
