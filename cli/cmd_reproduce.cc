@@ -52,7 +52,8 @@ realisation of the same gait. A PLAN file has the keys base (a config), seeds,
 start_offset_m, runs and run_time_limit_s (under mpirun, the seconds a run may take: a run
 past it is abandoned and the job ends; default 600, --run-time-limit overrides it); an entry with
 fit: {entry: C, segment: 6, pipe: paper_narrowing} is a sine fitted to that entry's runs
-before it runs. See configs/paper_reproduce.yaml.
+before it runs. See configs/paper_reproduce.yaml; configs/paper_reproduce_extended.yaml is
+the same plan with controller D (gait_follower, docs/follower.md) beside them.
 
 Two stages on one runner: first every entry without a fit, then the fits (from the source
 runs' series.csv, sampled at output.every_s) and the fitted entries' runs.

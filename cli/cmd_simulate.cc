@@ -49,7 +49,10 @@ a periodic table of actuator forces played open loop, as 'wormtune gait' replays
   in a --set); a bad file is an error naming its line.
 and gait_follower (D): a gait of 'wormtune gait' followed closed loop, starting on it
 (docs/follower.md; configs/paper_gait_follower_narrowing.yaml):
-  controller: {type: gait_follower, gait_follower: {file: results/gait/paper_095Hz/gait.csv}}
+  controller:
+    type: gait_follower
+    gait_follower: {file: ../results/gait/paper_095Hz_follower/gait.csv}  # from configs/
+  (the gait's gait.json works too)
 
 Files written to the output directory (each one complete or absent):
   summary.json          the metrics (speeds, energies, cost of transport, forces, solver

@@ -1,7 +1,8 @@
 # Controller D (gait_follower, docs/follower.md) through the paper's narrowing pipe: the
 # fastest no-slip gait at 0.95 Hz with wide friction margins, which `wormtune gait
-# configs/gait/paper_095Hz_follower.yaml` wrote, followed closed loop. SI units throughout; each key's unit is in its name. Keys left out
-# keep their defaults (lib/wormtune/config.h); `wormtune` rejects unknown keys.
+# configs/gait/paper_095Hz_follower.yaml` wrote, followed closed loop. SI units throughout;
+# each key's unit is in its name. Keys left out keep their defaults (lib/wormtune/config.h);
+# `wormtune` rejects unknown keys.
 #   wormtune simulate configs/paper_gait_follower_narrowing.yaml
 
 seed: 1

@@ -1,7 +1,7 @@
 # The paper's controller comparison extended by controller D (gait_follower, docs/follower.md):
 # configs/paper_reproduce.yaml's plan, its entries and numbers unchanged, plus D following the
-# 0.95 Hz no-slip gait of results/gait/paper_095Hz_follower (wide margins). D starts on the gait's trajectory (its
-# anchors on the wall, at body.start_m) rather than at rest.
+# 0.95 Hz no-slip gait of results/gait/paper_095Hz_follower (wide margins). D starts on the
+# gait's trajectory (its anchors on the wall, at body.start_m) rather than at rest.
 #   wormtune reproduce configs/paper_reproduce_extended.yaml --out results/reproduce_extended
 #
 # SI units; each key's unit is in its name.

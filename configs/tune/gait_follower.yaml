@@ -3,12 +3,13 @@
 # pipes of shc_c.yaml, subject to passing every narrowing and a mean speed of at least
 # 0.137 m/s (80% of the gait's 171 mm/s).
 #   wormtune tune configs/tune/gait_follower.yaml --jobs 2     (results/tune/gait_follower/)
-# The robust distributions of the tuning issue (19) are not used here yet: the scenarios,
-# seeds and budget are shc_c.yaml's, so that D and tuned C compare fairly.
+# The scenarios, seeds, budget, validation and checks are shc_c.yaml's, so that D and tuned C
+# compare fairly; robust_gait_follower.yaml tunes D over the robust distribution instead.
 base:
   controller:
     type: gait_follower
-    gait_follower: {file: ../../results/gait/paper_095Hz_follower/gait.csv}   # relative to this file; the other keys' defaults
+    # relative to this file; the other keys hold their defaults
+    gait_follower: {file: ../../results/gait/paper_095Hz_follower/gait.csv}
 parameters:
   - {key: controller.gait_follower.length_gain_N_per_m, lower: 10, upper: 5000, scale: log}
   - {key: controller.gait_follower.rate_gain_N_s_per_m, lower: 0.5, upper: 50, scale: log}
@@ -37,6 +38,16 @@ objective:
   over_scenarios: mean
 constraints:
   min_speed_mps: 0.137
-algorithm: {name: GN_ISRES, population: 40, seed: 1}
-stop: {evaluations: 500}
+algorithm: {name: cmaes, seed: 1}
+stop: {evaluations: 300}
 polish: {algorithm: LN_COBYLA, evaluations: 60}
+validation: {seeds: [201, 202, 203, 204, 205], top: 5}
+robustness:
+  seeds: [101, 102, 103, 104, 105]
+  scenarios:
+    - name: held_out_profile      # a pipe profile not tuned on: two narrowings, 38 -> 29 and 38 -> 30 mm
+      set: {pipe: {preset: paper_narrowing, narrowings: [{start_m: 0.55, length_m: 0.25, min_radius_m: 0.029},
+                                                         {start_m: 0.95, length_m: 0.3, min_radius_m: 0.030}]}}
+    - name: friction_plus_20      # the paper's pipe with 20% more friction
+      set: {pipe: {preset: paper_narrowing}, friction: {mu_static: 0.144, mu_kinetic: 0.12}}
+  finer_step: true
