@@ -595,6 +595,40 @@ TEST(Config, RoundTripIsExact) {
   }
 }
 
+// A resolved config holds what its run reads: the sections of the controllers it does not
+// run are left out where they hold their defaults (so that a new key or default of one
+// controller leaves the others' resolved configs as they are), kept where they do not, and
+// controller.sine.ramp_s, the start of the metrics' post-ramp window for every controller,
+// is always there. Each text reads back as the config it came from.
+TEST(Config, ResolvedConfigsLeaveOutOnlyTheSectionsTheirRunDoesNotRead) {
+  const auto sections = [](const std::string& yaml) {
+    std::vector<std::string> found;
+    for (const char* s : {"sine", "shc", "anchor", "limits", "progress", "feedback", "playback", "gait_follower"}) {
+      if (yaml.find(std::string("\n  ") + s + ":\n") != std::string::npos) found.emplace_back(s);
+    }
+    return found;
+  };
+  using Sections = std::vector<std::string>;
+  for (const auto& [text, expected, ramp_only] :
+       {std::tuple{"controller: {type: sine}", Sections{"sine"}, false},
+        std::tuple{"controller: {type: shc}", Sections{"sine", "shc", "anchor", "limits", "progress"}, true},
+        std::tuple{"controller: {type: shc_feedback}", Sections{"sine", "shc", "anchor", "limits", "progress", "feedback"}, true},
+        std::tuple{"controller: {type: shc, sine: {ramp_s: 3}}", Sections{"sine", "shc", "anchor", "limits", "progress"}, true},
+        std::tuple{"controller: {type: sine, shc: {gamma: 4}}", Sections{"sine", "shc"}, false},
+        std::tuple{"controller: {type: shc, sine: {amplitude_N: 60}}", Sections{"sine", "shc", "anchor", "limits", "progress"}, false}}) {
+    SCOPED_TRACE(text);
+    const Config c = parse(text);
+    const std::string yaml = to_yaml(c);
+    EXPECT_EQ(sections(yaml), expected) << yaml;
+    EXPECT_THAT(yaml, HasSubstr("\n    ramp_s: "));
+    EXPECT_EQ(yaml.find("amplitude_N") == std::string::npos, ramp_only) << yaml;
+    EXPECT_TRUE(same(parse(yaml), c));
+  }
+  EXPECT_THAT(to_yaml(parse("controller: {type: sine, shc: {gamma: 4}}")), HasSubstr("gamma: 4"));
+  EXPECT_EQ(sections(to_yaml_every_section(Config{})),
+            (Sections{"sine", "shc", "anchor", "limits", "progress", "feedback", "playback", "gait_follower"}));
+}
+
 TEST(Config, ShippedConfigsRoundTrip) {
   for (const char* name : {"paper_sine_straight.yaml", "paper_sine_narrowing.yaml"}) {
     SCOPED_TRACE(name);
