@@ -189,6 +189,22 @@ KINDS = [
 ]
 
 
+def with_absolute_paths(node, directory):
+    """`node` with every relative controller file (a playback table, D's gait) that exists
+    beside the job made absolute: the mutants run elsewhere, and would all end in exit 2
+    for the missing file, never reaching the rest of their config."""
+    if isinstance(node, list):
+        return [with_absolute_paths(x, directory) for x in node]
+    if not isinstance(node, dict):
+        return node
+    out = {}
+    for key, value in node.items():
+        if key in ("file", "start_file") and isinstance(value, str) and value and (directory / value).is_file():
+            value = str((directory / value).resolve())
+        out[key] = with_absolute_paths(value, directory)
+    return out
+
+
 def kind_of(rel, doc):
     keys = set(doc) if isinstance(doc, dict) else set()
     return next((k for k in KINDS if k.recognises(rel, keys)), None)
@@ -640,7 +656,7 @@ def main():
     sources = []
     for path in sorted(root.rglob("*.yaml")):
         rel = path.relative_to(root)
-        doc = yaml.safe_load(path.read_text())
+        doc = with_absolute_paths(yaml.safe_load(path.read_text()), path.parent)
         kind = kind_of(rel, doc)
         if kind is None:
             print(f"note: skipping {rel}: no kind in {pathlib.Path(__file__).name}'s KINDS recognises it")
