@@ -23,6 +23,8 @@ contact:
   new_contact_slide_speed_mps: 0.004
 controller:
   type: gait_follower
+  sine:
+    ramp_s: 2
   limits:
     max_N: 50
     min_N: -80

@@ -20,6 +20,8 @@ base:
     new_contact_slide_speed_mps: 0.004
   controller:
     type: shc
+    sine:
+      ramp_s: 2
     shc:
       alpha_per_s: 200
       gamma: 3
@@ -63,6 +65,8 @@ runs:
     label: the tuning job's start
     controller:
       type: shc
+      sine:
+        ramp_s: 2
       shc:
         alpha_per_s: 200
         gamma: 3
@@ -109,6 +113,8 @@ runs:
     label: the tuning job's best
     controller:
       type: shc
+      sine:
+        ramp_s: 2
       shc:
         alpha_per_s: 200
         gamma: 2.9894577259944715

@@ -20,6 +20,8 @@ base:
     new_contact_slide_speed_mps: 0.004
   controller:
     type: shc_feedback
+    sine:
+      ramp_s: 2
     shc:
       alpha_per_s: 200
       gamma: 3
@@ -66,6 +68,8 @@ runs:
     label: the tuning job's start
     controller:
       type: shc_feedback
+      sine:
+        ramp_s: 2
       shc:
         alpha_per_s: 200
         gamma: 3
@@ -115,6 +119,8 @@ runs:
     label: the tuning job's best
     controller:
       type: shc_feedback
+      sine:
+        ramp_s: 2
       shc:
         alpha_per_s: 200
         gamma: 2.368362183362913

@@ -24,13 +24,7 @@ contact:
 controller:
   type: playback
   sine:
-    amplitude_N: 70
-    offset_N: 7.5
-    clip_N: 50
-    frequency_Hz: 0.95
-    waves: 2
     ramp_s: 0.07519289402321085
-    ramp_offset: true
   playback:
     file: playback_forces.csv
     period_s: 0.07519289402321085

@@ -21,6 +21,8 @@ base:
     new_contact_slide_speed_mps: 0.004
   controller:
     type: shc
+    sine:
+      ramp_s: 2
     shc:
       alpha_per_s: 200
       gamma: 2.9894577259944715
@@ -64,6 +66,8 @@ runs:
     label: the tuning job's start
     controller:
       type: shc
+      sine:
+        ramp_s: 2
       shc:
         alpha_per_s: 200
         gamma: 2.9894577259944715
@@ -97,6 +101,8 @@ runs:
     label: the tuning job's best
     controller:
       type: shc
+      sine:
+        ramp_s: 2
       shc:
         alpha_per_s: 200
         gamma: 2.9894577259944715

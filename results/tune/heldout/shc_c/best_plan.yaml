@@ -21,6 +21,8 @@ base:
     new_contact_slide_speed_mps: 0.004
   controller:
     type: shc_feedback
+    sine:
+      ramp_s: 2
     shc:
       alpha_per_s: 200
       gamma: 2.368362183362913
@@ -67,6 +69,8 @@ runs:
     label: the tuning job's start
     controller:
       type: shc_feedback
+      sine:
+        ramp_s: 2
       shc:
         alpha_per_s: 200
         gamma: 2.368362183362913
@@ -103,6 +107,8 @@ runs:
     label: the tuning job's best
     controller:
       type: shc_feedback
+      sine:
+        ramp_s: 2
       shc:
         alpha_per_s: 200
         gamma: 2.368362183362913

@@ -21,13 +21,7 @@ base:
   controller:
     type: shc_feedback
     sine:
-      amplitude_N: 70
-      offset_N: 7.5
-      clip_N: 50
-      frequency_Hz: 0.95
-      waves: 2
       ramp_s: 2
-      ramp_offset: true
     shc:
       alpha_per_s: 200
       gamma: 3
@@ -58,25 +52,6 @@ base:
     feedback:
       kappa: 3.0e-06
       p: 1.5
-    playback:
-      file: ""
-      period_s: 1
-      start_file: ""
-    gait_follower:
-      file: ""
-      length_gain_N_per_m: 200
-      rate_gain_N_s_per_m: 20
-      normal_gain_per_s: 50
-      slip_gain_N_per_m: 0
-      friction_margin: 0.7
-      mu_static_estimate: 0.12
-      steep_slope: 0.1
-      touch_normal_N: 0.5
-      search_speed_mps: 0.4
-      search_floor_m: 0.012
-      max_wait_s: 0.15
-      closure: false
-      max_rate_scale: 1.2
   sim:
     duration_s: 14
     dt_max_s: 0.001
@@ -94,13 +69,7 @@ runs:
     controller:
       type: shc_feedback
       sine:
-        amplitude_N: 70
-        offset_N: 7.5
-        clip_N: 50
-        frequency_Hz: 0.95
-        waves: 2
         ramp_s: 2
-        ramp_offset: true
       shc:
         alpha_per_s: 200
         gamma: 3
@@ -131,25 +100,6 @@ runs:
       feedback:
         kappa: 3.0e-06
         p: 1.5
-      playback:
-        file: ""
-        period_s: 1
-        start_file: ""
-      gait_follower:
-        file: ""
-        length_gain_N_per_m: 200
-        rate_gain_N_s_per_m: 20
-        normal_gain_per_s: 50
-        slip_gain_N_per_m: 0
-        friction_margin: 0.7
-        mu_static_estimate: 0.12
-        steep_slope: 0.1
-        touch_normal_N: 0.5
-        search_speed_mps: 0.4
-        search_floor_m: 0.012
-        max_wait_s: 0.15
-        closure: false
-        max_rate_scale: 1.2
     pipes:
       - paper_narrowing
       - straight
@@ -170,13 +120,7 @@ runs:
     controller:
       type: shc_feedback
       sine:
-        amplitude_N: 70
-        offset_N: 7.5
-        clip_N: 50
-        frequency_Hz: 0.95
-        waves: 2
         ramp_s: 2
-        ramp_offset: true
       shc:
         alpha_per_s: 200
         gamma: 2.125267157656134
@@ -207,25 +151,6 @@ runs:
       feedback:
         kappa: 9.659321400287588e-08
         p: 1.6476733704048336
-      playback:
-        file: ""
-        period_s: 1
-        start_file: ""
-      gait_follower:
-        file: ""
-        length_gain_N_per_m: 200
-        rate_gain_N_s_per_m: 20
-        normal_gain_per_s: 50
-        slip_gain_N_per_m: 0
-        friction_margin: 0.7
-        mu_static_estimate: 0.12
-        steep_slope: 0.1
-        touch_normal_N: 0.5
-        search_speed_mps: 0.4
-        search_floor_m: 0.012
-        max_wait_s: 0.15
-        closure: false
-        max_rate_scale: 1.2
     pipes:
       - paper_narrowing
       - straight

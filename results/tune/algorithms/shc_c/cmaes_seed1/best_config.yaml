@@ -24,13 +24,7 @@ contact:
 controller:
   type: shc_feedback
   sine:
-    amplitude_N: 70
-    offset_N: 7.5
-    clip_N: 50
-    frequency_Hz: 0.95
-    waves: 2
     ramp_s: 2
-    ramp_offset: true
   shc:
     alpha_per_s: 200
     gamma: 2.34744255960276
@@ -61,25 +55,6 @@ controller:
   feedback:
     kappa: 5.7177083219214906e-08
     p: 0.7005603491848142
-  playback:
-    file: ""
-    period_s: 1
-    start_file: ""
-  gait_follower:
-    file: ""
-    length_gain_N_per_m: 200
-    rate_gain_N_s_per_m: 20
-    normal_gain_per_s: 50
-    slip_gain_N_per_m: 0
-    friction_margin: 0.7
-    mu_static_estimate: 0.12
-    steep_slope: 0.1
-    touch_normal_N: 0.5
-    search_speed_mps: 0.4
-    search_floor_m: 0.012
-    max_wait_s: 0.15
-    closure: false
-    max_rate_scale: 1.2
 sim:
   duration_s: 14
   dt_max_s: 0.001

@@ -31,55 +31,6 @@ controller:
     waves: 2
     ramp_s: 2
     ramp_offset: true
-  shc:
-    alpha_per_s: 200
-    gamma: 3
-    zeta: 0.025
-    eps: 1.0e-12
-    threshold: 0.9
-    waves: 2
-  anchor:
-    G_max_N: 20
-    P_s_N_per_m_s: 5.0e+05
-    P_N_per_s: 10
-    eps_slip_m: 1.0e-06
-    N_set_N: 15
-    onset_after_decrement: true
-    limit_jumps: false
-  limits:
-    max_N: 50
-    min_N: -80
-    max_rise_N: 10
-    max_drop_N: 5
-  progress:
-    R_N: 100
-    c1: 0.6
-    c2: 0.4
-    fbar: dwell
-    fbar_scale: 1
-    jacobian_ratio: false
-  feedback:
-    kappa: 3.0e-06
-    p: 1.5
-  playback:
-    file: ""
-    period_s: 1
-    start_file: ""
-  gait_follower:
-    file: ""
-    length_gain_N_per_m: 200
-    rate_gain_N_s_per_m: 20
-    normal_gain_per_s: 50
-    slip_gain_N_per_m: 0
-    friction_margin: 0.7
-    mu_static_estimate: 0.12
-    steep_slope: 0.1
-    touch_normal_N: 0.5
-    search_speed_mps: 0.4
-    search_floor_m: 0.012
-    max_wait_s: 0.15
-    closure: false
-    max_rate_scale: 1.2
 sim:
   duration_s: 14
   dt_max_s: 0.001

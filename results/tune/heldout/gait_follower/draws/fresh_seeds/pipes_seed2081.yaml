@@ -24,6 +24,8 @@ contact:
   new_contact_slide_speed_mps: 0.004
 controller:
   type: gait_follower
+  sine:
+    ramp_s: 2
   limits:
     max_N: 50
     min_N: -80
@@ -31,17 +33,17 @@ controller:
     max_drop_N: 5
   gait_follower:
     file: ../../gait.csv
-    length_gain_N_per_m: 52.65287051233128
-    rate_gain_N_s_per_m: 25.10263927078744
-    normal_gain_per_s: 79.7008917875011
-    slip_gain_N_per_m: 5.8058004432173114e-30
-    friction_margin: 0.7
+    length_gain_N_per_m: 13.491669029495492
+    rate_gain_N_s_per_m: 22.29819628728668
+    normal_gain_per_s: 103.72552084851436
+    slip_gain_N_per_m: 424.06085409627406
+    friction_margin: 0.622117594581341
     mu_static_estimate: 0.12
-    steep_slope: 0.053342490077286336
-    touch_normal_N: 1.5909503037428705
-    search_speed_mps: 0.39901842754885564
+    steep_slope: 0.027061505610442044
+    touch_normal_N: 0.13004983690780936
+    search_speed_mps: 0.19826625502475112
     search_floor_m: 0.012
-    max_wait_s: 0.15023010632691816
+    max_wait_s: 0.19643779924671423
     closure: false
     max_rate_scale: 1.1
 sim:

@@ -24,6 +24,8 @@ contact:
   new_contact_slide_speed_mps: 0.004
 controller:
   type: shc_feedback
+  sine:
+    ramp_s: 2
   shc:
     alpha_per_s: 200
     gamma: 2.368362183362913

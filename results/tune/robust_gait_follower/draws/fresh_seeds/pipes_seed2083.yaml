@@ -1,0 +1,58 @@
+# Drawn by `wormtune tune` (scenario pipes, seed 2083, the fresh_seeds runs) at the job's start: wormtune simulate runs it
+seed: 2083
+body:
+  segments: 12
+  node_mass_kg: 0.1
+  link_length_m: 0.04
+  spring_K_N: 13
+  torsion_k_Nm_per_rad: 1
+  damping_Ns_per_m: 0.1
+  initial_length_m: 0.04
+  start_m: 0
+friction:
+  mu_static: 0.09815795560101048
+  mu_kinetic: 0.09355998889331835
+  mu_kinetic_backward: -1
+pipe:
+  preset: straight
+  length_m: 1.7922654360121821
+  radius_m: 0.038
+  narrowings: [{start_m: 0.6035755037123521, length_m: 0.1272092887344276, min_radius_m: 0.04167741046316229}, {start_m: 0.8489455694406166, length_m: 0.10010965986273138, min_radius_m: 0.030931607519191245}, {start_m: 1.0204452379542461, length_m: 0.10475705312038967, min_radius_m: 0.03245174934869124}, {start_m: 1.1374879503476716, length_m: 0.15653865883396695, min_radius_m: 0.04077607059679353}]
+  table: []
+contact:
+  new_contact_rule: paper
+  new_contact_slide_speed_mps: 0.004
+controller:
+  type: gait_follower
+  sine:
+    ramp_s: 2
+  limits:
+    max_N: 50
+    min_N: -80
+    max_rise_N: 10
+    max_drop_N: 5
+  gait_follower:
+    file: ../../gait.csv
+    length_gain_N_per_m: 50
+    rate_gain_N_s_per_m: 25
+    normal_gain_per_s: 80
+    slip_gain_N_per_m: 0
+    friction_margin: 0.7
+    mu_static_estimate: 0.12
+    steep_slope: 0.05
+    touch_normal_N: 0.5
+    search_speed_mps: 0.4
+    search_floor_m: 0.012
+    max_wait_s: 0.15
+    closure: false
+    max_rate_scale: 1.1
+sim:
+  duration_s: 24
+  dt_max_s: 0.001
+  dt_min_s: 1.0e-07
+  control_dt_s: 0.001
+  event_dt_s: 0.001
+  stop_at_pipe_end: true
+output:
+  dir: results/tune/robust_gait_follower/draws/fresh_seeds/pipes_seed2083
+  every_s: 0.01

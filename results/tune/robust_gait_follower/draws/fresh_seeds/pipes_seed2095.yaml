@@ -1,0 +1,58 @@
+# Drawn by `wormtune tune` (scenario pipes, seed 2095, the fresh_seeds runs) at the job's start: wormtune simulate runs it
+seed: 2095
+body:
+  segments: 12
+  node_mass_kg: 0.1
+  link_length_m: 0.04
+  spring_K_N: 13
+  torsion_k_Nm_per_rad: 1
+  damping_Ns_per_m: 0.1
+  initial_length_m: 0.04
+  start_m: 0
+friction:
+  mu_static: 0.13396354074945085
+  mu_kinetic: 0.1130093187237797
+  mu_kinetic_backward: -1
+pipe:
+  preset: straight
+  length_m: 2.3535126069088905
+  radius_m: 0.038
+  narrowings: [{start_m: 0.6022318353285236, length_m: 0.30599915860075744, min_radius_m: 0.026530528742002152}, {start_m: 1.074795469222612, length_m: 0.1825087596960368, min_radius_m: 0.027987180387208686}, {start_m: 1.4745574724396542, length_m: 0.2850179358947323, min_radius_m: 0.02613404952407279}]
+  table: []
+contact:
+  new_contact_rule: paper
+  new_contact_slide_speed_mps: 0.004
+controller:
+  type: gait_follower
+  sine:
+    ramp_s: 2
+  limits:
+    max_N: 50
+    min_N: -80
+    max_rise_N: 10
+    max_drop_N: 5
+  gait_follower:
+    file: ../../gait.csv
+    length_gain_N_per_m: 50
+    rate_gain_N_s_per_m: 25
+    normal_gain_per_s: 80
+    slip_gain_N_per_m: 0
+    friction_margin: 0.7
+    mu_static_estimate: 0.12
+    steep_slope: 0.05
+    touch_normal_N: 0.5
+    search_speed_mps: 0.4
+    search_floor_m: 0.012
+    max_wait_s: 0.15
+    closure: false
+    max_rate_scale: 1.1
+sim:
+  duration_s: 24
+  dt_max_s: 0.001
+  dt_min_s: 1.0e-07
+  control_dt_s: 0.001
+  event_dt_s: 0.001
+  stop_at_pipe_end: true
+output:
+  dir: results/tune/robust_gait_follower/draws/fresh_seeds/pipes_seed2095
+  every_s: 0.01

@@ -1,0 +1,58 @@
+# Drawn by `wormtune tune` (scenario pipes, seed 10, the tuning runs) at the job's start: wormtune simulate runs it
+seed: 10
+body:
+  segments: 12
+  node_mass_kg: 0.1
+  link_length_m: 0.04
+  spring_K_N: 13
+  torsion_k_Nm_per_rad: 1
+  damping_Ns_per_m: 0.1
+  initial_length_m: 0.04
+  start_m: 0
+friction:
+  mu_static: 0.11839883658315875
+  mu_kinetic: 0.08494217902451516
+  mu_kinetic_backward: -1
+pipe:
+  preset: straight
+  length_m: 1.8372934523512565
+  radius_m: 0.038
+  narrowings: [{start_m: 0.6659219176325122, length_m: 0.11027307742838077, min_radius_m: 0.02748895723625903}, {start_m: 0.8181511535032944, length_m: 0.1468877961048998, min_radius_m: 0.03100032692654948}, {start_m: 0.9946016236648738, length_m: 0.16811094326886106, min_radius_m: 0.03223877464388521}, {start_m: 1.168433501170175, length_m: 0.1591636601004684, min_radius_m: 0.040271522812446954}]
+  table: []
+contact:
+  new_contact_rule: paper
+  new_contact_slide_speed_mps: 0.004
+controller:
+  type: gait_follower
+  sine:
+    ramp_s: 2
+  limits:
+    max_N: 50
+    min_N: -80
+    max_rise_N: 10
+    max_drop_N: 5
+  gait_follower:
+    file: ../gait.csv
+    length_gain_N_per_m: 50
+    rate_gain_N_s_per_m: 25
+    normal_gain_per_s: 80
+    slip_gain_N_per_m: 0
+    friction_margin: 0.7
+    mu_static_estimate: 0.12
+    steep_slope: 0.05
+    touch_normal_N: 0.5
+    search_speed_mps: 0.4
+    search_floor_m: 0.012
+    max_wait_s: 0.15
+    closure: false
+    max_rate_scale: 1.1
+sim:
+  duration_s: 24
+  dt_max_s: 0.001
+  dt_min_s: 1.0e-07
+  control_dt_s: 0.001
+  event_dt_s: 0.001
+  stop_at_pipe_end: true
+output:
+  dir: results/tune/robust_gait_follower/draws/pipes_seed10
+  every_s: 0.01

@@ -1,0 +1,58 @@
+# Drawn by `wormtune tune` (scenario pipes, seed 1015, the validation runs) at the job's start: wormtune simulate runs it
+seed: 1015
+body:
+  segments: 12
+  node_mass_kg: 0.1
+  link_length_m: 0.04
+  spring_K_N: 13
+  torsion_k_Nm_per_rad: 1
+  damping_Ns_per_m: 0.1
+  initial_length_m: 0.04
+  start_m: 0
+friction:
+  mu_static: 0.09802060586822776
+  mu_kinetic: 0.0911541085956772
+  mu_kinetic_backward: -1
+pipe:
+  preset: straight
+  length_m: 1.8728058846918136
+  radius_m: 0.038
+  narrowings: [{start_m: 0.6249086804659517, length_m: 0.10623105944610385, min_radius_m: 0.026876975347180056}, {start_m: 0.7756003142822909, length_m: 0.13716891005749615, min_radius_m: 0.04102097370976686}, {start_m: 0.9485421310586011, length_m: 0.10397851887123645, min_radius_m: 0.03180928929825287}, {start_m: 1.0950356401538672, length_m: 0.13802133146795098, min_radius_m: 0.04046520887700995}, {start_m: 1.240888624478268, length_m: 0.1400210042592925, min_radius_m: 0.03315228207669095}]
+  table: []
+contact:
+  new_contact_rule: paper
+  new_contact_slide_speed_mps: 0.004
+controller:
+  type: gait_follower
+  sine:
+    ramp_s: 2
+  limits:
+    max_N: 50
+    min_N: -80
+    max_rise_N: 10
+    max_drop_N: 5
+  gait_follower:
+    file: ../../gait.csv
+    length_gain_N_per_m: 50
+    rate_gain_N_s_per_m: 25
+    normal_gain_per_s: 80
+    slip_gain_N_per_m: 0
+    friction_margin: 0.7
+    mu_static_estimate: 0.12
+    steep_slope: 0.05
+    touch_normal_N: 0.5
+    search_speed_mps: 0.4
+    search_floor_m: 0.012
+    max_wait_s: 0.15
+    closure: false
+    max_rate_scale: 1.1
+sim:
+  duration_s: 24
+  dt_max_s: 0.001
+  dt_min_s: 1.0e-07
+  control_dt_s: 0.001
+  event_dt_s: 0.001
+  stop_at_pipe_end: true
+output:
+  dir: results/tune/robust_gait_follower/draws/validation/pipes_seed1015
+  every_s: 0.01
