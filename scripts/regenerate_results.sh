@@ -3,7 +3,7 @@
 # binary (a new version's results are all of that version; results/README.md). Steps run
 # in the order their inputs need (D's gait before the runs that follow it, the four-pipe
 # tunings before the held-out runs of their answers); name steps to run only those.
-# About 75 min on the idle 2-core machine at --jobs 2 (docs/tuning.md has each job's cost).
+# About 65 min on the idle 2-core machine at --jobs 2 (0.12.0: 62 min; the algorithms step 25).
 #   scripts/regenerate_results.sh [--wormtune PATH] [--jobs N] [STEP ...]
 #   steps: reproduce gait extended sweep fourpipe follower_tune robust seeds heldout
 #          follower algorithms compare claims
