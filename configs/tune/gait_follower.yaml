@@ -14,7 +14,7 @@ parameters:
   - {key: controller.gait_follower.length_gain_N_per_m, lower: 10, upper: 5000, scale: log}
   - {key: controller.gait_follower.rate_gain_N_s_per_m, lower: 0.5, upper: 50, scale: log}
   - {key: controller.gait_follower.normal_gain_per_s, lower: 1, upper: 500, scale: log}
-  - {key: controller.gait_follower.slip_gain_N_per_m, lower: 0, upper: 1.0e+5}
+  - {key: controller.gait_follower.slip_gain_N_per_m, lower: 0, upper: 2000}   # higher only adds slip
   - {key: controller.gait_follower.friction_margin, lower: 0.3, upper: 1.0}
   - {key: controller.gait_follower.steep_slope, lower: 0.02, upper: 1.5, scale: log}
   - {key: controller.gait_follower.touch_normal_N, lower: 0.1, upper: 10, scale: log}
