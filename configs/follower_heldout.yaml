@@ -131,6 +131,31 @@ runs:
       - {name: p18, preset: straight, narrowings: [{start_m: 0.6, length_m: 0.303, min_radius_m: 0.0323}]}
       - {name: p19, preset: straight, narrowings: [{start_m: 0.648, length_m: 0.363, min_radius_m: 0.0283}]}
       - {name: p20, preset: straight, narrowings: [{start_m: 0.611, length_m: 0.188, min_radius_m: 0.0411}, {start_m: 0.89, length_m: 0.22, min_radius_m: 0.0315}]}
+  - name: replay_follower
+    label: "open-loop replay of results/gait/paper_095Hz_follower (D's reference)"
+    controller: {type: playback, playback: {file: ../results/gait/paper_095Hz_follower/replay/playback_forces.csv, period_s: 1.0526315789473684, start_file: ../results/gait/paper_095Hz_follower/replay/playback_start.csv}}
+    pipes:
+      - paper_narrowing
+      - {name: p01, preset: straight, narrowings: [{start_m: 0.569, length_m: 0.303, min_radius_m: 0.0398}]}
+      - {name: p02, preset: straight, narrowings: [{start_m: 0.647, length_m: 0.238, min_radius_m: 0.0243}]}
+      - {name: p03, preset: straight, narrowings: [{start_m: 0.647, length_m: 0.298, min_radius_m: 0.042}]}
+      - {name: p04, preset: straight, narrowings: [{start_m: 0.642, length_m: 0.315, min_radius_m: 0.0332}]}
+      - {name: p05, preset: straight, narrowings: [{start_m: 0.738, length_m: 0.187, min_radius_m: 0.0393}]}
+      - {name: p06, preset: straight, narrowings: [{start_m: 0.749, length_m: 0.335, min_radius_m: 0.0418}]}
+      - {name: p07, preset: straight, narrowings: [{start_m: 0.619, length_m: 0.284, min_radius_m: 0.0265}]}
+      - {name: p08, preset: straight, narrowings: [{start_m: 0.637, length_m: 0.17, min_radius_m: 0.0411}]}
+      - {name: p09, preset: straight, narrowings: [{start_m: 0.725, length_m: 0.177, min_radius_m: 0.0412}]}
+      - {name: p10, preset: straight, narrowings: [{start_m: 0.696, length_m: 0.169, min_radius_m: 0.0414}, {start_m: 0.967, length_m: 0.256, min_radius_m: 0.0402}]}
+      - {name: p11, preset: straight, narrowings: [{start_m: 0.605, length_m: 0.169, min_radius_m: 0.0242}]}
+      - {name: p12, preset: straight, narrowings: [{start_m: 0.715, length_m: 0.29, min_radius_m: 0.0317}]}
+      - {name: p13, preset: straight, narrowings: [{start_m: 0.665, length_m: 0.247, min_radius_m: 0.0411}]}
+      - {name: p14, preset: straight, narrowings: [{start_m: 0.65, length_m: 0.293, min_radius_m: 0.0257}]}
+      - {name: p15, preset: straight, narrowings: [{start_m: 0.691, length_m: 0.37, min_radius_m: 0.0253}]}
+      - {name: p16, preset: straight, narrowings: [{start_m: 0.675, length_m: 0.178, min_radius_m: 0.0299}]}
+      - {name: p17, preset: straight, narrowings: [{start_m: 0.721, length_m: 0.352, min_radius_m: 0.0403}]}
+      - {name: p18, preset: straight, narrowings: [{start_m: 0.6, length_m: 0.303, min_radius_m: 0.0323}]}
+      - {name: p19, preset: straight, narrowings: [{start_m: 0.648, length_m: 0.363, min_radius_m: 0.0283}]}
+      - {name: p20, preset: straight, narrowings: [{start_m: 0.611, length_m: 0.188, min_radius_m: 0.0411}, {start_m: 0.89, length_m: 0.22, min_radius_m: 0.0315}]}
   - name: D
     label: "gait follower, controller D"
     controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz_follower/gait.csv}}

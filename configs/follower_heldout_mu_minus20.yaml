@@ -57,6 +57,16 @@ runs:
       - {name: p03, preset: straight, narrowings: [{start_m: 0.584, length_m: 0.385, min_radius_m: 0.0393}]}
       - {name: p04, preset: straight, narrowings: [{start_m: 0.682, length_m: 0.356, min_radius_m: 0.0393}]}
       - {name: p05, preset: straight, narrowings: [{start_m: 0.581, length_m: 0.309, min_radius_m: 0.033}]}
+  - name: replay_follower
+    label: "open-loop replay of results/gait/paper_095Hz_follower (D's reference)"
+    controller: {type: playback, playback: {file: ../results/gait/paper_095Hz_follower/replay/playback_forces.csv, period_s: 1.0526315789473684, start_file: ../results/gait/paper_095Hz_follower/replay/playback_start.csv}}
+    pipes:
+      - paper_narrowing
+      - {name: p01, preset: straight, narrowings: [{start_m: 0.694, length_m: 0.22, min_radius_m: 0.0281}, {start_m: 1.11, length_m: 0.18, min_radius_m: 0.0306}]}
+      - {name: p02, preset: straight, narrowings: [{start_m: 0.737, length_m: 0.313, min_radius_m: 0.0395}]}
+      - {name: p03, preset: straight, narrowings: [{start_m: 0.584, length_m: 0.385, min_radius_m: 0.0393}]}
+      - {name: p04, preset: straight, narrowings: [{start_m: 0.682, length_m: 0.356, min_radius_m: 0.0393}]}
+      - {name: p05, preset: straight, narrowings: [{start_m: 0.581, length_m: 0.309, min_radius_m: 0.033}]}
   - name: D
     label: "gait follower, controller D"
     controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz_follower/gait.csv}}

@@ -57,6 +57,16 @@ runs:
       - {name: p03, preset: straight, narrowings: [{start_m: 0.6, length_m: 0.391, min_radius_m: 0.0283}]}
       - {name: p04, preset: straight, narrowings: [{start_m: 0.593, length_m: 0.211, min_radius_m: 0.0333}]}
       - {name: p05, preset: straight, narrowings: [{start_m: 0.703, length_m: 0.182, min_radius_m: 0.0418}]}
+  - name: replay_follower
+    label: "open-loop replay of results/gait/paper_095Hz_follower (D's reference)"
+    controller: {type: playback, playback: {file: ../results/gait/paper_095Hz_follower/replay/playback_forces.csv, period_s: 1.0526315789473684, start_file: ../results/gait/paper_095Hz_follower/replay/playback_start.csv}}
+    pipes:
+      - paper_narrowing
+      - {name: p01, preset: straight, narrowings: [{start_m: 0.744, length_m: 0.393, min_radius_m: 0.0271}]}
+      - {name: p02, preset: straight, narrowings: [{start_m: 0.705, length_m: 0.339, min_radius_m: 0.0394}]}
+      - {name: p03, preset: straight, narrowings: [{start_m: 0.6, length_m: 0.391, min_radius_m: 0.0283}]}
+      - {name: p04, preset: straight, narrowings: [{start_m: 0.593, length_m: 0.211, min_radius_m: 0.0333}]}
+      - {name: p05, preset: straight, narrowings: [{start_m: 0.703, length_m: 0.182, min_radius_m: 0.0418}]}
   - name: D
     label: "gait follower, controller D"
     controller: {type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz_follower/gait.csv}}

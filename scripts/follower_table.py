@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import yaml
 
-ORDER = ["A", "B", "C", "C_tuned", "replay", "D"]
+ORDER = ["A", "B", "C", "C_tuned", "replay", "replay_follower", "D"]
 GOAL_STRAIGHT, GOAL_MEAN = 0.162, 0.8 * 0.171
 
 
@@ -81,10 +81,13 @@ def main():
     d, c = table.get("D"), table.get("C_tuned")
     goal = None
     if d and c:
+        # The means over the runs, and whether every pipe (its runs' mean) holds them too.
         goal = {"passes_every_pipe": d["pass_rate"] == 1.0,
-                "straight_speed_at_least_162": (d["speed_straight_mps"] or 0) >= GOAL_STRAIGHT,
+                "mean_straight_speed_at_least_162": (d["speed_straight_mps"] or 0) >= GOAL_STRAIGHT,
+                "every_pipe_straight_speed_at_least_162": all((d_straight[p] or 0) >= GOAL_STRAIGHT for p in pipes),
                 "mean_speed_at_least_137": (d["speed_mps"] or 0) >= GOAL_MEAN,
-                "slip_at_most_quarter_of_tuned_C": d["slip_loss_per_m_J"] <= 0.25 * c["slip_loss_per_m_J"]}
+                "slip_at_most_quarter_of_tuned_C": d["slip_loss_per_m_J"] <= 0.25 * c["slip_loss_per_m_J"],
+                "every_pipe_slip_at_most_quarter_of_tuned_C": all(v["D"] <= 0.25 * v["C_tuned"] for v in per_pipe.values())}
     out.mkdir(parents=True, exist_ok=True)
     (out / "table.json").write_text(json.dumps({"wormtune_version": versions[0], "controllers": table, "per_pipe_slip_per_m": per_pipe,
                                                 "per_pipe_D_straight_speed_mps": d_straight, "D_straight_speed_by_run": spread,
@@ -101,8 +104,14 @@ def main():
     if goal:
         lines += ["", "Goal: " + ", ".join(f"{k} {'yes' if v else 'NO'}" for k, v in goal.items())]
     if spread:
-        lines += ["", f"D's straight-part speed by run (the goal takes the mean): median {1e3 * spread['median_mps']:.1f} mm/s, "
-                      f"lowest {1e3 * spread['lowest_mps']:.1f}; {spread['below_162']} of {spread['runs']} runs below 162"]
+        slow = sum((v or 0) < GOAL_STRAIGHT for v in d_straight.values())
+        lines += ["", f"D's straight-part speed by run: median {1e3 * spread['median_mps']:.1f} mm/s, "
+                      f"lowest {1e3 * spread['lowest_mps']:.1f}; {spread['below_162']} of {spread['runs']} runs "
+                      f"and {slow} of {len(pipes)} pipes below 162"]
+    if d and c:
+        over = sum(v["D"] > 0.25 * v["C_tuned"] for v in per_pipe.values())
+        lines += ["", f"D's slip by pipe: above a quarter of tuned C's in {over} of {len(pipes)} pipes, "
+                      f"at most {max(v['D'] / v['C_tuned'] for v in per_pipe.values()):.2f} of it"]
     lines += ["", "| pipe | tuned C slip J/m | D slip J/m | D straight-part speed mm/s |", "| --- | --- | --- | --- |"]
     lines += [f"| {p} | {fmt(v['C_tuned'], 2)} | {fmt(v['D'], 2)} | {fmt(d_straight[p] and 1e3 * d_straight[p])} |"
               for p, v in per_pipe.items()]
@@ -121,6 +130,11 @@ def main():
             ("positive_work_per_m_J", "positive actuator work (J/m)", 1, None),
             ("pass_rate", "pass rate", 1, (1.0, "goal: every pipe"))]):
         ax.bar(names, [(table[n][key] or 0) * scale for n in names], color=[f"C{i}" for i in range(len(names))])
+        if key in ("speed_mps", "speed_straight_mps"):  # every run, not only the mean
+            per_run = {"speed_mps": "speed", "speed_straight_mps": "straight"}[key]
+            for i, n in enumerate(names):
+                values = [scale * r[per_run] for r in rows if r["entry"] == n and r["ok"] and r[per_run] is not None]
+                ax.plot([i] * len(values), values, "k.", markersize=3, alpha=0.5)
         if line:
             ax.axhline(line[0], color="k", linestyle="--", linewidth=1, label=line[1])
             ax.legend(loc="lower right", fontsize=8)

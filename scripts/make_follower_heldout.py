@@ -66,6 +66,11 @@ def controllers():
         "replay": ("open-loop replay of results/gait/paper_095Hz",
                    "{type: playback, playback: {file: ../results/gait/paper_095Hz/replay/playback_forces.csv, "
                    "period_s: 1.0526315789473684, start_file: ../results/gait/paper_095Hz/replay/playback_start.csv}}"),
+        # D's own reference open loop: D against it is the closed loop's share alone.
+        "replay_follower": ("open-loop replay of results/gait/paper_095Hz_follower (D's reference)",
+                            "{type: playback, playback: {file: ../results/gait/paper_095Hz_follower/replay/playback_forces.csv, "
+                            "period_s: 1.0526315789473684, start_file: "
+                            "../results/gait/paper_095Hz_follower/replay/playback_start.csv}}"),
         "D": ("gait follower, controller D",
               "{type: gait_follower, gait_follower: {file: ../results/gait/paper_095Hz_follower/gait.csv}}"),
     }

@@ -33,12 +33,12 @@ CONTROLLERS = {"sine_a": "A (sine)", "shc_b": "B (SHC)", "shc_c": "C (SHC + cont
                "gait_follower": "D (gait follower)"}
 SHORT = {"sine_a": "A", "shc_b": "B", "shc_c": "C", "gait_follower": "D"}
 GAINS = (("paper", "paper's gains"), ("four_pipes", "tuned on the four pipes"), ("robust", "tuned robustly"))
+ALPHA = 0.1
 
 
 def gains_label(x, key, label):
     """D is not the paper's: its robust job starts from its defaults."""
     return "its defaults" if (x, key) == ("gait_follower", "paper") else label
-ALPHA = 0.1
 
 
 def read_rows(path):
