@@ -32,17 +32,17 @@ controller:
     max_drop_N: 5
   gait_follower:
     file: gait.csv
-    length_gain_N_per_m: 50
-    rate_gain_N_s_per_m: 25
-    normal_gain_per_s: 80
-    slip_gain_N_per_m: 0
-    friction_margin: 0.7
+    length_gain_N_per_m: 38.59468112272138
+    rate_gain_N_s_per_m: 22.208562168335245
+    normal_gain_per_s: 80.97581090517515
+    slip_gain_N_per_m: 228.66209355429442
+    friction_margin: 0.6867318949182681
     mu_static_estimate: 0.12
-    steep_slope: 0.05
-    touch_normal_N: 0.5
-    search_speed_mps: 0.4
+    steep_slope: 0.02956313452115063
+    touch_normal_N: 1.6097746451068569
+    search_speed_mps: 0.35362960385347736
     search_floor_m: 0.012
-    max_wait_s: 0.15
+    max_wait_s: 0.11123747786379513
     closure: false
     max_rate_scale: 1.1
 sim:

@@ -33,17 +33,17 @@ controller:
     max_drop_N: 5
   gait_follower:
     file: ../../gait.csv
-    length_gain_N_per_m: 13.491669029495492
-    rate_gain_N_s_per_m: 22.29819628728668
-    normal_gain_per_s: 103.72552084851436
-    slip_gain_N_per_m: 424.06085409627406
-    friction_margin: 0.622117594581341
+    length_gain_N_per_m: 112.51119760148245
+    rate_gain_N_s_per_m: 24.778408287804005
+    normal_gain_per_s: 126.82808032336541
+    slip_gain_N_per_m: 608.5278123674859
+    friction_margin: 0.5113354541043598
     mu_static_estimate: 0.12
-    steep_slope: 0.027061505610442044
-    touch_normal_N: 0.13004983690780936
-    search_speed_mps: 0.19826625502475112
+    steep_slope: 0.0888112215072305
+    touch_normal_N: 0.19958479289548076
+    search_speed_mps: 0.3492646696944487
     search_floor_m: 0.012
-    max_wait_s: 0.19643779924671423
+    max_wait_s: 0.21977327041915823
     closure: false
     max_rate_scale: 1.1
 sim:
