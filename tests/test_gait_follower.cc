@@ -85,20 +85,33 @@ TEST(GaitFollower, StraightPipeKeepsTheReplaysSpeedAndSlip) {
 }
 
 // Past a step to 30 mm the stride shrinks to 4 (70 - 52.9) mm = 68 mm; there the clock runs
-// up to max_rate_scale = 1.1 times faster (the default), and so does the body, a little more
-// (measured 82 against 69 mm/s at max_rate_scale 1, 1.18; 0.11.0's default 1.2 gave 86 with
-// its gains), over the last four periods, the whole body in the 30 mm pipe.
+// up to max_rate_scale = 1.1 times faster (the default; the swing's share, 0.38, would allow
+// 2.6), and the body a little more (measured 82 against 69 mm/s at max_rate_scale 1, 1.18;
+// 0.11.0's default 1.2 gave 86 with its gains), over the last four periods, the whole body
+// in the 30 mm pipe. The clock itself (its phase in the controller trace) runs 1.10 times as
+// fast, less what it waits for late touch-downs.
 TEST(GaitFollower, ClockRunsFasterWhereTheStrideShrinks) {
-  const auto late_speed = [](const std::string& keys) {
-    const wormtune::Run run = simulate(
-        follower(kStep, 14, keys));
+  struct Late {
+    double speed_mps, phase_per_s;
+  };
+  const auto late = [](const std::string& keys) {
+    const wormtune::Run run = simulate(follower(kStep, 14, keys));
     EXPECT_EQ(run.status, RunStatus::ok) << run.reason;
     EXPECT_GT(run.series.back().x.front(), 1.0) << "the tail must have passed the step";
     const auto& t = run.ticks.t;
     const auto from = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), t.back() - 4.2) - t.begin());
-    return (run.ticks.com.back() - run.ticks.com[from]) / (t.back() - t[from]);
+    double turned = 0;  // the phase's advance, unwrapped
+    for (std::size_t k = from + 1; k < run.controller_trace.size(); ++k) {
+      const double step = run.controller_trace[k][0] - run.controller_trace[k - 1][0];
+      turned += step < -0.5 ? step + 1 : step;
+    }
+    const double span = run.ticks.t[run.controller_trace.size() - 1] - t[from];
+    return Late{(run.ticks.com.back() - run.ticks.com[from]) / (t.back() - t[from]), turned / span};
   };
-  EXPECT_NEAR(late_speed("") / late_speed(", max_rate_scale: 1.0"), 1.18, 0.04);  // measured 1.176
+  const Late faster = late(""), nominal = late(", max_rate_scale: 1.0");
+  EXPECT_NEAR(faster.speed_mps / nominal.speed_mps, 1.18, 0.04);  // measured 1.176
+  EXPECT_GT(faster.phase_per_s / nominal.phase_per_s, 1.05);
+  EXPECT_LE(faster.phase_per_s / nominal.phase_per_s, 1.1 + 1e-9);
 }
 
 // The feedback does the work where the gait is off: on a body softer than the one it was
@@ -326,8 +339,10 @@ TEST(GaitFollower, ALateTouchDownHoldsTheClockAndTheAnchors) {
 // The anchors' normal-force target: an anchor presses so that the gait's traction uses at
 // most friction_margin of mu_static_estimate N. D's reference gait uses up to 0.405 of
 // mu_s N (0.38 in 95% of the sticking samples in the straight pipe, 28 N on average). With
-// friction_margin 0.15 its anchors press with 39 N on average and 95% of them use at most
-// 0.22 (the rest is the touch-downs, whose pressure starts from the gait's); with the loop
+// friction_margin 0.15 its anchors press with 39 N on average, 1.4 times the open loop's
+// (neither more nor much less than the traction needs), and 95% of them use at most 0.22,
+// above the 0.15 aimed at: an anchor's pressure starts from the gait's at its touch-down and
+// the loop takes a few tens of ms to raise it; with the loop
 // off (normal_gain_per_s 0), 28 N and 0.38 again. The force bound is lowered to -400 N for
 // this: at D's -80 N (the gait's own) the anchors hit it in 30% of the samples and press
 // with 30 N.
@@ -360,6 +375,7 @@ TEST(GaitFollower, AnchorsPressForTheGaitsTractionWithTheMargin) {
   EXPECT_LT(loop.use_p95, 0.25);
   EXPECT_GT(open.use_p95, 0.35);
   EXPECT_GT(loop.mean_N, 1.3 * open.mean_N);
+  EXPECT_LT(loop.mean_N, 1.8 * open.mean_N) << "pressing harder than the traction needs";
 }
 
 // D's resolved config holds the sections D reads (its own, the force limits, the ramp of
