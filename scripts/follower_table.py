@@ -139,6 +139,7 @@ def main():
             ax.axhline(line[0], color="k", linestyle="--", linewidth=1, label=line[1])
             ax.legend(loc="lower right", fontsize=8)
         ax.set_title(label)
+        plt.setp(ax.get_xticklabels(), rotation=35, ha="right", rotation_mode="anchor")
     fig.suptitle("Held-out pipes: the paper's controllers, tuned C, the open-loop replay and D")
     fig.savefig(plots / "controllers.png", dpi=110)
     plt.close(fig)
